@@ -1,0 +1,75 @@
+# fclc: FCL fuzzy systems compiled to C, and evsim, the EV model they plug into.
+# One flat GNU Makefile.  Every program and test has an explicit file list.
+# Sections are owned by the part of the tree they build; keep them apart.
+
+CC      ?= cc
+CFLAGS  ?= -O2 -g
+WARN     = -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
+           -Wmissing-prototypes -Wwrite-strings -Wdouble-promotion
+ifeq ($(CI),true)
+WARN    += -Werror
+endif
+ifeq ($(SAN),1)
+CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer
+LDFLAGS += -fsanitize=address,undefined
+endif
+CPPFLAGS += -Iruntime -Ifclc -Ibuild/gen
+ALL_CFLAGS = $(WARN) $(CFLAGS) $(CPPFLAGS)
+B = build
+
+.PHONY: all check bench demo fuzz firmware clean
+all: $(B)/fclc $(B)/evsim
+
+$(B)/obj/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -MMD -MP -c $< -o $@
+
+# ---------------------------------------------------------------- runtime
+# Freestanding C, no heap, no stdio: fuzzy evaluators and the EV model.
+RUNTIME_FZ_SRC = runtime/fz_eval.c
+RUNTIME_EV_SRC = runtime/ev.c
+RUNTIME_FZ_OBJ = $(RUNTIME_FZ_SRC:%.c=$(B)/obj/%.o)
+RUNTIME_EV_OBJ = $(RUNTIME_EV_SRC:%.c=$(B)/obj/%.o)
+
+# ---------------------------------------------------------------- fclc
+# lexer.l -> parser.y -> ast -> sema -> flat model (runtime/fz_model.h) -> back ends
+FCLC_SRC = fclc/main.c fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c \
+           fclc/fld.c fclc/info.c
+FCLC_GEN = $(B)/gen/parser.c $(B)/gen/lexer.c
+FCLC_OBJ = $(FCLC_SRC:%.c=$(B)/obj/%.o) $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o
+
+$(B)/gen/parser.c $(B)/gen/parser.h: fclc/parser.y
+	@mkdir -p $(B)/gen
+	bison -Wall -Werror --defines=$(B)/gen/parser.h -o $(B)/gen/parser.c $<
+$(B)/gen/lexer.c $(B)/gen/lexer.h: fclc/lexer.l $(B)/gen/parser.h
+	@mkdir -p $(B)/gen
+	flex --header-file=$(B)/gen/lexer.h -o $(B)/gen/lexer.c $<
+# Generated scanners and parsers do not meet our warning list.
+$(B)/obj/gen/%.o: $(B)/gen/%.c
+	@mkdir -p $(dir $@)
+	$(CC) -std=c11 $(CFLAGS) $(CPPFLAGS) -Wno-unused-function -c $< -o $@
+$(FCLC_SRC:%.c=$(B)/obj/%.o): $(B)/gen/parser.h $(B)/gen/lexer.h
+
+$(B)/fclc: $(FCLC_OBJ) $(RUNTIME_FZ_OBJ)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+
+# ---------------------------------------------------------------- evsim
+EVSIM_SRC = evsim/main.c
+EVSIM_OBJ = $(EVSIM_SRC:%.c=$(B)/obj/%.o)
+EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lm
+
+$(B)/evsim: $(EVSIM_OBJ) $(RUNTIME_EV_OBJ) $(RUNTIME_FZ_OBJ)
+	$(CC) $(LDFLAGS) -o $@ $^ $(EVSIM_LIBS)
+
+# ---------------------------------------------------------------- tests
+# Each tests/*.sh is one test: exit 0 pass, 77 skip, anything else fail.
+# C unit tests are built here and run by their .sh wrappers.
+TEST_BINS =
+
+check: all $(TEST_BINS)
+	@tests/run.sh
+
+clean:
+	rm -rf $(B)
+
+-include $(shell find $(B)/obj -name '*.d' 2>/dev/null)

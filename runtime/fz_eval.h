@@ -1,0 +1,53 @@
+/* fz_eval.h: the exact reference evaluator over a flat model (fz_model.h).
+ *
+ * Plain C, no heap, no stdio: the caller passes a workspace of
+ * fz_workspace_size(m) bytes.  Every back end is tested against this.
+ *
+ * Inputs and outputs are arrays in the order of m->inputs and m->outputs.
+ * Inputs are clamped to their variable's range; a NaN input makes every
+ * output take its DEFAULT.  out[] is read as well as written: an output
+ * whose DEFAULT is NC keeps the value it had when no rule fires.
+ */
+#ifndef FZ_EVAL_H
+#define FZ_EVAL_H
+
+#include <stddef.h>
+#include "fz_model.h"
+
+typedef enum {
+  FZ_CENTROID_EXACT,     /* breakpoints of the aggregate; quadrature for smooth shapes */
+  FZ_CENTROID_SAMPLED    /* fixed samples, to reproduce a sampling peer            */
+} fz_centroid_mode;
+
+typedef enum {
+  FZ_SAMPLE_MIDPOINT,    /* x_i = min + (i + 0.5) dx, i < N   (fuzzylite)          */
+  FZ_SAMPLE_LEFT,        /* x_i = min + i dx, i < N           (jFuzzyLogic)        */
+  FZ_SAMPLE_EDGES        /* x_i = min + i (max-min)/(N-1), i < N (MATLAB linspace) */
+} fz_sample_rule;
+
+typedef struct {
+  fz_centroid_mode centroid;
+  unsigned samples;      /* FZ_CENTROID_SAMPLED: N                               */
+  fz_sample_rule rule;
+} fz_options;
+
+/* Bytes of workspace fz_eval needs for this model (0 never). */
+size_t fz_workspace_size(const fz_model *m);
+
+/* Evaluates every rule block; returns 0, or -1 if ws_size is too small. */
+int fz_eval(const fz_model *m, const fz_options *opt, const double *in,
+            double *out, void *ws, size_t ws_size);
+
+/* Membership of term t at x; `in` supplies variable-valued parameters
+ * (may be NULL when m->param_var is NULL). */
+double fz_membership(const fz_model *m, unsigned t, double x, const double *in);
+
+double fz_tnorm_apply(fz_tnorm op, double a, double b);
+double fz_snorm_apply(fz_snorm op, double a, double b);
+double fz_hedge_apply(fz_hedge h, double mu);
+
+/* Premise degree of rule r (before its weight) given each input's value in
+ * `in` (m->inputs order). */
+double fz_rule_degree(const fz_model *m, unsigned r, const double *in);
+
+#endif
