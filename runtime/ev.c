@@ -1,0 +1,385 @@
+/* ev.c: the EV model of Maia et al. (2015), section 3 (see ev.h).
+ *
+ * Straight transcriptions of eq 1-12 and 15-20, one function per subsystem,
+ * plus ev_step, which is the only place that sanitizes inputs: the
+ * subsystem functions are plain formulas for finite arguments, so a test
+ * can check each against hand-computed values without the guards in the
+ * way.  Freestanding: libm only (atan, sin, cos, sqrt, log).
+ */
+#include <math.h>
+#include "ev.h"
+
+#define EV_PI 3.14159265358979323846
+
+/* ------------------------------------------------------------ strategies */
+
+static const char *const regen_names[] = {
+#define EV_X(e, s) s,
+  EV_REGEN_LIST(EV_X)
+#undef EV_X
+};
+
+const char *ev_regen_name(ev_regen r)
+{
+  return (unsigned)r < EV_REGEN_COUNT ? regen_names[r] : "?";
+}
+
+/* No <string.h>: strcmp is not in the freestanding headers. */
+static int same_string(const char *a, const char *b)
+{
+  while (*a && *a == *b) a++, b++;
+  return *a == *b;
+}
+
+int ev_regen_parse(const char *name, ev_regen *out)
+{
+  for (int i = 0; i < EV_REGEN_COUNT; i++)
+    if (name && same_string(name, regen_names[i])) {
+      *out = (ev_regen)i;
+      return 0;
+    }
+  return -1;
+}
+
+/* ------------------------------------------------------------ vehicle check */
+
+static const ev_check_desc check_descs[] = {
+#define EV_X(e, sec, key, msg) { sec, key, msg },
+  EV_CHECK_LIST(EV_X)
+#undef EV_X
+};
+
+static const ev_check_desc check_unknown = { "", "", "is not a known check" };
+
+const ev_check_desc *ev_check_info(ev_check c)
+{
+  return (unsigned)c < EV_CHECK_COUNT ? &check_descs[c] : &check_unknown;
+}
+
+static int finite(double x) { return isfinite(x); }
+static int positive(double x) { return finite(x) && x > 0; }
+static int nonneg(double x) { return finite(x) && x >= 0; }
+static int fraction(double x) { return finite(x) && x > 0 && x <= 1; }
+
+/* Strictly ascending, finite, within [lo, hi]. */
+static int ascending(const double *x, int n, double lo, double hi)
+{
+  for (int i = 0; i < n; i++) {
+    if (!finite(x[i]) || x[i] < lo || x[i] > hi) return 0;
+    if (i > 0 && !(x[i] > x[i - 1])) return 0;
+  }
+  return 1;
+}
+
+static int all_positive(const double *x, int n)
+{
+  for (int i = 0; i < n; i++)
+    if (!positive(x[i])) return 0;
+  return 1;
+}
+
+/* One flag per check; index EV_CHECK_OK unused. */
+static void check_flags(const ev_vehicle *v, unsigned char bad[EV_CHECK_COUNT])
+{
+  for (int i = 0; i < EV_CHECK_COUNT; i++) bad[i] = 0;
+  bad[EV_CHECK_MASS] = !positive(v->mass_kg);
+  bad[EV_CHECK_CURB_MASS] = !positive(v->curb_mass_kg) ||
+                            (positive(v->mass_kg) && v->curb_mass_kg > v->mass_kg);
+  bad[EV_CHECK_FRONTAL_AREA] = !nonneg(v->frontal_area_m2);
+  bad[EV_CHECK_DRAG] = !nonneg(v->drag_coefficient);
+  bad[EV_CHECK_ROLLING] = !nonneg(v->rolling_resistance);
+  bad[EV_CHECK_WHEEL_RADIUS] = !positive(v->wheel_radius_m);
+  bad[EV_CHECK_GEAR_RATIO] = !positive(v->gear_ratio);
+  bad[EV_CHECK_TRANS_EFF] = !fraction(v->transmission_efficiency);
+  bad[EV_CHECK_ACCESSORY] = !nonneg(v->accessory_power_w);
+  bad[EV_CHECK_MAX_TORQUE] = !positive(v->max_torque_nm);
+  bad[EV_CHECK_MIN_TORQUE] = !(finite(v->min_torque_nm) && v->min_torque_nm < 0);
+  if (!v->has_map) {
+    bad[EV_CHECK_EFFICIENCY] = !fraction(v->efficiency);
+  } else {
+    const ev_eff_map *m = &v->map;
+    if (m->n_torque < 2 || m->n_torque > EV_MAP_MAX ||
+        m->n_rpm < 2 || m->n_rpm > EV_MAP_MAX) {
+      bad[EV_CHECK_MAP_SIZE] = 1;
+    } else {
+      bad[EV_CHECK_MAP_TORQUE] = !ascending(m->torque_nm, m->n_torque, 0, INFINITY);
+      bad[EV_CHECK_MAP_RPM] = !ascending(m->rpm, m->n_rpm, 0, INFINITY);
+      for (int i = 0; i < m->n_torque; i++)
+        for (int j = 0; j < m->n_rpm; j++)
+          if (!fraction(m->eff[i][j])) bad[EV_CHECK_MAP_VALUE] = 1;
+    }
+  }
+  for (int i = 0; i < 5; i++)
+    bad[EV_CHECK_K0 + i] = !finite(v->k[i]);
+  bad[EV_CHECK_CAPACITY] = !positive(v->capacity_ah);
+  bad[EV_CHECK_CHARGE_EFF] = !fraction(v->charge_efficiency);
+  if (v->n_soc < 1 || v->n_soc > EV_SOC_MAX) {
+    bad[EV_CHECK_SOC_COUNT] = 1;
+  } else {
+    /* ascending() allows 0; the edges must be above it. */
+    bad[EV_CHECK_SOC_POINTS] = !ascending(v->soc_points, v->n_soc, 0, 1) ||
+                               !(v->soc_points[0] > 0);
+    bad[EV_CHECK_R_DISCHARGE] = !all_positive(v->r_discharge_ohm, v->n_soc);
+    bad[EV_CHECK_R_CHARGE] = !all_positive(v->r_charge_ohm, v->n_soc);
+  }
+  bad[EV_CHECK_AIR_DENSITY] = !nonneg(v->air_density_kg_m3);
+  bad[EV_CHECK_GRAVITY] = !positive(v->gravity_m_s2);
+}
+
+int ev_vehicle_check_all(const ev_vehicle *veh, ev_check *out, int max)
+{
+  unsigned char bad[EV_CHECK_COUNT];
+  int n = 0;
+  check_flags(veh, bad);
+  for (int i = 1; i < EV_CHECK_COUNT; i++)
+    if (bad[i]) {
+      if (n < max) out[n] = (ev_check)i;
+      n++;
+    }
+  return n;
+}
+
+ev_check ev_vehicle_check(const ev_vehicle *veh)
+{
+  ev_check first = EV_CHECK_OK;
+  ev_vehicle_check_all(veh, &first, 1);
+  return first;
+}
+
+/* ------------------------------------------------------------ Wheel & Gear */
+
+double ev_inertial_mass(const ev_vehicle *veh)
+{
+  double g = veh->gear_ratio;
+  return veh->curb_mass_kg * (0.04 + 0.0025 * g * g);
+}
+
+double ev_grade_angle(double grade_pct) { return atan(grade_pct / 100.0); }
+
+double ev_accel_g(const ev_vehicle *veh, double accel_ms2)
+{
+  return accel_ms2 / veh->gravity_m_s2;
+}
+
+void ev_wheel_gear(const ev_vehicle *veh, double v_ms, double a_ms2,
+                   double grade_pct, ev_wheel_out *out)
+{
+  double m = veh->mass_kg, g = veh->gravity_m_s2;
+  double alpha = ev_grade_angle(grade_pct);
+  out->alpha_rad = alpha;
+  out->f_rr_n = veh->rolling_resistance * m * g * cos(alpha);
+  out->f_ad_n = 0.5 * veh->air_density_kg_m3 * veh->frontal_area_m2 *
+                veh->drag_coefficient * v_ms * v_ms;
+  out->f_hc_n = m * g * sin(alpha);
+  out->f_la_n = (m + ev_inertial_mass(veh)) * a_ms2;
+  out->f_te_n = out->f_rr_n + out->f_ad_n + out->f_hc_n + out->f_la_n;
+  /* eq 3: the transmission loses power both ways, so the motor supplies
+   * more than the wheels need in traction and receives less in braking. */
+  double t = out->f_te_n * veh->wheel_radius_m / veh->gear_ratio;
+  double eta = veh->transmission_efficiency;
+  out->torque_gearbox_nm = out->f_te_n > 0 ? t / eta : t * eta;
+  out->omega_rad_s = v_ms * veh->gear_ratio / veh->wheel_radius_m;
+  out->rpm = out->omega_rad_s * 60.0 / (2.0 * EV_PI);
+}
+
+/* ------------------------------------------------------------ Power Driver */
+
+/* Index i of the grid cell [x[i], x[i+1]] holding xv (already clamped). */
+static int cell(const double *x, int n, double xv)
+{
+  int i = 0;
+  while (i < n - 2 && xv > x[i + 1]) i++;
+  return i;
+}
+
+static double clampd(double x, double lo, double hi)
+{
+  return x < lo ? lo : x > hi ? hi : x;
+}
+
+double ev_motor_efficiency(const ev_vehicle *veh, double torque_nm, double rpm)
+{
+  if (!veh->has_map) return veh->efficiency;
+  const ev_eff_map *m = &veh->map;
+  double t = clampd(fabs(torque_nm), m->torque_nm[0], m->torque_nm[m->n_torque - 1]);
+  double s = clampd(fabs(rpm), m->rpm[0], m->rpm[m->n_rpm - 1]);
+  int i = cell(m->torque_nm, m->n_torque, t);
+  int j = cell(m->rpm, m->n_rpm, s);
+  double u = (t - m->torque_nm[i]) / (m->torque_nm[i + 1] - m->torque_nm[i]);
+  double w = (s - m->rpm[j]) / (m->rpm[j + 1] - m->rpm[j]);
+  double lo = m->eff[i][j] + w * (m->eff[i][j + 1] - m->eff[i][j]);
+  double hi = m->eff[i + 1][j] + w * (m->eff[i + 1][j + 1] - m->eff[i + 1][j]);
+  return lo + u * (hi - lo);
+}
+
+void ev_power_driver(const ev_vehicle *veh, ev_regen regen, double beta,
+                     const ev_wheel_out *wheel, double aux_w,
+                     ev_driver_out *out)
+{
+  double tg = wheel->torque_gearbox_nm, req = 0;
+  out->torque_limited = 0;
+  if (tg > 0) {
+    /* Tq Limit+: torque beyond tau_max is not delivered (in the paper the
+     * vehicle then falls behind the cycle; here the trip is a log, so the
+     * cut is only flagged). */
+    req = tg;
+    if (req > veh->max_torque_nm) {
+      req = veh->max_torque_nm;
+      out->torque_limited = 1;
+    }
+  } else if (tg < 0) {
+    /* Tq Limit-: the strategy picks the electric share, then the motor's
+     * braking limit holds whatever the strategy asked for (eq 4 after 5). */
+    switch (regen) {
+    case EV_REGEN_FULL:  req = tg; break;
+    case EV_REGEN_FUZZY: req = clampd(beta, 0, 1) * tg; break;
+    default:             req = 0; break;
+    }
+    if (req < veh->min_torque_nm) req = veh->min_torque_nm;
+  }
+  out->torque_req_nm = req;
+  out->torque_mech_nm = tg < 0 ? tg - req : 0;   /* eq 6 */
+  double eta = ev_motor_efficiency(veh, req, wheel->rpm);
+  out->motor_efficiency = eta;
+  double pm = req * wheel->omega_rad_s;          /* mechanical power at the motor */
+  out->power_w = (req > 0 ? pm / eta : pm * eta) + aux_w;   /* eq 7 */
+}
+
+/* ------------------------------------------------------------ Energy Storage */
+
+double ev_ocv(const ev_vehicle *veh, double soc)
+{
+  double s = clampd(soc, EV_SOC_EPS, 1 - EV_SOC_EPS);
+  const double *k = veh->k;
+  return k[0] - k[1] / s - k[2] * s + k[3] * log(s) + k[4] * log(1 - s);
+}
+
+double ev_resistance(const ev_vehicle *veh, double soc, int charging)
+{
+  int i = 0, n = veh->n_soc;
+  while (i < n - 1 && !(soc <= veh->soc_points[i])) i++;
+  return charging ? veh->r_charge_ohm[i] : veh->r_discharge_ohm[i];
+}
+
+void ev_battery_solve(const ev_vehicle *veh, double soc, double power_w,
+                      ev_battery_out *out)
+{
+  /* R+ for discharge and R- for charge: eq 8 and the least squares of
+   * section 3.3, not the swapped labels of eq 11 (see ev.h). */
+  double e = ev_ocv(veh, soc);
+  double r = ev_resistance(veh, soc, power_w < 0);
+  double disc = e * e - 4 * r * power_w;
+  double i;
+  out->clamped = 0;
+  if (power_w > 0 && e <= 0) {
+    i = 0;
+    out->clamped = 1;
+  } else if (disc < 0) {
+    i = e / (2 * r);                  /* maximum power point: V_t = E/2 */
+    out->clamped = 1;
+  } else {
+    double den = e + sqrt(disc);
+    /* den > 0 here: for P > 0, e > 0; for P < 0, sqrt(disc) > |e|. */
+    i = den > 0 ? 2 * power_w / den : 0;
+  }
+  out->current_a = i;
+  out->ocv_v = e;
+  out->r_ohm = r;
+  out->voltage_v = e - r * i;          /* eq 8 */
+  out->power_w = out->voltage_v * i;
+}
+
+double ev_coulomb_count(const ev_vehicle *veh, double soc, double current_a,
+                        double dt_s)
+{
+  double eff = current_a < 0 ? veh->charge_efficiency : 1.0;
+  return soc - eff * current_a * dt_s / (3600.0 * veh->capacity_ah);
+}
+
+/* ------------------------------------------------------------ one sample */
+
+/* Replaces a non-finite x by 0 and clamps it to [lo, hi]; sets *bad if it
+ * changed anything. */
+static double sanitize(double x, double lo, double hi, int *bad)
+{
+  if (!isfinite(x)) {
+    *bad = 1;
+    x = 0;
+  }
+  if (x < lo || x > hi) {
+    *bad = 1;
+    x = clampd(x, lo, hi);
+  }
+  return x;
+}
+
+void ev_state_init(ev_state *st, double soc0)
+{
+  ev_state z = {0};
+  *st = z;
+  st->soc = isfinite(soc0) ? soc0 : 0;
+}
+
+unsigned ev_step(const ev_vehicle *veh, ev_regen regen, const ev_input *in,
+                 ev_state *st, ev_out *out)
+{
+  int bad = 0;
+  double v = sanitize(in->speed_ms, 0, EV_SPEED_MAX, &bad);
+  double a = sanitize(in->accel_ms2, -EV_ACCEL_MAX, EV_ACCEL_MAX, &bad);
+  double grade = sanitize(in->grade_pct, -EV_GRADE_MAX, EV_GRADE_MAX, &bad);
+  double dt = sanitize(in->dt_s, 0, EV_DT_MAX, &bad);
+  double aux = sanitize(in->aux_w, -EV_AUX_MAX, EV_AUX_MAX, &bad);
+  double beta = regen == EV_REGEN_FUZZY ? sanitize(in->beta, 0, 1, &bad) : 0;
+
+  ev_wheel_out w;
+  ev_driver_out d;
+  ev_battery_out b;
+  ev_wheel_gear(veh, v, a, grade, &w);
+  ev_power_driver(veh, regen, beta, &w, aux, &d);
+  ev_battery_solve(veh, st->soc, d.power_w, &b);
+
+  unsigned flags = (bad ? EV_FLAG_BAD_INPUT : 0) |
+                   (d.torque_limited ? EV_FLAG_TORQUE_LIMITED : 0) |
+                   (b.clamped ? EV_FLAG_POWER_CLAMPED : 0);
+  if (out) {
+    out->torque_gearbox_nm = w.torque_gearbox_nm;
+    out->torque_motor_nm = d.torque_req_nm;
+    out->torque_mech_nm = d.torque_mech_nm;
+    out->motor_efficiency = d.motor_efficiency;
+    out->power_w = d.power_w;
+    out->current_a = b.current_a;
+    out->voltage_v = b.voltage_v;
+    out->soc = st->soc;
+    out->force_n = w.f_te_n;
+    out->omega_rad_s = w.omega_rad_s;
+    out->rpm = w.rpm;
+    out->ocv_v = b.ocv_v;
+    out->r_ohm = b.r_ohm;
+    out->flags = flags;
+  }
+
+  /* eq 15-17 with G/r v = omega: wheel-side energies of the motor torques. */
+  double eta_t = veh->transmission_efficiency, om = w.omega_rad_s;
+  double treq = d.torque_req_nm;
+  if (treq > 0) st->e_traction_j += eta_t * om * treq * dt;
+  else st->e_regen_j += om * -treq / eta_t * dt;
+  st->e_mech_brake_j += om * -d.torque_mech_nm / eta_t * dt;
+  /* eq 18-20 */
+  double pb = b.voltage_v * b.current_a;
+  if (b.current_a > 0) st->e_supplied_j += pb * dt;
+  else st->e_regenerated_j += -pb * dt;
+  st->e_battery_j += pb * dt;
+  st->e_request_j += d.power_w * dt;
+  if (b.clamped) st->e_unmet_j += (d.power_w - pb) * dt;
+  st->e_accessory_j += aux * dt;
+  st->e_resistive_j += b.r_ohm * b.current_a * b.current_a * dt;
+  st->time_s += dt;
+  st->distance_m += v * dt;
+
+  st->soc = ev_coulomb_count(veh, st->soc, b.current_a, dt);   /* eq 12 */
+  st->n_steps++;
+  st->n_bad_inputs += bad != 0;
+  st->n_torque_limited += d.torque_limited != 0;
+  st->n_power_clamped += b.clamped != 0;
+  return flags;
+}

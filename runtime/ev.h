@@ -1,0 +1,383 @@
+/* ev.h: the EV powertrain and battery model of Maia et al. (2015), section 3.
+ *
+ * Freestanding C (libm only): no heap, no stdio, no hidden state.  The
+ * caller owns every struct; a filled ev_vehicle is read-only to the model,
+ * so one vehicle can drive many ev_state instances (runs, threads).  Three
+ * subsystems, one function each, in the paper's order:
+ *
+ *   Wheel & Gear    ev_wheel_gear()      eq 1-3   v, a, grade -> F_te, tau_g, omega
+ *   Power Driver    ev_power_driver()    eq 4-7   tau_g, beta -> tau_req, tau_mech, P_req
+ *   Energy Storage  ev_battery_solve()   eq 8-11  P_req, SOC -> I_bat, V_t
+ *                   ev_coulomb_count()   eq 12    I_bat, dt -> new SOC
+ *
+ * and ev_step(), which chains them for one sample, sanitizes its inputs and
+ * accumulates the energies of eq 15-20 in an ev_state.  The regeneration
+ * factor beta is an argument: the caller computes it (compiled FLmRB, the
+ * fz_eval interpreter, anything), so this model does not depend on the
+ * fuzzy code.
+ *
+ * Units are SI throughout: m, s, kg, N, N m, W, J, A, V, ohm; SOC is a
+ * fraction 0..1 (evsim prints soc_pct = 100 * soc); efficiencies are
+ * fractions in (0, 1]; the road grade is in percent (rise/run * 100).
+ * Sign conventions follow the paper: positive torque, power and current
+ * mean traction / discharge; negative mean braking / charge.
+ *
+ * Vehicle file (INI) <-> struct field: every [section] key of
+ * models/leaf2011.ini is a field of ev_vehicle with the same name (k0..k4
+ * are k[0]..k[4]; the list keys fill the arrays and n_soc).  ev_check_info()
+ * gives the section and key of each check, so a loader can point at the
+ * file line of a bad value.
+ *
+ * Motor efficiency map CSV (the file named by `efficiency_map = F.csv` in
+ * [motor], path relative to the INI file; read by the tool, not here):
+ *   - lines starting with '#' are comments, blank lines are ignored;
+ *   - first data row: a label cell (any text, by convention `torque_nm\rpm`)
+ *     then the rpm grid, strictly ascending, >= 0: `torque_nm\rpm,0,1000,...`;
+ *   - then one row per torque, strictly ascending torques >= 0 (N m, motor
+ *     side): the torque, then one efficiency per rpm column, as fractions in
+ *     (0, 1] (0.95, not 95);
+ *   - 2..EV_MAP_MAX rows and 2..EV_MAP_MAX rpm columns; every row has the
+ *     same number of cells as the header.
+ *   The map is looked up at (|tau_req|, |rpm|), bilinear, clamped at the
+ *   edges: motoring and generating share it (the paper gives one map).
+ */
+#ifndef EV_H
+#define EV_H
+
+#define EV_SOC_MAX 32       /* most SOC bins in the resistance tables     */
+#define EV_MAP_MAX 32       /* most torque rows / rpm columns in the map  */
+#define EV_SOC_EPS 1e-4     /* SOC clamp for the logs of eq 10, see ev_ocv */
+
+/* Input limits of ev_step: values beyond them are clamped and counted
+ * (ev_state.n_bad_inputs), so extreme or broken inputs cannot overflow
+ * into inf/NaN.  They are far outside anything a road car does. */
+#define EV_SPEED_MAX   200.0   /* m/s (720 km/h)                     */
+#define EV_ACCEL_MAX   100.0   /* |m/s^2| (about 10 g)               */
+#define EV_GRADE_MAX  1000.0   /* |%| (84 degrees)                   */
+#define EV_DT_MAX     3600.0   /* s, one step                         */
+#define EV_AUX_MAX       1e6   /* |W| accessory power                 */
+
+/* ------------------------------------------------------------ strategies */
+
+/* Regeneration strategies: X(enum suffix, name used by --regen). */
+#define EV_REGEN_LIST(X) \
+  X(FULL,  "full")   /* eq 4: all braking electric up to tau_min        */ \
+  X(FUZZY, "fuzzy")  /* eq 5: tau_reg = beta tau_g, then limited by tau_min */ \
+  X(NONE,  "none")   /* no regeneration: all braking mechanical          */
+
+typedef enum {
+#define EV_X(e, s) EV_REGEN_##e,
+  EV_REGEN_LIST(EV_X)
+#undef EV_X
+  EV_REGEN_COUNT
+} ev_regen;
+
+/* "full", "fuzzy", "none"; "?" for an out-of-range value. */
+const char *ev_regen_name(ev_regen r);
+/* Parses a strategy name; returns 0 and sets *out, or -1 if unknown. */
+int ev_regen_parse(const char *name, ev_regen *out);
+
+/* ------------------------------------------------------------ vehicle */
+
+/* Motor efficiency over a torque x speed grid.  eff[i][j] is the efficiency
+ * at torque_nm[i], rpm[j]. */
+typedef struct {
+  int n_torque, n_rpm;                   /* 2..EV_MAP_MAX each            */
+  double torque_nm[EV_MAP_MAX];          /* strictly ascending, >= 0      */
+  double rpm[EV_MAP_MAX];                /* strictly ascending, >= 0      */
+  double eff[EV_MAP_MAX][EV_MAP_MAX];    /* fractions in (0, 1]           */
+} ev_eff_map;
+
+typedef struct {
+  /* [vehicle] */
+  double mass_kg;                 /* m_v: curb mass + load and occupants   */
+  double curb_mass_kg;            /* m_c: used by eq 2 for m_I             */
+  double frontal_area_m2;         /* A                                      */
+  double drag_coefficient;        /* C_d                                    */
+  double rolling_resistance;      /* mu_rr                                  */
+  double wheel_radius_m;          /* r                                      */
+  double gear_ratio;              /* G                                      */
+  double transmission_efficiency; /* eta_t                                  */
+  double accessory_power_w;       /* P_acc: the default for ev_input.aux_w  */
+  /* [motor] */
+  double max_torque_nm;           /* tau_max > 0                            */
+  double min_torque_nm;           /* tau_min < 0 (largest braking torque)   */
+  double efficiency;              /* constant eta_m, used when !has_map     */
+  int has_map;                    /* 1: eta_m from map (efficiency unused)  */
+  ev_eff_map map;
+  /* [battery] */
+  double k[5];                    /* K0..K4 of eq 10 (keys k0..k4)          */
+  double capacity_ah;             /* C                                      */
+  double charge_efficiency;       /* eta_b of eq 12                         */
+  int n_soc;                      /* entries in the three lists below       */
+  double soc_points[EV_SOC_MAX];  /* bin upper edges, ascending, in (0, 1]  */
+  double r_discharge_ohm[EV_SOC_MAX]; /* R+ per bin (used when I > 0)       */
+  double r_charge_ohm[EV_SOC_MAX];    /* R- per bin (used when I < 0)       */
+  /* [environment] */
+  double air_density_kg_m3;       /* rho                                    */
+  double gravity_m_s2;            /* g                                      */
+} ev_vehicle;
+
+/* Validation results: X(enum suffix, INI section, INI key, message).  The
+ * message completes "'<key>' ...", e.g. "'mass_kg' must be positive". */
+#define EV_CHECK_LIST(X) \
+  X(OK, "", "",                                      \
+    "is valid") \
+  X(MASS, "vehicle", "mass_kg",                      \
+    "must be positive and finite") \
+  X(CURB_MASS, "vehicle", "curb_mass_kg",            \
+    "must be positive, finite and not above mass_kg") \
+  X(FRONTAL_AREA, "vehicle", "frontal_area_m2",      \
+    "must be non-negative and finite") \
+  X(DRAG, "vehicle", "drag_coefficient",             \
+    "must be non-negative and finite") \
+  X(ROLLING, "vehicle", "rolling_resistance",        \
+    "must be non-negative and finite") \
+  X(WHEEL_RADIUS, "vehicle", "wheel_radius_m",       \
+    "must be positive and finite") \
+  X(GEAR_RATIO, "vehicle", "gear_ratio",             \
+    "must be positive and finite") \
+  X(TRANS_EFF, "vehicle", "transmission_efficiency", \
+    "must be in (0, 1]") \
+  X(ACCESSORY, "vehicle", "accessory_power_w",       \
+    "must be non-negative and finite") \
+  X(MAX_TORQUE, "motor", "max_torque_nm",            \
+    "must be positive and finite") \
+  X(MIN_TORQUE, "motor", "min_torque_nm",            \
+    "must be negative and finite") \
+  X(EFFICIENCY, "motor", "efficiency",               \
+    "must be in (0, 1]") \
+  X(MAP_SIZE, "motor", "efficiency_map",             \
+    "must have 2 to 32 torque rows and 2 to 32 rpm columns") \
+  X(MAP_TORQUE, "motor", "efficiency_map",           \
+    "torques (first column) must be finite, >= 0 and strictly ascending") \
+  X(MAP_RPM, "motor", "efficiency_map",              \
+    "rpm values (header row) must be finite, >= 0 and strictly ascending") \
+  X(MAP_VALUE, "motor", "efficiency_map",            \
+    "efficiencies must be in (0, 1]") \
+  X(K0, "battery", "k0",                             \
+    "must be finite") \
+  X(K1, "battery", "k1",                             \
+    "must be finite") \
+  X(K2, "battery", "k2",                             \
+    "must be finite") \
+  X(K3, "battery", "k3",                             \
+    "must be finite") \
+  X(K4, "battery", "k4",                             \
+    "must be finite") \
+  X(CAPACITY, "battery", "capacity_ah",              \
+    "must be positive and finite") \
+  X(CHARGE_EFF, "battery", "charge_efficiency",      \
+    "must be in (0, 1]") \
+  X(SOC_COUNT, "battery", "soc_points",              \
+    "must have 1 to 32 entries") \
+  X(SOC_POINTS, "battery", "soc_points",             \
+    "must be strictly ascending and in (0, 1]") \
+  X(R_DISCHARGE, "battery", "r_discharge_ohm",       \
+    "must all be positive and finite") \
+  X(R_CHARGE, "battery", "r_charge_ohm",             \
+    "must all be positive and finite") \
+  X(AIR_DENSITY, "environment", "air_density_kg_m3", \
+    "must be non-negative and finite") \
+  X(GRAVITY, "environment", "gravity_m_s2",          \
+    "must be positive and finite")
+
+typedef enum {
+#define EV_X(e, sec, key, msg) EV_CHECK_##e,
+  EV_CHECK_LIST(EV_X)
+#undef EV_X
+  EV_CHECK_COUNT
+} ev_check;
+
+typedef struct {
+  const char *section;   /* "vehicle", "motor", "battery", "environment" */
+  const char *key;       /* the INI key, e.g. "mass_kg"                   */
+  const char *message;   /* e.g. "must be positive and finite"            */
+} ev_check_desc;
+
+/* The static description of a check code (never NULL; out-of-range codes
+ * get a generic entry). */
+const ev_check_desc *ev_check_info(ev_check c);
+
+/* Validates a filled vehicle.  Returns EV_CHECK_OK or the first failing
+ * check in EV_CHECK_LIST order.  Only the fields in use are checked:
+ * `efficiency` when !has_map, `map` when has_map. */
+ev_check ev_vehicle_check(const ev_vehicle *veh);
+
+/* Writes up to max failing checks (in list order) to out[] and returns how
+ * many fail in all (may exceed max), so a loader can report every error. */
+int ev_vehicle_check_all(const ev_vehicle *veh, ev_check *out, int max);
+
+/* ------------------------------------------------------------ Wheel & Gear */
+
+typedef struct {
+  double alpha_rad;          /* road angle, atan(grade_pct / 100)         */
+  double f_rr_n;             /* rolling resistance, mu_rr m_v g cos(alpha) */
+  double f_ad_n;             /* aerodynamic drag, rho A C_d v^2 / 2        */
+  double f_hc_n;             /* hill climbing, m_v g sin(alpha)            */
+  double f_la_n;             /* linear acceleration, (m_v + m_I) a         */
+  double f_te_n;             /* eq 1: the sum                               */
+  double torque_gearbox_nm;  /* tau_g, eq 3                                 */
+  double omega_rad_s;        /* motor speed v G / r                         */
+  double rpm;                /* omega * 60 / (2 pi)                         */
+} ev_wheel_out;
+
+/* eq 2: m_I = m_c (0.04 + 0.0025 G^2). */
+double ev_inertial_mass(const ev_vehicle *veh);
+/* Road angle of a grade in percent: atan(grade_pct / 100). */
+double ev_grade_angle(double grade_pct);
+/* a / g: the acceleration in g units, as the FLmRB's input `a` expects. */
+double ev_accel_g(const ev_vehicle *veh, double accel_ms2);
+
+/* eq 1-3 for one sample at speed v (m/s, >= 0), acceleration a (m/s^2) and
+ * grade (%).  tau_g = F_te r / (G eta_t) if F_te > 0, F_te r eta_t / G
+ * otherwise.  Expects finite inputs (ev_step sanitizes them). */
+void ev_wheel_gear(const ev_vehicle *veh, double v_ms, double a_ms2,
+                   double grade_pct, ev_wheel_out *out);
+
+/* ------------------------------------------------------------ Power Driver */
+
+typedef struct {
+  double torque_req_nm;      /* tau_req: motor torque, eq 4/5 (+ traction) */
+  double torque_mech_nm;     /* tau_mech = tau_g - tau_req when braking (<= 0), else 0 */
+  double motor_efficiency;   /* eta_m used in eq 7                          */
+  double power_w;            /* P_req, eq 7 (+ drawn from the battery)      */
+  int torque_limited;        /* 1 when traction tau_g > tau_max was cut     */
+} ev_driver_out;
+
+/* Motor efficiency at a torque (N m) and speed (rpm): the constant, or the
+ * map at (|torque|, |rpm|), bilinear and clamped to the grid's edges. */
+double ev_motor_efficiency(const ev_vehicle *veh, double torque_nm, double rpm);
+
+/* eq 4-7.  Traction (tau_g > 0): tau_req = min(tau_g, tau_max).  Braking
+ * (tau_g < 0): full: tau_req = max(tau_g, tau_min); fuzzy: tau_req =
+ * max(beta tau_g, tau_min) with beta clamped to [0, 1]; none: tau_req = 0;
+ * then tau_mech = tau_g - tau_req.  P_req = tau_req omega / eta_m + aux_w
+ * (traction) or tau_req omega eta_m + aux_w (braking), eta_m at (tau_req,
+ * rpm).  beta is read only by EV_REGEN_FUZZY; aux_w is the accessory power
+ * (the vehicle constant, or a measured value).  Expects finite inputs. */
+void ev_power_driver(const ev_vehicle *veh, ev_regen regen, double beta,
+                     const ev_wheel_out *wheel, double aux_w,
+                     ev_driver_out *out);
+
+/* ------------------------------------------------------------ Energy Storage */
+
+/* eq 10, Plett's combined model: E_oc = K0 - K1/s - K2 s + K3 ln s +
+ * K4 ln(1 - s), with s = soc clamped to [EV_SOC_EPS, 1 - EV_SOC_EPS] so the
+ * 1/s and log terms stay finite outside (0, 1) (the coulomb count may step
+ * past 0 or 1; the model has no meaning there, but it must not be NaN). */
+double ev_ocv(const ev_vehicle *veh, double soc);
+
+/* The internal resistance at soc: R+ (r_discharge_ohm) if discharging,
+ * R- (r_charge_ohm) if charging.  Piecewise constant; soc_points are bin
+ * upper edges: bin i is (soc_points[i-1], soc_points[i]] and bin 0 is
+ * (-inf, soc_points[0]]; the first i with soc <= soc_points[i] wins, and an
+ * soc above the last edge uses the last bin.  With Table 2b: soc 0.10 ->
+ * bin 0, 0.1000001 -> bin 1, 1.0 and above -> bin 9. */
+double ev_resistance(const ev_vehicle *veh, double soc, int charging);
+
+typedef struct {
+  double current_a;          /* I_bat, + discharge                           */
+  double voltage_v;          /* V_t = E_oc - R I_bat, eq 8                    */
+  double ocv_v;              /* E_oc, eq 10                                   */
+  double r_ohm;              /* the R used                                    */
+  double power_w;            /* power actually delivered, V_t I_bat           */
+  int clamped;               /* 1: P_req above the maximum power E^2/(4R)     */
+} ev_battery_out;
+
+/* eq 8-11: the current that delivers P_req (W, + discharge) at this soc,
+ * from P = E I - R I^2:  I = (E - sqrt(E^2 - 4 R P)) / (2 R).
+ *
+ * R+ for discharge (P > 0), R- for charge (P < 0).  The paper's eq 11 and
+ * the sentence before it swap R+ and R-; eq 8 and the least-squares
+ * derivation (I+ multiplies R+) fix the meaning, and we follow them.
+ *
+ * Computed in the equivalent form I = 2P / (E + sqrt(E^2 - 4 R P)), which
+ * has no cancellation when 4 R P << E^2 and gives I = 0 at P = 0 exactly.
+ * When E^2 - 4 R P < 0 the battery cannot deliver P: the current is clamped
+ * to the maximum power point I = E / (2R) (V_t = E/2) and clamped = 1.
+ * When E <= 0 (soc far outside the fitted range) a discharge gives I = 0,
+ * also clamped.  Outputs are finite for any finite input. */
+void ev_battery_solve(const ev_vehicle *veh, double soc, double power_w,
+                      ev_battery_out *out);
+
+/* eq 12, coulomb counting: returns soc - eff I dt / (3600 C), with eff = 1
+ * for discharge (I > 0) and eta_b (charge_efficiency) for charge (I < 0).
+ * The result is not clamped to [0, 1] (so energy books stay consistent);
+ * ev_ocv clamps where it needs to. */
+double ev_coulomb_count(const ev_vehicle *veh, double soc, double current_a,
+                        double dt_s);
+
+/* ------------------------------------------------------------ one sample */
+
+typedef struct {
+  double speed_ms;     /* v >= 0                                            */
+  double accel_ms2;    /* a                                                 */
+  double grade_pct;    /* road grade in %                                   */
+  double dt_s;         /* the sample's duration (inputs held constant for it) */
+  double beta;         /* regeneration factor in [0, 1]; read by EV_REGEN_FUZZY */
+  double aux_w;        /* accessory power: pass veh->accessory_power_w or a measured value */
+} ev_input;
+
+/* Per-sample outputs: everything evsim writes for a row, and more. */
+typedef struct {
+  double torque_gearbox_nm;  /* tau_g                                  */
+  double torque_motor_nm;    /* tau_req                                */
+  double torque_mech_nm;     /* tau_mech (<= 0)                        */
+  double motor_efficiency;   /* eta_m                                  */
+  double power_w;            /* P_req                                  */
+  double current_a;          /* I_bat                                  */
+  double voltage_v;          /* V_t                                    */
+  double soc;                /* SOC the current was computed at (before this
+                                step's coulomb count), fraction 0..1    */
+  double force_n;            /* F_te                                   */
+  double omega_rad_s;        /* motor speed                            */
+  double rpm;
+  double ocv_v;              /* E_oc                                   */
+  double r_ohm;              /* R used                                 */
+  unsigned flags;            /* EV_FLAG_* bits for this sample         */
+} ev_out;
+
+#define EV_FLAG_BAD_INPUT      1u  /* an input was non-finite or out of range */
+#define EV_FLAG_TORQUE_LIMITED 2u  /* traction tau_g > tau_max was cut        */
+#define EV_FLAG_POWER_CLAMPED  4u  /* battery could not deliver P_req         */
+
+/* Running state and the energy books.  Every integral is a rectangle sum of
+ * the sample's value times its dt (the paper's rectangle rule).  Wheel-side
+ * energies use eq 15-17: E = G/r * (eta_t or 1/eta_t) * sum v |tau| dt,
+ * i.e. eta_t omega tau for traction and omega |tau| / eta_t for braking. */
+typedef struct {
+  double soc;                /* state of charge, fraction                    */
+  double time_s;             /* sum of dt                                     */
+  double distance_m;         /* sum of v dt                                   */
+  double e_traction_j;       /* eq 15: G/r eta_t  sum v tau+_req dt           */
+  double e_mech_brake_j;     /* eq 16: G/r /eta_t sum v |tau_mech| dt         */
+  double e_regen_j;          /* eq 17: G/r /eta_t sum v |tau-_req| dt         */
+  double e_supplied_j;       /* eq 18: sum V_t max(0, I) dt                   */
+  double e_regenerated_j;    /* eq 19: sum V_t |min(0, I)| dt                 */
+  double e_battery_j;        /* eq 20: sum V_t I dt                           */
+  double e_request_j;        /* sum P_req dt (= e_battery_j + e_unmet_j)      */
+  double e_unmet_j;          /* sum (P_req - V_t I) dt over clamped samples   */
+  double e_accessory_j;      /* sum aux_w dt                                  */
+  double e_resistive_j;      /* sum R I^2 dt, battery internal loss           */
+  unsigned long n_steps;
+  unsigned long n_bad_inputs;      /* samples with EV_FLAG_BAD_INPUT       */
+  unsigned long n_torque_limited;  /* samples with EV_FLAG_TORQUE_LIMITED  */
+  unsigned long n_power_clamped;   /* samples with EV_FLAG_POWER_CLAMPED   */
+} ev_state;
+
+/* Zeroes the books and sets soc (fraction; a non-finite value becomes 0). */
+void ev_state_init(ev_state *st, double soc0);
+
+/* One sample: Wheel & Gear, Power Driver, Energy Storage, then the books and
+ * the coulomb count.  Input rule: a non-finite input is replaced by 0 and an
+ * out-of-range one is clamped (v to [0, EV_SPEED_MAX], |a| to EV_ACCEL_MAX,
+ * |grade| to EV_GRADE_MAX, dt to [0, EV_DT_MAX], |aux_w| to EV_AUX_MAX, and
+ * beta to [0, 1], checked only under EV_REGEN_FUZZY); either sets EV_FLAG_BAD_INPUT and
+ * counts in n_bad_inputs.
+ * So every output is finite for a checked vehicle (ev_vehicle_check OK) and
+ * any input, NaN included.  out may be NULL.  Returns the sample's flags. */
+unsigned ev_step(const ev_vehicle *veh, ev_regen regen, const ev_input *in,
+                 ev_state *st, ev_out *out);
+
+#endif
