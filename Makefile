@@ -66,6 +66,20 @@ $(B)/evsim: $(EVSIM_OBJ) $(RUNTIME_EV_OBJ) $(RUNTIME_FZ_OBJ)
 # C unit tests are built here and run by their .sh wrappers.
 TEST_BINS =
 
+# EV model (runtime/ev.c): unit tests, and the ev_step speed bench.  Each
+# part hangs its bench on `bench` as a prerequisite (bench-ev here), so the
+# sections never fight over one recipe.
+EV_FIXTURE_OBJ = $(B)/obj/tests/unit/ev_fixture.o
+TEST_BINS += $(B)/ev_test
+$(B)/ev_test: $(B)/obj/tests/unit/ev_test.o $(EV_FIXTURE_OBJ) $(RUNTIME_EV_OBJ)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+$(B)/ev_bench: $(B)/obj/tests/unit/ev_bench.o $(EV_FIXTURE_OBJ) $(RUNTIME_EV_OBJ)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+.PHONY: bench-ev
+bench: bench-ev
+bench-ev: $(B)/ev_bench
+	$(B)/ev_bench
+
 check: all $(TEST_BINS)
 	@tests/run.sh
 

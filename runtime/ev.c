@@ -102,8 +102,8 @@ static void check_flags(const ev_vehicle *v, unsigned char bad[EV_CHECK_COUNT])
         m->n_rpm < 2 || m->n_rpm > EV_MAP_MAX) {
       bad[EV_CHECK_MAP_SIZE] = 1;
     } else {
-      bad[EV_CHECK_MAP_TORQUE] = !ascending(m->torque_nm, m->n_torque, 0, INFINITY);
-      bad[EV_CHECK_MAP_RPM] = !ascending(m->rpm, m->n_rpm, 0, INFINITY);
+      bad[EV_CHECK_MAP_TORQUE] = !ascending(m->torque_nm, m->n_torque, 0, HUGE_VAL);
+      bad[EV_CHECK_MAP_RPM] = !ascending(m->rpm, m->n_rpm, 0, HUGE_VAL);
       for (int i = 0; i < m->n_torque; i++)
         for (int j = 0; j < m->n_rpm; j++)
           if (!fraction(m->eff[i][j])) bad[EV_CHECK_MAP_VALUE] = 1;
@@ -233,6 +233,7 @@ void ev_power_driver(const ev_vehicle *veh, ev_regen regen, double beta,
     switch (regen) {
     case EV_REGEN_FULL:  req = tg; break;
     case EV_REGEN_FUZZY: req = clampd(beta, 0, 1) * tg; break;
+    case EV_REGEN_NONE:
     default:             req = 0; break;
     }
     if (req < veh->min_torque_nm) req = veh->min_torque_nm;
