@@ -232,7 +232,7 @@ void ev_power_driver(const ev_vehicle *veh, ev_regen regen, double beta,
      * braking limit holds whatever the strategy asked for (eq 4 after 5). */
     switch (regen) {
     case EV_REGEN_FULL:  req = tg; break;
-    case EV_REGEN_FUZZY: req = clampd(beta, 0, 1) * tg; break;
+    case EV_REGEN_FUZZY: req = (beta > 0 ? fmin(beta, 1) : 0) * tg; break;  /* NaN -> 0 */
     case EV_REGEN_NONE:
     default:             req = 0; break;
     }
@@ -262,13 +262,10 @@ double ev_resistance(const ev_vehicle *veh, double soc, int charging)
   return charging ? veh->r_charge_ohm[i] : veh->r_discharge_ohm[i];
 }
 
-void ev_battery_solve(const ev_vehicle *veh, double soc, double power_w,
-                      ev_battery_out *out)
+void ev_battery_current(double ocv_v, double r_ohm, double power_w,
+                        ev_battery_out *out)
 {
-  /* R+ for discharge and R- for charge: eq 8 and the least squares of
-   * section 3.3, not the swapped labels of eq 11 (see ev.h). */
-  double e = ev_ocv(veh, soc);
-  double r = ev_resistance(veh, soc, power_w < 0);
+  double e = ocv_v, r = r_ohm;
   double disc = e * e - 4 * r * power_w;
   double i;
   out->clamped = 0;
@@ -288,6 +285,15 @@ void ev_battery_solve(const ev_vehicle *veh, double soc, double power_w,
   out->r_ohm = r;
   out->voltage_v = e - r * i;          /* eq 8 */
   out->power_w = out->voltage_v * i;
+}
+
+void ev_battery_solve(const ev_vehicle *veh, double soc, double power_w,
+                      ev_battery_out *out)
+{
+  /* R+ for discharge and R- for charge: eq 8 and the least squares of
+   * section 3.3, not the swapped labels of eq 11 (see ev.h). */
+  ev_battery_current(ev_ocv(veh, soc), ev_resistance(veh, soc, power_w < 0),
+                     power_w, out);
 }
 
 double ev_coulomb_count(const ev_vehicle *veh, double soc, double current_a,

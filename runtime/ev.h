@@ -251,11 +251,12 @@ double ev_motor_efficiency(const ev_vehicle *veh, double torque_nm, double rpm);
 
 /* eq 4-7.  Traction (tau_g > 0): tau_req = min(tau_g, tau_max).  Braking
  * (tau_g < 0): full: tau_req = max(tau_g, tau_min); fuzzy: tau_req =
- * max(beta tau_g, tau_min) with beta clamped to [0, 1]; none: tau_req = 0;
- * then tau_mech = tau_g - tau_req.  P_req = tau_req omega / eta_m + aux_w
- * (traction) or tau_req omega eta_m + aux_w (braking), eta_m at (tau_req,
- * rpm).  beta is read only by EV_REGEN_FUZZY; aux_w is the accessory power
- * (the vehicle constant, or a measured value).  Expects finite inputs. */
+ * max(beta tau_g, tau_min) with beta clamped to [0, 1] (NaN read as 0);
+ * none: tau_req = 0; then tau_mech = tau_g - tau_req.  P_req = tau_req
+ * omega / eta_m + aux_w (traction) or tau_req omega eta_m + aux_w
+ * (braking), eta_m at (tau_req, rpm).  beta is read only by EV_REGEN_FUZZY;
+ * aux_w is the accessory power (the vehicle constant, or a measured value).
+ * Expects a finite wheel output. */
 void ev_power_driver(const ev_vehicle *veh, ev_regen regen, double beta,
                      const ev_wheel_out *wheel, double aux_w,
                      ev_driver_out *out);
@@ -300,6 +301,12 @@ typedef struct {
  * also clamped.  Outputs are finite for any finite input. */
 void ev_battery_solve(const ev_vehicle *veh, double soc, double power_w,
                       ev_battery_out *out);
+
+/* The core of ev_battery_solve for a given E_oc and R (> 0): the same
+ * quadratic, clamps and outputs.  For callers that adjust E_oc or R (a
+ * temperature or ageing model) and still want the paper's current solve. */
+void ev_battery_current(double ocv_v, double r_ohm, double power_w,
+                        ev_battery_out *out);
 
 /* eq 12, coulomb counting: returns soc - eff I dt / (3600 C), with eff = 1
  * for discharge (I > 0) and eta_b (charge_efficiency) for charge (I < 0).

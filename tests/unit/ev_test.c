@@ -16,6 +16,10 @@
 #include "ev.h"
 #include "ev_fixture.h"
 
+/* math.h gives float NAN and INFINITY; -Wdouble-promotion wants them cast. */
+#define DNAN ((double)NAN)
+#define DINF ((double)INFINITY)
+
 static int failures, checks;
 
 #define ASSERT(e) do { checks++; if (!(e)) { failures++; \
@@ -158,6 +162,9 @@ static void test_power_driver(void)
   CLOSE(d.torque_req_nm, -100, 1e-12);
   ev_power_driver(&v, EV_REGEN_FUZZY, -0.2, &w, 269, &d);
   CLOSE(d.torque_req_nm, 0, 0);
+  ev_power_driver(&v, EV_REGEN_FUZZY, DNAN, &w, 269, &d);
+  CLOSE(d.torque_req_nm, 0, 0);                       /* NaN beta reads as 0 */
+  CLOSE(d.torque_mech_nm, -100, 0);
   /* full ignores beta. */
   ev_power_driver(&v, EV_REGEN_FULL, 0.1, &w, 269, &d);
   CLOSE(d.torque_req_nm, -100, 0);
@@ -246,6 +253,17 @@ static void test_battery(void)
   ev_battery_solve(&v, -1, 1000, &b);
   ASSERT(b.clamped);
   CLOSE(b.current_a, 0, 0);
+
+  /* The core solve with a given E and R: E = 300 V, R = 0.1 ohm, P = 50 kW:
+   * 90000 - 20000 = 70000, sqrt = 264.5751; I = (300 - 264.5751) / 0.2 =
+   * 177.1243 A.  A caller's scaled R goes straight through. */
+  ev_battery_current(300, 0.1, 50000, &b);
+  CLOSE(b.current_a, 177.1243, 1e-4);
+  CLOSE(b.r_ohm, 0.1, 0);
+  ASSERT(!b.clamped);
+  ev_battery_current(300, 0.1, 300000, &b);            /* above 225 kW */
+  ASSERT(b.clamped);
+  CLOSE(b.current_a, 1500, 1e-9);
 
   /* eq 12: 65 A for 1 h from full empties C = 65 Ah: 1 - 65*3600/(3600*65) = 0;
    * charging at -65 A for 1 h from empty stores eta_b: 0 + 0.97 * 1 = 0.97;
@@ -488,16 +506,16 @@ static void test_checks(void)
 #define BREAK(stmt, code) do { ev_fixture_leaf(&v); stmt; ASSERT(ev_vehicle_check(&v) == (code)); } while (0)
   BREAK((void)0, EV_CHECK_OK);
   BREAK(v.mass_kg = 0, EV_CHECK_MASS);
-  BREAK(v.mass_kg = NAN, EV_CHECK_MASS);
+  BREAK(v.mass_kg = DNAN, EV_CHECK_MASS);
   BREAK(v.curb_mass_kg = 2000, EV_CHECK_CURB_MASS);
   BREAK(v.drag_coefficient = -0.1, EV_CHECK_DRAG);
   BREAK(v.transmission_efficiency = 1.01, EV_CHECK_TRANS_EFF);
   BREAK(v.transmission_efficiency = 0, EV_CHECK_TRANS_EFF);
-  BREAK(v.accessory_power_w = INFINITY, EV_CHECK_ACCESSORY);
+  BREAK(v.accessory_power_w = DINF, EV_CHECK_ACCESSORY);
   BREAK(v.max_torque_nm = -5, EV_CHECK_MAX_TORQUE);
   BREAK(v.min_torque_nm = 0, EV_CHECK_MIN_TORQUE);
   BREAK(v.efficiency = 0, EV_CHECK_EFFICIENCY);
-  BREAK(v.k[3] = NAN, EV_CHECK_K3);
+  BREAK(v.k[3] = DNAN, EV_CHECK_K3);
   BREAK(v.capacity_ah = 0, EV_CHECK_CAPACITY);
   BREAK(v.charge_efficiency = 2, EV_CHECK_CHARGE_EFF);
   BREAK(v.n_soc = 0, EV_CHECK_SOC_COUNT);
@@ -518,7 +536,7 @@ static void test_checks(void)
 #undef BREAK
   /* All errors at once, in list order, and the count beyond max. */
   ev_fixture_leaf(&v);
-  v.mass_kg = -1; v.k[0] = NAN; v.gravity_m_s2 = -9.8;
+  v.mass_kg = -1; v.k[0] = DNAN; v.gravity_m_s2 = -9.8;
   int n = ev_vehicle_check_all(&v, all, EV_CHECK_COUNT);
   ASSERT(n == 3);
   ASSERT(all[0] == EV_CHECK_MASS && all[1] == EV_CHECK_K0 && all[2] == EV_CHECK_GRAVITY);
@@ -555,7 +573,7 @@ static double rnd(void)    /* xorshift64, uniform in [0, 1) */
 /* Mostly plausible values, sometimes extreme or not numbers at all. */
 static double wild(double scale)
 {
-  static const double odd[] = { NAN, INFINITY, -INFINITY, 1e308, -1e308, 0.0,
+  static const double odd[] = { DNAN, DINF, -DINF, 1e308, -1e308, 0.0,
                                 -0.0, 5e-324, -1e-300, 1e20 };
   double u = rnd();
   if (u < 0.25) return odd[(int)(rnd() * 10)];
@@ -590,7 +608,7 @@ static void test_fuzz(const ev_vehicle *mapped)
   for (int run = 0; run < 40; run++) {
     const ev_vehicle *v = run & 1 ? mapped : &plain;
     ev_state st;
-    ev_state_init(&st, run == 3 ? (double)NAN : wild(1));
+    ev_state_init(&st, run == 3 ? DNAN : wild(1));
     for (int k = 0; k < 2000; k++) {
       ev_input in = { wild(40), wild(5), wild(20), wild(1), wild(1), wild(2000) };
       ev_out o;
@@ -610,7 +628,7 @@ static void test_fuzz(const ev_vehicle *mapped)
   ev_out oa, ob;
   ev_state_init(&a, 0.5);
   ev_state_init(&b, 0.5);
-  ev_input nan_in = { NAN, 1, 0, 0.1, 0.5, 269 }, zero_in = { 0, 1, 0, 0.1, 0.5, 269 };
+  ev_input nan_in = { DNAN, 1, 0, 0.1, 0.5, 269 }, zero_in = { 0, 1, 0, 0.1, 0.5, 269 };
   ASSERT(ev_step(&plain, EV_REGEN_FUZZY, &nan_in, &a, &oa) & EV_FLAG_BAD_INPUT);
   ASSERT(!(ev_step(&plain, EV_REGEN_FUZZY, &zero_in, &b, &ob) & EV_FLAG_BAD_INPUT));
   CLOSE(oa.current_a, ob.current_a, 0);
@@ -621,7 +639,7 @@ static void test_fuzz(const ev_vehicle *mapped)
   CLOSE(oa.force_n, ob.force_n, 0);
   ASSERT(a.n_bad_inputs == 2 && b.n_bad_inputs == 0);
   /* A NaN beta matters only to the fuzzy strategy. */
-  ev_input nb = { 10, -1, 0, 0.1, NAN, 269 };
+  ev_input nb = { 10, -1, 0, 0.1, DNAN, 269 };
   ASSERT(!(ev_step(&plain, EV_REGEN_FULL, &nb, &a, NULL) & EV_FLAG_BAD_INPUT));
   ASSERT(ev_step(&plain, EV_REGEN_FUZZY, &nb, &a, &oa) & EV_FLAG_BAD_INPUT);
   CLOSE(oa.torque_motor_nm, 0, 0);
