@@ -8,6 +8,7 @@
  *   Wheel & Gear    ev_wheel_gear()      eq 1-3   v, a, grade -> F_te, tau_g, omega
  *   Power Driver    ev_power_driver()    eq 4-7   tau_g, beta -> tau_req, tau_mech, P_req
  *   Energy Storage  ev_battery_solve()   eq 8-11  P_req, SOC -> I_bat, V_t
+ *                   (ev_ocv, ev_resistance, ev_battery_current: its parts)
  *                   ev_coulomb_count()   eq 12    I_bat, dt -> new SOC
  *
  * and ev_step(), which chains them for one sample, sanitizes its inputs and
