@@ -54,7 +54,8 @@ $(B)/fclc: $(FCLC_OBJ) $(RUNTIME_FZ_OBJ)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
 # ---------------------------------------------------------------- evsim
-EVSIM_SRC = evsim/main.c
+EVSIM_SRC = evsim/main.c evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c \
+            evsim/sim.c evsim/beta.c evsim/report.c evsim/fit.c
 EVSIM_OBJ = $(EVSIM_SRC:%.c=$(B)/obj/%.o)
 EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lm
 
@@ -79,6 +80,12 @@ $(B)/ev_bench: $(B)/obj/tests/unit/ev_bench.o $(EV_FIXTURE_OBJ) $(RUNTIME_EV_OBJ
 bench: bench-ev
 bench-ev: $(B)/ev_bench
 	$(B)/ev_bench
+
+# Exact evaluator (runtime/fz_eval.c): unit tests against hand-computed
+# centroids, and `fclc eval` conformance (tests/fz_*.sh, tests/eval_*.sh).
+TEST_BINS += $(B)/fz_eval_test
+$(B)/fz_eval_test: $(B)/obj/tests/unit/fz_eval_test.o $(RUNTIME_FZ_OBJ)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
 check: all $(TEST_BINS)
 	@tests/run.sh

@@ -4,7 +4,8 @@
  * fz_workspace_size(m) bytes.  Every back end is tested against this.
  *
  * Inputs and outputs are arrays in the order of m->inputs and m->outputs.
- * Inputs are clamped to their variable's range; a NaN input makes every
+ * Inputs are clamped to their variable's range (when it was given: with
+ * has_range == 0 it is only an estimate and is not enforced); a NaN input makes every
  * output take its DEFAULT.  out[] is read as well as written: an output
  * whose DEFAULT is NC keeps the value it had when no rule fires.
  */

@@ -1,0 +1,1134 @@
+/* fz_eval.c: the exact reference evaluator over a flat model (fz_eval.h).
+ *
+ * Mamdani inference as fuzzylite 6 does it, rule by rule and block by block:
+ * each rule's premise degree comes from its postfix code, times its weight;
+ * each subconclusion appends an activation (output term, degree, ACT t-norm)
+ * to a list; a premise that names an output reads the activation degree of
+ * that term accumulated so far (fuzzylite's chained rules).  Then every
+ * output is defuzzified over its RANGE:
+ *
+ *  - piecewise-linear terms (FZ_SHAPE_POINTS) under ACT MIN/PROD and ACCU
+ *    MAX/BSUM/NSUM give a piecewise-linear aggregate.  We cut the range at
+ *    every term breakpoint and every clip crossing; inside each interval each
+ *    activated term is one line, and the aggregate is their upper envelope
+ *    (MAX) or their sum capped at 1 (BSUM; NSUM folds to the same thing).
+ *    Each linear piece is integrated in closed form, so COG, COA and the
+ *    maxima are exact to rounding.
+ *  - anything else (smooth shapes, other t-norms and s-norms) is integrated
+ *    by adaptive Gauss-Kronrod (7/15) quadrature, split at every known
+ *    breakpoint, to about 1e-12 of the aggregate's height times the range.
+ *  - singleton and Sugeno terms use COGS / weighted average / weighted sum.
+ *  - FZ_CENTROID_SAMPLED reproduces the sampling peers instead; with
+ *    midpoint samples it is fuzzylite 6's algorithm, including its 1e-6
+ *    comparison tolerance (a rule fires only above 1e-6, plateaus compare
+ *    within 1e-6), so that its numbers come out digit for digit.
+ *
+ * Freestanding: no heap, no stdio, no static mutable state.  Everything that
+ * varies per call lives in the caller's workspace, laid out by ws_layout().
+ */
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+
+#include "fz_eval.h"
+
+#define FZ_PI 3.14159265358979323846
+#define FZ_NAN ((double)NAN) /* NAN is a float */
+
+/* ------------------------------------------------------------ operators */
+
+double fz_tnorm_apply(fz_tnorm op, double a, double b) {
+  switch (op) {
+  case FZ_TNORM_MIN: return a < b ? a : b;
+  case FZ_TNORM_PROD: return a * b;
+  case FZ_TNORM_BDIF: return a + b - 1.0 > 0.0 ? a + b - 1.0 : 0.0;
+  case FZ_TNORM_EPROD: return a * b / (2.0 - (a + b - a * b));
+  case FZ_TNORM_HPROD: return a + b == 0.0 ? 0.0 : a * b / (a + b - a * b);
+  case FZ_TNORM_DPROD: return a == 1.0 ? b : b == 1.0 ? a : 0.0;
+  case FZ_TNORM_NMIN: return a + b > 1.0 ? (a < b ? a : b) : 0.0;
+  default: return FZ_NAN;
+  }
+}
+
+double fz_snorm_apply(fz_snorm op, double a, double b) {
+  switch (op) {
+  case FZ_SNORM_MAX: return a > b ? a : b;
+  case FZ_SNORM_ASUM: return a + b - a * b;
+  case FZ_SNORM_BSUM: return a + b < 1.0 ? a + b : 1.0;
+  case FZ_SNORM_ESUM: return (a + b) / (1.0 + a * b);
+  case FZ_SNORM_HSUM: return a * b == 1.0 ? 1.0 : (a + b - 2.0 * a * b) / (1.0 - a * b);
+  case FZ_SNORM_DSUM: return a == 0.0 ? b : b == 0.0 ? a : 1.0;
+  case FZ_SNORM_NMAX: return a + b < 1.0 ? (a > b ? a : b) : 1.0;
+  case FZ_SNORM_NSUM: return (a + b) / (a + b > 1.0 ? a + b : 1.0);
+  default: return FZ_NAN;
+  }
+}
+
+double fz_hedge_apply(fz_hedge h, double mu) {
+  switch (h) {
+  case FZ_HEDGE_NOT: return 1.0 - mu;
+  case FZ_HEDGE_VERY: return mu * mu;
+  case FZ_HEDGE_SOMEWHAT: return sqrt(mu);
+  case FZ_HEDGE_EXTREMELY:
+    return mu <= 0.5 ? 2.0 * mu * mu : 1.0 - 2.0 * (1.0 - mu) * (1.0 - mu);
+  case FZ_HEDGE_SELDOM:
+    return mu <= 0.5 ? sqrt(0.5 * mu) : 1.0 - sqrt(0.5 * (1.0 - mu));
+  case FZ_HEDGE_ANY: return 1.0;
+  default: return FZ_NAN;
+  }
+}
+
+/* ------------------------------------------------------ parameter access */
+
+/* Where variable-valued parameters and Linear terms get input values: either
+ * an array indexed by variable (inside fz_eval) or the caller's in[] in
+ * m->inputs order (the public fz_membership). */
+typedef struct {
+  const double *v;
+  int by_var;
+} valsrc;
+
+static double var_value(const fz_model *m, valsrc s, unsigned var) {
+  if (s.by_var) return s.v[var];
+  if (s.v)
+    for (unsigned k = 0; k < m->ninputs; k++)
+      if (m->inputs[k] == var) return s.v[k];
+  return FZ_NAN;
+}
+
+static double prm(const fz_model *m, valsrc s, uint32_t i) {
+  if (m->param_var && m->param_var[i] >= 0)
+    return var_value(m, s, (unsigned)m->param_var[i]);
+  return m->params[i];
+}
+
+/* Point i of a POINTS or SINGLETONS term. */
+static double px(const fz_model *m, valsrc s, const fz_term *t, unsigned i) {
+  return prm(m, s, t->first_param + 2 * i);
+}
+static double py(const fz_model *m, valsrc s, const fz_term *t, unsigned i) {
+  return prm(m, s, t->first_param + 2 * i + 1);
+}
+
+/* ---------------------------------------------------- membership functions */
+
+/* POINTS: linear interpolation, constant beyond the ends, and at a vertical
+ * step the larger of the two values (fz_model.h). */
+static double points_mu(const fz_model *m, valsrc s, const fz_term *t, double x) {
+  unsigned n = t->nparams / 2;
+  if (n == 0) return 0.0;
+  if (x < px(m, s, t, 0)) return py(m, s, t, 0);
+  if (x > px(m, s, t, n - 1)) return py(m, s, t, n - 1);
+  double best = -1.0;
+  for (unsigned i = 0; i < n; i++) {
+    double xi = px(m, s, t, i);
+    if (xi == x) {
+      double yi = py(m, s, t, i);
+      if (yi > best) best = yi;
+    } else if (i + 1 < n && xi < x && x < px(m, s, t, i + 1)) {
+      double x1 = px(m, s, t, i + 1), y0 = py(m, s, t, i), y1 = py(m, s, t, i + 1);
+      return y0 + (y1 - y0) * ((x - xi) / (x1 - xi));
+    }
+  }
+  return best;
+}
+
+static double sshape(double x, double a, double b) {
+  if (x <= a) return 0.0;
+  if (x <= 0.5 * (a + b)) { double u = (x - a) / (b - a); return 2.0 * u * u; }
+  if (x < b) { double u = (x - b) / (b - a); return 1.0 - 2.0 * u * u; }
+  return 1.0;
+}
+
+static double zshape(double x, double a, double b) {
+  if (x <= a) return 1.0;
+  if (x <= 0.5 * (a + b)) { double u = (x - a) / (b - a); return 1.0 - 2.0 * u * u; }
+  if (x < b) { double u = (x - b) / (b - a); return 2.0 * u * u; }
+  return 0.0;
+}
+
+static double sigmoid(double x, double inflection, double slope) {
+  return 1.0 / (1.0 + exp(-slope * (x - inflection)));
+}
+
+static double mu_term(const fz_model *m, valsrc s, unsigned ti, double x) {
+  const fz_term *t = &m->terms[ti];
+  uint32_t f = t->first_param;
+#define P(i) prm(m, s, f + (i))
+  switch (t->shape) {
+  case FZ_SHAPE_POINTS: return points_mu(m, s, t, x);
+  case FZ_SHAPE_SINGLETON: return x == P(0) ? 1.0 : 0.0;
+  case FZ_SHAPE_SINGLETONS:
+    for (unsigned i = 0; i < t->nparams / 2u; i++)
+      if (px(m, s, t, i) == x) return py(m, s, t, i);
+    return 0.0;
+  case FZ_SHAPE_GAUSSIAN: {
+    double u = (x - P(0)) / P(1);
+    return exp(-0.5 * u * u);
+  }
+  case FZ_SHAPE_GAUSSIANPRODUCT: {
+    double a = 1.0, b = 1.0;
+    if (x < P(0)) { double u = (x - P(0)) / P(1); a = exp(-0.5 * u * u); }
+    if (x > P(2)) { double u = (x - P(2)) / P(3); b = exp(-0.5 * u * u); }
+    return a * b;
+  }
+  case FZ_SHAPE_BELL:
+    return 1.0 / (1.0 + pow(fabs((x - P(0)) / P(1)), 2.0 * P(2)));
+  case FZ_SHAPE_SIGMOID: return sigmoid(x, P(0), P(1));
+  case FZ_SHAPE_SIGMOIDDIFFERENCE:
+    return fabs(sigmoid(x, P(0), P(1)) - sigmoid(x, P(3), P(2)));
+  case FZ_SHAPE_SIGMOIDPRODUCT: return sigmoid(x, P(0), P(1)) * sigmoid(x, P(3), P(2));
+  case FZ_SHAPE_SSHAPE: return sshape(x, P(0), P(1));
+  case FZ_SHAPE_ZSHAPE: return zshape(x, P(0), P(1));
+  case FZ_SHAPE_PISHAPE: return sshape(x, P(0), P(1)) * zshape(x, P(2), P(3));
+  case FZ_SHAPE_COSINE: {
+    double c = P(0), w = P(1);
+    if (x < c - 0.5 * w || x > c + 0.5 * w) return 0.0;
+    return 0.5 * (1.0 + cos(2.0 / w * FZ_PI * (x - c)));
+  }
+  case FZ_SHAPE_CONCAVE: {
+    double i = P(0), e = P(1);
+    if (i <= e) return x < e ? (e - i) / (2.0 * e - i - x) : 1.0;
+    return x > e ? (i - e) / (i - 2.0 * e + x) : 1.0;
+  }
+  case FZ_SHAPE_SPIKE: return exp(-fabs(10.0 / P(1) * (x - P(0))));
+  case FZ_SHAPE_CONSTANT: return P(0);
+  case FZ_SHAPE_LINEAR: {
+    /* c0*in0 + ... + c(n-1)*in(n-1) [+ k] over the inputs in order */
+    double sum = 0.0;
+    unsigned n = t->nparams;
+    for (unsigned k = 0; k < n && k < m->ninputs; k++)
+      sum += P(k) * var_value(m, s, m->inputs[k]);
+    if (n > m->ninputs) sum += P(n - 1);
+    return sum;
+  }
+  default: return FZ_NAN;
+  }
+#undef P
+}
+
+double fz_membership(const fz_model *m, unsigned t, double x, const double *in) {
+  valsrc s = {in, 0};
+  return mu_term(m, s, t, x);
+}
+
+/* ------------------------------------------------------------ workspace */
+
+/* One activated output term: which term, how strongly, and the ACT t-norm
+ * of the rule block that fired it. */
+typedef struct {
+  double w;
+  uint16_t var, term;
+  uint8_t act;
+} fz_act;
+
+typedef struct {
+  size_t val, stack, bp, aux, acts, oacts, total;
+  unsigned maxcode, bpcap;
+} ws_layout_t;
+
+/* Breakpoints a term can add to one output's aggregate: every point and one
+ * clip crossing per segment for POINTS; a handful of landmarks for smooth
+ * shapes (see shape_marks); every spike for singletons. */
+static unsigned term_marks_bound(const fz_term *t) {
+  switch (t->shape) {
+  case FZ_SHAPE_POINTS: return t->nparams; /* n points + n-1 crossings < 2n */
+  case FZ_SHAPE_SINGLETONS: return t->nparams / 2u + 1u;
+  default: return 12;
+  }
+}
+
+static ws_layout_t ws_layout(const fz_model *m) {
+  ws_layout_t L = {0};
+  unsigned maxcode = 1, bpcap = 4;
+  for (uint32_t r = 0; r < m->nrules; r++)
+    if (m->rules[r].ncode > maxcode) maxcode = m->rules[r].ncode;
+  for (uint16_t k = 0; k < m->nvars; k++) {
+    if (m->vars[k].kind == FZ_VAR_INPUT) continue;
+    unsigned n = 4;
+    for (uint32_t c = 0; c < m->nconcls; c++)
+      if (m->concls[c].var == k) n += term_marks_bound(&m->terms[m->concls[c].term]);
+    if (n > bpcap) bpcap = n;
+  }
+  L.maxcode = maxcode;
+  L.bpcap = bpcap;
+  size_t off = 0;
+  L.val = off;   off += sizeof(double) * (m->nvars ? m->nvars : 1u);
+  L.stack = off; off += sizeof(double) * maxcode;
+  L.bp = off;    off += sizeof(double) * bpcap;
+  L.aux = off;   off += sizeof(double) * bpcap;
+  L.acts = off;  off += sizeof(fz_act) * (m->nconcls ? m->nconcls : 1u);
+  L.oacts = off; off += sizeof(fz_act) * (m->nconcls ? m->nconcls : 1u);
+  L.total = off + sizeof(double); /* slack to align the caller's buffer */
+  return L;
+}
+
+size_t fz_workspace_size(const fz_model *m) { return ws_layout(m).total; }
+
+/* --------------------------------------------------------- the context */
+
+typedef struct {
+  const fz_model *m;
+  valsrc vs;            /* by variable, into val[]                      */
+  double *val;          /* value of each input variable                 */
+  double *stack;        /* premise evaluation                           */
+  double *bp, *aux;     /* breakpoints of one output; per-interval data */
+  unsigned bpcap, nbp;
+  fz_act *acts;         /* every activation, in firing order            */
+  unsigned nacts;
+  fz_act *oa;           /* the activations of the output at hand        */
+  unsigned noa;
+  uint8_t accu;         /* its ACCU                                     */
+  int quirks;           /* fuzzylite 6 comparisons (sampled midpoint)   */
+} ctx;
+
+/* fuzzylite 6 compares with an absolute tolerance of 1e-6 (fl::macheps). */
+#define FL_EPS 1e-6
+static int fl_eq(double a, double b) { return a == b || fabs(a - b) < FL_EPS; }
+static int fl_gt(double a, double b) { return !fl_eq(a, b) && a > b; }
+
+/* Activation degree of term `term` of output/local `var` so far: the ACCU
+ * fold of its activations (fuzzylite's Aggregated::activationDegree). */
+static double fired_degree(const ctx *c, unsigned var, unsigned term) {
+  uint8_t accu = c->m->vars[var].accu;
+  double d = 0.0;
+  for (unsigned i = 0; i < c->nacts; i++)
+    if (c->acts[i].var == var && c->acts[i].term == term)
+      d = fz_snorm_apply((fz_snorm)accu, d, c->acts[i].w);
+  return d;
+}
+
+/* Premise degree of rule r.  With c == NULL (the public entry) a premise on
+ * an output has no activations to read and counts 0. */
+static double premise(const fz_model *m, const ctx *c, valsrc vs, double *stack,
+                      unsigned r) {
+  const fz_rule *rule = &m->rules[r];
+  const fz_block *b = &m->blocks[rule->block];
+  unsigned sp = 0;
+  for (uint32_t k = 0; k < rule->ncode; k++) {
+    const fz_code *op = &m->code[rule->first_code + k];
+    switch (op->op) {
+    case FZ_OP_TERM: {
+      double d;
+      if (m->vars[op->var].kind == FZ_VAR_INPUT)
+        d = mu_term(m, vs, op->term, var_value(m, vs, op->var));
+      else
+        d = c ? fired_degree(c, op->var, op->term) : 0.0;
+      for (unsigned h = 0; h < op->nhedges; h++) d = fz_hedge_apply((fz_hedge)op->hedges[h], d);
+      stack[sp++] = d;
+      break;
+    }
+    case FZ_OP_NOT:
+      if (sp < 1) return FZ_NAN;
+      stack[sp - 1] = 1.0 - stack[sp - 1];
+      break;
+    case FZ_OP_AND:
+    case FZ_OP_OR:
+      if (sp < 2) return FZ_NAN;
+      sp--;
+      stack[sp - 1] = op->op == FZ_OP_AND
+                          ? fz_tnorm_apply((fz_tnorm)b->and_op, stack[sp - 1], stack[sp])
+                          : fz_snorm_apply((fz_snorm)b->or_op, stack[sp - 1], stack[sp]);
+      break;
+    default: return FZ_NAN;
+    }
+  }
+  return sp == 1 ? stack[0] : FZ_NAN;
+}
+
+double fz_rule_degree(const fz_model *m, unsigned r, const double *in) {
+  /* The public entry has no workspace: evaluate with a small stack and give
+   * up (NaN) on a premise deeper than it. */
+  double stack[64];
+  valsrc vs = {in, 0};
+  if (m->rules[r].ncode > 64) return FZ_NAN;
+  return premise(m, NULL, vs, stack, r);
+}
+
+/* Aggregate membership of the output at hand at x. */
+static double agg(const ctx *c, double x) {
+  double y = 0.0;
+  for (unsigned i = 0; i < c->noa; i++) {
+    const fz_act *a = &c->oa[i];
+    double v = fz_tnorm_apply((fz_tnorm)a->act, mu_term(c->m, c->vs, a->term, x), a->w);
+    y = fz_snorm_apply((fz_snorm)c->accu, y, v);
+  }
+  return y;
+}
+
+/* ------------------------------------------------------- breakpoint sets */
+
+static void bp_add(ctx *c, double x, double lo, double hi) {
+  if (!(x > lo && x < hi)) return; /* also drops NaN */
+  if (c->nbp < c->bpcap) c->bp[c->nbp++] = x;
+}
+
+/* Shell sort, then drop duplicates: a few hundred values at most. */
+static void sort_unique(double *a, unsigned *n) {
+  static const unsigned gaps[] = {701, 301, 132, 57, 23, 10, 4, 1};
+  for (unsigned g = 0; g < sizeof gaps / sizeof gaps[0]; g++) {
+    unsigned gap = gaps[g];
+    for (unsigned i = gap; i < *n; i++) {
+      double v = a[i];
+      unsigned j = i;
+      for (; j >= gap && a[j - gap] > v; j -= gap) a[j] = a[j - gap];
+      a[j] = v;
+    }
+  }
+  unsigned k = 0;
+  for (unsigned i = 0; i < *n; i++)
+    if (k == 0 || a[i] != a[k - 1]) a[k++] = a[i];
+  *n = k;
+}
+
+/* Landmarks of a smooth shape: centres, ends, and points a few widths out
+ * on the tails, so that no split interval hides a narrow peak from the
+ * quadrature. */
+static void shape_marks(ctx *c, const fz_act *a, double lo, double hi) {
+  const fz_model *m = c->m;
+  const fz_term *t = &m->terms[a->term];
+  uint32_t f = t->first_param;
+#define P(i) prm(m, c->vs, f + (i))
+#define ADD(x) bp_add(c, (x), lo, hi)
+  switch (t->shape) {
+  case FZ_SHAPE_POINTS: {
+    unsigned n = t->nparams / 2u;
+    for (unsigned i = 0; i < n; i++) ADD(px(m, c->vs, t, i));
+    if (a->act == FZ_TNORM_MIN) /* where the term crosses its clip level */
+      for (unsigned i = 0; i + 1 < n; i++) {
+        double x0 = px(m, c->vs, t, i), x1 = px(m, c->vs, t, i + 1);
+        double y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1);
+        if (x0 < x1 && (y0 - a->w) * (y1 - a->w) < 0.0)
+          ADD(x0 + (a->w - y0) * ((x1 - x0) / (y1 - y0)));
+      }
+    break;
+  }
+  case FZ_SHAPE_GAUSSIAN:
+    for (int k = -2; k <= 2; k++) ADD(P(0) + k * 3.0 * P(1));
+    break;
+  case FZ_SHAPE_GAUSSIANPRODUCT:
+    ADD(P(0)); ADD(P(2));
+    ADD(P(0) - 3.0 * P(1)); ADD(P(0) - 6.0 * P(1));
+    ADD(P(2) + 3.0 * P(3)); ADD(P(2) + 6.0 * P(3));
+    break;
+  case FZ_SHAPE_BELL:
+    for (int k = -2; k <= 2; k++) ADD(P(0) + k * 2.0 * P(1));
+    break;
+  case FZ_SHAPE_SIGMOID:
+    for (int k = -2; k <= 2; k++) ADD(P(0) + k * 4.0 / fabs(P(1)));
+    break;
+  case FZ_SHAPE_SIGMOIDDIFFERENCE:
+  case FZ_SHAPE_SIGMOIDPRODUCT:
+    ADD(P(0)); ADD(P(3));
+    ADD(P(0) - 4.0 / fabs(P(1))); ADD(P(0) + 4.0 / fabs(P(1)));
+    ADD(P(3) - 4.0 / fabs(P(2))); ADD(P(3) + 4.0 / fabs(P(2)));
+    break;
+  case FZ_SHAPE_SSHAPE:
+  case FZ_SHAPE_ZSHAPE:
+    ADD(P(0)); ADD(P(1)); ADD(0.5 * (P(0) + P(1)));
+    break;
+  case FZ_SHAPE_PISHAPE:
+    for (int k = 0; k < 4; k++) ADD(P(k));
+    ADD(0.5 * (P(0) + P(1))); ADD(0.5 * (P(2) + P(3)));
+    break;
+  case FZ_SHAPE_COSINE:
+    ADD(P(0)); ADD(P(0) - 0.5 * P(1)); ADD(P(0) + 0.5 * P(1));
+    break;
+  case FZ_SHAPE_CONCAVE:
+    ADD(P(0)); ADD(P(1));
+    break;
+  case FZ_SHAPE_SPIKE:
+    for (int k = -2; k <= 2; k++) ADD(P(0) + k * 0.3 * P(1));
+    break;
+  default: break;
+  }
+#undef ADD
+#undef P
+}
+
+/* Fills c->bp with lo, hi and every landmark of the activated terms. */
+static void collect_marks(ctx *c, double lo, double hi) {
+  c->nbp = 0;
+  c->bp[c->nbp++] = lo;
+  c->bp[c->nbp++] = hi;
+  for (unsigned i = 0; i < c->noa; i++) shape_marks(c, &c->oa[i], lo, hi);
+  sort_unique(c->bp, &c->nbp);
+}
+
+/* --------------------------------------------- exact piecewise-linear path */
+
+/* What a walk over the linear pieces of the aggregate computes. */
+enum { SINK_AREA, SINK_COA, SINK_MAX, SINK_LM, SINK_RM, SINK_MM };
+
+typedef struct {
+  int mode;
+  double area, moment;   /* SINK_AREA                                */
+  double target, cum;    /* SINK_COA: half the area; area so far     */
+  double ymax, thr;      /* SINK_MAX; the others use thr             */
+  double result, end;    /* LM/RM/COA result; MM plateau end         */
+  int state;             /* 0 searching, 1 found (in a plateau), 2 done */
+} sink;
+
+/* One linear piece from (x0, y0) to (x1, y1), x0 < x1. */
+static void piece(sink *s, double x0, double x1, double y0, double y1) {
+  double h = x1 - x0;
+  if (!(h > 0.0)) return;
+  switch (s->mode) {
+  case SINK_AREA:
+    s->area += 0.5 * h * (y0 + y1);
+    /* first moment of the trapezoid: h/6 (x0 (2 y0 + y1) + x1 (y0 + 2 y1)) */
+    s->moment += h / 6.0 * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1));
+    break;
+  case SINK_COA: {
+    if (s->state) return;
+    double pa = 0.5 * h * (y0 + y1);
+    if (pa > 0.0 && s->cum + pa >= s->target) {
+      /* area from x0 to x0 + u is y0 u + k u^2 / 2 with k the slope; solve
+       * for `need` in the form that is stable for either sign of k */
+      double need = s->target - s->cum, k = (y1 - y0) / h;
+      double disc = y0 * y0 + 2.0 * k * need;
+      double u = 2.0 * need / (y0 + sqrt(disc > 0.0 ? disc : 0.0));
+      if (!(u >= 0.0)) u = 0.0;
+      if (u > h) u = h;
+      s->result = x0 + u;
+      s->state = 2;
+    } else {
+      s->cum += pa;
+    }
+    break;
+  }
+  case SINK_MAX:
+    if (y0 > s->ymax) s->ymax = y0;
+    if (y1 > s->ymax) s->ymax = y1;
+    break;
+  case SINK_LM:
+    if (s->state) return;
+    if (y0 >= s->thr) { s->result = x0; s->state = 2; }
+    else if (y1 >= s->thr) { s->result = x1; s->state = 2; }
+    break;
+  case SINK_RM:
+    if (y1 >= s->thr) s->result = x1;
+    else if (y0 >= s->thr) s->result = x0;
+    break;
+  case SINK_MM:
+    /* the first maximal plateau, as fuzzylite's MeanOfMaximum */
+    if (s->state == 2) return;
+    if (s->state == 0) {
+      if (y0 >= s->thr) {
+        s->result = s->end = x0;
+        if (y1 >= s->thr) { s->end = x1; s->state = 1; }
+        else s->state = 2;
+      } else if (y1 >= s->thr) {
+        s->result = s->end = x1;
+        s->state = 1;
+      }
+    } else {
+      if (y0 >= s->thr && y1 >= s->thr) s->end = x1;
+      else s->state = 2;
+    }
+    break;
+  }
+}
+
+/* The line a POINTS term follows over [a, b], which holds no breakpoint of
+ * the term: values at the two ends (one-sided limits at a step). */
+static void points_line(const ctx *c, const fz_term *t, double a, double b,
+                        double *ya, double *yb) {
+  const fz_model *m = c->m;
+  unsigned n = t->nparams / 2u;
+  double mid = 0.5 * (a + b);
+  if (n == 0) { *ya = *yb = 0.0; return; }
+  if (mid <= px(m, c->vs, t, 0)) { *ya = *yb = py(m, c->vs, t, 0); return; }
+  for (unsigned i = 0; i + 1 < n; i++) {
+    double x0 = px(m, c->vs, t, i), x1 = px(m, c->vs, t, i + 1);
+    if (x0 < x1 && x0 <= mid && mid <= x1) {
+      double y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1);
+      *ya = a == x0 ? y0 : y0 + (y1 - y0) * ((a - x0) / (x1 - x0));
+      *yb = b == x1 ? y1 : y0 + (y1 - y0) * ((b - x0) / (x1 - x0));
+      return;
+    }
+  }
+  *ya = *yb = py(m, c->vs, t, n - 1);
+}
+
+/* Walks the linear pieces of the aggregate over [lo, hi] in order. */
+static void pl_walk(ctx *c, sink *s) {
+  double *ya = c->aux, *yb = c->aux + c->noa; /* aux holds 2 * noa doubles */
+  for (unsigned k = 0; k + 1 < c->nbp; k++) {
+    double a = c->bp[k], b = c->bp[k + 1];
+    if (!(b > a)) continue;
+    for (unsigned i = 0; i < c->noa; i++) {
+      const fz_act *act = &c->oa[i];
+      points_line(c, &c->m->terms[act->term], a, b, &ya[i], &yb[i]);
+      if (act->act == FZ_TNORM_MIN) {
+        if (ya[i] > act->w) ya[i] = act->w;
+        if (yb[i] > act->w) yb[i] = act->w;
+      } else {
+        ya[i] *= act->w;
+        yb[i] *= act->w;
+      }
+    }
+    if (c->accu == FZ_SNORM_MAX) {
+      /* upper envelope of the lines, walked left to right: each switch
+       * moves to a strictly steeper line, so at most noa pieces */
+      double t0 = 0.0;
+      unsigned cur = 0;
+      for (unsigned i = 1; i < c->noa; i++) {
+        if (ya[i] > ya[cur] || (ya[i] == ya[cur] && yb[i] - ya[i] > yb[cur] - ya[cur]))
+          cur = i;
+      }
+      for (;;) {
+        double scur = yb[cur] - ya[cur], tn = 1.0;
+        unsigned nxt = cur;
+        for (unsigned i = 0; i < c->noa; i++) {
+          double si = yb[i] - ya[i];
+          if (i == cur || !(si > scur)) continue;
+          double t = (ya[cur] - ya[i]) / (si - scur);
+          if (t < t0) t = t0;
+          if (t < tn || (t == tn && nxt != cur && si > yb[nxt] - ya[nxt])) {
+            tn = t;
+            nxt = i;
+          }
+        }
+        double y0 = t0 == 0.0 ? ya[cur] : ya[cur] + scur * t0;
+        double y1 = tn == 1.0 ? yb[cur] : ya[cur] + scur * tn;
+        piece(s, a + (b - a) * t0, tn == 1.0 ? b : a + (b - a) * tn, y0, y1);
+        if (nxt == cur || tn >= 1.0) break;
+        t0 = tn;
+        cur = nxt;
+      }
+    } else { /* BSUM, NSUM: the sum, capped at 1 */
+      double sa = 0.0, sb = 0.0;
+      for (unsigned i = 0; i < c->noa; i++) { sa += ya[i]; sb += yb[i]; }
+      if ((sa - 1.0) * (sb - 1.0) < 0.0) {
+        double xm = a + (b - a) * ((1.0 - sa) / (sb - sa));
+        piece(s, a, xm, sa < 1.0 ? sa : 1.0, 1.0);
+        piece(s, xm, b, 1.0, sb < 1.0 ? sb : 1.0);
+      } else {
+        piece(s, a, b, sa < 1.0 ? sa : 1.0, sb < 1.0 ? sb : 1.0);
+      }
+    }
+  }
+}
+
+/* Relative tolerance at which two maxima are one (rounding only). */
+#define MAX_REL 1e-12
+
+static int pl_defuzzify(ctx *c, fz_method method, double *res) {
+  sink s = {0};
+  s.mode = SINK_AREA;
+  if (method == FZ_METHOD_COG || method == FZ_METHOD_COA) {
+    pl_walk(c, &s);
+    if (!(s.area > 0.0)) return 0;
+    if (method == FZ_METHOD_COG) {
+      *res = s.moment / s.area;
+      return 1;
+    }
+    double total = s.area;
+    s = (sink){0};
+    s.mode = SINK_COA;
+    s.target = 0.5 * total;
+    s.result = FZ_NAN;
+    pl_walk(c, &s);
+    if (s.state != 2) return 0;
+    *res = s.result;
+    return 1;
+  }
+  s.mode = SINK_MAX;
+  pl_walk(c, &s);
+  if (!(s.ymax > 0.0)) return 0;
+  double thr = s.ymax * (1.0 - MAX_REL);
+  s = (sink){0};
+  s.thr = thr;
+  s.mode = method == FZ_METHOD_LM ? SINK_LM : method == FZ_METHOD_RM ? SINK_RM : SINK_MM;
+  s.result = FZ_NAN;
+  pl_walk(c, &s);
+  if (!(s.result == s.result)) return 0;
+  *res = s.mode == SINK_MM ? 0.5 * (s.result + s.end) : s.result;
+  return 1;
+}
+
+/* ------------------------------------------------------------ quadrature */
+
+/* Gauss-Kronrod 7/15 abscissae (Kronrod nodes; the odd ones are Gauss's)
+ * and weights. */
+static const double gk_x[8] = {
+    0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
+    0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
+    0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
+    0.207784955007898467600689403773245, 0.0};
+static const double gk_wk[8] = {
+    0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
+    0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
+    0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+    0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
+static const double gk_wg[4] = {
+    0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
+    0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
+
+#define QUAD_DEPTH 50
+
+/* Area and first moment about xc of the aggregate over [a, b], adaptive:
+ * accept a panel when Kronrod and Gauss agree to dens * width. */
+static void quad(const ctx *c, double a, double b, double xc, double dens, double mscale,
+                 int depth, double *area, double *mom) {
+  double hw = 0.5 * (b - a), mid = 0.5 * (a + b);
+  double ka = 0.0, km = 0.0, ga = 0.0, gm = 0.0;
+  for (int i = 0; i < 8; i++) {
+    int npts = i == 7 ? 1 : 2;
+    for (int sgn = 0; sgn < npts; sgn++) {
+      double x = sgn ? mid - hw * gk_x[i] : mid + hw * gk_x[i];
+      double f = agg(c, x), g = (x - xc) * f;
+      ka += gk_wk[i] * f;
+      km += gk_wk[i] * g;
+      if (i & 1) {
+        ga += gk_wg[i / 2] * f;
+        gm += gk_wg[i / 2] * g;
+      }
+    }
+  }
+  ka *= hw; km *= hw; ga *= hw; gm *= hw;
+  double tol = dens * (b - a);
+  if (depth >= QUAD_DEPTH ||
+      (fabs(ka - ga) <= tol && fabs(km - gm) <= tol * mscale) || mid <= a || mid >= b) {
+    *area += ka;
+    *mom += km;
+    return;
+  }
+  quad(c, a, mid, xc, dens, mscale, depth + 1, area, mom);
+  quad(c, mid, b, xc, dens, mscale, depth + 1, area, mom);
+}
+
+/* An upper bound of the aggregate's height, to scale the tolerance. */
+static double height_bound(const ctx *c) {
+  double h = 0.0;
+  for (unsigned i = 0; i < c->noa; i++) h += c->oa[i].w > 0.0 ? c->oa[i].w : 0.0;
+  return h < 1.0 ? h : 1.0;
+}
+
+#define QUAD_REL 1e-13
+
+static double quad_area(const ctx *c, double a, double b, double lo, double hi) {
+  double A = 0.0, M = 0.0;
+  double dens = QUAD_REL * height_bound(c);
+  quad(c, a, b, 0.5 * (lo + hi), dens, hi - lo, 0, &A, &M);
+  return A;
+}
+
+/* Maxima of a smooth aggregate, numerically: a grid of samples per split
+ * interval, golden-section refinement of the best one, then bisection for
+ * the edges of the set where the aggregate is within MAX_REL of its peak. */
+#define GRID 64
+
+static double golden_max(const ctx *c, double a, double b, double *ybest) {
+  const double r = 0.6180339887498949;
+  double x1 = b - r * (b - a), x2 = a + r * (b - a);
+  double f1 = agg(c, x1), f2 = agg(c, x2);
+  for (int it = 0; it < 90 && b - a > 0.0; it++) {
+    if (f1 >= f2) { b = x2; x2 = x1; f2 = f1; x1 = b - r * (b - a); f1 = agg(c, x1); }
+    else { a = x1; x1 = x2; f1 = f2; x2 = a + r * (b - a); f2 = agg(c, x2); }
+  }
+  *ybest = f1 > f2 ? f1 : f2;
+  return f1 > f2 ? x1 : x2;
+}
+
+/* Edge of {agg >= thr} between xo (outside) and xi (inside). */
+static double edge(const ctx *c, double xo, double xi, double thr) {
+  for (int it = 0; it < 100; it++) {
+    double xm = 0.5 * (xo + xi);
+    if (xm == xo || xm == xi) break;
+    if (agg(c, xm) >= thr) xi = xm; else xo = xm;
+  }
+  return xi;
+}
+
+static int num_maxima(ctx *c, fz_method method, double *res) {
+  double ymax = -1.0, xbest = FZ_NAN, dxbest = 0.0;
+  unsigned kbest = 0;
+  for (unsigned k = 0; k + 1 < c->nbp; k++) {
+    double a = c->bp[k], b = c->bp[k + 1], dx = (b - a) / GRID;
+    for (int i = 0; i <= GRID; i++) {
+      double x = i == GRID ? b : a + dx * i, y = agg(c, x);
+      if (y > ymax) { ymax = y; xbest = x; dxbest = dx; kbest = k; }
+    }
+  }
+  if (!(ymax > 0.0)) return 0;
+  /* refine the peak inside the split interval that holds it */
+  double lo = c->bp[kbest], hi = c->bp[kbest + 1], yg;
+  double ga = xbest - dxbest > lo ? xbest - dxbest : lo;
+  double gb = xbest + dxbest < hi ? xbest + dxbest : hi;
+  double xg = golden_max(c, ga, gb, &yg);
+  if (yg > ymax) ymax = yg; else xg = xbest;
+  double thr = ymax * (1.0 - MAX_REL);
+  double lm = FZ_NAN, rm = FZ_NAN, mmend = FZ_NAN;
+  double prev = FZ_NAN;
+  int inplateau = 0, firstdone = 0;
+  for (unsigned k = 0; k + 1 < c->nbp; k++) {
+    double a = c->bp[k], b = c->bp[k + 1], dx = (b - a) / GRID;
+    for (int i = 0; i <= GRID; i++) {
+      double x = i == GRID ? b : a + dx * i;
+      int in = agg(c, x) >= thr;
+      if (in) {
+        if (!(lm == lm)) lm = prev == prev ? edge(c, prev, x, thr) : x;
+        if (!firstdone) inplateau = 1;
+        rm = x;
+      } else {
+        if (rm == rm && rm == prev) rm = edge(c, x, prev, thr);
+        if (inplateau && !firstdone) { mmend = edge(c, x, prev, thr); firstdone = 1; }
+      }
+      prev = x;
+    }
+  }
+  if (inplateau && !firstdone) mmend = rm;
+  if (!(lm == lm)) lm = rm = mmend = xg; /* a peak narrower than the grid */
+  if (xg < lm) lm = xg;
+  if (xg > rm) rm = xg;
+  if (!(mmend == mmend)) mmend = lm;
+  *res = method == FZ_METHOD_LM ? lm : method == FZ_METHOD_RM ? rm : 0.5 * (lm + mmend);
+  return 1;
+}
+
+static int quad_defuzzify(ctx *c, fz_method method, double lo, double hi, double *res) {
+  if (method != FZ_METHOD_COG && method != FZ_METHOD_COA) return num_maxima(c, method, res);
+  double dens = QUAD_REL * height_bound(c), xc = 0.5 * (lo + hi);
+  double A = 0.0, M = 0.0;
+  for (unsigned k = 0; k + 1 < c->nbp; k++) {
+    double a0 = A;
+    quad(c, c->bp[k], c->bp[k + 1], xc, dens, hi - lo, 0, &A, &M);
+    c->aux[k] = A - a0;
+  }
+  if (!(A > 0.0)) return 0;
+  if (method == FZ_METHOD_COG) {
+    *res = xc + M / A;
+    return 1;
+  }
+  /* bisector: the interval where the running area passes half, then Newton
+   * on F(x) = area(a..x) - need, kept inside a shrinking bracket */
+  double half = 0.5 * A, cum = 0.0;
+  for (unsigned k = 0; k + 1 < c->nbp; k++) {
+    if (cum + c->aux[k] < half && k + 2 < c->nbp) { cum += c->aux[k]; continue; }
+    double a = c->bp[k], b = c->bp[k + 1], need = half - cum;
+    double l = a, r = b, x = a + (b - a) * (c->aux[k] > 0.0 ? need / c->aux[k] : 0.5);
+    for (int it = 0; it < 100 && r - l > 4.0 * DBL_EPSILON * (fabs(l) + fabs(r)); it++) {
+      double F = quad_area(c, a, x, lo, hi) - need;
+      if (F == 0.0) break;
+      if (F > 0.0) r = x; else l = x;
+      double f = agg(c, x), xn = f > 0.0 ? x - F / f : 0.5 * (l + r);
+      if (!(xn > l && xn < r)) xn = 0.5 * (l + r);
+      if (xn == x) break;
+      x = xn;
+    }
+    *res = x;
+    return 1;
+  }
+  return 0;
+}
+
+/* --------------------------------------------------------- sampled mode */
+
+static int sampled_defuzzify(ctx *c, const fz_options *opt, fz_method method, double lo,
+                             double hi, double *res) {
+  unsigned n = opt->samples ? opt->samples : 100;
+  int mid = opt->rule == FZ_SAMPLE_MIDPOINT;
+  double dx = opt->rule == FZ_SAMPLE_EDGES ? (n > 1 ? (hi - lo) / (n - 1) : 0.0)
+                                           : (hi - lo) / n;
+#define XS(i) (mid ? lo + ((i) + 0.5) * dx : lo + (i) * dx)
+  if (method == FZ_METHOD_COG) {
+    double area = 0.0, mom = 0.0;
+    for (unsigned i = 0; i < n; i++) {
+      double x = XS(i), y = agg(c, x);
+      area += y;
+      mom += y * x;
+    }
+    if (!(area > 0.0)) return 0;
+    *res = mom / area;
+    return 1;
+  }
+  if (method == FZ_METHOD_COA) {
+    if (mid) {
+      /* fuzzylite 6 Bisector: grow areas from both ends, the smaller first,
+       * then weigh the two last points inversely by the areas */
+      double la = 0.0, ra = 0.0, xl = lo, xr = hi;
+      unsigned l = 0, r = 0;
+      for (unsigned k = 0; k < n; k++) {
+        if (la < ra || fl_eq(la, ra)) { xl = lo + (l + 0.5) * dx; la += agg(c, xl); l++; }
+        else { xr = hi - (r + 0.5) * dx; ra += agg(c, xr); r++; }
+      }
+      if (!(la + ra > 0.0)) return 0;
+      *res = (la * xr + ra * xl) / (la + ra);
+      return 1;
+    }
+    double total = 0.0, cum = 0.0;
+    for (unsigned i = 0; i < n; i++) total += agg(c, XS(i));
+    if (!(total > 0.0)) return 0;
+    for (unsigned i = 0; i < n; i++) {
+      cum += agg(c, XS(i));
+      if (cum >= 0.5 * total) { *res = XS(i); return 1; }
+    }
+    *res = XS(n - 1);
+    return 1;
+  }
+  /* maxima: fuzzylite compares with its tolerance, the others exactly;
+   * MM is the first plateau's middle for fuzzylite, the mean of every
+   * maximal sample otherwise (MATLAB's mom) */
+  double ymax = -1.0, xs = FZ_NAN, xl = FZ_NAN, sum = 0.0;
+  unsigned cnt = 0;
+  int same = 0;
+  for (unsigned i = 0; i < n; i++) {
+    double x = XS(i), y = agg(c, x);
+    if (mid) {
+      if (method == FZ_METHOD_RM) {
+        if (y > ymax || fl_eq(y, ymax)) { ymax = y; xl = x; }
+      } else if (fl_gt(y, ymax)) {
+        ymax = y; xs = xl = x; same = 1;
+      } else if (fl_eq(y, ymax) && same) {
+        xl = x;
+      } else if (y < ymax && !fl_eq(y, ymax)) {
+        same = 0;
+      }
+    } else {
+      if (y > ymax) { ymax = y; xs = xl = x; sum = x; cnt = 1; }
+      else if (y == ymax) { xl = x; sum += x; cnt++; }
+    }
+  }
+#undef XS
+  if (!(ymax > 0.0)) return 0;
+  if (method == FZ_METHOD_LM) *res = xs;
+  else if (method == FZ_METHOD_RM) *res = xl;
+  else *res = mid ? 0.5 * (xs + xl) : sum / cnt;
+  return 1;
+}
+
+/* ----------------------------------------------- singletons and Sugeno */
+
+static int is_point_valued(uint8_t shape) {
+  return shape == FZ_SHAPE_SINGLETON || shape == FZ_SHAPE_SINGLETONS ||
+         shape == FZ_SHAPE_CONSTANT || shape == FZ_SHAPE_LINEAR;
+}
+
+/* Inverse of a monotonic term at degree w (Tsukamoto), NaN if not one. */
+static double inverse(const ctx *c, const fz_act *a, double lo, double hi) {
+  const fz_model *m = c->m;
+  const fz_term *t = &m->terms[a->term];
+  uint32_t f = t->first_param;
+  double w = a->w;
+#define P(i) prm(m, c->vs, f + (i))
+  switch (t->shape) {
+  case FZ_SHAPE_POINTS: { /* first x where the points reach w */
+    unsigned n = t->nparams / 2u;
+    for (unsigned i = 0; i + 1 < n; i++) {
+      double y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1);
+      double x0 = px(m, c->vs, t, i), x1 = px(m, c->vs, t, i + 1);
+      if ((y0 - w) * (y1 - w) <= 0.0 && y0 != y1) return x0 + (w - y0) * (x1 - x0) / (y1 - y0);
+    }
+    return FZ_NAN;
+  }
+  case FZ_SHAPE_SIGMOID:
+    if (w >= 1.0) return P(1) >= 0.0 ? hi : lo;
+    if (w <= 0.0) return P(1) >= 0.0 ? lo : hi;
+    return P(0) - log(1.0 / w - 1.0) / P(1);
+  case FZ_SHAPE_SSHAPE:
+  case FZ_SHAPE_ZSHAPE: {
+    double s = P(0), e = P(1), v = t->shape == FZ_SHAPE_SSHAPE ? w : 1.0 - w;
+    return v <= 0.5 ? s + (e - s) * sqrt(0.5 * v) : e - (e - s) * sqrt(0.5 * (1.0 - v));
+  }
+  case FZ_SHAPE_CONCAVE: {
+    double i = P(0), e = P(1);
+    if (!(w > 0.0)) return FZ_NAN;
+    return i <= e ? 2.0 * e - i - (e - i) / w : 2.0 * e - i + (i - e) / w;
+  }
+  default: return FZ_NAN;
+  }
+#undef P
+}
+
+/* Value a term stands for in a weighted average. */
+static double term_value(const ctx *c, const fz_act *a, double lo, double hi) {
+  const fz_term *t = &c->m->terms[a->term];
+  switch (t->shape) {
+  case FZ_SHAPE_SINGLETON: return prm(c->m, c->vs, t->first_param);
+  case FZ_SHAPE_CONSTANT:
+  case FZ_SHAPE_LINEAR: return mu_term(c->m, c->vs, a->term, a->w);
+  default: return inverse(c, a, lo, hi);
+  }
+}
+
+static int weighted(const ctx *c, fz_method method, double lo, double hi, double *res) {
+  double sum = 0.0, wsum = 0.0;
+  for (unsigned i = 0; i < c->noa; i++) {
+    const fz_act *a = &c->oa[i];
+    double z = term_value(c, a, lo, hi);
+    sum += a->w * z;
+    wsum += a->w;
+  }
+  if (method == FZ_METHOD_WSUM) { *res = sum; return c->noa > 0; }
+  if (!(wsum > 0.0)) return 0;
+  *res = sum / wsum;
+  return 1;
+}
+
+/* COGS (and COA / maxima over spikes): each spike at x gets act(w, y),
+ * spikes at the same x are accumulated with ACCU, spikes outside the range
+ * are dropped as any term is clipped to it. */
+static int singletons(ctx *c, fz_method method, double lo, double hi, double *res) {
+  const fz_model *m = c->m;
+  unsigned n = 0;
+  for (unsigned i = 0; i < c->noa; i++) {
+    const fz_act *a = &c->oa[i];
+    const fz_term *t = &m->terms[a->term];
+    unsigned ns = t->shape == FZ_SHAPE_SINGLETONS ? t->nparams / 2u : 1u;
+    for (unsigned k = 0; k < ns; k++) {
+      double x, y = 1.0;
+      if (t->shape == FZ_SHAPE_SINGLETONS) { x = px(m, c->vs, t, k); y = py(m, c->vs, t, k); }
+      else if (t->shape == FZ_SHAPE_SINGLETON) x = prm(m, c->vs, t->first_param);
+      else x = mu_term(m, c->vs, a->term, a->w); /* Constant, Linear */
+      if (!(x >= lo && x <= hi)) continue;
+      double v = fz_tnorm_apply((fz_tnorm)a->act, y, a->w);
+      unsigned j = 0;
+      while (j < n && c->bp[j] != x) j++;
+      if (j < n) c->aux[j] = fz_snorm_apply((fz_snorm)c->accu, c->aux[j], v);
+      else if (n < c->bpcap) { c->bp[n] = x; c->aux[n] = fz_snorm_apply((fz_snorm)c->accu, 0.0, v); n++; }
+    }
+  }
+  /* insertion sort by x, carrying the weights */
+  for (unsigned i = 1; i < n; i++) {
+    double x = c->bp[i], v = c->aux[i];
+    unsigned j = i;
+    for (; j > 0 && c->bp[j - 1] > x; j--) { c->bp[j] = c->bp[j - 1]; c->aux[j] = c->aux[j - 1]; }
+    c->bp[j] = x;
+    c->aux[j] = v;
+  }
+  double sw = 0.0, sxw = 0.0, ymax = 0.0;
+  for (unsigned j = 0; j < n; j++) {
+    sw += c->aux[j];
+    sxw += c->bp[j] * c->aux[j];
+    if (c->aux[j] > ymax) ymax = c->aux[j];
+  }
+  if (!(sw > 0.0)) return 0;
+  if (method == FZ_METHOD_COA) {
+    double cum = 0.0;
+    for (unsigned j = 0; j < n; j++) {
+      cum += c->aux[j];
+      if (cum >= 0.5 * sw) { *res = c->bp[j]; return 1; }
+    }
+    return 0;
+  }
+  if (method == FZ_METHOD_LM || method == FZ_METHOD_RM || method == FZ_METHOD_MM) {
+    double l = FZ_NAN, r = FZ_NAN;
+    for (unsigned j = 0; j < n; j++)
+      if (c->aux[j] >= ymax * (1.0 - MAX_REL)) { if (!(l == l)) l = c->bp[j]; r = c->bp[j]; }
+    *res = method == FZ_METHOD_LM ? l : method == FZ_METHOD_RM ? r : 0.5 * (l + r);
+    return 1;
+  }
+  *res = sxw / sw; /* COG, COGS */
+  return 1;
+}
+
+/* ---------------------------------------------------------- defuzzify */
+
+static int is_exact_pl(const ctx *c) {
+  if (c->accu != FZ_SNORM_MAX && c->accu != FZ_SNORM_BSUM && c->accu != FZ_SNORM_NSUM)
+    return 0;
+  for (unsigned i = 0; i < c->noa; i++) {
+    const fz_act *a = &c->oa[i];
+    if (c->m->terms[a->term].shape != FZ_SHAPE_POINTS) return 0;
+    if (a->act != FZ_TNORM_MIN && a->act != FZ_TNORM_PROD) return 0;
+  }
+  return 1;
+}
+
+/* Defuzzifies output variable v; returns 0 when it takes its DEFAULT. */
+static int defuzzify(ctx *c, const fz_options *opt, unsigned v, double *res) {
+  const fz_model *m = c->m;
+  const fz_var *var = &m->vars[v];
+  double lo = var->min, hi = var->max;
+  fz_method method = (fz_method)var->method;
+  c->noa = 0;
+  c->accu = var->accu;
+  int allpoint = 1;
+  for (unsigned i = 0; i < c->nacts; i++)
+    if (c->acts[i].var == v) {
+      c->oa[c->noa++] = c->acts[i];
+      if (!is_point_valued(m->terms[c->acts[i].term].shape)) allpoint = 0;
+    }
+  if (c->noa == 0) return 0;
+  if (method == FZ_METHOD_WAVG || method == FZ_METHOD_WSUM) return weighted(c, method, lo, hi, res);
+  if (method == FZ_METHOD_COGS || allpoint) return singletons(c, method, lo, hi, res);
+  if (!(hi > lo)) return 0;
+  if (opt && opt->centroid == FZ_CENTROID_SAMPLED)
+    return sampled_defuzzify(c, opt, method, lo, hi, res);
+  collect_marks(c, lo, hi);
+  if (is_exact_pl(c) && 2u * c->noa <= c->bpcap) return pl_defuzzify(c, method, res);
+  return quad_defuzzify(c, method, lo, hi, res);
+}
+
+static void set_default(const fz_var *var, double *out) {
+  if (var->default_kind == FZ_DEFAULT_NC) return;
+  *out = var->default_kind == FZ_DEFAULT_NAN ? FZ_NAN : var->default_value;
+}
+
+int fz_eval(const fz_model *m, const fz_options *opt, const double *in, double *out,
+            void *ws, size_t ws_size) {
+  ws_layout_t L = ws_layout(m);
+  if (!ws || ws_size < L.total) return -1;
+  uintptr_t base = ((uintptr_t)ws + (sizeof(double) - 1)) & ~(uintptr_t)(sizeof(double) - 1);
+  char *p = (char *)base;
+  ctx c = {0};
+  c.m = m;
+  c.val = (double *)(void *)(p + L.val);
+  c.stack = (double *)(void *)(p + L.stack);
+  c.bp = (double *)(void *)(p + L.bp);
+  c.aux = (double *)(void *)(p + L.aux);
+  c.bpcap = L.bpcap;
+  c.acts = (fz_act *)(void *)(p + L.acts);
+  c.oa = (fz_act *)(void *)(p + L.oacts);
+  c.vs.v = c.val;
+  c.vs.by_var = 1;
+  c.quirks = opt && opt->centroid == FZ_CENTROID_SAMPLED && opt->rule == FZ_SAMPLE_MIDPOINT;
+
+  int nan_in = 0;
+  for (uint16_t k = 0; k < m->nvars; k++) c.val[k] = 0.0;
+  for (uint16_t k = 0; k < m->ninputs; k++) {
+    const fz_var *var = &m->vars[m->inputs[k]];
+    double x = in[k];
+    /* clamp to an explicit RANGE; a range estimated from the terms (no
+     * RANGE written) is not a limit, and jFuzzyLogic does not clamp */
+    if (x != x) nan_in = 1;
+    else if (var->has_range && x < var->min) x = var->min;
+    else if (var->has_range && x > var->max) x = var->max;
+    c.val[m->inputs[k]] = x;
+  }
+  if (nan_in) {
+    for (uint16_t k = 0; k < m->noutputs; k++) set_default(&m->vars[m->outputs[k]], &out[k]);
+    return 0;
+  }
+
+  /* fire the rules in order, block by block (fuzzylite's General activation) */
+  for (uint16_t b = 0; b < m->nblocks; b++) {
+    const fz_block *blk = &m->blocks[b];
+    for (uint32_t r = blk->first_rule; r < blk->first_rule + blk->nrules; r++) {
+      const fz_rule *rule = &m->rules[r];
+      double d = rule->weight * premise(m, &c, c.vs, c.stack, r);
+      if (!(c.quirks ? fl_gt(d, 0.0) : d > 0.0)) continue; /* also NaN */
+      for (uint16_t k = 0; k < rule->nconcl; k++) {
+        const fz_concl *cc = &m->concls[rule->first_concl + k];
+        double w = d;
+        /* fuzzylite 6 applies a consequent's hedges to the degree */
+        for (unsigned h = 0; h < cc->nhedges; h++) w = fz_hedge_apply((fz_hedge)cc->hedges[h], w);
+        fz_act *a = &c.acts[c.nacts++];
+        a->var = cc->var;
+        a->term = cc->term;
+        a->act = blk->act;
+        a->w = w;
+      }
+    }
+  }
+
+  for (uint16_t k = 0; k < m->noutputs; k++) {
+    unsigned v = m->outputs[k];
+    double r;
+    if (defuzzify(&c, opt, v, &r)) out[k] = r;
+    else set_default(&m->vars[v], &out[k]);
+  }
+  return 0;
+}
