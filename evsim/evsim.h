@@ -1,0 +1,364 @@
+/* evsim.h: the one internal header of evsim, in sections by file.
+ *
+ * evsim reads a vehicle (INI) and a trip log (CSV), derives acceleration,
+ * jerk and grade from the log, steps the paper's powertrain and battery
+ * model (runtime/ev.h) over it and reports the energies of Maia et al.
+ * (2015) eq 15-20 and the error metrics of its Tables 3-6.  It also fits the
+ * battery model to logged voltage, current and SOC (section 3.3).
+ *
+ * Pipeline: trip.c (CSV -> channels) -> signal.c (a, jerk, grade) ->
+ * sim.c (runtime/ev step functions, beta source) -> report.c (text, JSON,
+ * per-sample CSV).  vehicle_ini.c loads the car; fit.c is the battery fit;
+ * main.c is the subcommand table; util.c holds diagnostics and output files.
+ * What this header does not list is static.
+ */
+#ifndef EVSIM_H
+#define EVSIM_H
+
+#define _POSIX_C_SOURCE 200809L /* getline, getpid */
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <math.h>
+#include <stdio.h>
+
+#include "ev.h"
+
+/* double-typed NAN and INFINITY (the macros are float) */
+#define NAN_D ((double)NAN)
+#define INF_D ((double)INFINITY)
+
+#if defined(__GNUC__)
+#define EVSIM_PRINTF(f, a) __attribute__((format(printf, f, a)))
+#else
+#define EVSIM_PRINTF(f, a)
+#endif
+
+/* ------------------------------------------------------------ util.c */
+/* Diagnostics in GNU format on stderr: `file:line: error: message`
+ * (line 0 omits it).  Errors are counted; after DIAG_MAX_ERRORS further
+ * errors are dropped and one "too many errors" line is printed. */
+enum { DIAG_MAX_ERRORS = 20 };
+void diag_error(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(3, 4);
+void diag_warning(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(3, 4);
+void diag_note(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(3, 4);
+int diag_count(void);             /* errors so far */
+bool diag_quiet_set(bool quiet);  /* drop warnings and notes; returns old */
+
+void *xmalloc(size_t n);
+void *xcalloc(size_t n, size_t size);
+void *xrealloc(void *p, size_t n);
+char *xstrdup(const char *s);
+/* Parses a whole string as a finite double; false on anything else. */
+bool parse_double(const char *s, double *out);
+/* Directory part of a path ("." when it has none), freshly allocated. */
+char *path_dir(const char *path);
+
+/* An output file written atomically: to PATH.tmp.PID, renamed over PATH on
+ * a clean close.  PATH "-" (or NULL) is stdout, written directly. */
+typedef struct {
+  FILE *fp;
+  char *path, *tmp;
+} outfile;
+FILE *out_open(outfile *o, const char *path);
+int out_close(outfile *o);    /* fflush/ferror/fclose/rename; 0 on success */
+void out_abort(outfile *o);   /* close and remove the temporary */
+
+/* ------------------------------------------------------------ trip.c */
+/* Canonical channels of a trip log.  X(enum, column name, kind)
+ *  REQ:  must be present, every field a finite number
+ *  ROAD: one of grade_pct / elevation_m must be present (grade wins)
+ *  MEAS: measured only, compared with the simulation; an empty field means
+ *        "not measured at this sample" and is left out of the metrics
+ *  OPT:  optional input; every field a finite number when present */
+#define TRIP_CHANNELS(X)                    \
+  X(TIME, "time_s", REQ)                    \
+  X(SPEED, "speed_kmh", REQ)                \
+  X(GRADE, "grade_pct", ROAD)               \
+  X(ELEV, "elevation_m", ROAD)              \
+  X(CURRENT, "current_a", MEAS)             \
+  X(VOLTAGE, "voltage_v", MEAS)             \
+  X(SOC, "soc_pct", MEAS)                   \
+  X(AMBIENT, "ambient_c", MEAS)             \
+  X(AUX, "aux_w", OPT)
+
+typedef enum {
+#define X(e, name, kind) CH_##e,
+  TRIP_CHANNELS(X)
+#undef X
+  CH_COUNT
+} trip_channel;
+
+typedef enum { CHK_REQ, CHK_ROAD, CHK_MEAS, CHK_OPT } channel_kind;
+extern const char *const channel_name[CH_COUNT];
+extern const channel_kind channel_kinds[CH_COUNT];
+
+/* Input layouts.  X(enum, --format name) */
+#define TRIP_FORMATS(X) \
+  X(CANONICAL, "canonical") \
+  X(TUM_I3, "tum-i3")
+
+typedef enum {
+#define X(e, name) FMT_##e,
+  TRIP_FORMATS(X)
+#undef X
+  FMT_COUNT
+} trip_format;
+
+typedef struct {
+  trip_format format;
+  const char *map;      /* --map SPEC, applied over the format's own map */
+  double max_gap_s;     /* a longer time step is an error                */
+} trip_options;
+
+typedef struct {
+  char *path;
+  size_t n;
+  double *ch[CH_COUNT]; /* NULL when the log has no such column          */
+  size_t nmissing[CH_COUNT]; /* empty MEAS fields (stored as NaN)         */
+  long *line;           /* source line of each sample                    */
+  /* derived by signal.c */
+  double *dist_m, *accel, *jerk, *grade;
+  size_t grade_clamped, elev_steps;
+} trip;
+
+bool trip_format_parse(const char *s, trip_format *out);
+/* Reads a log; prints every error and returns false on any. */
+bool trip_read(trip *t, const char *path, const trip_options *opt);
+void trip_free(trip *t);
+
+/* ------------------------------------------------------------ signal.c */
+/* Smoothing differentiator (see signal.c): local quadratic least squares
+ * over a window of `window_s` seconds centred on each sample, on the actual
+ * (possibly irregular) time stamps.  Writes dy/dt at every sample. */
+void sig_derivative(const double *t, const double *y, size_t n, double window_s,
+                    double *dydt);
+
+typedef struct {
+  double accel_window_s;  /* window of the differentiator for a          */
+  double jerk_window_s;   /* and for jerk (from the smoothed a)          */
+  double grade_window_m;  /* elevation smoothing length over distance    */
+  double grade_limit_pct; /* |grade| clamp                               */
+} signal_options;
+extern const signal_options signal_defaults;
+
+/* Fills t->dist_m, accel, jerk and grade. */
+void sig_derive(trip *t, const signal_options *opt);
+
+/* ------------------------------------------------------------ vehicle_ini.c */
+typedef struct {
+  char *path;
+  ev_vehicle v;            /* runtime parameters, filled from the INI         */
+  /* [vehicle] accessory_base_w (optional, evsim's own key): the always-on
+   * load a log's aux_w channel does not see (12 V systems, electronics); it
+   * is added to aux_w when the log has one.  0 when absent. */
+  double accessory_base_w;
+} vehicle;
+
+bool vehicle_load(vehicle *veh, const char *path);
+void vehicle_free(vehicle *veh);
+
+/* ------------------------------------------------------------ sim.c */
+/* Regeneration factor from a fuzzy system: acceleration in g, jerk in
+ * m/s^3, grade in %.  ctx is the source's own state. */
+typedef double (*beta_fn)(void *ctx, double a_g, double jerk_ms3, double grade_pct);
+
+typedef struct {
+  beta_fn fn;
+  void *ctx;
+  const char *name;        /* for the summary: "compiled FLmRB", a path  */
+  void (*release)(void *ctx);
+} beta_source;
+
+/* Opens the fuzzy beta source: the FCL file when fis_path is non-NULL,
+ * else the built-in FLmRB (compiled in, or models/flmrb.fcl at run time). */
+bool beta_open(beta_source *b, const char *fis_path);
+void beta_close(beta_source *b);
+
+/* One simulated sample: the columns of `evsim run -o`. */
+#define SAMPLE_COLUMNS(X)                    \
+  X(time_s, "%.3f")                          \
+  X(distance_m, "%.3f")                      \
+  X(speed_kmh, "%.4f")                       \
+  X(accel_ms2, "%.5f")                       \
+  X(jerk_ms3, "%.5f")                        \
+  X(grade_pct, "%.4f")                       \
+  X(beta, "%.5f")                            \
+  X(torque_gearbox_nm, "%.4f")               \
+  X(torque_motor_nm, "%.4f")                 \
+  X(torque_mech_nm, "%.4f")                  \
+  X(motor_efficiency, "%.5f")                \
+  X(power_w, "%.3f")                         \
+  X(current_a, "%.4f")                       \
+  X(voltage_v, "%.4f")                       \
+  X(soc_pct, "%.5f")
+
+typedef struct {
+#define X(name, fmt) double name;
+  SAMPLE_COLUMNS(X)
+#undef X
+} sample;
+
+/* Totals of a run: the runtime's books (eq 15-20) and, where the log has
+ * measured channels, the metrics of the paper's Tables 3, 4 and 6. */
+typedef struct {
+  ev_regen regen;
+  ev_state st;              /* eq 15-20 and the runtime's counters        */
+  double soc0;              /* initial SOC, fraction                      */
+  const char *soc0_from;    /* "the log", "--soc0", "default"             */
+  size_t n_braking;         /* samples with tau_g < 0                     */
+  double beta_mean;         /* mean beta applied over them                */
+  /* measured vs simulated */
+  size_t n_cur, n_cur_neg, n_soc, n_energy;
+  double mse_current_all, mse_current_neg; /* Table 3, A^2                */
+  double rmse_current;                     /* A                           */
+  double mse_soc;                          /* Table 4, SOC as a fraction  */
+  double m_supplied_j, m_recovered_j, m_battery_j; /* eq 18-20 measured    */
+  double mse_e_supplied, mse_e_recovered, mse_e_battery; /* Table 6: MSE of the
+                               cumulative energy curves, kWh^2             */
+  double soc_meas_final_pct;
+} run_totals;
+
+typedef struct {
+  ev_regen regen;
+  const beta_source *beta; /* EV_REGEN_FUZZY only */
+  double soc0_pct;         /* NaN: the log's first soc_pct, else 100 */
+} sim_options;
+
+/* Runs the trip; `out` (may be NULL) receives one sample per log row. */
+void sim_run(const vehicle *veh, const trip *t, const sim_options *opt,
+             sample *out, run_totals *tot);
+/* Warns when the log's accessory channel cannot be right (see sim.c). */
+void sim_check_aux(const vehicle *veh, const trip *t);
+
+/* ------------------------------------------------------------ report.c */
+void report_text(FILE *fp, const trip *t, const vehicle *veh, const run_totals *r,
+                 const char *beta_name);
+void report_json(FILE *fp, const trip *t, const vehicle *veh, const run_totals *r,
+                 const char *beta_name);
+void report_compare(FILE *fp, const trip *t, const vehicle *veh,
+                    const run_totals *full, const run_totals *fuzzy);
+void report_samples(FILE *fp, const sample *s, size_t n);
+
+/* ------------------------------------------------------------ fit.c */
+int cmd_fit_battery(int argc, char **argv);
+
+/* ================================================ gap (owned by evsim gap)
+ * Declarations of gap.c, gap_stats.c, effects.c, synth.c, gap_report.c:
+ * `evsim gap` (where the simulation departs from a log, which unmodelled
+ * effect explains it, how far adding it shrinks the held-out error) and
+ * `evsim synth` (a log with injected effects, for injection-recovery). */
+#include <stdint.h>
+
+/* ---------------------------------------- gap_stats.c */
+typedef struct { uint64_t s; } gap_rng;
+uint64_t gap_rng_next(gap_rng *r);
+double gap_rng_uniform(gap_rng *r);
+double gap_rng_normal(gap_rng *r);
+double gap_quantile(double *x, size_t n, double p);   /* sorts x */
+
+enum { GAP_NM_MAX = 4 };
+typedef double (*gap_fn1)(void *ctx, double x);
+typedef double (*gap_fnn)(void *ctx, const double *x);
+double gap_brent_min(gap_fn1 f, void *ctx, double lo, double hi, double xtol,
+                     int maxev, double *fmin, int *nev);
+int gap_nelder_mead(gap_fnn f, void *ctx, int n, double *x, const double *step,
+                    const double *lo, const double *hi, double ftol, int maxev,
+                    double *fmin);
+void gap_hessian(gap_fnn f, void *ctx, int n, const double *x, const double *h,
+                 double fx, double *H);
+bool gap_invert_spd(int n, const double *H, double *inv);
+void gap_xcorr_accum(const double *a, const double *b, size_t n, int maxlag,
+                     double ma, double mb, double *acc);
+double gap_xcorr_peak(const double *acc, int maxlag);
+double gap_autocorr_time(const double *x, const unsigned char *mask,
+                         const unsigned char *brk, size_t n, size_t batch);
+void gap_block_bootstrap(const double *sub, const int *trip_of, size_t nsub,
+                         int ncell, int span, int nrep, double level,
+                         uint64_t seed, double *lo, double *hi);
+size_t gap_segment(const double *r, size_t n, size_t minlen, double penalty,
+                   size_t maxseg, size_t *cut);
+double gap_cosine(const float *a, const float *b, size_t n);
+
+/* ---------------------------------------- effects.c */
+/* The candidate effects, each a parametric augmentation inside the model.
+ * X(enum, name, stage): the stage is the first part of the model the
+ * effect changes (a battery-side effect reuses the cached drive stage). */
+#define GAP_EFFECTS(X)                               \
+  X(AUX_LOAD, "aux_load", GAP_STAGE_AUX)             \
+  X(AUX_TEMP, "aux_temperature", GAP_STAGE_AUX)      \
+  X(REGEN_CUTOFF, "regen_cutoff_speed", GAP_STAGE_DRIVE) \
+  X(REGEN_CAP, "regen_power_cap", GAP_STAGE_DRIVE)   \
+  X(MASS, "mass", GAP_STAGE_DRIVE)                   \
+  X(ROLLING, "rolling_resistance", GAP_STAGE_DRIVE)  \
+  X(DRAG, "drag", GAP_STAGE_DRIVE)                   \
+  X(GRADE, "grade_offset", GAP_STAGE_DRIVE)          \
+  X(TIME_LAG, "time_lag", GAP_STAGE_LAG)             \
+  X(BATTERY_R, "battery_resistance", GAP_STAGE_AUX)  \
+  X(CAPACITY, "capacity", GAP_STAGE_AUX)             \
+  X(MOTOR_EFF, "motor_efficiency", GAP_STAGE_DRIVE)
+
+typedef enum { GAP_STAGE_DRIVE, GAP_STAGE_AUX, GAP_STAGE_LAG } gap_stage;
+typedef enum {
+#define X(e, name, stage) GAP_E_##e,
+  GAP_EFFECTS(X)
+#undef X
+  GAP_EFFECT_COUNT
+} gap_effect;
+
+enum { GAP_PMAX = 2 };
+typedef struct {
+  const char *name;
+  gap_stage stage;
+  int nparam;
+  const char *pname[GAP_PMAX];  /* JSON keys of params */
+  const char *what;             /* one line for the text report */
+} gap_effect_info;
+extern const gap_effect_info gap_effects[GAP_EFFECT_COUNT];
+int gap_effect_lookup(const char *name);   /* -1 when unknown */
+
+/* Parameter values of every effect (neutral = the model as configured). */
+typedef struct { double p[GAP_EFFECT_COUNT][GAP_PMAX]; } gap_aug;
+enum { GAP_AUX_SET_POINT_C = 18 };   /* aux_temperature's set point */
+
+/* The model the effects act on: the vehicle, the strategy, an OCV table. */
+enum { GAP_OCV_N = 4096 };
+typedef struct {
+  ev_vehicle v;
+  ev_regen regen;
+  double ocv_lo, ocv_hi, ocv_h;
+  double ocv_e[GAP_OCV_N + 1], ocv_d[GAP_OCV_N + 1];
+} gap_model;
+void gap_model_init(gap_model *m, const ev_vehicle *veh, ev_regen regen);
+void gap_aug_neutral(const gap_model *m, gap_aug *a);
+bool gap_aug_is_neutral(const gap_model *m, const gap_aug *a, int e);
+double gap_model_ocv(const gap_model *m, double soc);
+
+/* Per-sample kinematics of one trip, computed once. */
+typedef struct {
+  size_t n;
+  double *dt, *v, *a, *gc, *gs, *ad, *omega, *rpm, *beta, *aux, *amb;
+  double soc0;          /* fraction */
+} gap_kin;
+
+/* Outputs of a simulated trip. */
+typedef struct {
+  double *i, *v, *soc;  /* A, V, fraction (soc before the sample's count) */
+  double e_bat_j;       /* sum V I dt */
+} gap_simout;
+
+/* Drive stage: motor-side electrical power (W, + traction) per sample. */
+void gap_drive(const gap_model *m, const gap_aug *a, const gap_kin *k, double *pm);
+/* Battery stage: P = pm + accessories, then eq 8-12 per sample. */
+void gap_battery(const gap_model *m, const gap_aug *a, const gap_kin *k,
+                 const double *pm, gap_simout *o);
+/* Parses NAME=V[:V2][,NAME=V...] into a (starting from its values);
+ * prints an error naming `what` and returns false on a bad list. */
+bool gap_aug_parse(const gap_model *m, const char *spec, gap_aug *a, const char *what);
+
+/* ---------------------------------------- gap.c, synth.c */
+int cmd_gap(int argc, char **argv);
+int cmd_synth(int argc, char **argv);
+/* ================================================ end of gap */
+
+#endif

@@ -1,0 +1,369 @@
+/* fit.c: `evsim fit-battery`, the battery model of section 3.3 fitted to
+ * logged terminal voltage, current and SOC.
+ *
+ * Stage 1 (eq 9): one least-squares problem Y = H theta over every usable
+ * sample of every fit trip, rows
+ *     h = [1, -I+, -I-, -1/SOC, -SOC, ln SOC, ln(1 - SOC)]
+ *     theta = [K0, R+, R-, K1, K2, K3, K4],  Y = V_t
+ * with I+ = max(I, 0), I- = min(I, 0) (I > 0 discharges) and SOC a fraction.
+ * Stage 2: E_oc from the stage-1 K's (eq 10), then per 10 % SOC bin
+ *     [I+, I-] [R+, R-]^T = E_oc - V_t.
+ * Both are solved by LAPACK's SVD least squares (dgelsd), not by normal
+ * equations: over a trip's SOC window the five E_oc basis functions are
+ * close to collinear, and forming H^T H would square that condition number.
+ * Columns are scaled to unit norm first; the rank and the condition number
+ * of the scaled H are printed, and a rank-deficient H is reported.
+ *
+ * Bins follow runtime/ev.h: soc_points are upper edges and bin i holds
+ * (edge(i-1), edge(i)].  A bin with fewer than FIT_MIN_BIN samples of a sign
+ * keeps the stage-1 resistance for that sign, and says so.
+ *
+ * The voltage RMSE is that of the fitted model as the simulator evaluates
+ * it (runtime ev_ocv and ev_resistance), on the fit data and on --validate
+ * trips.  capacity_ah is estimated by coulomb counting: per trip, the
+ * charge drawn (charge counted times charge_efficiency) against the change
+ * of logged SOC, pooled by least squares.
+ */
+#include "evsim.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { NTHETA = 7, NBINS = 10, FIT_MIN_BIN = 50 };
+
+typedef struct {
+  size_t n, cap;
+  double *v, *i, *soc;   /* soc as a fraction */
+} samples;
+
+typedef struct {
+  double ah_eff, dsoc;   /* per trip, for the capacity */
+} trip_charge;
+
+static void push(samples *s, double v, double i, double soc) {
+  if (s->n == s->cap) {
+    s->cap = s->cap ? 2 * s->cap : 65536;
+    s->v = xrealloc(s->v, s->cap * sizeof *s->v);
+    s->i = xrealloc(s->i, s->cap * sizeof *s->i);
+    s->soc = xrealloc(s->soc, s->cap * sizeof *s->soc);
+  }
+  s->v[s->n] = v, s->i[s->n] = i, s->soc[s->n] = soc;
+  s->n++;
+}
+
+/* Reads trips into s; fills per-trip charge balances.  false on any error. */
+static bool read_trips(const char **paths, int n, const trip_options *to, double eta_b,
+                       samples *s, trip_charge *tc) {
+  bool ok = true;
+  for (int k = 0; k < n; k++) {
+    trip t;
+    const double *mv, *mi, *ms, *time;
+    double ah = 0, s_first = NAN_D, s_last = NAN_D;
+    if (!trip_read(&t, paths[k], to)) {
+      ok = false;
+      trip_free(&t);
+      continue;
+    }
+    mv = t.ch[CH_VOLTAGE], mi = t.ch[CH_CURRENT], ms = t.ch[CH_SOC], time = t.ch[CH_TIME];
+    if (!mv || !mi || !ms) {
+      diag_error(t.path, 1, "fit-battery needs the columns current_a, voltage_v and soc_pct");
+      ok = false;
+      trip_free(&t);
+      continue;
+    }
+    for (size_t j = 0; j < t.n; j++) {
+      double soc = ms[j] / 100;
+      if (!isfinite(mv[j]) || !isfinite(mi[j]) || !isfinite(soc))
+        continue;
+      if (soc > 0 && soc < 1)
+        push(s, mv[j], mi[j], soc);
+      if (j + 1 < t.n) {
+        double q = mi[j] * (time[j + 1] - time[j]) / 3600;
+        ah += mi[j] > 0 ? q : eta_b * q;
+      }
+      if (isnan(s_first))
+        s_first = soc;
+      s_last = soc;
+    }
+    if (tc) {
+      tc[k].ah_eff = ah;
+      tc[k].dsoc = s_first - s_last;
+    }
+    trip_free(&t);
+  }
+  return ok;
+}
+
+/* Least squares min |A x - b| for an m x n column-major A (overwritten),
+ * columns scaled to unit norm.  Writes x (n), returns the rank and sets
+ * *cond to s_max / s_min of the scaled matrix (inf when rank-deficient). */
+static int lsq(double *A, size_t m, int n, const double *b, double *x, double *cond) {
+  double *bb = xmalloc(m * sizeof *bb), *sv = xmalloc((size_t)n * sizeof *sv);
+  double scale[NTHETA];
+  lapack_int rank = 0, info;
+  memcpy(bb, b, m * sizeof *bb);
+  for (int c = 0; c < n; c++) {
+    double ss = 0;
+    for (size_t r = 0; r < m; r++)
+      ss += A[c * m + r] * A[c * m + r];
+    scale[c] = ss > 0 ? 1 / sqrt(ss) : 1;
+    for (size_t r = 0; r < m; r++)
+      A[c * m + r] *= scale[c];
+  }
+  info = LAPACKE_dgelsd(LAPACK_COL_MAJOR, (lapack_int)m, n, 1, A, (lapack_int)m, bb,
+                        (lapack_int)m, sv, 1e-12, &rank);
+  if (info != 0) {
+    diag_error(NULL, 0, "LAPACKE_dgelsd failed (info %d)", (int)info);
+    rank = 0;
+  }
+  for (int c = 0; c < n; c++)
+    x[c] = info == 0 ? bb[c] * scale[c] : NAN_D;
+  *cond = rank == n && sv[n - 1] > 0 ? sv[0] / sv[n - 1] : INF_D;
+  free(bb);
+  free(sv);
+  return (int)rank;
+}
+
+static double model_v(const ev_vehicle *b, double soc, double i) {
+  return ev_ocv(b, soc) - ev_resistance(b, soc, i < 0) * i;
+}
+
+static double rmse(const ev_vehicle *b, const samples *s) {
+  double se = 0;
+  for (size_t j = 0; j < s->n; j++) {
+    double d = model_v(b, s->soc[j], s->i[j]) - s->v[j];
+    se += d * d;
+  }
+  return s->n ? sqrt(se / (double)s->n) : NAN_D;
+}
+
+static const char fit_usage[] =
+    "usage: evsim fit-battery [--format canonical|tum-i3] [--map SPEC] TRIPS... -o BATTERY.ini\n"
+    "                         [--validate TRIPS...] [--charge-efficiency X] [--capacity AH]\n";
+
+int cmd_fit_battery(int argc, char **argv) {
+  trip_options to = {FMT_CANONICAL, NULL, 5.0};
+  const char **fit = xcalloc((size_t)argc, sizeof *fit), **val = xcalloc((size_t)argc, sizeof *val);
+  const char *out = NULL;
+  int nfit = 0, nval = 0, status = 1;
+  bool in_val = false;
+  double eta_b = 0.97, cap_opt = NAN_D;
+  samples fs = {0}, vs = {0};
+  trip_charge *tc;
+  ev_vehicle b;
+  double theta[NTHETA], cond, r_dis[NBINS], r_chg[NBINS], rmse1, rmse2, rmse_v = NAN_D, cap;
+  int rank;
+  size_t nbin_dis[NBINS] = {0}, nbin_chg[NBINS] = {0};
+
+  for (int i = 1; i < argc; i++) {
+    const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+    if (strcmp(o, "--format") == 0 && v) {
+      if (!trip_format_parse(v, &to.format)) {
+        fputs(fit_usage, stderr);
+        return 2;
+      }
+      i++;
+    } else if (strcmp(o, "--map") == 0 && v) {
+      to.map = v, i++;
+    } else if (strcmp(o, "-o") == 0 && v) {
+      out = v, i++, in_val = false;
+    } else if (strcmp(o, "--validate") == 0) {
+      in_val = true;
+    } else if (strcmp(o, "--charge-efficiency") == 0 && v) {
+      if (!parse_double(v, &eta_b) || !(eta_b > 0 && eta_b <= 1)) {
+        fprintf(stderr, "evsim: error: --charge-efficiency takes a number in (0, 1]\n");
+        return 2;
+      }
+      i++;
+    } else if (strcmp(o, "--capacity") == 0 && v) {
+      if (!parse_double(v, &cap_opt) || !(cap_opt > 0)) {
+        fprintf(stderr, "evsim: error: --capacity takes a positive number (Ah)\n");
+        return 2;
+      }
+      i++;
+    } else if (strcmp(o, "--max-gap") == 0 && v) {
+      if (!parse_double(v, &to.max_gap_s) || !(to.max_gap_s > 0)) {
+        fprintf(stderr, "evsim: error: --max-gap takes a positive number (s)\n");
+        return 2;
+      }
+      i++;
+    } else if (o[0] == '-' && o[1]) {
+      fprintf(stderr, "evsim: error: unknown or incomplete option '%s'\n%s", o, fit_usage);
+      return 2;
+    } else if (in_val) {
+      val[nval++] = o;
+    } else {
+      fit[nfit++] = o;
+    }
+  }
+  if (!out || nfit == 0) {
+    fprintf(stderr, "evsim: error: fit-battery needs trips and -o BATTERY.ini\n%s", fit_usage);
+    return 2;
+  }
+  tc = xcalloc((size_t)nfit, sizeof *tc);
+  if (!read_trips(fit, nfit, &to, eta_b, &fs, tc) ||
+      (nval && !read_trips(val, nval, &to, eta_b, &vs, NULL)))
+    goto done;
+  if (fs.n < 10 * NTHETA) {
+    diag_error(NULL, 0, "fit-battery: only %zu usable samples (need V, I and 0 < SOC < 100 %%)",
+               fs.n);
+    goto done;
+  }
+
+  /* stage 1 */
+  {
+    size_t m = fs.n;
+    double *H = xmalloc(m * NTHETA * sizeof *H);
+    for (size_t r = 0; r < m; r++) {
+      double i = fs.i[r], s = fs.soc[r];
+      H[0 * m + r] = 1;
+      H[1 * m + r] = -(i > 0 ? i : 0);
+      H[2 * m + r] = -(i < 0 ? i : 0);
+      H[3 * m + r] = -1 / s;
+      H[4 * m + r] = -s;
+      H[5 * m + r] = log(s);
+      H[6 * m + r] = log(1 - s);
+    }
+    rank = lsq(H, m, NTHETA, fs.v, theta, &cond);
+    free(H);
+  }
+  printf("fit data   %d trips, %zu samples (SOC %.1f..%.1f %%)\n", nfit, fs.n,
+         100 * fs.soc[0], 100 * fs.soc[fs.n - 1]);
+  printf("stage 1    theta = [K0 R+ R- K1 K2 K3 K4], rank %d of %d, condition %.3g "
+         "(column-scaled H)\n", rank, NTHETA, cond);
+  if (rank < NTHETA)
+    diag_warning(NULL, 0, "fit-battery: H is rank-deficient (rank %d of %d): the data do not "
+                 "determine every parameter; the minimum-norm solution is used", rank, NTHETA);
+  printf("           K0 %.6f  R+ %.6f  R- %.6f\n           K1 %.6f  K2 %.6f  K3 %.6f  K4 %.6f\n",
+         theta[0], theta[1], theta[2], theta[3], theta[4], theta[5], theta[6]);
+
+  memset(&b, 0, sizeof b);
+  for (int k = 0; k < 5; k++)
+    b.k[k] = theta[k == 0 ? 0 : k + 2];
+  b.n_soc = NBINS;
+  for (int k = 0; k < NBINS; k++) {
+    b.soc_points[k] = (k + 1) / 10.0;
+    b.r_discharge_ohm[k] = theta[1];
+    b.r_charge_ohm[k] = theta[2];
+  }
+  rmse1 = rmse(&b, &fs);
+
+  /* stage 2, per bin */
+  for (int k = 0; k < NBINS; k++) {
+    double lo = k ? b.soc_points[k - 1] : -1, hi = k + 1 < NBINS ? b.soc_points[k] : 2;
+    size_t m = 0, r;
+    double *H, *Y, x[2], c2;
+    size_t mbin;
+    for (r = 0; r < fs.n; r++)
+      if (fs.soc[r] > lo && fs.soc[r] <= hi)
+        m++, nbin_dis[k] += fs.i[r] > 0, nbin_chg[k] += fs.i[r] < 0;
+    mbin = m;
+    r_dis[k] = theta[1], r_chg[k] = theta[2];
+    if (nbin_dis[k] < FIT_MIN_BIN && nbin_chg[k] < FIT_MIN_BIN)
+      continue;
+    H = xmalloc(2 * m * sizeof *H); /* column-major: [I+ | I-] */
+    Y = xmalloc(m * sizeof *Y);
+    m = 0;
+    for (r = 0; r < fs.n; r++)
+      if (fs.soc[r] > lo && fs.soc[r] <= hi) {
+        double i = fs.i[r];
+        H[m] = i > 0 ? i : 0;
+        Y[m] = ev_ocv(&b, fs.soc[r]) - fs.v[r];
+        m++;
+      }
+    for (r = 0, m = 0; r < fs.n; r++)
+      if (fs.soc[r] > lo && fs.soc[r] <= hi)
+        H[mbin + m++] = fs.i[r] < 0 ? fs.i[r] : 0;
+    lsq(H, mbin, 2, Y, x, &c2);
+    if (nbin_dis[k] >= FIT_MIN_BIN && x[0] > 0)
+      r_dis[k] = x[0];
+    else if (nbin_dis[k] >= FIT_MIN_BIN)
+      diag_warning(NULL, 0, "fit-battery: R+ in SOC bin (%.1f, %.1f] came out %.5f ohm; the "
+                   "stage-1 value is kept", lo < 0 ? 0 : lo, b.soc_points[k], x[0]);
+    if (nbin_chg[k] >= FIT_MIN_BIN && x[1] > 0)
+      r_chg[k] = x[1];
+    else if (nbin_chg[k] >= FIT_MIN_BIN)
+      diag_warning(NULL, 0, "fit-battery: R- in SOC bin (%.1f, %.1f] came out %.5f ohm; the "
+                   "stage-1 value is kept", lo < 0 ? 0 : lo, b.soc_points[k], x[1]);
+    free(H);
+    free(Y);
+  }
+  printf("stage 2    R+ and R- per 10 %% SOC bin (E_oc from the stage-1 K's)\n");
+  printf("           %-12s %10s %10s %9s %9s\n", "SOC bin", "R+ [ohm]", "R- [ohm]", "n(I>0)",
+         "n(I<0)");
+  for (int k = 0; k < NBINS; k++) {
+    bool kd = nbin_dis[k] < FIT_MIN_BIN, kc = nbin_chg[k] < FIT_MIN_BIN;
+    printf("           (%.1f, %.1f]   %10.5f%s %10.5f%s %9zu %9zu\n", k / 10.0, (k + 1) / 10.0,
+           r_dis[k], kd ? "*" : " ", r_chg[k], kc ? "*" : " ", nbin_dis[k], nbin_chg[k]);
+    b.r_discharge_ohm[k] = r_dis[k];
+    b.r_charge_ohm[k] = r_chg[k];
+  }
+  printf("           * too few samples in the bin (< %d): the stage-1 value is kept\n",
+         FIT_MIN_BIN);
+  rmse2 = rmse(&b, &fs);
+  if (nval)
+    rmse_v = rmse(&b, &vs);
+
+  /* capacity by coulomb counting, pooled over the trips */
+  {
+    double sxy = 0, sxx = 0;
+    for (int k = 0; k < nfit; k++)
+      sxy += tc[k].ah_eff * tc[k].dsoc, sxx += tc[k].dsoc * tc[k].dsoc;
+    cap = sxx > 0 ? sxy / sxx : NAN_D;
+  }
+  printf("capacity   %.3f Ah by coulomb counting over the fit trips%s\n", cap,
+         isfinite(cap_opt) ? " (not used: --capacity given)" : "");
+  if (isfinite(cap_opt))
+    cap = cap_opt;
+  if (!(cap > 0)) {
+    diag_error(NULL, 0, "fit-battery: cannot estimate the capacity (no SOC change); give "
+               "--capacity AH");
+    goto done;
+  }
+  printf("voltage RMSE  stage 1 (one R+, R-) %.4f V, stage 2 (per bin) %.4f V on the fit data\n",
+         rmse1, rmse2);
+  if (nval)
+    printf("voltage RMSE  %.4f V on %d validation trips (%zu samples)\n", rmse_v, nval, vs.n);
+
+  {
+    outfile of;
+    FILE *fp = out_open(&of, out);
+    if (!fp)
+      goto done;
+    fprintf(fp, "; [battery] fitted by `evsim fit-battery` (Maia et al. 2015, section 3.3:\n"
+                "; two-stage least squares, LAPACK dgelsd) on %d trips, %zu samples:\n;", nfit, fs.n);
+    for (int k = 0; k < nfit; k++)
+      fprintf(fp, " %s", strrchr(fit[k], '/') ? strrchr(fit[k], '/') + 1 : fit[k]);
+    fprintf(fp, "\n; voltage RMSE %.4f V on the fit data", rmse2);
+    if (nval)
+      fprintf(fp, ", %.4f V on %d validation trips", rmse_v, nval);
+    fprintf(fp, ".\n[battery]\n");
+    for (int k = 0; k < 5; k++)
+      fprintf(fp, "k%d = %.10g\n", k, b.k[k]);
+    fprintf(fp, "capacity_ah = %.4g%s\n", cap,
+            isfinite(cap_opt) ? "                ; --capacity" : "                ; coulomb counting vs logged SOC");
+    fprintf(fp, "charge_efficiency = %.4g        ; not fitted (--charge-efficiency)\n", eta_b);
+    fprintf(fp, "soc_points      =");
+    for (int k = 0; k < NBINS; k++)
+      fprintf(fp, " %.1f", b.soc_points[k]);
+    fprintf(fp, "\nr_discharge_ohm =");
+    for (int k = 0; k < NBINS; k++)
+      fprintf(fp, " %.5f", b.r_discharge_ohm[k]);
+    fprintf(fp, "\nr_charge_ohm    =");
+    for (int k = 0; k < NBINS; k++)
+      fprintf(fp, " %.5f", b.r_charge_ohm[k]);
+    fputc('\n', fp);
+    if (out_close(&of) != 0)
+      goto done;
+  }
+  status = 0;
+done:
+  free(fs.v), free(fs.i), free(fs.soc);
+  free(vs.v), free(vs.i), free(vs.soc);
+  free(tc);
+  free(fit);
+  free(val);
+  return status;
+}

@@ -1,0 +1,611 @@
+/* trip.c: trip logs (CSV with a header row) to the canonical channels.
+ *
+ * The CSV syntax is libcsv's; this file decides what the fields mean.  A
+ * log is mapped onto the channels of TRIP_CHANNELS by a map, one entry per
+ * channel, each a sum of terms `[-]COLUMN[*k]` or a constant:
+ *
+ *   speed_kmh=Velocity [km/h],current_a=-Battery Current [A],
+ *   aux_w=Heating Power CAN [kW]*1000+AirCon Power [kW]*1000
+ *
+ * The canonical format maps every channel to the column of the same name;
+ * `--format tum-i3` has its own map (below) and `--map` entries override
+ * either one (an empty right-hand side drops a channel).  Column names in a
+ * map are matched against the header longest-first, so names that contain
+ * '+', '-' or '*' (the TUM logs have "Coolant Volume Flow +500 [l/h]") still
+ * work; a name containing ',' cannot be mapped.
+ *
+ * Header cells are trimmed, a run of ']' is folded to one (some TUM trips
+ * write "Velocity [km/h]]]") and a header that is not UTF-8 is read as
+ * latin-1 (the TUM logs' degree signs), so maps are written in UTF-8.
+ *
+ * Every field a channel uses must be a finite number, except that an empty
+ * field of a measured-only channel (current, voltage, SOC, ambient) means
+ * "not measured here": the TUM winter logs end with up to 1625 rows of
+ * blank SoC.  Time must increase strictly, with no step longer than
+ * --max-gap.  Each problem is reported as `file:line: error:` with the
+ * column named, up to a cap, and the log is rejected as a whole.
+ *
+ * The file is fed to libcsv one physical line at a time so that every
+ * record knows the line it started on.
+ */
+#include "evsim.h"
+
+#include <csv.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char *const channel_name[CH_COUNT] = {
+#define X(e, name, kind) name,
+    TRIP_CHANNELS(X)
+#undef X
+};
+
+const channel_kind channel_kinds[CH_COUNT] = {
+#define X(e, name, kind) CHK_##kind,
+    TRIP_CHANNELS(X)
+#undef X
+};
+
+static const char *const format_name[FMT_COUNT] = {
+#define X(e, name) name,
+    TRIP_FORMATS(X)
+#undef X
+};
+
+/* The TUM BMW i3 logs (../shared/data/tum-bmw-i3/SOURCE.txt): their current
+ * is negative when discharging, so it is flipped; the accessory load is the
+ * heating plus the A/C compressor power, both logged in kW.  "SoC [%]" is
+ * the battery's own SOC, not the displayed one. */
+static const char tum_i3_map[] =
+    "time_s=Time [s],speed_kmh=Velocity [km/h],elevation_m=Elevation [m],"
+    "current_a=-Battery Current [A],voltage_v=Battery Voltage [V],soc_pct=SoC [%],"
+    "ambient_c=Ambient Temperature [\xc2\xb0" "C],"
+    "aux_w=Heating Power CAN [kW]*1000+AirCon Power [kW]*1000";
+
+bool trip_format_parse(const char *s, trip_format *out) {
+  for (int f = 0; f < FMT_COUNT; f++)
+    if (strcmp(s, format_name[f]) == 0) {
+      *out = (trip_format)f;
+      return true;
+    }
+  return false;
+}
+
+enum { MAX_TERMS = 8 };
+
+typedef struct {
+  int col;       /* header column, or -1 for a constant */
+  double coef;
+} term;
+
+typedef struct {
+  term t[MAX_TERMS];
+  int nt;        /* 0: channel absent */
+} chan_map;
+
+/* Field state of the current row. */
+typedef enum { F_UNSET, F_OK, F_EMPTY, F_BAD } fstate;
+
+typedef struct {
+  const char *path;
+  const trip_options *opt;
+  trip *t;
+  size_t cap;
+  /* header */
+  bool in_header;
+  char **hdr;
+  int nhdr, hdr_cap;
+  bool hdr_latin1;
+  /* map */
+  chan_map map[CH_COUNT];
+  bool *used;    /* per header column: some channel reads it */
+  /* current row */
+  long line, row_line;
+  int field;
+  double *val;
+  fstate *st;
+  char **bad;    /* text of unparsable fields, for the message */
+  double prev_time;
+  bool failed;
+} reader;
+
+/* ---- header ---------------------------------------------------------- */
+
+static bool utf8_valid(const unsigned char *s, size_t n) {
+  for (size_t i = 0; i < n;) {
+    unsigned c = s[i];
+    size_t k = c < 0x80 ? 0 : (c & 0xe0) == 0xc0 ? 1 : (c & 0xf0) == 0xe0 ? 2
+               : (c & 0xf8) == 0xf0 ? 3 : 9;
+    if (k == 9 || i + k >= n)
+      return false;
+    for (size_t j = 1; j <= k; j++)
+      if ((s[i + j] & 0xc0) != 0x80)
+        return false;
+    i += k + 1;
+  }
+  return true;
+}
+
+/* Trimmed, ']'-folded, UTF-8 copy of one header cell. */
+static char *header_cell(const unsigned char *s, size_t n, bool latin1) {
+  char *o = xmalloc(2 * n + 1);
+  size_t k = 0;
+  if (n >= 3 && s[0] == 0xef && s[1] == 0xbb && s[2] == 0xbf)
+    s += 3, n -= 3; /* byte-order mark */
+  while (n && (*s == ' ' || *s == '\t'))
+    s++, n--;
+  while (n && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r'))
+    n--;
+  for (size_t i = 0; i < n; i++) {
+    unsigned c = s[i];
+    if (c == ']' && k && o[k - 1] == ']')
+      continue;
+    if (latin1 && c >= 0x80) {
+      o[k++] = (char)(0xc0 | (c >> 6));
+      o[k++] = (char)(0x80 | (c & 0x3f));
+    } else {
+      o[k++] = (char)c;
+    }
+  }
+  o[k] = '\0';
+  return o;
+}
+
+static int find_column(const reader *r, const char *name, size_t len) {
+  int found = -1;
+  for (int i = 0; i < r->nhdr; i++)
+    if (strlen(r->hdr[i]) == len && memcmp(r->hdr[i], name, len) == 0) {
+      if (found >= 0) {
+        diag_error(r->path, 1, "column '%s' appears twice in the header (columns %d and %d)",
+                   r->hdr[i], found + 1, i + 1);
+        return -2;
+      }
+      found = i;
+    }
+  return found;
+}
+
+/* expr -> term { ('+' | '-') term }      term -> ['-'] (COLUMN | NUMBER) ['*' NUMBER]
+ * `what` names the map for messages. */
+static bool parse_expr(reader *r, const char *what, trip_channel c, const char *s,
+                       size_t len) {
+  chan_map *m = &r->map[c];
+  size_t p = 0;
+  m->nt = 0;
+  while (p < len && s[p] == ' ')
+    p++;
+  if (p == len)
+    return true; /* "chan=": drop the channel */
+  for (;;) {
+    double sign = 1, k = 1;
+    int col = -1;
+    size_t best = 0;
+    while (p < len && s[p] == ' ')
+      p++;
+    if (p < len && (s[p] == '-' || s[p] == '+')) {
+      sign = s[p] == '-' ? -1 : 1;
+      p++;
+    }
+    /* longest header name at p that is followed by an operator or the end */
+    for (int i = 0; i < r->nhdr; i++) {
+      size_t hl = strlen(r->hdr[i]), q;
+      if (hl == 0 || hl <= best || p + hl > len || memcmp(s + p, r->hdr[i], hl) != 0)
+        continue;
+      q = p + hl;
+      while (q < len && s[q] == ' ')
+        q++;
+      if (q == len || s[q] == '+' || s[q] == '-' || s[q] == '*')
+        best = hl, col = i;
+    }
+    if (col >= 0) {
+      int again = find_column(r, r->hdr[col], best);
+      if (again < 0)
+        return false;
+      p += best;
+    } else {
+      /* a constant term */
+      char buf[64];
+      size_t q = p;
+      while (q < len && s[q] != '+' && s[q] != '*' && !(s[q] == '-' && q > p &&
+             s[q - 1] != 'e' && s[q - 1] != 'E'))
+        q++;
+      if (q - p == 0 || q - p >= sizeof buf) {
+        diag_error(r->path, 1, "%s: no column '%.*s' for '%s' in the header", what,
+                   (int)(len - p), s + p, channel_name[c]);
+        return false;
+      }
+      memcpy(buf, s + p, q - p);
+      buf[q - p] = '\0';
+      if (!parse_double(buf, &k)) {
+        diag_error(r->path, 1, "%s: no column '%s' for '%s' in the header", what, buf,
+                   channel_name[c]);
+        return false;
+      }
+      p = q;
+    }
+    while (p < len && s[p] == ' ')
+      p++;
+    if (p < len && s[p] == '*') {
+      char buf[64];
+      size_t q = ++p;
+      double f;
+      while (q < len && s[q] != '+' && !(s[q] == '-' && q > p && s[q - 1] != 'e' &&
+             s[q - 1] != 'E'))
+        q++;
+      if (q - p == 0 || q - p >= sizeof buf) {
+        diag_error(r->path, 1, "%s: '%s': expected a number after '*'", what, channel_name[c]);
+        return false;
+      }
+      memcpy(buf, s + p, q - p);
+      buf[q - p] = '\0';
+      if (!parse_double(buf, &f)) {
+        diag_error(r->path, 1, "%s: '%s': scale '%s' is not a number", what, channel_name[c], buf);
+        return false;
+      }
+      k *= f;
+      p = q;
+    }
+    if (m->nt == MAX_TERMS) {
+      diag_error(r->path, 1, "%s: '%s' has more than %d terms", what, channel_name[c], MAX_TERMS);
+      return false;
+    }
+    m->t[m->nt].col = col;
+    m->t[m->nt].coef = sign * k;
+    m->nt++;
+    while (p < len && s[p] == ' ')
+      p++;
+    if (p == len)
+      return true;
+    if (s[p] != '+' && s[p] != '-') {
+      diag_error(r->path, 1, "%s: '%s': unexpected '%.*s'", what, channel_name[c],
+                 (int)(len - p), s + p);
+      return false;
+    }
+    /* the sign of the next term is read as its unary sign */
+  }
+}
+
+static bool apply_map(reader *r, const char *what, const char *spec) {
+  const char *s = spec;
+  bool ok = true;
+  while (*s) {
+    const char *end = strchr(s, ','), *eq;
+    size_t n;
+    int c;
+    if (!end)
+      end = s + strlen(s);
+    eq = memchr(s, '=', (size_t)(end - s));
+    if (!eq) {
+      diag_error(r->path, 1, "%s: '%.*s' is not CHANNEL=COLUMN", what, (int)(end - s), s);
+      ok = false;
+    } else {
+      while (*s == ' ')
+        s++;
+      n = (size_t)(eq - s);
+      while (n && s[n - 1] == ' ')
+        n--;
+      for (c = 0; c < CH_COUNT; c++)
+        if (strlen(channel_name[c]) == n && memcmp(channel_name[c], s, n) == 0)
+          break;
+      if (c == CH_COUNT) {
+        diag_error(r->path, 1, "%s: unknown channel '%.*s' (channels: time_s speed_kmh "
+                   "grade_pct elevation_m current_a voltage_v soc_pct ambient_c aux_w)",
+                   what, (int)n, s);
+        ok = false;
+      } else if (!parse_expr(r, what, (trip_channel)c, eq + 1, (size_t)(end - eq - 1))) {
+        ok = false;
+      }
+    }
+    s = *end ? end + 1 : end;
+  }
+  return ok;
+}
+
+static bool resolve_header(reader *r) {
+  bool ok = true;
+  for (int c = 0; c < CH_COUNT; c++) {
+    int col = find_column(r, channel_name[c], strlen(channel_name[c]));
+    if (col == -2)
+      ok = false;
+    r->map[c].nt = 0;
+    if (col >= 0 && r->opt->format == FMT_CANONICAL) {
+      r->map[c].t[0].col = col;
+      r->map[c].t[0].coef = 1;
+      r->map[c].nt = 1;
+    }
+  }
+  if (r->opt->format == FMT_TUM_I3)
+    ok = apply_map(r, "--format tum-i3", tum_i3_map) && ok;
+  if (r->opt->map)
+    ok = apply_map(r, "--map", r->opt->map) && ok;
+  if (!ok)
+    return false;
+  for (int c = 0; c < CH_COUNT; c++)
+    if (channel_kinds[c] == CHK_REQ && r->map[c].nt == 0) {
+      diag_error(r->path, 1, "missing column '%s'", channel_name[c]);
+      ok = false;
+    }
+  if (r->map[CH_GRADE].nt == 0 && r->map[CH_ELEV].nt == 0) {
+    diag_error(r->path, 1, "missing column 'grade_pct' or 'elevation_m'");
+    ok = false;
+  }
+  if (r->map[CH_GRADE].nt && r->map[CH_ELEV].nt)
+    r->map[CH_ELEV].nt = 0; /* a logged grade is better than one derived from GPS */
+  r->used = xcalloc((size_t)r->nhdr, sizeof *r->used);
+  for (int c = 0; c < CH_COUNT; c++)
+    for (int i = 0; i < r->map[c].nt; i++)
+      if (r->map[c].t[i].col >= 0)
+        r->used[r->map[c].t[i].col] = true;
+  r->val = xcalloc((size_t)r->nhdr, sizeof *r->val);
+  r->st = xcalloc((size_t)r->nhdr, sizeof *r->st);
+  r->bad = xcalloc((size_t)r->nhdr, sizeof *r->bad);
+  for (int c = 0; c < CH_COUNT; c++)
+    if (r->map[c].nt)
+      r->t->ch[c] = xmalloc(r->cap * sizeof(double));
+  return ok;
+}
+
+/* ---- rows ------------------------------------------------------------ */
+
+static void on_field(void *data, size_t len, void *ctx) {
+  reader *r = ctx;
+  const unsigned char *s = data;
+  int f = r->field++;
+  if (f == 0)
+    r->row_line = r->line;
+  if (r->in_header) {
+    if (r->nhdr == r->hdr_cap) {
+      r->hdr_cap = r->hdr_cap ? 2 * r->hdr_cap : 32;
+      r->hdr = xrealloc(r->hdr, (size_t)r->hdr_cap * sizeof *r->hdr);
+    }
+    r->hdr[r->nhdr++] = header_cell(s ? s : (const unsigned char *)"", s ? len : 0,
+                                    r->hdr_latin1);
+    return;
+  }
+  if (f >= r->nhdr || !r->used[f])
+    return;
+  if (!s || len == 0 || strspn((const char *)s, " \t\r") == len) {
+    r->st[f] = F_EMPTY;
+  } else if (parse_double((const char *)s, &r->val[f])) {
+    r->st[f] = F_OK;
+  } else {
+    r->st[f] = F_BAD;
+    free(r->bad[f]);
+    r->bad[f] = xstrdup((const char *)s);
+  }
+}
+
+static void grow(reader *r) {
+  trip *t = r->t;
+  r->cap *= 2;
+  for (int c = 0; c < CH_COUNT; c++)
+    if (t->ch[c])
+      t->ch[c] = xrealloc(t->ch[c], r->cap * sizeof(double));
+  t->line = xrealloc(t->line, r->cap * sizeof *t->line);
+}
+
+/* Column name of channel c for messages: the log's own name when mapped. */
+static const char *col_label(const reader *r, trip_channel c, int col) {
+  return col >= 0 ? r->hdr[col] : channel_name[c];
+}
+
+static void row_error(reader *r, const char *fmt, const char *a, const char *b) {
+  diag_error(r->path, r->row_line, fmt, a, b);
+  r->failed = true;
+}
+
+static void on_row(int term_char, void *ctx) {
+  reader *r = ctx;
+  trip *t = r->t;
+  double v[CH_COUNT];
+  bool row_ok = true;
+  (void)term_char;
+  if (r->field == 0)
+    r->row_line = r->line;
+  if (r->in_header) {
+    r->in_header = false;
+    r->field = 0;
+    return;
+  }
+  if (diag_count() > DIAG_MAX_ERRORS) {
+    r->field = 0;
+    return;
+  }
+  if (r->field != r->nhdr) {
+    char a[32], b[32];
+    snprintf(a, sizeof a, "%d", r->field);
+    snprintf(b, sizeof b, "%d", r->nhdr);
+    row_error(r, "row has %s fields, the header has %s", a, b);
+    row_ok = false;
+  }
+  for (int c = 0; c < CH_COUNT && row_ok; c++) {
+    const chan_map *m = &r->map[c];
+    double sum = 0;
+    bool empty = false;
+    if (!m->nt)
+      continue;
+    for (int i = 0; i < m->nt; i++) {
+      int col = m->t[i].col;
+      if (col < 0) {
+        sum += m->t[i].coef;
+      } else if (col >= r->field || r->st[col] == F_EMPTY || r->st[col] == F_UNSET) {
+        empty = true;
+        if (channel_kinds[c] != CHK_MEAS) {
+          row_error(r, "column '%s' is empty%s", col_label(r, (trip_channel)c, col), "");
+          row_ok = false;
+        }
+      } else if (r->st[col] == F_BAD) {
+        row_error(r, "column '%s' is not a number: '%s'", col_label(r, (trip_channel)c, col),
+                  r->bad[col]);
+        row_ok = false;
+      } else {
+        sum += m->t[i].coef * r->val[col];
+      }
+    }
+    v[c] = empty ? NAN_D : sum;
+  }
+  for (int i = 0; i < r->nhdr; i++)
+    r->st[i] = F_UNSET;
+  r->field = 0;
+  if (!row_ok)
+    return;
+
+  /* range checks: what no log can mean */
+  {
+    char a[64], b[64];
+    double time = v[CH_TIME];
+    if (t->n > 0 && !(time > r->prev_time)) {
+      snprintf(a, sizeof a, "%g", time);
+      snprintf(b, sizeof b, "%g", r->prev_time);
+      row_error(r, "time_s does not increase (%s after %s)", a, b);
+      row_ok = false;
+    } else if (t->n > 0 && time - r->prev_time > r->opt->max_gap_s) {
+      snprintf(a, sizeof a, "%g", time - r->prev_time);
+      snprintf(b, sizeof b, "%g", r->opt->max_gap_s);
+      row_error(r, "gap of %s s in time_s (more than --max-gap %s s)", a, b);
+      row_ok = false;
+    }
+    r->prev_time = time;
+    if (v[CH_SPEED] < 0 || v[CH_SPEED] > 500) {
+      snprintf(a, sizeof a, "%g", v[CH_SPEED]);
+      row_error(r, "column '%s' out of range [0, 500] km/h: %s",
+                col_label(r, CH_SPEED, r->map[CH_SPEED].t[0].col), a);
+      row_ok = false;
+    }
+    if (r->map[CH_GRADE].nt && fabs(v[CH_GRADE]) > 100) {
+      snprintf(a, sizeof a, "%g", v[CH_GRADE]);
+      row_error(r, "column '%s' out of range [-100, 100] %%: %s",
+                col_label(r, CH_GRADE, r->map[CH_GRADE].t[0].col), a);
+      row_ok = false;
+    }
+    if (r->map[CH_SOC].nt && !isnan(v[CH_SOC]) && (v[CH_SOC] < 0 || v[CH_SOC] > 100)) {
+      snprintf(a, sizeof a, "%g", v[CH_SOC]);
+      row_error(r, "column '%s' out of range [0, 100] %%: %s",
+                col_label(r, CH_SOC, r->map[CH_SOC].t[0].col), a);
+      row_ok = false;
+    }
+    if (r->map[CH_VOLTAGE].nt && !isnan(v[CH_VOLTAGE]) && v[CH_VOLTAGE] <= 0) {
+      snprintf(a, sizeof a, "%g", v[CH_VOLTAGE]);
+      row_error(r, "column '%s' is not a positive voltage: %s",
+                col_label(r, CH_VOLTAGE, r->map[CH_VOLTAGE].t[0].col), a);
+      row_ok = false;
+    }
+  }
+  if (!row_ok)
+    return;
+  if (t->n == r->cap)
+    grow(r);
+  for (int c = 0; c < CH_COUNT; c++)
+    if (t->ch[c]) {
+      t->ch[c][t->n] = v[c];
+      if (isnan(v[c]))
+        t->nmissing[c]++;
+    }
+  t->line[t->n] = r->row_line;
+  t->n++;
+}
+
+bool trip_read(trip *t, const char *path, const trip_options *opt) {
+  reader r;
+  struct csv_parser p;
+  FILE *fp;
+  char *buf = NULL;
+  size_t bufcap = 0;
+  ssize_t len;
+  int errors0 = diag_count();
+  bool ok = true;
+
+  memset(t, 0, sizeof *t);
+  memset(&r, 0, sizeof r);
+  t->path = xstrdup(path);
+  r.path = t->path;
+  r.opt = opt;
+  r.t = t;
+  r.cap = 1024;
+  r.in_header = true;
+  t->line = xmalloc(r.cap * sizeof *t->line);
+
+  fp = fopen(path, "rb");
+  if (!fp) {
+    diag_error(path, 0, "cannot open: %s", strerror(errno));
+    return false;
+  }
+  if (csv_init(&p, CSV_APPEND_NULL | CSV_EMPTY_IS_NULL) != 0) {
+    diag_error(path, 0, "cannot initialise the CSV parser");
+    fclose(fp);
+    return false;
+  }
+  while ((len = getline(&buf, &bufcap, fp)) > 0) {
+    r.line++;
+    if (r.in_header && r.nhdr == 0 && r.field == 0) {
+      /* choose the delimiter and encoding from the header line */
+      char delim = opt->format == FMT_TUM_I3 ? ';' : ',';
+      if (opt->format == FMT_CANONICAL && !memchr(buf, ',', (size_t)len))
+        delim = memchr(buf, ';', (size_t)len) ? ';' : memchr(buf, '\t', (size_t)len) ? '\t' : ',';
+      csv_set_delim(&p, (unsigned char)delim);
+      r.hdr_latin1 = !utf8_valid((unsigned char *)buf, (size_t)len);
+      if (strspn(buf, " \t\r\n") == (size_t)len) {
+        diag_error(path, r.line, "empty header row");
+        ok = false;
+        break;
+      }
+    }
+    if (csv_parse(&p, buf, (size_t)len, on_field, on_row, &r) != (size_t)len) {
+      diag_error(path, r.line, "malformed CSV: %s", csv_strerror(csv_error(&p)));
+      ok = false;
+      break;
+    }
+    if (!r.in_header && r.used == NULL) {
+      if (!resolve_header(&r)) {
+        ok = false;
+        break;
+      }
+    }
+    if (diag_count() > DIAG_MAX_ERRORS)
+      break;
+  }
+  if (ferror(fp)) {
+    diag_error(path, 0, "read error: %s", strerror(errno));
+    ok = false;
+  }
+  if (ok) {
+    csv_fini(&p, on_field, on_row, &r);
+    if (!r.in_header && r.used == NULL && !resolve_header(&r))
+      ok = false;
+  }
+  csv_free(&p);
+  free(buf);
+  fclose(fp);
+  if (ok && r.nhdr == 0) {
+    diag_error(path, 1, "empty file (no header row)");
+    ok = false;
+  } else if (ok && !r.failed && t->n < 2) {
+    diag_error(path, r.line + 1, "needs at least 2 data rows, found %zu", t->n);
+    ok = false;
+  }
+  for (int i = 0; i < r.nhdr; i++) {
+    free(r.hdr[i]);
+    if (r.bad)
+      free(r.bad[i]);
+  }
+  free(r.hdr);
+  free(r.used);
+  free(r.val);
+  free(r.st);
+  free(r.bad);
+  return ok && !r.failed && diag_count() == errors0;
+}
+
+void trip_free(trip *t) {
+  for (int c = 0; c < CH_COUNT; c++)
+    free(t->ch[c]);
+  free(t->line);
+  free(t->dist_m);
+  free(t->accel);
+  free(t->jerk);
+  free(t->grade);
+  free(t->path);
+  memset(t, 0, sizeof *t);
+}

@@ -1,0 +1,409 @@
+/* vehicle_ini.c: a vehicle file (INI, read with libinih) to an ev_vehicle.
+ *
+ * The keys are those of runtime/ev.h's ev_vehicle, one table below (an
+ * X-macro), every one required except the motor's efficiency, which is
+ * either a number (`efficiency`) or a torque x speed map
+ * (`efficiency_map = FILE.csv`, relative to the INI's directory, format in
+ * runtime/ev.h), and evsim's own optional `accessory_base_w` (see below).
+ * Unknown sections and keys, duplicates, bad numbers and missing keys are
+ * errors at their line; range checks are the runtime's own
+ * (ev_vehicle_check_all), reported at the line of the key they name.
+ *
+ * Debian's libinih is built without line numbers in the handler, so the
+ * file is read through ini_parse_stream with a reader that counts lines:
+ * inih calls the handler for a line before it reads the next one.
+ */
+#include "evsim.h"
+
+#include <csv.h>
+#include <errno.h>
+#include <ini.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef enum { K_NUM, K_LIST, K_MAP, K_BASE } key_type;
+
+/* X(section, key, type, offset of the field in ev_vehicle, required) */
+#define VEH_KEYS(X)                                                                    \
+  X("vehicle", "mass_kg", K_NUM, offsetof(ev_vehicle, mass_kg), 1)                     \
+  X("vehicle", "curb_mass_kg", K_NUM, offsetof(ev_vehicle, curb_mass_kg), 1)           \
+  X("vehicle", "frontal_area_m2", K_NUM, offsetof(ev_vehicle, frontal_area_m2), 1)     \
+  X("vehicle", "drag_coefficient", K_NUM, offsetof(ev_vehicle, drag_coefficient), 1)   \
+  X("vehicle", "rolling_resistance", K_NUM, offsetof(ev_vehicle, rolling_resistance), 1) \
+  X("vehicle", "wheel_radius_m", K_NUM, offsetof(ev_vehicle, wheel_radius_m), 1)       \
+  X("vehicle", "gear_ratio", K_NUM, offsetof(ev_vehicle, gear_ratio), 1)               \
+  X("vehicle", "transmission_efficiency", K_NUM,                                       \
+    offsetof(ev_vehicle, transmission_efficiency), 1)                                  \
+  X("vehicle", "accessory_power_w", K_NUM, offsetof(ev_vehicle, accessory_power_w), 1) \
+  X("vehicle", "accessory_base_w", K_BASE, 0, 0)                                       \
+  X("motor", "max_torque_nm", K_NUM, offsetof(ev_vehicle, max_torque_nm), 1)           \
+  X("motor", "min_torque_nm", K_NUM, offsetof(ev_vehicle, min_torque_nm), 1)           \
+  X("motor", "efficiency", K_NUM, offsetof(ev_vehicle, efficiency), 0)                 \
+  X("motor", "efficiency_map", K_MAP, 0, 0)                                            \
+  X("battery", "k0", K_NUM, offsetof(ev_vehicle, k[0]), 1)                             \
+  X("battery", "k1", K_NUM, offsetof(ev_vehicle, k[1]), 1)                             \
+  X("battery", "k2", K_NUM, offsetof(ev_vehicle, k[2]), 1)                             \
+  X("battery", "k3", K_NUM, offsetof(ev_vehicle, k[3]), 1)                             \
+  X("battery", "k4", K_NUM, offsetof(ev_vehicle, k[4]), 1)                             \
+  X("battery", "capacity_ah", K_NUM, offsetof(ev_vehicle, capacity_ah), 1)             \
+  X("battery", "charge_efficiency", K_NUM, offsetof(ev_vehicle, charge_efficiency), 1) \
+  X("battery", "soc_points", K_LIST, offsetof(ev_vehicle, soc_points), 1)              \
+  X("battery", "r_discharge_ohm", K_LIST, offsetof(ev_vehicle, r_discharge_ohm), 1)    \
+  X("battery", "r_charge_ohm", K_LIST, offsetof(ev_vehicle, r_charge_ohm), 1)          \
+  X("environment", "air_density_kg_m3", K_NUM, offsetof(ev_vehicle, air_density_kg_m3), 1) \
+  X("environment", "gravity_m_s2", K_NUM, offsetof(ev_vehicle, gravity_m_s2), 1)
+
+typedef struct {
+  const char *section, *key;
+  key_type type;
+  size_t offset;
+  int required;
+} key_desc;
+
+static const key_desc keys[] = {
+#define X(s, k, t, o, r) {s, k, t, o, r},
+    VEH_KEYS(X)
+#undef X
+};
+enum { NKEYS = sizeof keys / sizeof keys[0] };
+
+static const char *const sections[] = {"vehicle", "motor", "battery", "environment"};
+enum { NSECTIONS = 4 };
+
+typedef struct {
+  vehicle *veh;
+  FILE *fp;
+  long line;
+  bool too_long;
+  long key_line[NKEYS];       /* 0: not set */
+  long section_line[NSECTIONS];
+  int list_len[NKEYS];
+  char *map_path;             /* as written */
+  int nerr;
+} loader;
+
+/* fgets-style reader for ini_parse_stream that counts lines and also notes
+ * where each [section] starts (for "missing key" messages). */
+static char *reader(char *str, int num, void *stream) {
+  loader *L = stream;
+  size_t n;
+  if (!fgets(str, num, L->fp))
+    return NULL;
+  L->line++;
+  n = strlen(str);
+  if (n == (size_t)num - 1 && str[n - 1] != '\n' && !feof(L->fp)) {
+    int c;
+    while ((c = fgetc(L->fp)) != EOF && c != '\n')
+      ;
+    diag_error(L->veh->path, L->line, "line longer than %d characters", num - 2);
+    L->nerr++;
+  }
+  {
+    const char *p = str + strspn(str, " \t");
+    if (*p == '[') {
+      const char *e = strchr(p, ']');
+      for (int s = 0; e && s < NSECTIONS; s++)
+        if ((size_t)(e - p - 1) == strlen(sections[s]) &&
+            memcmp(p + 1, sections[s], strlen(sections[s])) == 0 && !L->section_line[s])
+          L->section_line[s] = L->line;
+    }
+  }
+  return str;
+}
+
+static double *field(vehicle *veh, const key_desc *k) {
+  return (double *)(void *)((char *)&veh->v + k->offset);
+}
+
+static int on_key(void *user, const char *section, const char *name, const char *value) {
+  loader *L = user;
+  const char *path = L->veh->path;
+  int i, s;
+  for (s = 0; s < NSECTIONS; s++)
+    if (strcmp(section, sections[s]) == 0)
+      break;
+  if (s == NSECTIONS) {
+    if (!*section)
+      diag_error(path, L->line, "key '%s' outside any section", name);
+    else
+      diag_error(path, L->line, "unknown section '[%s]' (expected [vehicle], [motor], "
+                 "[battery] or [environment])", section);
+    L->nerr++;
+    return 1;
+  }
+  for (i = 0; i < NKEYS; i++)
+    if (strcmp(section, keys[i].section) == 0 && strcmp(name, keys[i].key) == 0)
+      break;
+  if (i == NKEYS) {
+    diag_error(path, L->line, "unknown key '%s' in [%s]", name, section);
+    L->nerr++;
+    return 1;
+  }
+  if (L->key_line[i]) {
+    diag_error(path, L->line, "duplicate key '%s' in [%s]", name, section);
+    diag_note(path, L->key_line[i], "'%s' was first set here", name);
+    L->nerr++;
+    return 1;
+  }
+  L->key_line[i] = L->line;
+  switch (keys[i].type) {
+  case K_NUM:
+  case K_BASE: {
+    double v;
+    if (!parse_double(value, &v)) {
+      diag_error(path, L->line, "'%s' is not a number: '%s'", name, value);
+      L->nerr++;
+      return 1;
+    }
+    if (keys[i].type == K_BASE)
+      L->veh->accessory_base_w = v;
+    else
+      *field(L->veh, &keys[i]) = v;
+    break;
+  }
+  case K_LIST: {
+    double *dst = field(L->veh, &keys[i]);
+    char *copy = xstrdup(value), *tok, *save = NULL;
+    int n = 0;
+    for (tok = strtok_r(copy, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
+      double v;
+      if (!parse_double(tok, &v)) {
+        diag_error(path, L->line, "'%s': item %d is not a number: '%s'", name, n + 1, tok);
+        L->nerr++;
+        break;
+      }
+      if (n == EV_SOC_MAX) {
+        diag_error(path, L->line, "'%s' has more than %d items", name, EV_SOC_MAX);
+        L->nerr++;
+        break;
+      }
+      dst[n++] = v;
+    }
+    free(copy);
+    if (n == 0 && L->nerr == 0) {
+      diag_error(path, L->line, "'%s' is an empty list", name);
+      L->nerr++;
+    }
+    L->list_len[i] = n;
+    break;
+  }
+  case K_MAP:
+    if (!*value) {
+      diag_error(path, L->line, "'efficiency_map' needs a file name");
+      L->nerr++;
+    }
+    L->map_path = xstrdup(value);
+    break;
+  }
+  return 1;
+}
+
+/* ---- efficiency map (format: runtime/ev.h) ---------------------------- */
+
+typedef struct {
+  const char *path;
+  ev_eff_map *m;
+  long line;
+  int field, row;       /* row 0 is the rpm header */
+  double cells[EV_MAP_MAX + 1];
+  int ncells, ncols;
+  bool failed;
+} map_reader;
+
+static void map_field(void *data, size_t len, void *ctx) {
+  map_reader *R = ctx;
+  int f = R->field++;
+  (void)len;
+  if (R->failed)
+    return;
+  if (f > EV_MAP_MAX) {
+    diag_error(R->path, R->line, "more than %d rpm columns", EV_MAP_MAX);
+    R->failed = true;
+    return;
+  }
+  if (R->row == 0 && f == 0)
+    return; /* the label cell, e.g. torque_nm\rpm */
+  if (!data || !parse_double(data, &R->cells[f])) {
+    diag_error(R->path, R->line, "cell %d is not a number: '%s'", f + 1,
+               data ? (const char *)data : "");
+    R->failed = true;
+  }
+  R->ncells = R->field;
+}
+
+static void map_row(int c, void *ctx) {
+  map_reader *R = ctx;
+  ev_eff_map *m = R->m;
+  (void)c;
+  if (R->failed) {
+    R->field = 0;
+    return;
+  }
+  if (R->row == 0) {
+    R->ncols = R->field;
+    m->n_rpm = R->field - 1;
+    for (int j = 1; j < R->field && j <= EV_MAP_MAX; j++)
+      m->rpm[j - 1] = R->cells[j];
+  } else if (R->field != R->ncols) {
+    diag_error(R->path, R->line, "row has %d cells, the rpm header has %d", R->field, R->ncols);
+    R->failed = true;
+  } else if (m->n_torque == EV_MAP_MAX) {
+    diag_error(R->path, R->line, "more than %d torque rows", EV_MAP_MAX);
+    R->failed = true;
+  } else {
+    m->torque_nm[m->n_torque] = R->cells[0];
+    for (int j = 1; j < R->field; j++)
+      m->eff[m->n_torque][j - 1] = R->cells[j];
+    m->n_torque++;
+  }
+  R->row++;
+  R->field = 0;
+}
+
+static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long line) {
+  char *dir = path_dir(ini_path), *full;
+  size_t n = strlen(dir) + strlen(rel) + 2;
+  map_reader R;
+  struct csv_parser p;
+  FILE *fp;
+  char *buf = NULL;
+  size_t cap = 0;
+  ssize_t len;
+
+  full = xmalloc(n);
+  if (rel[0] == '/')
+    snprintf(full, n, "%s", rel);
+  else
+    snprintf(full, n, "%s/%s", dir, rel);
+  free(dir);
+  memset(&R, 0, sizeof R);
+  R.path = full;
+  R.m = &veh->v.map;
+  fp = fopen(full, "r");
+  if (!fp) {
+    diag_error(ini_path, line, "cannot open efficiency map '%s': %s", full, strerror(errno));
+    free(full);
+    return false;
+  }
+  csv_init(&p, CSV_APPEND_NULL | CSV_EMPTY_IS_NULL);
+  while (!R.failed && (len = getline(&buf, &cap, fp)) > 0) {
+    R.line++;
+    if (buf[0] == '#' || strspn(buf, " \t\r\n") == (size_t)len)
+      continue;
+    csv_parse(&p, buf, (size_t)len, map_field, map_row, &R);
+  }
+  if (!R.failed)
+    csv_fini(&p, map_field, map_row, &R);
+  csv_free(&p);
+  free(buf);
+  fclose(fp);
+  if (!R.failed && R.row < 3) {
+    diag_error(full, R.line, "needs an rpm header row and at least 2 torque rows");
+    R.failed = true;
+  }
+  if (R.failed)
+    diag_note(ini_path, line, "efficiency map named here");
+  free(full);
+  veh->v.has_map = 1;
+  return !R.failed;
+}
+
+/* ---- the whole file --------------------------------------------------- */
+
+static int key_index(const char *section, const char *key) {
+  for (int i = 0; i < NKEYS; i++)
+    if (strcmp(keys[i].section, section) == 0 && strcmp(keys[i].key, key) == 0)
+      return i;
+  return -1;
+}
+
+bool vehicle_load(vehicle *veh, const char *path) {
+  loader L;
+  int rc, errors0 = diag_count();
+  memset(veh, 0, sizeof *veh);
+  memset(&L, 0, sizeof L);
+  veh->path = xstrdup(path);
+  L.veh = veh;
+  L.fp = fopen(path, "r");
+  if (!L.fp) {
+    diag_error(path, 0, "cannot open vehicle file: %s", strerror(errno));
+    return false;
+  }
+  rc = ini_parse_stream(reader, &L, on_key, &L);
+  fclose(L.fp);
+  if (rc > 0) {
+    diag_error(path, rc, "syntax error: expected '[section]' or 'key = value'");
+    L.nerr++;
+  } else if (rc < 0) {
+    diag_error(path, 0, "cannot read vehicle file");
+    L.nerr++;
+  }
+  if (L.nerr == 0) {
+    /* required keys, by section */
+    for (int i = 0; i < NKEYS; i++) {
+      int s;
+      if (!keys[i].required || L.key_line[i])
+        continue;
+      for (s = 0; s < NSECTIONS; s++)
+        if (strcmp(keys[i].section, sections[s]) == 0)
+          break;
+      if (L.section_line[s])
+        diag_error(path, L.section_line[s], "missing key '%s' in [%s]", keys[i].key,
+                   keys[i].section);
+      else
+        diag_error(path, L.line, "missing key '%s': no [%s] section", keys[i].key,
+                   keys[i].section);
+      L.nerr++;
+    }
+    {
+      int e = key_index("motor", "efficiency"), m = key_index("motor", "efficiency_map");
+      if (L.key_line[e] && L.key_line[m]) {
+        diag_error(path, L.key_line[m], "both 'efficiency' and 'efficiency_map' in [motor]");
+        diag_note(path, L.key_line[e], "'efficiency' is set here");
+        L.nerr++;
+      } else if (!L.key_line[e] && !L.key_line[m]) {
+        diag_error(path, L.section_line[1] ? L.section_line[1] : L.line,
+                   "missing key 'efficiency' (a number) or 'efficiency_map' (a CSV) in [motor]");
+        L.nerr++;
+      }
+    }
+  }
+  if (L.nerr == 0) {
+    int s = key_index("battery", "soc_points");
+    int n = L.list_len[s];
+    veh->v.n_soc = n;
+    for (int i = s + 1; i <= s + 2; i++)
+      if (L.list_len[i] != n) {
+        diag_error(path, L.key_line[i], "'%s' has %d items but 'soc_points' has %d",
+                   keys[i].key, L.list_len[i], n);
+        L.nerr++;
+      }
+  }
+  if (L.nerr == 0 && L.map_path)
+    if (!load_map(veh, path, L.map_path, L.key_line[key_index("motor", "efficiency_map")]))
+      L.nerr++;
+  if (L.nerr == 0) {
+    ev_check fails[EV_CHECK_COUNT];
+    int nf = ev_vehicle_check_all(&veh->v, fails, EV_CHECK_COUNT);
+    for (int i = 0; i < nf && i < EV_CHECK_COUNT; i++) {
+      const ev_check_desc *d = ev_check_info(fails[i]);
+      int k = key_index(d->section, d->key);
+      diag_error(path, k >= 0 ? L.key_line[k] : 0, "'%s' %s", d->key, d->message);
+      L.nerr++;
+    }
+    if (!isfinite(veh->accessory_base_w) || veh->accessory_base_w < 0) {
+      diag_error(path, L.key_line[key_index("vehicle", "accessory_base_w")],
+                 "'accessory_base_w' must be non-negative and finite");
+      L.nerr++;
+    }
+  }
+  free(L.map_path);
+  return L.nerr == 0 && diag_count() == errors0;
+}
+
+void vehicle_free(vehicle *veh) {
+  free(veh->path);
+  memset(veh, 0, sizeof *veh);
+}
