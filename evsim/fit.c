@@ -229,8 +229,13 @@ int cmd_fit_battery(int argc, char **argv) {
     rank = lsq(H, m, NTHETA, fs.v, theta, &cond);
     free(H);
   }
-  printf("fit data   %d trips, %zu samples (SOC %.1f..%.1f %%)\n", nfit, fs.n,
-         100 * fs.soc[0], 100 * fs.soc[fs.n - 1]);
+  {
+    double lo = 1, hi = 0;
+    for (size_t r = 0; r < fs.n; r++)
+      lo = fs.soc[r] < lo ? fs.soc[r] : lo, hi = fs.soc[r] > hi ? fs.soc[r] : hi;
+    printf("fit data   %d trips, %zu samples, SOC %.1f..%.1f %% (E_oc is extrapolated "
+           "outside this range)\n", nfit, fs.n, 100 * lo, 100 * hi);
+  }
   printf("stage 1    theta = [K0 R+ R- K1 K2 K3 K4], rank %d of %d, condition %.3g "
          "(column-scaled H)\n", rank, NTHETA, cond);
   if (rank < NTHETA)
@@ -334,8 +339,9 @@ int cmd_fit_battery(int argc, char **argv) {
       goto done;
     fprintf(fp, "; [battery] fitted by `evsim fit-battery` (Maia et al. 2015, section 3.3:\n"
                 "; two-stage least squares, LAPACK dgelsd) on %d trips, %zu samples:\n;", nfit, fs.n);
-    for (int k = 0; k < nfit; k++)
-      fprintf(fp, " %s", strrchr(fit[k], '/') ? strrchr(fit[k], '/') + 1 : fit[k]);
+    for (int k = 0; k < nfit; k++) /* a short line per 6 trips: inih reads < 200 chars */
+      fprintf(fp, "%s %s", k && k % 6 == 0 ? "\n;" : "",
+              strrchr(fit[k], '/') ? strrchr(fit[k], '/') + 1 : fit[k]);
     fprintf(fp, "\n; voltage RMSE %.4f V on the fit data", rmse2);
     if (nval)
       fprintf(fp, ", %.4f V on %d validation trips", rmse_v, nval);
