@@ -35,6 +35,7 @@ RUNTIME_EV_OBJ = $(RUNTIME_EV_SRC:%.c=$(B)/obj/%.o)
 # lexer.l -> parser.y -> ast -> sema -> flat model (runtime/fz_model.h) -> back ends
 FCLC_SRC = fclc/main.c fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c \
            fclc/fld.c fclc/info.c
+FCLC_SRC += fclc/compile.c fclc/emit_util.c fclc/emit_plan.c fclc/emit_table.c fclc/emit_unrolled.c fclc/emit_fcl.c fclc/emit_fuzzylite.c fclc/emit_fis.c
 FCLC_GEN = $(B)/gen/parser.c $(B)/gen/lexer.c
 FCLC_OBJ = $(FCLC_SRC:%.c=$(B)/obj/%.o) $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o
 
@@ -56,6 +57,7 @@ $(B)/fclc: $(FCLC_OBJ) $(RUNTIME_FZ_OBJ)
 # ---------------------------------------------------------------- evsim
 EVSIM_SRC = evsim/main.c evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c \
             evsim/sim.c evsim/beta.c evsim/report.c evsim/fit.c
+EVSIM_SRC += evsim/gap.c evsim/gap_stats.c evsim/effects.c evsim/synth.c evsim/gap_report.c
 EVSIM_OBJ = $(EVSIM_SRC:%.c=$(B)/obj/%.o)
 EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lm
 

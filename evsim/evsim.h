@@ -356,8 +356,93 @@ void gap_battery(const gap_model *m, const gap_aug *a, const gap_kin *k,
  * prints an error naming `what` and returns false on a bad list. */
 bool gap_aug_parse(const gap_model *m, const char *spec, gap_aug *a, const char *what);
 
-/* ---------------------------------------- gap.c, synth.c */
+/* ---------------------------------------- gap.c */
+enum { GAP_CI, GAP_CV, GAP_CS, GAP_NCH };   /* current, voltage, SOC */
+enum { GAP_NREGIME = 5 };
+
+/* One trip as gap sees it: the log, its kinematics, the measured channels
+ * (aligned copies and raw), folds, and simulation buffers. */
+typedef struct {
+  const char *path;
+  trip t;
+  gap_kin k;
+  size_t n, batch;                 /* batch: samples per 60 s              */
+  double dt_med;
+  const double *time, *dist;       /* into t                               */
+  double *im, *vm, *sm;            /* measured I (A), V (V), SOC (fraction) */
+  double *im_raw, *vm_raw;         /* before the time-lag shift            */
+  unsigned char *fold, *brk, *regime;
+  bool is_train, has_fold[2];
+  double *pm, *pmw;                /* drive stage: cached base, scratch    */
+  gap_simout base, fin, work;      /* baseline, final model, scratch       */
+} gap_trip;
+
+typedef struct { double sse[GAP_NCH]; size_t n[GAP_NCH]; } gap_score;
+
+typedef struct {
+  int effect;
+  bool applicable, fitted, selected;
+  int round, group;
+  double par[GAP_PMAX], sd[GAP_PMAX];
+  double nll_train, dbic, dbic0;   /* dbic: held-out BIC change at its round */
+  double ho_rmse[2], ho_volt[2], ho_soc[2], ho_energy[2];  /* before, after */
+  double energy_kwh;
+  long nsim_fit;
+} gap_result;
+
+typedef struct {
+  const char *group;               /* "regime" or a bin variable */
+  char name[32];
+  double sse, sum, share, lo, hi, bias, energy_kwh;
+  size_t n;
+} gap_cell;
+
+typedef struct {
+  int trip;
+  size_t i0, i1;
+  double t0, t1, km, mean, score;
+} gap_seg;
+
+typedef struct {
+  double rmse, energy_pct, soc_end_pp, e_meas_kwh, e_sim_kwh;
+} gap_summary;
+
+typedef struct {
+  gap_model m;
+  gap_trip *tr;
+  size_t ntr, ntrain;
+  const char *fold_mode;           /* "trips" or "blocks" */
+  bool use[GAP_NCH], has_soc, enabled[GAP_EFFECT_COUNT];
+  double tau[2][GAP_NCH];          /* autocorrelation time per fold, channel */
+  double wsens[GAP_NCH];
+  double regen_pmax, lag_applied;
+  size_t amb_below_set;
+  gap_aug base;                    /* the model with the selected effects */
+  gap_result res[GAP_EFFECT_COUNT];
+  int rank[GAP_EFFECT_COUNT], sel[GAP_EFFECT_COUNT], nsel;
+  double cosm[GAP_EFFECT_COUNT][GAP_EFFECT_COUNT];
+  gap_cell *cells;
+  int ncell;
+  gap_seg seg[8];
+  size_t nseg;
+  gap_summary sum0, sum1;          /* baseline, final, over all trips */
+  long nsim;
+} gap_ctx;
+
 int cmd_gap(int argc, char **argv);
+int gap_run(const char *veh_path, ev_regen regen, const char *fis, const trip_options *topt,
+            const char **paths, const bool *train, size_t np, const char *effects,
+            const char *json_path, const char *report_dir, bool quiet);
+int gap_analyse(gap_ctx *g, const char *json_path, const char *report_dir, bool quiet);
+bool gap_prepare_trip(const gap_model *m, const vehicle *veh, const beta_source *beta,
+                      gap_trip *tr);
+void gap_free_trip(gap_trip *tr);
+
+/* ---------------------------------------- gap_report.c */
+/* Writes DIR/index.html (self-contained: plots inline as SVG) with gnuplot. */
+int gap_report(const gap_ctx *g, const char *dir);
+
+/* ---------------------------------------- synth.c */
 int cmd_synth(int argc, char **argv);
 /* ================================================ end of gap */
 

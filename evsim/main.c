@@ -258,6 +258,8 @@ static const struct {
     {"run", cmd_run},
     {"compare", cmd_compare},
     {"fit-battery", cmd_fit_battery},
+    {"gap", cmd_gap},
+    {"synth", cmd_synth},
 };
 
 int main(int argc, char **argv) {

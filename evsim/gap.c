@@ -1,0 +1,1394 @@
+/* gap.c: `evsim gap`, the sim-to-real gap of one model on real logs.
+ *
+ * Three answers, in this order (see the README for the JSON schema):
+ *  1. residuals: every trip is simulated with the model as configured; the
+ *     time offset between the speed and current channels is estimated by
+ *     cross-correlation (+-3 s, sub-sample) and removed when it matters;
+ *     residual = measured - simulated (current, voltage, SOC);
+ *  2. where: the squared current error and the signed energy error split
+ *     by regime and by bins of speed, acceleration, grade, SOC and ambient
+ *     temperature, each share with a moving-block bootstrap CI, and the
+ *     worst contiguous segments (change points of the cumulative residual);
+ *  3. which and how far: every effect of effects.c is fitted on training
+ *     data and scored on held-out data (other trips when several are
+ *     given, else alternating 60 s blocks); effects are added greedily
+ *     while the held-out BIC improves; effects whose residual sensitivities
+ *     point the same way are reported as one collinear group.
+ *
+ * The score of a model on a set of samples is a Gaussian negative log
+ * likelihood with one unknown variance per channel (current, voltage and
+ * SOC where measured): sum_c m_c/2 log(SSE_c / n_c).  m_c is the channel's
+ * effective sample count, n_c over its autocorrelation time measured once
+ * on the baseline residual (batch means over 60 s), so a real log whose
+ * residual persists for seconds is not counted as 10 independent samples
+ * per second, and an integrated channel such as SOC counts about once per
+ * minute.  BIC = 2 NLL + k ln(sum m_c) on held-out samples.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "evsim.h"
+
+#define DNAN ((double)NAN)
+
+enum { GAP_BLOCK_S = 60, GAP_MAXLAG_S = 3, GAP_MAX_ROUNDS = 6, GAP_BOOT = 400,
+       GAP_MAX_SEGMENTS = 8 };
+static const double GAP_BIC_MIN = 6;        /* "strong" evidence on held-out data */
+static const double GAP_COLLINEAR = 0.95;   /* |cos| of two sensitivities */
+static const double soc_floor = 1e-5, cur_floor = 1e-3, volt_floor = 1e-3;
+
+/* ------------------------------------------------------------ scores */
+
+static double chan_floor(int c)
+{
+  return c == GAP_CI ? cur_floor : c == GAP_CV ? volt_floor : soc_floor;
+}
+
+static void score_add(gap_score *s, const gap_trip *tr, const gap_simout *o, int fold)
+{
+  for (size_t i = 0; i < tr->n; i++) {
+    if (tr->fold[i] != fold) continue;
+    double d = tr->im[i] - o->i[i];
+    if (d == d) { s->sse[GAP_CI] += d * d; s->n[GAP_CI]++; }
+    if (tr->vm) {
+      d = tr->vm[i] - o->v[i];
+      if (d == d) { s->sse[GAP_CV] += d * d; s->n[GAP_CV]++; }
+    }
+    if (tr->sm) {
+      d = tr->sm[i] - o->soc[i];
+      if (d == d) { s->sse[GAP_CS] += d * d; s->n[GAP_CS]++; }
+    }
+  }
+}
+
+/* NLL of a score given the effective-size factors w_c = m_c / n_c. */
+static double score_nll(const gap_ctx *g, const gap_score *s, int fold)
+{
+  double nll = 0;
+  for (int c = 0; c < GAP_NCH; c++) {
+    if (!s->n[c] || !g->use[c]) continue;
+    double f = chan_floor(c);
+    double m = (double)s->n[c] / g->tau[fold][c];
+    nll += 0.5 * m * log(s->sse[c] / (double)s->n[c] + f * f);
+  }
+  return nll;
+}
+
+static double score_m(const gap_ctx *g, const gap_score *s, int fold)
+{
+  double m = 0;
+  for (int c = 0; c < GAP_NCH; c++)
+    if (s->n[c] && g->use[c]) m += (double)s->n[c] / g->tau[fold][c];
+  return m;
+}
+
+static double score_rmse(const gap_score *s, int c)
+{
+  return s->n[c] ? sqrt(s->sse[c] / (double)s->n[c]) : DNAN;
+}
+
+/* ------------------------------------------------------------ simulation */
+
+/* Does trip tr take part in scoring fold `fold`? */
+static bool trip_in_fold(const gap_trip *tr, int fold)
+{
+  return tr->has_fold[fold];
+}
+
+/* Simulates trip tr under aug into o; `drive` says whether the drive stage
+ * must be re-run (else the cached tr->pm of g->base is used). */
+static void sim_trip(const gap_ctx *g, gap_trip *tr, const gap_aug *aug, bool drive,
+                     gap_simout *o)
+{
+  const double *pm = tr->pm;
+  if (drive) {
+    gap_drive(&g->m, aug, &tr->k, tr->pmw);
+    pm = tr->pmw;
+  }
+  gap_battery(&g->m, aug, &tr->k, pm, o);
+}
+
+/* Score of aug on fold over all trips. */
+static void eval_fold(gap_ctx *g, const gap_aug *aug, bool drive, int fold, gap_score *s)
+{
+  memset(s, 0, sizeof *s);
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    if (!trip_in_fold(tr, fold)) continue;
+    sim_trip(g, tr, aug, drive, &tr->work);
+    score_add(s, tr, &tr->work, fold);
+    g->nsim++;
+  }
+}
+
+/* Measured-minus-simulated energy over fold, and the measured energy. */
+static void energy_fold(gap_ctx *g, const gap_aug *aug, bool drive, int fold,
+                        double *e_meas, double *e_sim)
+{
+  *e_meas = *e_sim = 0;
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    if (fold >= 0 && !trip_in_fold(tr, fold)) continue;
+    sim_trip(g, tr, aug, drive, &tr->work);
+    for (size_t i = 0; i < tr->n; i++) {
+      if (fold >= 0 && tr->fold[i] != fold) continue;
+      double dt = tr->k.dt[i];
+      double vm = tr->vm && tr->vm[i] == tr->vm[i] ? tr->vm[i] : tr->work.v[i];
+      if (tr->im[i] == tr->im[i]) {
+        *e_meas += vm * tr->im[i] * dt;
+        *e_sim += tr->work.v[i] * tr->work.i[i] * dt;
+      }
+    }
+  }
+}
+
+static double total_energy(gap_ctx *g, const gap_aug *aug, bool drive)
+{
+  double e = 0;
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    sim_trip(g, tr, aug, drive, &tr->work);
+    e += tr->work.e_bat_j;
+  }
+  return e;
+}
+
+/* Re-caches every trip's drive stage for the base model. */
+static void cache_drive(gap_ctx *g)
+{
+  for (size_t t = 0; t < g->ntr; t++)
+    gap_drive(&g->m, &g->base, &g->tr[t].k, g->tr[t].pm);
+}
+
+/* ------------------------------------------------------------ effects */
+
+/* Search box, neutral start, probe (a realistic size for the sensitivity)
+ * and Hessian step of each effect's parameters. */
+typedef struct {
+  double lo[GAP_PMAX], hi[GAP_PMAX], probe[GAP_PMAX], h[GAP_PMAX];
+} effect_box;
+
+static bool effect_setup(const gap_ctx *g, int e, effect_box *b)
+{
+  const ev_vehicle *v = &g->m.v;
+  memset(b, 0, sizeof *b);
+  switch ((gap_effect)e) {
+  case GAP_E_AUX_LOAD:
+    *b = (effect_box){ { -3000 }, { 12000 }, { 500 }, { 20 } };
+    return true;
+  case GAP_E_AUX_TEMP:
+    *b = (effect_box){ { -200 }, { 800 }, { 50 }, { 2 } };
+    return g->amb_below_set > 0;
+  case GAP_E_REGEN_CUTOFF:
+    *b = (effect_box){ { 0, 0 }, { 40, 25 }, { 12, 5 }, { 0.5, 0.5 } };
+    return g->regen_pmax > 0;
+  case GAP_E_REGEN_CAP:
+    *b = (effect_box){ { 0.05 * g->regen_pmax }, { 1.02 * g->regen_pmax },
+                       { 0.5 * g->regen_pmax }, { 0.01 * g->regen_pmax } };
+    return g->regen_pmax > 2000;
+  case GAP_E_MASS:
+    *b = (effect_box){ { -0.4 * v->mass_kg }, { 1.0 * v->mass_kg }, { 100 }, { 10 } };
+    return true;
+  case GAP_E_ROLLING:
+    *b = (effect_box){ { 0 }, { 4 }, { 1.2 }, { 0.02 } };
+    return v->rolling_resistance > 0;
+  case GAP_E_DRAG:
+    *b = (effect_box){ { 0.2 }, { 3 }, { 1.2 }, { 0.02 } };
+    return v->drag_coefficient * v->frontal_area_m2 > 0;
+  case GAP_E_GRADE:
+    *b = (effect_box){ { -6 }, { 6 }, { 0.5 }, { 0.05 } };
+    return true;
+  case GAP_E_TIME_LAG:
+    *b = (effect_box){ { -GAP_MAXLAG_S }, { GAP_MAXLAG_S }, { 0.5 }, { 0.05 } };
+    return true;
+  case GAP_E_BATTERY_R:
+    *b = (effect_box){ { 0.05 }, { 6 }, { 1.3 }, { 0.02 } };
+    return true;
+  case GAP_E_CAPACITY:
+    *b = (effect_box){ { 0.3 * v->capacity_ah }, { 2.0 * v->capacity_ah },
+                       { 0.9 * v->capacity_ah }, { 0.005 * v->capacity_ah } };
+    return g->has_soc;
+  case GAP_E_MOTOR_EFF:
+    *b = (effect_box){ { 0.6 }, { 1.15 }, { 0.97 }, { 0.005 } };
+    return true;
+  default:
+    return false;
+  }
+}
+
+typedef struct {
+  gap_ctx *g;
+  int e, fold;
+  bool drive;
+} fit_ctx;
+
+static void with_params(const gap_ctx *g, int e, const double *x, gap_aug *a)
+{
+  *a = g->base;
+  for (int j = 0; j < gap_effects[e].nparam; j++) a->p[e][j] = x[j];
+}
+
+static double fit_fn(void *vctx, const double *x)
+{
+  fit_ctx *c = vctx;
+  gap_aug a;
+  gap_score s;
+  with_params(c->g, c->e, x, &a);
+  eval_fold(c->g, &a, c->drive, c->fold, &s);
+  return score_nll(c->g, &s, c->fold);
+}
+
+static double fit_fn1(void *vctx, double x)
+{
+  return fit_fn(vctx, &x);
+}
+
+/* Fits effect e on the training fold on top of g->base; fills r->par, sd,
+ * nll_train. */
+static void fit_effect(gap_ctx *g, int e, gap_result *r)
+{
+  effect_box b;
+  fit_ctx c = { g, e, 0, gap_effects[e].stage == GAP_STAGE_DRIVE };
+  int np = gap_effects[e].nparam;
+  long nsim0 = g->nsim;
+  effect_setup(g, e, &b);
+  double x[GAP_PMAX] = { 0 }, f = 0;
+  if (np == 1) {
+    int nev;
+    x[0] = gap_brent_min(fit_fn1, &c, b.lo[0], b.hi[0], (b.hi[0] - b.lo[0]) * 2e-4, 40,
+                         &f, &nev);
+  } else {
+    /* A coarse scan of the cutoff speed with the default ramp finds the
+     * basin; Nelder-Mead then refines speed and ramp together. */
+    double best = INFINITY;
+    for (double s = 0; s <= b.hi[0]; s += 4) {
+      double y[2] = { s, 5 };
+      double fy = fit_fn(&c, y);
+      if (fy < best) { best = fy; x[0] = y[0]; x[1] = y[1]; }
+    }
+    double step[2] = { 2, 2 };
+    gap_nelder_mead(fit_fn, &c, 2, x, step, b.lo, b.hi, 1e-4, 60, &f);
+  }
+  for (int j = 0; j < np; j++) r->par[j] = x[j];
+  r->nll_train = f;
+  /* Uncertainty from the curvature of the training NLL (the observed
+   * information), steps kept inside the box. */
+  double h[GAP_PMAX], H[GAP_PMAX * GAP_PMAX], inv[GAP_PMAX * GAP_PMAX];
+  for (int j = 0; j < np; j++) {
+    h[j] = b.h[j];
+    if (x[j] - h[j] < b.lo[j]) x[j] = b.lo[j] + h[j];
+    if (x[j] + h[j] > b.hi[j]) x[j] = b.hi[j] - h[j];
+  }
+  double fx = fit_fn(&c, x);
+  gap_hessian(fit_fn, &c, np, x, h, fx, H);
+  bool ok = gap_invert_spd(np, H, inv);
+  for (int j = 0; j < np; j++) r->sd[j] = ok ? sqrt(inv[j * np + j]) : DNAN;
+  r->nsim_fit = g->nsim - nsim0;
+}
+
+/* Held-out numbers of aug against the base: fills the before/after
+ * fields and dbic; k is the effect's parameter count. */
+static void heldout(gap_ctx *g, const gap_aug *aug, bool drive, int k, gap_result *r)
+{
+  gap_score s0, s1;
+  eval_fold(g, &g->base, false, 1, &s0);
+  eval_fold(g, aug, drive, 1, &s1);
+  double n0 = score_nll(g, &s0, 1), n1 = score_nll(g, &s1, 1);
+  r->dbic = 2 * (n1 - n0) + k * log(score_m(g, &s1, 1));
+  r->ho_rmse[0] = score_rmse(&s0, GAP_CI);
+  r->ho_rmse[1] = score_rmse(&s1, GAP_CI);
+  r->ho_volt[0] = score_rmse(&s0, GAP_CV);
+  r->ho_volt[1] = score_rmse(&s1, GAP_CV);
+  r->ho_soc[0] = 100 * score_rmse(&s0, GAP_CS);
+  r->ho_soc[1] = 100 * score_rmse(&s1, GAP_CS);
+  double em, es;
+  energy_fold(g, &g->base, false, 1, &em, &es);
+  r->ho_energy[0] = em != 0 ? 100 * (em - es) / fabs(em) : DNAN;
+  energy_fold(g, aug, drive, 1, &em, &es);
+  r->ho_energy[1] = em != 0 ? 100 * (em - es) / fabs(em) : DNAN;
+}
+
+/* Residual sensitivity of effect e at its probe size, weighted per channel
+ * as the NLL weighs it, over the training samples. */
+static void sensitivity(gap_ctx *g, int e, float *out)
+{
+  effect_box b;
+  gap_aug a;
+  effect_setup(g, e, &b);
+  with_params(g, e, b.probe, &a);
+  bool drive = gap_effects[e].stage == GAP_STAGE_DRIVE;
+  size_t j = 0;
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    if (!trip_in_fold(tr, 0)) continue;
+    sim_trip(g, tr, &a, drive, &tr->work);
+    for (size_t i = 0; i < tr->n; i++) {
+      if (tr->fold[i] != 0) continue;
+      out[j++] = (float)((tr->work.i[i] - tr->base.i[i]) * g->wsens[GAP_CI]);
+      out[j++] = tr->vm ? (float)((tr->work.v[i] - tr->base.v[i]) * g->wsens[GAP_CV]) : 0;
+      out[j++] = tr->sm ? (float)((tr->work.soc[i] - tr->base.soc[i]) * g->wsens[GAP_CS]) : 0;
+    }
+  }
+}
+
+/* ------------------------------------------------------------ time lag */
+
+/* Re-samples the measured channels at t + lag (linear, NaN outside). */
+static void shift_measured(gap_trip *tr, double lag)
+{
+  const double *t = tr->time;
+  size_t n = tr->n, j = 0;
+  for (size_t i = 0; i < n; i++) {
+    double ts = t[i] + lag;
+    if (ts < t[0] || ts > t[n - 1]) {
+      tr->im[i] = NAN;
+      if (tr->vm) tr->vm[i] = NAN;
+      continue;
+    }
+    while (j + 1 < n && t[j + 1] < ts) j++;
+    while (j > 0 && t[j] > ts) j--;
+    size_t j1 = j + 1 < n ? j + 1 : j;
+    double f = j1 > j ? (ts - t[j]) / (t[j1] - t[j]) : 0;
+    tr->im[i] = tr->im_raw[j] + f * (tr->im_raw[j1] - tr->im_raw[j]);
+    if (tr->vm) tr->vm[i] = tr->vm_raw[j] + f * (tr->vm_raw[j1] - tr->vm_raw[j]);
+  }
+}
+
+static void shift_all(gap_ctx *g, double lag)
+{
+  for (size_t t = 0; t < g->ntr; t++) shift_measured(&g->tr[t], lag);
+}
+
+static double lag_fn(void *vctx, const double *x)
+{
+  fit_ctx *c = vctx;
+  gap_score s;
+  shift_all(c->g, x[0]);
+  memset(&s, 0, sizeof s);
+  for (size_t t = 0; t < c->g->ntr; t++)
+    if (trip_in_fold(&c->g->tr[t], c->fold))
+      score_add(&s, &c->g->tr[t], &c->g->tr[t].base, c->fold);
+  return score_nll(c->g, &s, c->fold);
+}
+
+/* Cross-correlation of measured and simulated current, all trips pooled
+ * on a 0.05 s lag grid; the peak refined by a parabola. */
+static double estimate_lag(gap_ctx *g)
+{
+  enum { STEPS = 2 * GAP_MAXLAG_S * 20 };
+  double grid[STEPS + 1] = { 0 };
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    int ml = (int)ceil(GAP_MAXLAG_S / tr->dt_med);
+    if (ml < 1 || (size_t)(2 * ml) >= tr->n) continue;
+    double *acc = xcalloc((size_t)(2 * ml + 1), sizeof *acc);
+    double ma = 0, mb = 0;
+    size_t m = 0;
+    for (size_t i = 0; i < tr->n; i++)
+      if (tr->im_raw[i] == tr->im_raw[i]) { ma += tr->base.i[i]; mb += tr->im_raw[i]; m++; }
+    if (m) { ma /= (double)m; mb /= (double)m; }
+    gap_xcorr_accum(tr->base.i, tr->im_raw, tr->n, ml, ma, mb, acc);
+    for (int s = 0; s <= STEPS; s++) {
+      double lag = -GAP_MAXLAG_S + s * 0.05, x = lag / tr->dt_med + ml;
+      int i = (int)floor(x);
+      if (i < 0 || i >= 2 * ml) continue;
+      double f = x - i;
+      grid[s] += acc[i] + f * (acc[i + 1] - acc[i]);
+    }
+    free(acc);
+  }
+  double lag = gap_xcorr_peak(grid, STEPS / 2) * 0.05;
+  return lag;
+}
+
+/* ------------------------------------------------------------ loading */
+
+static double median_dt(const double *t, size_t n)
+{
+  if (n < 2) return 1;
+  double *d = xmalloc((n - 1) * sizeof *d);
+  for (size_t i = 0; i + 1 < n; i++) d[i] = t[i + 1] - t[i];
+  double m = gap_quantile(d, n - 1, 0.5);
+  free(d);
+  return m > 0 ? m : 1;
+}
+
+static double *dup_or_null(const double *x, size_t n)
+{
+  if (!x) return NULL;
+  double *y = xmalloc(n * sizeof *y);
+  memcpy(y, x, n * sizeof *y);
+  return y;
+}
+
+static double *alloc_d(size_t n) { return xmalloc((n ? n : 1) * sizeof(double)); }
+
+static void simout_alloc(gap_simout *o, size_t n)
+{
+  o->i = alloc_d(n);
+  o->v = alloc_d(n);
+  o->soc = alloc_d(n);
+  o->e_bat_j = 0;
+}
+
+static void simout_free(gap_simout *o)
+{
+  free(o->i);
+  free(o->v);
+  free(o->soc);
+}
+
+/* Per-sample kinematics and the model's inputs, as sim_run computes them
+ * (sim.c): dt to the next sample, accessories from aux_w + base or the
+ * constant, SOC0 from the log's first SOC. */
+bool gap_prepare_trip(const gap_model *m, const vehicle *veh, const beta_source *beta,
+                      gap_trip *tr)
+{
+  const trip *t = &tr->t;
+  size_t n = t->n;
+  const ev_vehicle *v = &m->v;
+  gap_kin *k = &tr->k;
+  tr->n = n;
+  k->n = n;
+  k->dt = alloc_d(n); k->v = alloc_d(n); k->a = alloc_d(n); k->gc = alloc_d(n);
+  k->gs = alloc_d(n); k->ad = alloc_d(n); k->omega = alloc_d(n); k->rpm = alloc_d(n);
+  k->beta = alloc_d(n); k->aux = alloc_d(n);
+  k->amb = t->ch[CH_AMBIENT] ? alloc_d(n) : NULL;
+  tr->time = t->ch[CH_TIME];
+  tr->dist = t->dist_m;
+  tr->regime = xmalloc(n ? n : 1);
+  const double *time = t->ch[CH_TIME], *aux = t->ch[CH_AUX];
+  double g = v->gravity_m_s2;
+  for (size_t i = 0; i < n; i++) {
+    double sp = t->ch[CH_SPEED][i] / 3.6;
+    if (!(sp >= 0)) sp = 0;
+    double al = ev_grade_angle(t->grade[i]);
+    k->dt[i] = i + 1 < n ? time[i + 1] - time[i] : 0;
+    k->v[i] = sp;
+    k->a[i] = t->accel[i];
+    k->gc[i] = g * cos(al);
+    k->gs[i] = g * sin(al);
+    k->ad[i] = 0.5 * v->air_density_kg_m3 * sp * sp;
+    k->omega[i] = sp * v->gear_ratio / v->wheel_radius_m;
+    k->rpm[i] = k->omega[i] * 60.0 / (2.0 * 3.14159265358979323846);
+    k->aux[i] = aux ? aux[i] + veh->accessory_base_w : v->accessory_power_w;
+    if (k->amb) {
+      /* a missing ambient sample holds the last one seen */
+      double a = t->ch[CH_AMBIENT][i];
+      k->amb[i] = a == a ? a : i > 0 ? k->amb[i - 1] : DNAN;
+    }
+    double b = m->regen == EV_REGEN_FULL ? 1 : 0;
+    /* The fuzzy beta reads a, jerk and grade only, so it is evaluated once
+     * per sample where braking is possible (a < 0 or downhill). */
+    if (m->regen == EV_REGEN_FUZZY) {
+      b = 1;
+      if (k->a[i] < 0 || t->grade[i] < 0)
+        b = beta->fn(beta->ctx, ev_accel_g(v, k->a[i]), t->jerk[i], t->grade[i]);
+      if (!(b >= 0)) b = 0;
+      if (b > 1) b = 1;
+    }
+    k->beta[i] = b;
+  }
+  if (k->amb) {
+    /* leading missing ambient samples take the first one seen */
+    double first = NAN;
+    for (size_t i = 0; i < n && first != first; i++) first = k->amb[i];
+    for (size_t i = 0; i < n && k->amb[i] != k->amb[i]; i++) k->amb[i] = first;
+    if (first != first) { free(k->amb); k->amb = NULL; }
+  }
+  double soc0 = NAN;
+  const double *ms = t->ch[CH_SOC];
+  for (size_t i = 0; ms && i < n && soc0 != soc0; i++) soc0 = ms[i];
+  k->soc0 = soc0 == soc0 ? soc0 / 100 : 1.0;
+  tr->im_raw = dup_or_null(t->ch[CH_CURRENT], n);
+  tr->im = dup_or_null(t->ch[CH_CURRENT], n);
+  tr->vm_raw = dup_or_null(t->ch[CH_VOLTAGE], n);
+  tr->vm = dup_or_null(t->ch[CH_VOLTAGE], n);
+  tr->sm = NULL;
+  if (ms) {
+    tr->sm = alloc_d(n);
+    for (size_t i = 0; i < n; i++) tr->sm[i] = ms[i] / 100;
+  }
+  tr->pm = alloc_d(n);
+  tr->pmw = alloc_d(n);
+  tr->fold = xcalloc(n ? n : 1, 1);
+  tr->brk = xcalloc(n ? n : 1, 1);
+  simout_alloc(&tr->base, n);
+  simout_alloc(&tr->fin, n);
+  simout_alloc(&tr->work, n);
+  tr->dt_med = median_dt(time, n);
+  return true;
+}
+
+void gap_free_trip(gap_trip *tr)
+{
+  gap_kin *k = &tr->k;
+  free(k->dt); free(k->v); free(k->a); free(k->gc); free(k->gs); free(k->ad);
+  free(k->omega); free(k->rpm); free(k->beta); free(k->aux); free(k->amb);
+  free(tr->regime);
+  free(tr->im_raw); free(tr->im); free(tr->vm_raw); free(tr->vm); free(tr->sm);
+  free(tr->pm); free(tr->pmw); free(tr->fold); free(tr->brk);
+  simout_free(&tr->base);
+  simout_free(&tr->fin);
+  simout_free(&tr->work);
+  trip_free(&tr->t);
+}
+
+/* ------------------------------------------------------------ folds */
+
+static void make_folds(gap_ctx *g)
+{
+  bool trips = g->ntrain > 0 || g->ntr > 1;
+  g->fold_mode = trips ? "trips" : "blocks";
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    int tf = g->ntrain > 0 ? (tr->is_train ? 0 : 1) : (int)(t % 2);
+    size_t bl = (size_t)(GAP_BLOCK_S / tr->dt_med + 0.5);
+    if (bl < 2) bl = 2;
+    tr->has_fold[0] = tr->has_fold[1] = false;
+    int prev = -1;
+    for (size_t i = 0; i < tr->n; i++) {
+      int f = trips ? tf : (int)((tr->time[i] - tr->time[0]) / GAP_BLOCK_S) % 2;
+      tr->fold[i] = (unsigned char)f;
+      tr->has_fold[f] = true;
+      /* batch boundaries for the autocorrelation time: trip start, block */
+      tr->brk[i] = i == 0 || f != prev;
+      prev = f;
+    }
+    tr->batch = bl;
+  }
+}
+
+/* Autocorrelation time of each channel's baseline residual on each fold. */
+static void measure_tau(gap_ctx *g)
+{
+  for (int f = 0; f < 2; f++)
+    for (int c = 0; c < GAP_NCH; c++) {
+      double num = 0, den = 0;
+      for (size_t t = 0; t < g->ntr; t++) {
+        gap_trip *tr = &g->tr[t];
+        if (!trip_in_fold(tr, f)) continue;
+        const double *meas = c == GAP_CI ? tr->im : c == GAP_CV ? tr->vm : tr->sm;
+        const double *sim = c == GAP_CI ? tr->base.i : c == GAP_CV ? tr->base.v : tr->base.soc;
+        if (!meas) continue;
+        double *r = alloc_d(tr->n);
+        unsigned char *mask = xmalloc(tr->n ? tr->n : 1);
+        size_t m = 0;
+        for (size_t i = 0; i < tr->n; i++) {
+          r[i] = meas[i] - sim[i];
+          mask[i] = tr->fold[i] == f;
+          m += mask[i] && r[i] == r[i];
+        }
+        double tau = gap_autocorr_time(r, mask, tr->brk, tr->n, tr->batch);
+        num += (double)m;
+        den += (double)m / tau;
+        free(r);
+        free(mask);
+      }
+      g->tau[f][c] = den > 0 ? num / den : 1;
+    }
+}
+
+/* ------------------------------------------------------------ where */
+
+static const char *const regime_names[GAP_NREGIME] = {
+  "standstill", "traction", "braking_regen", "braking_low_speed", "coasting"
+};
+
+/* Regime of each sample under the baseline model (its F_te and speed). */
+static void classify(gap_ctx *g)
+{
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    for (size_t i = 0; i < tr->n; i++) {
+      double v = tr->k.v[i];
+      ev_wheel_out w;
+      ev_wheel_gear(&g->m.v, v, tr->k.a[i], tr->t.grade[i], &w);
+      double pw = w.f_te_n * v;
+      int r;
+      if (v * 3.6 < 1) r = 0;
+      else if (pw > 1000) r = 1;
+      else if (pw < -1000) r = v * 3.6 >= 15 ? 2 : 3;
+      else r = 4;
+      tr->regime[i] = (unsigned char)r;
+    }
+  }
+}
+
+/* Bins: X(variable, unit, edges...) with open ends. */
+typedef struct {
+  const char *var;
+  int n;
+  double edge[12];
+} bin_def;
+
+static const bin_def bin_defs[] = {
+  { "speed_kmh", 7, { 1, 15, 30, 50, 70, 90, 110 } },
+  { "accel_ms2", 6, { -1.5, -0.5, -0.1, 0.1, 0.5, 1.5 } },
+  { "grade_pct", 6, { -6, -3, -1, 1, 3, 6 } },
+  { "soc_pct", 9, { 10, 20, 30, 40, 50, 60, 70, 80, 90 } },
+  { "ambient_c", 7, { -5, 0, 5, 10, 15, 20, 25 } },
+};
+enum { NBINVAR = sizeof bin_defs / sizeof bin_defs[0] };
+
+static double bin_value(const gap_trip *tr, int var, size_t i)
+{
+  switch (var) {
+  case 0: return tr->k.v[i] * 3.6;
+  case 1: return tr->k.a[i];
+  case 2: return tr->t.grade[i];
+  case 3: return 100 * (tr->sm && tr->sm[i] == tr->sm[i] ? tr->sm[i] : tr->base.soc[i]);
+  default: return tr->k.amb ? tr->k.amb[i] : DNAN;
+  }
+}
+
+static int bin_of(int var, double x)
+{
+  const bin_def *b = &bin_defs[var];
+  if (x != x) return -1;
+  int c = 0;
+  while (c < b->n && x >= b->edge[c]) c++;
+  return c;
+}
+
+static void cell_label(int var, int c, char *buf, size_t len)
+{
+  const bin_def *b = &bin_defs[var];
+  if (c == 0) snprintf(buf, len, "< %g", b->edge[0]);
+  else if (c == b->n) snprintf(buf, len, ">= %g", b->edge[b->n - 1]);
+  else snprintf(buf, len, "%g .. %g", b->edge[c - 1], b->edge[c]);
+}
+
+/* Fills g->cells: regimes first, then the bins of every variable, each
+ * with its share of the squared current residual (block bootstrap CI),
+ * mean residual, sample count and signed energy error. */
+static void where(gap_ctx *g)
+{
+  int ncell = GAP_NREGIME;
+  int base_of[NBINVAR];
+  for (int v = 0; v < NBINVAR; v++) {
+    base_of[v] = ncell;
+    ncell += bin_defs[v].n + 1;
+  }
+  /* groups: 0 regimes, 1.. bin variables */
+  g->cells = xcalloc((size_t)ncell, sizeof *g->cells);
+  g->ncell = ncell;
+  for (int c = 0; c < GAP_NREGIME; c++) {
+    g->cells[c].group = "regime";
+    snprintf(g->cells[c].name, sizeof g->cells[c].name, "%s", regime_names[c]);
+  }
+  for (int v = 0; v < NBINVAR; v++)
+    for (int c = 0; c <= bin_defs[v].n; c++) {
+      gap_cell *cl = &g->cells[base_of[v] + c];
+      cl->group = bin_defs[v].var;
+      cell_label(v, c, cl->name, sizeof cl->name);
+    }
+  /* sub-blocks of 15 s; a bootstrap block is 4 of them (60 s) */
+  size_t nsub = 0, cap = 64;
+  double *sub = xmalloc(cap * (size_t)ncell * sizeof *sub);
+  int *trip_of = xmalloc(cap * sizeof *trip_of);
+  double tot = 0;
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    double t0 = -INFINITY;
+    for (size_t i = 0; i < tr->n; i++) {
+      if (tr->time[i] - t0 >= 15) {
+        if (nsub == cap) {
+          cap *= 2;
+          sub = xrealloc(sub, cap * (size_t)ncell * sizeof *sub);
+          trip_of = xrealloc(trip_of, cap * sizeof *trip_of);
+        }
+        memset(&sub[nsub * (size_t)ncell], 0, (size_t)ncell * sizeof *sub);
+        trip_of[nsub] = (int)t;
+        nsub++;
+        t0 = tr->time[i];
+      }
+      double r = tr->im[i] - tr->base.i[i];
+      if (r != r) continue;
+      double dt = tr->k.dt[i];
+      double vm = tr->vm && tr->vm[i] == tr->vm[i] ? tr->vm[i] : tr->base.v[i];
+      double de = (vm * tr->im[i] - tr->base.v[i] * tr->base.i[i]) * dt / 3.6e6;
+      double *row = &sub[(nsub - 1) * (size_t)ncell];
+      int cells[1 + NBINVAR], nc = 0;
+      cells[nc++] = tr->regime[i];
+      for (int v = 0; v < NBINVAR; v++) {
+        int b = bin_of(v, bin_value(tr, v, i));
+        if (b >= 0) cells[nc++] = base_of[v] + b;
+      }
+      for (int j = 0; j < nc; j++) {
+        gap_cell *cl = &g->cells[cells[j]];
+        cl->sse += r * r;
+        cl->sum += r;
+        cl->n++;
+        cl->energy_kwh += de;
+        row[cells[j]] += r * r;
+      }
+      tot += r * r;
+    }
+  }
+  for (int c = 0; c < ncell; c++) {
+    gap_cell *cl = &g->cells[c];
+    cl->share = tot > 0 ? cl->sse / tot : 0;
+    cl->bias = cl->n ? cl->sum / (double)cl->n : DNAN;
+  }
+  /* The bootstrap resamples time blocks; each variable's cells are one
+   * partition, so shares are computed per group: run it per group. */
+  double *lo = xmalloc((size_t)ncell * sizeof *lo), *hi = xmalloc((size_t)ncell * sizeof *hi);
+  int g0 = 0;
+  for (int grp = 0; grp <= NBINVAR; grp++) {
+    int w = grp == 0 ? GAP_NREGIME : bin_defs[grp - 1].n + 1;
+    double *part = xmalloc((nsub ? nsub : 1) * (size_t)w * sizeof *part);
+    for (size_t b = 0; b < nsub; b++)
+      for (int c = 0; c < w; c++) part[b * (size_t)w + (size_t)c] = sub[b * (size_t)ncell + (size_t)(g0 + c)];
+    if (nsub) gap_block_bootstrap(part, trip_of, nsub, w, 4, GAP_BOOT, 0.95, 0x5eed + (uint64_t)grp,
+                                  lo + g0, hi + g0);
+    free(part);
+    g0 += w;
+  }
+  for (int c = 0; c < ncell; c++) {
+    g->cells[c].lo = nsub ? lo[c] : DNAN;
+    g->cells[c].hi = nsub ? hi[c] : DNAN;
+  }
+  free(lo);
+  free(hi);
+  free(sub);
+  free(trip_of);
+}
+
+static int cmp_seg(const void *a, const void *b)
+{
+  const gap_seg *x = a, *y = b;
+  return (x->score < y->score) - (x->score > y->score);
+}
+
+/* Worst contiguous segments: binary segmentation of each trip's residual
+ * into pieces of constant mean, penalised like BIC with the residual's
+ * long-run variance; ranked by the squared error the piece's mean
+ * explains (mean^2 x duration). */
+static void worst_segments(gap_ctx *g)
+{
+  size_t cap = 0, nseg = 0;
+  gap_seg *all = NULL;
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    size_t n = tr->n;
+    if (n < 4) continue;
+    double *r = alloc_d(n);
+    for (size_t i = 0; i < n; i++) {
+      r[i] = tr->im[i] - tr->base.i[i];
+      if (r[i] != r[i]) r[i] = 0;
+    }
+    double tau = gap_autocorr_time(r, NULL, NULL, n, tr->batch);
+    double s = 0, s2 = 0;
+    for (size_t i = 0; i < n; i++) { s += r[i]; s2 += r[i] * r[i]; }
+    double var = s2 / (double)n - (s / (double)n) * (s / (double)n);
+    double pen = 3 * var * tau * log((double)n);
+    size_t minlen = (size_t)(30 / tr->dt_med);
+    if (minlen < 2) minlen = 2;
+    size_t cut[41];
+    size_t ns = gap_segment(r, n, minlen, pen, 40, cut);
+    for (size_t j = 0; j < ns; j++) {
+      size_t a = cut[j], b = cut[j + 1];
+      double sum = 0, dur = 0;
+      for (size_t i = a; i < b; i++) { sum += r[i]; dur += tr->k.dt[i]; }
+      double mean = sum / (double)(b - a);
+      if (nseg == cap) {
+        cap = cap ? 2 * cap : 64;
+        all = xrealloc(all, cap * sizeof *all);
+      }
+      gap_seg *sg = &all[nseg++];
+      sg->trip = (int)t;
+      sg->i0 = a;
+      sg->i1 = b;
+      sg->t0 = tr->time[a];
+      sg->t1 = tr->time[b - 1];
+      sg->km = (tr->dist[b - 1] - tr->dist[a]) / 1000;
+      sg->mean = mean;
+      sg->score = mean * mean * dur;
+    }
+    free(r);
+  }
+  if (nseg) qsort(all, nseg, sizeof *all, cmp_seg);
+  g->nseg = nseg < GAP_MAX_SEGMENTS ? nseg : GAP_MAX_SEGMENTS;
+  memcpy(g->seg, all, g->nseg * sizeof *all);
+  free(all);
+}
+
+/* ------------------------------------------------------------ which */
+
+static int cmp_rank(const void *a, const void *b, const gap_ctx *g)
+{
+  const gap_result *x = &g->res[*(const int *)a], *y = &g->res[*(const int *)b];
+  if (x->selected != y->selected) return x->selected ? -1 : 1;
+  if (x->selected) return x->round - y->round;
+  if (x->applicable != y->applicable) return x->applicable ? -1 : 1;
+  return (x->dbic > y->dbic) - (x->dbic < y->dbic);
+}
+
+static const gap_ctx *sort_ctx;
+static int cmp_rank_q(const void *a, const void *b) { return cmp_rank(a, b, sort_ctx); }
+
+static int find_root(int *parent, int x)
+{
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+/* Collinear groups: effects whose probe sensitivities have |cos| above
+ * GAP_COLLINEAR are joined (union-find). */
+static void collinearity(gap_ctx *g)
+{
+  size_t ntrain = 0;
+  for (size_t t = 0; t < g->ntr; t++)
+    for (size_t i = 0; i < g->tr[t].n; i++) ntrain += g->tr[t].fold[i] == 0;
+  size_t len = 3 * ntrain;
+  float *sv[GAP_EFFECT_COUNT] = { 0 };
+  int parent[GAP_EFFECT_COUNT];
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+    parent[e] = e;
+    if (!g->res[e].applicable || e == GAP_E_TIME_LAG) continue;
+    sv[e] = xmalloc((len ? len : 1) * sizeof(float));
+    sensitivity(g, e, sv[e]);
+  }
+  for (int a = 0; a < GAP_EFFECT_COUNT; a++)
+    for (int b = 0; b < GAP_EFFECT_COUNT; b++) {
+      g->cosm[a][b] = a == b ? 1 : 0;
+      if (a < b && sv[a] && sv[b]) {
+        double c = gap_cosine(sv[a], sv[b], len);
+        g->cosm[a][b] = g->cosm[b][a] = c;
+        if (fabs(c) >= GAP_COLLINEAR) parent[find_root(parent, a)] = find_root(parent, b);
+      }
+    }
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+    g->res[e].group = find_root(parent, e);
+    free(sv[e]);
+  }
+}
+
+static bool same_group(const gap_ctx *g, int a, int b)
+{
+  return g->res[a].group == g->res[b].group;
+}
+
+static void fit_and_score(gap_ctx *g, int e, int round)
+{
+  gap_result *r = &g->res[e];
+  gap_aug a;
+  fit_effect(g, e, r);
+  with_params(g, e, r->par, &a);
+  heldout(g, &a, gap_effects[e].stage == GAP_STAGE_DRIVE, gap_effects[e].nparam, r);
+  r->round = round;
+  r->fitted = true;
+}
+
+static void time_lag_effect(gap_ctx *g)
+{
+  gap_result *r = &g->res[GAP_E_TIME_LAG];
+  double lag = estimate_lag(g);
+  r->applicable = true;
+  r->fitted = true;
+  r->round = 0;
+  r->par[0] = lag;
+  /* uncertainty: curvature of the training NLL in the lag */
+  fit_ctx c = { g, GAP_E_TIME_LAG, 0, false };
+  double h = 0.05, H, x = lag, fx = lag_fn(&c, &x);
+  gap_hessian(lag_fn, &c, 1, &x, &h, fx, &H);
+  r->sd[0] = H > 0 ? sqrt(1 / H) : DNAN;
+  r->nll_train = fx;
+  /* held-out: raw against shifted measured channels, same simulation */
+  gap_score s0, s1;
+  shift_all(g, 0);
+  memset(&s0, 0, sizeof s0);
+  for (size_t t = 0; t < g->ntr; t++)
+    if (trip_in_fold(&g->tr[t], 1)) score_add(&s0, &g->tr[t], &g->tr[t].base, 1);
+  shift_all(g, lag);
+  memset(&s1, 0, sizeof s1);
+  for (size_t t = 0; t < g->ntr; t++)
+    if (trip_in_fold(&g->tr[t], 1)) score_add(&s1, &g->tr[t], &g->tr[t].base, 1);
+  r->dbic = 2 * (score_nll(g, &s1, 1) - score_nll(g, &s0, 1)) + log(score_m(g, &s1, 1));
+  r->ho_rmse[0] = score_rmse(&s0, GAP_CI);
+  r->ho_rmse[1] = score_rmse(&s1, GAP_CI);
+  r->ho_volt[0] = score_rmse(&s0, GAP_CV);
+  r->ho_volt[1] = score_rmse(&s1, GAP_CV);
+  r->ho_soc[0] = r->ho_soc[1] = 100 * score_rmse(&s0, GAP_CS);
+  r->ho_energy[0] = r->ho_energy[1] = NAN;
+  r->energy_kwh = 0;
+  r->selected = r->dbic < -GAP_BIC_MIN;
+  g->lag_applied = r->selected ? lag : 0;
+  shift_all(g, g->lag_applied);
+  if (r->selected) g->sel[g->nsel++] = GAP_E_TIME_LAG;
+}
+
+/* Greedy forward selection by held-out BIC. */
+static void which(gap_ctx *g)
+{
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+    effect_box b;
+    g->res[e].applicable = effect_setup(g, e, &b) && g->enabled[e];
+    g->res[e].effect = e;
+  }
+  for (int round = 1; round <= GAP_MAX_ROUNDS; round++) {
+    int best = -1;
+    for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+      gap_result *r = &g->res[e];
+      if (!r->applicable || r->selected || e == GAP_E_TIME_LAG) continue;
+      bool blocked = false;
+      for (int s = 0; s < g->nsel; s++) blocked |= same_group(g, e, g->sel[s]);
+      if (blocked) continue;
+      /* after round 1, only effects that helped on held-out data at all */
+      if (round > 1 && !(g->res[e].dbic0 < 0)) continue;
+      fit_and_score(g, e, round);
+      if (round == 1) r->dbic0 = r->dbic;
+      if (r->dbic < -GAP_BIC_MIN && (best < 0 || r->dbic < g->res[best].dbic)) best = e;
+    }
+    if (round == 1) collinearity(g);
+    if (best < 0) break;
+    /* a group is reported by its best member; take it */
+    gap_result *r = &g->res[best];
+    gap_aug a;
+    with_params(g, best, r->par, &a);
+    double e0 = total_energy(g, &g->base, false);
+    double e1 = total_energy(g, &a, gap_effects[best].stage == GAP_STAGE_DRIVE);
+    r->energy_kwh = (e1 - e0) / 3.6e6;
+    r->selected = true;
+    g->sel[g->nsel++] = best;
+    g->base = a;
+    cache_drive(g);
+  }
+  /* energy of the unselected effects, against the final model */
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+    gap_result *r = &g->res[e];
+    if (!r->fitted || r->selected || e == GAP_E_TIME_LAG) continue;
+    gap_aug a;
+    with_params(g, e, r->par, &a);
+    double e0 = total_energy(g, &g->base, false);
+    double e1 = total_energy(g, &a, gap_effects[e].stage == GAP_STAGE_DRIVE);
+    r->energy_kwh = (e1 - e0) / 3.6e6;
+  }
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) g->rank[e] = e;
+  sort_ctx = g;
+  qsort(g->rank, GAP_EFFECT_COUNT, sizeof g->rank[0], cmp_rank_q);
+}
+
+/* ------------------------------------------------------------ summary */
+
+static void summary(gap_ctx *g, const gap_aug *aug, bool final, gap_summary *s)
+{
+  double se = 0, em = 0, es = 0, dsoc = 0;
+  size_t n = 0, ns = 0;
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    gap_simout *o = final ? &tr->fin : &tr->base;
+    gap_drive(&g->m, aug, &tr->k, tr->pmw);
+    gap_battery(&g->m, aug, &tr->k, tr->pmw, o);
+    for (size_t i = 0; i < tr->n; i++) {
+      double d = tr->im[i] - o->i[i];
+      if (d != d) continue;
+      se += d * d;
+      n++;
+      double vm = tr->vm && tr->vm[i] == tr->vm[i] ? tr->vm[i] : o->v[i];
+      em += vm * tr->im[i] * tr->k.dt[i];
+      es += o->v[i] * o->i[i] * tr->k.dt[i];
+    }
+    if (tr->sm) {
+      size_t last = tr->n;
+      while (last > 0 && tr->sm[last - 1] != tr->sm[last - 1]) last--;
+      if (last > 0) {
+        /* simulated SOC after the last measured sample's step */
+        dsoc += 100 * (o->soc[last - 1] - tr->sm[last - 1]);
+        ns++;
+      }
+    }
+  }
+  s->rmse = n ? sqrt(se / (double)n) : DNAN;
+  s->energy_pct = em != 0 ? 100 * (em - es) / fabs(em) : DNAN;
+  s->soc_end_pp = ns ? dsoc / (double)ns : DNAN;
+  s->e_meas_kwh = em / 3.6e6;
+  s->e_sim_kwh = es / 3.6e6;
+}
+
+/* ------------------------------------------------------------ output */
+
+static void json_num(FILE *fp, double x)
+{
+  if (isfinite(x)) fprintf(fp, "%.6g", x);
+  else fputs("null", fp);
+}
+
+static void json_str(FILE *fp, const char *s)
+{
+  fputc('"', fp);
+  for (; *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c == '"' || c == '\\') fprintf(fp, "\\%c", c);
+    else if (c < 0x20) fprintf(fp, "\\u%04x", c);
+    else fputc(c, fp);
+  }
+  fputc('"', fp);
+}
+
+static void json_params(FILE *fp, const gap_result *r, const double *v)
+{
+  const gap_effect_info *ei = &gap_effects[r->effect];
+  fputc('{', fp);
+  for (int j = 0; j < ei->nparam; j++) {
+    if (j) fputs(", ", fp);
+    json_str(fp, ei->pname[j]);
+    fputs(": ", fp);
+    json_num(fp, v[j]);
+  }
+  if (r->effect == GAP_E_AUX_TEMP) fprintf(fp, ", \"set_point_c\": %d", GAP_AUX_SET_POINT_C);
+  fputc('}', fp);
+}
+
+/* The statistics of one regime or bin, after its name. */
+static void json_cell(FILE *fp, const gap_cell *cl)
+{
+  fputs(", \"share\": ", fp); json_num(fp, cl->share);
+  fputs(", \"share_ci\": [", fp); json_num(fp, cl->lo); fputs(", ", fp); json_num(fp, cl->hi);
+  fputs("], \"bias_a\": ", fp); json_num(fp, cl->bias);
+  fprintf(fp, ", \"samples\": %zu, \"energy_error_kwh\": ", cl->n);
+  json_num(fp, cl->energy_kwh);
+  fputc('}', fp);
+}
+
+static double shrink(const gap_result *r)
+{
+  return r->ho_rmse[0] > 0 ? 100 * (r->ho_rmse[0] - r->ho_rmse[1]) / r->ho_rmse[0] : DNAN;
+}
+
+static void write_json(const gap_ctx *g, FILE *fp)
+{
+  fputs("{\n  \"baseline\": {", fp);
+  fputs("\"rmse_current_a\": ", fp); json_num(fp, g->sum0.rmse);
+  fputs(", \"energy_error_pct\": ", fp); json_num(fp, g->sum0.energy_pct);
+  fputs(", \"soc_end_error_pp\": ", fp); json_num(fp, g->sum0.soc_end_pp);
+  fputs(", \"energy_measured_kwh\": ", fp); json_num(fp, g->sum0.e_meas_kwh);
+  fputs(", \"energy_simulated_kwh\": ", fp); json_num(fp, g->sum0.e_sim_kwh);
+  fputs("},\n  \"final\": {", fp);
+  fputs("\"rmse_current_a\": ", fp); json_num(fp, g->sum1.rmse);
+  fputs(", \"energy_error_pct\": ", fp); json_num(fp, g->sum1.energy_pct);
+  fputs(", \"soc_end_error_pp\": ", fp); json_num(fp, g->sum1.soc_end_pp);
+  fputs("},\n  \"heldout\": ", fp);
+  json_str(fp, g->fold_mode);
+  fputs(",\n  \"time_lag_s\": ", fp); json_num(fp, g->res[GAP_E_TIME_LAG].par[0]);
+  fputs(",\n  \"regimes\": [", fp);
+  for (int c = 0; c < GAP_NREGIME; c++) {
+    fprintf(fp, "%s\n    {\"name\": ", c ? "," : "");
+    json_str(fp, g->cells[c].name);
+    json_cell(fp, &g->cells[c]);
+  }
+  fputs("\n  ],\n  \"bins\": [", fp);
+  for (int c = GAP_NREGIME; c < g->ncell; c++) {
+    fprintf(fp, "%s\n    {\"variable\": ", c > GAP_NREGIME ? "," : "");
+    json_str(fp, g->cells[c].group);
+    fputs(", \"bin\": ", fp);
+    json_str(fp, g->cells[c].name);
+    json_cell(fp, &g->cells[c]);
+  }
+  fputs("\n  ],\n  \"segments\": [", fp);
+  for (size_t j = 0; j < g->nseg; j++) {
+    const gap_seg *s = &g->seg[j];
+    fprintf(fp, "%s\n    {\"trip\": ", j ? "," : "");
+    json_str(fp, g->tr[s->trip].path);
+    fputs(", \"t_start_s\": ", fp); json_num(fp, s->t0);
+    fputs(", \"t_end_s\": ", fp); json_num(fp, s->t1);
+    fputs(", \"distance_km\": ", fp); json_num(fp, s->km);
+    fputs(", \"mean_residual_a\": ", fp); json_num(fp, s->mean);
+    fputc('}', fp);
+  }
+  fputs("\n  ],\n  \"effects\": [", fp);
+  int first = 1;
+  for (int k = 0; k < GAP_EFFECT_COUNT; k++) {
+    const gap_result *r = &g->res[g->rank[k]];
+    if (!r->fitted) continue;
+    fprintf(fp, "%s\n    {\"name\": ", first ? "" : ",");
+    first = 0;
+    json_str(fp, gap_effects[r->effect].name);
+    fputs(", \"params\": ", fp); json_params(fp, r, r->par);
+    fputs(", \"params_sd\": ", fp); json_params(fp, r, r->sd);
+    fputs(", \"energy_kwh\": ", fp); json_num(fp, r->energy_kwh);
+    fputs(", \"heldout_rmse_before\": ", fp); json_num(fp, r->ho_rmse[0]);
+    fputs(", \"heldout_rmse_after\": ", fp); json_num(fp, r->ho_rmse[1]);
+    fputs(", \"shrink_pct\": ", fp); json_num(fp, shrink(r));
+    fprintf(fp, ", \"selected\": %s", r->selected ? "true" : "false");
+    fputs(", \"heldout_energy_error_pct_before\": ", fp); json_num(fp, r->ho_energy[0]);
+    fputs(", \"heldout_energy_error_pct_after\": ", fp); json_num(fp, r->ho_energy[1]);
+    fputs(", \"heldout_soc_rmse_pp_before\": ", fp); json_num(fp, r->ho_soc[0]);
+    fputs(", \"heldout_soc_rmse_pp_after\": ", fp); json_num(fp, r->ho_soc[1]);
+    fputs(", \"heldout_voltage_rmse_v_before\": ", fp); json_num(fp, r->ho_volt[0]);
+    fputs(", \"heldout_voltage_rmse_v_after\": ", fp); json_num(fp, r->ho_volt[1]);
+    fputs(", \"delta_bic\": ", fp); json_num(fp, r->dbic);
+    fprintf(fp, ", \"round\": %d, \"group\": [", r->round);
+    int gfirst = 1;
+    for (int e = 0; e < GAP_EFFECT_COUNT; e++)
+      if (g->res[e].group == r->group && g->res[e].applicable) {
+        fprintf(fp, "%s", gfirst ? "" : ", ");
+        gfirst = 0;
+        json_str(fp, gap_effects[e].name);
+      }
+    fputs("]}", fp);
+  }
+  fputs("\n  ]\n}\n", fp);
+}
+
+static void print_params(FILE *fp, const gap_result *r)
+{
+  const gap_effect_info *ei = &gap_effects[r->effect];
+  for (int j = 0; j < ei->nparam; j++)
+    fprintf(fp, "%s%s=%.4g +- %.2g", j ? " " : "", ei->pname[j], r->par[j], r->sd[j]);
+}
+
+static void write_text(const gap_ctx *g, FILE *fp)
+{
+  fprintf(fp, "gap: %zu trip(s), %s held out; %s regeneration\n", g->ntr, g->fold_mode,
+          ev_regen_name(g->m.regen));
+  fprintf(fp, "baseline: current rmse %.3f A, energy error %+.2f %% (measured %.3f kWh, "
+          "simulated %.3f kWh), soc end error %+.2f pp\n", g->sum0.rmse, g->sum0.energy_pct,
+          g->sum0.e_meas_kwh, g->sum0.e_sim_kwh, g->sum0.soc_end_pp);
+  fprintf(fp, "time lag: %.2f s (%s)\n", g->res[GAP_E_TIME_LAG].par[0],
+          g->res[GAP_E_TIME_LAG].selected ? "removed" : "not material");
+  fprintf(fp, "\nwhere (residual = measured - simulated current):\n");
+  fprintf(fp, "  %-20s %8s %17s %9s %9s %10s\n", "regime", "share", "95% CI", "bias A",
+          "samples", "dE kWh");
+  for (int c = 0; c < GAP_NREGIME; c++) {
+    const gap_cell *cl = &g->cells[c];
+    fprintf(fp, "  %-20s %7.1f%% [%6.1f%%, %6.1f%%] %9.2f %9zu %10.3f\n", cl->name,
+            100 * cl->share, 100 * cl->lo, 100 * cl->hi, cl->bias, cl->n, cl->energy_kwh);
+  }
+  /* the largest bins of each variable */
+  for (int c = GAP_NREGIME; c < g->ncell; c++) {
+    const gap_cell *cl = &g->cells[c];
+    if (cl->n == 0 || cl->share < 0.15) continue;
+    fprintf(fp, "  %-9s %-10s %7.1f%% [%6.1f%%, %6.1f%%] %9.2f %9zu %10.3f\n", cl->group,
+            cl->name, 100 * cl->share, 100 * cl->lo, 100 * cl->hi, cl->bias, cl->n,
+            cl->energy_kwh);
+  }
+  fprintf(fp, "\nworst segments:\n");
+  for (size_t j = 0; j < g->nseg; j++) {
+    const gap_seg *s = &g->seg[j];
+    fprintf(fp, "  %s  %.1f-%.1f s  %.2f km  mean residual %+.2f A\n", g->tr[s->trip].path,
+            s->t0, s->t1, s->km, s->mean);
+  }
+  fprintf(fp, "\nwhich (held-out, %s):\n", g->fold_mode);
+  fprintf(fp, "  %-20s %-3s %9s %9s %7s %9s %9s  %s\n", "effect", "sel", "rmse", "after",
+          "shrink", "dBIC", "kWh", "params");
+  for (int k = 0; k < GAP_EFFECT_COUNT; k++) {
+    const gap_result *r = &g->res[g->rank[k]];
+    if (!r->fitted) continue;
+    fprintf(fp, "  %-20s %-3s %9.3f %9.3f %6.1f%% %9.1f %9.3f  ", gap_effects[r->effect].name,
+            r->selected ? "yes" : "no", r->ho_rmse[0], r->ho_rmse[1], shrink(r), r->dbic,
+            r->energy_kwh);
+    print_params(fp, r);
+    for (int e = 0; e < GAP_EFFECT_COUNT; e++)
+      if (e != r->effect && g->res[e].group == r->group && g->res[e].applicable)
+        fprintf(fp, " [collinear with %s]", gap_effects[e].name);
+    fputc('\n', fp);
+  }
+  fprintf(fp, "\nhow far: current rmse %.3f -> %.3f A, energy error %+.2f -> %+.2f %%, "
+          "soc end error %+.2f -> %+.2f pp (all trips)\n", g->sum0.rmse, g->sum1.rmse,
+          g->sum0.energy_pct, g->sum1.energy_pct, g->sum0.soc_end_pp, g->sum1.soc_end_pp);
+  fprintf(fp, "(%ld battery passes)\n", g->nsim);
+}
+
+/* ------------------------------------------------------------ command */
+
+static void usage(FILE *fp)
+{
+  fputs("usage: evsim gap --vehicle V.ini [--regen full|fuzzy|none] [--fis F.fcl]\n"
+        "                 [--format canonical|tum-i3] [--map SPEC] [--max-gap S]\n"
+        "                 [--effects NAME,...] TRIPS... [--train TRIPS...]\n"
+        "                 [--json OUT.json] [--report DIR] [--quiet]\n", fp);
+}
+
+int cmd_gap(int argc, char **argv)
+{
+  const char *veh_path = NULL, *json_path = NULL, *report_dir = NULL, *fis = NULL;
+  const char *effects = NULL;
+  trip_options topt = { FMT_CANONICAL, NULL, 30 };
+  ev_regen regen = EV_REGEN_FULL;
+  bool quiet = false, in_train = false;
+  const char **paths = xcalloc((size_t)argc + 1, sizeof *paths);
+  bool *train = xcalloc((size_t)argc + 1, sizeof *train);
+  size_t np = 0;
+  int rc = 1;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    bool more = i + 1 < argc;
+    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+      usage(stdout);
+      free(paths);
+      free(train);
+      return 0;
+    } else if (strcmp(a, "--vehicle") == 0 && more) veh_path = argv[++i];
+    else if (strcmp(a, "--json") == 0 && more) json_path = argv[++i];
+    else if (strcmp(a, "--report") == 0 && more) report_dir = argv[++i];
+    else if (strcmp(a, "--fis") == 0 && more) fis = argv[++i];
+    else if (strcmp(a, "--map") == 0 && more) topt.map = argv[++i];
+    else if (strcmp(a, "--effects") == 0 && more) effects = argv[++i];
+    else if (strcmp(a, "--quiet") == 0) quiet = true;
+    else if (strcmp(a, "--train") == 0) in_train = true;
+    else if (strcmp(a, "--max-gap") == 0 && more) {
+      if (!parse_double(argv[++i], &topt.max_gap_s) || !(topt.max_gap_s > 0)) {
+        diag_error(NULL, 0, "--max-gap needs a positive number of seconds");
+        goto out;
+      }
+    } else if (strcmp(a, "--format") == 0 && more) {
+      if (!trip_format_parse(argv[++i], &topt.format)) {
+        diag_error(NULL, 0, "unknown --format '%s'", argv[i]);
+        goto out;
+      }
+    } else if (strcmp(a, "--regen") == 0 && more) {
+      if (ev_regen_parse(argv[++i], &regen) != 0) {
+        diag_error(NULL, 0, "unknown --regen '%s' (full, fuzzy or none)", argv[i]);
+        goto out;
+      }
+    } else if (a[0] == '-' && a[1]) {
+      diag_error(NULL, 0, "gap: unknown option or missing value: '%s'", a);
+      usage(stderr);
+      goto out;
+    } else {
+      train[np] = in_train;
+      paths[np++] = a;
+    }
+  }
+  if (!veh_path || np == 0) {
+    diag_error(NULL, 0, "gap needs --vehicle and at least one trip");
+    usage(stderr);
+    goto out;
+  }
+  rc = gap_run(veh_path, regen, fis, &topt, paths, train, np, effects, json_path,
+               report_dir, quiet);
+out:
+  free(paths);
+  free(train);
+  return rc;
+}
+
+int gap_run(const char *veh_path, ev_regen regen, const char *fis, const trip_options *topt,
+            const char **paths, const bool *train, size_t np, const char *effects,
+            const char *json_path, const char *report_dir, bool quiet)
+{
+  vehicle veh;
+  beta_source beta = { 0 };
+  gap_ctx *g = xcalloc(1, sizeof *g);
+  int rc = 1;
+  memset(&veh, 0, sizeof veh);
+  if (!vehicle_load(&veh, veh_path)) goto out0;
+  if (regen == EV_REGEN_FUZZY && !beta_open(&beta, fis)) goto out1;
+  gap_model_init(&g->m, &veh.v, regen);
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) g->enabled[e] = effects == NULL;
+  if (effects) {
+    char *buf = xstrdup(effects), *next;
+    bool ok = true;
+    for (char *tok = buf; tok; tok = next) {
+      next = strchr(tok, ',');
+      if (next) *next++ = 0;
+      int e = gap_effect_lookup(tok);
+      if (e < 0) {
+        diag_error(NULL, 0, "--effects: unknown effect '%s'", tok);
+        ok = false;
+      } else g->enabled[e] = true;
+    }
+    free(buf);
+    if (!ok) goto out2;
+  }
+  g->tr = xcalloc(np, sizeof *g->tr);
+  bool ok = true;
+  for (size_t t = 0; t < np; t++) {
+    gap_trip *tr = &g->tr[t];
+    if (!trip_read(&tr->t, paths[t], topt)) { ok = false; trip_free(&tr->t); continue; }
+    if (!tr->t.ch[CH_CURRENT] || tr->t.nmissing[CH_CURRENT] == tr->t.n) {
+      diag_error(paths[t], 0, "gap needs a measured 'current_a' channel");
+      ok = false;
+      trip_free(&tr->t);
+      continue;
+    }
+    if (tr->t.n < 10) {
+      diag_error(paths[t], 0, "too short for gap: %zu samples", tr->t.n);
+      ok = false;
+      trip_free(&tr->t);
+      continue;
+    }
+    sig_derive(&tr->t, &signal_defaults);
+    tr->path = paths[t];
+    tr->is_train = train[t];
+    gap_prepare_trip(&g->m, &veh, &beta, tr);
+    g->ntr = t + 1;
+    g->ntrain += train[t];
+  }
+  if (!ok) goto out3;
+  if (g->ntrain == np) {
+    diag_error(NULL, 0, "gap: every trip is a --train trip; name some to analyse");
+    goto out3;
+  }
+  rc = gap_analyse(g, json_path, report_dir, quiet);
+out3:
+  for (size_t t = 0; t < g->ntr; t++) gap_free_trip(&g->tr[t]);
+  free(g->tr);
+  free(g->cells);
+out2:
+  if (regen == EV_REGEN_FUZZY) beta_close(&beta);
+out1:
+  vehicle_free(&veh);
+out0:
+  free(g);
+  return rc;
+}
+
+int gap_analyse(gap_ctx *g, const char *json_path, const char *report_dir, bool quiet)
+{
+  gap_aug_neutral(&g->m, &g->base);
+  g->use[GAP_CI] = true;
+  g->has_soc = false;
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    g->use[GAP_CV] |= tr->vm != NULL;
+    g->use[GAP_CS] |= tr->sm != NULL;
+    g->has_soc |= tr->sm != NULL;
+    if (tr->k.amb)
+      for (size_t i = 0; i < tr->n; i++) g->amb_below_set += tr->k.amb[i] < GAP_AUX_SET_POINT_C;
+  }
+  cache_drive(g);
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    gap_battery(&g->m, &g->base, &tr->k, tr->pm, &tr->base);
+    for (size_t i = 0; i < tr->n; i++)
+      if (-tr->pm[i] > g->regen_pmax) g->regen_pmax = -tr->pm[i];
+  }
+  make_folds(g);
+  /* 1. alignment (uses the raw channels; leaves the chosen shift applied) */
+  measure_tau(g);
+  time_lag_effect(g);
+  measure_tau(g);
+  /* Sensitivity weights: the NLL's Gauss-Newton metric per channel. */
+  gap_score s0;
+  eval_fold(g, &g->base, false, 0, &s0);
+  for (int c = 0; c < GAP_NCH; c++) {
+    double rms = score_rmse(&s0, c), f = chan_floor(c);
+    g->wsens[c] = s0.n[c] && g->use[c] ? 1 / (sqrt(rms * rms + f * f) * sqrt(g->tau[0][c])) : 0;
+  }
+  /* 2. where */
+  classify(g);
+  summary(g, &g->base, false, &g->sum0);
+  where(g);
+  worst_segments(g);
+  /* 3. which and 4. how far */
+  which(g);
+  summary(g, &g->base, true, &g->sum1);
+  if (!quiet) write_text(g, stdout);
+  int rc = 0;
+  if (json_path) {
+    outfile o;
+    FILE *fp = out_open(&o, json_path);
+    if (!fp) rc = 1;
+    else {
+      write_json(g, fp);
+      if (out_close(&o) != 0) rc = 1;
+    }
+  }
+  if (report_dir && gap_report(g, report_dir) != 0) rc = 1;
+  if (fflush(stdout) != 0 || ferror(stdout)) rc = 1;
+  return rc;
+}

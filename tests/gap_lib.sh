@@ -1,0 +1,35 @@
+# gap_lib.sh: shared by the gap_* tests (sourced, not a test itself).
+# gap_base_trip OUT.csv: a 30 min synthetic trip at 5 Hz for injection and
+# recovery: the WLTC class 3b speed profile from ../shared when present
+# (else the project's demo trip), rolling hills of +-3 % every 2 km and an
+# ambient temperature ramp from 2 to 12 degC, so that grade, speed and
+# temperature effects can be told apart.
+GAP_EVSIM=build/evsim
+GAP_VEH=models/leaf2011.ini
+gap_base_trip() {
+  cyc=../shared/data/drive-cycles/fastsim/wltc_3b.csv
+  if [ -r "$cyc" ]; then
+    src="$cyc"; cols='t=$1; v=$2*3.6'
+  elif [ -r examples/trips/demo.csv ]; then
+    src=examples/trips/demo.csv; cols='t=$1; v=$2'
+  else
+    echo "no drive cycle: neither $cyc nor examples/trips/demo.csv"; return 1
+  fi
+  awk -F, -v OFS=, "
+    NR == 1 { next }
+    { $cols; T[n] = t; V[n] = v; n++ }
+    END {
+      print \"time_s,speed_kmh,grade_pct,ambient_c\"
+      d = 0; j = 0; tend = T[n - 1]
+      for (k = 0; T[0] + k * 0.2 <= tend + 1e-9; k++) {
+        tt = T[0] + k * 0.2
+        while (j + 1 < n - 1 && T[j + 1] <= tt) j++
+        f = (tt - T[j]) / (T[j + 1] - T[j]); if (f > 1) f = 1
+        vv = V[j] + f * (V[j + 1] - V[j]); if (vv < 0) vv = 0
+        g = 3 * sin(6.283185307 * d / 2000)
+        amb = 2 + 10 * (tt - T[0]) / (tend - T[0])
+        printf \"%.1f,%.4f,%.4f,%.3f\\n\", tt - T[0], vv, g, amb
+        d += vv / 3.6 * 0.2
+      }
+    }" "$src" > "$1"
+}
