@@ -89,6 +89,14 @@ TEST_BINS += $(B)/fz_eval_test
 $(B)/fz_eval_test: $(B)/obj/tests/unit/fz_eval_test.o $(RUNTIME_FZ_OBJ)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
+# evsim: the differentiator and grade against analytic profiles
+# (tests/evsim_signal.sh runs it).
+TEST_BINS += $(B)/evsim_signal_test
+$(B)/obj/tests/unit/evsim_signal_test.o: CPPFLAGS += -Ievsim
+$(B)/evsim_signal_test: $(B)/obj/tests/unit/evsim_signal_test.o $(B)/obj/evsim/signal.o \
+                        $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o
+	$(CC) $(LDFLAGS) -o $@ $^ -lcsv -lm
+
 check: all $(TEST_BINS)
 	@tests/run.sh
 

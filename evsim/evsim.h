@@ -205,7 +205,7 @@ typedef struct {
   ev_regen regen;
   ev_state st;              /* eq 15-20 and the runtime's counters        */
   double soc0;              /* initial SOC, fraction                      */
-  const char *soc0_from;    /* "the log", "--soc0", "default"             */
+  const char *soc0_from;    /* "the log", "--soc0", "default..."          */
   size_t n_braking;         /* samples with tau_g < 0                     */
   double beta_mean;         /* mean beta applied over them                */
   /* measured vs simulated */
@@ -222,7 +222,7 @@ typedef struct {
 typedef struct {
   ev_regen regen;
   const beta_source *beta; /* EV_REGEN_FUZZY only */
-  double soc0_pct;         /* NaN: the log's first soc_pct, else 100 */
+  double soc0_pct;         /* NaN: the log's first soc_pct, else 90 */
 } sim_options;
 
 /* Runs the trip; `out` (may be NULL) receives one sample per log row. */
@@ -444,6 +444,9 @@ int gap_report(const gap_ctx *g, const char *dir);
 
 /* ---------------------------------------- synth.c */
 int cmd_synth(int argc, char **argv);
+/* y(t) = x(t - lag) by linear interpolation on the time stamps t, held at
+ * the ends. */
+void gap_delay(const double *t, const double *x, size_t n, double lag, double *y);
 /* ================================================ end of gap */
 
 #endif

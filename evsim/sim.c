@@ -44,8 +44,9 @@ void sim_run(const vehicle *veh, const trip *t, const sim_options *opt, sample *
     soc0 = first_finite(ms, t->n);
     tot->soc0_from = "the log";
   } else {
-    soc0 = 100;
-    tot->soc0_from = "default";
+    /* not 100 %: eq 10's ln(1 - SOC) makes E_oc fall steeply near full */
+    soc0 = 90;
+    tot->soc0_from = "default, no soc_pct in the log; --soc0 sets it";
   }
   tot->soc0 = soc0 / 100;
   ev_state_init(st, tot->soc0);

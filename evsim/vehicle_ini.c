@@ -81,6 +81,7 @@ typedef struct {
   long section_line[NSECTIONS];
   int list_len[NKEYS];
   char *map_path;             /* as written */
+  char last_bad_section[64];  /* report an unknown section once */
   int nerr;
 } loader;
 
@@ -125,12 +126,15 @@ static int on_key(void *user, const char *section, const char *name, const char 
     if (strcmp(section, sections[s]) == 0)
       break;
   if (s == NSECTIONS) {
-    if (!*section)
+    if (!*section) {
       diag_error(path, L->line, "key '%s' outside any section", name);
-    else
+      L->nerr++;
+    } else if (strcmp(section, L->last_bad_section) != 0) {
       diag_error(path, L->line, "unknown section '[%s]' (expected [vehicle], [motor], "
                  "[battery] or [environment])", section);
-    L->nerr++;
+      snprintf(L->last_bad_section, sizeof L->last_bad_section, "%s", section);
+      L->nerr++;
+    }
     return 1;
   }
   for (i = 0; i < NKEYS; i++)
@@ -340,8 +344,8 @@ bool vehicle_load(vehicle *veh, const char *path) {
     diag_error(path, 0, "cannot read vehicle file");
     L.nerr++;
   }
-  if (L.nerr == 0) {
-    /* required keys, by section */
+  {
+    /* required keys, by section (also after other errors: each is its own) */
     for (int i = 0; i < NKEYS; i++) {
       int s;
       if (!keys[i].required || L.key_line[i])
@@ -349,6 +353,8 @@ bool vehicle_load(vehicle *veh, const char *path) {
       for (s = 0; s < NSECTIONS; s++)
         if (strcmp(keys[i].section, sections[s]) == 0)
           break;
+      if (L.last_bad_section[0] && !L.section_line[s])
+        continue; /* already reported as a misspelt section */
       if (L.section_line[s])
         diag_error(path, L.section_line[s], "missing key '%s' in [%s]", keys[i].key,
                    keys[i].section);
@@ -357,7 +363,7 @@ bool vehicle_load(vehicle *veh, const char *path) {
                    keys[i].section);
       L.nerr++;
     }
-    {
+    if (L.nerr == 0) {
       int e = key_index("motor", "efficiency"), m = key_index("motor", "efficiency_map");
       if (L.key_line[e] && L.key_line[m]) {
         diag_error(path, L.key_line[m], "both 'efficiency' and 'efficiency_map' in [motor]");
