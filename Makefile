@@ -33,8 +33,10 @@ RUNTIME_EV_OBJ = $(RUNTIME_EV_SRC:%.c=$(B)/obj/%.o)
 
 # ---------------------------------------------------------------- fclc
 # lexer.l -> parser.y -> ast -> sema -> flat model (runtime/fz_model.h) -> back ends
-FCLC_SRC = fclc/main.c fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c \
-           fclc/fld.c fclc/info.c
+FCLC_SRC = fclc/main.c fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info.c
+# `fclc eval` (fld.c, eval.c) joins when its files exist; main.c has weak
+# fallbacks for cmd_eval and cmd_compile, so the front end links without them.
+FCLC_SRC += $(wildcard fclc/fld.c fclc/eval.c)
 FCLC_SRC += fclc/compile.c fclc/emit_util.c fclc/emit_plan.c fclc/emit_table.c fclc/emit_unrolled.c fclc/emit_fcl.c fclc/emit_fuzzylite.c fclc/emit_fis.c
 FCLC_GEN = $(B)/gen/parser.c $(B)/gen/lexer.c
 FCLC_OBJ = $(FCLC_SRC:%.c=$(B)/obj/%.o) $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o
@@ -61,7 +63,22 @@ EVSIM_SRC += evsim/gap.c evsim/gap_stats.c evsim/effects.c evsim/synth.c evsim/g
 EVSIM_OBJ = $(EVSIM_SRC:%.c=$(B)/obj/%.o)
 EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lm
 
-$(B)/evsim: $(EVSIM_OBJ) $(RUNTIME_EV_OBJ) $(RUNTIME_FZ_OBJ)
+# fclc's front end goes into evsim (for --fis F.fcl) as ONE object that
+# exports only the loader (fclc_load, fclc_release): its internal names
+# (diag_error, arena_*, ...) are made local, so they cannot clash with
+# evsim's own.  OBJCOPY comes with binutils, as ld does.
+OBJCOPY ?= objcopy
+EVSIM_FCLC_OBJ = $(B)/obj/fclc/arena.o $(B)/obj/fclc/diag.o $(B)/obj/fclc/ast.o \
+                 $(B)/obj/fclc/sema.o $(B)/obj/fclc/info.o $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o
+$(B)/obj/evsim/fclc_loader.o: $(EVSIM_FCLC_OBJ)
+	$(CC) $(LDFLAGS) -r -nostdlib -o $@.tmp $^
+	$(OBJCOPY) --keep-global-symbol=fclc_load --keep-global-symbol=fclc_release $@.tmp $@
+	rm -f $@.tmp
+# The default FLmRB of --regen fuzzy, read at run time (until the compiled one
+# is linked in: then EVSIM_COMPILED_FLMRB is defined).
+$(B)/obj/evsim/beta.o: CPPFLAGS += -DEVSIM_FLMRB_FCL='"$(CURDIR)/models/flmrb.fcl"'
+
+$(B)/evsim: $(EVSIM_OBJ) $(B)/obj/evsim/fclc_loader.o $(RUNTIME_EV_OBJ) $(RUNTIME_FZ_OBJ)
 	$(CC) $(LDFLAGS) -o $@ $^ $(EVSIM_LIBS)
 
 # ---------------------------------------------------------------- tests

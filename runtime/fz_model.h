@@ -50,7 +50,10 @@
   X(CONCAVE, "Concave", 2)             /* inflection end                        */ \
   X(SPIKE, "Spike", 2)                 /* center width                          */ \
   X(CONSTANT, "Constant", 1)           /* value: mu(x) = value (Sugeno output)  */ \
-  X(LINEAR, "Linear", -1)              /* c0*in0 + c1*in1 + ... + k (Sugeno)    */
+  X(LINEAR, "Linear", -1)              /* c0*in0 + c1*in1 + ... + k (Sugeno)    */ \
+  /* added by the front end: jFuzzyLogic's DSIGM is max(0, a - b) where       */ \
+  /* fuzzylite's SigmoidDifference is |a - b| (they differ where b > a)       */ \
+  X(DSIGMOID, "DSigmoid", 4)           /* left rise falling right, max(0,a-b)  */
 
 typedef enum {
 #define X(e, name, n) FZ_SHAPE_##e,

@@ -1,0 +1,300 @@
+/* fclc.h: the one internal header of the fclc compiler, in sections by file.
+ *
+ * The front end is a pipeline, one file per stage:
+ *   lexer.l -> parser.y -> ast.c (syntax tree) -> sema.c (names resolved,
+ *   everything checked) -> a flat fz_model (runtime/fz_model.h) per
+ *   FUNCTION_BLOCK -> info.c / eval.c / compile.c, which read only the model.
+ * Everything the front end allocates comes from one arena (arena.c) that is
+ * freed once, by fclc_release().
+ *
+ * THE LOADER (what other parts of fclc call)
+ *
+ *   const fz_model *fclc_load(const char *path, const char *block);
+ *       Reads path ("-" = stdin), parses, checks, prints every diagnostic on
+ *       stderr (GNU format, errors capped at DIAG_MAX_ERRORS) and returns the
+ *       model of FUNCTION_BLOCK `block`, or of the only FUNCTION_BLOCK when
+ *       block is NULL.  Returns NULL when there was any error, when block
+ *       names no FUNCTION_BLOCK, or when block is NULL and the file has
+ *       several (the message lists them: pick one with --block).
+ *   int fclc_load_all(const char *path, const fz_model *const **models);
+ *       The same for every FUNCTION_BLOCK: returns how many (>= 1) and sets
+ *       *models, or returns -1 on error.
+ *   void fclc_release(void);
+ *       Frees everything the loader allocated (all models it returned).
+ *
+ * Model facts the loader guarantees (beyond runtime/fz_model.h):
+ *   - vars are ordered inputs (declaration order), then outputs, then VAR
+ *     locals, so an input's index in vars equals its position in in[] and
+ *     m->inputs[k] == k; param_var[i] holds such a vars index.
+ *   - has_range == 0: no RANGE was written; min/max are estimated from the
+ *     terms as jFuzzyLogic does (points: first..last x; TRIAN/TRAPE: ends;
+ *     gauss: mean +- 4 sigma; gbell: mean +- width * 999^(1/2slope); sigm:
+ *     center +- 9/|gain|; cosine: its support; singletons: their x), and
+ *     are -HUGE_VAL/+HUGE_VAL when no term gives an extent (an input that is
+ *     only used as a term parameter).  jFuzzyLogic never clamps such inputs.
+ *   - output POINTS terms are clipped to an explicit RANGE (with a warning).
+ *   - every rule premise tests inputs only; every conclusion names an output.
+ */
+#ifndef FCLC_H
+#define FCLC_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "fz_model.h"
+
+#define FCLC_VERSION "0.1"
+
+#if defined(__GNUC__)
+#define FCLC_PRINTF(f, a) __attribute__((format(printf, f, a)))
+#else
+#define FCLC_PRINTF(f, a)
+#endif
+
+/* ---------------------------------------------------------------- loader (sema.c) */
+const fz_model *fclc_load(const char *path, const char *block);
+int fclc_load_all(const char *path, const fz_model *const **models);
+void fclc_release(void);
+/* Parses and checks a buffer (not NUL-terminated) as file `name`, without
+ * printing diagnostics when quiet; returns the number of errors.  Frees all
+ * it allocated.  This is the fuzz entry. */
+int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet);
+
+/* ---------------------------------------------------------------- arena.c */
+typedef struct Arena Arena;
+Arena *arena_new(void);
+void *arena_alloc(Arena *a, size_t n); /* zeroed, aligned for any type; exits when out of memory */
+char *arena_strndup(Arena *a, const char *s, size_t n);
+void arena_free(Arena *a);
+/* Grows *v (elements of size sz, capacity *cap) to hold at least one more. */
+void arena_grow(Arena *a, void **v, size_t *cap, size_t sz);
+
+/* A growable array in an arena: VEC(T) v = {0}; VEC_PUSH(a, &v, x); */
+#define VEC(T) struct { T *v; size_t n, cap; }
+#define VEC_PUSH(a, vec, x)                                                   \
+  do {                                                                        \
+    if ((vec)->n == (vec)->cap)                                               \
+      arena_grow((a), (void **)&(vec)->v, &(vec)->cap, sizeof *(vec)->v);     \
+    (vec)->v[(vec)->n++] = (x);                                               \
+  } while (0)
+
+/* ---------------------------------------------------------------- diag.c */
+/* A source span, 1-based, last_column inclusive (bison's YYLTYPE fields). */
+typedef struct {
+  int first_line, first_column, last_line, last_column;
+} Loc;
+
+#define DIAG_MAX_ERRORS 20
+
+/* The file the following diagnostics are about (text is kept, not copied). */
+void diag_set_source(const char *file, const char *text, size_t len);
+void diag_error(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
+void diag_warning(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
+/* A note that belongs to the error or warning just before it. */
+void diag_note(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
+/* A note on its own (a default taken, a block ignored). */
+void diag_remark(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
+/* `fclc: error: ...` for errors with no place in a file. */
+void diag_fatal(const char *fmt, ...) FCLC_PRINTF(1, 2);
+int diag_errors(void);
+int diag_warnings(void);
+bool diag_capped(void);     /* the error cap was reached: stop early */
+/* Counts to zero, and what to print from now on. */
+enum { DIAG_ALL, DIAG_ERRORS_ONLY, DIAG_NOTHING };
+void diag_reset(int show);
+
+/* ---------------------------------------------------------------- ast.c */
+/* A singly linked list of pointers, with its length and tail. */
+typedef struct ListNode {
+  void *item;
+  struct ListNode *next;
+} ListNode;
+typedef struct {
+  ListNode *head, *tail;
+  int n;
+} List;
+
+/* A number or an identifier (a parameter that names a variable, nan, NC). */
+typedef struct {
+  Loc loc;
+  const char *id; /* NULL for a number */
+  double v;
+} Atom;
+
+typedef struct {
+  const char *s; /* NULL when absent */
+  Loc loc;
+} Name;
+
+/* FUNCTION term expressions (jFuzzyLogic and fuzzylite Sugeno terms). */
+typedef struct FExpr {
+  char op;   /* 'n' number, 'i' identifier, 'c' call id(l), 'u' unary minus,
+                or one of + - * / ^ % */
+  Loc loc;
+  double v;
+  const char *id;
+  struct FExpr *l, *r;
+} FExpr;
+
+typedef enum { TV_SHAPE, TV_SHAPE_POINTS, TV_POINTS, TV_NUMBER, TV_FUNCTION } TermKind;
+
+typedef struct {
+  Name name;
+  TermKind kind;
+  Loc loc;       /* the value after := */
+  Name shape;    /* TV_SHAPE, TV_SHAPE_POINTS */
+  List params;   /* Atom *: parameters, or x0 y0 x1 y1 ... for points */
+  FExpr *fn;     /* TV_FUNCTION */
+} TermDef;
+
+/* Rule premises and conclusions. */
+typedef enum { C_IS, C_NOT, C_AND, C_OR } CondKind;
+typedef struct Cond {
+  CondKind kind;
+  Loc loc;        /* the whole condition */
+  Loc op_loc;     /* the AND / OR / NOT keyword */
+  bool paren;     /* written in parentheses */
+  struct Cond *l, *r;
+  Name var;       /* C_IS */
+  List words;     /* C_IS: Name *, hedges then the term ("not" included) */
+} Cond;
+
+typedef struct {
+  Loc loc;        /* RULE keyword */
+  Atom name;      /* the number or name after RULE */
+  Cond *premise;
+  List concls;    /* Cond * of kind C_IS */
+  bool has_weight;
+  Atom weight;
+} Rule;
+
+typedef enum {
+  IT_VAR,     /* name : type [RANGE] ; */
+  IT_RANGE,   /* RANGE := (lo .. hi) */
+  IT_TERM,
+  IT_METHOD, IT_DEFAULT, IT_ACCU, IT_AND, IT_OR, IT_ACT,
+  IT_RULE
+} ItemKind;
+
+typedef struct {
+  ItemKind kind;
+  Loc loc;         /* the keyword (or the variable name for IT_VAR) */
+  Name value;      /* IT_VAR: type; METHOD/ACCU/AND/OR/ACT: the word */
+  Name var;        /* IT_VAR: the name */
+  bool has_range;  /* IT_VAR with RANGE, IT_RANGE */
+  Atom lo, hi;
+  Loc range_loc;
+  Atom def;        /* IT_DEFAULT: number or identifier (nan, NC) */
+  Name def_nc;     /* IT_DEFAULT: the word after '|', if any */
+  TermDef *term;
+  Rule *rule;
+} Item;
+
+typedef enum { BK_VAR_INPUT, BK_VAR_OUTPUT, BK_VAR, BK_FUZZIFY, BK_DEFUZZIFY,
+               BK_RULEBLOCK, BK_OPTION } BlockKind;
+
+typedef struct {
+  BlockKind kind;
+  Loc loc;    /* the opening keyword */
+  Name name;  /* FUZZIFY/DEFUZZIFY variable, RULEBLOCK name (may be absent) */
+  List items; /* Item * */
+} Block;
+
+typedef struct {
+  Loc loc;
+  Name name;
+  List blocks; /* Block * */
+} FBlock;
+
+/* Parser state, shared by the scanner (its yyextra) and the grammar. */
+typedef struct {
+  Arena *arena;
+  List fblocks;      /* FBlock * */
+  int syntax_errors; /* lexical and syntax errors */
+  int line, col;     /* scanner position */
+  Loc comment;       /* start of the open comment or OPTION block */
+} Parser;
+
+void list_push(Parser *p, List *l, void *item);
+Atom *ast_number(Parser *p, Loc loc, double v, bool negate);
+Atom *ast_ident(Parser *p, Loc loc, const char *id);
+Name *ast_name(Parser *p, Loc loc, const char *s);
+FBlock *ast_fblock(Parser *p, Loc loc, const char *name, Loc name_loc, List blocks);
+Block *ast_block(Parser *p, BlockKind kind, Loc loc, const char *name, Loc name_loc, List items);
+void ast_var_items(Parser *p, List *out, List names, const char *type, Loc type_loc,
+                   Item *range);
+Item *ast_range(Parser *p, Loc loc, Atom *lo, Atom *hi);
+Item *ast_setting(Parser *p, ItemKind kind, Loc loc, const char *word, Loc word_loc);
+Item *ast_default(Parser *p, Loc loc, Atom *value, const char *nc, Loc nc_loc);
+Item *ast_term(Parser *p, Loc loc, const char *name, Loc name_loc, TermDef *value);
+TermDef *ast_tv(Parser *p, TermKind kind, Loc loc, const char *shape, Loc shape_loc,
+                List params, FExpr *fn);
+FExpr *ast_fexpr(Parser *p, char op, Loc loc, FExpr *l, FExpr *r, double v, const char *id);
+Item *ast_rule(Parser *p, Loc loc, Atom *name, Cond *premise, List concls, Atom *weight);
+Cond *ast_is(Parser *p, Loc loc, const char *var, Loc var_loc, List words);
+Cond *ast_cond(Parser *p, CondKind kind, Loc loc, Loc op_loc, Cond *l, Cond *r);
+Cond *ast_paren(Cond *c, Loc loc);
+
+/* ---------------------------------------------------------------- parser.y, lexer.l */
+/* Parses text into p->fblocks; returns the number of syntax errors. */
+int fclc_parse(Parser *p, const char *text, size_t len);
+
+/* ---------------------------------------------------------------- sema.c */
+/* Checks every FUNCTION_BLOCK of a parsed file and builds its model; returns
+ * the number of models, or -1 when there was any error. */
+int sema_file(Parser *p, fz_model ***models);
+/* Names of the enumerations, for printers. */
+const char *fclc_shape_name(unsigned shape);
+const char *fclc_tnorm_name(unsigned op);
+const char *fclc_snorm_name(unsigned op);
+const char *fclc_method_name(unsigned m);
+const char *fclc_hedge_name(unsigned h);
+
+/* ---------------------------------------------------------------- info.c */
+/* Coverage of one rule block: the regions of its inputs' space where no
+ * rule of the block fires. */
+typedef struct {
+  bool exact;          /* cells between term breakpoints, else a sampled grid */
+  uint64_t cells;      /* cells (or samples) examined */
+  uint64_t dead;       /* of which no rule fires */
+  double dead_volume;  /* fraction of the input box (exact) or of samples */
+  unsigned ninputs;    /* inputs the block's rules test */
+  uint16_t inputs[16]; /* their var indices (at most 16) */
+  double lo[8][16], hi[8][16]; /* up to 8 example dead boxes */
+  unsigned nboxes;
+  const char *why;     /* why sampled (NULL when exact) */
+} Coverage;
+/* Returns 0, or -1 when the block has no rules or too many inputs. */
+int coverage_block(const fz_model *m, unsigned block, Coverage *c);
+int cmd_info(int argc, char **argv);
+
+/* ---------------------------------------------------------------- fld.c */
+/* An FLD data file (header of column names, rows of numbers), read whole
+ * and checked; diagnostics go through diag.c with the file as source. */
+typedef struct {
+  const char *path;      /* as named in messages ("<stdin>" for "-")     */
+  const char *text;      /* the file, NUL-terminated                      */
+  size_t len;
+  int ncols, header_line;
+  const char **cols;     /* column names                                  */
+  Loc *col_loc;          /* where each name is in the header              */
+  size_t nrows;
+  double *v;             /* nrows * ncols values, row-major               */
+  int *row_line;         /* source line of each row                       */
+} Fld;
+/* Reads path ("-" = stdin); returns false after reporting any error. */
+bool fld_read(Arena *a, const char *path, Fld *fld);
+/* A value as FLD writes it into buf[32]: %.9g, and nan / inf / -inf. */
+void fld_format_number(char *buf, double v);
+
+/* ---------------------------------------------------------------- main.c and the other commands */
+int cmd_check(int argc, char **argv);
+/* Written in fclc/eval.c and fclc/compile.c; main.c has weak fallbacks. */
+int cmd_eval(int argc, char **argv);
+int cmd_compile(int argc, char **argv);
+/* Shared option parsing (info.c): "--block NAME" / "--block=NAME" at argv[*i];
+ * returns 1 when it consumed an option, 0 when not, -1 on error. */
+int fclc_opt_block(int argc, char **argv, int *i, const char **block);
+
+#endif

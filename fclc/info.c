@@ -1,0 +1,425 @@
+/* info.c: `fclc info`, and the coverage analysis that `check` warns with.
+ *
+ * info prints what the front end understood, from the flat model only:
+ * every variable with its range and its terms in canonical form (the
+ * dialect's spelling is gone, so the same model written for jFuzzyLogic and
+ * for fuzzylite prints the same), every rule block with its operators, the
+ * rule count, and coverage: the regions of a block's input space where no
+ * rule fires.
+ *
+ * Coverage is exact where it can be.  Cut each input's range at every
+ * breakpoint of the terms the block tests (points, and the ends of the flat
+ * or zero parts of S, Z, Pi and cosine shapes).  Inside one cell each such
+ * term is then either zero everywhere or nowhere, and equal to one
+ * everywhere or (almost) nowhere, and so is every hedge of it and every
+ * MIN/PROD/Einstein/Hamacher/drastic AND and every OR of those: whether a
+ * rule fires is the same all over the cell's interior, so one evaluation of
+ * fz_rule_degree at the cell's centre decides it.  Operators whose zero set
+ * depends on sums (AND BDIF, NMIN; OR BSUM, NSUM, NMAX under a NOT), shapes
+ * with unknown zero sets and parameters that name variables break that; so
+ * does a grid too large to walk.  Then a regular grid of sample points is
+ * evaluated instead, and the report says "sampled".
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fclc.h"
+#include "fz_eval.h"
+
+enum { MAX_CELLS = 400000, MAX_WORK = 40000000 };
+
+/* Breakpoints where a term's zero or one set may change; false if unknown. */
+static bool term_breaks(const fz_model *m, unsigned t, double *bp, unsigned *n) {
+  const fz_term *tm = &m->terms[t];
+  const double *p = &m->params[tm->first_param];
+  if (m->param_var)
+    for (unsigned i = 0; i < tm->nparams; i++)
+      if (m->param_var[tm->first_param + i] >= 0) return false;
+  switch (tm->shape) {
+  case FZ_SHAPE_POINTS:
+  case FZ_SHAPE_SINGLETONS:
+    for (unsigned i = 0; i < tm->nparams; i += 2) bp[(*n)++] = p[i];
+    return true;
+  case FZ_SHAPE_SINGLETON: bp[(*n)++] = p[0]; return true;
+  case FZ_SHAPE_SSHAPE:
+  case FZ_SHAPE_ZSHAPE:
+  case FZ_SHAPE_CONCAVE:
+    bp[(*n)++] = p[0];
+    bp[(*n)++] = p[1];
+    return true;
+  case FZ_SHAPE_PISHAPE:
+    for (unsigned i = 0; i < 4; i++) bp[(*n)++] = p[i];
+    return true;
+  case FZ_SHAPE_COSINE:
+    bp[(*n)++] = p[0] - p[1] / 2;
+    bp[(*n)++] = p[0];
+    bp[(*n)++] = p[0] + p[1] / 2;
+    return true;
+  case FZ_SHAPE_GAUSSIAN: /* positive everywhere, one at one point only */
+  case FZ_SHAPE_GAUSSIANPRODUCT:
+  case FZ_SHAPE_BELL:
+  case FZ_SHAPE_SIGMOID:
+  case FZ_SHAPE_SIGMOIDPRODUCT:
+  case FZ_SHAPE_SIGMOIDDIFFERENCE:
+  case FZ_SHAPE_SPIKE:
+    if (tm->shape == FZ_SHAPE_GAUSSIANPRODUCT) { /* one between the means */
+      bp[(*n)++] = p[0];
+      bp[(*n)++] = p[2];
+    }
+    return true;
+  default:
+    return false;
+  }
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* Does any rule of the block fire at `in`? */
+static bool fires(const fz_model *m, const fz_block *b, const double *in) {
+  for (uint32_t r = b->first_rule; r < b->first_rule + b->nrules; r++)
+    if (m->rules[r].weight > 0 && fz_rule_degree(m, r, in) > 0) return true;
+  return false;
+}
+
+/* Adds a dead box, merging it into the last one when they touch along the
+ * last input and agree on the others. */
+static void add_box(Coverage *c, const double *lo, const double *hi) {
+  unsigned d = c->ninputs;
+  if (c->nboxes > 0) {
+    unsigned k = c->nboxes - 1;
+    bool same = true;
+    for (unsigned i = 0; i + 1 < d && same; i++) same = c->lo[k][i] == lo[i] && c->hi[k][i] == hi[i];
+    if (same && c->hi[k][d - 1] == lo[d - 1]) {
+      c->hi[k][d - 1] = hi[d - 1];
+      return;
+    }
+  }
+  if (c->nboxes >= 8) return;
+  memcpy(c->lo[c->nboxes], lo, d * sizeof *lo);
+  memcpy(c->hi[c->nboxes], hi, d * sizeof *hi);
+  c->nboxes++;
+}
+
+int coverage_block(const fz_model *m, unsigned block, Coverage *c) {
+  const fz_block *b = &m->blocks[block];
+  memset(c, 0, sizeof *c);
+  if (b->nrules == 0) return -1;
+  uint8_t used[65536 / 8] = {0};
+  bool exact = b->and_op != FZ_TNORM_BDIF && b->and_op != FZ_TNORM_NMIN;
+  bool has_not = false;
+  for (uint32_t r = b->first_rule; r < b->first_rule + b->nrules; r++)
+    for (uint32_t k = 0; k < m->rules[r].ncode; k++) {
+      const fz_code *op = &m->code[m->rules[r].first_code + k];
+      if (op->op == FZ_OP_NOT) has_not = true;
+      if (op->op != FZ_OP_TERM) continue;
+      if (!(used[op->var >> 3] & (1u << (op->var & 7)))) {
+        if (c->ninputs == 16) {
+          c->why = "more than 16 inputs";
+          return -1;
+        }
+        used[op->var >> 3] |= (uint8_t)(1u << (op->var & 7));
+        c->inputs[c->ninputs++] = op->var;
+      }
+      for (int h = 0; h < op->nhedges; h++)
+        if (op->hedges[h] == FZ_HEDGE_NOT) has_not = true;
+    }
+  if (has_not && (b->or_op == FZ_SNORM_BSUM || b->or_op == FZ_SNORM_NSUM || b->or_op == FZ_SNORM_NMAX)) exact = false;
+  if (!exact) c->why = "the block's operators";
+  /* inputs in index order */
+  for (unsigned i = 1; i < c->ninputs; i++)
+    for (unsigned j = i; j > 0 && c->inputs[j - 1] > c->inputs[j]; j--) {
+      uint16_t t = c->inputs[j];
+      c->inputs[j] = c->inputs[j - 1];
+      c->inputs[j - 1] = t;
+    }
+  unsigned d = c->ninputs;
+  double *cuts[16];
+  unsigned ncuts[16];
+  uint64_t cells = 1;
+  for (unsigned i = 0; i < d; i++) {
+    const fz_var *v = &m->vars[c->inputs[i]];
+    if (!isfinite(v->min) || !isfinite(v->max)) {
+      c->why = "an input without a finite range";
+      return -1;
+    }
+    unsigned cap = 2;
+    for (unsigned t = v->first_term; t < v->first_term + v->nterms; t++) cap += m->terms[t].nparams + 4u;
+    double *bp = malloc(cap * sizeof *bp);
+    if (!bp) return -1;
+    unsigned n = 0;
+    bp[n++] = v->min;
+    bp[n++] = v->max;
+    for (unsigned t = v->first_term; t < v->first_term + v->nterms && exact; t++) {
+      unsigned before = n;
+      if (!term_breaks(m, t, bp, &n)) {
+        exact = false;
+        c->why = "a term whose zero set is not known";
+      }
+      unsigned w = before; /* keep the cuts inside the range */
+      for (unsigned k = before; k < n; k++)
+        if (bp[k] > v->min && bp[k] < v->max) bp[w++] = bp[k];
+      n = w;
+    }
+    qsort(bp, n, sizeof *bp, cmp_double);
+    unsigned u = 0;
+    for (unsigned k = 0; k < n; k++)
+      if (u == 0 || bp[k] != bp[u - 1]) bp[u++] = bp[k];
+    if (u < 2) bp[u++] = v->max; /* a range of one point: one cell */
+    cuts[i] = bp;
+    ncuts[i] = u;
+    cells *= u - 1;
+    if (cells > MAX_CELLS) cells = MAX_CELLS + 1;
+  }
+  if (exact && (cells > MAX_CELLS || cells * b->nrules > MAX_WORK)) {
+    exact = false;
+    c->why = "too many cells";
+  }
+  if (!exact) {
+    /* a regular grid: k points per input, midpoints of k equal parts */
+    uint64_t budget = MAX_WORK / b->nrules;
+    if (budget > MAX_CELLS) budget = MAX_CELLS;
+    unsigned k = 2;
+    while (pow(k + 1, d) <= (double)budget && k < 1000) k++;
+    for (unsigned i = 0; i < d; i++) {
+      const fz_var *v = &m->vars[c->inputs[i]];
+      double *bp = realloc(cuts[i], (k + 1) * sizeof *bp);
+      if (!bp) return -1;
+      for (unsigned j = 0; j <= k; j++) bp[j] = v->min + (v->max - v->min) * j / k;
+      cuts[i] = bp;
+      ncuts[i] = k + 1;
+    }
+  }
+  c->exact = exact;
+  double *in = calloc((size_t)m->ninputs + 1, sizeof *in);
+  for (unsigned i = 0; i < m->ninputs; i++) {
+    const fz_var *v = &m->vars[m->inputs[i]];
+    in[i] = isfinite(v->min) && isfinite(v->max) ? (v->min + v->max) / 2 : 0;
+  }
+  unsigned idx[16] = {0};
+  double lo[16], hi[16], box = 1;
+  for (unsigned i = 0; i < d; i++) box *= m->vars[c->inputs[i]].max - m->vars[c->inputs[i]].min;
+  for (;;) {
+    double vol = 1;
+    for (unsigned i = 0; i < d; i++) {
+      lo[i] = cuts[i][idx[i]];
+      hi[i] = cuts[i][idx[i] + 1];
+      in[c->inputs[i]] = (lo[i] + hi[i]) / 2;
+      vol *= hi[i] - lo[i];
+    }
+    c->cells++;
+    if (!fires(m, b, in)) {
+      c->dead++;
+      c->dead_volume += exact ? (box > 0 ? vol / box : 1) : 0;
+      add_box(c, lo, hi);
+    }
+    unsigned i = d;
+    while (i > 0 && ++idx[i - 1] >= ncuts[i - 1] - 1) idx[--i] = 0;
+    if (i == 0) break;
+  }
+  if (!exact) c->dead_volume = c->cells ? (double)c->dead / (double)c->cells : 0;
+  for (unsigned i = 0; i < d; i++) free(cuts[i]);
+  free(in);
+  return 0;
+}
+
+/* ---------------------------------------------------------------- printing */
+
+static void print_term(const fz_model *m, const fz_term *t) {
+  printf("    %s: %s", t->name, fclc_shape_name(t->shape));
+  bool pairs = t->shape == FZ_SHAPE_POINTS || t->shape == FZ_SHAPE_SINGLETONS;
+  for (unsigned i = 0; i < t->nparams; i++) {
+    unsigned k = t->first_param + i;
+    char buf[64];
+    if (m->param_var && m->param_var[k] >= 0) snprintf(buf, sizeof buf, "%s", m->vars[m->param_var[k]].name);
+    else snprintf(buf, sizeof buf, "%.9g", m->params[k]);
+    if (pairs) printf(i % 2 == 0 ? " (%s," : " %s)", buf);
+    else printf(" %s", buf);
+  }
+  printf("\n");
+}
+
+static void print_var(const fz_model *m, const fz_var *v) {
+  printf("  %s: ", v->name);
+  if (isfinite(v->min)) printf("[%.9g, %.9g]%s", v->min, v->max, v->has_range ? "" : " (from the terms)");
+  else printf("unbounded (no RANGE, no terms)");
+  if (v->kind == FZ_VAR_OUTPUT) {
+    printf(", METHOD %s, ACCU %s, DEFAULT ", fclc_method_name(v->method), fclc_snorm_name(v->accu));
+    if (v->default_kind == FZ_DEFAULT_NAN) printf("nan");
+    else if (v->default_kind == FZ_DEFAULT_NC) printf("NC");
+    else printf("%.9g", v->default_value);
+  }
+  printf(", %u term%s\n", v->nterms, v->nterms == 1 ? "" : "s");
+  for (unsigned t = v->first_term; t < v->first_term + v->nterms; t++) print_term(m, &m->terms[t]);
+}
+
+/* A premise, back from postfix to infix with the parentheses it needs. */
+static int print_cond(const fz_model *m, const fz_rule *r, int at, char *buf, size_t n, int *prec) {
+  const fz_code *op = &m->code[r->first_code + (unsigned)at];
+  if (op->op == FZ_OP_TERM) {
+    size_t k = (size_t)snprintf(buf, n, "%s IS", m->vars[op->var].name);
+    for (int h = op->nhedges - 1; h >= 0 && k < n; h--)
+      k += (size_t)snprintf(buf + k, n - k, " %s", fclc_hedge_name(op->hedges[h]));
+    if (k < n && !(op->nhedges == 1 && op->hedges[0] == FZ_HEDGE_ANY))
+      snprintf(buf + k, n - k, " %s", m->terms[op->term].name);
+    *prec = 3;
+    return at - 1;
+  }
+  char a[512], b[512];
+  int pa, pb;
+  if (op->op == FZ_OP_NOT) {
+    int next = print_cond(m, r, at - 1, a, sizeof a, &pa);
+    snprintf(buf, n, pa < 3 ? "NOT (%s)" : "NOT %s", a);
+    *prec = 3;
+    return next;
+  }
+  int mine = op->op == FZ_OP_AND ? 2 : 1;
+  int next = print_cond(m, r, at - 1, b, sizeof b, &pb);
+  next = print_cond(m, r, next, a, sizeof a, &pa);
+  snprintf(buf, n, "%s%s%s %s %s%s%s", pa < mine ? "(" : "", a, pa < mine ? ")" : "", mine == 2 ? "AND" : "OR",
+           pb <= mine ? "(" : "", b, pb <= mine ? ")" : "");
+  *prec = mine;
+  return next;
+}
+
+static void print_rule(const fz_model *m, const fz_rule *r) {
+  char cond[2048];
+  int prec;
+  print_cond(m, r, (int)r->ncode - 1, cond, sizeof cond, &prec);
+  printf("    RULE %u : IF %s THEN", (unsigned)r->number, cond);
+  for (unsigned k = 0; k < r->nconcl; k++) {
+    const fz_concl *c = &m->concls[r->first_concl + k];
+    printf("%s %s IS", k ? "," : "", m->vars[c->var].name);
+    for (int h = c->nhedges - 1; h >= 0; h--) printf(" %s", fclc_hedge_name(c->hedges[h]));
+    printf(" %s", m->terms[c->term].name);
+  }
+  if (r->weight != 1) printf(" WITH %.9g", r->weight);
+  printf(";\n");
+}
+
+static void print_coverage(const fz_model *m, unsigned b) {
+  Coverage c;
+  if (coverage_block(m, b, &c) != 0) {
+    printf("    coverage: not computed (%s)\n", c.why ? c.why : "no rules");
+    return;
+  }
+  const char *unit = c.exact ? "cells" : "samples";
+  const char *how = c.exact ? "exact, over the cells between term breakpoints" : "sampled on a grid";
+  if (c.dead == 0) {
+    printf("    coverage: full (%s: %llu %s)\n", how, (unsigned long long)c.cells, unit);
+    if (!c.exact) printf("      sampled because of %s\n", c.why);
+    return;
+  }
+  printf("    coverage: no rule fires in %llu of %llu %s, %.4g%% of the input space (%s)\n",
+         (unsigned long long)c.dead, (unsigned long long)c.cells, unit, 100 * c.dead_volume, how);
+  if (!c.exact) printf("      sampled because of %s\n", c.why);
+  for (unsigned k = 0; k < c.nboxes; k++) {
+    printf("      ");
+    for (unsigned i = 0; i < c.ninputs; i++)
+      printf("%s%s in [%.9g, %.9g]", i ? ", " : "", m->vars[c.inputs[i]].name, c.lo[k][i], c.hi[k][i]);
+    printf("\n");
+  }
+  if (c.dead > c.nboxes && c.nboxes == 8) printf("      ...\n");
+}
+
+static void print_model(const fz_model *m, bool rules) {
+  printf("FUNCTION_BLOCK %s\n", m->name[0] ? m->name : "(unnamed)");
+  static const char *const heads[] = {"inputs", "outputs", "locals"};
+  for (int kind = FZ_VAR_INPUT; kind <= FZ_VAR_LOCAL; kind++) {
+    bool head = false;
+    for (unsigned i = 0; i < m->nvars; i++) {
+      if (m->vars[i].kind != kind) continue;
+      if (!head) printf("%s:\n", heads[kind]);
+      head = true;
+      print_var(m, &m->vars[i]);
+    }
+  }
+  printf("rule blocks:\n");
+  for (unsigned b = 0; b < m->nblocks; b++) {
+    const fz_block *blk = &m->blocks[b];
+    printf("  %s: AND %s, OR %s, ACT %s, %u rule%s\n", blk->name[0] ? blk->name : "(unnamed)",
+           fclc_tnorm_name(blk->and_op), fclc_snorm_name(blk->or_op), fclc_tnorm_name(blk->act),
+           (unsigned)blk->nrules, blk->nrules == 1 ? "" : "s");
+    if (rules)
+      for (uint32_t r = blk->first_rule; r < blk->first_rule + blk->nrules; r++) print_rule(m, &m->rules[r]);
+    print_coverage(m, b);
+  }
+  printf("rules: %u\n", (unsigned)m->nrules);
+}
+
+/* Shared by the commands (fclc.h): --block NAME or --block=NAME. */
+int fclc_opt_block(int argc, char **argv, int *i, const char **block) {
+  const char *a = argv[*i];
+  if (strncmp(a, "--block=", 8) == 0) {
+    *block = a + 8;
+    return 1;
+  }
+  if (strcmp(a, "--block") != 0) return 0;
+  if (*i + 1 >= argc) {
+    fprintf(stderr, "fclc: error: --block needs a FUNCTION_BLOCK name\n");
+    return -1;
+  }
+  *block = argv[++*i];
+  return 1;
+}
+
+int cmd_info(int argc, char **argv) {
+  const char *block = NULL, *path = NULL;
+  bool rules = false;
+  for (int i = 1; i < argc; i++) {
+    int r = fclc_opt_block(argc, argv, &i, &block);
+    if (r < 0) return 2;
+    if (r) continue;
+    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+      printf("usage: fclc info [--block NAME] [--rules] MODEL.fcl\n"
+             "Prints each FUNCTION_BLOCK (or only NAME): variables with their ranges and\n"
+             "terms in canonical form, rule blocks with their operators (and, with --rules,\n"
+             "every rule), the rule count, and each rule block's coverage: the regions of\n"
+             "its inputs where no rule fires, exact over the cells between the terms'\n"
+             "breakpoints where the shapes and operators allow it, else sampled on a grid.\n");
+      return 0;
+    }
+    if (strcmp(argv[i], "--rules") == 0) {
+      rules = true;
+      continue;
+    }
+    if ((argv[i][0] == '-' && argv[i][1]) || path) {
+      fprintf(stderr, "fclc: error: unexpected argument '%s' for info\n", argv[i]);
+      return 2;
+    }
+    path = argv[i];
+  }
+  if (!path) {
+    fprintf(stderr, "usage: fclc info [--block NAME] [--rules] MODEL.fcl\n");
+    return 2;
+  }
+  diag_reset(DIAG_ERRORS_ONLY);
+  const fz_model *const *ms;
+  int n;
+  const fz_model *one;
+  if (block) {
+    one = fclc_load(path, block);
+    ms = &one;
+    n = one ? 1 : -1;
+  } else {
+    n = fclc_load_all(path, &ms);
+  }
+  if (n < 0) {
+    fclc_release();
+    return 1;
+  }
+  for (int i = 0; i < n; i++) {
+    if (i) printf("\n");
+    print_model(ms[i], rules);
+  }
+  fclc_release();
+  if (fflush(stdout) != 0 || ferror(stdout)) {
+    fprintf(stderr, "fclc: error: cannot write the output\n");
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,116 @@
+/* main.c: the fclc driver.
+ *
+ * Dispatches `fclc COMMAND ...` through a table; each command parses its own
+ * options.  check and info live with the front end; eval and compile are
+ * written elsewhere (fclc/eval.c, fclc/compile.c) and, until they are
+ * linked, the weak fallbacks below say so.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "fclc.h"
+
+__attribute__((weak)) int cmd_eval(int argc, char **argv) {
+  (void)argc;
+  (void)argv;
+  fprintf(stderr, "fclc: error: 'eval' is not built into this fclc\n");
+  return 2;
+}
+
+__attribute__((weak)) int cmd_compile(int argc, char **argv) {
+  (void)argc;
+  (void)argv;
+  fprintf(stderr, "fclc: error: 'compile' is not built into this fclc\n");
+  return 2;
+}
+
+#define COMMANDS(X)                                                              \
+  X("check", cmd_check, "check MODEL.fcl...   report diagnostics; exit 0 when there is no error") \
+  X("info", cmd_info, "info MODEL.fcl       variables, terms, rule blocks and rule coverage")   \
+  X("eval", cmd_eval, "eval MODEL.fcl [INPUTS.fld]  evaluate rows of inputs (FLD) to outputs")  \
+  X("compile", cmd_compile, "compile MODEL.fcl ...  generate C (see fclc compile --help)")
+
+static const struct {
+  const char *name;
+  int (*run)(int, char **);
+  const char *help;
+} commands[] = {
+#define X(n, f, h) {n, f, h},
+    COMMANDS(X)
+#undef X
+};
+
+static void usage(FILE *f) {
+  fprintf(f, "usage: fclc COMMAND [--block NAME] MODEL.fcl ...\n\ncommands:\n");
+  for (size_t i = 0; i < sizeof commands / sizeof *commands; i++) fprintf(f, "  fclc %s\n", commands[i].help);
+  fprintf(f,
+          "\n--block NAME picks a FUNCTION_BLOCK when a file has several.\n"
+          "fclc COMMAND --help tells more; fclc --version prints the version.\n");
+}
+
+/* check [--block NAME] [-q] FILE...: all FUNCTION_BLOCKs unless --block. */
+int cmd_check(int argc, char **argv) {
+  const char *block = NULL;
+  bool quiet = false;
+  int nfiles = 0, bad = 0;
+  for (int i = 1; i < argc; i++) {
+    int r = fclc_opt_block(argc, argv, &i, &block);
+    if (r < 0) return 2;
+    if (r) continue;
+    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+      printf("usage: fclc check [--block NAME] [-q] MODEL.fcl...\n"
+             "Parses and checks each model; prints errors, warnings and notes on stderr\n"
+             "(-q: errors only).  Exit status 0 when no file has an error, 1 otherwise.\n");
+      return 0;
+    }
+    if (strcmp(argv[i], "-q") == 0) {
+      quiet = true;
+      continue;
+    }
+    if (argv[i][0] == '-' && argv[i][1]) {
+      fprintf(stderr, "fclc: error: unknown option '%s' for check\n", argv[i]);
+      return 2;
+    }
+    nfiles++;
+  }
+  if (nfiles == 0) {
+    fprintf(stderr, "usage: fclc check [--block NAME] [-q] MODEL.fcl...\n");
+    return 2;
+  }
+  for (int i = 1; i < argc; i++) {
+    if (strcmp(argv[i], "--block") == 0) {
+      i++;
+      continue;
+    }
+    if ((argv[i][0] == '-' && argv[i][1]) || strncmp(argv[i], "--block=", 8) == 0) continue;
+    diag_reset(quiet ? DIAG_ERRORS_ONLY : DIAG_ALL);
+    if (block) {
+      if (!fclc_load(argv[i], block)) bad++;
+    } else {
+      const fz_model *const *ms;
+      if (fclc_load_all(argv[i], &ms) < 0) bad++;
+    }
+    fclc_release();
+  }
+  return bad ? 1 : 0;
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "help") == 0) {
+    usage(stdout);
+    return 0;
+  }
+  if (strcmp(argv[1], "--version") == 0) {
+    printf("fclc %s\n", FCLC_VERSION);
+    return 0;
+  }
+  for (size_t i = 0; i < sizeof commands / sizeof *commands; i++)
+    if (strcmp(argv[1], commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
+  fprintf(stderr, "fclc: error: unknown command '%s'\n", argv[1]);
+  usage(stderr);
+  return 2;
+}
