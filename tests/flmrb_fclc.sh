@@ -1,0 +1,47 @@
+#!/bin/sh
+# flmrb_fclc: fclc accepts models/flmrb.fcl cleanly, and says so truthfully.
+#  - `fclc check` exits 0 and prints no warning or error;
+#  - `fclc info` reports 770 rules and full coverage of the input space;
+#  - and, so that these checks can fail: a copy with one rule deleted draws a
+#    coverage warning from `check` and no "full coverage" from `info`.
+# Skips (77) only when build/fclc cannot be built.
+cd "$(dirname "$0")/.." || exit 2
+fcl=models/flmrb.fcl
+fclc=${FCLC:-build/fclc}
+tmp=${TMPDIR:-/tmp}/flmrb_fclc.$$
+trap 'rm -f "$tmp".*' EXIT INT TERM
+[ -x $fclc ] || make -s $fclc >/dev/null 2>&1
+if [ ! -x $fclc ]; then
+  echo "build/fclc cannot be built (make build/fclc failed): check/info of $fcl not run"
+  exit 77
+fi
+fail=0
+bad() { echo "FAIL: $*"; fail=1; }
+
+$fclc check $fcl >"$tmp.out" 2>&1; rc=$?
+[ $rc -eq 0 ] || bad "fclc check $fcl exited $rc"
+if grep -Eq 'warning|error' "$tmp.out"; then
+  bad "fclc check $fcl printed diagnostics:"; head -n 20 "$tmp.out"
+fi
+
+$fclc info $fcl >"$tmp.info" 2>&1; rc=$?
+[ $rc -eq 0 ] || bad "fclc info $fcl exited $rc"
+grep -Eiq '(^|[^0-9])770 rules|rules[^0-9]*770([^0-9]|$)' "$tmp.info" ||
+  bad "fclc info does not report 770 rules"
+grep -Ei 'coverage' "$tmp.info" | grep -Eiq 'full|complete' ||
+  bad "fclc info does not report full coverage"
+[ $fail -eq 0 ] || { sed 's/^/    info: /' "$tmp.info" | head -n 40; }
+
+# The same model without rule 400 (A6 J2 I1) leaves a hole around that
+# rule's centre: both commands must notice.
+grep -v 'RULE 400 :' $fcl >"$tmp.fcl"
+$fclc check "$tmp.fcl" >"$tmp.out" 2>&1
+grep -q 'warning' "$tmp.out" || bad "fclc check is silent about a model with rule 400 deleted"
+$fclc info "$tmp.fcl" >"$tmp.info" 2>&1
+grep -Ei 'coverage' "$tmp.info" | grep -Eiq 'full|complete' &&
+  bad "fclc info reports full coverage for a model with rule 400 deleted"
+grep -Eiq '(^|[^0-9])769 rules|rules[^0-9]*769([^0-9]|$)' "$tmp.info" ||
+  bad "fclc info does not report 769 rules for the model with rule 400 deleted"
+
+[ $fail -eq 0 ] && echo "flmrb_fclc: check clean, info 770 rules and full coverage: ok"
+exit $fail
