@@ -1,0 +1,495 @@
+/* emit_table.c: `--emit table`, the model as const tables for runtime/fz_table.c.
+ *
+ * For a model in the fast subset (emit_plan.c) this prints the plan: each
+ * input's breakpoints and cell candidates, the dense rule grid or the rule
+ * lists, each output's segments, and a wrapper fb_eval that copies the
+ * caller's struct into arrays and calls the engine with scratch on its stack.
+ * Any other model takes the general path, also printed here because the
+ * unrolled back end shares it: the fz_model itself as const C data and a
+ * wrapper that calls the reference evaluator (runtime/fz_eval.c), so every
+ * model the front end accepts compiles, with the reference's own numbers.
+ *
+ * The header (emit_header) is the same for every C back end.
+ */
+#include <math.h>
+#include <string.h>
+#include "emit.h"
+#include "fz_table.h"
+
+/* ---------------------------------------------------------------- printing */
+
+typedef struct {
+  FILE *f;
+  int col;
+} wrap;
+
+static void wput(wrap *w, const char *s)
+{
+  int n = (int)strlen(s);
+  if (w->col + n + 2 > 88) {
+    fputs("\n ", w->f);
+    w->col = 1;
+  }
+  fprintf(w->f, " %s,", s);
+  w->col += n + 2;
+}
+
+static void arr_begin(FILE *f, const char *type, const char *pre, const char *name)
+{
+  fprintf(f, "static const %s %s_%s[] = {", type, pre, name);
+}
+
+static void arr_end(FILE *f, int n)
+{
+  fputs(n ? "\n};\n" : " 0 };\n", f);
+}
+
+/* doubles read through a stride, so struct fields print directly */
+static void arr_real_s(FILE *f, const emit_opts *o, const char *name, const void *base,
+                       size_t stride, unsigned n)
+{
+  wrap w = { f, 100 };
+  arr_begin(f, o->real_float ? "float" : "double", o->prefix, name);
+  for (unsigned i = 0; i < n; i++) {
+    char b[64];
+    double v;
+    memcpy(&v, (const unsigned char *)base + i * stride, sizeof v);
+    emit_c_real(b, sizeof b, v, o->real_float, 0);
+    wput(&w, b);
+  }
+  arr_end(f, (int)n);
+}
+
+static void arr_real(FILE *f, const emit_opts *o, const char *name, const double *v, unsigned n)
+{
+  arr_real_s(f, o, name, v, sizeof *v, n);
+}
+
+/* unsigned values, read through a stride so struct fields print directly */
+static void arr_uint(FILE *f, const char *type, const char *pre, const char *name,
+                     const void *base, size_t stride, size_t size, unsigned n)
+{
+  wrap w = { f, 100 };
+  arr_begin(f, type, pre, name);
+  for (unsigned i = 0; i < n; i++) {
+    const unsigned char *p = (const unsigned char *)base + i * stride;
+    unsigned long v = size == 2 ? *(const uint16_t *)p
+                    : size == 4 ? (unsigned long)*(const unsigned *)p
+                                : *(const unsigned long *)p;
+    char b[32];
+    snprintf(b, sizeof b, "%lu", v);
+    wput(&w, b);
+  }
+  arr_end(f, (int)n);
+}
+
+#define ARR_U(f, type, pre, name, arr, n) \
+  arr_uint(f, type, pre, name, arr, sizeof *(arr), sizeof *(arr), n)
+#define ARR_FIELD(f, type, pre, name, arr, field, n) \
+  arr_uint(f, type, pre, name, &(arr)[0].field, sizeof *(arr), sizeof (arr)[0].field, n)
+
+static const char *real_t(const emit_opts *o)
+{
+  return o->real_float ? "float" : "double";
+}
+
+/* ---------------------------------------------------------------- header */
+
+void emit_header(const fz_model *m, const emit_opts *o, const emit_names *n, FILE *h)
+{
+  char guard[256], cm[256], lo[64], hi[64];
+  size_t j = 0;
+  for (const char *s = o->prefix; *s && j + 10 < sizeof guard; s++)
+    guard[j++] = (char)(*s >= 'a' && *s <= 'z' ? *s - 'a' + 'A' : *s);
+  strcpy(guard + j, "_FCLC_H");
+  emit_banner(h, o, "/*", " */");
+  fprintf(h, "#ifndef %s\n#define %s\n\n", guard, guard);
+  fprintf(h, "/* Inputs are clamped to their RANGE; a NaN input makes every output take\n"
+             " * its DEFAULT.  out is read as well as written: an output whose DEFAULT\n"
+             " * is NC keeps the value the caller left in it when no rule fires. */\n");
+  fputs("typedef struct {\n", h);
+  for (unsigned i = 0; i < m->ninputs; i++) {
+    const fz_var *v = &m->vars[m->inputs[i]];
+    emit_comment_text(cm, sizeof cm, v->name);
+    emit_num(lo, sizeof lo, v->min);
+    emit_num(hi, sizeof hi, v->max);
+    fprintf(h, "  %s %s; /* %s in [%s, %s] */\n", real_t(o), n->in[i], cm, lo, hi);
+  }
+  if (m->ninputs == 0)
+    fputs("  char unused_;\n", h);
+  fprintf(h, "} %s_inputs;\n\ntypedef struct {\n", o->prefix);
+  for (unsigned i = 0; i < m->noutputs; i++) {
+    const fz_var *v = &m->vars[m->outputs[i]];
+    emit_comment_text(cm, sizeof cm, v->name);
+    fprintf(h, "  %s %s; /* %s */\n", real_t(o), n->out[i], cm);
+  }
+  if (m->noutputs == 0)
+    fputs("  char unused_;\n", h);
+  fprintf(h, "} %s_outputs;\n\n", o->prefix);
+  fprintf(h, "void %s_eval(const %s_inputs *in, %s_outputs *out);\n\n#endif\n", o->prefix,
+          o->prefix, o->prefix);
+}
+
+/* the wrapper's copies between the caller's structs and the engine's arrays */
+static void copy_in(FILE *c, const fz_model *m, const emit_names *n, const char *cast)
+{
+  for (unsigned i = 0; i < m->ninputs; i++)
+    fprintf(c, "  x[%u] = %sin->%s;\n", i, cast, n->in[i]);
+  for (unsigned i = 0; i < m->noutputs; i++)
+    fprintf(c, "  y[%u] = %sout->%s;\n", i, cast, n->out[i]);
+}
+
+static void copy_out(FILE *c, const fz_model *m, const emit_names *n, const char *cast)
+{
+  for (unsigned i = 0; i < m->noutputs; i++)
+    fprintf(c, "  out->%s = %sy[%u];\n", n->out[i], cast, i);
+}
+
+/* ---------------------------------------------------------------- general path */
+
+static int model_nonfinite(const fz_model *m)
+{
+  for (unsigned i = 0; i < m->nparams; i++)
+    if (m->params[i] != m->params[i] || m->params[i] - m->params[i] != 0)
+      return 1;
+  for (unsigned v = 0; v < m->nvars; v++) {
+    const fz_var *x = &m->vars[v];
+    double d[3] = { x->min, x->max, x->default_value };
+    for (int k = 0; k < 3; k++)
+      if (d[k] != d[k] || d[k] - d[k] != 0)
+        return 1;
+  }
+  for (unsigned r = 0; r < m->nrules; r++)
+    if (m->rules[r].weight - m->rules[r].weight != 0)
+      return 1;
+  return 0;
+}
+
+static void put_d(FILE *f, const char *field, double v)
+{
+  char b[64];
+  emit_c_real(b, sizeof b, v, 0, 0);
+  fprintf(f, " .%s = %s,", field, b);
+}
+
+void emit_general(const fz_model *m, const emit_opts *o, const emit_names *n,
+                  const char *why, FILE *c)
+{
+  const char *p = o->prefix;
+  char cm[256];
+  emit_comment_text(cm, sizeof cm, why);
+  fprintf(c, "/* General path (%s): the model as fz_model data, evaluated by the\n"
+             " * reference evaluator.  Link with runtime/fz_eval.c. */\n", cm);
+  fprintf(c, "#include \"%s\"\n#include \"fz_eval.h\"\n", o->header_name);
+  if (model_nonfinite(m))
+    fputs("#include <math.h>\n", c);
+  fputc('\n', c);
+
+  fprintf(c, "static const fz_var %s_vars[] = {\n", p);
+  for (unsigned v = 0; v < m->nvars; v++) {
+    const fz_var *x = &m->vars[v];
+    char *id = emit_c_ident(x->name);
+    fprintf(c, "  { .name = \"%s\", .kind = %u, .has_range = %u, .first_term = %u, .nterms = %u,\n   ",
+            id, x->kind, x->has_range, x->first_term, x->nterms);
+    put_d(c, "min", x->min);
+    put_d(c, "max", x->max);
+    fprintf(c, " .method = %u, .accu = %u, .default_kind = %u,", x->method, x->accu,
+            x->default_kind);
+    put_d(c, "default_value", x->default_value);
+    fputs(" },\n", c);
+  }
+  fputs("};\n\n", c);
+
+  fprintf(c, "static const fz_term %s_terms[] = {\n", p);
+  for (unsigned t = 0; t < m->nterms; t++) {
+    const fz_term *x = &m->terms[t];
+    char *id = emit_c_ident(x->name);
+    fprintf(c, "  { .name = \"%s\", .var = %u, .shape = %u, .orig_shape = %u, .first_param = %u, "
+               ".nparams = %u },\n",
+            id, x->var, x->shape, x->orig_shape, (unsigned)x->first_param, x->nparams);
+  }
+  if (!m->nterms)
+    fputs("  { .name = \"\" },\n", c);
+  fputs("};\n\n", c);
+
+  arr_real(c, &(emit_opts){ .prefix = p }, "params", m->params, m->nparams);
+  if (m->param_var) {
+    wrap w = { c, 80 };
+    arr_begin(c, "int16_t", p, "param_var");
+    for (unsigned i = 0; i < m->nparams; i++) {
+      char b[16];
+      snprintf(b, sizeof b, "%d", m->param_var[i]);
+      wput(&w, b);
+    }
+    arr_end(c, (int)m->nparams);
+  }
+
+  fprintf(c, "\nstatic const fz_block %s_blocks[] = {\n", p);
+  for (unsigned b = 0; b < m->nblocks; b++) {
+    const fz_block *x = &m->blocks[b];
+    fprintf(c, "  { .name = \"\", .and_op = %u, .or_op = %u, .act = %u, .first_rule = %u, "
+               ".nrules = %u },\n",
+            x->and_op, x->or_op, x->act, (unsigned)x->first_rule, (unsigned)x->nrules);
+  }
+  if (!m->nblocks)
+    fputs("  { .name = \"\" },\n", c);
+  fputs("};\n\n", c);
+
+  fprintf(c, "static const fz_rule %s_rules[] = {\n", p);
+  for (unsigned r = 0; r < m->nrules; r++) {
+    const fz_rule *x = &m->rules[r];
+    fprintf(c, "  { .first_code = %u, .ncode = %u, .first_concl = %u, .nconcl = %u, .block = %u,",
+            (unsigned)x->first_code, (unsigned)x->ncode, (unsigned)x->first_concl, x->nconcl,
+            x->block);
+    put_d(c, "weight", x->weight);
+    fprintf(c, " .number = %u, .line = %u },\n", (unsigned)x->number, (unsigned)x->line);
+  }
+  if (!m->nrules)
+    fputs("  { .ncode = 0 },\n", c);
+  fputs("};\n\n", c);
+
+  fprintf(c, "static const fz_code %s_code[] = {\n", p);
+  for (unsigned k = 0; k < m->ncode; k++) {
+    const fz_code *x = &m->code[k];
+    fprintf(c, "  { .op = %u, .nhedges = %u, .hedges = { %u, %u, %u, %u }, .var = %u, .term = %u },\n",
+            x->op, x->nhedges, x->hedges[0], x->hedges[1], x->hedges[2], x->hedges[3], x->var,
+            x->term);
+  }
+  if (!m->ncode)
+    fputs("  { .op = 0 },\n", c);
+  fputs("};\n\n", c);
+
+  fprintf(c, "static const fz_concl %s_concls[] = {\n", p);
+  for (unsigned k = 0; k < m->nconcls; k++) {
+    const fz_concl *x = &m->concls[k];
+    fprintf(c, "  { .var = %u, .term = %u, .nhedges = %u, .hedges = { %u, %u, %u, %u } },\n", x->var,
+            x->term, x->nhedges, x->hedges[0], x->hedges[1], x->hedges[2], x->hedges[3]);
+  }
+  if (!m->nconcls)
+    fputs("  { .var = 0 },\n", c);
+  fputs("};\n\n", c);
+
+  ARR_U(c, "uint16_t", p, "input_vars", m->inputs, m->ninputs);
+  ARR_U(c, "uint16_t", p, "output_vars", m->outputs, m->noutputs);
+
+  char *fbname = emit_c_ident(m->name ? m->name : "");
+  fprintf(c, "\nstatic const fz_model %s_model = {\n"
+             "  .name = \"%s\", .source = \"\",\n"
+             "  .nvars = %u, .nterms = %u, .nblocks = %u,\n"
+             "  .nparams = %u, .ncode = %u, .nconcls = %u, .nrules = %u,\n"
+             "  .vars = %s_vars, .terms = %s_terms, .params = %s_params,\n"
+             "  .param_var = %s%s, .blocks = %s_blocks, .rules = %s_rules,\n"
+             "  .code = %s_code, .concls = %s_concls,\n"
+             "  .ninputs = %u, .noutputs = %u, .inputs = %s_input_vars,\n  .outputs = %s_output_vars,\n"
+             "};\n\n",
+          p, fbname, m->nvars, m->nterms, m->nblocks, (unsigned)m->nparams, (unsigned)m->ncode,
+          (unsigned)m->nconcls, (unsigned)m->nrules, p, p, p, m->param_var ? p : "0",
+          m->param_var ? "_param_var" : "", p, p, p, p, m->ninputs, m->noutputs, p, p);
+
+  static const char *const rules[] = { "FZ_SAMPLE_MIDPOINT", "FZ_SAMPLE_LEFT", "FZ_SAMPLE_EDGES" };
+  fprintf(c, "static const fz_options %s_options = { %s, %uu, %s };\n\n", p,
+          o->centroid.centroid == FZ_CENTROID_SAMPLED ? "FZ_CENTROID_SAMPLED" : "FZ_CENTROID_EXACT",
+          o->centroid.samples, rules[o->centroid.rule % 3]);
+
+  size_t ws = fz_workspace_size(m);
+  fprintf(c, "void %s_eval(const %s_inputs *in, %s_outputs *out)\n{\n", p, p, p);
+  fprintf(c, "  double x[%u], y[%u];\n", m->ninputs ? m->ninputs : 1u,
+          m->noutputs ? m->noutputs : 1u);
+  fprintf(c, "  double ws[%lu]; /* fz_workspace_size: %lu bytes */\n",
+          (unsigned long)((ws + sizeof(double) - 1) / sizeof(double)), (unsigned long)ws);
+  copy_in(c, m, n, o->real_float ? "(double)" : "");
+  fprintf(c, "  (void)fz_eval(&%s_model, &%s_options, x, y, ws, sizeof ws);\n", p, p);
+  copy_out(c, m, n, o->real_float ? "(float)" : "");
+  fputs("}\n", c);
+}
+
+/* ---------------------------------------------------------------- fast path */
+
+static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n,
+                      const plan *pl, FILE *c)
+{
+  const char *p = o->prefix, *R = real_t(o), *S = o->real_float ? "f" : "d";
+  char nm[64], cm[256];
+  fprintf(c, "/* Fast path: input cells, %s, exact segment\n"
+             " * integration of the output; evaluated by runtime/fz_table.c. */\n",
+          pl->grid ? "dense rule grid" : "per-term rule lists");
+  fprintf(c, "#include \"%s\"\n#include \"fz_table.h\"\n", o->header_name);
+  if (emit_default_nan(m))
+    fputs("#include <math.h>\n", c);
+  unsigned maxact = 1;
+  for (unsigned i = 0; i < pl->nin; i++) {
+    const plan_in *pi = &pl->in[i];
+    unsigned ncell = 2 * pi->nbrk - 1, ncand = pi->cell[ncell];
+    emit_comment_text(cm, sizeof cm, m->vars[m->inputs[i]].name);
+    fprintf(c, "\n/* input %u: %s */\n", i, cm);
+    snprintf(nm, sizeof nm, "in%u_brk", i);
+    arr_real(c, o, nm, pi->brk, pi->nbrk);
+    snprintf(nm, sizeof nm, "in%u_cell", i);
+    ARR_U(c, "uint16_t", p, nm, pi->cell, ncell + 1);
+    snprintf(nm, sizeof nm, "in%u_cterm", i);
+    ARR_FIELD(c, "uint16_t", p, nm, pi->cand, term, ncand);
+    snprintf(nm, sizeof nm, "in%u_cy", i);
+    arr_real_s(c, o, nm, &pi->cand[0].y, sizeof *pi->cand, ncand);
+    snprintf(nm, sizeof nm, "in%u_cs", i);
+    arr_real_s(c, o, nm, &pi->cand[0].slope, sizeof *pi->cand, ncand);
+    if (pi->maxact > maxact)
+      maxact = pi->maxact;
+  }
+  fprintf(c, "\nstatic const fzt_input_%s %s_in[] = {\n", S, p);
+  for (unsigned i = 0; i < pl->nin; i++)
+    fprintf(c, "  { %u, %s_in%u_brk, %s_in%u_cell, %s_in%u_cterm, %s_in%u_cy, %s_in%u_cs },\n",
+            pl->in[i].nbrk, p, i, p, i, p, i, p, i, p, i);
+  fputs("};\n", c);
+
+  for (unsigned k = 0; k < pl->nout; k++) {
+    const plan_out *po = &pl->out[k];
+    unsigned nsc = po->seg[po->nseg];
+    emit_comment_text(cm, sizeof cm, m->vars[m->outputs[k]].name);
+    fprintf(c, "\n/* output %u: %s */\n", k, cm);
+    snprintf(nm, sizeof nm, "out%u_p", k);
+    arr_real(c, o, nm, po->p, po->nseg + 1);
+    snprintf(nm, sizeof nm, "out%u_seg", k);
+    ARR_U(c, "uint16_t", p, nm, po->seg, po->nseg + 1);
+    snprintf(nm, sizeof nm, "out%u_sterm", k);
+    ARR_FIELD(c, "uint16_t", p, nm, po->sc, term, nsc);
+    snprintf(nm, sizeof nm, "out%u_sya", k);
+    arr_real_s(c, o, nm, &po->sc[0].ya, sizeof *po->sc, nsc);
+    snprintf(nm, sizeof nm, "out%u_syb", k);
+    arr_real_s(c, o, nm, &po->sc[0].yb, sizeof *po->sc, nsc);
+  }
+  fprintf(c, "\nstatic const fzt_output_%s %s_out[] = {\n", S, p);
+  for (unsigned k = 0; k < pl->nout; k++) {
+    const fz_var *v = &m->vars[m->outputs[k]];
+    char lo[64], hi[64], dv[64];
+    emit_c_real(lo, sizeof lo, v->min, o->real_float, 0);
+    emit_c_real(hi, sizeof hi, v->max, o->real_float, 0);
+    emit_c_real(dv, sizeof dv, v->default_kind == FZ_DEFAULT_NAN ? (double)NAN : v->default_value,
+                o->real_float, 0);
+    fprintf(c, "  { %s, %s, %u, %u, %s_out%u_p, %s_out%u_seg, %s_out%u_sterm, %s_out%u_sya,\n"
+               "    %s_out%u_syb, %s, %s },\n",
+            lo, hi, v->nterms, pl->out[k].nseg, p, k, p, k, p, k, p, k, p, k,
+            v->default_kind == FZ_DEFAULT_NC ? "FZT_DEFAULT_NC" : "FZT_DEFAULT_COPY", dv);
+  }
+  fputs("};\n\n", c);
+
+  /* rules */
+  const char *g8 = "0", *g16 = "0", *gw = "0", *rw = "0";
+  int lists = !pl->grid;
+  if (pl->grid) {
+    unsigned long ng = pl->ncombo * pl->nout;
+    int small = pl->gnone <= 255;
+    wrap w = { c, 80 };
+    fprintf(c, "/* rule grid: the rule of a combination of terms and what it concludes */\n");
+    arr_begin(c, small ? "uint8_t" : "uint16_t", p, "grid");
+    for (unsigned long q = 0; q < ng; q++) {
+      char b[16];
+      snprintf(b, sizeof b, "%u", pl->gconcl[q]);
+      wput(&w, b);
+    }
+    arr_end(c, 1);
+    if (small)
+      g8 = "grid";
+    else
+      g16 = "grid";
+    ARR_U(c, "uint32_t", p, "stride", pl->stride, pl->nin);
+    if (pl->weighted) {
+      arr_real(c, o, "gw", pl->gweight, (unsigned)pl->ncombo);
+      gw = "gw";
+    }
+  } else {
+    unsigned np = 0, nc = 0;
+    for (unsigned r = 0; r < pl->nrules; r++) {
+      np += pl->rules[r].nprem;
+      nc += pl->rules[r].nconcl;
+    }
+    uint16_t *toff = emit_alloc(sizeof *toff * (pl->nin + 1));
+    for (unsigned i = 0; i <= pl->nin; i++)
+      toff[i] = (uint16_t)pl->term_off[i];
+    unsigned *pf = emit_alloc(sizeof *pf * (pl->nrules + 1)),
+             *cf = emit_alloc(sizeof *cf * (pl->nrules + 1));
+    uint16_t *pin = emit_alloc(sizeof *pin * (np + 1)), *pt = emit_alloc(sizeof *pt * (np + 1)),
+             *ct = emit_alloc(sizeof *ct * (nc + 1));
+    double *wt = emit_alloc(sizeof *wt * (pl->nrules + 1));
+    np = nc = 0;
+    for (unsigned r = 0; r < pl->nrules; r++) {
+      const plan_rule *pr = &pl->rules[r];
+      pf[r] = np;
+      cf[r] = nc;
+      for (unsigned k = 0; k < pr->nprem; k++) {
+        pin[np] = pr->pin[k];
+        pt[np++] = pr->pterm[k];
+      }
+      for (unsigned k = 0; k < pr->nconcl; k++)
+        ct[nc++] = (uint16_t)(pl->oterm_off[pr->cout[k]] + pr->cterm[k]);
+      wt[r] = pr->weight;
+    }
+    pf[pl->nrules] = np;
+    cf[pl->nrules] = nc;
+    fprintf(c, "/* rule lists: rules by first premise term; premises; conclusions */\n");
+    ARR_U(c, "uint16_t", p, "term_off", toff, pl->nin + 1);
+    ARR_U(c, "uint32_t", p, "afirst", pl->afirst, pl->nterm_in + 1);
+    ARR_U(c, "uint32_t", p, "arule", pl->arule, pl->nrules);
+    ARR_U(c, "uint32_t", p, "pfirst", pf, pl->nrules + 1);
+    ARR_U(c, "uint16_t", p, "pin", pin, np);
+    ARR_U(c, "uint16_t", p, "pterm", pt, np);
+    ARR_U(c, "uint32_t", p, "cfirst", cf, pl->nrules + 1);
+    ARR_U(c, "uint16_t", p, "cterm", ct, nc);
+    if (pl->weighted) {
+      arr_real(c, o, "rw", wt, pl->nrules);
+      rw = "rw";
+    }
+  }
+
+#define REF(x) (strcmp(x, "0") ? p : ""), (strcmp(x, "0") ? "_" : ""), x
+  fprintf(c, "\nstatic const fzt_model_%s %s_tab = {\n"
+             "  .nin = %u, .nout = %u, .maxact = %u, .and_prod = %u, .act_prod = %u,\n"
+             "  .sample_rule = %u, .samples = %uu, .in = %s_in, .out = %s_out,\n",
+          S, p, pl->nin, pl->nout, maxact, pl->and_op, pl->act, o->centroid.rule,
+          o->centroid.centroid == FZ_CENTROID_SAMPLED ? o->centroid.samples : 0u, p, p);
+  if (lists)
+    fprintf(c, "  .term_off = %s_term_off, .afirst = %s_afirst, .arule = %s_arule,\n"
+               "  .pfirst = %s_pfirst, .pin = %s_pin, .pterm = %s_pterm,\n"
+               "  .cfirst = %s_cfirst, .cterm = %s_cterm, .rw = %s%s%s,\n};\n\n",
+            p, p, p, p, p, p, p, p, REF(rw));
+  else
+    fprintf(c, "  .stride = %s_stride, .g8 = %s%s%s, .g16 = %s%s%s, .gnone = %u, .gw = %s%s%s,\n"
+               "};\n\n",
+            p, REF(g8), REF(g16), pl->gnone, REF(gw));
+#undef REF
+
+  fprintf(c, "void %s_eval(const %s_inputs *in, %s_outputs *out)\n{\n", p, p, p);
+  fprintf(c, "  %s x[%u], y[%u], mu[%u], h[%u];\n  uint16_t t[%u];\n", R, pl->nin, pl->nout,
+          pl->nin * maxact, pl->nterm_out + 1, pl->nin * (maxact + 2));
+  copy_in(c, m, n, "");
+  fprintf(c, "  fzt_eval_%s(&%s_tab, x, y, mu, t, h);\n", S, p);
+  copy_out(c, m, n, "");
+  fputs("}\n", c);
+  (void)n;
+}
+
+int emit_c_file(const fz_model *m, const emit_opts *o, FILE *c, FILE *h, unsigned maxseg,
+                emit_fast_fn fast)
+{
+  emit_names n;
+  plan pl;
+  emit_make_names(m, &n);
+  plan_build(m, &o->centroid, &pl);
+  for (unsigned k = 0; pl.fast && k < pl.nout; k++)
+    if (pl.out[k].maxseg > maxseg) {
+      pl.fast = 0;
+      snprintf(pl.why, sizeof pl.why, "more than %u output terms overlap", maxseg);
+    }
+  emit_banner(c, o, "/*", " */");
+  if (pl.fast)
+    fast(m, o, &n, &pl, c);
+  else
+    emit_general(m, o, &n, pl.why, c);
+  if (h)
+    emit_header(m, o, &n, h);
+  return 0;
+}
+
+int emit_table(const fz_model *m, const emit_opts *o, FILE *c, FILE *h)
+{
+  return emit_c_file(m, o, c, h, FZT_MAX_SEG, emit_fast);
+}

@@ -1,0 +1,614 @@
+/* emit_unrolled.c: `--emit unrolled`, the model as straight-line C.
+ *
+ * Same plan as the table back end (emit_plan.c), printed as code: each input
+ * is clamped and its cell found by a branch-free count of the breakpoints it
+ * has passed (or an unrolled branch-free binary search when there are many);
+ * the cell gives a fixed number of term slots (maxact, 2 for terms that
+ * overlap pairwise), unused slots having mu = 0.  For a rule grid every slot
+ * combination is written out, 2^n of them for n pairwise inputs: its degree
+ * is the AND of the slots' mu, its rule the dense index sum term*stride, and
+ * there is no loop over rules.  Rule lists become a switch on each slot's
+ * term holding the rules anchored there.  The centroid is integrated segment
+ * by segment with the segment ends and line values as constants.
+ *
+ * Models outside the fast subset take the general path (emit_table.c).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "emit.h"
+
+/* Print a template: $P is the prefix, $R the real type, $H "0.5" and $6 "6"
+ * as literals of that type. */
+static void tput(FILE *f, const emit_opts *o, const char *s)
+{
+  for (; *s; s++) {
+    if (*s != '$') {
+      fputc(*s, f);
+      continue;
+    }
+    s++;
+    if (*s == 'P')
+      fputs(o->prefix, f);
+    else if (*s == 'R')
+      fputs(o->real_float ? "float" : "double", f);
+    else if (*s == 'H')
+      fputs(o->real_float ? "0.5f" : "0.5", f);
+    else if (*s == '6')
+      fputs(o->real_float ? "6.0f" : "6.0", f);
+  }
+}
+
+static const char trap_src[] =
+  "/* area and first moment of the line (x0, f0) - (x1, f1) */\n"
+  "static void $P_trap($R x0, $R f0, $R x1, $R f1, $R *A, $R *M)\n"
+  "{\n"
+  "  $R w = x1 - x0;\n"
+  "  *A += w * (f0 + f1) * $H;\n"
+  "  *M += w * (f0 * (x0 + x0 + x1) + f1 * (x0 + x1 + x1)) / $6;\n"
+  "}\n\n";
+
+static const char seg1_min_src[] =
+  "/* one term on [p0, p1]: the line ya..yb cut at height h */\n"
+  "static void $P_seg1($R p0, $R p1, $R ya, $R yb, $R h, $R *A, $R *M)\n"
+  "{\n"
+  "  $R fa = ya < h ? ya : h, fb = yb < h ? yb : h;\n"
+  "  if ((ya < h && yb > h) || (ya > h && yb < h)) {\n"
+  "    $R xc = p0 + (h - ya) / (yb - ya) * (p1 - p0);\n"
+  "    $P_trap(p0, fa, xc, h, A, M);\n"
+  "    $P_trap(xc, h, p1, fb, A, M);\n"
+  "  } else {\n"
+  "    $P_trap(p0, fa, p1, fb, A, M);\n"
+  "  }\n"
+  "}\n\n";
+
+static const char seg1_prod_src[] =
+  "/* one term on [p0, p1]: the line ya..yb scaled by h */\n"
+  "static void $P_seg1($R p0, $R p1, $R ya, $R yb, $R h, $R *A, $R *M)\n"
+  "{\n"
+  "  $P_trap(p0, h * ya, p1, h * yb, A, M);\n"
+  "}\n\n";
+
+/* the engine's envelope walk (runtime/fz_table.c), for segments where
+ * several terms overlap */
+static const char upper_src[] =
+  "/* upper envelope of k lines a[i] at u .. b[i] at v: start on the highest,\n"
+  " * switch at the earliest crossing of a line that ends higher */\n"
+  "static void $P_upper($R u, $R v, unsigned k, const $R *a, const $R *b, $R *A, $R *M)\n"
+  "{\n"
+  "  unsigned cur = 0, i;\n"
+  "  $R s0 = 0, x0 = u, f0;\n"
+  "  for (i = 1; i < k; i++)\n"
+  "    if (a[i] > a[cur] || (a[i] == a[cur] && b[i] > b[cur]))\n"
+  "      cur = i;\n"
+  "  f0 = a[cur];\n"
+  "  for (;;) {\n"
+  "    unsigned next = k;\n"
+  "    $R sn = 1, xn, fn;\n"
+  "    for (i = 0; i < k; i++) {\n"
+  "      $R d = (b[i] - a[i]) - (b[cur] - a[cur]);\n"
+  "      if (b[i] > b[cur] && d > 0) {\n"
+  "        $R s = (a[cur] - a[i]) / d;\n"
+  "        if (s < s0)\n"
+  "          s = s0;\n"
+  "        if (s < sn) {\n"
+  "          sn = s;\n"
+  "          next = i;\n"
+  "        }\n"
+  "      }\n"
+  "    }\n"
+  "    if (next == k) {\n"
+  "      $P_trap(x0, f0, v, b[cur], A, M);\n"
+  "      return;\n"
+  "    }\n"
+  "    xn = u + sn * (v - u);\n"
+  "    fn = a[cur] + sn * (b[cur] - a[cur]);\n"
+  "    $P_trap(x0, f0, xn, fn, A, M);\n"
+  "    s0 = sn;\n"
+  "    x0 = xn;\n"
+  "    f0 = fn;\n"
+  "    cur = next;\n"
+  "  }\n"
+  "}\n\n";
+
+static const char segk_min_src[] =
+  "/* k terms on [p0, p1], each line cut at its height: split where a line\n"
+  " * meets its height, then take the envelope of each piece */\n"
+  "static void $P_segk($R p0, $R p1, unsigned k, const $R *ya, const $R *yb, const $R *h,\n"
+  "                    $R *A, $R *M)\n"
+  "{\n"
+  "  $R a[$K], b[$K], s[$K + 2], w = p1 - p0;\n"
+  "  unsigned ns = 0, i, j;\n"
+  "  s[ns++] = 0;\n"
+  "  for (i = 0; i < k; i++)\n"
+  "    if ((ya[i] < h[i] && yb[i] > h[i]) || (ya[i] > h[i] && yb[i] < h[i])) {\n"
+  "      $R c = (h[i] - ya[i]) / (yb[i] - ya[i]);\n"
+  "      j = ns;\n"
+  "      while (j > 1 && s[j - 1] > c) {\n"
+  "        s[j] = s[j - 1];\n"
+  "        j--;\n"
+  "      }\n"
+  "      s[j] = c;\n"
+  "      ns++;\n"
+  "    }\n"
+  "  s[ns++] = 1;\n"
+  "  for (j = 0; j + 1 < ns; j++) {\n"
+  "    $R sa = s[j], sb = s[j + 1];\n"
+  "    if (!(sb > sa))\n"
+  "      continue;\n"
+  "    for (i = 0; i < k; i++) {\n"
+  "      $R la = ya[i] + sa * (yb[i] - ya[i]);\n"
+  "      $R lb = sb == 1 ? yb[i] : ya[i] + sb * (yb[i] - ya[i]);\n"
+  "      a[i] = la < h[i] ? la : h[i];\n"
+  "      b[i] = lb < h[i] ? lb : h[i];\n"
+  "    }\n"
+  "    $P_upper(p0 + sa * w, sb == 1 ? p1 : p0 + sb * w, k, a, b, A, M);\n"
+  "  }\n"
+  "}\n\n";
+
+static const char segk_prod_src[] =
+  "/* k terms on [p0, p1], each line scaled by its height */\n"
+  "static void $P_segk($R p0, $R p1, unsigned k, const $R *ya, const $R *yb, const $R *h,\n"
+  "                    $R *A, $R *M)\n"
+  "{\n"
+  "  $R a[$K], b[$K];\n"
+  "  unsigned i;\n"
+  "  for (i = 0; i < k; i++) {\n"
+  "    a[i] = h[i] * ya[i];\n"
+  "    b[i] = h[i] * yb[i];\n"
+  "  }\n"
+  "  $P_upper(p0, p1, k, a, b, A, M);\n"
+  "}\n\n";
+
+/* templates with $K: the largest segment width, printed first */
+static void tput_k(FILE *f, const emit_opts *o, const char *s, unsigned k)
+{
+  char kb[16];
+  snprintf(kb, sizeof kb, "%u", k);
+  size_t n = strlen(s);
+  char *t = emit_alloc(n * 2 + 1);
+  size_t j = 0;
+  for (size_t i = 0; i < n; i++) {
+    if (s[i] == '$' && s[i + 1] == 'K') {
+      memcpy(t + j, kb, strlen(kb));
+      j += strlen(kb);
+      i++;
+    } else {
+      t[j++] = s[i];
+    }
+  }
+  t[j] = 0;
+  tput(f, o, t);
+  free(t);
+}
+
+static void arr_open(FILE *f, const char *type, const char *pre, const char *name)
+{
+  fprintf(f, "static const %s %s_%s = {", type, pre, name);
+}
+
+typedef struct {
+  FILE *f;
+  const emit_opts *o;
+  const char *p, *R;
+} ctx;
+
+static const char *lit(const ctx *x, double v, char *buf, size_t n)
+{
+  emit_c_real(buf, n, v, x->o->real_float, 1);
+  return buf;
+}
+
+/* ---------------------------------------------------------------- inputs */
+
+static unsigned pow2_at_least(unsigned n)
+{
+  unsigned p = 1;
+  while (p < n)
+    p *= 2;
+  return p;
+}
+
+/* per-cell slot tables of input i: term, y and slope of each of M slots */
+static void input_tables(const ctx *x, const plan *pl, unsigned i, unsigned nterms)
+{
+  const plan_in *pi = &pl->in[i];
+  unsigned ncell = 2 * pi->nbrk - 1, M = pi->maxact;
+  char name[64], b[64];
+  FILE *f = x->f;
+  int linear = pi->nbrk <= 24;
+  unsigned nb = linear ? pi->nbrk : pow2_at_least(pi->nbrk);
+  snprintf(name, sizeof name, "in%u_b[%u]", i, nb);
+  arr_open(f, x->R, x->p, name);
+  for (unsigned k = 0; k < nb; k++) {
+    /* past max, padding that no clamped input can reach */
+    double v = k < pi->nbrk ? pi->brk[k] : pi->brk[pi->nbrk - 1] + fabs(pi->brk[pi->nbrk - 1]) + 1;
+    fprintf(f, "%s%s", k % 6 ? " " : "\n  ", lit(x, v, b, sizeof b));
+    if (k + 1 < nb)
+      fputc(',', f);
+  }
+  fputs("\n};\n", f);
+  const char *tt = nterms < 256 ? "uint8_t" : "uint16_t";
+  for (int part = 0; part < 3; part++) {
+    static const char *const what[] = { "t", "y", "s" };
+    snprintf(name, sizeof name, "in%u_%s[%u][%u]", i, what[part], M, ncell);
+    arr_open(f, part ? x->R : tt, x->p, name);
+    for (unsigned s = 0; s < M; s++) {
+      fputs(s ? ",\n  {" : "\n  {", f);
+      for (unsigned c = 0; c < ncell; c++) {
+        unsigned n = pi->cell[c + 1] - pi->cell[c];
+        const plan_cand *cd = &pi->cand[pi->cell[c] + s];
+        /* an unused slot: mu = 0, and a term that is harmless where it is used:
+         * 0 in a grid (degree 0 adds nothing), the dump slot nterms in lists */
+        if (part == 0)
+          fprintf(f, "%u", s < n ? cd->term : pl->grid ? 0u : nterms);
+        else
+          fputs(lit(x, s < n ? (part == 1 ? cd->y : cd->slope) : 0.0, b, sizeof b), f);
+        if (c + 1 < ncell)
+          fputs(c % 8 == 7 ? ",\n   " : ", ", f);
+      }
+      fputc('}', f);
+    }
+    fputs("\n};\n", f);
+  }
+}
+
+static void input_code(const ctx *x, const fz_model *m, const plan *pl, unsigned i)
+{
+  const plan_in *pi = &pl->in[i];
+  const fz_var *v = &m->vars[m->inputs[i]];
+  FILE *f = x->f;
+  char b1[64], b2[64];
+  fprintf(f, "  /* input %u: clamp, find the cell, read its slots */\n", i);
+  (void)v;
+  fprintf(f, "  v%u = v%u < %s ? %s : v%u > %s ? %s : v%u;\n", i, i, lit(x, pi->brk[0], b1, 64), b1,
+          i, lit(x, pi->brk[pi->nbrk - 1], b2, 64), b2, i);
+  if (pi->nbrk <= 24) {
+    fprintf(f, "  k = 0");
+    for (unsigned k = 1; k < pi->nbrk; k++)
+      fprintf(f, "%s+ (v%u >= %s)", k % 4 == 0 ? "\n      " : " ", i, lit(x, pi->brk[k], b1, 64));
+    fputs(";\n", f);
+  } else {
+    fprintf(f, "  k = 0;\n");
+    for (unsigned step = pow2_at_least(pi->nbrk) / 2; step >= 1; step /= 2)
+      fprintf(f, "  k += %s_in%u_b[k + %u] <= v%u ? %u : 0;\n", x->p, i, step, i, step);
+  }
+  fprintf(f, "  c = 2 * k + (v%u != %s_in%u_b[k]);\n  d = v%u - %s_in%u_b[k];\n", i, x->p, i, i,
+          x->p, i);
+  for (unsigned s = 0; s < pi->maxact; s++)
+    fprintf(f, "  t%u_%u = %s_in%u_t[%u][c];\n  mu%u_%u = %s_in%u_y[%u][c] + d * %s_in%u_s[%u][c];\n",
+            i, s, x->p, i, s, i, s, x->p, i, s, x->p, i, s);
+}
+
+/* ---------------------------------------------------------------- rules */
+
+/* every slot combination of inputs i.. under the path so far */
+static void grid_combos(const ctx *x, const plan *pl, unsigned i, char *path, size_t plen)
+{
+  FILE *f = x->f;
+  const int prod = pl->and_op;
+  for (unsigned s = 0; s < pl->in[i].maxact; s++) {
+    char np[256];
+    snprintf(np, sizeof np, "%s_%u", path, s);
+    int ind = 2 + 2 * (int)i;
+    if (i == 0)
+      fprintf(f, "%*s{\n%*s%s d%s = mu0_%u;\n%*sunsigned r%s = t0_%u * %luu;\n", ind, "",
+              ind + 2, "", x->R, np, s, ind + 2, "", np, s, pl->stride[0]);
+    else if (prod)
+      fprintf(f, "%*s{\n%*s%s d%s = d%s * mu%u_%u;\n", ind, "", ind + 2, "", x->R, np, path, i, s);
+    else
+      fprintf(f, "%*s{\n%*s%s d%s = mu%u_%u < d%s ? mu%u_%u : d%s;\n", ind, "", ind + 2, "", x->R,
+              np, i, s, path, i, s, path);
+    if (i > 0)
+      fprintf(f, "%*sunsigned r%s = r%s + t%u_%u * %luu;\n", ind + 2, "", np, path, i, s,
+              pl->stride[i]);
+    if (i + 1 < pl->nin) {
+      grid_combos(x, pl, i + 1, np, plen);
+    } else {
+      if (pl->weighted)
+        fprintf(f, "%*sd%s *= %s_gw[r%s];\n", ind + 2, "", np, x->p, np);
+      for (unsigned o = 0; o < pl->nout; o++)
+        fprintf(f, "%*sif (d%s > h%u[%s_g%u[r%s]])\n%*sh%u[%s_g%u[r%s]] = d%s;\n", ind + 2, "", np,
+                o, x->p, o, np, ind + 4, "", o, x->p, o, np, np);
+    }
+    fprintf(f, "%*s}\n", ind, "");
+  }
+}
+
+static void grid_tables(const ctx *x, const fz_model *m, const plan *pl)
+{
+  FILE *f = x->f;
+  char name[64], b[64];
+  for (unsigned o = 0; o < pl->nout; o++) {
+    unsigned nt = m->vars[m->outputs[o]].nterms;
+    snprintf(name, sizeof name, "g%u[%lu]", o, pl->ncombo);
+    fprintf(f, "/* rule grid: the term of output %u that each combination concludes\n"
+               " * (%u: none) */\n", o, nt);
+    arr_open(f, nt < 255 ? "uint8_t" : "uint16_t", x->p, name);
+    for (unsigned long r = 0; r < pl->ncombo; r++) {
+      unsigned t = pl->gconcl[r * pl->nout + o];
+      fprintf(f, "%s%u%s", r % 16 ? " " : "\n  ", t == pl->gnone ? nt : t,
+              r + 1 < pl->ncombo ? "," : "");
+    }
+    fputs("\n};\n", f);
+  }
+  if (pl->weighted) {
+    snprintf(name, sizeof name, "gw[%lu]", pl->ncombo);
+    arr_open(f, x->R, x->p, name);
+    for (unsigned long r = 0; r < pl->ncombo; r++)
+      fprintf(f, "%s%s%s", r % 6 ? " " : "\n  ", lit(x, pl->gweight[r], b, sizeof b),
+              r + 1 < pl->ncombo ? "," : "");
+    fputs("\n};\n", f);
+  }
+}
+
+/* rule lists: a switch on each slot of each input, holding the rules whose
+ * first premise term is that term; other premise terms are read from the
+ * full per-input mu arrays m<i>[] (zero where inactive) */
+static void list_code(const ctx *x, const fz_model *m, const plan *pl)
+{
+  FILE *f = x->f;
+  char b[64];
+  for (unsigned i = 0; i < pl->nin; i++) {
+    unsigned nt = m->vars[m->inputs[i]].nterms;
+    int any = 0;
+    for (unsigned t = 0; t < nt; t++)
+      any |= pl->afirst[pl->term_off[i] + t + 1] > pl->afirst[pl->term_off[i] + t];
+    if (!any)
+      continue;
+    for (unsigned s = 0; s < pl->in[i].maxact; s++) {
+      fprintf(f, "  switch (t%u_%u) {\n", i, s);
+      for (unsigned t = 0; t < nt; t++) {
+        unsigned g = pl->term_off[i] + t;
+        if (pl->afirst[g + 1] == pl->afirst[g])
+          continue;
+        fprintf(f, "  case %u:\n", t);
+        for (unsigned j = pl->afirst[g]; j < pl->afirst[g + 1]; j++) {
+          const plan_rule *pr = &pl->rules[pl->arule[j]];
+          fprintf(f, "    d = mu%u_%u;\n", i, s);
+          for (unsigned q = 1; q < pr->nprem; q++) {
+            if (pl->and_op)
+              fprintf(f, "    d *= m%u[%u];\n", pr->pin[q], pr->pterm[q]);
+            else
+              fprintf(f, "    if (m%u[%u] < d)\n      d = m%u[%u];\n", pr->pin[q], pr->pterm[q],
+                      pr->pin[q], pr->pterm[q]);
+          }
+          if (pr->weight != 1)
+            fprintf(f, "    d *= %s;\n", lit(x, pr->weight, b, sizeof b));
+          for (unsigned k = 0; k < pr->nconcl; k++)
+            fprintf(f, "    if (d > h%u[%u])\n      h%u[%u] = d;\n", pr->cout[k], pr->cterm[k],
+                    pr->cout[k], pr->cterm[k]);
+        }
+        fputs("    break;\n", f);
+      }
+      fputs("  default:\n    break;\n  }\n", f);
+    }
+  }
+}
+
+/* ---------------------------------------------------------------- outputs */
+
+static void output_exact(const ctx *x, const plan *pl, unsigned o)
+{
+  const plan_out *po = &pl->out[o];
+  FILE *f = x->f;
+  char p0[64], p1[64], a1[64], b1[64], a2[64], b2[64];
+  fprintf(f, "  A = 0;\n  M = 0;\n");
+  for (unsigned j = 0; j < po->nseg; j++) {
+    unsigned first = po->seg[j], n = po->seg[j + 1] - first;
+    const plan_seg *sc = &po->sc[first];
+    lit(x, po->p[j], p0, 64);
+    lit(x, po->p[j + 1], p1, 64);
+    if (n == 0)
+      continue;
+    if (n == 1) {
+      fprintf(f, "  if (h%u[%u] > 0)\n    %s_seg1(%s, %s, %s, %s, h%u[%u], &A, &M);\n", o,
+              sc[0].term, x->p, p0, p1, lit(x, sc[0].ya, a1, 64), lit(x, sc[0].yb, b1, 64), o,
+              sc[0].term);
+    } else if (n == 2) {
+      unsigned t1 = sc[0].term, t2 = sc[1].term;
+      lit(x, sc[0].ya, a1, 64);
+      lit(x, sc[0].yb, b1, 64);
+      lit(x, sc[1].ya, a2, 64);
+      lit(x, sc[1].yb, b2, 64);
+      fprintf(f,
+              "  if (h%u[%u] > 0 && h%u[%u] > 0) {\n"
+              "    %s ya[2] = { %s, %s }, yb[2] = { %s, %s }, hk[2];\n"
+              "    hk[0] = h%u[%u];\n    hk[1] = h%u[%u];\n"
+              "    %s_segk(%s, %s, 2, ya, yb, hk, &A, &M);\n"
+              "  } else if (h%u[%u] > 0) {\n"
+              "    %s_seg1(%s, %s, %s, %s, h%u[%u], &A, &M);\n"
+              "  } else if (h%u[%u] > 0) {\n"
+              "    %s_seg1(%s, %s, %s, %s, h%u[%u], &A, &M);\n"
+              "  }\n",
+              o, t1, o, t2, x->R, a1, a2, b1, b2, o, t1, o, t2, x->p, p0, p1, o, t1, x->p, p0, p1,
+              a1, b1, o, t1, o, t2, x->p, p0, p1, a2, b2, o, t2);
+    } else {
+      fprintf(f, "  k = 0;\n");
+      for (unsigned q = 0; q < n; q++)
+        fprintf(f, "  if (h%u[%u] > 0) {\n    ya[k] = %s;\n    yb[k] = %s;\n    hk[k++] = h%u[%u];\n  }\n",
+                o, sc[q].term, lit(x, sc[q].ya, a1, 64), lit(x, sc[q].yb, b1, 64), o, sc[q].term);
+      fprintf(f, "  if (k)\n    %s_segk(%s, %s, k, ya, yb, hk, &A, &M);\n", x->p, p0, p1);
+    }
+  }
+}
+
+/* sampled centroid: a loop over the samples (not over rules), the segment
+ * of each sample found by walking forward */
+static void output_sampled(const ctx *x, const fz_model *m, const plan *pl, unsigned o)
+{
+  const plan_out *po = &pl->out[o];
+  const fz_var *v = &m->vars[m->outputs[o]];
+  const fz_options *c = &x->o->centroid;
+  FILE *f = x->f;
+  char b1[64], b2[64], b3[64];
+  unsigned N = c->samples;
+  double span = v->max - v->min;
+  double dx = c->rule == FZ_SAMPLE_EDGES ? span / (N > 1 ? N - 1 : 1) : span / N;
+  if (c->rule == FZ_SAMPLE_MIDPOINT) {
+    /* fuzzylite 6 (midpoint samples) fires a rule only from 1e-6 up */
+    unsigned nt = m->vars[m->outputs[o]].nterms;
+    fprintf(f, "  for (i = 0; i < %uu; i++)\n    if (h%u[i] < %s)\n      h%u[i] = 0;\n", nt, o,
+            lit(x, 1e-6, b3, 64), o);
+  }
+  fprintf(f, "  A = 0;\n  M = 0;\n  j = 0;\n  for (i = 0; i < %uu; i++) {\n", N);
+  fprintf(f, "    %s xs = %s + ((%s)i + %s) * %s, g, s;\n", x->R, lit(x, v->min, b1, 64), x->R,
+          c->rule == FZ_SAMPLE_MIDPOINT ? (x->o->real_float ? "0.5f" : "0.5")
+                                        : (x->o->real_float ? "0.0f" : "0.0"),
+          lit(x, dx, b2, 64));
+  fprintf(f, "    f = 0;\n    while (j + 1 < %uu && xs > %s_o%u_p[j + 1])\n      j++;\n", po->nseg,
+          x->p, o);
+  fprintf(f, "    s = (xs - %s_o%u_p[j]) / (%s_o%u_p[j + 1] - %s_o%u_p[j]);\n", x->p, o, x->p, o,
+          x->p, o);
+  fputs("    switch (j) {\n", f);
+  for (unsigned j = 0; j < po->nseg; j++) {
+    unsigned first = po->seg[j], n = po->seg[j + 1] - first;
+    if (!n)
+      continue;
+    fprintf(f, "    case %u:\n", j);
+    for (unsigned q = 0; q < n; q++) {
+      const plan_seg *sc = &po->sc[first + q];
+      lit(x, sc->ya, b1, 64);
+      lit(x, sc->yb - sc->ya, b2, 64);
+      (void)b3;
+      if (pl->act)
+        fprintf(f, "      g = h%u[%u] * (%s + s * %s);\n", o, sc->term, b1, b2);
+      else
+        fprintf(f, "      g = %s + s * %s;\n      if (g > h%u[%u])\n        g = h%u[%u];\n", b1, b2,
+                o, sc->term, o, sc->term);
+      (void)b3;
+      fputs("      if (g > f)\n        f = g;\n", f);
+    }
+    fputs("      break;\n", f);
+  }
+  fputs("    default:\n      break;\n    }\n    A += f;\n    M += f * xs;\n  }\n", f);
+}
+
+static void output_assign(const ctx *x, const fz_model *m, const emit_names *n, unsigned o)
+{
+  const fz_var *v = &m->vars[m->outputs[o]];
+  char b[64];
+  if (v->default_kind == FZ_DEFAULT_NC)
+    fprintf(x->f, "  if (A > 0)\n    out->%s = M / A;\n", n->out[o]);
+  else
+    fprintf(x->f, "  out->%s = A > 0 ? M / A : %s;\n", n->out[o],
+            lit(x, v->default_kind == FZ_DEFAULT_NAN ? (double)NAN : v->default_value, b, sizeof b));
+}
+
+static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n,
+                      const plan *pl, FILE *f)
+{
+  ctx x = { f, o, o->prefix, o->real_float ? "float" : "double" };
+  const char *p = o->prefix;
+  char cm[256], b[64];
+  int sampled = o->centroid.centroid == FZ_CENTROID_SAMPLED;
+  unsigned maxseg = 1;
+  for (unsigned k = 0; k < pl->nout; k++)
+    if (pl->out[k].maxseg > maxseg)
+      maxseg = pl->out[k].maxseg;
+
+  fprintf(f, "/* Fast path, unrolled: input cells, %s, %s centroid. */\n",
+          pl->grid ? "every active combination of the rule grid" : "rules by first premise term",
+          sampled ? "sampled" : "exact");
+  fprintf(f, "#include \"%s\"\n#include <stdint.h>\n", o->header_name);
+  if (emit_default_nan(m))
+    fputs("#include <math.h>\n", f);
+  fputc('\n', f);
+
+  for (unsigned i = 0; i < pl->nin; i++) {
+    emit_comment_text(cm, sizeof cm, m->vars[m->inputs[i]].name);
+    fprintf(f, "/* input %u (%s): breakpoints; per slot and cell: term, mu at the cell's\n"
+               " * left breakpoint, slope */\n", i, cm);
+    input_tables(&x, pl, i, m->vars[m->inputs[i]].nterms);
+    fputc('\n', f);
+  }
+  if (pl->grid)
+    grid_tables(&x, m, pl);
+  if (sampled)
+    for (unsigned k = 0; k < pl->nout; k++) {
+      char name[64];
+      snprintf(name, sizeof name, "o%u_p[%u]", k, pl->out[k].nseg + 1);
+      arr_open(f, x.R, p, name);
+      for (unsigned j = 0; j <= pl->out[k].nseg; j++)
+        fprintf(f, "%s%s%s", j % 6 ? " " : "\n  ", lit(&x, pl->out[k].p[j], b, sizeof b),
+                j < pl->out[k].nseg ? "," : "");
+      fputs("\n};\n", f);
+    }
+  fputc('\n', f);
+  if (!sampled) {
+    tput(f, o, trap_src);
+    tput(f, o, pl->act ? seg1_prod_src : seg1_min_src);
+    tput(f, o, upper_src);
+    tput_k(f, o, pl->act ? segk_prod_src : segk_min_src, maxseg);
+  }
+
+  fprintf(f, "void %s_eval(const %s_inputs *in, %s_outputs *out)\n{\n", p, p, p);
+  fprintf(f, "  %s", x.R);
+  for (unsigned i = 0; i < pl->nin; i++)
+    fprintf(f, "%s v%u = in->%s", i ? "," : "", i, n->in[i]);
+  fprintf(f, ", d, A, M;\n  int k, c;\n");
+  for (unsigned i = 0; i < pl->nin; i++) {
+    fprintf(f, "  unsigned");
+    for (unsigned s = 0; s < pl->in[i].maxact; s++)
+      fprintf(f, "%s t%u_%u", s ? "," : "", i, s);
+    fprintf(f, ";\n  %s", x.R);
+    for (unsigned s = 0; s < pl->in[i].maxact; s++)
+      fprintf(f, "%s mu%u_%u", s ? "," : "", i, s);
+    fputs(";\n", f);
+  }
+  for (unsigned k = 0; k < pl->nout; k++)
+    fprintf(f, "  %s h%u[%u] = { 0 };\n", x.R, k, m->vars[m->outputs[k]].nterms + 1);
+  if (sampled)
+    fputs("  unsigned i, j;\n", f);
+  if (!sampled && maxseg > 2)
+    fprintf(f, "  %s ya[%u], yb[%u], hk[%u];\n  unsigned k2;\n", x.R, maxseg, maxseg, maxseg);
+
+  /* NaN: the defaults */
+  fputs("\n  if (", f);
+  for (unsigned i = 0; i < pl->nin; i++)
+    fprintf(f, "%sv%u != v%u", i ? " || " : "", i, i);
+  fputs(") {\n", f);
+  for (unsigned k = 0; k < pl->nout; k++) {
+    const fz_var *v = &m->vars[m->outputs[k]];
+    if (v->default_kind != FZ_DEFAULT_NC)
+      fprintf(f, "    out->%s = %s;\n", n->out[k],
+              lit(&x, v->default_kind == FZ_DEFAULT_NAN ? (double)NAN : v->default_value, b, sizeof b));
+  }
+  fputs("    return;\n  }\n", f);
+
+  for (unsigned i = 0; i < pl->nin; i++)
+    input_code(&x, m, pl, i);
+
+  fputs("\n  /* rules */\n", f);
+  if (pl->grid) {
+    char path[8] = "";
+    grid_combos(&x, pl, 0, path, 0);
+  } else {
+    for (unsigned i = 0; i < pl->nin; i++) {
+      fprintf(f, "  %s m%u[%u] = { 0 };\n", x.R, i, m->vars[m->inputs[i]].nterms + 1);
+    }
+    for (unsigned i = 0; i < pl->nin; i++)
+      for (unsigned s = 0; s < pl->in[i].maxact; s++)
+        fprintf(f, "  m%u[t%u_%u] = mu%u_%u;\n", i, i, s, i, s);
+    list_code(&x, m, pl);
+  }
+
+  for (unsigned k = 0; k < pl->nout; k++) {
+    emit_comment_text(cm, sizeof cm, m->vars[m->outputs[k]].name);
+    fprintf(f, "\n  /* output %u (%s) */\n", k, cm);
+    if (sampled) {
+      fprintf(f, "  {\n  %s f;\n", x.R);
+      output_sampled(&x, m, pl, k);
+      fputs("  }\n", f);
+    } else {
+      output_exact(&x, pl, k);
+    }
+    output_assign(&x, m, n, k);
+  }
+  fputs("}\n", f);
+}
+
+int emit_unrolled(const fz_model *m, const emit_opts *o, FILE *c, FILE *h)
+{
+  return emit_c_file(m, o, c, h, ~0u, emit_fast);
+}

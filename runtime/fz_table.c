@@ -1,0 +1,298 @@
+/* fz_table.c: the engine that evaluates a model printed as tables (fz_table.h).
+ *
+ * One evaluation: clamp each input, find its cell by binary search over the
+ * breakpoints and keep the cell's nonzero terms (at most maxact); fire only
+ * the rules those terms can reach (odometer over the active terms through the
+ * dense grid index, or the per-term rule lists); keep per output term the
+ * largest firing degree (ACCU MAX: max over rules of clip(h_r, mu) is
+ * clip(max h_r, mu) for MIN and PROD implication); then integrate the upper
+ * envelope of the clipped output terms exactly, segment by segment, or at N
+ * sample points when a sampling peer is to be reproduced.
+ *
+ * The file is written once and compiled for double and for float: the part
+ * below the #else is included twice with FZT_R set to each type.
+ */
+#ifndef FZT_R
+#include "fz_table.h"
+
+#define FZT_R double
+#define FZT_S(n) n##_d
+#include "fz_table.c"
+#undef FZT_R
+#undef FZT_S
+
+#define FZT_R float
+#define FZT_S(n) n##_f
+#include "fz_table.c"
+#undef FZT_R
+#undef FZT_S
+
+#else /* ---------------------------------------------------------- template */
+
+#define R FZT_R
+
+static void FZT_S(defaults)(const FZT_S(fzt_model) *m, R *y)
+{
+  for (unsigned o = 0; o < m->nout; o++)
+    if (m->out[o].default_kind == FZT_DEFAULT_COPY)
+      y[o] = m->out[o].default_value;
+}
+
+/* area and first moment of the line (x0, f0) - (x1, f1) */
+static void FZT_S(trap)(R x0, R f0, R x1, R f1, R *A, R *M)
+{
+  R w = x1 - x0;
+  *A += w * (f0 + f1) * (R)0.5;
+  *M += w * (f0 * (x0 + x0 + x1) + f1 * (x0 + x1 + x1)) / (R)6;
+}
+
+/* Upper envelope of k lines, line i going from a[i] at x(0) to b[i] at x(1),
+ * x(s) = u + s (v - u).  Start on the highest line at s = 0; a line that ends
+ * higher than the current one crosses it once, and the envelope is convex,
+ * so switching to the earliest crossing each time walks it in <= k steps. */
+static void FZT_S(upper)(R u, R v, unsigned k, const R *a, const R *b, R *A, R *M)
+{
+  unsigned cur = 0;
+  for (unsigned i = 1; i < k; i++)
+    if (a[i] > a[cur] || (a[i] == a[cur] && b[i] > b[cur]))
+      cur = i;
+  R s0 = 0, x0 = u, f0 = a[cur];
+  for (;;) {
+    unsigned next = k;
+    R sn = 1;
+    for (unsigned i = 0; i < k; i++) {
+      R d = (b[i] - a[i]) - (b[cur] - a[cur]);
+      if (b[i] > b[cur] && d > 0) {
+        R s = (a[cur] - a[i]) / d;
+        if (s < s0)
+          s = s0;
+        if (s < sn) {
+          sn = s;
+          next = i;
+        }
+      }
+    }
+    if (next == k) {
+      FZT_S(trap)(x0, f0, v, b[cur], A, M);
+      return;
+    }
+    R xn = u + sn * (v - u), fn = a[cur] + sn * (b[cur] - a[cur]);
+    FZT_S(trap)(x0, f0, xn, fn, A, M);
+    s0 = sn;
+    x0 = xn;
+    f0 = fn;
+    cur = next;
+  }
+}
+
+/* One output segment [p0, p1] with k active terms: term i is the line ya[i]
+ * to yb[i] cut at height h[i] (ACT MIN) or scaled by it (ACT PROD). */
+static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, const R *h,
+                           int prod, R *A, R *M)
+{
+  R a[FZT_MAX_SEG], b[FZT_MAX_SEG], s[FZT_MAX_SEG + 2];
+  unsigned ns = 0;
+  if (prod) {
+    for (unsigned i = 0; i < k; i++) {
+      a[i] = h[i] * ya[i];
+      b[i] = h[i] * yb[i];
+    }
+    FZT_S(upper)(p0, p1, k, a, b, A, M);
+    return;
+  }
+  /* MIN: each line bends where it meets its height; split there */
+  s[ns++] = 0;
+  for (unsigned i = 0; i < k; i++)
+    if ((ya[i] < h[i] && yb[i] > h[i]) || (ya[i] > h[i] && yb[i] < h[i])) {
+      R c = (h[i] - ya[i]) / (yb[i] - ya[i]);
+      unsigned j = ns;
+      while (j > 1 && s[j - 1] > c) {
+        s[j] = s[j - 1];
+        j--;
+      }
+      s[j] = c;
+      ns++;
+    }
+  s[ns++] = 1;
+  R w = p1 - p0;
+  for (unsigned j = 0; j + 1 < ns; j++) {
+    R sa = s[j], sb = s[j + 1];
+    if (!(sb > sa))
+      continue;
+    for (unsigned i = 0; i < k; i++) {
+      R la = ya[i] + sa * (yb[i] - ya[i]);
+      R lb = sb == 1 ? yb[i] : ya[i] + sb * (yb[i] - ya[i]);
+      a[i] = la < h[i] ? la : h[i];
+      b[i] = lb < h[i] ? lb : h[i];
+    }
+    FZT_S(upper)(p0 + sa * w, sb == 1 ? p1 : p0 + sb * w, k, a, b, A, M);
+  }
+}
+
+static void FZT_S(defuzz)(const FZT_S(fzt_output) *out, const R *h, int prod,
+                          unsigned samples, unsigned rule, R *y)
+{
+  R A = 0, M = 0;
+  if (samples == 0) {
+    R ya[FZT_MAX_SEG], yb[FZT_MAX_SEG], hk[FZT_MAX_SEG];
+    for (unsigned j = 0; j < out->nseg; j++) {
+      unsigned k = 0;
+      for (unsigned q = out->seg[j]; q < out->seg[j + 1]; q++) {
+        R hh = h[out->sterm[q]];
+        if (hh > 0) {
+          ya[k] = out->sya[q];
+          yb[k] = out->syb[q];
+          hk[k] = hh;
+          k++;
+        }
+      }
+      if (k)
+        FZT_S(segment)(out->p[j], out->p[j + 1], k, ya, yb, hk, prod, &A, &M);
+    }
+  } else {
+    /* the sample points of fz_eval.h's fz_sample_rule */
+    R lo = out->min, span = out->max - out->min;
+    R dx = rule == 2 ? span / (R)(samples > 1 ? samples - 1 : 1) : span / (R)samples;
+    R off = rule == 0 ? (R)0.5 : 0;
+    /* fuzzylite 6 (midpoint samples) fires a rule only from 1e-6 up */
+    R thr = rule == 0 ? (R)1e-6 : 0;
+    unsigned j = 0;
+    for (unsigned i = 0; i < samples; i++) {
+      R xs = lo + ((R)i + off) * dx;
+      while (j + 1 < out->nseg && xs > out->p[j + 1])
+        j++;
+      R f = 0, s = (xs - out->p[j]) / (out->p[j + 1] - out->p[j]);
+      for (unsigned q = out->seg[j]; q < out->seg[j + 1]; q++) {
+        R hh = h[out->sterm[q]];
+        if (hh > 0 && hh >= thr) {
+          R l = out->sya[q] + s * (out->syb[q] - out->sya[q]);
+          R g = prod ? hh * l : l < hh ? l : hh;
+          if (g > f)
+            f = g;
+        }
+      }
+      A += f;
+      M += f * xs;
+    }
+  }
+  if (A > 0)
+    *y = M / A;
+  else if (out->default_kind == FZT_DEFAULT_COPY)
+    *y = out->default_value;
+}
+
+void FZT_S(fzt_eval)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, uint16_t *t,
+                     R *h)
+{
+  unsigned ma = m->maxact, nin = m->nin, nout = m->nout;
+  uint16_t *na = t + nin * ma, *idx = na + nin;
+  int empty = 0;
+
+  /* fuzzify: the nonzero terms of each input's cell */
+  for (unsigned i = 0; i < nin; i++) {
+    const FZT_S(fzt_input) *in = &m->in[i];
+    R v = x[i];
+    if (v != v) {
+      FZT_S(defaults)(m, y);
+      return;
+    }
+    unsigned lo = 0, hi = in->nbrk - 1u;
+    if (v < in->brk[0])
+      v = in->brk[0];
+    if (v >= in->brk[hi]) {
+      v = in->brk[hi];
+      lo = hi;
+    }
+    while (hi - lo > 1) {
+      unsigned mid = (lo + hi) / 2;
+      if (in->brk[mid] <= v)
+        lo = mid;
+      else
+        hi = mid;
+    }
+    unsigned c = 2 * lo + (v != in->brk[lo]), n = 0;
+    R dv = v - in->brk[lo];
+    for (unsigned j = in->cell[c]; j < in->cell[c + 1]; j++) {
+      R u = in->cy[j] + dv * in->cs[j];
+      if (u > 0) {
+        mu[i * ma + n] = u;
+        t[i * ma + n] = in->cterm[j];
+        n++;
+      }
+    }
+    na[i] = (uint16_t)n;
+    idx[i] = 0;
+    empty |= n == 0;
+  }
+
+  unsigned nh = 0;
+  for (unsigned o = 0; o < nout; o++)
+    nh += m->out[o].nterms;
+  for (unsigned k = 0; k <= nh; k++)
+    h[k] = 0;
+
+  if (m->stride) {
+    /* dense grid: every combination of active terms is one rule (or none) */
+    while (!empty) {
+      R d = mu[idx[0]];
+      unsigned long combo = (unsigned long)t[idx[0]] * m->stride[0];
+      for (unsigned i = 1; i < nin; i++) {
+        R u = mu[i * ma + idx[i]];
+        d = m->and_prod ? d * u : u < d ? u : d;
+        combo += (unsigned long)t[i * ma + idx[i]] * m->stride[i];
+      }
+      if (m->gw)
+        d *= m->gw[combo];
+      unsigned off = 0;
+      for (unsigned o = 0; o < nout; o++) {
+        unsigned term = m->g8 ? m->g8[combo * nout + o] : m->g16[combo * nout + o];
+        if (term != m->gnone && d > h[off + term])
+          h[off + term] = d;
+        off += m->out[o].nterms;
+      }
+      unsigned i = nin;
+      while (i > 0 && ++idx[i - 1] == na[i - 1]) {
+        idx[i - 1] = 0;
+        i--;
+      }
+      if (i == 0)
+        break;
+    }
+  } else {
+    /* rule lists: each rule is listed under its first premise term */
+    for (unsigned i = 0; i < nin; i++)
+      for (unsigned n = 0; n < na[i]; n++) {
+        unsigned g = m->term_off[i] + t[i * ma + n];
+        for (uint32_t j = m->afirst[g]; j < m->afirst[g + 1]; j++) {
+          uint32_t r = m->arule[j];
+          R d = 1;
+          int dead = 0;
+          for (uint32_t q = m->pfirst[r]; q < m->pfirst[r + 1] && !dead; q++) {
+            unsigned pi = m->pin[q];
+            R u = 0;
+            for (unsigned z = 0; z < na[pi]; z++)
+              if (t[pi * ma + z] == m->pterm[q])
+                u = mu[pi * ma + z];
+            dead = !(u > 0);
+            d = q == m->pfirst[r] ? u : m->and_prod ? d * u : u < d ? u : d;
+          }
+          if (dead)
+            continue;
+          if (m->rw)
+            d *= m->rw[r];
+          for (uint32_t q = m->cfirst[r]; q < m->cfirst[r + 1]; q++)
+            if (d > h[m->cterm[q]])
+              h[m->cterm[q]] = d;
+        }
+      }
+  }
+
+  unsigned off = 0;
+  for (unsigned o = 0; o < nout; o++) {
+    FZT_S(defuzz)(&m->out[o], h + off, m->act_prod, m->samples, m->sample_rule, &y[o]);
+    off += m->out[o].nterms;
+  }
+}
+
+#undef R
+#endif

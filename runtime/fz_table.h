@@ -1,0 +1,83 @@
+/* fz_table.h: the small engine behind `fclc compile --emit table`.
+ *
+ * The generated file holds a model as const tables (input cells, rule index,
+ * output segments; see fclc/emit_plan.c for how they are made) and calls
+ * fzt_eval_d or fzt_eval_f.  The engine has no state and allocates nothing:
+ * the generated wrapper passes the scratch arrays, sized for its model, on
+ * its own stack.  The float variant computes in float throughout, for FPUs
+ * without double (Cortex-M4F).
+ *
+ * Semantics are those of the reference evaluator (runtime/fz_eval.c) for the
+ * models the table back end accepts: inputs clamped to their range, a NaN
+ * input gives every output its DEFAULT, an output whose aggregate has zero
+ * area takes its DEFAULT, and DEFAULT NC leaves out[] as the caller passed it.
+ */
+#ifndef FZ_TABLE_H
+#define FZ_TABLE_H
+
+#include <stdint.h>
+
+#define FZT_MAX_SEG 8          /* most output terms overlapping in one segment */
+#define FZT_DEFAULT_COPY 0     /* out = default_value (a number or NaN)         */
+#define FZT_DEFAULT_NC 1       /* out keeps its value                           */
+
+#define FZT_DECLARE(R, S)                                                         \
+  typedef struct {                                                                \
+    uint16_t nbrk;            /* breakpoints brk[0] = min .. brk[nbrk-1] = max */ \
+    const R *brk;                                                                 \
+    /* cell 2k: x == brk[k]; cell 2k+1: brk[k] < x < brk[k+1]; the nonzero     */ \
+    /* terms of cell c are cterm[cell[c] .. cell[c+1]-1], each                  */ \
+    /* mu = cy + (x - brk[k]) * cs                                               */ \
+    const uint16_t *cell;     /* 2*nbrk entries                                 */ \
+    const uint16_t *cterm;                                                        \
+    const R *cy, *cs;                                                             \
+  } fzt_input_##S;                                                                \
+                                                                                  \
+  typedef struct {                                                                \
+    R min, max;                                                                   \
+    uint16_t nterms, nseg;                                                        \
+    const R *p;               /* nseg+1 segment ends                            */ \
+    const uint16_t *seg;      /* nseg+1 offsets: terms of segment j             */ \
+    const uint16_t *sterm;    /* term, and its line from sya at p[j] ...        */ \
+    const R *sya, *syb;       /* ... to syb at p[j+1]                           */ \
+    uint8_t default_kind;     /* FZT_DEFAULT_*                                  */ \
+    R default_value;                                                              \
+  } fzt_output_##S;                                                               \
+                                                                                  \
+  typedef struct {                                                                \
+    uint16_t nin, nout;                                                           \
+    uint16_t maxact;          /* most nonzero terms of one input at one x       */ \
+    uint8_t and_prod;         /* AND: 0 MIN, 1 PROD                             */ \
+    uint8_t act_prod;         /* ACT: 0 MIN, 1 PROD                             */ \
+    uint8_t sample_rule;      /* fz_sample_rule, when samples > 0               */ \
+    uint32_t samples;         /* 0: exact centroid; else N samples              */ \
+    const fzt_input_##S *in;                                                      \
+    const fzt_output_##S *out;                                                    \
+    /* dense grid: rule of a combination = sum term[i] * stride[i]; concluded    */ \
+    /* term of output o: g8 or g16 [combo * nout + o], gnone when none           */ \
+    const uint32_t *stride;   /* NULL: use the rule lists                       */ \
+    const uint8_t *g8;                                                            \
+    const uint16_t *g16;                                                          \
+    uint16_t gnone;                                                               \
+    const R *gw;              /* grid weights, NULL when all are 1              */ \
+    /* rule lists: rules afirst[t] .. afirst[t+1]-1 of arule are anchored on     */ \
+    /* input term t (numbered term_off[i] + term); premise and conclusions of    */ \
+    /* rule r are pin/pterm[pfirst[r] ..], cout/cterm[cfirst[r] ..]              */ \
+    const uint16_t *term_off;                                                     \
+    const uint32_t *afirst, *arule;                                               \
+    const uint32_t *pfirst;                                                       \
+    const uint16_t *pin, *pterm;                                                  \
+    const uint32_t *cfirst;                                                       \
+    const uint16_t *cout, *cterm;                                                 \
+    const R *rw;              /* rule weights, NULL when all are 1              */ \
+  } fzt_model_##S;                                                                \
+                                                                                  \
+  /* x[nin] in, y[nout] in/out; scratch: mu[nin*maxact], t[nin*(maxact+2)],      */ \
+  /* h[sum of the outputs' term counts + 1] */                                     \
+  void fzt_eval_##S(const fzt_model_##S *m, const R *x, R *y, R *mu, uint16_t *t, \
+                    R *h);
+
+FZT_DECLARE(double, d)
+FZT_DECLARE(float, f)
+
+#endif
