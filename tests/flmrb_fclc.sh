@@ -2,8 +2,9 @@
 # flmrb_fclc: fclc accepts models/flmrb.fcl cleanly, and says so truthfully.
 #  - `fclc check` exits 0 and prints no warning or error;
 #  - `fclc info` reports 770 rules and full coverage of the input space;
-#  - and, so that these checks can fail: a copy with one rule deleted draws a
-#    coverage warning from `check` and no "full coverage" from `info`.
+#  - and, so that these checks can fail: a copy with the 8 rules of one cell
+#    deleted draws a coverage warning from `check` and no "full coverage"
+#    from `info`.
 # Skips (77) only when build/fclc cannot be built.
 cd "$(dirname "$0")/.." || exit 2
 fcl=models/flmrb.fcl
@@ -32,16 +33,20 @@ grep -Ei 'coverage' "$tmp.info" | grep -Eiq 'full|complete' ||
   bad "fclc info does not report full coverage"
 [ $fail -eq 0 ] || { sed 's/^/    info: /' "$tmp.info" | head -n 40; }
 
-# The same model without rule 400 (A6 J2 I1) leaves a hole around that
-# rule's centre: both commands must notice.
-grep -v 'RULE 400 :' $fcl >"$tmp.fcl"
+# The same model without the 8 rules of one cell, {A3,A4} x {J5,J6} x {I3,I4},
+# leaves that box of the input space (a in [-0.35,-0.27], jerk in
+# [-0.9,-0.4], inclination in [-4,0]) with no rule firing: both commands must
+# say so.  (Deleting a single rule leaves a hole only at its centre point, a
+# set of measure zero that the cell analysis does not count.)
+grep -Ev 'IF a IS A[34] AND jerk IS J[56] AND inclination IS I[34] ' $fcl >"$tmp.fcl"
 $fclc check "$tmp.fcl" >"$tmp.out" 2>&1
-grep -q 'warning' "$tmp.out" || bad "fclc check is silent about a model with rule 400 deleted"
+grep 'warning' "$tmp.out" | grep -q 'no rule' ||
+  bad "fclc check does not warn about the region a model without 8 rules leaves uncovered"
 $fclc info "$tmp.fcl" >"$tmp.info" 2>&1
 grep -Ei 'coverage' "$tmp.info" | grep -Eiq 'full|complete' &&
-  bad "fclc info reports full coverage for a model with rule 400 deleted"
-grep -Eiq '(^|[^0-9])769 rules|rules[^0-9]*769([^0-9]|$)' "$tmp.info" ||
-  bad "fclc info does not report 769 rules for the model with rule 400 deleted"
+  bad "fclc info reports full coverage for a model with 8 rules deleted"
+grep -Eiq '(^|[^0-9])762 rules|rules[^0-9]*762([^0-9]|$)' "$tmp.info" ||
+  bad "fclc info does not report 762 rules for the model with 8 rules deleted"
 
 [ $fail -eq 0 ] && echo "flmrb_fclc: check clean, info 770 rules and full coverage: ok"
 exit $fail
