@@ -11,7 +11,8 @@
 #  3. beta stays within [13/240, 227/240], the bounds the header states;
 #  4. at 60 scattered points, beta agrees to 1e-6 with a Mamdani MIN/MIN/MAX
 #     evaluation done here by midpoint sampling of the aggregate (N = 20000),
-#     and at most 8 rules fire at each.
+#     and at most 8 rules fire at each;
+#  5. out-of-range inputs act as the range ends, and NaN gives DEFAULT 0.
 # Skips (77) when build/fclc has no working `eval` yet.
 cd "$(dirname "$0")/.." || exit 2
 fcl=models/flmrb.fcl
@@ -148,5 +149,20 @@ END {
 EOF
 else fail=1; fi
 
-[ $fail -eq 0 ] && echo "flmrb_response: rule centres, monotonicity, bounds, sampled agreement: ok"
+# --- 5. what the header says about DEFAULT: out-of-range inputs act as the
+#        range ends (some rule fires), and a NaN input gives DEFAULT 0
+printf 'a jerk inclination\n-1 -5 -30\n-0.7 -3.5 -20\n0.2 9 25\n0.05 3.5 20\n-0.3 -9 0\n-0.3 -3.5 0\nnan 0 0\n0 nan 0\n' >"$tmp.d"
+if run_eval "$tmp.d"; then
+  awk '{ b[NR] = $4 }
+  END {
+    if (NR != 8) { print "FAIL: " NR " rows back for 8 DEFAULT probes"; exit 1 }
+    for (n = 1; n <= 5; n += 2)
+        if (b[n] != b[n + 1]) { printf "FAIL: out-of-range probe %d gives %s, its clamped twin %s\n", n, b[n], b[n + 1]; bad = 1 }
+    for (n = 7; n <= 8; n++)
+        if (b[n] != 0) { printf "FAIL: a NaN input gives beta %s, not the DEFAULT 0\n", b[n]; bad = 1 }
+    exit bad
+  }' "$tmp.d.rows" || fail=1
+else fail=1; fi
+
+[ $fail -eq 0 ] && echo "flmrb_response: rule centres, monotonicity, bounds, sampled agreement, DEFAULT: ok"
 exit $fail
