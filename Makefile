@@ -56,6 +56,16 @@ $(FCLC_SRC:%.c=$(B)/obj/%.o): $(B)/gen/parser.h $(B)/gen/lexer.h
 $(B)/fclc: $(FCLC_OBJ) $(RUNTIME_FZ_OBJ)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
+# ---------------------------------------------------------------- backends
+# fclc compile's back ends (fclc/compile.c, fclc/emit_*.c, runtime/fz_table.c).
+# Their tests (tests/be_*.sh) compile generated C per model and link it with
+# the front end (this archive: fclc without main.o) to compare with fz_eval.
+BE_LIB = $(B)/libfclc.a
+$(BE_LIB): $(filter-out $(B)/obj/fclc/main.o,$(FCLC_OBJ)) $(RUNTIME_FZ_OBJ)
+	rm -f $@
+	ar rcs $@ $^
+TEST_BINS += $(BE_LIB)
+
 # ---------------------------------------------------------------- evsim
 EVSIM_SRC = evsim/main.c evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c \
             evsim/sim.c evsim/beta.c evsim/report.c evsim/fit.c
@@ -80,6 +90,26 @@ $(B)/obj/evsim/beta.o: CPPFLAGS += -DEVSIM_FLMRB_FCL='"$(CURDIR)/models/flmrb.fc
 
 $(B)/evsim: $(EVSIM_OBJ) $(B)/obj/evsim/fclc_loader.o $(RUNTIME_EV_OBJ) $(RUNTIME_FZ_OBJ)
 	$(CC) $(LDFLAGS) -o $@ $^ $(EVSIM_LIBS)
+
+# The README's quick start: the demo trip under full and fuzzy regeneration,
+# side by side in the layout of the paper's Tables 3-6.
+demo: $(B)/evsim
+	$(B)/evsim compare --vehicle models/leaf2011.ini examples/trips/demo.csv
+
+# Steps/s of `evsim run` on a 112 km, 10 Hz trip (the demo route six times):
+# the simulation loop alone, per strategy, then whole runs with hyperfine.
+.PHONY: bench-evsim
+bench: bench-evsim
+$(B)/bench/trip112km_10hz.csv: examples/trips/gen_demo.sh
+	@mkdir -p $(dir $@)
+	sh $< 10 6 > $@.tmp && mv $@.tmp $@
+bench-evsim: $(B)/evsim $(B)/bench/trip112km_10hz.csv
+	@for r in full none fuzzy; do \
+	  $(B)/evsim run --vehicle models/leaf2011.ini --regen $$r --profile \
+	    $(B)/bench/trip112km_10hz.csv 2>&1 >/dev/null | sed "s/^evsim: profile:/bench-evsim $$r:/"; \
+	done
+	@if command -v hyperfine >/dev/null; then \
+	  hyperfine -N -w 2 -r 10 "$(B)/evsim run --vehicle models/leaf2011.ini $(B)/bench/trip112km_10hz.csv"; fi
 
 # ---------------------------------------------------------------- tests
 # Each tests/*.sh is one test: exit 0 pass, 77 skip, anything else fail.

@@ -178,66 +178,67 @@ void report_json(FILE *fp, const trip *t, const vehicle *veh, const run_totals *
 
 /* ---- compare: Tables 3-6 ---------------------------------------------- */
 
+/* The two columns of Tables 3-5: with FLmRB (fuzzy), without (full). */
+static void row2(FILE *fp, const char *label, int prec, double x, double y) {
+  fprintf(fp, "  %-30s", label);
+  if (prec < 0)
+    numg(fp, 14, x), numg(fp, 16, y);
+  else
+    num(fp, 14, prec, x), num(fp, 16, prec, y);
+  fputc('\n', fp);
+}
+
+static void head2(FILE *fp, const char *title) {
+  fprintf(fp, "\n%s\n  %-30s %14s %16s\n", title, "", "with FLmRB", "without FLmRB");
+}
+
 void report_compare(FILE *fp, const trip *t, const vehicle *veh, const run_totals *full,
                     const run_totals *fz) {
   const ev_state *a = &fz->st, *b = &full->st;
-  const char *h1 = "with FLmRB", *h2 = "without FLmRB (100% regeneration)";
+  double brk_a = a->e_mech_brake_j + a->e_regen_j, brk_b = b->e_mech_brake_j + b->e_regen_j;
   trip_header(fp, t, veh);
-  fputc('\n', fp);
+  fprintf(fp, "columns  with FLmRB = --regen fuzzy; without FLmRB = --regen full (100 %% "
+          "regeneration up to the motor's limit, the paper's baseline)\n");
 
-  fprintf(fp, "Table 3: battery current MSE [A^2], all samples and measured I < 0 only\n");
-  fprintf(fp, "  %-28s %14s %14s\n", "", h1, "without FLmRB");
+  head2(fp, "Table 3: battery current MSE [A^2], all samples and measured I < 0 only");
   if (fz->n_cur) {
-    fprintf(fp, "  %-28s", "(all)"), num(fp, 14, 2, fz->mse_current_all),
-        num(fp, 14, 2, full->mse_current_all), fputc('\n', fp);
-    fprintf(fp, "  %-28s", "(neg)"), num(fp, 14, 2, fz->mse_current_neg),
-        num(fp, 14, 2, full->mse_current_neg), fputc('\n', fp);
+    row2(fp, "(all)", 2, fz->mse_current_all, full->mse_current_all);
+    row2(fp, "(neg)", 2, fz->mse_current_neg, full->mse_current_neg);
   } else {
     fprintf(fp, "  (no measured current_a in the log)\n");
   }
 
-  fprintf(fp, "\nTable 4: battery SOC MSE (SOC as a fraction)\n");
-  fprintf(fp, "  %-28s %14s %14s\n", "", h1, "without FLmRB");
+  head2(fp, "Table 4: battery SOC MSE (SOC as a fraction)");
   if (fz->n_soc)
-    fprintf(fp, "  %-28s", "SOC"), numg(fp, 14, fz->mse_soc), numg(fp, 14, full->mse_soc),
-        fputc('\n', fp);
+    row2(fp, "SOC MSE", -1, fz->mse_soc, full->mse_soc);
   else
     fprintf(fp, "  (no measured soc_pct in the log)\n");
-  fprintf(fp, "  %-28s", "final SOC [%]"), num(fp, 14, 2, 100 * a->soc),
-      num(fp, 14, 2, 100 * b->soc);
+  row2(fp, "final SOC [%]", 2, 100 * a->soc, 100 * b->soc);
   if (isfinite(fz->soc_meas_final_pct))
-    fprintf(fp, "   measured %.2f", fz->soc_meas_final_pct);
-  fputc('\n', fp);
+    fprintf(fp, "  %-30s %14.2f\n", "final SOC measured [%]", fz->soc_meas_final_pct);
 
-  fprintf(fp, "\nTable 5: traction energy, and energy used in braking\n");
-  fprintf(fp, "  %-28s %14s %14s\n", "", h1, "without FLmRB");
-#define ROW5(label, x, y, w, p) \
-  fprintf(fp, "  %-28s", label), num(fp, 14, p, x), num(fp, 14, p, y), fputc('\n', fp)
-  ROW5("Traction energy [kWh] total", KWH(a->e_traction_j), KWH(b->e_traction_j), 14, 2);
-  ROW5("  per km", per_km(a->e_traction_j, fz), per_km(b->e_traction_j, full), 14, 6);
-  ROW5("Braking energy [kWh] total", KWH(a->e_mech_brake_j + a->e_regen_j),
-       KWH(b->e_mech_brake_j + b->e_regen_j), 14, 2);
-  ROW5("  per km", per_km(a->e_mech_brake_j + a->e_regen_j, fz),
-       per_km(b->e_mech_brake_j + b->e_regen_j, full), 14, 6);
-  ROW5("Braking / traction [%]",
-       100 * (a->e_mech_brake_j + a->e_regen_j) / a->e_traction_j,
-       100 * (b->e_mech_brake_j + b->e_regen_j) / b->e_traction_j, 14, 2);
-  ROW5("Regenerative braking [kWh]", KWH(a->e_regen_j), KWH(b->e_regen_j), 14, 2);
-  ROW5("Mechanical brake [kWh]", KWH(a->e_mech_brake_j), KWH(b->e_mech_brake_j), 14, 2);
-#undef ROW5
+  head2(fp, "Table 5: traction energy, and energy used in braking");
+  row2(fp, "Traction energy [kWh]  total", 2, KWH(a->e_traction_j), KWH(b->e_traction_j));
+  row2(fp, "                       per km", 6, per_km(a->e_traction_j, fz),
+       per_km(b->e_traction_j, full));
+  row2(fp, "Braking energy [kWh]   total", 2, KWH(brk_a), KWH(brk_b));
+  row2(fp, "                       per km", 6, per_km(brk_a, fz), per_km(brk_b, full));
+  row2(fp, "Braking / traction energy [%]", 2, 100 * brk_a / a->e_traction_j,
+       100 * brk_b / b->e_traction_j);
+  row2(fp, "Recovered by regen. [kWh]", 2, KWH(a->e_regen_j), KWH(b->e_regen_j));
+  row2(fp, "Mechanical brake [kWh]", 2, KWH(a->e_mech_brake_j), KWH(b->e_mech_brake_j));
 
   fprintf(fp, "\nTable 6: energy supplied by, and recovered to, the battery\n");
-  fprintf(fp, "  %-28s %10s %12s %10s %12s\n", "", h1, "", "without", "");
-  fprintf(fp, "  %-28s %10s %12s %10s %12s\n", "", "[kWh]", "MSE [kWh^2]", "[kWh]",
-          "MSE [kWh^2]");
-#define ROW6(label, m, x, mx, y, my)                                                    \
-  do {                                                                                  \
-    fprintf(fp, "  %-28s\n", label);                                                    \
-    if (fz->n_energy)                                                                   \
-      fprintf(fp, "  %-28s", "  measured"), num(fp, 10, 2, KWH(m)),                     \
-          fprintf(fp, " %12s", ""), num(fp, 10, 2, KWH(m)), fputc('\n', fp);            \
-    fprintf(fp, "  %-28s", "  simulated"), num(fp, 10, 2, KWH(x)), numg(fp, 12, mx),   \
-        num(fp, 10, 2, KWH(y)), numg(fp, 12, my), fputc('\n', fp);                      \
+  fprintf(fp, "  %-30s %18s %20s\n", "", "with FLmRB", "without FLmRB");
+  fprintf(fp, "  %-30s %7s %10s %9s %10s\n", "", "[kWh]", "MSE", "[kWh]", "MSE");
+#define ROW6(label, m, x, mx, y, my)                                                     \
+  do {                                                                                   \
+    fprintf(fp, "  %s\n", label);                                                        \
+    if (fz->n_energy)                                                                    \
+      fprintf(fp, "  %-30s", "  measured"), num(fp, 7, 2, KWH(m)), fprintf(fp, " %10s", ""), \
+          num(fp, 9, 2, KWH(m)), fputc('\n', fp);                                        \
+    fprintf(fp, "  %-30s", "  simulated"), num(fp, 7, 2, KWH(x)), numg(fp, 10, mx),     \
+        num(fp, 9, 2, KWH(y)), numg(fp, 10, my), fputc('\n', fp);                       \
   } while (0)
   ROW6("Energy supplied (eq 18)", fz->m_supplied_j, a->e_supplied_j, fz->mse_e_supplied,
        b->e_supplied_j, full->mse_e_supplied);
@@ -246,9 +247,10 @@ void report_compare(FILE *fp, const trip *t, const vehicle *veh, const run_total
   ROW6("Total energy (eq 20)", fz->m_battery_j, a->e_battery_j, fz->mse_e_battery,
        b->e_battery_j, full->mse_e_battery);
 #undef ROW6
-  if (!fz->n_energy)
+  if (fz->n_energy)
+    fprintf(fp, "  (MSE: of the cumulative energy curves over the trip, [kWh^2])\n");
+  else
     fprintf(fp, "  (no measured current_a and voltage_v in the log)\n");
-  (void)h2;
 }
 
 /* ---- per-sample CSV --------------------------------------------------- */

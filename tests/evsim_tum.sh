@@ -1,0 +1,52 @@
+#!/bin/sh
+# Real data (../shared/data/tum-bmw-i3, BMW i3 logs; skipped without it):
+#  1. fit-battery on the summer trips A01-A12, validated on A13-A24: the
+#     held-out voltage RMSE must stay below 2.5 V.  Why 2.5 V: on A13-A24 the
+#     fitted E_oc alone (R = 0) gives 3.9 V, a constant voltage 6.2 V, the
+#     resistances with the wrong sign 6.5 V; the per-bin fit gives 1.56 V.
+#     And models/bmw_i3.ini must hold exactly this fit.
+#  2. `evsim run --format tum-i3` on every shared trip (43) in one process,
+#     under full and fuzzy regeneration, without an error.
+cd "$(dirname "$0")/.." || exit 2
+D=../shared/data/tum-bmw-i3
+if [ ! -d $D ]; then echo "skip: no $D (the shared TUM BMW i3 logs)"; exit 77; fi
+E=build/evsim O=build/tests/evsim_tum
+mkdir -p $O
+fail=0
+fit="$D/TripA01.csv $D/TripA02.csv $D/TripA03.csv $D/TripA04.csv $D/TripA05.csv $D/TripA06.csv
+     $D/TripA07.csv $D/TripA08.csv $D/TripA09.csv $D/TripA10.csv $D/TripA11.csv $D/TripA12.csv"
+val=
+for i in 13 14 15 16 17 18 19 20 21 22 23 24; do val="$val $D/TripA$i.csv"; done
+start=$(date +%s.%N)
+$E fit-battery --format tum-i3 $fit -o $O/battery.ini --validate $val > $O/fit.txt ||
+  { cat $O/fit.txt; echo "FAIL: fit-battery"; exit 1; }
+cat $O/fit.txt
+rmse=$(sed -n 's/^voltage RMSE  \([0-9.]*\) V on 12 validation trips.*/\1/p' $O/fit.txt)
+awk -v r="$rmse" 'BEGIN { exit !(r != "" && r > 0 && r < 2.5) }' &&
+  echo "ok   held-out voltage RMSE $rmse V < 2.5 V" || { echo "FAIL held-out RMSE '$rmse'"; fail=1; }
+# the committed model carries this fit (same keys, same printed values)
+keys='^\(k[0-4]\|capacity_ah\|soc_points\|r_discharge_ohm\|r_charge_ohm\) *='
+grep "$keys" $O/battery.ini | sed 's/ *;.*//; s/  */ /g' > $O/fit.keys
+sed -n '/^\[battery\]/,/^\[/p' models/bmw_i3.ini | grep "$keys" | sed 's/ *;.*//; s/  */ /g' > $O/model.keys
+diff -u $O/model.keys $O/fit.keys && echo "ok   models/bmw_i3.ini [battery] is this fit" ||
+  { echo "FAIL: models/bmw_i3.ini [battery] differs from the fit"; fail=1; }
+
+# the two strategies in parallel (CI has 2 cores)
+t0=$(date +%s.%N)
+for r in full fuzzy; do
+  ( $E run --vehicle models/bmw_i3.ini --format tum-i3 --regen $r --json $D/Trip*.csv \
+      > $O/all_$r.json 2> $O/all_$r.err; echo $? > $O/all_$r.rc
+    awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }' > $O/all_$r.secs ) &
+done
+wait
+for r in full fuzzy; do
+  rc=$(cat $O/all_$r.rc)
+  n=$(grep -c '"trip":' $O/all_$r.json)
+  if [ "$rc" -eq 0 ] && [ "$n" -eq "$(ls $D/Trip*.csv | wc -l)" ] && ! grep -q error: $O/all_$r.err; then
+    echo "ok   run --regen $r on $n trips in $(cat $O/all_$r.secs) s"
+  else
+    cat $O/all_$r.err; echo "FAIL run --regen $r: exit $rc, $n summaries"; fail=1
+  fi
+done
+echo "total $(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }') s"
+exit $fail
