@@ -19,9 +19,10 @@
  *    breakpoint, to about 1e-12 of the aggregate's height times the range.
  *  - singleton and Sugeno terms use COGS / weighted average / weighted sum.
  *  - FZ_CENTROID_SAMPLED reproduces the sampling peers instead; with
- *    midpoint samples it is fuzzylite 6's algorithm, including its 1e-6
- *    comparison tolerance (a rule fires only above 1e-6, plateaus compare
- *    within 1e-6), so that its numbers come out digit for digit.
+ *    midpoint samples it is fuzzylite 6's algorithm, including the 1e-6
+ *    tolerance of its comparisons in Bisector and the maxima; with
+ *    fz_options.min_degree = 1e-6 (the threshold below which fuzzylite
+ *    fires no rule) its numbers come out digit for digit.
  *
  * Freestanding: no heap, no stdio, no static mutable state.  Everything that
  * varies per call lives in the caller's workspace, laid out by ws_layout().
@@ -234,7 +235,7 @@ static unsigned term_marks_bound(const fz_term *t) {
   switch (t->shape) {
   case FZ_SHAPE_POINTS: return t->nparams; /* n points + n-1 crossings < 2n */
   case FZ_SHAPE_SINGLETONS: return t->nparams / 2u + 1u;
-  default: return 12;
+  default: return 24; /* landmarks (<= 6) and clip crossings */
   }
 }
 
@@ -279,7 +280,6 @@ typedef struct {
   fz_act *oa;           /* the activations of the output at hand        */
   unsigned noa;
   uint8_t accu;         /* its ACCU                                     */
-  int quirks;           /* fuzzylite 6 comparisons (sampled midpoint)   */
 } ctx;
 
 /* fuzzylite 6 compares with an absolute tolerance of 1e-6 (fl::macheps). */
@@ -384,10 +384,47 @@ static void sort_unique(double *a, unsigned *n) {
 /* Landmarks of a smooth shape: centres, ends, and points a few widths out
  * on the tails, so that no split interval hides a narrow peak from the
  * quadrature. */
+/* Where a smooth term clipped by MIN crosses its clip level: a kink the
+ * quadrature should not have to find, and one it can miss altogether when
+ * it lies closer to a split point than the outermost Kronrod node (a clip
+ * that only just bites at the end of the range).  The term's landmarks
+ * (bp[n0..]) cut [lo, hi] into pieces on which it is monotonic or nearly
+ * so; each piece is scanned in 16 steps for a change of sign, which is
+ * then bisected to the last bit. */
+#define CROSS_SCAN 16
+static void clip_crossings(ctx *c, const fz_act *a, unsigned n0, double lo, double hi) {
+  double cut[20];
+  unsigned nc = 0;
+  cut[nc++] = lo;
+  for (unsigned i = n0; i < c->nbp && nc < 19; i++) cut[nc++] = c->bp[i];
+  cut[nc++] = hi;
+  sort_unique(cut, &nc);
+  for (unsigned k = 0; k + 1 < nc; k++) {
+    double x0 = cut[k], f0 = mu_term(c->m, c->vs, a->term, x0) - a->w;
+    for (int j = 1; j <= CROSS_SCAN; j++) {
+      double x1 = j == CROSS_SCAN ? cut[k + 1] : cut[k] + (cut[k + 1] - cut[k]) * j / CROSS_SCAN;
+      double f1 = mu_term(c->m, c->vs, a->term, x1) - a->w;
+      if ((f0 < 0.0 && f1 > 0.0) || (f0 > 0.0 && f1 < 0.0)) {
+        double l = x0, r = x1, fl = f0;
+        for (int it = 0; it < 200; it++) {
+          double xm = 0.5 * (l + r);
+          if (xm <= l || xm >= r) break;
+          double fm = mu_term(c->m, c->vs, a->term, xm) - a->w;
+          if ((fm < 0.0) == (fl < 0.0)) { l = xm; fl = fm; } else r = xm;
+        }
+        bp_add(c, 0.5 * (l + r), lo, hi);
+      }
+      x0 = x1;
+      f0 = f1;
+    }
+  }
+}
+
 static void shape_marks(ctx *c, const fz_act *a, double lo, double hi) {
   const fz_model *m = c->m;
   const fz_term *t = &m->terms[a->term];
   uint32_t f = t->first_param;
+  unsigned n0 = c->nbp;
 #define P(i) prm(m, c->vs, f + (i))
 #define ADD(x) bp_add(c, (x), lo, hi)
   switch (t->shape) {
@@ -444,6 +481,8 @@ static void shape_marks(ctx *c, const fz_act *a, double lo, double hi) {
   }
 #undef ADD
 #undef P
+  if (t->shape != FZ_SHAPE_POINTS && a->act == FZ_TNORM_MIN && a->w > 0.0 && a->w < 1.0)
+    clip_crossings(c, a, n0, lo, hi);
 }
 
 /* Fills c->bp with lo, hi and every landmark of the activated terms. */
@@ -1084,7 +1123,7 @@ int fz_eval(const fz_model *m, const fz_options *opt, const double *in, double *
   c.oa = (fz_act *)(void *)(p + L.oacts);
   c.vs.v = c.val;
   c.vs.by_var = 1;
-  c.quirks = opt && opt->centroid == FZ_CENTROID_SAMPLED && opt->rule == FZ_SAMPLE_MIDPOINT;
+  double min_degree = opt ? opt->min_degree : 0.0;
 
   int nan_in = 0;
   for (uint16_t k = 0; k < m->nvars; k++) c.val[k] = 0.0;
@@ -1109,7 +1148,7 @@ int fz_eval(const fz_model *m, const fz_options *opt, const double *in, double *
     for (uint32_t r = blk->first_rule; r < blk->first_rule + blk->nrules; r++) {
       const fz_rule *rule = &m->rules[r];
       double d = rule->weight * premise(m, &c, c.vs, c.stack, r);
-      if (!(c.quirks ? fl_gt(d, 0.0) : d > 0.0)) continue; /* also NaN */
+      if (!(d > 0.0 && d >= min_degree)) continue; /* also NaN */
       for (uint16_t k = 0; k < rule->nconcl; k++) {
         const fz_concl *cc = &m->concls[rule->first_concl + k];
         double w = d;

@@ -30,6 +30,10 @@ typedef struct {
   fz_centroid_mode centroid;
   unsigned samples;      /* FZ_CENTROID_SAMPLED: N                               */
   fz_sample_rule rule;
+  /* A rule fires when its degree (weight included) is > 0 and >= min_degree.
+   * 0 (the default) is exact; fuzzylite 6 behaves as 1e-6, the tolerance of
+   * its comparisons (fl::fuzzylite::macheps).                                   */
+  double min_degree;
 } fz_options;
 
 /* Bytes of workspace fz_eval needs for this model (0 never). */

@@ -581,7 +581,7 @@ static void test_sampled(void) {
   single_model(&b, 0, 4);
   unsigned t = PTS(&b, "T", 0, 0, 1.2, 1, 4, 0);
   rule1(&b, 0, 0, 1, t);
-  fz_options o = {FZ_CENTROID_SAMPLED, 4, FZ_SAMPLE_MIDPOINT};
+  fz_options o = {FZ_CENTROID_SAMPLED, 4, FZ_SAMPLE_MIDPOINT, 0.0};
   double x = 1.0;
   double sw = tri(.5) + tri(1.5) + tri(2.5) + tri(3.5);
   double sxw = .5 * tri(.5) + 1.5 * tri(1.5) + 2.5 * tri(2.5) + 3.5 * tri(3.5);
@@ -606,7 +606,11 @@ static void test_sampled(void) {
   b.vars[1].default_kind = FZ_DEFAULT_VALUE;
   b.vars[1].default_value = 9;
   x = 1e-7;
+  o.min_degree = 1e-6;
   NEAR(eval_opt(&b, &o, &x, -1), 9.0, 0.0);
+  x = 1e-6;
+  ASSERT(eval_opt(&b, &o, &x, -1) != 9.0);
+  x = 1e-7;
   ASSERT(eval_opt(&b, NULL, &x, -1) != 9.0);
 }
 
