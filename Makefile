@@ -84,11 +84,22 @@ $(B)/obj/evsim/fclc_loader.o: $(EVSIM_FCLC_OBJ)
 	$(CC) $(LDFLAGS) -r -nostdlib -o $@.tmp $^
 	$(OBJCOPY) --keep-global-symbol=fclc_load --keep-global-symbol=fclc_release $@.tmp $@
 	rm -f $@.tmp
-# The default FLmRB of --regen fuzzy, read at run time (until the compiled one
-# is linked in: then EVSIM_COMPILED_FLMRB is defined).
-$(B)/obj/evsim/beta.o: CPPFLAGS += -DEVSIM_FLMRB_FCL='"$(CURDIR)/models/flmrb.fcl"'
+# The FLmRB of --regen fuzzy: `fclc compile` (table back end) writes
+# build/gen/flmrb.c, which runs on runtime/fz_table.c, and evsim links it
+# (EVSIM_COMPILED_FLMRB).  `--fis models/flmrb.fcl` reads the same file at run
+# time instead; tests/evsim_fuzzy_paths.sh checks the two agree exactly.
+EVSIM_FLMRB_OBJ = $(B)/obj/gen/flmrb.o \
+                  $(filter-out $(RUNTIME_FZ_OBJ),$(B)/obj/runtime/fz_table.o)
+$(B)/gen/flmrb.c: models/flmrb.fcl $(B)/fclc
+	@mkdir -p $(B)/gen
+	$(B)/fclc compile models/flmrb.fcl -o $@
+$(B)/gen/flmrb.h: $(B)/gen/flmrb.c
+$(B)/obj/evsim/beta.o: $(B)/gen/flmrb.h
+$(B)/obj/evsim/beta.o: CPPFLAGS += -DEVSIM_COMPILED_FLMRB \
+                                   -DEVSIM_FLMRB_FCL='"$(CURDIR)/models/flmrb.fcl"'
 
-$(B)/evsim: $(EVSIM_OBJ) $(B)/obj/evsim/fclc_loader.o $(RUNTIME_EV_OBJ) $(RUNTIME_FZ_OBJ)
+$(B)/evsim: $(EVSIM_OBJ) $(B)/obj/evsim/fclc_loader.o $(EVSIM_FLMRB_OBJ) $(RUNTIME_EV_OBJ) \
+            $(RUNTIME_FZ_OBJ)
 	$(CC) $(LDFLAGS) -o $@ $^ $(EVSIM_LIBS)
 
 # The README's quick start: the demo trip under full and fuzzy regeneration,
