@@ -108,7 +108,9 @@ demo: $(B)/evsim
 	$(B)/evsim compare --vehicle models/leaf2011.ini examples/trips/demo.csv
 
 # Steps/s of `evsim run` on a 112 km, 10 Hz trip (the demo route six times):
-# the simulation loop alone, per strategy, then whole runs with hyperfine.
+# the simulation loop alone, per strategy, then whole runs with hyperfine;
+# then, with ../shared, simulated vs measured energy and current on the TUM
+# i3 summer trips (examples/trips/tum_i3_summary.sh).
 .PHONY: bench-evsim
 bench: bench-evsim
 $(B)/bench/trip112km_10hz.csv: examples/trips/gen_demo.sh
@@ -121,6 +123,7 @@ bench-evsim: $(B)/evsim $(B)/bench/trip112km_10hz.csv
 	done
 	@if command -v hyperfine >/dev/null; then \
 	  hyperfine -N -w 2 -r 10 "$(B)/evsim run --vehicle models/leaf2011.ini $(B)/bench/trip112km_10hz.csv"; fi
+	@sh examples/trips/tum_i3_summary.sh || [ $$? -eq 77 ]
 
 # ---------------------------------------------------------------- tests
 # Each tests/*.sh is one test: exit 0 pass, 77 skip, anything else fail.
