@@ -89,9 +89,32 @@ void gap_model_init(gap_model *m, const ev_vehicle *veh, ev_regen regen)
     m->ocv_e[i] = ocv_exact(veh, s);
     m->ocv_d[i] = ocv_slope(veh, s) * m->ocv_h;
   }
+  /* tq_cell[b] is the cell of the bucket's lower edge: never past the
+   * right cell for any torque in the bucket, so a short forward search
+   * from it ends where ev.c's search from 0 does. */
+  if (veh->has_map) {
+    const ev_eff_map *mp = &veh->map;
+    double t0 = mp->torque_nm[0], t1 = mp->torque_nm[mp->n_torque - 1];
+    m->tq_bucket = (t1 - t0) / GAP_TQ_RES;
+    for (int b = 0; b <= GAP_TQ_RES; b++) {
+      double t = t0 + b * m->tq_bucket;
+      int i = 0;
+      while (i < mp->n_torque - 2 && t > mp->torque_nm[i + 1]) i++;
+      m->tq_cell[b] = i;
+    }
+  }
 }
 
-double gap_model_ocv(const gap_model *m, double soc)
+/* The grid cell of xv (already clamped to the grid), as ev.c's cell():
+ * the first i with xv <= x[i + 1], at most n - 2. */
+static int grid_cell(const double *x, int n, double xv, int from)
+{
+  int i = from;
+  while (i < n - 2 && xv > x[i + 1]) i++;
+  return i;
+}
+
+static inline double ocv_lookup(const gap_model *m, double soc)
 {
   if (!(soc >= m->ocv_lo && soc < m->ocv_hi)) return ocv_exact(&m->v, soc);
   double x = (soc - m->ocv_lo) / m->ocv_h;
@@ -100,6 +123,47 @@ double gap_model_ocv(const gap_model *m, double soc)
   double t = x - i, t2 = t * t, t3 = t2 * t;
   return (2 * t3 - 3 * t2 + 1) * m->ocv_e[i] + (t3 - 2 * t2 + t) * m->ocv_d[i] +
          (-2 * t3 + 3 * t2) * m->ocv_e[i + 1] + (t3 - t2) * m->ocv_d[i + 1];
+}
+
+double gap_model_ocv(const gap_model *m, double soc) { return ocv_lookup(m, soc); }
+
+static double clampd(double x, double lo, double hi)
+{
+  return x < lo ? lo : x > hi ? hi : x;
+}
+
+void gap_kin_rpm(const gap_model *m, gap_kin *k)
+{
+  const ev_eff_map *mp = &m->v.map;
+  k->rj = xmalloc((k->n ? k->n : 1) * sizeof *k->rj);
+  k->rw = xmalloc((k->n ? k->n : 1) * sizeof *k->rw);
+  for (size_t i = 0; i < k->n; i++) {
+    k->rj[i] = 0;
+    k->rw[i] = 0;
+    if (!m->v.has_map) continue;
+    double s = clampd(fabs(k->rpm[i]), mp->rpm[0], mp->rpm[mp->n_rpm - 1]);
+    int j = grid_cell(mp->rpm, mp->n_rpm, s, 0);
+    k->rj[i] = j;
+    k->rw[i] = (s - mp->rpm[j]) / (mp->rpm[j + 1] - mp->rpm[j]);
+  }
+}
+
+/* ev_motor_efficiency with the rpm cell precomputed and the torque row
+ * found from a bucket table: the same cells and the same arithmetic in
+ * the same order, so the same bits. */
+static inline double eff_lookup(const gap_model *m, double torque, int j, double w)
+{
+  if (!m->v.has_map) return m->v.efficiency;
+  const ev_eff_map *mp = &m->v.map;
+  double t = clampd(fabs(torque), mp->torque_nm[0], mp->torque_nm[mp->n_torque - 1]);
+  int b = (int)((t - mp->torque_nm[0]) / m->tq_bucket);
+  if (b > GAP_TQ_RES) b = GAP_TQ_RES;
+  /* one row back: the bucket index may round up at a grid point */
+  int i = grid_cell(mp->torque_nm, mp->n_torque, t, m->tq_cell[b] > 0 ? m->tq_cell[b] - 1 : 0);
+  double u = (t - mp->torque_nm[i]) / (mp->torque_nm[i + 1] - mp->torque_nm[i]);
+  double lo = mp->eff[i][j] + w * (mp->eff[i][j + 1] - mp->eff[i][j]);
+  double hi = mp->eff[i + 1][j] + w * (mp->eff[i + 1][j + 1] - mp->eff[i + 1][j]);
+  return lo + u * (hi - lo);
 }
 
 void gap_aug_neutral(const gap_model *m, gap_aug *a)
@@ -173,7 +237,7 @@ void gap_drive(const gap_model *m, const gap_aug *a, const gap_kin *k, double *p
       if (req < tmin) req = tmin;
     }
     /* eq 7 without P_acc */
-    double eta = ev_motor_efficiency(veh, req, k->rpm[i]);
+    double eta = eff_lookup(m, req, k->rj[i], k->rw[i]);
     if (es != 1) {
       eta *= es;
       if (eta > 1) eta = 1;
@@ -202,7 +266,7 @@ void gap_battery(const gap_model *m, const gap_aug *a, const gap_kin *k,
       if (d > 0) p += slope * d;
     }
     /* eq 8-11 as ev_battery_solve, with the resistance scaled */
-    double e = gap_model_ocv(m, soc);
+    double e = ocv_lookup(m, soc);
     double r = ev_resistance(veh, soc, p < 0) * rs;
     double disc = e * e - 4 * r * p, cur;
     if (p > 0 && e <= 0) cur = 0;
@@ -214,6 +278,11 @@ void gap_battery(const gap_model *m, const gap_aug *a, const gap_kin *k,
     double vt = e - r * cur;
     o->i[i] = cur;
     o->v[i] = vt;
+    double sr = k->soc_ref ? k->soc_ref[i] : soc;
+    if (sr == sr && sr != soc)
+      o->vr[i] = ocv_lookup(m, sr) - ev_resistance(veh, sr, p < 0) * rs * cur;
+    else
+      o->vr[i] = vt;
     o->soc[i] = soc;
     double dt = k->dt[i];
     e_bat += vt * cur * dt;

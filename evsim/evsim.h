@@ -322,12 +322,15 @@ typedef struct { double p[GAP_EFFECT_COUNT][GAP_PMAX]; } gap_aug;
 enum { GAP_AUX_SET_POINT_C = 18 };   /* aux_temperature's set point */
 
 /* The model the effects act on: the vehicle, the strategy, an OCV table. */
-enum { GAP_OCV_N = 4096 };
+enum { GAP_OCV_N = 4096, GAP_TQ_RES = 1024 };
 typedef struct {
   ev_vehicle v;
   ev_regen regen;
   double ocv_lo, ocv_hi, ocv_h;
   double ocv_e[GAP_OCV_N + 1], ocv_d[GAP_OCV_N + 1];
+  /* motor map: torque row of each 1/GAP_TQ_RES of the grid's range */
+  double tq_bucket;
+  int tq_cell[GAP_TQ_RES + 1];
 } gap_model;
 void gap_model_init(gap_model *m, const ev_vehicle *veh, ev_regen regen);
 void gap_aug_neutral(const gap_model *m, gap_aug *a);
@@ -338,12 +341,24 @@ double gap_model_ocv(const gap_model *m, double soc);
 typedef struct {
   size_t n;
   double *dt, *v, *a, *gc, *gs, *ad, *omega, *rpm, *beta, *aux, *amb;
+  const double *soc_ref; /* measured SOC (fraction, NaN = missing) or NULL */
+  int *rj;              /* motor map column cell of the sample's rpm      */
+  double *rw;           /* and the weight within it                       */
   double soc0;          /* fraction */
 } gap_kin;
+
+/* Fills k->rj, k->rw from k->rpm (allocates them). */
+void gap_kin_rpm(const gap_model *m, gap_kin *k);
 
 /* Outputs of a simulated trip. */
 typedef struct {
   double *i, *v, *soc;  /* A, V, fraction (soc before the sample's count) */
+  /* the terminal voltage of the simulated current at the reference SOC
+   * (k->soc_ref where finite, else the simulated SOC): compared with the
+   * measured voltage, it keeps the voltage channel free of the simulated
+   * SOC path, whose crossings of the resistance table's bin edges would
+   * otherwise make it jump */
+  double *vr;
   double e_bat_j;       /* sum V I dt */
 } gap_simout;
 
@@ -372,16 +387,23 @@ typedef struct {
   double *im, *vm, *sm;            /* measured I (A), V (V), SOC (fraction) */
   double *im_raw, *vm_raw;         /* before the time-lag shift            */
   unsigned char *fold, *brk, *regime;
+  unsigned *blk;                   /* 60 s block of each sample            */
   bool is_train, has_fold[2];
   double *pm, *pmw;                /* drive stage: cached base, scratch    */
-  gap_simout base, fin, work;      /* baseline, final model, scratch       */
+  gap_simout base, cur, fin, work; /* baseline, current base, final, scratch */
 } gap_trip;
 
-typedef struct { double sse[GAP_NCH]; size_t n[GAP_NCH]; } gap_score;
+typedef struct {
+  double sse[GAP_NCH];
+  size_t n[GAP_NCH];
+  double e_meas, e_sim;            /* battery energy over the scored samples, J */
+  double soc_sse;                  /* SOC trajectory (per sample), fraction^2 */
+  size_t soc_n;
+} gap_score;
 
 typedef struct {
   int effect;
-  bool applicable, fitted, selected;
+  bool applicable, fitted, selected, screened;
   int round, group;
   double par[GAP_PMAX], sd[GAP_PMAX];
   double nll_train, dbic, dbic0;   /* dbic: held-out BIC change at its round */
@@ -418,6 +440,7 @@ typedef struct {
   double regen_pmax, lag_applied;
   size_t amb_below_set;
   gap_aug base;                    /* the model with the selected effects */
+  gap_score base_train, base_test; /* its scores, kept current */
   gap_result res[GAP_EFFECT_COUNT];
   int rank[GAP_EFFECT_COUNT], sel[GAP_EFFECT_COUNT], nsel;
   double cosm[GAP_EFFECT_COUNT][GAP_EFFECT_COUNT];

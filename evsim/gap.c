@@ -45,19 +45,44 @@ static double chan_floor(int c)
   return c == GAP_CI ? cur_floor : c == GAP_CV ? volt_floor : soc_floor;
 }
 
+/* Adds trip tr's samples of fold `fold` to s.  Current and voltage count
+ * per sample.  SOC counts per 60 s block, as the measured minus simulated
+ * change of SOC over the block: a logged SOC is itself a coulomb count of
+ * a noisy current, so its residual is a random walk even for a perfect
+ * model, and a random walk fitted sample by sample looks like a trend
+ * that any effect could "explain"; its increments are independent. */
 static void score_add(gap_score *s, const gap_trip *tr, const gap_simout *o, int fold)
 {
-  for (size_t i = 0; i < tr->n; i++) {
+  size_t first = SIZE_MAX, last = SIZE_MAX;
+  for (size_t i = 0; i <= tr->n; i++) {
+    if (tr->sm && (i == tr->n || (i > 0 && tr->blk[i] != tr->blk[i - 1]))) {
+      if (first != SIZE_MAX && last != first) {
+        double d = (tr->sm[last] - tr->sm[first]) - (o->soc[last] - o->soc[first]);
+        s->sse[GAP_CS] += d * d;
+        s->n[GAP_CS]++;
+      }
+      first = last = SIZE_MAX;
+    }
+    if (i == tr->n) break;
     if (tr->fold[i] != fold) continue;
     double d = tr->im[i] - o->i[i];
-    if (d == d) { s->sse[GAP_CI] += d * d; s->n[GAP_CI]++; }
+    if (d == d) {
+      s->sse[GAP_CI] += d * d;
+      s->n[GAP_CI]++;
+      double vm = tr->vm && tr->vm[i] == tr->vm[i] ? tr->vm[i] : o->v[i];
+      s->e_meas += vm * tr->im[i] * tr->k.dt[i];
+      s->e_sim += o->v[i] * o->i[i] * tr->k.dt[i];
+    }
     if (tr->vm) {
-      d = tr->vm[i] - o->v[i];
+      d = tr->vm[i] - o->vr[i];
       if (d == d) { s->sse[GAP_CV] += d * d; s->n[GAP_CV]++; }
     }
-    if (tr->sm) {
+    if (tr->sm && tr->sm[i] == tr->sm[i]) {
       d = tr->sm[i] - o->soc[i];
-      if (d == d) { s->sse[GAP_CS] += d * d; s->n[GAP_CS]++; }
+      s->soc_sse += d * d;
+      s->soc_n++;
+      if (first == SIZE_MAX) first = i;
+      last = i;
     }
   }
 }
@@ -86,6 +111,12 @@ static double score_m(const gap_ctx *g, const gap_score *s, int fold)
 static double score_rmse(const gap_score *s, int c)
 {
   return s->n[c] ? sqrt(s->sse[c] / (double)s->n[c]) : DNAN;
+}
+
+/* RMSE of the SOC trajectory (not of its block increments), in pp */
+static double soc_rmse_pp(const gap_score *s)
+{
+  return s->soc_n ? 100 * sqrt(s->soc_sse / (double)s->soc_n) : DNAN;
 }
 
 /* ------------------------------------------------------------ simulation */
@@ -119,27 +150,6 @@ static void eval_fold(gap_ctx *g, const gap_aug *aug, bool drive, int fold, gap_
     sim_trip(g, tr, aug, drive, &tr->work);
     score_add(s, tr, &tr->work, fold);
     g->nsim++;
-  }
-}
-
-/* Measured-minus-simulated energy over fold, and the measured energy. */
-static void energy_fold(gap_ctx *g, const gap_aug *aug, bool drive, int fold,
-                        double *e_meas, double *e_sim)
-{
-  *e_meas = *e_sim = 0;
-  for (size_t t = 0; t < g->ntr; t++) {
-    gap_trip *tr = &g->tr[t];
-    if (fold >= 0 && !trip_in_fold(tr, fold)) continue;
-    sim_trip(g, tr, aug, drive, &tr->work);
-    for (size_t i = 0; i < tr->n; i++) {
-      if (fold >= 0 && tr->fold[i] != fold) continue;
-      double dt = tr->k.dt[i];
-      double vm = tr->vm && tr->vm[i] == tr->vm[i] ? tr->vm[i] : tr->work.v[i];
-      if (tr->im[i] == tr->im[i]) {
-        *e_meas += vm * tr->im[i] * dt;
-        *e_sim += tr->work.v[i] * tr->work.i[i] * dt;
-      }
-    }
   }
 }
 
@@ -244,6 +254,55 @@ static double fit_fn1(void *vctx, double x)
   return fit_fn(vctx, &x);
 }
 
+/* A cheap look before a full fit: for a smooth effect, a parabola through
+ * the training NLL at neutral and neutral +- a quarter probe predicts the
+ * best decrease; for the threshold effects (cap, cutoff), two probe
+ * values.  An effect that cannot gain GAP_SCREEN in training NLL cannot
+ * pass the held-out BIC either (that needs about ln(m)/2 + 3), so it keeps
+ * the screen's estimate and is not searched.  Returns true if screened. */
+static const double GAP_SCREEN = 3;
+
+static bool screen(gap_ctx *g, int e, const effect_box *b, fit_ctx *c, gap_result *r)
+{
+  gap_aug n;
+  gap_aug_neutral(&g->m, &n);
+  double f0 = score_nll(g, &g->base_train, 0), gain, x[GAP_PMAX];
+  double nx = g->base.p[e][0];
+  if (e == GAP_E_REGEN_CAP || e == GAP_E_REGEN_CUTOFF) {
+    double pa[2][GAP_PMAX] = { { 0.5 * g->regen_pmax }, { 0.8 * g->regen_pmax } };
+    if (e == GAP_E_REGEN_CUTOFF) {
+      pa[0][0] = 6; pa[0][1] = 5; pa[1][0] = 12; pa[1][1] = 5;
+    }
+    double fa = fit_fn(c, pa[0]), fb = fit_fn(c, pa[1]);
+    gain = f0 - (fa < fb ? fa : fb);
+    memcpy(x, fa < fb ? pa[0] : pa[1], sizeof x);
+    if (gain >= GAP_SCREEN) return false;
+    /* no gain at either probe: report the neutral effect */
+    if (gain <= 0) memcpy(x, n.p[e], sizeof x);
+    for (int j = 0; j < GAP_PMAX; j++) { r->par[j] = x[j]; r->sd[j] = DNAN; }
+  } else {
+    double h = 0.25 * (b->probe[0] - n.p[e][0]);
+    double xp = nx + h, xm = nx - h;
+    double fp = fit_fn(c, &xp), fm = fit_fn(c, &xm);
+    double cur = (fp - 2 * f0 + fm) / (h * h), slope = (fp - fm) / (2 * h);
+    if (cur > 0) {
+      gain = slope * slope / (2 * cur);
+      x[0] = nx - slope / cur;
+    } else {
+      gain = f0 - (fp < fm ? fp : fm);
+      x[0] = fp < fm ? xp : xm;
+    }
+    if (gain >= GAP_SCREEN) return false;
+    if (x[0] < b->lo[0]) x[0] = b->lo[0];
+    if (x[0] > b->hi[0]) x[0] = b->hi[0];
+    r->par[0] = x[0];
+    r->sd[0] = cur > 0 ? sqrt(1 / cur) : DNAN;
+  }
+  r->nll_train = f0 - gain;
+  r->screened = true;
+  return true;
+}
+
 /* Fits effect e on the training fold on top of g->base; fills r->par, sd,
  * nll_train. */
 static void fit_effect(gap_ctx *g, int e, gap_result *r)
@@ -254,6 +313,10 @@ static void fit_effect(gap_ctx *g, int e, gap_result *r)
   long nsim0 = g->nsim;
   effect_setup(g, e, &b);
   double x[GAP_PMAX] = { 0 }, f = 0;
+  if (screen(g, e, &b, &c, r)) {
+    r->nsim_fit = g->nsim - nsim0;
+    return;
+  }
   if (np == 1) {
     int nev;
     x[0] = gap_brent_min(fit_fn1, &c, b.lo[0], b.hi[0], (b.hi[0] - b.lo[0]) * 2e-4, 40,
@@ -287,26 +350,34 @@ static void fit_effect(gap_ctx *g, int e, gap_result *r)
   r->nsim_fit = g->nsim - nsim0;
 }
 
+static double energy_pct(const gap_score *s)
+{
+  return s->e_meas != 0 ? 100 * (s->e_meas - s->e_sim) / fabs(s->e_meas) : DNAN;
+}
+
 /* Held-out numbers of aug against the base: fills the before/after
  * fields and dbic; k is the effect's parameter count. */
 static void heldout(gap_ctx *g, const gap_aug *aug, bool drive, int k, gap_result *r)
 {
-  gap_score s0, s1;
-  eval_fold(g, &g->base, false, 1, &s0);
+  gap_score *s0 = &g->base_test, s1;
   eval_fold(g, aug, drive, 1, &s1);
-  double n0 = score_nll(g, &s0, 1), n1 = score_nll(g, &s1, 1);
+  double n0 = score_nll(g, s0, 1), n1 = score_nll(g, &s1, 1);
   r->dbic = 2 * (n1 - n0) + k * log(score_m(g, &s1, 1));
-  r->ho_rmse[0] = score_rmse(&s0, GAP_CI);
+  r->ho_rmse[0] = score_rmse(s0, GAP_CI);
   r->ho_rmse[1] = score_rmse(&s1, GAP_CI);
-  r->ho_volt[0] = score_rmse(&s0, GAP_CV);
+  r->ho_volt[0] = score_rmse(s0, GAP_CV);
   r->ho_volt[1] = score_rmse(&s1, GAP_CV);
-  r->ho_soc[0] = 100 * score_rmse(&s0, GAP_CS);
-  r->ho_soc[1] = 100 * score_rmse(&s1, GAP_CS);
-  double em, es;
-  energy_fold(g, &g->base, false, 1, &em, &es);
-  r->ho_energy[0] = em != 0 ? 100 * (em - es) / fabs(em) : DNAN;
-  energy_fold(g, aug, drive, 1, &em, &es);
-  r->ho_energy[1] = em != 0 ? 100 * (em - es) / fabs(em) : DNAN;
+  r->ho_soc[0] = soc_rmse_pp(s0);
+  r->ho_soc[1] = soc_rmse_pp(&s1);
+  r->ho_energy[0] = energy_pct(s0);
+  r->ho_energy[1] = energy_pct(&s1);
+}
+
+/* Re-scores the base model on both folds (after it changed). */
+static void score_base(gap_ctx *g)
+{
+  eval_fold(g, &g->base, false, 0, &g->base_train);
+  eval_fold(g, &g->base, false, 1, &g->base_test);
 }
 
 /* Residual sensitivity of effect e at its probe size, weighted per channel
@@ -323,11 +394,24 @@ static void sensitivity(gap_ctx *g, int e, float *out)
     gap_trip *tr = &g->tr[t];
     if (!trip_in_fold(tr, 0)) continue;
     sim_trip(g, tr, &a, drive, &tr->work);
-    for (size_t i = 0; i < tr->n; i++) {
+    /* SOC enters as its change over each block, as in score_add: the
+     * block's SOC increment difference sits at its last sample */
+    size_t first = SIZE_MAX, lastj = 0;
+    for (size_t i = 0; i <= tr->n; i++) {
+      if (tr->sm && first != SIZE_MAX && (i == tr->n || tr->blk[i] != tr->blk[i - 1])) {
+        size_t last = i - 1;
+        double d = (tr->work.soc[last] - tr->work.soc[first]) -
+                   (tr->cur.soc[last] - tr->cur.soc[first]);
+        out[lastj] = (float)(d * g->wsens[GAP_CS]);
+        first = SIZE_MAX;
+      }
+      if (i == tr->n) break;
       if (tr->fold[i] != 0) continue;
-      out[j++] = (float)((tr->work.i[i] - tr->base.i[i]) * g->wsens[GAP_CI]);
-      out[j++] = tr->vm ? (float)((tr->work.v[i] - tr->base.v[i]) * g->wsens[GAP_CV]) : 0;
-      out[j++] = tr->sm ? (float)((tr->work.soc[i] - tr->base.soc[i]) * g->wsens[GAP_CS]) : 0;
+      if (first == SIZE_MAX) first = i;
+      out[j++] = (float)((tr->work.i[i] - tr->cur.i[i]) * g->wsens[GAP_CI]);
+      out[j++] = tr->vm ? (float)((tr->work.vr[i] - tr->cur.vr[i]) * g->wsens[GAP_CV]) : 0;
+      lastj = j;
+      out[j++] = 0;
     }
   }
 }
@@ -339,6 +423,11 @@ static void shift_measured(gap_trip *tr, double lag)
 {
   const double *t = tr->time;
   size_t n = tr->n, j = 0;
+  if (lag == 0) {
+    memcpy(tr->im, tr->im_raw, n * sizeof *tr->im);
+    if (tr->vm) memcpy(tr->vm, tr->vm_raw, n * sizeof *tr->vm);
+    return;
+  }
   for (size_t i = 0; i < n; i++) {
     double ts = t[i] + lag;
     if (ts < t[0] || ts > t[n - 1]) {
@@ -360,15 +449,29 @@ static void shift_all(gap_ctx *g, double lag)
   for (size_t t = 0; t < g->ntr; t++) shift_measured(&g->tr[t], lag);
 }
 
+/* Score of the baseline with its simulated current and voltage delayed by
+ * lag (the time_lag effect inside the simulator).  Delaying the smooth
+ * simulated channels, not the noisy measured ones, matters: interpolating
+ * noise between samples averages it, which would look like a gain. */
+static void lag_score(gap_ctx *g, double lag, int fold, gap_score *s)
+{
+  memset(s, 0, sizeof *s);
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    if (!trip_in_fold(tr, fold)) continue;
+    gap_delay(tr->time, tr->base.i, tr->n, lag, tr->work.i);
+    gap_delay(tr->time, tr->base.v, tr->n, lag, tr->work.v);
+    gap_delay(tr->time, tr->base.vr, tr->n, lag, tr->work.vr);
+    memcpy(tr->work.soc, tr->base.soc, tr->n * sizeof *tr->work.soc);
+    score_add(s, tr, &tr->work, fold);
+  }
+}
+
 static double lag_fn(void *vctx, const double *x)
 {
   fit_ctx *c = vctx;
   gap_score s;
-  shift_all(c->g, x[0]);
-  memset(&s, 0, sizeof s);
-  for (size_t t = 0; t < c->g->ntr; t++)
-    if (trip_in_fold(&c->g->tr[t], c->fold))
-      score_add(&s, &c->g->tr[t], &c->g->tr[t].base, c->fold);
+  lag_score(c->g, x[0], c->fold, &s);
   return score_nll(c->g, &s, c->fold);
 }
 
@@ -429,6 +532,7 @@ static void simout_alloc(gap_simout *o, size_t n)
   o->i = alloc_d(n);
   o->v = alloc_d(n);
   o->soc = alloc_d(n);
+  o->vr = alloc_d(n);
   o->e_bat_j = 0;
 }
 
@@ -437,6 +541,7 @@ static void simout_free(gap_simout *o)
   free(o->i);
   free(o->v);
   free(o->soc);
+  free(o->vr);
 }
 
 /* Per-sample kinematics and the model's inputs, as sim_run computes them
@@ -501,6 +606,7 @@ bool gap_prepare_trip(const gap_model *m, const vehicle *veh, const beta_source 
   const double *ms = t->ch[CH_SOC];
   for (size_t i = 0; ms && i < n && soc0 != soc0; i++) soc0 = ms[i];
   k->soc0 = soc0 == soc0 ? soc0 / 100 : 1.0;
+  gap_kin_rpm(m, k);
   tr->im_raw = dup_or_null(t->ch[CH_CURRENT], n);
   tr->im = dup_or_null(t->ch[CH_CURRENT], n);
   tr->vm_raw = dup_or_null(t->ch[CH_VOLTAGE], n);
@@ -510,11 +616,14 @@ bool gap_prepare_trip(const gap_model *m, const vehicle *veh, const beta_source 
     tr->sm = alloc_d(n);
     for (size_t i = 0; i < n; i++) tr->sm[i] = ms[i] / 100;
   }
+  k->soc_ref = tr->sm;
   tr->pm = alloc_d(n);
   tr->pmw = alloc_d(n);
   tr->fold = xcalloc(n ? n : 1, 1);
   tr->brk = xcalloc(n ? n : 1, 1);
+  tr->blk = xcalloc(n ? n : 1, sizeof *tr->blk);
   simout_alloc(&tr->base, n);
+  simout_alloc(&tr->cur, n);
   simout_alloc(&tr->fin, n);
   simout_alloc(&tr->work, n);
   tr->dt_med = median_dt(time, n);
@@ -526,10 +635,13 @@ void gap_free_trip(gap_trip *tr)
   gap_kin *k = &tr->k;
   free(k->dt); free(k->v); free(k->a); free(k->gc); free(k->gs); free(k->ad);
   free(k->omega); free(k->rpm); free(k->beta); free(k->aux); free(k->amb);
+  free(k->rj); free(k->rw);
   free(tr->regime);
   free(tr->im_raw); free(tr->im); free(tr->vm_raw); free(tr->vm); free(tr->sm);
   free(tr->pm); free(tr->pmw); free(tr->fold); free(tr->brk);
+  free(tr->blk);
   simout_free(&tr->base);
+  simout_free(&tr->cur);
   simout_free(&tr->fin);
   simout_free(&tr->work);
   trip_free(&tr->t);
@@ -549,7 +661,8 @@ static void make_folds(gap_ctx *g)
     tr->has_fold[0] = tr->has_fold[1] = false;
     int prev = -1;
     for (size_t i = 0; i < tr->n; i++) {
-      int f = trips ? tf : (int)((tr->time[i] - tr->time[0]) / GAP_BLOCK_S) % 2;
+      tr->blk[i] = (unsigned)((tr->time[i] - tr->time[0]) / GAP_BLOCK_S);
+      int f = trips ? tf : (int)(tr->blk[i] % 2);
       tr->fold[i] = (unsigned char)f;
       tr->has_fold[f] = true;
       /* batch boundaries for the autocorrelation time: trip start, block */
@@ -566,11 +679,13 @@ static void measure_tau(gap_ctx *g)
   for (int f = 0; f < 2; f++)
     for (int c = 0; c < GAP_NCH; c++) {
       double num = 0, den = 0;
+      g->tau[f][c] = 1;      /* SOC: block increments, independent */
+      if (c == GAP_CS) continue;
       for (size_t t = 0; t < g->ntr; t++) {
         gap_trip *tr = &g->tr[t];
         if (!trip_in_fold(tr, f)) continue;
         const double *meas = c == GAP_CI ? tr->im : c == GAP_CV ? tr->vm : tr->sm;
-        const double *sim = c == GAP_CI ? tr->base.i : c == GAP_CV ? tr->base.v : tr->base.soc;
+        const double *sim = c == GAP_CI ? tr->cur.i : c == GAP_CV ? tr->cur.vr : tr->cur.soc;
         if (!meas) continue;
         double *r = alloc_d(tr->n);
         unsigned char *mask = xmalloc(tr->n ? tr->n : 1);
@@ -586,8 +701,59 @@ static void measure_tau(gap_ctx *g)
         free(r);
         free(mask);
       }
-      g->tau[f][c] = den > 0 ? num / den : 1;
+      if (den > 0) g->tau[f][c] = num / den;
     }
+}
+
+/* Noise level of each channel's baseline residual from its first
+ * differences (MAD / 0.6745 / sqrt 2), which a slowly varying misfit
+ * hardly touches; for SOC, of consecutive block increments.  The
+ * sensitivities of the collinearity check are weighted by 1 / noise, so
+ * a channel counts by what it can resolve, not by how badly the
+ * baseline misses it. */
+static void noise_weights(gap_ctx *g)
+{
+  for (int c = 0; c < GAP_NCH; c++) {
+    size_t cap = 0, m = 0;
+    double *d = NULL, prev = NAN;
+    for (size_t t = 0; t < g->ntr; t++) {
+      gap_trip *tr = &g->tr[t];
+      const double *meas = c == GAP_CI ? tr->im : c == GAP_CV ? tr->vm : tr->sm;
+      const double *sim = c == GAP_CI ? tr->base.i : c == GAP_CV ? tr->base.vr : tr->base.soc;
+      if (!meas) continue;
+      if (cap < tr->n + 1) { cap = tr->n + 1 + m; }
+      d = xrealloc(d, (m + tr->n + 1) * sizeof *d);
+      prev = NAN;
+      double inc0 = NAN;
+      size_t first = SIZE_MAX;
+      for (size_t i = 0; i <= tr->n; i++) {
+        if (c == GAP_CS) {
+          bool end = i == tr->n || (i > 0 && tr->blk[i] != tr->blk[i - 1]);
+          if (end && first != SIZE_MAX) {
+            size_t last = i - 1;
+            double inc = (meas[last] - meas[first]) - (sim[last] - sim[first]);
+            if (inc == inc && inc0 == inc0) d[m++] = inc - inc0;
+            inc0 = inc;
+            first = SIZE_MAX;
+          }
+          if (i < tr->n && meas[i] == meas[i] && first == SIZE_MAX) first = i;
+          continue;
+        }
+        if (i == tr->n) break;
+        double r = meas[i] - sim[i];
+        if (r == r && prev == prev) d[m++] = r - prev;
+        prev = r;
+      }
+    }
+    double sig = 0;
+    if (m > 1) {
+      for (size_t k = 0; k < m; k++) d[k] = fabs(d[k]);
+      sig = gap_quantile(d, m, 0.5) / 0.6745 / sqrt(2.0);
+    }
+    double f = chan_floor(c);
+    g->wsens[c] = m > 1 && g->use[c] ? 1 / sqrt(sig * sig + f * f) : 0;
+    free(d);
+  }
 }
 
 /* ------------------------------------------------------------ where */
@@ -892,32 +1058,61 @@ static void time_lag_effect(gap_ctx *g)
   r->par[0] = lag;
   /* uncertainty: curvature of the training NLL in the lag */
   fit_ctx c = { g, GAP_E_TIME_LAG, 0, false };
-  double h = 0.05, H, x = lag, fx = lag_fn(&c, &x);
+  double h = 0.1, H, x = lag, fx = lag_fn(&c, &x);
   gap_hessian(lag_fn, &c, 1, &x, &h, fx, &H);
   r->sd[0] = H > 0 ? sqrt(1 / H) : DNAN;
   r->nll_train = fx;
-  /* held-out: raw against shifted measured channels, same simulation */
+  /* held-out: the baseline with and without the delay */
   gap_score s0, s1;
-  shift_all(g, 0);
-  memset(&s0, 0, sizeof s0);
-  for (size_t t = 0; t < g->ntr; t++)
-    if (trip_in_fold(&g->tr[t], 1)) score_add(&s0, &g->tr[t], &g->tr[t].base, 1);
-  shift_all(g, lag);
-  memset(&s1, 0, sizeof s1);
-  for (size_t t = 0; t < g->ntr; t++)
-    if (trip_in_fold(&g->tr[t], 1)) score_add(&s1, &g->tr[t], &g->tr[t].base, 1);
+  lag_score(g, 0, 1, &s0);
+  lag_score(g, lag, 1, &s1);
   r->dbic = 2 * (score_nll(g, &s1, 1) - score_nll(g, &s0, 1)) + log(score_m(g, &s1, 1));
   r->ho_rmse[0] = score_rmse(&s0, GAP_CI);
   r->ho_rmse[1] = score_rmse(&s1, GAP_CI);
   r->ho_volt[0] = score_rmse(&s0, GAP_CV);
   r->ho_volt[1] = score_rmse(&s1, GAP_CV);
-  r->ho_soc[0] = r->ho_soc[1] = 100 * score_rmse(&s0, GAP_CS);
+  r->ho_soc[0] = r->ho_soc[1] = soc_rmse_pp(&s0);
   r->ho_energy[0] = r->ho_energy[1] = NAN;
   r->energy_kwh = 0;
   r->selected = r->dbic < -GAP_BIC_MIN;
   g->lag_applied = r->selected ? lag : 0;
   shift_all(g, g->lag_applied);
   if (r->selected) g->sel[g->nsel++] = GAP_E_TIME_LAG;
+}
+
+/* After a new effect joins, the earlier ones are refitted with it: two
+ * cycles of coordinate descent, each effect searched near its value
+ * (+-6 sd, at least 20 Hessian steps) with the others held.  Greedy
+ * selection alone lets the first effect soak up part of the second. */
+static void refit_selected(gap_ctx *g)
+{
+  for (int cycle = 0; cycle < 2; cycle++)
+    for (int s = 0; s < g->nsel; s++) {
+      int e = g->sel[s];
+      if (e == GAP_E_TIME_LAG) continue;
+      gap_result *r = &g->res[e];
+      effect_box b;
+      effect_setup(g, e, &b);
+      fit_ctx c = { g, e, 0, gap_effects[e].stage == GAP_STAGE_DRIVE };
+      double x[GAP_PMAX], lo[GAP_PMAX], hi[GAP_PMAX], f;
+      int np = gap_effects[e].nparam;
+      for (int j = 0; j < np; j++) {
+        x[j] = g->base.p[e][j];
+        double w = r->sd[j] == r->sd[j] ? 6 * r->sd[j] : 0;
+        if (w < 20 * b.h[j]) w = 20 * b.h[j];
+        lo[j] = x[j] - w < b.lo[j] ? b.lo[j] : x[j] - w;
+        hi[j] = x[j] + w > b.hi[j] ? b.hi[j] : x[j] + w;
+      }
+      if (np == 1) {
+        x[0] = gap_brent_min(fit_fn1, &c, lo[0], hi[0], (hi[0] - lo[0]) * 1e-3, 30, &f, NULL);
+      } else {
+        double step[GAP_PMAX] = { b.h[0] * 4, b.h[1] * 4 };
+        gap_nelder_mead(fit_fn, &c, np, x, step, lo, hi, 1e-4, 40, &f);
+      }
+      for (int j = 0; j < np; j++) r->par[j] = g->base.p[e][j] = x[j];
+      cache_drive(g);
+    }
+  score_base(g);
 }
 
 /* Greedy forward selection by held-out BIC. */
@@ -927,6 +1122,7 @@ static void which(gap_ctx *g)
     effect_box b;
     g->res[e].applicable = effect_setup(g, e, &b) && g->enabled[e];
     g->res[e].effect = e;
+    g->res[e].group = e;
   }
   for (int round = 1; round <= GAP_MAX_ROUNDS; round++) {
     int best = -1;
@@ -948,23 +1144,29 @@ static void which(gap_ctx *g)
     gap_result *r = &g->res[best];
     gap_aug a;
     with_params(g, best, r->par, &a);
-    double e0 = total_energy(g, &g->base, false);
-    double e1 = total_energy(g, &a, gap_effects[best].stage == GAP_STAGE_DRIVE);
-    r->energy_kwh = (e1 - e0) / 3.6e6;
     r->selected = true;
     g->sel[g->nsel++] = best;
     g->base = a;
     cache_drive(g);
+    if (g->nsel > 1) refit_selected(g);
+    /* the residual's persistence was partly the effect just added */
+    for (size_t t = 0; t < g->ntr; t++)
+      gap_battery(&g->m, &g->base, &g->tr[t].k, g->tr[t].pm, &g->tr[t].cur);
+    measure_tau(g);
+    score_base(g);
   }
-  /* energy of the unselected effects, against the final model */
+  /* energy each effect adds: a selected one against the final model
+   * without it, any other against the final model with it */
+  double e_fin = total_energy(g, &g->base, true);
   for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
     gap_result *r = &g->res[e];
-    if (!r->fitted || r->selected || e == GAP_E_TIME_LAG) continue;
-    gap_aug a;
-    with_params(g, e, r->par, &a);
-    double e0 = total_energy(g, &g->base, false);
-    double e1 = total_energy(g, &a, gap_effects[e].stage == GAP_STAGE_DRIVE);
-    r->energy_kwh = (e1 - e0) / 3.6e6;
+    if (!r->fitted || e == GAP_E_TIME_LAG) continue;
+    gap_aug a = g->base, n;
+    gap_aug_neutral(&g->m, &n);
+    if (r->selected) memcpy(a.p[e], n.p[e], sizeof a.p[e]);
+    else memcpy(a.p[e], r->par, sizeof a.p[e]);
+    double e1 = total_energy(g, &a, true);
+    r->energy_kwh = (r->selected ? e_fin - e1 : e1 - e_fin) / 3.6e6;
   }
   for (int e = 0; e < GAP_EFFECT_COUNT; e++) g->rank[e] = e;
   sort_ctx = g;
@@ -1112,7 +1314,8 @@ static void write_json(const gap_ctx *g, FILE *fp)
     fputs(", \"heldout_rmse_before\": ", fp); json_num(fp, r->ho_rmse[0]);
     fputs(", \"heldout_rmse_after\": ", fp); json_num(fp, r->ho_rmse[1]);
     fputs(", \"shrink_pct\": ", fp); json_num(fp, shrink(r));
-    fprintf(fp, ", \"selected\": %s", r->selected ? "true" : "false");
+    fprintf(fp, ", \"selected\": %s, \"screened\": %s", r->selected ? "true" : "false",
+            r->screened ? "true" : "false");
     fputs(", \"heldout_energy_error_pct_before\": ", fp); json_num(fp, r->ho_energy[0]);
     fputs(", \"heldout_energy_error_pct_after\": ", fp); json_num(fp, r->ho_energy[1]);
     fputs(", \"heldout_soc_rmse_pp_before\": ", fp); json_num(fp, r->ho_soc[0]);
@@ -1120,7 +1323,7 @@ static void write_json(const gap_ctx *g, FILE *fp)
     fputs(", \"heldout_voltage_rmse_v_before\": ", fp); json_num(fp, r->ho_volt[0]);
     fputs(", \"heldout_voltage_rmse_v_after\": ", fp); json_num(fp, r->ho_volt[1]);
     fputs(", \"delta_bic\": ", fp); json_num(fp, r->dbic);
-    fprintf(fp, ", \"round\": %d, \"group\": [", r->round);
+    fprintf(fp, ", \"round\": %d, \"fit_passes\": %ld, \"group\": [", r->round, r->nsim_fit);
     int gfirst = 1;
     for (int e = 0; e < GAP_EFFECT_COUNT; e++)
       if (g->res[e].group == r->group && g->res[e].applicable) {
@@ -1130,7 +1333,17 @@ static void write_json(const gap_ctx *g, FILE *fp)
       }
     fputs("]}", fp);
   }
-  fputs("\n  ]\n}\n", fp);
+  fputs("\n  ],\n  \"collinearity\": {", fp);
+  first = 1;
+  for (int a = 0; a < GAP_EFFECT_COUNT; a++)
+    for (int b = a + 1; b < GAP_EFFECT_COUNT; b++)
+      if (g->cosm[a][b] != 0 && fabs(g->cosm[a][b]) >= 0.5) {
+        fprintf(fp, "%s\n    \"%s|%s\": ", first ? "" : ",", gap_effects[a].name,
+                gap_effects[b].name);
+        json_num(fp, g->cosm[a][b]);
+        first = 0;
+      }
+  fputs("\n  }\n}\n", fp);
 }
 
 static void print_params(FILE *fp, const gap_result *r)
@@ -1354,6 +1567,7 @@ int gap_analyse(gap_ctx *g, const char *json_path, const char *report_dir, bool 
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
     gap_battery(&g->m, &g->base, &tr->k, tr->pm, &tr->base);
+    gap_battery(&g->m, &g->base, &tr->k, tr->pm, &tr->cur);
     for (size_t i = 0; i < tr->n; i++)
       if (-tr->pm[i] > g->regen_pmax) g->regen_pmax = -tr->pm[i];
   }
@@ -1362,13 +1576,8 @@ int gap_analyse(gap_ctx *g, const char *json_path, const char *report_dir, bool 
   measure_tau(g);
   time_lag_effect(g);
   measure_tau(g);
-  /* Sensitivity weights: the NLL's Gauss-Newton metric per channel. */
-  gap_score s0;
-  eval_fold(g, &g->base, false, 0, &s0);
-  for (int c = 0; c < GAP_NCH; c++) {
-    double rms = score_rmse(&s0, c), f = chan_floor(c);
-    g->wsens[c] = s0.n[c] && g->use[c] ? 1 / (sqrt(rms * rms + f * f) * sqrt(g->tau[0][c])) : 0;
-  }
+  score_base(g);
+  noise_weights(g);
   /* 2. where */
   classify(g);
   summary(g, &g->base, false, &g->sum0);

@@ -31,8 +31,7 @@ static void usage(FILE *fp)
         fp);
 }
 
-/* x(t - lag) by linear interpolation on the time stamps, held at the ends. */
-static void delay(const double *t, const double *x, size_t n, double lag, double *y)
+void gap_delay(const double *t, const double *x, size_t n, double lag, double *y)
 {
   size_t j = 0;
   for (size_t i = 0; i < n; i++) {
@@ -125,6 +124,7 @@ int cmd_synth(int argc, char **argv)
   }
   sig_derive(&tr.t, &signal_defaults);
   gap_prepare_trip(m, &veh, &beta, &tr);
+  tr.k.soc_ref = NULL;   /* the physical voltage: no reference SOC */
   if (soc0 == soc0) tr.k.soc0 = soc0 / 100;
   else if (!tr.t.ch[CH_SOC]) tr.k.soc0 = 0.9;
   size_t n = tr.n;
@@ -132,8 +132,8 @@ int cmd_synth(int argc, char **argv)
   gap_battery(m, &aug, &tr.k, tr.pm, &tr.work);
   double lag = aug.p[GAP_E_TIME_LAG][0];
   double *ci = xmalloc(n * sizeof *ci), *cv = xmalloc(n * sizeof *cv);
-  delay(tr.time, tr.work.i, n, lag, ci);
-  delay(tr.time, tr.work.v, n, lag, cv);
+  gap_delay(tr.time, tr.work.i, n, lag, ci);
+  gap_delay(tr.time, tr.work.v, n, lag, cv);
   gap_rng rng = { (uint64_t)seed * 0x9e3779b97f4a7c15ull + 1 };
   for (size_t i = 0; i < n; i++) {
     if (noise_a > 0) ci[i] += noise_a * gap_rng_normal(&rng);

@@ -1,4 +1,4 @@
-# gap_lib.sh: shared by the gap_* tests (sourced, not a test itself).
+# tests/gap/lib.sh: shared by the gap_* tests and the gap bench (sourced).
 # gap_base_trip OUT.csv: a 30 min synthetic trip at 5 Hz for injection and
 # recovery: the WLTC class 3b speed profile from ../shared when present
 # (else the project's demo trip), rolling hills of +-3 % every 2 km and an
@@ -32,4 +32,23 @@ gap_base_trip() {
         d += vv / 3.6 * 0.2
       }
     }" "$src" > "$1"
+}
+
+# JSON helpers.  `evsim gap --json` writes one effect per line, so a line
+# of the "effects" array is found by its name and fields are cut from it.
+gap_effect_line() {   # JSON NAME
+  grep "^    {\"name\": \"$2\", \"params\"" "$1"
+}
+gap_first_effect() {  # JSON -> name of the top-ranked effect
+  grep '^    {"name": "[a-z_]*", "params"' "$1" | head -n 1 | sed 's/^    {"name": "\([a-z_]*\)".*/\1/'
+}
+gap_field() {         # LINE KEY -> the number (or true/false/null) after "KEY":
+  printf '%s\n' "$1" | sed -n "s/.*\"$2\": \(true\|false\|null\|[-+0-9.eE][-+0-9.eE]*\).*/\1/p" | head -n 1
+}
+gap_selected() {      # JSON -> names of the selected effects, one a line
+  grep '"selected": true' "$1" | sed 's/^    {"name": "\([a-z_]*\)".*/\1/'
+}
+gap_param() {         # LINE KEY -> the fitted parameter KEY of an effect line
+  printf '%s\n' "$1" | sed -n 's/.*"params": {\([^}]*\)}.*/\1/p' |
+    sed -n "s/.*\"$2\": \(null\|[-+0-9.eE][-+0-9.eE]*\).*/\1/p"
 }

@@ -1,0 +1,78 @@
+#!/bin/sh
+# gap_inject: injection and recovery.  For every effect, `evsim synth`
+# injects it at a realistic size (plus 2 A current and 0.3 V voltage noise)
+# into a 30 min synthetic trip; `evsim gap`, not told which, must rank it
+# first (or its collinear group first), select it, recover its parameter
+# within 20 % (of the change from neutral, for scales and the capacity),
+# and shrink the held-out error (current RMSE; SOC RMSE for capacity).
+# Then two effects at once, and a clean log that must select nothing.
+cd "$(dirname "$0")/.." || exit 2
+. tests/gap/lib.sh
+d=build/tests/gap_inject
+mkdir -p $d
+gap_base_trip $d/base.csv || { echo "skip: no base trip"; exit 77; }
+fail=0
+# name=value  JSON key  neutral (recovery is judged on value - neutral)
+while read -r spec key neutral; do
+  name=${spec%%=*}
+  val=${spec#*=}; val=${val%%:*}
+  $GAP_EVSIM synth --vehicle $GAP_VEH --effect "$spec" --noise-a 2 --noise-v 0.3 \
+    --seed 7 $d/base.csv -o $d/$name.csv || { echo "FAIL $name: synth"; fail=1; continue; }
+  $GAP_EVSIM gap --vehicle $GAP_VEH $d/$name.csv --json $d/$name.json --quiet ||
+    { echo "FAIL $name: gap"; fail=1; continue; }
+  top=$(gap_first_effect $d/$name.json)
+  topline=$(gap_effect_line $d/$name.json "$top")
+  line=$(gap_effect_line $d/$name.json $name)
+  # first, or its collinear group first
+  if [ "$top" != "$name" ] && ! printf '%s\n' "$topline" | grep -q "\"group\": \[.*\"$name\""; then
+    echo "FAIL $name: ranked first is $top"; fail=1
+  fi
+  if [ "$(gap_field "$topline" selected)" != true ]; then
+    echo "FAIL $name: top effect $top not selected"; fail=1
+  fi
+  got=$(gap_param "$line" "$key")
+  b=$(gap_field "$line" heldout_rmse_before); a=$(gap_field "$line" heldout_rmse_after)
+  if [ "$name" = capacity ]; then
+    b=$(gap_field "$line" heldout_soc_rmse_pp_before); a=$(gap_field "$line" heldout_soc_rmse_pp_after)
+  fi
+  verdict=$(awk -v g="$got" -v v="$val" -v z="$neutral" -v b="$b" -v a="$a" 'BEGIN {
+    err = (g - v) / (v - z); if (err < 0) err = -err
+    r = (err <= 0.2) ? "ok" : "param"
+    if (!(a < b)) r = r "+noshrink"
+    printf "%s %.1f", r, 100 * err }')
+  echo "$name: injected $val, top $top, fitted $key=$got (error ${verdict#* } %), held-out $b -> $a"
+  case $verdict in ok\ *) ;; *) echo "FAIL $name: $verdict"; fail=1 ;; esac
+done <<'LIST'
+aux_load=1500 power_w 0
+aux_temperature=100 w_per_degc 0
+regen_cutoff_speed=12:5 speed_kmh 0
+regen_power_cap=20000 power_w 1e9
+mass=250 extra_kg 0
+rolling_resistance=1.3 scale 1
+drag=1.25 scale 1
+grade_offset=1.0 offset_pct 0
+time_lag=1.5 lag_s 0
+battery_resistance=1.5 scale 1
+capacity=55 capacity_ah 65
+motor_efficiency=0.95 scale 1
+LIST
+
+# two effects together: both must be selected and recovered
+$GAP_EVSIM synth --vehicle $GAP_VEH --effect aux_load=1200,mass=300 --noise-a 2 --noise-v 0.3 \
+  --seed 8 $d/base.csv -o $d/two.csv && $GAP_EVSIM gap --vehicle $GAP_VEH $d/two.csv --json $d/two.json --quiet || fail=1
+sel=$(gap_selected $d/two.json | tr '\n' ' ')
+p1=$(gap_param "$(gap_effect_line $d/two.json aux_load)" power_w)
+p2=$(gap_param "$(gap_effect_line $d/two.json mass)" extra_kg)
+echo "two effects (aux_load=1200, mass=300): selected: $sel; aux_load $p1 W, mass $p2 kg"
+case " $sel " in *" aux_load "*) ;; *) echo "FAIL two: aux_load not selected"; fail=1 ;; esac
+case " $sel " in *" mass "*) ;; *) echo "FAIL two: mass not selected"; fail=1 ;; esac
+awk -v a="$p1" -v m="$p2" 'BEGIN { exit !(a > 960 && a < 1440 && m > 240 && m < 360) }' ||
+  { echo "FAIL two: parameters off"; fail=1; }
+
+# a clean log selects nothing
+$GAP_EVSIM synth --vehicle $GAP_VEH --effect none --noise-a 2 --noise-v 0.3 --seed 9 \
+  $d/base.csv -o $d/clean.csv && $GAP_EVSIM gap --vehicle $GAP_VEH $d/clean.csv --json $d/clean.json --quiet || fail=1
+sel=$(gap_selected $d/clean.json | tr '\n' ' ')
+echo "clean log: selected: [${sel}]"
+[ -z "$sel" ] || { echo "FAIL clean: selected $sel"; fail=1; }
+exit $fail
