@@ -56,6 +56,32 @@ $(FCLC_SRC:%.c=$(B)/obj/%.o): $(B)/gen/parser.h $(B)/gen/lexer.h
 $(B)/fclc: $(FCLC_OBJ) $(RUNTIME_FZ_OBJ)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
+# The front end without the commands: fclc_load and fclc_check_buffer, for
+# unit tests and the fuzz target.
+FCLC_FE_SRC = fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info.c
+FCLC_FE_OBJ = $(FCLC_FE_SRC:%.c=$(B)/obj/%.o) $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o
+
+# make fuzz: libFuzzer on the parser and sema (tests/unit/fclc_fuzz.c), with
+# ASan and UBSan, for FUZZ_SECONDS, seeded from tests/fclc and ../shared's
+# FCL corpus; crashes land in build/fuzz/ (keep each as a test in
+# tests/fclc/fuzz-regress/).  Needs clang.
+FUZZ_SECONDS ?= 60
+FUZZ_CC ?= clang
+FUZZ_FLAGS = -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+             $(CPPFLAGS)
+$(B)/fuzz/fclc_fuzz: tests/unit/fclc_fuzz.c $(FCLC_FE_SRC) $(RUNTIME_FZ_SRC) $(FCLC_GEN)
+	@mkdir -p $(B)/fuzz
+	$(FUZZ_CC) $(FUZZ_FLAGS) -Wno-unused-function -o $@ tests/unit/fclc_fuzz.c $(FCLC_FE_SRC) \
+	    $(RUNTIME_FZ_SRC) $(FCLC_GEN) -lm
+.PHONY: fuzz-fclc
+fuzz: fuzz-fclc
+fuzz-fclc: $(B)/fuzz/fclc_fuzz
+	@rm -rf $(B)/fuzz/seeds && mkdir -p $(B)/fuzz/seeds $(B)/fuzz/corpus
+	@for f in tests/fclc/*/*.fcl models/*.fcl $$(find ../shared/fcl-corpus -name '*.fcl' 2>/dev/null); do \
+	    cp "$$f" $(B)/fuzz/seeds/$$(echo "$$f" | tr '/' '_'); done
+	cd $(B)/fuzz && ./fclc_fuzz -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 \
+	    -dict=../../tests/fclc/fuzz.dict corpus seeds
+
 # ---------------------------------------------------------------- backends
 # fclc compile's back ends (fclc/compile.c, fclc/emit_*.c, runtime/fz_table.c).
 # Their tests (tests/be_*.sh) compile generated C per model and link it with
@@ -149,6 +175,12 @@ bench-ev: $(B)/ev_bench
 TEST_BINS += $(B)/fz_eval_test
 $(B)/fz_eval_test: $(B)/obj/tests/unit/fz_eval_test.o $(RUNTIME_FZ_OBJ)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
+
+# fclc front end: jFuzzyLogic's membership tables (tests/fclc_jfl.sh).
+TEST_BINS += $(B)/fclc_jfl_test
+$(B)/fclc_jfl_test: $(B)/obj/tests/unit/fclc_jfl_test.o $(FCLC_FE_OBJ) $(RUNTIME_FZ_OBJ)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+$(B)/obj/tests/unit/fclc_jfl_test.o: $(B)/gen/parser.h
 
 # evsim: the differentiator and grade against analytic profiles
 # (tests/evsim_signal.sh runs it).

@@ -214,6 +214,16 @@ typedef struct {
   int syntax_errors; /* lexical and syntax errors */
   int line, col;     /* scanner position */
   Loc comment;       /* start of the open comment or OPTION block */
+  /* Blocks the scanner has seen opened and not yet closed, so that a
+   * missing END_xxx is reported as such and supplied (lexer.l). */
+  int open_tok;      /* VAR_INPUT, FUZZIFY, ...: 0 when none */
+  Loc open_loc;
+  bool fb_open;
+  Loc fb_loc;
+  bool held;         /* a token put back after a supplied END_xxx */
+  int held_tok;
+  Loc held_loc;
+  bool eof_error;    /* the file ended inside a comment or OPTION block */
 } Parser;
 
 void list_push(Parser *p, List *l, void *item);

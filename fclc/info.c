@@ -79,10 +79,35 @@ static int cmp_double(const void *a, const void *b) {
   return x < y ? -1 : x > y;
 }
 
-/* Does any rule of the block fire at `in`? */
-static bool fires(const fz_model *m, const fz_block *b, const double *in) {
-  for (uint32_t r = b->first_rule; r < b->first_rule + b->nrules; r++)
-    if (m->rules[r].weight > 0 && fz_rule_degree(m, r, in) > 0) return true;
+/* A rule whose premise is only terms joined by AND, with hedges that keep
+ * zero at zero (not `not` or `any`), cannot fire where one of its terms is
+ * zero, whatever the t-norm: a cheap test before fz_rule_degree. */
+static bool conjunctive(const fz_model *m, const fz_rule *r) {
+  for (uint32_t k = 0; k < r->ncode; k++) {
+    const fz_code *op = &m->code[r->first_code + k];
+    if (op->op != FZ_OP_TERM && op->op != FZ_OP_AND) return false;
+    for (int h = 0; op->op == FZ_OP_TERM && h < op->nhedges; h++)
+      if (op->hedges[h] == FZ_HEDGE_NOT || op->hedges[h] == FZ_HEDGE_ANY) return false;
+  }
+  return true;
+}
+
+/* Does any rule of the block fire at `in`?  nz[t]: term t is nonzero there
+ * (for the terms of the inputs the block tests). */
+static bool fires(const fz_model *m, const fz_block *b, const double *in, const uint8_t *conj,
+                  const uint8_t *nz) {
+  for (uint32_t r = b->first_rule; r < b->first_rule + b->nrules; r++) {
+    const fz_rule *ru = &m->rules[r];
+    if (conj[r - b->first_rule]) {
+      bool zero = false;
+      for (uint32_t k = 0; k < ru->ncode && !zero; k++) {
+        const fz_code *op = &m->code[ru->first_code + k];
+        if (op->op == FZ_OP_TERM && !nz[op->term]) zero = true;
+      }
+      if (zero) continue;
+    }
+    if (ru->weight > 0 && fz_rule_degree(m, r, in) > 0) return true;
+  }
   return false;
 }
 
@@ -200,6 +225,15 @@ int coverage_block(const fz_model *m, unsigned block, Coverage *c) {
     const fz_var *v = &m->vars[m->inputs[i]];
     in[i] = isfinite(v->min) && isfinite(v->max) ? (v->min + v->max) / 2 : 0;
   }
+  uint8_t *conj = malloc(b->nrules), *nz = calloc((size_t)m->nterms + 1, 1);
+  if (!conj || !nz) {
+    free(conj);
+    free(nz);
+    free(in);
+    for (unsigned i = 0; i < d; i++) free(cuts[i]);
+    return -1;
+  }
+  for (uint32_t r = 0; r < b->nrules; r++) conj[r] = conjunctive(m, &m->rules[b->first_rule + r]);
   unsigned idx[16] = {0};
   double lo[16], hi[16], box = 1;
   for (unsigned i = 0; i < d; i++) box *= m->vars[c->inputs[i]].max - m->vars[c->inputs[i]].min;
@@ -211,8 +245,13 @@ int coverage_block(const fz_model *m, unsigned block, Coverage *c) {
       in[c->inputs[i]] = (lo[i] + hi[i]) / 2;
       vol *= hi[i] - lo[i];
     }
+    for (unsigned i = 0; i < d; i++) {
+      const fz_var *v = &m->vars[c->inputs[i]];
+      for (unsigned t = v->first_term; t < v->first_term + v->nterms; t++)
+        nz[t] = fz_membership(m, t, in[c->inputs[i]], in) > 0;
+    }
     c->cells++;
-    if (!fires(m, b, in)) {
+    if (!fires(m, b, in, conj, nz)) {
       c->dead++;
       c->dead_volume += exact ? (box > 0 ? vol / box : 1) : 0;
       add_box(c, lo, hi);
@@ -224,6 +263,8 @@ int coverage_block(const fz_model *m, unsigned block, Coverage *c) {
   if (!exact) c->dead_volume = c->cells ? (double)c->dead / (double)c->cells : 0;
   for (unsigned i = 0; i < d; i++) free(cuts[i]);
   free(in);
+  free(conj);
+  free(nz);
   return 0;
 }
 

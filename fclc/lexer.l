@@ -47,6 +47,9 @@ static void lex_error(Parser *p, Loc loc, const char *fmt, const char *text) {
 }
 
 #define YY_USER_ACTION advance(yyextra, yylloc, yytext, (size_t)yyleng);
+/* The scanner proper; yylex below wraps it to supply missing END_xxx. */
+#define YY_DECL int raw_lex(YYSTYPE *yylval_param, YYLTYPE *yylloc_param, yyscan_t yyscanner)
+int raw_lex(YYSTYPE *yylval_param, YYLTYPE *yylloc_param, yyscan_t yyscanner);
 /* Stop scanning once the error cap is reached: the parser then ends. */
 #define CAPPED() do { if (diag_capped()) return YYEOF; } while (0)
 %}
@@ -80,6 +83,7 @@ WS      [ \t\r\f\v\n]
                           l.last_line = l.first_line;
                           l.last_column = l.first_column + 1;
                           lex_error(yyextra, l, "unterminated comment%s", "");
+                          yyextra->eof_error = true;
                           BEGIN(INITIAL);
                           return YYEOF;
                         }
@@ -90,6 +94,7 @@ WS      [ \t\r\f\v\n]
 <OPTBODY>[Ee]           ;
 <OPTBODY><<EOF>>        {
                           lex_error(yyextra, yyextra->comment, "unterminated %s block (no END_OPTION)", "OPTION");
+                          yyextra->eof_error = true;
                           BEGIN(INITIAL);
                           return YYEOF;
                         }
@@ -158,6 +163,90 @@ WS      [ \t\r\f\v\n]
                         }
 
 %%
+
+/* The END keyword that closes a block, 0 for other tokens. */
+static int block_end(int tok) {
+  switch (tok) {
+  case VAR_INPUT: case VAR_OUTPUT: case VAR: return END_VAR;
+  case FUZZIFY: return END_FUZZIFY;
+  case DEFUZZIFY: return END_DEFUZZIFY;
+  case RULEBLOCK: return END_RULEBLOCK;
+  default: return 0;
+  }
+}
+
+static const char *end_name(int tok) {
+  switch (tok) {
+  case END_VAR: return "END_VAR";
+  case END_FUZZIFY: return "END_FUZZIFY";
+  case END_DEFUZZIFY: return "END_DEFUZZIFY";
+  case END_RULEBLOCK: return "END_RULEBLOCK";
+  default: return "END_FUNCTION_BLOCK";
+  }
+}
+
+/* A block keyword (or the end of the file) while a block is open means its
+ * END_xxx is missing: say so, supply it, then hand over the token itself.
+ * The parser never sees the hole, so one slip costs one error, not a
+ * cascade through the rest of the file. */
+int yylex(YYSTYPE *lval, YYLTYPE *lloc, yyscan_t scanner) {
+  Parser *p = yyget_extra(scanner);
+  int tok;
+  if (p->held) {
+    p->held = false;
+    tok = p->held_tok;
+    *lloc = p->held_loc;
+  } else {
+    tok = raw_lex(lval, lloc, scanner);
+  }
+  bool decl = block_end(tok) || tok == OPTION_BLOCK || tok == FUNCTION_BLOCK || tok == END_FUNCTION_BLOCK ||
+              tok == YYEOF;
+  int end = 0;
+  Loc opened = {0, 0, 0, 0};
+  if (p->open_tok && decl) {
+    end = block_end(p->open_tok);
+    opened = p->open_loc;
+    p->open_tok = 0;
+  } else if (p->fb_open && (tok == FUNCTION_BLOCK || tok == YYEOF)) {
+    end = END_FUNCTION_BLOCK;
+    opened = p->fb_loc;
+    p->fb_open = false;
+  }
+  if (end) {
+    if (!p->eof_error && !diag_capped()) {
+      p->syntax_errors++;
+      if (tok == YYEOF) diag_error(*lloc, "missing %s at the end of the file", end_name(end));
+      else diag_error(*lloc, "missing %s before this", end_name(end));
+      diag_note(opened, "the block began here");
+    }
+    p->held = true;
+    p->held_tok = tok;
+    p->held_loc = *lloc;
+    lloc->last_line = lloc->first_line;
+    lloc->last_column = lloc->first_column;
+    return end;
+  }
+  bool closer = tok == END_VAR || tok == END_FUZZIFY || tok == END_DEFUZZIFY || tok == END_RULEBLOCK;
+  if (closer && p->open_tok && tok != block_end(p->open_tok)) {
+    /* FUZZIFY ... END_DEFUZZIFY: read it as the END that fits */
+    p->syntax_errors++;
+    diag_error(*lloc, "%s does not close this block; expected %s", end_name(tok), end_name(block_end(p->open_tok)));
+    diag_note(p->open_loc, "the block began here");
+    tok = block_end(p->open_tok);
+  }
+  if (block_end(tok)) {
+    p->open_tok = tok;
+    p->open_loc = *lloc;
+  } else if (p->open_tok && tok == block_end(p->open_tok)) {
+    p->open_tok = 0;
+  } else if (tok == FUNCTION_BLOCK) {
+    p->fb_open = true;
+    p->fb_loc = *lloc;
+  } else if (tok == END_FUNCTION_BLOCK) {
+    p->fb_open = false;
+  }
+  return tok;
+}
 
 int fclc_parse(Parser *p, const char *text, size_t len) {
   yyscan_t scanner;

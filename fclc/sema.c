@@ -1118,7 +1118,7 @@ static void check_rule_pairs(Sema *s, const SBlock *b, int bi) {
             diag_warning(r->loc, "duplicate rule: %s repeats %s ('%s' is '%s')", rule_label(lr, sizeof lr, r),
                          rule_label(lq, sizeof lq, q), s->vars.v[x->var].name, s->terms.v[x->term].name);
           else
-            diag_warning(r->loc, "conflicting rules: %s concludes '%s' is '%s', %s with the same premise '%s'",
+            diag_warning(r->loc, "conflicting rules: %s concludes '%s' is '%s', but %s with the same premise concludes '%s'",
                          rule_label(lr, sizeof lr, r), s->vars.v[x->var].name, s->terms.v[x->term].name,
                          rule_label(lq, sizeof lq, q), s->terms.v[y->term].name);
           diag_note(q->loc, "the earlier rule is here");
