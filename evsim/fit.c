@@ -151,7 +151,7 @@ int cmd_fit_battery(int argc, char **argv) {
   bool in_val = false;
   double eta_b = 0.97, cap_opt = NAN_D;
   samples fs = {0}, vs = {0};
-  trip_charge *tc;
+  trip_charge *tc = NULL;
   ev_vehicle b;
   double theta[NTHETA], cond, r_dis[NBINS], r_chg[NBINS], rmse1, rmse2, rmse_v = NAN_D, cap;
   int rank;
@@ -162,7 +162,8 @@ int cmd_fit_battery(int argc, char **argv) {
     if (strcmp(o, "--format") == 0 && v) {
       if (!trip_format_parse(v, &to.format)) {
         fputs(fit_usage, stderr);
-        return 2;
+        status = 2;
+        goto done;
       }
       i++;
     } else if (strcmp(o, "--map") == 0 && v) {
@@ -174,24 +175,28 @@ int cmd_fit_battery(int argc, char **argv) {
     } else if (strcmp(o, "--charge-efficiency") == 0 && v) {
       if (!parse_double(v, &eta_b) || !(eta_b > 0 && eta_b <= 1)) {
         fprintf(stderr, "evsim: error: --charge-efficiency takes a number in (0, 1]\n");
-        return 2;
+        status = 2;
+        goto done;
       }
       i++;
     } else if (strcmp(o, "--capacity") == 0 && v) {
       if (!parse_double(v, &cap_opt) || !(cap_opt > 0)) {
         fprintf(stderr, "evsim: error: --capacity takes a positive number (Ah)\n");
-        return 2;
+        status = 2;
+        goto done;
       }
       i++;
     } else if (strcmp(o, "--max-gap") == 0 && v) {
       if (!parse_double(v, &to.max_gap_s) || !(to.max_gap_s > 0)) {
         fprintf(stderr, "evsim: error: --max-gap takes a positive number (s)\n");
-        return 2;
+        status = 2;
+        goto done;
       }
       i++;
     } else if (o[0] == '-' && o[1]) {
       fprintf(stderr, "evsim: error: unknown or incomplete option '%s'\n%s", o, fit_usage);
-      return 2;
+      status = 2;
+      goto done;
     } else if (in_val) {
       val[nval++] = o;
     } else {
@@ -200,7 +205,8 @@ int cmd_fit_battery(int argc, char **argv) {
   }
   if (!out || nfit == 0) {
     fprintf(stderr, "evsim: error: fit-battery needs trips and -o BATTERY.ini\n%s", fit_usage);
-    return 2;
+    status = 2;
+    goto done;
   }
   tc = xcalloc((size_t)nfit, sizeof *tc);
   if (!read_trips(fit, nfit, &to, eta_b, &fs, tc) ||

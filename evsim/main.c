@@ -150,18 +150,20 @@ static bool load_trip(trip *t, const char *path, const run_args *a, const vehicl
 
 static int cmd_run(int argc, char **argv) {
   run_args a;
-  vehicle veh;
+  vehicle veh = {0};
   beta_source beta = {0};
   int rc = parse_run_args(argc, argv, &a), status = 0;
-  if (rc)
+  if (!rc && a.out && a.ntrips > 1)
+    rc = usage("-o takes one trip");
+  if (!rc && !vehicle_load(&veh, a.vehicle))
+    rc = 1;
+  else if (!rc && a.regen == EV_REGEN_FUZZY && !beta_open(&beta, a.fis))
+    rc = 1;
+  if (rc) {
+    if (veh.path)
+      vehicle_free(&veh);
+    free(a.trips);
     return rc;
-  if (a.out && a.ntrips > 1)
-    return usage("-o takes one trip");
-  if (!vehicle_load(&veh, a.vehicle))
-    return 1;
-  if (a.regen == EV_REGEN_FUZZY && !beta_open(&beta, a.fis)) {
-    vehicle_free(&veh);
-    return 1;
   }
   for (int k = 0; k < a.ntrips; k++) {
     trip t;
@@ -217,20 +219,25 @@ static int cmd_run(int argc, char **argv) {
 
 static int cmd_compare(int argc, char **argv) {
   run_args a;
-  vehicle veh;
+  vehicle veh = {0};
   beta_source beta = {0};
   trip t;
   run_totals full, fz;
   int rc = parse_run_args(argc, argv, &a);
-  if (rc)
+  if (!rc && (a.ntrips != 1 || a.out || a.regen_set || a.json))
+    rc = usage("compare takes one trip and no -o, --regen or --json");
+  if (!rc && !vehicle_load(&veh, a.vehicle))
+    rc = 1;
+  else if (!rc && !beta_open(&beta, a.fis))
+    rc = 1;
+  else if (!rc && !load_trip(&t, a.trips[0], &a, &veh))
+    rc = 1;
+  if (rc) {
+    beta_close(&beta);
+    if (veh.path)
+      vehicle_free(&veh);
+    free(a.trips);
     return rc;
-  if (a.ntrips != 1 || a.out || a.regen_set || a.json)
-    return usage("compare takes one trip and no -o, --regen or --json");
-  if (!vehicle_load(&veh, a.vehicle))
-    return 1;
-  if (!beta_open(&beta, a.fis) || !load_trip(&t, a.trips[0], &a, &veh)) {
-    vehicle_free(&veh);
-    return 1;
   }
   {
     sim_options so_full = {EV_REGEN_FULL, NULL, a.soc0_pct};
