@@ -6,9 +6,16 @@
  *   evsim fit-battery [--format ...] TRIPS... -o BATTERY.ini [--validate TRIPS...]
  *
  * `run` takes several trips so that a batch (the 43 TUM logs) costs one
- * process; with several trips -o is not allowed and each summary is
- * printed in turn.  Exit status: 0 success, 1 any error (nothing written),
- * 2 bad usage.
+ * process; with several trips -o is not allowed, each summary is printed in
+ * turn (with --json: one JSON array), and a trip with errors is reported and
+ * skipped.  Exit status: 0 success, 1 any error (nothing written), 2 bad
+ * usage.
+ *
+ * `run -o OUT.csv` writes one row per log row, the columns of
+ * SAMPLE_COLUMNS (evsim.h); beta is the regeneration factor applied on a
+ * braking sample (tau_g < 0: 1 under full, 0 under none, the FIS's under
+ * fuzzy) and empty on the others.  --profile prints the time of each phase
+ * and the simulation's steps/s on stderr.
  */
 #include "evsim.h"
 
@@ -137,12 +144,17 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
   return 0;
 }
 
-/* Reads and prepares one trip; false after printing its errors. */
-static bool load_trip(trip *t, const char *path, const run_args *a, const vehicle *veh) {
+/* Reads and prepares one trip; false after printing its errors.  *read_s
+ * (may be NULL) receives the time the CSV took. */
+static bool load_trip(trip *t, const char *path, const run_args *a, const vehicle *veh,
+                      double *read_s) {
+  double t0 = now_s();
   if (!trip_read(t, path, &a->trip)) {
     trip_free(t);
     return false;
   }
+  if (read_s)
+    *read_s = now_s() - t0;
   sig_derive(t, &a->sig);
   sim_check_aux(veh, t);
   return true;
@@ -165,14 +177,17 @@ static int cmd_run(int argc, char **argv) {
     free(a.trips);
     return rc;
   }
-  for (int k = 0; k < a.ntrips; k++) {
+  /* several trips with --json: one JSON array of the summaries */
+  if (a.json && a.ntrips > 1)
+    fputs("[\n", stdout);
+  for (int k = 0, printed = 0; k < a.ntrips; k++) {
     trip t;
     run_totals tot;
     sim_options so = {a.regen, &beta, a.soc0_pct};
     sample *s = NULL;
     outfile of;
-    double t0 = now_s(), t1, t2, t3;
-    if (!load_trip(&t, a.trips[k], &a, &veh)) {
+    double t0 = now_s(), t1, t2, t3, tr = 0;
+    if (!load_trip(&t, a.trips[k], &a, &veh, &tr)) {
       status = 1;
       continue;
     }
@@ -183,9 +198,9 @@ static int cmd_run(int argc, char **argv) {
     sim_run(&veh, &t, &so, s, &tot);
     t3 = now_s();
     if (a.profile)
-      fprintf(stderr, "evsim: profile: %s: read+derive %.1f ms, simulate %zu steps in %.2f ms "
-              "= %.3g steps/s\n", t.path, 1e3 * (t1 - t0), t.n, 1e3 * (t3 - t2),
-              (double)t.n / (t3 - t2));
+      fprintf(stderr, "evsim: profile: %s: read %.1f ms, derive %.1f ms, simulate %zu steps "
+              "in %.2f ms = %.3g steps/s\n", t.path, 1e3 * tr, 1e3 * (t1 - t0 - tr), t.n,
+              1e3 * (t3 - t2), (double)t.n / (t3 - t2));
     if (a.out) {
       if (!out_open(&of, a.out)) {
         status = 1;
@@ -197,15 +212,17 @@ static int cmd_run(int argc, char **argv) {
       free(s);
     }
     if (status == 0 || a.ntrips > 1) {
+      if (printed++)
+        fputs(a.json ? "," : "\n", stdout);
       if (a.json)
         report_json(stdout, &t, &veh, &tot, beta.name);
       else
         report_text(stdout, &t, &veh, &tot, beta.name);
-      if (k + 1 < a.ntrips && !a.json)
-        fputc('\n', stdout);
     }
     trip_free(&t);
   }
+  if (a.json && a.ntrips > 1)
+    fputs("]\n", stdout);
   if (a.regen == EV_REGEN_FUZZY)
     beta_close(&beta);
   vehicle_free(&veh);
@@ -230,7 +247,7 @@ static int cmd_compare(int argc, char **argv) {
     rc = 1;
   else if (!rc && !beta_open(&beta, a.fis))
     rc = 1;
-  else if (!rc && !load_trip(&t, a.trips[0], &a, &veh))
+  else if (!rc && !load_trip(&t, a.trips[0], &a, &veh, NULL))
     rc = 1;
   if (rc) {
     beta_close(&beta);
