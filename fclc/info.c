@@ -291,7 +291,8 @@ static void print_var(const fz_model *m, const fz_var *v) {
   if (v->kind == FZ_VAR_OUTPUT) {
     printf(", METHOD %s, ACCU %s, DEFAULT ", fclc_method_name(v->method), fclc_snorm_name(v->accu));
     if (v->default_kind == FZ_DEFAULT_NAN) printf("nan");
-    else if (v->default_kind == FZ_DEFAULT_NC) printf("NC");
+    else if (v->default_kind == FZ_DEFAULT_NC && isnan(v->default_value)) printf("NC");
+    else if (v->default_kind == FZ_DEFAULT_NC) printf("%.9g | NC", v->default_value);
     else printf("%.9g", v->default_value);
   }
   printf(", %u term%s\n", v->nterms, v->nterms == 1 ? "" : "s");
@@ -348,15 +349,16 @@ static void print_coverage(const fz_model *m, unsigned b) {
     printf("    coverage: not computed (%s)\n", c.why ? c.why : "no rules");
     return;
   }
-  const char *unit = c.exact ? "cells" : "samples";
+  const char *unit = c.exact ? "cells" : "samples", *unit1 = c.exact ? "cell" : "sample";
   const char *how = c.exact ? "exact, over the cells between term breakpoints" : "sampled on a grid";
   if (c.dead == 0) {
-    printf("    coverage: full (%s: %llu %s)\n", how, (unsigned long long)c.cells, unit);
+    printf("    coverage: full (%s: %llu %s)\n", how, (unsigned long long)c.cells, c.cells == 1 ? unit1 : unit);
     if (!c.exact) printf("      sampled because of %s\n", c.why);
     return;
   }
   printf("    coverage: no rule fires in %llu of %llu %s, %.4g%% of the input space (%s)\n",
-         (unsigned long long)c.dead, (unsigned long long)c.cells, unit, 100 * c.dead_volume, how);
+         (unsigned long long)c.dead, (unsigned long long)c.cells, c.cells == 1 ? unit1 : unit, 100 * c.dead_volume,
+         how);
   if (!c.exact) printf("      sampled because of %s\n", c.why);
   for (unsigned k = 0; k < c.nboxes; k++) {
     printf("      ");

@@ -670,15 +670,21 @@ static bool build_term(Sema *s, STerm *t, const TermDef *d, int var) {
 static bool term_extent(const STerm *t, double *lo, double *hi) {
   const Param *p = t->params.v;
   size_t n = t->params.n;
+  double a = HUGE_VAL, b = -HUGE_VAL;
+  if (t->shape == FZ_SHAPE_POINTS || t->shape == FZ_SHAPE_SINGLETONS) {
+    /* the x that are numbers (some may name inputs) */
+    for (size_t i = 0; i < n; i += 2)
+      if (p[i].var < 0) {
+        a = fmin(a, p[i].v);
+        b = fmax(b, p[i].v);
+      }
+    *lo = a;
+    *hi = b;
+    return a <= b;
+  }
   for (size_t i = 0; i < n; i++)
     if (p[i].var >= 0) return false;
-  double a = 0, b = 0;
   switch (t->shape) {
-  case FZ_SHAPE_POINTS:
-  case FZ_SHAPE_SINGLETONS:
-    a = p[0].v;
-    b = p[n - 2].v;
-    break;
   case FZ_SHAPE_SINGLETON: a = b = p[0].v; break;
   case FZ_SHAPE_GAUSSIAN: a = p[0].v - 4 * fabs(p[1].v); b = p[0].v + 4 * fabs(p[1].v); break;
   case FZ_SHAPE_GAUSSIANPRODUCT: a = p[0].v - 4 * fabs(p[1].v); b = p[2].v + 4 * fabs(p[3].v); break;
@@ -755,8 +761,15 @@ static void clip_points(Sema *s, STerm *t, double lo, double hi) {
   }
 #undef X_
 #undef Y_
+  /* drop a point repeated where an end falls on a breakpoint */
+  size_t w = 0;
+  for (size_t i = 0; i < out.n; i += 2) {
+    if (w >= 2 && out.v[w - 2].v == out.v[i].v && out.v[w - 1].v == out.v[i + 1].v) continue;
+    out.v[w++] = out.v[i];
+    out.v[w++] = out.v[i + 1];
+  }
   t->params.v = out.v;
-  t->params.n = out.n;
+  t->params.n = w;
   t->params.cap = out.cap;
 }
 
@@ -1437,7 +1450,8 @@ static void warn_coverage(Sema *s, const fz_model *m) {
     diag_warning(s->blocks.v[b].loc, "no rule of %s%s%s fires for %s (%s: %llu of %llu %s)",
                  m->blocks[b].name[0] ? "rule block '" : "the rule block", m->blocks[b].name,
                  m->blocks[b].name[0] ? "'" : "", where, c.exact ? "exact" : "sampled",
-                 (unsigned long long)c.dead, (unsigned long long)c.cells, c.exact ? "cells" : "samples");
+                 (unsigned long long)c.dead, (unsigned long long)c.cells,
+                 c.exact ? (c.cells == 1 ? "cell" : "cells") : (c.cells == 1 ? "sample" : "samples"));
   }
 }
 
