@@ -132,8 +132,6 @@ static bool utf8_valid(const unsigned char *s, size_t n) {
 static char *header_cell(const unsigned char *s, size_t n, bool latin1) {
   char *o = xmalloc(2 * n + 1);
   size_t k = 0;
-  if (n >= 3 && s[0] == 0xef && s[1] == 0xbb && s[2] == 0xbf)
-    s += 3, n -= 3; /* byte-order mark */
   while (n && (*s == ' ' || *s == '\t'))
     s++, n--;
   while (n && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r'))
@@ -539,6 +537,10 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
   }
   while ((len = getline(&buf, &bufcap, fp)) > 0) {
     r.line++;
+    if (r.line == 1 && len >= 3 && memcmp(buf, "\xef\xbb\xbf", 3) == 0) {
+      memmove(buf, buf + 3, (size_t)len - 2); /* a UTF-8 byte-order mark, with the NUL */
+      len -= 3;
+    }
     if (r.in_header && r.nhdr == 0 && r.field == 0) {
       /* choose the delimiter and encoding from the header line */
       char delim = opt->format == FMT_TUM_I3 ? ';' : ',';
