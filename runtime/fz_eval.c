@@ -248,7 +248,8 @@ static ws_layout_t ws_layout(const fz_model *m) {
     if (m->vars[k].kind == FZ_VAR_INPUT) continue;
     unsigned n = 4;
     for (uint32_t c = 0; c < m->nconcls; c++)
-      if (m->concls[c].var == k) n += term_marks_bound(&m->terms[m->concls[c].term]);
+      if (m->concls[c].var == k) /* and room for envelope kinks (pair_crossings) */
+        n += term_marks_bound(&m->terms[m->concls[c].term]) + 4u;
     if (n > bpcap) bpcap = n;
   }
   L.maxcode = maxcode;
@@ -483,6 +484,49 @@ static void shape_marks(ctx *c, const fz_act *a, double lo, double hi) {
 #undef P
   if (t->shape != FZ_SHAPE_POINTS && a->act == FZ_TNORM_MIN && a->w > 0.0 && a->w < 1.0)
     clip_crossings(c, a, n0, lo, hi);
+}
+
+/* Value of activation a at x: its term under its ACT t-norm. */
+static double act_value(const ctx *c, const fz_act *a, double x) {
+  return fz_tnorm_apply((fz_tnorm)a->act, mu_term(c->m, c->vs, a->term, x), a->w);
+}
+
+/* Under MAX the aggregate has a kink wherever it passes from one activated
+ * term to another: where a term crosses another's clip level, or two shapes
+ * cross.  Like a clip crossing, such a kink can sit closer to a split point
+ * than any quadrature node (a steep Bell rising through a lower plateau just
+ * before the next landmark), so each one on the envelope becomes a split
+ * point too.  Every pair is scanned in PAIR_SCAN steps per split interval. */
+#define PAIR_SCAN 8
+static void pair_crossings(ctx *c, double lo, double hi) {
+  unsigned nb = c->nbp;
+  for (unsigned i = 0; i < c->noa; i++)
+    for (unsigned j = i + 1; j < c->noa; j++) {
+      const fz_act *ai = &c->oa[i], *aj = &c->oa[j];
+      if (ai->term == aj->term && ai->act == aj->act) continue;
+      for (unsigned k = 0; k + 1 < nb; k++) {
+        double a = c->bp[k], b = c->bp[k + 1];
+        double x0 = a, d0 = act_value(c, ai, a) - act_value(c, aj, a);
+        for (int s = 1; s <= PAIR_SCAN; s++) {
+          double x1 = s == PAIR_SCAN ? b : a + (b - a) * s / PAIR_SCAN;
+          double d1 = act_value(c, ai, x1) - act_value(c, aj, x1);
+          if ((d0 < 0.0 && d1 > 0.0) || (d0 > 0.0 && d1 < 0.0)) {
+            double l = x0, r = x1, dl = d0;
+            for (int it = 0; it < 200; it++) {
+              double xm = 0.5 * (l + r);
+              if (xm <= l || xm >= r) break;
+              double dm = act_value(c, ai, xm) - act_value(c, aj, xm);
+              if ((dm < 0.0) == (dl < 0.0)) { l = xm; dl = dm; } else r = xm;
+            }
+            double xc = 0.5 * (l + r);
+            if (act_value(c, ai, xc) >= agg(c, xc) * (1.0 - 1e-9)) bp_add(c, xc, lo, hi);
+          }
+          x0 = x1;
+          d0 = d1;
+        }
+      }
+    }
+  sort_unique(c->bp, &c->nbp);
 }
 
 /* Fills c->bp with lo, hi and every landmark of the activated terms. */
@@ -1098,6 +1142,7 @@ static int defuzzify(ctx *c, const fz_options *opt, unsigned v, double *res) {
     return sampled_defuzzify(c, opt, method, lo, hi, res);
   collect_marks(c, lo, hi);
   if (is_exact_pl(c) && 2u * c->noa <= c->bpcap) return pl_defuzzify(c, method, res);
+  if (c->accu == FZ_SNORM_MAX) pair_crossings(c, lo, hi);
   return quad_defuzzify(c, method, lo, hi, res);
 }
 

@@ -402,7 +402,7 @@ static void test_defaults(void) {
   NEAR(eval_opt(&b, NULL, &x, -1.0), 7.0, 0.0);
   /* NaN input: DEFAULT (NC keeps) */
   b.concls[0].term = (uint16_t)t;
-  x = NAN;
+  x = (double)NAN;
   NEAR(eval_opt(&b, NULL, &x, -1.0), 7.0, 0.0);
   b.vars[1].default_kind = FZ_DEFAULT_NC;
   NEAR(eval_opt(&b, NULL, &x, 4.5), 4.5, 0.0);

@@ -1,0 +1,253 @@
+/* eval.c: `fclc eval MODEL.fcl [INPUTS.fld] [--block NAME] [--centroid MODE] ...`.
+ *
+ * Evaluates a model with the reference evaluator (runtime/fz_eval.c) on
+ * every row of an FLD file (or stdin) and writes FLD to stdout: a header
+ * with the inputs then the outputs, one row per input row, `%.9g` numbers.
+ * The input's header may name the columns in any order; columns that name
+ * outputs are ignored, so a reference FLD file can be fed back as it is.
+ * The whole input is read and checked before the first line is written:
+ * on any error nothing reaches stdout and the exit status is 1.
+ *
+ * MODE is `exact` (the default: closed form for piecewise-linear terms,
+ * adaptive quadrature for smooth ones) or `sampled:N[:midpoint|left|edges]`
+ * to reproduce a sampling peer (fuzzylite 6: sampled:100, its default
+ * midpoint rule; jFuzzyLogic: sampled:1000:left; MATLAB: sampled:101:edges).
+ * An output whose DEFAULT is NC keeps its value from the row before.
+ *
+ * --min-degree D fires only rules whose degree is at least D (fuzzylite 6
+ * fires none below 1e-6; `sampled:N` with the midpoint rule, fuzzylite's
+ * algorithm, implies 1e-6 unless told otherwise).  --digits N prints N
+ * significant digits instead of 9.  --memberships prints, instead of the
+ * outputs, the degree of every term of every input (columns `var.term`),
+ * to check a model's shapes against another tool's tables.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fclc.h"
+#include "fz_eval.h"
+
+static void usage(FILE *f) {
+  fputs("usage: fclc eval MODEL.fcl [INPUTS.fld] [--block NAME]\n"
+        "                 [--centroid exact|sampled:N[:midpoint|left|edges]]\n"
+        "                 [--min-degree D] [--digits N] [--memberships]\n",
+        f);
+}
+
+/* "--name VALUE" or "--name=VALUE" at argv[*i]: the value, or NULL when
+ * argv[*i] is not that option; *missing is set when the value is absent. */
+static const char *opt_value(int argc, char **argv, int *i, const char *name, bool *missing) {
+  size_t n = strlen(name);
+  const char *a = argv[*i];
+  if (strncmp(a, name, n) != 0) return NULL;
+  if (a[n] == '=') return a + n + 1;
+  if (a[n] != '\0') return NULL;
+  if (*i + 1 < argc) return argv[++*i];
+  *missing = true;
+  return NULL;
+}
+
+/* exact | sampled:N[:midpoint|left|edges] */
+static bool parse_centroid(const char *s, fz_options *o) {
+  o->centroid = FZ_CENTROID_EXACT;
+  o->samples = 0;
+  o->rule = FZ_SAMPLE_MIDPOINT;
+  if (strcmp(s, "exact") == 0) return true;
+  if (strncmp(s, "sampled:", 8) != 0) return false;
+  char *end;
+  long n = strtol(s + 8, &end, 10);
+  if (end == s + 8 || n < 1 || n > 100000000L) return false;
+  o->centroid = FZ_CENTROID_SAMPLED;
+  o->samples = (unsigned)n;
+  if (*end == '\0') return true;
+  if (*end != ':') return false;
+  end++;
+  if (strcmp(end, "midpoint") == 0) o->rule = FZ_SAMPLE_MIDPOINT;
+  else if (strcmp(end, "left") == 0) o->rule = FZ_SAMPLE_LEFT;
+  else if (strcmp(end, "edges") == 0) o->rule = FZ_SAMPLE_EDGES;
+  else return false;
+  return true;
+}
+
+/* Which input each FLD column feeds (-1: an output column, ignored);
+ * reports unknown and duplicate columns and inputs with no column. */
+static bool map_columns(const fz_model *m, const Fld *fld, int *col_input, int *input_col) {
+  bool ok = true;
+  for (unsigned k = 0; k < m->ninputs; k++) input_col[k] = -1;
+  for (int j = 0; j < fld->ncols; j++) {
+    col_input[j] = -1;
+    const char *name = fld->cols[j];
+    bool found = false;
+    for (unsigned k = 0; k < m->ninputs && !found; k++)
+      if (strcmp(m->vars[m->inputs[k]].name, name) == 0) {
+        found = true;
+        if (input_col[k] >= 0) {
+          diag_error(fld->col_loc[j], "duplicate column for input '%s'", name);
+          diag_note(fld->col_loc[input_col[k]], "first given here");
+          ok = false;
+        } else {
+          input_col[k] = j;
+          col_input[j] = (int)k;
+        }
+      }
+    for (unsigned k = 0; k < m->noutputs && !found; k++)
+      if (strcmp(m->vars[m->outputs[k]].name, name) == 0) found = true;
+    if (!found) {
+      diag_error(fld->col_loc[j], "unknown column '%s': not a variable of '%s'", name,
+                 m->name);
+      ok = false;
+    }
+  }
+  for (unsigned k = 0; k < m->ninputs; k++)
+    if (input_col[k] < 0) {
+      Loc l = {fld->header_line, 1, fld->header_line, 1};
+      diag_error(l, "missing column for input '%s'", m->vars[m->inputs[k]].name);
+      ok = false;
+    }
+  return ok;
+}
+
+static void put_row(FILE *out, const double *v, unsigned n, int digits, bool *first) {
+  char buf[40];
+  for (unsigned k = 0; k < n; k++) {
+    if (digits == 9 || v[k] != v[k] || v[k] - v[k] != 0.0) fld_format_number(buf, v[k]);
+    else snprintf(buf, sizeof buf, "%.*g", digits, v[k]);
+    if (!*first) fputc(' ', out);
+    fputs(buf, out);
+    *first = false;
+  }
+}
+
+static void put_name(FILE *out, const char *a, const char *b, bool *first) {
+  fprintf(out, "%s%s%s%s", *first ? "" : " ", a, b ? "." : "", b ? b : "");
+  *first = false;
+}
+
+int cmd_eval(int argc, char **argv) {
+  const char *model_path = NULL, *data_path = NULL, *block = NULL;
+  fz_options opt = {FZ_CENTROID_EXACT, 0, FZ_SAMPLE_MIDPOINT, 0.0};
+  bool min_given = false, memberships = false;
+  int digits = 9;
+  for (int i = 1; i < argc; i++) {
+    int r = fclc_opt_block(argc, argv, &i, &block);
+    if (r < 0) return 1;
+    if (r > 0) continue;
+    const char *a = argv[i], *v;
+    bool missing = false;
+    char *end;
+    if ((v = opt_value(argc, argv, &i, "--centroid", &missing)) || missing) {
+      if (!v || !parse_centroid(v, &opt)) {
+        diag_fatal("--centroid takes exact or sampled:N[:midpoint|left|edges], not '%s'",
+                   v ? v : "");
+        return 1;
+      }
+    } else if ((v = opt_value(argc, argv, &i, "--min-degree", &missing)) || missing) {
+      opt.min_degree = v ? strtod(v, &end) : -1.0;
+      if (!v || *end || !(opt.min_degree >= 0.0 && opt.min_degree <= 1.0)) {
+        diag_fatal("--min-degree takes a number in [0, 1], not '%s'", v ? v : "");
+        return 1;
+      }
+      min_given = true;
+    } else if ((v = opt_value(argc, argv, &i, "--digits", &missing)) || missing) {
+      long d = v ? strtol(v, &end, 10) : 0;
+      if (!v || *end || d < 1 || d > 17) {
+        diag_fatal("--digits takes a number from 1 to 17, not '%s'", v ? v : "");
+        return 1;
+      }
+      digits = (int)d;
+    } else if (strcmp(a, "--memberships") == 0) {
+      memberships = true;
+    } else if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+      usage(stdout);
+      return 0;
+    } else if (a[0] == '-' && a[1] != '\0') {
+      diag_fatal("unknown option '%s' for eval", a);
+      usage(stderr);
+      return 1;
+    } else if (!model_path) {
+      model_path = a;
+    } else if (!data_path) {
+      data_path = a;
+    } else {
+      diag_fatal("eval takes one model and at most one input file ('%s' is one too many)", a);
+      return 1;
+    }
+  }
+  if (!model_path) {
+    usage(stderr);
+    return 1;
+  }
+  if (!data_path) data_path = "-";
+  /* fuzzylite's algorithm comes with fuzzylite's firing threshold */
+  if (!min_given && opt.centroid == FZ_CENTROID_SAMPLED && opt.rule == FZ_SAMPLE_MIDPOINT)
+    opt.min_degree = 1e-6;
+
+  const fz_model *m = fclc_load(model_path, block);
+  if (!m) return 1;
+  Arena *arena = arena_new();
+  Fld fld;
+  int status = 1;
+  int *col_input = NULL, *input_col = NULL;
+  if (!fld_read(arena, data_path, &fld)) goto done;
+  col_input = arena_alloc(arena, sizeof *col_input * (size_t)(fld.ncols ? fld.ncols : 1));
+  input_col = arena_alloc(arena, sizeof *input_col * (size_t)(m->ninputs ? m->ninputs : 1));
+  if (!map_columns(m, &fld, col_input, input_col)) goto done;
+
+  size_t wsn = fz_workspace_size(m);
+  void *ws = arena_alloc(arena, wsn);
+  double *in = arena_alloc(arena, sizeof *in * (size_t)(m->ninputs + 1));
+  double *out = arena_alloc(arena, sizeof *out * (size_t)(m->noutputs + 1));
+  for (unsigned k = 0; k < m->noutputs; k++) out[k] = (double)NAN; /* NC before any row */
+
+  /* one membership column per term of every input */
+  unsigned nmu = 0;
+  for (unsigned k = 0; k < m->ninputs; k++) nmu += m->vars[m->inputs[k]].nterms;
+  double *mu = arena_alloc(arena, sizeof *mu * (size_t)(nmu + 1));
+
+  FILE *o = stdout;
+  bool first = true;
+  for (unsigned k = 0; k < m->ninputs; k++) put_name(o, m->vars[m->inputs[k]].name, NULL, &first);
+  if (memberships) {
+    for (unsigned k = 0; k < m->ninputs; k++) {
+      const fz_var *var = &m->vars[m->inputs[k]];
+      for (unsigned t = 0; t < var->nterms; t++)
+        put_name(o, var->name, m->terms[var->first_term + t].name, &first);
+    }
+  } else {
+    for (unsigned k = 0; k < m->noutputs; k++) put_name(o, m->vars[m->outputs[k]].name, NULL, &first);
+  }
+  fputc('\n', o);
+  for (size_t r = 0; r < fld.nrows; r++) {
+    const double *row = fld.v + r * (size_t)fld.ncols;
+    for (unsigned k = 0; k < m->ninputs; k++) in[k] = row[input_col[k]];
+    first = true;
+    put_row(o, in, m->ninputs, digits, &first);
+    if (memberships) {
+      unsigned j = 0;
+      for (unsigned k = 0; k < m->ninputs; k++) {
+        const fz_var *var = &m->vars[m->inputs[k]];
+        for (unsigned t = 0; t < var->nterms; t++)
+          mu[j++] = fz_membership(m, var->first_term + t, in[k], in);
+      }
+      put_row(o, mu, nmu, digits, &first);
+    } else {
+      if (fz_eval(m, &opt, in, out, ws, wsn) != 0) {
+        diag_fatal("internal error: evaluator workspace too small");
+        goto done;
+      }
+      put_row(o, out, m->noutputs, digits, &first);
+    }
+    fputc('\n', o);
+  }
+  if (fflush(o) != 0 || ferror(o)) {
+    diag_fatal("error writing the results to stdout");
+    goto done;
+  }
+  status = 0;
+done:
+  arena_free(arena);
+  fclc_release();
+  return status;
+}

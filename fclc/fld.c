@@ -1,0 +1,182 @@
+/* fld.c: FuzzyLite Dataset (FLD) files, read with checks and written back.
+ *
+ * An FLD file is a header line naming the columns, then rows of numbers, all
+ * separated by spaces or tabs; lines starting with '#' and blank lines are
+ * ignored (fuzzylite writes `#@Engine: ...` headers some versions).  Every
+ * field must be a number (`nan` and `inf` are numbers); a row must have as
+ * many fields as the header.  Errors are reported through diag.c, with the
+ * line and a caret under the field, and all of them up to the cap: the
+ * whole file is read and checked before anything is evaluated, so a command
+ * that writes its results afterwards writes nothing on bad input.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fclc.h"
+
+/* The whole of path ("-" = stdin) as a NUL-terminated arena string. */
+static char *slurp(Arena *a, const char *path, size_t *len) {
+  FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
+  if (!f) {
+    diag_fatal("cannot open '%s': %s", path, strerror(errno));
+    return NULL;
+  }
+  size_t cap = 1 << 16, n = 0;
+  char *buf = arena_alloc(a, cap);
+  for (;;) {
+    if (n + 1 >= cap) {
+      char *nb = arena_alloc(a, cap * 2);
+      memcpy(nb, buf, n);
+      buf = nb;
+      cap *= 2;
+    }
+    size_t got = fread(buf + n, 1, cap - n - 1, f);
+    n += got;
+    if (got == 0) break;
+  }
+  int err = ferror(f);
+  if (f != stdin) fclose(f);
+  if (err) {
+    diag_fatal("cannot read '%s'", path);
+    return NULL;
+  }
+  buf[n] = '\0';
+  *len = n;
+  return buf;
+}
+
+static bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+/* Splits the line at s (up to the newline) into fields: start offsets in
+ * the line (1-based columns) and lengths.  Returns the number of fields,
+ * counting past max without storing them. */
+static int split(const char *s, const char *end, const char **f, int *flen, int max) {
+  int n = 0;
+  while (s < end) {
+    while (s < end && is_blank(*s)) s++;
+    if (s >= end) break;
+    const char *b = s;
+    while (s < end && !is_blank(*s)) s++;
+    if (n < max) {
+      f[n] = b;
+      flen[n] = (int)(s - b);
+    }
+    n++;
+  }
+  return n;
+}
+
+/* A field as a number: the whole field must be consumed.  strtod takes
+ * nan, inf and infinity in any case, which is what FLD files contain. */
+static bool parse_number(const char *s, int len, double *v) {
+  char tmp[128];
+  if (len <= 0 || (size_t)len >= sizeof tmp) return false;
+  memcpy(tmp, s, (size_t)len);
+  tmp[len] = '\0';
+  char *end;
+  errno = 0;
+  *v = strtod(tmp, &end);
+  if (end != tmp + len) return false;
+  return errno != ERANGE || fabs(*v) < 1.0; /* underflow to 0 is fine */
+}
+
+static Loc loc_of(int line, int col, int len) {
+  Loc l = {line, col, line, col + (len > 0 ? len - 1 : 0)};
+  return l;
+}
+
+bool fld_read(Arena *a, const char *path, Fld *fld) {
+  memset(fld, 0, sizeof *fld);
+  fld->path = strcmp(path, "-") == 0 ? "<stdin>" : path;
+  size_t len;
+  char *text = slurp(a, path, &len);
+  if (!text) return false;
+  fld->text = text;
+  fld->len = len;
+  diag_set_source(fld->path, text, len);
+  int errors0 = diag_errors();
+
+  size_t vcap = 0, lcap = 0;
+  const char *s = text, *end = text + len;
+  int line = 0;
+  enum { MAXF = 4096 };
+  const char **f = arena_alloc(a, sizeof *f * MAXF);
+  int *flen = arena_alloc(a, sizeof *flen * MAXF);
+  while (s < end && !diag_capped()) {
+    const char *nl = memchr(s, '\n', (size_t)(end - s));
+    const char *le = nl ? nl : end;
+    line++;
+    const char *p = s;
+    while (p < le && is_blank(*p)) p++;
+    if (p == le || *p == '#') {
+      s = nl ? nl + 1 : end;
+      continue;
+    }
+    int n = split(s, le, f, flen, MAXF);
+    if (fld->ncols == 0) {
+      /* the header: column names */
+      if (n > MAXF) {
+        diag_error(loc_of(line, 1, 1), "too many columns (%d; at most %d)", n, MAXF);
+        return false;
+      }
+      fld->header_line = line;
+      fld->ncols = n;
+      fld->cols = arena_alloc(a, sizeof *fld->cols * (size_t)n);
+      fld->col_loc = arena_alloc(a, sizeof *fld->col_loc * (size_t)n);
+      for (int i = 0; i < n; i++) {
+        fld->cols[i] = arena_strndup(a, f[i], (size_t)flen[i]);
+        fld->col_loc[i] = loc_of(line, (int)(f[i] - s) + 1, flen[i]);
+      }
+      double v;
+      if (parse_number(f[0], flen[0], &v))
+        diag_error(fld->col_loc[0],
+                   "expected a header line naming the columns, found the number '%s'",
+                   fld->cols[0]);
+      s = nl ? nl + 1 : end;
+      continue;
+    }
+    if (n != fld->ncols) {
+      Loc l = n > fld->ncols && n <= MAXF
+                  ? loc_of(line, (int)(f[fld->ncols] - s) + 1, flen[fld->ncols])
+                  : loc_of(line, (int)(le - s) + 1, 1);
+      diag_error(l, "expected %d fields as in the header, found %d", fld->ncols, n);
+    } else {
+      if (fld->nrows * (size_t)fld->ncols + (size_t)n > vcap) {
+        size_t nc = vcap ? vcap * 2 : 1024;
+        while (nc < fld->nrows * (size_t)fld->ncols + (size_t)n) nc *= 2;
+        double *nv = arena_alloc(a, sizeof *nv * nc);
+        if (fld->v) memcpy(nv, fld->v, sizeof *nv * fld->nrows * (size_t)fld->ncols);
+        fld->v = nv;
+        vcap = nc;
+      }
+      if (fld->nrows + 1 > lcap) {
+        size_t nc = lcap ? lcap * 2 : 256;
+        int *nl2 = arena_alloc(a, sizeof *nl2 * nc);
+        if (fld->row_line) memcpy(nl2, fld->row_line, sizeof *nl2 * fld->nrows);
+        fld->row_line = nl2;
+        lcap = nc;
+      }
+      double *row = fld->v + fld->nrows * (size_t)fld->ncols;
+      bool ok = true;
+      for (int i = 0; i < n; i++)
+        if (!parse_number(f[i], flen[i], &row[i])) {
+          diag_error(loc_of(line, (int)(f[i] - s) + 1, flen[i]),
+                     "column '%s' is not a number: '%.*s'", fld->cols[i], flen[i], f[i]);
+          ok = false;
+        }
+      if (ok) fld->row_line[fld->nrows++] = line;
+    }
+    s = nl ? nl + 1 : end;
+  }
+  if (fld->ncols == 0) diag_error(loc_of(line > 0 ? line : 1, 1, 1), "no header line");
+  return diag_errors() == errors0;
+}
+
+void fld_format_number(char *buf, double v) {
+  if (isnan(v)) strcpy(buf, "nan"); /* not printf's "-nan" */
+  else if (isinf(v)) strcpy(buf, v > 0 ? "inf" : "-inf");
+  else snprintf(buf, 32, "%.9g", v);
+}

@@ -1,0 +1,36 @@
+#!/bin/sh
+# `fclc eval --centroid sampled:100` reproduces Debian's fuzzylite 6.0 (its
+# FCL import defuzzifies with 100 midpoint samples) on the corpus's Mamdani
+# COG examples, on the inputs of the hires references, to 1e-9 of each
+# output's range.  fuzzylite's answers are made here by the fuzzylite binary
+# (skip where it is not installed).  Examples fclc does not load are listed
+# in tests/eval/hires.known and skipped here with the same reason.
+. tests/eval/lib.sh
+command -v fuzzylite >/dev/null 2>&1 || { echo "skip: the fuzzylite binary is not installed"; exit 77; }
+known=tests/eval/hires.known
+fail=0 n=0
+for fcl in $(cd $S/fuzzylite/examples/mamdani && find . -name '*.fcl' | sed 's|^\./||' | sort); do
+  src=$S/fuzzylite/examples/mamdani/$fcl
+  # COG examples only: every METHOD is COG
+  if grep -i 'METHOD' "$src" | grep -qiv 'COG'; then echo "not COG: $fcl"; continue; fi
+  base=$T/$(echo "$fcl" | tr / _)
+  ref=$S/fuzzylite-hires/examples/mamdani/${fcl%.fcl}.fld
+  ni=$(awk 'toupper($1) == "VAR_INPUT" { on = 1; next } toupper($1) == "END_VAR" { on = 0 }
+            on && NF { n++ } END { print n }' "$src")
+  cut -d' ' -f1-"$ni" "$ref" >"$base.in"
+  fuzzylite -i "$src" -if fcl -o "$base.fl.fld" -of fld -d "$base.in" -decimals 12 >/dev/null 2>&1 ||
+    { echo "FAIL $fcl: fuzzylite failed"; fail=1; continue; }
+  if ! build/fclc eval "$src" "$base.in" --centroid sampled:100 --digits 17 >"$base.out" 2>"$base.err"; then
+    if awk -v f="$fcl" '$1 == f && $2 == "noload" { found = 1 } END { exit !found }' $known; then
+      echo "known $fcl: does not load"; continue
+    fi
+    echo "FAIL $fcl: fclc eval failed:"; head -3 "$base.err"; fail=1; continue
+  fi
+  n=$((n + 1))
+  res=$(awk -f tests/eval/fldcmp.awk -v cols="$(output_ranges "$src")" "$base.out" "$base.fl.fld")
+  err=$(echo "$res" | max_err)
+  echo "$fcl: max error $err of the range: $(echo "$res" | tr '\n' ';')"
+  le "$err" 1e-9 || { echo "FAIL $fcl: $err > 1e-9"; fail=1; }
+done
+[ $n -gt 0 ] || { echo "no examples ran"; exit 1; }
+exit $fail
