@@ -410,6 +410,7 @@ typedef struct {
   double ho_rmse[2], ho_volt[2], ho_soc[2], ho_energy[2];  /* before, after */
   double energy_kwh;
   long nsim_fit;
+  gap_aug joint;                   /* the model with it, selected ones refitted */
 } gap_result;
 
 typedef struct {
@@ -435,6 +436,7 @@ typedef struct {
   size_t ntr, ntrain;
   const char *fold_mode;           /* "trips" or "blocks" */
   bool use[GAP_NCH], has_soc, enabled[GAP_EFFECT_COUNT];
+  bool fit_voltage;                /* --fit-voltage: score the voltage too */
   double tau[2][GAP_NCH];          /* autocorrelation time per fold, channel */
   double wsens[GAP_NCH];
   double regen_pmax, lag_applied;
@@ -453,10 +455,14 @@ typedef struct {
 } gap_ctx;
 
 int cmd_gap(int argc, char **argv);
-int gap_run(const char *veh_path, ev_regen regen, const char *fis, const trip_options *topt,
-            const char **paths, const bool *train, size_t np, const char *effects,
-            const char *json_path, const char *report_dir, bool quiet);
-int gap_analyse(gap_ctx *g, const char *json_path, const char *report_dir, bool quiet);
+typedef struct {
+  const char *vehicle, *fis, *effects, *json, *report;
+  ev_regen regen;
+  trip_options trips;
+  bool quiet, fit_voltage;
+} gap_options;
+int gap_run(const gap_options *o, const char **paths, const bool *train, size_t np);
+int gap_analyse(gap_ctx *g, const gap_options *o);
 bool gap_prepare_trip(const gap_model *m, const vehicle *veh, const beta_source *beta,
                       gap_trip *tr);
 void gap_free_trip(gap_trip *tr);

@@ -227,11 +227,30 @@ static bool effect_setup(const gap_ctx *g, int e, effect_box *b)
   }
 }
 
+/* One search: effect e's parameters vary on top of `trial`. */
 typedef struct {
   gap_ctx *g;
   int e, fold;
   bool drive;
+  gap_aug trial;
 } fit_ctx;
+
+static fit_ctx fit_context(gap_ctx *g, int e, const gap_aug *trial)
+{
+  fit_ctx c;
+  c.g = g;
+  c.e = e;
+  c.fold = 0;
+  /* the cached drive stage belongs to g->base: re-run it when e acts
+   * there or the trial differs from the base in a drive effect */
+  c.drive = gap_effects[e].stage == GAP_STAGE_DRIVE;
+  for (int k = 0; k < GAP_EFFECT_COUNT; k++)
+    if (gap_effects[k].stage == GAP_STAGE_DRIVE &&
+        memcmp(trial->p[k], g->base.p[k], sizeof trial->p[k]) != 0)
+      c.drive = true;
+  c.trial = *trial;
+  return c;
+}
 
 static void with_params(const gap_ctx *g, int e, const double *x, gap_aug *a)
 {
@@ -242,9 +261,9 @@ static void with_params(const gap_ctx *g, int e, const double *x, gap_aug *a)
 static double fit_fn(void *vctx, const double *x)
 {
   fit_ctx *c = vctx;
-  gap_aug a;
+  gap_aug a = c->trial;
   gap_score s;
-  with_params(c->g, c->e, x, &a);
+  for (int j = 0; j < gap_effects[c->e].nparam; j++) a.p[c->e][j] = x[j];
   eval_fold(c->g, &a, c->drive, c->fold, &s);
   return score_nll(c->g, &s, c->fold);
 }
@@ -285,6 +304,28 @@ static bool screen(gap_ctx *g, int e, const effect_box *b, fit_ctx *c, gap_resul
     double xp = nx + h, xm = nx - h;
     double fp = fit_fn(c, &xp), fm = fit_fn(c, &xm);
     double cur = (fp - 2 * f0 + fm) / (h * h), slope = (fp - fm) / (2 * h);
+    /* With effects already selected, what matters is the gain when they
+     * are refitted too: the curvature left after projecting out their
+     * directions (a Schur complement, the selected block taken as
+     * diagonal).  An effect that mostly says what a selected one says
+     * gains little; one that corrects a selected one can gain a lot. */
+    double cross = 0;
+    for (int k = 0; k < g->nsel && cur > 0; k++) {
+      int s = g->sel[k];
+      if (s == GAP_E_TIME_LAG || gap_effects[s].nparam != 1) continue;
+      gap_result *rs = &g->res[s];
+      effect_box bs;
+      effect_setup(g, s, &bs);
+      double hs = rs->sd[0] == rs->sd[0] && rs->sd[0] > bs.h[0] ? rs->sd[0] : bs.h[0];
+      gap_aug t = g->base;
+      t.p[s][0] += hs;
+      fit_ctx cs = fit_context(g, e, &t);
+      double fs0 = fit_fn(&cs, &nx), fsp = fit_fn(&cs, &xp);
+      double hss = 2 * (fs0 - f0) / (hs * hs);
+      double hse = (fsp - fs0 - fp + f0) / (hs * h);
+      if (hss > 0) cross += hse * hse / hss;
+    }
+    if (cur > 0 && cross > 0) cur = cross < 0.95 * cur ? cur - cross : 0.05 * cur;
     if (cur > 0) {
       gain = slope * slope / (2 * cur);
       x[0] = nx - slope / cur;
@@ -303,17 +344,69 @@ static bool screen(gap_ctx *g, int e, const effect_box *b, fit_ctx *c, gap_resul
   return true;
 }
 
+/* Joint refit of a candidate e with the selected effects, by Nelder-Mead
+ * over all their parameters at once (up to GAP_NM_MAX; beyond that, by
+ * cycles of 1-D searches).  Greedy selection alone would let the first
+ * effect keep what belongs to the second (a heater's power taking the
+ * winter tyres' share), and coordinate descent crawls along exactly such
+ * a collinear valley. */
+typedef struct {
+  fit_ctx c;
+  int n, eff[GAP_NM_MAX], par[GAP_NM_MAX];
+} joint_ctx;
+
+static double joint_fn(void *vctx, const double *x)
+{
+  joint_ctx *j = vctx;
+  gap_aug a = j->c.trial;
+  gap_score s;
+  for (int k = 0; k < j->n; k++) a.p[j->eff[k]][j->par[k]] = x[k];
+  eval_fold(j->c.g, &a, true, 0, &s);
+  return score_nll(j->c.g, &s, 0);
+}
+
+static void joint_refit(gap_ctx *g, int e, gap_aug *trial)
+{
+  joint_ctx j;
+  double x[GAP_NM_MAX], lo[GAP_NM_MAX], hi[GAP_NM_MAX], step[GAP_NM_MAX], f;
+  j.c = fit_context(g, e, trial);
+  j.n = 0;
+  for (int k = 0; k <= g->nsel; k++) {
+    int s = k < g->nsel ? g->sel[k] : e;
+    if (s == GAP_E_TIME_LAG || (k < g->nsel && s == e)) continue;
+    effect_box b;
+    effect_setup(g, s, &b);
+    for (int p = 0; p < gap_effects[s].nparam; p++) {
+      if (j.n == GAP_NM_MAX) return;   /* too many: keep the greedy fit */
+      x[j.n] = trial->p[s][p];
+      lo[j.n] = b.lo[p];
+      hi[j.n] = b.hi[p];
+      double sd = g->res[s].sd[p];
+      step[j.n] = sd == sd && sd > 0 ? 4 * sd : 10 * b.h[p];
+      if (step[j.n] < 4 * b.h[p]) step[j.n] = 4 * b.h[p];
+      j.eff[j.n] = s;
+      j.par[j.n] = p;
+      j.n++;
+    }
+  }
+  if (j.n < 2) return;
+  gap_nelder_mead(joint_fn, &j, j.n, x, step, lo, hi, 1e-3, 40 * j.n, &f);
+  for (int k = 0; k < j.n; k++) trial->p[j.eff[k]][j.par[k]] = x[k];
+}
+
 /* Fits effect e on the training fold on top of g->base; fills r->par, sd,
  * nll_train. */
 static void fit_effect(gap_ctx *g, int e, gap_result *r)
 {
   effect_box b;
-  fit_ctx c = { g, e, 0, gap_effects[e].stage == GAP_STAGE_DRIVE };
+  fit_ctx c = fit_context(g, e, &g->base);
   int np = gap_effects[e].nparam;
   long nsim0 = g->nsim;
   effect_setup(g, e, &b);
   double x[GAP_PMAX] = { 0 }, f = 0;
+  r->joint = g->base;
   if (screen(g, e, &b, &c, r)) {
+    for (int j = 0; j < np; j++) r->joint.p[e][j] = r->par[j];
     r->nsim_fit = g->nsim - nsim0;
     return;
   }
@@ -347,6 +440,9 @@ static void fit_effect(gap_ctx *g, int e, gap_result *r)
   gap_hessian(fit_fn, &c, np, x, h, fx, H);
   bool ok = gap_invert_spd(np, H, inv);
   for (int j = 0; j < np; j++) r->sd[j] = ok ? sqrt(inv[j * np + j]) : DNAN;
+  for (int j = 0; j < np; j++) r->joint.p[e][j] = r->par[j];
+  if (g->nsel > 0) joint_refit(g, e, &r->joint);
+  for (int j = 0; j < np; j++) r->par[j] = r->joint.p[e][j];
   r->nsim_fit = g->nsim - nsim0;
 }
 
@@ -945,11 +1041,17 @@ static void worst_segments(gap_ctx *g)
       r[i] = tr->im[i] - tr->base.i[i];
       if (r[i] != r[i]) r[i] = 0;
     }
-    double tau = gap_autocorr_time(r, NULL, NULL, n, tr->batch);
-    double s = 0, s2 = 0;
-    for (size_t i = 0; i < n; i++) { s += r[i]; s2 += r[i] * r[i]; }
-    double var = s2 / (double)n - (s / (double)n) * (s / (double)n);
-    double pen = 3 * var * tau * log((double)n);
+    /* The noise scale comes from the residual's first differences (MAD),
+     * which the level shifts being looked for barely touch, times its
+     * persistence over 5 s batches: the long-run variance of the noise,
+     * not of the misfit. */
+    size_t b5 = (size_t)(5 / tr->dt_med);
+    double tau = gap_autocorr_time(r, NULL, NULL, n, b5 < 2 ? 2 : b5);
+    double *d = alloc_d(n - 1);
+    for (size_t i = 0; i + 1 < n; i++) d[i] = fabs(r[i + 1] - r[i]);
+    double sd = gap_quantile(d, n - 1, 0.5) / 0.6745 / sqrt(2.0);
+    free(d);
+    double pen = 3 * sd * sd * tau * log((double)n);
     size_t minlen = (size_t)(30 / tr->dt_med);
     if (minlen < 2) minlen = 2;
     size_t cut[41];
@@ -1040,10 +1142,9 @@ static bool same_group(const gap_ctx *g, int a, int b)
 static void fit_and_score(gap_ctx *g, int e, int round)
 {
   gap_result *r = &g->res[e];
-  gap_aug a;
   fit_effect(g, e, r);
-  with_params(g, e, r->par, &a);
-  heldout(g, &a, gap_effects[e].stage == GAP_STAGE_DRIVE, gap_effects[e].nparam, r);
+  fit_ctx c = fit_context(g, e, &r->joint);
+  heldout(g, &r->joint, c.drive, gap_effects[e].nparam, r);
   r->round = round;
   r->fitted = true;
 }
@@ -1057,7 +1158,7 @@ static void time_lag_effect(gap_ctx *g)
   r->round = 0;
   r->par[0] = lag;
   /* uncertainty: curvature of the training NLL in the lag */
-  fit_ctx c = { g, GAP_E_TIME_LAG, 0, false };
+  fit_ctx c = fit_context(g, GAP_E_TIME_LAG, &g->base);
   double h = 0.1, H, x = lag, fx = lag_fn(&c, &x);
   gap_hessian(lag_fn, &c, 1, &x, &h, fx, &H);
   r->sd[0] = H > 0 ? sqrt(1 / H) : DNAN;
@@ -1078,41 +1179,6 @@ static void time_lag_effect(gap_ctx *g)
   g->lag_applied = r->selected ? lag : 0;
   shift_all(g, g->lag_applied);
   if (r->selected) g->sel[g->nsel++] = GAP_E_TIME_LAG;
-}
-
-/* After a new effect joins, the earlier ones are refitted with it: two
- * cycles of coordinate descent, each effect searched near its value
- * (+-6 sd, at least 20 Hessian steps) with the others held.  Greedy
- * selection alone lets the first effect soak up part of the second. */
-static void refit_selected(gap_ctx *g)
-{
-  for (int cycle = 0; cycle < 2; cycle++)
-    for (int s = 0; s < g->nsel; s++) {
-      int e = g->sel[s];
-      if (e == GAP_E_TIME_LAG) continue;
-      gap_result *r = &g->res[e];
-      effect_box b;
-      effect_setup(g, e, &b);
-      fit_ctx c = { g, e, 0, gap_effects[e].stage == GAP_STAGE_DRIVE };
-      double x[GAP_PMAX], lo[GAP_PMAX], hi[GAP_PMAX], f;
-      int np = gap_effects[e].nparam;
-      for (int j = 0; j < np; j++) {
-        x[j] = g->base.p[e][j];
-        double w = r->sd[j] == r->sd[j] ? 6 * r->sd[j] : 0;
-        if (w < 20 * b.h[j]) w = 20 * b.h[j];
-        lo[j] = x[j] - w < b.lo[j] ? b.lo[j] : x[j] - w;
-        hi[j] = x[j] + w > b.hi[j] ? b.hi[j] : x[j] + w;
-      }
-      if (np == 1) {
-        x[0] = gap_brent_min(fit_fn1, &c, lo[0], hi[0], (hi[0] - lo[0]) * 1e-3, 30, &f, NULL);
-      } else {
-        double step[GAP_PMAX] = { b.h[0] * 4, b.h[1] * 4 };
-        gap_nelder_mead(fit_fn, &c, np, x, step, lo, hi, 1e-4, 40, &f);
-      }
-      for (int j = 0; j < np; j++) r->par[j] = g->base.p[e][j] = x[j];
-      cache_drive(g);
-    }
-  score_base(g);
 }
 
 /* Greedy forward selection by held-out BIC. */
@@ -1142,13 +1208,14 @@ static void which(gap_ctx *g)
     if (best < 0) break;
     /* a group is reported by its best member; take it */
     gap_result *r = &g->res[best];
-    gap_aug a;
-    with_params(g, best, r->par, &a);
     r->selected = true;
     g->sel[g->nsel++] = best;
-    g->base = a;
+    g->base = r->joint;
+    for (int k = 0; k < g->nsel; k++) {
+      int sk = g->sel[k];
+      if (sk != GAP_E_TIME_LAG) memcpy(g->res[sk].par, g->base.p[sk], sizeof g->res[sk].par);
+    }
     cache_drive(g);
-    if (g->nsel > 1) refit_selected(g);
     /* the residual's persistence was partly the effect just added */
     for (size_t t = 0; t < g->ntr; t++)
       gap_battery(&g->m, &g->base, &g->tr[t].k, g->tr[t].pm, &g->tr[t].cur);
@@ -1412,16 +1479,15 @@ static void usage(FILE *fp)
   fputs("usage: evsim gap --vehicle V.ini [--regen full|fuzzy|none] [--fis F.fcl]\n"
         "                 [--format canonical|tum-i3] [--map SPEC] [--max-gap S]\n"
         "                 [--effects NAME,...] TRIPS... [--train TRIPS...]\n"
-        "                 [--json OUT.json] [--report DIR] [--quiet]\n", fp);
+        "                 [--json OUT.json] [--report DIR] [--fit-voltage] [--quiet]\n", fp);
 }
 
 int cmd_gap(int argc, char **argv)
 {
-  const char *veh_path = NULL, *json_path = NULL, *report_dir = NULL, *fis = NULL;
-  const char *effects = NULL;
-  trip_options topt = { FMT_CANONICAL, NULL, 30 };
-  ev_regen regen = EV_REGEN_FULL;
-  bool quiet = false, in_train = false;
+  gap_options o = { 0 };
+  o.trips = (trip_options){ FMT_CANONICAL, NULL, 30 };
+  o.regen = EV_REGEN_FULL;
+  bool in_train = false;
   const char **paths = xcalloc((size_t)argc + 1, sizeof *paths);
   bool *train = xcalloc((size_t)argc + 1, sizeof *train);
   size_t np = 0;
@@ -1431,29 +1497,29 @@ int cmd_gap(int argc, char **argv)
     bool more = i + 1 < argc;
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
       usage(stdout);
-      free(paths);
-      free(train);
-      return 0;
-    } else if (strcmp(a, "--vehicle") == 0 && more) veh_path = argv[++i];
-    else if (strcmp(a, "--json") == 0 && more) json_path = argv[++i];
-    else if (strcmp(a, "--report") == 0 && more) report_dir = argv[++i];
-    else if (strcmp(a, "--fis") == 0 && more) fis = argv[++i];
-    else if (strcmp(a, "--map") == 0 && more) topt.map = argv[++i];
-    else if (strcmp(a, "--effects") == 0 && more) effects = argv[++i];
-    else if (strcmp(a, "--quiet") == 0) quiet = true;
+      rc = 0;
+      goto out;
+    } else if (strcmp(a, "--vehicle") == 0 && more) o.vehicle = argv[++i];
+    else if (strcmp(a, "--json") == 0 && more) o.json = argv[++i];
+    else if (strcmp(a, "--report") == 0 && more) o.report = argv[++i];
+    else if (strcmp(a, "--fis") == 0 && more) o.fis = argv[++i];
+    else if (strcmp(a, "--map") == 0 && more) o.trips.map = argv[++i];
+    else if (strcmp(a, "--effects") == 0 && more) o.effects = argv[++i];
+    else if (strcmp(a, "--quiet") == 0) o.quiet = true;
+    else if (strcmp(a, "--fit-voltage") == 0) o.fit_voltage = true;
     else if (strcmp(a, "--train") == 0) in_train = true;
     else if (strcmp(a, "--max-gap") == 0 && more) {
-      if (!parse_double(argv[++i], &topt.max_gap_s) || !(topt.max_gap_s > 0)) {
+      if (!parse_double(argv[++i], &o.trips.max_gap_s) || !(o.trips.max_gap_s > 0)) {
         diag_error(NULL, 0, "--max-gap needs a positive number of seconds");
         goto out;
       }
     } else if (strcmp(a, "--format") == 0 && more) {
-      if (!trip_format_parse(argv[++i], &topt.format)) {
+      if (!trip_format_parse(argv[++i], &o.trips.format)) {
         diag_error(NULL, 0, "unknown --format '%s'", argv[i]);
         goto out;
       }
     } else if (strcmp(a, "--regen") == 0 && more) {
-      if (ev_regen_parse(argv[++i], &regen) != 0) {
+      if (ev_regen_parse(argv[++i], &o.regen) != 0) {
         diag_error(NULL, 0, "unknown --regen '%s' (full, fuzzy or none)", argv[i]);
         goto out;
       }
@@ -1466,34 +1532,32 @@ int cmd_gap(int argc, char **argv)
       paths[np++] = a;
     }
   }
-  if (!veh_path || np == 0) {
+  if (!o.vehicle || np == 0) {
     diag_error(NULL, 0, "gap needs --vehicle and at least one trip");
     usage(stderr);
     goto out;
   }
-  rc = gap_run(veh_path, regen, fis, &topt, paths, train, np, effects, json_path,
-               report_dir, quiet);
+  rc = gap_run(&o, paths, train, np);
 out:
   free(paths);
   free(train);
   return rc;
 }
 
-int gap_run(const char *veh_path, ev_regen regen, const char *fis, const trip_options *topt,
-            const char **paths, const bool *train, size_t np, const char *effects,
-            const char *json_path, const char *report_dir, bool quiet)
+int gap_run(const gap_options *o, const char **paths, const bool *train, size_t np)
 {
   vehicle veh;
   beta_source beta = { 0 };
   gap_ctx *g = xcalloc(1, sizeof *g);
   int rc = 1;
   memset(&veh, 0, sizeof veh);
-  if (!vehicle_load(&veh, veh_path)) goto out0;
-  if (regen == EV_REGEN_FUZZY && !beta_open(&beta, fis)) goto out1;
-  gap_model_init(&g->m, &veh.v, regen);
-  for (int e = 0; e < GAP_EFFECT_COUNT; e++) g->enabled[e] = effects == NULL;
-  if (effects) {
-    char *buf = xstrdup(effects), *next;
+  if (!vehicle_load(&veh, o->vehicle)) goto out0;
+  if (o->regen == EV_REGEN_FUZZY && !beta_open(&beta, o->fis)) goto out1;
+  gap_model_init(&g->m, &veh.v, o->regen);
+  g->fit_voltage = o->fit_voltage;
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) g->enabled[e] = o->effects == NULL;
+  if (o->effects) {
+    char *buf = xstrdup(o->effects), *next;
     bool ok = true;
     for (char *tok = buf; tok; tok = next) {
       next = strchr(tok, ',');
@@ -1511,7 +1575,7 @@ int gap_run(const char *veh_path, ev_regen regen, const char *fis, const trip_op
   bool ok = true;
   for (size_t t = 0; t < np; t++) {
     gap_trip *tr = &g->tr[t];
-    if (!trip_read(&tr->t, paths[t], topt)) { ok = false; trip_free(&tr->t); continue; }
+    if (!trip_read(&tr->t, paths[t], &o->trips)) { ok = false; trip_free(&tr->t); continue; }
     if (!tr->t.ch[CH_CURRENT] || tr->t.nmissing[CH_CURRENT] == tr->t.n) {
       diag_error(paths[t], 0, "gap needs a measured 'current_a' channel");
       ok = false;
@@ -1536,13 +1600,13 @@ int gap_run(const char *veh_path, ev_regen regen, const char *fis, const trip_op
     diag_error(NULL, 0, "gap: every trip is a --train trip; name some to analyse");
     goto out3;
   }
-  rc = gap_analyse(g, json_path, report_dir, quiet);
+  rc = gap_analyse(g, o);
 out3:
   for (size_t t = 0; t < g->ntr; t++) gap_free_trip(&g->tr[t]);
   free(g->tr);
   free(g->cells);
 out2:
-  if (regen == EV_REGEN_FUZZY) beta_close(&beta);
+  if (o->regen == EV_REGEN_FUZZY) beta_close(&beta);
 out1:
   vehicle_free(&veh);
 out0:
@@ -1550,14 +1614,14 @@ out0:
   return rc;
 }
 
-int gap_analyse(gap_ctx *g, const char *json_path, const char *report_dir, bool quiet)
+int gap_analyse(gap_ctx *g, const gap_options *o)
 {
   gap_aug_neutral(&g->m, &g->base);
   g->use[GAP_CI] = true;
   g->has_soc = false;
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
-    g->use[GAP_CV] |= tr->vm != NULL;
+    g->use[GAP_CV] |= tr->vm != NULL && g->fit_voltage;
     g->use[GAP_CS] |= tr->sm != NULL;
     g->has_soc |= tr->sm != NULL;
     if (tr->k.amb)
@@ -1586,18 +1650,18 @@ int gap_analyse(gap_ctx *g, const char *json_path, const char *report_dir, bool 
   /* 3. which and 4. how far */
   which(g);
   summary(g, &g->base, true, &g->sum1);
-  if (!quiet) write_text(g, stdout);
+  if (!o->quiet) write_text(g, stdout);
   int rc = 0;
-  if (json_path) {
-    outfile o;
-    FILE *fp = out_open(&o, json_path);
+  if (o->json) {
+    outfile of;
+    FILE *fp = out_open(&of, o->json);
     if (!fp) rc = 1;
     else {
       write_json(g, fp);
-      if (out_close(&o) != 0) rc = 1;
+      if (out_close(&of) != 0) rc = 1;
     }
   }
-  if (report_dir && gap_report(g, report_dir) != 0) rc = 1;
+  if (o->report && gap_report(g, o->report) != 0) rc = 1;
   if (fflush(stdout) != 0 || ferror(stdout)) rc = 1;
   return rc;
 }
