@@ -109,11 +109,19 @@ static bool map_columns(const fz_model *m, const Fld *fld, int *col_input, int *
   return ok;
 }
 
-static void put_row(FILE *out, const double *v, unsigned n, int digits, bool *first) {
+/* Values with `digits` significant digits (9: FLD's %.9g).  With more than
+ * 9, an input is printed with the fewest digits that read back as the same
+ * double, so 0.1 stays 0.1 and not 0.10000000000000001. */
+static void put_row(FILE *out, const double *v, unsigned n, int digits, bool shortest,
+                    bool *first) {
   char buf[40];
   for (unsigned k = 0; k < n; k++) {
     if (digits == 9 || v[k] != v[k] || v[k] - v[k] != 0.0) fld_format_number(buf, v[k]);
-    else snprintf(buf, sizeof buf, "%.*g", digits, v[k]);
+    else {
+      int p = shortest ? 1 : digits;
+      do snprintf(buf, sizeof buf, "%.*g", p, v[k]);
+      while (p++ < digits && strtod(buf, NULL) != v[k]);
+    }
     if (!*first) fputc(' ', out);
     fputs(buf, out);
     *first = false;
@@ -223,7 +231,7 @@ int cmd_eval(int argc, char **argv) {
     const double *row = fld.v + r * (size_t)fld.ncols;
     for (unsigned k = 0; k < m->ninputs; k++) in[k] = row[input_col[k]];
     first = true;
-    put_row(o, in, m->ninputs, digits, &first);
+    put_row(o, in, m->ninputs, digits, true, &first);
     if (memberships) {
       unsigned j = 0;
       for (unsigned k = 0; k < m->ninputs; k++) {
@@ -231,13 +239,13 @@ int cmd_eval(int argc, char **argv) {
         for (unsigned t = 0; t < var->nterms; t++)
           mu[j++] = fz_membership(m, var->first_term + t, in[k], in);
       }
-      put_row(o, mu, nmu, digits, &first);
+      put_row(o, mu, nmu, digits, false, &first);
     } else {
       if (fz_eval(m, &opt, in, out, ws, wsn) != 0) {
         diag_fatal("internal error: evaluator workspace too small");
         goto done;
       }
-      put_row(o, out, m->noutputs, digits, &first);
+      put_row(o, out, m->noutputs, digits, false, &first);
     }
     fputc('\n', o);
   }

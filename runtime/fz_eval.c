@@ -842,7 +842,9 @@ static int num_maxima(ctx *c, fz_method method, double *res) {
   double gb = xbest + dxbest < hi ? xbest + dxbest : hi;
   double xg = golden_max(c, ga, gb, &yg);
   if (yg > ymax) ymax = yg; else xg = xbest;
-  double thr = ymax * (1.0 - MAX_REL);
+  /* a plateau is where the aggregate equals its peak exactly: clipped
+   * levels compare equal bit for bit, smooth peaks are single points */
+  double thr = ymax;
   double lm = FZ_NAN, rm = FZ_NAN, mmend = FZ_NAN;
   double prev = FZ_NAN;
   int inplateau = 0, firstdone = 0;
@@ -871,8 +873,113 @@ static int num_maxima(ctx *c, fz_method method, double *res) {
   return 1;
 }
 
+/* Maxima under MAX, from each activated term's own maxima: the aggregate
+ * reaches its peak exactly where one of the terms that reach it does.  For
+ * each term we know (per shape) the set where its membership peaks, a point
+ * or an interval; a MIN clip below that peak widens it to the interval
+ * where the membership is at least the clip level, found by bisection (the
+ * shapes here are quasi-concave: each level set is one interval).  Smooth
+ * peaks so stay points, even where a flat-topped Bell rounds to 1.0 over a
+ * wide stretch.  Returns 0 when a term is of a shape this does not know. */
+typedef struct { double v, l, r; } peak;
+
+/* Where `val` peaks on [lo, hi]: *l..*r and its value.  Returns 0 when not
+ * known in closed form (left to the numeric search). */
+static int term_peak(const ctx *c, const fz_act *a, double lo, double hi, peak *p) {
+  const fz_model *m = c->m;
+  const fz_term *t = &m->terms[a->term];
+  uint32_t f = t->first_param;
+  double x = FZ_NAN, l = FZ_NAN, r = FZ_NAN;
+#define P(i) prm(m, c->vs, f + (i))
+#define CL(v) ((v) < lo ? lo : (v) > hi ? hi : (v))
+  switch (t->shape) {
+  case FZ_SHAPE_GAUSSIAN: case FZ_SHAPE_BELL: case FZ_SHAPE_COSINE: case FZ_SHAPE_SPIKE:
+    x = CL(P(0));
+    break;
+  case FZ_SHAPE_GAUSSIANPRODUCT:
+    if (P(0) > P(2)) return 0;
+    l = CL(P(0)); r = CL(P(2));
+    break;
+  case FZ_SHAPE_SIGMOID:
+    if (P(1) == 0.0) { l = lo; r = hi; } else x = P(1) > 0.0 ? hi : lo;
+    break;
+  case FZ_SHAPE_SSHAPE: l = CL(P(1)); r = hi; break;
+  case FZ_SHAPE_ZSHAPE: l = lo; r = CL(P(0)); break;
+  case FZ_SHAPE_PISHAPE: l = CL(P(1)); r = CL(P(2)); break;
+  case FZ_SHAPE_CONCAVE:
+    if (P(0) <= P(1)) { l = CL(P(1)); r = hi; } else { l = lo; r = CL(P(1)); }
+    break;
+  case FZ_SHAPE_CONSTANT: case FZ_SHAPE_LINEAR: l = lo; r = hi; break;
+  default: return 0;
+  }
+#undef CL
+#undef P
+  if (x == x) l = r = x;
+  double mu = mu_term(m, c->vs, a->term, 0.5 * (l + r));
+  p->v = fz_tnorm_apply((fz_tnorm)a->act, mu, a->w);
+  p->l = l;
+  p->r = r;
+  if (a->act == FZ_TNORM_MIN && mu > a->w) {
+    /* the clip plateau: where mu >= w, out from the peak on both sides */
+    double w = a->w, in, out;
+    if (mu_term(m, c->vs, a->term, lo) >= w) p->l = lo;
+    else {
+      for (in = l, out = lo; ;) {
+        double xm = 0.5 * (in + out);
+        if (xm == in || xm == out) break;
+        if (mu_term(m, c->vs, a->term, xm) >= w) in = xm; else out = xm;
+      }
+      p->l = in;
+    }
+    if (mu_term(m, c->vs, a->term, hi) >= w) p->r = hi;
+    else {
+      for (in = r, out = hi; ;) {
+        double xm = 0.5 * (in + out);
+        if (xm == in || xm == out) break;
+        if (mu_term(m, c->vs, a->term, xm) >= w) in = xm; else out = xm;
+      }
+      p->r = in;
+    }
+  }
+  return 1;
+}
+
+static int envelope_maxima(ctx *c, fz_method method, double lo, double hi, double *res) {
+  peak *pk = (peak *)(void *)c->aux; /* 3 doubles per activation fit in aux */
+  if (3u * c->noa > c->bpcap) return 0;
+  double ymax = 0.0;
+  for (unsigned i = 0; i < c->noa; i++) {
+    if (!term_peak(c, &c->oa[i], lo, hi, &pk[i])) return 0;
+    if (pk[i].v > ymax) ymax = pk[i].v;
+  }
+  if (!(ymax > 0.0)) return 0;
+  /* the peaks that reach the maximum, merged left to right: LM is the first
+   * left end, RM the last right end, MM the middle of the first piece */
+  double lm = hi, rm = lo, first_l = hi, first_r = hi;
+  for (unsigned i = 0; i < c->noa; i++) {
+    if (pk[i].v < ymax * (1.0 - MAX_REL)) continue;
+    if (pk[i].l < lm) lm = pk[i].l;
+    if (pk[i].r > rm) rm = pk[i].r;
+  }
+  first_l = lm;
+  first_r = lm;
+  for (int grown = 1; grown;) { /* grow the first piece while peaks touch it */
+    grown = 0;
+    for (unsigned i = 0; i < c->noa; i++)
+      if (pk[i].v >= ymax * (1.0 - MAX_REL) && pk[i].l <= first_r && pk[i].r > first_r) {
+        first_r = pk[i].r;
+        grown = 1;
+      }
+  }
+  *res = method == FZ_METHOD_LM ? lm : method == FZ_METHOD_RM ? rm : 0.5 * (first_l + first_r);
+  return 1;
+}
+
 static int quad_defuzzify(ctx *c, fz_method method, double lo, double hi, double *res) {
-  if (method != FZ_METHOD_COG && method != FZ_METHOD_COA) return num_maxima(c, method, res);
+  if (method != FZ_METHOD_COG && method != FZ_METHOD_COA) {
+    if (c->accu == FZ_SNORM_MAX && envelope_maxima(c, method, lo, hi, res)) return 1;
+    return num_maxima(c, method, res);
+  }
   double dens = QUAD_REL * height_bound(c), xc = 0.5 * (lo + hi);
   double A = 0.0, M = 0.0;
   for (unsigned k = 0; k + 1 < c->nbp; k++) {

@@ -572,6 +572,35 @@ static void test_gaussian(void) {
   NEAR(eval1(&b, 1.0), 3.0, 1e-6);
 }
 
+/* Maxima of smooth shapes are the shapes' own: a flat-topped Bell (centre
+ * 5, width 1, slope 8: 1 - mu < 1e-16 for |x - 5| < .1, so it rounds to 1
+ * over a stretch) peaks at 5 alone; clipped at .5 its plateau is where
+ * |x - 5| <= 1, the width.  A rising Sigmoid peaks at the range's end. */
+static void test_smooth_maxima(void) {
+  mb b;
+  single_model(&b, 0, 10);
+  unsigned t = SHAPE(&b, "B", FZ_SHAPE_BELL, 5.0, 1.0, 8.0);
+  rule1(&b, 0, 0, 1, t);
+  for (int meth = FZ_METHOD_LM; meth <= FZ_METHOD_MM; meth++) {
+    b.vars[1].method = (uint8_t)meth;
+    NEAR(eval1(&b, 1.0), 5.0, 0.0);
+  }
+  b.vars[1].method = FZ_METHOD_LM;
+  NEAR(eval1(&b, 0.5), 4.0, 1e-12);
+  b.vars[1].method = FZ_METHOD_RM;
+  NEAR(eval1(&b, 0.5), 6.0, 1e-12);
+  mb g;
+  single_model(&g, 0, 10);
+  unsigned sg = SHAPE(&g, "S", FZ_SHAPE_SIGMOID, 3.0, 2.0);
+  rule1(&g, 0, 0, 1, sg);
+  g.vars[1].method = FZ_METHOD_LM;
+  NEAR(eval1(&g, 1.0), 10.0, 0.0);
+  /* clipped at .5 from the inflection on: LM 3, RM 10, MM 6.5 */
+  NEAR(eval1(&g, 0.5), 3.0, 1e-12);
+  g.vars[1].method = FZ_METHOD_MM;
+  NEAR(eval1(&g, 0.5), 6.5, 1e-12);
+}
+
 /* Sampled mode, by hand: T = (0,0)(1.2,1)(4,0) on [0,4], N = 4.
  * midpoint x = .5 1.5 2.5 3.5; left x = 0 1 2 3; edges x = 0 4/3 8/3 4. */
 static double tri(double x) { return x <= 1.2 ? x / 1.2 : (4.0 - x) / 2.8; }
@@ -730,6 +759,7 @@ int main(void) {
   test_hedged_consequent();
   test_chained();
   test_gaussian();
+  test_smooth_maxima();
   test_sampled();
   test_singletons_sugeno();
   test_shapes();
