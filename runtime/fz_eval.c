@@ -883,7 +883,18 @@ static int num_maxima(ctx *c, fz_method method, double *res) {
  * wide stretch.  Returns 0 when a term is of a shape this does not know. */
 typedef struct { double v, l, r; } peak;
 
-/* Where `val` peaks on [lo, hi]: *l..*r and its value.  Returns 0 when not
+/* The end of {mu >= w} going from `in` (inside) towards `out`: out itself
+ * when the set reaches it, else bisected to the last bit. */
+static double level_edge(const ctx *c, const fz_act *a, double in, double out) {
+  if (mu_term(c->m, c->vs, a->term, out) >= a->w) return out;
+  for (;;) {
+    double xm = 0.5 * (in + out);
+    if (xm == in || xm == out) return in;
+    if (mu_term(c->m, c->vs, a->term, xm) >= a->w) in = xm; else out = xm;
+  }
+}
+
+/* Where a term's activation peaks on [lo, hi]: p->l..p->r and the value.  Returns 0 when not
  * known in closed form (left to the numeric search). */
 static int term_peak(const ctx *c, const fz_act *a, double lo, double hi, peak *p) {
   const fz_model *m = c->m;
@@ -921,25 +932,8 @@ static int term_peak(const ctx *c, const fz_act *a, double lo, double hi, peak *
   p->r = r;
   if (a->act == FZ_TNORM_MIN && mu > a->w) {
     /* the clip plateau: where mu >= w, out from the peak on both sides */
-    double w = a->w, in, out;
-    if (mu_term(m, c->vs, a->term, lo) >= w) p->l = lo;
-    else {
-      for (in = l, out = lo; ;) {
-        double xm = 0.5 * (in + out);
-        if (xm == in || xm == out) break;
-        if (mu_term(m, c->vs, a->term, xm) >= w) in = xm; else out = xm;
-      }
-      p->l = in;
-    }
-    if (mu_term(m, c->vs, a->term, hi) >= w) p->r = hi;
-    else {
-      for (in = r, out = hi; ;) {
-        double xm = 0.5 * (in + out);
-        if (xm == in || xm == out) break;
-        if (mu_term(m, c->vs, a->term, xm) >= w) in = xm; else out = xm;
-      }
-      p->r = in;
-    }
+    p->l = level_edge(c, a, l, lo);
+    p->r = level_edge(c, a, r, hi);
   }
   return 1;
 }
