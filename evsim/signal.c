@@ -87,10 +87,8 @@ void sig_derivative(const double *t, const double *y, size_t n, double window_s,
       b = i + 1;
     /* scale the offsets by the window so the sums stay near 1 */
     {
-      double sc = 0;
-      for (size_t j = a; j <= b; j++)
-        if (fabs(t[j] - t[i]) > sc)
-          sc = fabs(t[j] - t[i]);
+      /* time is increasing: the widest offset is at one end of the window */
+      double sc = fmax(t[i] - t[a], t[b] - t[i]);
       if (sc == 0) {
         dydt[i] = 0;
         continue;
