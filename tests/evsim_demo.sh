@@ -10,14 +10,13 @@ for r in full fuzzy none; do
   $E run --vehicle $V --regen $r $T --json > $O/$r.json || { echo "FAIL: run --regen $r"; exit 1; }
 done
 val() { sed -n "s/^  \"$2\": \([^,]*\),*$/\1/p" $O/$1.json; }
-# assert "description" awk-expression (variables: f_KEY, z_KEY, n_KEY)
+# every number of the three summaries as awk variables f_KEY, z_KEY, n_KEY
+vars=$(for r in full fuzzy none; do
+  p=$(echo $r | cut -c1); [ $r = fuzzy ] && p=z
+  sed -n "s/^  \"\([a-z_0-9]*\)\": \(-*[0-9][0-9.e+-]*\),*$/-v ${p}_\1=\2/p" $O/$r.json
+done)
+# assert "description" awk-expression
 assert() {
-  keys="traction_kwh mechanical_brake_kwh regenerative_braking_kwh battery_supplied_kwh
-        battery_recovered_kwh battery_total_kwh soc_final_pct distance_km"
-  vars=
-  for k in $keys; do
-    vars="$vars -v f_$k=$(val full $k) -v z_$k=$(val fuzzy $k) -v n_$k=$(val none $k)"
-  done
   if awk $vars "BEGIN { exit !($2) }"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi
 }
 assert "regen energy: none = 0 < fuzzy <= full" \
