@@ -28,7 +28,8 @@
 #include "fclc.h"
 #include "fz_eval.h"
 
-enum { MAX_CELLS = 400000, MAX_WORK = 40000000 };
+/* Limits: exact cells, rule evaluations, and the sampled grid's points. */
+enum { MAX_CELLS = 400000, MAX_WORK = 40000000, MAX_SAMPLES = 20000 };
 
 /* Breakpoints where a term's zero or one set may change; false if unknown. */
 static bool term_breaks(const fz_model *m, unsigned t, double *bp, unsigned *n) {
@@ -134,6 +135,11 @@ int coverage_block(const fz_model *m, unsigned block, Coverage *c) {
   const fz_block *b = &m->blocks[block];
   memset(c, 0, sizeof *c);
   if (b->nrules == 0) return -1;
+  for (uint32_t r = b->first_rule; r < b->first_rule + b->nrules; r++)
+    if (m->rules[r].ncode > 64) { /* what fz_rule_degree evaluates */
+      c->why = "a premise of more than 64 operations";
+      return -1;
+    }
   uint8_t used[65536 / 8] = {0};
   bool exact = b->and_op != FZ_TNORM_BDIF && b->and_op != FZ_TNORM_NMIN;
   bool has_not = false;
@@ -207,7 +213,7 @@ int coverage_block(const fz_model *m, unsigned block, Coverage *c) {
   if (!exact) {
     /* a regular grid: k points per input, midpoints of k equal parts */
     uint64_t budget = MAX_WORK / b->nrules;
-    if (budget > MAX_CELLS) budget = MAX_CELLS;
+    if (budget > MAX_SAMPLES) budget = MAX_SAMPLES;
     unsigned k = 2;
     while (pow(k + 1, d) <= (double)budget && k < 1000) k++;
     for (unsigned i = 0; i < d; i++) {
@@ -300,8 +306,19 @@ static void print_var(const fz_model *m, const fz_var *v) {
 }
 
 /* A premise, back from postfix to infix with the parentheses it needs. */
-static int print_cond(const fz_model *m, const fz_rule *r, int at, char *buf, size_t n, int *prec) {
+static int print_cond(const fz_model *m, const fz_rule *r, int at, char *buf, size_t n, int *prec,
+                      int depth) {
   const fz_code *op = &m->code[r->first_code + (unsigned)at];
+  if (depth > 40) { /* the buffers are finite: elide what is too deep */
+    int need = 1;
+    while (need > 0 && at >= 0) {
+      const fz_code *o = &m->code[r->first_code + (unsigned)at--];
+      need += o->op == FZ_OP_TERM ? -1 : o->op == FZ_OP_NOT ? 0 : 1;
+    }
+    snprintf(buf, n, "...");
+    *prec = 3;
+    return at;
+  }
   if (op->op == FZ_OP_TERM) {
     size_t k = (size_t)snprintf(buf, n, "%s IS", m->vars[op->var].name);
     for (int h = op->nhedges - 1; h >= 0 && k < n; h--)
@@ -314,14 +331,14 @@ static int print_cond(const fz_model *m, const fz_rule *r, int at, char *buf, si
   char a[512], b[512];
   int pa, pb;
   if (op->op == FZ_OP_NOT) {
-    int next = print_cond(m, r, at - 1, a, sizeof a, &pa);
+    int next = print_cond(m, r, at - 1, a, sizeof a, &pa, depth + 1);
     snprintf(buf, n, pa < 3 ? "NOT (%s)" : "NOT %s", a);
     *prec = 3;
     return next;
   }
   int mine = op->op == FZ_OP_AND ? 2 : 1;
-  int next = print_cond(m, r, at - 1, b, sizeof b, &pb);
-  next = print_cond(m, r, next, a, sizeof a, &pa);
+  int next = print_cond(m, r, at - 1, b, sizeof b, &pb, depth + 1);
+  next = print_cond(m, r, next, a, sizeof a, &pa, depth + 1);
   snprintf(buf, n, "%s%s%s %s %s%s%s", pa < mine ? "(" : "", a, pa < mine ? ")" : "", mine == 2 ? "AND" : "OR",
            pb <= mine ? "(" : "", b, pb <= mine ? ")" : "");
   *prec = mine;
@@ -331,7 +348,7 @@ static int print_cond(const fz_model *m, const fz_rule *r, int at, char *buf, si
 static void print_rule(const fz_model *m, const fz_rule *r) {
   char cond[2048];
   int prec;
-  print_cond(m, r, (int)r->ncode - 1, cond, sizeof cond, &prec);
+  print_cond(m, r, (int)r->ncode - 1, cond, sizeof cond, &prec, 0);
   printf("    RULE %u : IF %s THEN", (unsigned)r->number, cond);
   for (unsigned k = 0; k < r->nconcl; k++) {
     const fz_concl *c = &m->concls[r->first_concl + k];

@@ -1144,7 +1144,38 @@ static void check_rule_pairs(Sema *s, const SBlock *b, int bi) {
   (void)bi;
 }
 
+/* Rule numbers seen in a block: open addressing on the number, holding
+ * the index of the first rule with it, so that a large block stays linear. */
+typedef struct {
+  uint32_t *key;
+  int32_t *rule;
+  size_t cap, n;
+} NumberSet;
+
+static int number_seen(Sema *s, NumberSet *ns, uint32_t number, int rule) {
+  if (2 * (ns->n + 1) > ns->cap) {
+    NumberSet bigger = {0};
+    bigger.cap = ns->cap ? 2 * ns->cap : 64;
+    bigger.key = arena_alloc(s->a, bigger.cap * sizeof *bigger.key);
+    bigger.rule = arena_alloc(s->a, bigger.cap * sizeof *bigger.rule);
+    for (size_t i = 0; i < bigger.cap; i++) bigger.rule[i] = -1;
+    for (size_t i = 0; i < ns->cap; i++)
+      if (ns->rule[i] >= 0) number_seen(s, &bigger, ns->key[i], ns->rule[i]);
+    *ns = bigger;
+  }
+  size_t k = (number * 2654435761u) & (ns->cap - 1);
+  while (ns->rule[k] >= 0) {
+    if (ns->key[k] == number) return ns->rule[k];
+    k = (k + 1) & (ns->cap - 1);
+  }
+  ns->key[k] = number;
+  ns->rule[k] = rule;
+  ns->n++;
+  return -1;
+}
+
 static void read_rule_block(Sema *s, const Block *b) {
+  NumberSet numbers = {0};
   SBlock blk = {0};
   blk.name = b->name.s ? b->name.s : "";
   blk.loc = b->name.loc;
@@ -1231,13 +1262,13 @@ static void read_rule_block(Sema *s, const Block *b) {
       }
       r.nconcl = (uint32_t)s->concls.n - r.first_concl;
       if (!ok) break;
-      if (r.numbered)
-        for (size_t j = blk.first_rule; j < s->rules.n; j++)
-          if (s->rules.v[j].numbered && s->rules.v[j].number == r.number) {
-            diag_warning(ru->name.loc, "rule number %u used twice", (unsigned)r.number);
-            diag_note(s->rules.v[j].loc, "the first rule %u is here", (unsigned)r.number);
-            break;
-          }
+      if (r.numbered) {
+        int j = number_seen(s, &numbers, r.number, (int)s->rules.n);
+        if (j >= 0) {
+          diag_warning(ru->name.loc, "rule number %u used twice", (unsigned)r.number);
+          diag_note(s->rules.v[j].loc, "the first rule %u is here", (unsigned)r.number);
+        }
+      }
       VEC_PUSH(s->a, &s->rules, r);
       break;
     }
