@@ -28,8 +28,16 @@ awk -v r="$rmse" 'BEGIN { exit !(r != "" && r > 0 && r < 2.5) }' &&
 keys='^\(k[0-4]\|capacity_ah\|soc_points\|r_discharge_ohm\|r_charge_ohm\) *='
 grep "$keys" $O/battery.ini | sed 's/ *;.*//; s/  */ /g' > $O/fit.keys
 sed -n '/^\[battery\]/,/^\[/p' models/bmw_i3.ini | grep "$keys" | sed 's/ *;.*//; s/  */ /g' > $O/model.keys
-diff -u $O/model.keys $O/fit.keys && echo "ok   models/bmw_i3.ini [battery] is this fit" ||
-  { echo "FAIL: models/bmw_i3.ini [battery] differs from the fit"; fail=1; }
+# numerically, to 1e-6 relative (another LAPACK/BLAS may round the last digits differently)
+if paste -d' ' $O/model.keys $O/fit.keys | awk '
+     { n = NF / 2; if (NF % 2 || $1 != $(n + 1)) bad = 1
+       for (i = 3; i <= n; i++) { a = $i; b = $(n + i); d = a - b; d = d < 0 ? -d : d
+         m = a < 0 ? -a : a; if (d > 1e-6 * m + 1e-5) { print "  " $1 ": " a " vs " b; bad = 1 } } }
+     END { exit bad || NR != 9 }'; then
+  echo "ok   models/bmw_i3.ini [battery] is this fit"
+else
+  diff -u $O/model.keys $O/fit.keys; echo "FAIL: models/bmw_i3.ini [battery] differs from the fit"; fail=1
+fi
 
 # the two strategies in parallel (CI has 2 cores)
 t0=$(date +%s.%N)
