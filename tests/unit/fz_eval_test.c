@@ -726,6 +726,58 @@ static void test_shapes(void) {
   NEAR(fz_membership(m, pts, 9.0, NULL), 0.5, 0.0);   /* right of the last */
 }
 
+/* Random piecewise-linear models: the exact COG and COA against 400000
+ * midpoint samples of the same aggregate.  The sums converge to the
+ * integrals (the error is about a sample width where the aggregate jumps),
+ * so this only catches gross mistakes of the envelope walk, but on shapes
+ * nobody drew by hand: steps, shoulders, terms outside the range, ties. */
+static unsigned long rng_state = 12345;
+static double rnd(void) { /* uniform [0, 1) */
+  rng_state = rng_state * 6364136223846793005UL + 1442695040888963407UL;
+  return (double)(rng_state >> 11) / 9007199254740992.0;
+}
+
+static void test_random_pl(void) {
+  int worse = 0;
+  for (int trial = 0; trial < 60; trial++) {
+    mb b;
+    mb_init(&b);
+    mb_var(&b, "x", FZ_VAR_INPUT, 0, 1);
+    int nt = 1 + (int)(rnd() * 4);
+    unsigned deg[4];
+    for (int i = 0; i < nt; i++) {
+      double d = rnd() < 0.2 ? 1.0 : 0.05 + 0.95 * rnd();
+      deg[i] = PTS(&b, "d", 0, d, 1, d);
+    }
+    mb_var(&b, "y", FZ_VAR_OUTPUT, 0, 10);
+    for (int i = 0; i < nt; i++) {
+      double p[10];
+      int np = 2 + (int)(rnd() * 4);
+      double x = -2 + 6 * rnd();
+      for (int k = 0; k < np; k++) {
+        p[2 * k] = x;
+        p[2 * k + 1] = rnd() < 0.3 ? (rnd() < 0.5 ? 0.0 : 1.0) : rnd();
+        x += rnd() < 0.15 ? 0.0 : 4 * rnd(); /* some vertical steps */
+      }
+      unsigned t = mb_term(&b, "T", FZ_SHAPE_POINTS, 2 * np, p);
+      rule1(&b, 0, deg[i], 1, t);
+    }
+    b.blocks[0].act = rnd() < 0.5 ? FZ_TNORM_MIN : FZ_TNORM_PROD;
+    b.vars[1].accu = rnd() < 0.5 ? FZ_SNORM_MAX : FZ_SNORM_BSUM;
+    fz_options o = {FZ_CENTROID_SAMPLED, 400000, FZ_SAMPLE_MIDPOINT, 0.0};
+    for (int meth = 0; meth < 2; meth++) {
+      b.vars[1].method = meth ? FZ_METHOD_COA : FZ_METHOD_COG;
+      double x = 0.5, e = eval_opt(&b, NULL, &x, -1), sm = eval_opt(&b, &o, &x, -1);
+      if (isnan(e) != isnan(sm) || fabs(e - sm) > 1e-4) { /* seen: 1.5e-5 */
+        worse++;
+        fprintf(stderr, "random model %d (%s): exact %.9g, sampled %.9g\n", trial,
+                meth ? "COA" : "COG", e, sm);
+      }
+    }
+  }
+  ASSERT(worse == 0);
+}
+
 /* Workspace: too small is refused. */
 static void test_workspace(void) {
   mb b;
@@ -763,6 +815,7 @@ int main(void) {
   test_sampled();
   test_singletons_sugeno();
   test_shapes();
+  test_random_pl();
   test_workspace();
   printf("%d checks, %d failures\n", checks, failures);
   return failures != 0;
