@@ -34,6 +34,21 @@
  *     only used as a term parameter).  jFuzzyLogic never clamps such inputs.
  *   - output POINTS terms are clipped to an explicit RANGE (with a warning).
  *   - every rule premise tests inputs only; every conclusion names an output.
+ *   - METHOD COGS (and jFuzzyLogic's COGF) is FZ_METHOD_COGS when all the
+ *     output's terms are singletons, else FZ_METHOD_WAVG (fuzzylite writes
+ *     COGS for its WeightedAverage, also over Linear and Tsukamoto terms);
+ *     COGSS is FZ_METHOD_WSUM.  Linear FUNCTION terms become FZ_SHAPE_LINEAR
+ *     with one coefficient per input (in order) and the constant last.
+ *   - DEFAULT: FZ_DEFAULT_VALUE (0 when absent), FZ_DEFAULT_NAN, or
+ *     FZ_DEFAULT_NC with default_value the value before `| NC` (NaN for a
+ *     bare NC or `nan | NC`).
+ *
+ * HOW THE OTHER COMMANDS HOOK IN
+ *   main.c dispatches `fclc eval` to cmd_eval (fclc/eval.c) and `fclc
+ *   compile` to cmd_compile (fclc/compile.c), declared below; weak fallbacks
+ *   in main.c stand in until those files are linked.  A command parses its
+ *   options (fclc_opt_block handles --block), calls diag_reset() and
+ *   fclc_load(), prints from the model, and calls fclc_release() at the end.
  */
 #ifndef FCLC_H
 #define FCLC_H

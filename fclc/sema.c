@@ -1341,6 +1341,12 @@ static void finish_accu(Sema *s) {
         v->accu_v = blk->accu_v;
       }
     }
+    if (!own && !from && v->method_v == FZ_METHOD_COGS) {
+      /* COGS accumulates the singletons with ACCU; with none given it is
+       * the plain weighted average of every activation, which is what
+       * fuzzylite's COGS (WeightedAverage) and jFuzzyLogic's default SUM do */
+      v->method_v = FZ_METHOD_WAVG;
+    }
     if (!own && !from) {
       v->accu_v = FZ_SNORM_MAX;
       bool mamdani = v->method_v != FZ_METHOD_COGS && v->method_v != FZ_METHOD_WAVG && v->method_v != FZ_METHOD_WSUM;
