@@ -190,6 +190,18 @@ $(B)/evsim_signal_test: $(B)/obj/tests/unit/evsim_signal_test.o $(B)/obj/evsim/s
                         $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o
 	$(CC) $(LDFLAGS) -o $@ $^ -lcsv -lm
 
+# evsim gap: statistics and the effect kernel against ev_step
+# (tests/gap_unit.sh); bench-gap times gap on ten 1-hour trips.
+TEST_BINS += $(B)/gap_test
+$(B)/obj/tests/unit/gap_test.o: CPPFLAGS += -Ievsim
+$(B)/gap_test: $(B)/obj/tests/unit/gap_test.o $(B)/obj/evsim/gap_stats.o $(B)/obj/evsim/effects.o \
+               $(B)/obj/evsim/util.o $(B)/obj/evsim/vehicle_ini.o $(RUNTIME_EV_OBJ)
+	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lm
+.PHONY: bench-gap
+bench: bench-gap
+bench-gap: $(B)/evsim
+	sh tests/gap/bench.sh
+
 check: all $(TEST_BINS)
 	@tests/run.sh
 

@@ -2,7 +2,7 @@
  *
  *   fclc compile MODEL.fcl -o OUT.c [--emit table|unrolled|fcl|fuzzylite|fis]
  *                [--real double|float] [--centroid exact|sampled:N[:RULE]]
- *                [--prefix NAME] [--block NAME]
+ *                [--min-degree D] [--prefix NAME] [--block NAME]
  *
  * Loads the model through the front end (fclc_load), then hands the flat
  * model to one printer (emit.h).  The C back ends write OUT.c and OUT.h (OUT.h
@@ -37,7 +37,7 @@ static const int kind_header[] = {
 static const char usage[] =
   "usage: fclc compile MODEL.fcl -o OUT [--emit table|unrolled|fcl|fuzzylite|fis]\n"
   "                    [--real double|float] [--centroid exact|sampled:N[:midpoint|left|edges]]\n"
-  "                    [--prefix NAME] [--block NAME]\n";
+  "                    [--min-degree D] [--prefix NAME] [--block NAME]\n";
 
 /* An output file being written: the temporary beside its final name. */
 typedef struct {
@@ -181,6 +181,7 @@ static const char *opt_value(int argc, char **argv, int *i, const char *name)
 int cmd_compile(int argc, char **argv)
 {
   const char *model = NULL, *out = NULL, *block = NULL, *prefix = NULL, *v;
+  double min_degree = 0;
   emit_opts o;
   memset(&o, 0, sizeof o);
   o.kind = EMIT_TABLE;
@@ -215,6 +216,14 @@ int cmd_compile(int argc, char **argv)
         diag_fatal("--centroid takes 'exact' or 'sampled:N[:midpoint|left|edges]', not '%s'", v);
         return 1;
       }
+    } else if ((v = opt_value(argc, argv, &i, "--min-degree"))) {
+      char *end;
+      double d = strtod(v, &end);
+      if (end == v || *end || !(d >= 0 && d <= 1)) {
+        diag_fatal("--min-degree takes a number in [0, 1], not '%s'", v);
+        return 1;
+      }
+      min_degree = d;
     } else if ((v = opt_value(argc, argv, &i, "--prefix"))) {
       prefix = v;
     } else if (argv[i][0] == '-' && argv[i][1] != 0) {
@@ -233,6 +242,7 @@ int cmd_compile(int argc, char **argv)
     fputs(usage, stderr);
     return 1;
   }
+  o.centroid.min_degree = min_degree;
   int two = kind_header[o.kind];
   if (two && strcmp(out, "-") == 0) {
     diag_fatal("the C back ends write OUT.c and OUT.h; -o - is for fcl, fuzzylite and fis");

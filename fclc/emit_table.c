@@ -287,19 +287,26 @@ void emit_general(const fz_model *m, const emit_opts *o, const emit_names *n,
           m->param_var ? "_param_var" : "", p, p, p, p, m->ninputs, m->noutputs, p, p);
 
   static const char *const rules[] = { "FZ_SAMPLE_MIDPOINT", "FZ_SAMPLE_LEFT", "FZ_SAMPLE_EDGES" };
-  fprintf(c, "static const fz_options %s_options = { %s, %uu, %s };\n\n", p,
+  char md[64];
+  emit_c_real(md, sizeof md, o->centroid.min_degree, 0, 0);
+  fprintf(c, "static const fz_options %s_options = {\n  .centroid = %s, .samples = %uu, .rule = %s,\n"
+             "  .min_degree = %s,\n};\n\n", p,
           o->centroid.centroid == FZ_CENTROID_SAMPLED ? "FZ_CENTROID_SAMPLED" : "FZ_CENTROID_EXACT",
-          o->centroid.samples, rules[o->centroid.rule % 3]);
+          o->centroid.samples, rules[o->centroid.rule % 3], md);
 
   size_t ws = fz_workspace_size(m);
   fprintf(c, "void %s_eval(const %s_inputs *in, %s_outputs *out)\n{\n", p, p, p);
-  fprintf(c, "  double x[%u], y[%u];\n", m->ninputs ? m->ninputs : 1u,
-          m->noutputs ? m->noutputs : 1u);
+  fprintf(c, "  double x[%u]%s, y[%u];\n", m->ninputs ? m->ninputs : 1u,
+          m->ninputs ? "" : " = { 0 }", m->noutputs ? m->noutputs : 1u);
   fprintf(c, "  double ws[%lu]; /* fz_workspace_size: %lu bytes */\n",
           (unsigned long)((ws + sizeof(double) - 1) / sizeof(double)), (unsigned long)ws);
   copy_in(c, m, n, o->real_float ? "(double)" : "");
   fprintf(c, "  (void)fz_eval(&%s_model, &%s_options, x, y, ws, sizeof ws);\n", p, p);
   copy_out(c, m, n, o->real_float ? "(float)" : "");
+  if (!m->noutputs)
+    fputs("  (void)out;\n", c);
+  if (!m->ninputs)
+    fputs("  (void)in;\n", c);
   fputs("}\n", c);
 }
 
@@ -440,12 +447,14 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
     }
   }
 
+  char md[64];
+  emit_c_real(md, sizeof md, o->centroid.min_degree, o->real_float, 0);
 #define REF(x) (strcmp(x, "0") ? p : ""), (strcmp(x, "0") ? "_" : ""), x
   fprintf(c, "\nstatic const fzt_model_%s %s_tab = {\n"
              "  .nin = %u, .nout = %u, .maxact = %u, .and_prod = %u, .act_prod = %u,\n"
-             "  .sample_rule = %u, .samples = %uu, .in = %s_in, .out = %s_out,\n",
+             "  .sample_rule = %u, .samples = %uu, .min_degree = %s, .in = %s_in, .out = %s_out,\n",
           S, p, pl->nin, pl->nout, maxact, pl->and_op, pl->act, o->centroid.rule,
-          o->centroid.centroid == FZ_CENTROID_SAMPLED ? o->centroid.samples : 0u, p, p);
+          o->centroid.centroid == FZ_CENTROID_SAMPLED ? o->centroid.samples : 0u, md, p, p);
   if (lists)
     fprintf(c, "  .term_off = %s_term_off, .afirst = %s_afirst, .arule = %s_arule,\n"
                "  .pfirst = %s_pfirst, .pin = %s_pin, .pterm = %s_pterm,\n"

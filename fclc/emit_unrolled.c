@@ -441,16 +441,10 @@ static void output_sampled(const ctx *x, const fz_model *m, const plan *pl, unsi
   const fz_var *v = &m->vars[m->outputs[o]];
   const fz_options *c = &x->o->centroid;
   FILE *f = x->f;
-  char b1[64], b2[64], b3[64];
+  char b1[64], b2[64];
   unsigned N = c->samples;
   double span = v->max - v->min;
   double dx = c->rule == FZ_SAMPLE_EDGES ? span / (N > 1 ? N - 1 : 1) : span / N;
-  if (c->rule == FZ_SAMPLE_MIDPOINT) {
-    /* fuzzylite 6 (midpoint samples) fires a rule only from 1e-6 up */
-    unsigned nt = m->vars[m->outputs[o]].nterms;
-    fprintf(f, "  for (i = 0; i < %uu; i++)\n    if (h%u[i] < %s)\n      h%u[i] = 0;\n", nt, o,
-            lit(x, 1e-6, b3, 64), o);
-  }
   fprintf(f, "  A = 0;\n  M = 0;\n  j = 0;\n  for (i = 0; i < %uu; i++) {\n", N);
   fprintf(f, "    %s xs = %s + ((%s)i + %s) * %s, g, s;\n", x->R, lit(x, v->min, b1, 64), x->R,
           c->rule == FZ_SAMPLE_MIDPOINT ? (x->o->real_float ? "0.5f" : "0.5")
@@ -470,13 +464,11 @@ static void output_sampled(const ctx *x, const fz_model *m, const plan *pl, unsi
       const plan_seg *sc = &po->sc[first + q];
       lit(x, sc->ya, b1, 64);
       lit(x, sc->yb - sc->ya, b2, 64);
-      (void)b3;
       if (pl->act)
         fprintf(f, "      g = h%u[%u] * (%s + s * %s);\n", o, sc->term, b1, b2);
       else
         fprintf(f, "      g = %s + s * %s;\n      if (g > h%u[%u])\n        g = h%u[%u];\n", b1, b2,
                 o, sc->term, o, sc->term);
-      (void)b3;
       fputs("      if (g > f)\n        f = g;\n", f);
     }
     fputs("      break;\n", f);
@@ -536,10 +528,23 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
     }
   fputc('\n', f);
   if (!sampled) {
-    tput(f, o, trap_src);
-    tput(f, o, pl->act ? seg1_prod_src : seg1_min_src);
-    tput(f, o, upper_src);
-    tput_k(f, o, pl->act ? segk_prod_src : segk_min_src, maxseg);
+    /* only the helpers some segment calls: one term (or two, of which one
+     * is active) seg1; two or more segk */
+    int one = 0, more = 0;
+    for (unsigned k = 0; k < pl->nout; k++)
+      for (unsigned j = 0; j < pl->out[k].nseg; j++) {
+        unsigned w = pl->out[k].seg[j + 1] - pl->out[k].seg[j];
+        one |= w == 1 || w == 2;
+        more |= w >= 2;
+      }
+    if (one || more)
+      tput(f, o, trap_src);
+    if (one)
+      tput(f, o, pl->act ? seg1_prod_src : seg1_min_src);
+    if (more) {
+      tput(f, o, upper_src);
+      tput_k(f, o, pl->act ? segk_prod_src : segk_min_src, maxseg);
+    }
   }
 
   fprintf(f, "void %s_eval(const %s_inputs *in, %s_outputs *out)\n{\n", p, p, p);
@@ -584,18 +589,36 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
     char path[8] = "";
     grid_combos(&x, pl, 0, path, 0);
   } else {
-    for (unsigned i = 0; i < pl->nin; i++) {
-      fprintf(f, "  %s m%u[%u] = { 0 };\n", x.R, i, m->vars[m->inputs[i]].nterms + 1);
-    }
+    /* full mu arrays, for the inputs a premise reads past its first term */
+    unsigned char *read = emit_alloc(pl->nin + 1u);
+    for (unsigned r = 0; r < pl->nrules; r++)
+      for (unsigned q = 1; q < pl->rules[r].nprem; q++)
+        read[pl->rules[r].pin[q]] = 1;
     for (unsigned i = 0; i < pl->nin; i++)
-      for (unsigned s = 0; s < pl->in[i].maxact; s++)
+      if (read[i])
+        fprintf(f, "  %s m%u[%u] = { 0 };\n", x.R, i, m->vars[m->inputs[i]].nterms + 1);
+    for (unsigned i = 0; i < pl->nin; i++)
+      for (unsigned s = 0; read[i] && s < pl->in[i].maxact; s++)
         fprintf(f, "  m%u[t%u_%u] = mu%u_%u;\n", i, i, s, i, s);
+    /* an input no rule tests is still clamped and found, for nothing */
+    for (unsigned i = 0; i < pl->nin; i++) {
+      unsigned a = pl->afirst[pl->term_off[i + 1]] - pl->afirst[pl->term_off[i]];
+      for (unsigned s = 0; !read[i] && !a && s < pl->in[i].maxact; s++)
+        fprintf(f, "  (void)t%u_%u;\n  (void)mu%u_%u;\n", i, s, i, s);
+    }
     list_code(&x, m, pl);
   }
 
   for (unsigned k = 0; k < pl->nout; k++) {
     emit_comment_text(cm, sizeof cm, m->vars[m->outputs[k]].name);
     fprintf(f, "\n  /* output %u (%s) */\n", k, cm);
+    if (o->centroid.min_degree > 0) {
+      /* a rule below min_degree does not fire; heights are maxima over rules */
+      unsigned nt = m->vars[m->outputs[k]].nterms;
+      for (unsigned t = 0; t < nt; t++)
+        fprintf(f, "  if (h%u[%u] < %s)\n    h%u[%u] = 0;\n", k, t,
+                lit(&x, o->centroid.min_degree, b, sizeof b), k, t);
+    }
     if (sampled) {
       fprintf(f, "  {\n  %s f;\n", x.R);
       output_sampled(&x, m, pl, k);

@@ -154,8 +154,7 @@ static void FZT_S(defuzz)(const FZT_S(fzt_output) *out, const R *h, int prod,
     R lo = out->min, span = out->max - out->min;
     R dx = rule == 2 ? span / (R)(samples > 1 ? samples - 1 : 1) : span / (R)samples;
     R off = rule == 0 ? (R)0.5 : 0;
-    /* fuzzylite 6 (midpoint samples) fires a rule only from 1e-6 up */
-    R thr = rule == 0 ? (R)1e-6 : 0;
+
     unsigned j = 0;
     for (unsigned i = 0; i < samples; i++) {
       R xs = lo + ((R)i + off) * dx;
@@ -164,7 +163,7 @@ static void FZT_S(defuzz)(const FZT_S(fzt_output) *out, const R *h, int prod,
       R f = 0, s = (xs - out->p[j]) / (out->p[j + 1] - out->p[j]);
       for (unsigned q = out->seg[j]; q < out->seg[j + 1]; q++) {
         R hh = h[out->sterm[q]];
-        if (hh > 0 && hh >= thr) {
+        if (hh > 0) {
           R l = out->sya[q] + s * (out->syb[q] - out->sya[q]);
           R g = prod ? hh * l : l < hh ? l : hh;
           if (g > f)
@@ -286,6 +285,12 @@ void FZT_S(fzt_eval)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, uint16_
         }
       }
   }
+
+  /* a rule below min_degree does not fire: as heights are maxima over the
+   * rules, dropping the heights below it is the same */
+  for (unsigned k = 0; m->min_degree > 0 && k < nh; k++)
+    if (h[k] < m->min_degree)
+      h[k] = 0;
 
   unsigned off = 0;
   for (unsigned o = 0; o < nout; o++) {

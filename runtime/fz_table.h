@@ -51,6 +51,7 @@
     uint8_t act_prod;         /* ACT: 0 MIN, 1 PROD                             */ \
     uint8_t sample_rule;      /* fz_sample_rule, when samples > 0               */ \
     uint32_t samples;         /* 0: exact centroid; else N samples              */ \
+    R min_degree;             /* a rule fires when its degree is >= this        */ \
     const fzt_input_##S *in;                                                      \
     const fzt_output_##S *out;                                                    \
     /* dense grid: rule of a combination = sum term[i] * stride[i]; concluded    */ \

@@ -1,0 +1,57 @@
+#!/bin/sh
+# Every model of the shared FCL corpus that the front end accepts (each
+# FUNCTION_BLOCK of files with several), compiled by both C back ends, agrees
+# with the reference evaluator (tests/unit/be_agree.c, |d| <= 1e-12 of the
+# output's scale), and the generated C builds with the strict flags.  Models
+# on the fast path get 10^5 random inputs besides every breakpoint, corner,
+# NaN and inf; models on the general path (whose C calls fz_eval itself, so
+# only the wrapper is under test, and whose smooth shapes make the reference
+# slow) get 300 random ones.  Two models at a time; one line per model.
+. tests/be_lib.inc
+
+if [ "$1" = --one ]; then # one model: --one N FILE BLOCK
+  n=$2 f=$3 b=$4 dir=$BE/corpus/m$2
+  opt=
+  [ "$b" = - ] || opt="--block $b"
+  if ! be_build $dir "$f" $opt >$dir.log 2>&1; then
+    echo "FAIL build: $f $opt"
+    grep -v 'warning:\|note:' $dir.log | head -20 | sed 's/^/  /'
+    exit 1
+  fi
+  path=$(be_path $dir/t.c)
+  nr=300
+  [ $path = fast ] && nr=100000
+  if out=$($dir/agree "$f" $opt --random $nr 2>&1); then
+    echo "ok ($path) $(echo "$out" | tail -n 1)"
+  else
+    echo "FAIL ($path) $f $opt"
+    echo "$out" | sed 's/^/  /' | tail -n 12
+    exit 1
+  fi
+  exit 0
+fi
+
+be_need_fclc
+C=../shared/fcl-corpus
+[ -d $C ] || { echo "no $C (the shared FCL corpus): skipped"; exit 77; }
+D=$BE/corpus
+rm -rf $D
+mkdir -p $D
+be_engine || exit 1
+list=$D/models.txt
+n=0
+for f in $(find $C -name '*.fcl' | sort); do
+  $FCLC check "$f" >/dev/null 2>&1 || continue
+  blocks=$(sed -n 's/^[[:space:]]*FUNCTION_BLOCK[[:space:]]\{1,\}\([A-Za-z_][A-Za-z0-9_]*\).*/\1/p' "$f")
+  [ "$(echo "$blocks" | wc -l)" -gt 1 ] || blocks=-
+  for b in $blocks; do
+    n=$((n + 1))
+    echo "$n $f $b"
+  done
+done >$list
+xargs -P 2 -L 1 sh tests/be_corpus.sh --one <$list >$D/results.txt
+cat $D/results.txt
+fails=$(grep -c '^FAIL' $D/results.txt)
+fast=$(grep -c '^ok (fast)' $D/results.txt)
+echo "$n corpus models, $fast on the fast path, $fails failures"
+[ "$fails" -eq 0 ] && [ "$(grep -c '^ok' $D/results.txt)" -eq $n ]
