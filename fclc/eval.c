@@ -118,9 +118,13 @@ static void put_row(FILE *out, const double *v, unsigned n, int digits, bool sho
   for (unsigned k = 0; k < n; k++) {
     if (digits == 9 || v[k] != v[k] || v[k] - v[k] != 0.0) fld_format_number(buf, v[k]);
     else {
+      /* the fewest digits that read back, without an exponent where %g
+       * can do without one (10, not 1e+01) */
       int p = shortest ? 1 : digits;
+      double av = fabs(v[k]);
+      bool plain = av >= 1e-4 && av < 1e15;
       do snprintf(buf, sizeof buf, "%.*g", p, v[k]);
-      while (p++ < digits && strtod(buf, NULL) != v[k]);
+      while (p++ < digits && (strtod(buf, NULL) != v[k] || (plain && strchr(buf, 'e'))));
     }
     if (!*first) fputc(' ', out);
     fputs(buf, out);

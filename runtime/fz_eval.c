@@ -1153,7 +1153,9 @@ static int weighted(const ctx *c, fz_method method, double lo, double hi, double
 
 /* COGS (and COA / maxima over spikes): each spike at x gets act(w, y),
  * spikes at the same x are accumulated with ACCU, spikes outside the range
- * are dropped as any term is clipped to it. */
+ * are dropped as any term is clipped to it.  A term that is not a spike
+ * stands for the x where it reaches its degree (Tsukamoto: monotonic terms;
+ * fuzzylite writes its WeightedAverage as COGS). */
 static int singletons(ctx *c, fz_method method, double lo, double hi, double *res) {
   const fz_model *m = c->m;
   unsigned n = 0;
@@ -1165,7 +1167,7 @@ static int singletons(ctx *c, fz_method method, double lo, double hi, double *re
       double x, y = 1.0;
       if (t->shape == FZ_SHAPE_SINGLETONS) { x = px(m, c->vs, t, k); y = py(m, c->vs, t, k); }
       else if (t->shape == FZ_SHAPE_SINGLETON) x = prm(m, c->vs, t->first_param);
-      else x = mu_term(m, c->vs, a->term, a->w); /* Constant, Linear */
+      else x = term_value(c, a, lo, hi); /* Constant, Linear; Tsukamoto */
       if (!(x >= lo && x <= hi)) continue;
       double v = fz_tnorm_apply((fz_tnorm)a->act, y, a->w);
       unsigned j = 0;
