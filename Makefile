@@ -61,6 +61,15 @@ $(B)/fclc: $(FCLC_OBJ) $(RUNTIME_FZ_OBJ)
 FCLC_FE_SRC = fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info.c
 FCLC_FE_OBJ = $(FCLC_FE_SRC:%.c=$(B)/obj/%.o) $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o
 
+# make bench: the front end's time on the 770-rule FLmRB, from memory.
+$(B)/fclc_bench: $(B)/obj/tests/unit/fclc_bench.o $(FCLC_FE_OBJ) $(RUNTIME_FZ_OBJ)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+$(B)/obj/tests/unit/fclc_bench.o: $(B)/gen/parser.h
+.PHONY: bench-fclc
+bench: bench-fclc
+bench-fclc: $(B)/fclc_bench
+	$(B)/fclc_bench models/flmrb.fcl 200
+
 # make fuzz: libFuzzer on the parser and sema (tests/unit/fclc_fuzz.c), with
 # ASan and UBSan, for FUZZ_SECONDS, seeded from tests/fclc and ../shared's
 # FCL corpus; crashes land in build/fuzz/ (keep each as a test in

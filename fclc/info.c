@@ -96,10 +96,12 @@ static bool conjunctive(const fz_model *m, const fz_rule *r) {
 /* Does any rule of the block fire at `in`?  nz[t]: term t is nonzero there
  * (for the terms of the inputs the block tests). */
 static bool fires(const fz_model *m, const fz_block *b, const double *in, const uint8_t *conj,
-                  const uint8_t *nz) {
-  for (uint32_t r = b->first_rule; r < b->first_rule + b->nrules; r++) {
+                  const uint8_t *nz, uint32_t *hint) {
+  /* start from the rule that fired last: the next cell is its neighbour */
+  for (uint32_t i = 0; i < b->nrules; i++) {
+    uint32_t k = (*hint + i) % b->nrules, r = b->first_rule + k;
     const fz_rule *ru = &m->rules[r];
-    if (conj[r - b->first_rule]) {
+    if (conj[k]) {
       bool zero = false;
       for (uint32_t k = 0; k < ru->ncode && !zero; k++) {
         const fz_code *op = &m->code[ru->first_code + k];
@@ -107,7 +109,10 @@ static bool fires(const fz_model *m, const fz_block *b, const double *in, const 
       }
       if (zero) continue;
     }
-    if (ru->weight > 0 && fz_rule_degree(m, r, in) > 0) return true;
+    if (ru->weight > 0 && fz_rule_degree(m, r, in) > 0) {
+      *hint = k;
+      return true;
+    }
   }
   return false;
 }
@@ -240,6 +245,7 @@ int coverage_block(const fz_model *m, unsigned block, Coverage *c) {
     return -1;
   }
   for (uint32_t r = 0; r < b->nrules; r++) conj[r] = conjunctive(m, &m->rules[b->first_rule + r]);
+  uint32_t hint = 0;
   unsigned idx[16] = {0};
   double lo[16], hi[16], box = 1;
   for (unsigned i = 0; i < d; i++) box *= m->vars[c->inputs[i]].max - m->vars[c->inputs[i]].min;
@@ -257,7 +263,7 @@ int coverage_block(const fz_model *m, unsigned block, Coverage *c) {
         nz[t] = fz_membership(m, t, in[c->inputs[i]], in) > 0;
     }
     c->cells++;
-    if (!fires(m, b, in, conj, nz)) {
+    if (!fires(m, b, in, conj, nz, &hint)) {
       c->dead++;
       c->dead_volume += exact ? (box > 0 ? vol / box : 1) : 0;
       add_box(c, lo, hi);

@@ -1093,6 +1093,11 @@ static uint64_t hash_code(const fz_code *c, uint32_t n) {
     for (int k = 0; k < c[i].nhedges; k++) v ^= (uint64_t)c[i].hedges[k] << (44 + 4 * k);
     h = (h ^ v) * 1099511628211u;
   }
+  /* the multiply only carries upwards: fold the high bits into the low
+   * ones the table uses (a 64-bit finaliser) */
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdu;
+  h ^= h >> 33;
   return h;
 }
 
