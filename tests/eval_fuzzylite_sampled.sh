@@ -14,22 +14,15 @@ for fcl in $(cd $S/fuzzylite/examples/mamdani && find . -name '*.fcl' | sed 's|^
   # COG examples only: every METHOD is COG
   if grep -i 'METHOD' "$src" | grep -qiv 'COG'; then echo "not COG: $fcl"; continue; fi
   base=$T/$(echo "$fcl" | tr / _)
-  ref=$S/fuzzylite-hires/examples/mamdani/${fcl%.fcl}.fld
-  ni=$(awk 'toupper($1) == "VAR_INPUT" { on = 1; next } toupper($1) == "END_VAR" { on = 0 }
-            on && NF { n++ } END { print n }' "$src")
-  cut -d' ' -f1-"$ni" "$ref" >"$base.in"
-  fuzzylite -i "$src" -if fcl -o "$base.fl.fld" -of fld -d "$base.in" -decimals 12 >/dev/null 2>&1 ||
-    { echo "FAIL $fcl: fuzzylite failed"; fail=1; continue; }
-  if ! build/fclc eval "$src" "$base.in" --centroid sampled:100 --digits 17 >"$base.out" 2>"$base.err"; then
-    if awk -v f="$fcl" '$1 == f && $2 == "noload" { found = 1 } END { exit !found }' $known; then
-      echo "known $fcl: does not load"; continue
-    fi
-    echo "FAIL $fcl: fclc eval failed:"; head -3 "$base.err"; fail=1; continue
-  fi
+  cut -d' ' -f1-"$(ninputs "$src")" $S/fuzzylite-hires/examples/mamdani/${fcl%.fcl}.fld >"$base.in"
+  err=$(vs_fuzzylite "$src" "$base.in" "$base" --centroid sampled:100 2>"$base.figs")
+  case $? in
+  2) echo "FAIL $fcl: fuzzylite failed"; fail=1; continue ;;
+  3) if [ -n "$(known "$fcl" noload $known)" ]; then echo "known $fcl: does not load"; continue; fi
+     echo "FAIL $fcl: fclc eval failed:"; head -3 "$base.err"; fail=1; continue ;;
+  esac
   n=$((n + 1))
-  res=$(awk -f tests/eval/fldcmp.awk -v cols="$(output_ranges "$src")" "$base.out" "$base.fl.fld")
-  err=$(echo "$res" | max_err)
-  echo "$fcl: max error $err of the range: $(echo "$res" | tr '\n' ';')"
+  echo "$fcl: max error $err of the range: $(cat "$base.figs")"
   le "$err" 1e-9 || { echo "FAIL $fcl: $err > 1e-9"; fail=1; }
 done
 [ $n -gt 0 ] || { echo "no examples ran"; exit 1; }
