@@ -2,27 +2,50 @@
  *
  * Mamdani inference as fuzzylite 6 does it, rule by rule and block by block:
  * each rule's premise degree comes from its postfix code, times its weight;
- * each subconclusion appends an activation (output term, degree, ACT t-norm)
- * to a list; a premise that names an output reads the activation degree of
- * that term accumulated so far (fuzzylite's chained rules).  Then every
- * output is defuzzified over its RANGE:
+ * a rule whose degree is 0 (or below fz_options.min_degree) does not fire;
+ * each subconclusion appends an activation (output term, degree after the
+ * subconclusion's hedges, the block's ACT) to a list; a premise that names
+ * an output reads the degree its term has been fired with so far, folded
+ * with the output's ACCU (fuzzylite's chained rules).  Then every output is
+ * defuzzified over its RANGE, the terms clipped to it:
  *
- *  - piecewise-linear terms (FZ_SHAPE_POINTS) under ACT MIN/PROD and ACCU
- *    MAX/BSUM/NSUM give a piecewise-linear aggregate.  We cut the range at
- *    every term breakpoint and every clip crossing; inside each interval each
- *    activated term is one line, and the aggregate is their upper envelope
- *    (MAX) or their sum capped at 1 (BSUM; NSUM folds to the same thing).
- *    Each linear piece is integrated in closed form, so COG, COA and the
- *    maxima are exact to rounding.
- *  - anything else (smooth shapes, other t-norms and s-norms) is integrated
- *    by adaptive Gauss-Kronrod (7/15) quadrature, split at every known
- *    breakpoint, to about 1e-12 of the aggregate's height times the range.
- *  - singleton and Sugeno terms use COGS / weighted average / weighted sum.
- *  - FZ_CENTROID_SAMPLED reproduces the sampling peers instead; with
- *    midpoint samples it is fuzzylite 6's algorithm, including the 1e-6
- *    tolerance of its comparisons in Bisector and the maxima; with
- *    fz_options.min_degree = 1e-6 (the threshold below which fuzzylite
- *    fires no rule) its numbers come out digit for digit.
+ *   what                                        how
+ *   POINTS terms (Triangle, Trapezoid,          exact: the range is cut at every
+ *   Rectangle, Ramp, Discrete, point lists),    breakpoint and clip crossing; in each
+ *   ACT MIN or PROD, ACCU MAX, BSUM or NSUM     interval every term is a line, the
+ *   (NSUM folds pairwise to BSUM):              aggregate their upper envelope (MAX)
+ *   COG, COA, LM, RM, MM                        or capped sum (BSUM); each linear
+ *                                               piece is integrated in closed form,
+ *                                               COA solves the quadratic on its piece
+ *   smooth shapes (Gaussian, Bell, Sigmoid...), adaptive Gauss-Kronrod 7/15, split at
+ *   or another ACT (BDIF, EPROD, HPROD, DPROD,  the shapes' landmarks, clip crossings
+ *   NMIN) or ACCU (ASUM, ESUM, HSUM, DSUM,      and envelope kinks, a panel accepted
+ *   NMAX): COG, COA                             when Kronrod and Gauss agree to 1e-13
+ *                                               of the height per unit length; COA by
+ *                                               Newton on the running area
+ *   smooth shapes under ACCU MAX: LM, RM, MM    exact from each shape's own peak (a
+ *                                               point or an interval) and its clip
+ *                                               plateau's edges (bisected to the bit);
+ *                                               SigmoidDifference, SigmoidProduct, a
+ *                                               GaussianProduct with meanA > meanB,
+ *                                               POINTS among smooth terms: numeric
+ *   other ACCU with smooth shapes: LM, RM, MM   numeric: 64 samples per split
+ *                                               interval, golden-section refinement,
+ *                                               plateau edges bisected
+ *   singletons (and COG over only singletons,   exact sums: COGS = sum(w x)/sum(w),
+ *   Constant or Linear terms), COGS, WAVG,      spikes at one x accumulated with ACCU;
+ *   WSUM                                        monotonic terms stand for the x where
+ *                                               they reach their degree (Tsukamoto)
+ *
+ * MM is the middle of the first (leftmost) maximal plateau, as fuzzylite's
+ * MeanOfMaximum; LM/RM the first/last x where the aggregate is maximal.
+ * Consequent hedges apply to the degree (fuzzylite 6), so they keep a term
+ * piecewise linear.  FZ_CENTROID_SAMPLED reproduces the sampling peers
+ * instead; with midpoint samples it is fuzzylite 6's algorithm, including
+ * the 1e-6 tolerance of its comparisons in Bisector and the maxima; with
+ * fz_options.min_degree = 1e-6 (the threshold below which fuzzylite fires
+ * no rule) its numbers come out digit for digit.  With left or edge samples
+ * comparisons are exact and MM is the mean of every maximal sample (MATLAB).
  *
  * Freestanding: no heap, no stdio, no static mutable state.  Everything that
  * varies per call lives in the caller's workspace, laid out by ws_layout().
