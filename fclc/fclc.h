@@ -239,6 +239,7 @@ typedef struct {
   int held_tok;
   Loc held_loc;
   bool eof_error;    /* the file ended inside a comment or OPTION block */
+  char last_text[48];/* text of the last identifier or number, for messages */
 } Parser;
 
 void list_push(Parser *p, List *l, void *item);

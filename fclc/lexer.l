@@ -23,6 +23,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "parser.h"
 
@@ -39,6 +40,13 @@ static void advance(Parser *p, Loc *l, const char *t, size_t n) {
   }
   l->last_line = p->line;
   l->last_column = p->col > 1 ? p->col - 1 : 1;
+}
+
+/* Keeps the token's text for a syntax error message about it. */
+static void keep_text(Parser *p, const char *t, size_t n) {
+  if (n >= sizeof p->last_text) n = sizeof p->last_text - 1;
+  memcpy(p->last_text, t, n);
+  p->last_text[n] = '\0';
 }
 
 static void lex_error(Parser *p, Loc loc, const char *fmt, const char *text) {
@@ -133,6 +141,7 @@ WS      [ \t\r\f\v\n]
 
 {D}+("."{D}+)?{EXP}?    |
 "."{D}+{EXP}?           {
+                          keep_text(yyextra, yytext, (size_t)yyleng);
                           yylval->num = strtod(yytext, NULL);
                           if (!isfinite(yylval->num)) {
                             lex_error(yyextra, *yylloc, "number out of range: '%s'", yytext);
@@ -146,6 +155,7 @@ WS      [ \t\r\f\v\n]
                           return NUMBER;
                         }
 {ID}                    {
+                          keep_text(yyextra, yytext, (size_t)yyleng);
                           yylval->str = arena_strndup(yyextra->arena, yytext, (size_t)yyleng);
                           return IDENT;
                         }

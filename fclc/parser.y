@@ -19,9 +19,19 @@ int yylex(YYSTYPE *yylval_param, YYLTYPE *yylloc_param, yyscan_t yyscanner);
 }
 
 %code {
+/* Bison's message, with the text of an unexpected identifier or number:
+ * "unexpected identifier 'COG'". */
 static void yyerror(YYLTYPE *loc, yyscan_t scanner, Parser *p, const char *msg) {
   (void)scanner;
   p->syntax_errors++;
+  const char *kinds[] = {"unexpected identifier", "unexpected number"};
+  for (int k = 0; k < 2; k++) {
+    const char *at = strstr(msg, kinds[k]);
+    if (!at) continue;
+    size_t head = (size_t)(at - msg) + strlen(kinds[k]);
+    diag_error(*loc, "%.*s '%s'%s", (int)head, msg, p->last_text, msg + head);
+    return;
+  }
   diag_error(*loc, "%s", msg);
 }
 static const List NOLIST;
