@@ -258,7 +258,7 @@ void gap_battery(const gap_model *m, const gap_aug *a, const gap_kin *k,
   double rs = a->p[GAP_E_BATTERY_R][0];
   double q = 3600.0 * a->p[GAP_E_CAPACITY][0];
   double eta_b = veh->charge_efficiency;
-  double soc = k->soc0, e_bat = 0;
+  double soc = k->soc0, e_bat = 0, e_int = 0;
   for (size_t i = 0; i < k->n; i++) {
     double p = pm[i] + k->aux[i] + extra;
     if (slope != 0 && k->amb) {
@@ -286,10 +286,12 @@ void gap_battery(const gap_model *m, const gap_aug *a, const gap_kin *k,
     o->soc[i] = soc;
     double dt = k->dt[i];
     e_bat += vt * cur * dt;
+    e_int += e * cur * dt;
     /* eq 12 */
     soc -= (cur < 0 ? eta_b : 1.0) * cur * dt / q;
   }
   o->e_bat_j = e_bat;
+  o->e_int_j = e_int;
 }
 
 /* ------------------------------------------------------------ parsing */

@@ -359,7 +359,9 @@ typedef struct {
    * SOC path, whose crossings of the resistance table's bin edges would
    * otherwise make it jump */
   double *vr;
-  double e_bat_j;       /* sum V I dt */
+  double e_bat_j;       /* sum V I dt: at the terminals                  */
+  double e_int_j;       /* sum E_oc I dt: drawn from the cells, the
+                           internal loss included (what the SOC pays)    */
 } gap_simout;
 
 /* Drive stage: motor-side electrical power (W, + traction) per sample. */
@@ -397,6 +399,8 @@ typedef struct {
   double sse[GAP_NCH];
   size_t n[GAP_NCH];
   double e_meas, e_sim;            /* battery energy over the scored samples, J */
+  double reg_sse[GAP_NREGIME];     /* current SSE split by regime          */
+  size_t reg_n[GAP_NREGIME];
   double soc_sse;                  /* SOC trajectory (per sample), fraction^2 */
   size_t soc_n;
 } gap_score;
@@ -460,6 +464,7 @@ typedef struct {
   ev_regen regen;
   trip_options trips;
   bool quiet, fit_voltage;
+  double bic_min;                  /* held-out BIC drop needed to select */
 } gap_options;
 int gap_run(const gap_options *o, const char **paths, const bool *train, size_t np);
 int gap_analyse(gap_ctx *g, const gap_options *o);

@@ -34,7 +34,9 @@
 
 enum { GAP_BLOCK_S = 60, GAP_MAXLAG_S = 3, GAP_MAX_ROUNDS = 6, GAP_BOOT = 400,
        GAP_MAX_SEGMENTS = 8 };
-static const double GAP_BIC_MIN = 6;        /* "strong" evidence on held-out data */
+/* Selection threshold on the held-out BIC drop: 6 is "strong" evidence
+ * (Kass and Raftery); --bic-min changes it. */
+static double GAP_BIC_MIN = 6;
 static const double GAP_COLLINEAR = 0.95;   /* |cos| of two sensitivities */
 static const double soc_floor = 1e-5, cur_floor = 1e-3, volt_floor = 1e-3;
 
@@ -69,6 +71,8 @@ static void score_add(gap_score *s, const gap_trip *tr, const gap_simout *o, int
     if (d == d) {
       s->sse[GAP_CI] += d * d;
       s->n[GAP_CI]++;
+      s->reg_sse[tr->regime[i]] += d * d;
+      s->reg_n[tr->regime[i]]++;
       double vm = tr->vm && tr->vm[i] == tr->vm[i] ? tr->vm[i] : o->v[i];
       s->e_meas += vm * tr->im[i] * tr->k.dt[i];
       s->e_sim += o->v[i] * o->i[i] * tr->k.dt[i];
@@ -94,6 +98,20 @@ static double score_nll(const gap_ctx *g, const gap_score *s, int fold)
   for (int c = 0; c < GAP_NCH; c++) {
     if (!s->n[c] || !g->use[c]) continue;
     double f = chan_floor(c);
+    if (c == GAP_CI) {
+      /* The current's error differs by regime: seconds of dynamic misfit
+       * in traction and braking, next to nothing at standstill.  One
+       * variance per regime lets the quiet regimes speak with their own
+       * (much larger) weight; with one pooled variance a heater and a
+       * rolling-resistance change, which differ mainly at standstill,
+       * fit a real log equally well. */
+      for (int r = 0; r < GAP_NREGIME; r++) {
+        if (!s->reg_n[r]) continue;
+        double m = (double)s->reg_n[r] / g->tau[fold][c];
+        nll += 0.5 * m * log(s->reg_sse[r] / (double)s->reg_n[r] + f * f);
+      }
+      continue;
+    }
     double m = (double)s->n[c] / g->tau[fold][c];
     nll += 0.5 * m * log(s->sse[c] / (double)s->n[c] + f * f);
   }
@@ -159,7 +177,7 @@ static double total_energy(gap_ctx *g, const gap_aug *aug, bool drive)
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
     sim_trip(g, tr, aug, drive, &tr->work);
-    e += tr->work.e_bat_j;
+    e += tr->work.e_int_j;
   }
   return e;
 }
@@ -629,7 +647,7 @@ static void simout_alloc(gap_simout *o, size_t n)
   o->v = alloc_d(n);
   o->soc = alloc_d(n);
   o->vr = alloc_d(n);
-  o->e_bat_j = 0;
+  o->e_bat_j = o->e_int_j = 0;
 }
 
 static void simout_free(gap_simout *o)
@@ -1479,7 +1497,8 @@ static void usage(FILE *fp)
   fputs("usage: evsim gap --vehicle V.ini [--regen full|fuzzy|none] [--fis F.fcl]\n"
         "                 [--format canonical|tum-i3] [--map SPEC] [--max-gap S]\n"
         "                 [--effects NAME,...] TRIPS... [--train TRIPS...]\n"
-        "                 [--json OUT.json] [--report DIR] [--fit-voltage] [--quiet]\n", fp);
+        "                 [--json OUT.json] [--report DIR] [--fit-voltage] [--bic-min X]\n"
+        "                 [--quiet]\n", fp);
 }
 
 int cmd_gap(int argc, char **argv)
@@ -1487,6 +1506,7 @@ int cmd_gap(int argc, char **argv)
   gap_options o = { 0 };
   o.trips = (trip_options){ FMT_CANONICAL, NULL, 30 };
   o.regen = EV_REGEN_FULL;
+  o.bic_min = 6;
   bool in_train = false;
   const char **paths = xcalloc((size_t)argc + 1, sizeof *paths);
   bool *train = xcalloc((size_t)argc + 1, sizeof *train);
@@ -1507,6 +1527,12 @@ int cmd_gap(int argc, char **argv)
     else if (strcmp(a, "--effects") == 0 && more) o.effects = argv[++i];
     else if (strcmp(a, "--quiet") == 0) o.quiet = true;
     else if (strcmp(a, "--fit-voltage") == 0) o.fit_voltage = true;
+    else if (strcmp(a, "--bic-min") == 0 && more) {
+      if (!parse_double(argv[++i], &o.bic_min) || o.bic_min < 0) {
+        diag_error(NULL, 0, "--bic-min needs a non-negative number");
+        goto out;
+      }
+    }
     else if (strcmp(a, "--train") == 0) in_train = true;
     else if (strcmp(a, "--max-gap") == 0 && more) {
       if (!parse_double(argv[++i], &o.trips.max_gap_s) || !(o.trips.max_gap_s > 0)) {
@@ -1617,6 +1643,7 @@ out0:
 int gap_analyse(gap_ctx *g, const gap_options *o)
 {
   gap_aug_neutral(&g->m, &g->base);
+  GAP_BIC_MIN = o->bic_min;
   g->use[GAP_CI] = true;
   g->has_soc = false;
   for (size_t t = 0; t < g->ntr; t++) {
@@ -1636,6 +1663,7 @@ int gap_analyse(gap_ctx *g, const gap_options *o)
       if (-tr->pm[i] > g->regen_pmax) g->regen_pmax = -tr->pm[i];
   }
   make_folds(g);
+  classify(g);
   /* 1. alignment (uses the raw channels; leaves the chosen shift applied) */
   measure_tau(g);
   time_lag_effect(g);
@@ -1643,7 +1671,6 @@ int gap_analyse(gap_ctx *g, const gap_options *o)
   score_base(g);
   noise_weights(g);
   /* 2. where */
-  classify(g);
   summary(g, &g->base, false, &g->sum0);
   where(g);
   worst_segments(g);

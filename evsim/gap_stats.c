@@ -136,10 +136,36 @@ static void clamp_box(int n, double *x, const double *lo, const double *hi)
   }
 }
 
+static int nm_once(gap_fnn f, void *ctx, int n, double *x, const double *step,
+                   const double *lo, const double *hi, double ftol, int maxev,
+                   double *fmin);
+
 /* Bounded Nelder-Mead (points are clamped into the box), n <= GAP_NM_MAX.
  * x holds the start on entry and the best point on return.  Stops when the
- * simplex's spread of values is below ftol or after maxev evaluations. */
+ * simplex's spread of values is below ftol or after maxev evaluations.
+ * Clamping can flatten the simplex against a bound, where it stalls, so
+ * the search restarts from its best point with a fresh simplex (halved
+ * steps) until a restart gains less than ftol. */
 int gap_nelder_mead(gap_fnn f, void *ctx, int n, double *x, const double *step,
+                    const double *lo, const double *hi, double ftol, int maxev,
+                    double *fmin)
+{
+  double st[GAP_NM_MAX], best = INFINITY, fb;
+  int used = 0;
+  if (n < 1 || n > GAP_NM_MAX) return 0;
+  memcpy(st, step, (size_t)n * sizeof *st);
+  for (int r = 0; r < 4 && used < maxev; r++) {
+    used += nm_once(f, ctx, n, x, st, lo, hi, ftol, maxev - used, &fb);
+    bool small = best - fb < ftol;
+    best = fb < best ? fb : best;
+    if (small && r > 0) break;
+    for (int i = 0; i < n; i++) st[i] *= 0.5;
+  }
+  if (fmin) *fmin = best;
+  return used;
+}
+
+static int nm_once(gap_fnn f, void *ctx, int n, double *x, const double *step,
                     const double *lo, const double *hi, double ftol, int maxev,
                     double *fmin)
 {

@@ -1,0 +1,312 @@
+/* gap_test.c: unit tests of `evsim gap`'s numerics (gap_stats.c) on data
+ * with known answers, and of the effect kernel (effects.c): at neutral
+ * effects it must reproduce runtime/ev.c's ev_step sample by sample, and
+ * each effect must move the model the way its definition says.
+ * Run from the repository root (reads models/leaf2011.ini). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "evsim.h"
+
+static int checks, failures;
+#define ASSERT(e) do { checks++; if (!(e)) { failures++; \
+  fprintf(stderr, "%s:%d: assertion failed: %s\n", __FILE__, __LINE__, #e); } } while (0)
+#define CLOSE(got, want, tol) do { double g_ = (got), w_ = (want); checks++; \
+  if (!(fabs(g_ - w_) <= (tol))) { failures++; \
+    fprintf(stderr, "%s:%d: %s = %.12g, want %.12g (tol %g)\n", __FILE__, __LINE__, \
+            #got, g_, w_, (double)(tol)); } } while (0)
+
+static double parab(void *ctx, double x) { (void)ctx; return (x - 1.7) * (x - 1.7) + 3; }
+static double vee(void *ctx, double x) { (void)ctx; return fabs(x - 2); }
+static double bowl(void *ctx, const double *x)
+{
+  (void)ctx;
+  return (x[0] - 1) * (x[0] - 1) + 10 * (x[1] + 2) * (x[1] + 2);
+}
+static double quad2(void *ctx, const double *x)
+{
+  (void)ctx;
+  return 2 * x[0] * x[0] + 3 * x[0] * x[1] + 5 * x[1] * x[1];
+}
+
+static void test_stats(void)
+{
+  gap_rng r = { 42 }, r2 = { 42 };
+  ASSERT(gap_rng_next(&r) == gap_rng_next(&r2));
+  double s = 0, s2 = 0;
+  for (int i = 0; i < 100000; i++) {
+    double z = gap_rng_normal(&r);
+    s += z;
+    s2 += z * z;
+  }
+  CLOSE(s / 1e5, 0, 0.02);
+  CLOSE(s2 / 1e5, 1, 0.02);
+
+  double q[5] = { 5, 1, 4, 2, 3 };
+  CLOSE(gap_quantile(q, 5, 0.5), 3, 0);
+  CLOSE(gap_quantile(q, 5, 0.25), 2, 0);
+
+  double f;
+  int nev;
+  CLOSE(gap_brent_min(parab, NULL, -10, 10, 1e-6, 60, &f, &nev), 1.7, 1e-4);
+  CLOSE(f, 3, 1e-8);
+  ASSERT(nev < 30);
+  CLOSE(gap_brent_min(vee, NULL, -10, 10, 1e-6, 100, &f, &nev), 2, 1e-3);
+
+  double x[2] = { 0, 0 }, step[2] = { 1, 1 }, lo[2] = { -5, -5 }, hi[2] = { 5, 5 };
+  gap_nelder_mead(bowl, NULL, 2, x, step, lo, hi, 1e-12, 400, &f);
+  CLOSE(x[0], 1, 1e-3);
+  CLOSE(x[1], -2, 1e-3);
+  double lo2[2] = { 2, -5 };       /* minimum outside the box: on its edge */
+  x[0] = 3; x[1] = 0;
+  gap_nelder_mead(bowl, NULL, 2, x, step, lo2, hi, 1e-12, 400, &f);
+  CLOSE(x[0], 2, 1e-3);
+  CLOSE(x[1], -2, 1e-3);
+
+  double at[2] = { 0.3, -0.2 }, h[2] = { 0.01, 0.01 }, H[4], inv[4];
+  gap_hessian(quad2, NULL, 2, at, h, quad2(NULL, at), H);
+  CLOSE(H[0], 4, 1e-6);
+  CLOSE(H[1], 3, 1e-6);
+  CLOSE(H[3], 10, 1e-6);
+  ASSERT(gap_invert_spd(2, H, inv));
+  CLOSE(inv[0], 10.0 / 31, 1e-6);
+  CLOSE(inv[1], -3.0 / 31, 1e-6);
+  double bad[4] = { 1, 2, 2, 1 };   /* indefinite */
+  ASSERT(!gap_invert_spd(2, bad, inv));
+
+  /* time lag: b is a delayed by 2.3 samples */
+  enum { N = 4000 };
+  static double a[N], b[N], w[N], ar[N];
+  for (int i = 0; i < N; i++)
+    a[i] = sin(0.05 * i) + 0.5 * sin(0.173 * i + 1) + 0.3 * sin(0.41 * i);
+  for (int i = 0; i < N; i++) {
+    double t = i - 2.3;
+    int j = (int)floor(t);
+    double fr = t - j;
+    b[i] = j < 0 ? a[0] : a[j] + fr * (a[j + 1] - a[j]);
+  }
+  double acc[2 * 10 + 1] = { 0 };
+  gap_xcorr_accum(a, b, N, 10, 0, 0, acc);
+  CLOSE(gap_xcorr_peak(acc, 10), 2.3, 0.1);
+
+  /* autocorrelation time: white noise ~1; AR(1) with rho 0.9 ~ 19 */
+  gap_rng rr = { 7 };
+  double prev = 0;
+  for (int i = 0; i < N; i++) {
+    w[i] = gap_rng_normal(&rr);
+    ar[i] = prev = 0.9 * prev + gap_rng_normal(&rr);
+  }
+  ASSERT(gap_autocorr_time(w, NULL, NULL, N, 100) < 1.5);
+  double tau = gap_autocorr_time(ar, NULL, NULL, N, 200);
+  ASSERT(tau > 12 && tau < 28);
+
+  /* bootstrap: 2 cells, cell 0 holds a quarter of the total in every
+   * sub-block but with noise; the CI must hold 0.25 and be narrow */
+  enum { NS = 400 };
+  static double sub[NS * 2];
+  int trip_of[NS];
+  for (int k = 0; k < NS; k++) {
+    double u = 1 + 0.3 * gap_rng_normal(&rr);
+    sub[2 * k] = 0.25 * u;
+    sub[2 * k + 1] = 0.75 * (1 + 0.3 * gap_rng_normal(&rr));
+    trip_of[k] = k < NS / 2 ? 0 : 1;
+  }
+  double clo[2], chi[2];
+  gap_block_bootstrap(sub, trip_of, NS, 2, 4, 400, 0.95, 1, clo, chi);
+  ASSERT(clo[0] < 0.25 && chi[0] > 0.25);
+  ASSERT(chi[0] - clo[0] < 0.05);
+  CLOSE(clo[0] + chi[1], 1, 1e-9);
+
+  /* change point: mean 0 then 3 from sample 300 on, noise 1 */
+  for (int i = 0; i < 1000; i++) w[i] = (i >= 300 ? 3 : 0) + gap_rng_normal(&rr);
+  size_t cut[11];
+  size_t ns = gap_segment(w, 1000, 20, 3 * log(1000.0), 10, cut);
+  ASSERT(ns >= 2);
+  int found = 0;
+  for (size_t k = 1; k < ns; k++) found |= cut[k] >= 295 && cut[k] <= 305;
+  ASSERT(found);
+  for (int i = 0; i < 1000; i++) w[i] = gap_rng_normal(&rr);
+  ASSERT(gap_segment(w, 1000, 20, 3 * 3 * log(1000.0), 10, cut) <= 2);
+
+  float u1[3] = { 1, 0, 0 }, u2[3] = { 0, 2, 0 }, u3[3] = { -2, 0, 0 };
+  CLOSE(gap_cosine(u1, u2, 3), 0, 1e-12);
+  CLOSE(gap_cosine(u1, u1, 3), 1, 1e-12);
+  CLOSE(gap_cosine(u1, u3, 3), -1, 1e-12);
+}
+
+/* A 2000-sample profile at 0.5 s: accelerations, cruising, braking to
+ * standstill, hills; ambient from 0 to 10 degC. */
+enum { NK = 2000 };
+static double kt[NK], kv[NK], ka[NK], kg[NK];
+
+static void make_profile(void)
+{
+  for (int i = 0; i < NK; i++) {
+    double t = 0.5 * i;
+    kt[i] = t;
+    double v = 15 + 12 * sin(t / 40) + 4 * sin(t / 7);
+    if (fmod(t, 250) < 20) v *= fmod(t, 250) / 20;   /* stops */
+    kv[i] = v > 0 ? v : 0;
+    kg[i] = 4 * sin(t / 90);
+  }
+  for (int i = 0; i < NK; i++) {
+    int a = i > 0 ? i - 1 : 0, b = i + 1 < NK ? i + 1 : NK - 1;
+    ka[i] = (kv[b] - kv[a]) / (kt[b] - kt[a]);
+  }
+}
+
+static void fill_kin(const gap_model *m, gap_kin *k, double *beta)
+{
+  static double dt[NK], gc[NK], gs[NK], ad[NK], om[NK], rpm[NK], aux[NK], amb[NK];
+  const ev_vehicle *v = &m->v;
+  memset(k, 0, sizeof *k);
+  k->n = NK;
+  k->dt = dt; k->v = kv; k->a = ka; k->gc = gc; k->gs = gs; k->ad = ad;
+  k->omega = om; k->rpm = rpm; k->beta = beta; k->aux = aux; k->amb = amb;
+  for (int i = 0; i < NK; i++) {
+    double al = ev_grade_angle(kg[i]);
+    dt[i] = i + 1 < NK ? kt[i + 1] - kt[i] : 0;
+    gc[i] = v->gravity_m_s2 * cos(al);
+    gs[i] = v->gravity_m_s2 * sin(al);
+    ad[i] = 0.5 * v->air_density_kg_m3 * kv[i] * kv[i];
+    om[i] = kv[i] * v->gear_ratio / v->wheel_radius_m;
+    rpm[i] = om[i] * 60.0 / (2.0 * 3.14159265358979323846);
+    aux[i] = v->accessory_power_w;
+    amb[i] = i * 10.0 / NK;
+  }
+  k->soc0 = 0.9;
+  gap_kin_rpm(m, k);
+}
+
+static void run(const gap_model *m, const gap_aug *a, const gap_kin *k, double *pm, gap_simout *o)
+{
+  gap_drive(m, a, k, pm);
+  gap_battery(m, a, k, pm, o);
+}
+
+static void test_kernel(void)
+{
+  vehicle veh;
+  memset(&veh, 0, sizeof veh);
+  ASSERT(vehicle_load(&veh, "models/leaf2011.ini"));
+  if (failures) return;
+  make_profile();
+  static double beta[NK], pm[NK], oi[NK], ov[NK], os[NK], ovr[NK];
+  static double pm2[NK], oi2[NK], ov2[NK], os2[NK], ovr2[NK];
+  gap_simout o = { oi, ov, os, ovr, 0, 0 }, o2 = { oi2, ov2, os2, ovr2, 0, 0 };
+  gap_model *m = xcalloc(1, sizeof *m);
+  for (int rg = 0; rg < EV_REGEN_COUNT; rg++) {
+    gap_model_init(m, &veh.v, (ev_regen)rg);
+    for (int i = 0; i < NK; i++)
+      beta[i] = rg == EV_REGEN_FULL ? 1 : rg == EV_REGEN_NONE ? 0 : 0.5 + 0.4 * sin(i * 0.01);
+    gap_kin k;
+    fill_kin(m, &k, beta);
+    gap_aug a;
+    gap_aug_neutral(m, &a);
+    run(m, &a, &k, pm, &o);
+    /* the reference: ev_step, sample by sample */
+    ev_state st;
+    ev_state_init(&st, k.soc0);
+    double di = 0, dv = 0, ds = 0;
+    for (int i = 0; i < NK; i++) {
+      ev_input in = { kv[i], ka[i], kg[i], k.dt[i], beta[i], veh.v.accessory_power_w };
+      ev_out out;
+      ev_step(&veh.v, (ev_regen)rg, &in, &st, &out);
+      di = fmax(di, fabs(out.current_a - oi[i]));
+      dv = fmax(dv, fabs(out.voltage_v - ov[i]));
+      ds = fmax(ds, fabs(out.soc - os[i]));
+    }
+    CLOSE(di, 0, 1e-6);
+    CLOSE(dv, 0, 1e-6);
+    CLOSE(ds, 0, 1e-9);
+    CLOSE(o.e_bat_j, st.e_battery_j, 1e-6 * fabs(st.e_battery_j));
+    free(k.rj);
+    free(k.rw);
+  }
+  gap_model_init(m, &veh.v, EV_REGEN_FULL);
+  for (int i = 0; i < NK; i++) beta[i] = 1;
+  gap_kin k;
+  fill_kin(m, &k, beta);
+  gap_aug n, a;
+  gap_aug_neutral(m, &n);
+  run(m, &n, &k, pm, &o);
+  double e0 = o.e_int_j, dur = kt[NK - 1] - kt[0];
+  /* at the terminals, V I is the requested power exactly */
+  double et = o.e_bat_j;
+  /* aux_load: +1000 W for the trip, plus a little battery loss */
+  a = n;
+  a.p[GAP_E_AUX_LOAD][0] = 1000;
+  run(m, &a, &k, pm2, &o2);
+  CLOSE(o2.e_bat_j - et, 1000 * dur, 1e-6 * dur);
+  ASSERT(o2.e_int_j - e0 > 1000 * dur && o2.e_int_j - e0 < 1050 * dur);
+  /* aux_temperature: 50 W/degC below 18 degC, ambient 0..10 */
+  a = n;
+  a.p[GAP_E_AUX_TEMP][0] = 50;
+  run(m, &a, &k, pm2, &o2);
+  ASSERT(o2.e_int_j - e0 > 50 * 13 * dur * 0.95 && o2.e_int_j - e0 < 50 * 13 * dur * 1.1);
+  /* mass, rolling, drag, grade up, motor efficiency down: more energy */
+  int more[] = { GAP_E_MASS, GAP_E_ROLLING, GAP_E_DRAG, GAP_E_GRADE, GAP_E_MOTOR_EFF };
+  double val[] = { 200, 1.3, 1.2, 0.5, 0.9 };
+  for (int j = 0; j < 5; j++) {
+    a = n;
+    a.p[more[j]][0] = val[j];
+    run(m, &a, &k, pm2, &o2);
+    ASSERT(o2.e_int_j > e0 * 1.01);
+  }
+  /* regen_power_cap: no sample regenerates more than the cap */
+  a = n;
+  a.p[GAP_E_REGEN_CAP][0] = 8000;
+  run(m, &a, &k, pm2, &o2);
+  double mn = 0, mn0 = 0;
+  for (int i = 0; i < NK; i++) { mn = fmin(mn, pm2[i]); mn0 = fmin(mn0, pm[i]); }
+  ASSERT(mn0 < -8000);
+  CLOSE(mn, -8000, 1e-9);
+  /* regen_cutoff_speed: nothing regenerated at or below the cutoff */
+  a = n;
+  a.p[GAP_E_REGEN_CUTOFF][0] = 30;
+  a.p[GAP_E_REGEN_CUTOFF][1] = 5;
+  run(m, &a, &k, pm2, &o2);
+  int bad = 0;
+  for (int i = 0; i < NK; i++) bad += kv[i] * 3.6 <= 30 && pm2[i] < 0;
+  ASSERT(bad == 0);
+  ASSERT(o2.e_int_j > e0);
+  /* battery_resistance: more loss; capacity: the SOC moves faster */
+  a = n;
+  a.p[GAP_E_BATTERY_R][0] = 2;
+  run(m, &a, &k, pm2, &o2);
+  ASSERT(o2.e_int_j > e0 * 1.001);
+  CLOSE(o2.e_bat_j, et, 1e-6 * fabs(et));
+  a = n;
+  a.p[GAP_E_CAPACITY][0] = veh.v.capacity_ah / 2;
+  run(m, &a, &k, pm2, &o2);
+  CLOSE((k.soc0 - os2[NK - 1]) / (k.soc0 - os[NK - 1]), 2, 0.05);
+  /* the effect list parser */
+  a = n;
+  ASSERT(gap_aug_parse(m, "aux_load=500,regen_cutoff_speed=8:3", &a, "test"));
+  CLOSE(a.p[GAP_E_AUX_LOAD][0], 500, 0);
+  CLOSE(a.p[GAP_E_REGEN_CUTOFF][1], 3, 0);
+  bool q = diag_quiet_set(true);
+  ASSERT(!gap_aug_parse(m, "warp_drive=1", &a, "test"));
+  ASSERT(!gap_aug_parse(m, "drag=fast", &a, "test"));
+  ASSERT(!gap_aug_parse(m, "capacity=-3", &a, "test"));
+  ASSERT(!gap_aug_parse(m, "aux_load=1:2", &a, "test"));
+  diag_quiet_set(q);
+  /* the OCV table against the formula */
+  double emax = 0;
+  for (double sc = 0.03; sc < 0.99; sc += 0.000123) emax = fmax(emax, fabs(gap_model_ocv(m, sc) - ev_ocv(&veh.v, sc)));
+  ASSERT(emax < 1e-7);
+  free(k.rj);
+  free(k.rw);
+  free(m);
+  vehicle_free(&veh);
+}
+
+int main(void)
+{
+  test_stats();
+  test_kernel();
+  printf("gap_test: %d checks, %d failures\n", checks, failures);
+  return failures != 0;
+}
