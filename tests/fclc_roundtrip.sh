@@ -39,4 +39,31 @@ for first in tests/fclc/roundtrip/*.fcl; do
 done
 rm -f $out/*.done
 echo "$groups models compared across dialects, $emitted also through --emit fcl, $fail failures"
+
+# Every FUNCTION_BLOCK of the accepted corpus through --emit fcl and back.
+corpus=../shared/fcl-corpus
+if [ ! -d $corpus ]; then
+  echo "corpus part skipped: $corpus is absent"
+elif [ $emitted -eq 0 ]; then
+  echo "corpus part skipped: fclc compile --emit fcl does not work yet"
+else
+  nb=0 cfail=0
+  for f in $(sed -n 's/^accept //p' tests/fclc/corpus.txt); do
+    for b in $("$fclc" info "$corpus/$f" 2>/dev/null | sed -n 's/^FUNCTION_BLOCK //p'); do
+      nb=$((nb + 1))
+      "$fclc" info --rules --block "$b" "$corpus/$f" >$out/corpus.a 2>/dev/null
+      if "$fclc" compile "$corpus/$f" --block "$b" --emit fcl -o $out/corpus.fcl >/dev/null 2>$out/corpus.err &&
+         "$fclc" info --rules $out/corpus.fcl >$out/corpus.b 2>>$out/corpus.err &&
+         cmp -s $out/corpus.a $out/corpus.b; then
+        :
+      else
+        echo "FAIL: $f block $b does not read back the same through --emit fcl:"
+        head -3 $out/corpus.err; diff $out/corpus.a $out/corpus.b 2>/dev/null | head -6
+        cfail=$((cfail + 1))
+      fi
+    done
+  done
+  echo "$nb corpus FUNCTION_BLOCKs through --emit fcl and back, $cfail failures"
+  fail=$((fail + cfail))
+fi
 [ $groups -gt 0 ] && [ $fail -eq 0 ]
