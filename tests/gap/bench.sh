@@ -3,7 +3,7 @@
 # on ten 1-hour trips at 10 Hz (the WLTC class 3b profile twice, hills and
 # an ambient ramp, an injected 800 W accessory load and 2 A / 0.3 V noise,
 # a different noise seed per trip).  Not part of `make check`.
-cd "$(dirname "$0")/.." || exit 2
+cd "$(dirname "$0")/../.." || exit 2
 . tests/gap/lib.sh
 d=build/bench/gap
 mkdir -p $d
