@@ -250,6 +250,11 @@ int cmd_fit_battery(int argc, char **argv);
  * `evsim synth` (a log with injected effects, for injection-recovery). */
 #include <stdint.h>
 
+/* NAN and INFINITY are float constants; these keep -Wdouble-promotion
+ * quiet under every compiler. */
+#define GAP_NAN ((double)NAN)
+#define GAP_INF ((double)INFINITY)
+
 /* ---------------------------------------- gap_stats.c */
 typedef struct { uint64_t s; } gap_rng;
 uint64_t gap_rng_next(gap_rng *r);

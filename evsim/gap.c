@@ -30,8 +30,6 @@
 
 #include "evsim.h"
 
-#define DNAN ((double)NAN)
-
 enum { GAP_BLOCK_S = 60, GAP_MAXLAG_S = 3, GAP_MAX_ROUNDS = 6, GAP_BOOT = 400,
        GAP_MAX_SEGMENTS = 8 };
 /* Selection threshold on the held-out BIC drop: 6 is "strong" evidence
@@ -128,13 +126,13 @@ static double score_m(const gap_ctx *g, const gap_score *s, int fold)
 
 static double score_rmse(const gap_score *s, int c)
 {
-  return s->n[c] ? sqrt(s->sse[c] / (double)s->n[c]) : DNAN;
+  return s->n[c] ? sqrt(s->sse[c] / (double)s->n[c]) : GAP_NAN;
 }
 
 /* RMSE of the SOC trajectory (not of its block increments), in pp */
 static double soc_rmse_pp(const gap_score *s)
 {
-  return s->soc_n ? 100 * sqrt(s->soc_sse / (double)s->soc_n) : DNAN;
+  return s->soc_n ? 100 * sqrt(s->soc_sse / (double)s->soc_n) : GAP_NAN;
 }
 
 /* ------------------------------------------------------------ simulation */
@@ -316,7 +314,7 @@ static bool screen(gap_ctx *g, int e, const effect_box *b, fit_ctx *c, gap_resul
     if (gain >= GAP_SCREEN) return false;
     /* no gain at either probe: report the neutral effect */
     if (gain <= 0) memcpy(x, n.p[e], sizeof x);
-    for (int j = 0; j < GAP_PMAX; j++) { r->par[j] = x[j]; r->sd[j] = DNAN; }
+    for (int j = 0; j < GAP_PMAX; j++) { r->par[j] = x[j]; r->sd[j] = GAP_NAN; }
   } else {
     double h = 0.25 * (b->probe[0] - n.p[e][0]);
     double xp = nx + h, xm = nx - h;
@@ -355,7 +353,7 @@ static bool screen(gap_ctx *g, int e, const effect_box *b, fit_ctx *c, gap_resul
     if (x[0] < b->lo[0]) x[0] = b->lo[0];
     if (x[0] > b->hi[0]) x[0] = b->hi[0];
     r->par[0] = x[0];
-    r->sd[0] = cur > 0 ? sqrt(1 / cur) : DNAN;
+    r->sd[0] = cur > 0 ? sqrt(1 / cur) : GAP_NAN;
   }
   r->nll_train = f0 - gain;
   r->screened = true;
@@ -435,7 +433,7 @@ static void fit_effect(gap_ctx *g, int e, gap_result *r)
   } else {
     /* A coarse scan of the cutoff speed with the default ramp finds the
      * basin; Nelder-Mead then refines speed and ramp together. */
-    double best = INFINITY;
+    double best = GAP_INF;
     for (double s = 0; s <= b.hi[0]; s += 4) {
       double y[2] = { s, 5 };
       double fy = fit_fn(&c, y);
@@ -457,7 +455,7 @@ static void fit_effect(gap_ctx *g, int e, gap_result *r)
   double fx = fit_fn(&c, x);
   gap_hessian(fit_fn, &c, np, x, h, fx, H);
   bool ok = gap_invert_spd(np, H, inv);
-  for (int j = 0; j < np; j++) r->sd[j] = ok ? sqrt(inv[j * np + j]) : DNAN;
+  for (int j = 0; j < np; j++) r->sd[j] = ok ? sqrt(inv[j * np + j]) : GAP_NAN;
   for (int j = 0; j < np; j++) r->joint.p[e][j] = r->par[j];
   if (g->nsel > 0) joint_refit(g, e, &r->joint);
   for (int j = 0; j < np; j++) r->par[j] = r->joint.p[e][j];
@@ -466,7 +464,7 @@ static void fit_effect(gap_ctx *g, int e, gap_result *r)
 
 static double energy_pct(const gap_score *s)
 {
-  return s->e_meas != 0 ? 100 * (s->e_meas - s->e_sim) / fabs(s->e_meas) : DNAN;
+  return s->e_meas != 0 ? 100 * (s->e_meas - s->e_sim) / fabs(s->e_meas) : GAP_NAN;
 }
 
 /* Held-out numbers of aug against the base: fills the before/after
@@ -545,8 +543,8 @@ static void shift_measured(gap_trip *tr, double lag)
   for (size_t i = 0; i < n; i++) {
     double ts = t[i] + lag;
     if (ts < t[0] || ts > t[n - 1]) {
-      tr->im[i] = NAN;
-      if (tr->vm) tr->vm[i] = NAN;
+      tr->im[i] = GAP_NAN;
+      if (tr->vm) tr->vm[i] = GAP_NAN;
       continue;
     }
     while (j + 1 < n && t[j + 1] < ts) j++;
@@ -695,7 +693,7 @@ bool gap_prepare_trip(const gap_model *m, const vehicle *veh, const beta_source 
     if (k->amb) {
       /* a missing ambient sample holds the last one seen */
       double a = t->ch[CH_AMBIENT][i];
-      k->amb[i] = a == a ? a : i > 0 ? k->amb[i - 1] : DNAN;
+      k->amb[i] = a == a ? a : i > 0 ? k->amb[i - 1] : GAP_NAN;
     }
     double b = m->regen == EV_REGEN_FULL ? 1 : 0;
     /* The fuzzy beta reads a, jerk and grade only, so it is evaluated once
@@ -711,12 +709,12 @@ bool gap_prepare_trip(const gap_model *m, const vehicle *veh, const beta_source 
   }
   if (k->amb) {
     /* leading missing ambient samples take the first one seen */
-    double first = NAN;
+    double first = GAP_NAN;
     for (size_t i = 0; i < n && first != first; i++) first = k->amb[i];
     for (size_t i = 0; i < n && k->amb[i] != k->amb[i]; i++) k->amb[i] = first;
     if (first != first) { free(k->amb); k->amb = NULL; }
   }
-  double soc0 = NAN;
+  double soc0 = GAP_NAN;
   const double *ms = t->ch[CH_SOC];
   for (size_t i = 0; ms && i < n && soc0 != soc0; i++) soc0 = ms[i];
   k->soc0 = soc0 == soc0 ? soc0 / 100 : 1.0;
@@ -829,7 +827,7 @@ static void noise_weights(gap_ctx *g)
 {
   for (int c = 0; c < GAP_NCH; c++) {
     size_t cap = 0, m = 0;
-    double *d = NULL, prev = NAN;
+    double *d = NULL, prev = GAP_NAN;
     for (size_t t = 0; t < g->ntr; t++) {
       gap_trip *tr = &g->tr[t];
       const double *meas = c == GAP_CI ? tr->im : c == GAP_CV ? tr->vm : tr->sm;
@@ -837,8 +835,8 @@ static void noise_weights(gap_ctx *g)
       if (!meas) continue;
       if (cap < tr->n + 1) { cap = tr->n + 1 + m; }
       d = xrealloc(d, (m + tr->n + 1) * sizeof *d);
-      prev = NAN;
-      double inc0 = NAN;
+      prev = GAP_NAN;
+      double inc0 = GAP_NAN;
       size_t first = SIZE_MAX;
       for (size_t i = 0; i <= tr->n; i++) {
         if (c == GAP_CS) {
@@ -919,7 +917,7 @@ static double bin_value(const gap_trip *tr, int var, size_t i)
   case 1: return tr->k.a[i];
   case 2: return tr->t.grade[i];
   case 3: return 100 * (tr->sm && tr->sm[i] == tr->sm[i] ? tr->sm[i] : tr->base.soc[i]);
-  default: return tr->k.amb ? tr->k.amb[i] : DNAN;
+  default: return tr->k.amb ? tr->k.amb[i] : GAP_NAN;
   }
 }
 
@@ -971,7 +969,7 @@ static void where(gap_ctx *g)
   double tot = 0;
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
-    double t0 = -INFINITY;
+    double t0 = -GAP_INF;
     for (size_t i = 0; i < tr->n; i++) {
       if (tr->time[i] - t0 >= 15) {
         if (nsub == cap) {
@@ -1010,7 +1008,7 @@ static void where(gap_ctx *g)
   for (int c = 0; c < ncell; c++) {
     gap_cell *cl = &g->cells[c];
     cl->share = tot > 0 ? cl->sse / tot : 0;
-    cl->bias = cl->n ? cl->sum / (double)cl->n : DNAN;
+    cl->bias = cl->n ? cl->sum / (double)cl->n : GAP_NAN;
   }
   /* The bootstrap resamples time blocks; each variable's cells are one
    * partition, so shares are computed per group: run it per group. */
@@ -1027,8 +1025,8 @@ static void where(gap_ctx *g)
     g0 += w;
   }
   for (int c = 0; c < ncell; c++) {
-    g->cells[c].lo = nsub ? lo[c] : DNAN;
-    g->cells[c].hi = nsub ? hi[c] : DNAN;
+    g->cells[c].lo = nsub ? lo[c] : GAP_NAN;
+    g->cells[c].hi = nsub ? hi[c] : GAP_NAN;
   }
   free(lo);
   free(hi);
@@ -1179,7 +1177,7 @@ static void time_lag_effect(gap_ctx *g)
   fit_ctx c = fit_context(g, GAP_E_TIME_LAG, &g->base);
   double h = 0.1, H, x = lag, fx = lag_fn(&c, &x);
   gap_hessian(lag_fn, &c, 1, &x, &h, fx, &H);
-  r->sd[0] = H > 0 ? sqrt(1 / H) : DNAN;
+  r->sd[0] = H > 0 ? sqrt(1 / H) : GAP_NAN;
   r->nll_train = fx;
   /* held-out: the baseline with and without the delay */
   gap_score s0, s1;
@@ -1191,7 +1189,7 @@ static void time_lag_effect(gap_ctx *g)
   r->ho_volt[0] = score_rmse(&s0, GAP_CV);
   r->ho_volt[1] = score_rmse(&s1, GAP_CV);
   r->ho_soc[0] = r->ho_soc[1] = soc_rmse_pp(&s0);
-  r->ho_energy[0] = r->ho_energy[1] = NAN;
+  r->ho_energy[0] = r->ho_energy[1] = GAP_NAN;
   r->energy_kwh = 0;
   r->selected = r->dbic < -GAP_BIC_MIN;
   g->lag_applied = r->selected ? lag : 0;
@@ -1288,9 +1286,9 @@ static void summary(gap_ctx *g, const gap_aug *aug, bool final, gap_summary *s)
       }
     }
   }
-  s->rmse = n ? sqrt(se / (double)n) : DNAN;
-  s->energy_pct = em != 0 ? 100 * (em - es) / fabs(em) : DNAN;
-  s->soc_end_pp = ns ? dsoc / (double)ns : DNAN;
+  s->rmse = n ? sqrt(se / (double)n) : GAP_NAN;
+  s->energy_pct = em != 0 ? 100 * (em - es) / fabs(em) : GAP_NAN;
+  s->soc_end_pp = ns ? dsoc / (double)ns : GAP_NAN;
   s->e_meas_kwh = em / 3.6e6;
   s->e_sim_kwh = es / 3.6e6;
 }
@@ -1342,7 +1340,7 @@ static void json_cell(FILE *fp, const gap_cell *cl)
 
 static double shrink(const gap_result *r)
 {
-  return r->ho_rmse[0] > 0 ? 100 * (r->ho_rmse[0] - r->ho_rmse[1]) / r->ho_rmse[0] : DNAN;
+  return r->ho_rmse[0] > 0 ? 100 * (r->ho_rmse[0] - r->ho_rmse[1]) / r->ho_rmse[0] : GAP_NAN;
 }
 
 static void write_json(const gap_ctx *g, FILE *fp)

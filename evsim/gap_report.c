@@ -21,8 +21,6 @@
 
 #include "evsim.h"
 
-#define DNAN ((double)NAN)
-
 enum { MAXPTS = 3000 };
 
 static const char *const regime_color[GAP_NREGIME] = {
@@ -87,7 +85,7 @@ static bool plot_residual(const gap_ctx *g, const char *dir)
     size_t n = 0, cnt[GAP_NREGIME] = { 0 };
     double b0 = 0;
     for (size_t i = 0; i <= tr->n; i++) {
-      double km = i < tr->n ? tr->dist[i] / 1000 : (double)INFINITY;
+      double km = i < tr->n ? tr->dist[i] / 1000 : GAP_INF;
       if (km - b0 >= w && n > 0) {
         int best = 0;
         for (int r = 1; r < GAP_NREGIME; r++)
@@ -198,7 +196,7 @@ static bool plot_soc(const gap_ctx *g, const char *dir)
     const gap_trip *tr = &g->tr[t];
     for (size_t i = 0; i < tr->n; i++) {
       if (k++ % step) continue;
-      double m = tr->sm && tr->sm[i] == tr->sm[i] ? 100 * tr->sm[i] : DNAN;
+      double m = tr->sm && tr->sm[i] == tr->sm[i] ? 100 * tr->sm[i] : GAP_NAN;
       if (m == m) fprintf(fp, "%.2f %.4f %.4f %.4f\n", (off + tr->time[i] - tr->time[0]) / 60, m,
                           100 * tr->base.soc[i], 100 * tr->fin.soc[i]);
       else fprintf(fp, "%.2f NaN %.4f %.4f\n", (off + tr->time[i] - tr->time[0]) / 60,
@@ -333,7 +331,7 @@ static void write_html(const gap_ctx *g, const char *dir, FILE *fp, bool *ok)
     fputs("</td><td>", fp);
     fmt(fp, "%.3f", r->ho_rmse[1]);
     fputs("</td><td>", fp);
-    fmt(fp, "%.1f %%", r->ho_rmse[0] > 0 ? 100 * (r->ho_rmse[0] - r->ho_rmse[1]) / r->ho_rmse[0] : DNAN);
+    fmt(fp, "%.1f %%", r->ho_rmse[0] > 0 ? 100 * (r->ho_rmse[0] - r->ho_rmse[1]) / r->ho_rmse[0] : GAP_NAN);
     fputs("</td><td>", fp);
     fmt(fp, "%.1f", r->dbic);
     fputs("</td><td>", fp);

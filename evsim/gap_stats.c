@@ -150,7 +150,7 @@ int gap_nelder_mead(gap_fnn f, void *ctx, int n, double *x, const double *step,
                     const double *lo, const double *hi, double ftol, int maxev,
                     double *fmin)
 {
-  double st[GAP_NM_MAX], best = INFINITY, fb;
+  double st[GAP_NM_MAX], best = GAP_INF, fb;
   int used = 0;
   if (n < 1 || n > GAP_NM_MAX) return 0;
   memcpy(st, step, (size_t)n * sizeof *st);

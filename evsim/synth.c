@@ -51,7 +51,7 @@ int cmd_synth(int argc, char **argv)
   const char *spec = NULL;
   trip_options topt = { FMT_CANONICAL, NULL, 30 };
   ev_regen regen = EV_REGEN_FULL;
-  double noise_a = 0, noise_v = 0, seed = 1, soc0 = NAN;
+  double noise_a = 0, noise_v = 0, seed = 1, soc0 = GAP_NAN;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     bool more = i + 1 < argc;
