@@ -41,12 +41,16 @@ FCLC_SRC += fclc/compile.c fclc/emit_util.c fclc/emit_plan.c fclc/emit_table.c f
 FCLC_GEN = $(B)/gen/parser.c $(B)/gen/lexer.c
 FCLC_OBJ = $(FCLC_SRC:%.c=$(B)/obj/%.o) $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o
 
-$(B)/gen/parser.c $(B)/gen/parser.h: fclc/parser.y
+# One run makes both files: the header follows the source, so that a
+# parallel make does not run bison (or flex) twice at once.
+$(B)/gen/parser.c: fclc/parser.y
 	@mkdir -p $(B)/gen
 	bison -Wall -Werror --defines=$(B)/gen/parser.h -o $(B)/gen/parser.c $<
-$(B)/gen/lexer.c $(B)/gen/lexer.h: fclc/lexer.l $(B)/gen/parser.h
+$(B)/gen/parser.h: $(B)/gen/parser.c ;
+$(B)/gen/lexer.c: fclc/lexer.l $(B)/gen/parser.h
 	@mkdir -p $(B)/gen
 	flex --header-file=$(B)/gen/lexer.h -o $(B)/gen/lexer.c $<
+$(B)/gen/lexer.h: $(B)/gen/lexer.c ;
 # Generated scanners and parsers do not meet our warning list.
 $(B)/obj/gen/%.o: $(B)/gen/%.c
 	@mkdir -p $(dir $@)
@@ -99,7 +103,9 @@ BE_LIB = $(B)/libfclc.a
 $(BE_LIB): $(filter-out $(B)/obj/fclc/main.o,$(FCLC_OBJ)) $(RUNTIME_FZ_OBJ)
 	rm -f $@
 	ar rcs $@ $^
-TEST_BINS += $(BE_LIB)
+TEST_BINS += $(BE_LIB) $(B)/be_same
+$(B)/be_same: $(B)/obj/tests/unit/be_same.o $(BE_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
 # ---------------------------------------------------------------- evsim
 EVSIM_SRC = evsim/main.c evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c \

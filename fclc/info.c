@@ -103,8 +103,8 @@ static bool fires(const fz_model *m, const fz_block *b, const double *in, const 
     const fz_rule *ru = &m->rules[r];
     if (conj[k]) {
       bool zero = false;
-      for (uint32_t k = 0; k < ru->ncode && !zero; k++) {
-        const fz_code *op = &m->code[ru->first_code + k];
+      for (uint32_t j = 0; j < ru->ncode && !zero; j++) {
+        const fz_code *op = &m->code[ru->first_code + j];
         if (op->op == FZ_OP_TERM && !nz[op->term]) zero = true;
       }
       if (zero) continue;

@@ -19,6 +19,8 @@ int yylex(YYSTYPE *yylval_param, YYLTYPE *yylloc_param, yyscan_t yyscanner);
 }
 
 %code {
+#include <string.h>
+
 /* Bison's message, with the text of an unexpected identifier or number:
  * "unexpected identifier 'COG'". */
 static void yyerror(YYLTYPE *loc, yyscan_t scanner, Parser *p, const char *msg) {

@@ -953,10 +953,10 @@ static void finish_outputs(Sema *s) {
     const char *nc = v->deflt->def_nc.s;
     if (d->id && ieq(d->id, "nan")) {
       v->default_kind = FZ_DEFAULT_NAN;
-      v->default_v = NAN;
+      v->default_v = (double)NAN;
     } else if (d->id && ieq(d->id, "NC")) {
       v->default_kind = FZ_DEFAULT_NC;
-      v->default_v = NAN;
+      v->default_v = (double)NAN;
     } else if (d->id) {
       diag_error(d->loc, "DEFAULT must be a number, nan or NC, not '%s'", d->id);
       continue;

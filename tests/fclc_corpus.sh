@@ -4,6 +4,7 @@
 # with the listed error); a file the list does not know fails the test, so
 # the list stays the record of what fclc reads.
 cd "$(dirname "$0")/.." || exit 2
+mkdir -p build/tests
 corpus=../shared/fcl-corpus
 if [ ! -d "$corpus" ]; then
   echo "skip: $corpus is absent"

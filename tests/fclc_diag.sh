@@ -4,6 +4,7 @@
 # must be 1 when X.err holds an error, 0 otherwise.  With UPDATE=1 the .err
 # files are rewritten instead (review the change with git diff).
 cd "$(dirname "$0")/.." || exit 2
+mkdir -p build/tests
 fclc=${FCLC:-build/fclc}
 [ -x "$fclc" ] || { echo "no $fclc: run make first"; exit 2; }
 fail=0 n=0

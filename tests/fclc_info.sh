@@ -4,6 +4,7 @@
 # estimated and clipped ranges, operators and their De Morgan partners,
 # methods, defaults, rules, coverage).  UPDATE=1 rewrites the .out files.
 cd "$(dirname "$0")/.." || exit 2
+mkdir -p build/tests
 fclc=${FCLC:-build/fclc}
 fail=0 n=0
 for f in tests/fclc/info/*.fcl; do
