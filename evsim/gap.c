@@ -1202,9 +1202,17 @@ static void which(gap_ctx *g)
 {
   for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
     effect_box b;
-    g->res[e].applicable = effect_setup(g, e, &b) && g->enabled[e];
-    g->res[e].effect = e;
-    g->res[e].group = e;
+    gap_result *r = &g->res[e];
+    r->applicable = effect_setup(g, e, &b) && g->enabled[e];
+    r->effect = e;
+    r->group = e;
+    if (!r->applicable && e != GAP_E_TIME_LAG) {
+      /* listed with nulls, so the JSON always names all twelve */
+      for (int j = 0; j < GAP_PMAX; j++) r->par[j] = r->sd[j] = GAP_NAN;
+      for (int j = 0; j < 2; j++)
+        r->ho_rmse[j] = r->ho_volt[j] = r->ho_soc[j] = r->ho_energy[j] = GAP_NAN;
+      r->dbic = r->energy_kwh = GAP_NAN;
+    }
   }
   for (int round = 1; round <= GAP_MAX_ROUNDS; round++) {
     int best = -1;
@@ -1387,7 +1395,6 @@ static void write_json(const gap_ctx *g, FILE *fp)
   int first = 1;
   for (int k = 0; k < GAP_EFFECT_COUNT; k++) {
     const gap_result *r = &g->res[g->rank[k]];
-    if (!r->fitted) continue;
     fprintf(fp, "%s\n    {\"name\": ", first ? "" : ",");
     first = 0;
     json_str(fp, gap_effects[r->effect].name);
@@ -1397,7 +1404,8 @@ static void write_json(const gap_ctx *g, FILE *fp)
     fputs(", \"heldout_rmse_before\": ", fp); json_num(fp, r->ho_rmse[0]);
     fputs(", \"heldout_rmse_after\": ", fp); json_num(fp, r->ho_rmse[1]);
     fputs(", \"shrink_pct\": ", fp); json_num(fp, shrink(r));
-    fprintf(fp, ", \"selected\": %s, \"screened\": %s", r->selected ? "true" : "false",
+    fprintf(fp, ", \"selected\": %s, \"applicable\": %s, \"screened\": %s",
+            r->selected ? "true" : "false", r->fitted ? "true" : "false",
             r->screened ? "true" : "false");
     fputs(", \"heldout_energy_error_pct_before\": ", fp); json_num(fp, r->ho_energy[0]);
     fputs(", \"heldout_energy_error_pct_after\": ", fp); json_num(fp, r->ho_energy[1]);
@@ -1472,7 +1480,14 @@ static void write_text(const gap_ctx *g, FILE *fp)
           "shrink", "dBIC", "kWh", "params");
   for (int k = 0; k < GAP_EFFECT_COUNT; k++) {
     const gap_result *r = &g->res[g->rank[k]];
-    if (!r->fitted) continue;
+    if (!r->fitted) {
+      fprintf(fp, "  %-20s n/a  (%s)\n", gap_effects[r->effect].name,
+              !g->enabled[r->effect] ? "not in --effects"
+              : r->effect == GAP_E_AUX_TEMP ? "needs ambient_c below the set point"
+              : r->effect == GAP_E_CAPACITY ? "needs soc_pct"
+              : "the logs do not exercise it");
+      continue;
+    }
     fprintf(fp, "  %-20s %-3s %9.3f %9.3f %6.1f%% %9.1f %9.3f  ", gap_effects[r->effect].name,
             r->selected ? "yes" : "no", r->ho_rmse[0], r->ho_rmse[1], shrink(r), r->dbic,
             r->energy_kwh);
@@ -1661,6 +1676,16 @@ int gap_analyse(gap_ctx *g, const gap_options *o)
       if (-tr->pm[i] > g->regen_pmax) g->regen_pmax = -tr->pm[i];
   }
   make_folds(g);
+  size_t nf[2] = { 0, 0 };
+  for (size_t t = 0; t < g->ntr; t++)
+    for (size_t i = 0; i < g->tr[t].n; i++)
+      if (g->tr[t].im[i] == g->tr[t].im[i]) nf[g->tr[t].fold[i]]++;
+  if (nf[0] < 10 || nf[1] < 10) {
+    diag_error(g->ntr == 1 ? g->tr[0].path : NULL, 0,
+               "too little data to hold any out (%zu training, %zu held-out samples with "
+               "current): give at least two minutes of log, or several trips", nf[0], nf[1]);
+    return 1;
+  }
   classify(g);
   /* 1. alignment (uses the raw channels; leaves the chosen shift applied) */
   measure_tau(g);
@@ -1676,8 +1701,9 @@ int gap_analyse(gap_ctx *g, const gap_options *o)
   which(g);
   summary(g, &g->base, true, &g->sum1);
   if (!o->quiet) write_text(g, stdout);
-  int rc = 0;
-  if (o->json) {
+  /* the report first: when it fails, no JSON is left behind either */
+  int rc = o->report && gap_report(g, o->report) != 0;
+  if (o->json && rc == 0) {
     outfile of;
     FILE *fp = out_open(&of, o->json);
     if (!fp) rc = 1;
@@ -1686,7 +1712,6 @@ int gap_analyse(gap_ctx *g, const gap_options *o)
       if (out_close(&of) != 0) rc = 1;
     }
   }
-  if (o->report && gap_report(g, o->report) != 0) rc = 1;
   if (fflush(stdout) != 0 || ferror(stdout)) rc = 1;
   return rc;
 }

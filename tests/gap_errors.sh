@@ -18,9 +18,13 @@ expect() {
     echo "ok: $(head -n 1 $d/err)"
   fi
 }
-printf 'time_s,speed_kmh,grade_pct\n0,0,0\n1,5,0\n2,10,0\n3,12,0\n4,12,0\n5,10,0\n6,5,0\n7,0,0\n8,0,0\n9,0,0\n10,0,0\n' > $d/nocur.csv
+# three minutes of stop and go at 1 Hz, no measured channels
+awk 'BEGIN { print "time_s,speed_kmh,grade_pct"
+  for (t = 0; t <= 180; t++) { v = 40 * sin(3.14159 * (t % 60) / 60); printf "%d,%.2f,0\n", t, v } }' > $d/nocur.csv
+head -n 12 $d/nocur.csv > $d/short_in.csv
 $GAP_EVSIM synth --vehicle $GAP_VEH --effect none $d/nocur.csv -o $d/ok.csv || { echo "FAIL: synth on a good trip"; fail=1; }
-sed '5s/12,0,/nan,0,/' $d/ok.csv > $d/nan.csv
+$GAP_EVSIM synth --vehicle $GAP_VEH --effect none $d/short_in.csv -o $d/short.csv || fail=1
+awk -F, -v OFS=, 'NR == 5 { $2 = "nan" } { print }' $d/ok.csv > $d/nan.csv
 expect "unknown effect 'warp'" $GAP_EVSIM synth --vehicle $GAP_VEH --effect warp=1 $d/nocur.csv -o $d/x.csv
 expect "needs a finite number" $GAP_EVSIM synth --vehicle $GAP_VEH --effect drag=fast $d/nocur.csv -o $d/x.csv
 expect "capacity must be positive" $GAP_EVSIM synth --vehicle $GAP_VEH --effect capacity=0 $d/nocur.csv -o $d/x.csv
@@ -34,6 +38,7 @@ expect "unknown effect 'bogus'" $GAP_EVSIM gap --vehicle $GAP_VEH --effects drag
 expect "no-such.csv" $GAP_EVSIM gap --vehicle $GAP_VEH $d/no-such.csv --json $d/x.json
 expect "every trip is a --train trip" $GAP_EVSIM gap --vehicle $GAP_VEH --train $d/ok.csv
 expect "gap needs --vehicle" $GAP_EVSIM gap $d/ok.csv
-expect "cannot create directory" $GAP_EVSIM gap --vehicle $GAP_VEH $d/ok.csv --quiet --report /proc/no/such/dir
+expect "too little data to hold any out" $GAP_EVSIM gap --vehicle $GAP_VEH $d/short.csv --json $d/x.json
+expect "cannot create directory" $GAP_EVSIM gap --vehicle $GAP_VEH $d/ok.csv --quiet --report /proc/no/such/dir --json $d/x.json
 [ ! -e $d/x.json ] && [ ! -e $d/x.csv ] || { echo "FAIL: an output file was written on error"; fail=1; }
 exit $fail

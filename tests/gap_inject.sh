@@ -69,6 +69,28 @@ case " $sel " in *" mass "*) ;; *) echo "FAIL two: mass not selected"; fail=1 ;;
 awk -v a="$p1" -v m="$p2" 'BEGIN { exit !(a > 960 && a < 1440 && m > 240 && m < 360) }' ||
   { echo "FAIL two: parameters off"; fail=1; }
 
+# several trips: trained on two, scored on a third (held out: trips)
+for s in 11 12 13; do
+  $GAP_EVSIM synth --vehicle $GAP_VEH --effect aux_load=900 --noise-a 2 --noise-v 0.3 \
+    --seed $s $d/base.csv -o $d/trip$s.csv || fail=1
+done
+$GAP_EVSIM gap --vehicle $GAP_VEH $d/trip13.csv --train $d/trip11.csv $d/trip12.csv \
+  --json $d/train.json --quiet || fail=1
+l=$(gap_effect_line $d/train.json aux_load)
+echo "--train: held out $(sed -n 's/.*"heldout": "\([a-z]*\)".*/\1/p' $d/train.json), top $(gap_first_effect $d/train.json)," \
+     "aux_load $(gap_param "$l" power_w) W, selected $(gap_field "$l" selected)"
+[ "$(gap_first_effect $d/train.json)" = aux_load ] && [ "$(gap_field "$l" selected)" = true ] &&
+  grep -q '"heldout": "trips"' $d/train.json &&
+  awk -v p="$(gap_param "$l" power_w)" 'BEGIN { exit !(p > 720 && p < 1080) }' ||
+  { echo "FAIL --train: aux_load not recovered"; fail=1; }
+
+# the baseline is `evsim run`'s model: the same current error
+mse=$($GAP_EVSIM run --vehicle $GAP_VEH $d/aux_load.csv | sed -n 's/.*current MSE, all *\[A^2\] *\([0-9.eE+-]*\).*/\1/p')
+rmse=$(sed -n 's/.*"rmse_current_a": \([0-9.eE+-]*\).*/\1/p' $d/aux_load.json | head -n 1)
+echo "baseline: gap rmse $rmse A, evsim run mse $mse A^2"
+awk -v m="$mse" -v r="$rmse" 'BEGIN { d = sqrt(m) - r; exit !(m > 0 && d < 1e-3 * r && -d < 1e-3 * r) }' ||
+  { echo "FAIL: gap's baseline differs from evsim run"; fail=1; }
+
 # a clean log selects nothing
 $GAP_EVSIM synth --vehicle $GAP_VEH --effect none --noise-a 2 --noise-v 0.3 --seed 9 \
   $d/base.csv -o $d/clean.csv && $GAP_EVSIM gap --vehicle $GAP_VEH $d/clean.csv --json $d/clean.json --quiet || fail=1
