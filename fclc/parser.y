@@ -34,6 +34,8 @@ static void yyerror(YYLTYPE *loc, yyscan_t scanner, Parser *p, const char *msg) 
     diag_error(*loc, "%.*s '%s'%s", (int)head, msg, p->last_text, msg + head);
     return;
   }
+  if (strcmp(msg, "memory exhausted") == 0)
+    msg = "nested too deeply for the parser (its stack holds 10000 levels)";
   diag_error(*loc, "%s", msg);
 }
 static const List NOLIST;

@@ -438,11 +438,11 @@ static bool check_points(const STerm *t) {
 
 /* Linear folding of a FUNCTION expression: coef[0..ninputs-1] and the
  * constant coef[ninputs].  Returns false (with *why) when it is not linear. */
-static bool fold(Sema *s, const FExpr *e, double *coef, const char **why, Loc *where) {
+static bool fold(Sema *s, const FExpr *e, double *coef, const char **why, Loc *where, int depth) {
   int n = s->ninputs;
   double l[64], r[64];
-  if (n + 1 > 64) {
-    *why = "too many inputs";
+  if (n + 1 > 64 || depth > 100) { /* the arrays live on the stack */
+    *why = n + 1 > 64 ? "too many inputs" : "nested too deeply";
     *where = e->loc;
     return false;
   }
@@ -462,14 +462,14 @@ static bool fold(Sema *s, const FExpr *e, double *coef, const char **why, Loc *w
     return true;
   }
   case 'u':
-    if (!fold(s, e->l, coef, why, where)) return false;
+    if (!fold(s, e->l, coef, why, where, depth + 1)) return false;
     for (int i = 0; i <= n; i++) coef[i] = -coef[i];
     return true;
   default:
     break;
   }
-  if (!fold(s, e->l, l, why, where)) return false;
-  if (e->op != 'c' && !fold(s, e->r, r, why, where)) return false;
+  if (!fold(s, e->l, l, why, where, depth + 1)) return false;
+  if (e->op != 'c' && !fold(s, e->r, r, why, where, depth + 1)) return false;
   bool lconst = true, rconst = true;
   for (int i = 0; i < n; i++) {
     if (l[i] != 0) lconst = false;
@@ -540,7 +540,7 @@ static bool build_term(Sema *s, STerm *t, const TermDef *d, int var) {
     double coef[64];
     const char *why = NULL;
     Loc where = d->loc;
-    if (!fold(s, d->fn, coef, &why, &where)) {
+    if (!fold(s, d->fn, coef, &why, &where, 0)) {
       diag_error(where, "unsupported FUNCTION term '%s': %s (only FUNCTION terms linear in the inputs are supported)",
                  t->name, why);
       return false;
@@ -821,6 +821,10 @@ static void read_io_block(Sema *s, const Block *b) {
       t.loc = d->name.loc;
       t.var = vi;
       t.ok = build_term(s, &t, d, vi);
+      if (t.ok && t.params.n > 65535) {
+        diag_error(d->loc, "term '%s' has too many points for the model (at most 32767)", t.name);
+        t.ok = false;
+      }
       VEC_PUSH(s->a, &s->terms, t);
       VEC_PUSH(s->a, &v->terms, (int)s->terms.n - 1);
       break;
@@ -1266,6 +1270,10 @@ static void read_rule_block(Sema *s, const Block *b) {
         VEC_PUSH(s->a, &s->concl_locs, c->var.loc);
       }
       r.nconcl = (uint32_t)s->concls.n - r.first_concl;
+      if (r.nconcl > 65535) {
+        diag_error(ru->loc, "rule has too many conclusions for the model (at most 65535)");
+        ok = false;
+      }
       if (!ok) break;
       if (r.numbered) {
         int j = number_seen(s, &numbers, r.number, (int)s->rules.n);
