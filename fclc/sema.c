@@ -1612,7 +1612,7 @@ int fclc_load_all(const char *path, const fz_model *const **models) {
   char *text = read_file(loader_arena, path, &len);
   if (!text) return -1;
   fz_model **ms;
-  const char *p = arena_strndup(loader_arena, path, strlen(path));
+  const char *p = strcmp(path, "-") == 0 ? "<stdin>" : arena_strndup(loader_arena, path, strlen(path));
   int n = load(loader_arena, p, text, len, &ms);
   if (n < 0) return -1;
   *models = (const fz_model *const *)ms;
