@@ -52,6 +52,17 @@ printf 'a b\n1 x\ny 1\n1 2 3\n' >$T/many.fld
 n=$(build/fclc eval $M $T/many.fld 2>&1 >/dev/null | grep -c 'error:')
 [ "$n" -eq 3 ] || { echo "FAIL many: $n errors reported, expected 3"; fail=1; }
 
+# --block picks a FUNCTION_BLOCK (triangles centred on 2 and 8); a file
+# with two needs it
+B=tests/eval/two_blocks.fcl
+for b in "first 2" "second 8"; do
+  set -- $b
+  got=$(printf 'x\n1\n' | build/fclc eval $B --block $1 2>/dev/null | tail -1)
+  [ "$got" = "1 $2" ] || { echo "FAIL --block $1: '$got'"; fail=1; }
+done
+printf 'x\n1\n' | build/fclc eval $B >$T/b.out 2>$T/b.err && { echo "FAIL: no --block accepted"; fail=1; }
+grep -q "choose one with --block" $T/b.err || { echo "FAIL: no --block message"; fail=1; }
+
 # bad options
 for opt in "--centroid sampled:0" "--centroid fast" "--min-degree 2" "--digits 0" "--bogus"; do
   if build/fclc eval $M $T/in.fld $opt >$T/o.out 2>/dev/null || [ -s $T/o.out ]; then
