@@ -52,7 +52,8 @@ double fz_snorm_apply(fz_snorm op, double a, double b);
 double fz_hedge_apply(fz_hedge h, double mu);
 
 /* Premise degree of rule r (before its weight) given each input's value in
- * `in` (m->inputs order). */
+ * `in` (m->inputs order).  A premise on an output (fuzzylite's chained
+ * rules) counts 0 here; fz_eval reads it from the activations so far. */
 double fz_rule_degree(const fz_model *m, unsigned r, const double *in);
 
 #endif
