@@ -247,7 +247,7 @@ static bool effect_setup(const gap_ctx *g, int e, effect_box *b)
 typedef struct {
   gap_ctx *g;
   int e, fold;
-  bool drive;
+  bool drive, joint_hint;
   gap_aug trial;
 } fit_ctx;
 
@@ -265,6 +265,7 @@ static fit_ctx fit_context(gap_ctx *g, int e, const gap_aug *trial)
         memcmp(trial->p[k], g->base.p[k], sizeof trial->p[k]) != 0)
       c.drive = true;
   c.trial = *trial;
+  c.joint_hint = true;
   return c;
 }
 
@@ -282,6 +283,63 @@ static double fit_fn(void *vctx, const double *x)
   for (int j = 0; j < gap_effects[c->e].nparam; j++) a.p[c->e][j] = x[j];
   eval_fold(c->g, &a, c->drive, c->fold, &s);
   return score_nll(c->g, &s, c->fold);
+}
+
+/* fit_fn that also hands back the score. */
+static double fit_score(fit_ctx *c, double x, gap_score *s)
+{
+  gap_aug a = c->trial;
+  a.p[c->e][0] = x;
+  eval_fold(c->g, &a, c->drive, c->fold, s);
+  return score_nll(c->g, s, c->fold);
+}
+
+/* The pieces of a score that the NLL logs separately: the current per
+ * regime, then voltage and SOC.  Returns false past the last one. */
+static bool score_piece(const gap_ctx *g, const gap_score *s, int k, double *sse, size_t *n,
+                        int *chan)
+{
+  if (k < GAP_NREGIME) {
+    *sse = s->reg_sse[k];
+    *n = s->reg_n[k];
+    *chan = GAP_CI;
+    return true;
+  }
+  k -= GAP_NREGIME;
+  if (k >= 2) return false;
+  *chan = k == 0 ? GAP_CV : GAP_CS;
+  *sse = g->use[*chan] ? s->sse[*chan] : 0;
+  *n = g->use[*chan] ? s->n[*chan] : 0;
+  return true;
+}
+
+/* An optimistic gain from three scores at x0 - h, x0, x0 + h: each piece's
+ * SSE is close to a parabola in a small effect's parameter (the residual
+ * is close to linear in it), so each piece's own best is read off its
+ * parabola, and the largest m/2 log(SSE0 / SSEmin) is returned.  The NLL
+ * itself, a sum of logs, is not close to a parabola: a fit that takes one
+ * SSE down by orders of magnitude (a capacity that matches the SOC) looks
+ * small to a parabola through the NLL, and small next to the current's
+ * pieces to any local weighting of them. */
+static double sse_gain(const gap_ctx *g, const gap_score *sm, const gap_score *s0,
+                       const gap_score *sp, double h)
+{
+  double best = 0, sse[3];
+  size_t n;
+  int ch;
+  for (int k = 0; score_piece(g, s0, k, &sse[1], &n, &ch); k++) {
+    if (!n) continue;
+    score_piece(g, sm, k, &sse[0], &n, &ch);
+    score_piece(g, sp, k, &sse[2], &n, &ch);
+    double a = (sse[2] - 2 * sse[1] + sse[0]) / (2 * h * h), b = (sse[2] - sse[0]) / (2 * h);
+    if (!(a > 0)) continue;
+    double x = -b / (2 * a), q = sse[1] + b * x + a * x * x;
+    double f = chan_floor(ch), m = (double)n / g->tau[0][ch];
+    if (q < 0) q = 0;
+    double gain = 0.5 * m * (log(sse[1] / (double)n + f * f) - log(q / (double)n + f * f));
+    if (gain > best) best = gain;
+  }
+  return best;
 }
 
 static double fit_fn1(void *vctx, double x)
@@ -318,7 +376,9 @@ static bool screen(gap_ctx *g, int e, const effect_box *b, fit_ctx *c, gap_resul
   } else {
     double h = 0.25 * (b->probe[0] - n.p[e][0]);
     double xp = nx + h, xm = nx - h;
-    double fp = fit_fn(c, &xp), fm = fit_fn(c, &xm);
+    gap_score sp, sm;
+    double fp = fit_score(c, xp, &sp), fm = fit_score(c, xm, &sm);
+    double gs = sse_gain(g, &sm, &g->base_train, &sp, h);
     double cur = (fp - 2 * f0 + fm) / (h * h), slope = (fp - fm) / (2 * h);
     /* With effects already selected, what matters is the gain when they
      * are refitted too: the curvature left after projecting out their
@@ -349,7 +409,10 @@ static bool screen(gap_ctx *g, int e, const effect_box *b, fit_ctx *c, gap_resul
       gain = f0 - (fp < fm ? fp : fm);
       x[0] = fp < fm ? xp : xm;
     }
-    if (gain >= GAP_SCREEN) return false;
+    /* the joint refit is worth its cost only when the Schur gain says so
+     * or the solo fit gains (see fit_effect) */
+    c->joint_hint = gain >= GAP_SCREEN;
+    if (gain >= GAP_SCREEN || gs >= GAP_SCREEN) return false;
     if (x[0] < b->lo[0]) x[0] = b->lo[0];
     if (x[0] > b->hi[0]) x[0] = b->hi[0];
     r->par[0] = x[0];
@@ -457,7 +520,9 @@ static void fit_effect(gap_ctx *g, int e, gap_result *r)
   bool ok = gap_invert_spd(np, H, inv);
   for (int j = 0; j < np; j++) r->sd[j] = ok ? sqrt(inv[j * np + j]) : GAP_NAN;
   for (int j = 0; j < np; j++) r->joint.p[e][j] = r->par[j];
-  if (g->nsel > 0) joint_refit(g, e, &r->joint);
+  double f0 = score_nll(g, &g->base_train, 0);
+  if (g->nsel > 0 && (c.joint_hint || f0 - r->nll_train >= GAP_SCREEN))
+    joint_refit(g, e, &r->joint);
   for (int j = 0; j < np; j++) r->par[j] = r->joint.p[e][j];
   r->nsim_fit = g->nsim - nsim0;
 }
