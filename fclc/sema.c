@@ -881,6 +881,17 @@ static void finish_ranges(Sema *s) {
         lo = -HUGE_VAL;
         hi = HUGE_VAL;
       }
+      bool moving = false; /* an x that names an input moves the extent */
+      for (size_t k = 0; k < v->terms.n && !moving; k++) {
+        const STerm *t = &s->terms.v[v->terms.v[k]];
+        for (size_t q = 0; q < t->params.n; q++)
+          if (t->params.v[q].var >= 0) moving = true;
+      }
+      if (moving && v->kind == FZ_VAR_OUTPUT && v->io)
+        diag_warning(v->io->name.loc,
+                     "output '%s' has no RANGE and terms whose parameters name inputs: its range [%g, %g] "
+                     "is estimated from the constant ones only; give a RANGE",
+                     v->name, lo, hi);
       v->lo = lo;
       v->hi = hi;
       continue;
