@@ -45,7 +45,7 @@ corpus=../shared/fcl-corpus
 if [ ! -d $corpus ]; then
   echo "corpus part skipped: $corpus is absent"
 elif [ $emitted -eq 0 ]; then
-  echo "corpus part skipped: fclc compile --emit fcl does not work yet"
+  echo "corpus part skipped: fclc compile --emit fcl failed on the dialect files"
 else
   nb=0 cfail=0
   for f in $(sed -n 's/^accept //p' tests/fclc/corpus.txt); do
