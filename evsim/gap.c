@@ -16,14 +16,21 @@
  *     point the same way are reported as one collinear group.
  *
  * The score of a model on a set of samples is a Gaussian negative log
- * likelihood with one unknown variance per channel (current, voltage and
- * SOC where measured): sum_c m_c/2 log(SSE_c / n_c).  m_c is the channel's
- * effective sample count, n_c over its autocorrelation time measured once
- * on the baseline residual (batch means over 60 s), so a real log whose
- * residual persists for seconds is not counted as 10 independent samples
- * per second, and an integrated channel such as SOC counts about once per
- * minute.  BIC = 2 NLL + k ln(sum m_c) on held-out samples.
- */
+ * likelihood with one unknown variance per piece, sum_k m_k/2 log(SSE_k /
+ * n_k): the current in each of the five regimes (its error is seconds of
+ * dynamic misfit in traction and next to nothing at standstill), the SOC
+ * as its change over each 60 s block (a logged SOC is a coulomb count, a
+ * random walk even for a perfect model), and with --fit-voltage the
+ * voltage at the measured SOC.  m_k = n_k / tau: tau is the residual's
+ * autocorrelation time (batch means over 60 s), measured on the baseline
+ * and again after each selection, so a log whose residual persists for
+ * seconds is not counted as 10 independent samples a second.  BIC = 2 NLL
+ * + k ln(sum m) on held-out samples; an effect joins when it lowers it by
+ * more than --bic-min (6, "strong").  Candidates after the first are
+ * fitted jointly with the effects already selected (Nelder-Mead), and a
+ * cheap three-point look (screen) skips the full search for effects that
+ * cannot reach the threshold.
+  */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
