@@ -382,6 +382,10 @@ bool gap_aug_parse(const gap_model *m, const char *spec, gap_aug *a, const char 
 enum { GAP_CI, GAP_CV, GAP_CS, GAP_NCH };   /* current, voltage, SOC */
 enum { GAP_NREGIME = 5 };
 
+typedef struct {
+  double rmse, energy_pct, soc_end_pp, e_meas_kwh, e_sim_kwh;
+} gap_summary;
+
 /* One trip as gap sees it: the log, its kinematics, the measured channels
  * (aligned copies and raw), folds, and simulation buffers. */
 typedef struct {
@@ -398,6 +402,7 @@ typedef struct {
   bool is_train, has_fold[2];
   double *pm, *pmw;                /* drive stage: cached base, scratch    */
   gap_simout base, cur, fin, work; /* baseline, current base, final, scratch */
+  gap_summary sum[2];              /* baseline, final figures of this trip */
 } gap_trip;
 
 typedef struct {
@@ -435,9 +440,6 @@ typedef struct {
   double t0, t1, km, mean, score;
 } gap_seg;
 
-typedef struct {
-  double rmse, energy_pct, soc_end_pp, e_meas_kwh, e_sim_kwh;
-} gap_summary;
 
 typedef struct {
   gap_model m;

@@ -1338,39 +1338,55 @@ static void which(gap_ctx *g)
 
 /* ------------------------------------------------------------ summary */
 
+/* Totals of one trip's measured and simulated channels into acc[5]:
+ * squared error, count, measured and simulated energy, SOC end error. */
+static void trip_totals(const gap_trip *tr, const gap_simout *o, double *acc)
+{
+  for (size_t i = 0; i < tr->n; i++) {
+    double d = tr->im[i] - o->i[i];
+    if (d != d) continue;
+    acc[0] += d * d;
+    acc[1] += 1;
+    double vm = tr->vm && tr->vm[i] == tr->vm[i] ? tr->vm[i] : o->v[i];
+    acc[2] += vm * tr->im[i] * tr->k.dt[i];
+    acc[3] += o->v[i] * o->i[i] * tr->k.dt[i];
+  }
+  acc[4] = GAP_NAN;
+  if (tr->sm) {
+    size_t last = tr->n;
+    while (last > 0 && tr->sm[last - 1] != tr->sm[last - 1]) last--;
+    /* at the last sample with a measured SOC */
+    if (last > 0) acc[4] = 100 * (o->soc[last - 1] - tr->sm[last - 1]);
+  }
+}
+
+static void summary_of(const double *acc, double soc_pp, gap_summary *s)
+{
+  s->rmse = acc[1] > 0 ? sqrt(acc[0] / acc[1]) : GAP_NAN;
+  s->energy_pct = acc[2] != 0 ? 100 * (acc[2] - acc[3]) / fabs(acc[2]) : GAP_NAN;
+  s->soc_end_pp = soc_pp;
+  s->e_meas_kwh = acc[2] / 3.6e6;
+  s->e_sim_kwh = acc[3] / 3.6e6;
+}
+
+/* Simulates every trip under aug into its base or fin outputs and sums
+ * the baseline (or final) figures, per trip and over all trips. */
 static void summary(gap_ctx *g, const gap_aug *aug, bool final, gap_summary *s)
 {
-  double se = 0, em = 0, es = 0, dsoc = 0;
-  size_t n = 0, ns = 0;
+  double tot[5] = { 0 }, dsoc = 0;
+  size_t ns = 0;
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
     gap_simout *o = final ? &tr->fin : &tr->base;
     gap_drive(&g->m, aug, &tr->k, tr->pmw);
     gap_battery(&g->m, aug, &tr->k, tr->pmw, o);
-    for (size_t i = 0; i < tr->n; i++) {
-      double d = tr->im[i] - o->i[i];
-      if (d != d) continue;
-      se += d * d;
-      n++;
-      double vm = tr->vm && tr->vm[i] == tr->vm[i] ? tr->vm[i] : o->v[i];
-      em += vm * tr->im[i] * tr->k.dt[i];
-      es += o->v[i] * o->i[i] * tr->k.dt[i];
-    }
-    if (tr->sm) {
-      size_t last = tr->n;
-      while (last > 0 && tr->sm[last - 1] != tr->sm[last - 1]) last--;
-      if (last > 0) {
-        /* simulated SOC after the last measured sample's step */
-        dsoc += 100 * (o->soc[last - 1] - tr->sm[last - 1]);
-        ns++;
-      }
-    }
+    double acc[5] = { 0 };
+    trip_totals(tr, o, acc);
+    summary_of(acc, acc[4], &tr->sum[final]);
+    for (int k = 0; k < 4; k++) tot[k] += acc[k];
+    if (acc[4] == acc[4]) { dsoc += acc[4]; ns++; }
   }
-  s->rmse = n ? sqrt(se / (double)n) : GAP_NAN;
-  s->energy_pct = em != 0 ? 100 * (em - es) / fabs(em) : GAP_NAN;
-  s->soc_end_pp = ns ? dsoc / (double)ns : GAP_NAN;
-  s->e_meas_kwh = em / 3.6e6;
-  s->e_sim_kwh = es / 3.6e6;
+  summary_of(tot, ns ? dsoc / (double)ns : GAP_NAN, s);
 }
 
 /* ------------------------------------------------------------ output */
@@ -1438,7 +1454,25 @@ static void write_json(const gap_ctx *g, FILE *fp)
   fputs("},\n  \"heldout\": ", fp);
   json_str(fp, g->fold_mode);
   fputs(",\n  \"time_lag_s\": ", fp); json_num(fp, g->res[GAP_E_TIME_LAG].par[0]);
-  fputs(",\n  \"regimes\": [", fp);
+  fputs(",\n  \"trips\": [", fp);
+  for (size_t t = 0; t < g->ntr; t++) {
+    const gap_trip *tr = &g->tr[t];
+    fprintf(fp, "%s\n    {\"trip\": ", t ? "," : "");
+    json_str(fp, tr->path);
+    fprintf(fp, ", \"role\": \"%s\", \"duration_s\": ",
+            g->ntr > 1 || g->ntrain ? (tr->has_fold[0] ? "train" : "heldout") : "blocks");
+    json_num(fp, tr->time[tr->n - 1] - tr->time[0]);
+    fputs(", \"distance_km\": ", fp); json_num(fp, tr->dist[tr->n - 1] / 1000);
+    for (int f = 0; f < 2; f++) {
+      fprintf(fp, ", \"%s\": {\"rmse_current_a\": ", f ? "final" : "baseline");
+      json_num(fp, tr->sum[f].rmse);
+      fputs(", \"energy_error_pct\": ", fp); json_num(fp, tr->sum[f].energy_pct);
+      fputs(", \"soc_end_error_pp\": ", fp); json_num(fp, tr->sum[f].soc_end_pp);
+      fputc('}', fp);
+    }
+    fputc('}', fp);
+  }
+  fputs("\n  ],\n  \"regimes\": [", fp);
   for (int c = 0; c < GAP_NREGIME; c++) {
     fprintf(fp, "%s\n    {\"name\": ", c ? "," : "");
     json_str(fp, g->cells[c].name);
@@ -1568,6 +1602,15 @@ static void write_text(const gap_ctx *g, FILE *fp)
       if (e != r->effect && g->res[e].group == r->group && g->res[e].applicable)
         fprintf(fp, " [collinear with %s]", gap_effects[e].name);
     fputc('\n', fp);
+  }
+  if (g->ntr > 1) {
+    fprintf(fp, "\nper trip (baseline -> with the selected effects):\n");
+    for (size_t t = 0; t < g->ntr; t++) {
+      const gap_trip *tr = &g->tr[t];
+      fprintf(fp, "  %-40s %-7s rmse %7.3f -> %7.3f A, energy %+7.2f -> %+7.2f %%\n", tr->path,
+              tr->has_fold[0] ? "train" : "heldout", tr->sum[0].rmse, tr->sum[1].rmse,
+              tr->sum[0].energy_pct, tr->sum[1].energy_pct);
+    }
   }
   fprintf(fp, "\nhow far: current rmse %.3f -> %.3f A, energy error %+.2f -> %+.2f %%, "
           "soc end error %+.2f -> %+.2f pp (all trips)\n", g->sum0.rmse, g->sum1.rmse,

@@ -69,6 +69,16 @@ case " $sel " in *" mass "*) ;; *) echo "FAIL two: mass not selected"; fail=1 ;;
 awk -v a="$p1" -v m="$p2" 'BEGIN { exit !(a > 960 && a < 1440 && m > 240 && m < 360) }' ||
   { echo "FAIL two: parameters off"; fail=1; }
 
+# fuzzy regeneration (the FLmRB's beta): a regeneration cap on top of it
+$GAP_EVSIM synth --vehicle $GAP_VEH --regen fuzzy --effect regen_power_cap=15000 --noise-a 2 \
+  --noise-v 0.3 --seed 10 $d/base.csv -o $d/fuzzy.csv &&
+  $GAP_EVSIM gap --vehicle $GAP_VEH --regen fuzzy $d/fuzzy.csv --json $d/fuzzy.json --quiet || fail=1
+l=$(gap_effect_line $d/fuzzy.json regen_power_cap)
+echo "fuzzy regen: top $(gap_first_effect $d/fuzzy.json), cap $(gap_param "$l" power_w) W (injected 15000)"
+[ "$(gap_first_effect $d/fuzzy.json)" = regen_power_cap ] &&
+  awk -v p="$(gap_param "$l" power_w)" 'BEGIN { exit !(p > 12000 && p < 18000) }' ||
+  { echo "FAIL fuzzy: regen_power_cap not recovered"; fail=1; }
+
 # several trips: trained on two, scored on a third (held out: trips)
 for s in 11 12 13; do
   $GAP_EVSIM synth --vehicle $GAP_VEH --effect aux_load=900 --noise-a 2 --noise-v 0.3 \
