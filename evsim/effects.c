@@ -15,7 +15,7 @@
  *   battery: motor power + accessories -> current, voltage, SOC.
  * A battery-side effect (accessories, resistance, capacity) re-runs only
  * the battery stage.  At neutral effects the kernel reproduces ev_step to
- * rounding (tests/gap_kernel.sh checks it); the one approximation is E_oc
+ * rounding (tests/gap_unit.sh checks it); the one approximation is E_oc
  * of eq 10, read from a cubic Hermite table (error below 1e-9 V on the
  * table's range, exact outside it) because two logs per sample dominated
  * the cost.

@@ -289,7 +289,27 @@ static void write_html(const gap_ctx *g, const char *dir, FILE *fp, bool *ok)
     fmt(fp, "%+.2f", s[k]->soc_end_pp);
     fputs("</td></tr>\n", fp);
   }
-  fputs("</table>\n<h2>Residual over distance</h2>\n", fp);
+  fputs("</table>\n", fp);
+  if (g->ntr > 1) {
+    fputs("<table><tr><th>trip</th><th>role</th><th>current RMSE (A)</th><th>with effects</th>"
+          "<th>energy error (%)</th><th>with effects</th></tr>\n", fp);
+    for (size_t t = 0; t < g->ntr; t++) {
+      const gap_trip *tr = &g->tr[t];
+      fputs("<tr><td>", fp);
+      html_escape(fp, tr->path);
+      fprintf(fp, "</td><td>%s</td><td>", tr->has_fold[0] ? "train" : "held out");
+      fmt(fp, "%.3f", tr->sum[0].rmse);
+      fputs("</td><td>", fp);
+      fmt(fp, "%.3f", tr->sum[1].rmse);
+      fputs("</td><td>", fp);
+      fmt(fp, "%+.2f", tr->sum[0].energy_pct);
+      fputs("</td><td>", fp);
+      fmt(fp, "%+.2f", tr->sum[1].energy_pct);
+      fputs("</td></tr>\n", fp);
+    }
+    fputs("</table>\n", fp);
+  }
+  fputs("<h2>Residual over distance</h2>\n", fp);
   *ok &= inline_svg(fp, dir, "residual");
   fputs("<h2>Error share by regime</h2>\n", fp);
   *ok &= inline_svg(fp, dir, "share");
@@ -299,6 +319,19 @@ static void write_html(const gap_ctx *g, const char *dir, FILE *fp, bool *ok)
     const gap_cell *cl = &g->cells[c];
     fprintf(fp, "<tr><td>%s</td><td>%.1f %%</td><td>%.1f&ndash;%.1f %%</td><td>", cl->name,
             100 * cl->share, 100 * cl->lo, 100 * cl->hi);
+    fmt(fp, "%+.2f", cl->bias);
+    fprintf(fp, "</td><td>%zu</td><td>%+.3f</td></tr>\n", cl->n, cl->energy_kwh);
+  }
+  fputs("</table>\n<h2>Error share by bin</h2>\n<table><tr><th>variable</th><th>bin</th>"
+        "<th>share</th><th>95% CI</th><th>bias (A)</th><th>samples</th>"
+        "<th>energy error (kWh)</th></tr>\n", fp);
+  for (int c = GAP_NREGIME; c < g->ncell; c++) {
+    const gap_cell *cl = &g->cells[c];
+    if (cl->n == 0) continue;
+    fprintf(fp, "<tr><td>%s</td><td>", cl->group);
+    html_escape(fp, cl->name);
+    fprintf(fp, "</td><td>%.1f %%</td><td>%.1f&ndash;%.1f %%</td><td>", 100 * cl->share,
+            100 * cl->lo, 100 * cl->hi);
     fmt(fp, "%+.2f", cl->bias);
     fprintf(fp, "</td><td>%zu</td><td>%+.3f</td></tr>\n", cl->n, cl->energy_kwh);
   }
