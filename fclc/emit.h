@@ -154,6 +154,9 @@ int emit_fcl(const fz_model *m, const emit_opts *o, FILE *c, FILE *h);
 int emit_fuzzylite(const fz_model *m, const emit_opts *o, FILE *c, FILE *h);
 int emit_fis(const fz_model *m, const emit_opts *o, FILE *c, FILE *h);
 
+/* The FCL printer (emit_fcl.c): canonical IEC, or the fuzzylite 6 dialect. */
+int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzylite);
+
 /* Shared by the C back ends (emit_table.c): the header, and the general path
  * (the model printed as fz_model data, evaluated by runtime/fz_eval.c). */
 void emit_header(const fz_model *m, const emit_opts *o, const emit_names *n, FILE *h);

@@ -39,16 +39,8 @@ rm -rf $D
 mkdir -p $D
 be_engine || exit 1
 list=$D/models.txt
-n=0
-for f in $(find $C -name '*.fcl' | sort); do
-  $FCLC check "$f" >/dev/null 2>&1 || continue
-  blocks=$(sed -n 's/^[[:space:]]*FUNCTION_BLOCK[[:space:]]\{1,\}\([A-Za-z_][A-Za-z0-9_]*\).*/\1/p' "$f")
-  [ "$(echo "$blocks" | wc -l)" -gt 1 ] || blocks=-
-  for b in $blocks; do
-    n=$((n + 1))
-    echo "$n $f $b"
-  done
-done >$list
+be_models | awk '{ print NR, $0 }' >$list
+n=$(wc -l <$list)
 xargs -P 2 -L 1 sh tests/be_corpus.sh --one <$list >$D/results.txt
 cat $D/results.txt
 fails=$(grep -c '^FAIL' $D/results.txt)

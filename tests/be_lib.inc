@@ -47,3 +47,61 @@ be_build() {
 be_path() {
   if sed -n 2p "$1" | grep -q '^/\* Fast path'; then echo fast; else echo general; fi
 }
+
+# be_fldcmp TOL MODEL.fcl A.fld B.fld: compares the output columns of two FLD
+# files (same rows, same header) and prints "BAD KNOWN WORST ROWS": values
+# further apart than TOL times the output's RANGE width (read from MODEL's
+# DEFUZZIFY blocks), rows where A is nan and B the output's DEFAULT (KNOWN:
+# fuzzylite returns nan when rules fire but no sample point falls inside
+# their terms), the largest scaled difference and the number of rows.
+be_fldcmp() {
+  awk -v tol="$1" '
+    FNR == 1 { file++ }
+    file == 1 && /^DEFUZZIFY/ { v = $2 }
+    file == 1 && /RANGE :=/ && v != "" { gsub(/[();]/, ""); w[v] = $5 - $3 }
+    file == 1 && /DEFAULT :=/ && v != "" { gsub(/;/, ""); def[v] = $3 }
+    file == 1 && /^END_DEFUZZIFY/ { v = "" }
+    file == 2 && FNR == 1 { for (i = 1; i <= NF; i++) col[i] = $i; next }
+    file == 2 { for (i = 1; i <= NF; i++) a[FNR, i] = $i; rows = FNR; next }
+    file == 3 && FNR == 1 { next }
+    file == 3 { for (i = 1; i <= NF; i++) if (col[i] in w) {
+                  x = a[FNR, i]; y = $i
+                  if (x == "nan" && y != "nan" && (col[i] in def) && y + 0 == def[col[i]] + 0) { known++; continue }
+                  if ((x == "nan") != (y == "nan")) { bad++; continue }
+                  if (x == "nan") continue
+                  d = (x - y) / (w[col[i]] > 0 ? w[col[i]] : 1); if (d < 0) d = -d
+                  if (d > worst) worst = d; if (d > tol) bad++ } }
+    END { printf "%d %d %.3g %d\n", bad + 0, known + 0, worst + 0, rows - 1 }' "$2" "$3" "$4"
+}
+
+# be_models [flmrb]: the models to test, one "FILE BLOCK" line each (BLOCK is
+# - for a file with one FUNCTION_BLOCK): models/flmrb.fcl when asked, then
+# every corpus file the front end accepts, each block of a file with several.
+be_models() {
+  [ "$1" = flmrb ] && echo "models/flmrb.fcl -"
+  [ -d ../shared/fcl-corpus ] || return 0
+  # the corpus list is the same for every be_ test: made once per fclc build
+  cache=$BE/corpus-models.txt
+  if ! [ -f $cache ] || ! [ $cache -nt "$FCLC" ]; then
+    mkdir -p $BE
+    for f in $(find ../shared/fcl-corpus -name '*.fcl' | sort); do
+      $FCLC check "$f" >/dev/null 2>&1 || continue
+      blocks=$(sed -n 's/^[[:space:]]*FUNCTION_BLOCK[[:space:]]\{1,\}\([A-Za-z_][A-Za-z0-9_]*\).*/\1/p' "$f")
+      [ "$(echo "$blocks" | wc -l)" -gt 1 ] || blocks=-
+      for b in $blocks; do echo "$f $b"; done
+    done >$cache.tmp && mv $cache.tmp $cache
+  fi
+  cat $cache
+}
+
+# be_inputs EXPORT.fcl SEED N: an FLD file of N rows uniform over the RANGE
+# of each FUZZIFY block of a fuzzylite export (which always states them).
+be_inputs() {
+  awk -v seed="$2" -v n="$3" '
+    /^FUZZIFY/ { v = $2 }
+    /RANGE :=/ && v != "" { gsub(/[();]/, ""); lo[v] = $3; hi[v] = $5; names[++k] = v; v = "" }
+    END { srand(seed); h = names[1]; for (i = 2; i <= k; i++) h = h " " names[i]; print h
+          for (r = 0; r < n; r++) { s = ""
+            for (i = 1; i <= k; i++) s = s (i > 1 ? " " : "") sprintf("%.9g", lo[names[i]] + (hi[names[i]] - lo[names[i]]) * rand())
+            print s } }' "$1"
+}
