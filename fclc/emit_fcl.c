@@ -17,31 +17,11 @@
 #include "emit.h"
 #include "fclc.h"
 
-static const char *const tnorm_kw[] = {
-#define X(e, kw) kw,
-  FZ_TNORMS(X)
-#undef X
-};
-static const char *const snorm_kw[] = {
-#define X(e, kw) kw,
-  FZ_SNORMS(X)
-#undef X
-};
-static const char *const method_kw[] = {
-#define X(e, kw) kw,
-  FZ_METHODS(X)
-#undef X
-};
-static const char *const hedge_kw[] = {
-#define X(e, kw) kw,
-  FZ_HEDGES(X)
-#undef X
-};
-static const char *const shape_kw[] = {
-#define X(e, name, n) name,
-  FZ_SHAPES(X)
-#undef X
-};
+/* keyword spellings are the front end's (fclc.h) */
+#define tnorm_kw(k) fclc_tnorm_name(k)
+#define snorm_kw(k) fclc_snorm_name(k)
+#define method_kw(k) fclc_method_name(k)
+#define hedge_kw(k) fclc_hedge_name(k)
 
 static void num(FILE *f, double v)
 {
@@ -182,7 +162,7 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
       diag_fatal("term '%s' has an unknown shape", t->name);
       return -1;
     }
-    fputs(shape_kw[t->shape], f);
+    fputs(fclc_shape_name(t->shape), f);
     put_params(f, m, t, NULL, t->nparams);
     break;
   }
@@ -230,7 +210,7 @@ static void put_is(rctx *x, unsigned var, unsigned term, unsigned nh, const uint
   fprintf(x->f, "%s %s ", m->vars[var].name, x->fuzzylite ? "is" : "IS");
   /* hedges are stored innermost first; written outermost first */
   for (unsigned k = nh; k-- > 0;)
-    fprintf(x->f, "%s ", h[k] == FZ_HEDGE_NOT && !x->fuzzylite ? "NOT" : hedge_kw[h[k]]);
+    fprintf(x->f, "%s ", h[k] == FZ_HEDGE_NOT && !x->fuzzylite ? "NOT" : hedge_kw(h[k]));
   fputs(m->terms[term].name, x->f);
 }
 
@@ -395,7 +375,7 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
     for (unsigned t = x->first_term; t < x->first_term + x->nterms; t++)
       if (put_term(f, m, &m->terms[t], fuzzylite, sugeno) != 0)
         return -1;
-    const char *meth = x->method < FZ_METHOD_COUNT ? method_kw[x->method] : "COG";
+    const char *meth = x->method < FZ_METHOD_COUNT ? method_kw(x->method) : "COG";
     if (fuzzylite && x->method == FZ_METHOD_WAVG)
       meth = "COGS";
     else if (fuzzylite && x->method == FZ_METHOD_WSUM)
@@ -407,7 +387,7 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
       covered |= bacc[b] >= 0 && concludes(m, &m->blocks[b], v);
     /* fuzzylite's weighted average and sum take every activation as it is */
     if (!covered && !(fuzzylite && (x->method == FZ_METHOD_WAVG || x->method == FZ_METHOD_WSUM)))
-      fprintf(f, "  ACCU : %s;\n", snorm_kw[x->accu]);
+      fprintf(f, "  ACCU : %s;\n", snorm_kw(x->accu));
     fputs("  DEFAULT := ", f);
     if (x->default_kind == FZ_DEFAULT_NAN)
       fputs("nan", f);
@@ -423,10 +403,10 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
   for (unsigned b = 0; b < m->nblocks; b++) {
     const fz_block *blk = &m->blocks[b];
     fprintf(f, "\nRULEBLOCK %s\n", blk->name ? blk->name : "");
-    fprintf(f, "  AND : %s;\n  OR : %s;\n  ACT : %s;\n", tnorm_kw[blk->and_op],
-            snorm_kw[blk->or_op], tnorm_kw[blk->act]);
+    fprintf(f, "  AND : %s;\n  OR : %s;\n  ACT : %s;\n", tnorm_kw(blk->and_op),
+            snorm_kw(blk->or_op), tnorm_kw(blk->act));
     if (bacc[b] >= 0)
-      fprintf(f, "  ACCU : %s;\n", snorm_kw[bacc[b]]);
+      fprintf(f, "  ACCU : %s;\n", snorm_kw(bacc[b]));
     for (uint32_t r = blk->first_rule; r < blk->first_rule + blk->nrules; r++)
       if (put_rule(&rc, &m->rules[r], r) != 0)
         return -1;
