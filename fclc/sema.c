@@ -1248,9 +1248,11 @@ static void read_rule_block(Sema *s, const Block *b) {
       r.weight = 1;
       ordinal++;
       if (!ru->name.id) {
-        if (ru->name.v != floor(ru->name.v) || ru->name.v > 4294967295.0)
-          diag_error(ru->name.loc, "rule number must be a whole number, not %g", ru->name.v);
-        r.number = (uint32_t)ru->name.v;
+        if (ru->name.v != floor(ru->name.v) || !(ru->name.v >= 0 && ru->name.v <= 4294967295.0))
+          diag_error(ru->name.loc, "rule number must be a whole number from 0 to 4294967295, not %g",
+                     ru->name.v);
+        else
+          r.number = (uint32_t)ru->name.v; /* cast only what fits: anything else is undefined */
         r.numbered = true;
       } else {
         r.number = ordinal;
