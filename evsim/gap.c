@@ -1409,7 +1409,9 @@ static void json_str(FILE *fp, const char *s)
   fputc('"', fp);
 }
 
-static void json_params(FILE *fp, const gap_result *r, const double *v)
+/* The params object; sd = true writes params_sd, where the fixed set
+ * point of aux_temperature has no uncertainty (0). */
+static void json_params(FILE *fp, const gap_result *r, const double *v, bool sd)
 {
   const gap_effect_info *ei = &gap_effects[r->effect];
   fputc('{', fp);
@@ -1419,7 +1421,7 @@ static void json_params(FILE *fp, const gap_result *r, const double *v)
     fputs(": ", fp);
     json_num(fp, v[j]);
   }
-  if (r->effect == GAP_E_AUX_TEMP) fprintf(fp, ", \"set_point_c\": %d", GAP_AUX_SET_POINT_C);
+  if (r->effect == GAP_E_AUX_TEMP) fprintf(fp, ", \"set_point_c\": %d", sd ? 0 : GAP_AUX_SET_POINT_C);
   fputc('}', fp);
 }
 
@@ -1504,8 +1506,8 @@ static void write_json(const gap_ctx *g, FILE *fp)
     fprintf(fp, "%s\n    {\"name\": ", first ? "" : ",");
     first = 0;
     json_str(fp, gap_effects[r->effect].name);
-    fputs(", \"params\": ", fp); json_params(fp, r, r->par);
-    fputs(", \"params_sd\": ", fp); json_params(fp, r, r->sd);
+    fputs(", \"params\": ", fp); json_params(fp, r, r->par, false);
+    fputs(", \"params_sd\": ", fp); json_params(fp, r, r->sd, true);
     fputs(", \"energy_kwh\": ", fp); json_num(fp, r->energy_kwh);
     fputs(", \"heldout_rmse_before\": ", fp); json_num(fp, r->ho_rmse[0]);
     fputs(", \"heldout_rmse_after\": ", fp); json_num(fp, r->ho_rmse[1]);
