@@ -20,6 +20,7 @@
 }
 
 %{
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -260,6 +261,10 @@ int yylex(YYSTYPE *lval, YYLTYPE *lloc, yyscan_t scanner) {
 
 int fclc_parse(Parser *p, const char *text, size_t len) {
   yyscan_t scanner;
+  if (len > INT_MAX - 2) { /* flex counts in int */
+    diag_fatal("the file is too large (%zu bytes)", len);
+    return 1;
+  }
   if (yylex_init_extra(p, &scanner)) {
     diag_fatal("cannot start the scanner");
     return 1;
