@@ -107,6 +107,14 @@ TEST_BINS += $(BE_LIB) $(B)/be_same
 $(B)/be_same: $(B)/obj/tests/unit/be_same.o $(BE_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
+# ---------------------------------------------------------------- bench
+# `make bench` runs bench-backends: FLmRB compiled by the table and unrolled
+# back ends against fz_eval and Debian's fuzzylite (tests/be/bench.sh).
+.PHONY: bench-backends
+bench: bench-backends
+bench-backends: $(B)/fclc $(BE_LIB)
+	sh tests/be/bench.sh
+
 # ---------------------------------------------------------------- evsim
 EVSIM_SRC = evsim/main.c evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c \
             evsim/sim.c evsim/beta.c evsim/report.c evsim/fit.c

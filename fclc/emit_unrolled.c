@@ -69,8 +69,124 @@ static const char seg1_prod_src[] =
   "  $P_trap(p0, h * ya, p1, h * yb, A, M);\n"
   "}\n\n";
 
+/* the edges of triangles and trapezoids, cut at h (MIN) or scaled (PROD) */
+static const char up_min_src[] =
+  "static void $P_up($R p0, $R p1, $R h, $R *A, $R *M) /* 0 rising to 1 */\n"
+  "{\n"
+  "  $R xc = p0 + h * (p1 - p0);\n"
+  "  $P_trap(p0, 0, xc, h, A, M);\n"
+  "  $P_trap(xc, h, p1, h, A, M);\n"
+  "}\n\n";
+static const char down_min_src[] =
+  "static void $P_down($R p0, $R p1, $R h, $R *A, $R *M) /* 1 falling to 0 */\n"
+  "{\n"
+  "  $R xc = p1 - h * (p1 - p0);\n"
+  "  $P_trap(p0, h, xc, h, A, M);\n"
+  "  $P_trap(xc, h, p1, 0, A, M);\n"
+  "}\n\n";
+static const char up_prod_src[] =
+  "static void $P_up($R p0, $R p1, $R h, $R *A, $R *M) /* 0 rising to 1 */\n"
+  "{\n"
+  "  $P_trap(p0, 0, p1, h, A, M);\n"
+  "}\n\n";
+static const char down_prod_src[] =
+  "static void $P_down($R p0, $R p1, $R h, $R *A, $R *M) /* 1 falling to 0 */\n"
+  "{\n"
+  "  $P_trap(p0, h, p1, 0, A, M);\n"
+  "}\n\n";
+static const char flat_src[] =
+  "static void $P_flat($R p0, $R p1, $R h, $R *A, $R *M) /* 1 throughout */\n"
+  "{\n"
+  "  $P_trap(p0, h, p1, h, A, M);\n"
+  "}\n\n";
+
+/* Where one term falls 1 -> 0 while the next rises 0 -> 1 (the overlap of
+ * a strong partition), f(s) = max(min(h1, 1 - s), min(h2, s)) over s in
+ * [0, 1]: the falling side holds until s*, where both equal
+ * v = min(h1, h2, 1/2), then the rising side.  Four pieces, no division. */
+static const char xpair_min_src[] =
+  "static void $P_xpair($R p0, $R p1, $R h1, $R h2, $R *A, $R *M)\n"
+  "{\n"
+  "  $R w = p1 - p0, v = h1 < h2 ? h1 : h2, s, q1, q2;\n"
+  "  if (v > $H)\n"
+  "    v = $H;\n"
+  "  s = v == $H ? $H : v == h1 ? h1 : 1 - h2;\n"
+  "  q1 = 1 - h1 < s ? 1 - h1 : s;\n"
+  "  q2 = h2 > s ? h2 : s;\n"
+  "  $P_trap(p0, h1, p0 + q1 * w, h1, A, M);\n"
+  "  $P_trap(p0 + q1 * w, h1 < 1 - q1 ? h1 : 1 - q1, p0 + s * w, v, A, M);\n"
+  "  $P_trap(p0 + s * w, v, p0 + q2 * w, h2, A, M);\n"
+  "  $P_trap(p0 + q2 * w, h2, p1, h2, A, M);\n"
+  "}\n\n";
+static const char xpair_prod_src[] =
+  "static void $P_xpair($R p0, $R p1, $R h1, $R h2, $R *A, $R *M)\n"
+  "{\n"
+  "  $R s = h1 / (h1 + h2), xc = p0 + s * (p1 - p0), v = h1 * (1 - s);\n"
+  "  $P_trap(p0, h1, xc, v, A, M);\n"
+  "  $P_trap(xc, v, p1, h2, A, M);\n"
+  "}\n\n";
+
+/* two overlapping terms, the usual case: the larger of two lines over
+ * [x0, x1], which cross at most once */
+static const char max2_src[] =
+  "/* area and moment of the larger of two lines a1..b1 and a2..b2 over [x0, x1] */\n"
+  "static void $P_max2($R x0, $R x1, $R a1, $R b1, $R a2, $R b2, $R *A, $R *M)\n"
+  "{\n"
+  "  $R da = a1 - a2, db = b1 - b2;\n"
+  "  if ((da > 0 && db < 0) || (da < 0 && db > 0)) {\n"
+  "    $R s = da / (da - db), xc = x0 + s * (x1 - x0), fc = a1 + s * (b1 - a1);\n"
+  "    $P_trap(x0, da > 0 ? a1 : a2, xc, fc, A, M);\n"
+  "    $P_trap(xc, fc, x1, db > 0 ? b1 : b2, A, M);\n"
+  "  } else if (da + db >= 0) {\n"
+  "    $P_trap(x0, a1, x1, b1, A, M);\n"
+  "  } else {\n"
+  "    $P_trap(x0, a2, x1, b2, A, M);\n"
+  "  }\n"
+  "}\n\n";
+
+static const char seg2_min_src[] =
+  "/* two terms on [p0, p1], each line cut at its height: split where a line\n"
+  " * meets its height, then the larger of the two on each piece */\n"
+  "static void $P_seg2($R p0, $R p1, $R ya1, $R yb1, $R h1, $R ya2, $R yb2, $R h2,\n"
+  "                    $R *A, $R *M)\n"
+  "{\n"
+  "  $R s[4], w = p1 - p0, d1 = yb1 - ya1, d2 = yb2 - ya2;\n"
+  "  unsigned n = 1, j;\n"
+  "  s[0] = 0;\n"
+  "  if ((ya1 < h1 && yb1 > h1) || (ya1 > h1 && yb1 < h1))\n"
+  "    s[n++] = (h1 - ya1) / d1;\n"
+  "  if ((ya2 < h2 && yb2 > h2) || (ya2 > h2 && yb2 < h2)) {\n"
+  "    $R c = (h2 - ya2) / d2;\n"
+  "    if (n == 2 && c < s[1]) {\n"
+  "      s[2] = s[1];\n"
+  "      s[1] = c;\n"
+  "    } else {\n"
+  "      s[n] = c;\n"
+  "    }\n"
+  "    n++;\n"
+  "  }\n"
+  "  s[n++] = 1;\n"
+  "  for (j = 0; j + 1 < n; j++) {\n"
+  "    $R sa = s[j], sb = s[j + 1];\n"
+  "    $R l1a = ya1 + sa * d1, l1b = sb == 1 ? yb1 : ya1 + sb * d1;\n"
+  "    $R l2a = ya2 + sa * d2, l2b = sb == 1 ? yb2 : ya2 + sb * d2;\n"
+  "    if (!(sb > sa))\n"
+  "      continue;\n"
+  "    $P_max2(p0 + sa * w, sb == 1 ? p1 : p0 + sb * w, l1a < h1 ? l1a : h1, l1b < h1 ? l1b : h1,\n"
+  "            l2a < h2 ? l2a : h2, l2b < h2 ? l2b : h2, A, M);\n"
+  "  }\n"
+  "}\n\n";
+
+static const char seg2_prod_src[] =
+  "/* two terms on [p0, p1], each line scaled by its height */\n"
+  "static void $P_seg2($R p0, $R p1, $R ya1, $R yb1, $R h1, $R ya2, $R yb2, $R h2,\n"
+  "                    $R *A, $R *M)\n"
+  "{\n"
+  "  $P_max2(p0, p1, h1 * ya1, h1 * yb1, h2 * ya2, h2 * yb2, A, M);\n"
+  "}\n\n";
+
 /* the engine's envelope walk (runtime/fz_table.c), for segments where
- * several terms overlap */
+ * more than two terms overlap */
 static const char upper_src[] =
   "/* upper envelope of k lines a[i] at u .. b[i] at v: start on the highest,\n"
   " * switch at the earliest crossing of a line that ends higher */\n"
@@ -388,6 +504,66 @@ static void list_code(const ctx *x, const fz_model *m, const plan *pl)
 
 /* ---------------------------------------------------------------- outputs */
 
+/* The line a term follows on a segment, by shape: the edges of triangles
+ * and trapezoids (and the overlaps of a strong partition, one edge falling
+ * while the next rises) have closed forms without a division. */
+enum { PAT_UP, PAT_DOWN, PAT_FLAT, PAT_GEN };
+enum {
+  H_TRAP = 1, H_UP = 2, H_DOWN = 4, H_FLAT = 8, H_SEG1 = 16, H_XPAIR = 32, H_SEG2 = 64,
+  H_SEGK = 128
+};
+
+static int pat(const plan_seg *s)
+{
+  if (s->ya == 0 && s->yb == 1)
+    return PAT_UP;
+  if (s->ya == 1 && s->yb == 0)
+    return PAT_DOWN;
+  if (s->ya == 1 && s->yb == 1)
+    return PAT_FLAT;
+  return PAT_GEN;
+}
+
+static const int pat_helper[] = { H_UP, H_DOWN, H_FLAT, H_SEG1 };
+
+/* the helpers output_exact will call */
+static int exact_helpers(const plan *pl)
+{
+  int used = 0;
+  for (unsigned k = 0; k < pl->nout; k++) {
+    const plan_out *po = &pl->out[k];
+    for (unsigned j = 0; j < po->nseg; j++) {
+      const plan_seg *sc = &po->sc[po->seg[j]];
+      unsigned n = po->seg[j + 1] - po->seg[j];
+      if (n == 1 || n == 2)
+        for (unsigned q = 0; q < n; q++)
+          used |= pat_helper[pat(&sc[q])];
+      if (n == 2) {
+        int a = pat(&sc[0]), b = pat(&sc[1]);
+        used |= (a == PAT_DOWN && b == PAT_UP) || (a == PAT_UP && b == PAT_DOWN) ? H_XPAIR : H_SEG2;
+      }
+      if (n > 2)
+        used |= H_SEGK;
+    }
+  }
+  return used ? used | H_TRAP : 0;
+}
+
+/* the call integrating one active term on [p0, p1] */
+static void one_call(const ctx *x, unsigned o, const plan_seg *s, const char *p0,
+                     const char *p1, const char *indent)
+{
+  char a[64], b[64];
+  static const char *const name[] = { "up", "down", "flat" };
+  int k = pat(s);
+  if (k == PAT_GEN)
+    fprintf(x->f, "%s%s_seg1(%s, %s, %s, %s, h%u[%u], &A, &M);\n", indent, x->p, p0, p1,
+            lit(x, s->ya, a, 64), lit(x, s->yb, b, 64), o, s->term);
+  else
+    fprintf(x->f, "%s%s_%s(%s, %s, h%u[%u], &A, &M);\n", indent, x->p, name[k], p0, p1, o,
+            s->term);
+}
+
 static void output_exact(const ctx *x, const plan *pl, unsigned o)
 {
   const plan_out *po = &pl->out[o];
@@ -402,33 +578,30 @@ static void output_exact(const ctx *x, const plan *pl, unsigned o)
     if (n == 0)
       continue;
     if (n == 1) {
-      fprintf(f, "  if (h%u[%u] > 0)\n    %s_seg1(%s, %s, %s, %s, h%u[%u], &A, &M);\n", o,
-              sc[0].term, x->p, p0, p1, lit(x, sc[0].ya, a1, 64), lit(x, sc[0].yb, b1, 64), o,
-              sc[0].term);
+      fprintf(f, "  if (h%u[%u] > 0)\n", o, sc[0].term);
+      one_call(x, o, &sc[0], p0, p1, "    ");
     } else if (n == 2) {
       unsigned t1 = sc[0].term, t2 = sc[1].term;
-      lit(x, sc[0].ya, a1, 64);
-      lit(x, sc[0].yb, b1, 64);
-      lit(x, sc[1].ya, a2, 64);
-      lit(x, sc[1].yb, b2, 64);
-      fprintf(f,
-              "  if (h%u[%u] > 0 && h%u[%u] > 0) {\n"
-              "    %s ya[2] = { %s, %s }, yb[2] = { %s, %s }, hk[2];\n"
-              "    hk[0] = h%u[%u];\n    hk[1] = h%u[%u];\n"
-              "    %s_segk(%s, %s, 2, ya, yb, hk, &A, &M);\n"
-              "  } else if (h%u[%u] > 0) {\n"
-              "    %s_seg1(%s, %s, %s, %s, h%u[%u], &A, &M);\n"
-              "  } else if (h%u[%u] > 0) {\n"
-              "    %s_seg1(%s, %s, %s, %s, h%u[%u], &A, &M);\n"
-              "  }\n",
-              o, t1, o, t2, x->R, a1, a2, b1, b2, o, t1, o, t2, x->p, p0, p1, o, t1, x->p, p0, p1,
-              a1, b1, o, t1, o, t2, x->p, p0, p1, a2, b2, o, t2);
+      int a = pat(&sc[0]), b = pat(&sc[1]);
+      fprintf(f, "  if (h%u[%u] > 0 && h%u[%u] > 0)\n", o, t1, o, t2);
+      if (a == PAT_DOWN && b == PAT_UP)
+        fprintf(f, "    %s_xpair(%s, %s, h%u[%u], h%u[%u], &A, &M);\n", x->p, p0, p1, o, t1, o, t2);
+      else if (a == PAT_UP && b == PAT_DOWN)
+        fprintf(f, "    %s_xpair(%s, %s, h%u[%u], h%u[%u], &A, &M);\n", x->p, p0, p1, o, t2, o, t1);
+      else
+        fprintf(f, "    %s_seg2(%s, %s, %s, %s, h%u[%u], %s, %s, h%u[%u], &A, &M);\n", x->p, p0,
+                p1, lit(x, sc[0].ya, a1, 64), lit(x, sc[0].yb, b1, 64), o, t1,
+                lit(x, sc[1].ya, a2, 64), lit(x, sc[1].yb, b2, 64), o, t2);
+      fprintf(f, "  else if (h%u[%u] > 0)\n", o, t1);
+      one_call(x, o, &sc[0], p0, p1, "    ");
+      fprintf(f, "  else if (h%u[%u] > 0)\n", o, t2);
+      one_call(x, o, &sc[1], p0, p1, "    ");
     } else {
-      fprintf(f, "  k = 0;\n");
+      fprintf(f, "  k2 = 0;\n");
       for (unsigned q = 0; q < n; q++)
-        fprintf(f, "  if (h%u[%u] > 0) {\n    ya[k] = %s;\n    yb[k] = %s;\n    hk[k++] = h%u[%u];\n  }\n",
+        fprintf(f, "  if (h%u[%u] > 0) {\n    ya[k2] = %s;\n    yb[k2] = %s;\n    hk[k2++] = h%u[%u];\n  }\n",
                 o, sc[q].term, lit(x, sc[q].ya, a1, 64), lit(x, sc[q].yb, b1, 64), o, sc[q].term);
-      fprintf(f, "  if (k)\n    %s_segk(%s, %s, k, ya, yb, hk, &A, &M);\n", x->p, p0, p1);
+      fprintf(f, "  if (k2)\n    %s_segk(%s, %s, k2, ya, yb, hk, &A, &M);\n", x->p, p0, p1);
     }
   }
 }
@@ -530,18 +703,24 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
   if (!sampled) {
     /* only the helpers some segment calls: one term (or two, of which one
      * is active) seg1; two or more segk */
-    int one = 0, more = 0;
-    for (unsigned k = 0; k < pl->nout; k++)
-      for (unsigned j = 0; j < pl->out[k].nseg; j++) {
-        unsigned w = pl->out[k].seg[j + 1] - pl->out[k].seg[j];
-        one |= w == 1 || w == 2;
-        more |= w >= 2;
-      }
-    if (one || more)
+    int used = exact_helpers(pl);
+    if (used & H_TRAP)
       tput(f, o, trap_src);
-    if (one)
+    if (used & H_UP)
+      tput(f, o, pl->act ? up_prod_src : up_min_src);
+    if (used & H_DOWN)
+      tput(f, o, pl->act ? down_prod_src : down_min_src);
+    if (used & H_FLAT)
+      tput(f, o, flat_src);
+    if (used & H_SEG1)
       tput(f, o, pl->act ? seg1_prod_src : seg1_min_src);
-    if (more) {
+    if (used & H_XPAIR)
+      tput(f, o, pl->act ? xpair_prod_src : xpair_min_src);
+    if (used & H_SEG2) {
+      tput(f, o, max2_src);
+      tput(f, o, pl->act ? seg2_prod_src : seg2_min_src);
+    }
+    if (used & H_SEGK) {
       tput(f, o, upper_src);
       tput_k(f, o, pl->act ? segk_prod_src : segk_min_src, maxseg);
     }

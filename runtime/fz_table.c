@@ -85,6 +85,41 @@ static void FZT_S(upper)(R u, R v, unsigned k, const R *a, const R *b, R *A, R *
   }
 }
 
+/* The larger of two lines a1..b1, a2..b2 over [x0, x1]: they cross at most
+ * once.  Two overlapping terms are the common case (strong partitions), and
+ * this is much cheaper than the general walk below. */
+static void FZT_S(max2)(R x0, R x1, R a1, R b1, R a2, R b2, R *A, R *M)
+{
+  R da = a1 - a2, db = b1 - b2;
+  if ((da > 0 && db < 0) || (da < 0 && db > 0)) {
+    R s = da / (da - db), xc = x0 + s * (x1 - x0), fc = a1 + s * (b1 - a1);
+    FZT_S(trap)(x0, da > 0 ? a1 : a2, xc, fc, A, M);
+    FZT_S(trap)(xc, fc, x1, db > 0 ? b1 : b2, A, M);
+  } else if (da + db >= 0) {
+    FZT_S(trap)(x0, a1, x1, b1, A, M);
+  } else {
+    FZT_S(trap)(x0, a2, x1, b2, A, M);
+  }
+}
+
+/* ACT MIN where one term falls 1 -> 0 while the other rises 0 -> 1 (the
+ * overlap of a strong partition): f(s) = max(min(h1, 1 - s), min(h2, s))
+ * over s in [0, 1] follows the falling side up to s*, where both equal
+ * v = min(h1, h2, 1/2), then the rising side: four pieces, no division. */
+static void FZT_S(xpair)(R p0, R p1, R h1, R h2, R *A, R *M)
+{
+  R w = p1 - p0, v = h1 < h2 ? h1 : h2, s, q1, q2;
+  if (v > (R)0.5)
+    v = (R)0.5;
+  s = v == (R)0.5 ? (R)0.5 : v == h1 ? h1 : 1 - h2;
+  q1 = 1 - h1 < s ? 1 - h1 : s;
+  q2 = h2 > s ? h2 : s;
+  FZT_S(trap)(p0, h1, p0 + q1 * w, h1, A, M);
+  FZT_S(trap)(p0 + q1 * w, h1 < 1 - q1 ? h1 : 1 - q1, p0 + s * w, v, A, M);
+  FZT_S(trap)(p0 + s * w, v, p0 + q2 * w, h2, A, M);
+  FZT_S(trap)(p0 + q2 * w, h2, p1, h2, A, M);
+}
+
 /* One output segment [p0, p1] with k active terms: term i is the line ya[i]
  * to yb[i] cut at height h[i] (ACT MIN) or scaled by it (ACT PROD). */
 static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, const R *h,
@@ -97,10 +132,36 @@ static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, con
       a[i] = h[i] * ya[i];
       b[i] = h[i] * yb[i];
     }
-    FZT_S(upper)(p0, p1, k, a, b, A, M);
+    if (k == 1)
+      FZT_S(trap)(p0, a[0], p1, b[0], A, M);
+    else if (k == 2)
+      FZT_S(max2)(p0, p1, a[0], b[0], a[1], b[1], A, M);
+    else
+      FZT_S(upper)(p0, p1, k, a, b, A, M);
     return;
   }
-  /* MIN: each line bends where it meets its height; split there */
+  /* MIN: the edges of triangles and trapezoids without a division */
+  if (k == 1 && ya[0] == 0 && yb[0] == 1) {
+    R xc = p0 + h[0] * (p1 - p0);
+    FZT_S(trap)(p0, 0, xc, h[0], A, M);
+    FZT_S(trap)(xc, h[0], p1, h[0], A, M);
+    return;
+  }
+  if (k == 1 && ya[0] == 1 && yb[0] == 0) {
+    R xc = p1 - h[0] * (p1 - p0);
+    FZT_S(trap)(p0, h[0], xc, h[0], A, M);
+    FZT_S(trap)(xc, h[0], p1, 0, A, M);
+    return;
+  }
+  if (k == 2 && ya[0] == 1 && yb[0] == 0 && ya[1] == 0 && yb[1] == 1) {
+    FZT_S(xpair)(p0, p1, h[0], h[1], A, M);
+    return;
+  }
+  if (k == 2 && ya[0] == 0 && yb[0] == 1 && ya[1] == 1 && yb[1] == 0) {
+    FZT_S(xpair)(p0, p1, h[1], h[0], A, M);
+    return;
+  }
+  /* otherwise each line bends where it meets its height; split there */
   s[ns++] = 0;
   for (unsigned i = 0; i < k; i++)
     if ((ya[i] < h[i] && yb[i] > h[i]) || (ya[i] > h[i] && yb[i] < h[i])) {
@@ -125,7 +186,13 @@ static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, con
       a[i] = la < h[i] ? la : h[i];
       b[i] = lb < h[i] ? lb : h[i];
     }
-    FZT_S(upper)(p0 + sa * w, sb == 1 ? p1 : p0 + sb * w, k, a, b, A, M);
+    R u = p0 + sa * w, v = sb == 1 ? p1 : p0 + sb * w;
+    if (k == 1)
+      FZT_S(trap)(u, a[0], v, b[0], A, M);
+    else if (k == 2)
+      FZT_S(max2)(u, v, a[0], b[0], a[1], b[1], A, M);
+    else
+      FZT_S(upper)(u, v, k, a, b, A, M);
   }
 }
 
