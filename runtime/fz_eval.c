@@ -202,6 +202,8 @@ static double mu_term(const fz_model *m, valsrc s, unsigned ti, double x) {
   case FZ_SHAPE_SIGMOIDDIFFERENCE:
     return fabs(sigmoid(x, P(0), P(1)) - sigmoid(x, P(3), P(2)));
   case FZ_SHAPE_SIGMOIDPRODUCT: return sigmoid(x, P(0), P(1)) * sigmoid(x, P(3), P(2));
+  case FZ_SHAPE_DSIGMOID: /* jFuzzyLogic's DSIGM: the difference, floored at 0 */
+    return fmax(0.0, sigmoid(x, P(0), P(1)) - sigmoid(x, P(3), P(2)));
   case FZ_SHAPE_SSHAPE: return sshape(x, P(0), P(1));
   case FZ_SHAPE_ZSHAPE: return zshape(x, P(0), P(1));
   case FZ_SHAPE_PISHAPE: return sshape(x, P(0), P(1)) * zshape(x, P(2), P(3));
@@ -480,6 +482,7 @@ static void shape_marks(ctx *c, const fz_act *a, double lo, double hi) {
     break;
   case FZ_SHAPE_SIGMOIDDIFFERENCE:
   case FZ_SHAPE_SIGMOIDPRODUCT:
+  case FZ_SHAPE_DSIGMOID:
     ADD(P(0)); ADD(P(3));
     ADD(P(0) - 4.0 / fabs(P(1))); ADD(P(0) + 4.0 / fabs(P(1)));
     ADD(P(3) - 4.0 / fabs(P(2))); ADD(P(3) + 4.0 / fabs(P(2)));

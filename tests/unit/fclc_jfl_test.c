@@ -71,16 +71,6 @@ static void table(const char *dir, const char *fcl, const char *txt, double med)
     in[find_var(m, "inputZeroMed")] = med;
     in[find_var(m, "inputZeroMax")] = med + 1;
   }
-  /* FZ_SHAPE_DSIGMOID was added to fz_model.h by the front end; until the
-   * evaluator knows it (NaN), its table is reported and skipped. */
-  for (int k = 0; k < nterms; k++)
-    if (terms[k] >= 0 && m->terms[terms[k]].shape == FZ_SHAPE_DSIGMOID &&
-        isnan(fz_membership(m, (unsigned)terms[k], 0.5, in))) {
-      printf("%-28s skipped: fz_eval.c has no FZ_SHAPE_DSIGMOID yet\n", txt);
-      fclose(f);
-      fclc_release();
-      return;
-    }
   int rows = 0, worst = 0;
   while (fgets(line, sizeof line, f)) {
     char *end, *s = line;
