@@ -115,6 +115,14 @@ bench: bench-backends
 bench-backends: $(B)/fclc $(BE_LIB)
 	sh tests/be/bench.sh
 
+# ---------------------------------------------------------------- firmware
+# `make firmware`: FLmRB compiled for Cortex-M4F and Cortex-M0 with
+# arm-none-eabi-gcc -Os, flash and RAM per variant and back end, and a run
+# under qemu-system-arm compared bit for bit with the host
+# (examples/firmware/build.sh; tests/be_firmware.sh runs it in make check).
+firmware: $(B)/fclc
+	sh examples/firmware/build.sh
+
 # ---------------------------------------------------------------- evsim
 EVSIM_SRC = evsim/main.c evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c \
             evsim/sim.c evsim/beta.c evsim/report.c evsim/fit.c

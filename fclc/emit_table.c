@@ -321,6 +321,13 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
              " * integration of the output; evaluated by runtime/fz_table.c. */\n",
           pl->grid ? "dense rule grid" : "per-term rule lists");
   fprintf(c, "#include \"%s\"\n#include \"fz_table.h\"\n", o->header_name);
+  unsigned maxseg = 1;
+  for (unsigned k = 0; k < pl->nout; k++)
+    if (pl->out[k].maxseg > maxseg)
+      maxseg = pl->out[k].maxseg;
+  fprintf(c, "#if FZT_MAX_SEG < %u\n#error \"this model overlaps %u output terms: build fz_table.c and "
+             "this file with FZT_MAX_SEG >= %u\"\n#endif\n",
+          maxseg, maxseg, maxseg);
   if (emit_default_nan(m))
     fputs("#include <math.h>\n", c);
   unsigned maxact = 1;
@@ -380,21 +387,28 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
   fputs("};\n\n", c);
 
   /* rules */
-  const char *g8 = "0", *g16 = "0", *gw = "0", *rw = "0";
+  const char *g4 = "0", *g8 = "0", *g16 = "0", *gw = "0", *rw = "0";
   int lists = !pl->grid;
   if (pl->grid) {
     unsigned long ng = pl->ncombo * pl->nout;
-    int small = pl->gnone <= 255;
-    wrap w = { c, 80 };
-    fprintf(c, "/* rule grid: the rule of a combination of terms and what it concludes */\n");
+    /* 4 bits an entry when every term index and the none marker fit */
+    int nib = pl->gnone <= 15, small = pl->gnone <= 255;
+    wrap w = { c, 100 };
+    fprintf(c, "/* rule grid: the rule of a combination of terms and what it concludes%s */\n",
+            nib ? ",\n * two entries a byte, low nibble first" : "");
     arr_begin(c, small ? "uint8_t" : "uint16_t", p, "grid");
-    for (unsigned long q = 0; q < ng; q++) {
+    for (unsigned long q = 0; q < ng; q += nib ? 2 : 1) {
       char b[16];
-      snprintf(b, sizeof b, "%u", pl->gconcl[q]);
+      unsigned v = pl->gconcl[q];
+      if (nib)
+        v |= (q + 1 < ng ? pl->gconcl[q + 1] : 0u) << 4;
+      snprintf(b, sizeof b, "%u", v);
       wput(&w, b);
     }
     arr_end(c, 1);
-    if (small)
+    if (nib)
+      g4 = "grid";
+    else if (small)
       g8 = "grid";
     else
       g16 = "grid";
@@ -461,16 +475,19 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
                "  .cfirst = %s_cfirst, .cterm = %s_cterm, .rw = %s%s%s,\n};\n\n",
             p, p, p, p, p, p, p, p, REF(rw));
   else
-    fprintf(c, "  .stride = %s_stride, .g8 = %s%s%s, .g16 = %s%s%s, .gnone = %u, .gw = %s%s%s,\n"
-               "};\n\n",
-            p, REF(g8), REF(g16), pl->gnone, REF(gw));
+    fprintf(c, "  .stride = %s_stride, .g4 = %s%s%s, .g8 = %s%s%s, .g16 = %s%s%s, .gnone = %u,\n"
+               "  .gw = %s%s%s,\n};\n\n",
+            p, REF(g4), REF(g8), REF(g16), pl->gnone, REF(gw));
 #undef REF
 
   fprintf(c, "void %s_eval(const %s_inputs *in, %s_outputs *out)\n{\n", p, p, p);
   fprintf(c, "  %s x[%u], y[%u], mu[%u], h[%u];\n  uint16_t t[%u];\n", R, pl->nin, pl->nout,
           pl->nin * maxact, pl->nterm_out + 1, pl->nin * (maxact + 2));
   copy_in(c, m, n, "");
-  fprintf(c, "  fzt_eval_%s(&%s_tab, x, y, mu, t, h);\n", S, p);
+  /* the grid entry leaves the rule lists and the sampling out of the link */
+  int gridx = pl->grid && o->centroid.centroid != FZ_CENTROID_SAMPLED &&
+              !(o->centroid.min_degree > 0);
+  fprintf(c, "  fzt_eval%s_%s(&%s_tab, x, y, mu, t, h);\n", gridx ? "_grid" : "", S, p);
   copy_out(c, m, n, "");
   fputs("}\n", c);
   (void)n;

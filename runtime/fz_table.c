@@ -11,6 +11,10 @@
  *
  * The file is written once and compiled for double and for float: the part
  * below the #else is included twice with FZT_R set to each type.
+ *
+ * -DFZT_SMALL leaves out the closed forms for triangle and trapezoid edges
+ * and strong-partition overlaps (the general walk computes the same
+ * numbers, a little slower): about 600 bytes less code, for small flash.
  */
 #ifndef FZT_R
 #include "fz_table.h"
@@ -46,6 +50,7 @@ static void FZT_S(trap)(R x0, R f0, R x1, R f1, R *A, R *M)
   *M += w * (f0 * (x0 + x0 + x1) + f1 * (x0 + x1 + x1)) / (R)6;
 }
 
+#if FZT_MAX_SEG > 2
 /* Upper envelope of k lines, line i going from a[i] at x(0) to b[i] at x(1),
  * x(s) = u + s (v - u).  Start on the highest line at s = 0; a line that ends
  * higher than the current one crosses it once, and the envelope is convex,
@@ -84,6 +89,7 @@ static void FZT_S(upper)(R u, R v, unsigned k, const R *a, const R *b, R *A, R *
     cur = next;
   }
 }
+#endif
 
 /* The larger of two lines a1..b1, a2..b2 over [x0, x1]: they cross at most
  * once.  Two overlapping terms are the common case (strong partitions), and
@@ -102,6 +108,7 @@ static void FZT_S(max2)(R x0, R x1, R a1, R b1, R a2, R b2, R *A, R *M)
   }
 }
 
+#ifndef FZT_SMALL
 /* ACT MIN where one term falls 1 -> 0 while the other rises 0 -> 1 (the
  * overlap of a strong partition): f(s) = max(min(h1, 1 - s), min(h2, s))
  * over s in [0, 1] follows the falling side up to s*, where both equal
@@ -119,6 +126,7 @@ static void FZT_S(xpair)(R p0, R p1, R h1, R h2, R *A, R *M)
   FZT_S(trap)(p0 + s * w, v, p0 + q2 * w, h2, A, M);
   FZT_S(trap)(p0 + q2 * w, h2, p1, h2, A, M);
 }
+#endif
 
 /* One output segment [p0, p1] with k active terms: term i is the line ya[i]
  * to yb[i] cut at height h[i] (ACT MIN) or scaled by it (ACT PROD). */
@@ -134,12 +142,15 @@ static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, con
     }
     if (k == 1)
       FZT_S(trap)(p0, a[0], p1, b[0], A, M);
-    else if (k == 2)
-      FZT_S(max2)(p0, p1, a[0], b[0], a[1], b[1], A, M);
-    else
+#if FZT_MAX_SEG > 2
+    else if (k > 2)
       FZT_S(upper)(p0, p1, k, a, b, A, M);
+#endif
+    else
+      FZT_S(max2)(p0, p1, a[0], b[0], a[1], b[1], A, M);
     return;
   }
+#ifndef FZT_SMALL
   /* MIN: the edges of triangles and trapezoids without a division */
   if (k == 1 && ya[0] == 0 && yb[0] == 1) {
     R xc = p0 + h[0] * (p1 - p0);
@@ -161,6 +172,7 @@ static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, con
     FZT_S(xpair)(p0, p1, h[1], h[0], A, M);
     return;
   }
+#endif
   /* otherwise each line bends where it meets its height; split there */
   s[ns++] = 0;
   for (unsigned i = 0; i < k; i++)
@@ -189,78 +201,76 @@ static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, con
     R u = p0 + sa * w, v = sb == 1 ? p1 : p0 + sb * w;
     if (k == 1)
       FZT_S(trap)(u, a[0], v, b[0], A, M);
-    else if (k == 2)
-      FZT_S(max2)(u, v, a[0], b[0], a[1], b[1], A, M);
-    else
+#if FZT_MAX_SEG > 2
+    else if (k > 2)
       FZT_S(upper)(u, v, k, a, b, A, M);
+#endif
+    else
+      FZT_S(max2)(u, v, a[0], b[0], a[1], b[1], A, M);
   }
 }
 
-static void FZT_S(defuzz)(const FZT_S(fzt_output) *out, const R *h, int prod,
-                          unsigned samples, unsigned rule, R *y)
+/* exact centroid of one output, segment by segment */
+static void FZT_S(cog_exact)(const FZT_S(fzt_output) *out, const R *h, int prod, R *A, R *M)
 {
-  R A = 0, M = 0;
-  if (samples == 0) {
-    R ya[FZT_MAX_SEG], yb[FZT_MAX_SEG], hk[FZT_MAX_SEG];
-    for (unsigned j = 0; j < out->nseg; j++) {
-      unsigned k = 0;
-      for (unsigned q = out->seg[j]; q < out->seg[j + 1]; q++) {
-        R hh = h[out->sterm[q]];
-        if (hh > 0) {
-          ya[k] = out->sya[q];
-          yb[k] = out->syb[q];
-          hk[k] = hh;
-          k++;
-        }
+  R ya[FZT_MAX_SEG], yb[FZT_MAX_SEG], hk[FZT_MAX_SEG];
+  for (unsigned j = 0; j < out->nseg; j++) {
+    unsigned k = 0;
+    for (unsigned q = out->seg[j]; q < out->seg[j + 1]; q++) {
+      R hh = h[out->sterm[q]];
+      if (hh > 0) {
+        ya[k] = out->sya[q];
+        yb[k] = out->syb[q];
+        hk[k] = hh;
+        k++;
       }
-      if (k)
-        FZT_S(segment)(out->p[j], out->p[j + 1], k, ya, yb, hk, prod, &A, &M);
     }
-  } else {
-    /* the sample points of fz_eval.h's fz_sample_rule */
-    R lo = out->min, span = out->max - out->min;
-    R dx = rule == 2 ? span / (R)(samples > 1 ? samples - 1 : 1) : span / (R)samples;
-    R off = rule == 0 ? (R)0.5 : 0;
-
-    unsigned j = 0;
-    for (unsigned i = 0; i < samples; i++) {
-      R xs = lo + ((R)i + off) * dx;
-      while (j + 1 < out->nseg && xs > out->p[j + 1])
-        j++;
-      R f = 0, s = (xs - out->p[j]) / (out->p[j + 1] - out->p[j]);
-      for (unsigned q = out->seg[j]; q < out->seg[j + 1]; q++) {
-        R hh = h[out->sterm[q]];
-        if (hh > 0) {
-          R l = out->sya[q] + s * (out->syb[q] - out->sya[q]);
-          R g = prod ? hh * l : l < hh ? l : hh;
-          if (g > f)
-            f = g;
-        }
-      }
-      A += f;
-      M += f * xs;
-    }
+    if (k)
+      FZT_S(segment)(out->p[j], out->p[j + 1], k, ya, yb, hk, prod, A, M);
   }
-  if (A > 0)
-    *y = M / A;
-  else if (out->default_kind == FZT_DEFAULT_COPY)
-    *y = out->default_value;
 }
 
-void FZT_S(fzt_eval)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, uint16_t *t,
-                     R *h)
+/* sampled centroid: the sample points of fz_eval.h's fz_sample_rule */
+static void FZT_S(cog_sampled)(const FZT_S(fzt_output) *out, const R *h, int prod,
+                               unsigned samples, unsigned rule, R *A, R *M)
 {
-  unsigned ma = m->maxact, nin = m->nin, nout = m->nout;
+  R lo = out->min, span = out->max - out->min;
+  R dx = rule == 2 ? span / (R)(samples > 1 ? samples - 1 : 1) : span / (R)samples;
+  R off = rule == 0 ? (R)0.5 : 0;
+  unsigned j = 0;
+  for (unsigned i = 0; i < samples; i++) {
+    R xs = lo + ((R)i + off) * dx;
+    while (j + 1 < out->nseg && xs > out->p[j + 1])
+      j++;
+    R f = 0, s = (xs - out->p[j]) / (out->p[j + 1] - out->p[j]);
+    for (unsigned q = out->seg[j]; q < out->seg[j + 1]; q++) {
+      R hh = h[out->sterm[q]];
+      if (hh > 0) {
+        R l = out->sya[q] + s * (out->syb[q] - out->sya[q]);
+        R g = prod ? hh * l : l < hh ? l : hh;
+        if (g > f)
+          f = g;
+      }
+    }
+    *A += f;
+    *M += f * xs;
+  }
+}
+
+/* fuzzify: the nonzero terms of each input's cell into mu[] and t[] (ma
+ * slots per input), their counts into na[]; returns -1 on a NaN input
+ * (after setting the defaults), else whether some input has no term */
+static int FZT_S(fuzzify)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, uint16_t *t)
+{
+  unsigned ma = m->maxact, nin = m->nin;
   uint16_t *na = t + nin * ma, *idx = na + nin;
   int empty = 0;
-
-  /* fuzzify: the nonzero terms of each input's cell */
   for (unsigned i = 0; i < nin; i++) {
     const FZT_S(fzt_input) *in = &m->in[i];
     R v = x[i];
     if (v != v) {
       FZT_S(defaults)(m, y);
-      return;
+      return -1;
     }
     unsigned lo = 0, hi = in->nbrk - 1u;
     if (v < in->brk[0])
@@ -290,78 +300,140 @@ void FZT_S(fzt_eval)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, uint16_
     idx[i] = 0;
     empty |= n == 0;
   }
+  return empty;
+}
 
+/* dense grid: every combination of active terms is one rule (or none);
+ * h[] gets, per output term, the largest degree that concludes it */
+static void FZT_S(fire_grid)(const FZT_S(fzt_model) *m, const R *mu, uint16_t *t, R *h)
+{
+  unsigned ma = m->maxact, nin = m->nin, nout = m->nout;
+  uint16_t *na = t + nin * ma, *idx = na + nin;
+  for (;;) {
+    R d = mu[idx[0]];
+    unsigned long combo = (unsigned long)t[idx[0]] * m->stride[0];
+    for (unsigned i = 1; i < nin; i++) {
+      R u = mu[i * ma + idx[i]];
+      d = m->and_prod ? d * u : u < d ? u : d;
+      combo += (unsigned long)t[i * ma + idx[i]] * m->stride[i];
+    }
+    if (m->gw)
+      d *= m->gw[combo];
+    unsigned off = 0;
+    for (unsigned o = 0; o < nout; o++) {
+      unsigned long g = combo * nout + o;
+      unsigned term = m->g4 ? (unsigned)(m->g4[g >> 1] >> (4 * (g & 1))) & 15u
+                    : m->g8 ? m->g8[g] : m->g16[g];
+      if (term != m->gnone && d > h[off + term])
+        h[off + term] = d;
+      off += m->out[o].nterms;
+    }
+    unsigned i = nin;
+    while (i > 0 && ++idx[i - 1] == na[i - 1]) {
+      idx[i - 1] = 0;
+      i--;
+    }
+    if (i == 0)
+      return;
+  }
+}
+
+/* rule lists: each rule is listed under its first premise term */
+static void FZT_S(fire_lists)(const FZT_S(fzt_model) *m, const R *mu, const uint16_t *t, R *h)
+{
+  unsigned ma = m->maxact, nin = m->nin;
+  const uint16_t *na = t + nin * ma;
+  for (unsigned i = 0; i < nin; i++)
+    for (unsigned n = 0; n < na[i]; n++) {
+      unsigned g = m->term_off[i] + t[i * ma + n];
+      for (uint32_t j = m->afirst[g]; j < m->afirst[g + 1]; j++) {
+        uint32_t r = m->arule[j];
+        R d = 1;
+        int dead = 0;
+        for (uint32_t q = m->pfirst[r]; q < m->pfirst[r + 1] && !dead; q++) {
+          unsigned pi = m->pin[q];
+          R u = 0;
+          for (unsigned z = 0; z < na[pi]; z++)
+            if (t[pi * ma + z] == m->pterm[q])
+              u = mu[pi * ma + z];
+          dead = !(u > 0);
+          d = q == m->pfirst[r] ? u : m->and_prod ? d * u : u < d ? u : d;
+        }
+        if (dead)
+          continue;
+        if (m->rw)
+          d *= m->rw[r];
+        for (uint32_t q = m->cfirst[r]; q < m->cfirst[r + 1]; q++)
+          if (d > h[m->cterm[q]])
+            h[m->cterm[q]] = d;
+      }
+    }
+}
+
+/* h[] to zero; returns its length */
+static unsigned FZT_S(clear)(const FZT_S(fzt_model) *m, R *h)
+{
   unsigned nh = 0;
-  for (unsigned o = 0; o < nout; o++)
+  for (unsigned o = 0; o < m->nout; o++)
     nh += m->out[o].nterms;
   for (unsigned k = 0; k <= nh; k++)
     h[k] = 0;
+  return nh;
+}
 
-  if (m->stride) {
-    /* dense grid: every combination of active terms is one rule (or none) */
-    while (!empty) {
-      R d = mu[idx[0]];
-      unsigned long combo = (unsigned long)t[idx[0]] * m->stride[0];
-      for (unsigned i = 1; i < nin; i++) {
-        R u = mu[i * ma + idx[i]];
-        d = m->and_prod ? d * u : u < d ? u : d;
-        combo += (unsigned long)t[i * ma + idx[i]] * m->stride[i];
-      }
-      if (m->gw)
-        d *= m->gw[combo];
-      unsigned off = 0;
-      for (unsigned o = 0; o < nout; o++) {
-        unsigned term = m->g8 ? m->g8[combo * nout + o] : m->g16[combo * nout + o];
-        if (term != m->gnone && d > h[off + term])
-          h[off + term] = d;
-        off += m->out[o].nterms;
-      }
-      unsigned i = nin;
-      while (i > 0 && ++idx[i - 1] == na[i - 1]) {
-        idx[i - 1] = 0;
-        i--;
-      }
-      if (i == 0)
-        break;
-    }
-  } else {
-    /* rule lists: each rule is listed under its first premise term */
-    for (unsigned i = 0; i < nin; i++)
-      for (unsigned n = 0; n < na[i]; n++) {
-        unsigned g = m->term_off[i] + t[i * ma + n];
-        for (uint32_t j = m->afirst[g]; j < m->afirst[g + 1]; j++) {
-          uint32_t r = m->arule[j];
-          R d = 1;
-          int dead = 0;
-          for (uint32_t q = m->pfirst[r]; q < m->pfirst[r + 1] && !dead; q++) {
-            unsigned pi = m->pin[q];
-            R u = 0;
-            for (unsigned z = 0; z < na[pi]; z++)
-              if (t[pi * ma + z] == m->pterm[q])
-                u = mu[pi * ma + z];
-            dead = !(u > 0);
-            d = q == m->pfirst[r] ? u : m->and_prod ? d * u : u < d ? u : d;
-          }
-          if (dead)
-            continue;
-          if (m->rw)
-            d *= m->rw[r];
-          for (uint32_t q = m->cfirst[r]; q < m->cfirst[r + 1]; q++)
-            if (d > h[m->cterm[q]])
-              h[m->cterm[q]] = d;
-        }
-      }
-  }
+static void FZT_S(result)(const FZT_S(fzt_output) *out, R A, R M, R *y)
+{
+  if (A > 0)
+    *y = M / A;
+  else if (out->default_kind == FZT_DEFAULT_COPY)
+    *y = out->default_value;
+}
 
+void FZT_S(fzt_eval)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, uint16_t *t,
+                     R *h)
+{
+  int empty = FZT_S(fuzzify)(m, x, y, mu, t);
+  if (empty < 0)
+    return;
+  unsigned nh = FZT_S(clear)(m, h);
+  if (m->stride && !empty)
+    FZT_S(fire_grid)(m, mu, t, h);
+  else if (!m->stride)
+    FZT_S(fire_lists)(m, mu, t, h);
   /* a rule below min_degree does not fire: as heights are maxima over the
    * rules, dropping the heights below it is the same */
   for (unsigned k = 0; m->min_degree > 0 && k < nh; k++)
     if (h[k] < m->min_degree)
       h[k] = 0;
-
   unsigned off = 0;
-  for (unsigned o = 0; o < nout; o++) {
-    FZT_S(defuzz)(&m->out[o], h + off, m->act_prod, m->samples, m->sample_rule, &y[o]);
+  for (unsigned o = 0; o < m->nout; o++) {
+    R A = 0, M = 0;
+    if (m->samples)
+      FZT_S(cog_sampled)(&m->out[o], h + off, m->act_prod, m->samples, m->sample_rule, &A, &M);
+    else
+      FZT_S(cog_exact)(&m->out[o], h + off, m->act_prod, &A, &M);
+    FZT_S(result)(&m->out[o], A, M, &y[o]);
+    off += m->out[o].nterms;
+  }
+}
+
+/* The same for a rule grid, the exact centroid and no min_degree, which is
+ * what a firmware build of FLmRB needs: calling this one lets the linker
+ * drop the rule lists and the sampling. */
+void FZT_S(fzt_eval_grid)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, uint16_t *t,
+                          R *h)
+{
+  int empty = FZT_S(fuzzify)(m, x, y, mu, t);
+  if (empty < 0)
+    return;
+  FZT_S(clear)(m, h);
+  if (!empty)
+    FZT_S(fire_grid)(m, mu, t, h);
+  unsigned off = 0;
+  for (unsigned o = 0; o < m->nout; o++) {
+    R A = 0, M = 0;
+    FZT_S(cog_exact)(&m->out[o], h + off, m->act_prod, &A, &M);
+    FZT_S(result)(&m->out[o], A, M, &y[o]);
     off += m->out[o].nterms;
   }
 }

@@ -17,7 +17,14 @@
 
 #include <stdint.h>
 
-#define FZT_MAX_SEG 8          /* most output terms overlapping in one segment */
+/* Most output terms that overlap in one segment.  A generated table states
+ * what its model needs and stops the build (#error) when the engine's limit
+ * is lower; -DFZT_MAX_SEG=2 (all FLmRB needs) drops the general envelope
+ * walk from the engine, for small flash.  Compile the engine and the
+ * generated file with the same value. */
+#ifndef FZT_MAX_SEG
+#define FZT_MAX_SEG 8
+#endif
 #define FZT_DEFAULT_COPY 0     /* out = default_value (a number or NaN)         */
 #define FZT_DEFAULT_NC 1       /* out keeps its value                           */
 
@@ -55,8 +62,10 @@
     const fzt_input_##S *in;                                                      \
     const fzt_output_##S *out;                                                    \
     /* dense grid: rule of a combination = sum term[i] * stride[i]; concluded    */ \
-    /* term of output o: g8 or g16 [combo * nout + o], gnone when none           */ \
+    /* term of output o: entry combo * nout + o of g4 (two 4-bit entries a byte, */ \
+    /* low first), g8 or g16, whichever is set; gnone when none                  */ \
     const uint32_t *stride;   /* NULL: use the rule lists                       */ \
+    const uint8_t *g4;                                                            \
     const uint8_t *g8;                                                            \
     const uint16_t *g16;                                                          \
     uint16_t gnone;                                                               \
@@ -76,7 +85,10 @@
   /* x[nin] in, y[nout] in/out; scratch: mu[nin*maxact], t[nin*(maxact+2)],      */ \
   /* h[sum of the outputs' term counts + 1] */                                     \
   void fzt_eval_##S(const fzt_model_##S *m, const R *x, R *y, R *mu, uint16_t *t, \
-                    R *h);
+                    R *h);                                                        \
+  /* the same for a grid model with the exact centroid and min_degree 0 */       \
+  void fzt_eval_grid_##S(const fzt_model_##S *m, const R *x, R *y, R *mu,         \
+                         uint16_t *t, R *h);
 
 FZT_DECLARE(double, d)
 FZT_DECLARE(float, f)
