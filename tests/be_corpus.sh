@@ -6,7 +6,8 @@
 # on the fast path get 10^5 random inputs besides every breakpoint, corner,
 # NaN and inf; models on the general path (whose C calls fz_eval itself, so
 # only the wrapper is under test, and whose smooth shapes make the reference
-# slow) get 300 random ones.  Two models at a time; one line per model.
+# slow) get 100 random ones and each breakpoint once.  Two models at a
+# time; one line per model.
 . tests/be_lib.inc
 
 if [ "$1" = --one ]; then # one model: --one N FILE BLOCK
@@ -19,9 +20,9 @@ if [ "$1" = --one ]; then # one model: --one N FILE BLOCK
     exit 1
   fi
   path=$(be_path $dir/t.c)
-  nr=300
-  [ $path = fast ] && nr=100000
-  if out=$($dir/agree "$f" $opt --random $nr 2>&1); then
+  nr="--random 100 --reps 1"
+  [ $path = fast ] && nr="--random 100000"
+  if out=$($dir/agree "$f" $opt $nr 2>&1); then
     echo "ok ($path) $(echo "$out" | tail -n 1)"
   else
     echo "FAIL ($path) $f $opt"

@@ -5,11 +5,12 @@
  * and unrolled code (prefix be_u), and with the front end, so it can load the
  * same model and evaluate it with fz_eval.
  *
- *   be_agree MODEL.fcl [--block B] [--random N] [--tol T] [--centroid sampled:N]
+ *   be_agree MODEL.fcl [--block B] [--random N] [--reps R] [--tol T] [--centroid sampled:N]
  *
  * Input vectors: N uniform random ones over each input's range widened by a
  * tenth on each side (so clamping is exercised), then for each input every
- * term parameter and both range ends with the other inputs random, N/10 with
+ * term parameter and both range ends with the other inputs random (R times,
+ * 3 unless given), N/10 with
  * every input at one of its breakpoints at once, all corners of the range box
  * (up to 2^12), and NaN and +-inf in each input.  Each output starts from a
  * sentinel so DEFAULT NC is checked too.  The reference sees the inputs as the
@@ -145,7 +146,7 @@ static unsigned marks(const fz_model *m, unsigned k, double *out, unsigned cap)
 int main(int argc, char **argv)
 {
   const char *path = NULL, *block = NULL;
-  unsigned long nrand = 100000;
+  unsigned long nrand = 100000, reps = 3;
   state s;
   memset(&s, 0, sizeof s);
   s.tol = 1e-12;
@@ -154,6 +155,8 @@ int main(int argc, char **argv)
       block = argv[++i];
     else if (strcmp(argv[i], "--random") == 0 && i + 1 < argc)
       nrand = strtoul(argv[++i], NULL, 10);
+    else if (strcmp(argv[i], "--reps") == 0 && i + 1 < argc)
+      reps = strtoul(argv[++i], NULL, 10);
     else if (strcmp(argv[i], "--tol") == 0 && i + 1 < argc)
       s.tol = strtod(argv[++i], NULL);
     else if (strcmp(argv[i], "--centroid") == 0 && i + 1 < argc) {
@@ -191,7 +194,7 @@ int main(int argc, char **argv)
   for (unsigned k = 0; k < ni; k++) {
     nmk[k] = marks(m, k, mk[k], 512);
     for (unsigned j = 0; j < nmk[k]; j++)
-      for (int rep = 0; rep < 3; rep++) {
+      for (unsigned long rep = 0; rep < reps; rep++) {
         for (unsigned q = 0; q < ni; q++)
           x[q] = random_in(&m->vars[m->inputs[q]]);
         x[k] = mk[k][j];
