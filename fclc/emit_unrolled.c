@@ -424,8 +424,10 @@ static void grid_combos(const ctx *x, const plan *pl, unsigned i, char *path, si
       if (pl->weighted)
         fprintf(f, "%*sd%s *= %s_gw[r%s];\n", ind + 2, "", np, x->p, np);
       for (unsigned o = 0; o < pl->nout; o++)
-        fprintf(f, "%*sif (d%s > h%u[%s_g%u[r%s]])\n%*sh%u[%s_g%u[r%s]] = d%s;\n", ind + 2, "", np,
-                o, x->p, o, np, ind + 4, "", o, x->p, o, np, np);
+        /* written as a max so the compiler can use a max instruction, not a
+         * branch that random inputs would mispredict */
+        fprintf(f, "%*s{\n%*sunsigned c = %s_g%u[r%s];\n%*sh%u[c] = d%s > h%u[c] ? d%s : h%u[c];\n%*s}\n",
+                ind + 2, "", ind + 4, "", x->p, o, np, ind + 4, "", o, np, o, np, o, ind + 2, "");
     }
     fprintf(f, "%*s}\n", ind, "");
   }
@@ -526,21 +528,27 @@ static int pat(const plan_seg *s)
 
 static const int pat_helper[] = { H_UP, H_DOWN, H_FLAT, H_SEG1 };
 
+static int partition_output(const plan_out *po);
+
 /* the helpers output_exact will call */
 static int exact_helpers(const plan *pl)
 {
   int used = 0;
   for (unsigned k = 0; k < pl->nout; k++) {
     const plan_out *po = &pl->out[k];
+    if (partition_output(po))
+      continue;
     for (unsigned j = 0; j < po->nseg; j++) {
       const plan_seg *sc = &po->sc[po->seg[j]];
       unsigned n = po->seg[j + 1] - po->seg[j];
-      if (n == 1 || n == 2)
-        for (unsigned q = 0; q < n; q++)
-          used |= pat_helper[pat(&sc[q])];
+      if (n == 1)
+        used |= pat_helper[pat(&sc[0])];
       if (n == 2) {
         int a = pat(&sc[0]), b = pat(&sc[1]);
-        used |= (a == PAT_DOWN && b == PAT_UP) || (a == PAT_UP && b == PAT_DOWN) ? H_XPAIR : H_SEG2;
+        if ((a == PAT_DOWN && b == PAT_UP) || (a == PAT_UP && b == PAT_DOWN))
+          used |= H_XPAIR;
+        else
+          used |= H_SEG2 | pat_helper[a] | pat_helper[b];
       }
       if (n > 2)
         used |= H_SEGK;
@@ -564,6 +572,126 @@ static void one_call(const ctx *x, unsigned o, const plan_seg *s, const char *p0
             s->term);
 }
 
+/* An output whose terms are edges of a partition: every segment holds one
+ * term rising 0 -> 1, falling 1 -> 0 or flat at 1, or one falling while
+ * the next rises (triangles and trapezoids that overlap pairwise, like
+ * FLmRB's).  Then the area under the aggregate max_t g_t is the sum of the
+ * clipped terms' areas less, on each shared segment, the area under the
+ * smaller of the two (max(a, b) = a + b - min(a, b)).  A clipped term's area
+ * and moment are polynomials in its height whose coefficients are fixed by
+ * its shape (summed here over its segments), and the shared part has a
+ * closed form too, so the centroid needs no test of which terms fired: a
+ * term that did not has height 0 and adds 0. */
+static int partition_output(const plan_out *po)
+{
+  for (unsigned j = 0; j < po->nseg; j++) {
+    unsigned n = po->seg[j + 1] - po->seg[j];
+    const plan_seg *sc = &po->sc[po->seg[j]];
+    if (n > 2)
+      return 0;
+    for (unsigned q = 0; q < n; q++)
+      if (pat(&sc[q]) == PAT_GEN)
+        return 0;
+    if (n == 2 && !((pat(&sc[0]) == PAT_DOWN && pat(&sc[1]) == PAT_UP) ||
+                    (pat(&sc[0]) == PAT_UP && pat(&sc[1]) == PAT_DOWN)))
+      return 0;
+  }
+  return 1;
+}
+
+static void output_partition(const ctx *x, const fz_model *m, const plan *pl, unsigned o)
+{
+  const plan_out *po = &pl->out[o];
+  unsigned nt = m->vars[m->outputs[o]].nterms;
+  FILE *f = x->f;
+  char b[6][64];
+  /* per term: A(h) = h (a1 + a2 h), M(h) = h (m1 + h (m2 + m3 h)) */
+  double (*c)[5] = emit_alloc(sizeof *c * (nt + 1));
+  for (unsigned j = 0; j < po->nseg; j++) {
+    double p0 = po->p[j], p1 = po->p[j + 1], w = p1 - p0;
+    for (unsigned q = po->seg[j]; q < po->seg[j + 1]; q++) {
+      double *k = c[po->sc[q].term];
+      switch (pat(&po->sc[q])) {
+      case PAT_FLAT: /* h over the segment */
+        k[0] += w;
+        k[2] += w * 0.5 * (p0 + p1);
+        break;
+      case PAT_UP:
+        if (pl->act) { /* h s */
+          k[0] += 0.5 * w;
+          k[2] += w * (0.5 * p0 + w / 3);
+        } else { /* min(h, s) */
+          k[0] += w;
+          k[1] -= 0.5 * w;
+          k[2] += w * p0 + 0.5 * w * w;
+          k[3] -= 0.5 * w * p0;
+          k[4] -= w * w / 6;
+        }
+        break;
+      case PAT_DOWN:
+        if (pl->act) { /* h (1 - s) */
+          k[0] += 0.5 * w;
+          k[2] += w * (0.5 * p0 + w / 6);
+        } else { /* min(h, 1 - s) */
+          k[0] += w;
+          k[1] -= 0.5 * w;
+          k[2] += w * p1 - 0.5 * w * w;
+          k[3] -= 0.5 * w * p1;
+          k[4] += w * w / 6;
+        }
+        break;
+      }
+    }
+  }
+  fprintf(f, "  /* a partition of triangle and trapezoid edges: closed form, no tests */\n"
+             "  A = 0;\n  M = 0;\n");
+  for (unsigned t = 0; t < nt; t++) {
+    double *k = c[t];
+    if (k[0] == 0 && k[2] == 0)
+      continue;
+    if (pl->act)
+      fprintf(f, "  A += h%u[%u] * %s;\n  M += h%u[%u] * %s;\n", o, t, lit(x, k[0], b[0], 64), o, t,
+              lit(x, k[2], b[2], 64));
+    else
+      fprintf(f,
+              "  A += h%u[%u] * (%s + h%u[%u] * %s);\n"
+              "  M += h%u[%u] * (%s + h%u[%u] * (%s + h%u[%u] * %s));\n",
+              o, t, lit(x, k[0], b[0], 64), o, t, lit(x, k[1], b[1], 64), o, t,
+              lit(x, k[2], b[2], 64), o, t, lit(x, k[3], b[3], 64), o, t, lit(x, k[4], b[4], 64));
+  }
+  for (unsigned j = 0; j < po->nseg; j++) {
+    if (po->seg[j + 1] - po->seg[j] != 2)
+      continue;
+    const plan_seg *sc = &po->sc[po->seg[j]];
+    unsigned dn = pat(&sc[0]) == PAT_DOWN ? sc[0].term : sc[1].term;
+    unsigned up = pat(&sc[0]) == PAT_DOWN ? sc[1].term : sc[0].term;
+    double p0 = po->p[j], p1 = po->p[j + 1], w = p1 - p0;
+    if (pl->act) {
+      /* min(h1 (1 - s), h2 s): a triangle of height v = h1 h2 / (h1 + h2)
+       * over the segment, its apex at s = h1 / (h1 + h2) */
+      fprintf(f,
+              "  {\n    %s s = h%u[%u] + h%u[%u], v, dA;\n"
+              "    s = s > 0 ? s : 1;\n"
+              "    v = h%u[%u] * h%u[%u] / s;\n"
+              "    dA = %s * v;\n"
+              "    A -= dA;\n"
+              "    M -= dA * (%s + %s * (1 + h%u[%u] / s));\n  }\n",
+              x->R, o, dn, o, up, o, dn, o, up, lit(x, 0.5 * w, b[0], 64), lit(x, p0, b[1], 64),
+              lit(x, w / 3, b[2], 64), o, dn);
+    } else {
+      /* min(h1, h2, 1 - s, s): a tent of peak 1/2 cut at hm = min(h1, h2),
+       * area hm - hm^2 (1/4 uncut), centred on the segment */
+      fprintf(f,
+              "  {\n    %s hm = h%u[%u] < h%u[%u] ? h%u[%u] : h%u[%u], dA;\n"
+              "    dA = %s * (hm < %s ? hm - hm * hm : %s);\n"
+              "    A -= dA;\n    M -= dA * %s;\n  }\n",
+              x->R, o, dn, o, up, o, dn, o, up, lit(x, w, b[0], 64),
+              x->o->real_float ? "0.5f" : "0.5", x->o->real_float ? "0.25f" : "0.25",
+              lit(x, 0.5 * (p0 + p1), b[1], 64));
+    }
+  }
+}
+
 static void output_exact(const ctx *x, const plan *pl, unsigned o)
 {
   const plan_out *po = &pl->out[o];
@@ -583,15 +711,18 @@ static void output_exact(const ctx *x, const plan *pl, unsigned o)
     } else if (n == 2) {
       unsigned t1 = sc[0].term, t2 = sc[1].term;
       int a = pat(&sc[0]), b = pat(&sc[1]);
+      if ((a == PAT_DOWN && b == PAT_UP) || (a == PAT_UP && b == PAT_DOWN)) {
+        /* xpair is right when either height is 0 too: one test, not three
+         * (heights are >= 0, so the sum is 0 only when both are) */
+        unsigned dn = a == PAT_DOWN ? t1 : t2, up = a == PAT_DOWN ? t2 : t1;
+        fprintf(f, "  if (h%u[%u] + h%u[%u] > 0)\n    %s_xpair(%s, %s, h%u[%u], h%u[%u], &A, &M);\n",
+                o, t1, o, t2, x->p, p0, p1, o, dn, o, up);
+        continue;
+      }
       fprintf(f, "  if (h%u[%u] > 0 && h%u[%u] > 0)\n", o, t1, o, t2);
-      if (a == PAT_DOWN && b == PAT_UP)
-        fprintf(f, "    %s_xpair(%s, %s, h%u[%u], h%u[%u], &A, &M);\n", x->p, p0, p1, o, t1, o, t2);
-      else if (a == PAT_UP && b == PAT_DOWN)
-        fprintf(f, "    %s_xpair(%s, %s, h%u[%u], h%u[%u], &A, &M);\n", x->p, p0, p1, o, t2, o, t1);
-      else
-        fprintf(f, "    %s_seg2(%s, %s, %s, %s, h%u[%u], %s, %s, h%u[%u], &A, &M);\n", x->p, p0,
-                p1, lit(x, sc[0].ya, a1, 64), lit(x, sc[0].yb, b1, 64), o, t1,
-                lit(x, sc[1].ya, a2, 64), lit(x, sc[1].yb, b2, 64), o, t2);
+      fprintf(f, "    %s_seg2(%s, %s, %s, %s, h%u[%u], %s, %s, h%u[%u], &A, &M);\n", x->p, p0, p1,
+              lit(x, sc[0].ya, a1, 64), lit(x, sc[0].yb, b1, 64), o, t1, lit(x, sc[1].ya, a2, 64),
+              lit(x, sc[1].yb, b2, 64), o, t2);
       fprintf(f, "  else if (h%u[%u] > 0)\n", o, t1);
       one_call(x, o, &sc[0], p0, p1, "    ");
       fprintf(f, "  else if (h%u[%u] > 0)\n", o, t2);
@@ -802,6 +933,8 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
       fprintf(f, "  {\n  %s f;\n", x.R);
       output_sampled(&x, m, pl, k);
       fputs("  }\n", f);
+    } else if (partition_output(&pl->out[k])) {
+      output_partition(&x, m, pl, k);
     } else {
       output_exact(&x, pl, k);
     }
