@@ -178,7 +178,7 @@ static const char *opt_value(int argc, char **argv, int *i, const char *name)
   return argv[++*i];
 }
 
-int cmd_compile(int argc, char **argv)
+static int compile_main(int argc, char **argv)
 {
   const char *model = NULL, *out = NULL, *block = NULL, *prefix = NULL, *v;
   double min_degree = 0;
@@ -305,4 +305,12 @@ int cmd_compile(int argc, char **argv)
   if (out_commit(&fc) != 0)
     return 1;
   return 0;
+}
+
+int cmd_compile(int argc, char **argv)
+{
+  int rc = compile_main(argc, argv);
+  emit_release();
+  fclc_release();
+  return rc;
 }

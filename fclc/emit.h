@@ -47,6 +47,7 @@ typedef struct {
 
 /* ---------------------------------------------------------------- emit_util.c */
 void *emit_alloc(size_t n);                 /* zeroed; exits on failure   */
+void emit_release(void);                    /* frees all emit_alloc gave  */
 char *emit_strdup(const char *s);
 
 /* C identifier made from an FCL name: every byte outside [A-Za-z0-9_] becomes

@@ -346,7 +346,6 @@ static void plan_grid(const fz_model *m, plan *p)
       *slot = pr->cterm[k];
     }
   }
-  free(seen);
   p->gconcl = g;
   p->gweight = w;
   p->grid = 1;
@@ -376,7 +375,6 @@ static void plan_lists(const fz_model *m, plan *p)
   p->afirst[tot] = acc;
   for (unsigned r = 0; r < p->nrules; r++)
     p->arule[count[p->term_off[p->rules[r].pin[0]] + p->rules[r].pterm[0]]++] = r;
-  free(count);
 }
 
 void plan_build(const fz_model *m, const fz_options *centroid, plan *p)

@@ -295,7 +295,6 @@ static void tput_k(FILE *f, const emit_opts *o, const char *s, unsigned k)
   }
   t[j] = 0;
   tput(f, o, t);
-  free(t);
 }
 
 static void arr_open(FILE *f, const char *type, const char *pre, const char *name)

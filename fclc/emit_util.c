@@ -12,15 +12,23 @@
 #include <string.h>
 #include <stdio.h>
 #include "emit.h"
+#include "fclc.h"
+
+/* The back ends allocate from one arena, freed once by emit_release. */
+static Arena *emit_arena;
 
 void *emit_alloc(size_t n)
 {
-  void *p = calloc(1, n ? n : 1);
-  if (!p) {
-    fputs("fclc: error: out of memory\n", stderr);
-    exit(1);
-  }
-  return p;
+  if (!emit_arena)
+    emit_arena = arena_new();
+  return arena_alloc(emit_arena, n ? n : 1);
+}
+
+void emit_release(void)
+{
+  if (emit_arena)
+    arena_free(emit_arena);
+  emit_arena = NULL;
 }
 
 char *emit_strdup(const char *s)
