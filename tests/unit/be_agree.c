@@ -104,7 +104,7 @@ static void check(state *s, const double *x)
         continue;
       d = fabs(yr[k] - got[b]);
       if (isnan(d))
-        d = INFINITY;
+        d = (double)INFINITY;
       if (d / scale > s->worst[b])
         s->worst[b] = d / scale;
       if (d > s->worst_abs[b])
@@ -214,7 +214,7 @@ int main(int argc, char **argv)
       }
       check(&s, x);
     }
-  const double special[] = { NAN, INFINITY, -INFINITY };
+  const double special[] = { (double)NAN, (double)INFINITY, -(double)INFINITY };
   for (unsigned k = 0; k < ni; k++)
     for (unsigned j = 0; j < 3; j++) {
       for (unsigned q = 0; q < ni; q++)
