@@ -16,6 +16,8 @@ endif
 CPPFLAGS += -Iruntime -Ifclc -Ibuild/gen
 ALL_CFLAGS = $(WARN) $(CFLAGS) $(CPPFLAGS)
 B = build
+# Test programs `make check` builds; each section adds its own.
+TEST_BINS =
 
 .PHONY: all check bench demo fuzz firmware clean
 all: $(B)/fclc $(B)/evsim
@@ -185,7 +187,6 @@ bench-evsim: $(B)/evsim $(B)/bench/trip112km_10hz.csv
 # ---------------------------------------------------------------- tests
 # Each tests/*.sh is one test: exit 0 pass, 77 skip, anything else fail.
 # C unit tests are built here and run by their .sh wrappers.
-TEST_BINS =
 
 # EV model (runtime/ev.c): unit tests, and the ev_step speed bench.  Each
 # part hangs its bench on `bench` as a prerequisite (bench-ev here), so the
