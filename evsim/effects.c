@@ -197,7 +197,8 @@ static double cutoff_factor(double v_ms, double cut_kmh, double ramp_kmh)
   return (v - cut_kmh) / ramp_kmh;
 }
 
-void gap_drive(const gap_model *m, const gap_aug *a, const gap_kin *k, double *pm)
+void gap_drive(const gap_model *m, const gap_aug *a, const gap_kin *k, double *pm,
+               double *tq)
 {
   const ev_vehicle *veh = &m->v;
   double mass = veh->mass_kg + a->p[GAP_E_MASS][0];
@@ -222,8 +223,9 @@ void gap_drive(const gap_model *m, const gap_aug *a, const gap_kin *k, double *p
       gs = gs * cd + gc * sd;
       gc = c2;
     }
-    /* eq 1 and 3 */
-    double f = crr * gc + cda * k->ad[i] + mass * gs + mtot * k->a[i];
+    /* eq 1 and 3; k->ad holds the sample's rho v^2 / 2 */
+    double fr = k->rr ? crr * k->rr[i] : crr;
+    double f = fr * gc + cda * k->ad[i] + mass * gs + mtot * k->a[i];
     double t = f * rg;
     double tg = f > 0 ? t / eta_t : t * eta_t;
     /* eq 4-5 */
@@ -244,8 +246,12 @@ void gap_drive(const gap_model *m, const gap_aug *a, const gap_kin *k, double *p
     }
     double p = req * k->omega[i];
     p = req > 0 ? p / eta : p * eta;
-    if (p < -cap) p = -cap;
+    if (p < -cap) {
+      p = -cap;
+      req = -cap / (eta * k->omega[i]);   /* the torque that recovers the cap */
+    }
     pm[i] = p;
+    if (tq) tq[i] = req;
   }
 }
 

@@ -80,6 +80,7 @@ void out_abort(outfile *o);   /* close and remove the temporary */
   X(VOLTAGE, "voltage_v", MEAS)             \
   X(SOC, "soc_pct", MEAS)                   \
   X(AMBIENT, "ambient_c", MEAS)             \
+  X(TORQUE, "motor_torque_nm", MEAS)        \
   X(AUX, "aux_w", OPT)
 
 typedef enum {
@@ -153,7 +154,25 @@ typedef struct {
    * load a log's aux_w channel does not see (12 V systems, electronics); it
    * is added to aux_w when the log has one.  0 when absent. */
   double accessory_base_w;
+  /* Weather, evsim's own optional keys (off when absent), applied per
+   * sample where the log has ambient_c (see vehicle_env in vehicle_ini.c):
+   * [environment] air_density_from_ambient = true: rho = air_pressure_pa /
+   * (R_air T_ambient) instead of the constant air_density_kg_m3;
+   * air_pressure_pa: 101325 when absent;
+   * [vehicle] rolling_resistance_temp_coeff (1/K): rolling_resistance is
+   * the value at 25 degC and mu_rr(T) = mu_rr / (1 + k (T - 25)), the
+   * tyre-test temperature correction of UN ECE R117 Annex 6 / ISO 28580
+   * (k = 0.008 for passenger-car C1 tyres); 0 when absent. */
+  bool air_density_from_ambient;
+  double air_pressure_pa;
+  double rolling_temp_coeff;
 } vehicle;
+
+/* Air density (kg/m^3) and rolling resistance coefficient at ambient
+ * temperature amb_c (degC; NaN = not measured: the INI's constants). */
+void vehicle_env(const vehicle *veh, double amb_c, double *rho, double *crr);
+/* Does vehicle_env depend on the ambient temperature at all? */
+bool vehicle_env_varies(const vehicle *veh);
 
 bool vehicle_load(vehicle *veh, const char *path);
 void vehicle_free(vehicle *veh);
@@ -346,6 +365,7 @@ double gap_model_ocv(const gap_model *m, double soc);
 typedef struct {
   size_t n;
   double *dt, *v, *a, *gc, *gs, *ad, *omega, *rpm, *beta, *aux, *amb;
+  double *rr;           /* rolling resistance factor (weather), NULL = 1  */
   const double *soc_ref; /* measured SOC (fraction, NaN = missing) or NULL */
   int *rj;              /* motor map column cell of the sample's rpm      */
   double *rw;           /* and the weight within it                       */
@@ -367,10 +387,14 @@ typedef struct {
   double e_bat_j;       /* sum V I dt: at the terminals                  */
   double e_int_j;       /* sum E_oc I dt: drawn from the cells, the
                            internal loss included (what the SOC pays)    */
+  double *tq;           /* motor torque, N m (+ traction): the drive stage's,
+                           kept only for trips with a measured torque    */
 } gap_simout;
 
-/* Drive stage: motor-side electrical power (W, + traction) per sample. */
-void gap_drive(const gap_model *m, const gap_aug *a, const gap_kin *k, double *pm);
+/* Drive stage: motor-side electrical power (W, + traction) per sample,
+ * and the motor torque (N m) when tq is not NULL. */
+void gap_drive(const gap_model *m, const gap_aug *a, const gap_kin *k, double *pm,
+               double *tq);
 /* Battery stage: P = pm + accessories, then eq 8-12 per sample. */
 void gap_battery(const gap_model *m, const gap_aug *a, const gap_kin *k,
                  const double *pm, gap_simout *o);
@@ -379,7 +403,7 @@ void gap_battery(const gap_model *m, const gap_aug *a, const gap_kin *k,
 bool gap_aug_parse(const gap_model *m, const char *spec, gap_aug *a, const char *what);
 
 /* ---------------------------------------- gap.c */
-enum { GAP_CI, GAP_CV, GAP_CS, GAP_NCH };   /* current, voltage, SOC */
+enum { GAP_CI, GAP_CV, GAP_CS, GAP_CT, GAP_NCH };   /* current, voltage, SOC, torque */
 enum { GAP_NREGIME = 5 };
 
 typedef struct {
@@ -397,10 +421,12 @@ typedef struct {
   const double *time, *dist;       /* into t                               */
   double *im, *vm, *sm;            /* measured I (A), V (V), SOC (fraction) */
   double *im_raw, *vm_raw;         /* before the time-lag shift            */
+  double *tm;                      /* measured motor torque (N m) or NULL  */
   unsigned char *fold, *brk, *regime;
   unsigned *blk;                   /* 60 s block of each sample            */
   bool is_train, has_fold[2];
   double *pm, *pmw;                /* drive stage: cached base, scratch    */
+  double *tq;                      /* and its torque (when tm)             */
   gap_simout base, cur, fin, work; /* baseline, current base, final, scratch */
   gap_summary sum[2];              /* baseline, final figures of this trip */
 } gap_trip;
@@ -411,6 +437,8 @@ typedef struct {
   double e_meas, e_sim;            /* battery energy over the scored samples, J */
   double reg_sse[GAP_NREGIME];     /* current SSE split by regime          */
   size_t reg_n[GAP_NREGIME];
+  double tq_sse[GAP_NREGIME];      /* motor torque SSE by regime (none at  */
+  size_t tq_n[GAP_NREGIME];        /* standstill)                          */
   double soc_sse;                  /* SOC trajectory (per sample), fraction^2 */
   size_t soc_n;
 } gap_score;
@@ -447,6 +475,7 @@ typedef struct {
   size_t ntr, ntrain;
   const char *fold_mode;           /* "trips" or "blocks" */
   bool use[GAP_NCH], has_soc, enabled[GAP_EFFECT_COUNT];
+  bool forced[GAP_EFFECT_COUNT];   /* --force: selected whatever the BIC says */
   bool fit_voltage;                /* --fit-voltage: score the voltage too */
   double tau[2][GAP_NCH];          /* autocorrelation time per fold, channel */
   double wsens[GAP_NCH];
@@ -467,10 +496,10 @@ typedef struct {
 
 int cmd_gap(int argc, char **argv);
 typedef struct {
-  const char *vehicle, *fis, *effects, *json, *report;
+  const char *vehicle, *fis, *effects, *force, *json, *report;
   ev_regen regen;
   trip_options trips;
-  bool quiet, fit_voltage;
+  bool quiet, fit_voltage, no_torque;
   double bic_min;                  /* held-out BIC drop needed to select */
 } gap_options;
 int gap_run(const gap_options *o, const char **paths, const bool *train, size_t np);

@@ -20,13 +20,21 @@
  * n_k): the current in each of the five regimes (its error is seconds of
  * dynamic misfit in traction and next to nothing at standstill), the SOC
  * as its change over each 60 s block (a logged SOC is a coulomb count, a
- * random walk even for a perfect model), and with --fit-voltage the
- * voltage at the measured SOC.  m_k = n_k / tau: tau is the residual's
- * autocorrelation time (batch means over 60 s), measured on the baseline
- * and again after each selection, so a log whose residual persists for
- * seconds is not counted as 10 independent samples a second.  BIC = 2 NLL
+ * random walk even for a perfect model), with --fit-voltage the voltage
+ * at the measured SOC, and where the log has a motor torque (and not
+ * --no-torque) the torque in each moving regime.  The torque sees only
+ * the drive side: accessories, battery and motor efficiency do not move
+ * it, so it tells a road-load effect from an accessory one where the
+ * current alone cannot (a heater warming a cold cabin early in a trip
+ * looks, in the current, much like a speed-dependent loss).  m_k = n_k /
+ * tau: tau is the residual's autocorrelation time (batch means over 60 s),
+ * measured on the baseline and again after each selection, so a log whose
+ * residual persists for seconds is not counted as 10 independent samples
+ * a second.  BIC = 2 NLL
  * + k ln(sum m) on held-out samples; an effect joins when it lowers it by
- * more than --bic-min (6, "strong").  Candidates after the first are
+ * more than --bic-min (6, "strong"), or when --force names it (a
+ * calibration: the parameters of effects the model is known to lack, fitted
+ * jointly whatever the BIC says).  Candidates after the first are
  * fitted jointly with the effects already selected (Nelder-Mead), and a
  * cheap three-point look (screen) skips the full search for effects that
  * cannot reach the threshold.
@@ -38,18 +46,18 @@
 #include "evsim.h"
 
 enum { GAP_BLOCK_S = 60, GAP_MAXLAG_S = 3, GAP_MAX_ROUNDS = 6, GAP_BOOT = 400,
-       GAP_MAX_SEGMENTS = 8 };
+       GAP_MAX_SEGMENTS = 8, GAP_SENS_PER = 4 };
 /* Selection threshold on the held-out BIC drop: 6 is "strong" evidence
  * (Kass and Raftery); --bic-min changes it. */
 static double GAP_BIC_MIN = 6;
 static const double GAP_COLLINEAR = 0.95;   /* |cos| of two sensitivities */
-static const double soc_floor = 1e-5, cur_floor = 1e-3, volt_floor = 1e-3;
+static const double soc_floor = 1e-5, cur_floor = 1e-3, volt_floor = 1e-3, tq_floor = 1e-2;
 
 /* ------------------------------------------------------------ scores */
 
 static double chan_floor(int c)
 {
-  return c == GAP_CI ? cur_floor : c == GAP_CV ? volt_floor : soc_floor;
+  return c == GAP_CI ? cur_floor : c == GAP_CV ? volt_floor : c == GAP_CT ? tq_floor : soc_floor;
 }
 
 /* Adds trip tr's samples of fold `fold` to s.  Current and voltage count
@@ -86,6 +94,15 @@ static void score_add(gap_score *s, const gap_trip *tr, const gap_simout *o, int
       d = tr->vm[i] - o->vr[i];
       if (d == d) { s->sse[GAP_CV] += d * d; s->n[GAP_CV]++; }
     }
+    if (tr->tm && tr->regime[i] != 0) {
+      d = tr->tm[i] - o->tq[i];
+      if (d == d) {
+        s->sse[GAP_CT] += d * d;
+        s->n[GAP_CT]++;
+        s->tq_sse[tr->regime[i]] += d * d;
+        s->tq_n[tr->regime[i]]++;
+      }
+    }
     if (tr->sm && tr->sm[i] == tr->sm[i]) {
       d = tr->sm[i] - o->soc[i];
       s->soc_sse += d * d;
@@ -103,17 +120,20 @@ static double score_nll(const gap_ctx *g, const gap_score *s, int fold)
   for (int c = 0; c < GAP_NCH; c++) {
     if (!s->n[c] || !g->use[c]) continue;
     double f = chan_floor(c);
-    if (c == GAP_CI) {
+    if (c == GAP_CI || c == GAP_CT) {
       /* The current's error differs by regime: seconds of dynamic misfit
        * in traction and braking, next to nothing at standstill.  One
        * variance per regime lets the quiet regimes speak with their own
        * (much larger) weight; with one pooled variance a heater and a
        * rolling-resistance change, which differ mainly at standstill,
-       * fit a real log equally well. */
+       * fit a real log equally well.  The torque likewise (it is not
+       * scored at standstill, where the car stands on its brakes). */
+      const double *sse = c == GAP_CI ? s->reg_sse : s->tq_sse;
+      const size_t *nr = c == GAP_CI ? s->reg_n : s->tq_n;
       for (int r = 0; r < GAP_NREGIME; r++) {
-        if (!s->reg_n[r]) continue;
-        double m = (double)s->reg_n[r] / g->tau[fold][c];
-        nll += 0.5 * m * log(s->reg_sse[r] / (double)s->reg_n[r] + f * f);
+        if (!nr[r]) continue;
+        double m = (double)nr[r] / g->tau[fold][c];
+        nll += 0.5 * m * log(sse[r] / (double)nr[r] + f * f);
       }
       continue;
     }
@@ -157,8 +177,10 @@ static void sim_trip(const gap_ctx *g, gap_trip *tr, const gap_aug *aug, bool dr
 {
   const double *pm = tr->pm;
   if (drive) {
-    gap_drive(&g->m, aug, &tr->k, tr->pmw);
+    gap_drive(&g->m, aug, &tr->k, tr->pmw, tr->tm ? o->tq : NULL);
     pm = tr->pmw;
+  } else if (tr->tm) {
+    memcpy(o->tq, tr->tq, tr->n * sizeof *o->tq);
   }
   gap_battery(&g->m, aug, &tr->k, pm, o);
 }
@@ -191,7 +213,14 @@ static double total_energy(gap_ctx *g, const gap_aug *aug, bool drive)
 static void cache_drive(gap_ctx *g)
 {
   for (size_t t = 0; t < g->ntr; t++)
-    gap_drive(&g->m, &g->base, &g->tr[t].k, g->tr[t].pm);
+    gap_drive(&g->m, &g->base, &g->tr[t].k, g->tr[t].pm, g->tr[t].tm ? g->tr[t].tq : NULL);
+}
+
+/* The cached base's battery stage (and torque) into o. */
+static void base_outputs(gap_ctx *g, gap_trip *tr, gap_simout *o)
+{
+  gap_battery(&g->m, &g->base, &tr->k, tr->pm, o);
+  if (tr->tm) memcpy(o->tq, tr->tq, tr->n * sizeof *o->tq);
 }
 
 /* ------------------------------------------------------------ effects */
@@ -302,7 +331,8 @@ static double fit_score(fit_ctx *c, double x, gap_score *s)
 }
 
 /* The pieces of a score that the NLL logs separately: the current per
- * regime, then voltage and SOC.  Returns false past the last one. */
+ * regime, then voltage and SOC, then the torque per regime.  Returns
+ * false past the last one. */
 static bool score_piece(const gap_ctx *g, const gap_score *s, int k, double *sse, size_t *n,
                         int *chan)
 {
@@ -313,7 +343,13 @@ static bool score_piece(const gap_ctx *g, const gap_score *s, int k, double *sse
     return true;
   }
   k -= GAP_NREGIME;
-  if (k >= 2) return false;
+  if (k >= 2 + GAP_NREGIME) return false;
+  if (k >= 2) {
+    *chan = GAP_CT;
+    *sse = g->use[GAP_CT] ? s->tq_sse[k - 2] : 0;
+    *n = g->use[GAP_CT] ? s->tq_n[k - 2] : 0;
+    return true;
+  }
   *chan = k == 0 ? GAP_CV : GAP_CS;
   *sse = g->use[*chan] ? s->sse[*chan] : 0;
   *n = g->use[*chan] ? s->n[*chan] : 0;
@@ -491,7 +527,7 @@ static void fit_effect(gap_ctx *g, int e, gap_result *r)
   effect_setup(g, e, &b);
   double x[GAP_PMAX] = { 0 }, f = 0;
   r->joint = g->base;
-  if (screen(g, e, &b, &c, r)) {
+  if (!g->forced[e] && screen(g, e, &b, &c, r)) {
     for (int j = 0; j < np; j++) r->joint.p[e][j] = r->par[j];
     r->nsim_fit = g->nsim - nsim0;
     return;
@@ -528,7 +564,7 @@ static void fit_effect(gap_ctx *g, int e, gap_result *r)
   for (int j = 0; j < np; j++) r->sd[j] = ok ? sqrt(inv[j * np + j]) : GAP_NAN;
   for (int j = 0; j < np; j++) r->joint.p[e][j] = r->par[j];
   double f0 = score_nll(g, &g->base_train, 0);
-  if (g->nsel > 0 && (c.joint_hint || f0 - r->nll_train >= GAP_SCREEN))
+  if (g->nsel > 0 && (c.joint_hint || g->forced[e] || f0 - r->nll_train >= GAP_SCREEN))
     joint_refit(g, e, &r->joint);
   for (int j = 0; j < np; j++) r->par[j] = r->joint.p[e][j];
   r->nsim_fit = g->nsim - nsim0;
@@ -565,7 +601,8 @@ static void score_base(gap_ctx *g)
 }
 
 /* Residual sensitivity of effect e at its probe size, weighted per channel
- * as the NLL weighs it, over the training samples. */
+ * as the NLL weighs it, over the training samples: GAP_SENS_PER values a
+ * sample (current, voltage, SOC, torque). */
 static void sensitivity(gap_ctx *g, int e, float *out)
 {
   effect_box b;
@@ -596,6 +633,8 @@ static void sensitivity(gap_ctx *g, int e, float *out)
       out[j++] = tr->vm ? (float)((tr->work.vr[i] - tr->cur.vr[i]) * g->wsens[GAP_CV]) : 0;
       lastj = j;
       out[j++] = 0;
+      out[j++] = tr->tm && tr->regime[i] != 0
+                     ? (float)((tr->work.tq[i] - tr->cur.tq[i]) * g->wsens[GAP_CT]) : 0;
     }
   }
 }
@@ -647,6 +686,8 @@ static void lag_score(gap_ctx *g, double lag, int fold, gap_score *s)
     gap_delay(tr->time, tr->base.v, tr->n, lag, tr->work.v);
     gap_delay(tr->time, tr->base.vr, tr->n, lag, tr->work.vr);
     memcpy(tr->work.soc, tr->base.soc, tr->n * sizeof *tr->work.soc);
+    /* the lag is the electrical channels' against speed: torque as is */
+    if (tr->tm) memcpy(tr->work.tq, tr->base.tq, tr->n * sizeof *tr->work.tq);
     score_add(s, tr, &tr->work, fold);
   }
 }
@@ -711,12 +752,13 @@ static double *dup_or_null(const double *x, size_t n)
 
 static double *alloc_d(size_t n) { return xmalloc((n ? n : 1) * sizeof(double)); }
 
-static void simout_alloc(gap_simout *o, size_t n)
+static void simout_alloc(gap_simout *o, size_t n, bool torque)
 {
   o->i = alloc_d(n);
   o->v = alloc_d(n);
   o->soc = alloc_d(n);
   o->vr = alloc_d(n);
+  o->tq = torque ? alloc_d(n) : NULL;
   o->e_bat_j = o->e_int_j = 0;
 }
 
@@ -726,6 +768,7 @@ static void simout_free(gap_simout *o)
   free(o->v);
   free(o->soc);
   free(o->vr);
+  free(o->tq);
 }
 
 /* Per-sample kinematics and the model's inputs, as sim_run computes them
@@ -744,6 +787,20 @@ bool gap_prepare_trip(const gap_model *m, const vehicle *veh, const beta_source 
   k->gs = alloc_d(n); k->ad = alloc_d(n); k->omega = alloc_d(n); k->rpm = alloc_d(n);
   k->beta = alloc_d(n); k->aux = alloc_d(n);
   k->amb = t->ch[CH_AMBIENT] ? alloc_d(n) : NULL;
+  if (k->amb) {
+    /* a missing ambient sample holds the last one seen, leading ones take
+     * the first (as sim.c does) */
+    double first = GAP_NAN;
+    for (size_t i = 0; i < n && first != first; i++) first = t->ch[CH_AMBIENT][i];
+    for (size_t i = 0; i < n; i++) {
+      double a = t->ch[CH_AMBIENT][i];
+      k->amb[i] = a == a ? a : i > 0 ? k->amb[i - 1] : first;
+    }
+    if (first != first) { free(k->amb); k->amb = NULL; }
+  }
+  /* the weather of each sample (vehicle_env): rho in k->ad, the rolling
+   * resistance as a factor on the INI's */
+  k->rr = k->amb && vehicle_env_varies(veh) ? alloc_d(n) : NULL;
   tr->time = t->ch[CH_TIME];
   tr->dist = t->dist_m;
   tr->regime = xmalloc(n ? n : 1);
@@ -758,15 +815,16 @@ bool gap_prepare_trip(const gap_model *m, const vehicle *veh, const beta_source 
     k->a[i] = t->accel[i];
     k->gc[i] = g * cos(al);
     k->gs[i] = g * sin(al);
-    k->ad[i] = 0.5 * v->air_density_kg_m3 * sp * sp;
+    double rho = v->air_density_kg_m3;
+    if (k->rr) {
+      double crr;
+      vehicle_env(veh, k->amb[i], &rho, &crr);
+      k->rr[i] = v->rolling_resistance > 0 ? crr / v->rolling_resistance : 1;
+    }
+    k->ad[i] = 0.5 * rho * sp * sp;
     k->omega[i] = sp * v->gear_ratio / v->wheel_radius_m;
     k->rpm[i] = k->omega[i] * 60.0 / (2.0 * 3.14159265358979323846);
     k->aux[i] = aux ? aux[i] + veh->accessory_base_w : v->accessory_power_w;
-    if (k->amb) {
-      /* a missing ambient sample holds the last one seen */
-      double a = t->ch[CH_AMBIENT][i];
-      k->amb[i] = a == a ? a : i > 0 ? k->amb[i - 1] : GAP_NAN;
-    }
     double b = m->regen == EV_REGEN_FULL ? 1 : 0;
     /* The fuzzy beta reads a, jerk and grade only, so it is evaluated once
      * per sample where braking is possible (a < 0 or downhill). */
@@ -779,13 +837,6 @@ bool gap_prepare_trip(const gap_model *m, const vehicle *veh, const beta_source 
     }
     k->beta[i] = b;
   }
-  if (k->amb) {
-    /* leading missing ambient samples take the first one seen */
-    double first = GAP_NAN;
-    for (size_t i = 0; i < n && first != first; i++) first = k->amb[i];
-    for (size_t i = 0; i < n && k->amb[i] != k->amb[i]; i++) k->amb[i] = first;
-    if (first != first) { free(k->amb); k->amb = NULL; }
-  }
   double soc0 = GAP_NAN;
   const double *ms = t->ch[CH_SOC];
   for (size_t i = 0; ms && i < n && soc0 != soc0; i++) soc0 = ms[i];
@@ -795,6 +846,9 @@ bool gap_prepare_trip(const gap_model *m, const vehicle *veh, const beta_source 
   tr->im = dup_or_null(t->ch[CH_CURRENT], n);
   tr->vm_raw = dup_or_null(t->ch[CH_VOLTAGE], n);
   tr->vm = dup_or_null(t->ch[CH_VOLTAGE], n);
+  /* a torque channel with no value in it counts as absent */
+  tr->tm = t->ch[CH_TORQUE] && t->nmissing[CH_TORQUE] < n ? dup_or_null(t->ch[CH_TORQUE], n)
+                                                         : NULL;
   tr->sm = NULL;
   if (ms) {
     tr->sm = alloc_d(n);
@@ -803,13 +857,14 @@ bool gap_prepare_trip(const gap_model *m, const vehicle *veh, const beta_source 
   k->soc_ref = tr->sm;
   tr->pm = alloc_d(n);
   tr->pmw = alloc_d(n);
+  tr->tq = tr->tm ? alloc_d(n) : NULL;
   tr->fold = xcalloc(n ? n : 1, 1);
   tr->brk = xcalloc(n ? n : 1, 1);
   tr->blk = xcalloc(n ? n : 1, sizeof *tr->blk);
-  simout_alloc(&tr->base, n);
-  simout_alloc(&tr->cur, n);
-  simout_alloc(&tr->fin, n);
-  simout_alloc(&tr->work, n);
+  simout_alloc(&tr->base, n, tr->tm != NULL);
+  simout_alloc(&tr->cur, n, tr->tm != NULL);
+  simout_alloc(&tr->fin, n, tr->tm != NULL);
+  simout_alloc(&tr->work, n, tr->tm != NULL);
   tr->dt_med = median_dt(time, n);
   return true;
 }
@@ -818,11 +873,11 @@ void gap_free_trip(gap_trip *tr)
 {
   gap_kin *k = &tr->k;
   free(k->dt); free(k->v); free(k->a); free(k->gc); free(k->gs); free(k->ad);
-  free(k->omega); free(k->rpm); free(k->beta); free(k->aux); free(k->amb);
+  free(k->omega); free(k->rpm); free(k->beta); free(k->aux); free(k->amb); free(k->rr);
   free(k->rj); free(k->rw);
   free(tr->regime);
   free(tr->im_raw); free(tr->im); free(tr->vm_raw); free(tr->vm); free(tr->sm);
-  free(tr->pm); free(tr->pmw); free(tr->fold); free(tr->brk);
+  free(tr->pm); free(tr->pmw); free(tr->tq); free(tr->tm); free(tr->fold); free(tr->brk);
   free(tr->blk);
   simout_free(&tr->base);
   simout_free(&tr->cur);
@@ -857,6 +912,23 @@ static void make_folds(gap_ctx *g)
   }
 }
 
+/* A trip's measured channel c and a simulation's counterpart. */
+static const double *meas_of(const gap_trip *tr, int c)
+{
+  return c == GAP_CI ? tr->im : c == GAP_CV ? tr->vm : c == GAP_CT ? tr->tm : tr->sm;
+}
+
+static const double *sim_of(const gap_simout *o, int c)
+{
+  return c == GAP_CI ? o->i : c == GAP_CV ? o->vr : c == GAP_CT ? o->tq : o->soc;
+}
+
+/* Is sample i of trip tr scored in channel c?  (Torque: not at standstill.) */
+static bool scored(const gap_trip *tr, int c, size_t i)
+{
+  return c != GAP_CT || tr->regime[i] != 0;
+}
+
 /* Autocorrelation time of each channel's baseline residual on each fold. */
 static void measure_tau(gap_ctx *g)
 {
@@ -868,15 +940,14 @@ static void measure_tau(gap_ctx *g)
       for (size_t t = 0; t < g->ntr; t++) {
         gap_trip *tr = &g->tr[t];
         if (!trip_in_fold(tr, f)) continue;
-        const double *meas = c == GAP_CI ? tr->im : c == GAP_CV ? tr->vm : tr->sm;
-        const double *sim = c == GAP_CI ? tr->cur.i : c == GAP_CV ? tr->cur.vr : tr->cur.soc;
+        const double *meas = meas_of(tr, c), *sim = sim_of(&tr->cur, c);
         if (!meas) continue;
         double *r = alloc_d(tr->n);
         unsigned char *mask = xmalloc(tr->n ? tr->n : 1);
         size_t m = 0;
         for (size_t i = 0; i < tr->n; i++) {
           r[i] = meas[i] - sim[i];
-          mask[i] = tr->fold[i] == f;
+          mask[i] = tr->fold[i] == f && scored(tr, c, i);
           m += mask[i] && r[i] == r[i];
         }
         double tau = gap_autocorr_time(r, mask, tr->brk, tr->n, tr->batch);
@@ -902,8 +973,7 @@ static void noise_weights(gap_ctx *g)
     double *d = NULL, prev = GAP_NAN;
     for (size_t t = 0; t < g->ntr; t++) {
       gap_trip *tr = &g->tr[t];
-      const double *meas = c == GAP_CI ? tr->im : c == GAP_CV ? tr->vm : tr->sm;
-      const double *sim = c == GAP_CI ? tr->base.i : c == GAP_CV ? tr->base.vr : tr->base.soc;
+      const double *meas = meas_of(tr, c), *sim = sim_of(&tr->base, c);
       if (!meas) continue;
       if (cap < tr->n + 1) { cap = tr->n + 1 + m; }
       d = xrealloc(d, (m + tr->n + 1) * sizeof *d);
@@ -924,7 +994,7 @@ static void noise_weights(gap_ctx *g)
           continue;
         }
         if (i == tr->n) break;
-        double r = meas[i] - sim[i];
+        double r = scored(tr, c, i) ? meas[i] - sim[i] : GAP_NAN;
         if (r == r && prev == prev) d[m++] = r - prev;
         prev = r;
       }
@@ -1198,7 +1268,7 @@ static void collinearity(gap_ctx *g)
   size_t ntrain = 0;
   for (size_t t = 0; t < g->ntr; t++)
     for (size_t i = 0; i < g->tr[t].n; i++) ntrain += g->tr[t].fold[i] == 0;
-  size_t len = 3 * ntrain;
+  size_t len = GAP_SENS_PER * ntrain;
   float *sv[GAP_EFFECT_COUNT] = { 0 };
   int parent[GAP_EFFECT_COUNT];
   for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
@@ -1293,12 +1363,14 @@ static void which(gap_ctx *g)
       if (!r->applicable || r->selected || e == GAP_E_TIME_LAG) continue;
       bool blocked = false;
       for (int s = 0; s < g->nsel; s++) blocked |= same_group(g, e, g->sel[s]);
-      if (blocked) continue;
+      if (blocked && !g->forced[e]) continue;
       /* after round 1, only effects that helped on held-out data at all */
-      if (round > 1 && !(g->res[e].dbic0 < 0)) continue;
+      if (round > 1 && !(g->res[e].dbic0 < 0) && !g->forced[e]) continue;
       fit_and_score(g, e, round);
       if (round == 1) r->dbic0 = r->dbic;
-      if (r->dbic < -GAP_BIC_MIN && (best < 0 || r->dbic < g->res[best].dbic)) best = e;
+      /* a forced effect passes; the best of those passing is taken */
+      if ((r->dbic < -GAP_BIC_MIN || g->forced[e]) && (best < 0 || r->dbic < g->res[best].dbic))
+        best = e;
     }
     if (round == 1) collinearity(g);
     if (best < 0) break;
@@ -1314,7 +1386,7 @@ static void which(gap_ctx *g)
     cache_drive(g);
     /* the residual's persistence was partly the effect just added */
     for (size_t t = 0; t < g->ntr; t++)
-      gap_battery(&g->m, &g->base, &g->tr[t].k, g->tr[t].pm, &g->tr[t].cur);
+      base_outputs(g, &g->tr[t], &g->tr[t].cur);
     measure_tau(g);
     score_base(g);
   }
@@ -1378,7 +1450,7 @@ static void summary(gap_ctx *g, const gap_aug *aug, bool final, gap_summary *s)
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
     gap_simout *o = final ? &tr->fin : &tr->base;
-    gap_drive(&g->m, aug, &tr->k, tr->pmw);
+    gap_drive(&g->m, aug, &tr->k, tr->pmw, tr->tm ? o->tq : NULL);
     gap_battery(&g->m, aug, &tr->k, tr->pmw, o);
     double acc[5] = { 0 };
     trip_totals(tr, o, acc);
@@ -1512,9 +1584,9 @@ static void write_json(const gap_ctx *g, FILE *fp)
     fputs(", \"heldout_rmse_before\": ", fp); json_num(fp, r->ho_rmse[0]);
     fputs(", \"heldout_rmse_after\": ", fp); json_num(fp, r->ho_rmse[1]);
     fputs(", \"shrink_pct\": ", fp); json_num(fp, shrink(r));
-    fprintf(fp, ", \"selected\": %s, \"applicable\": %s, \"screened\": %s",
+    fprintf(fp, ", \"selected\": %s, \"applicable\": %s, \"screened\": %s, \"forced\": %s",
             r->selected ? "true" : "false", r->fitted ? "true" : "false",
-            r->screened ? "true" : "false");
+            r->screened ? "true" : "false", g->forced[r->effect] ? "true" : "false");
     fputs(", \"heldout_energy_error_pct_before\": ", fp); json_num(fp, r->ho_energy[0]);
     fputs(", \"heldout_energy_error_pct_after\": ", fp); json_num(fp, r->ho_energy[1]);
     fputs(", \"heldout_soc_rmse_pp_before\": ", fp); json_num(fp, r->ho_soc[0]);
@@ -1554,8 +1626,9 @@ static void print_params(FILE *fp, const gap_result *r)
 
 static void write_text(const gap_ctx *g, FILE *fp)
 {
-  fprintf(fp, "gap: %zu trip(s), %s held out; %s regeneration\n", g->ntr, g->fold_mode,
-          ev_regen_name(g->m.regen));
+  fprintf(fp, "gap: %zu trip(s), %s held out; %s regeneration; scored: current%s%s%s\n",
+          g->ntr, g->fold_mode, ev_regen_name(g->m.regen), g->use[GAP_CS] ? ", soc" : "",
+          g->use[GAP_CV] ? ", voltage" : "", g->use[GAP_CT] ? ", motor torque" : "");
   fprintf(fp, "baseline: current rmse %.3f A, energy error %+.2f %% (measured %.3f kWh, "
           "simulated %.3f kWh), soc end error %+.2f pp\n", g->sum0.rmse, g->sum0.energy_pct,
           g->sum0.e_meas_kwh, g->sum0.e_sim_kwh, g->sum0.soc_end_pp);
@@ -1603,6 +1676,7 @@ static void write_text(const gap_ctx *g, FILE *fp)
     for (int e = 0; e < GAP_EFFECT_COUNT; e++)
       if (e != r->effect && g->res[e].group == r->group && g->res[e].applicable)
         fprintf(fp, " [collinear with %s]", gap_effects[e].name);
+    if (g->forced[r->effect]) fputs(" [forced]", fp);
     fputc('\n', fp);
   }
   if (g->ntr > 1) {
@@ -1626,9 +1700,9 @@ static void usage(FILE *fp)
 {
   fputs("usage: evsim gap --vehicle V.ini [--regen full|fuzzy|none] [--fis F.fcl]\n"
         "                 [--format canonical|tum-i3] [--map SPEC] [--max-gap S]\n"
-        "                 [--effects NAME,...] TRIPS... [--train TRIPS...]\n"
-        "                 [--json OUT.json] [--report DIR] [--fit-voltage] [--bic-min X]\n"
-        "                 [--quiet]\n", fp);
+        "                 [--effects NAME,...] [--force NAME,...] TRIPS... [--train TRIPS...]\n"
+        "                 [--json OUT.json] [--report DIR] [--fit-voltage] [--no-torque]\n"
+        "                 [--bic-min X] [--quiet]\n", fp);
 }
 
 int cmd_gap(int argc, char **argv)
@@ -1655,8 +1729,10 @@ int cmd_gap(int argc, char **argv)
     else if (strcmp(a, "--fis") == 0 && more) o.fis = argv[++i];
     else if (strcmp(a, "--map") == 0 && more) o.trips.map = argv[++i];
     else if (strcmp(a, "--effects") == 0 && more) o.effects = argv[++i];
+    else if (strcmp(a, "--force") == 0 && more) o.force = argv[++i];
     else if (strcmp(a, "--quiet") == 0) o.quiet = true;
     else if (strcmp(a, "--fit-voltage") == 0) o.fit_voltage = true;
+    else if (strcmp(a, "--no-torque") == 0) o.no_torque = true;
     else if (strcmp(a, "--bic-min") == 0 && more) {
       if (!parse_double(argv[++i], &o.bic_min) || o.bic_min < 0) {
         diag_error(NULL, 0, "--bic-min needs a non-negative number");
@@ -1700,6 +1776,26 @@ out:
   return rc;
 }
 
+/* NAME,NAME,...: sets set[e] for each; false (and an error) on an
+ * unknown name.  A NULL list sets nothing. */
+static bool effect_list(const char *list, const char *opt, bool *set)
+{
+  if (!list) return true;
+  char *buf = xstrdup(list), *next;
+  bool ok = true;
+  for (char *tok = buf; tok; tok = next) {
+    next = strchr(tok, ',');
+    if (next) *next++ = 0;
+    int e = gap_effect_lookup(tok);
+    if (e < 0) {
+      diag_error(NULL, 0, "%s: unknown effect '%s'", opt, tok);
+      ok = false;
+    } else set[e] = true;
+  }
+  free(buf);
+  return ok;
+}
+
 int gap_run(const gap_options *o, const char **paths, const bool *train, size_t np)
 {
   vehicle veh;
@@ -1712,21 +1808,10 @@ int gap_run(const gap_options *o, const char **paths, const bool *train, size_t 
   gap_model_init(&g->m, &veh.v, o->regen);
   g->fit_voltage = o->fit_voltage;
   for (int e = 0; e < GAP_EFFECT_COUNT; e++) g->enabled[e] = o->effects == NULL;
-  if (o->effects) {
-    char *buf = xstrdup(o->effects), *next;
-    bool ok = true;
-    for (char *tok = buf; tok; tok = next) {
-      next = strchr(tok, ',');
-      if (next) *next++ = 0;
-      int e = gap_effect_lookup(tok);
-      if (e < 0) {
-        diag_error(NULL, 0, "--effects: unknown effect '%s'", tok);
-        ok = false;
-      } else g->enabled[e] = true;
-    }
-    free(buf);
-    if (!ok) goto out2;
-  }
+  if (!effect_list(o->effects, "--effects", g->enabled) ||
+      !effect_list(o->force, "--force", g->forced))
+    goto out2;
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) g->enabled[e] |= g->forced[e];
   g->tr = xcalloc(np, sizeof *g->tr);
   bool ok = true;
   for (size_t t = 0; t < np; t++) {
@@ -1745,6 +1830,10 @@ int gap_run(const gap_options *o, const char **paths, const bool *train, size_t 
       continue;
     }
     sig_derive(&tr->t, &signal_defaults);
+    if (o->no_torque) {   /* --no-torque: as if the log had none */
+      free(tr->t.ch[CH_TORQUE]);
+      tr->t.ch[CH_TORQUE] = NULL;
+    }
     tr->path = paths[t];
     tr->is_train = train[t];
     gap_prepare_trip(&g->m, &veh, &beta, tr);
@@ -1780,6 +1869,7 @@ int gap_analyse(gap_ctx *g, const gap_options *o)
     gap_trip *tr = &g->tr[t];
     g->use[GAP_CV] |= tr->vm != NULL && g->fit_voltage;
     g->use[GAP_CS] |= tr->sm != NULL;
+    g->use[GAP_CT] |= tr->tm != NULL;
     g->has_soc |= tr->sm != NULL;
     if (tr->k.amb)
       for (size_t i = 0; i < tr->n; i++) g->amb_below_set += tr->k.amb[i] < GAP_AUX_SET_POINT_C;
@@ -1787,8 +1877,8 @@ int gap_analyse(gap_ctx *g, const gap_options *o)
   cache_drive(g);
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
-    gap_battery(&g->m, &g->base, &tr->k, tr->pm, &tr->base);
-    gap_battery(&g->m, &g->base, &tr->k, tr->pm, &tr->cur);
+    base_outputs(g, tr, &tr->base);
+    base_outputs(g, tr, &tr->cur);
     for (size_t i = 0; i < tr->n; i++)
       if (-tr->pm[i] > g->regen_pmax) g->regen_pmax = -tr->pm[i];
   }

@@ -38,7 +38,7 @@ static const char usage_text[] =
     "                 TRIP.csv -o LOG.csv\n"
     "evsim COMMAND --help tells more.\n"
     "Trip columns: time_s speed_kmh (grade_pct | elevation_m) [current_a voltage_v\n"
-    "soc_pct ambient_c aux_w]; --map 'speed_kmh=Velocity [km/h],current_a=-I [A],...'\n"
+    "soc_pct ambient_c motor_torque_nm aux_w]; --map 'speed_kmh=Velocity [km/h],...'\n"
     "Defaults: --regen full, --max-gap 5 s, --accel-window 2 s, --jerk-window 2 s,\n"
     "--grade-window 200 m, --soc0 the log's first soc_pct (else 90 %).\n";
 

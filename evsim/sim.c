@@ -12,6 +12,11 @@
  *
  * The accessory power of a step is the log's aux_w plus the vehicle's
  * accessory_base_w when the log has aux_w, else accessory_power_w.
+ *
+ * With the vehicle's weather keys (evsim.h) and an ambient_c channel, the
+ * air density and rolling resistance of each step come from the ambient
+ * temperature (vehicle_env); a missing ambient sample holds the last one
+ * seen (leading ones take the first), as evsim gap does.
  */
 #include "evsim.h"
 
@@ -30,7 +35,10 @@ void sim_run(const vehicle *veh, const trip *t, const sim_options *opt, sample *
   const double *time = t->ch[CH_TIME], *spd = t->ch[CH_SPEED];
   const double *mi = t->ch[CH_CURRENT], *mv = t->ch[CH_VOLTAGE], *ms = t->ch[CH_SOC];
   const double *aux = t->ch[CH_AUX];
-  const ev_vehicle *v = &veh->v;
+  const double *amb = vehicle_env_varies(veh) ? t->ch[CH_AMBIENT] : NULL;
+  ev_vehicle vw = veh->v;   /* this step's weather, when amb */
+  const ev_vehicle *v = amb ? &vw : &veh->v;
+  double amb_c = first_finite(amb, t->n);
   double soc0 = opt->soc0_pct, beta_sum = 0;
   double cum_ms = 0, cum_mr = 0, cum_mb = 0; /* measured cumulative energies, J */
   double se_s = 0, se_r = 0, se_b = 0, se_ia = 0, se_in = 0, se_soc = 0;
@@ -63,6 +71,11 @@ void sim_run(const vehicle *veh, const trip *t, const sim_options *opt, sample *
     in.dt_s = i + 1 < t->n ? time[i + 1] - time[i] : 0;
     in.aux_w = aux ? aux[i] + veh->accessory_base_w : v->accessory_power_w;
     in.beta = 1;
+    if (amb) {
+      if (isfinite(amb[i]))
+        amb_c = amb[i];
+      vehicle_env(veh, amb_c, &vw.air_density_kg_m3, &vw.rolling_resistance);
+    }
     if (opt->regen == EV_REGEN_FUZZY) {
       ev_wheel_out w;
       ev_wheel_gear(v, in.speed_ms, in.accel_ms2, in.grade_pct, &w);

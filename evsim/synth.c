@@ -128,7 +128,7 @@ int cmd_synth(int argc, char **argv)
   if (soc0 == soc0) tr.k.soc0 = soc0 / 100;
   else if (!tr.t.ch[CH_SOC]) tr.k.soc0 = 0.9;
   size_t n = tr.n;
-  gap_drive(m, &aug, &tr.k, tr.pm);
+  gap_drive(m, &aug, &tr.k, tr.pm, NULL);
   gap_battery(m, &aug, &tr.k, tr.pm, &tr.work);
   double lag = aug.p[GAP_E_TIME_LAG][0];
   double *ci = xmalloc(n * sizeof *ci), *cv = xmalloc(n * sizeof *cv);

@@ -57,11 +57,12 @@ static const char *const format_name[FMT_COUNT] = {
 /* The TUM BMW i3 logs (../shared/data/tum-bmw-i3/SOURCE.txt): their current
  * is negative when discharging, so it is flipped; the accessory load is the
  * heating plus the A/C compressor power, both logged in kW.  "SoC [%]" is
- * the battery's own SOC, not the displayed one. */
+ * the battery's own SOC, not the displayed one; the motor torque is as
+ * logged (+ traction, - regeneration). */
 static const char tum_i3_map[] =
     "time_s=Time [s],speed_kmh=Velocity [km/h],elevation_m=Elevation [m],"
     "current_a=-Battery Current [A],voltage_v=Battery Voltage [V],soc_pct=SoC [%],"
-    "ambient_c=Ambient Temperature [\xc2\xb0" "C],"
+    "ambient_c=Ambient Temperature [\xc2\xb0" "C],motor_torque_nm=Motor Torque [Nm],"
     "aux_w=Heating Power CAN [kW]*1000+AirCon Power [kW]*1000";
 
 bool trip_format_parse(const char *s, trip_format *out) {
@@ -289,7 +290,7 @@ static bool apply_map(reader *r, const char *what, const char *spec) {
           break;
       if (c == CH_COUNT) {
         diag_error(r->path, 1, "%s: unknown channel '%.*s' (channels: time_s speed_kmh "
-                   "grade_pct elevation_m current_a voltage_v soc_pct ambient_c aux_w)",
+                   "grade_pct elevation_m current_a voltage_v soc_pct ambient_c motor_torque_nm aux_w)",
                    what, (int)n, s);
         ok = false;
       } else if (!parse_expr(r, what, (trip_channel)c, eq + 1, (size_t)(end - eq - 1))) {

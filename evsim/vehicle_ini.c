@@ -4,7 +4,9 @@
  * X-macro), every one required except the motor's efficiency, which is
  * either a number (`efficiency`) or a torque x speed map
  * (`efficiency_map = FILE.csv`, relative to the INI's directory, format in
- * runtime/ev.h), and evsim's own optional `accessory_base_w` (see below).
+ * runtime/ev.h), and evsim's own optional keys: `accessory_base_w` (see
+ * below) and the weather keys `air_density_from_ambient`, `air_pressure_pa`
+ * and `rolling_resistance_temp_coeff` (evsim.h; vehicle_env at the end).
  * Unknown sections and keys, duplicates, bad numbers and missing keys are
  * errors at their line; range checks are the runtime's own
  * (ev_vehicle_check_all), reported at the line of the key they name.
@@ -23,9 +25,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef enum { K_NUM, K_LIST, K_MAP, K_BASE } key_type;
+typedef enum { K_NUM, K_LIST, K_MAP, K_OWN, K_BOOL } key_type;
 
-/* X(section, key, type, offset of the field in ev_vehicle, required) */
+/* X(section, key, type, offset of the field in ev_vehicle (K_OWN, K_BOOL:
+ * in evsim's vehicle), required) */
 #define VEH_KEYS(X)                                                                    \
   X("vehicle", "mass_kg", K_NUM, offsetof(ev_vehicle, mass_kg), 1)                     \
   X("vehicle", "curb_mass_kg", K_NUM, offsetof(ev_vehicle, curb_mass_kg), 1)           \
@@ -37,7 +40,9 @@ typedef enum { K_NUM, K_LIST, K_MAP, K_BASE } key_type;
   X("vehicle", "transmission_efficiency", K_NUM,                                       \
     offsetof(ev_vehicle, transmission_efficiency), 1)                                  \
   X("vehicle", "accessory_power_w", K_NUM, offsetof(ev_vehicle, accessory_power_w), 1) \
-  X("vehicle", "accessory_base_w", K_BASE, 0, 0)                                       \
+  X("vehicle", "accessory_base_w", K_OWN, offsetof(vehicle, accessory_base_w), 0)      \
+  X("vehicle", "rolling_resistance_temp_coeff", K_OWN,                                 \
+    offsetof(vehicle, rolling_temp_coeff), 0)                                          \
   X("motor", "max_torque_nm", K_NUM, offsetof(ev_vehicle, max_torque_nm), 1)           \
   X("motor", "min_torque_nm", K_NUM, offsetof(ev_vehicle, min_torque_nm), 1)           \
   X("motor", "efficiency", K_NUM, offsetof(ev_vehicle, efficiency), 0)                 \
@@ -53,7 +58,10 @@ typedef enum { K_NUM, K_LIST, K_MAP, K_BASE } key_type;
   X("battery", "r_discharge_ohm", K_LIST, offsetof(ev_vehicle, r_discharge_ohm), 1)    \
   X("battery", "r_charge_ohm", K_LIST, offsetof(ev_vehicle, r_charge_ohm), 1)          \
   X("environment", "air_density_kg_m3", K_NUM, offsetof(ev_vehicle, air_density_kg_m3), 1) \
-  X("environment", "gravity_m_s2", K_NUM, offsetof(ev_vehicle, gravity_m_s2), 1)
+  X("environment", "gravity_m_s2", K_NUM, offsetof(ev_vehicle, gravity_m_s2), 1)     \
+  X("environment", "air_density_from_ambient", K_BOOL,                                 \
+    offsetof(vehicle, air_density_from_ambient), 0)                                    \
+  X("environment", "air_pressure_pa", K_OWN, offsetof(vehicle, air_pressure_pa), 0)
 
 typedef struct {
   const char *section, *key;
@@ -154,17 +162,27 @@ static int on_key(void *user, const char *section, const char *name, const char 
   L->key_line[i] = L->line;
   switch (keys[i].type) {
   case K_NUM:
-  case K_BASE: {
+  case K_OWN: {
     double v;
     if (!parse_double(value, &v)) {
       diag_error(path, L->line, "'%s' is not a number: '%s'", name, value);
       L->nerr++;
       return 1;
     }
-    if (keys[i].type == K_BASE)
-      L->veh->accessory_base_w = v;
+    if (keys[i].type == K_OWN)
+      *(double *)(void *)((char *)L->veh + keys[i].offset) = v;
     else
       *field(L->veh, &keys[i]) = v;
+    break;
+  }
+  case K_BOOL: {
+    bool b = strcmp(value, "true") == 0;
+    if (!b && strcmp(value, "false") != 0) {
+      diag_error(path, L->line, "'%s' must be 'true' or 'false', not '%s'", name, value);
+      L->nerr++;
+      return 1;
+    }
+    *(bool *)(void *)((char *)L->veh + keys[i].offset) = b;
     break;
   }
   case K_LIST: {
@@ -329,6 +347,7 @@ bool vehicle_load(vehicle *veh, const char *path) {
   memset(veh, 0, sizeof *veh);
   memset(&L, 0, sizeof L);
   veh->path = xstrdup(path);
+  veh->air_pressure_pa = 101325;
   L.veh = veh;
   L.fp = fopen(path, "r");
   if (!L.fp) {
@@ -404,9 +423,51 @@ bool vehicle_load(vehicle *veh, const char *path) {
                  "'accessory_base_w' must be non-negative and finite");
       L.nerr++;
     }
+    if (!(veh->air_pressure_pa >= 1e4 && veh->air_pressure_pa <= 2e5)) {
+      diag_error(path, L.key_line[key_index("environment", "air_pressure_pa")],
+                 "'air_pressure_pa' must be between 10000 and 200000 Pa");
+      L.nerr++;
+    }
+    /* the bound keeps 1 + k (T - 25) positive down to ENV_T_MIN */
+    if (!(veh->rolling_temp_coeff >= 0 && veh->rolling_temp_coeff <= 0.015)) {
+      diag_error(path, L.key_line[key_index("vehicle", "rolling_resistance_temp_coeff")],
+                 "'rolling_resistance_temp_coeff' must be between 0 and 0.015 per K");
+      L.nerr++;
+    }
   }
   free(L.map_path);
   return L.nerr == 0 && diag_count() == errors0;
+}
+
+/* ---- weather --------------------------------------------------------- */
+
+/* The ambient temperature is clamped to a range cars are driven in, so a
+ * broken sensor value cannot send rho or mu_rr anywhere absurd. */
+static const double ENV_T_MIN = -40, ENV_T_MAX = 60;
+static const double R_AIR = 287.05;   /* J/(kg K), dry air */
+static const double RR_REF_C = 25;    /* reference of the R117 correction */
+
+bool vehicle_env_varies(const vehicle *veh) {
+  return veh->air_density_from_ambient || veh->rolling_temp_coeff != 0;
+}
+
+/* Dry air as an ideal gas at the given pressure (humidity changes rho by
+ * under 1 % at the temperatures where it is large).  The tyre correction
+ * is R117's linear one, F_r25 = F_r (1 + K_t (T - 25)), solved for F_r:
+ * the regulation measures between 20 and 30 degC, so below that it is an
+ * extrapolation (measured tyres rise about as fast or faster in the cold). */
+void vehicle_env(const vehicle *veh, double amb_c, double *rho, double *crr) {
+  *rho = veh->v.air_density_kg_m3;
+  *crr = veh->v.rolling_resistance;
+  if (!isfinite(amb_c))
+    return;
+  if (amb_c < ENV_T_MIN)
+    amb_c = ENV_T_MIN;
+  if (amb_c > ENV_T_MAX)
+    amb_c = ENV_T_MAX;
+  if (veh->air_density_from_ambient)
+    *rho = veh->air_pressure_pa / (R_AIR * (amb_c + 273.15));
+  *crr /= 1 + veh->rolling_temp_coeff * (amb_c - RR_REF_C);
 }
 
 void vehicle_free(vehicle *veh) {

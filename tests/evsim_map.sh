@@ -22,8 +22,8 @@ awk 'BEGIN {
 awk -F, 'NR == 1 {
   printf "Time [s];Velocity [km/h]]];Elevation [m];Battery Current [A];Battery Voltage [V];"
   printf "SoC [%%];Regenerative Braking Signal ;Ambient Temperature [\260C];"
-  printf "Heating Power CAN [kW];AirCon Power [kW]\n"; next }
-{ printf "%s;%s;%s;%.2f;%s;%s;0;%s;%.3f;0.4\n", $1, $2, $3, -$4, $5, $6, $7, ($8 - 400) / 1000 }' \
+  printf "Heating Power CAN [kW];AirCon Power [kW];Motor Torque [Nm]\n"; next }
+{ printf "%s;%s;%s;%.2f;%s;%s;0;%s;%.3f;0.4;0\n", $1, $2, $3, -$4, $5, $6, $7, ($8 - 400) / 1000 }' \
   $O/canon.csv > $O/tum.csv
 # a generic layout: current in mA with the other sign, aux as two columns
 awk -F, 'NR == 1 { print "t,v (km/h),alt,I_mA,U,charge,T_amb,P1 [W],P2 [W]"; next }

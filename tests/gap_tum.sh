@@ -6,14 +6,19 @@
 # A/C energy that was withheld.  Summer (A trips) with the logged accessory
 # power fed in: no accessory effect may be selected.
 #
-# KNOWN SHORTFALL (issue 5 asks for the estimate within +-15 %): it comes
-# out about 1.55 times the withheld energy, so the upper bound is printed,
-# not asserted.  The winter logs draw more than heating + A/C while moving
-# (standstill power minus logged heating is about 540 W, the base load, but
-# with the heating fed in, gap selects grade_offset ~0.75 %, ~8 kWh, a
-# moving-only loss: cold tyres and air), and with the heating withheld a
-# single accessory effect explains that loss about as well as a traction
-# effect does; the split is not identified from current and SOC alone.
+# KNOWN SHORTFALL (issue 5 asks for the estimate within +-15 %): with
+# models/bmw_i3.ini as calibrated on the summer logs (its comments) it comes
+# out about 1.27 times the withheld energy (1.55 before the weather model,
+# the motor-torque score and the calibration), so the upper bound is
+# printed, not asserted.  The winter logs need a speed-independent force
+# of about 100 N more than the summer-calibrated model (the logged motor
+# torque shows it directly: cold tyres beyond R117's linear correction,
+# cold reducer oil), and about 180 W more accessory power than heating +
+# A/C (12 V loads: blower, lights); with the heating withheld, the held-out
+# trips choose drag x1.17 to carry that loss rather than rolling_resistance,
+# which the training trips and the torque prefer; with rolling, the joint
+# fit estimates about 1.13 times the withheld energy.  The accessory energy
+# is the sum over the selected accessory effects.
 cd "$(dirname "$0")/.." || exit 2
 . tests/gap/lib.sh
 S=../shared/data/tum-bmw-i3
@@ -34,7 +39,10 @@ $GAP_EVSIM gap --vehicle $V --format tum-i3 --map aux_w= $S/TripB*.csv --json $d
   > $d/winter.txt 2> $d/winter.err || { echo "FAIL: gap on the winter trips"; cat $d/winter.err; exit 1; }
 top=$(gap_first_effect $d/winter.json)
 line=$(gap_effect_line $d/winter.json "$top")
-est=$(gap_field "$line" energy_kwh)
+est=$(for a in aux_load aux_temperature; do
+  l=$(gap_effect_line $d/winter.json $a)
+  [ "$(gap_field "$l" selected)" = true ] && gap_field "$l" energy_kwh
+done | awk '{ s += $1 } END { printf "%.4f", s }')
 echo "winter: top effect $top (selected: $(gap_field "$line" selected)), accessory energy" \
      "estimate $est kWh, withheld heating + A/C $withheld kWh"
 case $top in aux_load|aux_temperature) ;; *) echo "FAIL: top winter effect is $top"; fail=1 ;; esac

@@ -1,8 +1,10 @@
 /* gap_test.c: unit tests of `evsim gap`'s numerics (gap_stats.c) on data
  * with known answers, and of the effect kernel (effects.c): at neutral
- * effects it must reproduce runtime/ev.c's ev_step sample by sample, and
+ * effects it must reproduce runtime/ev.c's ev_step sample by sample (also
+ * its motor torque, and with the weather of vehicle_env per sample), and
  * each effect must move the model the way its definition says.
- * Run from the repository root (reads models/leaf2011.ini). */
+ * Run from the repository root (reads models/leaf2011.ini, writes
+ * build/gap_test_*.ini). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -182,7 +184,7 @@ static void fill_kin(const gap_model *m, gap_kin *k, double *beta)
 
 static void run(const gap_model *m, const gap_aug *a, const gap_kin *k, double *pm, gap_simout *o)
 {
-  gap_drive(m, a, k, pm);
+  gap_drive(m, a, k, pm, NULL);
   gap_battery(m, a, k, pm, o);
 }
 
@@ -195,7 +197,7 @@ static void test_kernel(void)
   make_profile();
   static double beta[NK], pm[NK], oi[NK], ov[NK], os[NK], ovr[NK];
   static double pm2[NK], oi2[NK], ov2[NK], os2[NK], ovr2[NK];
-  gap_simout o = { oi, ov, os, ovr, 0, 0 }, o2 = { oi2, ov2, os2, ovr2, 0, 0 };
+  gap_simout o = { oi, ov, os, ovr, 0, 0, NULL }, o2 = { oi2, ov2, os2, ovr2, 0, 0, NULL };
   gap_model *m = xcalloc(1, sizeof *m);
   for (int rg = 0; rg < EV_REGEN_COUNT; rg++) {
     gap_model_init(m, &veh.v, (ev_regen)rg);
@@ -303,10 +305,139 @@ static void test_kernel(void)
   vehicle_free(&veh);
 }
 
+/* models/leaf2011.ini with extra lines after [vehicle] and [environment],
+ * written to path (under build/: the map is named from there). */
+static void write_ini(const char *path, const char *veh_extra, const char *env_extra)
+{
+  FILE *in = fopen("models/leaf2011.ini", "r"), *out = fopen(path, "w");
+  char line[512];
+  ASSERT(in && out);
+  if (!in || !out) { if (in) fclose(in); if (out) fclose(out); return; }
+  while (fgets(line, sizeof line, in)) {
+    if (strncmp(line, "efficiency_map", 14) == 0) {
+      const char *eq = strchr(line, '=');
+      fprintf(out, "efficiency_map = ../models/%s", eq + 1 + strspn(eq + 1, " "));
+      continue;
+    }
+    fputs(line, out);
+    if (strncmp(line, "[vehicle]", 9) == 0) fputs(veh_extra, out);
+    if (strncmp(line, "[environment]", 13) == 0) fputs(env_extra, out);
+  }
+  fclose(in);
+  ASSERT(fclose(out) == 0);
+}
+
+/* The weather keys: loading, bad values, vehicle_env against hand values,
+ * and the kernel with per-sample weather and torque against ev_step. */
+static void test_weather(void)
+{
+  const char *p = "build/gap_test_weather.ini";
+  vehicle veh;
+  write_ini(p, "rolling_resistance_temp_coeff = 0.008\n",
+            "air_density_from_ambient = true\nair_pressure_pa = 101325\n");
+  ASSERT(vehicle_load(&veh, p));
+  if (failures) return;
+  ASSERT(vehicle_env_varies(&veh));
+  double rho, crr, crr25 = veh.v.rolling_resistance;
+  vehicle_env(&veh, 0, &rho, &crr);
+  CLOSE(rho, 101325 / (287.05 * 273.15), 1e-12);        /* 1.29228 kg/m^3 */
+  CLOSE(crr, crr25 / (1 - 0.008 * 25), 1e-15);          /* +25 % at 0 degC */
+  vehicle_env(&veh, 25, &rho, &crr);
+  CLOSE(crr, crr25, 1e-15);
+  vehicle_env(&veh, GAP_NAN, &rho, &crr);               /* not measured */
+  CLOSE(rho, veh.v.air_density_kg_m3, 0);
+  CLOSE(crr, crr25, 0);
+  double rho40;
+  vehicle_env(&veh, -40, &rho40, &crr);
+  vehicle_env(&veh, -300, &rho, &crr);                  /* clamped */
+  CLOSE(rho, rho40, 0);
+
+  /* the kernel with the weather of a 0..10 degC ramp, and its torque */
+  gap_model *m = xcalloc(1, sizeof *m);
+  gap_model_init(m, &veh.v, EV_REGEN_FULL);
+  make_profile();
+  static double beta[NK], pm[NK], tq[NK], rr[NK], oi[NK], ov[NK], os[NK], ovr[NK];
+  gap_simout o = { oi, ov, os, ovr, 0, 0, NULL };
+  for (int i = 0; i < NK; i++) beta[i] = 1;
+  gap_kin k;
+  fill_kin(m, &k, beta);
+  k.rr = rr;
+  for (int i = 0; i < NK; i++) {
+    vehicle_env(&veh, k.amb[i], &rho, &crr);
+    k.ad[i] = 0.5 * rho * kv[i] * kv[i];
+    rr[i] = crr / crr25;
+  }
+  gap_aug a;
+  gap_aug_neutral(m, &a);
+  gap_drive(m, &a, &k, pm, tq);
+  gap_battery(m, &a, &k, pm, &o);
+  ev_state st;
+  ev_state_init(&st, k.soc0);
+  ev_vehicle vw = veh.v;
+  double di = 0, dq = 0;
+  for (int i = 0; i < NK; i++) {
+    vehicle_env(&veh, k.amb[i], &vw.air_density_kg_m3, &vw.rolling_resistance);
+    ev_input in = { kv[i], ka[i], kg[i], k.dt[i], 1, veh.v.accessory_power_w };
+    ev_out out;
+    ev_step(&vw, EV_REGEN_FULL, &in, &st, &out);
+    di = fmax(di, fabs(out.current_a - oi[i]));
+    dq = fmax(dq, fabs(out.torque_motor_nm - tq[i]));
+  }
+  CLOSE(di, 0, 1e-6);
+  CLOSE(dq, 0, 1e-9);
+  /* colder air and tyres take more energy than the INI's constants */
+  double e_weather = o.e_int_j;
+  k.rr = NULL;
+  for (int i = 0; i < NK; i++) k.ad[i] = 0.5 * veh.v.air_density_kg_m3 * kv[i] * kv[i];
+  gap_drive(m, &a, &k, pm, NULL);
+  gap_battery(m, &a, &k, pm, &o);
+  ASSERT(e_weather > o.e_int_j * 1.01);
+  /* a regeneration cap caps the torque with the power (at the efficiency
+   * of the uncapped torque) */
+  static double tq0[NK];
+  gap_drive(m, &a, &k, pm, tq0);
+  a.p[GAP_E_REGEN_CAP][0] = 8000;
+  gap_drive(m, &a, &k, pm, tq);
+  int bad = 0, capped = 0;
+  for (int i = 0; i < NK; i++)
+    if (pm[i] <= -8000 + 1e-9) {
+      capped++;
+      double eta = ev_motor_efficiency(&veh.v, tq0[i], k.rpm[i]);
+      bad += fabs(tq[i] * k.omega[i] * eta + 8000) > 1e-6 * 8000 || tq[i] < tq0[i] || tq[i] >= 0;
+    } else {
+      bad += tq[i] != tq0[i];
+    }
+  ASSERT(capped > 0);
+  ASSERT(bad == 0);
+  free(k.rj);
+  free(k.rw);
+  free(m);
+  vehicle_free(&veh);
+
+  /* bad weather keys are errors at their line */
+  bool q = diag_quiet_set(true);
+  write_ini(p, "", "air_density_from_ambient = yes\n");
+  ASSERT(!vehicle_load(&veh, p));
+  vehicle_free(&veh);
+  write_ini(p, "", "air_pressure_pa = 5000\n");
+  ASSERT(!vehicle_load(&veh, p));
+  vehicle_free(&veh);
+  write_ini(p, "rolling_resistance_temp_coeff = 0.02\n", "");
+  ASSERT(!vehicle_load(&veh, p));
+  vehicle_free(&veh);
+  write_ini(p, "", "");   /* without the keys: constants, as before */
+  ASSERT(vehicle_load(&veh, p));
+  ASSERT(!vehicle_env_varies(&veh));
+  vehicle_free(&veh);
+  diag_quiet_set(q);
+  remove(p);
+}
+
 int main(void)
 {
   test_stats();
   test_kernel();
+  test_weather();
   printf("gap_test: %d checks, %d failures\n", checks, failures);
   return failures != 0;
 }
