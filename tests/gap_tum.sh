@@ -17,8 +17,10 @@
 # A/C (12 V loads: blower, lights); with the heating withheld, the held-out
 # trips choose drag x1.17 to carry that loss rather than rolling_resistance,
 # which the training trips and the torque prefer; with rolling, the joint
-# fit estimates about 1.13 times the withheld energy.  The accessory energy
-# is the sum over the selected accessory effects.
+# fit estimates about 1.13 times the withheld energy.  The choice hangs on
+# the split: with the trips given in the other order (training and
+# held-out halves swapped) gap takes grade_offset and estimates 1.150.
+# The accessory energy is the sum over the selected accessory effects.
 cd "$(dirname "$0")/.." || exit 2
 . tests/gap/lib.sh
 S=../shared/data/tum-bmw-i3
