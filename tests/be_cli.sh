@@ -60,6 +60,7 @@ for k in table unrolled; do
     grep -q 'double float_; ' $D/n_$k.h && grep -q 'void static__eval(const static__inputs' $D/n_$k.h ||
     fail "names.fcl --emit $k: unexpected identifiers in $D/n_$k.h"
   $CC $STRICT -Iruntime -c $D/n_$k.c -o $D/n_$k.o || fail "names.fcl --emit $k does not compile"
+  be_clang $D/n_$k.c || fail "names.fcl --emit $k does not compile under clang"
 done
 
 # a comment terminator in the model's path

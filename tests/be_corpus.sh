@@ -2,7 +2,8 @@
 # Every model of the shared FCL corpus that the front end accepts (each
 # FUNCTION_BLOCK of files with several), compiled by both C back ends, agrees
 # with the reference evaluator (tests/unit/be_agree.c, |d| <= 1e-12 of the
-# output's scale), and the generated C builds with the strict flags.  Models
+# output's scale), and the generated C builds with the strict flags (gcc;
+# clang too for the fast-path models and a few general-path ones).  Models
 # on the fast path get 10^5 random inputs besides every breakpoint, corner,
 # NaN and inf; models on the general path (whose C calls fz_eval itself, so
 # only the wrapper is under test, and whose smooth shapes make the reference
@@ -20,6 +21,15 @@ if [ "$1" = --one ]; then # one model: --one N FILE BLOCK
     exit 1
   fi
   path=$(be_path $dir/t.c)
+  # clang as well: every fast-path file, and the general path's (one shape
+  # for every model) on the first few models
+  if [ $path = fast ] || [ $n -le 3 ]; then
+    if ! be_clang $dir/t.c $dir/u.c >$dir.clang 2>&1; then
+      echo "FAIL clang: $f $opt"
+      head -20 $dir.clang | sed 's/^/  /'
+      exit 1
+    fi
+  fi
   nr="--random 100 --reps 1"
   [ $path = fast ] && nr="--random 100000"
   if out=$($dir/agree "$f" $opt $nr 2>&1); then

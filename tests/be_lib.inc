@@ -105,3 +105,9 @@ be_inputs() {
             for (i = 1; i <= k; i++) s = s (i > 1 ? " " : "") sprintf("%.9g", lo[names[i]] + (hi[names[i]] - lo[names[i]]) * rand())
             print s } }' "$1"
 }
+
+# be_clang FILE...: the strict flags under clang too, when it is installed
+be_clang() {
+  command -v clang >/dev/null 2>&1 || return 0
+  clang $STRICT -Iruntime -fsyntax-only "$@"
+}
