@@ -10,9 +10,7 @@
 # from a sentinel and feeds NaN inputs and inputs where no rule fires).
 . tests/be_lib.inc
 be_need_fclc
-D=$BE/cli
-rm -rf "$D"
-mkdir -p "$D"
+be_workdir cli
 fail() { echo "FAIL: $*"; exit 1; }
 
 # bad command lines: exit 1, a message, no output
@@ -84,4 +82,5 @@ for real in double float; do
   [ "$(be_path $D/agree_$real/t.c)" = fast ] || fail "names.fcl did not take the fast path"
   $D/agree_$real/agree tests/be/names.fcl --random 20000 --tol $tol 2>/dev/null || fail "names.fcl ($real) disagrees"
 done
+be_done
 echo "ok"

@@ -12,7 +12,7 @@
 . tests/be_lib.inc
 
 if [ "$1" = --one ]; then # one model: --one N FILE BLOCK
-  n=$2 f=$3 b=$4 dir=$BE/corpus/m$2
+  n=$2 f=$3 b=$4 dir=$BE_CORPUS/m$2
   opt=
   [ "$b" = - ] || opt="--block $b"
   if ! be_build $dir "$f" $opt >$dir.log 2>&1; then
@@ -45,9 +45,8 @@ fi
 be_need_fclc
 C=../shared/fcl-corpus
 [ -d $C ] || { echo "no $C (the shared FCL corpus): skipped"; exit 77; }
-D=$BE/corpus
-rm -rf $D
-mkdir -p $D
+be_workdir corpus
+export BE_CORPUS=$D
 be_engine || exit 1
 list=$D/models.txt
 be_models | awk '{ print NR, $0 }' >$list
@@ -57,4 +56,5 @@ cat $D/results.txt
 fails=$(grep -c '^FAIL' $D/results.txt)
 fast=$(grep -c '^ok (fast)' $D/results.txt)
 echo "$n corpus models, $fast on the fast path, $fails failures"
-[ "$fails" -eq 0 ] && [ "$(grep -c '^ok' $D/results.txt)" -eq $n ]
+[ "$fails" -eq 0 ] && [ "$(grep -c '^ok' $D/results.txt)" -eq $n ] || exit 1
+be_done

@@ -7,9 +7,7 @@
 . tests/be_lib.inc
 be_need_fclc
 [ -x build/be_same ] || { echo "no build/be_same: run make check"; exit 77; }
-D=$BE/fcl
-rm -rf $D
-mkdir -p $D
+be_workdir fcl
 n=0 fails=0
 be_models flmrb >$D/models.txt
 while read -r f b; do
@@ -36,4 +34,5 @@ while read -r f b; do
   echo "ok: $f $opt"
 done <$D/models.txt
 echo "$n models round-tripped through --emit fcl, $fails failures"
-[ $fails -eq 0 ] && [ $n -gt 0 ]
+[ $fails -eq 0 ] && [ $n -gt 0 ] || exit 1
+be_done

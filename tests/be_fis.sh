@@ -9,9 +9,7 @@
 . tests/be_lib.inc
 be_need_fclc
 command -v fuzzylite >/dev/null 2>&1 || { echo "fuzzylite is not installed"; exit 77; }
-D=$BE/fis
-rm -rf $D
-mkdir -p $D
+be_workdir fis
 n=0 fails=0 k=0
 be_models flmrb >$D/models.txt
 while read -r f b; do
@@ -40,4 +38,5 @@ while read -r f b; do
   fi
 done <$D/models.txt
 echo "$n models through .fis, $fails failures"
-[ $fails -eq 0 ] && [ $n -gt 0 ]
+[ $fails -eq 0 ] && [ $n -gt 0 ] || exit 1
+be_done

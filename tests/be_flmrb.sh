@@ -8,7 +8,7 @@
 . tests/be_lib.inc
 be_need_fclc
 M=models/flmrb.fcl
-D=$BE/flmrb
+be_workdir flmrb
 set -e
 
 be_build $D/double $M
@@ -41,3 +41,4 @@ for k in table unrolled; do
   cmp $D/run1/x.h $D/run2/x.h
 done
 echo "deterministic"
+be_done

@@ -11,9 +11,7 @@
 . tests/be_lib.inc
 be_need_fclc
 command -v fuzzylite >/dev/null 2>&1 || { echo "fuzzylite is not installed"; exit 77; }
-D=$BE/fuzzylite
-rm -rf $D
-mkdir -p $D
+be_workdir fuzzylite
 n=0 fails=0 skipped=0
 be_models flmrb >$D/models.txt
 while read -r f b; do
@@ -70,4 +68,5 @@ while read -r f b; do
   fi
 done <$D/models.txt
 echo "$n models through fuzzylite ($skipped not expressible in its dialect), $fails failures"
-[ $fails -eq 0 ] && [ $n -gt 0 ]
+[ $fails -eq 0 ] && [ $n -gt 0 ] || exit 1
+be_done

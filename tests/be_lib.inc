@@ -19,11 +19,13 @@ be_engine() { # the table engine and the harness, once per real type
   for real in double float; do
     o=$BE/agree_$real.o
     [ -f $o ] && [ $o -nt tests/unit/be_agree.c ] && continue
+    # written beside and renamed: other make check runs may share build/
     $CC -std=c11 -O2 -DBE_REAL=$real -Iruntime -Ifclc -Itests/unit -c tests/unit/be_agree.c \
-      -o $o || return 1
+      -o $o.$$ && mv $o.$$ $o || return 1
   done
   [ -f $BE/fz_table.o ] && [ $BE/fz_table.o -nt runtime/fz_table.c ] && return 0
-  $CC $STRICT -O2 -Iruntime -c runtime/fz_table.c -o $BE/fz_table.o
+  $CC $STRICT -O2 -Iruntime -c runtime/fz_table.c -o $BE/fz_table.o.$$ &&
+    mv $BE/fz_table.o.$$ $BE/fz_table.o
 }
 
 be_build() {
@@ -89,7 +91,7 @@ be_models() {
       blocks=$(sed -n 's/^[[:space:]]*FUNCTION_BLOCK[[:space:]]\{1,\}\([A-Za-z_][A-Za-z0-9_]*\).*/\1/p' "$f")
       [ "$(echo "$blocks" | wc -l)" -gt 1 ] || blocks=-
       for b in $blocks; do echo "$f $b"; done
-    done >$cache.tmp && mv $cache.tmp $cache
+    done >$cache.$$ && mv $cache.$$ $cache
   fi
   cat $cache
 }
@@ -110,4 +112,16 @@ be_inputs() {
 be_clang() {
   command -v clang >/dev/null 2>&1 || return 0
   clang $STRICT -Iruntime -fsyntax-only "$@"
+}
+
+# be_workdir NAME: a fresh directory for one run of a test ($BE/NAME.PID, so
+# that make check runs sharing build/ do not collide); be_done removes it
+# when the test passed (a failed run leaves it for a look).
+be_workdir() {
+  D=$BE/$1.$$
+  rm -rf "$D"
+  mkdir -p "$D"
+}
+be_done() {
+  rm -rf "$D"
 }
