@@ -274,13 +274,9 @@ void gap_battery(const gap_model *m, const gap_aug *a, const gap_kin *k,
     /* eq 8-11 as ev_battery_solve, with the resistance scaled */
     double e = ocv_lookup(m, soc);
     double r = ev_resistance(veh, soc, p < 0) * rs;
-    double disc = e * e - 4 * r * p, cur;
-    if (p > 0 && e <= 0) cur = 0;
-    else if (disc < 0) cur = e / (2 * r);
-    else {
-      double den = e + sqrt(disc);
-      cur = den > 0 ? 2 * p / den : 0;
-    }
+    ev_battery_out bo;
+    ev_battery_current(e, r, p, &bo);
+    double cur = bo.current_a;
     double vt = e - r * cur;
     o->i[i] = cur;
     o->v[i] = vt;
