@@ -506,6 +506,89 @@ static void on_row(int term_char, void *ctx) {
   t->n++;
 }
 
+/* Logger fills.  A stretch of FILL_MIN_S or more over which the battery
+ * current is an exact straight line (every second difference within the
+ * log's 0.01 A rounding) is not a measurement but a dropout the logger
+ * filled, by interpolation or by holding the last value: on the 43 TUM i3
+ * trips the longest real stretch is 9.6 s, while TripB02 has 160 s of
+ * linear ramps in every channel (its heating power climbs to 40 kW) and
+ * TripB28 ends with 162 s of held values.  The test is made only on a log
+ * whose current is otherwise noisy (median second difference at least
+ * twice the rounding): a noise-free simulated log is smooth everywhere.
+ * In a fill the measured channels are marked not measured (NaN) and the
+ * accessory power is held at its last value before it; a note names the
+ * stretch. */
+enum { FILL_MIN_S = 30 };
+static const double fill_tol = 0.0105;
+
+static int cmp_dbl(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static double d2_abs(const double *c, size_t i) {
+  return fabs(c[i + 1] - 2 * c[i] + c[i - 1]);
+}
+
+static void mark_fill(trip *t, size_t a, size_t b) {
+  const double *time = t->ch[CH_TIME];
+  for (int c = 0; c < CH_COUNT; c++) {
+    if (!t->ch[c] || channel_kinds[c] != CHK_MEAS)
+      continue;
+    for (size_t i = a; i <= b; i++) {
+      if (!isnan(t->ch[c][i]))
+        t->nmissing[c]++;
+      t->ch[c][i] = NAN_D;
+    }
+  }
+  if (t->ch[CH_AUX] && a > 0)
+    for (size_t i = a; i <= b; i++)
+      t->ch[CH_AUX][i] = t->ch[CH_AUX][a - 1];
+  diag_note(t->path, t->line[a],
+            "the current is an exact straight line from %.1f s to %.1f s (%.0f s): a logger "
+            "fill, not a measurement; its measured channels are not used%s",
+            time[a], time[b], time[b] - time[a],
+            t->ch[CH_AUX] && a > 0 ? " and the accessory power is held" : "");
+}
+
+static void find_fills(trip *t) {
+  const double *c = t->ch[CH_CURRENT], *time = t->ch[CH_TIME];
+  size_t n = t->n, m = 0;
+  if (!c || n < 3)
+    return;
+  double *d = xmalloc(n * sizeof *d);
+  for (size_t i = 1; i + 1 < n; i++)
+    if (!isnan(c[i - 1]) && !isnan(c[i]) && !isnan(c[i + 1]))
+      d[m++] = d2_abs(c, i);
+  bool noisy = false;
+  if (m > 0) {
+    qsort(d, m, sizeof *d, cmp_dbl);
+    noisy = d[m / 2] >= 2 * fill_tol;
+  }
+  free(d);
+  if (!noisy)
+    return;
+  /* runs of interior points i with |c[i+1] - 2 c[i] + c[i-1]| <= tol:
+   * samples i - 1 .. i + 1 all lie on the line */
+  size_t start = 0;
+  bool in = false;
+  for (size_t i = 1; i <= n; i++) {
+    bool lin = i + 1 < n && !isnan(c[i - 1]) && !isnan(c[i]) && !isnan(c[i + 1]) &&
+               d2_abs(c, i) <= fill_tol * (1 + 1e-9 * fabs(c[i]));
+    if (lin && !in) {
+      start = i - 1;
+      in = true;
+    } else if (!lin && in) {
+      size_t end = i; /* the last point on the line */
+      if (end >= n)
+        end = n - 1;
+      if (time[end] - time[start] >= FILL_MIN_S)
+        mark_fill(t, start, end);
+      in = false;
+    }
+  }
+}
+
 bool trip_read(trip *t, const char *path, const trip_options *opt) {
   reader r;
   struct csv_parser p;
@@ -598,7 +681,10 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
   free(r.val);
   free(r.st);
   free(r.bad);
-  return ok && !r.failed && diag_count() == errors0;
+  ok = ok && !r.failed && diag_count() == errors0;
+  if (ok)
+    find_fills(t);
+  return ok;
 }
 
 void trip_free(trip *t) {
