@@ -29,8 +29,10 @@
 const gap_effect_info gap_effects[GAP_EFFECT_COUNT] = {
   [GAP_E_AUX_LOAD] = { "aux_load", GAP_STAGE_AUX, 1, { "power_w", 0 },
     "extra constant accessory power" },
-  [GAP_E_AUX_TEMP] = { "aux_temperature", GAP_STAGE_AUX, 1, { "w_per_degc", 0 },
-    "accessory power per degC of ambient below the set point" },
+  [GAP_E_AUX_TEMP] = { "aux_temperature", GAP_STAGE_AUX, 2,
+    { "w_per_degc", "warmup_w_per_degc" },
+    "accessory power per degC of ambient below the set point, steady plus a cabin "
+    "warm-up that decays from the log's start" },
   [GAP_E_REGEN_CUTOFF] = { "regen_cutoff_speed", GAP_STAGE_DRIVE, 2,
     { "speed_kmh", "ramp_kmh" },
     "no regeneration below a speed, full above it plus a linear ramp" },
@@ -130,6 +132,19 @@ double gap_model_ocv(const gap_model *m, double soc) { return ocv_lookup(m, soc)
 static double clampd(double x, double lo, double hi)
 {
   return x < lo ? lo : x > hi ? hi : x;
+}
+
+void gap_kin_cold(gap_kin *k, const double *time)
+{
+  k->cold = k->warm = NULL;
+  if (!k->amb) return;
+  k->cold = xmalloc((k->n ? k->n : 1) * sizeof *k->cold);
+  k->warm = xmalloc((k->n ? k->n : 1) * sizeof *k->warm);
+  for (size_t i = 0; i < k->n; i++) {
+    double d = GAP_AUX_SET_POINT_C - k->amb[i];
+    k->cold[i] = d > 0 ? d : 0;
+    k->warm[i] = k->cold[i] * exp(-(time[i] - time[0]) / GAP_AUX_WARMUP_S);
+  }
 }
 
 void gap_kin_rpm(const gap_model *m, gap_kin *k)
@@ -260,17 +275,14 @@ void gap_battery(const gap_model *m, const gap_aug *a, const gap_kin *k,
 {
   const ev_vehicle *veh = &m->v;
   double extra = a->p[GAP_E_AUX_LOAD][0];
-  double slope = a->p[GAP_E_AUX_TEMP][0];
+  double slope = a->p[GAP_E_AUX_TEMP][0], warm = a->p[GAP_E_AUX_TEMP][1];
   double rs = a->p[GAP_E_BATTERY_R][0];
   double q = 3600.0 * a->p[GAP_E_CAPACITY][0];
   double eta_b = veh->charge_efficiency;
   double soc = k->soc0, e_bat = 0, e_int = 0;
   for (size_t i = 0; i < k->n; i++) {
     double p = pm[i] + k->aux[i] + extra;
-    if (slope != 0 && k->amb) {
-      double d = GAP_AUX_SET_POINT_C - k->amb[i];
-      if (d > 0) p += slope * d;
-    }
+    if (k->cold) p += slope * k->cold[i] + warm * k->warm[i];
     /* eq 8-11 as ev_battery_solve, with the resistance scaled */
     double e = ocv_lookup(m, soc);
     double r = ev_resistance(veh, soc, p < 0) * rs;
@@ -300,7 +312,8 @@ void gap_battery(const gap_model *m, const gap_aug *a, const gap_kin *k,
 
 /* NAME=V[:V2]: the second value only for two-parameter effects; a missing
  * ramp of regen_cutoff_speed defaults to 5 km/h (the i3 logs regenerate
- * partly between 5 and 10 km/h). */
+ * partly between 5 and 10 km/h), a missing warm-up of aux_temperature to
+ * none. */
 bool gap_aug_parse(const gap_model *m, const char *spec, gap_aug *a, const char *what)
 {
   char *buf = xstrdup(spec), *next;
@@ -323,7 +336,7 @@ bool gap_aug_parse(const gap_model *m, const char *spec, gap_aug *a, const char 
     }
     char *v2 = strchr(eq + 1, ':');
     if (v2) *v2++ = 0;
-    double x, y = 5;
+    double x, y = e == GAP_E_REGEN_CUTOFF ? 5 : 0;
     if (!parse_double(eq + 1, &x) || (v2 && !parse_double(v2, &y))) {
       diag_error(NULL, 0, "%s: effect '%s' needs a finite number, not '%s%s%s'", what,
                  tok, eq + 1, v2 ? ":" : "", v2 ? v2 : "");

@@ -281,7 +281,7 @@ double gap_rng_uniform(gap_rng *r);
 double gap_rng_normal(gap_rng *r);
 double gap_quantile(double *x, size_t n, double p);   /* sorts x */
 
-enum { GAP_NM_MAX = 4 };
+enum { GAP_NM_MAX = 6 };
 typedef double (*gap_fn1)(void *ctx, double x);
 typedef double (*gap_fnn)(void *ctx, const double *x);
 double gap_brent_min(gap_fn1 f, void *ctx, double lo, double hi, double xtol,
@@ -343,7 +343,10 @@ int gap_effect_lookup(const char *name);   /* -1 when unknown */
 
 /* Parameter values of every effect (neutral = the model as configured). */
 typedef struct { double p[GAP_EFFECT_COUNT][GAP_PMAX]; } gap_aug;
-enum { GAP_AUX_SET_POINT_C = 18 };   /* aux_temperature's set point */
+/* aux_temperature's set point and the time constant of its warm-up term
+ * (a cabin that starts at ambient, warmed by a heater whose extra power
+ * decays as exp(-t / tau) from the log's start) */
+enum { GAP_AUX_SET_POINT_C = 18, GAP_AUX_WARMUP_S = 300 };
 
 /* The model the effects act on: the vehicle, the strategy, an OCV table. */
 enum { GAP_OCV_N = 4096, GAP_TQ_RES = 1024 };
@@ -365,6 +368,8 @@ double gap_model_ocv(const gap_model *m, double soc);
 typedef struct {
   size_t n;
   double *dt, *v, *a, *gc, *gs, *ad, *omega, *rpm, *beta, *aux, *amb;
+  double *cold;         /* degC of ambient below the set point (>= 0)     */
+  double *warm;         /* cold * exp(-(t - t0) / GAP_AUX_WARMUP_S)       */
   double *rr;           /* rolling resistance factor (weather), NULL = 1  */
   const double *soc_ref; /* measured SOC (fraction, NaN = missing) or NULL */
   int *rj;              /* motor map column cell of the sample's rpm      */
@@ -374,6 +379,8 @@ typedef struct {
 
 /* Fills k->rj, k->rw from k->rpm (allocates them). */
 void gap_kin_rpm(const gap_model *m, gap_kin *k);
+/* k->cold and k->warm from k->amb (both NULL without it) */
+void gap_kin_cold(gap_kin *k, const double *time);
 
 /* Outputs of a simulated trip. */
 typedef struct {
@@ -449,6 +456,8 @@ typedef struct {
   int round, group;
   double par[GAP_PMAX], sd[GAP_PMAX];
   double nll_train, dbic, dbic0;   /* dbic: held-out BIC change at its round */
+  int joint_with;                  /* selected jointly with this effect, or -1 */
+  int sel_pos;                     /* position in the selection order        */
   double ho_rmse[2], ho_volt[2], ho_soc[2], ho_energy[2];  /* before, after */
   double energy_kwh;
   long nsim_fit;
@@ -474,6 +483,7 @@ typedef struct {
   gap_trip *tr;
   size_t ntr, ntrain;
   const char *fold_mode;           /* "trips" or "blocks" */
+  bool refit_all;                  /* selected parameters refitted on all data */
   bool use[GAP_NCH], has_soc, enabled[GAP_EFFECT_COUNT];
   bool forced[GAP_EFFECT_COUNT];   /* --force: selected whatever the BIC says */
   bool fit_voltage;                /* --fit-voltage: score the voltage too */

@@ -240,7 +240,9 @@ static bool effect_setup(const gap_ctx *g, int e, effect_box *b)
     *b = (effect_box){ { -3000 }, { 12000 }, { 500 }, { 20 } };
     return true;
   case GAP_E_AUX_TEMP:
-    *b = (effect_box){ { -200 }, { 800 }, { 50 }, { 2 } };
+    /* the probe is the steady term alone (the collinearity check compares
+     * it with aux_load); the warm-up starts at none */
+    *b = (effect_box){ { -200, -400 }, { 800, 3000 }, { 50, 0 }, { 2, 8 } };
     return g->amb_below_set > 0;
   case GAP_E_REGEN_CUTOFF:
     *b = (effect_box){ { 0, 0 }, { 40, 25 }, { 12, 5 }, { 0.5, 0.5 } };
@@ -460,6 +462,7 @@ static bool screen(gap_ctx *g, int e, const effect_box *b, fit_ctx *c, gap_resul
     if (x[0] > b->hi[0]) x[0] = b->hi[0];
     r->par[0] = x[0];
     r->sd[0] = cur > 0 ? sqrt(1 / cur) : GAP_NAN;
+    for (int j = 1; j < GAP_PMAX; j++) { r->par[j] = g->base.p[e][j]; r->sd[j] = GAP_NAN; }
   }
   r->nll_train = f0 - gain;
   r->screened = true;
@@ -477,6 +480,36 @@ typedef struct {
   int n, eff[GAP_NM_MAX], par[GAP_NM_MAX];
 } joint_ctx;
 
+/* The search box of a joint fit: start, bounds, initial step (ksd
+ * standard errors where the effect has one, else ten Hessian steps, and
+ * never under ksd of those) and Hessian step of every parameter. */
+typedef struct {
+  double x[GAP_NM_MAX], lo[GAP_NM_MAX], hi[GAP_NM_MAX], step[GAP_NM_MAX], h[GAP_NM_MAX];
+} joint_box;
+
+/* Appends effect s's parameters, started from `from`; false when they do
+ * not fit in GAP_NM_MAX. */
+static bool joint_add(const gap_ctx *g, joint_ctx *j, joint_box *jb, int s, const gap_aug *from,
+                      double ksd)
+{
+  effect_box b;
+  effect_setup(g, s, &b);
+  if (j->n + gap_effects[s].nparam > GAP_NM_MAX) return false;
+  for (int p = 0; p < gap_effects[s].nparam; p++) {
+    int n = j->n++;
+    jb->x[n] = from->p[s][p];
+    jb->lo[n] = b.lo[p];
+    jb->hi[n] = b.hi[p];
+    jb->h[n] = b.h[p];
+    double sd = g->res[s].sd[p];
+    jb->step[n] = sd == sd && sd > 0 ? ksd * sd : 10 * b.h[p];
+    if (jb->step[n] < ksd * b.h[p]) jb->step[n] = ksd * b.h[p];
+    j->eff[n] = s;
+    j->par[n] = p;
+  }
+  return true;
+}
+
 static double joint_fn(void *vctx, const double *x)
 {
   joint_ctx *j = vctx;
@@ -490,28 +523,17 @@ static double joint_fn(void *vctx, const double *x)
 static void joint_refit(gap_ctx *g, int e, gap_aug *trial)
 {
   joint_ctx j;
-  double x[GAP_NM_MAX], lo[GAP_NM_MAX], hi[GAP_NM_MAX], step[GAP_NM_MAX], f;
+  joint_box jb;
+  double f;
   j.c = fit_context(g, e, trial);
   j.n = 0;
   for (int k = 0; k <= g->nsel; k++) {
     int s = k < g->nsel ? g->sel[k] : e;
     if (s == GAP_E_TIME_LAG || (k < g->nsel && s == e)) continue;
-    effect_box b;
-    effect_setup(g, s, &b);
-    for (int p = 0; p < gap_effects[s].nparam; p++) {
-      if (j.n == GAP_NM_MAX) return;   /* too many: keep the greedy fit */
-      x[j.n] = trial->p[s][p];
-      lo[j.n] = b.lo[p];
-      hi[j.n] = b.hi[p];
-      double sd = g->res[s].sd[p];
-      step[j.n] = sd == sd && sd > 0 ? 4 * sd : 10 * b.h[p];
-      if (step[j.n] < 4 * b.h[p]) step[j.n] = 4 * b.h[p];
-      j.eff[j.n] = s;
-      j.par[j.n] = p;
-      j.n++;
-    }
+    if (!joint_add(g, &j, &jb, s, trial, 4)) return;   /* too many: keep the greedy fit */
   }
   if (j.n < 2) return;
+  double *x = jb.x, *lo = jb.lo, *hi = jb.hi, *step = jb.step;
   gap_nelder_mead(joint_fn, &j, j.n, x, step, lo, hi, 1e-3, 40 * j.n, &f);
   for (int k = 0; k < j.n; k++) trial->p[j.eff[k]][j.par[k]] = x[k];
 }
@@ -536,7 +558,7 @@ static void fit_effect(gap_ctx *g, int e, gap_result *r)
     int nev;
     x[0] = gap_brent_min(fit_fn1, &c, b.lo[0], b.hi[0], (b.hi[0] - b.lo[0]) * 2e-4, 40,
                          &f, &nev);
-  } else {
+  } else if (e == GAP_E_REGEN_CUTOFF) {
     /* A coarse scan of the cutoff speed with the default ramp finds the
      * basin; Nelder-Mead then refines speed and ramp together. */
     double best = GAP_INF;
@@ -547,6 +569,19 @@ static void fit_effect(gap_ctx *g, int e, gap_result *r)
     }
     double step[2] = { 2, 2 };
     gap_nelder_mead(fit_fn, &c, 2, x, step, b.lo, b.hi, 1e-4, 60, &f);
+  } else {
+    /* a smooth two-parameter effect: Nelder-Mead from neutral with steps
+     * of a fifth of the probe (the warm-up's, of the steady term's) */
+    gap_aug n;
+    gap_aug_neutral(&g->m, &n);
+    double step[GAP_PMAX];
+    for (int j = 0; j < np; j++) {
+      x[j] = g->base.p[e][j];
+      double pr = b.probe[j] - n.p[e][j];
+      step[j] = pr != 0 ? 0.2 * pr : 0.2 * (b.probe[0] - n.p[e][0]) * (b.hi[j] / b.hi[0]);
+      if (fabs(step[j]) < 4 * b.h[j]) step[j] = 4 * b.h[j];
+    }
+    gap_nelder_mead(fit_fn, &c, np, x, step, b.lo, b.hi, 1e-4, 80, &f);
   }
   for (int j = 0; j < np; j++) r->par[j] = x[j];
   r->nll_train = f;
@@ -798,6 +833,7 @@ bool gap_prepare_trip(const gap_model *m, const vehicle *veh, const beta_source 
     }
     if (first != first) { free(k->amb); k->amb = NULL; }
   }
+  gap_kin_cold(k, t->ch[CH_TIME]);
   /* the weather of each sample (vehicle_env): rho in k->ad, the rolling
    * resistance as a factor on the INI's */
   k->rr = k->amb && vehicle_env_varies(veh) ? alloc_d(n) : NULL;
@@ -874,6 +910,7 @@ void gap_free_trip(gap_trip *tr)
   gap_kin *k = &tr->k;
   free(k->dt); free(k->v); free(k->a); free(k->gc); free(k->gs); free(k->ad);
   free(k->omega); free(k->rpm); free(k->beta); free(k->aux); free(k->amb); free(k->rr);
+  free(k->cold); free(k->warm);
   free(k->rj); free(k->rw);
   free(tr->regime);
   free(tr->im_raw); free(tr->im); free(tr->vm_raw); free(tr->vm); free(tr->sm);
@@ -1247,7 +1284,7 @@ static int cmp_rank(const void *a, const void *b, const gap_ctx *g)
 {
   const gap_result *x = &g->res[*(const int *)a], *y = &g->res[*(const int *)b];
   if (x->selected != y->selected) return x->selected ? -1 : 1;
-  if (x->selected) return x->round - y->round;
+  if (x->selected) return x->sel_pos - y->sel_pos;
   if (x->applicable != y->applicable) return x->applicable ? -1 : 1;
   return (x->dbic > y->dbic) - (x->dbic < y->dbic);
 }
@@ -1339,6 +1376,125 @@ static void time_lag_effect(gap_ctx *g)
   if (r->selected) g->sel[g->nsel++] = GAP_E_TIME_LAG;
 }
 
+/* Alternatives the held-out data cannot tell from the effect just taken:
+ * effects of other collinear groups that passed this round too, within
+ * GAP_BIC_MIN of it.  On the winter i3 logs with the heating withheld,
+ * drag (-83) and rolling_resistance (-78) are such a pair, and swapping
+ * the training and held-out halves reverses their order; taking one
+ * would pretend to tell them apart, and the accessory load would absorb
+ * the road load the other one carries.  They are refitted jointly with
+ * it (one Nelder-Mead over all the selected parameters) and join as a
+ * group when the joint model passes the threshold on held-out data too;
+ * every member then shows the group's held-out figures. */
+static int cmp_dbic(const void *a, const void *b)
+{
+  const gap_result *x = &sort_ctx->res[*(const int *)a], *y = &sort_ctx->res[*(const int *)b];
+  return (x->dbic > y->dbic) - (x->dbic < y->dbic);
+}
+
+static void ties(gap_ctx *g, int best, int round)
+{
+  int cand[GAP_EFFECT_COUNT], nc = 0, tie[GAP_EFFECT_COUNT], nt = 0, npar = 0;
+  const gap_result *rb = &g->res[best];
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+    const gap_result *x = &g->res[e];
+    if (e == best || e == GAP_E_TIME_LAG || x->selected || !x->fitted || x->round != round)
+      continue;
+    if (x->dbic < -GAP_BIC_MIN && x->dbic - rb->dbic < GAP_BIC_MIN) cand[nc++] = e;
+  }
+  sort_ctx = g;
+  qsort(cand, (size_t)nc, sizeof cand[0], cmp_dbic);
+  for (int k = 0; k < nc; k++) {
+    bool dup = false;
+    for (int s = 0; s < g->nsel; s++) dup |= same_group(g, cand[k], g->sel[s]);
+    for (int j = 0; j < nt; j++) dup |= same_group(g, cand[k], tie[j]);
+    if (!dup) tie[nt++] = cand[k];
+  }
+  if (nt == 0) return;
+  int nsel0 = g->nsel;
+  gap_aug trial = g->base;
+  npar = gap_effects[best].nparam;
+  for (int j = 0; j < nt; j++) {
+    memcpy(trial.p[tie[j]], g->res[tie[j]].par, sizeof trial.p[0]);
+    npar += gap_effects[tie[j]].nparam;
+    if (j + 1 < nt) g->sel[g->nsel++] = tie[j];
+  }
+  joint_refit(g, tie[nt - 1], &trial);
+  g->nsel = nsel0;
+  /* held-out: the joint model against g->base_test, the score of the
+   * model before this round */
+  gap_result jr = *rb;
+  heldout(g, &trial, true, npar, &jr);
+  if (!(jr.dbic < -GAP_BIC_MIN)) return;
+  for (int j = 0; j < nt; j++) {
+    gap_result *x = &g->res[tie[j]];
+    x->selected = true;
+    x->joint_with = best;
+    g->sel[g->nsel++] = tie[j];
+  }
+  for (int j = -1; j < nt; j++) {
+    gap_result *x = &g->res[j < 0 ? best : tie[j]];
+    x->dbic = jr.dbic;
+    x->ho_rmse[1] = jr.ho_rmse[1];
+    x->ho_volt[1] = jr.ho_volt[1];
+    x->ho_soc[1] = jr.ho_soc[1];
+    x->ho_energy[1] = jr.ho_energy[1];
+    x->joint = trial;
+  }
+  g->res[best].joint_with = tie[0];
+  g->base = trial;
+}
+
+/* After the selection: the selected effects' parameters refitted jointly
+ * on all the data (training and held-out, each fold with its own
+ * variances), so that the reported parameters and energies do not hang
+ * on which half trained them (on the winter i3 logs the two halves give
+ * 75 and 87 W/degC); the held-out figures stay those of the training
+ * fit, which is what they measure.  The uncertainties are from the
+ * curvature of the all-data NLL, the parameters' joint inverse. */
+static double all_fn(void *vctx, const double *x)
+{
+  joint_ctx *j = vctx;
+  gap_aug a = j->c.trial;
+  gap_score s0, s1;
+  for (int k = 0; k < j->n; k++) a.p[j->eff[k]][j->par[k]] = x[k];
+  eval_fold(j->c.g, &a, true, 0, &s0);
+  eval_fold(j->c.g, &a, true, 1, &s1);
+  return score_nll(j->c.g, &s0, 0) + score_nll(j->c.g, &s1, 1);
+}
+
+static void refit_all(gap_ctx *g)
+{
+  joint_ctx j;
+  joint_box jb;
+  double f;
+  j.c = fit_context(g, GAP_E_TIME_LAG, &g->base);
+  j.n = 0;
+  for (int k = 0; k < g->nsel; k++) {
+    int s = g->sel[k];
+    if (s == GAP_E_TIME_LAG) continue;
+    if (!joint_add(g, &j, &jb, s, &g->base, 2)) return;   /* too many: keep the training fit */
+  }
+  if (j.n == 0) return;
+  double *x = jb.x, *lo = jb.lo, *hi = jb.hi, *step = jb.step, *h = jb.h;
+  gap_nelder_mead(all_fn, &j, j.n, x, step, lo, hi, 1e-3, 40 * j.n, &f);
+  double H[GAP_NM_MAX * GAP_NM_MAX], inv[GAP_NM_MAX * GAP_NM_MAX];
+  for (int k = 0; k < j.n; k++) {
+    if (x[k] - h[k] < lo[k]) x[k] = lo[k] + h[k];
+    if (x[k] + h[k] > hi[k]) x[k] = hi[k] - h[k];
+  }
+  f = all_fn(&j, x);
+  gap_hessian(all_fn, &j, j.n, x, h, f, H);
+  bool ok = gap_invert_spd(j.n, H, inv);
+  for (int k = 0; k < j.n; k++) {
+    gap_result *r = &g->res[j.eff[k]];
+    g->base.p[j.eff[k]][j.par[k]] = x[k];
+    r->par[j.par[k]] = x[k];
+    r->sd[j.par[k]] = ok ? sqrt(inv[k * j.n + k]) : GAP_NAN;
+  }
+  g->refit_all = true;
+}
+
 /* Greedy forward selection by held-out BIC. */
 static void which(gap_ctx *g)
 {
@@ -1348,6 +1504,7 @@ static void which(gap_ctx *g)
     r->applicable = effect_setup(g, e, &b) && g->enabled[e];
     r->effect = e;
     r->group = e;
+    r->joint_with = -1;
     if (!r->applicable && e != GAP_E_TIME_LAG) {
       /* listed with nulls, so the JSON always names all twelve */
       for (int j = 0; j < GAP_PMAX; j++) r->par[j] = r->sd[j] = GAP_NAN;
@@ -1379,6 +1536,7 @@ static void which(gap_ctx *g)
     r->selected = true;
     g->sel[g->nsel++] = best;
     g->base = r->joint;
+    if (!g->forced[best]) ties(g, best, round);
     for (int k = 0; k < g->nsel; k++) {
       int sk = g->sel[k];
       if (sk != GAP_E_TIME_LAG) memcpy(g->res[sk].par, g->base.p[sk], sizeof g->res[sk].par);
@@ -1390,6 +1548,7 @@ static void which(gap_ctx *g)
     measure_tau(g);
     score_base(g);
   }
+  refit_all(g);
   /* energy each effect adds: a selected one against the final model
    * without it, any other against the final model with it */
   double e_fin = total_energy(g, &g->base, true);
@@ -1403,6 +1562,7 @@ static void which(gap_ctx *g)
     double e1 = total_energy(g, &a, true);
     r->energy_kwh = (r->selected ? e_fin - e1 : e1 - e_fin) / 3.6e6;
   }
+  for (int k = 0; k < g->nsel; k++) g->res[g->sel[k]].sel_pos = k;
   for (int e = 0; e < GAP_EFFECT_COUNT; e++) g->rank[e] = e;
   sort_ctx = g;
   qsort(g->rank, GAP_EFFECT_COUNT, sizeof g->rank[0], cmp_rank_q);
@@ -1482,7 +1642,8 @@ static void json_str(FILE *fp, const char *s)
 }
 
 /* The params object; sd = true writes params_sd, where the fixed set
- * point of aux_temperature has no uncertainty (0). */
+ * point and warm-up time constant of aux_temperature have no uncertainty
+ * (0). */
 static void json_params(FILE *fp, const gap_result *r, const double *v, bool sd)
 {
   const gap_effect_info *ei = &gap_effects[r->effect];
@@ -1493,7 +1654,9 @@ static void json_params(FILE *fp, const gap_result *r, const double *v, bool sd)
     fputs(": ", fp);
     json_num(fp, v[j]);
   }
-  if (r->effect == GAP_E_AUX_TEMP) fprintf(fp, ", \"set_point_c\": %d", sd ? 0 : GAP_AUX_SET_POINT_C);
+  if (r->effect == GAP_E_AUX_TEMP)
+    fprintf(fp, ", \"set_point_c\": %d, \"warmup_s\": %d", sd ? 0 : GAP_AUX_SET_POINT_C,
+            sd ? 0 : GAP_AUX_WARMUP_S);
   fputc('}', fp);
 }
 
@@ -1602,7 +1765,10 @@ static void write_json(const gap_ctx *g, FILE *fp)
         gfirst = 0;
         json_str(fp, gap_effects[e].name);
       }
-    fputs("]}", fp);
+    fputs("], \"joint_with\": ", fp);
+    if (r->joint_with >= 0 && r->selected) json_str(fp, gap_effects[r->joint_with].name);
+    else fputs("null", fp);
+    fputs("}", fp);
   }
   fputs("\n  ],\n  \"collinearity\": {", fp);
   first = 1;
@@ -1676,6 +1842,8 @@ static void write_text(const gap_ctx *g, FILE *fp)
     for (int e = 0; e < GAP_EFFECT_COUNT; e++)
       if (e != r->effect && g->res[e].group == r->group && g->res[e].applicable)
         fprintf(fp, " [collinear with %s]", gap_effects[e].name);
+    if (r->joint_with >= 0 && r->selected)
+      fprintf(fp, " [jointly with %s]", gap_effects[r->joint_with].name);
     if (g->forced[r->effect]) fputs(" [forced]", fp);
     fputc('\n', fp);
   }
@@ -1874,6 +2042,7 @@ int gap_analyse(gap_ctx *g, const gap_options *o)
     if (tr->k.amb)
       for (size_t i = 0; i < tr->n; i++) g->amb_below_set += tr->k.amb[i] < GAP_AUX_SET_POINT_C;
   }
+  if (getenv("GAP_TQ_ONLY")) g->use[GAP_CI] = g->use[GAP_CS] = false;
   cache_drive(g);
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];

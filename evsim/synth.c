@@ -25,7 +25,8 @@ static void usage(FILE *fp)
         "                   [--noise-a SIGMA] [--noise-v SIGMA] [--seed N]\n"
         "                   [--regen full|fuzzy|none] [--fis F.fcl] [--soc0 PCT]\n"
         "                   [--format canonical|tum-i3] [--map SPEC] TRIP.csv -o LOG.csv\n"
-        "effects: aux_load aux_temperature regen_cutoff_speed (speed[:ramp])\n"
+        "effects: aux_load aux_temperature (w_per_degc[:warmup_w_per_degc])\n"
+        "         regen_cutoff_speed (speed[:ramp])\n"
         "         regen_power_cap mass rolling_resistance drag grade_offset time_lag\n"
         "         battery_resistance capacity motor_efficiency; --effect none injects none\n",
         fp);
@@ -118,7 +119,7 @@ int cmd_synth(int argc, char **argv)
     diag_error(in_path, 0, "synth needs at least two samples");
     goto out3;
   }
-  if (aug.p[GAP_E_AUX_TEMP][0] != 0 && !tr.t.ch[CH_AMBIENT]) {
+  if ((aug.p[GAP_E_AUX_TEMP][0] != 0 || aug.p[GAP_E_AUX_TEMP][1] != 0) && !tr.t.ch[CH_AMBIENT]) {
     diag_error(in_path, 0, "aux_temperature needs an 'ambient_c' channel in the trip");
     goto out3;
   }

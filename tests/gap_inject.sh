@@ -1,6 +1,7 @@
 #!/bin/sh
 # gap_inject: injection and recovery.  For every effect, `evsim synth`
-# injects it at a realistic size (plus 2 A current and 0.3 V voltage noise)
+# injects it at a realistic size (plus 2 A current and 0.3 V voltage noise;
+# aux_temperature twice: steady, and with a cabin warm-up)
 # into a 30 min synthetic trip; `evsim gap`, not told which, must rank it
 # first (or its collinear group first), select it, recover its parameter
 # within 20 % (of the change from neutral, for scales and the capacity),
@@ -12,10 +13,12 @@ d=build/tests/gap_inject
 mkdir -p $d
 gap_base_trip $d/base.csv || { echo "skip: no base trip"; exit 77; }
 fail=0
-# name=value  JSON key  neutral (recovery is judged on value - neutral)
-while read -r spec key neutral; do
+# name=value[:value2]  JSON key  neutral  [2: the key is value2's]
+# (recovery is judged on value - neutral)
+while read -r spec key neutral which; do
   name=${spec%%=*}
-  val=${spec#*=}; val=${val%%:*}
+  val=${spec#*=}
+  if [ "$which" = 2 ]; then val=${val#*:}; else val=${val%%:*}; fi
   $GAP_EVSIM synth --vehicle $GAP_VEH --effect "$spec" --noise-a 2 --noise-v 0.3 \
     --seed 7 $d/base.csv -o $d/$name.csv || { echo "FAIL $name: synth"; fail=1; continue; }
   $GAP_EVSIM gap --vehicle $GAP_VEH $d/$name.csv --json $d/$name.json --quiet ||
@@ -45,6 +48,7 @@ while read -r spec key neutral; do
 done <<'LIST'
 aux_load=1500 power_w 0
 aux_temperature=100 w_per_degc 0
+aux_temperature=40:250 warmup_w_per_degc 0 2
 regen_cutoff_speed=12:5 speed_kmh 0
 regen_power_cap=20000 power_w 1e9
 mass=250 extra_kg 0

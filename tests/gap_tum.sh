@@ -2,25 +2,15 @@
 # gap_tum: withheld-effect checks on the shared BMW i3 logs (skips without
 # ../shared).  Winter (B trips, 1-7.5 degC) read WITHOUT their heating and
 # A/C columns: the top effect must be an accessory load, selected, and the
-# accessory energy it estimates must cover at least 85 % of the heating +
-# A/C energy that was withheld.  Summer (A trips) with the logged accessory
-# power fed in: no accessory effect may be selected.
+# accessory energy it estimates (the sum over the selected accessory
+# effects) must be within 15 % of the heating + A/C energy that was
+# withheld.  Summer (A trips) with the logged accessory power fed in: no
+# accessory effect may be selected.
 #
-# KNOWN SHORTFALL (issue 5 asks for the estimate within +-15 %): with
-# models/bmw_i3.ini as calibrated on the summer logs (its comments) it comes
-# out about 1.27 times the withheld energy (1.55 before the weather model,
-# the motor-torque score and the calibration), so the upper bound is
-# printed, not asserted.  The winter logs need a speed-independent force
-# of about 100 N more than the summer-calibrated model (the logged motor
-# torque shows it directly: cold tyres beyond R117's linear correction,
-# cold reducer oil), and about 180 W more accessory power than heating +
-# A/C (12 V loads: blower, lights); with the heating withheld, the held-out
-# trips choose drag x1.17 to carry that loss rather than rolling_resistance,
-# which the training trips and the torque prefer; with rolling, the joint
-# fit estimates about 1.13 times the withheld energy.  The choice hangs on
-# the split: with the trips given in the other order (training and
-# held-out halves swapped) gap takes grade_offset and estimates 1.150.
-# The accessory energy is the sum over the selected accessory effects.
+# The withheld energy is integrated here from the raw logs, over the
+# samples gap analyses: the stretches it reports as logger fills (notes on
+# stderr: TripB02 has 160 s of linear ramps in which the heating channel
+# climbs to 40 kW) are left out of both.
 cd "$(dirname "$0")/.." || exit 2
 . tests/gap/lib.sh
 S=../shared/data/tum-bmw-i3
@@ -29,16 +19,23 @@ d=build/tests/gap_tum
 mkdir -p $d
 V=models/bmw_i3.ini
 fail=0
-# heating + A/C energy of the logs, kWh (what --map aux_w= withholds)
-withheld=$(for f in $S/TripB*.csv; do
-  iconv -f latin1 -t utf8 $f | awk -F';' 'NR == 1 { for (i = 1; i <= NF; i++) {
-      if ($i ~ /^Heating Power CAN/) h = i; if ($i ~ /^AirCon Power/) a = i; if ($i ~ /^Time/) c = i }
-      next }
-    { t = $c; if (NR > 2) e += (ph + pa) * 1000 * (t - pt); ph = $h; pa = $a; pt = t }
-    END { printf "%.6f\n", e / 3.6e6 }'
-done | awk '{ s += $1 } END { printf "%.4f", s }')
 $GAP_EVSIM gap --vehicle $V --format tum-i3 --map aux_w= $S/TripB*.csv --json $d/winter.json \
   > $d/winter.txt 2> $d/winter.err || { echo "FAIL: gap on the winter trips"; cat $d/winter.err; exit 1; }
+# heating + A/C energy of the logs outside the fills, kWh
+withheld=$(for f in $S/TripB*.csv; do
+  fills=$(sed -n "s|^$f:[0-9]*: note: the current is an exact straight line from \([0-9.]*\) s to \([0-9.]*\) s.*|\1 \2|p" \
+          $d/winter.err | tr '\n' ' ')
+  iconv -f latin1 -t utf8 $f | awk -F';' -v fills="$fills" 'NR == 1 {
+      nf = split(fills, fl, " ")
+      for (i = 1; i <= NF; i++) {
+        if ($i ~ /^Heating Power CAN/) h = i; if ($i ~ /^AirCon Power/) a = i; if ($i ~ /^Time/) c = i }
+      next }
+    { t = $c; out = 0
+      for (k = 1; k < nf; k += 2) if (pt >= fl[k] - 1e-6 && pt <= fl[k + 1] + 1e-6) out = 1
+      if (NR > 2 && !out) e += (ph + pa) * 1000 * (t - pt); ph = $h; pa = $a; pt = t }
+    END { printf "%.6f\n", e / 3.6e6 }'
+done | awk '{ s += $1 } END { printf "%.4f", s }')
+nfill=$(grep -c "exact straight line" $d/winter.err)
 top=$(gap_first_effect $d/winter.json)
 line=$(gap_effect_line $d/winter.json "$top")
 est=$(for a in aux_load aux_temperature; do
@@ -46,13 +43,15 @@ est=$(for a in aux_load aux_temperature; do
   [ "$(gap_field "$l" selected)" = true ] && gap_field "$l" energy_kwh
 done | awk '{ s += $1 } END { printf "%.4f", s }')
 echo "winter: top effect $top (selected: $(gap_field "$line" selected)), accessory energy" \
-     "estimate $est kWh, withheld heating + A/C $withheld kWh"
+     "estimate $est kWh, withheld heating + A/C $withheld kWh ($nfill logger fills left out)"
+echo "winter: selected: [$(gap_selected $d/winter.json | tr '\n' ' ')]"
 case $top in aux_load|aux_temperature) ;; *) echo "FAIL: top winter effect is $top"; fail=1 ;; esac
 [ "$(gap_field "$line" selected)" = true ] || { echo "FAIL: $top not selected"; fail=1; }
+[ "$nfill" -ge 1 ] || { echo "FAIL: the TripB02 fill was not reported"; fail=1; }
 awk -v e="$est" -v w="$withheld" 'BEGIN { r = e / w
-  printf "winter: estimate / withheld = %.3f (issue target 0.85 .. 1.15; upper bound %s)\n", r,
-    r <= 1.15 ? "met" : "NOT met, see the comment above"
-  exit !(r >= 0.85) }' || { echo "FAIL: the accessory estimate covers less than 85 % of the withheld energy"; fail=1; }
+  printf "winter: estimate / withheld = %.3f (within 0.85 .. 1.15: %s)\n", r,
+    (r >= 0.85 && r <= 1.15) ? "yes" : "NO"
+  exit !(r >= 0.85 && r <= 1.15) }' || { echo "FAIL: the accessory estimate is not within 15 % of the withheld energy"; fail=1; }
 
 $GAP_EVSIM gap --vehicle $V --format tum-i3 $S/TripA*.csv --json $d/summer.json \
   > $d/summer.txt 2> $d/summer.err || { echo "FAIL: gap on the summer trips"; cat $d/summer.err; exit 1; }

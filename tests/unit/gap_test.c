@@ -180,6 +180,7 @@ static void fill_kin(const gap_model *m, gap_kin *k, double *beta)
   }
   k->soc0 = 0.9;
   gap_kin_rpm(m, k);
+  gap_kin_cold(k, kt);
 }
 
 static void run(const gap_model *m, const gap_aug *a, const gap_kin *k, double *pm, gap_simout *o)
@@ -226,6 +227,8 @@ static void test_kernel(void)
     CLOSE(o.e_bat_j, st.e_battery_j, 1e-6 * fabs(st.e_battery_j));
     free(k.rj);
     free(k.rw);
+    free(k.cold);
+    free(k.warm);
   }
   gap_model_init(m, &veh.v, EV_REGEN_FULL);
   for (int i = 0; i < NK; i++) beta[i] = 1;
@@ -248,6 +251,14 @@ static void test_kernel(void)
   a.p[GAP_E_AUX_TEMP][0] = 50;
   run(m, &a, &k, pm2, &o2);
   ASSERT(o2.e_int_j - e0 > 50 * 13 * dur * 0.95 && o2.e_int_j - e0 < 50 * 13 * dur * 1.1);
+  /* its warm-up: 100 W/degC decaying from the start with 300 s */
+  a = n;
+  a.p[GAP_E_AUX_TEMP][1] = 100;
+  run(m, &a, &k, pm2, &o2);
+  double ew = 0;
+  for (int i = 0; i < NK; i++)
+    ew += 100 * fmax(0, 18 - (double)i * 10.0 / NK) * exp(-(kt[i] - kt[0]) / 300) * k.dt[i];
+  ASSERT(ew > 0 && fabs(o2.e_bat_j - et - ew) < 1e-6 * ew);
   /* mass, rolling, drag, grade up, motor efficiency down: more energy */
   int more[] = { GAP_E_MASS, GAP_E_ROLLING, GAP_E_DRAG, GAP_E_GRADE, GAP_E_MOTOR_EFF };
   double val[] = { 200, 1.3, 1.2, 0.5, 0.9 };
@@ -301,6 +312,8 @@ static void test_kernel(void)
   ASSERT(emax < 1e-7);
   free(k.rj);
   free(k.rw);
+  free(k.cold);
+  free(k.warm);
   free(m);
   vehicle_free(&veh);
 }
@@ -411,6 +424,8 @@ static void test_weather(void)
   ASSERT(bad == 0);
   free(k.rj);
   free(k.rw);
+  free(k.cold);
+  free(k.warm);
   free(m);
   vehicle_free(&veh);
 
