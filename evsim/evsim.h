@@ -483,7 +483,6 @@ typedef struct {
   gap_trip *tr;
   size_t ntr, ntrain;
   const char *fold_mode;           /* "trips" or "blocks" */
-  bool refit_all;                  /* selected parameters refitted on all data */
   bool use[GAP_NCH], has_soc, enabled[GAP_EFFECT_COUNT];
   bool forced[GAP_EFFECT_COUNT];   /* --force: selected whatever the BIC says */
   bool fit_voltage;                /* --fit-voltage: score the voltage too */

@@ -1468,6 +1468,7 @@ static void refit_all(gap_ctx *g)
   joint_ctx j;
   joint_box jb;
   double f;
+  /* the context only carries g and the trial: all_fn re-runs the drive stage */
   j.c = fit_context(g, GAP_E_TIME_LAG, &g->base);
   j.n = 0;
   for (int k = 0; k < g->nsel; k++) {
@@ -1492,7 +1493,6 @@ static void refit_all(gap_ctx *g)
     r->par[j.par[k]] = x[k];
     r->sd[j.par[k]] = ok ? sqrt(inv[k * j.n + k]) : GAP_NAN;
   }
-  g->refit_all = true;
 }
 
 /* Greedy forward selection by held-out BIC. */
@@ -2042,7 +2042,6 @@ int gap_analyse(gap_ctx *g, const gap_options *o)
     if (tr->k.amb)
       for (size_t i = 0; i < tr->n; i++) g->amb_below_set += tr->k.amb[i] < GAP_AUX_SET_POINT_C;
   }
-  if (getenv("GAP_TQ_ONLY")) g->use[GAP_CI] = g->use[GAP_CS] = false;
   cache_drive(g);
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
