@@ -18,6 +18,7 @@
  * and the simulation's steps/s on stderr.
  */
 #include "evsim.h"
+#include "lint.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -36,6 +37,7 @@ static const char usage_text[] =
     "                 [--effects NAME,...] [--json OUT.json] [--report DIR]\n"
     "       evsim synth --vehicle V.ini --effect NAME=VALUE[,...] [--noise-a SIGMA]\n"
     "                 TRIP.csv -o LOG.csv\n"
+    "       evsim lint [--format F] [--map SPEC] [--vehicle V.ini] [--strict] TRIPS...\n"
     "evsim COMMAND --help tells more.\n"
     "Trip columns: time_s speed_kmh (grade_pct | elevation_m) [current_a voltage_v\n"
     "soc_pct ambient_c motor_torque_nm aux_w]; --map 'speed_kmh=Velocity [km/h],...'\n"
@@ -291,6 +293,7 @@ static const struct {
     {"fit-battery", cmd_fit_battery},
     {"gap", cmd_gap},
     {"synth", cmd_synth},
+    {"lint", cmd_lint},
 };
 
 int main(int argc, char **argv) {

@@ -1,0 +1,113 @@
+#!/bin/sh
+# evsim_lint: each check of `evsim lint` on a small synthetic log that
+# triggers it and on one that does not; --strict turns findings into
+# errors (exit 1); --help, bad usage and unreadable logs.
+cd "$(dirname "$0")/.." || exit 2
+E=build/evsim O=build/tests/evsim_lint
+mkdir -p $O
+fail=0
+ok() { echo "ok   $*"; }
+bad() { echo "FAIL: $*"; fail=1; }
+
+# mk OUT KIND VARIANT: 600 s at 10 Hz, a speed wave with stops, a noisy
+# current that follows the power (LCG noise, rounded to 0.01 A), 370 V, SOC
+# counted with 60 Ah; VARIANT 1 plants the fault of KIND, 0 leaves it out.
+mk() {
+  awk -v kind="$2" -v fault="$3" 'BEGIN {
+    hdr = "time_s,speed_kmh,elevation_m,current_a,voltage_v,soc_pct,aux_w"
+    if (kind == "dist") hdr = hdr ",distance_m"
+    print hdr
+    s = 4711; soc = 80; d = 0; h = 500
+    for (i = 0; i <= 6000; i++) {
+      t = i / 10
+      # stops from 100 to 160 s and from 400 to 460 s
+      v = (t >= 100 && t < 160) || (t >= 400 && t < 460) ? 0 : 40 + 20 * sin(t / 15)
+      s = (1103515245 * s + 12345) % 2147483648
+      aux = 800
+      p = (v > 0 ? 8000 + 6000 * sin(t / 7) : 0) + aux
+      if (kind == "aux" && fault && t >= 110 && t < 150) aux = 4000
+      # 1 s pulses of 5 kW in aux_w; with fault 0 the battery sees them too
+      pulse = kind == "pulse" && (i % 600) >= 300 && (i % 600) < 310
+      if (pulse) { aux += 5000; if (!fault) p += 5000 }
+      c = p / 370 + (s / 2147483648 - 0.5) * 2
+      if (kind == "fill" && t >= 150) {       # a fill that is most of the log
+        if (fault) c = 20 + 10 * (t - 150) / 450
+      }
+      if (kind == "fill" && !fault && t >= 300 && t < 320) c = 5 + (t - 300) / 10  # 20 s: real
+      if (kind == "elev" && t >= 120 && t < 160) h = fault ? 520 : 500.5
+      if (kind == "soc" && fault && t >= 300) off = 2; else off = 0
+      printf "%.1f,%.3f,%.2f,%.2f,370,%.2f,%.1f", t, v, h, c, soc - off, aux
+      if (kind == "dist") printf ",%.2f", fault ? 0.9 * d : d
+      printf "\n"
+      d += v / 3.6 * 0.1
+      soc -= c * 0.1 / 3600 / 60 * 100
+    } }' > "$1"
+}
+
+for k in aux elev fill soc dist pulse; do
+  mk $O/$k-0.csv $k 0
+  mk $O/$k-1.csv $k 1
+done
+check() { # KIND CHECK-NAME [options]
+  k=$1 c=$2; shift 2
+  $E lint "$@" $O/$k-1.csv > $O/$k-1.out 2> $O/$k-1.err
+  if grep -q "^$O/$k-1.csv: flagged:.*$c" $O/$k-1.out && grep -q "warning: .*\[$c\]" $O/$k-1.err
+  then ok "$c flagged: $(sed -n "s/.*warning: \(.*\) \[$c\]/\1/p" $O/$k-1.err | head -1)"
+  else bad "$c not flagged on $k-1.csv"; cat $O/$k-1.out $O/$k-1.err; fi
+  $E lint "$@" $O/$k-0.csv > $O/$k-0.out 2> $O/$k-0.err
+  if grep -q "^$O/$k-0.csv: clean" $O/$k-0.out; then ok "$k-0.csv clean"
+  else bad "$k-0.csv flagged"; cat $O/$k-0.out $O/$k-0.err; fi
+}
+check aux aux-over-battery
+check elev elevation-jump
+check fill logger-fill
+check soc soc-vs-current
+check dist speed-vs-distance --distance distance_m
+check pulse aux-pulses
+
+# the fill that is most of the log: trip.c's own check (run) misses it today,
+# lint's is independent of the fill's share
+grep -q "straight line from 150.0 s to 600.0 s" $O/fill-1.err || bad "fill span not named"
+
+# the pulse log: aux_w is kept with its 10 unconfirmed pulses replaced;
+# an alternative channel without them is chosen when given
+grep -q "^$O/pulse-1.csv: accessory: 'aux_w'.* has 10 pulses" $O/pulse-1.out ||
+  { bad "pulse count"; cat $O/pulse-1.out; }
+awk -F, -v OFS=, 'NR == 1 { print $0 ",aux_clean"; next } { a = $7; if (a > 3000) a -= 5000; print $0, a }' \
+  $O/pulse-1.csv > $O/pulse-alt.csv
+$E lint --aux-alt aux_clean $O/pulse-alt.csv > $O/pulse-alt.out 2>&1
+grep -q "accessory: 'aux_clean' (the battery confirms it); 'aux_w' has 10 pulses" $O/pulse-alt.out &&
+  ok "the alternative the battery confirms is chosen" || { bad "alternative not chosen"; cat $O/pulse-alt.out; }
+
+# the line of a finding is the first sample of the stretch (the stop: header + 1000 rows)
+grep -q "^$O/aux-1.csv:1002: warning: standing still from 100.0 s" $O/aux-1.err ||
+  { bad "aux finding's line"; cat $O/aux-1.err; }
+
+# capacity against the vehicle's: the SOC of a 60 Ah count against 65 Ah is clean
+# (8 % off), against a 50 Ah vehicle it is flagged
+sed 's/^capacity_ah = 65/capacity_ah = 50/' tests/evsim/car.ini > $O/v50.ini
+$E lint --vehicle tests/evsim/car.ini $O/soc-0.csv > $O/cap65.out 2>&1
+$E lint --vehicle $O/v50.ini $O/soc-0.csv > $O/cap50.out 2>&1
+grep -q "clean" $O/cap65.out && grep -q "capacity of 6[0-9.]* Ah, the vehicle's is 50.0 Ah" $O/cap50.out &&
+  ok "capacity checked against the vehicle" || { bad "capacity check"; cat $O/cap65.out $O/cap50.out; }
+
+# --strict: errors and exit 1; without it exit 0; several logs, all reported
+$E lint $O/aux-1.csv $O/elev-0.csv > /dev/null 2>&1; rc=$?
+[ $rc -eq 0 ] && ok "flagged without --strict exits 0" || bad "exit $rc without --strict"
+$E lint --strict $O/aux-1.csv $O/elev-0.csv > $O/strict.out 2> $O/strict.err; rc=$?
+if [ $rc -eq 1 ] && grep -q "error: .*\[aux-over-battery\]" $O/strict.err && grep -q "elev-0.csv: clean" $O/strict.out
+then ok "--strict: error and exit 1, every log reported"; else bad "--strict (exit $rc)"; cat $O/strict.out $O/strict.err; fi
+$E lint --strict $O/elev-0.csv > /dev/null 2>&1 && ok "--strict on a clean log exits 0" || bad "--strict clean log"
+
+# usage and errors
+$E lint --help > $O/help.txt && grep -q -- "--strict" $O/help.txt && grep -q -- "--aux-alt" $O/help.txt &&
+  grep -q "Exit status" $O/help.txt && ok "--help" || bad "--help"
+$E lint > /dev/null 2>&1; [ $? -eq 2 ] && ok "no trips: exit 2" || bad "no trips exit"
+$E lint --bogus x.csv > /dev/null 2>&1; [ $? -eq 2 ] && ok "unknown option: exit 2" || bad "unknown option exit"
+$E lint $O/missing.csv 2> $O/missing.err; rc=$?
+[ $rc -eq 1 ] && grep -q "missing.csv: error: cannot open" $O/missing.err && ok "unreadable log: exit 1" ||
+  bad "unreadable log (exit $rc)"
+$E lint --distance no_such_column $O/dist-0.csv > /dev/null 2> $O/nocol.err; rc=$?
+[ $rc -eq 1 ] && grep -q "no column 'no_such_column'" $O/nocol.err && ok "missing --distance column: exit 1" ||
+  { bad "missing --distance column (exit $rc)"; cat $O/nocol.err; }
+exit $fail
