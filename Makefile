@@ -230,6 +230,14 @@ $(B)/obj/tests/unit/gap_test.o: CPPFLAGS += -Ievsim
 $(B)/gap_test: $(B)/obj/tests/unit/gap_test.o $(B)/obj/evsim/gap_stats.o $(B)/obj/evsim/effects.o \
                $(B)/obj/evsim/util.o $(B)/obj/evsim/vehicle_ini.o $(RUNTIME_EV_OBJ)
 	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lm
+# evsim lint: the fill finder and the accessory channel choice
+# (tests/evsim_lint_unit.sh).
+TEST_BINS += $(B)/lint_test
+$(B)/obj/tests/unit/lint_test.o: CPPFLAGS += -Ievsim
+$(B)/lint_test: $(B)/obj/tests/unit/lint_test.o $(B)/obj/evsim/lint.o $(B)/obj/evsim/util.o \
+                $(B)/obj/evsim/trip.o $(B)/obj/evsim/vehicle_ini.o $(RUNTIME_EV_OBJ)
+	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lm
+
 .PHONY: bench-gap
 bench: bench-gap
 bench-gap: $(B)/evsim
