@@ -129,7 +129,7 @@ firmware: $(B)/fclc
 EVSIM_SRC = evsim/main.c evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c \
             evsim/sim.c evsim/beta.c evsim/report.c evsim/fit.c
 EVSIM_SRC += evsim/gap.c evsim/gap_stats.c evsim/effects.c evsim/synth.c evsim/gap_report.c
-EVSIM_SRC += evsim/lint.c
+EVSIM_SRC += evsim/lint.c evsim/fitmotor.c
 EVSIM_OBJ = $(EVSIM_SRC:%.c=$(B)/obj/%.o)
 EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lm
 

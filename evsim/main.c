@@ -18,6 +18,7 @@
  * and the simulation's steps/s on stderr.
  */
 #include "evsim.h"
+#include "fitmotor.h"
 #include "lint.h"
 
 #include <math.h>
@@ -38,6 +39,8 @@ static const char usage_text[] =
     "       evsim synth --vehicle V.ini --effect NAME=VALUE[,...] [--noise-a SIGMA]\n"
     "                 TRIP.csv -o LOG.csv\n"
     "       evsim lint [--format F] [--map SPEC] [--vehicle V.ini] [--strict] TRIPS...\n"
+    "       evsim fit-motor --vehicle V.ini [trip options] TRIPS... -o MAP.csv\n"
+    "                 [--validate TRIPS...]\n"
     "evsim COMMAND --help tells more.\n"
     "Trip columns: time_s speed_kmh (grade_pct | elevation_m) [current_a voltage_v\n"
     "soc_pct ambient_c motor_torque_nm aux_w]; --map 'speed_kmh=Velocity [km/h],...'\n"
@@ -294,6 +297,7 @@ static const struct {
     {"gap", cmd_gap},
     {"synth", cmd_synth},
     {"lint", cmd_lint},
+    {"fit-motor", cmd_fit_motor},
 };
 
 int main(int argc, char **argv) {
