@@ -1,0 +1,617 @@
+/* fcd.c: SUMO fcd-output XML to per-vehicle trips, streamed (see fcd.h).
+ *
+ * expat parses the file in fixed-size chunks; each <vehicle> element of a
+ * <timestep> is appended to its vehicle's arrays.  The vehicles in flight
+ * are a hash table by id (for the lookup per sample) and a list in order of
+ * appearance (so that trips ending together are delivered in a fixed
+ * order).  At </timestep> every vehicle in flight that was not in it has
+ * ended and is handed to the callback; so memory follows the vehicles in
+ * flight, never the file.  Ids of vehicles that left are forgotten (keeping
+ * them would make memory grow with the file), so a vehicle that comes back
+ * is a new trip, told apart by its start time.
+ *
+ * The hash table is a few lines of chaining written here: evsim has no
+ * container library, and a whole one (glib) for one table is not worth it.
+ */
+#include "evsim.h"
+#include "fcd.h"
+
+#include <errno.h>
+#include <expat.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+const char *const fcd_end_name[FCD_END_COUNT] = {
+#define X(e, name) name,
+    FCD_ENDS(X)
+#undef X
+};
+
+const char *const fcd_road_name[FCD_ROAD_COUNT] = {
+#define X(e, name) name,
+    FCD_ROADS(X)
+#undef X
+};
+
+enum { CHUNK = 1 << 18, FIRST_CAP = 16, PROGRESS_BYTES = 1 << 25 };
+static const double deg = 3.14159265358979323846 / 180;
+
+/* A vehicle in flight. */
+typedef struct veh {
+  char *id, *type;
+  size_t n, cap;
+  double *t, *v, *a, *g, *z;
+  long *line;
+  size_t seen;            /* the timestep of its last sample (1-based)  */
+  unsigned hash;
+  struct veh *next;       /* hash chain                                 */
+} veh;
+
+/* The optional attributes a file may have.  X(enum, attribute) */
+#define FCD_OPTIONAL(X) X(ACCEL, "acceleration") X(SLOPE, "slope") X(Z, "z")
+enum {
+#define X(e, name) OPT_##e,
+  FCD_OPTIONAL(X)
+#undef X
+  OPT_COUNT
+};
+static const char *const opt_name[OPT_COUNT] = {
+#define X(e, name) name,
+    FCD_OPTIONAL(X)
+#undef X
+};
+
+typedef struct {
+  const char *path;       /* for messages                               */
+  XML_Parser p;
+  const fcd_options *opt;
+  fcd_stats *st;
+  int errors0;
+  int depth;              /* open elements                              */
+  bool root_seen, root_closed;
+  /* the current timestep */
+  bool in_step;
+  size_t step;            /* timesteps begun, the current one's number  */
+  long step_line;
+  double step_time;
+  bool step_time_ok;
+  double prev_time;       /* of the last timestep with a good time      */
+  long prev_line;
+  /* what the file has, set by its first vehicle */
+  bool schema;
+  bool has[OPT_COUNT], warned[OPT_COUNT];
+  long schema_line;
+  fcd_road road;
+  /* vehicles in flight */
+  veh **live;
+  size_t nlive, live_cap;
+  veh **bucket;
+  size_t nbucket;         /* a power of two                             */
+  size_t held;            /* samples held                               */
+  bool failed;            /* an error was reported: deliver nothing more */
+  bool stopped;           /* the parser was stopped on purpose          */
+  bool cb_stopped;        /* by the callback                            */
+} reader;
+
+/* ---- vehicles in flight ---------------------------------------------- */
+
+static unsigned hash_id(const char *s) {
+  unsigned h = 2166136261u; /* FNV-1a */
+  for (; *s; s++)
+    h = (h ^ (unsigned char)*s) * 16777619u;
+  return h;
+}
+
+static veh *find(const reader *r, const char *id, unsigned h) {
+  for (veh *v = r->bucket[h & (r->nbucket - 1)]; v; v = v->next)
+    if (v->hash == h && strcmp(v->id, id) == 0)
+      return v;
+  return NULL;
+}
+
+static void unhash(reader *r, veh *v) {
+  veh **pp = &r->bucket[v->hash & (r->nbucket - 1)];
+  while (*pp != v)
+    pp = &(*pp)->next;
+  *pp = v->next;
+}
+
+static void rehash(reader *r) {
+  size_t nb = r->nbucket * 2;
+  veh **b = xcalloc(nb, sizeof *b);
+  for (size_t i = 0; i < r->nlive; i++) {
+    veh *v = r->live[i];
+    v->next = b[v->hash & (nb - 1)];
+    b[v->hash & (nb - 1)] = v;
+  }
+  free(r->bucket);
+  r->bucket = b;
+  r->nbucket = nb;
+}
+
+static veh *add_vehicle(reader *r, const char *id, const char *type, unsigned h) {
+  veh *v = xcalloc(1, sizeof *v);
+  v->id = xstrdup(id);
+  v->type = xstrdup(type ? type : "");
+  v->hash = h;
+  if (r->nlive == r->live_cap) {
+    r->live_cap = r->live_cap ? 2 * r->live_cap : 256;
+    r->live = xrealloc(r->live, r->live_cap * sizeof *r->live);
+  }
+  r->live[r->nlive++] = v;
+  if (r->nlive > r->nbucket)
+    rehash(r); /* the new vehicle is in live, so rehash links it */
+  else {
+    v->next = r->bucket[h & (r->nbucket - 1)];
+    r->bucket[h & (r->nbucket - 1)] = v;
+  }
+  if (r->nlive > r->st->in_flight_max)
+    r->st->in_flight_max = r->nlive;
+  return v;
+}
+
+static void veh_free(veh *v) {
+  free(v->id);
+  free(v->type);
+  free(v->t);
+  free(v->v);
+  free(v->a);
+  free(v->g);
+  free(v->z);
+  free(v->line);
+  free(v);
+}
+
+static double *fit(double *p, size_t n) { return p ? xrealloc(p, n * sizeof *p) : NULL; }
+
+/* Hands v's trip to the callback (or frees it once the read has stopped). */
+static void deliver(reader *r, veh *v, fcd_end end) {
+  r->held -= v->n;
+  if (r->stopped || !r->opt->on_trip) {
+    veh_free(v);
+    return;
+  }
+  fcd_trip *t = xmalloc(sizeof *t);
+  t->id = v->id;
+  t->type = v->type;
+  t->n = v->n;
+  t->time_s = fit(v->t, v->n);
+  t->speed_kmh = fit(v->v, v->n);
+  t->accel_ms2 = fit(v->a, v->n);
+  t->elevation_m = fit(v->z, v->n);
+  t->line = xrealloc(v->line, v->n * sizeof *t->line);
+  if (r->road == FCD_ROAD_SLOPE) {
+    t->grade_pct = fit(v->g, v->n);
+  } else {
+    free(v->g);
+    t->grade_pct = r->road == FCD_ROAD_FLAT ? xcalloc(v->n, sizeof *t->grade_pct) : NULL;
+  }
+  t->end = end;
+  free(v);
+  r->st->trips++;
+  if (!r->opt->on_trip(r->opt->ctx, t)) {
+    r->stopped = r->cb_stopped = true;
+    XML_StopParser(r->p, XML_FALSE);
+  }
+}
+
+/* Ends every trip in flight. */
+static void deliver_all(reader *r, fcd_end end) {
+  for (size_t i = 0; i < r->nlive; i++)
+    deliver(r, r->live[i], end);
+  r->nlive = 0;
+  memset(r->bucket, 0, r->nbucket * sizeof *r->bucket);
+}
+
+/* ---- errors ---------------------------------------------------------- */
+
+/* After the first error nothing more is delivered: the trips in flight end
+ * with the samples before it; later errors are still listed, to the cap. */
+static void failed(reader *r) {
+  if (!r->failed) {
+    r->failed = true;
+    deliver_all(r, FCD_END_ERROR);
+  }
+  if (diag_count() - r->errors0 > DIAG_MAX_ERRORS && !r->stopped) {
+    r->stopped = true;
+    XML_StopParser(r->p, XML_FALSE);
+  }
+}
+
+static long cur_line(const reader *r) { return (long)XML_GetCurrentLineNumber(r->p); }
+
+/* ---- attributes ------------------------------------------------------ */
+
+/* SUMO's time: seconds, or [[d:]hh:]mm:ss[.s] with --human-readable-time. */
+static bool parse_time(const char *s, double *out) {
+  double part[4], sec = 0, sign = 1;
+  int k = 0;
+  char buf[64];
+  if (!strchr(s, ':'))
+    return parse_double(s, out);
+  if (*s == '-')
+    sign = -1, s++;
+  while (k < 4) {
+    const char *e = strchr(s, ':');
+    size_t n = e ? (size_t)(e - s) : strlen(s);
+    if (n == 0 || n >= sizeof buf)
+      return false;
+    memcpy(buf, s, n);
+    buf[n] = '\0';
+    if (!parse_double(buf, &part[k]) || part[k] < 0 || (e && part[k] != floor(part[k])))
+      return false;
+    k++;
+    if (!e)
+      break;
+    s = e + 1;
+  }
+  if (k < 2 || strchr(s, ':'))
+    return false;
+  for (int i = 0; i < k; i++)
+    sec = sec * (i == 1 && k == 4 ? 24 : 60) + part[i];
+  *out = sign * sec;
+  return true;
+}
+
+static const char *attr(const XML_Char **atts, const char *name) {
+  for (; *atts; atts += 2)
+    if (strcmp(atts[0], name) == 0)
+      return atts[1];
+  return NULL;
+}
+
+/* ---- elements -------------------------------------------------------- */
+
+/* timestep -> '<timestep' 'time=' TIME '>' vehicle* '</timestep>' */
+static void step_begin(reader *r, const XML_Char **atts) {
+  const char *s = attr(atts, "time");
+  long line = cur_line(r);
+  r->in_step = true;
+  r->step++;
+  r->step_line = line;
+  r->step_time_ok = false;
+  r->st->timesteps++;
+  if (!s) {
+    diag_error(r->path, line, "<timestep> without a 'time' attribute");
+    failed(r);
+  } else if (!parse_time(s, &r->step_time)) {
+    diag_error(r->path, line, "timestep 'time' is not a time: '%s'", s);
+    failed(r);
+  } else if (r->prev_line && !(r->step_time > r->prev_time)) {
+    diag_error(r->path, line, "time does not increase: timestep %s after %g (line %ld)", s,
+               r->prev_time, r->prev_line);
+    failed(r);
+  } else {
+    r->step_time_ok = true;
+    r->prev_time = r->step_time;
+    r->prev_line = line;
+    if (isnan(r->st->time_first))
+      r->st->time_first = r->step_time;
+    r->st->time_last = r->step_time;
+  }
+}
+
+/* The vehicles in flight that were not in this timestep have ended. */
+static void step_end(reader *r) {
+  size_t k = 0;
+  r->in_step = false;
+  if (r->failed)
+    return;
+  for (size_t i = 0; i < r->nlive; i++) {
+    veh *v = r->live[i];
+    if (v->seen == r->step) {
+      r->live[k++] = v;
+    } else {
+      unhash(r, v);
+      deliver(r, v, FCD_END_LEFT);
+    }
+  }
+  r->nlive = k;
+}
+
+static void decide_schema(reader *r, const bool *has, long line) {
+  r->schema = true;
+  r->schema_line = line;
+  memcpy(r->has, has, sizeof r->has);
+  r->road = has[OPT_SLOPE] ? FCD_ROAD_SLOPE : has[OPT_Z] ? FCD_ROAD_ELEVATION : FCD_ROAD_FLAT;
+  r->st->has_accel = has[OPT_ACCEL];
+  r->st->has_slope = has[OPT_SLOPE];
+  r->st->has_z = has[OPT_Z];
+  r->st->road = r->road;
+  diag_note(r->path, line, "%s; %s",
+            r->road == FCD_ROAD_SLOPE ? "road grade from the 'slope' attribute (degrees)"
+            : r->road == FCD_ROAD_ELEVATION
+                ? "no 'slope' attribute: road grade to be derived from the elevation 'z'"
+                : "no 'slope' or 'z' attribute: the road is taken as flat",
+            has[OPT_ACCEL] ? "acceleration from the 'acceleration' attribute"
+                           : "no 'acceleration' attribute (SUMO's --fcd-output.acceleration): "
+                             "acceleration to be derived from speed");
+}
+
+static bool number(reader *r, const char *id, const char *name, const char *s, long line,
+                   double *out) {
+  if (parse_double(s, out))
+    return true;
+  diag_error(r->path, line, "vehicle '%s': '%s' is not a number: '%s'", id, name, s);
+  return false;
+}
+
+static void grow(veh *v, const bool *has) {
+  v->cap = v->cap ? 2 * v->cap : FIRST_CAP;
+  v->t = xrealloc(v->t, v->cap * sizeof *v->t);
+  v->v = xrealloc(v->v, v->cap * sizeof *v->v);
+  v->line = xrealloc(v->line, v->cap * sizeof *v->line);
+  if (has[OPT_ACCEL])
+    v->a = xrealloc(v->a, v->cap * sizeof *v->a);
+  if (has[OPT_SLOPE])
+    v->g = xrealloc(v->g, v->cap * sizeof *v->g);
+  if (has[OPT_Z])
+    v->z = xrealloc(v->z, v->cap * sizeof *v->z);
+}
+
+/* vehicle -> '<vehicle' 'id=' ID 'speed=' M/S ['type=' T] ['acceleration=' M/S2]
+ *            ['slope=' DEG] ['z=' M] other attributes... '/>' */
+static void vehicle_elem(reader *r, const XML_Char **atts) {
+  const char *id = NULL, *type = NULL, *speed = NULL, *val[OPT_COUNT] = {NULL};
+  double x[OPT_COUNT] = {0}, v = 0;
+  bool has[OPT_COUNT], ok = true;
+  long line = cur_line(r);
+  r->st->samples++;
+  for (const XML_Char **a = atts; *a; a += 2) {
+    const char *n = a[0];
+    if (strcmp(n, "id") == 0)
+      id = a[1];
+    else if (strcmp(n, "speed") == 0)
+      speed = a[1];
+    else if (strcmp(n, "type") == 0)
+      type = a[1];
+    else
+      for (int o = 0; o < OPT_COUNT; o++)
+        if (strcmp(n, opt_name[o]) == 0)
+          val[o] = a[1];
+  }
+  if (!id) {
+    diag_error(r->path, line, "<vehicle> without an 'id' attribute");
+    failed(r);
+    return;
+  }
+  for (int o = 0; o < OPT_COUNT; o++)
+    has[o] = val[o] != NULL;
+  if (!r->schema)
+    decide_schema(r, has, line);
+  if (!speed) {
+    diag_error(r->path, line, "vehicle '%s' without a 'speed' attribute", id);
+    ok = false;
+  } else if (!number(r, id, "speed", speed, line, &v)) {
+    ok = false;
+  } else if (v < 0 || v * 3.6 > 500) {
+    diag_error(r->path, line, "vehicle '%s': speed out of range [0, 500] km/h: %s m/s", id, speed);
+    ok = false;
+  }
+  for (int o = 0; o < OPT_COUNT; o++) {
+    if (r->has[o] && !val[o]) {
+      diag_error(r->path, line, "vehicle '%s' has no '%s' attribute (the file's first vehicle, "
+                 "line %ld, has one)", id, opt_name[o], r->schema_line);
+      ok = false;
+    } else if (!r->has[o] && val[o]) {
+      if (!r->warned[o])
+        diag_warning(r->path, line, "vehicle '%s' has a '%s' attribute, the file's first vehicle "
+                     "(line %ld) none: ignored in the whole file", id, opt_name[o],
+                     r->schema_line);
+      r->warned[o] = true;
+    } else if (val[o] && !number(r, id, opt_name[o], val[o], line, &x[o])) {
+      ok = false;
+    }
+  }
+  if (ok && r->has[OPT_SLOPE] && !(fabs(x[OPT_SLOPE]) < 90)) {
+    diag_error(r->path, line, "vehicle '%s': slope out of range (-90, 90) degrees: %s", id,
+               val[OPT_SLOPE]);
+    ok = false;
+  }
+  if (!ok) {
+    failed(r);
+    return;
+  }
+  if (r->failed || !r->step_time_ok)
+    return; /* checked, not kept */
+
+  unsigned h = hash_id(id);
+  veh *w = find(r, id, h);
+  if (!w) {
+    w = add_vehicle(r, id, type, h);
+  } else if (w->seen == r->step) {
+    diag_error(r->path, line, "vehicle '%s' appears twice in the timestep of line %ld (first at "
+               "line %ld)", id, r->step_line, w->line[w->n - 1]);
+    failed(r);
+    return;
+  }
+  if (w->n == w->cap)
+    grow(w, r->has);
+  w->t[w->n] = r->step_time;
+  w->v[w->n] = v * 3.6;
+  w->line[w->n] = line;
+  if (r->has[OPT_ACCEL])
+    w->a[w->n] = x[OPT_ACCEL];
+  if (r->has[OPT_SLOPE])
+    w->g[w->n] = 100 * tan(x[OPT_SLOPE] * deg);
+  if (r->has[OPT_Z])
+    w->z[w->n] = x[OPT_Z];
+  w->n++;
+  w->seen = r->step;
+  if (++r->held > r->st->held_max)
+    r->st->held_max = r->held;
+}
+
+static void XMLCALL on_start(void *ud, const XML_Char *name, const XML_Char **atts) {
+  reader *r = ud;
+  int d = r->depth++;
+  if (r->stopped)
+    return;
+  if (d == 0) {
+    r->root_seen = true;
+    if (strcmp(name, "fcd-export") != 0) {
+      diag_error(r->path, cur_line(r), "root element is <%s>, not SUMO's fcd-output "
+                 "<fcd-export>", name);
+      failed(r);
+      r->stopped = true;
+      XML_StopParser(r->p, XML_FALSE);
+    }
+  } else if (d == 1 && strcmp(name, "timestep") == 0) {
+    step_begin(r, atts);
+  } else if (strcmp(name, "vehicle") == 0) {
+    if (d == 2 && r->in_step) {
+      vehicle_elem(r, atts);
+    } else {
+      diag_error(r->path, cur_line(r), "<vehicle> outside a <timestep>");
+      failed(r);
+    }
+  }
+  /* anything else (<person>, <container>, elements of later SUMO versions)
+   * is not a vehicle and is skipped */
+}
+
+static void XMLCALL on_end(void *ud, const XML_Char *name) {
+  reader *r = ud;
+  int d = --r->depth;
+  (void)name;
+  if (r->stopped)
+    return;
+  if (d == 1 && r->in_step)
+    step_end(r);
+  else if (d == 0)
+    r->root_closed = true;
+}
+
+/* ---- the read loop --------------------------------------------------- */
+
+static void xml_error(reader *r, bool at_eof) {
+  enum XML_Error code = XML_GetErrorCode(r->p);
+  long line = (long)XML_GetCurrentLineNumber(r->p);
+  unsigned long col = (unsigned long)XML_GetCurrentColumnNumber(r->p) + 1;
+  long long byte = (long long)XML_GetCurrentByteIndex(r->p);
+  if (at_eof && r->st->bytes == 0) {
+    diag_error(r->path, 0, "empty file (no <fcd-export> element)");
+  } else if (at_eof && r->root_seen && !r->root_closed &&
+             (code == XML_ERROR_NO_ELEMENTS || code == XML_ERROR_UNCLOSED_TOKEN ||
+              code == XML_ERROR_PARTIAL_CHAR || code == XML_ERROR_UNCLOSED_CDATA_SECTION)) {
+    if (r->in_step)
+      diag_error(r->path, line, "truncated file: it ends inside the <timestep> of line %ld "
+                 "(column %lu, byte %lld: %s)", r->step_line, col, byte, XML_ErrorString(code));
+    else
+      diag_error(r->path, line, "truncated file: it ends before </fcd-export> (column %lu, "
+                 "byte %lld: %s)", col, byte, XML_ErrorString(code));
+  } else {
+    diag_error(r->path, line, "malformed XML: %s (column %lu, byte %lld)",
+               XML_ErrorString(code), col, byte);
+  }
+  failed(r);
+}
+
+static void progress(const reader *r, unsigned long long total, bool done) {
+  if (done) {
+    fprintf(stderr, "\r%*s\r", 72, "");
+    return;
+  }
+  fprintf(stderr, "\r%s: %3.0f%% (%llu of %llu MB, %zu trips)", r->path,
+          100.0 * (double)r->st->bytes / (double)total, r->st->bytes >> 20, total >> 20,
+          r->st->trips);
+}
+
+bool fcd_read(const char *path, const fcd_options *opt, fcd_stats *st) {
+  fcd_stats local;
+  reader r;
+  FILE *fp;
+  bool stdin_in = strcmp(path, "-") == 0, at_eof = false, ok = true, show = false;
+  unsigned long long total = 0, next_show = PROGRESS_BYTES;
+  struct stat sb;
+
+  if (!st)
+    st = &local;
+  memset(st, 0, sizeof *st);
+  st->time_first = st->time_last = NAN_D;
+  st->road = FCD_ROAD_FLAT; /* until a vehicle says otherwise */
+  memset(&r, 0, sizeof r);
+  r.path = stdin_in ? "<stdin>" : path;
+  r.opt = opt;
+  r.st = st;
+  r.errors0 = diag_count();
+  r.nbucket = 256;
+  r.bucket = xcalloc(r.nbucket, sizeof *r.bucket);
+
+  fp = stdin_in ? stdin : fopen(path, "rb");
+  if (!fp) {
+    diag_error(path, 0, "cannot open: %s", strerror(errno));
+    free(r.bucket);
+    return false;
+  }
+  if (opt->progress && isatty(2) && fstat(fileno(fp), &sb) == 0 && S_ISREG(sb.st_mode)) {
+    total = (unsigned long long)sb.st_size;
+    show = total > PROGRESS_BYTES;
+  }
+  r.p = XML_ParserCreate(NULL);
+  if (!r.p) {
+    fprintf(stderr, "evsim: error: out of memory\n");
+    exit(1);
+  }
+  XML_SetUserData(r.p, &r);
+  XML_SetElementHandler(r.p, on_start, on_end);
+
+  while (!at_eof) {
+    void *buf = XML_GetBuffer(r.p, CHUNK);
+    size_t n;
+    if (!buf) {
+      fprintf(stderr, "evsim: error: out of memory\n");
+      exit(1);
+    }
+    n = fread(buf, 1, CHUNK, fp);
+    if (ferror(fp)) {
+      diag_error(r.path, 0, "read error: %s", strerror(errno));
+      failed(&r);
+      ok = false;
+      break;
+    }
+    at_eof = n < CHUNK && feof(fp);
+    st->bytes += n;
+    if (XML_ParseBuffer(r.p, (int)n, at_eof) != XML_STATUS_OK) {
+      if (!r.stopped)
+        xml_error(&r, at_eof);
+      ok = false;
+      break;
+    }
+    if (show && st->bytes >= next_show) {
+      progress(&r, total, false);
+      next_show += PROGRESS_BYTES;
+    }
+  }
+  st->lines = (long)XML_GetCurrentLineNumber(r.p);
+  if (ok && !r.failed)
+    deliver_all(&r, FCD_END_END);
+  if (show)
+    progress(&r, total, true);
+  /* a stopped read may leave vehicles in flight: free them undelivered */
+  r.stopped = true;
+  deliver_all(&r, FCD_END_ERROR);
+  XML_ParserFree(r.p);
+  free(r.live);
+  free(r.bucket);
+  if (!stdin_in)
+    fclose(fp);
+  return ok && !r.failed && !r.cb_stopped;
+}
+
+void fcd_trip_free(fcd_trip *t) {
+  if (!t)
+    return;
+  free(t->id);
+  free(t->type);
+  free(t->time_s);
+  free(t->speed_kmh);
+  free(t->accel_ms2);
+  free(t->grade_pct);
+  free(t->elevation_m);
+  free(t->line);
+  free(t);
+}
