@@ -1,0 +1,9 @@
+<fcd-export>
+    <timestep time="0.00">
+        <vehicle id="a" speed="1.00" slope="0"/>
+    </timestep>
+    <timestep time="1.00">
+        <vehicle id="a" speed="2.00" slope="0"/>
+        <vehicle id="b" speed="2.00" slope="0">
+    </timestep>
+</fcd-export>

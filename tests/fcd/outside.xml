@@ -1,0 +1,3 @@
+<fcd-export>
+    <vehicle id="a" speed="1.00"/>
+</fcd-export>

@@ -1,0 +1,8 @@
+#!/bin/sh
+# fcd_unit: the SUMO fcd-output reader on generated files: read back exactly,
+# memory flat as the file grows, a file cut at 150 offsets loses no complete
+# trip, a callback can stop the read and keep a trip's arrays
+# (tests/unit/fcd_test.c).
+cd "$(dirname "$0")/.." || exit 2
+[ -x build/fcd_test ] || make -s build/fcd_test || exit 1
+exec build/fcd_test
