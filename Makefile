@@ -184,6 +184,33 @@ bench-evsim: $(B)/evsim $(B)/bench/trip112km_10hz.csv
 	  hyperfine -N -w 2 -r 10 "$(B)/evsim run --vehicle models/leaf2011.ini $(B)/bench/trip112km_10hz.csv"; fi
 	@sh examples/trips/tum_i3_summary.sh || [ $$? -eq 77 ]
 
+# ---------------------------------------------------------------- sumo / fcd
+# SUMO's fcd-output XML streamed into trips with expat (evsim/fcd.c, fcd.h),
+# standing alone until evsim's commands take it.  build/fcd_test checks it
+# (tests/fcd_unit.sh, tests/fcd_files.sh) and reads SUMO's own output
+# (tests/sumo_scenario.sh); bench-fcd times it on a generated 1 GB file;
+# `make sumo-demo` runs the scenario of examples/sumo/.
+FCD_OBJ = $(B)/obj/evsim/fcd.o $(B)/obj/evsim/util.o
+FCD_LIBS = -lexpat -lm
+TEST_BINS += $(B)/fcd_test
+$(B)/obj/tests/unit/fcd_test.o: CPPFLAGS += -Ievsim
+$(B)/fcd_test: $(B)/obj/tests/unit/fcd_test.o $(FCD_OBJ)
+	$(CC) $(LDFLAGS) -o $@ $^ $(FCD_LIBS)
+# 2000 vehicles in flight, 10 min each, for 1 h at 1 Hz: 7.2 million samples
+# in about 1.2 GB, generated once, then read under /usr/bin/time -v.
+.PHONY: bench-fcd sumo-demo
+bench: bench-fcd
+$(B)/bench/fcd_1gb.xml: $(B)/fcd_test
+	@mkdir -p $(dir $@)
+	$(B)/fcd_test --gen 2000 3600 600 > $@.tmp && mv $@.tmp $@
+bench-fcd: $(B)/fcd_test $(B)/bench/fcd_1gb.xml
+	@if [ -x /usr/bin/time ]; then \
+	  /usr/bin/time -v $(B)/fcd_test --bench $(B)/bench/fcd_1gb.xml 2> $(B)/bench/fcd_time.txt; \
+	  grep -E 'Maximum resident|Elapsed' $(B)/bench/fcd_time.txt | sed 's/^[[:space:]]*/bench-fcd: /'; \
+	else $(B)/fcd_test --bench $(B)/bench/fcd_1gb.xml; fi
+sumo-demo: $(B)/fcd_test
+	sh examples/sumo/demo.sh
+
 # ---------------------------------------------------------------- tests
 # Each tests/*.sh is one test: exit 0 pass, 77 skip, anything else fail.
 # C unit tests are built here and run by their .sh wrappers.
