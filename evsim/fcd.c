@@ -331,9 +331,41 @@ static void decide_schema(reader *r, const bool *has, long line) {
                              "acceleration to be derived from speed");
 }
 
+/* A plain decimal such as SUMO writes ("-12.3456"), up to 15 digits: the
+ * digits as an integer, exact in a double, divided by an exact power of
+ * ten, is the correctly rounded value (Clinger's fast path), the same
+ * double strtod gives.  Anything else goes to parse_double. */
+static bool fast_decimal(const char *s, double *out) {
+  static const double p10[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+                               1e12, 1e13, 1e14, 1e15};
+  unsigned long long m = 0;
+  int digits = 0, frac = -1;
+  bool neg = *s == '-';
+  if (neg)
+    s++;
+  for (;; s++) {
+    if (*s >= '0' && *s <= '9') {
+      m = m * 10 + (unsigned)(*s - '0');
+      digits++;
+      if (frac >= 0)
+        frac++;
+    } else if (*s == '.' && frac < 0) {
+      frac = 0;
+    } else {
+      break;
+    }
+  }
+  if (*s || digits == 0 || digits > 15)
+    return false;
+  *out = (double)m / p10[frac > 0 ? frac : 0];
+  if (neg)
+    *out = -*out;
+  return true;
+}
+
 static bool number(reader *r, const char *id, const char *name, const char *s, long line,
                    double *out) {
-  if (parse_double(s, out))
+  if (fast_decimal(s, out) || parse_double(s, out))
     return true;
   diag_error(r->path, line, "vehicle '%s': '%s' is not a number: '%s'", id, name, s);
   return false;
@@ -360,18 +392,23 @@ static void vehicle_elem(reader *r, const XML_Char **atts) {
   bool has[OPT_COUNT], ok = true;
   long line = cur_line(r);
   r->st->samples++;
+  /* by the first letter: a sample has a dozen attributes, and this loop
+   * and the numbers below are most of the reader's own time */
   for (const XML_Char **a = atts; *a; a += 2) {
     const char *n = a[0];
-    if (strcmp(n, "id") == 0)
-      id = a[1];
-    else if (strcmp(n, "speed") == 0)
-      speed = a[1];
-    else if (strcmp(n, "type") == 0)
-      type = a[1];
-    else
-      for (int o = 0; o < OPT_COUNT; o++)
-        if (strcmp(n, opt_name[o]) == 0)
-          val[o] = a[1];
+    switch (n[0]) {
+    case 'i': if (strcmp(n, "id") == 0) id = a[1]; break;
+    case 't': if (strcmp(n, "type") == 0) type = a[1]; break;
+    case 's':
+      if (strcmp(n, "speed") == 0)
+        speed = a[1];
+      else if (strcmp(n, "slope") == 0)
+        val[OPT_SLOPE] = a[1];
+      break;
+    case 'a': if (strcmp(n, "acceleration") == 0) val[OPT_ACCEL] = a[1]; break;
+    case 'z': if (n[1] == '\0') val[OPT_Z] = a[1]; break;
+    default: break;
+    }
   }
   if (!id) {
     diag_error(r->path, line, "<vehicle> without an 'id' attribute");

@@ -7,6 +7,15 @@
  *                                 vehicles in flight at 1 Hz for T seconds,
  *                                 each for LIFE seconds, lines as SUMO's
  *   fcd_test --bench FILE         reads FILE, prints MB/s, trips/s, max RSS
+ *   fcd_test --sumo-energy PARAMS FILE
+ *                                 per trip, the energy SUMO's battery device
+ *                                 would book for it (its "Energy" model, as
+ *                                 examples/sumo/README.md states it), from
+ *                                 the trip's speed, acceleration and grade:
+ *                                 tests/sumo_scenario.sh compares it with
+ *                                 SUMO's battery-output.  PARAMS: the
+ *                                 vType's params, KEY=VALUE,... with SUMO
+ *                                 1.15's keys (vehicleMass, ...)
  *
  * Self-checks:
  *  - a generated file is read back exactly: every trip, its length, times,
@@ -43,6 +52,7 @@ static int failures;
 /* Vehicle k departs at floor(k LIFE / N) and is in flight for LIFE samples;
  * its speed is a deterministic wave, so a reader's values can be checked. */
 static double gen_speed(long k, long i) { return 8 + 6 * sin(0.05 * (double)i + (double)k); }
+static double gen_accel(long k, long i) { return 0.3 * cos(0.05 * (double)i + (double)k); }
 
 static void gen(FILE *fp, long nveh, long secs, long life) {
   fprintf(fp, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\n<fcd-export "
@@ -61,7 +71,7 @@ static void gen(FILE *fp, long nveh, long secs, long life) {
                   "acceleration=\"%.2f\"/>\n",
               k, 1000.0 + (double)(i * 7 % 900), 250.0 + (double)(k % 700), 90.0, v,
               (double)(i * 11 % 300), k % 97, 1.5 * sin(0.01 * (double)i),
-              6 * 0.05 * cos(0.05 * (double)i + (double)k));
+              gen_accel(k, i));
     }
     fprintf(fp, "    </timestep>\n");
   }
@@ -160,11 +170,15 @@ static void test_generated(void) {
     }
     ASSERT(t->time_s[0] == (double)(k * LIFE / N));
     ASSERT(t->elevation_m == NULL && t->grade_pct && t->accel_ms2);
+    /* bit for bit what strtod makes of the text (the reader's fast path
+     * for plain decimals must not differ by an ulp) */
     for (size_t j = 0; j < t->n; j++) {
-      char want[32], got[32];
-      snprintf(want, sizeof want, "%.2f", gen_speed(k, (long)j));
-      snprintf(got, sizeof got, "%.2f", t->speed_kmh[j] / 3.6);
-      bad_values += strcmp(want, got) != 0 || t->time_s[j] != t->time_s[0] + (double)j;
+      char v[32], a[32];
+      snprintf(v, sizeof v, "%.2f", gen_speed(k, (long)j));
+      snprintf(a, sizeof a, "%.2f", gen_accel(k, (long)j));
+      bad_values += t->speed_kmh[j] != strtod(v, NULL) * 3.6 ||
+                    t->accel_ms2[j] != strtod(a, NULL) ||
+                    t->time_s[j] != t->time_s[0] + (double)j;
     }
   }
   printf("generated: %zu trips (%zu complete), %zu samples, in flight <= %zu, held <= %zu\n",
@@ -337,7 +351,79 @@ static int bench(const char *path) {
   return ok ? 0 : 1;
 }
 
+/* SUMO 1.15's Energy model (src/utils/emissions/HelpersEnergy.cpp, restated
+ * in examples/sumo/README.md): power at the wheels from the Euler step,
+ * divided by eta_prop when positive, times eta_recup when negative.  SUMO
+ * books nothing in a vehicle's first step (its insertion). */
+typedef struct {
+  double mass, inertia, area, cd, crr, aux, eta_prop, eta_recup;
+} sumo_ev;
+
+static bool sumo_trip(void *ctx, fcd_trip *t) {
+  const sumo_ev *p = ctx;
+  const double g = 9.80665, rho = 1.2041;
+  double used = 0, regen = 0, km = 0;
+  for (size_t i = 1; i < t->n; i++) {
+    double dt = t->time_s[i] - t->time_s[i - 1], v = t->speed_kmh[i] / 3.6;
+    double a = t->accel_ms2 ? t->accel_ms2[i] : (v - t->speed_kmh[i - 1] / 3.6) / dt;
+    double v0 = v - a * dt, grade = t->grade_pct ? t->grade_pct[i] / 100 : 0;
+    double sin_slope = grade / sqrt(1 + grade * grade);
+    double power = p->mass * g * sin_slope * v + 0.5 * (p->mass + p->inertia) * (v * v - v0 * v0) / dt +
+                   0.5 * rho * p->area * p->cd * v * v * v + p->crr * g * p->mass * v + p->aux;
+    double wh = (power > 0 ? power / p->eta_prop : power * p->eta_recup) * dt / 3600;
+    if (wh > 0)
+      used += wh;
+    else
+      regen -= wh;
+    km += v * dt / 1000;
+  }
+  printf("%s %zu %.3f %.4f %.4f\n", t->id, t->n, km, used, regen);
+  fcd_trip_free(t);
+  return true;
+}
+
+static int sumo_energy(const char *params, const char *path) {
+  sumo_ev p = {NAN_D, NAN_D, NAN_D, NAN_D, NAN_D, NAN_D, NAN_D, NAN_D};
+  double radial = 0, unused = 0; /* cornering loss: not restated here */
+  struct { const char *key; double *v; } keys[] = {
+      {"vehicleMass", &p.mass}, {"internalMomentOfInertia", &p.inertia},
+      {"frontSurfaceArea", &p.area}, {"airDragCoefficient", &p.cd},
+      {"rollDragCoefficient", &p.crr}, {"constantPowerIntake", &p.aux},
+      {"propulsionEfficiency", &p.eta_prop}, {"recuperationEfficiency", &p.eta_recup},
+      {"radialDragCoefficient", &radial}, {"maximumBatteryCapacity", &unused},
+      {"actualBatteryCapacity", &unused}};
+  char *list = xstrdup(params), *save = NULL;
+  for (char *kv = strtok_r(list, ",", &save); kv; kv = strtok_r(NULL, ",", &save)) {
+    char *eq = strchr(kv, '=');
+    size_t k = 0;
+    if (eq)
+      *eq = '\0';
+    while (k < sizeof keys / sizeof *keys && strcmp(keys[k].key, kv) != 0)
+      k++;
+    if (!eq || k == sizeof keys / sizeof *keys || !parse_double(eq + 1, keys[k].v)) {
+      fprintf(stderr, "fcd_test: bad parameter '%s'\n", kv);
+      return 2;
+    }
+  }
+  free(list);
+  if (radial != 0) {
+    fprintf(stderr, "fcd_test: radialDragCoefficient must be 0 (the cornering loss is not "
+                    "restated here)\n");
+    return 2;
+  }
+  for (size_t k = 0; k < sizeof keys / sizeof *keys; k++)
+    if (isnan(*keys[k].v)) {
+      fprintf(stderr, "fcd_test: parameter '%s' missing\n", keys[k].key);
+      return 2;
+    }
+  fcd_options o = {sumo_trip, &p, false};
+  printf("# id samples km used_wh regenerated_wh\n");
+  return fcd_read(path, &o, NULL) ? 0 : 1;
+}
+
 int main(int argc, char **argv) {
+  if (argc == 4 && strcmp(argv[1], "--sumo-energy") == 0)
+    return sumo_energy(argv[2], argv[3]);
   if (argc == 3 && strcmp(argv[1], "--dump") == 0)
     return dump(argv[2]);
   if (argc == 3 && strcmp(argv[1], "--bench") == 0)
