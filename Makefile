@@ -209,7 +209,7 @@ bench-fcd: $(B)/fcd_test $(B)/bench/fcd_1gb.xml
 	  grep -E 'Maximum resident|Elapsed' $(B)/bench/fcd_time.txt | sed 's/^[[:space:]]*/bench-fcd: /'; \
 	else $(B)/fcd_test --bench $(B)/bench/fcd_1gb.xml; fi
 sumo-demo: $(B)/fcd_test
-	sh examples/sumo/demo.sh
+	sh examples/sumo/demo.sh || [ $$? -eq 77 ]
 
 # ---------------------------------------------------------------- tests
 # Each tests/*.sh is one test: exit 0 pass, 77 skip, anything else fail.
