@@ -343,11 +343,18 @@ static int bench(const char *path) {
   bool ok = fcd_read(path, &o, &st);
   clock_gettime(CLOCK_MONOTONIC, &b);
   double s = (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
-  printf("bench-fcd: %.1f MB in %.2f s: %.0f MB/s, %.3g samples/s, %.3g trips/s; %zu trips, "
-         "%zu samples, in flight <= %zu, held <= %zu samples, max RSS %ld MB\n",
-         (double)st.bytes / 1e6, s, (double)st.bytes / 1e6 / s, (double)st.samples / s,
-         (double)c.trips / s, c.trips, c.samples, st.in_flight_max, st.held_max,
-         max_rss_kb() / 1024);
+  /* per CPU second too: on a shared machine the wall clock says little */
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  double cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+               (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+  printf("bench-fcd: %.1f MB, %zu trips, %zu samples, in flight <= %zu, held <= %zu samples, "
+         "max RSS %ld MB\n", (double)st.bytes / 1e6, c.trips, c.samples, st.in_flight_max,
+         st.held_max, max_rss_kb() / 1024);
+  printf("bench-fcd: %.2f s wall: %.0f MB/s, %.3g samples/s, %.3g trips/s\n", s,
+         (double)st.bytes / 1e6 / s, (double)st.samples / s, (double)c.trips / s);
+  printf("bench-fcd: %.2f s CPU: %.0f MB/s, %.3g samples/s, %.3g trips/s per CPU second\n", cpu,
+         (double)st.bytes / 1e6 / cpu, (double)st.samples / cpu, (double)c.trips / cpu);
   return ok ? 0 : 1;
 }
 
