@@ -90,7 +90,7 @@ typedef struct {
 typedef bool (*fcd_trip_fn)(void *ctx, fcd_trip *t);
 
 typedef struct {
-  fcd_trip_fn on_trip;
+  fcd_trip_fn on_trip;   /* NULL: trips are read, checked and dropped     */
   void *ctx;
   bool progress;         /* a progress line on stderr when it is a tty    */
 } fcd_options;

@@ -38,6 +38,17 @@
 #include <time.h>
 #include <unistd.h>
 
+#if defined(__SANITIZE_ADDRESS__)
+#define FCD_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FCD_TEST_ASAN 1
+#endif
+#endif
+#ifndef FCD_TEST_ASAN
+#define FCD_TEST_ASAN 0
+#endif
+
 static int failures;
 #define ASSERT(e)                                                              \
   do {                                                                         \
@@ -260,7 +271,9 @@ static void test_flat_memory(void) {
          rss1, rss2);
   ASSERT(sc.bytes > 3 * sa.bytes);
   ASSERT(sa.held_max == sc.held_max);
+#if !FCD_TEST_ASAN /* ASan's quarantine keeps freed memory resident */
   ASSERT(rss2 - rss1 < 8 * 1024);
+#endif
   remove(a);
   remove(c);
   free(a);
