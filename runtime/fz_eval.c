@@ -84,6 +84,7 @@ double fz_snorm_apply(fz_snorm op, double a, double b) {
   case FZ_SNORM_DSUM: return a == 0.0 ? b : b == 0.0 ? a : 1.0;
   case FZ_SNORM_NMAX: return a + b < 1.0 ? (a > b ? a : b) : 1.0;
   case FZ_SNORM_NSUM: return (a + b) / (a + b > 1.0 ? a + b : 1.0);
+  case FZ_SNORM_SUM: return a + b;
   default: return FZ_NAN;
   }
 }
@@ -137,7 +138,8 @@ static double py(const fz_model *m, valsrc s, const fz_term *t, unsigned i) {
 /* ---------------------------------------------------- membership functions */
 
 /* POINTS: linear interpolation, constant beyond the ends, and at a vertical
- * step the larger of the two values (fz_model.h). */
+ * step the first listed value or the larger one, as the term's jump says
+ * (fz_model.h). */
 static double points_mu(const fz_model *m, valsrc s, const fz_term *t, double x) {
   unsigned n = t->nparams / 2;
   if (n == 0) return 0.0;
@@ -148,6 +150,7 @@ static double points_mu(const fz_model *m, valsrc s, const fz_term *t, double x)
     double xi = px(m, s, t, i);
     if (xi == x) {
       double yi = py(m, s, t, i);
+      if (t->jump == FZ_JUMP_FIRST) return yi;
       if (yi > best) best = yi;
     } else if (i + 1 < n && xi < x && x < px(m, s, t, i + 1)) {
       double x1 = px(m, s, t, i + 1), y0 = py(m, s, t, i), y1 = py(m, s, t, i + 1);
@@ -173,6 +176,63 @@ static double zshape(double x, double a, double b) {
 
 static double sigmoid(double x, double inflection, double slope) {
   return 1.0 / (1.0 + exp(-slope * (x - inflection)));
+}
+
+/* A FUNCTION term's expression at x (fz_model.h): postfix over a stack the
+ * front end has bounded by FZ_FUNCTION_STACK. */
+static double function_mu(const fz_model *m, valsrc s, const fz_term *t, double x) {
+  double st[FZ_FUNCTION_STACK];
+  unsigned sp = 0;
+  for (unsigned k = 0; k + 1 < t->nparams; k += 2) {
+    uint32_t i = t->first_param + k;
+    int op = (int)m->params[i];
+    double a, b;
+    if (op == FZ_FOP_NUM || op == FZ_FOP_VAR || op == FZ_FOP_X) {
+      if (sp >= FZ_FUNCTION_STACK) return FZ_NAN;
+      st[sp++] = op == FZ_FOP_X ? x : prm(m, s, i + 1);
+      continue;
+    }
+    if (sp < 1) return FZ_NAN;
+    a = st[sp - 1];
+    switch (op) {
+    case FZ_FOP_NEG: st[sp - 1] = -a; continue;
+    case FZ_FOP_EXP: st[sp - 1] = exp(a); continue;
+    case FZ_FOP_LN: st[sp - 1] = log(a); continue;
+    case FZ_FOP_LOG10: st[sp - 1] = log10(a); continue;
+    case FZ_FOP_SIN: st[sp - 1] = sin(a); continue;
+    case FZ_FOP_COS: st[sp - 1] = cos(a); continue;
+    case FZ_FOP_TAN: st[sp - 1] = tan(a); continue;
+    case FZ_FOP_ABS: st[sp - 1] = fabs(a); continue;
+    case FZ_FOP_SQRT: st[sp - 1] = sqrt(a); continue;
+    case FZ_FOP_ASIN: st[sp - 1] = asin(a); continue;
+    case FZ_FOP_ACOS: st[sp - 1] = acos(a); continue;
+    case FZ_FOP_ATAN: st[sp - 1] = atan(a); continue;
+    case FZ_FOP_SINH: st[sp - 1] = sinh(a); continue;
+    case FZ_FOP_COSH: st[sp - 1] = cosh(a); continue;
+    case FZ_FOP_TANH: st[sp - 1] = tanh(a); continue;
+    case FZ_FOP_FLOOR: st[sp - 1] = floor(a); continue;
+    case FZ_FOP_CEIL: st[sp - 1] = ceil(a); continue;
+    case FZ_FOP_ROUND: st[sp - 1] = round(a); continue;
+    default: break;
+    }
+    if (sp < 2) return FZ_NAN;
+    b = a;
+    a = st[sp - 2];
+    sp--;
+    switch (op) {
+    case FZ_FOP_ADD: st[sp - 1] = a + b; break;
+    case FZ_FOP_SUB: st[sp - 1] = a - b; break;
+    case FZ_FOP_MUL: st[sp - 1] = a * b; break;
+    case FZ_FOP_DIV: st[sp - 1] = a / b; break;
+    case FZ_FOP_POW: st[sp - 1] = pow(a, b); break;
+    case FZ_FOP_MOD: st[sp - 1] = fmod(a, b); break;
+    case FZ_FOP_MIN: st[sp - 1] = a < b ? a : b; break;
+    case FZ_FOP_MAX: st[sp - 1] = a > b ? a : b; break;
+    case FZ_FOP_ATAN2: st[sp - 1] = atan2(a, b); break;
+    default: return FZ_NAN;
+    }
+  }
+  return sp == 1 ? st[0] : FZ_NAN;
 }
 
 static double mu_term(const fz_model *m, valsrc s, unsigned ti, double x) {
@@ -228,6 +288,7 @@ static double mu_term(const fz_model *m, valsrc s, unsigned ti, double x) {
     if (n > m->ninputs) sum += P(n - 1);
     return sum;
   }
+  case FZ_SHAPE_FUNCTION: return function_mu(m, s, t, x);
   default: return FZ_NAN;
   }
 #undef P
@@ -460,9 +521,14 @@ static void shape_marks(ctx *c, const fz_act *a, double lo, double hi) {
     if (a->act == FZ_TNORM_MIN) /* where the term crosses its clip level */
       for (unsigned i = 0; i + 1 < n; i++) {
         double x0 = px(m, c->vs, t, i), x1 = px(m, c->vs, t, i + 1);
-        double y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1);
-        if (x0 < x1 && (y0 - a->w) * (y1 - a->w) < 0.0)
-          ADD(x0 + (a->w - y0) * ((x1 - x0) / (y1 - y0)));
+        double y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1), w = a->w;
+        /* measured from the end whose value is nearer the level, so that
+         * the crossing's distance from it keeps its precision relative to
+         * |w - y| there: a rule firing at 1e-300 still cuts (0,1)-(20,0)
+         * 2e-299 before 20, not at 0 */
+        if (x0 < x1 && (y0 - w) * (y1 - w) < 0.0)
+          ADD(fabs(y1 - w) < fabs(y0 - w) ? x1 - (w - y1) * ((x1 - x0) / (y0 - y1))
+                                          : x0 + (w - y0) * ((x1 - x0) / (y1 - y0)));
       }
     break;
   }
@@ -594,9 +660,12 @@ static void piece(sink *s, double x0, double x1, double y0, double y1) {
     if (pa > 0.0 && s->cum + pa >= s->target) {
       /* area from x0 to x0 + u is y0 u + k u^2 / 2 with k the slope; solve
        * for `need` in the form that is stable for either sign of k */
-      double need = s->target - s->cum, k = (y1 - y0) / h;
-      double disc = y0 * y0 + 2.0 * k * need;
-      double u = 2.0 * need / (y0 + sqrt(disc > 0.0 ? disc : 0.0));
+      /* in units of the piece's height, so that y0 * y0 cannot underflow
+       * when the degree is tiny */
+      double sc = y0 > y1 ? y0 : y1;
+      double need = (s->target - s->cum) / sc, z0 = y0 / sc, k = (y1 - y0) / sc / h;
+      double disc = z0 * z0 + 2.0 * k * need;
+      double u = 2.0 * need / (z0 + sqrt(disc > 0.0 ? disc : 0.0));
       if (!(u >= 0.0)) u = 0.0;
       if (u > h) u = h;
       s->result = x0 + u;
@@ -651,9 +720,13 @@ static void points_line(const ctx *c, const fz_term *t, double a, double b,
   for (unsigned i = 0; i + 1 < n; i++) {
     double x0 = px(m, c->vs, t, i), x1 = px(m, c->vs, t, i + 1);
     if (x0 < x1 && x0 <= mid && mid <= x1) {
+      /* each end from the nearer point, so a value near y0 or y1 keeps
+       * its precision relative to its distance from it */
       double y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1);
-      *ya = a == x0 ? y0 : y0 + (y1 - y0) * ((a - x0) / (x1 - x0));
-      *yb = b == x1 ? y1 : y0 + (y1 - y0) * ((b - x0) / (x1 - x0));
+      *ya = a == x0 ? y0 : a - x0 <= x1 - a ? y0 + (y1 - y0) * ((a - x0) / (x1 - x0))
+                                            : y1 + (y0 - y1) * ((x1 - a) / (x1 - x0));
+      *yb = b == x1 ? y1 : b - x0 <= x1 - b ? y0 + (y1 - y0) * ((b - x0) / (x1 - x0))
+                                            : y1 + (y0 - y1) * ((x1 - b) / (x1 - x0));
       return;
     }
   }
@@ -670,6 +743,11 @@ static void pl_walk(ctx *c, sink *s) {
       const fz_act *act = &c->oa[i];
       points_line(c, &c->m->terms[act->term], a, b, &ya[i], &yb[i]);
       if (act->act == FZ_TNORM_MIN) {
+        /* no clip crossing lies inside (a, b): the line is above its clip
+         * level on the whole interval or below it.  Decided at the middle,
+         * so that a crossing rounded onto a or b (a tiny degree, where the
+         * line's value there is all rounding) cannot tilt the clip */
+        if (0.5 * (ya[i] + yb[i]) >= act->w) ya[i] = yb[i] = act->w;
         if (ya[i] > act->w) ya[i] = act->w;
         if (yb[i] > act->w) yb[i] = act->w;
       } else {
@@ -706,10 +784,12 @@ static void pl_walk(ctx *c, sink *s) {
         t0 = tn;
         cur = nxt;
       }
-    } else { /* BSUM, NSUM: the sum, capped at 1 */
+    } else { /* BSUM, NSUM: the sum, capped at 1; SUM: the sum */
       double sa = 0.0, sb = 0.0;
       for (unsigned i = 0; i < c->noa; i++) { sa += ya[i]; sb += yb[i]; }
-      if ((sa - 1.0) * (sb - 1.0) < 0.0) {
+      if (c->accu == FZ_SNORM_SUM) {
+        piece(s, a, b, sa, sb);
+      } else if ((sa - 1.0) * (sb - 1.0) < 0.0) {
         double xm = a + (b - a) * ((1.0 - sa) / (sb - sa));
         piece(s, a, xm, sa < 1.0 ? sa : 1.0, 1.0);
         piece(s, xm, b, 1.0, sb < 1.0 ? sb : 1.0);
@@ -812,7 +892,7 @@ static void quad(const ctx *c, double a, double b, double xc, double dens, doubl
 static double height_bound(const ctx *c) {
   double h = 0.0;
   for (unsigned i = 0; i < c->noa; i++) h += c->oa[i].w > 0.0 ? c->oa[i].w : 0.0;
-  return h < 1.0 ? h : 1.0;
+  return h < 1.0 || c->accu == FZ_SNORM_SUM ? h : 1.0;
 }
 
 #define QUAD_REL 1e-13
@@ -1036,9 +1116,80 @@ static int quad_defuzzify(ctx *c, fz_method method, double lo, double hi, double
 
 /* --------------------------------------------------------- sampled mode */
 
+/* jFuzzyLogic's continuous defuzzifiers (DefuzzifierContinuous and its
+ * subclasses) over n samples: the aggregate is sampled at x = min, then
+ * x += step, so the points drift off the grid as the sums of step round;
+ * COG weighs those drifted x, while COA, LM, RM and MM answer min + step * i.
+ * COA balances two sums grown from both ends (neither end sample counted);
+ * it walks the samples backwards too, replaying the drift from one of
+ * JFL_MARKS checkpoints. */
+#define JFL_MARKS 64
+static int jfl_sampled(ctx *c, unsigned n, fz_method method, double lo, double hi, double *res) {
+  double step = (hi - lo) / n, x = lo;
+  if (method == FZ_METHOD_COG) {
+    double sum = 0.0, wsum = 0.0;
+    for (unsigned i = 0; i < n; i++, x += step) {
+      double y = agg(c, x);
+      sum += y;
+      wsum += x * y;
+    }
+    if (sum <= 0.0) return 0;
+    *res = wsum / sum;
+    return 1;
+  }
+  if (method == FZ_METHOD_COA) {
+    double mark[JFL_MARKS + 1];
+    unsigned span = n / JFL_MARKS + 1;
+    for (unsigned i = 0; i < n; i++, x += step)
+      if (i % span == 0) mark[i / span] = x;
+    double slo = 0.0, shi = 0.0, xl = lo;
+    unsigned low = 0, high = n - 1;
+    while (low < high) {
+      if (slo <= shi) {
+        low++;
+        xl += step;
+        slo += agg(c, xl);
+      } else {
+        high--;
+        double xh = mark[high / span];
+        for (unsigned i = high / span * span; i < high; i++) xh += step;
+        shi += agg(c, xh);
+      }
+    }
+    if (slo <= 0.0) return 0;
+    *res = lo + step * low;
+    return 1;
+  }
+  /* maxima: LM the first sample above all before it, RM the last at least
+   * as high, MM the mean of every sample equal to the maximum */
+  double ymax = 0.0, xm = 0.0, sum = 0.0;
+  unsigned cnt = 0;
+  for (unsigned i = 0; i < n; i++, x += step) {
+    double y = agg(c, x);
+    if (method == FZ_METHOD_LM ? y > ymax : y >= ymax) {
+      ymax = y;
+      xm = lo + step * i;
+    }
+  }
+  if (ymax <= 0.0) return 0;
+  if (method == FZ_METHOD_MM) {
+    x = lo;
+    for (unsigned i = 0; i < n; i++, x += step)
+      if (agg(c, x) == ymax) {
+        sum += lo + step * i;
+        cnt++;
+      }
+    xm = sum / cnt;
+  }
+  *res = xm;
+  return 1;
+}
+
 static int sampled_defuzzify(ctx *c, const fz_options *opt, fz_method method, double lo,
                              double hi, double *res) {
   unsigned n = opt->samples ? opt->samples : 100;
+  if (c->m->dialect == FZ_DIALECT_JFUZZYLOGIC && opt->rule == FZ_SAMPLE_LEFT)
+    return jfl_sampled(c, n, method, lo, hi, res);
   int mid = opt->rule == FZ_SAMPLE_MIDPOINT;
   double dx = opt->rule == FZ_SAMPLE_EDGES ? (n > 1 ? (hi - lo) / (n - 1) : 0.0)
                                            : (hi - lo) / n;
@@ -1117,11 +1268,50 @@ static int is_point_valued(uint8_t shape) {
 }
 
 /* Inverse of a monotonic term at degree w (Tsukamoto), NaN if not one. */
+/* fuzzylite 6.0's Tsukamoto values (Sigmoid, SShape, ZShape, Concave
+ * ::tsukamoto), as Debian's fuzzylite computes them: degrees within 1e-6 of
+ * 0 or 1 take an end of the range, the S and Z shapes pick the nearer of
+ * two candidates (the second off its side), Concave divides by its
+ * membership at w.  Fixed in fuzzylite 7; reproduced under its dialect. */
+static double fl6_inverse(const ctx *c, const fz_act *a, double lo, double hi) {
+  const fz_model *m = c->m;
+  const fz_term *t = &m->terms[a->term];
+  uint32_t f = t->first_param;
+  double w = a->w;
+#define P(i) prm(m, c->vs, f + (i))
+  switch (t->shape) {
+  case FZ_SHAPE_SIGMOID:
+    if (fl_eq(w, 1.0)) return P(1) >= 0.0 || fl_eq(P(1), 0.0) ? hi : lo;
+    if (fl_eq(w, 0.0)) return P(1) >= 0.0 || fl_eq(P(1), 0.0) ? lo : hi;
+    return P(0) + log(1.0 / w - 1.0) / -P(1);
+  case FZ_SHAPE_SSHAPE:
+  case FZ_SHAPE_ZSHAPE: {
+    double d = P(1) - P(0), s = t->shape == FZ_SHAPE_SSHAPE ? w : -(w - 1.0);
+    double za = P(0) + sqrt(0.5 * s * d * d);
+    double zb = P(1) + sqrt((t->shape == FZ_SHAPE_SSHAPE ? -0.5 * (w - 1.0) : 0.5 * w) * d * d);
+    return fabs(w - mu_term(m, c->vs, a->term, za)) < fabs(w - mu_term(m, c->vs, a->term, zb)) ? za : zb;
+  }
+  case FZ_SHAPE_CONCAVE: {
+    /* its membership at w with fuzzylite's comparisons (Concave::membership) */
+    double i = P(0), e = P(1), mu = 1.0;
+    if (i <= e || fl_eq(i, e)) {
+      if (w < e && !fl_eq(w, e)) mu = (e - i) / (2.0 * e - i - w);
+    } else if (fl_gt(w, e)) {
+      mu = (i - e) / (i - 2.0 * e + w);
+    }
+    return (i - e) / mu + 2.0 * e - i;
+  }
+  default: return FZ_NAN;
+  }
+#undef P
+}
+
 static double inverse(const ctx *c, const fz_act *a, double lo, double hi) {
   const fz_model *m = c->m;
   const fz_term *t = &m->terms[a->term];
   uint32_t f = t->first_param;
   double w = a->w;
+  if (m->dialect == FZ_DIALECT_FUZZYLITE && t->shape != FZ_SHAPE_POINTS) return fl6_inverse(c, a, lo, hi);
 #define P(i) prm(m, c->vs, f + (i))
   switch (t->shape) {
   case FZ_SHAPE_POINTS: { /* first x where the points reach w */
@@ -1158,7 +1348,8 @@ static double term_value(const ctx *c, const fz_act *a, double lo, double hi) {
   switch (t->shape) {
   case FZ_SHAPE_SINGLETON: return prm(c->m, c->vs, t->first_param);
   case FZ_SHAPE_CONSTANT:
-  case FZ_SHAPE_LINEAR: return mu_term(c->m, c->vs, a->term, a->w);
+  case FZ_SHAPE_LINEAR:
+  case FZ_SHAPE_FUNCTION: return mu_term(c->m, c->vs, a->term, a->w);
   default: return inverse(c, a, lo, hi);
   }
 }
@@ -1239,7 +1430,8 @@ static int singletons(ctx *c, fz_method method, double lo, double hi, double *re
 /* ---------------------------------------------------------- defuzzify */
 
 static int is_exact_pl(const ctx *c) {
-  if (c->accu != FZ_SNORM_MAX && c->accu != FZ_SNORM_BSUM && c->accu != FZ_SNORM_NSUM)
+  if (c->accu != FZ_SNORM_MAX && c->accu != FZ_SNORM_BSUM && c->accu != FZ_SNORM_NSUM &&
+      c->accu != FZ_SNORM_SUM)
     return 0;
   for (unsigned i = 0; i < c->noa; i++) {
     const fz_act *a = &c->oa[i];
@@ -1298,9 +1490,13 @@ int fz_eval(const fz_model *m, const fz_options *opt, const double *in, double *
   c.vs.v = c.val;
   c.vs.by_var = 1;
   double min_degree = opt ? opt->min_degree : 0.0;
+  if (m->min_degree > min_degree) min_degree = m->min_degree;
 
   int nan_in = 0;
   for (uint16_t k = 0; k < m->nvars; k++) c.val[k] = 0.0;
+  /* a FUNCTION term may read an output: the value it has so far (the
+   * caller's out[] until it is defuzzified, as fuzzylite does) */
+  for (uint16_t k = 0; k < m->noutputs; k++) c.val[m->outputs[k]] = out[k];
   for (uint16_t k = 0; k < m->ninputs; k++) {
     const fz_var *var = &m->vars[m->inputs[k]];
     double x = in[k];
@@ -1342,6 +1538,7 @@ int fz_eval(const fz_model *m, const fz_options *opt, const double *in, double *
     double r;
     if (defuzzify(&c, opt, v, &r)) out[k] = r;
     else set_default(&m->vars[v], &out[k]);
+    c.val[v] = out[k];
   }
   return 0;
 }

@@ -13,7 +13,8 @@
  *  - A term's parameters live in fz_model.params[first_param .. +nparams].
  *    When fz_model.param_var is non-NULL and param_var[i] >= 0, parameter i
  *    is not the constant params[i] but the current value of input variable
- *    param_var[i] (jFuzzyLogic's "x may name a variable", e.g. `(low, 1)`).
+ *    param_var[i] (jFuzzyLogic's "x may name a variable", e.g. `(low, 1)`;
+ *    in a FUNCTION term it may name an output too).
  *  - Every piecewise-linear shape of every dialect (Triangle, TRIAN, Trapezoid,
  *    TRAPE, Rectangle, Ramp, Discrete, point lists) is normalised by the front
  *    end to FZ_SHAPE_POINTS: params = x0 y0 x1 y1 ... with x ascending (equal
@@ -21,7 +22,17 @@
  *    that an FCL or fuzzylite printer can write it back the same way.
  *  - POINTS semantics: linear interpolation between points; left of the first
  *    point the value is y0, right of the last it is y(n-1) (IEC 61131-7); at a
- *    vertical step (x[i] == x[i+1]) the value at that x is max(y[i], y[i+1]).
+ *    vertical step (x[i] == x[i+1]) the value at that x is given by the term's
+ *    `jump`: FZ_JUMP_FIRST, the first point listed at that x (how jFuzzyLogic
+ *    and fuzzylite read a point list), or FZ_JUMP_MAX, the larger value (a
+ *    Triangle, Trapezoid or Rectangle with a vertical side is closed there in
+ *    both peers).
+ *  - FUNCTION terms hold a postfix expression as (op, arg) pairs of params:
+ *    op is an fz_fop; arg is the constant of FZ_FOP_NUM, and for FZ_FOP_VAR
+ *    its param_var entry names the variable (any kind: an output reads the
+ *    value it has when the term is evaluated).  mu(x) is the expression's
+ *    value with FZ_FOP_X = x; as a Takagi-Sugeno or jFuzzyLogic COGF term it
+ *    stands for the value mu(w) at its activation degree w.
  *  - The model holds no heap pointers of its own making: the front end
  *    allocates it from its arena, the table back end prints it as const data.
  */
@@ -53,7 +64,10 @@
   X(LINEAR, "Linear", -1)              /* c0*in0 + c1*in1 + ... + k (Sugeno)    */ \
   /* added by the front end: jFuzzyLogic's DSIGM is max(0, a - b) where       */ \
   /* fuzzylite's SigmoidDifference is |a - b| (they differ where b > a)       */ \
-  X(DSIGMOID, "DSigmoid", 4)           /* left rise falling right, max(0,a-b)  */
+  X(DSIGMOID, "DSigmoid", 4)           /* left rise falling right, max(0,a-b)  */ \
+  /* a formula: jFuzzyLogic FUNCTION terms that are not linear, fuzzylite's    */ \
+  /* Function (see Conventions)                                               */ \
+  X(FUNCTION, "Function", -1)          /* (op, arg) pairs, postfix              */
 
 typedef enum {
 #define X(e, name, n) FZ_SHAPE_##e,
@@ -91,7 +105,8 @@ typedef enum {
   X(HSUM, "HSUM")    /* (a+b-2ab) / (1-ab), 1 when a=b=1 (Hamacher)    */ \
   X(DSUM, "DSUM")    /* drastic sum: b if a=0, a if b=0, else 1        */ \
   X(NMAX, "NMAX")    /* nilpotent max: max(a,b) if a+b<1 else 1        */ \
-  X(NSUM, "NSUM")    /* normalised sum: (a+b) / max(1, a+b)            */
+  X(NSUM, "NSUM")    /* normalised sum: (a+b) / max(1, a+b)            */ \
+  X(SUM, "SUM")      /* a+b, unbounded (jFuzzyLogic's default ACCU)    */
 
 typedef enum {
 #define X(e, kw) FZ_TNORM_##e,
@@ -142,6 +157,47 @@ typedef enum {
   FZ_HEDGE_COUNT
 } fz_hedge;
 
+/* Operators of FUNCTION terms, in postfix order.  X(enum, name, arity);
+ * arity 0 pushes (NUM: the arg, VAR: a variable's value, X: the argument). */
+#define FZ_FOPS(X)                                                             \
+  X(NUM, "", 0) X(VAR, "", 0) X(X, "x", 0)                                     \
+  X(NEG, "-", 1) X(ADD, "+", 2) X(SUB, "-", 2) X(MUL, "*", 2) X(DIV, "/", 2)   \
+  X(POW, "^", 2) X(MOD, "%", 2)                                                \
+  X(EXP, "exp", 1) X(LN, "ln", 1) X(LOG10, "log10", 1) X(SIN, "sin", 1)        \
+  X(COS, "cos", 1) X(TAN, "tan", 1) X(ABS, "abs", 1) X(SQRT, "sqrt", 1)        \
+  X(ASIN, "asin", 1) X(ACOS, "acos", 1) X(ATAN, "atan", 1) X(SINH, "sinh", 1)  \
+  X(COSH, "cosh", 1) X(TANH, "tanh", 1) X(FLOOR, "floor", 1)                   \
+  X(CEIL, "ceil", 1) X(ROUND, "round", 1) X(MIN, "min", 2) X(MAX, "max", 2)    \
+  X(ATAN2, "atan2", 2)
+
+typedef enum {
+#define X(e, name, n) FZ_FOP_##e,
+  FZ_FOPS(X)
+#undef X
+  FZ_FOP_COUNT
+} fz_fop;
+
+/* The most values a FUNCTION term's expression keeps at once (the front end
+ * rejects deeper ones, so the evaluator needs no workspace for them). */
+#define FZ_FUNCTION_STACK 32
+
+/* The value of a point list at a vertical step (see Conventions). */
+typedef enum { FZ_JUMP_MAX, FZ_JUMP_FIRST } fz_jump;
+
+/* Whose reading of FCL the front end applied (fclc --dialect).  The model
+ * itself carries that reading (operators, grouping, jumps, defaults, the
+ * firing threshold); the evaluator looks at the dialect only to reproduce a
+ * peer's sampling arithmetic: with FZ_CENTROID_SAMPLED and the left rule a
+ * jFuzzyLogic model steps x += dx as jFuzzyLogic does. */
+#define FZ_DIALECTS(X) X(IEC, "iec") X(JFUZZYLOGIC, "jfuzzylogic") X(FUZZYLITE, "fuzzylite")
+
+typedef enum {
+#define X(e, name) FZ_DIALECT_##e,
+  FZ_DIALECTS(X)
+#undef X
+  FZ_DIALECT_COUNT
+} fz_dialect;
+
 typedef enum { FZ_VAR_INPUT, FZ_VAR_OUTPUT, FZ_VAR_LOCAL } fz_var_kind;
 
 /* What an output takes when no rule fires (or the aggregate has zero area). */
@@ -170,6 +226,7 @@ typedef struct {
   uint16_t var;           /* owning variable                               */
   uint8_t shape;          /* fz_shape                                      */
   uint8_t orig_shape;     /* fz_orig_shape (for POINTS)                    */
+  uint8_t jump;           /* fz_jump (for POINTS)                          */
   uint32_t first_param;   /* index into fz_model.params                    */
   uint16_t nparams;
 } fz_term;
@@ -216,6 +273,10 @@ typedef struct {
 typedef struct {
   const char *name;               /* FUNCTION_BLOCK name                   */
   const char *source;             /* file it came from (for printers)      */
+  uint8_t dialect;                /* fz_dialect the file was read in       */
+  /* A rule fires only when its degree is at least this (and > 0): 0, or
+   * fuzzylite's 1e-6 (the tolerance of its comparisons). */
+  double min_degree;
   uint16_t nvars, nterms, nblocks;
   uint32_t nparams, ncode, nconcls, nrules;
   const fz_var *vars;
