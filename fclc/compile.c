@@ -37,7 +37,8 @@ static const int kind_header[] = {
 static const char usage[] =
   "usage: fclc compile MODEL.fcl -o OUT [--emit table|unrolled|fcl|fuzzylite|fis]\n"
   "                    [--real double|float] [--centroid exact|sampled:N[:midpoint|left|edges]]\n"
-  "                    [--min-degree D] [--prefix NAME] [--block NAME]\n";
+  "                    [--min-degree D] [--prefix NAME] [--block NAME]\n"
+  "                    [--dialect iec|jfuzzylogic|fuzzylite]\n";
 
 /* An output file being written: the temporary beside its final name. */
 typedef struct {
@@ -187,6 +188,8 @@ static int compile_main(int argc, char **argv)
   o.kind = EMIT_TABLE;
   for (int i = 1; i < argc; i++) {
     int r = fclc_opt_block(argc, argv, &i, &block);
+    if (r == 0)
+      r = fclc_opt_dialect(argc, argv, &i);
     if (r < 0)
       return 1;
     if (r > 0)
@@ -256,6 +259,9 @@ static int compile_main(int argc, char **argv)
   const fz_model *m = fclc_load(model, block);
   if (!m)
     return 1;
+  /* the dialect's firing threshold (fuzzylite's) holds in every back end */
+  if (m->min_degree > o.centroid.min_degree)
+    o.centroid.min_degree = m->min_degree;
 
   o.source = model;
   o.prefix = emit_c_ident(prefix ? prefix : m->name && *m->name ? m->name : "fb");

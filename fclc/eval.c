@@ -8,6 +8,9 @@
  * The whole input is read and checked before the first line is written:
  * on any error nothing reaches stdout and the exit status is 1.
  *
+ * --dialect iec|jfuzzylogic|fuzzylite reads the model as that tool does
+ * where they differ (sema.c); the model carries it.
+ *
  * MODE is `exact` (the default: closed form for piecewise-linear terms,
  * adaptive quadrature for smooth ones) or `sampled:N[:midpoint|left|edges]`
  * to reproduce a sampling peer (fuzzylite 6: sampled:100, its default
@@ -30,9 +33,17 @@
 #include "fz_eval.h"
 
 static void usage(FILE *f) {
-  fputs("usage: fclc eval MODEL.fcl [INPUTS.fld] [--block NAME]\n"
+  fputs("usage: fclc eval MODEL.fcl [INPUTS.fld] [--block NAME] [--dialect iec|jfuzzylogic|fuzzylite]\n"
         "                 [--centroid exact|sampled:N[:midpoint|left|edges]]\n"
-        "                 [--min-degree D] [--digits N] [--memberships]\n",
+        "                 [--min-degree D] [--digits N] [--memberships]\n"
+        "Evaluates the model on every row of INPUTS.fld (default stdin) and writes FLD.\n"
+        "  --dialect D      read the model as that tool does where they differ (default iec)\n"
+        "  --centroid M     exact (default), or N samples: midpoint (fuzzylite 6: sampled:100),\n"
+        "                   left (jFuzzyLogic: sampled:1000:left; with --dialect jfuzzylogic its\n"
+        "                   x += step arithmetic too), edges (MATLAB: sampled:101:edges)\n"
+        "  --min-degree D   fire only rules of degree >= D (fuzzylite: 1e-6)\n"
+        "  --digits N       significant digits (default 9)\n"
+        "  --memberships    print every input term's degree instead of the outputs\n",
         f);
 }
 
@@ -144,6 +155,7 @@ int cmd_eval(int argc, char **argv) {
   int digits = 9;
   for (int i = 1; i < argc; i++) {
     int r = fclc_opt_block(argc, argv, &i, &block);
+    if (r == 0) r = fclc_opt_dialect(argc, argv, &i);
     if (r < 0) return 1;
     if (r > 0) continue;
     const char *a = argv[i], *v;

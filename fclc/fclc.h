@@ -270,6 +270,17 @@ int fclc_parse(Parser *p, const char *text, size_t len);
 /* Checks every FUNCTION_BLOCK of a parsed file and builds its model; returns
  * the number of models, or -1 when there was any error. */
 int sema_file(Parser *p, fz_model ***models);
+/* The dialect the next loads read FCL in (fz_dialect; FZ_DIALECT_IEC until
+ * set): which peer's reading applies where they differ (sema.c's header). */
+void fclc_set_dialect(unsigned d);
+unsigned fclc_dialect(void);
+const char *fclc_dialect_name(unsigned d);
+/* "--dialect NAME" / "--dialect=NAME" at argv[*i]: sets the dialect; returns
+ * 1 when it consumed the option, 0 when not, -1 after an error. */
+int fclc_opt_dialect(int argc, char **argv, int *i);
+/* A FUNCTION term's expression as FCL text (fuzzylite's spelling of the
+ * logarithms when fuzzylite); false when it does not fit in size. */
+bool fclc_function_text(const fz_model *m, const fz_term *t, char *buf, size_t size, bool fuzzylite);
 /* Names of the enumerations, for printers. */
 const char *fclc_shape_name(unsigned shape);
 const char *fclc_tnorm_name(unsigned op);

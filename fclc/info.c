@@ -153,6 +153,10 @@ int coverage_block(const fz_model *m, unsigned block, Coverage *c) {
       const fz_code *op = &m->code[m->rules[r].first_code + k];
       if (op->op == FZ_OP_NOT) has_not = true;
       if (op->op != FZ_OP_TERM) continue;
+      if (m->vars[op->var].kind != FZ_VAR_INPUT) { /* fuzzylite's chained rules */
+        c->why = "rules that test an output";
+        return -1;
+      }
       if (!(used[op->var >> 3] & (1u << (op->var & 7)))) {
         if (c->ninputs == 16) {
           c->why = "more than 16 inputs";
@@ -283,6 +287,11 @@ int coverage_block(const fz_model *m, unsigned block, Coverage *c) {
 /* ---------------------------------------------------------------- printing */
 
 static void print_term(const fz_model *m, const fz_term *t) {
+  char fn[1024];
+  if (t->shape == FZ_SHAPE_FUNCTION && fclc_function_text(m, t, fn, sizeof fn, false)) {
+    printf("    %s: Function %s\n", t->name, fn);
+    return;
+  }
   printf("    %s: %s", t->name, fclc_shape_name(t->shape));
   bool pairs = t->shape == FZ_SHAPE_POINTS || t->shape == FZ_SHAPE_SINGLETONS;
   for (unsigned i = 0; i < t->nparams; i++) {
@@ -394,6 +403,9 @@ static void print_coverage(const fz_model *m, unsigned b) {
 
 static void print_model(const fz_model *m, bool rules) {
   printf("FUNCTION_BLOCK %s\n", m->name[0] ? m->name : "(unnamed)");
+  if (m->dialect != FZ_DIALECT_IEC)
+    printf("dialect: %s%s\n", fclc_dialect_name(m->dialect),
+           m->min_degree > 0 ? m->dialect == FZ_DIALECT_FUZZYLITE ? " (rules fire from degree 1e-06)" : "" : "");
   static const char *const heads[] = {"inputs", "outputs", "locals"};
   for (int kind = FZ_VAR_INPUT; kind <= FZ_VAR_LOCAL; kind++) {
     bool head = false;
@@ -438,15 +450,17 @@ int cmd_info(int argc, char **argv) {
   bool rules = false;
   for (int i = 1; i < argc; i++) {
     int r = fclc_opt_block(argc, argv, &i, &block);
+    if (r == 0) r = fclc_opt_dialect(argc, argv, &i);
     if (r < 0) return 2;
     if (r) continue;
     if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      printf("usage: fclc info [--block NAME] [--rules] MODEL.fcl\n"
+      printf("usage: fclc info [--block NAME] [--dialect iec|jfuzzylogic|fuzzylite] [--rules] MODEL.fcl\n"
              "Prints each FUNCTION_BLOCK (or only NAME): variables with their ranges and\n"
              "terms in canonical form, rule blocks with their operators (and, with --rules,\n"
              "every rule), the rule count, and each rule block's coverage: the regions of\n"
              "its inputs where no rule fires, exact over the cells between the terms'\n"
-             "breakpoints where the shapes and operators allow it, else sampled on a grid.\n");
+             "breakpoints where the shapes and operators allow it, else sampled on a grid.\n"
+             "--dialect reads the file as that tool does where they differ (default iec).\n");
       return 0;
     }
     if (strcmp(argv[i], "--rules") == 0) {
@@ -460,7 +474,7 @@ int cmd_info(int argc, char **argv) {
     path = argv[i];
   }
   if (!path) {
-    fprintf(stderr, "usage: fclc info [--block NAME] [--rules] MODEL.fcl\n");
+    fprintf(stderr, "usage: fclc info [--block NAME] [--dialect D] [--rules] MODEL.fcl\n");
     return 2;
   }
   diag_reset(DIAG_ERRORS_ONLY);

@@ -41,10 +41,12 @@ static const struct {
 };
 
 static void usage(FILE *f) {
-  fprintf(f, "usage: fclc COMMAND [--block NAME] MODEL.fcl ...\n\ncommands:\n");
+  fprintf(f, "usage: fclc COMMAND [--block NAME] [--dialect D] MODEL.fcl ...\n\ncommands:\n");
   for (size_t i = 0; i < sizeof commands / sizeof *commands; i++) fprintf(f, "  fclc %s\n", commands[i].help);
   fprintf(f,
           "\n--block NAME picks a FUNCTION_BLOCK when a file has several.\n"
+          "--dialect iec|jfuzzylogic|fuzzylite reads FCL as that tool does where they\n"
+          "differ (default iec, IEC 61131-7).\n"
           "fclc COMMAND --help tells more; fclc --version prints the version.\n");
 }
 
@@ -55,12 +57,14 @@ int cmd_check(int argc, char **argv) {
   int nfiles = 0, bad = 0;
   for (int i = 1; i < argc; i++) {
     int r = fclc_opt_block(argc, argv, &i, &block);
+    if (r == 0) r = fclc_opt_dialect(argc, argv, &i);
     if (r < 0) return 2;
     if (r) continue;
     if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      printf("usage: fclc check [--block NAME] [-q] MODEL.fcl...\n"
+      printf("usage: fclc check [--block NAME] [--dialect iec|jfuzzylogic|fuzzylite] [-q] MODEL.fcl...\n"
              "Parses and checks each model; prints errors, warnings and notes on stderr\n"
-             "(-q: errors only).  Exit status 0 when no file has an error, 1 otherwise.\n");
+             "(-q: errors only).  Exit status 0 when no file has an error, 1 otherwise.\n"
+             "--dialect reads the files as that tool does where they differ (default iec).\n");
       return 0;
     }
     if (strcmp(argv[i], "-q") == 0) {
@@ -78,11 +82,11 @@ int cmd_check(int argc, char **argv) {
     return 2;
   }
   for (int i = 1; i < argc; i++) {
-    if (strcmp(argv[i], "--block") == 0) {
+    if (strcmp(argv[i], "--block") == 0 || strcmp(argv[i], "--dialect") == 0) {
       i++;
       continue;
     }
-    if ((argv[i][0] == '-' && argv[i][1]) || strncmp(argv[i], "--block=", 8) == 0) continue;
+    if (argv[i][0] == '-' && argv[i][1]) continue;
     diag_reset(quiet ? DIAG_ERRORS_ONLY : DIAG_ALL);
     if (block) {
       if (!fclc_load(argv[i], block)) bad++;

@@ -16,6 +16,22 @@
  *      rule covers, and premises jFuzzyLogic would group differently;
  *   5. copies it all into one fz_model in the arena.
  * Every error is reported (up to the cap); with any error no model is kept.
+ *
+ * The dialect (fclc --dialect, fclc_set_dialect) says whose reading of FCL
+ * the model gets where the peers differ; every difference is decided here
+ * and lands in the model's data (README, "The dialect switch"):
+ *   jfuzzylogic  a RULEBLOCK without ACCU accumulates by SUM; premises group
+ *                left to right; the last of AND / OR sets both; a missing
+ *                DEFAULT keeps the last value; a RANGE in a VAR declaration
+ *                is ignored; inputs are not clamped; sampling steps x += dx
+ *   fuzzylite    premises may test outputs (chained rules); rules fire from
+ *                degree 1e-6; a repeated term name means the first term;
+ *                an empty RANGE of a weighted-average output is ignored;
+ *                inputs are not clamped; `log` is the natural logarithm
+ *   iec          IEC 61131-7 (the default), with notes where a peer differs
+ * In every dialect a point list's vertical step takes its first listed value
+ * (both peers do; the standard is silent), ACCU SUM is the unbounded sum and
+ * METHOD COGF accumulates each value's activations with ACCU first.
  */
 #include <ctype.h>
 #include <errno.h>
@@ -106,6 +122,14 @@ static const OpName *find_op(const OpName *t, size_t n, const char *s) {
   return NULL;
 }
 
+/* An ACCU operator: an S-norm of OR_NAMES, or SUM (the unbounded sum,
+ * which is no OR), else -1. */
+static int accu_op(const char *s) {
+  const OpName *o = find_op(or_names, sizeof or_names / sizeof *or_names, s);
+  if (o) return o->op;
+  return ieq(s, "SUM") ? FZ_SNORM_SUM : -1;
+}
+
 static int find_hedge(const char *s) {
   for (int h = 0; h < FZ_HEDGE_COUNT; h++)
     if (ieq(hedge_names[h], s)) return h;
@@ -149,6 +173,97 @@ static void guess(Guess *g, const char *cand) {
   }
 }
 
+/* A FUNCTION term's expression as infix text, every operation in
+ * parentheses; `ln` and `log10` (fclc reads both in every dialect), or
+ * `log` and `log10` for fuzzylite.  Returns false when it does not fit. */
+bool fclc_function_text(const fz_model *m, const fz_term *t, char *buf, size_t size, bool fuzzylite) {
+  static const char *const names[] = {
+#define X(e, name, n) name,
+      FZ_FOPS(X)
+#undef X
+  };
+  static const int arity[] = {
+#define X(e, name, n) n,
+      FZ_FOPS(X)
+#undef X
+  };
+  char st[FZ_FUNCTION_STACK][256];
+  unsigned sp = 0;
+  for (unsigned k = 0; k + 1 < t->nparams; k += 2) {
+    uint32_t i = t->first_param + k;
+    int op = (int)m->params[i];
+    char tmp[256];
+    if (op < 0 || op >= FZ_FOP_COUNT) return false;
+    if (arity[op] == 0) {
+      if (sp >= FZ_FUNCTION_STACK) return false;
+      if (op == FZ_FOP_VAR && m->param_var && m->param_var[i + 1] >= 0)
+        snprintf(st[sp], sizeof st[sp], "%s", m->vars[m->param_var[i + 1]].name);
+      else if (op == FZ_FOP_X)
+        snprintf(st[sp], sizeof st[sp], "x");
+      else {
+        snprintf(st[sp], sizeof st[sp], "%.17g", m->params[i + 1]);
+        for (int p = 1; p < 17; p++) { /* the shortest text that reads back */
+          snprintf(tmp, sizeof tmp, "%.*g", p, m->params[i + 1]);
+          if (strtod(tmp, NULL) == m->params[i + 1]) { snprintf(st[sp], sizeof st[sp], "%s", tmp); break; }
+        }
+        if (m->params[i + 1] < 0) { snprintf(tmp, sizeof tmp, "(%s)", st[sp]); memcpy(st[sp], tmp, sizeof tmp); }
+      }
+      sp++;
+      continue;
+    }
+    if (sp < (unsigned)arity[op]) return false;
+    const char *name = names[op];
+    if (fuzzylite && op == FZ_FOP_LN) name = "log";
+    int n;
+    if (op == FZ_FOP_NEG) n = snprintf(tmp, sizeof tmp, "(-%s)", st[sp - 1]);
+    else if (arity[op] == 1) n = snprintf(tmp, sizeof tmp, "%s(%s)", name, st[sp - 1]);
+    else if (op >= FZ_FOP_ADD && op <= FZ_FOP_MOD) n = snprintf(tmp, sizeof tmp, "(%s %s %s)", st[sp - 2], name, st[sp - 1]);
+    else return false; /* two-argument calls have no FCL spelling */
+    if (n < 0 || (size_t)n >= sizeof tmp) return false;
+    sp -= (unsigned)arity[op];
+    memcpy(st[sp++], tmp, sizeof tmp);
+  }
+  if (sp != 1 || strlen(st[0]) >= size) return false;
+  snprintf(buf, size, "%s", st[0]);
+  return true;
+}
+
+/* ---------------------------------------------------------------- the dialect */
+
+static unsigned dialect = FZ_DIALECT_IEC;
+static const char *const dialect_names[] = {
+#define X(e, name) name,
+    FZ_DIALECTS(X)
+#undef X
+};
+
+void fclc_set_dialect(unsigned d) { dialect = d < FZ_DIALECT_COUNT ? d : FZ_DIALECT_IEC; }
+unsigned fclc_dialect(void) { return dialect; }
+const char *fclc_dialect_name(unsigned d) { return d < FZ_DIALECT_COUNT ? dialect_names[d] : "?"; }
+
+int fclc_opt_dialect(int argc, char **argv, int *i) {
+  const char *a = argv[*i], *v;
+  if (strncmp(a, "--dialect=", 10) == 0) v = a + 10;
+  else if (strcmp(a, "--dialect") == 0) {
+    if (*i + 1 >= argc) {
+      diag_fatal("--dialect needs a value (iec, jfuzzylogic or fuzzylite)");
+      return -1;
+    }
+    v = argv[++*i];
+  } else
+    return 0;
+  for (unsigned d = 0; d < FZ_DIALECT_COUNT; d++)
+    if (ieq(v, dialect_names[d])) {
+      fclc_set_dialect(d);
+      return 1;
+    }
+  diag_fatal("unknown dialect '%s' (iec, jfuzzylogic or fuzzylite)", v);
+  return -1;
+}
+
+#define JFL (dialect == FZ_DIALECT_JFUZZYLOGIC)
+#define FL (dialect == FZ_DIALECT_FUZZYLITE)
+
 /* ---------------------------------------------------------------- the pass's own tables */
 
 /* A parameter: a constant, or the value of input variable `var`. */
@@ -162,7 +277,7 @@ typedef struct {
   const char *name;
   Loc loc;
   int var;          /* owning variable (final index) */
-  uint8_t shape, orig;
+  uint8_t shape, orig, jump;
   VEC(Param) params;
   bool used;
   bool ok;          /* built without error */
@@ -214,6 +329,8 @@ typedef struct {
   VEC(Loc) concl_locs;
   int ninputs;
   bool any_param_var;
+  bool chained_noted;   /* the fuzzylite chaining note was given */
+  bool hedge_carry_noted;
   int errors0;          /* diag_errors() when this block began */
 } Sema;
 
@@ -265,6 +382,11 @@ static void declare_vars(Sema *s) {
           diag_note(last->range_loc, "the first RANGE is here");
           continue;
         }
+        if (JFL) {
+          diag_remark(it->loc, "RANGE in the declaration of '%s' is ignored: jFuzzyLogic reads only a RANGE "
+                      "in FUZZIFY or DEFUZZIFY (--dialect jfuzzylogic)", last->name);
+          continue;
+        }
         last->has_range = true;
         last->lo = it->lo.v;
         last->hi = it->hi.v;
@@ -290,7 +412,10 @@ static void declare_vars(Sema *s) {
       v.name = it->var.s;
       v.loc = it->var.loc;
       v.kind = kind;
-      v.has_range = it->has_range;
+      v.has_range = it->has_range && !JFL;
+      if (it->has_range && JFL)
+        diag_remark(it->range_loc, "RANGE in the declaration of '%s' is ignored: jFuzzyLogic reads only a RANGE "
+                    "in FUZZIFY or DEFUZZIFY (--dialect jfuzzylogic)", it->var.s);
       v.lo = it->lo.v;
       v.hi = it->hi.v;
       v.range_loc = it->range_loc;
@@ -497,6 +622,10 @@ static bool fold(Sema *s, const FExpr *e, double *coef, const char **why, Loc *w
     static const struct { const char *name; double (*f)(double); } fns[] = {
         {"exp", exp}, {"ln", log}, {"log", log10}, {"sin", sin}, {"cos", cos}, {"tan", tan}, {"abs", fabs}, {"fabs", fabs}};
     if (!lconst) break;
+    if (FL && ieq(e->id, "log")) { /* fuzzylite's log is the natural one */
+      coef[n] = log(l[n]);
+      return isfinite(coef[n]);
+    }
     for (size_t i = 0; i < sizeof fns / sizeof *fns; i++)
       if (ieq(fns[i].name, e->id)) {
         coef[n] = fns[i].f(l[n]);
@@ -510,6 +639,89 @@ static bool fold(Sema *s, const FExpr *e, double *coef, const char **why, Loc *w
   *why = "not linear in the inputs";
   *where = e->loc;
   return false;
+}
+
+/* A FUNCTION expression that is not linear, as postfix (op, arg) pairs
+ * (fz_model.h): names are variables (inputs or outputs) or fuzzylite's x;
+ * calls are the usual functions, `log` being log10 as in jFuzzyLogic except
+ * in the fuzzylite dialect, where it is the natural logarithm.  *depth is the
+ * stack the expression needs so far.  False after an error. */
+static bool push_fop(Sema *s, STerm *t, int op, Param arg) {
+  Param o = {op, -1, arg.loc};
+  VEC_PUSH(s->a, &t->params, o);
+  VEC_PUSH(s->a, &t->params, arg);
+  return true;
+}
+
+static bool compile_fexpr(Sema *s, STerm *t, const FExpr *e, int *depth, int *most, int level) {
+  Param none = {0, -1, e->loc};
+  if (level > 100) {
+    diag_error(e->loc, "FUNCTION term '%s' is nested too deeply", t->name);
+    return false;
+  }
+  switch (e->op) {
+  case 'n': {
+    Param k = {e->v, -1, e->loc};
+    push_fop(s, t, FZ_FOP_NUM, k);
+    break;
+  }
+  case 'i': {
+    int v = find_var(s, e->id);
+    if (v < 0 && strcmp(e->id, "x") == 0) {
+      push_fop(s, t, FZ_FOP_X, none);
+      break;
+    }
+    if (v < 0 || s->vars.v[v].kind == FZ_VAR_LOCAL) {
+      diag_error(e->loc, "%s '%s' in FUNCTION term '%s' (a FUNCTION may name inputs, outputs and x)",
+                 v < 0 ? "undefined variable" : "local variable", e->id, t->name);
+      if (v < 0) note_guess_var(s, e->id);
+      return false;
+    }
+    Param pv = {0, v, e->loc};
+    push_fop(s, t, FZ_FOP_VAR, pv);
+    s->any_param_var = true;
+    break;
+  }
+  case 'u':
+  case 'c': {
+    if (!compile_fexpr(s, t, e->l, depth, most, level + 1)) return false;
+    int op = FZ_FOP_NEG;
+    if (e->op == 'c') {
+      static const struct { const char *name; int op; } fns[] = {
+          {"exp", FZ_FOP_EXP},     {"ln", FZ_FOP_LN},     {"log10", FZ_FOP_LOG10}, {"sin", FZ_FOP_SIN},
+          {"cos", FZ_FOP_COS},     {"tan", FZ_FOP_TAN},   {"abs", FZ_FOP_ABS},     {"fabs", FZ_FOP_ABS},
+          {"sqrt", FZ_FOP_SQRT},   {"asin", FZ_FOP_ASIN}, {"acos", FZ_FOP_ACOS},   {"atan", FZ_FOP_ATAN},
+          {"sinh", FZ_FOP_SINH},   {"cosh", FZ_FOP_COSH}, {"tanh", FZ_FOP_TANH},   {"floor", FZ_FOP_FLOOR},
+          {"ceil", FZ_FOP_CEIL},   {"round", FZ_FOP_ROUND}};
+      op = -1;
+      if (ieq(e->id, "log")) op = FL ? FZ_FOP_LN : FZ_FOP_LOG10;
+      for (size_t i = 0; i < sizeof fns / sizeof *fns && op < 0; i++)
+        if (ieq(fns[i].name, e->id)) op = fns[i].op;
+      if (op < 0) {
+        diag_error(e->loc, "unknown function '%s' in FUNCTION term '%s'", e->id, t->name);
+        return false;
+      }
+    }
+    push_fop(s, t, op, none);
+    return true;
+  }
+  default: {
+    static const char ops[] = "+-*/^%";
+    static const int fops[] = {FZ_FOP_ADD, FZ_FOP_SUB, FZ_FOP_MUL, FZ_FOP_DIV, FZ_FOP_POW, FZ_FOP_MOD};
+    const char *k = strchr(ops, e->op);
+    if (!k || !e->op) {
+      diag_error(e->loc, "bad FUNCTION term '%s'", t->name);
+      return false;
+    }
+    if (!compile_fexpr(s, t, e->l, depth, most, level + 1) || !compile_fexpr(s, t, e->r, depth, most, level + 1))
+      return false;
+    push_fop(s, t, fops[k - ops], none);
+    --*depth;
+    return true;
+  }
+  }
+  if (++*depth > *most) *most = *depth;
+  return true;
 }
 
 /* Builds the term's canonical parameters; false (after an error) if bad. */
@@ -528,6 +740,7 @@ static bool build_term(Sema *s, STerm *t, const TermDef *d, int var) {
   if (d->kind == TV_POINTS) { /* (x, y) (x, y) ...: IEC 61131-7 points */
     t->shape = FZ_SHAPE_POINTS;
     t->orig = FZ_ORIG_POINTS;
+    t->jump = dialect == FZ_DIALECT_IEC ? FZ_JUMP_MAX : FZ_JUMP_FIRST;
     for (int i = 0; i < nw; i++) VEC_PUSH(s->a, &t->params, w.v[i]);
     return check_points(t);
   }
@@ -541,9 +754,17 @@ static bool build_term(Sema *s, STerm *t, const TermDef *d, int var) {
     const char *why = NULL;
     Loc where = d->loc;
     if (!fold(s, d->fn, coef, &why, &where, 0)) {
-      diag_error(where, "unsupported FUNCTION term '%s': %s (only FUNCTION terms linear in the inputs are supported)",
-                 t->name, why);
-      return false;
+      /* not linear in the inputs: kept as a formula, evaluated as written */
+      int depth = 0, most = 0;
+      t->shape = FZ_SHAPE_FUNCTION;
+      t->params.n = 0;
+      if (!compile_fexpr(s, t, d->fn, &depth, &most, 0)) return false;
+      if (most > FZ_FUNCTION_STACK) {
+        diag_error(d->loc, "FUNCTION term '%s' needs %d values at once (at most %d)", t->name, most,
+                   FZ_FUNCTION_STACK);
+        return false;
+      }
+      return true;
     }
     t->shape = FZ_SHAPE_LINEAR;
     for (int i = 0; i <= s->ninputs; i++) {
@@ -628,6 +849,8 @@ static bool build_term(Sema *s, STerm *t, const TermDef *d, int var) {
   case SP_DISCRETE:
   case SP_SINGLETONS:
     for (int i = 0; i < nw; i++) VEC_PUSH(s->a, &t->params, p[i]);
+    /* fuzzylite's Discrete: the first point at an x */
+    if (sp->how == SP_DISCRETE) t->jump = dialect == FZ_DIALECT_IEC ? FZ_JUMP_MAX : FZ_JUMP_FIRST;
     return check_points(t);
   case SP_LINEAR:
     if (nw != s->ninputs && nw != s->ninputs + 1) {
@@ -773,6 +996,41 @@ static void clip_points(Sema *s, STerm *t, double lo, double hi) {
   t->params.cap = out.cap;
 }
 
+/* The first vertical step up in a point list: where a later point at one x
+ * is higher than the first listed there (constant x only).  Returns its
+ * index (the first point at that x) and the two values, or -1. */
+static long step_up(const STerm *t, double *first, double *top) {
+  const Param *p = t->params.v;
+  size_t n = t->params.n / 2;
+  if (t->shape != FZ_SHAPE_POINTS) return -1;
+  for (size_t i = 0; i + 1 < n; i++) {
+    if (p[2 * i].var >= 0 || (i > 0 && p[2 * i - 2].var < 0 && p[2 * i - 2].v == p[2 * i].v)) continue;
+    *first = *top = p[2 * i + 1].v;
+    for (size_t k = i + 1; k < n && p[2 * k].var < 0 && p[2 * k].v == p[2 * i].v; k++)
+      if (p[2 * k + 1].v > *top) *top = p[2 * k + 1].v;
+    if (*top > *first) return (long)i;
+  }
+  return -1;
+}
+
+/* IEC 61131-7 defines triangles and ramps by point lists and says nothing
+ * of two points at one x; fclc reads such a step at its larger value, as
+ * both peers read a Triangle, Trapezoid or Rectangle with a vertical side.
+ * Both read their point lists (jFuzzyLogic's piece-wise linear, fuzzylite's
+ * Discrete) at the first point listed there: where that is lower, the choice
+ * changes the membership at that x, so say so (iec only, once per term). */
+static void warn_point_steps(const STerm *t) {
+  double first, top;
+  long i;
+  if (dialect != FZ_DIALECT_IEC || (t->orig != FZ_ORIG_POINTS && t->orig != FZ_ORIG_DISCRETE)) return;
+  if ((i = step_up(t, &first, &top)) < 0) return;
+  diag_warning(t->params.v[2 * i].loc,
+               "term '%s' steps from %g up to %g at x = %g: fclc reads %g there, the larger value, as a Triangle "
+               "or Trapezoid with a vertical side is read; jFuzzyLogic and fuzzylite read a point list's first "
+               "point, %g (--dialect jfuzzylogic or fuzzylite)",
+               t->name, first, top, t->params.v[2 * i].v, top, first);
+}
+
 static const Item *setting_once(const Item **slot, const Item *it, const char *what) {
   if (*slot) {
     diag_error(it->loc, "%s given twice", what);
@@ -811,16 +1069,23 @@ static void read_io_block(Sema *s, const Block *b) {
     case IT_TERM: {
       const TermDef *d = it->term;
       int dup = find_term(s, v, d->name.s);
-      if (dup >= 0) {
+      if (dup >= 0 && !FL) {
         diag_error(d->name.loc, "duplicate term '%s' for variable '%s'", d->name.s, v->name);
         diag_note(s->terms.v[dup].loc, "'%s' was defined here", d->name.s);
         break;
+      }
+      if (dup >= 0) {
+        diag_warning(d->name.loc, "duplicate term '%s' for variable '%s': rules name the first one, as fuzzylite "
+                     "does (--dialect fuzzylite)", d->name.s, v->name);
+        diag_note(s->terms.v[dup].loc, "'%s' was defined here", d->name.s);
       }
       STerm t = {0};
       t.name = d->name.s;
       t.loc = d->name.loc;
       t.var = vi;
+      t.used = dup >= 0; /* unreachable: no "unused" warning as well */
       t.ok = build_term(s, &t, d, vi);
+      if (t.ok) warn_point_steps(&t);
       if (t.ok && t.params.n > 65535) {
         diag_error(d->loc, "term '%s' has too many points for the model (at most 32767)", t.name);
         t.ok = false;
@@ -864,6 +1129,18 @@ static void finish_ranges(Sema *s) {
   for (size_t i = 0; i < s->vars.n; i++) {
     SVar *v = &s->vars.v[i];
     if (v->has_range) {
+      bool sugeno = v->kind == FZ_VAR_OUTPUT && v->terms.n > 0;
+      for (size_t k = 0; k < v->terms.n; k++) {
+        int sh = s->terms.v[v->terms.v[k]].shape;
+        if (sh != FZ_SHAPE_LINEAR && sh != FZ_SHAPE_CONSTANT && sh != FZ_SHAPE_FUNCTION) sugeno = false;
+      }
+      if (FL && sugeno && v->lo == v->hi) {
+        /* fuzzylite's weighted average never looks at the range */
+        diag_warning(v->range_loc, "RANGE of '%s' is empty (%g .. %g); it is ignored, as fuzzylite ignores the "
+                     "range of a weighted average (--dialect fuzzylite)", v->name, v->lo, v->hi);
+        v->has_range = false;
+        continue;
+      }
       if (!(v->lo < v->hi)) {
         diag_error(v->range_loc, "RANGE of '%s' is empty: min %g is not below max %g", v->name, v->lo, v->hi);
         continue;
@@ -884,6 +1161,7 @@ static void finish_ranges(Sema *s) {
       bool moving = false; /* an x that names an input moves the extent */
       for (size_t k = 0; k < v->terms.n && !moving; k++) {
         const STerm *t = &s->terms.v[v->terms.v[k]];
+        if (t->shape == FZ_SHAPE_FUNCTION) continue; /* a value, not a shape on the range */
         for (size_t q = 0; q < t->params.n; q++)
           if (t->params.v[q].var >= 0) moving = true;
       }
@@ -919,24 +1197,27 @@ static void finish_outputs(Sema *s) {
   for (size_t i = 0; i < s->vars.n; i++) {
     SVar *v = &s->vars.v[i];
     if (v->kind != FZ_VAR_OUTPUT) continue;
-    bool singletons = v->terms.n > 0, points = true;
+    bool singletons = v->terms.n > 0, points = true, sugeno = v->terms.n > 0;
     for (size_t k = 0; k < v->terms.n; k++) {
       int sh = s->terms.v[v->terms.v[k]].shape;
       if (sh != FZ_SHAPE_SINGLETON && sh != FZ_SHAPE_SINGLETONS) singletons = false;
       if (sh == FZ_SHAPE_LINEAR || sh == FZ_SHAPE_CONSTANT) points = false;
+      if (sh != FZ_SHAPE_LINEAR && sh != FZ_SHAPE_CONSTANT && sh != FZ_SHAPE_FUNCTION) sugeno = false;
     }
     v->method_v = FZ_METHOD_COG;
     if (v->method) {
       const char *m = v->method->value.s;
       Loc ml = v->method->value.loc;
-      if (ieq(m, "COGS") || ieq(m, "COGF")) {
-        /* jFuzzyLogic's COGS (and COGF, for FUNCTION terms) is a weighted
-         * average over discrete values; fuzzylite writes COGS for its
-         * WeightedAverage, also over Linear and Tsukamoto terms. */
-        v->method_v = singletons ? FZ_METHOD_COGS : FZ_METHOD_WAVG;
-        if (ieq(m, "COGF"))
-          diag_warning(ml, "METHOD COGF (jFuzzyLogic) is read as %s, the weighted average of the terms' values",
-                       singletons ? "COGS" : "WAVG");
+      if (ieq(m, "COGF")) {
+        /* jFuzzyLogic's COGF (for FUNCTION terms): each value's activations
+         * are accumulated with ACCU, then averaged weighted (finish_accu
+         * makes it a plain weighted average where no ACCU is given) */
+        v->method_v = FZ_METHOD_COGS;
+      } else if (ieq(m, "COGS")) {
+        /* jFuzzyLogic's COGS is a weighted average over discrete values;
+         * fuzzylite writes COGS for its WeightedAverage, also over Linear
+         * and Tsukamoto terms. */
+        v->method_v = singletons || JFL ? FZ_METHOD_COGS : FZ_METHOD_WAVG;
       } else if (ieq(m, "COGSS")) {
         v->method_v = FZ_METHOD_WSUM;
       } else {
@@ -952,7 +1233,7 @@ static void finish_outputs(Sema *s) {
                        v->name);
         }
       }
-    } else if (!points) {
+    } else if (!points || sugeno) {
       v->method_v = FZ_METHOD_WAVG;
     } else if (v->io) {
       diag_remark(v->io->name.loc, "no METHOD for output '%s': COG is used", v->name);
@@ -961,7 +1242,16 @@ static void finish_outputs(Sema *s) {
     v->default_kind = FZ_DEFAULT_VALUE;
     v->default_v = 0;
     if (!v->deflt) {
-      if (v->io) diag_remark(v->io->name.loc, "no DEFAULT for output '%s': 0 is used when no rule fires", v->name);
+      if (JFL) {
+        /* jFuzzyLogic only sets an output it defuzzifies, or to its DEFAULT */
+        v->default_kind = FZ_DEFAULT_NC;
+        v->default_v = (double)NAN;
+        if (v->io)
+          diag_remark(v->io->name.loc, "no DEFAULT for output '%s': it keeps its last value when no rule fires "
+                      "(NaN before any), as jFuzzyLogic does", v->name);
+      } else if (v->io) {
+        diag_remark(v->io->name.loc, "no DEFAULT for output '%s': 0 is used when no rule fires", v->name);
+      }
       continue;
     }
     const Atom *d = &v->deflt->def;
@@ -1003,9 +1293,16 @@ static bool resolve_is(Sema *s, const Cond *c, bool premise, uint16_t *var, uint
     return false;
   }
   SVar *v = &s->vars.v[vi];
-  if (premise && v->kind != FZ_VAR_INPUT) {
+  if (premise && v->kind == FZ_VAR_OUTPUT && FL) {
+    /* fuzzylite: the degree to which the rules before fired that term */
+    if (!s->chained_noted)
+      diag_remark(c->var.loc, "rule premise tests output '%s': it reads the degree its term was fired with by "
+                  "the rules before, as fuzzylite chains rules (--dialect fuzzylite)", v->name);
+    s->chained_noted = true;
+  } else if (premise && v->kind != FZ_VAR_INPUT) {
     diag_error(c->var.loc, "rule premise tests %s '%s'; only inputs may be tested%s", kind_name(v->kind), v->name,
-               v->kind == FZ_VAR_OUTPUT ? " (rules chained through outputs are not supported)" : "");
+               v->kind == FZ_VAR_OUTPUT ? " (--dialect fuzzylite chains rules through outputs, as fuzzylite does)"
+                                        : "");
     return false;
   }
   if (!premise && v->kind != FZ_VAR_OUTPUT) {
@@ -1058,9 +1355,59 @@ static bool resolve_is(Sema *s, const Cond *c, bool premise, uint16_t *var, uint
   return ok;
 }
 
+static bool compile_cond(Sema *s, const Cond *c);
+static bool compile_sub(Sema *s, const Cond *c, bool top);
+
+/* The operands and operators of a chain of AND / OR written without
+ * parentheses, in source order (an in-order walk of the tree). */
+static void chain(const Cond *c, const Cond **operand, const Cond **oper, int *n, int *nop) {
+  if ((c->kind == C_AND || c->kind == C_OR) && !c->paren && *n < 256) {
+    chain(c->l, operand, oper, n, nop);
+    oper[(*nop)++] = c;
+    chain(c->r, operand, oper, n, nop);
+  } else {
+    operand[(*n)++] = c;
+  }
+}
+
+/* jFuzzyLogic groups a premise left to right, AND and OR alike:
+ * `a OR b AND c` is (a OR b) AND c. */
+static bool compile_flat(Sema *s, const Cond *c) {
+  const Cond *operand[300], *oper[300];
+  int n = 0, nop = 0;
+  chain(c->l, operand, oper, &n, &nop);
+  oper[nop++] = c;
+  chain(c->r, operand, oper, &n, &nop);
+  bool ok = compile_cond(s, operand[0]);
+  for (int i = 1; i < n; i++) {
+    ok = compile_cond(s, operand[i]) && ok;
+    fz_code op = {0};
+    op.op = oper[i - 1]->kind == C_AND ? FZ_OP_AND : FZ_OP_OR;
+    VEC_PUSH(s->a, &s->code, op);
+  }
+  return ok;
+}
+
+/* Does this chain hold an OR followed (left to right) by an AND, where the
+ * IEC precedence and jFuzzyLogic's left-to-right reading differ? */
+static const Cond *or_then_and(const Cond *c) {
+  const Cond *operand[300], *oper[300];
+  int n = 0, nop = 0;
+  chain(c, operand, oper, &n, &nop);
+  for (int i = 0; i < nop; i++)
+    if (oper[i]->kind == C_OR)
+      for (int j = i + 1; j < nop; j++)
+        if (oper[j]->kind == C_AND) return oper[i];
+  return NULL;
+}
+
 /* Premise to postfix code. */
-static bool compile_cond(Sema *s, const Cond *c) {
+static bool compile_cond(Sema *s, const Cond *c) { return compile_sub(s, c, true); }
+
+/* top: c begins a chain of AND / OR (the premise, or in parentheses) */
+static bool compile_sub(Sema *s, const Cond *c, bool top) {
   fz_code op = {0};
+  if ((c->kind == C_AND || c->kind == C_OR) && JFL) return compile_flat(s, c);
   switch (c->kind) {
   case C_IS:
     op.op = FZ_OP_TERM;
@@ -1074,13 +1421,15 @@ static bool compile_cond(Sema *s, const Cond *c) {
     return true;
   case C_AND:
   case C_OR: {
-    /* jFuzzyLogic reads `a OR b AND c` left to right as (a OR b) AND c */
-    if (c->kind == C_OR && c->r->kind == C_AND && !c->r->paren)
-      diag_warning(c->op_loc,
-                   "'OR' before an unparenthesised 'AND': this reads a OR (b AND c), jFuzzyLogic reads (a OR b) AND c; "
-                   "add parentheses");
-    bool ok = compile_cond(s, c->l);
-    ok = compile_cond(s, c->r) && ok;
+    /* jFuzzyLogic reads `a OR b AND c` left to right as (a OR b) AND c;
+     * said once, at the top of the chain */
+    const Cond *o = top ? or_then_and(c) : NULL;
+    if (o)
+      diag_remark(o->op_loc,
+                  "'OR' before an unparenthesised 'AND' reads a OR (b AND c); jFuzzyLogic reads (a OR b) AND c "
+                  "(--dialect jfuzzylogic)");
+    bool ok = compile_sub(s, c->l, c->l->paren);
+    ok = compile_sub(s, c->r, c->r->paren) && ok;
     if (!ok) return false;
     op.op = c->kind == C_AND ? FZ_OP_AND : FZ_OP_OR;
     VEC_PUSH(s->a, &s->code, op);
@@ -1228,15 +1577,12 @@ static void read_rule_block(Sema *s, const Block *b) {
     }
     case IT_ACCU: {
       if (!setting_once(&blk.accu, it, "ACCU")) break;
-      const OpName *o = find_op(or_names, sizeof or_names / sizeof *or_names, it->value.s);
-      if (!o) {
-        if (ieq(it->value.s, "SUM"))
-          diag_error(it->value.loc, "ACCU SUM (jFuzzyLogic's unbounded sum) is not supported; use BSUM or NSUM");
-        else
-          diag_error(it->value.loc, "unknown ACCU operator '%s' (MAX, BSUM, NSUM, ASUM, ...)", it->value.s);
+      int o = accu_op(it->value.s);
+      if (o < 0) {
+        diag_error(it->value.loc, "unknown ACCU operator '%s' (MAX, BSUM, NSUM, SUM, ASUM, ...)", it->value.s);
         blk.accu = NULL;
       } else {
-        blk.accu_v = o->op;
+        blk.accu_v = o;
       }
       break;
     }
@@ -1273,6 +1619,27 @@ static void read_rule_block(Sema *s, const Block *b) {
         if (!resolve_is(s, c, false, &k.var, &k.term, &k.nhedges, k.hedges)) {
           ok = false;
           continue;
+        }
+        if (FL && s->concls.n > r.first_concl) {
+          /* fuzzylite 6 hedges the rule's degree in place, so a
+           * subconclusion's hedges carry on to the ones after it: the
+           * previous subconclusion's hedges come first (innermost) */
+          const fz_concl *prev = &s->concls.v[s->concls.n - 1];
+          if (prev->nhedges && prev->nhedges + k.nhedges > FZ_MAX_HEDGES) {
+            diag_error(c->var.loc, "too many hedges with those fuzzylite carries on from the subconclusion before "
+                       "(at most %d)", FZ_MAX_HEDGES);
+            ok = false;
+            continue;
+          }
+          if (prev->nhedges) {
+            if (!s->hedge_carry_noted)
+              diag_remark(c->var.loc, "'%s' is hedged with the hedges of the subconclusion before it too, as "
+                          "fuzzylite 6 does (--dialect fuzzylite)", c->var.s);
+            s->hedge_carry_noted = true;
+            memmove(k.hedges + prev->nhedges, k.hedges, k.nhedges);
+            memcpy(k.hedges, prev->hedges, prev->nhedges);
+            k.nhedges = (uint8_t)(k.nhedges + prev->nhedges);
+          }
         }
         for (size_t j = r.first_concl; j < s->concls.n; j++)
           if (s->concls.v[j].var == k.var) {
@@ -1316,10 +1683,21 @@ static void read_rule_block(Sema *s, const Block *b) {
                                   and_it->loc.first_column > or_it->loc.first_column)
                              ? and_op
                              : or_op;
-    diag_warning(last == and_op ? and_it->loc : or_it->loc,
-                 "AND %s and OR %s are not De Morgan partners; jFuzzyLogic would pair %s with %s", tnorm_names[blk.and_op],
-                 snorm_names[blk.or_op], last->name,
-                 last == and_op ? snorm_names[and_op->dual] : tnorm_names[or_op->dual]);
+    if (JFL) {
+      diag_remark(last == and_op ? and_it->loc : or_it->loc,
+                  "AND %s and OR %s are not De Morgan partners: %s %s sets both, to %s and %s, as jFuzzyLogic does "
+                  "(--dialect jfuzzylogic)",
+                  tnorm_names[blk.and_op], snorm_names[blk.or_op], last == and_op ? "AND" : "OR", last->name,
+                  last == and_op ? tnorm_names[and_op->op] : tnorm_names[or_op->dual],
+                  last == and_op ? snorm_names[and_op->dual] : snorm_names[or_op->op]);
+      if (last == and_op) blk.or_op = and_op->dual;
+      else blk.and_op = or_op->dual;
+    } else {
+      diag_remark(last == and_op ? and_it->loc : or_it->loc,
+                  "AND %s and OR %s are not De Morgan partners; jFuzzyLogic pairs %s with %s (--dialect jfuzzylogic)",
+                  tnorm_names[blk.and_op], snorm_names[blk.or_op], last->name,
+                  last == and_op ? snorm_names[and_op->dual] : tnorm_names[or_op->dual]);
+    }
   }
   if (!act_it) blk.act = FZ_TNORM_MIN;
   blk.nrules = (uint32_t)s->rules.n - blk.first_rule;
@@ -1333,17 +1711,16 @@ static void finish_accu(Sema *s) {
   for (size_t i = 0; i < s->vars.n; i++) {
     SVar *v = &s->vars.v[i];
     if (v->kind != FZ_VAR_OUTPUT) continue;
-    const OpName *own = NULL;
+    bool own = false;
     if (v->accu) {
-      own = find_op(or_names, sizeof or_names / sizeof *or_names, v->accu->value.s);
-      if (!own) {
-        if (ieq(v->accu->value.s, "SUM"))
-          diag_error(v->accu->value.loc, "ACCU SUM (jFuzzyLogic's unbounded sum) is not supported; use BSUM or NSUM");
-        else
-          diag_error(v->accu->value.loc, "unknown ACCU operator '%s' (MAX, BSUM, NSUM, ASUM, ...)", v->accu->value.s);
+      int o = accu_op(v->accu->value.s);
+      if (o < 0) {
+        diag_error(v->accu->value.loc, "unknown ACCU operator '%s' (MAX, BSUM, NSUM, SUM, ASUM, ...)",
+                   v->accu->value.s);
         continue;
       }
-      v->accu_v = own->op;
+      own = true;
+      v->accu_v = o;
     }
     const SBlock *from = NULL;
     for (size_t b = 0; b < s->blocks.n; b++) {
@@ -1367,6 +1744,14 @@ static void finish_accu(Sema *s) {
         v->accu_v = blk->accu_v;
       }
     }
+    if (!own && !from && JFL) {
+      /* jFuzzyLogic's RULEBLOCK accumulates by SUM unless told otherwise */
+      v->accu_v = FZ_SNORM_SUM;
+      if (v->io && v->method_v != FZ_METHOD_WAVG && v->method_v != FZ_METHOD_WSUM)
+        diag_remark(v->io->name.loc, "no ACCU for output '%s': SUM (unbounded) is used, jFuzzyLogic's default",
+                    v->name);
+      continue;
+    }
     if (!own && !from && v->method_v == FZ_METHOD_COGS) {
       /* COGS accumulates the singletons with ACCU; with none given it is
        * the plain weighted average of every activation, which is what
@@ -1377,7 +1762,8 @@ static void finish_accu(Sema *s) {
       v->accu_v = FZ_SNORM_MAX;
       bool mamdani = v->method_v != FZ_METHOD_COGS && v->method_v != FZ_METHOD_WAVG && v->method_v != FZ_METHOD_WSUM;
       if (mamdani && v->io)
-        diag_remark(v->io->name.loc, "no ACCU for output '%s': MAX is used (jFuzzyLogic would use SUM)", v->name);
+        diag_remark(v->io->name.loc, "no ACCU for output '%s': MAX is used (--dialect jfuzzylogic uses SUM, "
+                    "jFuzzyLogic's default)", v->name);
     }
   }
 }
@@ -1404,6 +1790,8 @@ static fz_model *build_model(Sema *s, const char *source) {
   }
   m->name = s->fb->name.s ? s->fb->name.s : "";
   m->source = source;
+  m->dialect = (uint8_t)dialect;
+  m->min_degree = FL ? 1e-6 : 0.0; /* fuzzylite fires no rule below its tolerance */
   m->nvars = (uint16_t)s->vars.n;
   m->nterms = (uint16_t)s->terms.n;
   m->nblocks = (uint16_t)s->blocks.n;
@@ -1421,7 +1809,8 @@ static fz_model *build_model(Sema *s, const char *source) {
     fz_var *v = &vars[i];
     v->name = sv->name;
     v->kind = (uint8_t)sv->kind;
-    v->has_range = sv->has_range;
+    /* neither peer clamps an input to its RANGE */
+    v->has_range = sv->has_range && !(sv->kind == FZ_VAR_INPUT && dialect != FZ_DIALECT_IEC);
     v->min = sv->lo;
     v->max = sv->hi;
     v->first_term = (uint16_t)nt;
@@ -1440,6 +1829,9 @@ static fz_model *build_model(Sema *s, const char *source) {
       t->var = (uint16_t)i;
       t->shape = st->shape;
       t->orig_shape = st->orig;
+      /* FZ_JUMP_FIRST only where it changes a value: one model, one spelling */
+      double y0, y1;
+      t->jump = st->jump == FZ_JUMP_FIRST && step_up(st, &y0, &y1) >= 0 ? FZ_JUMP_FIRST : FZ_JUMP_MAX;
       t->first_param = pi;
       t->nparams = (uint16_t)st->params.n;
       for (size_t q = 0; q < st->params.n; q++, pi++) {
