@@ -109,6 +109,19 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
   switch (t->shape) {
   case FZ_SHAPE_POINTS: {
     int pat = fuzzylite ? points_pattern(m, t) : FZ_ORIG_POINTS;
+    /* the model only keeps FZ_JUMP_FIRST where it changes a value (a step
+     * up): an IEC point list is read with the larger value there, and
+     * fuzzylite reads a Discrete term with its first value but a Triangle,
+     * Trapezoid or Rectangle with the larger */
+    if (t->jump == FZ_JUMP_FIRST && (!fuzzylite || pat != FZ_ORIG_POINTS)) {
+      if (fuzzylite)
+        pat = FZ_ORIG_POINTS;
+      else {
+        diag_fatal("term '%s' steps up and is read there at its first point (a peer's dialect); IEC FCL "
+                   "reads a step at its larger value", t->name);
+        return -1;
+      }
+    }
     const double *p = m->params + t->first_param;
     if (pat == FZ_ORIG_TRIANGLE) {
       static const unsigned o[] = { 0, 2, 4 };
@@ -131,7 +144,8 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
   case FZ_SHAPE_SINGLETON:
     if (fuzzylite) {
       if (!sugeno) {
-        diag_fatal("fuzzylite has no singleton term for Mamdani output term '%s'", t->name);
+        diag_fatal("fuzzylite has no singleton term for %s term '%s'",
+                   m->vars[t->var].kind == FZ_VAR_INPUT ? "input" : "Mamdani output", t->name);
         return -1;
       }
       fputs("Constant ", f);
@@ -155,6 +169,15 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
     }
     fputs("DSIGM", f);
     put_params(f, m, t, o, 4);
+    break;
+  }
+  case FZ_SHAPE_FUNCTION: {
+    char fn[1024];
+    if (!fclc_function_text(m, t, fn, sizeof fn, fuzzylite != 0)) {
+      diag_fatal("FUNCTION term '%s' cannot be written back", t->name);
+      return -1;
+    }
+    fprintf(f, "%s %s", fuzzylite ? "Function" : "FUNCTION", fn);
     break;
   }
   default:
@@ -376,6 +399,11 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
       if (put_term(f, m, &m->terms[t], fuzzylite, sugeno) != 0)
         return -1;
     const char *meth = x->method < FZ_METHOD_COUNT ? method_kw(x->method) : "COG";
+    /* COGS over values that are not fixed singletons reads back as COGF */
+    for (unsigned t = x->first_term; !fuzzylite && x->method == FZ_METHOD_COGS &&
+                                     t < x->first_term + x->nterms; t++)
+      if (m->terms[t].shape != FZ_SHAPE_SINGLETON && m->terms[t].shape != FZ_SHAPE_SINGLETONS)
+        meth = "COGF";
     if (fuzzylite && x->method == FZ_METHOD_WAVG)
       meth = "COGS";
     else if (fuzzylite && x->method == FZ_METHOD_WSUM)
@@ -387,7 +415,7 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
       covered |= bacc[b] >= 0 && concludes(m, &m->blocks[b], v);
     /* fuzzylite's weighted average and sum take every activation as it is */
     if (!covered && !(fuzzylite && (x->method == FZ_METHOD_WAVG || x->method == FZ_METHOD_WSUM)))
-      fprintf(f, "  ACCU : %s;\n", snorm_kw(x->accu));
+      fprintf(f, "  ACCU : %s;\n", fuzzylite && x->accu == FZ_SNORM_SUM ? "UnboundedSum" : snorm_kw(x->accu));
     fputs("  DEFAULT := ", f);
     if (x->default_kind == FZ_DEFAULT_NAN)
       fputs("nan", f);

@@ -212,7 +212,8 @@ int emit_fis(const fz_model *m, const emit_opts *o, FILE *f, FILE *h)
   }
   const fz_block *b = &m->blocks[0];
   static const char *const tn[FZ_TNORM_COUNT] = { [FZ_TNORM_MIN] = "min", [FZ_TNORM_PROD] = "prod" };
-  static const char *const sn[FZ_SNORM_COUNT] = { [FZ_SNORM_MAX] = "max", [FZ_SNORM_ASUM] = "probor" };
+  static const char *const sn[FZ_SNORM_COUNT] = { [FZ_SNORM_MAX] = "max", [FZ_SNORM_ASUM] = "probor",
+                                                   [FZ_SNORM_SUM] = "sum" };
   static const char *const meth[FZ_METHOD_COUNT] = {
     [FZ_METHOD_COG] = "centroid", [FZ_METHOD_COA] = "bisector", [FZ_METHOD_MM] = "mom",
     [FZ_METHOD_LM] = "som", [FZ_METHOD_RM] = "lom", [FZ_METHOD_COGS] = "wtaver",

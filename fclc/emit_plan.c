@@ -39,18 +39,20 @@ static int not_fast(plan *p, const char *fmt, ...)
 typedef struct {
   const double *v;         /* x0 y0 x1 y1 ...                               */
   unsigned n;              /* points                                         */
+  unsigned jump;           /* fz_jump: the value at a vertical step          */
 } pts;
 
 static pts term_pts(const fz_model *m, unsigned t)
 {
-  pts q = { m->params + m->terms[t].first_param, m->terms[t].nparams / 2u };
+  pts q = { m->params + m->terms[t].first_param, m->terms[t].nparams / 2u, m->terms[t].jump };
   return q;
 }
 
 #define PX(q, i) ((q).v[2 * (i)])
 #define PY(q, i) ((q).v[2 * (i) + 1])
 
-/* value exactly at x: the largest y among points at x (a vertical step) */
+/* value exactly at x: at a vertical step the first y listed at x or the
+ * largest, as the term's jump says (fz_model.h) */
 static double pts_at(pts q, double x)
 {
   if (x < PX(q, 0))
@@ -59,8 +61,8 @@ static double pts_at(pts q, double x)
     return PY(q, q.n - 1);
   double best = -1;
   for (unsigned i = 0; i < q.n; i++)
-    if (PX(q, i) == x && PY(q, i) > best)
-      best = PY(q, i);
+    if (PX(q, i) == x && (PY(q, i) > best || (q.jump == FZ_JUMP_FIRST && best < 0)))
+      best = q.jump == FZ_JUMP_FIRST && best >= 0 ? best : PY(q, i);
   if (best >= 0)
     return best;
   for (unsigned i = 0; i + 1 < q.n; i++)
@@ -400,6 +402,11 @@ void plan_build(const fz_model *m, const fz_options *centroid, plan *p)
   }
   if (m->ninputs == 0 || m->noutputs == 0 || m->nrules == 0) {
     not_fast(p, "no inputs, outputs or rules");
+    return;
+  }
+  if (m->dialect == FZ_DIALECT_JFUZZYLOGIC && centroid->centroid == FZ_CENTROID_SAMPLED &&
+      centroid->rule == FZ_SAMPLE_LEFT) {
+    not_fast(p, "jFuzzyLogic's sampling arithmetic (x += step)");
     return;
   }
   const fz_block *b = &m->blocks[0];

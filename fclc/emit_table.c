@@ -204,9 +204,9 @@ void emit_general(const fz_model *m, const emit_opts *o, const emit_names *n,
   for (unsigned t = 0; t < m->nterms; t++) {
     const fz_term *x = &m->terms[t];
     char *id = emit_c_ident(x->name);
-    fprintf(c, "  { .name = \"%s\", .var = %u, .shape = %u, .orig_shape = %u, .first_param = %u, "
+    fprintf(c, "  { .name = \"%s\", .var = %u, .shape = %u, .orig_shape = %u, .jump = %u, .first_param = %u, "
                ".nparams = %u },\n",
-            id, x->var, x->shape, x->orig_shape, (unsigned)x->first_param, x->nparams);
+            id, x->var, x->shape, x->orig_shape, x->jump, (unsigned)x->first_param, x->nparams);
   }
   if (!m->nterms)
     fputs("  { .name = \"\" },\n", c);
@@ -273,8 +273,10 @@ void emit_general(const fz_model *m, const emit_opts *o, const emit_names *n,
   ARR_U(c, "uint16_t", p, "output_vars", m->outputs, m->noutputs);
 
   char *fbname = emit_c_ident(m->name ? m->name : "");
+  char mdeg[64];
+  emit_c_real(mdeg, sizeof mdeg, m->min_degree, 0, 0);
   fprintf(c, "\nstatic const fz_model %s_model = {\n"
-             "  .name = \"%s\", .source = \"\",\n"
+             "  .name = \"%s\", .source = \"\", .dialect = %u, .min_degree = %s,\n"
              "  .nvars = %u, .nterms = %u, .nblocks = %u,\n"
              "  .nparams = %u, .ncode = %u, .nconcls = %u, .nrules = %u,\n"
              "  .vars = %s_vars, .terms = %s_terms, .params = %s_params,\n"
@@ -282,7 +284,7 @@ void emit_general(const fz_model *m, const emit_opts *o, const emit_names *n,
              "  .code = %s_code, .concls = %s_concls,\n"
              "  .ninputs = %u, .noutputs = %u, .inputs = %s_input_vars,\n  .outputs = %s_output_vars,\n"
              "};\n\n",
-          p, fbname, m->nvars, m->nterms, m->nblocks, (unsigned)m->nparams, (unsigned)m->ncode,
+          p, fbname, m->dialect, mdeg, m->nvars, m->nterms, m->nblocks, (unsigned)m->nparams, (unsigned)m->ncode,
           (unsigned)m->nconcls, (unsigned)m->nrules, p, p, p, m->param_var ? p : "0",
           m->param_var ? "_param_var" : "", p, p, p, p, m->ninputs, m->noutputs, p, p);
 

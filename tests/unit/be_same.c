@@ -70,6 +70,7 @@ static void compare(const fz_model *a, const fz_model *b)
     SAME(w, strcmp(x->name, y->name), 0);
     SAME(w, x->var, y->var);
     SAME(w, x->shape, y->shape);
+    SAME(w, x->jump, y->jump);
     SAME(w, x->first_param, y->first_param);
     SAME(w, x->nparams, y->nparams);
   }
