@@ -667,7 +667,8 @@ static bool compile_fexpr(Sema *s, STerm *t, const FExpr *e, int *depth, int *mo
   }
   case 'i': {
     int v = find_var(s, e->id);
-    if (v < 0 && strcmp(e->id, "x") == 0) {
+    /* fuzzylite sets x (the argument) after the variables: it wins there */
+    if ((v < 0 || FL) && strcmp(e->id, "x") == 0) {
       push_fop(s, t, FZ_FOP_X, none);
       break;
     }
