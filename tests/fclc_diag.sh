@@ -1,7 +1,8 @@
 #!/bin/sh
 # fclc_diag: golden diagnostics.  Each tests/fclc/diag/X.fcl is checked with
 # `fclc check`; its stderr must equal X.err byte for byte, and the exit status
-# must be 1 when X.err holds an error, 0 otherwise.  With UPDATE=1 the .err
+# must be 1 when X.err holds an error, 0 otherwise.  X.args, when present,
+# holds options for fclc check (a dialect).  With UPDATE=1 the .err
 # files are rewritten instead (review the change with git diff).
 cd "$(dirname "$0")/.." || exit 2
 mkdir -p build/tests
@@ -11,7 +12,9 @@ fail=0 n=0
 for f in tests/fclc/diag/*.fcl; do
   n=$((n + 1))
   golden=${f%.fcl}.err
-  got=$("$fclc" check "$f" 2>&1 >/dev/null; echo "exit $?")
+  args=
+  [ -f "${f%.fcl}.args" ] && args=$(cat "${f%.fcl}.args") # e.g. --dialect jfuzzylogic
+  got=$("$fclc" check $args "$f" 2>&1 >/dev/null; echo "exit $?")
   if [ "${UPDATE:-0}" = 1 ]; then
     printf '%s\n' "$got" | sed '$d' >"$golden"
     continue
