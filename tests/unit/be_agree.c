@@ -5,7 +5,8 @@
  * and unrolled code (prefix be_u), and with the front end, so it can load the
  * same model and evaluate it with fz_eval.
  *
- *   be_agree MODEL.fcl [--block B] [--random N] [--reps R] [--tol T] [--centroid sampled:N]
+ *   be_agree MODEL.fcl [--block B] [--random N] [--reps R] [--tol T]
+ *            [--centroid sampled:N[:left|edges]] [--dialect D]
  *
  * Input vectors: N uniform random ones over each input's range widened by a
  * tenth on each side (so clamping is exercised), then for each input every
@@ -163,9 +164,13 @@ int main(int argc, char **argv)
       const char *c = argv[++i];
       ASSERT(strncmp(c, "sampled:", 8) == 0);
       s.opt.centroid = FZ_CENTROID_SAMPLED;
-      s.opt.samples = (unsigned)strtoul(c + 8, NULL, 10);
-      s.opt.rule = FZ_SAMPLE_MIDPOINT;
-    } else
+      char *end;
+      s.opt.samples = (unsigned)strtoul(c + 8, &end, 10);
+      s.opt.rule = strcmp(end, ":left") == 0 ? FZ_SAMPLE_LEFT
+                   : strcmp(end, ":edges") == 0 ? FZ_SAMPLE_EDGES : FZ_SAMPLE_MIDPOINT;
+    } else if (strcmp(argv[i], "--dialect") == 0 && i + 1 < argc)
+      ASSERT(fclc_opt_dialect(argc, argv, &i) == 1);
+    else
       path = argv[i];
   }
   ASSERT(path != NULL);
