@@ -1250,6 +1250,12 @@ static void finish_outputs(Sema *s) {
         if (v->io)
           diag_remark(v->io->name.loc, "no DEFAULT for output '%s': it keeps its last value when no rule fires "
                       "(NaN before any), as jFuzzyLogic does", v->name);
+      } else if (FL) {
+        v->default_kind = FZ_DEFAULT_NAN; /* fuzzylite's OutputVariable starts at nan */
+        v->default_v = (double)NAN;
+        if (v->io)
+          diag_remark(v->io->name.loc, "no DEFAULT for output '%s': nan when no rule fires, as fuzzylite does",
+                      v->name);
       } else if (v->io) {
         diag_remark(v->io->name.loc, "no DEFAULT for output '%s': 0 is used when no rule fires", v->name);
       }
