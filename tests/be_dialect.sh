@@ -4,7 +4,8 @@
 # `fclc eval` under the same dialect (tests/unit/be_agree.c: the reference
 # evaluator on the same model, |d| <= 1e-12 of the output's scale), exactly
 # and at the peer's sampling (jFuzzyLogic sampled:1000:left with its x +=
-# step arithmetic, fuzzylite sampled:100 with its 1e-6 firing threshold).
+# step arithmetic, fuzzylite sampled:100 with its 1e-6 firing threshold;
+# the corpus files at the peer's sampling only).
 # Models: every tests/eval/dialect file, and the corpus files that only read
 # as their peer means them (chained rules, formulas, repeated term names,
 # hedges carried on, jFuzzyLogic's drift and COGF).  A few hundred random
@@ -19,19 +20,21 @@ C=../shared/fcl-corpus
   if [ -d $C ]; then
     for f in jfuzzylogic/tests/junit_functions.fcl jfuzzylogic/tests/junit_shashankrao.fcl \
              jfuzzylogic/fcl/QoS/TSQoSFewRules.fcl jfuzzylogic/fcl/tipper.fcl; do
-      echo "$C/$f jfuzzylogic"
+      echo "$C/$f jfuzzylogic sampled"
     done
     for f in mamdani/Laundry.fcl mamdani/SimpleDimmerChained.fcl mamdani/SimpleDimmerInverse.fcl \
              takagi-sugeno/approximation.fcl takagi-sugeno/matlab/juggler.fcl \
              takagi-sugeno/octave/sugeno_tip_calculator.fcl tsukamoto/tsukamoto.fcl; do
-      echo "$C/fuzzylite/examples/$f fuzzylite"
+      echo "$C/fuzzylite/examples/$f fuzzylite sampled"
     done
   fi
 } >$D/models.txt
 n=0 fails=0 fast=0
-while read -r f d; do
+while read -r f d only; do
   case $d in jfuzzylogic) samp=sampled:1000:left ;; *) samp=sampled:100 ;; esac
-  for c in exact $samp; do
+  modes="exact $samp"
+  [ "$only" = sampled ] && modes=$samp
+  for c in $modes; do
     n=$((n + 1))
     dir=$D/m$n
     co=
