@@ -202,9 +202,13 @@ bool fclc_function_text(const fz_model *m, const fz_term *t, char *buf, size_t s
         snprintf(st[sp], sizeof st[sp], "x");
       else {
         snprintf(st[sp], sizeof st[sp], "%.17g", m->params[i + 1]);
-        for (int p = 1; p < 17; p++) { /* the shortest text that reads back */
-          snprintf(tmp, sizeof tmp, "%.*g", p, m->params[i + 1]);
-          if (strtod(tmp, NULL) == m->params[i + 1]) { snprintf(st[sp], sizeof st[sp], "%s", tmp); break; }
+        double v = m->params[i + 1], av = fabs(v);
+        for (int p = 1; p < 17; p++) { /* the shortest text that reads back, 10 not 1e+01 */
+          snprintf(tmp, sizeof tmp, "%.*g", p, v);
+          if (strtod(tmp, NULL) == v && !(av >= 1e-4 && av < 1e15 && strchr(tmp, 'e'))) {
+            snprintf(st[sp], sizeof st[sp], "%s", tmp);
+            break;
+          }
         }
         if (m->params[i + 1] < 0) { snprintf(tmp, sizeof tmp, "(%s)", st[sp]); memcpy(st[sp], tmp, sizeof tmp); }
       }
