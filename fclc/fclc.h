@@ -32,13 +32,22 @@
  *     center +- 9/|gain|; cosine: its support; singletons: their x), and
  *     are -HUGE_VAL/+HUGE_VAL when no term gives an extent (an input that is
  *     only used as a term parameter).  jFuzzyLogic never clamps such inputs.
+ *     Under --dialect jfuzzylogic or fuzzylite every input has has_range 0
+ *     (neither peer clamps one; min/max keep the RANGE written).
  *   - output POINTS terms are clipped to an explicit RANGE (with a warning).
- *   - every rule premise tests inputs only; every conclusion names an output.
- *   - METHOD COGS (and jFuzzyLogic's COGF) is FZ_METHOD_COGS when all the
- *     output's terms are singletons, else FZ_METHOD_WAVG (fuzzylite writes
- *     COGS for its WeightedAverage, also over Linear and Tsukamoto terms);
+ *   - every rule premise tests inputs only (under --dialect fuzzylite also
+ *     outputs: fuzzylite's chained rules); every conclusion names an output.
+ *   - METHOD COGS is FZ_METHOD_COGS when all the output's terms are
+ *     singletons (or under --dialect jfuzzylogic), else FZ_METHOD_WAVG
+ *     (fuzzylite writes COGS for its WeightedAverage, also over Linear and
+ *     Tsukamoto terms); jFuzzyLogic's COGF is FZ_METHOD_COGS (each value's
+ *     activations accumulated with ACCU); either is FZ_METHOD_WAVG where no
+ *     ACCU is given, except under --dialect jfuzzylogic (ACCU SUM there).
  *     COGSS is FZ_METHOD_WSUM.  Linear FUNCTION terms become FZ_SHAPE_LINEAR
- *     with one coefficient per input (in order) and the constant last.
+ *     with one coefficient per input (in order) and the constant last; the
+ *     others FZ_SHAPE_FUNCTION formulas (fz_model.h).
+ *   - POINTS terms have jump FZ_JUMP_FIRST only where a step up makes it
+ *     differ from FZ_JUMP_MAX (one model, one spelling).
  *   - DEFAULT: FZ_DEFAULT_VALUE (0 when absent), FZ_DEFAULT_NAN, or
  *     FZ_DEFAULT_NC with default_value the value before `| NC` (NaN for a
  *     bare NC or `nan | NC`).

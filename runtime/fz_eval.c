@@ -45,7 +45,12 @@
  * the 1e-6 tolerance of its comparisons in Bisector and the maxima; with
  * fz_options.min_degree = 1e-6 (the threshold below which fuzzylite fires
  * no rule) its numbers come out digit for digit.  With left or edge samples
- * comparisons are exact and MM is the mean of every maximal sample (MATLAB).
+ * comparisons are exact and MM is the mean of every maximal sample (MATLAB),
+ * except that a model read in the jfuzzylogic dialect steps x += dx and
+ * takes jFuzzyLogic's COA, LM, RM and MM arithmetic (jfl_sampled).  In the
+ * fuzzylite dialect Tsukamoto values follow fuzzylite 6.0 (fl6_inverse).
+ * FUNCTION terms are evaluated as written (function_mu), as shapes by
+ * quadrature and as Takagi-Sugeno values at their activation degree.
  *
  * Freestanding: no heap, no stdio, no static mutable state.  Everything that
  * varies per call lives in the caller's workspace, laid out by ws_layout().

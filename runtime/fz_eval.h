@@ -22,7 +22,8 @@ typedef enum {
 
 typedef enum {
   FZ_SAMPLE_MIDPOINT,    /* x_i = min + (i + 0.5) dx, i < N   (fuzzylite)          */
-  FZ_SAMPLE_LEFT,        /* x_i = min + i dx, i < N           (jFuzzyLogic)        */
+  FZ_SAMPLE_LEFT,        /* x_i = min + i dx, i < N (jFuzzyLogic; a jfuzzylogic  */
+                         /* model steps x += dx and uses its arithmetic)         */
   FZ_SAMPLE_EDGES        /* x_i = min + i (max-min)/(N-1), i < N (MATLAB linspace) */
 } fz_sample_rule;
 
@@ -32,7 +33,8 @@ typedef struct {
   fz_sample_rule rule;
   /* A rule fires when its degree (weight included) is > 0 and >= min_degree.
    * 0 (the default) is exact; fuzzylite 6 behaves as 1e-6, the tolerance of
-   * its comparisons (fl::fuzzylite::macheps).                                   */
+   * its comparisons (fl::fuzzylite::macheps).  The model's own min_degree
+   * (its dialect's) applies too: the larger of the two.                        */
   double min_degree;
 } fz_options;
 
