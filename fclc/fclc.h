@@ -32,13 +32,22 @@
  *     center +- 9/|gain|; cosine: its support; singletons: their x), and
  *     are -HUGE_VAL/+HUGE_VAL when no term gives an extent (an input that is
  *     only used as a term parameter).  jFuzzyLogic never clamps such inputs.
+ *     Under --dialect jfuzzylogic or fuzzylite every input has has_range 0
+ *     (neither peer clamps one; min/max keep the RANGE written).
  *   - output POINTS terms are clipped to an explicit RANGE (with a warning).
- *   - every rule premise tests inputs only; every conclusion names an output.
- *   - METHOD COGS (and jFuzzyLogic's COGF) is FZ_METHOD_COGS when all the
- *     output's terms are singletons, else FZ_METHOD_WAVG (fuzzylite writes
- *     COGS for its WeightedAverage, also over Linear and Tsukamoto terms);
+ *   - every rule premise tests inputs only (under --dialect fuzzylite also
+ *     outputs: fuzzylite's chained rules); every conclusion names an output.
+ *   - METHOD COGS is FZ_METHOD_COGS when all the output's terms are
+ *     singletons (or under --dialect jfuzzylogic), else FZ_METHOD_WAVG
+ *     (fuzzylite writes COGS for its WeightedAverage, also over Linear and
+ *     Tsukamoto terms); jFuzzyLogic's COGF is FZ_METHOD_COGS (each value's
+ *     activations accumulated with ACCU); either is FZ_METHOD_WAVG where no
+ *     ACCU is given, except under --dialect jfuzzylogic (ACCU SUM there).
  *     COGSS is FZ_METHOD_WSUM.  Linear FUNCTION terms become FZ_SHAPE_LINEAR
- *     with one coefficient per input (in order) and the constant last.
+ *     with one coefficient per input (in order) and the constant last; the
+ *     others FZ_SHAPE_FUNCTION formulas (fz_model.h).
+ *   - POINTS terms have jump FZ_JUMP_FIRST only where a step up makes it
+ *     differ from FZ_JUMP_MAX (one model, one spelling).
  *   - DEFAULT: FZ_DEFAULT_VALUE (0 when absent), FZ_DEFAULT_NAN, or
  *     FZ_DEFAULT_NC with default_value the value before `| NC` (NaN for a
  *     bare NC or `nan | NC`).
@@ -270,6 +279,17 @@ int fclc_parse(Parser *p, const char *text, size_t len);
 /* Checks every FUNCTION_BLOCK of a parsed file and builds its model; returns
  * the number of models, or -1 when there was any error. */
 int sema_file(Parser *p, fz_model ***models);
+/* The dialect the next loads read FCL in (fz_dialect; FZ_DIALECT_IEC until
+ * set): which peer's reading applies where they differ (sema.c's header). */
+void fclc_set_dialect(unsigned d);
+unsigned fclc_dialect(void);
+const char *fclc_dialect_name(unsigned d);
+/* "--dialect NAME" / "--dialect=NAME" at argv[*i]: sets the dialect; returns
+ * 1 when it consumed the option, 0 when not, -1 after an error. */
+int fclc_opt_dialect(int argc, char **argv, int *i);
+/* A FUNCTION term's expression as FCL text (fuzzylite's spelling of the
+ * logarithms when fuzzylite); false when it does not fit in size. */
+bool fclc_function_text(const fz_model *m, const fz_term *t, char *buf, size_t size, bool fuzzylite);
 /* Names of the enumerations, for printers. */
 const char *fclc_shape_name(unsigned shape);
 const char *fclc_tnorm_name(unsigned op);
