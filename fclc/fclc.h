@@ -56,6 +56,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "fz_model.h"
 
@@ -313,6 +314,37 @@ typedef struct {
 bool fld_read(Arena *a, const char *path, Fld *fld);
 /* A value as FLD writes it into buf[32]: %.9g, and nan / inf / -inf. */
 void fld_format_number(char *buf, double v);
+
+/* ---------------------------------------------------------------- grid.c (the model tools' shared parts) */
+/* Breakpoints of variable var's terms strictly inside (lo, hi), appended to
+ * *v (point lists' x, smooth shapes' landmarks); grid_sort_unique sorts and
+ * drops repeats. */
+typedef VEC(double) DVec;
+void grid_breaks(Arena *a, const fz_model *m, unsigned var, double lo, double hi, DVec *v);
+void grid_sort_unique(double *v, size_t *n);
+/* The variable named name (of kind fz_var_kind, or any kind when kind < 0), or -1. */
+int grid_find_var(const fz_model *m, const char *name, int kind);
+/* b has the inputs of a, by name: b_of_a[k] is the position in b's in[] of
+ * a's input k; else false with *why saying how they differ. */
+bool grid_same_inputs(const fz_model *a, const fz_model *b, unsigned *b_of_a, const char **why);
+/* An output file written atomically: outfile_open makes a temporary beside
+ * path ("-" is stdout), outfile_close(keep) flushes, checks and renames it
+ * into place, or (keep false, or any error) removes it; both report errors. */
+typedef struct {
+  const char *path;
+  char *tmp;
+  FILE *f;
+} OutFile;
+bool outfile_open(OutFile *o, const char *path);
+bool outfile_close(OutFile *o, bool keep);
+/* "--name VALUE" or "--name=VALUE" at argv[*i]: the value, or NULL when
+ * argv[*i] is another option; *missing is set (and reported) when the value is absent. */
+const char *grid_opt(int argc, char **argv, int *i, const char *name, bool *missing);
+
+/* ---------------------------------------------------------------- plot.c, diff.c, simplify.c */
+int cmd_plot(int argc, char **argv);
+int cmd_diff(int argc, char **argv);
+int cmd_simplify(int argc, char **argv);
 
 /* ---------------------------------------------------------------- main.c and the other commands */
 int cmd_check(int argc, char **argv);

@@ -28,7 +28,8 @@ __attribute__((weak)) int cmd_compile(int argc, char **argv) {
   X("check", cmd_check, "check MODEL.fcl...   report diagnostics; exit 0 when there is no error") \
   X("info", cmd_info, "info MODEL.fcl       variables, terms, rule blocks and rule coverage")   \
   X("eval", cmd_eval, "eval MODEL.fcl [INPUTS.fld]  evaluate rows of inputs (FLD) to outputs")  \
-  X("compile", cmd_compile, "compile MODEL.fcl ...  generate C (see fclc compile --help)")
+  X("compile", cmd_compile, "compile MODEL.fcl ...  generate C (see fclc compile --help)")  \
+  X("plot", cmd_plot, "plot MODEL.fcl --x VAR [--y VAR] -o F.svg  control surface, curves, terms") \
 
 static const struct {
   const char *name;
