@@ -40,7 +40,7 @@ FCLC_SRC = fclc/main.c fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info
 # fallbacks for cmd_eval and cmd_compile, so the front end links without them.
 FCLC_SRC += $(wildcard fclc/fld.c fclc/eval.c)
 # the model tools: plot, diff, simplify (grid.c is what they share)
-FCLC_SRC += fclc/grid.c fclc/plot.c fclc/diff.c
+FCLC_SRC += fclc/grid.c fclc/plot.c fclc/diff.c fclc/simplify.c
 FCLC_SRC += fclc/compile.c fclc/emit_util.c fclc/emit_plan.c fclc/emit_table.c fclc/emit_unrolled.c fclc/emit_fcl.c fclc/emit_fuzzylite.c fclc/emit_fis.c
 FCLC_GEN = $(B)/gen/parser.c $(B)/gen/lexer.c
 FCLC_OBJ = $(FCLC_SRC:%.c=$(B)/obj/%.o) $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o

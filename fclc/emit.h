@@ -43,6 +43,11 @@ typedef struct {
   const char *source;      /* model path as given, for the banner (sanitised */
                            /* before it is printed)                          */
   const char *header_name; /* basename of OUT.h, for the #include            */
+  /* FCL dialects only (fclc simplify): a comment printed instead of the
+   * usual first line, and per rule (indexed like fz_model.rules) a note
+   * printed as a comment above it, or NULL; both free of comment ends. */
+  const char *banner;
+  const char *const *rule_notes;
 } emit_opts;
 
 /* ---------------------------------------------------------------- emit_util.c */

@@ -202,6 +202,7 @@ typedef struct {
   const fz_model *m;
   int fuzzylite;
   unsigned rule;
+  const char *const *notes;
 } rctx;
 
 static void put_is(rctx *x, unsigned var, unsigned term, unsigned nh, const uint8_t *h)
@@ -250,6 +251,8 @@ static int put_rule(rctx *x, const fz_rule *r, unsigned index)
   const fz_model *m = x->m;
   node *t = tree(m, r);
   x->rule = r->number ? r->number : index + 1;
+  if (x->notes && x->notes[index])
+    fprintf(x->f, x->fuzzylite ? "  // %s\n" : "  (* %s *)\n", x->notes[index]);
   if (!t) {
     diag_fatal("rule %u has a malformed premise", x->rule);
     return -1;
@@ -331,7 +334,10 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
         return -1;
       }
   }
-  emit_banner(f, o, fuzzylite ? "//" : "(*", fuzzylite ? "" : " *)");
+  if (o->banner)
+    fputs(o->banner, f);
+  else
+    emit_banner(f, o, fuzzylite ? "//" : "(*", fuzzylite ? "" : " *)");
   fprintf(f, "\nFUNCTION_BLOCK %s\n", m->name ? m->name : "");
   static const char *const kinds[] = { "VAR_INPUT", "VAR_OUTPUT", "VAR" };
   for (int kind = FZ_VAR_INPUT; kind <= FZ_VAR_LOCAL; kind++) {
@@ -399,7 +405,7 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
     fputs("END_DEFUZZIFY\n", f);
   }
 
-  rctx rc = { f, m, fuzzylite, 0 };
+  rctx rc = { f, m, fuzzylite, 0, o->rule_notes };
   for (unsigned b = 0; b < m->nblocks; b++) {
     const fz_block *blk = &m->blocks[b];
     fprintf(f, "\nRULEBLOCK %s\n", blk->name ? blk->name : "");

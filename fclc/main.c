@@ -31,6 +31,7 @@ __attribute__((weak)) int cmd_compile(int argc, char **argv) {
   X("compile", cmd_compile, "compile MODEL.fcl ...  generate C (see fclc compile --help)")  \
   X("plot", cmd_plot, "plot MODEL.fcl --x VAR [--y VAR] -o F.svg  control surface, curves, terms") \
   X("diff", cmd_diff, "diff A.fcl B.fcl     structural and behavioural changes; exit 0 same, 1 different") \
+  X("simplify", cmd_simplify, "simplify MODEL.fcl -o OUT.fcl  an equivalent model with fewer rules")
 
 static const struct {
   const char *name;
