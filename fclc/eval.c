@@ -17,9 +17,10 @@
  * --min-degree D fires only rules whose degree is at least D (fuzzylite 6
  * fires none below 1e-6; `sampled:N` with the midpoint rule, fuzzylite's
  * algorithm, implies 1e-6 unless told otherwise).  --digits N prints N
- * significant digits instead of 9.  --memberships prints, instead of the
+ * significant digits instead of 9.  --memberships adds, after the
  * outputs, the degree of every term of every input (columns `var.term`),
- * to check a model's shapes against another tool's tables.
+ * to check a model's shapes against another tool's tables and to see which
+ * terms made an output.
  */
 #include <math.h>
 #include <stdio.h>
@@ -221,14 +222,13 @@ int cmd_eval(int argc, char **argv) {
   FILE *o = stdout;
   bool first = true;
   for (unsigned k = 0; k < m->ninputs; k++) put_name(o, m->vars[m->inputs[k]].name, NULL, &first);
+  for (unsigned k = 0; k < m->noutputs; k++) put_name(o, m->vars[m->outputs[k]].name, NULL, &first);
   if (memberships) {
     for (unsigned k = 0; k < m->ninputs; k++) {
       const fz_var *var = &m->vars[m->inputs[k]];
       for (unsigned t = 0; t < var->nterms; t++)
         put_name(o, var->name, m->terms[var->first_term + t].name, &first);
     }
-  } else {
-    for (unsigned k = 0; k < m->noutputs; k++) put_name(o, m->vars[m->outputs[k]].name, NULL, &first);
   }
   fputc('\n', o);
   for (size_t r = 0; r < fld.nrows; r++) {
@@ -236,6 +236,11 @@ int cmd_eval(int argc, char **argv) {
     for (unsigned k = 0; k < m->ninputs; k++) in[k] = row[input_col[k]];
     first = true;
     put_row(o, in, m->ninputs, digits, true, &first);
+    if (fz_eval(m, &opt, in, out, ws, wsn) != 0) {
+      diag_fatal("internal error: evaluator workspace too small");
+      goto done;
+    }
+    put_row(o, out, m->noutputs, digits, false, &first);
     if (memberships) {
       unsigned j = 0;
       for (unsigned k = 0; k < m->ninputs; k++) {
@@ -244,12 +249,6 @@ int cmd_eval(int argc, char **argv) {
           mu[j++] = fz_membership(m, var->first_term + t, in[k], in);
       }
       put_row(o, mu, nmu, digits, false, &first);
-    } else {
-      if (fz_eval(m, &opt, in, out, ws, wsn) != 0) {
-        diag_fatal("internal error: evaluator workspace too small");
-        goto done;
-      }
-      put_row(o, out, m->noutputs, digits, false, &first);
     }
     fputc('\n', o);
   }

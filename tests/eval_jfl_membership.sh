@@ -19,6 +19,7 @@ for shape in triang trape gauss gbell sigmoid dsigm cosine piecewise_linear sing
     NR == FNR { if (FNR == 1) for (j = 1; j <= NF; j++) h[j] = $j; else for (j = 2; j <= NF; j++) t[FNR, h[j]] = $j; next }
     FNR == 1 { for (j = 1; j <= NF; j++) c[j] = $j; next }
     { for (j = 2; j <= NF; j++) {
+        if (c[j] !~ /^inVar\./) continue # the outputs, before the memberships
         name = c[j]; sub(/^inVar\./, "", name)
         if (!((FNR, name) in t)) { print shape ": no column " name; exit }
         d = 100 * $j - t[FNR, name]; if (d < 0) d = -d
