@@ -296,6 +296,14 @@ typedef struct {
 int coverage_block(const fz_model *m, unsigned block, Coverage *c);
 int cmd_info(int argc, char **argv);
 
+/* ---------------------------------------------------------------- cover.c */
+/* Few boxes that cover the set of cells in[] of a d-dimensional grid (n[k]
+ * cells along axis k, the last axis fastest), each box inside the set; when
+ * sep[k] (sep may be NULL) the last cell of axis k joins no other.  Returns
+ * how many; box j spans cells lo[j*d+k] .. hi[j*d+k] on axis k.  d <= 16. */
+unsigned cover_cells(Arena *a, unsigned d, const unsigned *n, const bool *sep, const uint8_t *in, uint16_t **lo,
+                     uint16_t **hi);
+
 /* ---------------------------------------------------------------- fld.c */
 /* An FLD data file (header of column names, rows of numbers), read whole
  * and checked; diagnostics go through diag.c with the file as source. */

@@ -27,11 +27,9 @@
  * the cells form a set S in the grid of the inputs' terms; a rule is a box
  * in that grid (an interval of adjacent terms per input, so it reads as a
  * range; an input a rule does not test is a separate coordinate).  simplify
- * covers S with few boxes inside S: candidate boxes grown from every cell of
- * S along every order of the axes (each as far as it stays inside S), then
- * a greedy set cover (the box covering the most uncovered cells first), then
- * every box the others make redundant dropped.  It is a heuristic: few rules,
- * not always the fewest.
+ * covers S with few boxes inside S (cover.c: boxes grown from every cell,
+ * a greedy set cover, redundant boxes dropped; few rules, not always the
+ * fewest).
  *
  * The result is written by the canonical FCL printer (emit_fcl.c), each new
  * rule with a comment naming the rules it replaces.  `fclc diff` proves it
@@ -45,7 +43,18 @@
 #include "emit.h"
 #include "fclc.h"
 
-enum { MAX_DIMS = 12, MAX_CELLS = 1 << 22, MAX_TERMS = 64 };
+enum { MAX_DIMS = 16, MAX_CELLS = 1 << 22, MAX_TERMS = 64 };
+
+/* A group's grid: the inputs its rules test, their terms (and a last
+ * coordinate for "absent" when some rule does not test the input). */
+typedef struct {
+  unsigned d;
+  unsigned dim[MAX_DIMS];   /* input positions */
+  unsigned n[MAX_DIMS];
+  bool absent[MAX_DIMS];
+  uint64_t stride[MAX_DIMS], cells;
+  uint8_t *in;
+} Grid;
 
 static const char usage_text[] = "usage: fclc simplify MODEL.fcl -o OUT.fcl [--block NAME] [-q]\n";
 
@@ -77,13 +86,6 @@ typedef struct {
   uint32_t first;     /* a rule of the group: its conclusions and weight */
   unsigned nrules;
 } Group;
-
-/* A box in a group's grid: lo..hi per dimension. */
-typedef struct {
-  uint16_t *lo, *hi;
-  uint64_t vol;
-  uint64_t first_cell; /* for a stable order */
-} Box;
 
 typedef struct {
   Arena *a;
@@ -180,269 +182,6 @@ static const char *block_refusal(const fz_model *m, unsigned b, char *buf, size_
   return NULL;
 }
 
-/* ---------------------------------------------------------------- the cover */
-
-typedef struct {
-  unsigned d;
-  unsigned dim[MAX_DIMS];   /* input positions */
-  unsigned n[MAX_DIMS];     /* grid size: terms, + 1 for "absent" when used */
-  bool absent[MAX_DIMS];    /* the last coordinate means the input is absent */
-  uint64_t stride[MAX_DIMS], cells;
-  uint8_t *in;              /* S */
-  int32_t *pre;             /* inclusive prefix sums of S */
-} Grid;
-
-static uint64_t cell_index(const Grid *g, const unsigned *c) {
-  uint64_t i = 0;
-  for (unsigned k = 0; k < g->d; k++) i += c[k] * g->stride[k];
-  return i;
-}
-
-/* Cells of S in the box lo..hi (inclusive), by inclusion-exclusion. */
-static int64_t count(const Grid *g, const unsigned *lo, const unsigned *hi) {
-  int64_t sum = 0;
-  for (unsigned mask = 0; mask < 1u << g->d; mask++) {
-    uint64_t i = 0;
-    int sign = 1;
-    bool zero = false;
-    for (unsigned k = 0; k < g->d && !zero; k++) {
-      if (mask & (1u << k)) {
-        if (lo[k] == 0) zero = true;
-        i += (lo[k] - 1) * g->stride[k];
-        sign = -sign;
-      } else {
-        i += hi[k] * g->stride[k];
-      }
-    }
-    if (!zero) sum += sign * g->pre[i];
-  }
-  return sum;
-}
-
-static uint64_t volume(const Grid *g, const unsigned *lo, const unsigned *hi) {
-  uint64_t v = 1;
-  for (unsigned k = 0; k < g->d; k++) v *= hi[k] - lo[k] + 1;
-  return v;
-}
-
-static void prefix_sums(Grid *g) {
-  for (uint64_t i = 0; i < g->cells; i++) g->pre[i] = g->in[i];
-  for (unsigned k = 0; k < g->d; k++)
-    for (uint64_t i = 0; i < g->cells; i++)
-      if ((i / g->stride[k]) % g->n[k]) g->pre[i] += g->pre[i - g->stride[k]];
-}
-
-/* Grows the box lo..hi along the axes in `order`, each side as far as the
- * box stays inside S; the absent coordinate never joins the terms. */
-static void grow(const Grid *g, unsigned *lo, unsigned *hi, const unsigned *order) {
-  for (unsigned j = 0; j < g->d; j++) {
-    unsigned k = order[j];
-    unsigned top = g->absent[k] ? g->n[k] - 2 : g->n[k] - 1;
-    if (lo[k] > top) continue; /* absent */
-    while (lo[k] > 0) {
-      lo[k]--;
-      if (count(g, lo, hi) != (int64_t)volume(g, lo, hi)) {
-        lo[k]++;
-        break;
-      }
-    }
-    while (hi[k] < top) {
-      hi[k]++;
-      if (count(g, lo, hi) != (int64_t)volume(g, lo, hi)) {
-        hi[k]--;
-        break;
-      }
-    }
-  }
-}
-
-static void next_perm(unsigned *p, unsigned n) { /* lexicographic; wraps around */
-  if (n < 2) return;
-  unsigned i = n - 1;
-  while (i > 0 && p[i - 1] >= p[i]) i--;
-  if (i == 0) {
-    for (unsigned a = 0, b = n - 1; a < b; a++, b--) {
-      unsigned t = p[a];
-      p[a] = p[b];
-      p[b] = t;
-    }
-    return;
-  }
-  unsigned j = n - 1;
-  while (p[j] <= p[i - 1]) j--;
-  unsigned t = p[i - 1];
-  p[i - 1] = p[j];
-  p[j] = t;
-  for (unsigned a = i, b = n - 1; a < b; a++, b--) {
-    t = p[a];
-    p[a] = p[b];
-    p[b] = t;
-  }
-}
-
-/* Calls back every cell of box lo..hi. */
-#define FOR_CELLS(g, lo, hi, c, body)                                                                    \
-  do {                                                                                                   \
-    for (unsigned k_ = 0; k_ < (g)->d; k_++) (c)[k_] = (lo)[k_];                                         \
-    for (;;) {                                                                                           \
-      body;                                                                                              \
-      unsigned k_ = (g)->d;                                                                              \
-      while (k_ > 0 && ++(c)[k_ - 1] > (hi)[k_ - 1]) {                                                   \
-        (c)[k_ - 1] = (lo)[k_ - 1];                                                                      \
-        k_--;                                                                                            \
-      }                                                                                                  \
-      if (k_ == 0) break;                                                                                \
-    }                                                                                                    \
-  } while (0)
-
-static int cmp_box(const void *p, const void *q) {
-  const Box *a = p, *b = q;
-  if (a->first_cell != b->first_cell) return a->first_cell < b->first_cell ? -1 : 1;
-  return (a->vol < b->vol) - (a->vol > b->vol);
-}
-
-/* A max-heap of candidate boxes by (gain, volume, -index). */
-typedef struct {
-  size_t *v;
-  int64_t *gain;
-  const Box *box;
-  size_t n;
-} Heap;
-
-static bool heap_above(const Heap *h, size_t i, size_t j) {
-  if (h->gain[i] != h->gain[j]) return h->gain[i] > h->gain[j];
-  if (h->box[i].vol != h->box[j].vol) return h->box[i].vol > h->box[j].vol;
-  return i < j;
-}
-
-static void heap_push(Heap *h, size_t x) {
-  size_t i = h->n++;
-  while (i > 0 && heap_above(h, x, h->v[(i - 1) / 2])) {
-    h->v[i] = h->v[(i - 1) / 2];
-    i = (i - 1) / 2;
-  }
-  h->v[i] = x;
-}
-
-static size_t heap_pop(Heap *h) {
-  size_t top = h->v[0], x = h->v[--h->n], i = 0;
-  for (;;) {
-    size_t c = 2 * i + 1;
-    if (c >= h->n) break;
-    if (c + 1 < h->n && heap_above(h, h->v[c + 1], h->v[c])) c++;
-    if (!heap_above(h, h->v[c], x)) break;
-    h->v[i] = h->v[c];
-    i = c;
-  }
-  if (h->n) h->v[i] = x;
-  return top;
-}
-
-/* Covers S with boxes inside it; returns how many, in *out. */
-static unsigned cover(Simp *s, Grid *g, Box **out) {
-  unsigned d = g->d, c[MAX_DIMS], lo[MAX_DIMS], hi[MAX_DIMS], order[MAX_DIMS];
-  /* every order of the axes for few inputs, else the cyclic shifts; at
-   * most about 2^21 growths in all */
-  uint64_t n_in = 0;
-  for (uint64_t i = 0; i < g->cells; i++) n_in += g->in[i];
-  unsigned norders = 1;
-  for (unsigned k = 2; k <= d && norders <= 720; k++) norders *= k;
-  bool perms = norders <= 720;
-  if (!perms) norders = d;
-  if (n_in * norders > (1u << 21)) {
-    perms = false;
-    norders = (unsigned)((1u << 21) / n_in);
-    if (norders < 1) norders = 1;
-    if (norders > d) norders = d;
-  }
-  VEC(Box) cand = {0};
-  size_t hcap = 1024; /* a hash set of the candidates, at most half full */
-  while (hcap < 2 * n_in * norders + 2) hcap <<= 1;
-  int32_t *hash = arena_alloc(s->a, sizeof *hash * hcap);
-  for (size_t i = 0; i < hcap; i++) hash[i] = -1;
-  for (uint64_t i = 0; i < g->cells; i++) {
-    if (!g->in[i]) continue;
-    for (unsigned k = 0; k < d; k++) c[k] = (unsigned)((i / g->stride[k]) % g->n[k]);
-    for (unsigned k = 0; k < d; k++) order[k] = k;
-    for (unsigned o = 0; o < norders; o++) {
-      if (!perms)
-        for (unsigned k = 0; k < d; k++) order[k] = (k + o) % d;
-      memcpy(lo, c, sizeof lo);
-      memcpy(hi, c, sizeof hi);
-      grow(g, lo, hi, order);
-      if (perms) next_perm(order, d);
-      uint64_t h = 1469598103934665603u;
-      for (unsigned k = 0; k < d; k++) h = (h ^ (lo[k] | (uint64_t)hi[k] << 16)) * 1099511628211u;
-      size_t slot = (size_t)(h ^ (h >> 29)) & (hcap - 1);
-      bool seen = false;
-      while (hash[slot] >= 0 && !seen) {
-        const Box *b = &cand.v[hash[slot]];
-        seen = true;
-        for (unsigned k = 0; k < d && seen; k++) seen = b->lo[k] == lo[k] && b->hi[k] == hi[k];
-        if (!seen) slot = (slot + 1) & (hcap - 1);
-      }
-      if (seen) continue;
-      hash[slot] = (int32_t)cand.n;
-      Box b;
-      b.lo = arena_alloc(s->a, sizeof *b.lo * d);
-      b.hi = arena_alloc(s->a, sizeof *b.hi * d);
-      for (unsigned k = 0; k < d; k++) {
-        b.lo[k] = (uint16_t)lo[k];
-        b.hi[k] = (uint16_t)hi[k];
-      }
-      b.vol = volume(g, lo, hi);
-      b.first_cell = cell_index(g, lo);
-      VEC_PUSH(s->a, &cand, b);
-    }
-  }
-  qsort(cand.v, cand.n, sizeof *cand.v, cmp_box);
-  /* greedy, lazily: a box's count of uncovered cells only falls, so the
-   * top of a heap whose recount is unchanged is the best */
-  uint8_t *covered = arena_alloc(s->a, g->cells);
-  Heap h = {arena_alloc(s->a, sizeof(size_t) * (cand.n + 1)), arena_alloc(s->a, sizeof(int64_t) * (cand.n + 1)),
-            cand.v, 0};
-  for (size_t i = 0; i < cand.n; i++) {
-    h.gain[i] = (int64_t)cand.v[i].vol;
-    heap_push(&h, i);
-  }
-  VEC(Box) pick = {0};
-  uint64_t left = n_in;
-  while (left > 0 && h.n > 0) {
-    size_t best = heap_pop(&h);
-    for (unsigned k = 0; k < d; k++) {
-      lo[k] = cand.v[best].lo[k];
-      hi[k] = cand.v[best].hi[k];
-    }
-    int64_t now = 0;
-    FOR_CELLS(g, lo, hi, c, now += !covered[cell_index(g, c)]);
-    if (now != h.gain[best]) {
-      h.gain[best] = now;
-      if (now > 0) heap_push(&h, best);
-      continue;
-    }
-    FOR_CELLS(g, lo, hi, c, covered[cell_index(g, c)]++);
-    left -= (uint64_t)now;
-    VEC_PUSH(s->a, &pick, cand.v[best]);
-  }
-  /* drop boxes the others cover, the last picked (smallest) first */
-  for (size_t j = pick.n; j-- > 0;) {
-    for (unsigned k = 0; k < d; k++) {
-      lo[k] = pick.v[j].lo[k];
-      hi[k] = pick.v[j].hi[k];
-    }
-    bool redundant = true;
-    FOR_CELLS(g, lo, hi, c, redundant = redundant && covered[cell_index(g, c)] > 1);
-    if (!redundant) continue;
-    FOR_CELLS(g, lo, hi, c, covered[cell_index(g, c)]--);
-    pick.v[j].vol = 0; /* marks it dropped */
-  }
-  size_t k = 0;
-  for (size_t j = 0; j < pick.n; j++)
-    if (pick.v[j].vol) pick.v[k++] = pick.v[j];
-  *out = pick.v;
-  return (unsigned)k;
-}
-
 /* ---------------------------------------------------------------- output */
 
 /* "rules 1-3, 8" from sorted rule numbers */
@@ -486,7 +225,7 @@ static void copy_rule(Simp *s, uint32_t r) {
 }
 
 /* The rule of box b of group gi (grid g). */
-static void box_rule(Simp *s, const Grid *g, unsigned gi, const Box *b) {
+static void box_rule(Simp *s, const Grid *g, unsigned gi, const uint16_t *blo, const uint16_t *bhi) {
   const fz_model *m = s->m;
   const fz_rule *proto = &m->rules[s->g[gi].first];
   fz_rule nr = *proto;
@@ -494,14 +233,14 @@ static void box_rule(Simp *s, const Grid *g, unsigned gi, const Box *b) {
   bool first = true;
   for (unsigned k = 0; k < g->d; k++) {
     const fz_var *v = &m->vars[m->inputs[g->dim[k]]];
-    if (g->absent[k] && b->lo[k] == g->n[k] - 1) continue;
-    for (unsigned t = b->lo[k]; t <= b->hi[k]; t++) {
+    if (g->absent[k] && blo[k] == g->n[k] - 1) continue;
+    for (unsigned t = blo[k]; t <= bhi[k]; t++) {
       fz_code c = {0};
       c.op = FZ_OP_TERM;
       c.var = (uint16_t)m->inputs[g->dim[k]];
       c.term = (uint16_t)(v->first_term + t);
       VEC_PUSH(s->a, &s->code, c);
-      if (t > b->lo[k]) {
+      if (t > blo[k]) {
         fz_code o = {0};
         o.op = FZ_OP_OR;
         VEC_PUSH(s->a, &s->code, o);
@@ -527,9 +266,9 @@ static void box_rule(Simp *s, const Grid *g, unsigned gi, const Box *b) {
     for (unsigned k = 0; k < g->d && meets; k++) {
       uint64_t set = s->sr[i].set[g->dim[k]];
       uint64_t want = 0;
-      if (g->absent[k] && b->lo[k] == g->n[k] - 1) meets = set == 0;
+      if (g->absent[k] && blo[k] == g->n[k] - 1) meets = set == 0;
       else {
-        for (unsigned t = b->lo[k]; t <= b->hi[k]; t++) want |= 1ull << t;
+        for (unsigned t = blo[k]; t <= bhi[k]; t++) want |= 1ull << t;
         meets = (set & want) != 0;
       }
     }
@@ -581,7 +320,6 @@ static bool simplify_group(Simp *s, unsigned gi) {
     }
   }
   g.in = arena_alloc(s->a, g.cells);
-  g.pre = arena_alloc(s->a, sizeof *g.pre * g.cells);
   unsigned lo[MAX_DIMS], hi[MAX_DIMS], c[MAX_DIMS];
   for (unsigned i = 0; i < s->nsr; i++) {
     if (s->sr[i].group != (int)gi) continue;
@@ -593,21 +331,29 @@ static bool simplify_group(Simp *s, unsigned gi) {
         lo[k] = (unsigned)__builtin_ctzll(set);
         hi[k] = 63u - (unsigned)__builtin_clzll(set);
       }
+      c[k] = lo[k];
     }
-    FOR_CELLS(&g, lo, hi, c, {
+    for (;;) {
       bool inset = true;
-      for (unsigned k = 0; k < g.d && inset; k++) {
+      uint64_t at = 0;
+      for (unsigned k = 0; k < g.d; k++) {
         uint64_t set = s->sr[i].set[g.dim[k]];
-        inset = !set || (set >> c[k]) & 1;
+        inset = inset && (!set || (set >> c[k]) & 1);
+        at += c[k] * g.stride[k];
       }
-      if (inset) g.in[cell_index(&g, c)] = 1;
-    });
+      if (inset) g.in[at] = 1;
+      unsigned k = g.d;
+      while (k > 0 && ++c[k - 1] > hi[k - 1]) {
+        c[k - 1] = lo[k - 1];
+        k--;
+      }
+      if (k == 0) break;
+    }
   }
-  prefix_sums(&g);
-  Box *boxes;
-  unsigned nb = cover(s, &g, &boxes);
+  uint16_t *blo, *bhi;
+  unsigned nb = cover_cells(s->a, g.d, g.n, g.absent, g.in, &blo, &bhi);
   if (nb >= s->g[gi].nrules) return false; /* no gain (a rule ORing terms far apart needs several boxes) */
-  for (unsigned j = 0; j < nb; j++) box_rule(s, &g, gi, &boxes[j]);
+  for (unsigned j = 0; j < nb; j++) box_rule(s, &g, gi, blo + j * g.d, bhi + j * g.d);
   return true;
 }
 
