@@ -294,6 +294,10 @@ typedef struct {
 } Coverage;
 /* Returns 0, or -1 when the block has no rules or too many inputs. */
 int coverage_block(const fz_model *m, unsigned block, Coverage *c);
+/* The same, calling dead(ctx, lo, hi) for every cell (or sample) where no
+ * rule fires, lo and hi indexed like c->inputs. */
+int coverage_walk(const fz_model *m, unsigned block, Coverage *c,
+                  void (*dead)(void *ctx, const double *lo, const double *hi), void *ctx);
 int cmd_info(int argc, char **argv);
 
 /* ---------------------------------------------------------------- cover.c */
