@@ -499,6 +499,8 @@ typedef struct {
   double maxd, at_a, at_b;
   double *where;        /* A-order inputs of the max */
   bool found;
+  double up, down;      /* the largest B - A above 0 and below 0 */
+  double *where_up, *where_down;
   double vol_changed, vol_exact, vol_sampled;
   uint64_t changed_points;
 } OutStat;
@@ -811,6 +813,8 @@ static int behaviour(Diff *d, double tol, unsigned subdiv, bool sample_all) {
     os[o].comparable =
       !sample_all && same_output_setup(x, &b->vars[b->outputs[os[o].bo]]) && sa.conj_only_ok && sb.conj_only_ok;
     os[o].where = arena_alloc(d->ar, sizeof(double) * (n + 1u));
+    os[o].where_up = arena_alloc(d->ar, sizeof(double) * (n + 1u));
+    os[o].where_down = arena_alloc(d->ar, sizeof(double) * (n + 1u));
   }
   size_t acap = (size_t)(a->nconcls > b->nconcls ? a->nconcls : b->nconcls) + 1;
   Act *la = arena_alloc(d->ar, sizeof *la * acap), *lb = arena_alloc(d->ar, sizeof *lb * acap);
@@ -877,6 +881,15 @@ static int behaviour(Diff *d, double tol, unsigned subdiv, bool sample_all) {
             os[o].vol_changed += w;
             os[o].changed_points++;
           }
+          double sd = vb - va; /* signed, where both are numbers */
+          if (sd == sd && sd > os[o].up) {
+            os[o].up = sd;
+            memcpy(os[o].where_up, x, sizeof *x * n);
+          }
+          if (sd == sd && sd < os[o].down) {
+            os[o].down = sd;
+            memcpy(os[o].where_down, x, sizeof *x * n);
+          }
           if (!os[o].found || dd > os[o].maxd) {
             os[o].found = true;
             os[o].maxd = dd;
@@ -932,6 +945,15 @@ static int behaviour(Diff *d, double tol, unsigned subdiv, bool sample_all) {
       char where[1024];
       fmt_point(a, os[o].where, where, sizeof where);
       printf("  %s: max |delta| %.3g at %s (%.9g -> %.9g)\n", name, os[o].maxd, where, os[o].at_a, os[o].at_b);
+      /* a change can raise an output in one place and lower it in another */
+      if (os[o].up > tol && os[o].down < -tol) {
+        fmt_point(a, os[o].where_up, where, sizeof where);
+        printf("  %s: rises by up to %.3g (at %s)", name, os[o].up, where);
+        fmt_point(a, os[o].where_down, where, sizeof where);
+        printf(", falls by up to %.3g (at %s)\n", -os[o].down, where);
+      } else {
+        printf("  %s: %s only\n", name, os[o].up > tol ? "rises" : os[o].down < -tol ? "falls" : "changes within the tolerance");
+      }
     }
     printf("  %s: |delta| > %g on %.4g%% of the input space (sampled); unchanged exactly on %.4g%%\n", name, tol,
            100 * os[o].vol_changed, 100 * os[o].vol_exact);

@@ -15,7 +15,7 @@ D=tests/fclc/diff
 fail=0 n=0
 
 # max and share lines, without what only the certified run can say
-numbers() { grep -E 'max \|delta\||\|delta\| >' "$1" | sed -e 's/ (unchanged exactly everywhere)//' -e 's/; unchanged exactly on .*//'; }
+numbers() { grep -E 'max \|delta\||\|delta\| >|rises|falls|changes within' "$1" | sed -e 's/ (unchanged exactly everywhere)//' -e 's/; unchanged exactly on .*//'; }
 
 proof() { # A B: --sample-all agrees with the default run
   "$fclc" diff --behaviour "$1" "$2" >$T/cert 2>&1
