@@ -28,7 +28,8 @@
  *     linear (min/max kinks on diagonals, a ratio of integrals), so the max
  *     there is the max over those points, not a bound.
  * Only rules that can fire on the piece are evaluated (a conjunction with a
- * membership that is zero on the whole piece cannot), which gives the same
+ * membership that is zero on the whole piece cannot, nor a disjunction of
+ * such terms), which gives the same
  * numbers as the whole model, many times faster.  The share above --tol is
  * exact on the unchanged pieces and estimated from the samples on the
  * others (each sample stands for 1/S^d of its cell's volume).
@@ -484,7 +485,7 @@ typedef struct {
   size_t wsn;
   double *in, *out;
   bool conj_only_ok;    /* activity is known (no parameter names an input) */
-  uint8_t *conj;        /* per rule: a conjunction of zero-keeping terms */
+  bool *stack;          /* may_fire's                                    */
 } Side;
 
 typedef struct {
@@ -544,23 +545,36 @@ static void make_keys(Diff *d, Side *s, const Axis *ax) {
   }
 }
 
-/* A rule whose premise is a conjunction of terms with hedges that keep 0 at
- * 0 cannot fire where one of its terms is zero, whatever the t-norm. */
-static bool conjunctive(const fz_model *m, const fz_rule *r) {
-  for (uint32_t k = 0; k < r->ncode; k++) {
-    const fz_code *op = &m->code[r->first_code + k];
-    if (op->op != FZ_OP_TERM && op->op != FZ_OP_AND) return false;
-    if (op->op == FZ_OP_TERM && m->vars[op->var].kind != FZ_VAR_INPUT) return false;
-    for (int h = 0; op->op == FZ_OP_TERM && h < op->nhedges; h++)
-      if (op->hedges[h] == FZ_HEDGE_NOT || op->hedges[h] == FZ_HEDGE_ANY) return false;
-  }
-  return true;
-}
-
+/* A premise is zero on a piece when its code says so with zero for every
+ * term that is zero there: T(0, x) = 0 for every t-norm, S(0, 0) = 0 for
+ * every s-norm, and every hedge but `not` and `any` keeps 0 at 0; a NOT,
+ * or a term of a non-input, may be anything.  stack: ncode bools. */
+static bool may_fire(const Side *s, const unsigned *e, const fz_rule *r, bool *stack);
 static const Key *key_of(const Side *s, const unsigned *e, unsigned var, unsigned term) {
   unsigned ka = s->apos[var]; /* inputs come first in vars */
   const fz_var *v = &s->m->vars[var];
   return &s->key[ka][e[ka] * v->nterms + (term - v->first_term)];
+}
+
+static bool may_fire(const Side *s, const unsigned *e, const fz_rule *r, bool *stack) {
+  const fz_model *m = s->m;
+  unsigned sp = 0;
+  for (uint32_t k = 0; k < r->ncode; k++) {
+    const fz_code *op = &m->code[r->first_code + k];
+    if (op->op == FZ_OP_TERM) {
+      bool nz = m->vars[op->var].kind != FZ_VAR_INPUT || key_of(s, e, op->var, op->term)->active;
+      for (unsigned h = 0; h < op->nhedges; h++) nz |= op->hedges[h] == FZ_HEDGE_NOT || op->hedges[h] == FZ_HEDGE_ANY;
+      stack[sp++] = nz;
+    } else if (op->op == FZ_OP_NOT && sp >= 1) {
+      stack[sp - 1] = true;
+    } else if (sp >= 2) {
+      sp--;
+      stack[sp - 1] = op->op == FZ_OP_AND ? stack[sp - 1] && stack[sp] : stack[sp - 1] || stack[sp];
+    } else {
+      return true; /* malformed: evaluate it */
+    }
+  }
+  return sp != 1 || stack[0];
 }
 
 /* The rules that may fire on piece e, and the sub-model of them. */
@@ -570,13 +584,7 @@ static void select_rules(Side *s, const unsigned *e) {
   for (uint32_t r = 0; r < m->nrules; r++) {
     const fz_rule *ru = &m->rules[r];
     if (!(ru->weight > 0)) continue;
-    bool maybe = true;
-    if (s->conj_only_ok && s->conj[r])
-      for (uint32_t j = 0; j < ru->ncode && maybe; j++) {
-        const fz_code *op = &m->code[ru->first_code + j];
-        if (op->op == FZ_OP_TERM && !key_of(s, e, op->var, op->term)->active) maybe = false;
-      }
-    if (maybe) s->fire[s->nfire++] = r;
+    if (!s->conj_only_ok || may_fire(s, e, ru, s->stack)) s->fire[s->nfire++] = r;
   }
   if (!s->conj_only_ok) return; /* the whole model is evaluated */
   unsigned k = 0;
@@ -713,8 +721,10 @@ static bool setup_side(Diff *d, Side *s, const fz_model *m, const unsigned *pos)
   s->fire = arena_alloc(d->ar, sizeof *s->fire * (m->nrules + 1u));
   s->rules = arena_alloc(d->ar, sizeof *s->rules * (m->nrules + 1u));
   s->blocks = arena_alloc(d->ar, sizeof *s->blocks * (m->nblocks + 1u));
-  s->conj = arena_alloc(d->ar, m->nrules + 1u);
-  for (uint32_t r = 0; r < m->nrules; r++) s->conj[r] = conjunctive(m, &m->rules[r]);
+  uint32_t maxcode = 1;
+  for (uint32_t r = 0; r < m->nrules; r++)
+    if (m->rules[r].ncode > maxcode) maxcode = m->rules[r].ncode;
+  s->stack = arena_alloc(d->ar, maxcode);
   s->conj_only_ok = !m->param_var;
   s->sub = *m;
   s->sub.rules = s->rules;
