@@ -240,7 +240,7 @@ static unsigned cover(Arena *a, Grid *g, Box **out) {
       VEC_PUSH(a, &cand, b);
     }
   }
-  qsort(cand.v, cand.n, sizeof *cand.v, cmp_box);
+  if (cand.n) qsort(cand.v, cand.n, sizeof *cand.v, cmp_box);
   /* greedy, lazily: a box's count of uncovered cells only falls, so the
    * top of a heap whose recount is unchanged is the best */
   uint8_t *covered = arena_alloc(a, g->cells);

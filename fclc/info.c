@@ -458,6 +458,7 @@ static void print_holes(const fz_model *m, const Coverage *c, Holes *h) {
     size_t u = 0;
     for (size_t i = 0; i < nv; i++)
       if (u == 0 || cut[k][i] != cut[k][u - 1]) cut[k][u++] = cut[k][i];
+    if (u == 1) cut[k][u++] = cut[k][0]; /* a range of one point: one cell */
     n[k] = (unsigned)u - 1;
     size *= n[k];
     if (size > (1u << 24)) return; /* the example boxes are printed instead */
