@@ -65,6 +65,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "fz_model.h"
 
@@ -313,7 +314,19 @@ typedef struct {
 } Coverage;
 /* Returns 0, or -1 when the block has no rules or too many inputs. */
 int coverage_block(const fz_model *m, unsigned block, Coverage *c);
+/* The same, calling dead(ctx, lo, hi) for every cell (or sample) where no
+ * rule fires, lo and hi indexed like c->inputs. */
+int coverage_walk(const fz_model *m, unsigned block, Coverage *c,
+                  void (*dead)(void *ctx, const double *lo, const double *hi), void *ctx);
 int cmd_info(int argc, char **argv);
+
+/* ---------------------------------------------------------------- cover.c */
+/* Few boxes that cover the set of cells in[] of a d-dimensional grid (n[k]
+ * cells along axis k, the last axis fastest), each box inside the set; when
+ * sep[k] (sep may be NULL) the last cell of axis k joins no other.  Returns
+ * how many; box j spans cells lo[j*d+k] .. hi[j*d+k] on axis k.  d <= 16. */
+unsigned cover_cells(Arena *a, unsigned d, const unsigned *n, const bool *sep, const uint8_t *in, uint16_t **lo,
+                     uint16_t **hi);
 
 /* ---------------------------------------------------------------- fld.c */
 /* An FLD data file (header of column names, rows of numbers), read whole
@@ -333,6 +346,37 @@ typedef struct {
 bool fld_read(Arena *a, const char *path, Fld *fld);
 /* A value as FLD writes it into buf[32]: %.9g, and nan / inf / -inf. */
 void fld_format_number(char *buf, double v);
+
+/* ---------------------------------------------------------------- grid.c (the model tools' shared parts) */
+/* Breakpoints of variable var's terms strictly inside (lo, hi), appended to
+ * *v (point lists' x, smooth shapes' landmarks); grid_sort_unique sorts and
+ * drops repeats. */
+typedef VEC(double) DVec;
+void grid_breaks(Arena *a, const fz_model *m, unsigned var, double lo, double hi, DVec *v);
+void grid_sort_unique(double *v, size_t *n);
+/* The variable named name (of kind fz_var_kind, or any kind when kind < 0), or -1. */
+int grid_find_var(const fz_model *m, const char *name, int kind);
+/* b has the inputs of a, by name: b_of_a[k] is the position in b's in[] of
+ * a's input k; else false with *why saying how they differ. */
+bool grid_same_inputs(const fz_model *a, const fz_model *b, unsigned *b_of_a, const char **why);
+/* An output file written atomically: outfile_open makes a temporary beside
+ * path ("-" is stdout), outfile_close(keep) flushes, checks and renames it
+ * into place, or (keep false, or any error) removes it; both report errors. */
+typedef struct {
+  const char *path;
+  char *tmp;
+  FILE *f;
+} OutFile;
+bool outfile_open(OutFile *o, const char *path);
+bool outfile_close(OutFile *o, bool keep);
+/* "--name VALUE" or "--name=VALUE" at argv[*i]: the value, or NULL when
+ * argv[*i] is another option; *missing is set (and reported) when the value is absent. */
+const char *grid_opt(int argc, char **argv, int *i, const char *name, bool *missing);
+
+/* ---------------------------------------------------------------- plot.c, diff.c, simplify.c */
+int cmd_plot(int argc, char **argv);
+int cmd_diff(int argc, char **argv);
+int cmd_simplify(int argc, char **argv);
 
 /* ---------------------------------------------------------------- main.c and the other commands */
 int cmd_check(int argc, char **argv);
