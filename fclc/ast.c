@@ -177,3 +177,62 @@ Cond *ast_paren(Cond *c, Loc loc) {
   c->loc = loc;
   return c;
 }
+
+/* ---------------------------------------------------------------- comments */
+
+void ast_comment(Parser *p, Loc start, Loc end) {
+  Loc *l = arena_alloc(p->arena, sizeof *l);
+  *l = start;
+  l->last_line = end.last_line;
+  l->last_column = end.last_column;
+  list_push(p, &p->comments, l);
+}
+
+/* The text of a comment without its delimiters, white space trimmed; NULL
+ * when that leaves nothing.  Lines and columns count bytes from 1. */
+static const char *comment_text(Parser *p, const Loc *l, const size_t *line_at, int nlines,
+                                const char *text, size_t len) {
+  if (l->first_line < 1 || l->last_line > nlines) return NULL;
+  size_t a = line_at[l->first_line - 1] + (size_t)l->first_column - 1;
+  size_t b = line_at[l->last_line - 1] + (size_t)l->last_column; /* one past its end */
+  if (a >= len || b > len || b <= a + 1) return NULL;
+  if (text[a] == '#') a += 1;
+  else if (text[a] == '/' && text[a + 1] == '/') a += 2;
+  else if (b >= a + 4) a += 2, b -= 2; /* (* *) and / * * / */
+  else return NULL;
+  while (a < b && (unsigned char)text[a] <= ' ') a++;
+  while (b > a && (unsigned char)text[b - 1] <= ' ') b--;
+  return b > a ? arena_strndup(p->arena, text + a, b - a) : NULL;
+}
+
+/* A declaration `a : REAL [RANGE ...];` owns the first comment that starts
+ * after its type or range on the same line: `a : REAL; (* [g] *)`. */
+void ast_docs(Parser *p, const char *text, size_t len) {
+  if (!p->comments.n) return;
+  int nlines = 1;
+  for (size_t i = 0; i < len; i++) nlines += text[i] == '\n';
+  size_t *line_at = arena_alloc(p->arena, (size_t)nlines * sizeof *line_at);
+  int k = 1;
+  for (size_t i = 0; i < len; i++)
+    if (text[i] == '\n') line_at[k++] = i + 1;
+  for (ListNode *fn = p->fblocks.head; fn; fn = fn->next) {
+    const FBlock *fb = fn->item;
+    for (ListNode *bn = fb->blocks.head; bn; bn = bn->next) {
+      const Block *b = bn->item;
+      if (b->kind != BK_VAR_INPUT && b->kind != BK_VAR_OUTPUT && b->kind != BK_VAR) continue;
+      for (ListNode *in = b->items.head; in; in = in->next) {
+        Item *it = in->item;
+        if (it->kind != IT_VAR) continue;
+        Loc end = it->has_range ? it->range_loc : it->value.loc;
+        for (ListNode *cn = p->comments.head; cn; cn = cn->next) {
+          const Loc *c = cn->item;
+          if (c->first_line > end.last_line) break;
+          if (c->first_line == end.last_line && c->first_column > end.last_column) {
+            it->doc = comment_text(p, c, line_at, nlines, text, len);
+            break;
+          }
+        }
+      }
+    }
+  }
+}

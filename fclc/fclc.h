@@ -200,6 +200,7 @@ typedef struct {
   bool has_range;  /* IT_VAR with RANGE, IT_RANGE */
   Atom lo, hi;
   Loc range_loc;
+  const char *doc; /* IT_VAR: the comment after the declaration, or NULL */
   Atom def;        /* IT_DEFAULT: number or identifier (nan, NC) */
   Name def_nc;     /* IT_DEFAULT: the word after '|', if any */
   TermDef *term;
@@ -240,6 +241,7 @@ typedef struct {
   Loc held_loc;
   bool eof_error;    /* the file ended inside a comment or OPTION block */
   char last_text[48];/* text of the last identifier or number, for messages */
+  List comments;     /* Loc * of every comment, in order (ast_docs) */
 } Parser;
 
 void list_push(Parser *p, List *l, void *item);
@@ -261,6 +263,10 @@ Item *ast_rule(Parser *p, Loc loc, Atom *name, Cond *premise, List concls, Atom 
 Cond *ast_is(Parser *p, Loc loc, const char *var, Loc var_loc, List words);
 Cond *ast_cond(Parser *p, CondKind kind, Loc loc, Loc op_loc, Cond *l, Cond *r);
 Cond *ast_paren(Cond *c, Loc loc);
+/* A comment from start (its opening) to end (its closing, or start). */
+void ast_comment(Parser *p, Loc start, Loc end);
+/* Gives each variable declaration the comment that follows it on its line. */
+void ast_docs(Parser *p, const char *text, size_t len);
 
 /* ---------------------------------------------------------------- parser.y, lexer.l */
 /* Parses text into p->fblocks; returns the number of syntax errors. */

@@ -77,14 +77,14 @@ WS      [ \t\r\f\v\n]
 %}
 
 [ \t\r\f\v\n]+          ;
-"//"[^\n]*              ;
-"#"[^\n]*               ;
+"//"[^\n]*              { ast_comment(yyextra, *yylloc, *yylloc); }
+"#"[^\n]*               { ast_comment(yyextra, *yylloc, *yylloc); }
 "/*"                    { yyextra->comment = *yylloc; BEGIN(CCOMMENT); }
-<CCOMMENT>"*/"          { BEGIN(INITIAL); }
+<CCOMMENT>"*/"          { BEGIN(INITIAL); ast_comment(yyextra, yyextra->comment, *yylloc); }
 <CCOMMENT>[^*]+         ;
 <CCOMMENT>"*"           ;
 "(*"                    { yyextra->comment = *yylloc; BEGIN(PCOMMENT); }
-<PCOMMENT>"*)"          { BEGIN(INITIAL); }
+<PCOMMENT>"*)"          { BEGIN(INITIAL); ast_comment(yyextra, yyextra->comment, *yylloc); }
 <PCOMMENT>[^*]+         ;
 <PCOMMENT>"*"           ;
 <CCOMMENT,PCOMMENT><<EOF>> {
@@ -272,6 +272,7 @@ int fclc_parse(Parser *p, const char *text, size_t len) {
   p->line = p->col = 1;
   YY_BUFFER_STATE buf = yy_scan_bytes(text, (int)len, scanner);
   int rc = yyparse(scanner, p);
+  ast_docs(p, text, len);
   yy_delete_buffer(buf, scanner);
   yylex_destroy(scanner);
   if (rc != 0 && p->syntax_errors == 0) p->syntax_errors = 1;

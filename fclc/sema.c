@@ -182,6 +182,7 @@ typedef struct {
   int method_v, accu_v, default_kind;
   double default_v;
   int accu_block;   /* rule block that set the ACCU, or -1 */
+  const char *doc;  /* the comment after its declaration, or NULL */
 } SVar;
 
 typedef struct {
@@ -294,6 +295,7 @@ static void declare_vars(Sema *s) {
       v.lo = it->lo.v;
       v.hi = it->hi.v;
       v.range_loc = it->range_loc;
+      v.doc = it->doc;
       v.accu_block = -1;
       VEC_PUSH(s->a, &decl, v);
       last = &decl.v[decl.n - 1];
@@ -1430,6 +1432,7 @@ static fz_model *build_model(Sema *s, const char *source) {
     v->accu = (uint8_t)sv->accu_v;
     v->default_kind = (uint8_t)sv->default_kind;
     v->default_value = sv->default_v;
+    v->doc = sv->doc;
     if (sv->kind == FZ_VAR_INPUT) ins[m->ninputs++] = (uint16_t)i;
     if (sv->kind == FZ_VAR_OUTPUT) outs[m->noutputs++] = (uint16_t)i;
     /* terms in the variable's order; their indices in code are remapped */

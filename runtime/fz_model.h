@@ -163,6 +163,8 @@ typedef struct {
   uint8_t accu;           /* fz_snorm used to accumulate this output       */
   uint8_t default_kind;   /* fz_default_kind                               */
   double default_value;
+  const char *doc;        /* the comment after its declaration, or NULL:   */
+                          /* `a : REAL; (* acceleration [g] *)`            */
 } fz_var;
 
 typedef struct {
