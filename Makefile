@@ -98,7 +98,8 @@ fuzz-fclc: $(B)/fuzz/fclc_fuzz
 	    -dict=../../tests/fclc/fuzz.dict corpus seeds
 
 # ---------------------------------------------------------------- backends
-# fclc compile's back ends (fclc/compile.c, fclc/emit_*.c, runtime/fz_table.c).
+# fclc compile's back ends (fclc/compile.c, fclc/emit_*.c) and the table
+# engine, one object per precision (runtime/fz_table_d.c, _f.c, _q16.c).
 # Their tests (tests/be_*.sh) compile generated C per model and link it with
 # the front end (this archive: fclc without main.o) to compare with fz_eval.
 BE_LIB = $(B)/libfclc.a
@@ -144,11 +145,11 @@ $(B)/obj/evsim/fclc_loader.o: $(EVSIM_FCLC_OBJ)
 	$(OBJCOPY) --keep-global-symbol=fclc_load --keep-global-symbol=fclc_release $@.tmp $@
 	rm -f $@.tmp
 # The FLmRB of --regen fuzzy: `fclc compile` (table back end) writes
-# build/gen/flmrb.c, which runs on runtime/fz_table.c, and evsim links it
+# build/gen/flmrb.c, which runs on runtime/fz_table_d.c, and evsim links it
 # (EVSIM_COMPILED_FLMRB).  `--fis models/flmrb.fcl` reads the same file at run
 # time instead; tests/evsim_fuzzy_paths.sh checks the two agree exactly.
 EVSIM_FLMRB_OBJ = $(B)/obj/gen/flmrb.o \
-                  $(filter-out $(RUNTIME_FZ_OBJ),$(B)/obj/runtime/fz_table.o)
+                  $(filter-out $(RUNTIME_FZ_OBJ),$(B)/obj/runtime/fz_table_d.o)
 $(B)/gen/flmrb.c: models/flmrb.fcl $(B)/fclc
 	@mkdir -p $(B)/gen
 	$(B)/fclc compile models/flmrb.fcl -o $@

@@ -1,4 +1,26 @@
-/* fz_table.c: the engine that evaluates a model printed as tables (fz_table.h).
+/* fz_table_impl.h: the table engine (fz_table.h), written once for every
+ * precision.  Not a header of its own: runtime/fz_table_d.c, fz_table_f.c
+ * and fz_table_q16.c each define the types and the handful of arithmetic
+ * primitives below and then include it, so that each precision is an object
+ * of its own and a build links only the one it calls.
+ *
+ * What a precision file defines first:
+ *   FZT_R     degrees, line values and output positions (double, float,
+ *             int32_t Q29)
+ *   FZT_B     breakpoints and input slopes (FZT_R, or int64_t Q32.32)
+ *   FZT_ACC   area and moment accumulators (FZT_R, or int64_t Q58)
+ *   FZT_S(n)  n with the precision's suffix: n##_d, n##_f, n##_q16
+ *   FZT_ONE   the degree 1
+ *   FZT_NO_SAMPLED  when the precision has no sampled centroid (q16)
+ *   FZT_FIXED and, as static functions named through FZT_S (the
+ *   floating-point precisions get the plain ones below):
+ *   mul(a, b)        a * b                 (degrees, a degree and a line)
+ *   lerp(a, b, s)    a + s (b - a)         (s in [0, 1])
+ *   frac(n, d)       n / d                 (in [0, 1] where it is called)
+ *   xin(x)           an input as a breakpoint value
+ *   mu(dv, cy, cs)   cy + dv cs: a membership from its cell's line
+ *   trap(x0, f0, x1, f1, A, M)  add the area and first moment of a line
+ *   centroid(out, A, M, y)      y = M / A mapped to the output (A > 0)
  *
  * One evaluation: clamp each input, find its cell by binary search over the
  * breakpoints and keep the cell's nonzero terms (at most maxact); fire only
@@ -9,37 +31,53 @@
  * envelope of the clipped output terms exactly, segment by segment, or at N
  * sample points when a sampling peer is to be reproduced.
  *
- * The file is written once and compiled for double and for float: the part
- * below the #else is included twice with FZT_R set to each type.
+ * No floating-point value is compared with == or != (-Wfloat-equal): the
+ * tests that need equality use the invariants instead (0 <= mu <= 1, x past
+ * the breakpoint found), and NaN is the value that is neither below nor at
+ * or above a bound (for q16 that test is never true).
  *
  * -DFZT_SMALL leaves out the closed forms for triangle and trapezoid edges
  * and strong-partition overlaps (the general walk computes the same
  * numbers, a little slower): about 600 bytes less code, for small flash.
  */
-#ifndef FZT_R
+#ifndef FZ_TABLE_IMPL_H
+#define FZ_TABLE_IMPL_H
+
+#if !defined(FZT_R) || !defined(FZT_B) || !defined(FZT_ACC) || !defined(FZT_S) || !defined(FZT_ONE)
+#error "fz_table_impl.h is included by fz_table_d.c, fz_table_f.c and fz_table_q16.c only"
+#endif
+
 #include "fz_table.h"
 
-#define FZT_R double
-#define FZT_S(n) n##_d
-#include "fz_table.c"
-#undef FZT_R
-#undef FZT_S
-
-#define FZT_R float
-#define FZT_S(n) n##_f
-#include "fz_table.c"
-#undef FZT_R
-#undef FZT_S
-
-#else /* ---------------------------------------------------------- template */
-
 #define R FZT_R
+#define ONE_ FZT_ONE
+#define HALF_ (FZT_ONE / 2)
 
-static void FZT_S(defaults)(const FZT_S(fzt_model) *m, R *y)
+#ifndef FZT_FIXED
+/* the primitives of the floating-point precisions: plain arithmetic */
+static R FZT_S(mul)(R a, R b)
 {
-  for (unsigned o = 0; o < m->nout; o++)
-    if (m->out[o].default_kind == FZT_DEFAULT_COPY)
-      y[o] = m->out[o].default_value;
+  return a * b;
+}
+
+static R FZT_S(lerp)(R a, R b, R s)
+{
+  return a + s * (b - a);
+}
+
+static R FZT_S(frac)(R n, R d)
+{
+  return n / d;
+}
+
+static R FZT_S(xin)(R x)
+{
+  return x;
+}
+
+static R FZT_S(mu)(R dv, R cy, R cs)
+{
+  return cy + dv * cs;
 }
 
 /* area and first moment of the line (x0, f0) - (x1, f1) */
@@ -50,25 +88,40 @@ static void FZT_S(trap)(R x0, R f0, R x1, R f1, R *A, R *M)
   *M += w * (f0 * (x0 + x0 + x1) + f1 * (x0 + x1 + x1)) / (R)6;
 }
 
+static void FZT_S(centroid)(const FZT_S(fzt_output) *out, R A, R M, R *y)
+{
+  (void)out;
+  *y = M / A;
+}
+#endif
+
+static void FZT_S(defaults)(const FZT_S(fzt_model) *m, R *y)
+{
+  for (unsigned o = 0; o < m->nout; o++)
+    if (m->out[o].default_kind == FZT_DEFAULT_COPY)
+      y[o] = m->out[o].default_value;
+}
+
 #if FZT_MAX_SEG > 2
 /* Upper envelope of k lines, line i going from a[i] at x(0) to b[i] at x(1),
  * x(s) = u + s (v - u).  Start on the highest line at s = 0; a line that ends
  * higher than the current one crosses it once, and the envelope is convex,
  * so switching to the earliest crossing each time walks it in <= k steps. */
-static void FZT_S(upper)(R u, R v, unsigned k, const R *a, const R *b, R *A, R *M)
+static void FZT_S(upper)(R u, R v, unsigned k, const R *a, const R *b, FZT_ACC *A,
+                         FZT_ACC *M)
 {
   unsigned cur = 0;
   for (unsigned i = 1; i < k; i++)
-    if (a[i] > a[cur] || (a[i] == a[cur] && b[i] > b[cur]))
+    if (a[i] > a[cur] || (!(a[i] < a[cur]) && b[i] > b[cur]))
       cur = i;
   R s0 = 0, x0 = u, f0 = a[cur];
   for (;;) {
     unsigned next = k;
-    R sn = 1;
+    R sn = ONE_;
     for (unsigned i = 0; i < k; i++) {
       R d = (b[i] - a[i]) - (b[cur] - a[cur]);
       if (b[i] > b[cur] && d > 0) {
-        R s = (a[cur] - a[i]) / d;
+        R s = FZT_S(frac)(a[cur] - a[i], d);
         if (s < s0)
           s = s0;
         if (s < sn) {
@@ -81,7 +134,7 @@ static void FZT_S(upper)(R u, R v, unsigned k, const R *a, const R *b, R *A, R *
       FZT_S(trap)(x0, f0, v, b[cur], A, M);
       return;
     }
-    R xn = u + sn * (v - u), fn = a[cur] + sn * (b[cur] - a[cur]);
+    R xn = FZT_S(lerp)(u, v, sn), fn = FZT_S(lerp)(a[cur], b[cur], sn);
     FZT_S(trap)(x0, f0, xn, fn, A, M);
     s0 = sn;
     x0 = xn;
@@ -93,12 +146,12 @@ static void FZT_S(upper)(R u, R v, unsigned k, const R *a, const R *b, R *A, R *
 
 /* The larger of two lines a1..b1, a2..b2 over [x0, x1]: they cross at most
  * once.  Two overlapping terms are the common case (strong partitions), and
- * this is much cheaper than the general walk below. */
-static void FZT_S(max2)(R x0, R x1, R a1, R b1, R a2, R b2, R *A, R *M)
+ * this is much cheaper than the general walk above. */
+static void FZT_S(max2)(R x0, R x1, R a1, R b1, R a2, R b2, FZT_ACC *A, FZT_ACC *M)
 {
   R da = a1 - a2, db = b1 - b2;
   if ((da > 0 && db < 0) || (da < 0 && db > 0)) {
-    R s = da / (da - db), xc = x0 + s * (x1 - x0), fc = a1 + s * (b1 - a1);
+    R s = FZT_S(frac)(da, da - db), xc = FZT_S(lerp)(x0, x1, s), fc = FZT_S(lerp)(a1, b1, s);
     FZT_S(trap)(x0, da > 0 ? a1 : a2, xc, fc, A, M);
     FZT_S(trap)(xc, fc, x1, db > 0 ? b1 : b2, A, M);
   } else if (da + db >= 0) {
@@ -113,32 +166,38 @@ static void FZT_S(max2)(R x0, R x1, R a1, R b1, R a2, R b2, R *A, R *M)
  * overlap of a strong partition): f(s) = max(min(h1, 1 - s), min(h2, s))
  * over s in [0, 1] follows the falling side up to s*, where both equal
  * v = min(h1, h2, 1/2), then the rising side: four pieces, no division. */
-static void FZT_S(xpair)(R p0, R p1, R h1, R h2, R *A, R *M)
+static void FZT_S(xpair)(R p0, R p1, R h1, R h2, FZT_ACC *A, FZT_ACC *M)
 {
-  R w = p1 - p0, v = h1 < h2 ? h1 : h2, s, q1, q2;
-  if (v > (R)0.5)
-    v = (R)0.5;
-  s = v == (R)0.5 ? (R)0.5 : v == h1 ? h1 : 1 - h2;
-  q1 = 1 - h1 < s ? 1 - h1 : s;
+  R v, s, q1, q2;
+  if (!(h1 < HALF_) && !(h2 < HALF_)) {
+    v = s = HALF_;
+  } else if (h1 <= h2) {
+    v = s = h1;
+  } else {
+    v = h2;
+    s = ONE_ - h2;
+  }
+  q1 = ONE_ - h1 < s ? ONE_ - h1 : s;
   q2 = h2 > s ? h2 : s;
-  FZT_S(trap)(p0, h1, p0 + q1 * w, h1, A, M);
-  FZT_S(trap)(p0 + q1 * w, h1 < 1 - q1 ? h1 : 1 - q1, p0 + s * w, v, A, M);
-  FZT_S(trap)(p0 + s * w, v, p0 + q2 * w, h2, A, M);
-  FZT_S(trap)(p0 + q2 * w, h2, p1, h2, A, M);
+  R x1 = FZT_S(lerp)(p0, p1, q1), xs = FZT_S(lerp)(p0, p1, s), x2 = FZT_S(lerp)(p0, p1, q2);
+  FZT_S(trap)(p0, h1, x1, h1, A, M);
+  FZT_S(trap)(x1, h1 < ONE_ - q1 ? h1 : ONE_ - q1, xs, v, A, M);
+  FZT_S(trap)(xs, v, x2, h2, A, M);
+  FZT_S(trap)(x2, h2, p1, h2, A, M);
 }
 #endif
 
 /* One output segment [p0, p1] with k active terms: term i is the line ya[i]
  * to yb[i] cut at height h[i] (ACT MIN) or scaled by it (ACT PROD). */
 static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, const R *h,
-                           int prod, R *A, R *M)
+                           int prod, FZT_ACC *A, FZT_ACC *M)
 {
   R a[FZT_MAX_SEG], b[FZT_MAX_SEG], s[FZT_MAX_SEG + 2];
   unsigned ns = 0;
   if (prod) {
     for (unsigned i = 0; i < k; i++) {
-      a[i] = h[i] * ya[i];
-      b[i] = h[i] * yb[i];
+      a[i] = FZT_S(mul)(h[i], ya[i]);
+      b[i] = FZT_S(mul)(h[i], yb[i]);
     }
     if (k == 1)
       FZT_S(trap)(p0, a[0], p1, b[0], A, M);
@@ -151,24 +210,25 @@ static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, con
     return;
   }
 #ifndef FZT_SMALL
-  /* MIN: the edges of triangles and trapezoids without a division */
-  if (k == 1 && ya[0] == 0 && yb[0] == 1) {
-    R xc = p0 + h[0] * (p1 - p0);
+  /* MIN: the edges of triangles and trapezoids without a division (line
+   * values lie in [0, 1], so y <= 0 is y == 0 and y >= 1 is y == 1) */
+  if (k == 1 && ya[0] <= 0 && yb[0] >= ONE_) {
+    R xc = FZT_S(lerp)(p0, p1, h[0]);
     FZT_S(trap)(p0, 0, xc, h[0], A, M);
     FZT_S(trap)(xc, h[0], p1, h[0], A, M);
     return;
   }
-  if (k == 1 && ya[0] == 1 && yb[0] == 0) {
-    R xc = p1 - h[0] * (p1 - p0);
+  if (k == 1 && ya[0] >= ONE_ && yb[0] <= 0) {
+    R xc = FZT_S(lerp)(p1, p0, h[0]);
     FZT_S(trap)(p0, h[0], xc, h[0], A, M);
     FZT_S(trap)(xc, h[0], p1, 0, A, M);
     return;
   }
-  if (k == 2 && ya[0] == 1 && yb[0] == 0 && ya[1] == 0 && yb[1] == 1) {
+  if (k == 2 && ya[0] >= ONE_ && yb[0] <= 0 && ya[1] <= 0 && yb[1] >= ONE_) {
     FZT_S(xpair)(p0, p1, h[0], h[1], A, M);
     return;
   }
-  if (k == 2 && ya[0] == 0 && yb[0] == 1 && ya[1] == 1 && yb[1] == 0) {
+  if (k == 2 && ya[0] <= 0 && yb[0] >= ONE_ && ya[1] >= ONE_ && yb[1] <= 0) {
     FZT_S(xpair)(p0, p1, h[1], h[0], A, M);
     return;
   }
@@ -177,7 +237,7 @@ static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, con
   s[ns++] = 0;
   for (unsigned i = 0; i < k; i++)
     if ((ya[i] < h[i] && yb[i] > h[i]) || (ya[i] > h[i] && yb[i] < h[i])) {
-      R c = (h[i] - ya[i]) / (yb[i] - ya[i]);
+      R c = FZT_S(frac)(h[i] - ya[i], yb[i] - ya[i]);
       unsigned j = ns;
       while (j > 1 && s[j - 1] > c) {
         s[j] = s[j - 1];
@@ -186,19 +246,18 @@ static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, con
       s[j] = c;
       ns++;
     }
-  s[ns++] = 1;
-  R w = p1 - p0;
+  s[ns++] = ONE_;
   for (unsigned j = 0; j + 1 < ns; j++) {
     R sa = s[j], sb = s[j + 1];
     if (!(sb > sa))
       continue;
     for (unsigned i = 0; i < k; i++) {
-      R la = ya[i] + sa * (yb[i] - ya[i]);
-      R lb = sb == 1 ? yb[i] : ya[i] + sb * (yb[i] - ya[i]);
+      R la = FZT_S(lerp)(ya[i], yb[i], sa);
+      R lb = sb < ONE_ ? FZT_S(lerp)(ya[i], yb[i], sb) : yb[i];
       a[i] = la < h[i] ? la : h[i];
       b[i] = lb < h[i] ? lb : h[i];
     }
-    R u = p0 + sa * w, v = sb == 1 ? p1 : p0 + sb * w;
+    R u = FZT_S(lerp)(p0, p1, sa), v = sb < ONE_ ? FZT_S(lerp)(p0, p1, sb) : p1;
     if (k == 1)
       FZT_S(trap)(u, a[0], v, b[0], A, M);
 #if FZT_MAX_SEG > 2
@@ -211,7 +270,8 @@ static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, con
 }
 
 /* exact centroid of one output, segment by segment */
-static void FZT_S(cog_exact)(const FZT_S(fzt_output) *out, const R *h, int prod, R *A, R *M)
+static void FZT_S(cog_exact)(const FZT_S(fzt_output) *out, const R *h, int prod, FZT_ACC *A,
+                             FZT_ACC *M)
 {
   R ya[FZT_MAX_SEG], yb[FZT_MAX_SEG], hk[FZT_MAX_SEG];
   for (unsigned j = 0; j < out->nseg; j++) {
@@ -230,6 +290,7 @@ static void FZT_S(cog_exact)(const FZT_S(fzt_output) *out, const R *h, int prod,
   }
 }
 
+#ifndef FZT_NO_SAMPLED
 /* sampled centroid: the sample points of fz_eval.h's fz_sample_rule */
 static void FZT_S(cog_sampled)(const FZT_S(fzt_output) *out, const R *h, int prod,
                                unsigned samples, unsigned rule, R *A, R *M)
@@ -256,6 +317,7 @@ static void FZT_S(cog_sampled)(const FZT_S(fzt_output) *out, const R *h, int pro
     *M += f * xs;
   }
 }
+#endif
 
 /* fuzzify: the nonzero terms of each input's cell into mu[] and t[] (ma
  * slots per input), their counts into na[]; returns -1 on a NaN input
@@ -267,14 +329,15 @@ static int FZT_S(fuzzify)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, ui
   int empty = 0;
   for (unsigned i = 0; i < nin; i++) {
     const FZT_S(fzt_input) *in = &m->in[i];
-    R v = x[i];
-    if (v != v) {
-      FZT_S(defaults)(m, y);
-      return -1;
-    }
+    FZT_B v = FZT_S(xin)(x[i]);
     unsigned lo = 0, hi = in->nbrk - 1u;
-    if (v < in->brk[0])
+    if (!(v >= in->brk[0])) {
+      if (!(v < in->brk[0])) { /* NaN */
+        FZT_S(defaults)(m, y);
+        return -1;
+      }
       v = in->brk[0];
+    }
     if (v >= in->brk[hi]) {
       v = in->brk[hi];
       lo = hi;
@@ -286,10 +349,10 @@ static int FZT_S(fuzzify)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, ui
       else
         hi = mid;
     }
-    unsigned c = 2 * lo + (v != in->brk[lo]), n = 0;
-    R dv = v - in->brk[lo];
+    unsigned c = 2 * lo + (v > in->brk[lo]), n = 0; /* v >= brk[lo] */
+    FZT_B dv = v - in->brk[lo];
     for (unsigned j = in->cell[c]; j < in->cell[c + 1]; j++) {
-      R u = in->cy[j] + dv * in->cs[j];
+      R u = FZT_S(mu)(dv, in->cy[j], in->cs[j]);
       if (u > 0) {
         mu[i * ma + n] = u;
         t[i * ma + n] = in->cterm[j];
@@ -314,11 +377,11 @@ static void FZT_S(fire_grid)(const FZT_S(fzt_model) *m, const R *mu, uint16_t *t
     unsigned long combo = (unsigned long)t[idx[0]] * m->stride[0];
     for (unsigned i = 1; i < nin; i++) {
       R u = mu[i * ma + idx[i]];
-      d = m->and_prod ? d * u : u < d ? u : d;
+      d = m->and_prod ? FZT_S(mul)(d, u) : u < d ? u : d;
       combo += (unsigned long)t[i * ma + idx[i]] * m->stride[i];
     }
     if (m->gw)
-      d *= m->gw[combo];
+      d = FZT_S(mul)(d, m->gw[combo]);
     unsigned off = 0;
     for (unsigned o = 0; o < nout; o++) {
       unsigned long g = combo * nout + o;
@@ -348,7 +411,7 @@ static void FZT_S(fire_lists)(const FZT_S(fzt_model) *m, const R *mu, const uint
       unsigned g = m->term_off[i] + t[i * ma + n];
       for (uint32_t j = m->afirst[g]; j < m->afirst[g + 1]; j++) {
         uint32_t r = m->arule[j];
-        R d = 1;
+        R d = ONE_;
         int dead = 0;
         for (uint32_t q = m->pfirst[r]; q < m->pfirst[r + 1] && !dead; q++) {
           unsigned pi = m->pin[q];
@@ -357,12 +420,12 @@ static void FZT_S(fire_lists)(const FZT_S(fzt_model) *m, const R *mu, const uint
             if (t[pi * ma + z] == m->pterm[q])
               u = mu[pi * ma + z];
           dead = !(u > 0);
-          d = q == m->pfirst[r] ? u : m->and_prod ? d * u : u < d ? u : d;
+          d = q == m->pfirst[r] ? u : m->and_prod ? FZT_S(mul)(d, u) : u < d ? u : d;
         }
         if (dead)
           continue;
         if (m->rw)
-          d *= m->rw[r];
+          d = FZT_S(mul)(d, m->rw[r]);
         for (uint32_t q = m->cfirst[r]; q < m->cfirst[r + 1]; q++)
           if (d > h[m->cterm[q]])
             h[m->cterm[q]] = d;
@@ -381,10 +444,10 @@ static unsigned FZT_S(clear)(const FZT_S(fzt_model) *m, R *h)
   return nh;
 }
 
-static void FZT_S(result)(const FZT_S(fzt_output) *out, R A, R M, R *y)
+static void FZT_S(result)(const FZT_S(fzt_output) *out, FZT_ACC A, FZT_ACC M, R *y)
 {
   if (A > 0)
-    *y = M / A;
+    FZT_S(centroid)(out, A, M, y);
   else if (out->default_kind == FZT_DEFAULT_COPY)
     *y = out->default_value;
 }
@@ -407,10 +470,12 @@ void FZT_S(fzt_eval)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, uint16_
       h[k] = 0;
   unsigned off = 0;
   for (unsigned o = 0; o < m->nout; o++) {
-    R A = 0, M = 0;
+    FZT_ACC A = 0, M = 0;
+#ifndef FZT_NO_SAMPLED
     if (m->samples)
       FZT_S(cog_sampled)(&m->out[o], h + off, m->act_prod, m->samples, m->sample_rule, &A, &M);
     else
+#endif
       FZT_S(cog_exact)(&m->out[o], h + off, m->act_prod, &A, &M);
     FZT_S(result)(&m->out[o], A, M, &y[o]);
     off += m->out[o].nterms;
@@ -431,7 +496,7 @@ void FZT_S(fzt_eval_grid)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, ui
     FZT_S(fire_grid)(m, mu, t, h);
   unsigned off = 0;
   for (unsigned o = 0; o < m->nout; o++) {
-    R A = 0, M = 0;
+    FZT_ACC A = 0, M = 0;
     FZT_S(cog_exact)(&m->out[o], h + off, m->act_prod, &A, &M);
     FZT_S(result)(&m->out[o], A, M, &y[o]);
     off += m->out[o].nterms;
@@ -439,4 +504,7 @@ void FZT_S(fzt_eval_grid)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, ui
 }
 
 #undef R
+#undef ONE_
+#undef HALF_
+
 #endif
