@@ -102,6 +102,8 @@ fuzz-fclc: $(B)/fuzz/fclc_fuzz
 # engine, one object per precision (runtime/fz_table_d.c, _f.c, _q16.c).
 # Their tests (tests/be_*.sh) compile generated C per model and link it with
 # the front end (this archive: fclc without main.o) to compare with fz_eval.
+# fclc compile names the runtime directory in what it prints.
+$(B)/obj/fclc/compile.o: CPPFLAGS += -DFCLC_RUNTIME_DIR='"$(CURDIR)/runtime"'
 BE_LIB = $(B)/libfclc.a
 $(BE_LIB): $(filter-out $(B)/obj/fclc/main.o,$(FCLC_OBJ)) $(RUNTIME_FZ_OBJ)
 	rm -f $@
@@ -152,7 +154,7 @@ EVSIM_FLMRB_OBJ = $(B)/obj/gen/flmrb.o \
                   $(filter-out $(RUNTIME_FZ_OBJ),$(B)/obj/runtime/fz_table_d.o)
 $(B)/gen/flmrb.c: models/flmrb.fcl $(B)/fclc
 	@mkdir -p $(B)/gen
-	$(B)/fclc compile models/flmrb.fcl -o $@
+	$(B)/fclc compile -q models/flmrb.fcl -o $@
 $(B)/gen/flmrb.h: $(B)/gen/flmrb.c
 $(B)/obj/evsim/beta.o: $(B)/gen/flmrb.h
 $(B)/obj/evsim/beta.o: CPPFLAGS += -DEVSIM_COMPILED_FLMRB \

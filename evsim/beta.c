@@ -145,10 +145,10 @@ static bool open_fis(beta_source *b, const char *path) {
 #include "flmrb.h"
 
 static double compiled_beta(void *ctx, double a_g, double jerk, double grade) {
-  flmrb_inputs in = {a_g, jerk, grade};
-  flmrb_outputs out;
+  flmrb_d_inputs in = {a_g, jerk, grade};
+  flmrb_d_outputs out = {0};
   (void)ctx;
-  flmrb_eval(&in, &out);
+  flmrb_d_eval(&in, &out);
   return out.beta;
 }
 #endif

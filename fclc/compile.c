@@ -1,16 +1,15 @@
-/* compile.c: the `fclc compile` subcommand.
- *
- *   fclc compile MODEL.fcl -o OUT.c [--emit table|unrolled|fcl|fuzzylite|fis]
- *                [--real double|float] [--centroid exact|sampled:N[:RULE]]
- *                [--min-degree D] [--prefix NAME] [--block NAME]
+/* compile.c: the `fclc compile` subcommand (usage below, and --help).
  *
  * Loads the model through the front end (fclc_load), then hands the flat
- * model to one printer (emit.h).  The C back ends write OUT.c and OUT.h (OUT.h
- * is OUT with .c replaced, or with .h appended); the others write OUT alone,
- * or standard output for `-o -`.  Every file is written to a temporary file
- * in the same directory and renamed over its final name only after the
- * printer finished and fflush/ferror/fclose all succeeded, so an error
- * leaves no file behind, half-written or otherwise.
+ * model to one printer (emit.h).  The C back ends write OUT.c and OUT.h (OUT
+ * must end in .c); the others write OUT alone, or standard output for
+ * `-o -`.  Every file is written to a temporary file in the same directory
+ * and renamed over its final name only after the printer finished and
+ * fflush/ferror/fclose all succeeded, so an error leaves no file behind,
+ * half-written or otherwise.  On success the C back ends say on stderr what
+ * they wrote, the function to call and exactly what to compile and link
+ * with it (the runtime directory: FCLC_RUNTIME_DIR from the environment, or
+ * the one this fclc was built beside).
  */
 #define _POSIX_C_SOURCE 200809L /* mkstemp, fchmod, fdopen */
 #include <errno.h>
@@ -22,6 +21,10 @@
 
 #include "emit.h"
 #include "fclc.h"
+
+#ifndef FCLC_RUNTIME_DIR
+#define FCLC_RUNTIME_DIR "runtime"
+#endif
 
 static const char *const kind_names[] = {
 #define X(e, name, h) name,
@@ -35,9 +38,51 @@ static const int kind_header[] = {
 };
 
 static const char usage[] =
-  "usage: fclc compile MODEL.fcl -o OUT [--emit table|unrolled|fcl|fuzzylite|fis]\n"
-  "                    [--real double|float] [--centroid exact|sampled:N[:midpoint|left|edges]]\n"
-  "                    [--min-degree D] [--prefix NAME] [--block NAME]\n";
+  "usage: fclc compile MODEL.fcl -o OUT [options]\n"
+  "\n"
+  "Writes MODEL (the FUNCTION_BLOCK, or the one --block names) as C or as another\n"
+  "fuzzy-system format.  The C back ends write OUT (which must end in .c) and the\n"
+  "header beside it (OUT with .h for .c), and then say on stderr what they wrote,\n"
+  "the function to call, and exactly what to compile and link with it.  On any\n"
+  "error nothing is written and the exit status is 1.\n"
+  "\n"
+  "options:\n"
+  "  -o, --output OUT     the file to write; - is standard output (fcl, fuzzylite,\n"
+  "                       fis only)\n"
+  "  --emit KIND          table (default): const tables run by a small engine,\n"
+  "                         runtime/fz_table_<d|f|q16>.c;\n"
+  "                       unrolled: straight-line C that needs nothing else;\n"
+  "                       fcl: canonical IEC 61131-7 FCL; fuzzylite: the FCL\n"
+  "                         dialect fuzzylite 6 reads; fis: a MATLAB/Octave .fis\n"
+  "  --real TYPE          the C number type: double (default), float, or q16\n"
+  "                       (Q16.16 fixed point in int32_t: value = round(x * 65536),\n"
+  "                       integer arithmetic only, for cores without an FPU; fast\n"
+  "                       path and exact centroid only)\n"
+  "  --prefix NAME        the stem of every C symbol and of the include guard:\n"
+  "                       NAME_<d|f|q16>_eval, NAME_<d|f|q16>_inputs, ...;\n"
+  "                       default the FUNCTION_BLOCK's name (NAME_unrolled for\n"
+  "                       --emit unrolled), so that variants of one model link\n"
+  "                       into one program.  NAME must be a C identifier without\n"
+  "                       '__' (which C++ reserves)\n"
+  "  --require-fast       an error, not a warning, when the model is outside the\n"
+  "                       fast path (the message names the term or operator);\n"
+  "                       without it such a model compiles to the general path:\n"
+  "                       the model as data for runtime/fz_eval.c (double, libm)\n"
+  "  --centroid MODE      exact (default): the centroid from the breakpoints of the\n"
+  "                       aggregate; sampled:N[:midpoint|left|edges]: at N points,\n"
+  "                       to reproduce a sampling peer (fuzzylite 6 is\n"
+  "                       sampled:100:midpoint, jFuzzyLogic sampled:1000:left,\n"
+  "                       MATLAB sampled:101:edges)\n"
+  "  --min-degree D       a rule fires only when its degree is >= D, in [0, 1]\n"
+  "                       (fuzzylite fires from 1e-6)\n"
+  "  --block NAME         the FUNCTION_BLOCK to compile, in a file with several\n"
+  "  -q, --quiet          no summary on stderr (warnings and errors still print)\n"
+  "  -h, --help           this text\n"
+  "\n"
+  "The first line of every output names the model by its base name, so the\n"
+  "output is the same bytes for the same model and options wherever the files\n"
+  "are.  Environment: FCLC_RUNTIME_DIR, the runtime directory the summary names\n"
+  "(default: the one this fclc was built with, " FCLC_RUNTIME_DIR ").\n";
 
 /* An output file being written: the temporary beside its final name. */
 typedef struct {
@@ -148,17 +193,100 @@ static int parse_centroid(const char *s, fz_options *c)
   return 0;
 }
 
-/* OUT.c -> OUT.h, else OUT + ".h" */
+/* OUT.c -> OUT.h */
 static char *header_path(const char *out)
 {
-  size_t n = strlen(out);
-  char *h = emit_alloc(n + 3);
-  memcpy(h, out, n + 1);
-  if (n > 2 && strcmp(out + n - 2, ".c") == 0)
-    h[n - 1] = 'h';
-  else
-    strcat(h, ".h");
+  char *h = emit_strdup(out);
+  h[strlen(h) - 1] = 'h';
   return h;
+}
+
+/* ---------------------------------------------------------------- the summary */
+
+static const char *runtime_dir(void)
+{
+  const char *e = getenv("FCLC_RUNTIME_DIR");
+  return e && *e ? e : FCLC_RUNTIME_DIR;
+}
+
+/* a path as typed from the working directory: relative when below it */
+static const char *from_cwd(const char *path)
+{
+  static char cwd[4096];
+  if (path[0] != '/' || !getcwd(cwd, sizeof cwd))
+    return path;
+  size_t n = strlen(cwd);
+  if (strncmp(path, cwd, n) == 0 && path[n] == '/')
+    return path + n + 1;
+  return strcmp(path, cwd) == 0 ? "." : path;
+}
+
+/* a word for a POSIX shell: as it is, or in single quotes */
+static const char *sh_word(const char *w)
+{
+  size_t n = strlen(w), j = 0;
+  int plain = n > 0;
+  for (const char *c = w; *c; c++)
+    if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_./+-=:,@%", *c))
+      plain = 0;
+  if (plain)
+    return w;
+  char *q = emit_alloc(4 * n + 3);
+  q[j++] = '\'';
+  for (const char *c = w; *c; c++) {
+    if (*c == '\'') {
+      memcpy(q + j, "'\\''", 4);
+      j += 4;
+    } else {
+      q[j++] = *c;
+    }
+  }
+  q[j++] = '\'';
+  return q;
+}
+
+static const char *dir_of(const char *path)
+{
+  const char *slash = strrchr(path, '/');
+  if (!slash)
+    return ".";
+  if (slash == path)
+    return "/";
+  char *d = emit_strdup(path);
+  d[slash - path] = 0;
+  return d;
+}
+
+static const char *path_join(const char *dir, const char *file)
+{
+  size_t n = strlen(dir) + strlen(file) + 2;
+  char *p = emit_alloc(n);
+  snprintf(p, n, "%s/%s", dir, file);
+  return p;
+}
+
+/* What a C back end wrote, the API, and the words to add to a compile line
+ * to build and link it: the header's directory and the runtime on the
+ * include path, OUT.c, and the runtime file it runs on. */
+static void summary(const fz_model *m, const emit_opts *o, const char *out, const char *hpath)
+{
+  const char *rt = from_cwd(runtime_dir()), *p = o->prefix;
+  int fast = o->result->fast;
+  fprintf(stderr, "fclc: wrote %s and %s: FUNCTION_BLOCK %s, --emit %s, %s, %s path\n", out,
+          hpath, m->name && *m->name ? m->name : "(unnamed)", kind_names[o->kind],
+          EMIT_Q16(o) ? "q16 (Q16.16 in int32_t)" : emit_real_names[o->real],
+          fast ? "fast" : "general");
+  fprintf(stderr, "fclc: call: void %s_eval(const %s_inputs *in, %s_outputs *out); from %s\n", p,
+          p, p, o->header_name);
+  fprintf(stderr, "fclc: compile and link with: -I %s", sh_word(dir_of(out)));
+  if (!fast)
+    fprintf(stderr, " -I %s %s %s -lm\n", sh_word(rt), sh_word(out),
+            sh_word(path_join(rt, "fz_eval.c")));
+  else if (o->kind == EMIT_TABLE)
+    fprintf(stderr, " -I %s %s %s\n", sh_word(rt), sh_word(out),
+            sh_word(path_join(rt, emit_real_files[o->real])));
+  else
+    fprintf(stderr, " %s\n", sh_word(out));
 }
 
 /* the value of an option given as `--opt VALUE` or `--opt=VALUE` */
@@ -178,13 +306,32 @@ static const char *opt_value(int argc, char **argv, int *i, const char *name)
   return argv[++*i];
 }
 
+/* the error for a --prefix that cannot be the stem of C symbols, or NULL */
+static const char *bad_prefix(const char *v)
+{
+  if (!*v)
+    return "is empty";
+  if ((*v >= '0' && *v <= '9') || strspn(v, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                            "0123456789_") != strlen(v))
+    return "is not a C identifier (letters, digits and '_', not starting with a digit)";
+  if (strstr(v, "__") || v[0] == '_')
+    return "starts with '_' or holds '__' (names C and C++ reserve)";
+  if (!emit_is_c_ident(v))
+    return "is a C keyword or a name the generated code uses";
+  return NULL;
+}
+
 static int compile_main(int argc, char **argv)
 {
   const char *model = NULL, *out = NULL, *block = NULL, *prefix = NULL, *v;
   double min_degree = 0;
+  int quiet = 0;
   emit_opts o;
+  emit_result res;
   memset(&o, 0, sizeof o);
+  memset(&res, 0, sizeof res);
   o.kind = EMIT_TABLE;
+  o.result = &res;
   for (int i = 1; i < argc; i++) {
     int r = fclc_opt_block(argc, argv, &i, &block);
     if (r < 0)
@@ -193,7 +340,11 @@ static int compile_main(int argc, char **argv)
       continue;
     if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
       fputs(usage, stdout);
-      return 0;
+      return fflush(stdout) == 0 && !ferror(stdout) ? 0 : 1;
+    } else if (strcmp(argv[i], "-q") == 0 || strcmp(argv[i], "--quiet") == 0) {
+      quiet = 1;
+    } else if (strcmp(argv[i], "--require-fast") == 0) {
+      o.require_fast = 1;
     } else if ((v = opt_value(argc, argv, &i, "-o")) || (v = opt_value(argc, argv, &i, "--output"))) {
       out = v;
     } else if ((v = opt_value(argc, argv, &i, "--emit"))) {
@@ -206,11 +357,14 @@ static int compile_main(int argc, char **argv)
       }
       o.kind = (emit_kind)k;
     } else if ((v = opt_value(argc, argv, &i, "--real"))) {
-      if (strcmp(v, "double") && strcmp(v, "float")) {
-        diag_fatal("--real takes 'double' or 'float', not '%s'", v);
+      unsigned k = 0;
+      while (k < EMIT_REAL_COUNT && strcmp(emit_real_names[k], v) != 0)
+        k++;
+      if (k == EMIT_REAL_COUNT) {
+        diag_fatal("--real takes 'double', 'float' or 'q16', not '%s'", v);
         return 1;
       }
-      o.real_float = strcmp(v, "float") == 0;
+      o.real = (emit_real)k;
     } else if ((v = opt_value(argc, argv, &i, "--centroid"))) {
       if (parse_centroid(v, &o.centroid) != 0) {
         diag_fatal("--centroid takes 'exact' or 'sampled:N[:midpoint|left|edges]', not '%s'", v);
@@ -225,6 +379,11 @@ static int compile_main(int argc, char **argv)
       }
       min_degree = d;
     } else if ((v = opt_value(argc, argv, &i, "--prefix"))) {
+      const char *why = bad_prefix(v);
+      if (why) {
+        diag_fatal("--prefix '%s' %s", v, why);
+        return 1;
+      }
       prefix = v;
     } else if (argv[i][0] == '-' && argv[i][1] != 0) {
       diag_fatal("unknown option '%s'", argv[i]);
@@ -248,8 +407,13 @@ static int compile_main(int argc, char **argv)
     diag_fatal("the C back ends write OUT.c and OUT.h; -o - is for fcl, fuzzylite and fis");
     return 1;
   }
-  if (prefix && !*prefix) {
-    diag_fatal("--prefix is empty");
+  size_t olen = strlen(out);
+  if (two && (olen < 3 || strcmp(out + olen - 2, ".c") != 0 || out[olen - 3] == '/')) {
+    diag_fatal("the C back ends write OUT.c and OUT.h: '%s' does not end in .c", out);
+    return 1;
+  }
+  if (o.real != EMIT_REAL_DOUBLE && !two) {
+    diag_fatal("--real is for the C back ends (table, unrolled)");
     return 1;
   }
 
@@ -257,8 +421,23 @@ static int compile_main(int argc, char **argv)
   if (!m)
     return 1;
 
-  o.source = model;
-  o.prefix = emit_c_ident(prefix ? prefix : m->name && *m->name ? m->name : "fb");
+  const char *base = strrchr(model, '/');
+  o.source = base ? base + 1 : model;
+  /* the stem: PREFIX_TAG, without a doubled '_' */
+  const char *stem = prefix ? prefix : emit_c_ident(m->name && *m->name ? m->name : "fb");
+  if (!prefix && o.kind == EMIT_UNROLLED) {
+    size_t n = strlen(stem) + 10;
+    char *u = emit_alloc(n);
+    snprintf(u, n, "%s%sunrolled", stem, stem[strlen(stem) - 1] == '_' ? "" : "_");
+    stem = u;
+  }
+  {
+    size_t n = strlen(stem) + 8;
+    char *t = emit_alloc(n);
+    snprintf(t, n, "%s%s%s", stem, stem[strlen(stem) - 1] == '_' ? "" : "_",
+             emit_real_tags[o.real]);
+    o.prefix = t;
+  }
   char *hpath = two ? header_path(out) : NULL;
   if (hpath) {
     const char *slash = strrchr(hpath, '/');
@@ -304,6 +483,8 @@ static int compile_main(int argc, char **argv)
   }
   if (out_commit(&fc) != 0)
     return 1;
+  if (hpath && !quiet)
+    summary(m, &o, out, hpath);
   return 0;
 }
 

@@ -35,15 +35,43 @@ typedef enum {
   EMIT_KIND_COUNT
 } emit_kind;
 
+/* X(enum, --real name, symbol tag, runtime file of the table engine) */
+#define EMIT_REALS(X)                                 \
+  X(DOUBLE, "double", "d", "fz_table_d.c")            \
+  X(FLOAT, "float", "f", "fz_table_f.c")              \
+  X(Q16, "q16", "q16", "fz_table_q16.c")
+
+typedef enum {
+#define X(e, name, tag, file) EMIT_REAL_##e,
+  EMIT_REALS(X)
+#undef X
+  EMIT_REAL_COUNT
+} emit_real;
+
+/* What a C back end wrote, for compile.c's summary on stderr. */
+typedef struct {
+  int fast;                /* the fast path (else the general path)          */
+  char why[300];           /* why not, naming the term or operator           */
+} emit_result;
+
 typedef struct {
   emit_kind kind;
-  int real_float;          /* --real float                                   */
+  emit_real real;          /* --real                                         */
   fz_options centroid;     /* --centroid exact | sampled:N[:rule]            */
-  const char *prefix;      /* C prefix, already sanitised                    */
-  const char *source;      /* model path as given, for the banner (sanitised */
-                           /* before it is printed)                          */
+  const char *prefix;      /* the C stem of every symbol: PREFIX_TAG, e.g.   */
+                           /* flmrb_d (already a checked C identifier)       */
+  const char *source;      /* the model file's base name, for the banner     */
+                           /* (sanitised before it is printed)               */
   const char *header_name; /* basename of OUT.h, for the #include            */
+  int require_fast;        /* --require-fast: the general path is an error   */
+  emit_result *result;     /* filled by the C back ends                      */
 } emit_opts;
+
+#define EMIT_FLOAT(o) ((o)->real == EMIT_REAL_FLOAT)
+#define EMIT_Q16(o) ((o)->real == EMIT_REAL_Q16)
+extern const char *const emit_real_names[];  /* "double", "float", "q16"       */
+extern const char *const emit_real_tags[];   /* "d", "f", "q16"                */
+extern const char *const emit_real_files[];  /* "fz_table_d.c", ...            */
 
 /* ---------------------------------------------------------------- emit_util.c */
 void *emit_alloc(size_t n);                 /* zeroed; exits on failure   */
@@ -71,6 +99,25 @@ void emit_comment_text(char *buf, size_t size, const char *s);
 int emit_default_nan(const fz_model *m);
 /* The first line of every generated file. */
 void emit_banner(FILE *f, const emit_opts *o, const char *open, const char *close);
+/* An FCL comment as text inside a C comment: printable ASCII and UTF-8
+ * survive, except that nothing can close or open a comment, splice a line
+ * or form a trigraph; runs of white space become one space. */
+void emit_doc_text(char *buf, size_t size, const char *s);
+/* A valid C identifier that is not a keyword or a reserved spelling. */
+int emit_is_c_ident(const char *s);
+
+/* q16 conversions (fz_table.h's formats), rounding to nearest */
+int64_t emit_q_scale(double v, int bits);  /* round(v * 2^bits)          */
+#define EMIT_Q_ONE 29                        /* degrees and positions: Q29 */
+/* What a real number in generated code is, for --real q16: a breakpoint or
+ * an input slope (Q32.32 and Q29 per Q32 unit, int64_t), a degree, line
+ * value or weight (Q29, int32_t), or a position on an output (Q29 of its
+ * normalised coordinate).  For double and float it is just the number. */
+typedef enum { V_BRK, V_SLOPE, V_DEG, V_POS } emit_vkind;
+const char *emit_vtype(const emit_opts *o, emit_vkind k);
+/* the literal of v as kind k; out is the output of a V_POS */
+void emit_vlit(char *b, size_t size, const emit_opts *o, emit_vkind k, double v,
+               const fz_var *out);
 
 /* The C names of a model's inputs and outputs (fields of the structs). */
 typedef struct {
@@ -120,7 +167,7 @@ typedef struct {
 
 typedef struct {
   int fast;                /* 1: the fast path applies                        */
-  char why[160];           /* else: the first reason it does not              */
+  char why[300];           /* else: the first reason it does not              */
   unsigned nin, nout;
   plan_in *in;
   plan_out *out;
@@ -145,6 +192,12 @@ typedef struct {
 } plan;
 
 void plan_build(const fz_model *m, const fz_options *centroid, plan *p);
+/* What --real q16 needs of a model on the fast path besides: the exact
+ * centroid, inputs and outputs that Q16.16 holds, number DEFAULTs.  Returns
+ * 1, or 0 with the reason in p->why (p->fast left as it was). */
+int plan_q16(const fz_model *m, const fz_options *centroid, plan *p);
+/* The span shift of a q16 output (fz_table.h): span * 2^s in [2^31, 2^32). */
+int plan_q16_span(double span, uint32_t *fixed);
 
 /* ---------------------------------------------------------------- emitters */
 /* c is OUT.c (or the single output), h is OUT.h or NULL.  Return 0 or -1
@@ -165,11 +218,14 @@ void emit_general(const fz_model *m, const emit_opts *o, const emit_names *n,
                   const char *why, FILE *c);
 /* The frame of a C back end: plan, banner, the fast path when the plan allows
  * it (and no output segment holds more than maxseg terms) or the general
- * path, then the header. */
+ * path with a warning, then the header; fills o->result. */
 typedef void (*emit_fast_fn)(const fz_model *m, const emit_opts *o, const emit_names *n,
                              const plan *pl, FILE *c);
+/* What a back end needs beyond the plan (the unrolled q16 code: outputs it
+ * has a closed form for): 1, or 0 with the reason in pl->why. */
+typedef int (*emit_check_fn)(const fz_model *m, const emit_opts *o, plan *pl);
 int emit_c_file(const fz_model *m, const emit_opts *o, FILE *c, FILE *h, unsigned maxseg,
-                emit_fast_fn fast);
+                emit_fast_fn fast, emit_check_fn check);
 
 /* ---------------------------------------------------------------- compile.c */
 int cmd_compile(int argc, char **argv);

@@ -23,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "emit.h"
+#include "fclc.h"
 
 static int not_fast(plan *p, const char *fmt, ...)
 {
@@ -131,7 +132,8 @@ static int points_ok(const fz_model *m, unsigned t, plan *p, const char *what)
 {
   const fz_term *tm = &m->terms[t];
   if (tm->shape != FZ_SHAPE_POINTS)
-    return not_fast(p, "%s term '%s' is not piecewise linear", what, tm->name);
+    return not_fast(p, "%s term '%s' of '%s' is %s, not piecewise linear", what, tm->name,
+                    m->vars[tm->var].name, fclc_shape_name(tm->shape));
   if (tm->nparams < 2 || tm->nparams % 2)
     return not_fast(p, "%s term '%s' has no points", what, tm->name);
   if (m->param_var)
@@ -240,7 +242,8 @@ static int plan_premise(const fz_model *m, const fz_rule *r, const int *in_index
     const fz_code *c = &m->code[r->first_code + i];
     if (c->op == FZ_OP_TERM) {
       if (c->nhedges)
-        return not_fast(p, "rule %u uses a hedge", (unsigned)r->number);
+        return not_fast(p, "rule %u uses the hedge '%s'", (unsigned)r->number,
+                        fclc_hedge_name(c->hedges[0]));
       int ii = in_index[c->var];
       if (ii < 0)
         return not_fast(p, "rule %u tests a variable that is not an input", (unsigned)r->number);
@@ -404,11 +407,11 @@ void plan_build(const fz_model *m, const fz_options *centroid, plan *p)
   }
   const fz_block *b = &m->blocks[0];
   if (b->and_op != FZ_TNORM_MIN && b->and_op != FZ_TNORM_PROD) {
-    not_fast(p, "AND is neither MIN nor PROD");
+    not_fast(p, "AND is %s (the fast path takes MIN or PROD)", fclc_tnorm_name(b->and_op));
     return;
   }
   if (b->act != FZ_TNORM_MIN && b->act != FZ_TNORM_PROD) {
-    not_fast(p, "ACT is neither MIN nor PROD");
+    not_fast(p, "ACT is %s (the fast path takes MIN or PROD)", fclc_tnorm_name(b->act));
     return;
   }
   p->and_op = b->and_op == FZ_TNORM_PROD;
@@ -427,11 +430,13 @@ void plan_build(const fz_model *m, const fz_options *centroid, plan *p)
   for (unsigned o = 0; o < m->noutputs; o++) {
     const fz_var *v = &m->vars[m->outputs[o]];
     if (v->method != FZ_METHOD_COG) {
-      not_fast(p, "output '%s' is not defuzzified by COG", v->name);
+      not_fast(p, "output '%s' is defuzzified by %s (the fast path takes COG)", v->name,
+               fclc_method_name(v->method));
       return;
     }
     if (v->accu != FZ_SNORM_MAX) {
-      not_fast(p, "output '%s' does not accumulate by MAX", v->name);
+      not_fast(p, "output '%s' accumulates by %s (the fast path takes MAX)", v->name,
+               fclc_snorm_name(v->accu));
       return;
     }
     if (!(v->min < v->max) || !isfinite(v->min) || !isfinite(v->max) || v->nterms == 0) {
@@ -462,4 +467,60 @@ void plan_build(const fz_model *m, const fz_options *centroid, plan *p)
     plan_output(m, &m->vars[m->outputs[o]], &p->out[o]);
   plan_grid(m, p);
   plan_lists(m, p);
+}
+
+static int q16_no(plan *p, const char *fmt, ...)
+{
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(p->why, sizeof p->why, fmt, ap);
+  va_end(ap);
+  return 0;
+}
+
+int plan_q16_span(double span, uint32_t *fixed)
+{
+  int s = 31 - ilogb(span);
+  double f = ldexp(span, s);
+  if (f >= 4294967295.5) { /* rounds up to 2^32 */
+    s--;
+    f = ldexp(span, s);
+  }
+  *fixed = (uint32_t)llround(f);
+  return s;
+}
+
+/* Q16.16 holds [-32768, 32768) */
+static int q16_fits(double lo, double hi)
+{
+  return lo >= -32768.0 && hi < 32767.99998;
+}
+
+int plan_q16(const fz_model *m, const fz_options *centroid, plan *p)
+{
+  if (centroid->centroid == FZ_CENTROID_SAMPLED)
+    return q16_no(p, "--centroid sampled (--real q16 computes the exact centroid only)");
+  for (unsigned i = 0; i < p->nin; i++) {
+    const plan_in *pi = &p->in[i];
+    const char *name = m->vars[m->inputs[i]].name;
+    if (!q16_fits(pi->brk[0], pi->brk[pi->nbrk - 1]))
+      return q16_no(p, "input '%s' spans [%g, %g] (with no RANGE, a margin beyond its terms), "
+                       "more than Q16.16 holds", name, pi->brk[0], pi->brk[pi->nbrk - 1]);
+    for (unsigned c = 0; c < pi->cell[2 * pi->nbrk - 1]; c++)
+      if (fabs(pi->cand[c].slope) >= 0x1p33)
+        return q16_no(p, "input '%s' has a term that changes by 1 over less than 1.2e-10", name);
+  }
+  for (unsigned o = 0; o < p->nout; o++) {
+    const fz_var *v = &m->vars[m->outputs[o]];
+    if (!q16_fits(v->min, v->max) || !(v->max - v->min < 65536))
+      return q16_no(p, "output '%s' spans [%g, %g], more than Q16.16 holds", v->name, v->min,
+                    v->max);
+    if (!(v->max - v->min >= 1.0 / 65536))
+      return q16_no(p, "output '%s' spans less than one Q16.16 step", v->name);
+    if (v->default_kind == FZ_DEFAULT_NAN ||
+        (v->default_kind == FZ_DEFAULT_VALUE && !q16_fits(v->default_value, v->default_value)))
+      return q16_no(p, "output '%s' has DEFAULT %g, which Q16.16 cannot hold", v->name,
+                    v->default_value);
+  }
+  return 1;
 }

@@ -12,8 +12,10 @@
  * The header (emit_header) is the same for every C back end.
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include "emit.h"
+#include "fclc.h"
 #include "fz_table.h"
 
 /* ---------------------------------------------------------------- printing */
@@ -44,25 +46,26 @@ static void arr_end(FILE *f, int n)
   fputs(n ? "\n};\n" : " 0 };\n", f);
 }
 
-/* doubles read through a stride, so struct fields print directly */
-static void arr_real_s(FILE *f, const emit_opts *o, const char *name, const void *base,
-                       size_t stride, unsigned n)
+/* reals read through a stride, so struct fields print directly */
+static void arr_real_s(FILE *f, const emit_opts *o, const char *name, emit_vkind k, const fz_var *out,
+                       const void *base, size_t stride, unsigned n)
 {
   wrap w = { f, 100 };
-  arr_begin(f, o->real_float ? "float" : "double", o->prefix, name);
+  arr_begin(f, emit_vtype(o, k), o->prefix, name);
   for (unsigned i = 0; i < n; i++) {
     char b[64];
     double v;
     memcpy(&v, (const unsigned char *)base + i * stride, sizeof v);
-    emit_c_real(b, sizeof b, v, o->real_float, 0);
+    emit_vlit(b, sizeof b, o, k, v, out);
     wput(&w, b);
   }
   arr_end(f, (int)n);
 }
 
-static void arr_real(FILE *f, const emit_opts *o, const char *name, const double *v, unsigned n)
+static void arr_real(FILE *f, const emit_opts *o, const char *name, emit_vkind k, const fz_var *out,
+                     const double *v, unsigned n)
 {
-  arr_real_s(f, o, name, v, sizeof *v, n);
+  arr_real_s(f, o, name, k, out, v, sizeof *v, n);
 }
 
 /* unsigned values, read through a stride so struct fields print directly */
@@ -90,44 +93,138 @@ static void arr_uint(FILE *f, const char *type, const char *pre, const char *nam
 
 static const char *real_t(const emit_opts *o)
 {
-  return o->real_float ? "float" : "double";
+  return emit_vtype(o, V_DEG);
 }
 
 /* ---------------------------------------------------------------- header */
 
+/* the text of the first [...] of a comment: the unit, by convention */
+static int doc_unit(const char *doc, char *buf, size_t size)
+{
+  const char *a = doc ? strchr(doc, '[') : NULL, *b = a ? strchr(a, ']') : NULL;
+  if (!a || !b || b == a + 1 || (size_t)(b - a) >= size)
+    return 0;
+  memcpy(buf, a + 1, (size_t)(b - a - 1));
+  buf[b - a - 1] = 0;
+  return 1;
+}
+
+/* a field's comment: the FCL comment, its unit, the range (and for q16
+ * the range in Q16.16), and for an output its DEFAULT */
+static void field_comment(FILE *h, const emit_opts *o, const fz_var *v, int output)
+{
+  char doc[320], unit[320], txt[320], lo[64], hi[64];
+  emit_doc_text(doc, sizeof doc, v->doc ? v->doc : "");
+  emit_doc_text(txt, sizeof txt, v->name);
+  emit_num(lo, sizeof lo, v->min);
+  emit_num(hi, sizeof hi, v->max);
+  fprintf(h, " /* %s", *doc ? doc : txt);
+  if (doc_unit(doc, unit, sizeof unit))
+    fprintf(h, "; unit: %s", unit);
+  if (output || v->has_range)
+    fprintf(h, "; RANGE [%s, %s]", lo, hi);
+  else
+    fprintf(h, "; no RANGE: not clamped (terms over [%s, %s])", lo, hi);
+  if (EMIT_Q16(o) && (output || v->has_range))
+    fprintf(h, " = [%lld, %lld] in Q16.16", (long long)emit_q_scale(v->min, 16),
+            (long long)emit_q_scale(v->max, 16));
+  if (output) {
+    char dv[64];
+    emit_num(dv, sizeof dv, v->default_value);
+    if (v->default_kind == FZ_DEFAULT_NC)
+      fputs("; DEFAULT NC: keeps its value when no rule fires", h);
+    else if (v->default_kind == FZ_DEFAULT_NAN || !(v->default_value - v->default_value == 0))
+      fputs("; DEFAULT nan", h);
+    else if (EMIT_Q16(o))
+      fprintf(h, "; DEFAULT %s (%lld)", dv, (long long)emit_q_scale(v->default_value, 16));
+    else
+      fprintf(h, "; DEFAULT %s", dv);
+  }
+  fputs(" */\n", h);
+}
+
 void emit_header(const fz_model *m, const emit_opts *o, const emit_names *n, FILE *h)
 {
-  char guard[256], cm[256], lo[64], hi[64];
-  size_t j = 0;
-  for (const char *s = o->prefix; *s && j + 10 < sizeof guard; s++)
+  const char *p = o->prefix, *R = real_t(o);
+  const int fast = o->result ? o->result->fast : 1, q16 = EMIT_Q16(o);
+  char guard[300], txt[300];
+  size_t j;
+  strcpy(guard, "FCLC_");
+  j = strlen(guard);
+  for (const char *s = p; *s && j + 8 < sizeof guard; s++)
     guard[j++] = (char)(*s >= 'a' && *s <= 'z' ? *s - 'a' + 'A' : *s);
-  strcpy(guard + j, "_FCLC_H");
+  strcpy(guard + j, "_H");
   emit_banner(h, o, "/*", " */");
   fprintf(h, "#ifndef %s\n#define %s\n\n", guard, guard);
-  fprintf(h, "/* Inputs are clamped to their RANGE; a NaN input makes every output take\n"
-             " * its DEFAULT.  out is read as well as written: an output whose DEFAULT\n"
-             " * is NC keeps the value the caller left in it when no rule fires. */\n");
+  if (q16)
+    fputs("#include <stdint.h>\n\n", h);
+  fputs("#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n", h);
+
+  emit_doc_text(txt, sizeof txt, m->name && *m->name ? m->name : "(unnamed)");
+  fprintf(h, "/* FUNCTION_BLOCK %s: %u input%s, %u output%s; --emit %s, %s path.\n", txt,
+          (unsigned)m->ninputs, m->ninputs == 1 ? "" : "s", (unsigned)m->noutputs,
+          m->noutputs == 1 ? "" : "s", o->kind == EMIT_TABLE ? "table" : "unrolled",
+          fast ? "fast" : "general");
+  if (q16)
+    fputs(" * Precision: Q16.16 fixed point.  Every field is an int32_t holding\n"
+          " *   round(value * 65536) (1.5 is 98304); no floating point is used.\n", h);
+  else if (!fast && EMIT_FLOAT(o))
+    fputs(" * Precision: the fields are float; the general path computes in double\n"
+          " *   (runtime/fz_eval.c).\n", h);
+  else
+    fprintf(h, " * Precision: %s throughout.\n", R);
+  if (!fast)
+    fputs(" * Build: compile its .c file and runtime/fz_eval.c with runtime/ on the\n"
+          " *   include path, and link with -lm (fclc compile prints the command).\n", h);
+  else if (o->kind == EMIT_TABLE)
+    fprintf(h, " * Build: compile its .c file and runtime/%s with runtime/ on the\n"
+               " *   include path (fclc compile prints the command).\n",
+            emit_real_files[o->real]);
+  else
+    fputs(" * Build: compile its .c file; it needs nothing else (no runtime, no libm).\n", h);
+  fputs(" * Contract: each input is clamped to its RANGE", h);
+  fputs(q16 ? ".  " : "; a NaN input makes every\n *   output take its DEFAULT.  ", h);
+  fputs("An output that no rule reaches takes its\n"
+        " *   DEFAULT; DEFAULT NC keeps the value out holds, for out is read as well as\n"
+        " *   written: zero it (or set it) before the first call.  No heap, no static\n"
+        " *   state: calls on distinct structs are independent.\n", h);
+  fprintf(h, " * Usage:\n *   %s_inputs in = { 0 };\n *   %s_outputs out = { 0 };\n *  ", p, p);
+  for (unsigned i = 0; i < m->ninputs && i < 3; i++) {
+    const fz_var *v = &m->vars[m->inputs[i]];
+    double mid = 0.5 * (v->min + v->max);
+    char b[64];
+    if (!(mid - mid == 0))
+      mid = 0;
+    snprintf(b, sizeof b, "%.4g", mid);
+    if (q16)
+      fprintf(h, " in.%s = %lld; //", n->in[i], (long long)emit_q_scale(strtod(b, NULL), 16));
+    fprintf(h, " %s%s = %s;", q16 ? "" : "in.", n->in[i], b);
+  }
+  fprintf(h, "%s\n *   %s_eval(&in, &out);\n",
+          m->ninputs > 3 ? " ..." : m->ninputs ? "" : " (no inputs)", p);
+  if (m->noutputs)
+    fprintf(h, " *   use(out.%s%s);\n", n->out[0], m->noutputs > 1 ? ", ..." : "");
+  else
+    fputs(" *   (no outputs)\n", h);
+  fputs(" */\n\n", h);
+
   fputs("typedef struct {\n", h);
   for (unsigned i = 0; i < m->ninputs; i++) {
-    const fz_var *v = &m->vars[m->inputs[i]];
-    emit_comment_text(cm, sizeof cm, v->name);
-    emit_num(lo, sizeof lo, v->min);
-    emit_num(hi, sizeof hi, v->max);
-    fprintf(h, "  %s %s; /* %s in [%s, %s] */\n", real_t(o), n->in[i], cm, lo, hi);
+    fprintf(h, "  %s %s;", R, n->in[i]);
+    field_comment(h, o, &m->vars[m->inputs[i]], 0);
   }
   if (m->ninputs == 0)
     fputs("  char unused_;\n", h);
-  fprintf(h, "} %s_inputs;\n\ntypedef struct {\n", o->prefix);
+  fprintf(h, "} %s_inputs;\n\ntypedef struct {\n", p);
   for (unsigned i = 0; i < m->noutputs; i++) {
-    const fz_var *v = &m->vars[m->outputs[i]];
-    emit_comment_text(cm, sizeof cm, v->name);
-    fprintf(h, "  %s %s; /* %s */\n", real_t(o), n->out[i], cm);
+    fprintf(h, "  %s %s;", R, n->out[i]);
+    field_comment(h, o, &m->vars[m->outputs[i]], 1);
   }
   if (m->noutputs == 0)
     fputs("  char unused_;\n", h);
-  fprintf(h, "} %s_outputs;\n\n", o->prefix);
-  fprintf(h, "void %s_eval(const %s_inputs *in, %s_outputs *out);\n\n#endif\n", o->prefix,
-          o->prefix, o->prefix);
+  fprintf(h, "} %s_outputs;\n\n", p);
+  fprintf(h, "void %s_eval(const %s_inputs *in, %s_outputs *out);\n\n", p, p, p);
+  fputs("#ifdef __cplusplus\n}\n#endif\n\n#endif\n", h);
 }
 
 /* the wrapper's copies between the caller's structs and the engine's arrays */
@@ -212,7 +309,7 @@ void emit_general(const fz_model *m, const emit_opts *o, const emit_names *n,
     fputs("  { .name = \"\" },\n", c);
   fputs("};\n\n", c);
 
-  arr_real(c, &(emit_opts){ .prefix = p }, "params", m->params, m->nparams);
+  arr_real(c, &(emit_opts){ .prefix = p }, "params", V_DEG, NULL, m->params, m->nparams);
   if (m->param_var) {
     wrap w = { c, 80 };
     arr_begin(c, "int16_t", p, "param_var");
@@ -300,9 +397,9 @@ void emit_general(const fz_model *m, const emit_opts *o, const emit_names *n,
           m->ninputs ? "" : " = { 0 }", m->noutputs ? m->noutputs : 1u);
   fprintf(c, "  double ws[%lu]; /* fz_workspace_size: %lu bytes */\n",
           (unsigned long)((ws + sizeof(double) - 1) / sizeof(double)), (unsigned long)ws);
-  copy_in(c, m, n, o->real_float ? "(double)" : "");
+  copy_in(c, m, n, EMIT_FLOAT(o) ? "(double)" : "");
   fprintf(c, "  (void)fz_eval(&%s_model, &%s_options, x, y, ws, sizeof ws);\n", p, p);
-  copy_out(c, m, n, o->real_float ? "(float)" : "");
+  copy_out(c, m, n, EMIT_FLOAT(o) ? "(float)" : "");
   if (!m->noutputs)
     fputs("  (void)out;\n", c);
   if (!m->ninputs)
@@ -315,20 +412,20 @@ void emit_general(const fz_model *m, const emit_opts *o, const emit_names *n,
 static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n,
                       const plan *pl, FILE *c)
 {
-  const char *p = o->prefix, *R = real_t(o), *S = o->real_float ? "f" : "d";
+  const char *p = o->prefix, *R = real_t(o), *S = emit_real_tags[o->real];
   char nm[64], cm[256];
   fprintf(c, "/* Fast path: input cells, %s, exact segment\n"
-             " * integration of the output; evaluated by runtime/fz_table.c. */\n",
-          pl->grid ? "dense rule grid" : "per-term rule lists");
+             " * integration of the output; evaluated by runtime/%s. */\n",
+          pl->grid ? "dense rule grid" : "per-term rule lists", emit_real_files[o->real]);
   fprintf(c, "#include \"%s\"\n#include \"fz_table.h\"\n", o->header_name);
   unsigned maxseg = 1;
   for (unsigned k = 0; k < pl->nout; k++)
     if (pl->out[k].maxseg > maxseg)
       maxseg = pl->out[k].maxseg;
-  fprintf(c, "#if FZT_MAX_SEG < %u\n#error \"this model overlaps %u output terms: build fz_table.c and "
+  fprintf(c, "#if FZT_MAX_SEG < %u\n#error \"this model overlaps %u output terms: build %s and "
              "this file with FZT_MAX_SEG >= %u\"\n#endif\n",
-          maxseg, maxseg, maxseg);
-  if (emit_default_nan(m))
+          maxseg, maxseg, emit_real_files[o->real], maxseg);
+  if (emit_default_nan(m) && !EMIT_Q16(o))
     fputs("#include <math.h>\n", c);
   unsigned maxact = 1;
   for (unsigned i = 0; i < pl->nin; i++) {
@@ -337,15 +434,15 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
     emit_comment_text(cm, sizeof cm, m->vars[m->inputs[i]].name);
     fprintf(c, "\n/* input %u: %s */\n", i, cm);
     snprintf(nm, sizeof nm, "in%u_brk", i);
-    arr_real(c, o, nm, pi->brk, pi->nbrk);
+    arr_real(c, o, nm, V_BRK, NULL, pi->brk, pi->nbrk);
     snprintf(nm, sizeof nm, "in%u_cell", i);
     ARR_U(c, "uint16_t", p, nm, pi->cell, ncell + 1);
     snprintf(nm, sizeof nm, "in%u_cterm", i);
     ARR_FIELD(c, "uint16_t", p, nm, pi->cand, term, ncand);
     snprintf(nm, sizeof nm, "in%u_cy", i);
-    arr_real_s(c, o, nm, &pi->cand[0].y, sizeof *pi->cand, ncand);
+    arr_real_s(c, o, nm, V_DEG, NULL, &pi->cand[0].y, sizeof *pi->cand, ncand);
     snprintf(nm, sizeof nm, "in%u_cs", i);
-    arr_real_s(c, o, nm, &pi->cand[0].slope, sizeof *pi->cand, ncand);
+    arr_real_s(c, o, nm, V_SLOPE, NULL, &pi->cand[0].slope, sizeof *pi->cand, ncand);
     if (pi->maxact > maxact)
       maxact = pi->maxact;
   }
@@ -357,28 +454,39 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
 
   for (unsigned k = 0; k < pl->nout; k++) {
     const plan_out *po = &pl->out[k];
+    const fz_var *ov = &m->vars[m->outputs[k]];
     unsigned nsc = po->seg[po->nseg];
     emit_comment_text(cm, sizeof cm, m->vars[m->outputs[k]].name);
     fprintf(c, "\n/* output %u: %s */\n", k, cm);
     snprintf(nm, sizeof nm, "out%u_p", k);
-    arr_real(c, o, nm, po->p, po->nseg + 1);
+    arr_real(c, o, nm, V_POS, ov, po->p, po->nseg + 1);
     snprintf(nm, sizeof nm, "out%u_seg", k);
     ARR_U(c, "uint16_t", p, nm, po->seg, po->nseg + 1);
     snprintf(nm, sizeof nm, "out%u_sterm", k);
     ARR_FIELD(c, "uint16_t", p, nm, po->sc, term, nsc);
     snprintf(nm, sizeof nm, "out%u_sya", k);
-    arr_real_s(c, o, nm, &po->sc[0].ya, sizeof *po->sc, nsc);
+    arr_real_s(c, o, nm, V_DEG, NULL, &po->sc[0].ya, sizeof *po->sc, nsc);
     snprintf(nm, sizeof nm, "out%u_syb", k);
-    arr_real_s(c, o, nm, &po->sc[0].yb, sizeof *po->sc, nsc);
+    arr_real_s(c, o, nm, V_DEG, NULL, &po->sc[0].yb, sizeof *po->sc, nsc);
   }
   fprintf(c, "\nstatic const fzt_output_%s %s_out[] = {\n", S, p);
   for (unsigned k = 0; k < pl->nout; k++) {
     const fz_var *v = &m->vars[m->outputs[k]];
     char lo[64], hi[64], dv[64];
-    emit_c_real(lo, sizeof lo, v->min, o->real_float, 0);
-    emit_c_real(hi, sizeof hi, v->max, o->real_float, 0);
-    emit_c_real(dv, sizeof dv, v->default_kind == FZ_DEFAULT_NAN ? (double)NAN : v->default_value,
-                o->real_float, 0);
+    if (EMIT_Q16(o)) {
+      uint32_t span;
+      int sh = plan_q16_span(v->max - v->min, &span);
+      double d = v->default_kind == FZ_DEFAULT_VALUE ? v->default_value : 0;
+      snprintf(lo, sizeof lo, "%lld", (long long)emit_q_scale(v->min, 16));
+      snprintf(hi, sizeof hi, "%luu, %d", (unsigned long)span, sh);
+      snprintf(dv, sizeof dv, "%lld", (long long)emit_q_scale(d, 16));
+    } else {
+      emit_c_real(lo, sizeof lo, v->min, EMIT_FLOAT(o), 0);
+      emit_c_real(hi, sizeof hi, v->max, EMIT_FLOAT(o), 0);
+      emit_c_real(dv, sizeof dv,
+                  v->default_kind == FZ_DEFAULT_NAN ? (double)NAN : v->default_value,
+                  EMIT_FLOAT(o), 0);
+    }
     fprintf(c, "  { %s, %s, %u, %u, %s_out%u_p, %s_out%u_seg, %s_out%u_sterm, %s_out%u_sya,\n"
                "    %s_out%u_syb, %s, %s },\n",
             lo, hi, v->nterms, pl->out[k].nseg, p, k, p, k, p, k, p, k, p, k,
@@ -414,7 +522,7 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
       g16 = "grid";
     ARR_U(c, "uint32_t", p, "stride", pl->stride, pl->nin);
     if (pl->weighted) {
-      arr_real(c, o, "gw", pl->gweight, (unsigned)pl->ncombo);
+      arr_real(c, o, "gw", V_DEG, NULL, pl->gweight, (unsigned)pl->ncombo);
       gw = "gw";
     }
   } else {
@@ -456,13 +564,13 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
     ARR_U(c, "uint32_t", p, "cfirst", cf, pl->nrules + 1);
     ARR_U(c, "uint16_t", p, "cterm", ct, nc);
     if (pl->weighted) {
-      arr_real(c, o, "rw", wt, pl->nrules);
+      arr_real(c, o, "rw", V_DEG, NULL, wt, pl->nrules);
       rw = "rw";
     }
   }
 
   char md[64];
-  emit_c_real(md, sizeof md, o->centroid.min_degree, o->real_float, 0);
+  emit_vlit(md, sizeof md, o, V_DEG, o->centroid.min_degree, NULL);
 #define REF(x) (strcmp(x, "0") ? p : ""), (strcmp(x, "0") ? "_" : ""), x
   fprintf(c, "\nstatic const fzt_model_%s %s_tab = {\n"
              "  .nin = %u, .nout = %u, .maxact = %u, .and_prod = %u, .act_prod = %u,\n"
@@ -493,18 +601,47 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
   (void)n;
 }
 
+/* Whether the fast path applies, and if not whether the general path may
+ * stand in: never for --real q16 (fz_eval is floating point) or with
+ * --require-fast, and otherwise only with a warning naming what forces it.
+ * No fallback is silent. */
 int emit_c_file(const fz_model *m, const emit_opts *o, FILE *c, FILE *h, unsigned maxseg,
-                emit_fast_fn fast)
+                emit_fast_fn fast, emit_check_fn check)
 {
   emit_names n;
   plan pl;
+  const Loc none = { 0, 0, 0, 0 };
   emit_make_names(m, &n);
   plan_build(m, &o->centroid, &pl);
   for (unsigned k = 0; pl.fast && k < pl.nout; k++)
     if (pl.out[k].maxseg > maxseg) {
       pl.fast = 0;
-      snprintf(pl.why, sizeof pl.why, "more than %u output terms overlap", maxseg);
+      snprintf(pl.why, sizeof pl.why, "%u terms of output '%s' overlap (the table engine takes %u)",
+               pl.out[k].maxseg, m->vars[m->outputs[k]].name, maxseg);
     }
+  if (pl.fast && EMIT_Q16(o) && (!plan_q16(m, &o->centroid, &pl) || (check && !check(m, o, &pl)))) {
+    diag_error(none, "--real q16 cannot be honoured: %s", pl.why);
+    return -1;
+  }
+  if (!pl.fast) {
+    if (EMIT_Q16(o)) {
+      diag_error(none, "--real q16 needs the fast path, which does not apply: %s", pl.why);
+      return -1;
+    }
+    if (o->require_fast) {
+      diag_error(none, "--require-fast: the fast path does not apply: %s", pl.why);
+      return -1;
+    }
+    diag_warning(none, "the fast path does not apply: %s; writing the general path instead (the "
+                       "model as data for runtime/fz_eval.c, which needs libm)", pl.why);
+    if (EMIT_FLOAT(o))
+      diag_warning(none, "--real float is not honoured on the general path: runtime/fz_eval.c "
+                         "computes in double; only the structs are float");
+  }
+  if (o->result) {
+    o->result->fast = pl.fast;
+    snprintf(o->result->why, sizeof o->result->why, "%s", pl.fast ? "" : pl.why);
+  }
   emit_banner(c, o, "/*", " */");
   if (pl.fast)
     fast(m, o, &n, &pl, c);
@@ -517,5 +654,5 @@ int emit_c_file(const fz_model *m, const emit_opts *o, FILE *c, FILE *h, unsigne
 
 int emit_table(const fz_model *m, const emit_opts *o, FILE *c, FILE *h)
 {
-  return emit_c_file(m, o, c, h, FZT_MAX_SEG, emit_fast);
+  return emit_c_file(m, o, c, h, FZT_MAX_SEG, emit_fast, NULL);
 }

@@ -7,7 +7,11 @@
 # on the fast path get 10^5 random inputs besides every breakpoint, corner,
 # NaN and inf; models on the general path (whose C calls fz_eval itself, so
 # only the wrapper is under test, and whose smooth shapes make the reference
-# slow) get 100 random ones and each breakpoint once.  Two models at a
+# slow) get 100 random ones and each breakpoint once.  Fast-path models are
+# also compiled in float and q16 (both back ends, gcc and clang, strict
+# flags), and the q16 code agrees with the reference within 1e-4 of the
+# output's scale, or fclc refuses it with a message saying why (DEFAULT nan,
+# an output the unrolled q16 code has no closed form for).  Two models at a
 # time; one line per model.
 . tests/be_lib.inc
 
@@ -32,8 +36,45 @@ if [ "$1" = --one ]; then # one model: --one N FILE BLOCK
   fi
   nr="--random 100 --reps 1"
   [ $path = fast ] && nr="--random 100000"
+  q16=
+  if [ $path = fast ]; then
+    # float and q16: the strict flags; q16 agrees or is refused with a reason
+    for k in table unrolled; do
+      for real in float q16; do
+        x=$dir/$real-$k
+        if ! $FCLC compile -q "$f" $opt --emit $k --real $real -o $x.c 2>$x.err; then
+          if [ $real = q16 ] && grep -q 'cannot be honoured: ' $x.err; then
+            q16="$q16 q16 $k refused ($(sed -n 's/.*cannot be honoured: \(.\{1,60\}\).*/\1/p' $x.err | head -1))"
+            continue
+          fi
+          echo "FAIL --emit $k --real $real: $f $opt"
+          sed 's/^/  /' $x.err | head -5
+          exit 1
+        fi
+        if ! $CC $STRICT -Iruntime -c $x.c -o $x.o 2>$x.cc || ! be_clang $x.c 2>>$x.cc; then
+          echo "FAIL strict flags, --emit $k --real $real: $f $opt"
+          head -10 $x.cc | sed 's/^/  /'
+          exit 1
+        fi
+      done
+    done
+    if [ -f $dir/q16-table.c ]; then
+      # unrolled q16 refused: the table code stands in for it in the harness
+      # (in subshells: be_build sets dir)
+      (be_build $dir/q16 "$f" $opt --real q16) >$dir/q16.log 2>&1 ||
+        { [ ! -f $dir/q16-unrolled.c ] &&
+          (BE_UNROLLED_AS_TABLE=1 be_build $dir/q16 "$f" $opt --real q16) >$dir/q16.log 2>&1; } ||
+        { echo "FAIL q16 build: $f $opt"; head -5 $dir/q16.log; exit 1; }
+      if ! qo=$($dir/q16/agree "$f" $opt --random 100000 --tol 1e-4 2>&1); then
+        echo "FAIL (q16) $f $opt"
+        echo "$qo" | sed 's/^/  /' | tail -n 12
+        exit 1
+      fi
+      q16="$q16 q16: $(echo "$qo" | tail -n 1 | sed 's/.*vectors, //')"
+    fi
+  fi
   if out=$($dir/agree "$f" $opt $nr 2>&1); then
-    echo "ok ($path) $(echo "$out" | tail -n 1)"
+    echo "ok ($path) $(echo "$out" | tail -n 1)$q16"
   else
     echo "FAIL ($path) $f $opt"
     echo "$out" | sed 's/^/  /' | tail -n 12

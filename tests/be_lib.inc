@@ -3,29 +3,41 @@
 # be_build DIR MODEL [fclc compile options]: compiles MODEL with both C back
 # ends (prefixes be_t, be_u) into DIR, builds the generated code with the
 # strict flags the generated code promises (gcc or $CC), and links
-# DIR/agree, the agreement harness of tests/unit/be_agree.c.
+# DIR/agree, the agreement harness of tests/unit/be_agree.c, for the --real
+# given (double, float or q16).
 FCLC=${FCLC:-build/fclc}
 BE=build/tests/be
 CC=${CC:-cc}
-STRICT="-std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Werror"
+STRICT="-std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wfloat-equal -Wcast-qual -Wvla -Wundef -Wdouble-promotion -Werror"
 
 be_need_fclc() {
   [ -x "$FCLC" ] || { echo "no $FCLC: run make first"; exit 77; }
   [ -f build/libfclc.a ] || { echo "no build/libfclc.a: run make check"; exit 77; }
 }
 
-be_engine() { # the table engine and the harness, once per real type
+be_ctype() { # be_ctype REAL: the C type of --real REAL
+  case $1 in q16) echo int32_t ;; *) echo $1 ;; esac
+}
+be_tag() { # be_tag REAL: the symbol tag of --real REAL
+  case $1 in double) echo d ;; float) echo f ;; *) echo $1 ;; esac
+}
+
+be_engine() { # the table engines and the harness, once per real type
   mkdir -p $BE
-  for real in double float; do
+  for real in double float q16; do
     o=$BE/agree_$real.o
-    [ -f $o ] && [ $o -nt tests/unit/be_agree.c ] && continue
-    # written beside and renamed: other make check runs may share build/
-    $CC -std=c11 -O2 -DBE_REAL=$real -Iruntime -Ifclc -Itests/unit -c tests/unit/be_agree.c \
-      -o $o.$$ && mv $o.$$ $o || return 1
+    q=
+    [ $real = q16 ] && q=-DBE_Q16
+    if ! [ -f $o ] || ! [ $o -nt tests/unit/be_agree.c ]; then
+      # written beside and renamed: other make check runs may share build/
+      $CC -std=c11 -O2 -DBE_REAL=$(be_ctype $real) $q -Iruntime -Ifclc -Itests/unit \
+        -c tests/unit/be_agree.c -o $o.$$ && mv $o.$$ $o || return 1
+    fi
+    e=$BE/fz_table_$(be_tag $real).o s=runtime/fz_table_$(be_tag $real).c
+    if ! [ -f $e ] || ! [ $e -nt $s ] || ! [ $e -nt runtime/fz_table_impl.h ]; then
+      $CC $STRICT -O2 -Iruntime -c $s -o $e.$$ && mv $e.$$ $e || return 1
+    fi
   done
-  [ -f $BE/fz_table.o ] && [ $BE/fz_table.o -nt runtime/fz_table.c ] && return 0
-  $CC $STRICT -O2 -Iruntime -c runtime/fz_table.c -o $BE/fz_table.o.$$ &&
-    mv $BE/fz_table.o.$$ $BE/fz_table.o
 }
 
 be_build() {
@@ -34,15 +46,21 @@ be_build() {
   mkdir -p "$dir" || return 1
   be_engine || return 1
   real=double
-  case " $* " in *" --real float "*) real=float ;; esac
-  $FCLC compile "$model" -o "$dir/t.c" --emit table --prefix be_t "$@" || return 1
-  $FCLC compile "$model" -o "$dir/u.c" --emit unrolled --prefix be_u "$@" || return 1
+  case " $* " in *" --real float "*) real=float ;; *" --real q16 "*) real=q16 ;; esac
+  q=
+  [ $real = q16 ] && q=-DBE_Q16
+  $FCLC compile -q "$model" -o "$dir/t.c" --emit table --prefix be_t "$@" || return 1
+  # BE_UNROLLED_AS_TABLE: a model the unrolled back end refuses (q16) is
+  # checked through its table code alone
+  u=unrolled
+  [ -n "${BE_UNROLLED_AS_TABLE:-}" ] && u=table
+  $FCLC compile -q "$model" -o "$dir/u.c" --emit $u --prefix be_u "$@" || return 1
   $CC $STRICT -O2 -Iruntime -c "$dir/t.c" -o "$dir/t.o" || return 1
   $CC $STRICT -O2 -Iruntime -c "$dir/u.c" -o "$dir/u.o" || return 1
-  $CC -std=c11 -O2 -DBE_REAL=$real -Iruntime -I"$dir" -Itests/unit -c tests/unit/be_glue.c \
-    -o "$dir/glue.o" || return 1
-  $CC -o "$dir/agree" $BE/agree_$real.o "$dir/glue.o" "$dir/t.o" "$dir/u.o" $BE/fz_table.o \
-    build/libfclc.a -lm
+  $CC -std=c11 -O2 -DBE_REAL=$(be_ctype $real) -DBE_TAG=$(be_tag $real) $q -Iruntime -I"$dir" \
+    -Itests/unit -c tests/unit/be_glue.c -o "$dir/glue.o" || return 1
+  $CC -o "$dir/agree" $BE/agree_$real.o "$dir/glue.o" "$dir/t.o" "$dir/u.o" \
+    $BE/fz_table_$(be_tag $real).o build/libfclc.a -lm
 }
 
 # be_path FILE: which path the generated C took ("fast" or "general")

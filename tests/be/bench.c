@@ -103,14 +103,14 @@ int main(int argc, char **argv)
     for (size_t i = 0; i < only_n; i++) {
       const double *r = x + 3 * i;
       if (!strcmp(only, "table")) {
-        bt_inputs in = { r[0], r[1], r[2] };
-        bt_outputs out = { 0 };
-        bt_eval(&in, &out);
+        bt_d_inputs in = { r[0], r[1], r[2] };
+        bt_d_outputs out = { 0 };
+        bt_d_eval(&in, &out);
         acc += out.beta;
       } else if (!strcmp(only, "unrolled")) {
-        bu_inputs in = { r[0], r[1], r[2] };
-        bu_outputs out = { 0 };
-        bu_eval(&in, &out);
+        bu_d_inputs in = { r[0], r[1], r[2] };
+        bu_d_outputs out = { 0 };
+        bu_d_eval(&in, &out);
         acc += out.beta;
       } else {
         double y = 0;
@@ -134,9 +134,9 @@ int main(int argc, char **argv)
   for (int rep = 0; rep < 7; rep++) {
     t0 = now();
     for (size_t i = 0; i < n; i++) {
-      bt_inputs in = { x[3 * i], x[3 * i + 1], x[3 * i + 2] };
-      bt_outputs out = { 0 };
-      bt_eval(&in, &out);
+      bt_d_inputs in = { x[3 * i], x[3 * i + 1], x[3 * i + 2] };
+      bt_d_outputs out = { 0 };
+      bt_d_eval(&in, &out);
       yt[i] = out.beta;
     }
     double t = now() - t0;
@@ -144,9 +144,9 @@ int main(int argc, char **argv)
       best_t = t;
     t0 = now();
     for (size_t i = 0; i < n; i++) {
-      bu_inputs in = { x[3 * i], x[3 * i + 1], x[3 * i + 2] };
-      bu_outputs out = { 0 };
-      bu_eval(&in, &out);
+      bu_d_inputs in = { x[3 * i], x[3 * i + 1], x[3 * i + 2] };
+      bu_d_outputs out = { 0 };
+      bu_d_eval(&in, &out);
       yu[i] = out.beta;
     }
     t = now() - t0;

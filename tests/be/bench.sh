@@ -24,10 +24,10 @@ awk -v n=$N 'BEGIN { srand(20150601); print "a jerk inclination"
 head -n 1001 $D/in.fld >$D/in1k.fld
 head -n 11001 $D/in.fld >$D/in11k.fld
 
-$FCLC compile $M -o $D/bt.c --emit table --prefix bt || exit 1
-$FCLC compile $M -o $D/bu.c --emit unrolled --prefix bu || exit 1
+$FCLC compile -q $M -o $D/bt.c --emit table --prefix bt || exit 1
+$FCLC compile -q $M -o $D/bu.c --emit unrolled --prefix bu || exit 1
 $CC -std=c11 -O2 -g -Iruntime -Ifclc -I$D -o $D/bench tests/be/bench.c $D/bt.c $D/bu.c \
-  runtime/fz_table.c build/libfclc.a -lm || exit 1
+  runtime/fz_table_d.c build/libfclc.a -lm || exit 1
 
 fl=
 if command -v fuzzylite >/dev/null 2>&1; then

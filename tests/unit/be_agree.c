@@ -15,7 +15,10 @@
  * (up to 2^12), and NaN and +-inf in each input.  Each output starts from a
  * sentinel so DEFAULT NC is checked too.  The reference sees the inputs as the
  * generated code does ((double)(BE_REAL)x), so a float build measures its
- * arithmetic, not the rounding of its inputs.
+ * arithmetic, not the rounding of its inputs.  With BE_Q16 (BE_REAL int32_t)
+ * the generated code takes and gives Q16.16: x becomes round(x * 65536)
+ * (saturated), the reference sees that value / 65536, and NaN inputs are
+ * left out (Q16.16 has none).
  *
  * Agreement: both NaN, or |a - b| <= tol * max(1, |min|, |max|) of the
  * output's range.  Prints the largest differences; exits 1 on any failure.
@@ -75,6 +78,18 @@ static double random_in(const fz_var *v)
   return lo - 0.1 * w + 1.2 * w * urand();
 }
 
+#ifdef BE_Q16
+static BE_REAL to_be(double x)
+{
+  double q = floor(x * 65536.0 + 0.5);
+  return q >= 2147483647.0 ? 2147483647 : q <= -2147483648.0 ? (BE_REAL)-2147483647 - 1 : (BE_REAL)q;
+}
+#define from_be(v) ((double)(v) / 65536.0)
+#else
+#define to_be(x) ((BE_REAL)(x))
+#define from_be(v) ((double)(v))
+#endif
+
 static void check(state *s, const double *x)
 {
   const fz_model *m = s->m;
@@ -83,12 +98,16 @@ static void check(state *s, const double *x)
   double xd[64], yr[64];
   ASSERT(ni <= 64 && no <= 64);
   for (unsigned k = 0; k < ni; k++) {
-    xi[k] = (BE_REAL)x[k];
-    xd[k] = (double)xi[k];
+#ifdef BE_Q16
+    if (isnan(x[k]))
+      return;
+#endif
+    xi[k] = to_be(x[k]);
+    xd[k] = from_be(xi[k]);
   }
   for (unsigned k = 0; k < no; k++) {
     yr[k] = 4242.0 + k; /* the caller's previous value, for DEFAULT NC */
-    yt[k] = yu[k] = (BE_REAL)yr[k];
+    yt[k] = yu[k] = to_be(yr[k]);
   }
   ASSERT(fz_eval(m, &s->opt, xd, yr, s->ws, s->wsz) == 0);
   be_t_call(xi, yt);
@@ -97,7 +116,7 @@ static void check(state *s, const double *x)
   for (unsigned k = 0; k < no; k++) {
     const fz_var *v = &m->vars[m->outputs[k]];
     double scale = fmax(1.0, fmax(fabs(lo_of(v)), fabs(hi_of(v))));
-    double got[2] = { (double)yt[k], (double)yu[k] };
+    double got[2] = { from_be(yt[k]), from_be(yu[k]) };
     for (int b = 0; b < 2; b++) {
       double d;
       if ((isnan(yr[k]) && isnan(got[b])) || yr[k] == got[b])

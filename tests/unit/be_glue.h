@@ -2,6 +2,7 @@
 #ifndef BE_GLUE_H
 #define BE_GLUE_H
 #include <stddef.h>
+#include <stdint.h>
 #ifndef BE_REAL
 #define BE_REAL double
 #endif
