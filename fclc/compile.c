@@ -278,15 +278,22 @@ static void summary(const fz_model *m, const emit_opts *o, const char *out, cons
           fast ? "fast" : "general");
   fprintf(stderr, "fclc: call: void %s_eval(const %s_inputs *in, %s_outputs *out); from %s\n", p,
           p, p, o->header_name);
-  fprintf(stderr, "fclc: compile and link with: -I %s", sh_word(dir_of(out)));
-  if (!fast)
-    fprintf(stderr, " -I %s %s %s -lm\n", sh_word(rt), sh_word(out),
-            sh_word(path_join(rt, "fz_eval.c")));
-  else if (o->kind == EMIT_TABLE)
-    fprintf(stderr, " -I %s %s %s\n", sh_word(rt), sh_word(out),
-            sh_word(path_join(rt, emit_real_files[o->real])));
-  else
-    fprintf(stderr, " %s\n", sh_word(out));
+  /* the include path, the C files, the libraries */
+  char inc[8192], files[8192];
+  const char *libs = fast ? "" : " -lm";
+  if (fast && o->kind == EMIT_UNROLLED) {
+    snprintf(inc, sizeof inc, "-I %s", sh_word(dir_of(out)));
+    snprintf(files, sizeof files, "%s", sh_word(out));
+  } else {
+    snprintf(inc, sizeof inc, "-I %s -I %s", sh_word(dir_of(out)), sh_word(rt));
+    snprintf(files, sizeof files, "%s %s", sh_word(out),
+             sh_word(path_join(rt, fast ? emit_real_files[o->real] : "fz_eval.c")));
+  }
+  fprintf(stderr, "fclc: compile and link with: %s %s%s\n", inc, files, libs);
+  /* a C++ compiler would compile the .c files as C++ */
+  fprintf(stderr, "fclc: from C++: compile the .c files with a C compiler (cc -c %s %s) and link "
+                  "the objects%s into the program; %s has extern \"C\"\n", inc, files, libs,
+          o->header_name);
 }
 
 /* the value of an option given as `--opt VALUE` or `--opt=VALUE` */

@@ -189,6 +189,7 @@ void emit_header(const fz_model *m, const emit_opts *o, const emit_names *n, FIL
         " *   written: zero it (or set it) before the first call.  No heap, no static\n"
         " *   state: calls on distinct structs are independent.\n", h);
   fprintf(h, " * Usage:\n *   %s_inputs in = { 0 };\n *   %s_outputs out = { 0 };\n *  ", p, p);
+  char vals[200] = "";
   for (unsigned i = 0; i < m->ninputs && i < 3; i++) {
     const fz_var *v = &m->vars[m->inputs[i]];
     double mid = 0.5 * (v->min + v->max);
@@ -197,11 +198,15 @@ void emit_header(const fz_model *m, const emit_opts *o, const emit_names *n, FIL
       mid = 0;
     snprintf(b, sizeof b, "%.4g", mid);
     if (q16)
-      fprintf(h, " in.%s = %lld; //", n->in[i], (long long)emit_q_scale(strtod(b, NULL), 16));
-    fprintf(h, " %s%s = %s;", q16 ? "" : "in.", n->in[i], b);
+      fprintf(h, " in.%s = %lld;", n->in[i], (long long)emit_q_scale(strtod(b, NULL), 16));
+    else
+      fprintf(h, " in.%s = %s;", n->in[i], b);
+    snprintf(vals + strlen(vals), sizeof vals - strlen(vals), "%s%s", i ? ", " : "", b);
   }
-  fprintf(h, "%s\n *   %s_eval(&in, &out);\n",
-          m->ninputs > 3 ? " ..." : m->ninputs ? "" : " (no inputs)", p);
+  fprintf(h, "%s", m->ninputs > 3 ? " ..." : m->ninputs ? "" : " (no inputs)");
+  if (q16 && m->ninputs)
+    fprintf(h, "  // %s", vals);
+  fprintf(h, "\n *   %s_eval(&in, &out);\n", p);
   if (m->noutputs)
     fprintf(h, " *   use(out.%s%s);\n", n->out[0], m->noutputs > 1 ? ", ..." : "");
   else

@@ -45,6 +45,10 @@
 #ifndef EV_H
 #define EV_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define EV_SOC_MAX 32       /* most SOC bins in the resistance tables     */
 #define EV_MAP_MAX 32       /* most torque rows / rpm columns in the map  */
 #define EV_SOC_EPS 1e-4     /* SOC clamp for the logs of eq 10, see ev_ocv */
@@ -387,5 +391,9 @@ void ev_state_init(ev_state *st, double soc0);
  * any input, NaN included.  out may be NULL.  Returns the sample's flags. */
 unsigned ev_step(const ev_vehicle *veh, ev_regen regen, const ev_input *in,
                  ev_state *st, ev_out *out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

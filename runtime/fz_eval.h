@@ -15,6 +15,10 @@
 #include <stddef.h>
 #include "fz_model.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum {
   FZ_CENTROID_EXACT,     /* breakpoints of the aggregate; quadrature for smooth shapes */
   FZ_CENTROID_SAMPLED    /* fixed samples, to reproduce a sampling peer            */
@@ -55,5 +59,9 @@ double fz_hedge_apply(fz_hedge h, double mu);
  * `in` (m->inputs order).  A premise on an output (fuzzylite's chained
  * rules) counts 0 here; fz_eval reads it from the activations so far. */
 double fz_rule_degree(const fz_model *m, unsigned r, const double *in);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

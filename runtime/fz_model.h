@@ -30,6 +30,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Membership function shapes, with the canonical parameter order the model
  * stores (the front end reorders dialect spellings into this order).
  * X(enum, canonical fuzzylite name, number of params or -1 for a list) */
@@ -235,5 +239,9 @@ typedef struct {
   const uint16_t *inputs;
   const uint16_t *outputs;
 } fz_model;
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

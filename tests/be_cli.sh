@@ -3,7 +3,9 @@
 # a message and write nothing (an existing OUT.c is left as it was, no
 # temporary file is left behind), among them a --prefix that is no C
 # identifier (9bad), holds '__' or is a keyword, an OUT without .c, and
-# --real q16 where it cannot be honoured; --help explains every option; C
+# --real q16 where it cannot be honoured; a model outside the fast path
+# (tests/be/gauss.fcl) warns naming the term that forces the general path,
+# and --require-fast makes that an error; --help explains every option; C
 # keywords and names that collide once mangled become predictable distinct
 # identifiers (tests/be/names.fcl: int -> int_, int_ -> int__2, block static
 # -> static_, so its symbols are static_d_eval ...) that compile under the
@@ -47,6 +49,25 @@ $FCLC compile tests/be/names.fcl -o $D/x.c --prefix 9bad 2>&1 | grep -q "'9bad' 
 $FCLC compile tests/be/names.fcl -o $D/x 2>&1 | grep -q "does not end in .c" || fail "-o x: no message"
 $FCLC compile tests/be/names.fcl -o $D/x.c --real q16 2>&1 | grep -q "DEFAULT nan" ||
   fail "--real q16 of a nan DEFAULT: the message does not name it"
+
+# no silent fallback: a Gaussian term takes the general path with a warning
+# naming it; --require-fast and --real q16 make that an error and write
+# nothing; --real float says the general path computes in double
+$FCLC compile tests/be/gauss.fcl -o $D/g.c 2>$D/err.txt || fail "gauss.fcl: $(cat $D/err.txt)"
+grep -q "warning: the fast path does not apply: input term 'mid' of 'x' is Gaussian" $D/err.txt ||
+  fail "gauss.fcl: no warning naming the Gaussian term: $(cat $D/err.txt)"
+for opt in --require-fast "--real q16" "--require-fast --emit unrolled"; do
+  rm -f $D/g.c $D/g.h
+  # shellcheck disable=SC2086
+  $FCLC compile tests/be/gauss.fcl -o $D/g.c $opt 2>$D/err.txt && fail "gauss.fcl $opt compiled"
+  grep -q "error: .*input term 'mid' of 'x' is Gaussian" $D/err.txt ||
+    fail "gauss.fcl $opt: the error does not name the term: $(cat $D/err.txt)"
+  [ ! -e $D/g.c ] && [ ! -e $D/g.h ] || fail "gauss.fcl $opt wrote a file"
+done
+$FCLC compile tests/be/gauss.fcl -o $D/g.c --real float 2>$D/err.txt || fail "gauss.fcl --real float"
+grep -q "warning: --real float is not honoured on the general path" $D/err.txt ||
+  fail "gauss.fcl --real float: no warning that it computes in double"
+$FCLC compile --require-fast models/flmrb.fcl -o $D/f.c 2>/dev/null || fail "--require-fast refused FLmRB"
 
 # a model with an error: exit 1, OUT.c untouched, no temporaries
 printf 'FUNCTION_BLOCK bad\nVAR_INPUT x : REAL; END_VAR\nEND_FUNCTION_BLOCK\nFUNCTION_BLOCK\n' >$D/bad.fcl
