@@ -192,6 +192,53 @@ typedef struct {
 } plan;
 
 void plan_build(const fz_model *m, const fz_options *centroid, plan *p);
+
+/* The partition closed form.  An output whose terms are edges of a
+ * partition has, on every segment, one term rising 0 -> 1, falling 1 -> 0 or
+ * flat at 1, or one falling while the next rises (triangles and trapezoids
+ * that overlap pairwise, like FLmRB's).  Then the area under the aggregate
+ * max_t g_t is the sum of the clipped terms' areas less, on each shared
+ * segment, the area under the smaller of the two (max(a, b) = a + b -
+ * min(a, b)).  A clipped term's area and moment are polynomials in its
+ * height whose coefficients are fixed by its shape (summed over its
+ * segments), and the shared part has a closed form too, so the centroid
+ * needs no test of which terms fired: a term that did not has height 0 and
+ * adds 0. */
+enum { PLAN_UP, PLAN_DOWN, PLAN_FLAT, PLAN_GEN };
+int plan_pat(const plan_seg *s);                 /* the line's shape       */
+int plan_is_partition(const plan_out *po);
+/* segment j holds two terms: the one falling (dn) and the one rising (up) */
+int plan_shared_pair(const plan_out *po, unsigned j, unsigned *dn, unsigned *up);
+/* per term (c[nterms + 1], the last 0): A(h) = h (c0 + c1 h), M(h) = h (c2 +
+ * h (c3 + c4 h)) (ACT PROD: c1 = c3 = c4 = 0); positions as given, or in
+ * the output's normalised coordinate u = (y - min) / (max - min) */
+void plan_part_coef(const fz_model *m, const plan *pl, unsigned o, int normalised, double (*c)[5]);
+/* The terms numbered by their place along the output, when every shared
+ * segment then pairs a term t falling with t + 1 rising: the centroid can
+ * run over the touched terms lo..hi only.  NULL otherwise. */
+typedef struct {
+  unsigned *pos;           /* the number of each term by place (pos[nterms] = nterms) */
+  double (*coef)[5];       /* by place, as plan_part_coef; entry nterms 0     */
+  double (*shared)[3];     /* by place t, the segment of t and t + 1: MIN:
+                            * width, width * middle; PROD: width / 2, start,
+                            * width / 3; 0 when none                          */
+} plan_part;
+plan_part *plan_part_build(const fz_model *m, const plan *pl, unsigned o, int normalised);
+
+/* Bins for finding an input's cell: the range cut into nbin equal bins,
+ * each narrower than every gap between breakpoints; first[j] is the last
+ * breakpoint at or below bin j's start (less a hundredth of a bin, for the
+ * rounding of the bin's computation in floating point), and one comparison
+ * then finds the breakpoint.  For q16 the bin width is a power of two in
+ * Q32.32, so the bin is a shift and exact.  nbin 0: no bins (few
+ * breakpoints, or more than 256 bins needed). */
+typedef struct {
+  unsigned nbin;
+  double scale;            /* floating point: nbin / (max - min)            */
+  unsigned shift;          /* q16: bin width 2^shift in Q32.32              */
+  unsigned *first;         /* nbin + 1 entries                              */
+} plan_bins;
+void plan_input_bins(const plan_in *pi, int q16, plan_bins *b);
 /* What --real q16 needs of a model on the fast path besides: the exact
  * centroid, inputs and outputs that Q16.16 holds, number DEFAULTs.  Returns
  * 1, or 0 with the reason in p->why (p->fast left as it was). */

@@ -524,3 +524,191 @@ int plan_q16(const fz_model *m, const fz_options *centroid, plan *p)
   }
   return 1;
 }
+
+/* ---------------------------------------------------------------- the partition closed form */
+
+int plan_pat(const plan_seg *s)
+{
+  if (s->ya == 0 && s->yb == 1)
+    return PLAN_UP;
+  if (s->ya == 1 && s->yb == 0)
+    return PLAN_DOWN;
+  if (s->ya == 1 && s->yb == 1)
+    return PLAN_FLAT;
+  return PLAN_GEN;
+}
+
+int plan_is_partition(const plan_out *po)
+{
+  for (unsigned j = 0; j < po->nseg; j++) {
+    unsigned n = po->seg[j + 1] - po->seg[j];
+    const plan_seg *sc = &po->sc[po->seg[j]];
+    if (n > 2)
+      return 0;
+    for (unsigned q = 0; q < n; q++)
+      if (plan_pat(&sc[q]) == PLAN_GEN)
+        return 0;
+    if (n == 2 && !((plan_pat(&sc[0]) == PLAN_DOWN && plan_pat(&sc[1]) == PLAN_UP) ||
+                    (plan_pat(&sc[0]) == PLAN_UP && plan_pat(&sc[1]) == PLAN_DOWN)))
+      return 0;
+  }
+  return 1;
+}
+
+int plan_shared_pair(const plan_out *po, unsigned j, unsigned *dn, unsigned *up)
+{
+  const plan_seg *sc = &po->sc[po->seg[j]];
+  if (po->seg[j + 1] - po->seg[j] != 2)
+    return 0;
+  *dn = plan_pat(&sc[0]) == PLAN_DOWN ? sc[0].term : sc[1].term;
+  *up = plan_pat(&sc[0]) == PLAN_DOWN ? sc[1].term : sc[0].term;
+  return 1;
+}
+
+/* a position on output v: itself, or (normalised) in [0, 1] */
+static double place(const fz_var *v, double p, int normalised)
+{
+  return normalised ? (p - v->min) / (v->max - v->min) : p;
+}
+
+void plan_part_coef(const fz_model *m, const plan *pl, unsigned o, int normalised, double (*c)[5])
+{
+  const plan_out *po = &pl->out[o];
+  const fz_var *v = &m->vars[m->outputs[o]];
+  memset(c, 0, sizeof *c * (v->nterms + 1u));
+  for (unsigned j = 0; j < po->nseg; j++) {
+    double p0 = place(v, po->p[j], normalised), p1 = place(v, po->p[j + 1], normalised);
+    double w = p1 - p0;
+    for (unsigned q = po->seg[j]; q < po->seg[j + 1]; q++) {
+      double *k = c[po->sc[q].term];
+      switch (plan_pat(&po->sc[q])) {
+      case PLAN_FLAT: /* h over the segment */
+        k[0] += w;
+        k[2] += w * 0.5 * (p0 + p1);
+        break;
+      case PLAN_UP:
+        if (pl->act) { /* h s */
+          k[0] += 0.5 * w;
+          k[2] += w * (0.5 * p0 + w / 3);
+        } else { /* min(h, s) */
+          k[0] += w;
+          k[1] -= 0.5 * w;
+          k[2] += w * p0 + 0.5 * w * w;
+          k[3] -= 0.5 * w * p0;
+          k[4] -= w * w / 6;
+        }
+        break;
+      case PLAN_DOWN:
+        if (pl->act) { /* h (1 - s) */
+          k[0] += 0.5 * w;
+          k[2] += w * (0.5 * p0 + w / 6);
+        } else { /* min(h, 1 - s) */
+          k[0] += w;
+          k[1] -= 0.5 * w;
+          k[2] += w * p1 - 0.5 * w * w;
+          k[3] -= 0.5 * w * p1;
+          k[4] += w * w / 6;
+        }
+        break;
+      default:
+        break;
+      }
+    }
+  }
+}
+
+plan_part *plan_part_build(const fz_model *m, const plan *pl, unsigned o, int normalised)
+{
+  const plan_out *po = &pl->out[o];
+  const fz_var *v = &m->vars[m->outputs[o]];
+  unsigned nt = v->nterms, next = 0;
+  if (!plan_is_partition(po))
+    return NULL;
+  plan_part *pp = emit_alloc(sizeof *pp);
+  unsigned char *seen = emit_alloc(nt + 1u), *shared = emit_alloc(nt + 2u);
+  pp->pos = emit_alloc(sizeof *pp->pos * (nt + 1));
+  for (unsigned j = 0; j < po->nseg; j++)
+    for (unsigned q = po->seg[j]; q < po->seg[j + 1]; q++)
+      if (!seen[po->sc[q].term]) {
+        seen[po->sc[q].term] = 1;
+        pp->pos[po->sc[q].term] = next++;
+      }
+  for (unsigned t = 0; t < nt; t++)
+    if (!seen[t])
+      pp->pos[t] = next++;
+  pp->pos[nt] = nt;
+  pp->shared = emit_alloc(sizeof *pp->shared * (nt + 2));
+  for (unsigned j = 0, dn, up; j < po->nseg; j++) {
+    if (!plan_shared_pair(po, j, &dn, &up))
+      continue;
+    unsigned t = pp->pos[dn];
+    if (pp->pos[up] != t + 1 || shared[t])
+      return NULL;
+    shared[t] = 1;
+    double p0 = place(v, po->p[j], normalised), p1 = place(v, po->p[j + 1], normalised);
+    if (pl->act) { /* half the width, the start, a third of the width */
+      pp->shared[t][0] = 0.5 * (p1 - p0);
+      pp->shared[t][1] = p0;
+      pp->shared[t][2] = (p1 - p0) / 3;
+    } else { /* the width and the width times the middle */
+      pp->shared[t][0] = p1 - p0;
+      pp->shared[t][1] = (p1 - p0) * 0.5 * (p0 + p1);
+    }
+  }
+  double (*c)[5] = emit_alloc(sizeof *c * (nt + 2));
+  plan_part_coef(m, pl, o, normalised, c);
+  pp->coef = emit_alloc(sizeof *pp->coef * (nt + 2));
+  for (unsigned t = 0; t < nt; t++)
+    memcpy(pp->coef[pp->pos[t]], c[t], sizeof *c);
+  return pp;
+}
+
+/* ---------------------------------------------------------------- bins */
+
+static unsigned pow2_at_least(unsigned n)
+{
+  unsigned p = 1;
+  while (p < n)
+    p *= 2;
+  return p;
+}
+
+void plan_input_bins(const plan_in *pi, int q16, plan_bins *b)
+{
+  double gap = pi->brk[pi->nbrk - 1] - pi->brk[0], span = gap;
+  memset(b, 0, sizeof *b);
+  for (unsigned k = 0; k + 1 < pi->nbrk; k++)
+    if (pi->brk[k + 1] - pi->brk[k] < gap)
+      gap = pi->brk[k + 1] - pi->brk[k];
+  if (pi->nbrk < 5)
+    return;
+  if (q16) {
+    /* the widest power-of-two bin at most half the smallest gap (Q32.32) */
+    int e = ilogb(gap) + 32;
+    while (e > 0 && ldexp(1.0, e - 31) > gap)
+      e--;
+    if (e <= 0 || !(span / ldexp(1.0, e - 32) < 256))
+      return;
+    b->shift = (unsigned)e;
+    b->nbin = (unsigned)((emit_q_scale(pi->brk[pi->nbrk - 1], 32) - emit_q_scale(pi->brk[0], 32)) >> e);
+  } else {
+    /* bins a twentieth narrower than the smallest gap */
+    unsigned n = pow2_at_least((unsigned)fmin(1024.0, ceil(span / gap * 1.05)));
+    if (n > 256)
+      return;
+    b->nbin = n;
+    b->scale = n / span;
+  }
+  b->first = emit_alloc(sizeof *b->first * (b->nbin + 1));
+  long long b0 = emit_q_scale(pi->brk[0], 32);
+  for (unsigned j = 0; j <= b->nbin; j++) {
+    unsigned k = 0;
+    for (unsigned q = 1; q < pi->nbrk; q++) {
+      int below = q16 ? emit_q_scale(pi->brk[q], 32) <= b0 + ((long long)j << b->shift)
+                      : pi->brk[q] <= pi->brk[0] + (j - 0.01) / b->scale;
+      if (below)
+        k = q;
+    }
+    b->first[j] = k;
+  }
+}

@@ -433,6 +433,19 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
   if (emit_default_nan(m) && !EMIT_Q16(o))
     fputs("#include <math.h>\n", c);
   unsigned maxact = 1;
+  plan_bins *bins = emit_alloc(sizeof *bins * (pl->nin + 1));
+  /* the partition closed form where an output has it (exact centroid only);
+   * then its terms are numbered by place throughout */
+  plan_part **part = emit_alloc(sizeof *part * (pl->nout + 1));
+  unsigned **pos = emit_alloc(sizeof *pos * (pl->nout + 1));
+  for (unsigned k = 0; k < pl->nout; k++) {
+    unsigned nt = m->vars[m->outputs[k]].nterms;
+    if (o->centroid.centroid != FZ_CENTROID_SAMPLED)
+      part[k] = plan_part_build(m, pl, k, EMIT_Q16(o));
+    pos[k] = emit_alloc(sizeof *pos[k] * (nt + 1));
+    for (unsigned t = 0; t <= nt; t++)
+      pos[k][t] = part[k] ? part[k]->pos[t] : t;
+  }
   for (unsigned i = 0; i < pl->nin; i++) {
     const plan_in *pi = &pl->in[i];
     unsigned ncell = 2 * pi->nbrk - 1, ncand = pi->cell[ncell];
@@ -448,13 +461,32 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
     arr_real_s(c, o, nm, V_DEG, NULL, &pi->cand[0].y, sizeof *pi->cand, ncand);
     snprintf(nm, sizeof nm, "in%u_cs", i);
     arr_real_s(c, o, nm, V_SLOPE, NULL, &pi->cand[0].slope, sizeof *pi->cand, ncand);
+    plan_input_bins(pi, EMIT_Q16(o), &bins[i]);
+    if (bins[i].nbin) {
+      /* speed only: FZT_SMALL leaves bins and the closed form out */
+      fputs("#ifndef FZT_SMALL\n", c);
+      snprintf(nm, sizeof nm, "in%u_bin", i);
+      ARR_U(c, "uint16_t", p, nm, bins[i].first, bins[i].nbin + 1);
+      fputs("#endif\n", c);
+    }
     if (pi->maxact > maxact)
       maxact = pi->maxact;
   }
-  fprintf(c, "\nstatic const fzt_input_%s %s_in[] = {\n", S, p);
-  for (unsigned i = 0; i < pl->nin; i++)
-    fprintf(c, "  { %u, %s_in%u_brk, %s_in%u_cell, %s_in%u_cterm, %s_in%u_cy, %s_in%u_cs },\n",
-            pl->in[i].nbrk, p, i, p, i, p, i, p, i, p, i);
+  fprintf(c, "\n#ifndef FZT_SMALL\n#define %s_BIN(t) t\n#else\n#define %s_BIN(t) 0\n#endif\n", p, p);
+  fprintf(c, "static const fzt_input_%s %s_in[] = {\n", S, p);
+  for (unsigned i = 0; i < pl->nin; i++) {
+    char bin[80], scale[64];
+    if (bins[i].nbin)
+      snprintf(bin, sizeof bin, "%s_BIN(%s_in%u_bin)", p, p, i);
+    else
+      snprintf(bin, sizeof bin, "0");
+    emit_vlit(scale, sizeof scale, o, V_DEG, EMIT_Q16(o) ? 0.0 : bins[i].scale, NULL);
+    if (EMIT_Q16(o))
+      snprintf(scale, sizeof scale, "0");
+    fprintf(c, "  { %u, %s_in%u_brk, %s_in%u_cell, %s_in%u_cterm, %s_in%u_cy, %s_in%u_cs,\n"
+               "    %u, %s, %s, %u },\n",
+            pl->in[i].nbrk, p, i, p, i, p, i, p, i, p, i, bins[i].nbin, bin, scale, bins[i].shift);
+  }
   fputs("};\n", c);
 
   for (unsigned k = 0; k < pl->nout; k++) {
@@ -468,7 +500,30 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
     snprintf(nm, sizeof nm, "out%u_seg", k);
     ARR_U(c, "uint16_t", p, nm, po->seg, po->nseg + 1);
     snprintf(nm, sizeof nm, "out%u_sterm", k);
-    ARR_FIELD(c, "uint16_t", p, nm, po->sc, term, nsc);
+    uint16_t *st = emit_alloc(sizeof *st * (nsc + 1));
+    for (unsigned q = 0; q < nsc; q++)
+      st[q] = (uint16_t)pos[k][po->sc[q].term];
+    ARR_U(c, "uint16_t", p, nm, st, nsc);
+    if (part[k]) {
+      unsigned nt = ov->nterms, nc = pl->act ? 2u : 5u, ns = pl->act ? 3u : 2u;
+      double *pc = emit_alloc(sizeof *pc * (nt * nc + 1)), *ps = emit_alloc(sizeof *ps * (nt * ns + 1));
+      for (unsigned t = 0; t < nt; t++) {
+        for (unsigned q = 0; q < nc; q++)
+          pc[t * nc + q] = part[k]->coef[t][pl->act ? (q ? 2u : 0u) : q];
+        for (unsigned q = 0; q < ns; q++)
+          ps[t * ns + q] = part[k]->shared[t][q];
+      }
+      fprintf(c, "/* the closed form: per term (by place) %s; per term, the segment it shares\n"
+                 " * with the next: %s */\n",
+              pl->act ? "area h c0 and moment h c1" : "area h (c0 + c1 h) and moment h (c2 + h (c3 + c4 h))",
+              pl->act ? "half its width, its start, a third of its width" : "its width and width * middle");
+      fputs("#ifndef FZT_SMALL\n", c);
+      snprintf(nm, sizeof nm, "out%u_pc", k);
+      arr_real(c, o, nm, V_DEG, NULL, pc, nt * nc);
+      snprintf(nm, sizeof nm, "out%u_ps", k);
+      arr_real(c, o, nm, V_DEG, NULL, ps, nt * ns);
+      fputs("#endif\n", c);
+    }
     snprintf(nm, sizeof nm, "out%u_sya", k);
     arr_real_s(c, o, nm, V_DEG, NULL, &po->sc[0].ya, sizeof *po->sc, nsc);
     snprintf(nm, sizeof nm, "out%u_syb", k);
@@ -492,10 +547,15 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
                   v->default_kind == FZ_DEFAULT_NAN ? (double)NAN : v->default_value,
                   EMIT_FLOAT(o), 0);
     }
+    char pc[160];
+    if (part[k])
+      snprintf(pc, sizeof pc, "%s_BIN(%s_out%u_pc), %s_BIN(%s_out%u_ps)", p, p, k, p, p, k);
+    else
+      snprintf(pc, sizeof pc, "0, 0");
     fprintf(c, "  { %s, %s, %u, %u, %s_out%u_p, %s_out%u_seg, %s_out%u_sterm, %s_out%u_sya,\n"
-               "    %s_out%u_syb, %s, %s },\n",
+               "    %s_out%u_syb, %s, %s, %s },\n",
             lo, hi, v->nterms, pl->out[k].nseg, p, k, p, k, p, k, p, k, p, k,
-            v->default_kind == FZ_DEFAULT_NC ? "FZT_DEFAULT_NC" : "FZT_DEFAULT_COPY", dv);
+            v->default_kind == FZ_DEFAULT_NC ? "FZT_DEFAULT_NC" : "FZT_DEFAULT_COPY", dv, pc);
   }
   fputs("};\n\n", c);
 
@@ -512,9 +572,12 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
     arr_begin(c, small ? "uint8_t" : "uint16_t", p, "grid");
     for (unsigned long q = 0; q < ng; q += nib ? 2 : 1) {
       char b[16];
-      unsigned v = pl->gconcl[q];
+      /* the concluded term, by place where the closed form has them so */
+#define GTERM(q) (pl->gconcl[q] == pl->gnone ? pl->gnone : pos[(q) % pl->nout][pl->gconcl[q]])
+      unsigned v = GTERM(q);
       if (nib)
-        v |= (q + 1 < ng ? pl->gconcl[q + 1] : 0u) << 4;
+        v |= (q + 1 < ng ? GTERM(q + 1) : 0u) << 4;
+#undef GTERM
       snprintf(b, sizeof b, "%u", v);
       wput(&w, b);
     }
@@ -554,7 +617,7 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
         pt[np++] = pr->pterm[k];
       }
       for (unsigned k = 0; k < pr->nconcl; k++)
-        ct[nc++] = (uint16_t)(pl->oterm_off[pr->cout[k]] + pr->cterm[k]);
+        ct[nc++] = (uint16_t)(pl->oterm_off[pr->cout[k]] + pos[pr->cout[k]][pr->cterm[k]]);
       wt[r] = pr->weight;
     }
     pf[pl->nrules] = np;
@@ -594,8 +657,9 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
 #undef REF
 
   fprintf(c, "void %s_eval(const %s_inputs *in, %s_outputs *out)\n{\n", p, p, p);
-  fprintf(c, "  %s x[%u], y[%u], mu[%u], h[%u];\n  uint16_t t[%u];\n", R, pl->nin, pl->nout,
-          pl->nin * maxact, pl->nterm_out + 1, pl->nin * (maxact + 2));
+  /* h must come zeroed */
+  fprintf(c, "  %s x[%u], y[%u], mu[%u], h[%u] = { 0 };\n  uint16_t t[%u];\n", R, pl->nin,
+          pl->nout, pl->nin * maxact, pl->nterm_out + 1, pl->nin * (maxact + 2) + 2 * pl->nout);
   copy_in(c, m, n, "");
   /* the grid entry leaves the rule lists and the sampling out of the link */
   int gridx = pl->grid && o->centroid.centroid != FZ_CENTROID_SAMPLED &&

@@ -358,6 +358,7 @@ typedef struct {
   const char *B;       /* breakpoint type (int64_t for q16)                */
   int q16;
   unsigned **pos;      /* per output: the h index of each term, or NULL    */
+  plan_part **part;    /* per output: the loop form's tables, or NULL      */
   int lohi;            /* the touched range of the tracked outputs comes   */
                        /* from a table by the slot-0 combination           */
 } ctx;
@@ -399,12 +400,8 @@ static unsigned pow2_at_least(unsigned n)
   return p;
 }
 
-/* How an input's cell is found, and what its cells are.  BINS: the range is cut into nbin equal
- * bins, each narrower than every gap between breakpoints, and a table gives
- * the last breakpoint at or below each bin's start (less a hundredth of a
- * bin, for the rounding of the bin's computation in floating point); one
- * comparison then finds the breakpoint.  For q16 the bin width is a power
- * of two in Q32.32, so the bin is a shift and exact.  COUNT: the number of
+/* How an input's cell is found, and what its cells are.  BINS: through
+ * plan_input_bins (emit.h) and one comparison.  COUNT: the number of
  * breakpoints passed, branch-free, for few breakpoints.  BSEARCH: a
  * branch-free binary search.
  *
@@ -420,6 +417,7 @@ typedef struct {
   double scale;       /* BINS, floating point: nbin / (max - min)           */
   unsigned shift;     /* BINS, q16: bin width 2^shift in Q32.32             */
   unsigned nb;        /* entries of the breakpoint table (padded)           */
+  plan_bins bins;
   int intervals;      /* cells are the intervals (and the maximum)          */
   unsigned ncell;     /* cells of the slot tables                           */
   int consecutive;    /* in every cell slot s holds the term of slot 0 + s  */
@@ -444,7 +442,7 @@ static double cell_y(const plan_in *pi, unsigned c, unsigned t)
 
 static search input_search(const ctx *x, const plan_in *pi, unsigned nterms)
 {
-  search s = { SEARCH_COUNT, 0, 0, 0, pi->nbrk, 1, pi->nbrk, 1 };
+  search s = { SEARCH_COUNT, 0, 0, 0, pi->nbrk, { 0, 0, 0, NULL }, 1, pi->nbrk, 1 };
   /* continuous: at each breakpoint but the last, the point's values are the
    * next interval's at its left end */
   for (unsigned k = 0; s.intervals && k + 1 < pi->nbrk; k++)
@@ -459,34 +457,14 @@ static search input_search(const ctx *x, const plan_in *pi, unsigned nterms)
       if (pi->cand[j].term != pi->cand[pi->cell[pc]].term + (j - pi->cell[pc]))
         s.consecutive = 0;
   }
-  double gap = pi->brk[pi->nbrk - 1] - pi->brk[0], span = gap;
-  for (unsigned k = 0; k + 1 < pi->nbrk; k++)
-    if (pi->brk[k + 1] - pi->brk[k] < gap)
-      gap = pi->brk[k + 1] - pi->brk[k];
-  if (pi->nbrk >= 5) {
-    if (x->q16) {
-      /* the widest power-of-two bin below the smallest gap (in Q32.32) */
-      int e = ilogb(gap) + 32;
-      while (e > 0 && ldexp(1.0, e - 31) > gap) /* a bin at most half a gap */
-        e--;
-      if (e > 0 && span / ldexp(1.0, e - 32) < 256) {
-        s.how = SEARCH_BINS;
-        s.shift = (unsigned)e;
-        s.nbin = (unsigned)((emit_q_scale(pi->brk[pi->nbrk - 1], 32) - emit_q_scale(pi->brk[0], 32)) >> e);
-        s.nb = pi->nbrk + 1;
-        return s;
-      }
-    } else {
-      /* bins plus two hundredths narrower than the smallest gap */
-      unsigned n = pow2_at_least((unsigned)fmin(1024.0, ceil(span / gap * 1.05)));
-      if (n <= 256) {
-        s.how = SEARCH_BINS;
-        s.nbin = n;
-        s.scale = n / span;
-        s.nb = pi->nbrk + 1;
-        return s;
-      }
-    }
+  plan_input_bins(pi, x->q16, &s.bins);
+  if (s.bins.nbin) {
+    s.how = SEARCH_BINS;
+    s.nbin = s.bins.nbin;
+    s.scale = s.bins.scale;
+    s.shift = s.bins.shift;
+    s.nb = pi->nbrk + 1;
+    return s;
   }
   if (pi->nbrk > 24) {
     s.how = SEARCH_BSEARCH;
@@ -516,19 +494,8 @@ static void input_tables(const ctx *x, const plan *pl, unsigned i, unsigned nter
   if (sr->how == SEARCH_BINS) {
     snprintf(name, sizeof name, "in%u_bin[%u]", i, sr->nbin + 1);
     arr_open(f, pi->nbrk <= 256 ? "uint8_t" : "uint16_t", x->p, name);
-    long long b0 = emit_q_scale(pi->brk[0], 32);
-    for (unsigned j = 0; j <= sr->nbin; j++) {
-      unsigned k = 0;
-      for (unsigned q = 1; q < pi->nbrk; q++) {
-        int below = x->q16 ? emit_q_scale(pi->brk[q], 32) <= b0 + ((long long)j << sr->shift)
-                           : pi->brk[q] <= pi->brk[0] + (j - 0.01) / sr->scale;
-        if (below)
-          k = q;
-      }
-      if (k > pi->nbrk - 1)
-        k = pi->nbrk - 1;
-      fprintf(f, "%s%u%s", j % 16 ? " " : "\n  ", k, j < sr->nbin ? "," : "");
-    }
+    for (unsigned j = 0; j <= sr->nbin; j++)
+      fprintf(f, "%s%u%s", j % 16 ? " " : "\n  ", sr->bins.first[j], j < sr->nbin ? "," : "");
     fputs("\n};\n", f);
   }
   const char *tt = nterms < 256 ? "uint8_t" : "uint16_t";
@@ -780,29 +747,13 @@ static void list_code(const ctx *x, const fz_model *m, const plan *pl)
 
 /* ---------------------------------------------------------------- outputs */
 
-/* The line a term follows on a segment, by shape: the edges of triangles
- * and trapezoids (and the overlaps of a strong partition, one edge falling
- * while the next rises) have closed forms without a division. */
-enum { PAT_UP, PAT_DOWN, PAT_FLAT, PAT_GEN };
 enum {
   H_TRAP = 1, H_UP = 2, H_DOWN = 4, H_FLAT = 8, H_SEG1 = 16, H_XPAIR = 32, H_SEG2 = 64,
   H_SEGK = 128
 };
 
-static int pat(const plan_seg *s)
-{
-  if (s->ya == 0 && s->yb == 1)
-    return PAT_UP;
-  if (s->ya == 1 && s->yb == 0)
-    return PAT_DOWN;
-  if (s->ya == 1 && s->yb == 1)
-    return PAT_FLAT;
-  return PAT_GEN;
-}
-
 static const int pat_helper[] = { H_UP, H_DOWN, H_FLAT, H_SEG1 };
 
-static int partition_output(const plan_out *po);
 
 /* the helpers output_exact will call */
 static int exact_helpers(const plan *pl)
@@ -810,16 +761,16 @@ static int exact_helpers(const plan *pl)
   int used = 0;
   for (unsigned k = 0; k < pl->nout; k++) {
     const plan_out *po = &pl->out[k];
-    if (partition_output(po))
+    if (plan_is_partition(po))
       continue;
     for (unsigned j = 0; j < po->nseg; j++) {
       const plan_seg *sc = &po->sc[po->seg[j]];
       unsigned n = po->seg[j + 1] - po->seg[j];
       if (n == 1)
-        used |= pat_helper[pat(&sc[0])];
+        used |= pat_helper[plan_pat(&sc[0])];
       if (n == 2) {
-        int a = pat(&sc[0]), b = pat(&sc[1]);
-        if ((a == PAT_DOWN && b == PAT_UP) || (a == PAT_UP && b == PAT_DOWN))
+        int a = plan_pat(&sc[0]), b = plan_pat(&sc[1]);
+        if ((a == PLAN_DOWN && b == PLAN_UP) || (a == PLAN_UP && b == PLAN_DOWN))
           used |= H_XPAIR;
         else
           used |= H_SEG2 | pat_helper[a] | pat_helper[b];
@@ -837,8 +788,8 @@ static void one_call(const ctx *x, unsigned o, const plan_seg *s, const char *p0
 {
   char a[64], b[64];
   static const char *const name[] = { "up", "down", "flat" };
-  int k = pat(s);
-  if (k == PAT_GEN)
+  int k = plan_pat(s);
+  if (k == PLAN_GEN)
     fprintf(x->f, "%s%s_seg1(%s, %s, %s, %s, h%u[%u], &A, &M);\n", indent, x->p, p0, p1,
             lit(x, s->ya, a, 64), lit(x, s->yb, b, 64), o, s->term);
   else
@@ -846,159 +797,14 @@ static void one_call(const ctx *x, unsigned o, const plan_seg *s, const char *p0
             s->term);
 }
 
-/* An output whose terms are edges of a partition: every segment holds one
- * term rising 0 -> 1, falling 1 -> 0 or flat at 1, or one falling while
- * the next rises (triangles and trapezoids that overlap pairwise, like
- * FLmRB's).  Then the area under the aggregate max_t g_t is the sum of the
- * clipped terms' areas less, on each shared segment, the area under the
- * smaller of the two (max(a, b) = a + b - min(a, b)).  A clipped term's area
- * and moment are polynomials in its height whose coefficients are fixed by
- * its shape (summed here over its segments), and the shared part has a
- * closed form too, so the centroid needs no test of which terms fired: a
- * term that did not has height 0 and adds 0. */
-static int partition_output(const plan_out *po)
-{
-  for (unsigned j = 0; j < po->nseg; j++) {
-    unsigned n = po->seg[j + 1] - po->seg[j];
-    const plan_seg *sc = &po->sc[po->seg[j]];
-    if (n > 2)
-      return 0;
-    for (unsigned q = 0; q < n; q++)
-      if (pat(&sc[q]) == PAT_GEN)
-        return 0;
-    if (n == 2 && !((pat(&sc[0]) == PAT_DOWN && pat(&sc[1]) == PAT_UP) ||
-                    (pat(&sc[0]) == PAT_UP && pat(&sc[1]) == PAT_DOWN)))
-      return 0;
-  }
-  return 1;
-}
-
-/* segment j of a partition output holds two terms: the one falling (dn)
- * and the one rising (up) */
-static int shared_pair(const plan_out *po, unsigned j, unsigned *dn, unsigned *up)
-{
-  const plan_seg *sc = &po->sc[po->seg[j]];
-  if (po->seg[j + 1] - po->seg[j] != 2)
-    return 0;
-  *dn = pat(&sc[0]) == PAT_DOWN ? sc[0].term : sc[1].term;
-  *up = pat(&sc[0]) == PAT_DOWN ? sc[1].term : sc[0].term;
-  return 1;
-}
-
-/* The closed form's coefficients of one output (see partition_output): per
- * term, A(h) = h (c0 + c1 h) and M(h) = h (c2 + h (c3 + c4 h)); segment
- * ends as given, or in the output's normalised coordinate u (q16). */
-static double (*partition_coef(const ctx *x, const fz_model *m, const plan *pl, unsigned o))[5]
-{
-  const plan_out *po = &pl->out[o];
-  const fz_var *v = &m->vars[m->outputs[o]];
-  unsigned nt = v->nterms;
-  double (*c)[5] = emit_alloc(sizeof *c * (nt + 2));
-  for (unsigned j = 0; j < po->nseg; j++) {
-    double p0 = po->p[j], p1 = po->p[j + 1];
-    if (x->q16) {
-      p0 = (p0 - v->min) / (v->max - v->min);
-      p1 = (p1 - v->min) / (v->max - v->min);
-    }
-    double w = p1 - p0;
-    for (unsigned q = po->seg[j]; q < po->seg[j + 1]; q++) {
-      double *k = c[po->sc[q].term];
-      switch (pat(&po->sc[q])) {
-      case PAT_FLAT: /* h over the segment */
-        k[0] += w;
-        k[2] += w * 0.5 * (p0 + p1);
-        break;
-      case PAT_UP:
-        if (pl->act) { /* h s */
-          k[0] += 0.5 * w;
-          k[2] += w * (0.5 * p0 + w / 3);
-        } else { /* min(h, s) */
-          k[0] += w;
-          k[1] -= 0.5 * w;
-          k[2] += w * p0 + 0.5 * w * w;
-          k[3] -= 0.5 * w * p0;
-          k[4] -= w * w / 6;
-        }
-        break;
-      case PAT_DOWN:
-        if (pl->act) { /* h (1 - s) */
-          k[0] += 0.5 * w;
-          k[2] += w * (0.5 * p0 + w / 6);
-        } else { /* min(h, 1 - s) */
-          k[0] += w;
-          k[1] -= 0.5 * w;
-          k[2] += w * p1 - 0.5 * w * w;
-          k[3] -= 0.5 * w * p1;
-          k[4] += w * w / 6;
-        }
-        break;
-      }
-    }
-  }
-  return c;
-}
-
-/* The terms of a partition output numbered by their place along the output
- * (by the first segment each is nonzero on), when then every shared segment
- * pairs a term t falling with t + 1 rising: the centroid can then run over
- * the touched terms only (loop form).  NULL otherwise. */
-static unsigned *partition_order(const fz_model *m, const plan *pl, unsigned o)
-{
-  const plan_out *po = &pl->out[o];
-  unsigned nt = m->vars[m->outputs[o]].nterms, next = 0;
-  unsigned *pos = emit_alloc(sizeof *pos * (nt + 1));
-  unsigned char *seen = emit_alloc(nt + 1u), *shared = emit_alloc(nt + 2u);
-  if (!partition_output(po))
-    return NULL;
-  for (unsigned j = 0; j < po->nseg; j++)
-    for (unsigned q = po->seg[j]; q < po->seg[j + 1]; q++)
-      if (!seen[po->sc[q].term]) {
-        seen[po->sc[q].term] = 1;
-        pos[po->sc[q].term] = next++;
-      }
-  for (unsigned t = 0; t < nt; t++)
-    if (!seen[t])
-      pos[t] = next++;
-  for (unsigned j = 0, dn, up; j < po->nseg; j++) {
-    if (!shared_pair(po, j, &dn, &up))
-      continue;
-    if (pos[up] != pos[dn] + 1 || shared[pos[dn]])
-      return NULL;
-    shared[pos[dn]] = 1;
-  }
-  return pos;
-}
-
 /* the partition closed form over the touched terms lo..hi of output o:
- * tables by h index, then a loop (the loop form) */
+ * tables by place (the loop form) */
 static void partition_tables(const ctx *x, const fz_model *m, const plan *pl, unsigned o)
 {
-  const plan_out *po = &pl->out[o];
-  const fz_var *v = &m->vars[m->outputs[o]];
-  unsigned nt = v->nterms, *pos = x->pos[o];
+  const plan_part *pp = x->part[o];
+  unsigned nt = m->vars[m->outputs[o]].nterms;
   FILE *f = x->f;
   char name[64];
-  double (*c)[5] = partition_coef(x, m, pl, o), (*cp)[5] = emit_alloc(sizeof *cp * (nt + 2));
-  double (*s)[3] = emit_alloc(sizeof *s * (nt + 2));
-  for (unsigned t = 0; t < nt; t++)
-    memcpy(cp[pos[t]], c[t], sizeof *c);
-  for (unsigned j = 0, dn, up; j < po->nseg; j++) {
-    if (!shared_pair(po, j, &dn, &up))
-      continue;
-    double p0 = po->p[j], p1 = po->p[j + 1];
-    if (x->q16) {
-      p0 = (p0 - v->min) / (v->max - v->min);
-      p1 = (p1 - v->min) / (v->max - v->min);
-    }
-    if (pl->act) { /* half the width, the start, a third of the width */
-      s[pos[dn]][0] = 0.5 * (p1 - p0);
-      s[pos[dn]][1] = p0;
-      s[pos[dn]][2] = (p1 - p0) / 3;
-    } else { /* the width and the width times the middle */
-      s[pos[dn]][0] = p1 - p0;
-      s[pos[dn]][1] = (p1 - p0) * 0.5 * (p0 + p1);
-    }
-  }
   unsigned ncoef = pl->act ? 2u : 5u, nsh = pl->act ? 3u : 2u;
   fprintf(f, "/* output %u: per term (numbered by place), the area h (c0%s) and the moment\n"
              " * h (c%s) of its clipped shape; per term t, the segment it shares with t + 1: %s */\n",
@@ -1010,7 +816,7 @@ static void partition_tables(const ctx *x, const fz_model *m, const plan *pl, un
     fputs(t ? ",\n  {" : "\n  {", f);
     for (unsigned k = 0; k < ncoef; k++) {
       unsigned kk = pl->act ? (k ? 2u : 0u) : k;
-      fprintf(f, "%s%s", k ? ", " : "", L(x, V_DEG, cp[t][kk], NULL));
+      fprintf(f, "%s%s", k ? ", " : "", L(x, V_DEG, pp->coef[t][kk], NULL));
     }
     fputc('}', f);
   }
@@ -1020,7 +826,7 @@ static void partition_tables(const ctx *x, const fz_model *m, const plan *pl, un
   for (unsigned t = 0; t <= nt; t++) {
     fputs(t ? ",\n  {" : "\n  {", f);
     for (unsigned k = 0; k < nsh; k++)
-      fprintf(f, "%s%s", k ? ", " : "", L(x, V_DEG, s[t][k], NULL));
+      fprintf(f, "%s%s", k ? ", " : "", L(x, V_DEG, pp->shared[t][k], NULL));
     fputc('}', f);
   }
   fputs("\n};\n", f);
@@ -1092,7 +898,8 @@ static void output_partition(const ctx *x, const fz_model *m, const plan *pl, un
   unsigned nt = m->vars[m->outputs[o]].nterms;
   FILE *f = x->f;
   char b[6][64];
-  double (*c)[5] = partition_coef(x, m, pl, o);
+  double (*c)[5] = emit_alloc(sizeof *c * (nt + 2));
+  plan_part_coef(m, pl, o, 0, c);
   fprintf(f, "  /* a partition of triangle and trapezoid edges: closed form, no tests */\n"
              "  A = 0;\n  M = 0;\n");
   for (unsigned t = 0; t < nt; t++) {
@@ -1110,7 +917,7 @@ static void output_partition(const ctx *x, const fz_model *m, const plan *pl, un
               lit(x, k[2], b[2], 64), o, t, lit(x, k[3], b[3], 64), o, t, lit(x, k[4], b[4], 64));
   }
   for (unsigned j = 0, dn, up; j < po->nseg; j++) {
-    if (!shared_pair(po, j, &dn, &up))
+    if (!plan_shared_pair(po, j, &dn, &up))
       continue;
     double p0 = po->p[j], p1 = po->p[j + 1], w = p1 - p0;
     if (pl->act) {
@@ -1157,11 +964,11 @@ static void output_exact(const ctx *x, const plan *pl, unsigned o)
       one_call(x, o, &sc[0], p0, p1, "    ");
     } else if (n == 2) {
       unsigned t1 = sc[0].term, t2 = sc[1].term;
-      int a = pat(&sc[0]), b = pat(&sc[1]);
-      if ((a == PAT_DOWN && b == PAT_UP) || (a == PAT_UP && b == PAT_DOWN)) {
+      int a = plan_pat(&sc[0]), b = plan_pat(&sc[1]);
+      if ((a == PLAN_DOWN && b == PLAN_UP) || (a == PLAN_UP && b == PLAN_DOWN)) {
         /* xpair is right when either height is 0 too: one test, not three
          * (heights are >= 0, so the sum is 0 only when both are) */
-        unsigned dn = a == PAT_DOWN ? t1 : t2, up = a == PAT_DOWN ? t2 : t1;
+        unsigned dn = a == PLAN_DOWN ? t1 : t2, up = a == PLAN_DOWN ? t2 : t1;
         fprintf(f, "  if (h%u[%u] + h%u[%u] > 0)\n    %s_xpair(%s, %s, h%u[%u], h%u[%u], &A, &M);\n",
                 o, t1, o, t2, x->p, p0, p1, o, dn, o, up);
         continue;
@@ -1252,7 +1059,7 @@ static void output_assign(const ctx *x, const fz_model *m, const emit_names *n, 
 static int unrolled_check(const fz_model *m, const emit_opts *o, plan *pl)
 {
   for (unsigned k = 0; k < pl->nout; k++)
-    if (!partition_order(m, pl, k)) {
+    if (!plan_part_build(m, pl, k, 1)) {
       snprintf(pl->why, sizeof pl->why,
                "output '%s' is not a chain of triangle and trapezoid edges that overlap "
                "pairwise, the one shape the unrolled q16 code has a closed form for "
@@ -1267,7 +1074,7 @@ static int unrolled_check(const fz_model *m, const emit_opts *o, plan *pl)
 static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n,
                       const plan *pl, FILE *f)
 {
-  ctx x = { f, o, o->prefix, emit_vtype(o, V_DEG), emit_vtype(o, V_BRK), EMIT_Q16(o), NULL, 0 };
+  ctx x = { f, o, o->prefix, emit_vtype(o, V_DEG), emit_vtype(o, V_BRK), EMIT_Q16(o), NULL, NULL, 0 };
   const char *p = o->prefix;
   char cm[256], b[64];
   int sampled = o->centroid.centroid == FZ_CENTROID_SAMPLED, loops = 0;
@@ -1277,9 +1084,12 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
       maxseg = pl->out[k].maxseg;
   /* the loop form where an output allows it (q16: unrolled_check made sure) */
   x.pos = emit_alloc(sizeof *x.pos * (pl->nout + 1));
+  x.part = emit_alloc(sizeof *x.part * (pl->nout + 1));
   for (unsigned k = 0; !sampled && k < pl->nout; k++)
-    if ((x.pos[k] = partition_order(m, pl, k)) != NULL)
+    if ((x.part[k] = plan_part_build(m, pl, k, x.q16)) != NULL) {
+      x.pos[k] = x.part[k]->pos;
       loops = 1;
+    }
   search *sr = emit_alloc(sizeof *sr * (pl->nin + 1));
   int cells = 0; /* some input needs c, the point-or-interval cell */
   x.lohi = pl->grid && loops;
@@ -1456,7 +1266,7 @@ static void emit_fast(const fz_model *m, const emit_opts *o, const emit_names *n
       fputs("  }\n", f);
     } else if (x.pos[k]) {
       output_loop(&x, pl, k);
-    } else if (partition_output(&pl->out[k])) {
+    } else if (plan_is_partition(&pl->out[k])) {
       output_partition(&x, m, pl, k);
     } else {
       output_exact(&x, pl, k);

@@ -28,11 +28,12 @@
  *   input slopes         Q29 per Q32 unit in int64_t: round(slope * 2^29)
  *   output positions     Q29 of the output's normalised coordinate
  *                        u = (y - min) / (max - min), 0 .. 2^29
- *   areas and moments    Q58 in int64_t
+ *   areas and moments    Q58 in int64_t (the engine keeps six times the moment)
  */
 #ifndef FZ_TABLE_H
 #define FZ_TABLE_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #ifdef __cplusplus
@@ -63,6 +64,14 @@ extern "C" {
     const uint16_t *cterm;                                                        \
     const R *cy;                                                                  \
     const B *cs;                                                                  \
+    /* bins: NULL, or the last breakpoint at or below each of nbin + 1 equal    */ \
+    /* bins, every bin narrower than any gap: bin (x - brk[0]) * bscale (float  */ \
+    /* and double; a hundredth of a bin lower, for rounding) or (x - brk[0])    */ \
+    /* >> bshift (q16), then one comparison finds the breakpoint                */ \
+    uint16_t nbin;                                                                \
+    const uint16_t *bin;                                                          \
+    R bscale;                                                                     \
+    uint8_t bshift;                                                               \
   } fzt_input_##S;
 
 /* Rule index and engine entry points, shared by every precision. */
@@ -98,8 +107,9 @@ extern "C" {
     const R *rw;              /* rule weights, NULL when all are 1              */ \
   } fzt_model_##S;                                                                \
                                                                                   \
-  /* x[nin] in, y[nout] in/out; scratch: mu[nin*maxact], t[nin*(maxact+2)],      */ \
-  /* h[sum of the outputs' term counts + 1] */                                     \
+  /* x[nin] in, y[nout] in/out; scratch: mu[nin*maxact],                         */ \
+  /* t[nin*(maxact+2) + 2*nout], h[sum of the outputs' term counts + 1], which   */ \
+  /* must come zeroed */                                                           \
   void fzt_eval_##S(const fzt_model_##S *m, const R *x, R *y, R *mu, uint16_t *t, \
                     R *h);                                                        \
   /* the same for a grid model with the exact centroid and min_degree 0 */       \
@@ -117,6 +127,10 @@ extern "C" {
     const R *sya, *syb;       /* ... to syb at p[j+1]                           */ \
     uint8_t default_kind;     /* FZT_DEFAULT_*                                  */ \
     R default_value;                                                              \
+    /* the partition closed form (fclc/emit.h), terms numbered by place: per    */ \
+    /* term pc[5 t ..] (ACT PROD: pc[2 t ..]) and per term ps[2 t ..] (PROD:    */ \
+    /* ps[3 t ..]) for the segment it shares with t + 1; NULL: the segments      */ \
+    const R *pc, *ps;                                                             \
   } fzt_output_##S;                                                               \
   FZT_DECLARE_MODEL(R, S)
 
@@ -137,6 +151,7 @@ typedef struct {
   const int32_t *sya, *syb; /* Q29                                            */
   uint8_t default_kind;     /* FZT_DEFAULT_*                                  */
   int32_t default_value;    /* Q16.16                                         */
+  const int32_t *pc, *ps;   /* the closed form, in u (Q29), or NULL           */
 } fzt_output_q16;
 FZT_DECLARE_MODEL(int32_t, q16)
 

@@ -15,21 +15,26 @@
  *   FZT_FIXED and, as static functions named through FZT_S (the
  *   floating-point precisions get the plain ones below):
  *   mul(a, b)        a * b                 (degrees, a degree and a line)
+ *   muls(a, b)       a * b                 (either sign)
  *   lerp(a, b, s)    a + s (b - a)         (s in [0, 1])
  *   frac(n, d)       n / d                 (in [0, 1] where it is called)
  *   xin(x)           an input as a breakpoint value
  *   mu(dv, cy, cs)   cy + dv cs: a membership from its cell's line
+ *   bin(in, v)       the bin of input value v (fz_table.h)
  *   trap(x0, f0, x1, f1, A, M)  add the area and first moment of a line
+ *   acc(A, a, b), accm(M, a, b) add a b to an area, to a moment
  *   centroid(out, A, M, y)      y = M / A mapped to the output (A > 0)
  *
- * One evaluation: clamp each input, find its cell by binary search over the
- * breakpoints and keep the cell's nonzero terms (at most maxact); fire only
- * the rules those terms can reach (odometer over the active terms through the
- * dense grid index, or the per-term rule lists); keep per output term the
- * largest firing degree (ACCU MAX: max over rules of clip(h_r, mu) is
- * clip(max h_r, mu) for MIN and PROD implication); then integrate the upper
- * envelope of the clipped output terms exactly, segment by segment, or at N
- * sample points when a sampling peer is to be reproduced.
+ * One evaluation: clamp each input, find its cell (through its bins and one
+ * comparison, or by binary search over the breakpoints) and keep the cell's
+ * nonzero terms (at most maxact); fire only the rules those terms can reach
+ * (odometer over the active terms through the dense grid index, or the
+ * per-term rule lists); keep per output term the largest firing degree (ACCU
+ * MAX: max over rules of clip(h_r, mu) is clip(max h_r, mu) for MIN and PROD
+ * implication), and the lowest and highest term touched; then integrate the
+ * upper envelope of the clipped output terms exactly: by the partition
+ * closed form over the touched terms when the table has it, else segment by
+ * segment, or at N sample points when a sampling peer is to be reproduced.
  *
  * No floating-point value is compared with == or != (-Wfloat-equal): the
  * tests that need equality use the invariants instead (0 <= mu <= 1, x past
@@ -79,6 +84,31 @@ static R FZT_S(mu)(R dv, R cy, R cs)
 {
   return cy + dv * cs;
 }
+
+#ifndef FZT_SMALL
+/* v - brk[0] lies in [0, max - min], so the bin in [0, nbin] */
+static unsigned FZT_S(bin)(const FZT_S(fzt_input) *in, R v)
+{
+  return (unsigned)((v - in->brk[0]) * in->bscale);
+}
+#endif
+
+#ifndef FZT_SMALL
+static R FZT_S(muls)(R a, R b)
+{
+  return a * b;
+}
+
+static void FZT_S(acc)(R *s, R a, R b)
+{
+  *s += a * b;
+}
+
+static void FZT_S(accm)(R *s, R a, R b)
+{
+  *s += a * b;
+}
+#endif
 
 /* area and first moment of the line (x0, f0) - (x1, f1) */
 static void FZT_S(trap)(R x0, R f0, R x1, R f1, R *A, R *M)
@@ -170,9 +200,11 @@ static void FZT_S(xpair)(R p0, R p1, R h1, R h2, FZT_ACC *A, FZT_ACC *M)
 {
   R v, s, q1, q2;
   if (!(h1 < HALF_) && !(h2 < HALF_)) {
-    v = s = HALF_;
+    v = HALF_;
+    s = HALF_;
   } else if (h1 <= h2) {
-    v = s = h1;
+    v = h1;
+    s = h1;
   } else {
     v = h2;
     s = ONE_ - h2;
@@ -290,6 +322,42 @@ static void FZT_S(cog_exact)(const FZT_S(fzt_output) *out, const R *h, int prod,
   }
 }
 
+#ifndef FZT_SMALL
+/* The partition closed form (fclc/emit.h) over the touched terms lo..hi,
+ * numbered by place: per term the area and moment of its clipped shape, a
+ * polynomial in its height, less on the segment it shares with the next the
+ * part under both.  h[hi + 1] may belong to the next output: the last term
+ * shares no segment (ps is 0 there), so it adds nothing. */
+static void FZT_S(cog_part)(const FZT_S(fzt_output) *out, const R *h, unsigned lo, unsigned hi,
+                            int prod, FZT_ACC *A, FZT_ACC *M)
+{
+  for (unsigned t = lo; t <= hi; t++) {
+    R ht = h[t], hn = h[t + 1];
+    if (prod) {
+      const R *c = &out->pc[2 * t], *s = &out->ps[3 * t];
+      FZT_S(acc)(A, ht, c[0]);
+      FZT_S(accm)(M, ht, c[1]);
+      if (ht > 0 && hn > 0) {
+        /* a triangle of height ht hn / (ht + hn), its apex at ht / (ht + hn) */
+        R sum = ht + hn, v = FZT_S(frac)(FZT_S(mul)(ht, hn), sum);
+        R at = s[1] + FZT_S(mul)(s[2], ONE_ + FZT_S(frac)(ht, sum));
+        FZT_S(acc)(A, -s[0], v);
+        FZT_S(accm)(M, -FZT_S(mul)(s[0], v), at);
+      }
+    } else {
+      const R *c = &out->pc[5 * t], *s = &out->ps[2 * t];
+      R q = hn < ht ? hn : ht;
+      FZT_S(acc)(A, ht, c[0] + FZT_S(muls)(ht, c[1]));
+      FZT_S(accm)(M, ht, c[2] + FZT_S(muls)(ht, c[3] + FZT_S(muls)(ht, c[4])));
+      q = q < HALF_ ? q : HALF_;
+      q -= FZT_S(mul)(q, q);
+      FZT_S(acc)(A, -s[0], q);
+      FZT_S(accm)(M, -s[1], q);
+    }
+  }
+}
+#endif
+
 #ifndef FZT_NO_SAMPLED
 /* sampled centroid: the sample points of fz_eval.h's fz_sample_rule */
 static void FZT_S(cog_sampled)(const FZT_S(fzt_output) *out, const R *h, int prod,
@@ -325,7 +393,7 @@ static void FZT_S(cog_sampled)(const FZT_S(fzt_output) *out, const R *h, int pro
 static int FZT_S(fuzzify)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, uint16_t *t)
 {
   unsigned ma = m->maxact, nin = m->nin;
-  uint16_t *na = t + nin * ma, *idx = na + nin;
+  uint16_t *na = &t[nin * ma], *idx = &na[nin];
   int empty = 0;
   for (unsigned i = 0; i < nin; i++) {
     const FZT_S(fzt_input) *in = &m->in[i];
@@ -342,6 +410,14 @@ static int FZT_S(fuzzify)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, ui
       v = in->brk[hi];
       lo = hi;
     }
+#ifndef FZT_SMALL
+    if (in->bin != NULL) {
+      lo = in->bin[FZT_S(bin)(in, v)];
+      if (lo < hi && v >= in->brk[lo + 1])
+        lo++;
+      hi = lo;
+    }
+#endif
     while (hi - lo > 1) {
       unsigned mid = (lo + hi) / 2;
       if (in->brk[mid] <= v)
@@ -351,13 +427,11 @@ static int FZT_S(fuzzify)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, ui
     }
     unsigned c = 2 * lo + (v > in->brk[lo]), n = 0; /* v >= brk[lo] */
     FZT_B dv = v - in->brk[lo];
-    for (unsigned j = in->cell[c]; j < in->cell[c + 1]; j++) {
-      R u = FZT_S(mu)(dv, in->cy[j], in->cs[j]);
-      if (u > 0) {
-        mu[i * ma + n] = u;
-        t[i * ma + n] = in->cterm[j];
-        n++;
-      }
+    /* the cell's terms are nonzero inside it; at its ends a value may round
+     * to 0 or just below, which fires nothing (0 or less is no height) */
+    for (unsigned j = in->cell[c]; j < in->cell[c + 1]; j++, n++) {
+      mu[i * ma + n] = FZT_S(mu)(dv, in->cy[j], in->cs[j]);
+      t[i * ma + n] = in->cterm[j];
     }
     na[i] = (uint16_t)n;
     idx[i] = 0;
@@ -366,31 +440,140 @@ static int FZT_S(fuzzify)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, ui
   return empty;
 }
 
-/* dense grid: every combination of active terms is one rule (or none);
- * h[] gets, per output term, the largest degree that concludes it */
+/* What the grid walk reads of the model, read once: stores through t and h
+ * could otherwise alias the model's fields and make the compiler reload
+ * them at every combination. */
+typedef struct {
+  unsigned nout, gnone;
+  const uint8_t *g4, *g8;
+  const uint16_t *g16;
+  const R *gw;
+  const FZT_S(fzt_output) *out;
+  R *h;
+  uint16_t *lh;
+} FZT_S(grid_walk);
+
+/* one combination: rule `combo` fires with degree d; h[] keeps, per output
+ * term, the largest degree that concludes it, and lh[] the lowest and
+ * highest term concluded */
+static void FZT_S(leaf)(const FZT_S(grid_walk) *w, R d, uint32_t combo)
+{
+  if (w->gw != NULL)
+    d = FZT_S(mul)(d, w->gw[combo]);
+  for (unsigned o = 0, off = 0; o < w->nout; off += w->out[o].nterms, o++) {
+    uint32_t g = combo * w->nout + o;
+    unsigned term = w->g8 != NULL   ? w->g8[g]
+                  : w->g4 != NULL   ? (unsigned)(w->g4[g >> 1] >> (4 * (g & 1))) & 15u
+                                    : w->g16[g];
+    if (term != w->gnone) {
+      if (d > w->h[off + term])
+        w->h[off + term] = d;
+      if (term < w->lh[2 * o])
+        w->lh[2 * o] = (uint16_t)term;
+      if (term > w->lh[2 * o + 1])
+        w->lh[2 * o + 1] = (uint16_t)term;
+    }
+  }
+}
+
+#define AND_(d, u) (prod ? FZT_S(mul)(d, u) : (u) < (d) ? (u) : (d))
+
+#ifndef FZT_SMALL
+/* One output, two or three inputs (most models): nested loops that carry
+ * the degree and rule index so far, the grid read written out for the
+ * table's kind (G_ reads entry r), the touched range kept in registers. */
+#define ONE_LEAF_(G_, d, r)                                                     \
+  do {                                                                          \
+    unsigned term_ = (G_(r));                                                   \
+    if (term_ != gnone) {                                                       \
+      if ((d) > h[term_])                                                       \
+        h[term_] = (d);                                                         \
+      lo = term_ < lo ? term_ : lo;                                             \
+      hi = term_ > hi ? term_ : hi;                                             \
+    }                                                                           \
+  } while (0)
+#define WALK_(G_)                                                               \
+  do {                                                                          \
+    for (unsigned a = 0; a < na[0]; a++) {                                      \
+      R d0 = mu[a];                                                             \
+      uint32_t r0 = (uint32_t)t[a] * st[0];                                     \
+      for (unsigned b = 0; b < na[1]; b++) {                                    \
+        R d1 = AND_(d0, mu[ma + b]);                                            \
+        uint32_t r1 = r0 + (uint32_t)t[ma + b] * st[1];                         \
+        if (nin == 2) {                                                         \
+          ONE_LEAF_(G_, d1, r1);                                                \
+          continue;                                                             \
+        }                                                                       \
+        for (unsigned c = 0; c < na[2]; c++) {                                  \
+          R d2 = AND_(d1, mu[2 * ma + c]);                                      \
+          ONE_LEAF_(G_, d2, r1 + (uint32_t)t[2 * ma + c] * st[2]);              \
+        }                                                                       \
+      }                                                                         \
+    }                                                                           \
+  } while (0)
+#define G8_(r) g8[r]
+#define G4_(r) ((unsigned)(g4[(r) >> 1] >> (4 * ((r) & 1))) & 15u)
+#define G16_(r) g16[r]
+
+static void FZT_S(walk1)(const FZT_S(fzt_model) *m, const R *mu, const uint16_t *t, R *h,
+                         uint16_t *lh)
+{
+  const unsigned ma = m->maxact, nin = m->nin, gnone = m->gnone;
+  const int prod = m->and_prod;
+  const uint32_t *st = m->stride;
+  const uint8_t *g4 = m->g4, *g8 = m->g8;
+  const uint16_t *g16 = m->g16, *na = &t[nin * ma];
+  unsigned lo = lh[0], hi = lh[1];
+  if (g8 != NULL)
+    WALK_(G8_);
+  else if (g4 != NULL)
+    WALK_(G4_);
+  else
+    WALK_(G16_);
+  lh[0] = (uint16_t)lo;
+  lh[1] = (uint16_t)hi;
+}
+
+#undef ONE_LEAF_
+#undef WALK_
+#undef G8_
+#undef G4_
+#undef G16_
+#endif
+
+/* dense grid: every combination of active terms is one rule (or none),
+ * through an odometer over the inputs' active terms */
 static void FZT_S(fire_grid)(const FZT_S(fzt_model) *m, const R *mu, uint16_t *t, R *h)
 {
-  unsigned ma = m->maxact, nin = m->nin, nout = m->nout;
-  uint16_t *na = t + nin * ma, *idx = na + nin;
+  const unsigned ma = m->maxact, nin = m->nin;
+  const int prod = m->and_prod;
+  const uint32_t *st = m->stride;
+  uint16_t *na = &t[nin * ma], *idx = &na[nin];
+  FZT_S(grid_walk) w;
+#ifndef FZT_SMALL
+  if (m->nout == 1 && m->gw == NULL && (nin == 2 || nin == 3)) {
+    FZT_S(walk1)(m, mu, t, h, &idx[nin]);
+    return;
+  }
+#endif
+  w.nout = m->nout;
+  w.gnone = m->gnone;
+  w.g4 = m->g4;
+  w.g8 = m->g8;
+  w.g16 = m->g16;
+  w.gw = m->gw;
+  w.out = m->out;
+  w.h = h;
+  w.lh = &idx[nin];
   for (;;) {
     R d = mu[idx[0]];
-    unsigned long combo = (unsigned long)t[idx[0]] * m->stride[0];
-    for (unsigned i = 1; i < nin; i++) {
-      R u = mu[i * ma + idx[i]];
-      d = m->and_prod ? FZT_S(mul)(d, u) : u < d ? u : d;
-      combo += (unsigned long)t[i * ma + idx[i]] * m->stride[i];
+    uint32_t combo = (uint32_t)t[idx[0]] * st[0];
+    for (unsigned i = 1, base = ma; i < nin; i++, base += ma) {
+      R u = mu[base + idx[i]];
+      d = AND_(d, u);
+      combo += (uint32_t)t[base + idx[i]] * st[i];
     }
-    if (m->gw)
-      d = FZT_S(mul)(d, m->gw[combo]);
-    unsigned off = 0;
-    for (unsigned o = 0; o < nout; o++) {
-      unsigned long g = combo * nout + o;
-      unsigned term = m->g4 ? (unsigned)(m->g4[g >> 1] >> (4 * (g & 1))) & 15u
-                    : m->g8 ? m->g8[g] : m->g16[g];
-      if (term != m->gnone && d > h[off + term])
-        h[off + term] = d;
-      off += m->out[o].nterms;
-    }
+    FZT_S(leaf)(&w, d, combo);
     unsigned i = nin;
     while (i > 0 && ++idx[i - 1] == na[i - 1]) {
       idx[i - 1] = 0;
@@ -401,11 +584,13 @@ static void FZT_S(fire_grid)(const FZT_S(fzt_model) *m, const R *mu, uint16_t *t
   }
 }
 
+#undef AND_
+
 /* rule lists: each rule is listed under its first premise term */
 static void FZT_S(fire_lists)(const FZT_S(fzt_model) *m, const R *mu, const uint16_t *t, R *h)
 {
   unsigned ma = m->maxact, nin = m->nin;
-  const uint16_t *na = t + nin * ma;
+  const uint16_t *na = &t[nin * ma];
   for (unsigned i = 0; i < nin; i++)
     for (unsigned n = 0; n < na[i]; n++) {
       unsigned g = m->term_off[i] + t[i * ma + n];
@@ -433,14 +618,17 @@ static void FZT_S(fire_lists)(const FZT_S(fzt_model) *m, const R *mu, const uint
     }
 }
 
-/* h[] to zero; returns its length */
-static unsigned FZT_S(clear)(const FZT_S(fzt_model) *m, R *h)
+/* each output's touched range to empty (h[] comes zeroed); returns h's
+ * length */
+static unsigned FZT_S(clear)(const FZT_S(fzt_model) *m, uint16_t *t)
 {
+  uint16_t *lh = &t[m->nin * (m->maxact + 2u)];
   unsigned nh = 0;
-  for (unsigned o = 0; o < m->nout; o++)
+  for (unsigned o = 0; o < m->nout; o++) {
+    lh[2 * o] = m->out[o].nterms;
+    lh[2 * o + 1] = 0;
     nh += m->out[o].nterms;
-  for (unsigned k = 0; k <= nh; k++)
-    h[k] = 0;
+  }
   return nh;
 }
 
@@ -450,6 +638,31 @@ static void FZT_S(result)(const FZT_S(fzt_output) *out, FZT_ACC A, FZT_ACC M, R 
     FZT_S(centroid)(out, A, M, y);
   else if (out->default_kind == FZT_DEFAULT_COPY)
     *y = out->default_value;
+  else {
+    /* DEFAULT NC: y keeps its value */
+  }
+}
+
+/* the exact centroid of every output: the closed form where the table has
+ * it, else segment by segment */
+static void FZT_S(cog_all)(const FZT_S(fzt_model) *m, const R *h, const uint16_t *t, R *y)
+{
+  const uint16_t *lh = &t[m->nin * (m->maxact + 2u)];
+  unsigned off = 0;
+  (void)lh;
+  for (unsigned o = 0; o < m->nout; o++) {
+    const FZT_S(fzt_output) *out = &m->out[o];
+    FZT_ACC A = 0, M = 0;
+#ifndef FZT_SMALL
+    if (out->pc != NULL) {
+      if (lh[2 * o] <= lh[2 * o + 1])
+        FZT_S(cog_part)(out, &h[off], lh[2 * o], lh[2 * o + 1], m->act_prod, &A, &M);
+    } else
+#endif
+      FZT_S(cog_exact)(out, &h[off], m->act_prod, &A, &M);
+    FZT_S(result)(out, A, M, &y[o]);
+    off += out->nterms;
+  }
 }
 
 void FZT_S(fzt_eval)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, uint16_t *t,
@@ -458,28 +671,36 @@ void FZT_S(fzt_eval)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, uint16_
   int empty = FZT_S(fuzzify)(m, x, y, mu, t);
   if (empty < 0)
     return;
-  unsigned nh = FZT_S(clear)(m, h);
-  if (m->stride && !empty)
+  unsigned nh = FZT_S(clear)(m, t);
+  if (m->stride != NULL && !empty) {
     FZT_S(fire_grid)(m, mu, t, h);
-  else if (!m->stride)
+  } else if (m->stride == NULL) {
+    /* the lists do not track the touched terms: all of them */
+    uint16_t *lh = &t[m->nin * (m->maxact + 2u)];
     FZT_S(fire_lists)(m, mu, t, h);
+    for (unsigned o = 0; o < m->nout; o++) {
+      lh[2 * o] = 0;
+      lh[2 * o + 1] = (uint16_t)(m->out[o].nterms - 1u);
+    }
+  }
   /* a rule below min_degree does not fire: as heights are maxima over the
    * rules, dropping the heights below it is the same */
   for (unsigned k = 0; m->min_degree > 0 && k < nh; k++)
     if (h[k] < m->min_degree)
       h[k] = 0;
-  unsigned off = 0;
-  for (unsigned o = 0; o < m->nout; o++) {
-    FZT_ACC A = 0, M = 0;
 #ifndef FZT_NO_SAMPLED
-    if (m->samples)
-      FZT_S(cog_sampled)(&m->out[o], h + off, m->act_prod, m->samples, m->sample_rule, &A, &M);
-    else
-#endif
-      FZT_S(cog_exact)(&m->out[o], h + off, m->act_prod, &A, &M);
-    FZT_S(result)(&m->out[o], A, M, &y[o]);
-    off += m->out[o].nterms;
+  if (m->samples) {
+    unsigned off = 0;
+    for (unsigned o = 0; o < m->nout; o++) {
+      FZT_ACC A = 0, M = 0;
+      FZT_S(cog_sampled)(&m->out[o], &h[off], m->act_prod, m->samples, m->sample_rule, &A, &M);
+      FZT_S(result)(&m->out[o], A, M, &y[o]);
+      off += m->out[o].nterms;
+    }
+    return;
   }
+#endif
+  FZT_S(cog_all)(m, h, t, y);
 }
 
 /* The same for a rule grid, the exact centroid and no min_degree, which is
@@ -491,16 +712,10 @@ void FZT_S(fzt_eval_grid)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, ui
   int empty = FZT_S(fuzzify)(m, x, y, mu, t);
   if (empty < 0)
     return;
-  FZT_S(clear)(m, h);
+  (void)FZT_S(clear)(m, t);
   if (!empty)
     FZT_S(fire_grid)(m, mu, t, h);
-  unsigned off = 0;
-  for (unsigned o = 0; o < m->nout; o++) {
-    FZT_ACC A = 0, M = 0;
-    FZT_S(cog_exact)(&m->out[o], h + off, m->act_prod, &A, &M);
-    FZT_S(result)(&m->out[o], A, M, &y[o]);
-    off += m->out[o].nterms;
-  }
+  FZT_S(cog_all)(m, h, t, y);
 }
 
 #undef R

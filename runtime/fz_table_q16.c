@@ -42,6 +42,14 @@ static int32_t mul_q16(int32_t a, int32_t b)
   return (int32_t)(((uint64_t)(uint32_t)a * (uint32_t)b + 0x10000000u) >> 29);
 }
 
+#ifndef FZT_SMALL
+/* a * b in Q29, either sign */
+static int32_t muls_q16(int32_t a, int32_t b)
+{
+  return (int32_t)asr_q16((int64_t)a * b + 0x10000000, 29);
+}
+#endif
+
 /* a + s (b - a), s in [0, 2^29] */
 static int32_t lerp_q16(int32_t a, int32_t b, int32_t s)
 {
@@ -61,6 +69,14 @@ static int64_t xin_q16(int32_t x)
   return (int64_t)x * 65536;
 }
 
+#ifndef FZT_SMALL
+/* v - brk[0] >= 0: the bin is a shift (q16 bins are powers of two) */
+static unsigned bin_q16(const fzt_input_q16 *in, int64_t v)
+{
+  return (unsigned)((uint64_t)(v - in->brk[0]) >> in->bshift);
+}
+#endif
+
 /* cy + dv cs: dv >= 0 is the input past its cell's breakpoint (Q32.32), cs
  * the slope (Q29 per Q32 unit); |dv cs| <= 2^61 as the line changes by at
  * most 1 over the cell */
@@ -71,21 +87,36 @@ static int32_t mu_q16(int64_t dv, int32_t cy, int64_t cs)
 }
 
 /* area and first moment of the line (x0, f0) - (x1, f1), x0 <= x1: all
- * four in [0, 2^29]; A and M in Q58 (both at most 1: the aggregate lies in
- * the unit square of the normalised output) */
+ * four in [0, 2^29].  A is the area in Q58 and M six times the moment
+ * (which saves a 64-bit division by 6 per piece: libgcc's on Cortex-M);
+ * both fit, as the aggregate lies in the unit square of the normalised
+ * output (A <= 1, M <= 1/2). */
 static void trap_q16(int32_t x0, int32_t f0, int32_t x1, int32_t f1, int64_t *A, int64_t *M)
 {
   int64_t w = (int64_t)x1 - x0;
   int64_t t = (int64_t)f0 * (2 * (int64_t)x0 + x1) + (int64_t)f1 * ((int64_t)x0 + 2 * (int64_t)x1);
   *A += (w * ((int64_t)f0 + f1)) >> 1;
-  t /= 6; /* <= 2^58 */
-  *M += w * (t >> 29) + ((w * (t & 0x1fffffff)) >> 29);
+  *M += w * (t >> 29) + ((w * (t & 0x1fffffff)) >> 29); /* t <= 6 2^58 */
 }
 
-/* y = min + (M / A) span, A > 0, 0 <= M <= A (the centroid lies in [0, 1]) */
+#ifndef FZT_SMALL
+/* a b (Q29 each) added to an area (Q58) and to six times a moment */
+static void acc_q16(int64_t *s, int32_t a, int32_t b)
+{
+  *s += (int64_t)a * b;
+}
+
+static void accm_q16(int64_t *s, int32_t a, int32_t b)
+{
+  *s += 6 * ((int64_t)a * b);
+}
+#endif
+
+/* y = min + (M / 6 A) span, A > 0, 0 <= M <= 6 A (the centroid lies in
+ * [0, 1]) */
 static void centroid_q16(const fzt_output_q16 *out, int64_t A, int64_t M, int32_t *y)
 {
-  uint64_t d = (uint64_t)A, n = M > 0 ? (uint64_t)M : 0u, q;
+  uint64_t d = 6 * (uint64_t)A, n = M > 0 ? (uint64_t)M : 0u, q;
   unsigned sh = out->span_shift + 13u; /* Q29 * (span << span_shift) -> Q16.16 */
   /* scale both below 2^32 keeping 31 bits of d (n is about d or less), so
    * that n 2^29 fits */
