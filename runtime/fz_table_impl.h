@@ -266,7 +266,8 @@ static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, con
   }
 #endif
   /* otherwise each line bends where it meets its height; split there */
-  s[ns++] = 0;
+  s[ns] = 0;
+  ns++;
   for (unsigned i = 0; i < k; i++)
     if ((ya[i] < h[i] && yb[i] > h[i]) || (ya[i] > h[i] && yb[i] < h[i])) {
       R c = FZT_S(frac)(h[i] - ya[i], yb[i] - ya[i]);
@@ -278,7 +279,8 @@ static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, con
       s[j] = c;
       ns++;
     }
-  s[ns++] = ONE_;
+  s[ns] = ONE_;
+  ns++;
   for (unsigned j = 0; j + 1 < ns; j++) {
     R sa = s[j], sb = s[j + 1];
     if (!(sb > sa))
@@ -456,10 +458,9 @@ typedef struct {
 /* one combination: rule `combo` fires with degree d; h[] keeps, per output
  * term, the largest degree that concludes it, and lh[] the lowest and
  * highest term concluded */
-static void FZT_S(leaf)(const FZT_S(grid_walk) *w, R d, uint32_t combo)
+static void FZT_S(leaf)(const FZT_S(grid_walk) *w, R degree, uint32_t combo)
 {
-  if (w->gw != NULL)
-    d = FZT_S(mul)(d, w->gw[combo]);
+  const R d = w->gw != NULL ? FZT_S(mul)(degree, w->gw[combo]) : degree;
   for (unsigned o = 0, off = 0; o < w->nout; off += w->out[o].nterms, o++) {
     uint32_t g = combo * w->nout + o;
     unsigned term = w->g8 != NULL   ? w->g8[g]
@@ -468,10 +469,12 @@ static void FZT_S(leaf)(const FZT_S(grid_walk) *w, R d, uint32_t combo)
     if (term != w->gnone) {
       if (d > w->h[off + term])
         w->h[off + term] = d;
+#ifndef FZT_SMALL /* the touched range is for the closed form only */
       if (term < w->lh[2 * o])
         w->lh[2 * o] = (uint16_t)term;
       if (term > w->lh[2 * o + 1])
         w->lh[2 * o + 1] = (uint16_t)term;
+#endif
     }
   }
 }
@@ -672,9 +675,7 @@ void FZT_S(fzt_eval)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, uint16_
   if (empty < 0)
     return;
   unsigned nh = FZT_S(clear)(m, t);
-  if (m->stride != NULL && !empty) {
-    FZT_S(fire_grid)(m, mu, t, h);
-  } else if (m->stride == NULL) {
+  if (m->stride == NULL) {
     /* the lists do not track the touched terms: all of them */
     uint16_t *lh = &t[m->nin * (m->maxact + 2u)];
     FZT_S(fire_lists)(m, mu, t, h);
@@ -682,6 +683,10 @@ void FZT_S(fzt_eval)(const FZT_S(fzt_model) *m, const R *x, R *y, R *mu, uint16_
       lh[2 * o] = 0;
       lh[2 * o + 1] = (uint16_t)(m->out[o].nterms - 1u);
     }
+  } else if (!empty) {
+    FZT_S(fire_grid)(m, mu, t, h);
+  } else {
+    /* some input has no term: no rule of the grid fires */
   }
   /* a rule below min_degree does not fire: as heights are maxima over the
    * rules, dropping the heights below it is the same */

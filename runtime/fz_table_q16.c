@@ -31,8 +31,9 @@
 /* floor(v / 2^n), 0 < n < 63, without shifting a negative number */
 static int64_t asr_q16(int64_t v, unsigned n)
 {
-  if (v >= 0)
+  if (v >= 0) {
     return (int64_t)((uint64_t)v >> n);
+  }
   return -(int64_t)((uint64_t)(-(v + 1)) >> n) - 1;
 }
 
@@ -126,8 +127,9 @@ static void centroid_q16(const fzt_output_q16 *out, int64_t A, int64_t M, int32_
       n >>= s;
     }
   q = ((n << 29) + d / 2) / d;
-  if (q > (uint64_t)FZT_ONE)
+  if (q > (uint64_t)FZT_ONE) {
     q = (uint64_t)FZT_ONE;
+  }
   q = (q * out->span + ((uint64_t)1 << (sh - 1))) >> sh;
   *y = (int32_t)((int64_t)out->min + (int64_t)q);
 }

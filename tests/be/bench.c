@@ -98,16 +98,17 @@ int main(int argc, char **argv)
 
   if (only) {
     double acc = 0;
+    int k = !strcmp(only, "table") ? 0 : !strcmp(only, "unrolled") ? 1 : 2;
     if (only_n > n)
       only_n = n;
     for (size_t i = 0; i < only_n; i++) {
       const double *r = x + 3 * i;
-      if (!strcmp(only, "table")) {
+      if (k == 0) {
         bt_d_inputs in = { r[0], r[1], r[2] };
         bt_d_outputs out = { 0 };
         bt_d_eval(&in, &out);
         acc += out.beta;
-      } else if (!strcmp(only, "unrolled")) {
+      } else if (k == 1) {
         bu_d_inputs in = { r[0], r[1], r[2] };
         bu_d_outputs out = { 0 };
         bu_d_eval(&in, &out);

@@ -5,8 +5,8 @@
 # the table code, the unrolled code, the reference evaluator and Debian's
 # fuzzylite (`fuzzylite benchmark` on the --emit fuzzylite export, as .fll),
 # their ratios, the largest |error| of each against the exact output,
-# instructions per evaluation under callgrind (the difference between runs
-# of 11000 and 1000 evaluations, over 10000, so start-up cancels), and the
+# instructions per evaluation under callgrind (see below) and their ratios
+# to fuzzylite's, and the
 # time fclc takes to compile FLmRB and a generated 100,000-rule grid.
 # Prints a markdown table.
 cd "$(dirname "$0")/../.." || exit 2
@@ -42,20 +42,25 @@ fi
 $D/bench $M $D/in.fld $fl >$D/result.txt || exit 1
 val() { awk -v k="$1" '$1 == k { print $2 }' $D/result.txt; }
 
-# instructions per evaluation: (Ir(11000 evals) - Ir(1000 evals)) / 10000
+# instructions per evaluation: of the generated code and fz_eval, the
+# inclusive cost of the eval function under callgrind over its calls; of
+# fuzzylite (whose library has no symbols to pick out), (Ir(11000 evals) -
+# Ir(1000 evals)) / 10000, which counts its evaluation loop too
 ir() { # ir NAME COMMAND...: total instructions of a run
   out=$D/cg.$1.out
   shift
   valgrind --tool=callgrind --callgrind-out-file=$out "$@" >/dev/null 2>&1 || { echo "?"; return; }
   awk '/^totals:|^summary:/ { print $2; exit }' $out
 }
-per_eval() { # per_eval KIND: instructions per evaluation of one evaluator
-  a=$(ir $1.1k $D/bench $M $D/in.fld --only $1 1000)
-  b=$(ir $1.11k $D/bench $M $D/in.fld --only $1 11000)
-  awk -v a="$a" -v b="$b" 'BEGIN { if (a == "?" || b == "?") print "?"; else printf "%.0f", (b - a) / 10000 }'
+per_call() { # per_call KIND FUNCTION N: instructions per call of FUNCTION, inclusive, over N calls
+  valgrind --tool=callgrind --callgrind-out-file=$D/cg.$1.out $D/bench $M $D/in.fld --only $1 $3 \
+    >/dev/null 2>&1 || { echo "?"; return; }
+  callgrind_annotate --inclusive=yes --show-percs=no $D/cg.$1.out 2>/dev/null |
+    awk -v f="$2" -v n="$3" '{ c = $1; gsub(",", "", c) } $0 ~ ":" f " " { printf "%.0f", c / n; exit }'
 }
 if command -v valgrind >/dev/null 2>&1; then
-  ir_t=$(per_eval table) ir_u=$(per_eval unrolled) ir_r=$(per_eval ref)
+  ir_t=$(per_call table bt_d_eval 10000) ir_u=$(per_call unrolled bu_d_eval 10000)
+  ir_r=$(per_call ref fz_eval 1000)
   if [ -n "$fl" ]; then
     a=$(ir fl.1k fuzzylite -i $D/flmrb.fll -if fll -o $D/cg.fl1k.fld -of fld -d $D/in1k.fld)
     b=$(ir fl.11k fuzzylite -i $D/flmrb.fll -if fll -o $D/cg.fl11k.fld -of fld -d $D/in11k.fld)
@@ -80,16 +85,17 @@ awk -v t="$t" -v u="$u" -v r="$r" -v f="${fl_ns:-}" -v et="$(val table_err)" -v 
     -v ef="$(val fuzzylite_err)" -v it="${ir_t:-?}" -v iu="${ir_u:-?}" -v ir="${ir_r:-?}" \
     -v iff="${ir_f:-?}" -v n=$N 'BEGIN {
   printf "FLmRB (770 rules), %d random inputs, one run (`make bench`):\n\n", n
-  print "| evaluator | ns/eval | evals/s | vs fuzzylite | max abs error vs exact | instructions/eval |"
-  print "|---|---:|---:|---:|---:|---:|"
+  print "| evaluator | ns/eval | evals/s | vs fuzzylite | max abs error vs exact | instructions/eval | vs fuzzylite |"
+  print "|---|---:|---:|---:|---:|---:|---:|"
   row("fclc --emit unrolled", u, eu, iu)
   row("fclc --emit table", t, et, it)
   row("fz_eval (reference)", r, "0", ir)
   if (f != "") row("fuzzylite 6.0 (Centroid 100)", f, ef, iff)
 }
-function row(name, ns, err, ins) {
-  printf "| %s | %.1f | %.3g | %s | %s | %s |\n", name, ns, 1e9 / ns,
-         f != "" ? sprintf("%.0fx", f / ns) : "-", err, ins }'
+function row(name, ns, err, ins,   rt, ri) {
+  rt = f != "" ? sprintf("%.0fx", f / ns) : "-"
+  ri = (iff != "?" && ins != "?" && ins + 0 > 0) ? sprintf("%.0fx", iff / ins) : "-"
+  printf "| %s | %.1f | %.3g | %s | %s | %s | %s |\n", name, ns, 1e9 / ns, rt, err, ins, ri }'
 echo
 awk -v a="$c_ft" -v b="$c_fu" -v c="$c_gt" -v d="$c_gu" 'BEGIN {
   print "| fclc compile | rules | table | unrolled | per rule (table) |"
