@@ -122,9 +122,12 @@ bench-backends: $(B)/fclc $(BE_LIB)
 
 # ---------------------------------------------------------------- firmware
 # `make firmware`: FLmRB compiled for Cortex-M4F and Cortex-M0 with
-# arm-none-eabi-gcc -Os, flash and RAM per variant and back end, and a run
-# under qemu-system-arm compared bit for bit with the host
-# (examples/firmware/build.sh; tests/be_firmware.sh runs it in make check).
+# arm-none-eabi-gcc -Os in float, double and q16, both back ends: flash, RAM,
+# worst stack over the call graph, modelled cycles per evaluation, a run
+# under qemu-system-arm compared bit for bit with the host, and cppcheck's
+# MISRA C:2012 addon against examples/firmware/README.md's deviation list
+# (examples/firmware/build.sh; tests/be_firmware.sh runs the builds and the
+# QEMU check in make check).
 firmware: $(B)/fclc
 	sh examples/firmware/build.sh
 

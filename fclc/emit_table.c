@@ -200,7 +200,7 @@ void emit_header(const fz_model *m, const emit_opts *o, const emit_names *n, FIL
     if (q16)
       fprintf(h, " in.%s = %lld;", n->in[i], (long long)emit_q_scale(strtod(b, NULL), 16));
     else
-      fprintf(h, " in.%s = %s;", n->in[i], b);
+      fprintf(h, " in.%s = %s%s;", n->in[i], b, EMIT_FLOAT(o) && strpbrk(b, ".e") ? "f" : "");
     snprintf(vals + strlen(vals), sizeof vals - strlen(vals), "%s%s", i ? ", " : "", b);
   }
   fprintf(h, "%s", m->ninputs > 3 ? " ..." : m->ninputs ? "" : " (no inputs)");
