@@ -341,7 +341,25 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
         if (!any)
           fprintf(f, "\n%s\n", kinds[kind]);
         any = 1;
-        fprintf(f, "  %s : REAL;\n", m->vars[v].name);
+        fprintf(f, "  %s : REAL;", m->vars[v].name);
+        /* the comment that followed the declaration (canonical FCL only:
+         * fuzzylite reads no comments there); no "*)" can end it early */
+        if (!fuzzylite && m->vars[v].doc) {
+          int space = 0;
+          fputs(" (*", f);
+          for (const char *d = m->vars[v].doc; *d; d++) {
+            if ((unsigned char)*d <= ' ') {
+              space = 1;
+              continue;
+            }
+            if (space || (*d == ')' && d > m->vars[v].doc && d[-1] == '*') || d == m->vars[v].doc)
+              fputc(' ', f);
+            space = 0;
+            fputc(*d, f);
+          }
+          fputs(" *)", f);
+        }
+        fputc('\n', f);
       }
     if (any)
       fputs("END_VAR\n", f);
