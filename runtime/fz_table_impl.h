@@ -219,6 +219,19 @@ static void FZT_S(xpair)(R p0, R p1, R h1, R h2, FZT_ACC *A, FZT_ACC *M)
 }
 #endif
 
+/* The upper envelope of k lines a[i] .. b[i] over [u, v]. */
+static void FZT_S(envelope)(R u, R v, unsigned k, const R *a, const R *b, FZT_ACC *A, FZT_ACC *M)
+{
+  if (k == 1)
+    FZT_S(trap)(u, a[0], v, b[0], A, M);
+#if FZT_MAX_SEG > 2
+  else if (k > 2)
+    FZT_S(upper)(u, v, k, a, b, A, M);
+#endif
+  else
+    FZT_S(max2)(u, v, a[0], b[0], a[1], b[1], A, M);
+}
+
 /* One output segment [p0, p1] with k active terms: term i is the line ya[i]
  * to yb[i] cut at height h[i] (ACT MIN) or scaled by it (ACT PROD). */
 static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, const R *h,
@@ -231,14 +244,7 @@ static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, con
       a[i] = FZT_S(mul)(h[i], ya[i]);
       b[i] = FZT_S(mul)(h[i], yb[i]);
     }
-    if (k == 1)
-      FZT_S(trap)(p0, a[0], p1, b[0], A, M);
-#if FZT_MAX_SEG > 2
-    else if (k > 2)
-      FZT_S(upper)(p0, p1, k, a, b, A, M);
-#endif
-    else
-      FZT_S(max2)(p0, p1, a[0], b[0], a[1], b[1], A, M);
+    FZT_S(envelope)(p0, p1, k, a, b, A, M);
     return;
   }
 #ifndef FZT_SMALL
@@ -292,14 +298,7 @@ static void FZT_S(segment)(R p0, R p1, unsigned k, const R *ya, const R *yb, con
       b[i] = lb < h[i] ? lb : h[i];
     }
     R u = FZT_S(lerp)(p0, p1, sa), v = sb < ONE_ ? FZT_S(lerp)(p0, p1, sb) : p1;
-    if (k == 1)
-      FZT_S(trap)(u, a[0], v, b[0], A, M);
-#if FZT_MAX_SEG > 2
-    else if (k > 2)
-      FZT_S(upper)(u, v, k, a, b, A, M);
-#endif
-    else
-      FZT_S(max2)(u, v, a[0], b[0], a[1], b[1], A, M);
+    FZT_S(envelope)(u, v, k, a, b, A, M);
   }
 }
 
