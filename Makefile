@@ -100,9 +100,12 @@ fuzz-fclc: $(B)/fuzz/fclc_fuzz
 	    -dict=../../tests/fclc/fuzz.dict corpus seeds
 
 # ---------------------------------------------------------------- backends
-# fclc compile's back ends (fclc/compile.c, fclc/emit_*.c, runtime/fz_table.c).
+# fclc compile's back ends (fclc/compile.c, fclc/emit_*.c) and the table
+# engine, one object per precision (runtime/fz_table_d.c, _f.c, _q16.c).
 # Their tests (tests/be_*.sh) compile generated C per model and link it with
 # the front end (this archive: fclc without main.o) to compare with fz_eval.
+# fclc compile names the runtime directory in what it prints.
+$(B)/obj/fclc/compile.o: CPPFLAGS += -DFCLC_RUNTIME_DIR='"$(CURDIR)/runtime"'
 BE_LIB = $(B)/libfclc.a
 $(BE_LIB): $(filter-out $(B)/obj/fclc/main.o,$(FCLC_OBJ)) $(RUNTIME_FZ_OBJ)
 	rm -f $@
@@ -121,9 +124,12 @@ bench-backends: $(B)/fclc $(BE_LIB)
 
 # ---------------------------------------------------------------- firmware
 # `make firmware`: FLmRB compiled for Cortex-M4F and Cortex-M0 with
-# arm-none-eabi-gcc -Os, flash and RAM per variant and back end, and a run
-# under qemu-system-arm compared bit for bit with the host
-# (examples/firmware/build.sh; tests/be_firmware.sh runs it in make check).
+# arm-none-eabi-gcc -Os in float, double and q16, both back ends: flash, RAM,
+# worst stack over the call graph, modelled cycles per evaluation, a run
+# under qemu-system-arm compared bit for bit with the host, and cppcheck's
+# MISRA C:2012 addon against examples/firmware/README.md's deviation list
+# (examples/firmware/build.sh; tests/be_firmware.sh runs the builds and the
+# QEMU check in make check).
 firmware: $(B)/fclc
 	sh examples/firmware/build.sh
 
@@ -148,14 +154,14 @@ $(B)/obj/evsim/fclc_loader.o: $(EVSIM_FCLC_OBJ)
 	$(OBJCOPY) --keep-global-symbol=fclc_load --keep-global-symbol=fclc_release $@.tmp $@
 	rm -f $@.tmp
 # The FLmRB of --regen fuzzy: `fclc compile` (table back end) writes
-# build/gen/flmrb.c, which runs on runtime/fz_table.c, and evsim links it
+# build/gen/flmrb.c, which runs on runtime/fz_table_d.c, and evsim links it
 # (EVSIM_COMPILED_FLMRB).  `--fis models/flmrb.fcl` reads the same file at run
 # time instead; tests/evsim_fuzzy_paths.sh checks the two agree exactly.
 EVSIM_FLMRB_OBJ = $(B)/obj/gen/flmrb.o \
-                  $(filter-out $(RUNTIME_FZ_OBJ),$(B)/obj/runtime/fz_table.o)
+                  $(filter-out $(RUNTIME_FZ_OBJ),$(B)/obj/runtime/fz_table_d.o)
 $(B)/gen/flmrb.c: models/flmrb.fcl $(B)/fclc
 	@mkdir -p $(B)/gen
-	$(B)/fclc compile models/flmrb.fcl -o $@
+	$(B)/fclc compile -q models/flmrb.fcl -o $@
 $(B)/gen/flmrb.h: $(B)/gen/flmrb.c
 $(B)/obj/evsim/beta.o: $(B)/gen/flmrb.h
 $(B)/obj/evsim/beta.o: CPPFLAGS += -DEVSIM_COMPILED_FLMRB \

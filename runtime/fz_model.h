@@ -41,6 +41,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Membership function shapes, with the canonical parameter order the model
  * stores (the front end reorders dialect spellings into this order).
  * X(enum, canonical fuzzylite name, number of params or -1 for a list) */
@@ -219,6 +223,8 @@ typedef struct {
   uint8_t accu;           /* fz_snorm used to accumulate this output       */
   uint8_t default_kind;   /* fz_default_kind                               */
   double default_value;
+  const char *doc;        /* the comment after its declaration, or NULL:   */
+                          /* `a : REAL; (* acceleration [g] *)`            */
 } fz_var;
 
 typedef struct {
@@ -294,5 +300,9 @@ typedef struct {
   const uint16_t *inputs;
   const uint16_t *outputs;
 } fz_model;
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
