@@ -21,6 +21,7 @@
 #include <stddef.h>
 #include <math.h>
 #include <stdio.h>
+#include <sys/types.h>
 
 #include "ev.h"
 
@@ -51,6 +52,12 @@ void *xrealloc(void *p, size_t n);
 char *xstrdup(const char *s);
 /* Parses a whole string as a finite double; false on anything else. */
 bool parse_double(const char *s, double *out);
+/* Reads one line of fp into *buf (grown as needed, NUL-terminated): its
+ * bytes and its end, which may be LF, CR LF or a lone CR (old Macintosh
+ * CSV), stored as one '\n' (none on a last line without an end).  Returns
+ * the number of bytes stored (a NUL byte in the line counts as one), 0 at
+ * the end of the file, -1 on a read error. */
+ssize_t read_line(FILE *fp, char **buf, size_t *cap);
 /* Directory part of a path ("." when it has none), freshly allocated. */
 char *path_dir(const char *path);
 

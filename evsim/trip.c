@@ -26,7 +26,8 @@
  * column named, up to a cap, and the log is rejected as a whole.
  *
  * The file is fed to libcsv one physical line at a time so that every
- * record knows the line it started on.
+ * record knows the line it started on; a line ends at LF, CR LF or a lone
+ * CR (read_line), and a NUL byte is an error, not the end of a field.
  */
 #include "evsim.h"
 
@@ -110,6 +111,7 @@ typedef struct {
   char **bad;    /* text of unparsable fields, for the message */
   double prev_time;
   bool failed;
+  bool header_bad; /* the header did not resolve: rows are not read */
 } reader;
 
 /* ---- header ---------------------------------------------------------- */
@@ -363,7 +365,7 @@ static void on_field(void *data, size_t len, void *ctx) {
                                     r->hdr_latin1);
     return;
   }
-  if (f >= r->nhdr || !r->used[f])
+  if (r->header_bad || f >= r->nhdr || !r->used[f])
     return;
   if (!s || len == 0 || strspn((const char *)s, " \t\r") == len) {
     r->st[f] = F_EMPTY;
@@ -404,11 +406,15 @@ static void on_row(int term_char, void *ctx) {
   if (r->field == 0)
     r->row_line = r->line;
   if (r->in_header) {
+    /* resolved here, not after csv_parse returns: one chunk of input may
+     * hold the header and rows too */
     r->in_header = false;
     r->field = 0;
+    if (!resolve_header(r))
+      r->header_bad = true;
     return;
   }
-  if (diag_count() > DIAG_MAX_ERRORS) {
+  if (r->header_bad || diag_count() > DIAG_MAX_ERRORS) {
     r->field = 0;
     return;
   }
@@ -619,8 +625,14 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
     fclose(fp);
     return false;
   }
-  while ((len = getline(&buf, &bufcap, fp)) > 0) {
+  while ((len = read_line(fp, &buf, &bufcap)) > 0) {
+    const char *nul;
     r.line++;
+    if ((nul = memchr(buf, '\0', (size_t)len)) != NULL) {
+      diag_error(path, r.line, "NUL byte at column %ld: not a text file", (long)(nul - buf) + 1);
+      ok = false;
+      break;
+    }
     if (r.line == 1 && len >= 3 && memcmp(buf, "\xef\xbb\xbf", 3) == 0) {
       memmove(buf, buf + 3, (size_t)len - 2); /* a UTF-8 byte-order mark, with the NUL */
       len -= 3;
@@ -643,11 +655,9 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
       ok = false;
       break;
     }
-    if (!r.in_header && r.used == NULL) {
-      if (!resolve_header(&r)) {
-        ok = false;
-        break;
-      }
+    if (r.header_bad) {
+      ok = false;
+      break;
     }
     if (diag_count() > DIAG_MAX_ERRORS)
       break;
@@ -658,7 +668,7 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
   }
   if (ok) {
     csv_fini(&p, on_field, on_row, &r);
-    if (!r.in_header && r.used == NULL && !resolve_header(&r))
+    if (r.header_bad)
       ok = false;
   }
   csv_free(&p);

@@ -104,6 +104,34 @@ bool parse_double(const char *s, double *out) {
   return true;
 }
 
+ssize_t read_line(FILE *fp, char **buf, size_t *cap) {
+  size_t n = 0;
+  int c;
+  for (;;) {
+    if (n + 2 > *cap) {
+      *cap = *cap ? 2 * *cap : 256;
+      *buf = xrealloc(*buf, *cap);
+    }
+    c = getc_unlocked(fp);
+    if (c == EOF)
+      break;
+    if (c == '\r') {
+      /* CR or CR LF: one line end either way */
+      c = getc_unlocked(fp);
+      if (c != '\n' && c != EOF)
+        ungetc(c, fp);
+      c = '\n';
+    }
+    (*buf)[n++] = (char)c;
+    if (c == '\n')
+      break;
+  }
+  (*buf)[n] = '\0';
+  if (n == 0 && ferror(fp))
+    return -1;
+  return (ssize_t)n;
+}
+
 char *path_dir(const char *path) {
   const char *slash = strrchr(path, '/');
   char *d;

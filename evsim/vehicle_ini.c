@@ -310,8 +310,13 @@ static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long l
     return false;
   }
   csv_init(&p, CSV_APPEND_NULL | CSV_EMPTY_IS_NULL);
-  while (!R.failed && (len = getline(&buf, &cap, fp)) > 0) {
+  while (!R.failed && (len = read_line(fp, &buf, &cap)) > 0) {
     R.line++;
+    if (memchr(buf, '\0', (size_t)len)) {
+      diag_error(full, R.line, "NUL byte in the line: not a text file");
+      R.failed = true;
+      break;
+    }
     if (buf[0] == '#' || strspn(buf, " \t\r\n") == (size_t)len)
       continue;
     csv_parse(&p, buf, (size_t)len, map_field, map_row, &R);
