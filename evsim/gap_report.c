@@ -11,15 +11,21 @@
  *   soc.svg       measured vs simulated SOC over all trips, same models.
  * The gnuplot scripts carry their data inline (datablocks) and stay in DIR
  * beside the SVGs, so a plot can be redrawn or restyled by hand.  Data are
- * averaged into at most a few thousand points per plot.
+ * averaged into at most a few thousand points per plot.  gnuplot runs
+ * without a shell, in the directory (run_gnuplot), and the report appears
+ * whole or not at all (gap_report).
  */
+#include "evsim.h"
+
+#include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-
-#include "evsim.h"
+#include <sys/wait.h>
+#include <unistd.h>
 
 enum { MAXPTS = 3000 };
 
@@ -38,18 +44,73 @@ static char *path_in(const char *dir, const char *name)
   return p;
 }
 
-/* Runs gnuplot on DIR/NAME.gp (written by the caller); true on success. */
+/* Prints DIR/NAME.log (gnuplot's messages) as notes. */
+static void show_log(const char *dir, const char *name)
+{
+  char buf[256];
+  snprintf(buf, sizeof buf, "%s.log", name);
+  char *p = path_in(dir, buf), *line = NULL;
+  size_t cap = 0;
+  FILE *fp = fopen(p, "r");
+  for (int k = 0; fp && k < 10 && read_line(fp, &line, &cap) > 0; k++) {
+    line[strcspn(line, "\n")] = 0;
+    diag_note(NULL, 0, "gnuplot: %s", line);
+  }
+  if (fp) fclose(fp);
+  free(line);
+  free(p);
+}
+
+/* Runs gnuplot on DIR/NAME.gp (written by the caller) with DIR as its
+ * working directory and its output in DIR/NAME.log: fork and exec, no
+ * shell, so a directory name is only ever a name.  True on success. */
 static bool run_gnuplot(const char *dir, const char *name)
 {
-  char cmd[4096];
-  snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot '%s.gp' 2> '%s.log'", dir, name, name);
-  int rc = system(cmd);
-  if (rc != 0) {
-    diag_error(NULL, 0, "--report: gnuplot failed on %s/%s.gp (see %s/%s.log)", dir, name,
-               dir, name);
+  char script[256], log[256];
+  snprintf(script, sizeof script, "%s.gp", name);
+  snprintf(log, sizeof log, "%s.log", name);
+  fflush(NULL);
+  pid_t pid = fork();
+  if (pid < 0) {
+    diag_error(NULL, 0, "--report: cannot start gnuplot: %s", strerror(errno));
+    return false;
+  }
+  if (pid == 0) {
+    int fd;
+    if (chdir(dir) != 0 || (fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666)) < 0) _exit(126);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    close(fd);
+    execlp("gnuplot", "gnuplot", script, (char *)NULL);
+    fprintf(stderr, "cannot run gnuplot: %s\n", strerror(errno));
+    _exit(127);
+  }
+  int st;
+  while (waitpid(pid, &st, 0) < 0)
+    if (errno != EINTR) {
+      diag_error(NULL, 0, "--report: waiting for gnuplot: %s", strerror(errno));
+      return false;
+    }
+  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+    if (WIFEXITED(st) && WEXITSTATUS(st) == 127)
+      diag_error(NULL, 0, "--report: cannot run gnuplot (is gnuplot-nox installed?)");
+    else
+      diag_error(NULL, 0, "--report: gnuplot failed on %s", script);
+    show_log(dir, name);
     return false;
   }
   return true;
+}
+
+/* A string for a gnuplot script: single-quoted, where only '' means '. */
+static void gp_quote(FILE *fp, const char *s)
+{
+  fputc('\'', fp);
+  for (; *s; s++) {
+    if (*s == '\'') fputc('\'', fp);
+    if (*s != '\n' && *s != '\r') fputc(*s, fp);
+  }
+  fputc('\'', fp);
 }
 
 static FILE *open_script(const char *dir, const char *name, outfile *o)
@@ -173,11 +234,16 @@ static bool plot_current(const gap_ctx *g, const char *dir)
     fprintf(fp, "%.2f %.3f %.3f %.3f\n", tr->time[i], tr->im[i], tr->base.i[i], tr->fin.i[i]);
   }
   fputs("EOD\n", fp);
-  fprintf(fp, "set xlabel 'time in %s (s)'\nset ylabel 'battery current (A, + discharge)'\n"
-          "plot $D using 1:2 with lines lc rgb '#000000' lw 1.2 title 'measured', "
-          "$D using 1:3 with lines lc rgb '#e6550d' title 'simulated, baseline', "
-          "$D using 1:4 with lines lc rgb '#3182bd' title 'simulated, with selected effects'\n",
-          tr->path);
+  /* the trip's name is data: quoted for gnuplot, and no enhanced-text markup */
+  char *lab = xmalloc(strlen(tr->path) + 32);
+  sprintf(lab, "time in %s (s)", tr->path);
+  fputs("set xlabel ", fp);
+  gp_quote(fp, lab);
+  free(lab);
+  fputs(" noenhanced\nset ylabel 'battery current (A, + discharge)'\n"
+        "plot $D using 1:2 with lines lc rgb '#000000' lw 1.2 title 'measured', "
+        "$D using 1:3 with lines lc rgb '#e6550d' title 'simulated, baseline', "
+        "$D using 1:4 with lines lc rgb '#3182bd' title 'simulated, with selected effects'\n", fp);
   if (out_close(&o) != 0) return false;
   return run_gnuplot(dir, "current");
 }
@@ -379,25 +445,79 @@ static void write_html(const gap_ctx *g, const char *dir, FILE *fp, bool *ok)
         "page.</p>\n</body></html>\n", fp);
 }
 
+/* The files a report consists of, all in one directory. */
+static const char *const report_files[] = {
+  "residual.gp", "residual.svg", "residual.log", "share.gp", "share.svg", "share.log",
+  "current.gp", "current.svg", "current.log", "soc.gp", "soc.svg", "soc.log", "index.html",
+};
+enum { NREPORT_FILES = sizeof report_files / sizeof report_files[0] };
+
+/* Removes the staging directory and whatever is in it. */
+static void remove_staging(const char *tmp)
+{
+  DIR *d = opendir(tmp);
+  struct dirent *e;
+  while (d && (e = readdir(d)) != NULL) {
+    if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
+    char *p = path_in(tmp, e->d_name);
+    remove(p);
+    free(p);
+  }
+  if (d) closedir(d);
+  rmdir(tmp);
+}
+
+/* The report is made in a staging directory beside DIR and moved into
+ * place only when every part of it is there, so a failure leaves DIR as it
+ * was (absent, or an older report): a new DIR is the staging directory
+ * renamed, an existing one receives the files one rename each. */
 int gap_report(const gap_ctx *g, const char *dir)
 {
-  if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-    diag_error(dir, 0, "--report: cannot create directory: %s", strerror(errno));
+  struct stat sb;
+  bool exists = stat(dir, &sb) == 0;
+  if (exists && !S_ISDIR(sb.st_mode)) {
+    diag_error(dir, 0, "--report: exists and is not a directory");
     return 1;
   }
   if (g->ntr == 0) return 1;
-  bool ok = plot_residual(g, dir) && plot_share(g, dir) && plot_current(g, dir) &&
-            plot_soc(g, dir);
-  if (!ok) return 1;
-  char *p = path_in(dir, "index.html");
-  outfile o;
-  FILE *fp = out_open(&o, p);
-  free(p);
-  if (!fp) return 1;
-  write_html(g, dir, fp, &ok);
-  if (!ok) {
-    out_abort(&o);
+  size_t n = strlen(dir);
+  while (n > 1 && dir[n - 1] == '/') n--;
+  char *tmp = xmalloc(n + 16);
+  snprintf(tmp, n + 16, "%.*s.tmp.XXXXXX", (int)n, dir);
+  if (!mkdtemp(tmp)) {
+    diag_error(dir, 0, "--report: cannot create directory: %s", strerror(errno));
+    free(tmp);
     return 1;
   }
-  return out_close(&o) != 0;
+  bool ok = plot_residual(g, tmp) && plot_share(g, tmp) && plot_current(g, tmp) &&
+            plot_soc(g, tmp);
+  if (ok) {
+    char *p = path_in(tmp, "index.html");
+    outfile o;
+    FILE *fp = out_open(&o, p);
+    free(p);
+    ok = fp != NULL;
+    if (ok) {
+      write_html(g, tmp, fp, &ok);
+      if (!ok) out_abort(&o);
+      else ok = out_close(&o) == 0;
+    }
+  }
+  if (ok && !exists && rename(tmp, dir) != 0) {
+    diag_error(dir, 0, "--report: cannot create directory: %s", strerror(errno));
+    ok = false;
+  } else if (ok && exists) {
+    for (int k = 0; ok && k < NREPORT_FILES; k++) {
+      char *from = path_in(tmp, report_files[k]), *to = path_in(dir, report_files[k]);
+      if (rename(from, to) != 0) {
+        diag_error(to, 0, "--report: cannot write: %s", strerror(errno));
+        ok = false;
+      }
+      free(from);
+      free(to);
+    }
+  }
+  if (!ok || exists) remove_staging(tmp);
+  free(tmp);
+  return ok ? 0 : 1;
 }
