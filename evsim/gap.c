@@ -313,6 +313,11 @@ static void with_params(const gap_ctx *g, int e, const double *x, gap_aug *a)
   for (int j = 0; j < gap_effects[e].nparam; j++) a->p[e][j] = x[j];
 }
 
+/* The training NLL with effect e's parameters at x[0 .. nparam - 1] on
+ * top of the trial.  x has nparam values: callers that vary one
+ * parameter of a two-parameter effect use fit_score / fit_fn1, which
+ * keep the other at the trial's value (issue 15 #5: screen passed one
+ * double where aux_temperature reads two). */
 static double fit_fn(void *vctx, const double *x)
 {
   fit_ctx *c = vctx;
@@ -387,9 +392,11 @@ static double sse_gain(const gap_ctx *g, const gap_score *sm, const gap_score *s
   return best;
 }
 
+/* The NLL with the first parameter at x, any second one as in the trial. */
 static double fit_fn1(void *vctx, double x)
 {
-  return fit_fn(vctx, &x);
+  gap_score s;
+  return fit_score(vctx, x, &s);
 }
 
 /* A cheap look before a full fit: for a smooth effect, a parabola through
@@ -441,7 +448,7 @@ static bool screen(gap_ctx *g, int e, const effect_box *b, fit_ctx *c, gap_resul
       gap_aug t = g->base;
       t.p[s][0] += hs;
       fit_ctx cs = fit_context(g, e, &t);
-      double fs0 = fit_fn(&cs, &nx), fsp = fit_fn(&cs, &xp);
+      double fs0 = fit_fn1(&cs, nx), fsp = fit_fn1(&cs, xp);
       double hss = 2 * (fs0 - f0) / (hs * hs);
       double hse = (fsp - fs0 - fp + f0) / (hs * h);
       if (hss > 0) cross += hse * hse / hss;

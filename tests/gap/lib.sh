@@ -4,7 +4,7 @@
 # (else the project's demo trip), rolling hills of +-3 % every 2 km and an
 # ambient temperature ramp from 2 to 12 degC, so that grade, speed and
 # temperature effects can be told apart.
-GAP_EVSIM=build/evsim
+GAP_EVSIM=${GAP_EVSIM:-build/evsim}
 GAP_VEH=models/leaf2011.ini
 gap_base_trip() {
   cyc=../shared/data/drive-cycles/fastsim/wltc_3b.csv
