@@ -288,6 +288,8 @@ void gap_battery(const gap_model *m, const gap_aug *a, const gap_kin *k,
     double r = ev_resistance(veh, soc, p < 0) * rs;
     ev_battery_out bo;
     ev_battery_current(e, r, p, &bo);
+    /* a full battery takes no more charge (ev_battery_full) */
+    if (bo.current_a < 0) ev_battery_full(&bo, ev_charge_limit(soc, k->dt[i], q / 3600, eta_b));
     double cur = bo.current_a;
     double vt = e - r * cur;
     o->i[i] = cur;

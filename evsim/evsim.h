@@ -72,26 +72,30 @@ int out_close(outfile *o);    /* fflush/ferror/fclose/rename; 0 on success */
 void out_abort(outfile *o);   /* close and remove the temporary */
 
 /* ------------------------------------------------------------ trip.c */
-/* Canonical channels of a trip log.  X(enum, column name, kind)
+/* Canonical channels of a trip log.  X(enum, column name, kind, plausible
+ * range lo, hi, unit)
  *  REQ:  must be present, every field a finite number
  *  ROAD: one of grade_pct / elevation_m must be present (grade wins)
  *  MEAS: measured only, compared with the simulation; an empty field means
  *        "not measured at this sample" and is left out of the metrics
- *  OPT:  optional input; every field a finite number when present */
-#define TRIP_CHANNELS(X)                    \
-  X(TIME, "time_s", REQ)                    \
-  X(SPEED, "speed_kmh", REQ)                \
-  X(GRADE, "grade_pct", ROAD)               \
-  X(ELEV, "elevation_m", ROAD)              \
-  X(CURRENT, "current_a", MEAS)             \
-  X(VOLTAGE, "voltage_v", MEAS)             \
-  X(SOC, "soc_pct", MEAS)                   \
-  X(AMBIENT, "ambient_c", MEAS)             \
-  X(TORQUE, "motor_torque_nm", MEAS)        \
-  X(AUX, "aux_w", OPT)
+ *  OPT:  optional input; every field a finite number when present
+ * A value outside its range is an error at its line: what no road car's
+ * log can mean (a current of 10 kA, accessories that feed the battery),
+ * so the model is never fed it.  time_s has no range: it must increase. */
+#define TRIP_CHANNELS(X)                                      \
+  X(TIME, "time_s", REQ, -INF_D, INF_D, "s")                  \
+  X(SPEED, "speed_kmh", REQ, 0, 500, "km/h")                  \
+  X(GRADE, "grade_pct", ROAD, -100, 100, "%")                 \
+  X(ELEV, "elevation_m", ROAD, -500, 9000, "m")               \
+  X(CURRENT, "current_a", MEAS, -5000, 5000, "A")             \
+  X(VOLTAGE, "voltage_v", MEAS, 1, 2000, "V")                 \
+  X(SOC, "soc_pct", MEAS, 0, 100, "%")                        \
+  X(AMBIENT, "ambient_c", MEAS, -60, 70, "degC")              \
+  X(TORQUE, "motor_torque_nm", MEAS, -20000, 20000, "N m")    \
+  X(AUX, "aux_w", OPT, 0, 200000, "W")
 
 typedef enum {
-#define X(e, name, kind) CH_##e,
+#define X(e, name, kind, lo, hi, unit) CH_##e,
   TRIP_CHANNELS(X)
 #undef X
   CH_COUNT

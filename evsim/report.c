@@ -80,6 +80,9 @@ void report_text(FILE *fp, const trip *t, const vehicle *veh, const run_totals *
     fprintf(fp, "limits   %lu samples battery-power clamped (%.4f kWh unmet), %lu traction "
             "torque-limited, %lu bad inputs\n", s->n_power_clamped, KWH(s->e_unmet_j),
             s->n_torque_limited, s->n_bad_inputs);
+  if (s->n_battery_full)
+    fprintf(fp, "full     battery full on %lu braking samples: regeneration limited, %.4f kWh "
+            "to the friction brakes\n", s->n_battery_full, KWH(s->e_full_j));
   if (!r->n_cur && !r->n_soc && !r->n_energy)
     return;
   fprintf(fp, "\nmeasured vs simulated (paper Tables 3, 4, 6)\n");
@@ -163,6 +166,8 @@ void report_json(FILE *fp, const trip *t, const vehicle *veh, const run_totals *
   jnum(fp, "beta_mean", r->beta_mean, true);
   jnum(fp, "power_clamped_samples", (double)s->n_power_clamped, true);
   jnum(fp, "torque_limited_samples", (double)s->n_torque_limited, true);
+  jnum(fp, "battery_full_samples", (double)s->n_battery_full, true);
+  jnum(fp, "battery_full_kwh", KWH(s->e_full_j), true);
   jnum(fp, "current_mse_all_a2", r->mse_current_all, true);
   jnum(fp, "current_mse_neg_a2", r->mse_current_neg, true);
   jnum(fp, "current_rmse_a", r->rmse_current, true);

@@ -38,13 +38,22 @@
 #include <string.h>
 
 const char *const channel_name[CH_COUNT] = {
-#define X(e, name, kind) name,
+#define X(e, name, kind, lo, hi, unit) name,
     TRIP_CHANNELS(X)
 #undef X
 };
 
 const channel_kind channel_kinds[CH_COUNT] = {
-#define X(e, name, kind) CHK_##kind,
+#define X(e, name, kind, lo, hi, unit) CHK_##kind,
+    TRIP_CHANNELS(X)
+#undef X
+};
+
+static const struct {
+  double lo, hi;
+  const char *unit;
+} channel_range[CH_COUNT] = {
+#define X(e, name, kind, lo, hi, unit) {lo, hi, unit},
     TRIP_CHANNELS(X)
 #undef X
 };
@@ -473,28 +482,15 @@ static void on_row(int term_char, void *ctx) {
       row_ok = false;
     }
     r->prev_time = time;
-    if (v[CH_SPEED] < 0 || v[CH_SPEED] > 500) {
-      snprintf(a, sizeof a, "%g", v[CH_SPEED]);
-      row_error(r, "column '%s' out of range [0, 500] km/h: %s",
-                col_label(r, CH_SPEED, r->map[CH_SPEED].t[0].col), a);
-      row_ok = false;
-    }
-    if (r->map[CH_GRADE].nt && fabs(v[CH_GRADE]) > 100) {
-      snprintf(a, sizeof a, "%g", v[CH_GRADE]);
-      row_error(r, "column '%s' out of range [-100, 100] %%: %s",
-                col_label(r, CH_GRADE, r->map[CH_GRADE].t[0].col), a);
-      row_ok = false;
-    }
-    if (r->map[CH_SOC].nt && !isnan(v[CH_SOC]) && (v[CH_SOC] < 0 || v[CH_SOC] > 100)) {
-      snprintf(a, sizeof a, "%g", v[CH_SOC]);
-      row_error(r, "column '%s' out of range [0, 100] %%: %s",
-                col_label(r, CH_SOC, r->map[CH_SOC].t[0].col), a);
-      row_ok = false;
-    }
-    if (r->map[CH_VOLTAGE].nt && !isnan(v[CH_VOLTAGE]) && v[CH_VOLTAGE] <= 0) {
-      snprintf(a, sizeof a, "%g", v[CH_VOLTAGE]);
-      row_error(r, "column '%s' is not a positive voltage: %s",
-                col_label(r, CH_VOLTAGE, r->map[CH_VOLTAGE].t[0].col), a);
+    for (int c = 0; c < CH_COUNT; c++) {
+      double x = v[c], lo = channel_range[c].lo, hi = channel_range[c].hi;
+      if (!r->map[c].nt || isnan(x) || (x >= lo && x <= hi))
+        continue;
+      snprintf(a, sizeof a, "%g", x);
+      diag_error(r->path, r->row_line, "column '%s' out of range [%g, %g] %s: %s",
+                 col_label(r, (trip_channel)c, r->map[c].t[0].col), lo, hi,
+                 channel_range[c].unit, a);
+      r->failed = true;
       row_ok = false;
     }
   }

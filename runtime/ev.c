@@ -303,6 +303,22 @@ double ev_coulomb_count(const ev_vehicle *veh, double soc, double current_a,
   return soc - eff * current_a * dt_s / (3600.0 * veh->capacity_ah);
 }
 
+double ev_charge_limit(double soc, double dt_s, double capacity_ah, double charge_eff)
+{
+  if (!(dt_s > 0)) return -HUGE_VAL;
+  if (!(soc < 1)) return 0;
+  return -(1 - soc) * 3600.0 * capacity_ah / (charge_eff * dt_s);
+}
+
+int ev_battery_full(ev_battery_out *out, double i_min)
+{
+  if (!(out->current_a < i_min)) return 0;
+  out->current_a = i_min;
+  out->voltage_v = out->ocv_v - out->r_ohm * i_min;
+  out->power_w = out->voltage_v * i_min;
+  return 1;
+}
+
 /* ------------------------------------------------------------ one sample */
 
 /* Replaces a non-finite x by 0 and clamps it to [lo, hi]; sets *bad if it
@@ -335,7 +351,7 @@ unsigned ev_step(const ev_vehicle *veh, ev_regen regen, const ev_input *in,
   double a = sanitize(in->accel_ms2, -EV_ACCEL_MAX, EV_ACCEL_MAX, &bad);
   double grade = sanitize(in->grade_pct, -EV_GRADE_MAX, EV_GRADE_MAX, &bad);
   double dt = sanitize(in->dt_s, 0, EV_DT_MAX, &bad);
-  double aux = sanitize(in->aux_w, -EV_AUX_MAX, EV_AUX_MAX, &bad);
+  double aux = sanitize(in->aux_w, 0, EV_AUX_MAX, &bad);
   double beta = regen == EV_REGEN_FUZZY ? sanitize(in->beta, 0, 1, &bad) : 0;
 
   ev_wheel_out w;
@@ -344,10 +360,27 @@ unsigned ev_step(const ev_vehicle *veh, ev_regen regen, const ev_input *in,
   ev_wheel_gear(veh, v, a, grade, &w);
   ev_power_driver(veh, regen, beta, &w, aux, &d);
   ev_battery_solve(veh, st->soc, d.power_w, &b);
+  /* A full battery refuses the charge: the motor brakes only as much as
+   * the battery (and the accessories) take, the friction brakes the rest.
+   * The torque moves in proportion to the motor's electrical power, at
+   * the efficiency of the torque asked for. */
+  double full_j = 0;
+  int full = ev_battery_full(&b, ev_charge_limit(st->soc, dt, veh->capacity_ah,
+                                                 veh->charge_efficiency));
+  if (full) {
+    double pm = d.power_w - aux, pm2 = b.power_w - aux;
+    double keep = pm < 0 ? pm2 / pm : 0;
+    double t0 = d.torque_req_nm;
+    d.torque_req_nm *= keep;
+    d.torque_mech_nm = w.torque_gearbox_nm - d.torque_req_nm;
+    d.power_w = b.power_w;
+    full_j = w.omega_rad_s * (d.torque_req_nm - t0) / veh->transmission_efficiency * dt;
+  }
 
   unsigned flags = (bad ? EV_FLAG_BAD_INPUT : 0) |
                    (d.torque_limited ? EV_FLAG_TORQUE_LIMITED : 0) |
-                   (b.clamped ? EV_FLAG_POWER_CLAMPED : 0);
+                   (b.clamped ? EV_FLAG_POWER_CLAMPED : 0) |
+                   (full ? EV_FLAG_BATTERY_FULL : 0);
   if (out) {
     out->torque_gearbox_nm = w.torque_gearbox_nm;
     out->torque_motor_nm = d.torque_req_nm;
@@ -388,5 +421,7 @@ unsigned ev_step(const ev_vehicle *veh, ev_regen regen, const ev_input *in,
   st->n_bad_inputs += bad != 0;
   st->n_torque_limited += d.torque_limited != 0;
   st->n_power_clamped += b.clamped != 0;
+  st->n_battery_full += full != 0;
+  st->e_full_j += full_j;
   return flags;
 }

@@ -56,7 +56,7 @@
 #define EV_ACCEL_MAX   100.0   /* |m/s^2| (about 10 g)               */
 #define EV_GRADE_MAX  1000.0   /* |%| (84 degrees)                   */
 #define EV_DT_MAX     3600.0   /* s, one step                         */
-#define EV_AUX_MAX       1e6   /* |W| accessory power                 */
+#define EV_AUX_MAX       1e6   /* W accessory power (never negative)  */
 
 /* ------------------------------------------------------------ strategies */
 
@@ -316,6 +316,20 @@ void ev_battery_current(double ocv_v, double r_ohm, double power_w,
 double ev_coulomb_count(const ev_vehicle *veh, double soc, double current_a,
                         double dt_s);
 
+/* A full battery takes no charge.  The most negative current that keeps
+ * the coulomb count of eq 12 at or below full (SOC 1) over dt_s:
+ * -(1 - soc) 3600 C / (eta_b dt), 0 at or above full, -HUGE_VAL when
+ * dt_s <= 0 (no charge moves).  capacity_ah and charge_eff as in eq 12. */
+double ev_charge_limit(double soc, double dt_s, double capacity_ah, double charge_eff);
+
+/* Holds a charging current at the limit i_min (ev_charge_limit): when
+ * out->current_a < i_min it becomes i_min, with V_t and the delivered
+ * power recomputed at the same E_oc and R.  Returns 1 when it did: the
+ * regenerative power the battery refused, power_w before minus after,
+ * goes to the friction brakes (ev_step shifts the motor's braking torque
+ * to the mechanical brake by that share). */
+int ev_battery_full(ev_battery_out *out, double i_min);
+
 /* ------------------------------------------------------------ one sample */
 
 typedef struct {
@@ -349,6 +363,8 @@ typedef struct {
 #define EV_FLAG_BAD_INPUT      1u  /* an input was non-finite or out of range */
 #define EV_FLAG_TORQUE_LIMITED 2u  /* traction tau_g > tau_max was cut        */
 #define EV_FLAG_POWER_CLAMPED  4u  /* battery could not deliver P_req         */
+#define EV_FLAG_BATTERY_FULL   8u  /* a full battery refused regenerated power,
+                                      which went to the friction brakes    */
 
 /* Running state and the energy books.  Every integral is a rectangle sum of
  * the sample's value times its dt (the paper's rectangle rule).  Wheel-side
@@ -372,6 +388,9 @@ typedef struct {
   unsigned long n_bad_inputs;      /* samples with EV_FLAG_BAD_INPUT       */
   unsigned long n_torque_limited;  /* samples with EV_FLAG_TORQUE_LIMITED  */
   unsigned long n_power_clamped;   /* samples with EV_FLAG_POWER_CLAMPED   */
+  unsigned long n_battery_full;    /* samples with EV_FLAG_BATTERY_FULL    */
+  double e_full_j;           /* wheel-side braking energy a full battery sent
+                                to the friction brakes (part of eq 16)       */
 } ev_state;
 
 /* Zeroes the books and sets soc (fraction; a non-finite value becomes 0). */
@@ -380,7 +399,7 @@ void ev_state_init(ev_state *st, double soc0);
 /* One sample: Wheel & Gear, Power Driver, Energy Storage, then the books and
  * the coulomb count.  Input rule: a non-finite input is replaced by 0 and an
  * out-of-range one is clamped (v to [0, EV_SPEED_MAX], |a| to EV_ACCEL_MAX,
- * |grade| to EV_GRADE_MAX, dt to [0, EV_DT_MAX], |aux_w| to EV_AUX_MAX, and
+ * |grade| to EV_GRADE_MAX, dt to [0, EV_DT_MAX], aux_w to [0, EV_AUX_MAX], and
  * beta to [0, 1], checked only under EV_REGEN_FUZZY); either sets EV_FLAG_BAD_INPUT and
  * counts in n_bad_inputs.
  * So every output is finite for a checked vehicle (ev_vehicle_check OK) and
