@@ -12,7 +12,10 @@
  * equations: over a trip's SOC window the five E_oc basis functions are
  * close to collinear, and forming H^T H would square that condition number.
  * Columns are scaled to unit norm first; the rank and the condition number
- * of the scaled H are printed, and a rank-deficient H is reported.
+ * of the scaled H are printed, and data that do not determine theta (a
+ * current that never varies, no charging, a constant SOC, a rank-deficient
+ * or ill-conditioned H, a resistance that is not positive) are an error
+ * that says which (fit_data_ok, fit_stage1_ok), with nothing written.
  *
  * Bins follow runtime/ev.h: soc_points are upper edges and bin i holds
  * (edge(i-1), edge(i)].  A bin with fewer than FIT_MIN_BIN samples of a sign
@@ -139,6 +142,61 @@ static double rmse(const ev_vehicle *b, const samples *s) {
   return s->n ? sqrt(se / (double)s->n) : NAN_D;
 }
 
+/* What the data must hold for theta to be determined (each column of H
+ * must vary apart from the others): discharging and charging samples, a
+ * current that varies, an SOC that varies.  Says which is missing, as an
+ * error, and returns false when one is. */
+enum { FIT_MIN_SIGN = 20 };
+static bool fit_data_ok(const samples *s) {
+  size_t ndis = 0, nchg = 0;
+  double ilo = INF_D, ihi = -INF_D, slo = INF_D, shi = -INF_D;
+  for (size_t j = 0; j < s->n; j++) {
+    ndis += s->i[j] > 0, nchg += s->i[j] < 0;
+    ilo = fmin(ilo, s->i[j]), ihi = fmax(ihi, s->i[j]);
+    slo = fmin(slo, s->soc[j]), shi = fmax(shi, s->soc[j]);
+  }
+  if (ihi - ilo <= 1e-9 * fmax(1, fabs(ihi))) {
+    diag_error(NULL, 0, "fit-battery: the current never varies (%g A on every sample): R+ and "
+               "R- need logs where it does (driving, braking)", ihi);
+    return false;
+  }
+  if (ndis < FIT_MIN_SIGN || nchg < FIT_MIN_SIGN) {
+    diag_error(NULL, 0, "fit-battery: only %zu samples %s (I %s 0): %s needs at least %d; give "
+               "logs with %s", ndis < FIT_MIN_SIGN ? ndis : nchg,
+               ndis < FIT_MIN_SIGN ? "discharge" : "charge", ndis < FIT_MIN_SIGN ? ">" : "<",
+               ndis < FIT_MIN_SIGN ? "R+" : "R-", FIT_MIN_SIGN,
+               ndis < FIT_MIN_SIGN ? "driving" : "regenerative braking");
+    return false;
+  }
+  if (shi - slo < 0.01) {
+    diag_error(NULL, 0, "fit-battery: the SOC never varies by 1 pp (%.2f .. %.2f %%): the "
+               "open-circuit voltage terms K1..K4 need a range of SOC", 100 * slo, 100 * shi);
+    return false;
+  }
+  return true;
+}
+
+/* Stage 1 is solved but is it determined?  A rank-deficient or
+ * ill-conditioned H, or a resistance that is not positive, means the data
+ * cannot separate the parameters: an error, not a fit. */
+static const double FIT_MAX_COND = 1e10;
+static bool fit_stage1_ok(int rank, double cond, const double *theta) {
+  if (rank < NTHETA || !(cond <= FIT_MAX_COND)) {
+    diag_error(NULL, 0, "fit-battery: the data do not determine theta (rank %d of %d, "
+               "condition %.3g of the column-scaled H): the SOC range or the current's "
+               "variation is too small", rank, NTHETA, cond);
+    return false;
+  }
+  for (int k = 1; k <= 2; k++)
+    if (!(theta[k] > 0)) {
+      diag_error(NULL, 0, "fit-battery: the fitted %s is %.6g ohm, not positive: the data do "
+                 "not separate the resistance from the open-circuit voltage", k == 1 ? "R+" : "R-",
+                 theta[k]);
+      return false;
+    }
+  return true;
+}
+
 static const char fit_usage[] =
     "usage: evsim fit-battery [--format canonical|tum-i3] [--map SPEC] TRIPS... -o BATTERY.ini\n"
     "                         [--validate TRIPS...] [--charge-efficiency X] [--capacity AH]\n";
@@ -218,6 +276,9 @@ int cmd_fit_battery(int argc, char **argv) {
     goto done;
   }
 
+  if (!fit_data_ok(&fs))
+    goto done;
+
   /* stage 1 */
   {
     size_t m = fs.n;
@@ -244,9 +305,8 @@ int cmd_fit_battery(int argc, char **argv) {
   }
   printf("stage 1    theta = [K0 R+ R- K1 K2 K3 K4], rank %d of %d, condition %.3g "
          "(column-scaled H)\n", rank, NTHETA, cond);
-  if (rank < NTHETA)
-    diag_warning(NULL, 0, "fit-battery: H is rank-deficient (rank %d of %d): the data do not "
-                 "determine every parameter; the minimum-norm solution is used", rank, NTHETA);
+  if (!fit_stage1_ok(rank, cond, theta))
+    goto done;
   printf("           K0 %.6f  R+ %.6f  R- %.6f\n           K1 %.6f  K2 %.6f  K3 %.6f  K4 %.6f\n",
          theta[0], theta[1], theta[2], theta[3], theta[4], theta[5], theta[6]);
 
@@ -324,13 +384,14 @@ int cmd_fit_battery(int argc, char **argv) {
       sxy += tc[k].ah_eff * tc[k].dsoc, sxx += tc[k].dsoc * tc[k].dsoc;
     cap = sxx > 0 ? sxy / sxx : NAN_D;
   }
-  printf("capacity   %.3f Ah by coulomb counting over the fit trips%s\n", cap,
-         isfinite(cap_opt) ? " (not used: --capacity given)" : "");
+  if (isfinite(cap) && cap > 0)
+    printf("capacity   %.3f Ah by coulomb counting over the fit trips%s\n", cap,
+           isfinite(cap_opt) ? " (not used: --capacity given)" : "");
   if (isfinite(cap_opt))
     cap = cap_opt;
-  if (!(cap > 0)) {
-    diag_error(NULL, 0, "fit-battery: cannot estimate the capacity (no SOC change); give "
-               "--capacity AH");
+  if (!(cap > 0) || !isfinite(cap)) {
+    diag_error(NULL, 0, "fit-battery: cannot estimate the capacity: the logged SOC does not "
+               "move with the charge drawn; give --capacity AH");
     goto done;
   }
   printf("voltage RMSE  stage 1 (one R+, R-) %.4f V, stage 2 (per bin) %.4f V on the fit data\n",
