@@ -420,12 +420,24 @@ bool vehicle_load(vehicle *veh, const char *path) {
     for (int i = 0; i < nf && i < EV_CHECK_COUNT; i++) {
       const ev_check_desc *d = ev_check_info(fails[i]);
       int k = key_index(d->section, d->key);
-      diag_error(path, k >= 0 ? L.key_line[k] : 0, "'%s' %s", d->key, d->message);
+      long line = k >= 0 ? L.key_line[k] : 0;
+      if (d->is_range && k >= 0 && keys[k].type == K_NUM) {
+        diag_error(path, line, "'%s' %s, not %g", d->key, d->message, *field(veh, &keys[k]));
+      } else if (d->is_range && k >= 0 && keys[k].type == K_LIST) {
+        const double *x = field(veh, &keys[k]);
+        int j = 0;
+        while (j + 1 < veh->v.n_soc && x[j] >= d->lo && x[j] <= d->hi)
+          j++;
+        diag_error(path, line, "'%s' %s, not %g (item %d)", d->key, d->message, x[j], j + 1);
+      } else {
+        diag_error(path, line, "'%s' %s", d->key, d->message);
+      }
       L.nerr++;
     }
-    if (!isfinite(veh->accessory_base_w) || veh->accessory_base_w < 0) {
+    if (!(veh->accessory_base_w >= 0 && veh->accessory_base_w <= 100000)) {
       diag_error(path, L.key_line[key_index("vehicle", "accessory_base_w")],
-                 "'accessory_base_w' must be non-negative and finite");
+                 "'accessory_base_w' must be between 0 and 100000 W, not %g",
+                 veh->accessory_base_w);
       L.nerr++;
     }
     if (!(veh->air_pressure_pa >= 1e4 && veh->air_pressure_pa <= 2e5)) {

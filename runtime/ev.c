@@ -44,12 +44,15 @@ int ev_regen_parse(const char *name, ev_regen *out)
 /* ------------------------------------------------------------ vehicle check */
 
 static const ev_check_desc check_descs[] = {
-#define EV_X(e, sec, key, msg) { sec, key, msg },
-  EV_CHECK_LIST(EV_X)
-#undef EV_X
+#define EV_R(e, sec, key, lo, hi, unit) \
+  { sec, key, "must be between " #lo " and " #hi unit, 1, lo, hi },
+#define EV_S(e, sec, key, msg) { sec, key, msg, 0, 0, 0 },
+  EV_CHECK_LIST(EV_R, EV_S)
+#undef EV_R
+#undef EV_S
 };
 
-static const ev_check_desc check_unknown = { "", "", "is not a known check" };
+static const ev_check_desc check_unknown = { "", "", "is not a known check", 0, 0, 0 };
 
 const ev_check_desc *ev_check_info(ev_check c)
 {
@@ -57,9 +60,19 @@ const ev_check_desc *ev_check_info(ev_check c)
 }
 
 static int finite(double x) { return isfinite(x); }
-static int positive(double x) { return finite(x) && x > 0; }
-static int nonneg(double x) { return finite(x) && x >= 0; }
-static int fraction(double x) { return finite(x) && x > 0 && x <= 1; }
+
+/* Is x within check c's range (an R entry of EV_CHECK_LIST)? */
+static int in_range(ev_check c, double x)
+{
+  return x >= check_descs[c].lo && x <= check_descs[c].hi;
+}
+
+static int all_in_range(ev_check c, const double *x, int n)
+{
+  for (int i = 0; i < n; i++)
+    if (!in_range(c, x[i])) return 0;
+  return 1;
+}
 
 /* Strictly ascending, finite, within [lo, hi]. */
 static int ascending(const double *x, int n, double lo, double hi)
@@ -71,59 +84,58 @@ static int ascending(const double *x, int n, double lo, double hi)
   return 1;
 }
 
-static int all_positive(const double *x, int n)
-{
-  for (int i = 0; i < n; i++)
-    if (!positive(x[i])) return 0;
-  return 1;
-}
-
-/* One flag per check; index EV_CHECK_OK unused. */
+/* One flag per check; index EV_CHECK_OK unused.  A NaN is outside every
+ * range. */
 static void check_flags(const ev_vehicle *v, unsigned char bad[EV_CHECK_COUNT])
 {
   for (int i = 0; i < EV_CHECK_COUNT; i++) bad[i] = 0;
-  bad[EV_CHECK_MASS] = !positive(v->mass_kg);
-  bad[EV_CHECK_CURB_MASS] = !positive(v->curb_mass_kg) ||
-                            (positive(v->mass_kg) && v->curb_mass_kg > v->mass_kg);
-  bad[EV_CHECK_FRONTAL_AREA] = !nonneg(v->frontal_area_m2);
-  bad[EV_CHECK_DRAG] = !nonneg(v->drag_coefficient);
-  bad[EV_CHECK_ROLLING] = !nonneg(v->rolling_resistance);
-  bad[EV_CHECK_WHEEL_RADIUS] = !positive(v->wheel_radius_m);
-  bad[EV_CHECK_GEAR_RATIO] = !positive(v->gear_ratio);
-  bad[EV_CHECK_TRANS_EFF] = !fraction(v->transmission_efficiency);
-  bad[EV_CHECK_ACCESSORY] = !nonneg(v->accessory_power_w);
-  bad[EV_CHECK_MAX_TORQUE] = !positive(v->max_torque_nm);
-  bad[EV_CHECK_MIN_TORQUE] = !(finite(v->min_torque_nm) && v->min_torque_nm < 0);
+  bad[EV_CHECK_MASS] = !in_range(EV_CHECK_MASS, v->mass_kg);
+  bad[EV_CHECK_CURB_MASS] = !(v->curb_mass_kg >= 50 && finite(v->curb_mass_kg)) ||
+                            (in_range(EV_CHECK_MASS, v->mass_kg) && v->curb_mass_kg > v->mass_kg);
+  bad[EV_CHECK_FRONTAL_AREA] = !in_range(EV_CHECK_FRONTAL_AREA, v->frontal_area_m2);
+  bad[EV_CHECK_DRAG] = !in_range(EV_CHECK_DRAG, v->drag_coefficient);
+  bad[EV_CHECK_ROLLING] = !in_range(EV_CHECK_ROLLING, v->rolling_resistance);
+  bad[EV_CHECK_WHEEL_RADIUS] = !in_range(EV_CHECK_WHEEL_RADIUS, v->wheel_radius_m);
+  bad[EV_CHECK_GEAR_RATIO] = !in_range(EV_CHECK_GEAR_RATIO, v->gear_ratio);
+  bad[EV_CHECK_TRANS_EFF] = !in_range(EV_CHECK_TRANS_EFF, v->transmission_efficiency);
+  bad[EV_CHECK_ACCESSORY] = !in_range(EV_CHECK_ACCESSORY, v->accessory_power_w);
+  bad[EV_CHECK_MAX_TORQUE] = !in_range(EV_CHECK_MAX_TORQUE, v->max_torque_nm);
+  bad[EV_CHECK_MIN_TORQUE] = !in_range(EV_CHECK_MIN_TORQUE, v->min_torque_nm);
   if (!v->has_map) {
-    bad[EV_CHECK_EFFICIENCY] = !fraction(v->efficiency);
+    bad[EV_CHECK_EFFICIENCY] = !in_range(EV_CHECK_EFFICIENCY, v->efficiency);
   } else {
     const ev_eff_map *m = &v->map;
     if (m->n_torque < 2 || m->n_torque > EV_MAP_MAX ||
         m->n_rpm < 2 || m->n_rpm > EV_MAP_MAX) {
       bad[EV_CHECK_MAP_SIZE] = 1;
     } else {
-      bad[EV_CHECK_MAP_TORQUE] = !ascending(m->torque_nm, m->n_torque, 0, HUGE_VAL);
-      bad[EV_CHECK_MAP_RPM] = !ascending(m->rpm, m->n_rpm, 0, HUGE_VAL);
+      bad[EV_CHECK_MAP_TORQUE] = !ascending(m->torque_nm, m->n_torque, 0, 100000);
+      bad[EV_CHECK_MAP_RPM] = !ascending(m->rpm, m->n_rpm, 0, 100000);
       for (int i = 0; i < m->n_torque; i++)
         for (int j = 0; j < m->n_rpm; j++)
-          if (!fraction(m->eff[i][j])) bad[EV_CHECK_MAP_VALUE] = 1;
+          if (!(m->eff[i][j] >= 0.01 && m->eff[i][j] <= 1)) bad[EV_CHECK_MAP_VALUE] = 1;
     }
   }
   for (int i = 0; i < 5; i++)
-    bad[EV_CHECK_K0 + i] = !finite(v->k[i]);
-  bad[EV_CHECK_CAPACITY] = !positive(v->capacity_ah);
-  bad[EV_CHECK_CHARGE_EFF] = !fraction(v->charge_efficiency);
+    bad[EV_CHECK_K0 + i] = !in_range((ev_check)(EV_CHECK_K0 + i), v->k[i]);
+  if (!(bad[EV_CHECK_K0] | bad[EV_CHECK_K1] | bad[EV_CHECK_K2] | bad[EV_CHECK_K3] |
+        bad[EV_CHECK_K4])) {
+    double e = ev_ocv(v, 0.5);
+    bad[EV_CHECK_OCV] = !(e >= 1 && e <= 2000);
+  }
+  bad[EV_CHECK_CAPACITY] = !in_range(EV_CHECK_CAPACITY, v->capacity_ah);
+  bad[EV_CHECK_CHARGE_EFF] = !in_range(EV_CHECK_CHARGE_EFF, v->charge_efficiency);
   if (v->n_soc < 1 || v->n_soc > EV_SOC_MAX) {
     bad[EV_CHECK_SOC_COUNT] = 1;
   } else {
     /* ascending() allows 0; the edges must be above it. */
     bad[EV_CHECK_SOC_POINTS] = !ascending(v->soc_points, v->n_soc, 0, 1) ||
                                !(v->soc_points[0] > 0);
-    bad[EV_CHECK_R_DISCHARGE] = !all_positive(v->r_discharge_ohm, v->n_soc);
-    bad[EV_CHECK_R_CHARGE] = !all_positive(v->r_charge_ohm, v->n_soc);
+    bad[EV_CHECK_R_DISCHARGE] = !all_in_range(EV_CHECK_R_DISCHARGE, v->r_discharge_ohm, v->n_soc);
+    bad[EV_CHECK_R_CHARGE] = !all_in_range(EV_CHECK_R_CHARGE, v->r_charge_ohm, v->n_soc);
   }
-  bad[EV_CHECK_AIR_DENSITY] = !nonneg(v->air_density_kg_m3);
-  bad[EV_CHECK_GRAVITY] = !positive(v->gravity_m_s2);
+  bad[EV_CHECK_AIR_DENSITY] = !in_range(EV_CHECK_AIR_DENSITY, v->air_density_kg_m3);
+  bad[EV_CHECK_GRAVITY] = !in_range(EV_CHECK_GRAVITY, v->gravity_m_s2);
 }
 
 int ev_vehicle_check_all(const ev_vehicle *veh, ev_check *out, int max)

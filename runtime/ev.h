@@ -119,81 +119,69 @@ typedef struct {
   double gravity_m_s2;            /* g                                      */
 } ev_vehicle;
 
-/* Validation results: X(enum suffix, INI section, INI key, message).  The
- * message completes "'<key>' ...", e.g. "'mass_kg' must be positive". */
-#define EV_CHECK_LIST(X) \
-  X(OK, "", "",                                      \
-    "is valid") \
-  X(MASS, "vehicle", "mass_kg",                      \
-    "must be positive and finite") \
-  X(CURB_MASS, "vehicle", "curb_mass_kg",            \
-    "must be positive, finite and not above mass_kg") \
-  X(FRONTAL_AREA, "vehicle", "frontal_area_m2",      \
-    "must be non-negative and finite") \
-  X(DRAG, "vehicle", "drag_coefficient",             \
-    "must be non-negative and finite") \
-  X(ROLLING, "vehicle", "rolling_resistance",        \
-    "must be non-negative and finite") \
-  X(WHEEL_RADIUS, "vehicle", "wheel_radius_m",       \
-    "must be positive and finite") \
-  X(GEAR_RATIO, "vehicle", "gear_ratio",             \
-    "must be positive and finite") \
-  X(TRANS_EFF, "vehicle", "transmission_efficiency", \
-    "must be in (0, 1]") \
-  X(ACCESSORY, "vehicle", "accessory_power_w",       \
-    "must be non-negative and finite") \
-  X(MAX_TORQUE, "motor", "max_torque_nm",            \
-    "must be positive and finite") \
-  X(MIN_TORQUE, "motor", "min_torque_nm",            \
-    "must be negative and finite") \
-  X(EFFICIENCY, "motor", "efficiency",               \
-    "must be in (0, 1]") \
-  X(MAP_SIZE, "motor", "efficiency_map",             \
-    "must have 2 to 32 torque rows and 2 to 32 rpm columns") \
-  X(MAP_TORQUE, "motor", "efficiency_map",           \
-    "torques (first column) must be finite, >= 0 and strictly ascending") \
-  X(MAP_RPM, "motor", "efficiency_map",              \
-    "rpm values (header row) must be finite, >= 0 and strictly ascending") \
-  X(MAP_VALUE, "motor", "efficiency_map",            \
-    "efficiencies must be in (0, 1]") \
-  X(K0, "battery", "k0",                             \
-    "must be finite") \
-  X(K1, "battery", "k1",                             \
-    "must be finite") \
-  X(K2, "battery", "k2",                             \
-    "must be finite") \
-  X(K3, "battery", "k3",                             \
-    "must be finite") \
-  X(K4, "battery", "k4",                             \
-    "must be finite") \
-  X(CAPACITY, "battery", "capacity_ah",              \
-    "must be positive and finite") \
-  X(CHARGE_EFF, "battery", "charge_efficiency",      \
-    "must be in (0, 1]") \
-  X(SOC_COUNT, "battery", "soc_points",              \
-    "must have 1 to 32 entries") \
-  X(SOC_POINTS, "battery", "soc_points",             \
-    "must be strictly ascending and in (0, 1]") \
-  X(R_DISCHARGE, "battery", "r_discharge_ohm",       \
-    "must all be positive and finite") \
-  X(R_CHARGE, "battery", "r_charge_ohm",             \
-    "must all be positive and finite") \
-  X(AIR_DENSITY, "environment", "air_density_kg_m3", \
-    "must be non-negative and finite") \
-  X(GRAVITY, "environment", "gravity_m_s2",          \
-    "must be positive and finite")
+/* Validation results, in the order they are checked.  Two kinds:
+ *   R(enum suffix, INI section, INI key, lo, hi, " unit"): a physical range,
+ *     lo <= value <= hi (every item of a list key); the bounds hold every
+ *     road vehicle from a city car to a bus, and keep the model finite
+ *     (gear_ratio 1e300 or capacity_ah 1e-300 are errors, not a run);
+ *   S(enum suffix, INI section, INI key, message): any other rule.
+ * A message completes "'<key>' ...", e.g. "'mass_kg' must be between 100
+ * and 100000 kg"; ev_check_desc gives the range's numbers too. */
+#define EV_CHECK_LIST(R, S)                                                   \
+  S(OK, "", "", "is valid")                                                   \
+  R(MASS, "vehicle", "mass_kg", 100, 100000, " kg")                           \
+  S(CURB_MASS, "vehicle", "curb_mass_kg",                                     \
+    "must be at least 50 kg and not above mass_kg")                           \
+  R(FRONTAL_AREA, "vehicle", "frontal_area_m2", 0, 20, " m^2")                \
+  R(DRAG, "vehicle", "drag_coefficient", 0, 2, "")                            \
+  R(ROLLING, "vehicle", "rolling_resistance", 0, 0.1, "")                     \
+  R(WHEEL_RADIUS, "vehicle", "wheel_radius_m", 0.1, 2, " m")                  \
+  R(GEAR_RATIO, "vehicle", "gear_ratio", 0.5, 50, "")                         \
+  R(TRANS_EFF, "vehicle", "transmission_efficiency", 0.5, 1, "")              \
+  R(ACCESSORY, "vehicle", "accessory_power_w", 0, 100000, " W")               \
+  R(MAX_TORQUE, "motor", "max_torque_nm", 1, 100000, " N m")                  \
+  R(MIN_TORQUE, "motor", "min_torque_nm", -100000, -1, " N m")                \
+  R(EFFICIENCY, "motor", "efficiency", 0.05, 1, "")                           \
+  S(MAP_SIZE, "motor", "efficiency_map",                                      \
+    "must have 2 to 32 torque rows and 2 to 32 rpm columns")                  \
+  S(MAP_TORQUE, "motor", "efficiency_map",                                    \
+    "torques (first column) must be strictly ascending, from 0 to 100000 N m") \
+  S(MAP_RPM, "motor", "efficiency_map",                                       \
+    "rpm values (header row) must be strictly ascending, from 0 to 100000")   \
+  S(MAP_VALUE, "motor", "efficiency_map",                                     \
+    "efficiencies must be between 0.01 and 1")                                \
+  R(K0, "battery", "k0", -1e6, 1e6, " V")                                     \
+  R(K1, "battery", "k1", -1e6, 1e6, " V")                                     \
+  R(K2, "battery", "k2", -1e6, 1e6, " V")                                     \
+  R(K3, "battery", "k3", -1e6, 1e6, " V")                                     \
+  R(K4, "battery", "k4", -1e6, 1e6, " V")                                     \
+  S(OCV, "battery", "k0",                                                     \
+    "with k1..k4 gives an open-circuit voltage (eq 10) outside 1 to 2000 V at 50 % SOC") \
+  R(CAPACITY, "battery", "capacity_ah", 0.1, 10000, " Ah")                    \
+  R(CHARGE_EFF, "battery", "charge_efficiency", 0.5, 1, "")                   \
+  S(SOC_COUNT, "battery", "soc_points", "must have 1 to 32 entries")          \
+  S(SOC_POINTS, "battery", "soc_points",                                      \
+    "must be strictly ascending and in (0, 1]")                               \
+  R(R_DISCHARGE, "battery", "r_discharge_ohm", 1e-5, 10, " ohm")              \
+  R(R_CHARGE, "battery", "r_charge_ohm", 1e-5, 10, " ohm")                    \
+  R(AIR_DENSITY, "environment", "air_density_kg_m3", 0, 5, " kg/m^3")         \
+  R(GRAVITY, "environment", "gravity_m_s2", 1, 30, " m/s^2")
 
 typedef enum {
-#define EV_X(e, sec, key, msg) EV_CHECK_##e,
-  EV_CHECK_LIST(EV_X)
-#undef EV_X
+#define EV_R(e, sec, key, lo, hi, unit) EV_CHECK_##e,
+#define EV_S(e, sec, key, msg) EV_CHECK_##e,
+  EV_CHECK_LIST(EV_R, EV_S)
+#undef EV_R
+#undef EV_S
   EV_CHECK_COUNT
 } ev_check;
 
 typedef struct {
   const char *section;   /* "vehicle", "motor", "battery", "environment" */
   const char *key;       /* the INI key, e.g. "mass_kg"                   */
-  const char *message;   /* e.g. "must be positive and finite"            */
+  const char *message;   /* e.g. "must be between 0.5 and 50"             */
+  int is_range;          /* an R check: the value must lie in [lo, hi]     */
+  double lo, hi;
 } ev_check_desc;
 
 /* The static description of a check code (never NULL; out-of-range codes

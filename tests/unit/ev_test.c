@@ -533,7 +533,20 @@ static void test_checks(void)
   BREAK((v.has_map = 1, v.map.n_torque = 2, v.map.n_rpm = 2, v.map.eff[0][0] = 0.9,
          v.map.eff[0][1] = 0.9, v.map.eff[1][0] = 95, v.map.eff[1][1] = 0.9,
          v.map.rpm[1] = 100, v.map.torque_nm[1] = 10), EV_CHECK_MAP_VALUE);
+  /* physical ranges (issue 15 #12): finite is not enough */
+  BREAK(v.gear_ratio = 1e300, EV_CHECK_GEAR_RATIO);
+  BREAK(v.capacity_ah = 1e-300, EV_CHECK_CAPACITY);
+  BREAK(v.efficiency = 1e-300, EV_CHECK_EFFICIENCY);
+  BREAK(v.mass_kg = 1e7, EV_CHECK_MASS);
+  BREAK(v.r_charge_ohm[2] = 1e-300, EV_CHECK_R_CHARGE);
+  BREAK(v.k[0] = 1e5, EV_CHECK_OCV);         /* E_oc(0.5) ~ 1e5 V */
+  BREAK(v.k[0] = 2e6, EV_CHECK_K0);
+  BREAK(v.gravity_m_s2 = 1e30, EV_CHECK_GRAVITY);
 #undef BREAK
+  ASSERT(ev_check_info(EV_CHECK_GEAR_RATIO)->is_range);
+  ASSERT(ev_check_info(EV_CHECK_GEAR_RATIO)->lo == 0.5 && ev_check_info(EV_CHECK_GEAR_RATIO)->hi == 50);
+  ASSERT(strcmp(ev_check_info(EV_CHECK_CAPACITY)->message, "must be between 0.1 and 10000 Ah") == 0);
+  ASSERT(!ev_check_info(EV_CHECK_SOC_POINTS)->is_range);
   /* All errors at once, in list order, and the count beyond max. */
   ev_fixture_leaf(&v);
   v.mass_kg = -1; v.k[0] = DNAN; v.gravity_m_s2 = -9.8;
