@@ -1790,38 +1790,72 @@ static void write_json(const gap_ctx *g, FILE *fp)
   fputs("\n  }\n}\n", fp);
 }
 
+/* A parameter the data do not pin down (a cap never reached, a Hessian
+ * that is not positive definite) is said to be so, never "+- nan" or
+ * "inf" (issue 15 #13). */
 static void print_params(FILE *fp, const gap_result *r)
 {
   const gap_effect_info *ei = &gap_effects[r->effect];
-  for (int j = 0; j < ei->nparam; j++)
-    fprintf(fp, "%s%s=%.4g +- %.2g", j ? " " : "", ei->pname[j], r->par[j], r->sd[j]);
+  for (int j = 0; j < ei->nparam; j++) {
+    fprintf(fp, "%s%s", j ? " " : "", ei->pname[j]);
+    if (!isfinite(r->par[j])) fputs(" not identifiable", fp);
+    else if (!isfinite(r->sd[j])) fprintf(fp, "=%.4g (not identifiable)", r->par[j]);
+    else fprintf(fp, "=%.4g +- %.2g", r->par[j], r->sd[j]);
+  }
+}
+
+/* x in printf format f, or "-" when it is not a number (nothing measured
+ * to compare with), into b. */
+typedef struct { char s[48]; } numbuf;
+static const char *fx(numbuf *b, const char *f, double x)
+{
+  if (isfinite(x)) snprintf(b->s, sizeof b->s, f, x);
+  else snprintf(b->s, sizeof b->s, "-");
+  return b->s;
+}
+
+/* "rmse R A, energy error E % (...), soc end error S pp" of a summary */
+static void print_summary(FILE *fp, const gap_summary *s)
+{
+  numbuf b[5];
+  fprintf(fp, "current rmse %s A, energy error %s %% (measured %s kWh, simulated %s kWh), ",
+          fx(&b[0], "%.3f", s->rmse), fx(&b[1], "%+.2f", s->energy_pct),
+          fx(&b[2], "%.3f", s->e_meas_kwh), fx(&b[3], "%.3f", s->e_sim_kwh));
+  if (isfinite(s->soc_end_pp)) fprintf(fp, "soc end error %+.2f pp\n", s->soc_end_pp);
+  else fputs("no measured soc\n", fp);
+}
+
+static void print_cell(FILE *fp, const gap_cell *cl)
+{
+  numbuf b[4];
+  fprintf(fp, " %7.1f%% [%7s, %7s] %9s %9zu %10s\n", 100 * cl->share,
+          fx(&b[0], "%.1f%%", 100 * cl->lo), fx(&b[1], "%.1f%%", 100 * cl->hi),
+          fx(&b[2], "%.2f", cl->bias), cl->n, fx(&b[3], "%.3f", cl->energy_kwh));
 }
 
 static void write_text(const gap_ctx *g, FILE *fp)
 {
+  numbuf b[8];
   fprintf(fp, "gap: %zu trip(s), %s held out; %s regeneration; scored: current%s%s%s\n",
           g->ntr, g->fold_mode, ev_regen_name(g->m.regen), g->use[GAP_CS] ? ", soc" : "",
           g->use[GAP_CV] ? ", voltage" : "", g->use[GAP_CT] ? ", motor torque" : "");
-  fprintf(fp, "baseline: current rmse %.3f A, energy error %+.2f %% (measured %.3f kWh, "
-          "simulated %.3f kWh), soc end error %+.2f pp\n", g->sum0.rmse, g->sum0.energy_pct,
-          g->sum0.e_meas_kwh, g->sum0.e_sim_kwh, g->sum0.soc_end_pp);
-  fprintf(fp, "time lag: %.2f s (%s)\n", g->res[GAP_E_TIME_LAG].par[0],
+  fputs("baseline: ", fp);
+  print_summary(fp, &g->sum0);
+  fprintf(fp, "time lag: %s s (%s)\n", fx(&b[0], "%.2f", g->res[GAP_E_TIME_LAG].par[0]),
           g->res[GAP_E_TIME_LAG].selected ? "removed" : "not material");
   fprintf(fp, "\nwhere (residual = measured - simulated current):\n");
   fprintf(fp, "  %-20s %8s %17s %9s %9s %10s\n", "regime", "share", "95% CI", "bias A",
           "samples", "dE kWh");
   for (int c = 0; c < GAP_NREGIME; c++) {
-    const gap_cell *cl = &g->cells[c];
-    fprintf(fp, "  %-20s %7.1f%% [%6.1f%%, %6.1f%%] %9.2f %9zu %10.3f\n", cl->name,
-            100 * cl->share, 100 * cl->lo, 100 * cl->hi, cl->bias, cl->n, cl->energy_kwh);
+    fprintf(fp, "  %-20s", g->cells[c].name);
+    print_cell(fp, &g->cells[c]);
   }
   /* the largest bins of each variable */
   for (int c = GAP_NREGIME; c < g->ncell; c++) {
     const gap_cell *cl = &g->cells[c];
     if (cl->n == 0 || cl->share < 0.15) continue;
-    fprintf(fp, "  %-9s %-10s %7.1f%% [%6.1f%%, %6.1f%%] %9.2f %9zu %10.3f\n", cl->group,
-            cl->name, 100 * cl->share, 100 * cl->lo, 100 * cl->hi, cl->bias, cl->n,
-            cl->energy_kwh);
+    fprintf(fp, "  %-9s %-10s", cl->group, cl->name);
+    print_cell(fp, cl);
   }
   fprintf(fp, "\nworst segments:\n");
   for (size_t j = 0; j < g->nseg; j++) {
@@ -1842,9 +1876,10 @@ static void write_text(const gap_ctx *g, FILE *fp)
               : "the logs do not exercise it");
       continue;
     }
-    fprintf(fp, "  %-20s %-3s %9.3f %9.3f %6.1f%% %9.1f %9.3f  ", gap_effects[r->effect].name,
-            r->selected ? "yes" : "no", r->ho_rmse[0], r->ho_rmse[1], shrink(r), r->dbic,
-            r->energy_kwh);
+    fprintf(fp, "  %-20s %-3s %9s %9s %7s %9s %9s  ", gap_effects[r->effect].name,
+            r->selected ? "yes" : "no", fx(&b[0], "%.3f", r->ho_rmse[0]),
+            fx(&b[1], "%.3f", r->ho_rmse[1]), fx(&b[2], "%.1f%%", shrink(r)),
+            fx(&b[3], "%.1f", r->dbic), fx(&b[4], "%.3f", r->energy_kwh));
     print_params(fp, r);
     for (int e = 0; e < GAP_EFFECT_COUNT; e++)
       if (e != r->effect && g->res[e].group == r->group && g->res[e].applicable)
@@ -1858,14 +1893,20 @@ static void write_text(const gap_ctx *g, FILE *fp)
     fprintf(fp, "\nper trip (baseline -> with the selected effects):\n");
     for (size_t t = 0; t < g->ntr; t++) {
       const gap_trip *tr = &g->tr[t];
-      fprintf(fp, "  %-40s %-7s rmse %7.3f -> %7.3f A, energy %+7.2f -> %+7.2f %%\n", tr->path,
-              tr->has_fold[0] ? "train" : "heldout", tr->sum[0].rmse, tr->sum[1].rmse,
-              tr->sum[0].energy_pct, tr->sum[1].energy_pct);
+      fprintf(fp, "  %-40s %-7s rmse %7s -> %7s A, energy %7s -> %7s %%\n", tr->path,
+              tr->has_fold[0] ? "train" : "heldout", fx(&b[0], "%.3f", tr->sum[0].rmse),
+              fx(&b[1], "%.3f", tr->sum[1].rmse), fx(&b[2], "%+.2f", tr->sum[0].energy_pct),
+              fx(&b[3], "%+.2f", tr->sum[1].energy_pct));
     }
   }
-  fprintf(fp, "\nhow far: current rmse %.3f -> %.3f A, energy error %+.2f -> %+.2f %%, "
-          "soc end error %+.2f -> %+.2f pp (all trips)\n", g->sum0.rmse, g->sum1.rmse,
-          g->sum0.energy_pct, g->sum1.energy_pct, g->sum0.soc_end_pp, g->sum1.soc_end_pp);
+  fprintf(fp, "\nhow far: current rmse %s -> %s A, energy error %s -> %s %%, ",
+          fx(&b[0], "%.3f", g->sum0.rmse), fx(&b[1], "%.3f", g->sum1.rmse),
+          fx(&b[2], "%+.2f", g->sum0.energy_pct), fx(&b[3], "%+.2f", g->sum1.energy_pct));
+  if (isfinite(g->sum0.soc_end_pp))
+    fprintf(fp, "soc end error %+.2f -> %+.2f pp (all trips)\n", g->sum0.soc_end_pp,
+            g->sum1.soc_end_pp);
+  else
+    fputs("no measured soc (all trips)\n", fp);
   fprintf(fp, "(%ld battery passes)\n", g->nsim);
 }
 

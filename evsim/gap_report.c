@@ -420,10 +420,10 @@ static void write_html(const gap_ctx *g, const char *dir, FILE *fp, bool *ok)
     fprintf(fp, "<tr%s><td>%s%s</td><td>", r->selected ? " class=\"sel\"" : "", ei->name,
             r->selected ? " (selected)" : "");
     for (int j = 0; j < ei->nparam; j++) {
-      fprintf(fp, "%s%s = ", j ? ", " : "", ei->pname[j]);
-      fmt(fp, "%.4g", r->par[j]);
-      fputs(" &plusmn; ", fp);
-      fmt(fp, "%.2g", r->sd[j]);
+      fprintf(fp, "%s%s", j ? ", " : "", ei->pname[j]);
+      if (!isfinite(r->par[j])) fputs(" not identifiable", fp);
+      else if (!isfinite(r->sd[j])) fprintf(fp, " = %.4g (not identifiable)", r->par[j]);
+      else fprintf(fp, " = %.4g &plusmn; %.2g", r->par[j], r->sd[j]);
     }
     fputs("</td><td>", fp);
     fmt(fp, "%.3f", r->ho_rmse[0]);
