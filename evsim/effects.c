@@ -319,7 +319,7 @@ void gap_battery(const gap_model *m, const gap_aug *a, const gap_kin *k,
 bool gap_aug_parse(const gap_model *m, const char *spec, gap_aug *a, const char *what)
 {
   char *buf = xstrdup(spec), *next;
-  bool ok = true;
+  bool ok = true, seen[GAP_EFFECT_COUNT] = { false };
   for (char *tok = buf; tok; tok = next) {
     next = strchr(tok, ',');
     if (next) *next++ = 0;
@@ -336,6 +336,12 @@ bool gap_aug_parse(const gap_model *m, const char *spec, gap_aug *a, const char 
       ok = false;
       continue;
     }
+    if (seen[e]) {
+      diag_error(NULL, 0, "%s: effect '%s' is given twice", what, tok);
+      ok = false;
+      continue;
+    }
+    seen[e] = true;
     char *v2 = strchr(eq + 1, ':');
     if (v2) *v2++ = 0;
     double x, y = e == GAP_E_REGEN_CUTOFF ? 5 : 0;

@@ -52,6 +52,10 @@ void *xrealloc(void *p, size_t n);
 char *xstrdup(const char *s);
 /* Parses a whole string as a finite double; false on anything else. */
 bool parse_double(const char *s, double *out);
+/* The whole of a (small) file, NUL-terminated, its length in *len; NULL
+ * after an error message.  Files above READ_FILE_MAX bytes are refused. */
+enum { READ_FILE_MAX = 64 << 20 };
+char *read_file(const char *path, size_t *len);
 /* Reads one line of fp into *buf (grown as needed, NUL-terminated): its
  * bytes and its end, which may be LF, CR LF or a lone CR (old Macintosh
  * CSV), stored as one '\n' (none on a last line without an end).  Returns

@@ -2006,6 +2006,9 @@ static bool effect_list(const char *list, const char *opt, bool *set)
     if (e < 0) {
       diag_error(NULL, 0, "%s: unknown effect '%s'", opt, tok);
       ok = false;
+    } else if (set[e]) {
+      diag_error(NULL, 0, "%s: effect '%s' is named twice", opt, tok);
+      ok = false;
     } else set[e] = true;
   }
   free(buf);

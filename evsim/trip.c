@@ -279,7 +279,7 @@ static bool parse_expr(reader *r, const char *what, trip_channel c, const char *
 
 static bool apply_map(reader *r, const char *what, const char *spec) {
   const char *s = spec;
-  bool ok = true;
+  bool ok = true, seen[CH_COUNT] = {false};
   while (*s) {
     const char *end = strchr(s, ','), *eq;
     size_t n;
@@ -304,9 +304,14 @@ static bool apply_map(reader *r, const char *what, const char *spec) {
                    "grade_pct elevation_m current_a voltage_v soc_pct ambient_c motor_torque_nm aux_w)",
                    what, (int)n, s);
         ok = false;
+      } else if (seen[c]) {
+        diag_error(r->path, 1, "%s: channel '%s' is mapped twice", what, channel_name[c]);
+        ok = false;
       } else if (!parse_expr(r, what, (trip_channel)c, eq + 1, (size_t)(end - eq - 1))) {
         ok = false;
       }
+      if (c < CH_COUNT)
+        seen[c] = true;
     }
     s = *end ? end + 1 : end;
   }

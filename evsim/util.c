@@ -104,6 +104,39 @@ bool parse_double(const char *s, double *out) {
   return true;
 }
 
+char *read_file(const char *path, size_t *len) {
+  FILE *fp = fopen(path, "rb");
+  size_t cap = 1 << 16, n = 0, got;
+  char *s;
+  if (!fp) {
+    diag_error(path, 0, "cannot open: %s", strerror(errno));
+    return NULL;
+  }
+  s = xmalloc(cap + 1);
+  while ((got = fread(s + n, 1, cap - n, fp)) > 0) {
+    n += got;
+    if (n == cap) {
+      if (cap >= READ_FILE_MAX) {
+        diag_error(path, 0, "larger than %d MB: not a file evsim reads whole", READ_FILE_MAX >> 20);
+        fclose(fp);
+        free(s);
+        return NULL;
+      }
+      s = xrealloc(s, (cap *= 2) + 1);
+    }
+  }
+  if (ferror(fp)) {
+    diag_error(path, 0, "read error: %s", strerror(errno));
+    fclose(fp);
+    free(s);
+    return NULL;
+  }
+  fclose(fp);
+  s[n] = '\0';
+  *len = n;
+  return s;
+}
+
 ssize_t read_line(FILE *fp, char **buf, size_t *cap) {
   size_t n = 0;
   int c;

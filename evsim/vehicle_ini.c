@@ -13,7 +13,12 @@
  *
  * Debian's libinih is built without line numbers in the handler, so the
  * file is read through ini_parse_stream with a reader that counts lines:
- * inih calls the handler for a line before it reads the next one.
+ * inih calls the handler for a line before it reads the next one.  The
+ * reader serves the file from memory, one line a call whatever its end
+ * (LF, CR LF, CR), and a NUL byte is an error.  inih's line buffer is
+ * INI_MAX_LINE (200) bytes by default, too short for 32 soc_points: its
+ * run-time options (a heap buffer, ini_max_line) are set to the longest
+ * line of the file before each parse.
  */
 #include "evsim.h"
 
@@ -82,9 +87,9 @@ enum { NSECTIONS = 4 };
 
 typedef struct {
   vehicle *veh;
-  FILE *fp;
+  const char *text;           /* the whole file, NUL-terminated */
+  size_t len, pos;
   long line;
-  bool too_long;
   long key_line[NKEYS];       /* 0: not set */
   long section_line[NSECTIONS];
   int list_len[NKEYS];
@@ -93,22 +98,34 @@ typedef struct {
   int nerr;
 } loader;
 
-/* fgets-style reader for ini_parse_stream that counts lines and also notes
- * where each [section] starts (for "missing key" messages). */
+/* Length of the line at p (up to its end, not including it) and the
+ * length of its end: 1 (LF or CR), 2 (CR LF) or 0 at the end of the text. */
+static size_t line_span(const char *p, const char *end, size_t *eol) {
+  const char *q = p;
+  while (q < end && *q != '\n' && *q != '\r')
+    q++;
+  *eol = q == end ? 0 : (*q == '\r' && q + 1 < end && q[1] == '\n') ? 2 : 1;
+  return (size_t)(q - p);
+}
+
+/* fgets-style reader for ini_parse_stream over the text: one line a call
+ * (num is always large enough, see vehicle_load), counting lines and
+ * noting where each [section] starts (for "missing key" messages). */
 static char *reader(char *str, int num, void *stream) {
   loader *L = stream;
-  size_t n;
-  if (!fgets(str, num, L->fp))
+  size_t eol, n;
+  if (L->pos >= L->len)
     return NULL;
+  n = line_span(L->text + L->pos, L->text + L->len, &eol);
+  if (n + 2 > (size_t)num)
+    n = (size_t)num - 2; /* cannot happen: ini_max_line is the longest line */
+  memcpy(str, L->text + L->pos, n);
+  str[n] = '\n';
+  str[n + 1] = '\0';
+  L->pos += n + eol;
+  if (eol == 0)
+    L->pos = L->len;
   L->line++;
-  n = strlen(str);
-  if (n == (size_t)num - 1 && str[n - 1] != '\n' && !feof(L->fp)) {
-    int c;
-    while ((c = fgetc(L->fp)) != EOF && c != '\n')
-      ;
-    diag_error(L->veh->path, L->line, "line longer than %d characters", num - 2);
-    L->nerr++;
-  }
   {
     const char *p = str + strspn(str, " \t");
     if (*p == '[') {
@@ -348,19 +365,38 @@ static int key_index(const char *section, const char *key) {
 
 bool vehicle_load(vehicle *veh, const char *path) {
   loader L;
+  char *text;
   int rc, errors0 = diag_count();
   memset(veh, 0, sizeof *veh);
   memset(&L, 0, sizeof L);
   veh->path = xstrdup(path);
   veh->air_pressure_pa = 101325;
   L.veh = veh;
-  L.fp = fopen(path, "r");
-  if (!L.fp) {
-    diag_error(path, 0, "cannot open vehicle file: %s", strerror(errno));
-    return false;
+  text = read_file(path, &L.len);
+  if (!text)
+    return false; /* read_file said why */
+  L.text = text;
+  {
+    /* a NUL byte is not text; the longest line sizes inih's buffer */
+    size_t longest = 0, eol;
+    long line = 1;
+    for (size_t p = 0; p < L.len; line++) {
+      size_t n = line_span(text + p, text + L.len, &eol);
+      const char *nul = memchr(text + p, '\0', n);
+      if (nul) {
+        diag_error(path, line, "NUL byte at column %zu: not a text file", (size_t)(nul - text - p) + 1);
+        free(text);
+        return false;
+      }
+      longest = n > longest ? n : longest;
+      p += n + (eol ? eol : 1);
+    }
+    ini_use_stack = false;
+    ini_allow_realloc = false;
+    ini_max_line = ini_initial_alloc = (int)longest + 3;
   }
   rc = ini_parse_stream(reader, &L, on_key, &L);
-  fclose(L.fp);
+  free(text);
   if (rc > 0) {
     diag_error(path, rc, "syntax error: expected '[section]' or 'key = value'");
     L.nerr++;

@@ -32,6 +32,10 @@ done
 check "--map" $D/map_unknown_column.err $EVSIM run --vehicle $D/car.ini \
   --map 'speed_kmh=Velocity [km/h]' $D/t_good.csv
 n=$((n + 1))
+# a channel mapped twice in one --map (issue 15 #15)
+check "--map twice" $D/map_duplicate_channel.err $EVSIM run --vehicle $D/car.ini \
+  --map 'aux_w=grade_pct,aux_w=speed_kmh' $D/t_good.csv
+n=$((n + 1))
 # the good pair really is good (so the failures above are the defects)
 $EVSIM run --vehicle $D/car.ini $D/t_good.csv >/dev/null || { echo "FAIL: good files rejected"; fail=1; }
 # an existing -o file is not clobbered by a failing run

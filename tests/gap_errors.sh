@@ -28,6 +28,8 @@ awk -F, -v OFS=, 'NR == 5 { $2 = "nan" } { print }' $d/ok.csv > $d/nan.csv
 expect "unknown effect 'warp'" $GAP_EVSIM synth --vehicle $GAP_VEH --effect warp=1 $d/nocur.csv -o $d/x.csv
 expect "needs a finite number" $GAP_EVSIM synth --vehicle $GAP_VEH --effect drag=fast $d/nocur.csv -o $d/x.csv
 expect "capacity must be positive" $GAP_EVSIM synth --vehicle $GAP_VEH --effect capacity=0 $d/nocur.csv -o $d/x.csv
+expect "effect 'aux_load' is given twice" $GAP_EVSIM synth --vehicle $GAP_VEH --effect aux_load=100,drag=1.1,aux_load=200 $d/nocur.csv -o $d/x.csv
+expect "effect 'drag' is named twice" $GAP_EVSIM gap --vehicle $GAP_VEH --effects drag,mass,drag $d/ok.csv --json $d/x.json
 expect "needs an 'ambient_c' channel" $GAP_EVSIM synth --vehicle $GAP_VEH --effect aux_temperature=50 $d/nocur.csv -o $d/x.csv
 expect "synth needs --vehicle, --effect" $GAP_EVSIM synth --vehicle $GAP_VEH $d/nocur.csv -o $d/x.csv
 expect "non-negative number" $GAP_EVSIM synth --vehicle $GAP_VEH --effect none --noise-a -1 $d/nocur.csv -o $d/x.csv
