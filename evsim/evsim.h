@@ -37,9 +37,12 @@
 
 /* ------------------------------------------------------------ util.c */
 /* Diagnostics in GNU format on stderr: `file:line: error: message`
- * (line 0 omits it).  Errors are counted; after DIAG_MAX_ERRORS further
- * errors are dropped and one "too many errors" line is printed. */
-enum { DIAG_MAX_ERRORS = 20 };
+ * (line 0 omits it), each written with one call.  Errors are counted;
+ * after DIAG_MAX_ERRORS further errors are dropped and one "too many
+ * errors" line is printed.  Past DIAG_MAX_OTHER warnings and notes the
+ * rest are counted, and diag_finish (at exit) says how many. */
+enum { DIAG_MAX_ERRORS = 20, DIAG_MAX_OTHER = 200 };
+void diag_finish(void);
 void diag_error(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(3, 4);
 void diag_warning(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(3, 4);
 void diag_note(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(3, 4);

@@ -301,8 +301,11 @@ int main(int argc, char **argv) {
     return 0;
   }
   for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-    if (strcmp(argv[1], commands[i].name) == 0)
-      return commands[i].fn(argc - 1, argv + 1);
+    if (strcmp(argv[1], commands[i].name) == 0) {
+      int rc = commands[i].fn(argc - 1, argv + 1);
+      diag_finish();
+      return rc;
+    }
   fprintf(stderr, "evsim: error: unknown command '%s'\n", argv[1]);
   return usage(NULL);
 }

@@ -15,19 +15,42 @@
 #include <string.h>
 #include <unistd.h>
 
-static int nerrors;
+static int nerrors, nother, nsuppressed;
 static bool quiet;
 
+/* One diagnostic, formatted whole and written with one call: stderr is
+ * unbuffered, and a message in pieces costs a system call a piece (and
+ * interleaves with other processes' output). */
 static void vdiag(const char *sev, const char *file, long line, const char *fmt,
                   va_list ap) {
+  char head[64], small[512], *msg = small;
+  va_list ap2;
+  int n;
   if (file && line > 0)
-    fprintf(stderr, "%s:%ld: %s: ", file, line, sev);
-  else if (file)
-    fprintf(stderr, "%s: %s: ", file, sev);
+    n = snprintf(head, sizeof head, ":%ld: %s: ", line, sev);
   else
-    fprintf(stderr, "evsim: %s: ", sev);
-  vfprintf(stderr, fmt, ap);
-  fputc('\n', stderr);
+    n = snprintf(head, sizeof head, "%s%s: ", file ? ": " : "", sev);
+  (void)n;
+  va_copy(ap2, ap);
+  n = vsnprintf(small, sizeof small, fmt, ap);
+  if (n >= (int)sizeof small) {
+    msg = xmalloc((size_t)n + 1);
+    vsnprintf(msg, (size_t)n + 1, fmt, ap2);
+  }
+  va_end(ap2);
+  {
+    const char *who = file ? file : "evsim";
+    size_t lw = strlen(who), lh = strlen(head), lm = strlen(msg);
+    char *all = xmalloc(lw + lh + lm + 2);
+    memcpy(all, who, lw);
+    memcpy(all + lw, head, lh);
+    memcpy(all + lw + lh, msg, lm);
+    all[lw + lh + lm] = '\n';
+    fwrite(all, 1, lw + lh + lm + 1, stderr);
+    free(all);
+  }
+  if (msg != small)
+    free(msg);
 }
 
 void diag_error(const char *file, long line, const char *fmt, ...) {
@@ -43,22 +66,37 @@ void diag_error(const char *file, long line, const char *fmt, ...) {
   va_end(ap);
 }
 
-void diag_warning(const char *file, long line, const char *fmt, ...) {
-  va_list ap;
+/* Warnings and notes share a cap: past it they are counted, and
+ * diag_finish says how many were not shown. */
+static void other(const char *sev, const char *file, long line, const char *fmt, va_list ap) {
   if (quiet)
     return;
+  if (++nother > DIAG_MAX_OTHER) {
+    nsuppressed++;
+    return;
+  }
+  vdiag(sev, file, line, fmt, ap);
+}
+
+void diag_warning(const char *file, long line, const char *fmt, ...) {
+  va_list ap;
   va_start(ap, fmt);
-  vdiag("warning", file, line, fmt, ap);
+  other("warning", file, line, fmt, ap);
   va_end(ap);
 }
 
 void diag_note(const char *file, long line, const char *fmt, ...) {
   va_list ap;
-  if (quiet)
-    return;
   va_start(ap, fmt);
-  vdiag("note", file, line, fmt, ap);
+  other("note", file, line, fmt, ap);
   va_end(ap);
+}
+
+void diag_finish(void) {
+  if (nsuppressed)
+    fprintf(stderr, "evsim: note: %d more warnings and notes not shown (the first %d are)\n",
+            nsuppressed, DIAG_MAX_OTHER);
+  nsuppressed = 0;
 }
 
 int diag_count(void) { return nerrors; }
