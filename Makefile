@@ -161,6 +161,31 @@ $(B)/evsim: $(EVSIM_OBJ) $(B)/obj/evsim/fclc_loader.o $(EVSIM_FLMRB_OBJ) $(RUNTI
             $(RUNTIME_FZ_OBJ)
 	$(CC) $(LDFLAGS) -o $@ $^ $(EVSIM_LIBS)
 
+# make fuzz-evsim: libFuzzer (tests/unit/evsim_fuzz.c) on evsim's readers, one
+# target after the other for FUZZ_SECONDS each: the trip CSV reader (then the
+# derivation and a run, so the model sees what it reads), the vehicle INI
+# reader and the --map parser.  Seeds: the test fixtures and models; a crash
+# lands in build/fuzz/ (keep it in tests/evsim/fuzz/TARGET/, which
+# tests/evsim_fuzz_regress.sh replays).  Needs clang.
+EVSIM_FUZZ_SRC = evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c evsim/sim.c \
+                 $(RUNTIME_EV_SRC)
+$(B)/fuzz/evsim_%: tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) evsim/evsim.h runtime/ev.h
+	@mkdir -p $(B)/fuzz
+	$(FUZZ_CC) $(FUZZ_FLAGS) -Ievsim -DFUZZ_$$(echo $* | tr a-z A-Z) -o $@ \
+	    tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) -linih -lcsv -lm
+.PHONY: fuzz-evsim
+fuzz: fuzz-evsim
+fuzz-evsim: $(B)/fuzz/evsim_trip $(B)/fuzz/evsim_ini $(B)/fuzz/evsim_map
+	@for t in trip ini map; do \
+	  rm -rf $(B)/fuzz/evsim_$$t.seeds && mkdir -p $(B)/fuzz/evsim_$$t.seeds $(B)/fuzz/evsim_$$t.corpus; \
+	  case $$t in trip) seeds="tests/evsim/*.csv examples/trips/demo.csv" ;; \
+	    ini) seeds="tests/evsim/*.ini models/*.ini" ;; map) seeds="tests/evsim/fuzz/map-seeds/*" ;; esac; \
+	  for f in $$seeds tests/evsim/fuzz/$$t/*; do [ -f "$$f" ] && cp "$$f" $(B)/fuzz/evsim_$$t.seeds/$$(echo "$$f" | tr '/' '_'); done; \
+	  echo "fuzz-evsim: $$t for $(FUZZ_SECONDS) s"; \
+	  $(B)/fuzz/evsim_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+	    -artifact_prefix=$(B)/fuzz/evsim_$$t- $(B)/fuzz/evsim_$$t.corpus $(B)/fuzz/evsim_$$t.seeds || exit 1; \
+	done
+
 # The README's quick start: the demo trip under full and fuzzy regeneration,
 # side by side in the layout of the paper's Tables 3-6.
 demo: $(B)/evsim

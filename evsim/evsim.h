@@ -47,6 +47,9 @@ void diag_error(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(
 void diag_warning(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(3, 4);
 void diag_note(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(3, 4);
 int diag_count(void);             /* errors so far */
+/* Where diagnostics go (stderr by default; NULL: nowhere, for the fuzz
+ * targets, which feed millions of bad inputs). */
+void diag_set_output(FILE *fp);
 bool diag_quiet_set(bool quiet);  /* drop warnings and notes; returns old */
 
 void *xmalloc(size_t n);
@@ -144,6 +147,8 @@ typedef struct {
 bool trip_format_parse(const char *s, trip_format *out);
 /* Reads a log; prints every error and returns false on any. */
 bool trip_read(trip *t, const char *path, const trip_options *opt);
+/* The same from an open stream; path names it in messages. */
+bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt);
 void trip_free(trip *t);
 
 /* ------------------------------------------------------------ signal.c */
@@ -193,6 +198,9 @@ void vehicle_env(const vehicle *veh, double amb_c, double *rho, double *crr);
 bool vehicle_env_varies(const vehicle *veh);
 
 bool vehicle_load(vehicle *veh, const char *path);
+/* The same from the file's text (len bytes, NUL-terminated, freed by the
+ * caller); path names it in messages and locates the efficiency map. */
+bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t len);
 void vehicle_free(vehicle *veh);
 
 /* ------------------------------------------------------------ sim.c */

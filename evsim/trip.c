@@ -121,6 +121,7 @@ typedef struct {
   double prev_time;
   bool failed;
   bool header_bad; /* the header did not resolve: rows are not read */
+  int errors0;     /* diag_count() at the start: the cap is per log */
 } reader;
 
 /* ---- header ---------------------------------------------------------- */
@@ -428,7 +429,7 @@ static void on_row(int term_char, void *ctx) {
       r->header_bad = true;
     return;
   }
-  if (r->header_bad || diag_count() > DIAG_MAX_ERRORS) {
+  if (r->header_bad || diag_count() - r->errors0 > DIAG_MAX_ERRORS) {
     r->field = 0;
     return;
   }
@@ -597,9 +598,21 @@ static void find_fills(trip *t) {
 }
 
 bool trip_read(trip *t, const char *path, const trip_options *opt) {
+  FILE *fp = fopen(path, "rb");
+  bool ok;
+  if (!fp) {
+    memset(t, 0, sizeof *t);
+    diag_error(path, 0, "cannot open: %s", strerror(errno));
+    return false;
+  }
+  ok = trip_read_fp(t, path, fp, opt);
+  fclose(fp);
+  return ok;
+}
+
+bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt) {
   reader r;
   struct csv_parser p;
-  FILE *fp;
   char *buf = NULL;
   size_t bufcap = 0;
   ssize_t len;
@@ -614,16 +627,11 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
   r.t = t;
   r.cap = 1024;
   r.in_header = true;
+  r.errors0 = errors0;
   t->line = xmalloc(r.cap * sizeof *t->line);
 
-  fp = fopen(path, "rb");
-  if (!fp) {
-    diag_error(path, 0, "cannot open: %s", strerror(errno));
-    return false;
-  }
   if (csv_init(&p, CSV_APPEND_NULL | CSV_EMPTY_IS_NULL) != 0) {
     diag_error(path, 0, "cannot initialise the CSV parser");
-    fclose(fp);
     return false;
   }
   while ((len = read_line(fp, &buf, &bufcap)) > 0) {
@@ -660,7 +668,7 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
       ok = false;
       break;
     }
-    if (diag_count() > DIAG_MAX_ERRORS)
+    if (diag_count() - errors0 > DIAG_MAX_ERRORS)
       break;
   }
   if (ferror(fp)) {
@@ -674,7 +682,6 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
   }
   csv_free(&p);
   free(buf);
-  fclose(fp);
   if (ok && r.nhdr == 0) {
     diag_error(path, 1, "empty file (no header row)");
     ok = false;

@@ -17,6 +17,15 @@
 
 static int nerrors, nother, nsuppressed;
 static bool quiet;
+static FILE *out_fp;
+static bool out_set;
+
+void diag_set_output(FILE *fp) {
+  out_fp = fp;
+  out_set = true;
+}
+
+static FILE *diag_fp(void) { return out_set ? out_fp : stderr; }
 
 /* One diagnostic, formatted whole and written with one call: stderr is
  * unbuffered, and a message in pieces costs a system call a piece (and
@@ -46,7 +55,8 @@ static void vdiag(const char *sev, const char *file, long line, const char *fmt,
     memcpy(all + lw, head, lh);
     memcpy(all + lw + lh, msg, lm);
     all[lw + lh + lm] = '\n';
-    fwrite(all, 1, lw + lh + lm + 1, stderr);
+    if (diag_fp())
+      fwrite(all, 1, lw + lh + lm + 1, diag_fp());
     free(all);
   }
   if (msg != small)
@@ -57,8 +67,8 @@ void diag_error(const char *file, long line, const char *fmt, ...) {
   va_list ap;
   nerrors++;
   if (nerrors > DIAG_MAX_ERRORS) {
-    if (nerrors == DIAG_MAX_ERRORS + 1)
-      fprintf(stderr, "evsim: error: too many errors, stopping the list\n");
+    if (nerrors == DIAG_MAX_ERRORS + 1 && diag_fp())
+      fprintf(diag_fp(), "evsim: error: too many errors, stopping the list\n");
     return;
   }
   va_start(ap, fmt);
@@ -93,8 +103,8 @@ void diag_note(const char *file, long line, const char *fmt, ...) {
 }
 
 void diag_finish(void) {
-  if (nsuppressed)
-    fprintf(stderr, "evsim: note: %d more warnings and notes not shown (the first %d are)\n",
+  if (nsuppressed && diag_fp())
+    fprintf(diag_fp(), "evsim: note: %d more warnings and notes not shown (the first %d are)\n",
             nsuppressed, DIAG_MAX_OTHER);
   nsuppressed = 0;
 }

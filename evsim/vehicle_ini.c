@@ -364,18 +364,28 @@ static int key_index(const char *section, const char *key) {
 }
 
 bool vehicle_load(vehicle *veh, const char *path) {
+  size_t len;
+  char *text = read_file(path, &len);
+  bool ok;
+  if (!text) {
+    memset(veh, 0, sizeof *veh);
+    return false; /* read_file said why */
+  }
+  ok = vehicle_load_text(veh, path, text, len);
+  free(text);
+  return ok;
+}
+
+bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t len) {
   loader L;
-  char *text;
   int rc, errors0 = diag_count();
   memset(veh, 0, sizeof *veh);
   memset(&L, 0, sizeof L);
   veh->path = xstrdup(path);
   veh->air_pressure_pa = 101325;
   L.veh = veh;
-  text = read_file(path, &L.len);
-  if (!text)
-    return false; /* read_file said why */
   L.text = text;
+  L.len = len;
   {
     /* a NUL byte is not text; the longest line sizes inih's buffer */
     size_t longest = 0, eol;
@@ -385,7 +395,6 @@ bool vehicle_load(vehicle *veh, const char *path) {
       const char *nul = memchr(text + p, '\0', n);
       if (nul) {
         diag_error(path, line, "NUL byte at column %zu: not a text file", (size_t)(nul - text - p) + 1);
-        free(text);
         return false;
       }
       longest = n > longest ? n : longest;
@@ -396,7 +405,6 @@ bool vehicle_load(vehicle *veh, const char *path) {
     ini_max_line = ini_initial_alloc = (int)longest + 3;
   }
   rc = ini_parse_stream(reader, &L, on_key, &L);
-  free(text);
   if (rc > 0) {
     diag_error(path, rc, "syntax error: expected '[section]' or 'key = value'");
     L.nerr++;

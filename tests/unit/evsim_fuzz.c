@@ -1,0 +1,87 @@
+/* evsim_fuzz.c: libFuzzer targets for evsim's readers (`make fuzz-evsim`).
+ * One file, three targets, chosen at compile time:
+ *   -DFUZZ_TRIP  the input is a trip log: trip_read_fp (CSV, libcsv), then
+ *                sig_derive (acceleration, jerk, grade) and a run of the
+ *                LEAF through sim_run, so the whole path to the model sees it;
+ *   -DFUZZ_INI   the input is a vehicle file: vehicle_load_text (inih);
+ *   -DFUZZ_MAP   the input is a --map SPEC applied to a fixed log.
+ * Every input must end in a verdict (true or false) with no crash, leak
+ * or undefined behaviour, and a trip that is read must simulate to finite
+ * numbers.  Diagnostics are dropped (diag_set_output(NULL)). */
+#include "evsim.h" /* first: it sets _POSIX_C_SOURCE (fmemopen) */
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+#if defined(FUZZ_TRIP) || defined(FUZZ_MAP)
+static void check_trip(trip *t)
+{
+  static vehicle veh;
+  static bool loaded;
+  if (!loaded) {
+    diag_set_output(stderr);
+    if (!vehicle_load(&veh, "tests/evsim/car.ini")) abort();
+    diag_set_output(NULL);
+    loaded = true;
+  }
+  sig_derive(t, &signal_defaults);
+  sample *s = xmalloc(t->n * sizeof *s);
+  run_totals tot;
+  sim_options so = { EV_REGEN_FULL, NULL, NAN_D };
+  sim_run(&veh, t, &so, s, &tot);
+  for (size_t i = 0; i < t->n; i++)
+    if (!isfinite(s[i].current_a) || !isfinite(s[i].soc_pct)) abort();
+  if (!isfinite(tot.st.e_battery_j)) abort();
+  free(s);
+}
+#endif
+
+#ifdef FUZZ_MAP
+/* a log whose header has the awkward names real logs have */
+static const char map_log[] =
+    "Time [s];Velocity [km/h]]];Coolant +500 [l/h];a-b;x*y;Ambient [\xb0""C];I\n"
+    "0;0;1;2;3;4;5\n1;10;1;2;3;4;-5\n2;20;1;2;3;4;6\n3;21;1;2;3;4;7\n";
+#endif
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+  diag_set_output(NULL);
+  diag_quiet_set(true);
+  char *text = malloc(size + 1);
+  if (!text) return 0;
+  memcpy(text, data, size);
+  text[size] = 0;
+#ifdef FUZZ_TRIP
+  trip_options opt = { FMT_CANONICAL, NULL, 5 };
+  FILE *fp = fmemopen(text, size ? size : 1, "rb");
+  trip t;
+  if (fp) {
+    if (trip_read_fp(&t, "fuzz.csv", fp, &opt)) check_trip(&t);
+    trip_free(&t);
+    fclose(fp);
+  }
+#elif defined(FUZZ_INI)
+  vehicle veh;
+  vehicle_load_text(&veh, "tests/evsim/fuzz.ini", text, size);
+  vehicle_free(&veh);
+#elif defined(FUZZ_MAP)
+  trip_options opt = { FMT_CANONICAL, text, 5 };
+  char log[sizeof map_log];
+  memcpy(log, map_log, sizeof log);
+  FILE *fp = fmemopen(log, sizeof log - 1, "rb");
+  trip t;
+  if (fp) {
+    if (trip_read_fp(&t, "map.csv", fp, &opt)) check_trip(&t);
+    trip_free(&t);
+    fclose(fp);
+  }
+#else
+#error "define FUZZ_TRIP, FUZZ_INI or FUZZ_MAP"
+#endif
+  free(text);
+  return 0;
+}
