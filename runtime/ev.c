@@ -8,8 +8,7 @@
  */
 #include <math.h>
 #include "ev.h"
-
-#define EV_PI 3.14159265358979323846
+#include "ev_eq.h"
 
 /* ------------------------------------------------------------ strategies */
 
@@ -177,92 +176,59 @@ void ev_wheel_gear(const ev_vehicle *veh, double v_ms, double a_ms2,
                    double grade_pct, ev_wheel_out *out)
 {
   double m = veh->mass_kg, g = veh->gravity_m_s2;
-  double alpha = ev_grade_angle(grade_pct);
+  double alpha = ev_grade_angle(grade_pct), gc = g * cos(alpha), gs = g * sin(alpha);
+  double ad = 0.5 * veh->air_density_kg_m3 * v_ms * v_ms;
+  double cda = veh->frontal_area_m2 * veh->drag_coefficient, mtot = m + ev_inertial_mass(veh);
   out->alpha_rad = alpha;
-  out->f_rr_n = veh->rolling_resistance * m * g * cos(alpha);
-  out->f_ad_n = 0.5 * veh->air_density_kg_m3 * veh->frontal_area_m2 *
-                veh->drag_coefficient * v_ms * v_ms;
-  out->f_hc_n = m * g * sin(alpha);
-  out->f_la_n = (m + ev_inertial_mass(veh)) * a_ms2;
-  out->f_te_n = out->f_rr_n + out->f_ad_n + out->f_hc_n + out->f_la_n;
-  /* eq 3: the transmission loses power both ways, so the motor supplies
-   * more than the wheels need in traction and receives less in braking. */
-  double t = out->f_te_n * veh->wheel_radius_m / veh->gear_ratio;
-  double eta = veh->transmission_efficiency;
-  out->torque_gearbox_nm = out->f_te_n > 0 ? t / eta : t * eta;
+  out->f_rr_n = veh->rolling_resistance * m * gc;
+  out->f_ad_n = cda * ad;
+  out->f_hc_n = m * gs;
+  out->f_la_n = mtot * a_ms2;
+  out->f_te_n = ev_eq1(veh->rolling_resistance * m, cda, m, mtot, gc, gs, ad, a_ms2);
+  out->torque_gearbox_nm = ev_eq3(out->f_te_n, veh->wheel_radius_m / veh->gear_ratio,
+                                  veh->transmission_efficiency);
   out->omega_rad_s = v_ms * veh->gear_ratio / veh->wheel_radius_m;
-  out->rpm = out->omega_rad_s * 60.0 / (2.0 * EV_PI);
+  out->rpm = out->omega_rad_s * EV_RPM_PER_RAD_S;
 }
 
 /* ------------------------------------------------------------ Power Driver */
 
-/* Index i of the grid cell [x[i], x[i+1]] holding xv (already clamped). */
-static int cell(const double *x, int n, double xv)
-{
-  int i = 0;
-  while (i < n - 2 && xv > x[i + 1]) i++;
-  return i;
-}
-
-static double clampd(double x, double lo, double hi)
-{
-  return x < lo ? lo : x > hi ? hi : x;
-}
-
 double ev_motor_efficiency(const ev_vehicle *veh, double torque_nm, double rpm)
 {
+  int j;
+  double w;
   if (!veh->has_map) return veh->efficiency;
-  const ev_eff_map *m = &veh->map;
-  double t = clampd(fabs(torque_nm), m->torque_nm[0], m->torque_nm[m->n_torque - 1]);
-  double s = clampd(fabs(rpm), m->rpm[0], m->rpm[m->n_rpm - 1]);
-  int i = cell(m->torque_nm, m->n_torque, t);
-  int j = cell(m->rpm, m->n_rpm, s);
-  double u = (t - m->torque_nm[i]) / (m->torque_nm[i + 1] - m->torque_nm[i]);
-  double w = (s - m->rpm[j]) / (m->rpm[j + 1] - m->rpm[j]);
-  double lo = m->eff[i][j] + w * (m->eff[i][j + 1] - m->eff[i][j]);
-  double hi = m->eff[i + 1][j] + w * (m->eff[i + 1][j + 1] - m->eff[i + 1][j]);
-  return lo + u * (hi - lo);
+  ev_map_rpm(&veh->map, rpm, &j, &w);
+  return ev_map_eff(&veh->map, torque_nm, j, w, 0);
+}
+
+double ev_regen_beta(ev_regen regen, double beta)
+{
+  return regen == EV_REGEN_FULL ? 1 : regen == EV_REGEN_FUZZY ? beta : 0;
 }
 
 void ev_power_driver(const ev_vehicle *veh, ev_regen regen, double beta,
                      const ev_wheel_out *wheel, double aux_w,
                      ev_driver_out *out)
 {
-  double tg = wheel->torque_gearbox_nm, req = 0;
-  out->torque_limited = 0;
-  if (tg > 0) {
-    /* Tq Limit+: torque beyond tau_max is not delivered (in the paper the
-     * vehicle then falls behind the cycle; here the trip is a log, so the
-     * cut is only flagged). */
-    req = tg;
-    if (req > veh->max_torque_nm) {
-      req = veh->max_torque_nm;
-      out->torque_limited = 1;
-    }
-  } else if (tg < 0) {
-    /* Tq Limit-: the strategy picks the electric share, then the motor's
-     * braking limit holds whatever the strategy asked for (eq 4 after 5). */
-    switch (regen) {
-    case EV_REGEN_FULL:  req = tg; break;
-    case EV_REGEN_FUZZY: req = (beta > 0 ? fmin(beta, 1) : 0) * tg; break;  /* NaN -> 0 */
-    case EV_REGEN_NONE:
-    default:             req = 0; break;
-    }
-    if (req < veh->min_torque_nm) req = veh->min_torque_nm;
-  }
+  /* Tq Limit+: torque beyond tau_max is not delivered (in the paper the
+   * vehicle then falls behind the cycle; here the trip is a log, so the
+   * cut is only flagged).  Tq Limit-: the strategy picks the electric
+   * share, then the motor's braking limit holds (eq 4 after 5). */
+  double tg = wheel->torque_gearbox_nm;
+  double req = ev_eq45(tg, ev_regen_beta(regen, beta), veh->max_torque_nm,
+                       veh->min_torque_nm, &out->torque_limited);
   out->torque_req_nm = req;
-  out->torque_mech_nm = tg < 0 ? tg - req : 0;   /* eq 6 */
-  double eta = ev_motor_efficiency(veh, req, wheel->rpm);
-  out->motor_efficiency = eta;
-  double pm = req * wheel->omega_rad_s;          /* mechanical power at the motor */
-  out->power_w = (req > 0 ? pm / eta : pm * eta) + aux_w;   /* eq 7 */
+  out->torque_mech_nm = ev_eq6(tg, req);
+  out->motor_efficiency = ev_motor_efficiency(veh, req, wheel->rpm);
+  out->power_w = ev_eq7(req, wheel->omega_rad_s, out->motor_efficiency) + aux_w;
 }
 
 /* ------------------------------------------------------------ Energy Storage */
 
 double ev_ocv(const ev_vehicle *veh, double soc)
 {
-  double s = clampd(soc, EV_SOC_EPS, 1 - EV_SOC_EPS);
+  double s = ev_clamp(soc, EV_SOC_EPS, 1 - EV_SOC_EPS);
   const double *k = veh->k;
   return k[0] - k[1] / s - k[2] * s + k[3] * log(s) + k[4] * log(1 - s);
 }
@@ -311,8 +277,7 @@ void ev_battery_solve(const ev_vehicle *veh, double soc, double power_w,
 double ev_coulomb_count(const ev_vehicle *veh, double soc, double current_a,
                         double dt_s)
 {
-  double eff = current_a < 0 ? veh->charge_efficiency : 1.0;
-  return soc - eff * current_a * dt_s / (3600.0 * veh->capacity_ah);
+  return ev_eq12(soc, current_a, dt_s, veh->capacity_ah, veh->charge_efficiency);
 }
 
 double ev_charge_limit(double soc, double dt_s, double capacity_ah, double charge_eff)
@@ -333,107 +298,9 @@ int ev_battery_full(ev_battery_out *out, double i_min)
 
 /* ------------------------------------------------------------ one sample */
 
-/* Replaces a non-finite x by 0 and clamps it to [lo, hi]; sets *bad if it
- * changed anything. */
-static double sanitize(double x, double lo, double hi, int *bad)
-{
-  if (!isfinite(x)) {
-    *bad = 1;
-    x = 0;
-  }
-  if (x < lo || x > hi) {
-    *bad = 1;
-    x = clampd(x, lo, hi);
-  }
-  return x;
-}
-
 void ev_state_init(ev_state *st, double soc0)
 {
   ev_state z = {0};
   *st = z;
   st->soc = isfinite(soc0) ? soc0 : 0;
-}
-
-unsigned ev_step(const ev_vehicle *veh, ev_regen regen, const ev_input *in,
-                 ev_state *st, ev_out *out)
-{
-  int bad = 0;
-  double v = sanitize(in->speed_ms, 0, EV_SPEED_MAX, &bad);
-  double a = sanitize(in->accel_ms2, -EV_ACCEL_MAX, EV_ACCEL_MAX, &bad);
-  double grade = sanitize(in->grade_pct, -EV_GRADE_MAX, EV_GRADE_MAX, &bad);
-  double dt = sanitize(in->dt_s, 0, EV_DT_MAX, &bad);
-  double aux = sanitize(in->aux_w, 0, EV_AUX_MAX, &bad);
-  double beta = regen == EV_REGEN_FUZZY ? sanitize(in->beta, 0, 1, &bad) : 0;
-
-  ev_wheel_out w;
-  ev_driver_out d;
-  ev_battery_out b;
-  ev_wheel_gear(veh, v, a, grade, &w);
-  ev_power_driver(veh, regen, beta, &w, aux, &d);
-  ev_battery_solve(veh, st->soc, d.power_w, &b);
-  /* A full battery refuses the charge: the motor brakes only as much as
-   * the battery (and the accessories) take, the friction brakes the rest.
-   * The torque moves in proportion to the motor's electrical power, at
-   * the efficiency of the torque asked for. */
-  double full_j = 0;
-  int full = ev_battery_full(&b, ev_charge_limit(st->soc, dt, veh->capacity_ah,
-                                                 veh->charge_efficiency));
-  if (full) {
-    double pm = d.power_w - aux, pm2 = b.power_w - aux;
-    double keep = pm < 0 ? pm2 / pm : 0;
-    double t0 = d.torque_req_nm;
-    d.torque_req_nm *= keep;
-    d.torque_mech_nm = w.torque_gearbox_nm - d.torque_req_nm;
-    d.power_w = b.power_w;
-    full_j = w.omega_rad_s * (d.torque_req_nm - t0) / veh->transmission_efficiency * dt;
-  }
-
-  unsigned flags = (bad ? EV_FLAG_BAD_INPUT : 0) |
-                   (d.torque_limited ? EV_FLAG_TORQUE_LIMITED : 0) |
-                   (b.clamped ? EV_FLAG_POWER_CLAMPED : 0) |
-                   (full ? EV_FLAG_BATTERY_FULL : 0);
-  if (out) {
-    out->torque_gearbox_nm = w.torque_gearbox_nm;
-    out->torque_motor_nm = d.torque_req_nm;
-    out->torque_mech_nm = d.torque_mech_nm;
-    out->motor_efficiency = d.motor_efficiency;
-    out->power_w = d.power_w;
-    out->current_a = b.current_a;
-    out->voltage_v = b.voltage_v;
-    out->soc = st->soc;
-    out->force_n = w.f_te_n;
-    out->omega_rad_s = w.omega_rad_s;
-    out->rpm = w.rpm;
-    out->ocv_v = b.ocv_v;
-    out->r_ohm = b.r_ohm;
-    out->flags = flags;
-  }
-
-  /* eq 15-17 with G/r v = omega: wheel-side energies of the motor torques. */
-  double eta_t = veh->transmission_efficiency, om = w.omega_rad_s;
-  double treq = d.torque_req_nm;
-  if (treq > 0) st->e_traction_j += eta_t * om * treq * dt;
-  else st->e_regen_j += om * -treq / eta_t * dt;
-  st->e_mech_brake_j += om * -d.torque_mech_nm / eta_t * dt;
-  /* eq 18-20 */
-  double pb = b.voltage_v * b.current_a;
-  if (b.current_a > 0) st->e_supplied_j += pb * dt;
-  else st->e_regenerated_j += -pb * dt;
-  st->e_battery_j += pb * dt;
-  st->e_request_j += d.power_w * dt;
-  if (b.clamped) st->e_unmet_j += (d.power_w - pb) * dt;
-  st->e_accessory_j += aux * dt;
-  st->e_resistive_j += b.r_ohm * b.current_a * b.current_a * dt;
-  st->time_s += dt;
-  st->distance_m += v * dt;
-
-  st->soc = ev_coulomb_count(veh, st->soc, b.current_a, dt);   /* eq 12 */
-  st->n_steps++;
-  st->n_bad_inputs += bad != 0;
-  st->n_torque_limited += d.torque_limited != 0;
-  st->n_power_clamped += b.clamped != 0;
-  st->n_battery_full += full != 0;
-  st->e_full_j += full_j;
-  return flags;
 }

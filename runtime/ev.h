@@ -45,6 +45,13 @@
 #ifndef EV_H
 #define EV_H
 
+/* Units: the one place evsim and the runtime take their conversions from. */
+#define EV_PI            3.14159265358979323846
+#define EV_RPM_PER_RAD_S (60.0 / (2.0 * EV_PI))
+#define EV_KMH_PER_MS    3.6        /* km/h in 1 m/s                      */
+#define EV_S_PER_H       3600.0
+#define EV_J_PER_KWH     3.6e6
+
 #define EV_SOC_MAX 32       /* most SOC bins in the resistance tables     */
 #define EV_MAP_MAX 32       /* most torque rows / rpm columns in the map  */
 #define EV_SOC_EPS 1e-4     /* SOC clamp for the logs of eq 10, see ev_ocv */
@@ -238,6 +245,10 @@ typedef struct {
  * map at (|torque|, |rpm|), bilinear and clamped to the grid's edges. */
 double ev_motor_efficiency(const ev_vehicle *veh, double torque_nm, double rpm);
 
+/* The beta of eq 5 a strategy applies: 1 under full (eq 4), 0 under
+ * none, beta itself under fuzzy. */
+double ev_regen_beta(ev_regen regen, double beta);
+
 /* eq 4-7.  Traction (tau_g > 0): tau_req = min(tau_g, tau_max).  Braking
  * (tau_g < 0): full: tau_req = max(tau_g, tau_min); fuzzy: tau_req =
  * max(beta tau_g, tau_min) with beta clamped to [0, 1] (NaN read as 0);
@@ -385,7 +396,8 @@ typedef struct {
 void ev_state_init(ev_state *st, double soc0);
 
 /* One sample: Wheel & Gear, Power Driver, Energy Storage, then the books and
- * the coulomb count.  Input rule: a non-finite input is replaced by 0 and an
+ * the coulomb count: the trip kernel (ev_trip.h) on one sample, with the
+ * exact eq 10 and motor map (no tables) and no extensions.  Input rule: a non-finite input is replaced by 0 and an
  * out-of-range one is clamped (v to [0, EV_SPEED_MAX], |a| to EV_ACCEL_MAX,
  * |grade| to EV_GRADE_MAX, dt to [0, EV_DT_MAX], aux_w to [0, EV_AUX_MAX], and
  * beta to [0, 1], checked only under EV_REGEN_FUZZY); either sets EV_FLAG_BAD_INPUT and

@@ -1,0 +1,165 @@
+/* ev_trip.h: the trip kernel, eq 1-12 of Maia et al. (2015) over a whole
+ * trip, fast.  The one implementation of the model's sample-by-sample
+ * equations: ev_step (ev.h) is this kernel on one sample, and evsim's
+ * run, compare, gap and synth all call it.
+ *
+ * Freestanding C (libm only), no heap, no hidden state: the caller owns
+ * every array.  A trip is prepared once (ev_trip: per-sample kinematics
+ * with the trigonometry done), then simulated in two stages, so that a
+ * caller fitting battery-side parameters (gap) re-runs only the second:
+ *
+ *   drive    ev_trip_drive    eq 1-7   kinematics, beta -> motor power P_m
+ *   battery  ev_trip_battery  eq 8-12  P_m + accessories -> I, V_t, SOC
+ *   books    ev_trip_books    eq 15-20 the energies of a simulated trip
+ *
+ * The model's extensions (ev_ext) are physical parameters, each neutral
+ * by default, that `evsim gap` fits and a vehicle file can set: extra
+ * mass, road-load scales, a grade offset, a regeneration cut-off and
+ * power cap, a motor-efficiency scale, accessory loads (constant, per
+ * degree of cold, and a cabin warm-up), a battery-resistance scale and
+ * the capacity.  At neutral they leave the paper's model as it is.
+ *
+ * beta: the regeneration factor of eq 5 per sample, in [0, 1]; the
+ * strategy is in it (full: 1, none: 0, fuzzy: the FIS's value), so the
+ * kernel does not care where it came from.  A FIS whose inputs depend on
+ * the simulated state (SOC, battery power) needs beta sample by sample:
+ * loop ev_step, or the drive and battery stages over one sample at a time.
+ *
+ * Tables (ev_tables, optional): E_oc of eq 10 as a cubic Hermite table
+ * (error below 1e-9 V on its range, the formula outside it) and a bucket
+ * index into the motor map's torque rows; both replace per-sample logs
+ * and searches that dominate the cost.  NULL: the exact formulas, as
+ * ev_step uses them.
+ */
+#ifndef EV_TRIP_H
+#define EV_TRIP_H
+
+#include <stddef.h>
+
+#include "ev.h"
+
+/* ------------------------------------------------------------ extensions */
+
+typedef struct {
+  double extra_mass_kg;         /* added to m_v of eq 1 (not to m_I)         0 */
+  double rolling_scale;         /* x mu_rr                                    1 */
+  double drag_scale;            /* x C_d A                                    1 */
+  double grade_offset_pct;      /* added to every sample's grade              0 */
+  double regen_cutoff_kmh;      /* no regeneration at or below this speed,    0 */
+  double regen_ramp_kmh;        /* ... full above it plus this ramp           0 */
+  double regen_power_cap_w;     /* largest regenerative electrical power    inf */
+  double motor_eff_scale;       /* x eta_m, capped at 1                       1 */
+  double aux_extra_w;           /* constant accessory load                    0 */
+  double aux_w_per_degc;        /* per degC of ambient below the set point    0 */
+  double aux_warmup_w_per_degc; /* the same, decaying from the trip's start   0 */
+  double battery_r_scale;       /* x R+ and R-                                1 */
+  double capacity_ah;           /* C of eq 12                      the vehicle's */
+} ev_ext;
+
+/* The cabin model behind aux_w_per_degc and aux_warmup_w_per_degc: the
+ * set point and the warm-up's time constant (ev_trip_cabin). */
+#define EV_CABIN_SET_POINT_C 18.0
+#define EV_CABIN_WARMUP_S    300.0
+
+/* Every extension at neutral: the vehicle as it is. */
+void ev_ext_neutral(const ev_vehicle *veh, ev_ext *x);
+
+/* ------------------------------------------------------------ tables */
+
+enum { EV_OCV_N = 4096, EV_TQ_RES = 1024 };
+typedef struct {
+  double ocv_lo, ocv_hi, ocv_h;
+  double ocv_e[EV_OCV_N + 1], ocv_d[EV_OCV_N + 1];   /* E_oc and h dE/dsoc */
+  double tq_bucket;                                  /* torque per bucket   */
+  int tq_cell[EV_TQ_RES + 1];                        /* map row of a bucket */
+} ev_tables;
+
+void ev_tables_init(ev_tables *tb, const ev_vehicle *veh);
+/* E_oc at soc: the table on [ocv_lo, ocv_hi), eq 10 elsewhere (tb NULL:
+ * eq 10 everywhere). */
+double ev_tables_ocv(const ev_tables *tb, const ev_vehicle *veh, double soc);
+
+/* ------------------------------------------------------------ a trip */
+
+/* A trip prepared for the kernel: n samples, each held for dt[i] (the
+ * rectangle rule of the paper's books).  Arrays of n, caller-owned;
+ * those marked "or NULL" are optional.  ev_trip_sample fills sample i. */
+typedef struct {
+  size_t n;
+  double *dt;      /* s                                                    */
+  double *v;       /* speed, m/s (>= 0)                                     */
+  double *a;       /* acceleration, m/s^2                                   */
+  double *gc, *gs; /* g cos(alpha), g sin(alpha) of the road angle          */
+  double *ad;      /* rho v^2 / 2, the sample's air density                 */
+  double *omega;   /* motor speed, rad/s                                    */
+  int *rj;         /* motor map: rpm cell of the sample (0 without a map)   */
+  double *rw;      /*   and the weight within it                            */
+  double *beta;    /* regeneration factor in [0, 1]                         */
+  double *aux;     /* accessory power, W (>= 0)                             */
+  double *rr;      /* rolling resistance factor (weather), or NULL (1)      */
+  double *cold;    /* degC of ambient below the cabin set point, or NULL    */
+  double *warm;    /* cold x exp(-(t - t0) / EV_CABIN_WARMUP_S), or NULL    */
+  const double *soc_ref; /* a reference SOC per sample (NaN: none), or NULL */
+  double soc0;     /* SOC at the first sample, fraction                     */
+} ev_trip;
+
+/* Fills sample i of k from its physical values: speed v (m/s), a, grade
+ * (%), dt, beta, aux (W) and air density rho; rj, rw from the map.  The
+ * one place the trigonometry and map search of a sample are done (ev_step
+ * uses it too).  Inputs must be finite (ev_step sanitizes its own). */
+void ev_trip_sample(const ev_vehicle *veh, ev_trip *k, size_t i, double v_ms, double a_ms2,
+                    double grade_pct, double dt_s, double beta, double aux_w, double rho);
+
+/* k->cold and k->warm from ambient temperatures amb (degC, finite) and
+ * time stamps (s): the cabin model of the aux extensions. */
+void ev_trip_cabin(ev_trip *k, const double *amb_c, const double *time_s);
+
+/* ------------------------------------------------------------ stages */
+
+/* Outputs of the drive stage, per sample.  pm is required; the others
+ * may be NULL. */
+typedef struct {
+  double *pm;      /* motor electrical power, W (+ traction), eq 7 without P_acc */
+  double *tq;      /* motor torque tau_req, N m (+ traction)                */
+  double *tg;      /* gearbox torque tau_g, eq 3                            */
+  double *eta;     /* motor efficiency used                                 */
+  unsigned char *flags; /* EV_FLAG_TORQUE_LIMITED                          */
+} ev_drive_out;
+
+void ev_trip_drive(const ev_vehicle *veh, const ev_tables *tb, const ev_ext *x,
+                   const ev_trip *k, const ev_drive_out *o);
+
+/* Outputs of the battery stage.  i, v, soc are required; the arrays after
+ * them may be NULL. */
+typedef struct {
+  double *i;       /* battery current, A (+ discharge)                      */
+  double *v;       /* terminal voltage, V                                   */
+  double *soc;     /* SOC the sample's current was solved at (before its
+                      own coulomb count), fraction                          */
+  double *vr;      /* V_t of the current at k->soc_ref where that is finite,
+                      else v: a voltage free of the simulated SOC's path    */
+  double *p;       /* power asked of the battery, W (P_req of eq 7)         */
+  double *r;       /* resistance used, ohm                                  */
+  double *keep;    /* share of the motor's regeneration the battery took
+                      (1; less where a full battery refused it)             */
+  unsigned char *flags; /* EV_FLAG_POWER_CLAMPED, EV_FLAG_BATTERY_FULL      */
+  /* totals, always */
+  double e_bat_j;  /* sum V_t I dt, at the terminals (eq 20)               */
+  double e_int_j;  /* sum E_oc I dt: drawn from the cells, internal loss
+                      included (what the SOC pays)                          */
+} ev_battery_trip_out;
+
+/* P = pm + accessories (k->aux, the aux extensions), then eq 8-11 per
+ * sample with R scaled, the full-battery limit (ev_battery_full) and the
+ * coulomb count of eq 12 with the extension's capacity. */
+void ev_trip_battery(const ev_vehicle *veh, const ev_tables *tb, const ev_ext *x,
+                     const ev_trip *k, const double *pm, ev_battery_trip_out *o);
+
+/* The books of eq 15-20 (and the counters) of a simulated trip into st,
+ * which must have been ev_state_init'ed: from the drive stage's tq, tg
+ * and flags and the battery stage's i, v, soc, p, r, keep and flags (all
+ * needed).  st->soc ends as the SOC after the last sample. */
+void ev_trip_books(const ev_vehicle *veh, const ev_ext *x, const ev_trip *k,
+                   const ev_drive_out *d, const ev_battery_trip_out *b, ev_state *st);
+
+#endif
