@@ -24,6 +24,7 @@
 #include <sys/types.h>
 
 #include "ev.h"
+#include "ev_trip.h"
 
 /* double-typed NAN and INFINITY (the macros are float) */
 #define NAN_D ((double)NAN)
@@ -55,6 +56,7 @@ bool diag_quiet_set(bool quiet);  /* drop warnings and notes; returns old */
 void *xmalloc(size_t n);
 void *xcalloc(size_t n, size_t size);
 void *xrealloc(void *p, size_t n);
+double *xmalloc_d(size_t n);   /* n doubles (at least one) */
 char *xstrdup(const char *s);
 /* Parses a whole string as a finite double; false on anything else. */
 bool parse_double(const char *s, double *out);
@@ -203,7 +205,35 @@ bool vehicle_load(vehicle *veh, const char *path);
 bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t len);
 void vehicle_free(vehicle *veh);
 
-/* ------------------------------------------------------------ sim.c */
+/* ------------------------------------------------------------ json.c */
+/* One JSON writer (see json.c): block containers put each member on its
+ * own line, inline ones on one; numbers round-trip (shortest of %.15g ..
+ * %.17g), non-finite ones are null. */
+enum { JSON_MAX_DEPTH = 16 };
+#define JSON_BLOCK true
+#define JSON_INLINE false
+typedef struct {
+  bool block, first;
+  char close;
+} json_level;
+typedef struct {
+  FILE *fp;
+  int depth;
+  json_level level[JSON_MAX_DEPTH];
+} json_writer;
+void json_begin(json_writer *w, FILE *fp);
+/* key: the member's name in an object, NULL in an array or at the top */
+void json_object(json_writer *w, const char *key, bool block);
+void json_array(json_writer *w, const char *key, bool block);
+void json_end(json_writer *w);      /* closes the innermost; a newline at the top */
+void json_number(json_writer *w, const char *key, double x);
+void json_count(json_writer *w, const char *key, size_t n);
+void json_bool(json_writer *w, const char *key, bool b);
+void json_null(json_writer *w, const char *key);
+void json_string(json_writer *w, const char *key, const char *s);   /* NULL: null */
+void json_num_fmt(char *buf, size_t len, double x);
+
+/* ------------------------------------------------------------ beta.c */
 /* Regeneration factor from a fuzzy system: acceleration in g, jerk in
  * m/s^3, grade in %.  ctx is the source's own state. */
 typedef double (*beta_fn)(void *ctx, double a_g, double jerk_ms3, double grade_pct);
@@ -219,6 +249,106 @@ typedef struct {
  * else the built-in FLmRB (compiled in, or models/flmrb.fcl at run time). */
 bool beta_open(beta_source *b, const char *fis_path);
 void beta_close(beta_source *b);
+
+/* ------------------------------------------------------------ setup.c */
+/* The trip options every command shares, parsed by one function with one
+ * set of defaults (trip_setup_init):
+ *   --vehicle V.ini  --regen full|fuzzy|none  --fis F.fcl      (TS_MODEL)
+ *   --format canonical|tum-i3  --map SPEC  --max-gap S          (TS_READ)
+ *   --accel-window S  --jerk-window S  --grade-window M         (TS_SIGNAL)
+ *   --soc0 PCT                                                  (TS_SOC0)
+ * A command takes the groups in its mask; trip_setup_help prints them for
+ * its --help. */
+enum { TS_MODEL = 1, TS_READ = 2, TS_SIGNAL = 4, TS_SOC0 = 8, TS_ALL = 15 };
+/* SOC at the start of a log without soc_pct (not 100 %: eq 10's ln(1 - SOC)
+ * makes E_oc fall steeply near full, and a full battery takes no charge) */
+#define SIM_SOC0_DEFAULT_PCT 90.0
+#define TRIP_MAX_GAP_DEFAULT_S 5.0
+typedef struct {
+  const char *vehicle, *fis;
+  ev_regen regen;
+  bool regen_set;
+  trip_options trip;       /* --format, --map, --max-gap                  */
+  signal_options sig;      /* the windows of signal.c                     */
+  double soc0_pct;         /* --soc0; NaN: the log's first soc_pct, else
+                              SIM_SOC0_DEFAULT_PCT                         */
+} trip_setup;
+void trip_setup_init(trip_setup *s);
+/* If argv[*i] is one of the options in mask: consumes it and its value
+ * (advancing *i) and returns 1; returns 0 for any other argument and -1
+ * after printing why a value is bad. */
+int trip_setup_arg(trip_setup *s, unsigned mask, int argc, char **argv, int *i);
+/* After the arguments: --fis implies --regen fuzzy and goes only with it;
+ * --vehicle is required when need_vehicle.  false after a message. */
+bool trip_setup_done(trip_setup *s, bool need_vehicle);
+void trip_setup_help(FILE *fp, unsigned mask);
+/* Reads a log and derives a, jerk and grade with the setup's options;
+ * with a vehicle, also checks its accessory channel (sim_check_aux).
+ * false after printing the errors (t is freed then). */
+bool trip_setup_load(trip *t, const char *path, const trip_setup *s, const vehicle *veh);
+/* "--help" or "-h" */
+bool is_help(const char *arg);
+/* The command line's usage error: the message, then "try evsim CMD --help";
+ * returns 2. */
+int usage_error(const char *cmd, const char *fmt, ...) EVSIM_PRINTF(2, 3);
+
+/* ------------------------------------------------------------ sim.c */
+/* The one simulation path.  A model (vehicle, beta source, kernel tables)
+ * is opened once; each trip is prepared once for the kernel of
+ * runtime/ev_trip.h (sim_prepare: speed, dt, accessory power, ambient and
+ * the weather it sets, beta, the initial SOC), then simulated by
+ * ev_trip_drive and ev_trip_battery, by run and compare (sim_run), gap and
+ * synth alike. */
+typedef struct {
+  vehicle veh;
+  ev_regen regen;
+  beta_source beta;        /* under EV_REGEN_FUZZY                        */
+  ev_tables *tb;           /* the kernel's tables (xmalloc'd)              */
+} sim_model;
+/* false after printing why (m is then closed) */
+bool sim_model_open(sim_model *m, const trip_setup *s);
+void sim_model_close(sim_model *m);
+
+/* A trip prepared for the kernel: k's arrays are owned here. */
+typedef struct {
+  ev_trip k;
+  const trip *t;
+  double *amb;             /* ambient per sample, gaps held; NULL without */
+  double soc0_pct;
+  const char *soc0_from;   /* "--soc0", "the log", "default ..."          */
+  size_t n_bad;            /* samples clamped to the model's input limits */
+} sim_trip;
+/* soc0_pct: NaN for the log's first soc_pct (else SIM_SOC0_DEFAULT_PCT).
+ * Beta is asked of the FIS where braking is possible (a < 0 or downhill:
+ * eq 5 reads it nowhere else, and a 770-rule interpreter is the costliest
+ * part of a sample); elsewhere it is 1. */
+void sim_prepare(sim_trip *s, const sim_model *m, const trip *t, double soc0_pct);
+void sim_trip_free(sim_trip *s);
+
+/* Measured against simulated: the paper's Tables 3, 4 and 6 and gap's
+ * figures, one definition.  Current over the samples where it is
+ * measured; energies (eq 18-20) over the samples where current and
+ * voltage both are, measured and simulated alike; SOC where it is. */
+typedef struct {
+  size_t n;
+  const double *dt, *i, *v, *soc;   /* measured (SOC a fraction); NULL: none */
+} sim_meas;
+typedef struct {
+  size_t n_cur, n_cur_neg, n_soc, n_energy;
+  double sse_current;                      /* A^2, summed                 */
+  double mse_current_all, mse_current_neg; /* Table 3, A^2                */
+  double rmse_current;                     /* A                           */
+  double mse_soc;                          /* Table 4, SOC as a fraction  */
+  double soc_end_error_pp;  /* SOC_sim - SOC_meas at the last measured one */
+  double soc_meas_final_pct;
+  double m_supplied_j, m_recovered_j, m_battery_j; /* eq 18-20 measured    */
+  double s_supplied_j, s_recovered_j, s_battery_j; /* and simulated, same samples */
+  double mse_e_supplied, mse_e_recovered, mse_e_battery; /* Table 6: MSE of the
+                               cumulative energy curves, kWh^2             */
+  double energy_error_pct;  /* 100 (E_meas - E_sim) / |E_meas|, eq 20      */
+} sim_metrics;
+void sim_compare(const sim_meas *ms, const double *i, const double *v, const double *soc,
+                 sim_metrics *r);
 
 /* One simulated sample: the columns of `evsim run -o`. */
 #define SAMPLE_COLUMNS(X)                    \
@@ -245,42 +375,30 @@ typedef struct {
 } sample;
 
 /* Totals of a run: the runtime's books (eq 15-20) and, where the log has
- * measured channels, the metrics of the paper's Tables 3, 4 and 6. */
+ * measured channels, the comparison. */
 typedef struct {
   ev_regen regen;
   ev_state st;              /* eq 15-20 and the runtime's counters        */
   double soc0;              /* initial SOC, fraction                      */
-  const char *soc0_from;    /* "the log", "--soc0", "default..."          */
+  const char *soc0_from;
   size_t n_braking;         /* samples with tau_g < 0                     */
   double beta_mean;         /* mean beta applied over them                */
-  /* measured vs simulated */
-  size_t n_cur, n_cur_neg, n_soc, n_energy;
-  double mse_current_all, mse_current_neg; /* Table 3, A^2                */
-  double rmse_current;                     /* A                           */
-  double mse_soc;                          /* Table 4, SOC as a fraction  */
-  double m_supplied_j, m_recovered_j, m_battery_j; /* eq 18-20 measured    */
-  double mse_e_supplied, mse_e_recovered, mse_e_battery; /* Table 6: MSE of the
-                               cumulative energy curves, kWh^2             */
-  double soc_meas_final_pct;
+  sim_metrics m;            /* measured vs simulated                      */
 } run_totals;
 
-typedef struct {
-  ev_regen regen;
-  const beta_source *beta; /* EV_REGEN_FUZZY only */
-  double soc0_pct;         /* NaN: the log's first soc_pct, else 90 */
-} sim_options;
-
-/* Runs the trip; `out` (may be NULL) receives one sample per log row. */
-void sim_run(const vehicle *veh, const trip *t, const sim_options *opt,
-             sample *out, run_totals *tot);
+/* Simulates a prepared trip: `out` (may be NULL) receives one sample per
+ * log row. */
+void sim_run(const sim_model *m, const sim_trip *s, sample *out, run_totals *tot);
 /* Warns when the log's accessory channel cannot be right (see sim.c). */
 void sim_check_aux(const vehicle *veh, const trip *t);
 
 /* ------------------------------------------------------------ report.c */
 void report_text(FILE *fp, const trip *t, const vehicle *veh, const run_totals *r,
                  const char *beta_name);
-void report_json(FILE *fp, const trip *t, const vehicle *veh, const run_totals *r,
-                 const char *beta_name);
+/* The summary as one JSON object (block: one key a line; inline: the
+ * whole object on one line) */
+void report_json(json_writer *w, const trip *t, const vehicle *veh, const run_totals *r,
+                 const char *beta_name, bool block);
 void report_compare(FILE *fp, const trip *t, const vehicle *veh,
                     const run_totals *full, const run_totals *fuzzy);
 void report_samples(FILE *fp, const sample *s, size_t n);
@@ -288,270 +406,10 @@ void report_samples(FILE *fp, const sample *s, size_t n);
 /* ------------------------------------------------------------ fit.c */
 int cmd_fit_battery(int argc, char **argv);
 
-/* ================================================ gap (owned by evsim gap)
- * Declarations of gap.c, gap_stats.c, effects.c, synth.c, gap_report.c:
- * `evsim gap` (where the simulation departs from a log, which unmodelled
- * effect explains it, how far adding it shrinks the held-out error) and
- * `evsim synth` (a log with injected effects, for injection-recovery). */
-#include <stdint.h>
-
-/* NAN and INFINITY are float constants; these keep -Wdouble-promotion
- * quiet under every compiler. */
-#define GAP_NAN ((double)NAN)
-#define GAP_INF ((double)INFINITY)
-
-/* ---------------------------------------- gap_stats.c */
-typedef struct { uint64_t s; } gap_rng;
-uint64_t gap_rng_next(gap_rng *r);
-double gap_rng_uniform(gap_rng *r);
-double gap_rng_normal(gap_rng *r);
-double gap_quantile(double *x, size_t n, double p);   /* sorts x */
-
-enum { GAP_NM_MAX = 6 };
-typedef double (*gap_fn1)(void *ctx, double x);
-typedef double (*gap_fnn)(void *ctx, const double *x);
-double gap_brent_min(gap_fn1 f, void *ctx, double lo, double hi, double xtol,
-                     int maxev, double *fmin, int *nev);
-int gap_nelder_mead(gap_fnn f, void *ctx, int n, double *x, const double *step,
-                    const double *lo, const double *hi, double ftol, int maxev,
-                    double *fmin);
-void gap_hessian(gap_fnn f, void *ctx, int n, const double *x, const double *h,
-                 double fx, double *H);
-bool gap_invert_spd(int n, const double *H, double *inv);
-void gap_xcorr_accum(const double *a, const double *b, size_t n, int maxlag,
-                     double ma, double mb, double *acc);
-double gap_xcorr_peak(const double *acc, int maxlag);
-double gap_autocorr_time(const double *x, const unsigned char *mask,
-                         const unsigned char *brk, size_t n, size_t batch);
-void gap_block_bootstrap(const double *sub, const int *trip_of, size_t nsub,
-                         int ncell, int span, int nrep, double level,
-                         uint64_t seed, double *lo, double *hi);
-size_t gap_segment(const double *r, size_t n, size_t minlen, double penalty,
-                   size_t maxseg, size_t *cut);
-double gap_cosine(const float *a, const float *b, size_t n);
-
-/* ---------------------------------------- effects.c */
-/* The candidate effects, each a parametric augmentation inside the model.
- * X(enum, name, stage): the stage is the first part of the model the
- * effect changes (a battery-side effect reuses the cached drive stage). */
-#define GAP_EFFECTS(X)                               \
-  X(AUX_LOAD, "aux_load", GAP_STAGE_AUX)             \
-  X(AUX_TEMP, "aux_temperature", GAP_STAGE_AUX)      \
-  X(REGEN_CUTOFF, "regen_cutoff_speed", GAP_STAGE_DRIVE) \
-  X(REGEN_CAP, "regen_power_cap", GAP_STAGE_DRIVE)   \
-  X(MASS, "mass", GAP_STAGE_DRIVE)                   \
-  X(ROLLING, "rolling_resistance", GAP_STAGE_DRIVE)  \
-  X(DRAG, "drag", GAP_STAGE_DRIVE)                   \
-  X(GRADE, "grade_offset", GAP_STAGE_DRIVE)          \
-  X(TIME_LAG, "time_lag", GAP_STAGE_LAG)             \
-  X(BATTERY_R, "battery_resistance", GAP_STAGE_AUX)  \
-  X(CAPACITY, "capacity", GAP_STAGE_AUX)             \
-  X(MOTOR_EFF, "motor_efficiency", GAP_STAGE_DRIVE)
-
-typedef enum { GAP_STAGE_DRIVE, GAP_STAGE_AUX, GAP_STAGE_LAG } gap_stage;
-typedef enum {
-#define X(e, name, stage) GAP_E_##e,
-  GAP_EFFECTS(X)
-#undef X
-  GAP_EFFECT_COUNT
-} gap_effect;
-
-enum { GAP_PMAX = 2 };
-typedef struct {
-  const char *name;
-  gap_stage stage;
-  int nparam;
-  const char *pname[GAP_PMAX];  /* JSON keys of params */
-  const char *what;             /* one line for the text report */
-} gap_effect_info;
-extern const gap_effect_info gap_effects[GAP_EFFECT_COUNT];
-int gap_effect_lookup(const char *name);   /* -1 when unknown */
-
-/* Parameter values of every effect (neutral = the model as configured). */
-typedef struct { double p[GAP_EFFECT_COUNT][GAP_PMAX]; } gap_aug;
-/* aux_temperature's set point and the time constant of its warm-up term
- * (a cabin that starts at ambient, warmed by a heater whose extra power
- * decays as exp(-t / tau) from the log's start) */
-enum { GAP_AUX_SET_POINT_C = 18, GAP_AUX_WARMUP_S = 300 };
-
-/* The model the effects act on: the vehicle, the strategy, an OCV table. */
-enum { GAP_OCV_N = 4096, GAP_TQ_RES = 1024 };
-typedef struct {
-  ev_vehicle v;
-  ev_regen regen;
-  double ocv_lo, ocv_hi, ocv_h;
-  double ocv_e[GAP_OCV_N + 1], ocv_d[GAP_OCV_N + 1];
-  /* motor map: torque row of each 1/GAP_TQ_RES of the grid's range */
-  double tq_bucket;
-  int tq_cell[GAP_TQ_RES + 1];
-} gap_model;
-void gap_model_init(gap_model *m, const ev_vehicle *veh, ev_regen regen);
-void gap_aug_neutral(const gap_model *m, gap_aug *a);
-bool gap_aug_is_neutral(const gap_model *m, const gap_aug *a, int e);
-double gap_model_ocv(const gap_model *m, double soc);
-
-/* Per-sample kinematics of one trip, computed once. */
-typedef struct {
-  size_t n;
-  double *dt, *v, *a, *gc, *gs, *ad, *omega, *rpm, *beta, *aux, *amb;
-  double *cold;         /* degC of ambient below the set point (>= 0)     */
-  double *warm;         /* cold * exp(-(t - t0) / GAP_AUX_WARMUP_S)       */
-  double *rr;           /* rolling resistance factor (weather), NULL = 1  */
-  const double *soc_ref; /* measured SOC (fraction, NaN = missing) or NULL */
-  int *rj;              /* motor map column cell of the sample's rpm      */
-  double *rw;           /* and the weight within it                       */
-  double soc0;          /* fraction */
-} gap_kin;
-
-/* Fills k->rj, k->rw from k->rpm (allocates them). */
-void gap_kin_rpm(const gap_model *m, gap_kin *k);
-/* k->cold and k->warm from k->amb (both NULL without it) */
-void gap_kin_cold(gap_kin *k, const double *time);
-
-/* Outputs of a simulated trip. */
-typedef struct {
-  double *i, *v, *soc;  /* A, V, fraction (soc before the sample's count) */
-  /* the terminal voltage of the simulated current at the reference SOC
-   * (k->soc_ref where finite, else the simulated SOC): compared with the
-   * measured voltage, it keeps the voltage channel free of the simulated
-   * SOC path, whose crossings of the resistance table's bin edges would
-   * otherwise make it jump */
-  double *vr;
-  double e_bat_j;       /* sum V I dt: at the terminals                  */
-  double e_int_j;       /* sum E_oc I dt: drawn from the cells, the
-                           internal loss included (what the SOC pays)    */
-  double *tq;           /* motor torque, N m (+ traction): the drive stage's,
-                           kept only for trips with a measured torque    */
-} gap_simout;
-
-/* Drive stage: motor-side electrical power (W, + traction) per sample,
- * and the motor torque (N m) when tq is not NULL. */
-void gap_drive(const gap_model *m, const gap_aug *a, const gap_kin *k, double *pm,
-               double *tq);
-/* Battery stage: P = pm + accessories, then eq 8-12 per sample. */
-void gap_battery(const gap_model *m, const gap_aug *a, const gap_kin *k,
-                 const double *pm, gap_simout *o);
-/* Parses NAME=V[:V2][,NAME=V...] into a (starting from its values);
- * prints an error naming `what` and returns false on a bad list. */
-bool gap_aug_parse(const gap_model *m, const char *spec, gap_aug *a, const char *what);
-
-/* ---------------------------------------- gap.c */
-enum { GAP_CI, GAP_CV, GAP_CS, GAP_CT, GAP_NCH };   /* current, voltage, SOC, torque */
-enum { GAP_NREGIME = 5 };
-
-typedef struct {
-  double rmse, energy_pct, soc_end_pp, e_meas_kwh, e_sim_kwh;
-} gap_summary;
-
-/* One trip as gap sees it: the log, its kinematics, the measured channels
- * (aligned copies and raw), folds, and simulation buffers. */
-typedef struct {
-  const char *path;
-  trip t;
-  gap_kin k;
-  size_t n, batch;                 /* batch: samples per 60 s              */
-  double dt_med;
-  const double *time, *dist;       /* into t                               */
-  double *im, *vm, *sm;            /* measured I (A), V (V), SOC (fraction) */
-  double *im_raw, *vm_raw;         /* before the time-lag shift            */
-  double *tm;                      /* measured motor torque (N m) or NULL  */
-  unsigned char *fold, *brk, *regime;
-  unsigned *blk;                   /* 60 s block of each sample            */
-  bool is_train, has_fold[2];
-  double *pm, *pmw;                /* drive stage: cached base, scratch    */
-  double *tq;                      /* and its torque (when tm)             */
-  gap_simout base, cur, fin, work; /* baseline, current base, final, scratch */
-  gap_summary sum[2];              /* baseline, final figures of this trip */
-} gap_trip;
-
-typedef struct {
-  double sse[GAP_NCH];
-  size_t n[GAP_NCH];
-  double e_meas, e_sim;            /* battery energy over the scored samples, J */
-  double reg_sse[GAP_NREGIME];     /* current SSE split by regime          */
-  size_t reg_n[GAP_NREGIME];
-  double tq_sse[GAP_NREGIME];      /* motor torque SSE by regime (none at  */
-  size_t tq_n[GAP_NREGIME];        /* standstill)                          */
-  double soc_sse;                  /* SOC trajectory (per sample), fraction^2 */
-  size_t soc_n;
-} gap_score;
-
-typedef struct {
-  int effect;
-  bool applicable, fitted, selected, screened;
-  int round, group;
-  double par[GAP_PMAX], sd[GAP_PMAX];
-  double nll_train, dbic, dbic0;   /* dbic: held-out BIC change at its round */
-  int joint_with;                  /* selected jointly with this effect, or -1 */
-  int sel_pos;                     /* position in the selection order        */
-  double ho_rmse[2], ho_volt[2], ho_soc[2], ho_energy[2];  /* before, after */
-  double energy_kwh;
-  long nsim_fit;
-  gap_aug joint;                   /* the model with it, selected ones refitted */
-} gap_result;
-
-typedef struct {
-  const char *group;               /* "regime" or a bin variable */
-  char name[32];
-  double sse, sum, share, lo, hi, bias, energy_kwh;
-  size_t n;
-} gap_cell;
-
-typedef struct {
-  int trip;
-  size_t i0, i1;
-  double t0, t1, km, mean, score;
-} gap_seg;
-
-
-typedef struct {
-  gap_model m;
-  gap_trip *tr;
-  size_t ntr, ntrain;
-  const char *fold_mode;           /* "trips" or "blocks" */
-  bool use[GAP_NCH], has_soc, enabled[GAP_EFFECT_COUNT];
-  bool forced[GAP_EFFECT_COUNT];   /* --force: selected whatever the BIC says */
-  bool fit_voltage;                /* --fit-voltage: score the voltage too */
-  double tau[2][GAP_NCH];          /* autocorrelation time per fold, channel */
-  double wsens[GAP_NCH];
-  double regen_pmax, lag_applied;
-  size_t amb_below_set;
-  gap_aug base;                    /* the model with the selected effects */
-  gap_score base_train, base_test; /* its scores, kept current */
-  gap_result res[GAP_EFFECT_COUNT];
-  int rank[GAP_EFFECT_COUNT], sel[GAP_EFFECT_COUNT], nsel;
-  double cosm[GAP_EFFECT_COUNT][GAP_EFFECT_COUNT];
-  gap_cell *cells;
-  int ncell;
-  gap_seg seg[8];
-  size_t nseg;
-  gap_summary sum0, sum1;          /* baseline, final, over all trips */
-  long nsim;
-} gap_ctx;
-
+/* ------------------------------------------------------------ gap.h */
 int cmd_gap(int argc, char **argv);
-typedef struct {
-  const char *vehicle, *fis, *effects, *force, *json, *report;
-  ev_regen regen;
-  trip_options trips;
-  bool quiet, fit_voltage, no_torque;
-  double bic_min;                  /* held-out BIC drop needed to select */
-} gap_options;
-int gap_run(const gap_options *o, const char **paths, const bool *train, size_t np);
-int gap_analyse(gap_ctx *g, const gap_options *o);
-bool gap_prepare_trip(const gap_model *m, const vehicle *veh, const beta_source *beta,
-                      gap_trip *tr);
-void gap_free_trip(gap_trip *tr);
-
-/* ---------------------------------------- gap_report.c */
-/* Writes DIR/index.html (self-contained: plots inline as SVG) with gnuplot. */
-int gap_report(const gap_ctx *g, const char *dir);
-
-/* ---------------------------------------- synth.c */
 int cmd_synth(int argc, char **argv);
-/* y(t) = x(t - lag) by linear interpolation on the time stamps t, held at
- * the ends. */
-void gap_delay(const double *t, const double *x, size_t n, double lag, double *y);
-/* ================================================ end of gap */
+
+#define EVSIM_VERSION "0.2"
 
 #endif

@@ -83,7 +83,7 @@ static bool read_trips(const char **paths, int n, const trip_options *to, double
       if (soc > 0 && soc < 1)
         push(s, mv[j], mi[j], soc);
       if (j + 1 < t.n) {
-        double q = mi[j] * (time[j + 1] - time[j]) / 3600;
+        double q = mi[j] * (time[j + 1] - time[j]) / EV_S_PER_H;
         ah += mi[j] > 0 ? q : eta_b * q;
       }
       if (isnan(s_first))
@@ -197,12 +197,21 @@ static bool fit_stage1_ok(int rank, double cond, const double *theta) {
   return true;
 }
 
-static const char fit_usage[] =
-    "usage: evsim fit-battery [--format canonical|tum-i3] [--map SPEC] TRIPS... -o BATTERY.ini\n"
-    "                         [--validate TRIPS...] [--charge-efficiency X] [--capacity AH]\n";
+static const char fit_help[] =
+    "usage: evsim fit-battery [trip options] TRIPS... -o BATTERY.ini [--validate TRIPS...]\n"
+    "                         [--charge-efficiency X] [--capacity AH]\n"
+    "Fits the battery model of section 3.3 (theta = [K0, R+, R-, K1..K4] by least squares,\n"
+    "then R+ and R- per 10 % SOC bin) to the logged voltage, current and SOC of the\n"
+    "trips, prints the fit and its voltage RMSE, and writes the [battery] section.\n"
+    "  -o BATTERY.ini          where the [battery] section goes\n"
+    "  --validate TRIPS...     trips (after the option) scored with the fit, not fitted\n"
+    "  --charge-efficiency X   eta_b of eq 12, in (0, 1] (default 0.97; not fitted)\n"
+    "  --capacity AH           the capacity to write, instead of the coulomb-counting\n"
+    "                          estimate from the logged SOC\n"
+    "trip options:\n";
 
 int cmd_fit_battery(int argc, char **argv) {
-  trip_options to = {FMT_CANONICAL, NULL, 5.0};
+  trip_setup ts;
   const char **fit = xcalloc((size_t)argc, sizeof *fit), **val = xcalloc((size_t)argc, sizeof *val);
   const char *out = NULL;
   int nfit = 0, nval = 0, status = 1;
@@ -215,45 +224,40 @@ int cmd_fit_battery(int argc, char **argv) {
   int rank;
   size_t nbin_dis[NBINS] = {0}, nbin_chg[NBINS] = {0};
 
+  trip_setup_init(&ts);
   for (int i = 1; i < argc; i++) {
     const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-    if (strcmp(o, "--format") == 0 && v) {
-      if (!trip_format_parse(v, &to.format)) {
-        fputs(fit_usage, stderr);
+    int r = trip_setup_arg(&ts, TS_READ, argc, argv, &i);
+    if (r != 0) {
+      if (r < 0) {
         status = 2;
         goto done;
       }
-      i++;
-    } else if (strcmp(o, "--map") == 0 && v) {
-      to.map = v, i++;
+      continue;
+    }
+    if (is_help(o)) {
+      fputs(fit_help, stdout);
+      trip_setup_help(stdout, TS_READ);
+      status = 0;
+      goto done;
     } else if (strcmp(o, "-o") == 0 && v) {
       out = v, i++, in_val = false;
     } else if (strcmp(o, "--validate") == 0) {
       in_val = true;
     } else if (strcmp(o, "--charge-efficiency") == 0 && v) {
-      if (!parse_double(v, &eta_b) || !(eta_b > 0 && eta_b <= 1)) {
-        fprintf(stderr, "evsim: error: --charge-efficiency takes a number in (0, 1]\n");
-        status = 2;
+      if (!parse_double(v, &eta_b) || !(eta_b >= 0.5 && eta_b <= 1)) {
+        status = usage_error("fit-battery", "--charge-efficiency takes a number from 0.5 to 1");
         goto done;
       }
       i++;
     } else if (strcmp(o, "--capacity") == 0 && v) {
-      if (!parse_double(v, &cap_opt) || !(cap_opt > 0)) {
-        fprintf(stderr, "evsim: error: --capacity takes a positive number (Ah)\n");
-        status = 2;
-        goto done;
-      }
-      i++;
-    } else if (strcmp(o, "--max-gap") == 0 && v) {
-      if (!parse_double(v, &to.max_gap_s) || !(to.max_gap_s > 0)) {
-        fprintf(stderr, "evsim: error: --max-gap takes a positive number (s)\n");
-        status = 2;
+      if (!parse_double(v, &cap_opt) || !(cap_opt >= 0.1 && cap_opt <= 10000)) {
+        status = usage_error("fit-battery", "--capacity takes a number from 0.1 to 10000 (Ah)");
         goto done;
       }
       i++;
     } else if (o[0] == '-' && o[1]) {
-      fprintf(stderr, "evsim: error: unknown or incomplete option '%s'\n%s", o, fit_usage);
-      status = 2;
+      status = usage_error("fit-battery", "unknown option or missing value: '%s'", o);
       goto done;
     } else if (in_val) {
       val[nval++] = o;
@@ -262,13 +266,12 @@ int cmd_fit_battery(int argc, char **argv) {
     }
   }
   if (!out || nfit == 0) {
-    fprintf(stderr, "evsim: error: fit-battery needs trips and -o BATTERY.ini\n%s", fit_usage);
-    status = 2;
+    status = usage_error("fit-battery", "fit-battery needs trips and -o BATTERY.ini");
     goto done;
   }
   tc = xcalloc((size_t)nfit, sizeof *tc);
-  if (!read_trips(fit, nfit, &to, eta_b, &fs, tc) ||
-      (nval && !read_trips(val, nval, &to, eta_b, &vs, NULL)))
+  if (!read_trips(fit, nfit, &ts.trip, eta_b, &fs, tc) ||
+      (nval && !read_trips(val, nval, &ts.trip, eta_b, &vs, NULL)))
     goto done;
   if (fs.n < 10 * NTHETA) {
     diag_error(NULL, 0, "fit-battery: only %zu usable samples (need V, I and 0 < SOC < 100 %%)",

@@ -15,7 +15,7 @@
  * without a shell, in the directory (run_gnuplot), and the report appears
  * whole or not at all (gap_report).
  */
-#include "evsim.h"
+#include "gap.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -146,7 +146,7 @@ static bool plot_residual(const gap_ctx *g, const char *dir)
     size_t n = 0, cnt[GAP_NREGIME] = { 0 };
     double b0 = 0;
     for (size_t i = 0; i <= tr->n; i++) {
-      double km = i < tr->n ? tr->dist[i] / 1000 : GAP_INF;
+      double km = i < tr->n ? tr->dist[i] / 1000 : INF_D;
       if (km - b0 >= w && n > 0) {
         int best = 0;
         for (int r = 1; r < GAP_NREGIME; r++)
@@ -262,7 +262,7 @@ static bool plot_soc(const gap_ctx *g, const char *dir)
     const gap_trip *tr = &g->tr[t];
     for (size_t i = 0; i < tr->n; i++) {
       if (k++ % step) continue;
-      double m = tr->sm && tr->sm[i] == tr->sm[i] ? 100 * tr->sm[i] : GAP_NAN;
+      double m = tr->sm && tr->sm[i] == tr->sm[i] ? 100 * tr->sm[i] : NAN_D;
       if (m == m) fprintf(fp, "%.2f %.4f %.4f %.4f\n", (off + tr->time[i] - tr->time[0]) / 60, m,
                           100 * tr->base.soc[i], 100 * tr->fin.soc[i]);
       else fprintf(fp, "%.2f NaN %.4f %.4f\n", (off + tr->time[i] - tr->time[0]) / 60,
@@ -333,7 +333,7 @@ static void write_html(const gap_ctx *g, const char *dir, FILE *fp, bool *ok)
   fputs("<h1>Where the simulation departs from the log</h1>\n<p>", fp);
   fprintf(fp, "%zu trip(s), held out: %s; regeneration: %s. Residual = measured &minus; "
           "simulated; positive means the car used more than the model says.</p>\n",
-          g->ntr, g->fold_mode, ev_regen_name(g->m.regen));
+          g->ntr, g->fold_mode, ev_regen_name(g->m->regen));
   fputs("<table><tr><th></th><th>current RMSE (A)</th><th>energy error (%)</th>"
         "<th>SOC end error (pp)</th></tr>\n", fp);
   const gap_summary *s[2] = { &g->sum0, &g->sum1 };
@@ -422,7 +422,7 @@ static void write_html(const gap_ctx *g, const char *dir, FILE *fp, bool *ok)
     fputs("</td><td>", fp);
     fmt(fp, "%.3f", r->ho_rmse[1]);
     fputs("</td><td>", fp);
-    fmt(fp, "%.1f %%", r->ho_rmse[0] > 0 ? 100 * (r->ho_rmse[0] - r->ho_rmse[1]) / r->ho_rmse[0] : GAP_NAN);
+    fmt(fp, "%.1f %%", r->ho_rmse[0] > 0 ? 100 * (r->ho_rmse[0] - r->ho_rmse[1]) / r->ho_rmse[0] : NAN_D);
     fputs("</td><td>", fp);
     fmt(fp, "%.1f", r->dbic);
     fputs("</td><td>", fp);

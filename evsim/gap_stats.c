@@ -20,7 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "evsim.h"
+#include "gap.h"
 
 /* ------------------------------------------------------------ rng */
 
@@ -150,7 +150,7 @@ int gap_nelder_mead(gap_fnn f, void *ctx, int n, double *x, const double *step,
                     const double *lo, const double *hi, double ftol, int maxev,
                     double *fmin)
 {
-  double st[GAP_NM_MAX], best = GAP_INF, fb;
+  double st[GAP_NM_MAX], best = INF_D, fb;
   int used = 0;
   if (n < 1 || n > GAP_NM_MAX) return 0;
   memcpy(st, step, (size_t)n * sizeof *st);
@@ -499,4 +499,14 @@ double gap_cosine(const float *a, const float *b, size_t n)
     bb += (double)b[k] * (double)b[k];
   }
   return aa > 0 && bb > 0 ? ab / sqrt(aa * bb) : 0;
+}
+
+void gap_sort(int *idx, int n, int (*cmp)(int a, int b, const void *ctx), const void *ctx)
+{
+  for (int i = 1; i < n; i++)
+    for (int j = i; j > 0 && cmp(idx[j - 1], idx[j], ctx) > 0; j--) {
+      int t = idx[j];
+      idx[j] = idx[j - 1];
+      idx[j - 1] = t;
+    }
 }

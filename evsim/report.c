@@ -12,7 +12,7 @@
 
 #include <math.h>
 
-#define KWH(j) ((j) / 3.6e6)
+#define KWH(j) ((j) / EV_J_PER_KWH)
 
 static double per_km(double j, const run_totals *r) {
   double km = r->st.distance_m / 1000;
@@ -73,8 +73,8 @@ void report_text(FILE *fp, const trip *t, const vehicle *veh, const run_totals *
 #undef ROW
   fprintf(fp, "\nSOC      initial %.3f %% (%s), final %.3f %%", 100 * r->soc0, r->soc0_from,
           100 * s->soc);
-  if (isfinite(r->soc_meas_final_pct))
-    fprintf(fp, ", measured final %.3f %%", r->soc_meas_final_pct);
+  if (isfinite(r->m.soc_meas_final_pct))
+    fprintf(fp, ", measured final %.3f %%", r->m.soc_meas_final_pct);
   fputc('\n', fp);
   if (s->n_power_clamped || s->n_torque_limited || s->n_bad_inputs)
     fprintf(fp, "limits   %lu samples battery-power clamped (%.4f kWh unmet), %lu traction "
@@ -83,102 +83,79 @@ void report_text(FILE *fp, const trip *t, const vehicle *veh, const run_totals *
   if (s->n_battery_full)
     fprintf(fp, "full     battery full on %lu braking samples: regeneration limited, %.4f kWh "
             "to the friction brakes\n", s->n_battery_full, KWH(s->e_full_j));
-  if (!r->n_cur && !r->n_soc && !r->n_energy)
+  if (!r->m.n_cur && !r->m.n_soc && !r->m.n_energy)
     return;
   fprintf(fp, "\nmeasured vs simulated (paper Tables 3, 4, 6)\n");
-  fprintf(fp, "  battery current MSE, all    [A^2]"), num(fp, 12, 3, r->mse_current_all);
-  fprintf(fp, "   (%zu samples)\n", r->n_cur);
-  fprintf(fp, "  battery current MSE, neg    [A^2]"), num(fp, 12, 3, r->mse_current_neg);
-  fprintf(fp, "   (%zu samples with measured I < 0)\n", r->n_cur_neg);
-  fprintf(fp, "  battery current RMSE        [A]  "), num(fp, 12, 3, r->rmse_current);
+  fprintf(fp, "  battery current MSE, all    [A^2]"), num(fp, 12, 3, r->m.mse_current_all);
+  fprintf(fp, "   (%zu samples)\n", r->m.n_cur);
+  fprintf(fp, "  battery current MSE, neg    [A^2]"), num(fp, 12, 3, r->m.mse_current_neg);
+  fprintf(fp, "   (%zu samples with measured I < 0)\n", r->m.n_cur_neg);
+  fprintf(fp, "  battery current RMSE        [A]  "), num(fp, 12, 3, r->m.rmse_current);
   fputc('\n', fp);
-  fprintf(fp, "  SOC MSE               [fraction^2]"), numg(fp, 12, r->mse_soc);
-  fprintf(fp, "   (%zu samples)\n", r->n_soc);
-  if (r->n_energy) {
+  fprintf(fp, "  SOC MSE               [fraction^2]"), numg(fp, 12, r->m.mse_soc);
+  fprintf(fp, "   (%zu samples)\n", r->m.n_soc);
+  if (r->m.n_energy) {
     fprintf(fp, "                              measured  simulated  MSE [kWh^2]\n");
-#define EROW(label, m, sim, mse) \
-  fprintf(fp, "  %-26s", label), num(fp, 9, 4, KWH(m)), num(fp, 10, 4, KWH(sim)), \
+    /* simulated over the samples that measured both current and voltage */
+#define EROW(label, meas, sim, mse) \
+  fprintf(fp, "  %-26s", label), num(fp, 9, 4, KWH(meas)), num(fp, 10, 4, KWH(sim)), \
       numg(fp, 11, mse), fputc('\n', fp)
-    EROW("energy supplied  [kWh]", r->m_supplied_j, s->e_supplied_j, r->mse_e_supplied);
-    EROW("energy recovered [kWh]", r->m_recovered_j, s->e_regenerated_j, r->mse_e_recovered);
-    EROW("energy total     [kWh]", r->m_battery_j, s->e_battery_j, r->mse_e_battery);
+    EROW("energy supplied  [kWh]", r->m.m_supplied_j, r->m.s_supplied_j, r->m.mse_e_supplied);
+    EROW("energy recovered [kWh]", r->m.m_recovered_j, r->m.s_recovered_j, r->m.mse_e_recovered);
+    EROW("energy total     [kWh]", r->m.m_battery_j, r->m.s_battery_j, r->m.mse_e_battery);
 #undef EROW
   }
 }
 
 /* ---- JSON ------------------------------------------------------------- */
 
-static void jstr(FILE *fp, const char *s) {
-  fputc('"', fp);
-  for (; *s; s++) {
-    unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\')
-      fprintf(fp, "\\%c", c);
-    else if (c < 0x20)
-      fprintf(fp, "\\u%04x", c);
-    else
-      fputc(c, fp);
-  }
-  fputc('"', fp);
-}
-
-static void jnum(FILE *fp, const char *key, double x, bool comma) {
-  fprintf(fp, "  \"%s\": ", key);
-  if (isfinite(x))
-    fprintf(fp, "%.10g", x);
-  else
-    fputs("null", fp);
-  fputs(comma ? ",\n" : "\n", fp);
-}
-
-void report_json(FILE *fp, const trip *t, const vehicle *veh, const run_totals *r,
-                 const char *beta_name) {
+void report_json(json_writer *w, const trip *t, const vehicle *veh, const run_totals *r,
+                 const char *beta_name, bool block) {
   const ev_state *s = &r->st;
-  fputs("{\n  \"trip\": ", fp);
-  jstr(fp, t->path);
-  fputs(",\n  \"vehicle\": ", fp);
-  jstr(fp, veh->path);
-  fputs(",\n  \"regen\": ", fp);
-  jstr(fp, ev_regen_name(r->regen));
-  fputs(",\n  \"beta_source\": ", fp);
-  if (r->regen == EV_REGEN_FUZZY)
-    jstr(fp, beta_name);
-  else
-    fputs("null", fp);
-  fputs(",\n", fp);
-  jnum(fp, "samples", (double)t->n, true);
-  jnum(fp, "duration_s", s->time_s, true);
-  jnum(fp, "distance_km", s->distance_m / 1000, true);
-  jnum(fp, "traction_kwh", KWH(s->e_traction_j), true);
-  jnum(fp, "mechanical_brake_kwh", KWH(s->e_mech_brake_j), true);
-  jnum(fp, "regenerative_braking_kwh", KWH(s->e_regen_j), true);
-  jnum(fp, "battery_supplied_kwh", KWH(s->e_supplied_j), true);
-  jnum(fp, "battery_recovered_kwh", KWH(s->e_regenerated_j), true);
-  jnum(fp, "battery_total_kwh", KWH(s->e_battery_j), true);
-  jnum(fp, "accessory_kwh", KWH(s->e_accessory_j), true);
-  jnum(fp, "battery_loss_kwh", KWH(s->e_resistive_j), true);
-  jnum(fp, "traction_kwh_per_km", per_km(s->e_traction_j, r), true);
-  jnum(fp, "battery_total_kwh_per_km", per_km(s->e_battery_j, r), true);
-  jnum(fp, "soc_initial_pct", 100 * r->soc0, true);
-  jnum(fp, "soc_final_pct", 100 * s->soc, true);
-  jnum(fp, "soc_measured_final_pct", r->soc_meas_final_pct, true);
-  jnum(fp, "braking_samples", (double)r->n_braking, true);
-  jnum(fp, "beta_mean", r->beta_mean, true);
-  jnum(fp, "power_clamped_samples", (double)s->n_power_clamped, true);
-  jnum(fp, "torque_limited_samples", (double)s->n_torque_limited, true);
-  jnum(fp, "battery_full_samples", (double)s->n_battery_full, true);
-  jnum(fp, "battery_full_kwh", KWH(s->e_full_j), true);
-  jnum(fp, "current_mse_all_a2", r->mse_current_all, true);
-  jnum(fp, "current_mse_neg_a2", r->mse_current_neg, true);
-  jnum(fp, "current_rmse_a", r->rmse_current, true);
-  jnum(fp, "soc_mse", r->mse_soc, true);
-  jnum(fp, "measured_supplied_kwh", KWH(r->m_supplied_j), true);
-  jnum(fp, "measured_recovered_kwh", KWH(r->m_recovered_j), true);
-  jnum(fp, "measured_total_kwh", KWH(r->m_battery_j), true);
-  jnum(fp, "supplied_mse_kwh2", r->mse_e_supplied, true);
-  jnum(fp, "recovered_mse_kwh2", r->mse_e_recovered, true);
-  jnum(fp, "total_mse_kwh2", r->mse_e_battery, false);
-  fputs("}\n", fp);
+  json_object(w, NULL, block);
+  json_string(w, "trip", t->path);
+  json_string(w, "vehicle", veh->path);
+  json_string(w, "regen", ev_regen_name(r->regen));
+  json_string(w, "beta_source", r->regen == EV_REGEN_FUZZY ? beta_name : NULL);
+  json_count(w, "samples", t->n);
+  json_number(w, "duration_s", s->time_s);
+  json_number(w, "distance_km", s->distance_m / 1000);
+  json_number(w, "traction_kwh", KWH(s->e_traction_j));
+  json_number(w, "mechanical_brake_kwh", KWH(s->e_mech_brake_j));
+  json_number(w, "regenerative_braking_kwh", KWH(s->e_regen_j));
+  json_number(w, "battery_supplied_kwh", KWH(s->e_supplied_j));
+  json_number(w, "battery_recovered_kwh", KWH(s->e_regenerated_j));
+  json_number(w, "battery_total_kwh", KWH(s->e_battery_j));
+  json_number(w, "accessory_kwh", KWH(s->e_accessory_j));
+  json_number(w, "battery_loss_kwh", KWH(s->e_resistive_j));
+  json_number(w, "traction_kwh_per_km", per_km(s->e_traction_j, r));
+  json_number(w, "battery_total_kwh_per_km", per_km(s->e_battery_j, r));
+  json_number(w, "soc_initial_pct", 100 * r->soc0);
+  json_number(w, "soc_final_pct", 100 * s->soc);
+  json_number(w, "soc_measured_final_pct", r->m.soc_meas_final_pct);
+  json_number(w, "soc_end_error_pp", r->m.soc_end_error_pp);
+  json_count(w, "braking_samples", r->n_braking);
+  json_number(w, "beta_mean", r->beta_mean);
+  json_count(w, "power_clamped_samples", s->n_power_clamped);
+  json_count(w, "torque_limited_samples", s->n_torque_limited);
+  json_count(w, "battery_full_samples", s->n_battery_full);
+  json_number(w, "battery_full_kwh", KWH(s->e_full_j));
+  json_count(w, "bad_input_samples", s->n_bad_inputs);
+  json_number(w, "current_mse_all_a2", r->m.mse_current_all);
+  json_number(w, "current_mse_neg_a2", r->m.mse_current_neg);
+  json_number(w, "current_rmse_a", r->m.rmse_current);
+  json_number(w, "soc_mse", r->m.mse_soc);
+  json_number(w, "measured_supplied_kwh", KWH(r->m.m_supplied_j));
+  json_number(w, "measured_recovered_kwh", KWH(r->m.m_recovered_j));
+  json_number(w, "measured_total_kwh", KWH(r->m.m_battery_j));
+  json_number(w, "simulated_supplied_kwh", KWH(r->m.s_supplied_j));
+  json_number(w, "simulated_recovered_kwh", KWH(r->m.s_recovered_j));
+  json_number(w, "simulated_total_kwh", KWH(r->m.s_battery_j));
+  json_number(w, "energy_error_pct", r->m.energy_error_pct);
+  json_number(w, "supplied_mse_kwh2", r->m.mse_e_supplied);
+  json_number(w, "recovered_mse_kwh2", r->m.mse_e_recovered);
+  json_number(w, "total_mse_kwh2", r->m.mse_e_battery);
+  json_end(w);
 }
 
 /* ---- compare: Tables 3-6 ---------------------------------------------- */
@@ -206,21 +183,21 @@ void report_compare(FILE *fp, const trip *t, const vehicle *veh, const run_total
           "regeneration up to the motor's limit, the paper's baseline)\n");
 
   head2(fp, "Table 3: battery current MSE [A^2], all samples and measured I < 0 only");
-  if (fz->n_cur) {
-    row2(fp, "(all)", 2, fz->mse_current_all, full->mse_current_all);
-    row2(fp, "(neg)", 2, fz->mse_current_neg, full->mse_current_neg);
+  if (fz->m.n_cur) {
+    row2(fp, "(all)", 2, fz->m.mse_current_all, full->m.mse_current_all);
+    row2(fp, "(neg)", 2, fz->m.mse_current_neg, full->m.mse_current_neg);
   } else {
     fprintf(fp, "  (no measured current_a in the log)\n");
   }
 
   head2(fp, "Table 4: battery SOC MSE (SOC as a fraction)");
-  if (fz->n_soc)
-    row2(fp, "SOC MSE", -1, fz->mse_soc, full->mse_soc);
+  if (fz->m.n_soc)
+    row2(fp, "SOC MSE", -1, fz->m.mse_soc, full->m.mse_soc);
   else
     fprintf(fp, "  (no measured soc_pct in the log)\n");
   row2(fp, "final SOC [%]", 2, 100 * a->soc, 100 * b->soc);
-  if (isfinite(fz->soc_meas_final_pct))
-    fprintf(fp, "  %-30s %14.2f\n", "final SOC measured [%]", fz->soc_meas_final_pct);
+  if (isfinite(fz->m.soc_meas_final_pct))
+    fprintf(fp, "  %-30s %14.2f\n", "final SOC measured [%]", fz->m.soc_meas_final_pct);
 
   head2(fp, "Table 5: traction energy, and energy used in braking");
   row2(fp, "Traction energy [kWh]  total", 2, KWH(a->e_traction_j), KWH(b->e_traction_j));
@@ -236,23 +213,28 @@ void report_compare(FILE *fp, const trip *t, const vehicle *veh, const run_total
   fprintf(fp, "\nTable 6: energy supplied by, and recovered to, the battery\n");
   fprintf(fp, "  %-30s %18s %20s\n", "", "with FLmRB", "without FLmRB");
   fprintf(fp, "  %-30s %7s %10s %9s %10s\n", "", "[kWh]", "MSE", "[kWh]", "MSE");
-#define ROW6(label, m, x, mx, y, my)                                                     \
+  /* simulated: over the samples that measured current and voltage where
+   * the log has them (as the measured figure), else the whole trip */
+#define ROW6(label, meas, x, mx, y, my)                                                  \
   do {                                                                                   \
     fprintf(fp, "  %s\n", label);                                                        \
-    if (fz->n_energy)                                                                    \
-      fprintf(fp, "  %-30s", "  measured"), num(fp, 7, 2, KWH(m)), fprintf(fp, " %10s", ""), \
-          num(fp, 9, 2, KWH(m)), fputc('\n', fp);                                        \
+    if (fz->m.n_energy)                                                                  \
+      fprintf(fp, "  %-30s", "  measured"), num(fp, 7, 2, KWH(meas)), fprintf(fp, " %10s", ""), \
+          num(fp, 9, 2, KWH(meas)), fputc('\n', fp);                                     \
     fprintf(fp, "  %-30s", "  simulated"), num(fp, 7, 2, KWH(x)), numg(fp, 10, mx),     \
         num(fp, 9, 2, KWH(y)), numg(fp, 10, my), fputc('\n', fp);                       \
   } while (0)
-  ROW6("Energy supplied (eq 18)", fz->m_supplied_j, a->e_supplied_j, fz->mse_e_supplied,
-       b->e_supplied_j, full->mse_e_supplied);
-  ROW6("Energy recovered (eq 19)", fz->m_recovered_j, a->e_regenerated_j,
-       fz->mse_e_recovered, b->e_regenerated_j, full->mse_e_recovered);
-  ROW6("Total energy (eq 20)", fz->m_battery_j, a->e_battery_j, fz->mse_e_battery,
-       b->e_battery_j, full->mse_e_battery);
+#define SIM6(r, field, books) ((r)->m.n_energy ? (r)->m.field : (books))
+  ROW6("Energy supplied (eq 18)", fz->m.m_supplied_j, SIM6(fz, s_supplied_j, a->e_supplied_j),
+       fz->m.mse_e_supplied, SIM6(full, s_supplied_j, b->e_supplied_j), full->m.mse_e_supplied);
+  ROW6("Energy recovered (eq 19)", fz->m.m_recovered_j,
+       SIM6(fz, s_recovered_j, a->e_regenerated_j), fz->m.mse_e_recovered,
+       SIM6(full, s_recovered_j, b->e_regenerated_j), full->m.mse_e_recovered);
+  ROW6("Total energy (eq 20)", fz->m.m_battery_j, SIM6(fz, s_battery_j, a->e_battery_j),
+       fz->m.mse_e_battery, SIM6(full, s_battery_j, b->e_battery_j), full->m.mse_e_battery);
+#undef SIM6
 #undef ROW6
-  if (fz->n_energy)
+  if (fz->m.n_energy)
     fprintf(fp, "  (MSE: of the cumulative energy curves over the trip, [kWh^2])\n");
   else
     fprintf(fp, "  (no measured current_a and voltage_v in the log)\n");

@@ -36,10 +36,9 @@ static void vdiag(const char *sev, const char *file, long line, const char *fmt,
   va_list ap2;
   int n;
   if (file && line > 0)
-    n = snprintf(head, sizeof head, ":%ld: %s: ", line, sev);
+    snprintf(head, sizeof head, ":%ld: %s: ", line, sev);
   else
-    n = snprintf(head, sizeof head, "%s%s: ", file ? ": " : "", sev);
-  (void)n;
+    snprintf(head, sizeof head, ": %s: ", sev);
   va_copy(ap2, ap);
   n = vsnprintf(small, sizeof small, fmt, ap);
   if (n >= (int)sizeof small) {
@@ -128,6 +127,7 @@ static void *check(void *p) {
 void *xmalloc(size_t n) { return check(malloc(n ? n : 1)); }
 void *xcalloc(size_t n, size_t size) { return check(calloc(n ? n : 1, size ? size : 1)); }
 void *xrealloc(void *p, size_t n) { return check(realloc(p, n ? n : 1)); }
+double *xmalloc_d(size_t n) { return xmalloc((n ? n : 1) * sizeof(double)); }
 
 char *xstrdup(const char *s) {
   size_t n = strlen(s) + 1;

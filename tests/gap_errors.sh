@@ -39,7 +39,7 @@ expect "unknown --regen" $GAP_EVSIM gap --vehicle $GAP_VEH --regen half $d/ok.cs
 expect "unknown effect 'bogus'" $GAP_EVSIM gap --vehicle $GAP_VEH --effects drag,bogus $d/ok.csv --json $d/x.json
 expect "no-such.csv" $GAP_EVSIM gap --vehicle $GAP_VEH $d/no-such.csv --json $d/x.json
 expect "every trip is a --train trip" $GAP_EVSIM gap --vehicle $GAP_VEH --train $d/ok.csv
-expect "gap needs --vehicle" $GAP_EVSIM gap $d/ok.csv
+expect "evsim: error: --vehicle V.ini is required" $GAP_EVSIM gap $d/ok.csv
 expect "too little data to hold any out" $GAP_EVSIM gap --vehicle $GAP_VEH $d/short.csv --json $d/x.json
 expect "cannot create directory" $GAP_EVSIM gap --vehicle $GAP_VEH $d/ok.csv --quiet --report /proc/no/such/dir --json $d/x.json
 [ ! -e $d/x.json ] && [ ! -e $d/x.csv ] || { echo "FAIL: an output file was written on error"; fail=1; }

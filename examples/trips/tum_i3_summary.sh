@@ -13,7 +13,7 @@ for r in full fuzzy; do
     "$D"/TripA*.csv > $O/tum_$r.json 2> $O/tum_$r.err || { cat $O/tum_$r.err; exit 1; }
 done
 for r in full fuzzy; do
-  sed -n 's/^  "\(trip\|measured_total_kwh\|battery_total_kwh\|current_rmse_a\|measured_recovered_kwh\|battery_recovered_kwh\)": "*\([^",]*\)"*,*$/\1 \2/p' \
+  sed -n 's/^ *"\(trip\|measured_total_kwh\|battery_total_kwh\|current_rmse_a\|measured_recovered_kwh\|battery_recovered_kwh\)": "*\([^",]*\)"*,*$/\1 \2/p' \
     $O/tum_$r.json
 done | awk -v flagged="$(sed -n 's/.*\/\(Trip[^:]*\.csv\): warning: .*accessory.*/\1/p' $O/tum_full.err | tr '\n' ' ')" '
   $1 == "trip" { n++; k = (n - 1) % 24; r = n <= 24 ? "full" : "fuzzy"; name[k] = $2; sub(/.*\//, "", name[k]) }

@@ -1,7 +1,9 @@
 /* gap_test.c: unit tests of `evsim gap`'s numerics (gap_stats.c) on data
- * with known answers, and of the effect kernel (effects.c): at neutral
+ * with known answers, and of the trip kernel (runtime/ev_trip.c) under the
+ * effects (effects.c): at neutral
  * effects it must reproduce runtime/ev.c's ev_step sample by sample (also
  * its motor torque, and with the weather of vehicle_env per sample), and
+ * exactly without the tables (ev_step is the kernel on one sample); and
  * each effect must move the model the way its definition says.
  * Run from the repository root (reads models/leaf2011.ini, writes
  * build/gap_test_*.ini). */
@@ -10,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "evsim.h"
+#include "gap.h"
 
 static int checks, failures;
 #define ASSERT(e) do { checks++; if (!(e)) { failures++; \
@@ -141,7 +143,7 @@ static void test_stats(void)
 /* A 2000-sample profile at 0.5 s: accelerations, cruising, braking to
  * standstill, hills; ambient from 0 to 10 degC. */
 enum { NK = 2000 };
-static double kt[NK], kv[NK], ka[NK], kg[NK];
+static double kt[NK], kv[NK], ka[NK], kg[NK], kamb[NK];
 
 static void make_profile(void)
 {
@@ -152,6 +154,7 @@ static void make_profile(void)
     if (fmod(t, 250) < 20) v *= fmod(t, 250) / 20;   /* stops */
     kv[i] = v > 0 ? v : 0;
     kg[i] = 4 * sin(t / 90);
+    kamb[i] = i * 10.0 / NK;
   }
   for (int i = 0; i < NK; i++) {
     int a = i > 0 ? i - 1 : 0, b = i + 1 < NK ? i + 1 : NK - 1;
@@ -159,31 +162,23 @@ static void make_profile(void)
   }
 }
 
-static void fill_kin(const gap_model *m, gap_kin *k, double *beta)
+/* The profile as the kernel's trip (ev_trip_sample, the one preparation
+ * of a sample), beta per sample, the vehicle's constant accessories. */
+static double k_dt[NK], k_v[NK], k_a[NK], k_gc[NK], k_gs[NK], k_ad[NK], k_om[NK], k_rw[NK];
+static double k_aux[NK], k_cold[NK], k_warm[NK];
+static int k_rj[NK];
+static void fill_trip(const ev_vehicle *v, ev_trip *k, double *beta)
 {
-  static double dt[NK], gc[NK], gs[NK], ad[NK], om[NK], rpm[NK], aux[NK], amb[NK];
-  const ev_vehicle *v = &m->v;
-  memset(k, 0, sizeof *k);
-  k->n = NK;
-  k->dt = dt; k->v = kv; k->a = ka; k->gc = gc; k->gs = gs; k->ad = ad;
-  k->omega = om; k->rpm = rpm; k->beta = beta; k->aux = aux; k->amb = amb;
-  for (int i = 0; i < NK; i++) {
-    double al = ev_grade_angle(kg[i]);
-    dt[i] = i + 1 < NK ? kt[i + 1] - kt[i] : 0;
-    gc[i] = v->gravity_m_s2 * cos(al);
-    gs[i] = v->gravity_m_s2 * sin(al);
-    ad[i] = 0.5 * v->air_density_kg_m3 * kv[i] * kv[i];
-    om[i] = kv[i] * v->gear_ratio / v->wheel_radius_m;
-    rpm[i] = om[i] * 60.0 / (2.0 * 3.14159265358979323846);
-    aux[i] = v->accessory_power_w;
-    amb[i] = i * 10.0 / NK;
-  }
-  k->soc0 = 0.9;
-  gap_kin_rpm(m, k);
-  gap_kin_cold(k, kt);
+  ev_trip z = { NK, k_dt, k_v, k_a, k_gc, k_gs, k_ad, k_om, k_rj, k_rw, beta, k_aux,
+                NULL, k_cold, k_warm, NULL, 0.9 };
+  *k = z;
+  for (int i = 0; i < NK; i++)
+    ev_trip_sample(v, k, (size_t)i, kv[i], ka[i], kg[i], i + 1 < NK ? kt[i + 1] - kt[i] : 0,
+                   beta[i], v->accessory_power_w, v->air_density_kg_m3);
+  ev_trip_cabin(k, kamb, kt);
 }
 
-static void run(const gap_model *m, const gap_aug *a, const gap_kin *k, double *pm, gap_simout *o)
+static void run(const sim_model *m, const gap_aug *a, const ev_trip *k, double *pm, gap_simout *o)
 {
   gap_drive(m, a, k, pm, NULL);
   gap_battery(m, a, k, pm, o);
@@ -191,73 +186,92 @@ static void run(const gap_model *m, const gap_aug *a, const gap_kin *k, double *
 
 static void test_kernel(void)
 {
-  vehicle veh;
-  memset(&veh, 0, sizeof veh);
-  ASSERT(vehicle_load(&veh, "models/leaf2011.ini"));
+  sim_model mod;
+  memset(&mod, 0, sizeof mod);
+  ASSERT(vehicle_load(&mod.veh, "models/leaf2011.ini"));
   if (failures) return;
+  const ev_vehicle *veh = &mod.veh.v;
+  mod.tb = xmalloc(sizeof *mod.tb);
+  ev_tables_init(mod.tb, veh);
   make_profile();
   static double beta[NK], pm[NK], oi[NK], ov[NK], os[NK], ovr[NK];
   static double pm2[NK], oi2[NK], ov2[NK], os2[NK], ovr2[NK];
   gap_simout o = { oi, ov, os, ovr, 0, 0, NULL }, o2 = { oi2, ov2, os2, ovr2, 0, 0, NULL };
-  gap_model *m = xcalloc(1, sizeof *m);
   for (int rg = 0; rg < EV_REGEN_COUNT; rg++) {
-    gap_model_init(m, &veh.v, (ev_regen)rg);
+    mod.regen = (ev_regen)rg;
     for (int i = 0; i < NK; i++)
-      beta[i] = rg == EV_REGEN_FULL ? 1 : rg == EV_REGEN_NONE ? 0 : 0.5 + 0.4 * sin(i * 0.01);
-    gap_kin k;
-    fill_kin(m, &k, beta);
+      beta[i] = ev_regen_beta((ev_regen)rg, 0.5 + 0.4 * sin(i * 0.01));
+    ev_trip k;
+    fill_trip(veh, &k, beta);
     gap_aug a;
-    gap_aug_neutral(m, &a);
-    run(m, &a, &k, pm, &o);
-    /* the reference: ev_step, sample by sample */
-    ev_state st;
+    gap_aug_neutral(veh, &a);
+    run(&mod, &a, &k, pm, &o);
+    /* the reference: ev_step, sample by sample; and the kernel without
+     * tables, which is ev_step's arithmetic exactly */
+    ev_ext x;
+    ev_ext_neutral(veh, &x);
+    static double ei[NK], ev[NK], es[NK], etq[NK], etg[NK], ep[NK], er[NK], ek[NK];
+    static unsigned char dfl[NK], bfl[NK];
+    ev_drive_out d = { pm2, etq, etg, NULL, dfl };
+    ev_battery_trip_out b = { ei, ev, es, NULL, ep, er, ek, bfl, 0, 0 };
+    ev_trip_drive(veh, NULL, &x, &k, &d);
+    ev_trip_battery(veh, NULL, &x, &k, pm2, &b);
+    ev_state st, sb;
     ev_state_init(&st, k.soc0);
-    double di = 0, dv = 0, ds = 0;
+    ev_state_init(&sb, k.soc0);
+    ev_trip_books(veh, &x, &k, &d, &b, &sb);
+    double di = 0, dv = 0, ds = 0, xi = 0, xq = 0;
     for (int i = 0; i < NK; i++) {
-      ev_input in = { kv[i], ka[i], kg[i], k.dt[i], beta[i], veh.v.accessory_power_w };
+      ev_input in = { kv[i], ka[i], kg[i], k.dt[i], beta[i], veh->accessory_power_w };
       ev_out out;
-      ev_step(&veh.v, (ev_regen)rg, &in, &st, &out);
+      ev_step(veh, (ev_regen)rg, &in, &st, &out);
       di = fmax(di, fabs(out.current_a - oi[i]));
       dv = fmax(dv, fabs(out.voltage_v - ov[i]));
       ds = fmax(ds, fabs(out.soc - os[i]));
+      xi = fmax(xi, fabs(out.current_a - ei[i]));
+      xq = fmax(xq, fabs(out.torque_motor_nm - etq[i]));
     }
-    CLOSE(di, 0, 1e-6);
+    CLOSE(di, 0, 1e-6);      /* the tables: E_oc within 1e-9 V */
     CLOSE(dv, 0, 1e-6);
     CLOSE(ds, 0, 1e-9);
     CLOSE(o.e_bat_j, st.e_battery_j, 1e-6 * fabs(st.e_battery_j));
-    free(k.rj);
-    free(k.rw);
-    free(k.cold);
-    free(k.warm);
+    CLOSE(xi, 0, 0);         /* no tables: ev_step is the kernel on one sample */
+    CLOSE(xq, 0, 0);
+    CLOSE(sb.e_battery_j, st.e_battery_j, 0);
+    CLOSE(sb.e_regen_j, st.e_regen_j, 0);
+    CLOSE(sb.e_mech_brake_j, st.e_mech_brake_j, 0);
+    CLOSE(sb.e_accessory_j, st.e_accessory_j, 0);
+    CLOSE(sb.soc, st.soc, 0);
+    ASSERT(sb.n_steps == st.n_steps && sb.n_torque_limited == st.n_torque_limited);
   }
-  gap_model_init(m, &veh.v, EV_REGEN_FULL);
+  mod.regen = EV_REGEN_FULL;
   for (int i = 0; i < NK; i++) beta[i] = 1;
-  gap_kin k;
-  fill_kin(m, &k, beta);
+  ev_trip k;
+  fill_trip(veh, &k, beta);
   gap_aug n, a;
-  gap_aug_neutral(m, &n);
-  run(m, &n, &k, pm, &o);
+  gap_aug_neutral(veh, &n);
+  run(&mod, &n, &k, pm, &o);
   double e0 = o.e_int_j, dur = kt[NK - 1] - kt[0];
   /* at the terminals, V I is the requested power exactly */
   double et = o.e_bat_j;
   /* aux_load: +1000 W for the trip, plus a little battery loss */
   a = n;
   a.p[GAP_E_AUX_LOAD][0] = 1000;
-  run(m, &a, &k, pm2, &o2);
+  run(&mod, &a, &k, pm2, &o2);
   CLOSE(o2.e_bat_j - et, 1000 * dur, 1e-6 * dur);
   ASSERT(o2.e_int_j - e0 > 1000 * dur && o2.e_int_j - e0 < 1050 * dur);
   /* aux_temperature: 50 W/degC below 18 degC, ambient 0..10 */
   a = n;
   a.p[GAP_E_AUX_TEMP][0] = 50;
-  run(m, &a, &k, pm2, &o2);
+  run(&mod, &a, &k, pm2, &o2);
   ASSERT(o2.e_int_j - e0 > 50 * 13 * dur * 0.95 && o2.e_int_j - e0 < 50 * 13 * dur * 1.1);
   /* its warm-up: 100 W/degC decaying from the start with 300 s */
   a = n;
   a.p[GAP_E_AUX_TEMP][1] = 100;
-  run(m, &a, &k, pm2, &o2);
+  run(&mod, &a, &k, pm2, &o2);
   double ew = 0;
   for (int i = 0; i < NK; i++)
-    ew += 100 * fmax(0, 18 - (double)i * 10.0 / NK) * exp(-(kt[i] - kt[0]) / 300) * k.dt[i];
+    ew += 100 * fmax(0, 18 - kamb[i]) * exp(-(kt[i] - kt[0]) / 300) * k.dt[i];
   ASSERT(ew > 0 && fabs(o2.e_bat_j - et - ew) < 1e-6 * ew);
   /* mass, rolling, drag, grade up, motor efficiency down: more energy */
   int more[] = { GAP_E_MASS, GAP_E_ROLLING, GAP_E_DRAG, GAP_E_GRADE, GAP_E_MOTOR_EFF };
@@ -265,13 +279,13 @@ static void test_kernel(void)
   for (int j = 0; j < 5; j++) {
     a = n;
     a.p[more[j]][0] = val[j];
-    run(m, &a, &k, pm2, &o2);
+    run(&mod, &a, &k, pm2, &o2);
     ASSERT(o2.e_int_j > e0 * 1.01);
   }
   /* regen_power_cap: no sample regenerates more than the cap */
   a = n;
   a.p[GAP_E_REGEN_CAP][0] = 8000;
-  run(m, &a, &k, pm2, &o2);
+  run(&mod, &a, &k, pm2, &o2);
   double mn = 0, mn0 = 0;
   for (int i = 0; i < NK; i++) { mn = fmin(mn, pm2[i]); mn0 = fmin(mn0, pm[i]); }
   ASSERT(mn0 < -8000);
@@ -280,7 +294,7 @@ static void test_kernel(void)
   a = n;
   a.p[GAP_E_REGEN_CUTOFF][0] = 30;
   a.p[GAP_E_REGEN_CUTOFF][1] = 5;
-  run(m, &a, &k, pm2, &o2);
+  run(&mod, &a, &k, pm2, &o2);
   int bad = 0;
   for (int i = 0; i < NK; i++) bad += kv[i] * 3.6 <= 30 && pm2[i] < 0;
   ASSERT(bad == 0);
@@ -288,34 +302,60 @@ static void test_kernel(void)
   /* battery_resistance: more loss; capacity: the SOC moves faster */
   a = n;
   a.p[GAP_E_BATTERY_R][0] = 2;
-  run(m, &a, &k, pm2, &o2);
+  run(&mod, &a, &k, pm2, &o2);
   ASSERT(o2.e_int_j > e0 * 1.001);
   CLOSE(o2.e_bat_j, et, 1e-6 * fabs(et));
   a = n;
-  a.p[GAP_E_CAPACITY][0] = veh.v.capacity_ah / 2;
-  run(m, &a, &k, pm2, &o2);
+  a.p[GAP_E_CAPACITY][0] = veh->capacity_ah / 2;
+  run(&mod, &a, &k, pm2, &o2);
   CLOSE((k.soc0 - os2[NK - 1]) / (k.soc0 - os[NK - 1]), 2, 0.05);
+  /* a full battery: braking at 20 kW from 99.9 %, the SOC reaches 100 %
+   * and stays there, and the battery takes only what the accessories use
+   * (issue 15 #6) */
+  {
+    static double ei[NK], ev[NK], es[NK], ep[NK], er[NK], ek[NK];
+    static unsigned char bfl[NK];
+    ev_ext x;
+    ev_ext_neutral(veh, &x);
+    ev_battery_trip_out b = { ei, ev, es, NULL, ep, er, ek, bfl, 0, 0 };
+    for (int i = 0; i < NK; i++) pm2[i] = -20000;
+    k.soc0 = 0.999;
+    ev_trip_battery(veh, mod.tb, &x, &k, pm2, &b);
+    double smax = 0;
+    int nfull = 0, badkeep = 0;
+    for (int i = 0; i < NK; i++) {
+      smax = fmax(smax, es[i]);
+      if (bfl[i] & EV_FLAG_BATTERY_FULL) {
+        nfull++;
+        /* what is kept feeds the accessories: P = 0 at the terminals */
+        badkeep += !(ek[i] >= 0 && ek[i] < 1) ||
+                   fabs(ek[i] * 20000 - veh->accessory_power_w) > 1e-6 * 20000 + fabs(ep[i]);
+      }
+    }
+    ASSERT(smax <= 1 + 1e-12);
+    ASSERT(nfull > NK / 2);
+    ASSERT(badkeep == 0);
+    k.soc0 = 0.9;
+  }
   /* the effect list parser */
   a = n;
-  ASSERT(gap_aug_parse(m, "aux_load=500,regen_cutoff_speed=8:3", &a, "test"));
+  ASSERT(gap_aug_parse(veh, "aux_load=500,regen_cutoff_speed=8:3", &a, "test"));
   CLOSE(a.p[GAP_E_AUX_LOAD][0], 500, 0);
   CLOSE(a.p[GAP_E_REGEN_CUTOFF][1], 3, 0);
   bool q = diag_quiet_set(true);
-  ASSERT(!gap_aug_parse(m, "warp_drive=1", &a, "test"));
-  ASSERT(!gap_aug_parse(m, "drag=fast", &a, "test"));
-  ASSERT(!gap_aug_parse(m, "capacity=-3", &a, "test"));
-  ASSERT(!gap_aug_parse(m, "aux_load=1:2", &a, "test"));
+  ASSERT(!gap_aug_parse(veh, "warp_drive=1", &a, "test"));
+  ASSERT(!gap_aug_parse(veh, "drag=fast", &a, "test"));
+  ASSERT(!gap_aug_parse(veh, "capacity=-3", &a, "test"));
+  ASSERT(!gap_aug_parse(veh, "aux_load=1:2", &a, "test"));
+  ASSERT(!gap_aug_parse(veh, "mass=10,mass=20", &a, "test"));
   diag_quiet_set(q);
   /* the OCV table against the formula */
   double emax = 0;
-  for (double sc = 0.03; sc < 0.99; sc += 0.000123) emax = fmax(emax, fabs(gap_model_ocv(m, sc) - ev_ocv(&veh.v, sc)));
+  for (double sc = 0.03; sc < 0.99; sc += 0.000123)
+    emax = fmax(emax, fabs(ev_tables_ocv(mod.tb, veh, sc) - ev_ocv(veh, sc)));
   ASSERT(emax < 1e-7);
-  free(k.rj);
-  free(k.rw);
-  free(k.cold);
-  free(k.warm);
-  free(m);
-  vehicle_free(&veh);
+  free(mod.tb);
+  vehicle_free(&mod.veh);
 }
 
 /* models/leaf2011.ini with extra lines after [vehicle] and [environment],
@@ -357,7 +397,7 @@ static void test_weather(void)
   CLOSE(crr, crr25 / (1 - 0.008 * 25), 1e-15);          /* +25 % at 0 degC */
   vehicle_env(&veh, 25, &rho, &crr);
   CLOSE(crr, crr25, 1e-15);
-  vehicle_env(&veh, GAP_NAN, &rho, &crr);               /* not measured */
+  vehicle_env(&veh, NAN_D, &rho, &crr);               /* not measured */
   CLOSE(rho, veh.v.air_density_kg_m3, 0);
   CLOSE(crr, crr25, 0);
   double rho40;
@@ -366,30 +406,34 @@ static void test_weather(void)
   CLOSE(rho, rho40, 0);
 
   /* the kernel with the weather of a 0..10 degC ramp, and its torque */
-  gap_model *m = xcalloc(1, sizeof *m);
-  gap_model_init(m, &veh.v, EV_REGEN_FULL);
+  sim_model mod;
+  memset(&mod, 0, sizeof mod);
+  mod.veh = veh;
+  mod.regen = EV_REGEN_FULL;
+  mod.tb = xmalloc(sizeof *mod.tb);
+  ev_tables_init(mod.tb, &veh.v);
   make_profile();
   static double beta[NK], pm[NK], tq[NK], rr[NK], oi[NK], ov[NK], os[NK], ovr[NK];
   gap_simout o = { oi, ov, os, ovr, 0, 0, NULL };
   for (int i = 0; i < NK; i++) beta[i] = 1;
-  gap_kin k;
-  fill_kin(m, &k, beta);
+  ev_trip k;
+  fill_trip(&veh.v, &k, beta);
   k.rr = rr;
   for (int i = 0; i < NK; i++) {
-    vehicle_env(&veh, k.amb[i], &rho, &crr);
+    vehicle_env(&veh, kamb[i], &rho, &crr);
     k.ad[i] = 0.5 * rho * kv[i] * kv[i];
     rr[i] = crr / crr25;
   }
   gap_aug a;
-  gap_aug_neutral(m, &a);
-  gap_drive(m, &a, &k, pm, tq);
-  gap_battery(m, &a, &k, pm, &o);
+  gap_aug_neutral(&veh.v, &a);
+  gap_drive(&mod, &a, &k, pm, tq);
+  gap_battery(&mod, &a, &k, pm, &o);
   ev_state st;
   ev_state_init(&st, k.soc0);
   ev_vehicle vw = veh.v;
   double di = 0, dq = 0;
   for (int i = 0; i < NK; i++) {
-    vehicle_env(&veh, k.amb[i], &vw.air_density_kg_m3, &vw.rolling_resistance);
+    vehicle_env(&veh, kamb[i], &vw.air_density_kg_m3, &vw.rolling_resistance);
     ev_input in = { kv[i], ka[i], kg[i], k.dt[i], 1, veh.v.accessory_power_w };
     ev_out out;
     ev_step(&vw, EV_REGEN_FULL, &in, &st, &out);
@@ -402,31 +446,27 @@ static void test_weather(void)
   double e_weather = o.e_int_j;
   k.rr = NULL;
   for (int i = 0; i < NK; i++) k.ad[i] = 0.5 * veh.v.air_density_kg_m3 * kv[i] * kv[i];
-  gap_drive(m, &a, &k, pm, NULL);
-  gap_battery(m, &a, &k, pm, &o);
+  gap_drive(&mod, &a, &k, pm, NULL);
+  gap_battery(&mod, &a, &k, pm, &o);
   ASSERT(e_weather > o.e_int_j * 1.01);
   /* a regeneration cap caps the torque with the power (at the efficiency
    * of the uncapped torque) */
   static double tq0[NK];
-  gap_drive(m, &a, &k, pm, tq0);
+  gap_drive(&mod, &a, &k, pm, tq0);
   a.p[GAP_E_REGEN_CAP][0] = 8000;
-  gap_drive(m, &a, &k, pm, tq);
+  gap_drive(&mod, &a, &k, pm, tq);
   int bad = 0, capped = 0;
   for (int i = 0; i < NK; i++)
     if (pm[i] <= -8000 + 1e-9) {
       capped++;
-      double eta = ev_motor_efficiency(&veh.v, tq0[i], k.rpm[i]);
+      double eta = ev_motor_efficiency(&veh.v, tq0[i], k.omega[i] * EV_RPM_PER_RAD_S);
       bad += fabs(tq[i] * k.omega[i] * eta + 8000) > 1e-6 * 8000 || tq[i] < tq0[i] || tq[i] >= 0;
     } else {
       bad += tq[i] != tq0[i];
     }
   ASSERT(capped > 0);
   ASSERT(bad == 0);
-  free(k.rj);
-  free(k.rw);
-  free(k.cold);
-  free(k.warm);
-  free(m);
+  free(mod.tb);
   vehicle_free(&veh);
 
   /* bad weather keys are errors at their line */

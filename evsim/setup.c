@@ -1,0 +1,148 @@
+/* setup.c: the trip options every evsim command shares, one parser and
+ * one set of defaults (evsim.h trip_setup), their --help lines, and the
+ * loading of one trip with them (read, derive, check).
+ *
+ * Before this file each command parsed these options itself, with its own
+ * defaults: --max-gap was 5 s in run and fit-battery and 30 s in gap and
+ * synth, and gap started a log without soc_pct at 100 % SOC where run
+ * started it at 90 %, so the two disagreed on the same log.
+ */
+#include "evsim.h"
+
+#include <stdarg.h>
+#include <string.h>
+
+void trip_setup_init(trip_setup *s) {
+  memset(s, 0, sizeof *s);
+  s->regen = EV_REGEN_FULL;
+  s->trip.format = FMT_CANONICAL;
+  s->trip.map = NULL;
+  s->trip.max_gap_s = TRIP_MAX_GAP_DEFAULT_S;
+  s->sig = signal_defaults;
+  s->soc0_pct = NAN_D;
+}
+
+bool is_help(const char *arg) { return strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0; }
+
+int usage_error(const char *cmd, const char *fmt, ...) {
+  char msg[512];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  diag_error(NULL, 0, "%s%s%s (evsim %s --help tells more)", cmd ? cmd : "",
+             cmd ? ": " : "", msg, cmd ? cmd : "");
+  return 2;
+}
+
+/* A number option's value: finite and within [lo, hi]. */
+static int number(const char *opt, const char *v, double lo, double hi, double *out) {
+  if (!parse_double(v, out) || *out < lo || *out > hi) {
+    diag_error(NULL, 0, "%s needs a number from %g to %g, not '%s'", opt, lo, hi, v);
+    return -1;
+  }
+  return 1;
+}
+
+int trip_setup_arg(trip_setup *s, unsigned mask, int argc, char **argv, int *i) {
+  const char *o = argv[*i], *v;
+  int g = 0;
+  if (strcmp(o, "--vehicle") == 0 || strcmp(o, "--regen") == 0 || strcmp(o, "--fis") == 0)
+    g = TS_MODEL;
+  else if (strcmp(o, "--format") == 0 || strcmp(o, "--map") == 0 || strcmp(o, "--max-gap") == 0)
+    g = TS_READ;
+  else if (strcmp(o, "--accel-window") == 0 || strcmp(o, "--jerk-window") == 0 ||
+           strcmp(o, "--grade-window") == 0)
+    g = TS_SIGNAL;
+  else if (strcmp(o, "--soc0") == 0)
+    g = TS_SOC0;
+  if (!(g & (int)mask))
+    return 0;
+  if (*i + 1 >= argc) {
+    diag_error(NULL, 0, "%s needs a value", o);
+    return -1;
+  }
+  v = argv[++*i];
+  if (strcmp(o, "--vehicle") == 0) {
+    s->vehicle = v;
+  } else if (strcmp(o, "--fis") == 0) {
+    s->fis = v;
+  } else if (strcmp(o, "--regen") == 0) {
+    if (ev_regen_parse(v, &s->regen) != 0) {
+      diag_error(NULL, 0, "unknown --regen '%s' (full, fuzzy or none)", v);
+      return -1;
+    }
+    s->regen_set = true;
+  } else if (strcmp(o, "--format") == 0) {
+    if (!trip_format_parse(v, &s->trip.format)) {
+      diag_error(NULL, 0, "unknown --format '%s' (canonical or tum-i3)", v);
+      return -1;
+    }
+  } else if (strcmp(o, "--map") == 0) {
+    s->trip.map = v;
+  } else if (strcmp(o, "--max-gap") == 0) {
+    return number(o, v, 1e-3, EV_DT_MAX, &s->trip.max_gap_s);
+  } else if (strcmp(o, "--accel-window") == 0) {
+    return number(o, v, 1e-3, 600, &s->sig.accel_window_s);
+  } else if (strcmp(o, "--jerk-window") == 0) {
+    return number(o, v, 1e-3, 600, &s->sig.jerk_window_s);
+  } else if (strcmp(o, "--grade-window") == 0) {
+    return number(o, v, 10, 10000, &s->sig.grade_window_m);
+  } else if (strcmp(o, "--soc0") == 0) {
+    return number(o, v, 0, 100, &s->soc0_pct);
+  }
+  return 1;
+}
+
+bool trip_setup_done(trip_setup *s, bool need_vehicle) {
+  if (need_vehicle && !s->vehicle) {
+    diag_error(NULL, 0, "--vehicle V.ini is required");
+    return false;
+  }
+  if (s->fis && !s->regen_set)
+    s->regen = EV_REGEN_FUZZY;
+  if (s->fis && s->regen != EV_REGEN_FUZZY) {
+    diag_error(NULL, 0, "--fis goes with --regen fuzzy");
+    return false;
+  }
+  return true;
+}
+
+void trip_setup_help(FILE *fp, unsigned mask) {
+  if (mask & TS_MODEL)
+    fputs("  --vehicle V.ini    the vehicle file (README: Vehicles)\n"
+          "  --regen STRATEGY   regenerative braking: full (eq 4, all braking electric up to\n"
+          "                     the motor's limit; the default), fuzzy (eq 5, beta from the\n"
+          "                     FLmRB compiled into evsim, or --fis), none (friction only)\n"
+          "  --fis F.fcl        beta from this FCL file, evaluated at run time (implies\n"
+          "                     --regen fuzzy); inputs a [g], jerk [m/s^3], inclination [%],\n"
+          "                     output beta\n",
+          fp);
+  if (mask & TS_READ)
+    fputs("  --format F         the log's layout: canonical (the default: the channel names\n"
+          "                     as columns) or tum-i3 (the TUM BMW i3 logs)\n"
+          "  --map SPEC         CHANNEL=EXPR,... over the log's columns: a leading - flips a\n"
+          "                     sign, *k scales, + sums, an empty EXPR drops the channel\n"
+          "  --max-gap S        a longer step between two samples is an error (default 5 s)\n",
+          fp);
+  if (mask & TS_SIGNAL)
+    fputs("  --accel-window S   the differentiator's window for acceleration (default 2 s)\n"
+          "  --jerk-window S    and for jerk, from the smoothed acceleration (default 2 s)\n"
+          "  --grade-window M   grade from elevation over this distance (default 200 m)\n",
+          fp);
+  if (mask & TS_SOC0)
+    fputs("  --soc0 PCT         the SOC at the first sample (default: the log's first\n"
+          "                     soc_pct, else 90 %)\n",
+          fp);
+}
+
+bool trip_setup_load(trip *t, const char *path, const trip_setup *s, const vehicle *veh) {
+  if (!trip_read(t, path, &s->trip)) {
+    trip_free(t);
+    return false;
+  }
+  sig_derive(t, &s->sig);
+  if (veh)
+    sim_check_aux(veh, t);
+  return true;
+}
