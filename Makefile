@@ -168,9 +168,12 @@ $(B)/evsim: $(EVSIM_OBJ) $(B)/obj/evsim/fclc_loader.o $(EVSIM_FLMRB_OBJ) $(RUNTI
 # reader and the --map parser.  Seeds: the test fixtures and models; a crash
 # lands in build/fuzz/ (keep it in tests/evsim/fuzz/TARGET/, which
 # tests/evsim_fuzz_regress.sh replays).  Needs clang.
-EVSIM_FUZZ_SRC = evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c evsim/sim.c \
-                 $(RUNTIME_EV_SRC)
-$(B)/fuzz/evsim_%: tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) evsim/evsim.h runtime/ev.h
+# (--regen full only: the beta source would pull in fclc's loader; a stub
+# stands in for it.)
+EVSIM_FUZZ_SRC = evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c evsim/setup.c \
+                 evsim/sim.c $(RUNTIME_EV_SRC)
+$(B)/fuzz/evsim_%: tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) evsim/evsim.h runtime/ev.h \
+                   runtime/ev_trip.h runtime/ev_eq.h
 	@mkdir -p $(B)/fuzz
 	$(FUZZ_CC) $(FUZZ_FLAGS) -Ievsim -DFUZZ_$$(echo $* | tr a-z A-Z) -o $@ \
 	    tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) -linih -lcsv -lm

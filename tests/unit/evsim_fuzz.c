@@ -1,13 +1,14 @@
 /* evsim_fuzz.c: libFuzzer targets for evsim's readers (`make fuzz-evsim`).
  * One file, three targets, chosen at compile time:
  *   -DFUZZ_TRIP  the input is a trip log: trip_read_fp (CSV, libcsv), then
- *                sig_derive (acceleration, jerk, grade) and a run of the
- *                LEAF through sim_run, so the whole path to the model sees it;
+ *                sig_derive (acceleration, jerk, grade), sim_prepare and
+ *                sim_run (the runtime's kernel) with the test car, so the
+ *                whole path to the model sees it;
  *   -DFUZZ_INI   the input is a vehicle file: vehicle_load_text (inih);
  *   -DFUZZ_MAP   the input is a --map SPEC applied to a fixed log.
  * Every input must end in a verdict (true or false) with no crash, leak
  * or undefined behaviour, and a trip that is read must simulate to finite
- * numbers.  Diagnostics are dropped (diag_set_output(NULL)). */
+ * numbers with the SOC never above 100 %.  Diagnostics are dropped (diag_set_output(NULL)). */
 #include "evsim.h" /* first: it sets _POSIX_C_SOURCE (fmemopen) */
 
 #include <math.h>
@@ -17,26 +18,39 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
+/* the targets run --regen full: no beta source (beta.c needs fclc's loader) */
+bool beta_open(beta_source *b, const char *fis_path)
+{
+  (void)b, (void)fis_path;
+  return false;
+}
+void beta_close(beta_source *b) { (void)b; }
+
 #if defined(FUZZ_TRIP) || defined(FUZZ_MAP)
 static void check_trip(trip *t)
 {
-  static vehicle veh;
+  static sim_model m;
   static bool loaded;
   if (!loaded) {
+    trip_setup s;
+    trip_setup_init(&s);
+    s.vehicle = "tests/evsim/car.ini";
     diag_set_output(stderr);
-    if (!vehicle_load(&veh, "tests/evsim/car.ini")) abort();
+    if (!sim_model_open(&m, &s)) abort();
     diag_set_output(NULL);
     loaded = true;
   }
   sig_derive(t, &signal_defaults);
-  sample *s = xmalloc(t->n * sizeof *s);
+  sim_trip st;
+  sim_prepare(&st, &m, t, NAN_D);
+  sample *s = xmalloc((t->n ? t->n : 1) * sizeof *s);
   run_totals tot;
-  sim_options so = { EV_REGEN_FULL, NULL, NAN_D };
-  sim_run(&veh, t, &so, s, &tot);
+  sim_run(&m, &st, s, &tot);
   for (size_t i = 0; i < t->n; i++)
-    if (!isfinite(s[i].current_a) || !isfinite(s[i].soc_pct)) abort();
+    if (!isfinite(s[i].current_a) || !isfinite(s[i].soc_pct) || s[i].soc_pct > 100 + 1e-9) abort();
   if (!isfinite(tot.st.e_battery_j)) abort();
   free(s);
+  sim_trip_free(&st);
 }
 #endif
 
