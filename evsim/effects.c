@@ -80,15 +80,6 @@ void gap_aug_neutral(const ev_vehicle *v, gap_aug *a)
   a->p[GAP_E_MOTOR_EFF][0] = 1;
 }
 
-bool gap_aug_is_neutral(const ev_vehicle *v, const gap_aug *a, int e)
-{
-  gap_aug n;
-  gap_aug_neutral(v, &n);
-  for (int j = 0; j < gap_effects[e].nparam; j++)
-    if (a->p[e][j] != n.p[e][j]) return false;
-  return true;
-}
-
 /* The effects' values as the kernel's extensions (time_lag is not one:
  * it shifts the logged channels, gap_data.c). */
 void gap_aug_ext(const ev_vehicle *v, const gap_aug *a, ev_ext *x)

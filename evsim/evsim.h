@@ -1,21 +1,27 @@
 /* evsim.h: the one internal header of evsim, in sections by file.
  *
- * evsim reads a vehicle (INI) and a trip log (CSV), derives acceleration,
- * jerk and grade from the log, steps the paper's powertrain and battery
- * model (runtime/ev.h) over it and reports the energies of Maia et al.
- * (2015) eq 15-20 and the error metrics of its Tables 3-6.  It also fits the
- * battery model to logged voltage, current and SOC (section 3.3).
+ * evsim reads a vehicle (INI) and trip logs (CSV), derives acceleration,
+ * jerk and grade from each, simulates the paper's powertrain and battery
+ * model over it with the runtime's trip kernel (runtime/ev_trip.h) and
+ * reports the energies of Maia et al. (2015) eq 15-20 and the error
+ * metrics of its Tables 3-6.  It also fits the battery model to logged
+ * voltage, current and SOC (section 3.3) and diagnoses where a simulation
+ * departs from a log (gap.h).
  *
- * Pipeline: trip.c (CSV -> channels) -> signal.c (a, jerk, grade) ->
- * sim.c (runtime/ev step functions, beta source) -> report.c (text, JSON,
- * per-sample CSV).  vehicle_ini.c loads the car; fit.c is the battery fit;
- * main.c is the subcommand table; util.c holds diagnostics and output files.
- * What this header does not list is static.
+ * Pipeline, one file per stage: trip.c (CSV -> channels) -> signal.c (a,
+ * jerk, grade) -> sim.c (the trip prepared for the kernel, a run, the
+ * comparison with the log) -> report.c (text, JSON, per-sample CSV).
+ * setup.c parses the trip options every command shares; vehicle_ini.c
+ * loads the car; beta.c is the FLmRB's beta; fit.c the battery fit; main.c
+ * the command table; json.c the JSON writer; util.c diagnostics, memory,
+ * numbers, files.  Any reader that fills a `trip` (a streaming one too)
+ * joins the pipeline at signal.c.  What this header does not list is
+ * static.
  */
 #ifndef EVSIM_H
 #define EVSIM_H
 
-#define _POSIX_C_SOURCE 200809L /* getline, getpid */
+#define _POSIX_C_SOURCE 200809L /* getc_unlocked, fmemopen, mkdtemp, fork, getpid */
 
 #include <stdbool.h>
 #include <stddef.h>
@@ -229,7 +235,6 @@ void json_end(json_writer *w);      /* closes the innermost; a newline at the to
 void json_number(json_writer *w, const char *key, double x);
 void json_count(json_writer *w, const char *key, size_t n);
 void json_bool(json_writer *w, const char *key, bool b);
-void json_null(json_writer *w, const char *key);
 void json_string(json_writer *w, const char *key, const char *s);   /* NULL: null */
 void json_num_fmt(char *buf, size_t len, double x);
 

@@ -107,7 +107,6 @@ void gap_effect_names(FILE *fp, const char *indent);
  * the optimisers' view, one vector per effect. */
 typedef struct { double p[GAP_EFFECT_COUNT][GAP_PMAX]; } gap_aug;
 void gap_aug_neutral(const ev_vehicle *v, gap_aug *a);
-bool gap_aug_is_neutral(const ev_vehicle *v, const gap_aug *a, int e);
 /* The kernel's extensions that the effects' values mean. */
 void gap_aug_ext(const ev_vehicle *v, const gap_aug *a, ev_ext *x);
 /* Parses NAME=V[:V2][,NAME=V...] into a (starting from its values);

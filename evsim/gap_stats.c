@@ -42,7 +42,7 @@ double gap_rng_normal(gap_rng *r)
 {
   double u = gap_rng_uniform(r), v = gap_rng_uniform(r);
   if (u < 1e-300) u = 1e-300;
-  return sqrt(-2.0 * log(u)) * cos(6.283185307179586 * v);
+  return sqrt(-2.0 * log(u)) * cos(2 * EV_PI * v);
 }
 
 /* ------------------------------------------------------------ quantile */

@@ -113,11 +113,6 @@ void json_bool(json_writer *w, const char *key, bool b) {
   fputs(b ? "true" : "false", w->fp);
 }
 
-void json_null(json_writer *w, const char *key) {
-  member(w, key);
-  fputs("null", w->fp);
-}
-
 void json_string(json_writer *w, const char *key, const char *s) {
   member(w, key);
   if (s)

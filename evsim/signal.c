@@ -212,7 +212,7 @@ void sig_derive(trip *t, const signal_options *opt) {
   t->jerk = xmalloc(n * sizeof *t->jerk);
   t->grade = xmalloc(n * sizeof *t->grade);
   for (size_t i = 0; i < n; i++)
-    v[i] = t->ch[CH_SPEED][i] / 3.6;
+    v[i] = t->ch[CH_SPEED][i] / EV_KMH_PER_MS;
   /* the same rectangle rule as the runtime's books: speed held until the
    * next sample */
   t->dist_m[0] = 0;
