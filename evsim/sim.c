@@ -55,7 +55,8 @@ static double first_finite(const double *x, size_t n) {
   return NAN_D;
 }
 
-/* x clamped to [-lim, lim] (non-finite: 0), counting a change in *bad */
+/* x clamped to [lo, hi] (non-finite: 0), noting a change in *bad: the input
+ * limits of ev_step (runtime/ev.h), so extreme values cannot overflow */
 static double limit(double x, double lo, double hi, bool *bad) {
   if (!isfinite(x)) {
     *bad = true;
