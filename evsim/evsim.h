@@ -324,10 +324,13 @@ typedef struct {
   size_t n_bad;            /* samples clamped to the model's input limits */
 } sim_trip;
 /* soc0_pct: NaN for the log's first soc_pct (else SIM_SOC0_DEFAULT_PCT).
- * Beta is asked of the FIS where braking is possible (a < 0 or downhill:
- * eq 5 reads it nowhere else, and a 770-rule interpreter is the costliest
- * part of a sample); elsewhere it is 1. */
-void sim_prepare(sim_trip *s, const sim_model *m, const trip *t, double soc0_pct);
+ * Beta is asked of the FIS only where eq 5 reads it (a 770-rule
+ * interpreter is the costliest part of a sample), elsewhere it is 1:
+ * where the vehicle as it is brakes (run, compare), or where any change of
+ * the road load could make it brake, a < 0 or downhill (gap, synth). */
+typedef enum { SIM_BETA_BRAKING, SIM_BETA_POSSIBLE } sim_beta_where;
+void sim_prepare(sim_trip *s, const sim_model *m, const trip *t, double soc0_pct,
+                 sim_beta_where where);
 void sim_trip_free(sim_trip *s);
 
 /* Measured against simulated: the paper's Tables 3, 4 and 6 and gap's

@@ -377,7 +377,7 @@ void gap_prepare_trip(const sim_model *m, gap_trip *tr, double soc0_pct)
 {
   const trip *t = &tr->t;
   size_t n = t->n;
-  sim_prepare(&tr->s, m, t, soc0_pct);
+  sim_prepare(&tr->s, m, t, soc0_pct, SIM_BETA_POSSIBLE);
   tr->n = n;
   tr->time = t->ch[CH_TIME];
   tr->dist = t->dist_m;

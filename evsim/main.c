@@ -122,7 +122,7 @@ static int cmd_run(int argc, char **argv) {
       continue;
     }
     t1 = now_s();
-    sim_prepare(&st, &m, &t, a.s.soc0_pct);
+    sim_prepare(&st, &m, &t, a.s.soc0_pct, SIM_BETA_BRAKING);
     if (a.out)
       s = xmalloc((t.n ? t.n : 1) * sizeof *s);
     t2 = now_s();
@@ -190,11 +190,11 @@ static int cmd_compare(int argc, char **argv) {
     return 1;
   }
   m.regen = EV_REGEN_FULL;
-  sim_prepare(&st, &m, &t, a.s.soc0_pct);
+  sim_prepare(&st, &m, &t, a.s.soc0_pct, SIM_BETA_BRAKING);
   sim_run(&m, &st, NULL, &full);
   sim_trip_free(&st);
   m.regen = EV_REGEN_FUZZY;
-  sim_prepare(&st, &m, &t, a.s.soc0_pct);
+  sim_prepare(&st, &m, &t, a.s.soc0_pct, SIM_BETA_BRAKING);
   sim_run(&m, &st, NULL, &fz);
   sim_trip_free(&st);
   printf("beta     %s\n", m.beta.name);

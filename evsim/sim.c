@@ -67,7 +67,8 @@ static double limit(double x, double lo, double hi, bool *bad) {
   return x < lo ? lo : x > hi ? hi : x;
 }
 
-void sim_prepare(sim_trip *s, const sim_model *m, const trip *t, double soc0_pct) {
+void sim_prepare(sim_trip *s, const sim_model *m, const trip *t, double soc0_pct,
+                 sim_beta_where where) {
   const vehicle *veh = &m->veh;
   const ev_vehicle *v = &veh->v;
   const double *time = t->ch[CH_TIME], *aux = t->ch[CH_AUX], *ms = t->ch[CH_SOC];
@@ -103,20 +104,32 @@ void sim_prepare(sim_trip *s, const sim_model *m, const trip *t, double soc0_pct
     double dt = limit(i + 1 < n ? time[i + 1] - time[i] : 0, 0, EV_DT_MAX, &bad);
     double acc = limit(aux ? aux[i] + veh->accessory_base_w : v->accessory_power_w, 0,
                        EV_AUX_MAX, &bad);
-    double rho = v->air_density_kg_m3, beta = ev_regen_beta(m->regen, 0);
+    double rho = v->air_density_kg_m3;
     if (k->rr) {
       double crr;
       vehicle_env(veh, s->amb[i], &rho, &crr);
       k->rr[i] = v->rolling_resistance > 0 ? crr / v->rolling_resistance : 1;
     }
-    if (m->regen == EV_REGEN_FUZZY) {
-      beta = 1;
-      if (a < 0 || grade < 0)
-        beta = m->beta.fn(m->beta.ctx, ev_accel_g(v, a), t->jerk[i], grade);
-      beta = beta > 0 ? (beta < 1 ? beta : 1) : 0; /* NaN: 0 */
-    }
-    ev_trip_sample(v, k, i, sp, a, grade, dt, beta, acc, rho);
+    ev_trip_sample(v, k, i, sp, a, grade, dt, ev_regen_beta(m->regen, 1), acc, rho);
     s->n_bad += bad;
+  }
+  if (m->regen == EV_REGEN_FUZZY) {
+    /* F_te < 0 (so tau_g < 0, eq 3) needs a < 0 or a downhill; the model
+     * as it is brakes where eq 1 says so */
+    double *f = NULL;
+    ev_ext x;
+    if (where == SIM_BETA_BRAKING) {
+      f = xmalloc_d(n);
+      ev_ext_neutral(v, &x);
+      ev_trip_force(v, &x, k, f);
+    }
+    for (size_t i = 0; i < n; i++) {
+      double a = k->a[i], grade = t->grade[i], beta = 1;   /* grade: within +-30 % */
+      if ((a < 0 || grade < 0) && (!f || f[i] < 0))
+        beta = m->beta.fn(m->beta.ctx, ev_accel_g(v, a), t->jerk[i], grade);
+      k->beta[i] = beta > 0 ? (beta < 1 ? beta : 1) : 0; /* NaN: 0 */
+    }
+    free(f);
   }
   if (isfinite(soc0_pct)) {
     s->soc0_from = "--soc0";

@@ -105,7 +105,7 @@ int cmd_synth(int argc, char **argv)
     diag_error(in_path, 0, "aux_temperature needs an 'ambient_c' channel in the trip");
     goto out;
   }
-  sim_prepare(&st, &m, &t, ts.soc0_pct);   /* no reference SOC: the physical voltage */
+  sim_prepare(&st, &m, &t, ts.soc0_pct, SIM_BETA_POSSIBLE);   /* no reference SOC: the physical voltage */
   size_t n = t.n;
   buf = xmalloc(7 * n * sizeof *buf);
   double *pm = buf, *ci = buf + n, *cv = buf + 2 * n;

@@ -171,8 +171,8 @@ typedef struct {
   int limited;
 } drive_s;
 
-/* eq 1-7 for sample i */
-static inline void drive_one(const drive_c *c, const ev_trip *k, size_t i, drive_s *s)
+/* eq 1 for sample i */
+static inline double force_one(const drive_c *c, const ev_trip *k, size_t i)
 {
   double gc = k->gc[i], gs = k->gs[i];
   if (c->has_grade) {
@@ -181,7 +181,13 @@ static inline void drive_one(const drive_c *c, const ev_trip *k, size_t i, drive
     gc = c2;
   }
   double mu_m = k->rr ? c->mu_m * k->rr[i] : c->mu_m;
-  s->f = ev_eq1(mu_m, c->cda, c->mass, c->mtot, gc, gs, k->ad[i], k->a[i]);
+  return ev_eq1(mu_m, c->cda, c->mass, c->mtot, gc, gs, k->ad[i], k->a[i]);
+}
+
+/* eq 1-7 for sample i */
+static inline void drive_one(const drive_c *c, const ev_trip *k, size_t i, drive_s *s)
+{
+  s->f = force_one(c, k, i);
   s->tg = ev_eq3(s->f, c->rg, c->eta_t);
   double b = k->beta[i];
   if (c->has_cut && s->tg < 0) b *= cutoff_factor(k->v[i], c->cut, c->ramp);
@@ -197,6 +203,13 @@ static inline void drive_one(const drive_c *c, const ev_trip *k, size_t i, drive
     s->pm = -c->cap;
     s->req = -c->cap / (eta * k->omega[i]);   /* the torque that recovers the cap */
   }
+}
+
+void ev_trip_force(const ev_vehicle *veh, const ev_ext *x, const ev_trip *k, double *f)
+{
+  drive_c c;
+  drive_init(&c, veh, NULL, x);
+  for (size_t i = 0; i < k->n; i++) f[i] = force_one(&c, k, i);
 }
 
 void ev_trip_drive(const ev_vehicle *veh, const ev_tables *tb, const ev_ext *x,

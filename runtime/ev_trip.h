@@ -129,6 +129,11 @@ typedef struct {
 void ev_trip_drive(const ev_vehicle *veh, const ev_tables *tb, const ev_ext *x,
                    const ev_trip *k, const ev_drive_out *o);
 
+/* F_te of eq 1 per sample (N; negative: the sample brakes, tau_g < 0):
+ * the drive stage's first step, for a caller that wants beta only where
+ * eq 5 reads it. */
+void ev_trip_force(const ev_vehicle *veh, const ev_ext *x, const ev_trip *k, double *f);
+
 /* Outputs of the battery stage.  i, v, soc are required; the arrays after
  * them may be NULL. */
 typedef struct {

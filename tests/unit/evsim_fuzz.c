@@ -42,7 +42,7 @@ static void check_trip(trip *t)
   }
   sig_derive(t, &signal_defaults);
   sim_trip st;
-  sim_prepare(&st, &m, t, NAN_D);
+  sim_prepare(&st, &m, t, NAN_D, SIM_BETA_BRAKING);
   sample *s = xmalloc((t->n ? t->n : 1) * sizeof *s);
   run_totals tot;
   sim_run(&m, &st, s, &tot);
