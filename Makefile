@@ -251,6 +251,13 @@ $(B)/evsim_signal_test: $(B)/obj/tests/unit/evsim_signal_test.o $(B)/obj/evsim/s
                         $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o
 	$(CC) $(LDFLAGS) -o $@ $^ -lcsv -lm
 
+# evsim: the line reader and JSON numbers (tests/evsim_util.sh).
+TEST_BINS += $(B)/evsim_util_test
+$(B)/obj/tests/unit/evsim_util_test.o: CPPFLAGS += -Ievsim
+$(B)/evsim_util_test: $(B)/obj/tests/unit/evsim_util_test.o $(B)/obj/evsim/util.o \
+                      $(B)/obj/evsim/json.o
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+
 # evsim gap: statistics and the effect kernel against ev_step
 # (tests/gap_unit.sh); bench-gap times gap on ten 1-hour trips.
 TEST_BINS += $(B)/gap_test

@@ -70,12 +70,20 @@ bool parse_double(const char *s, double *out);
  * after an error message.  Files above READ_FILE_MAX bytes are refused. */
 enum { READ_FILE_MAX = 64 << 20 };
 char *read_file(const char *path, size_t *len);
-/* Reads one line of fp into *buf (grown as needed, NUL-terminated): its
- * bytes and its end, which may be LF, CR LF or a lone CR (old Macintosh
- * CSV), stored as one '\n' (none on a last line without an end).  Returns
+/* Lines of a stream, read in blocks: each ends at LF, CR LF or a lone CR
+ * (old Macintosh CSV) and is stored with one '\n' (none on a last line
+ * without an end), NUL-terminated, in r->line.  line_reader_next returns
  * the number of bytes stored (a NUL byte in the line counts as one), 0 at
- * the end of the file, -1 on a read error. */
-ssize_t read_line(FILE *fp, char **buf, size_t *cap);
+ * the end, -1 on a read error. */
+typedef struct {
+  FILE *fp;
+  char *buf, *line;
+  size_t cap, len, pos, cr, line_cap;
+  bool eof, skip_lf, cr_known;
+} line_reader;
+void line_reader_init(line_reader *r, FILE *fp);
+ssize_t line_reader_next(line_reader *r);
+void line_reader_free(line_reader *r);
 /* Directory part of a path ("." when it has none), freshly allocated. */
 char *path_dir(const char *path);
 
@@ -354,9 +362,17 @@ typedef struct {
   double mse_e_supplied, mse_e_recovered, mse_e_battery; /* Table 6: MSE of the
                                cumulative energy curves, kWh^2             */
   double energy_error_pct;  /* 100 (E_meas - E_sim) / |E_meas|, eq 20      */
+  double sse_neg, sse_soc, sse_cum[3];     /* running sums                */
 } sim_metrics;
 void sim_compare(const sim_meas *ms, const double *i, const double *v, const double *soc,
                  sim_metrics *r);
+/* The same over a trip in pieces: begin, add each piece of n samples
+ * (measured mi, mv, msoc may be NULL), end. */
+void sim_compare_begin(sim_metrics *r);
+void sim_compare_add(sim_metrics *r, size_t n, const double *dt, const double *mi,
+                     const double *mv, const double *msoc, const double *i, const double *v,
+                     const double *soc);
+void sim_compare_end(sim_metrics *r);
 
 /* One simulated sample: the columns of `evsim run -o`. */
 #define SAMPLE_COLUMNS(X)                    \
@@ -394,9 +410,10 @@ typedef struct {
   sim_metrics m;            /* measured vs simulated                      */
 } run_totals;
 
-/* Simulates a prepared trip: `out` (may be NULL) receives one sample per
- * log row. */
-void sim_run(const sim_model *m, const sim_trip *s, sample *out, run_totals *tot);
+/* Simulates a trip as it is (run, compare), in pieces through the same
+ * preparation as sim_prepare: `out` (may be NULL) receives one sample per
+ * log row; soc0_pct as for sim_prepare. */
+void sim_run(const sim_model *m, const trip *t, double soc0_pct, sample *out, run_totals *tot);
 /* Warns when the log's accessory channel cannot be right (see sim.c). */
 void sim_check_aux(const vehicle *veh, const trip *t);
 

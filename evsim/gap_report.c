@@ -49,15 +49,18 @@ static void show_log(const char *dir, const char *name)
 {
   char buf[256];
   snprintf(buf, sizeof buf, "%s.log", name);
-  char *p = path_in(dir, buf), *line = NULL;
-  size_t cap = 0;
+  char *p = path_in(dir, buf);
   FILE *fp = fopen(p, "r");
-  for (int k = 0; fp && k < 10 && read_line(fp, &line, &cap) > 0; k++) {
-    line[strcspn(line, "\n")] = 0;
-    diag_note(NULL, 0, "gnuplot: %s", line);
+  if (fp) {
+    line_reader lr;
+    line_reader_init(&lr, fp);
+    for (int k = 0; k < 10 && line_reader_next(&lr) > 0; k++) {
+      lr.line[strcspn(lr.line, "\n")] = 0;
+      diag_note(NULL, 0, "gnuplot: %s", lr.line);
+    }
+    line_reader_free(&lr);
+    fclose(fp);
   }
-  if (fp) fclose(fp);
-  free(line);
   free(p);
 }
 

@@ -112,7 +112,6 @@ static int cmd_run(int argc, char **argv) {
     json_array(&w, NULL, JSON_BLOCK);
   for (int k = 0, printed = 0; k < a.ntrips; k++) {
     trip t;
-    sim_trip st;
     run_totals tot;
     sample *s = NULL;
     outfile of;
@@ -122,16 +121,15 @@ static int cmd_run(int argc, char **argv) {
       continue;
     }
     t1 = now_s();
-    sim_prepare(&st, &m, &t, a.s.soc0_pct, SIM_BETA_BRAKING);
     if (a.out)
       s = xmalloc((t.n ? t.n : 1) * sizeof *s);
     t2 = now_s();
-    sim_run(&m, &st, s, &tot);
+    sim_run(&m, &t, a.s.soc0_pct, s, &tot);
     t3 = now_s();
     if (a.profile)
-      fprintf(stderr, "evsim: profile: %s: read and derive %.1f ms, prepare %.1f ms, simulate "
-              "%zu samples in %.2f ms = %.3g samples/s\n", t.path, 1e3 * (t1 - t0),
-              1e3 * (t2 - t1), t.n, 1e3 * (t3 - t2), (double)t.n / (t3 - t2));
+      fprintf(stderr, "evsim: profile: %s: read and derive %.1f ms, simulate %zu samples "
+              "(preparation and kernel) in %.2f ms = %.3g samples/s\n", t.path,
+              1e3 * (t1 - t0), t.n, 1e3 * (t3 - t2), (double)t.n / (t3 - t2));
     if (a.out) {
       if (!out_open(&of, a.out)) {
         status = 1;
@@ -152,7 +150,6 @@ static int cmd_run(int argc, char **argv) {
       }
       printed++;
     }
-    sim_trip_free(&st);
     trip_free(&t);
   }
   if (a.json && a.ntrips > 1)
@@ -170,7 +167,6 @@ static int cmd_compare(int argc, char **argv) {
   run_args a;
   sim_model m;
   trip t;
-  sim_trip st;
   run_totals full, fz;
   int rc = parse_run_args("compare", compare_help, argc, argv, &a);
   if (rc == 0 && (a.ntrips != 1 || a.out || a.s.regen_set || a.json))
@@ -190,13 +186,9 @@ static int cmd_compare(int argc, char **argv) {
     return 1;
   }
   m.regen = EV_REGEN_FULL;
-  sim_prepare(&st, &m, &t, a.s.soc0_pct, SIM_BETA_BRAKING);
-  sim_run(&m, &st, NULL, &full);
-  sim_trip_free(&st);
+  sim_run(&m, &t, a.s.soc0_pct, NULL, &full);
   m.regen = EV_REGEN_FUZZY;
-  sim_prepare(&st, &m, &t, a.s.soc0_pct, SIM_BETA_BRAKING);
-  sim_run(&m, &st, NULL, &fz);
-  sim_trip_free(&st);
+  sim_run(&m, &t, a.s.soc0_pct, NULL, &fz);
   printf("beta     %s\n", m.beta.name);
   report_compare(stdout, &t, &m.veh, &full, &fz);
   trip_free(&t);

@@ -67,81 +67,106 @@ static double limit(double x, double lo, double hi, bool *bad) {
   return x < lo ? lo : x > hi ? hi : x;
 }
 
-void sim_prepare(sim_trip *s, const sim_model *m, const trip *t, double soc0_pct,
-                 sim_beta_where where) {
+/* The preparation of samples i0 .. i0 + n - 1 of t into k's arrays (from
+ * index 0; k->n = n): the one place a log's sample becomes the kernel's.
+ * amb (n, or NULL when the log has no ambient) receives the ambient, the
+ * last one seen carried in *amb_last from one call to the next; k->rr,
+ * cold and warm are filled when they are not NULL.  Returns the number of
+ * samples clamped to the model's input limits. */
+static size_t fill(const sim_model *m, const trip *t, size_t i0, size_t n, ev_trip *k,
+                   double *amb, double *amb_last, sim_beta_where where, double *force) {
   const vehicle *veh = &m->veh;
   const ev_vehicle *v = &veh->v;
-  const double *time = t->ch[CH_TIME], *aux = t->ch[CH_AUX], *ms = t->ch[CH_SOC];
-  size_t n = t->n;
-  ev_trip *k = &s->k;
-  memset(s, 0, sizeof *s);
-  s->t = t;
+  const double *time = t->ch[CH_TIME], *aux = t->ch[CH_AUX], *ch_amb = t->ch[CH_AMBIENT];
+  size_t nbad = 0;
   k->n = n;
-  k->dt = xmalloc_d(n), k->v = xmalloc_d(n), k->a = xmalloc_d(n), k->gc = xmalloc_d(n);
-  k->gs = xmalloc_d(n), k->ad = xmalloc_d(n), k->omega = xmalloc_d(n), k->rw = xmalloc_d(n);
-  k->beta = xmalloc_d(n), k->aux = xmalloc_d(n);
-  k->rj = xmalloc((n ? n : 1) * sizeof *k->rj);
-  if (isfinite(first_finite(t->ch[CH_AMBIENT], n))) {
-    double amb = first_finite(t->ch[CH_AMBIENT], n);
-    s->amb = xmalloc_d(n);
-    for (size_t i = 0; i < n; i++) {
-      if (isfinite(t->ch[CH_AMBIENT][i]))
-        amb = t->ch[CH_AMBIENT][i];
-      s->amb[i] = amb;
-    }
-    k->cold = xmalloc_d(n), k->warm = xmalloc_d(n);
-    ev_trip_cabin(k, s->amb, time);
-    /* the weather of each sample: rho in k->ad, the rolling resistance as
-     * a factor on the INI's */
-    if (vehicle_env_varies(veh))
-      k->rr = xmalloc_d(n);
-  }
-  for (size_t i = 0; i < n; i++) {
+  for (size_t j = 0; j < n; j++) {
+    size_t i = i0 + j;
     bool bad = false;
     double sp = limit(t->ch[CH_SPEED][i] / EV_KMH_PER_MS, 0, EV_SPEED_MAX, &bad);
     double a = limit(t->accel[i], -EV_ACCEL_MAX, EV_ACCEL_MAX, &bad);
     double grade = limit(t->grade[i], -EV_GRADE_MAX, EV_GRADE_MAX, &bad);
-    double dt = limit(i + 1 < n ? time[i + 1] - time[i] : 0, 0, EV_DT_MAX, &bad);
+    double dt = limit(i + 1 < t->n ? time[i + 1] - time[i] : 0, 0, EV_DT_MAX, &bad);
     double acc = limit(aux ? aux[i] + veh->accessory_base_w : v->accessory_power_w, 0,
                        EV_AUX_MAX, &bad);
     double rho = v->air_density_kg_m3;
+    if (amb) {
+      if (isfinite(ch_amb[i]))
+        *amb_last = ch_amb[i];
+      amb[j] = *amb_last;
+    }
     if (k->rr) {
       double crr;
-      vehicle_env(veh, s->amb[i], &rho, &crr);
-      k->rr[i] = v->rolling_resistance > 0 ? crr / v->rolling_resistance : 1;
+      vehicle_env(veh, amb[j], &rho, &crr);
+      k->rr[j] = v->rolling_resistance > 0 ? crr / v->rolling_resistance : 1;
     }
-    ev_trip_sample(v, k, i, sp, a, grade, dt, ev_regen_beta(m->regen, 1), acc, rho);
-    s->n_bad += bad;
+    ev_trip_sample(v, k, j, sp, a, grade, dt, ev_regen_beta(m->regen, 1), acc, rho);
+    nbad += bad;
+  }
+  if (k->cold) {
+    /* the cabin model runs from the log's start */
+    for (size_t j = 0; j < n; j++) {
+      double d = EV_CABIN_SET_POINT_C - amb[j];
+      k->cold[j] = d > 0 ? d : 0;
+      k->warm[j] = k->cold[j] * exp(-(time[i0 + j] - time[0]) / EV_CABIN_WARMUP_S);
+    }
   }
   if (m->regen == EV_REGEN_FUZZY) {
     /* F_te < 0 (so tau_g < 0, eq 3) needs a < 0 or a downhill; the model
-     * as it is brakes where eq 1 says so */
-    double *f = NULL;
-    ev_ext x;
+     * as it is brakes where eq 1 says so (force: n scratch values) */
     if (where == SIM_BETA_BRAKING) {
-      f = xmalloc_d(n);
+      ev_ext x;
       ev_ext_neutral(v, &x);
-      ev_trip_force(v, &x, k, f);
+      ev_trip_force(v, &x, k, force);
     }
-    for (size_t i = 0; i < n; i++) {
-      double a = k->a[i], grade = t->grade[i], beta = 1;   /* grade: within +-30 % */
-      if ((a < 0 || grade < 0) && (!f || f[i] < 0))
-        beta = m->beta.fn(m->beta.ctx, ev_accel_g(v, a), t->jerk[i], grade);
-      k->beta[i] = beta > 0 ? (beta < 1 ? beta : 1) : 0; /* NaN: 0 */
+    for (size_t j = 0; j < n; j++) {
+      double a = k->a[j], grade = t->grade[i0 + j], beta = 1;   /* grade: within +-30 % */
+      if ((a < 0 || grade < 0) && (where != SIM_BETA_BRAKING || force[j] < 0))
+        beta = m->beta.fn(m->beta.ctx, ev_accel_g(v, a), t->jerk[i0 + j], grade);
+      k->beta[j] = beta > 0 ? (beta < 1 ? beta : 1) : 0; /* NaN: 0 */
     }
-    free(f);
   }
+  return nbad;
+}
+
+/* The initial SOC, and where it came from. */
+static double soc0_of(const trip *t, double soc0_pct, const char **from) {
+  double ms = first_finite(t->ch[CH_SOC], t->n);
   if (isfinite(soc0_pct)) {
-    s->soc0_from = "--soc0";
-  } else if (isfinite(first_finite(ms, n))) {
-    soc0_pct = first_finite(ms, n);
-    s->soc0_from = "the log";
-  } else {
-    soc0_pct = SIM_SOC0_DEFAULT_PCT;
-    s->soc0_from = "default, no soc_pct in the log; --soc0 sets it";
+    *from = "--soc0";
+    return soc0_pct;
   }
-  s->soc0_pct = soc0_pct;
-  k->soc0 = soc0_pct / 100;
+  if (isfinite(ms)) {
+    *from = "the log";
+    return ms;
+  }
+  *from = "default, no soc_pct in the log; --soc0 sets it";
+  return SIM_SOC0_DEFAULT_PCT;
+}
+
+void sim_prepare(sim_trip *s, const sim_model *m, const trip *t, double soc0_pct,
+                 sim_beta_where where) {
+  size_t n = t->n;
+  ev_trip *k = &s->k;
+  double amb_last = first_finite(t->ch[CH_AMBIENT], n), *force = NULL;
+  memset(s, 0, sizeof *s);
+  s->t = t;
+  k->dt = xmalloc_d(n), k->v = xmalloc_d(n), k->a = xmalloc_d(n), k->gc = xmalloc_d(n);
+  k->gs = xmalloc_d(n), k->ad = xmalloc_d(n), k->omega = xmalloc_d(n), k->rw = xmalloc_d(n);
+  k->beta = xmalloc_d(n), k->aux = xmalloc_d(n);
+  k->rj = xmalloc((n ? n : 1) * sizeof *k->rj);
+  if (isfinite(amb_last)) {
+    s->amb = xmalloc_d(n);
+    k->cold = xmalloc_d(n), k->warm = xmalloc_d(n);
+    if (vehicle_env_varies(&m->veh))
+      k->rr = xmalloc_d(n);
+  }
+  if (m->regen == EV_REGEN_FUZZY && where == SIM_BETA_BRAKING)
+    force = xmalloc_d(n);
+  s->n_bad = fill(m, t, 0, n, k, s->amb, &amb_last, where, force);
+  free(force);
+  s->soc0_pct = soc0_of(t, soc0_pct, &s->soc0_from);
+  k->soc0 = s->soc0_pct / 100;
 }
 
 void sim_trip_free(sim_trip *s) {
@@ -155,128 +180,158 @@ void sim_trip_free(sim_trip *s) {
 
 /* ---- comparison ------------------------------------------------------- */
 
-void sim_compare(const sim_meas *ms, const double *i, const double *v, const double *soc,
-                 sim_metrics *r) {
-  double se_in = 0, se_soc = 0, se_s = 0, se_r = 0, se_b = 0;
-  double ms_j = 0, mr_j = 0, mb_j = 0, ss_j = 0, sr_j = 0, sb_j = 0;
+void sim_compare_begin(sim_metrics *r) {
   memset(r, 0, sizeof *r);
   r->soc_end_error_pp = r->soc_meas_final_pct = NAN_D;
-  for (size_t k = 0; k < ms->n; k++) {
-    double mi = ms->i ? ms->i[k] : NAN_D, mv = ms->v ? ms->v[k] : NAN_D;
-    if (isfinite(mi)) {
-      double d = i[k] - mi;
+}
+
+void sim_compare_add(sim_metrics *r, size_t n, const double *dt, const double *mi,
+                     const double *mv, const double *msoc, const double *i, const double *v,
+                     const double *soc) {
+  for (size_t k = 0; k < n; k++) {
+    double ci = mi ? mi[k] : NAN_D, cv = mv ? mv[k] : NAN_D;
+    if (isfinite(ci)) {
+      double d = i[k] - ci;
       r->sse_current += d * d;
       r->n_cur++;
-      if (mi < 0) {
-        se_in += d * d;
+      if (ci < 0) {
+        r->sse_neg += d * d;
         r->n_cur_neg++;
       }
     }
-    if (ms->soc && isfinite(ms->soc[k])) {
-      double d = soc[k] - ms->soc[k];
-      se_soc += d * d;
+    if (msoc && isfinite(msoc[k])) {
+      double d = soc[k] - msoc[k];
+      r->sse_soc += d * d;
       r->n_soc++;
       r->soc_end_error_pp = 100 * d;
-      r->soc_meas_final_pct = 100 * ms->soc[k];
+      r->soc_meas_final_pct = 100 * msoc[k];
     }
     /* Table 6: measured eq 18-20 and the MSE of the cumulative curves,
      * the simulated ones summed over the same samples */
-    if (ms->i && ms->v) {
-      if (isfinite(mi) && isfinite(mv)) {
-        double pm = mi * mv * ms->dt[k], ps = i[k] * v[k] * ms->dt[k];
-        if (mi > 0)
-          ms_j += pm;
+    if (mi && mv) {
+      if (isfinite(ci) && isfinite(cv)) {
+        double pm = ci * cv * dt[k], ps = i[k] * v[k] * dt[k];
+        if (ci > 0)
+          r->m_supplied_j += pm;
         else
-          mr_j -= pm;
+          r->m_recovered_j -= pm;
         if (i[k] > 0)
-          ss_j += ps;
+          r->s_supplied_j += ps;
         else
-          sr_j -= ps;
-        mb_j += pm;
-        sb_j += ps;
+          r->s_recovered_j -= ps;
+        r->m_battery_j += pm;
+        r->s_battery_j += ps;
       }
-      double ds = (ss_j - ms_j) / EV_J_PER_KWH, dr = (sr_j - mr_j) / EV_J_PER_KWH;
-      double db = (sb_j - mb_j) / EV_J_PER_KWH;
-      se_s += ds * ds, se_r += dr * dr, se_b += db * db;
+      double ds = (r->s_supplied_j - r->m_supplied_j) / EV_J_PER_KWH;
+      double dr = (r->s_recovered_j - r->m_recovered_j) / EV_J_PER_KWH;
+      double db = (r->s_battery_j - r->m_battery_j) / EV_J_PER_KWH;
+      r->sse_cum[0] += ds * ds, r->sse_cum[1] += dr * dr, r->sse_cum[2] += db * db;
       r->n_energy++;
     }
   }
+}
+
+void sim_compare_end(sim_metrics *r) {
+  double ne = (double)r->n_energy, mb = r->m_battery_j;
   r->mse_current_all = r->n_cur ? r->sse_current / (double)r->n_cur : NAN_D;
   r->rmse_current = sqrt(r->mse_current_all);
-  r->mse_current_neg = r->n_cur_neg ? se_in / (double)r->n_cur_neg : NAN_D;
-  r->mse_soc = r->n_soc ? se_soc / (double)r->n_soc : NAN_D;
-  r->m_supplied_j = r->n_energy ? ms_j : NAN_D;
-  r->m_recovered_j = r->n_energy ? mr_j : NAN_D;
-  r->m_battery_j = r->n_energy ? mb_j : NAN_D;
-  r->s_supplied_j = r->n_energy ? ss_j : NAN_D;
-  r->s_recovered_j = r->n_energy ? sr_j : NAN_D;
-  r->s_battery_j = r->n_energy ? sb_j : NAN_D;
-  r->mse_e_supplied = r->n_energy ? se_s / (double)r->n_energy : NAN_D;
-  r->mse_e_recovered = r->n_energy ? se_r / (double)r->n_energy : NAN_D;
-  r->mse_e_battery = r->n_energy ? se_b / (double)r->n_energy : NAN_D;
-  r->energy_error_pct = r->n_energy && mb_j != 0 ? 100 * (mb_j - sb_j) / fabs(mb_j) : NAN_D;
+  r->mse_current_neg = r->n_cur_neg ? r->sse_neg / (double)r->n_cur_neg : NAN_D;
+  r->mse_soc = r->n_soc ? r->sse_soc / (double)r->n_soc : NAN_D;
+  r->mse_e_supplied = r->n_energy ? r->sse_cum[0] / ne : NAN_D;
+  r->mse_e_recovered = r->n_energy ? r->sse_cum[1] / ne : NAN_D;
+  r->mse_e_battery = r->n_energy ? r->sse_cum[2] / ne : NAN_D;
+  r->energy_error_pct = r->n_energy && mb != 0 ? 100 * (mb - r->s_battery_j) / fabs(mb) : NAN_D;
+  if (!r->n_energy)
+    r->m_supplied_j = r->m_recovered_j = r->m_battery_j = r->s_supplied_j = r->s_recovered_j =
+        r->s_battery_j = NAN_D;
+}
+
+void sim_compare(const sim_meas *ms, const double *i, const double *v, const double *soc,
+                 sim_metrics *r) {
+  sim_compare_begin(r);
+  sim_compare_add(r, ms->n, ms->dt, ms->i, ms->v, ms->soc, i, v, soc);
+  sim_compare_end(r);
 }
 
 /* ---- a run ------------------------------------------------------------ */
 
-void sim_run(const sim_model *m, const sim_trip *s, sample *out, run_totals *tot) {
-  const trip *t = s->t;
-  const ev_trip *k = &s->k;
+/* A run streams the trip through the kernel in chunks of SIM_CHUNK samples:
+ * the buffers stay in cache and a long trip costs no trip-sized arrays
+ * (on this project's virtual machines the first touch of a fresh page is
+ * dear: trip-sized arrays made a 112 km trip's simulation 4x slower). */
+enum { SIM_CHUNK = 1024 };
+enum { B_DT, B_V, B_A, B_GC, B_GS, B_AD, B_OM, B_RW, B_BETA, B_AUX, B_RR, B_COLD, B_WARM, B_AMB,
+       B_PM, B_TQ, B_TG, B_ETA, B_I, B_VT, B_SOC, B_P, B_R, B_KEEP, B_MSOC, B_F, B_COUNT };
+typedef struct {
+  double d[B_COUNT][SIM_CHUNK];
+  int rj[SIM_CHUNK];
+  unsigned char dfl[SIM_CHUNK], bfl[SIM_CHUNK];
+} chunk_buf;
+
+void sim_run(const sim_model *m, const trip *t, double soc0_pct, sample *out, run_totals *tot) {
   const ev_vehicle *v = &m->veh.v;
-  size_t n = k->n;
-  double *buf = xmalloc_d(11 * n), beta_sum = 0;
-  unsigned char *fl = xmalloc(2 * (n ? n : 1));
-  ev_drive_out d = {buf, buf + n, buf + 2 * n, buf + 3 * n, fl};
-  ev_battery_trip_out b = {buf + 4 * n, buf + 5 * n, buf + 6 * n, NULL, buf + 7 * n,
-                           buf + 8 * n, buf + 9 * n, fl + n, 0, 0};
-  double *soc_frac = buf + 10 * n;
+  const double *ms = t->ch[CH_SOC];
+  chunk_buf *c = xmalloc(sizeof *c);
+  double amb_last = first_finite(t->ch[CH_AMBIENT], t->n), beta_sum = 0;
+  bool has_amb = isfinite(amb_last);
+  ev_trip k = {0, c->d[B_DT], c->d[B_V], c->d[B_A], c->d[B_GC], c->d[B_GS], c->d[B_AD],
+               c->d[B_OM], c->rj, c->d[B_RW], c->d[B_BETA], c->d[B_AUX],
+               has_amb && vehicle_env_varies(&m->veh) ? c->d[B_RR] : NULL,
+               has_amb ? c->d[B_COLD] : NULL, has_amb ? c->d[B_WARM] : NULL, NULL, 0};
+  ev_drive_out d = {c->d[B_PM], c->d[B_TQ], c->d[B_TG], c->d[B_ETA], c->dfl};
+  ev_battery_trip_out b = {c->d[B_I], c->d[B_VT], c->d[B_SOC], NULL, c->d[B_P],
+                           c->d[B_R], c->d[B_KEEP], c->bfl, 0, 0};
+  const double *mi = t->ch[CH_CURRENT], *mv = t->ch[CH_VOLTAGE];
   ev_ext x;
   ev_ext_neutral(v, &x);
-  ev_trip_drive(v, m->tb, &x, k, &d);
-  ev_trip_battery(v, m->tb, &x, k, d.pm, &b);
-
   memset(tot, 0, sizeof *tot);
   tot->regen = m->regen;
-  tot->soc0 = k->soc0;
-  tot->soc0_from = s->soc0_from;
-  ev_state_init(&tot->st, k->soc0);
-  ev_trip_books(v, &x, k, &d, &b, &tot->st);
-  tot->st.n_bad_inputs = s->n_bad;
-  for (size_t i = 0; i < n; i++) {
-    bool braking = d.tg[i] < 0;
-    double req = braking ? d.tq[i] * b.keep[i] : d.tq[i];
-    if (braking) {
-      beta_sum += k->beta[i];
-      tot->n_braking++;
+  tot->soc0 = soc0_of(t, soc0_pct, &tot->soc0_from) / 100;
+  ev_state_init(&tot->st, tot->soc0);
+  sim_compare_begin(&tot->m);
+  for (size_t i0 = 0; i0 < t->n; i0 += SIM_CHUNK) {
+    size_t n = t->n - i0 < SIM_CHUNK ? t->n - i0 : SIM_CHUNK;
+    tot->st.n_bad_inputs +=
+        fill(m, t, i0, n, &k, has_amb ? c->d[B_AMB] : NULL, &amb_last, SIM_BETA_BRAKING,
+             c->d[B_F]);
+    k.soc0 = tot->st.soc;   /* the books carry the SOC from chunk to chunk */
+    ev_trip_drive(v, m->tb, &x, &k, &d);
+    ev_trip_battery(v, m->tb, &x, &k, d.pm, &b);
+    ev_trip_books(v, &x, &k, &d, &b, &tot->st);
+    for (size_t j = 0; j < n; j++) {
+      size_t i = i0 + j;
+      bool braking = d.tg[j] < 0;
+      double req = braking ? d.tq[j] * b.keep[j] : d.tq[j];
+      if (braking) {
+        beta_sum += k.beta[j];
+        tot->n_braking++;
+      }
+      if (out) {
+        sample *o = &out[i];
+        o->time_s = t->ch[CH_TIME][i];
+        o->distance_m = t->dist_m[i];
+        o->speed_kmh = t->ch[CH_SPEED][i];
+        o->accel_ms2 = t->accel[i];
+        o->jerk_ms3 = t->jerk[i];
+        o->grade_pct = t->grade[i];
+        o->beta = braking ? k.beta[j] : NAN_D;
+        o->torque_gearbox_nm = d.tg[j];
+        o->torque_motor_nm = req;
+        o->torque_mech_nm = braking ? d.tg[j] - req : 0;
+        o->motor_efficiency = d.eta[j];
+        o->power_w = b.p[j];
+        o->current_a = b.i[j];
+        o->voltage_v = b.v[j];
+        o->soc_pct = 100 * b.soc[j];
+      }
+      c->d[B_MSOC][j] = ms ? ms[i] / 100 : NAN_D;
     }
-    if (out) {
-      sample *o = &out[i];
-      o->time_s = t->ch[CH_TIME][i];
-      o->distance_m = t->dist_m[i];
-      o->speed_kmh = t->ch[CH_SPEED][i];
-      o->accel_ms2 = t->accel[i];
-      o->jerk_ms3 = t->jerk[i];
-      o->grade_pct = t->grade[i];
-      o->beta = braking ? k->beta[i] : NAN_D;
-      o->torque_gearbox_nm = d.tg[i];
-      o->torque_motor_nm = req;
-      o->torque_mech_nm = braking ? d.tg[i] - req : 0;
-      o->motor_efficiency = d.eta[i];
-      o->power_w = b.p[i];
-      o->current_a = b.i[i];
-      o->voltage_v = b.v[i];
-      o->soc_pct = 100 * b.soc[i];
-    }
-    soc_frac[i] = t->ch[CH_SOC] ? t->ch[CH_SOC][i] / 100 : NAN_D;
+    sim_compare_add(&tot->m, n, k.dt, mi ? mi + i0 : NULL, mv ? mv + i0 : NULL,
+                    ms ? c->d[B_MSOC] : NULL, b.i, b.v, b.soc);
   }
+  sim_compare_end(&tot->m);
   tot->beta_mean = tot->n_braking ? beta_sum / (double)tot->n_braking : NAN_D;
-  {
-    sim_meas ms = {n, k->dt, t->ch[CH_CURRENT], t->ch[CH_VOLTAGE],
-                   t->ch[CH_SOC] ? soc_frac : NULL};
-    sim_compare(&ms, b.i, b.v, b.soc, &tot->m);
-  }
-  free(buf);
-  free(fl);
+  free(c);
 }
 
 /* A log's accessory channel is suspect when it claims more of the battery

@@ -27,7 +27,7 @@
  *
  * The file is fed to libcsv one physical line at a time so that every
  * record knows the line it started on; a line ends at LF, CR LF or a lone
- * CR (read_line), and a NUL byte is an error, not the end of a field.
+ * CR (line_reader), and a NUL byte is an error, not the end of a field.
  */
 #include "evsim.h"
 
@@ -613,8 +613,8 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
 bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt) {
   reader r;
   struct csv_parser p;
-  char *buf = NULL;
-  size_t bufcap = 0;
+  line_reader lr;
+  char *buf;
   ssize_t len;
   int errors0 = diag_count();
   bool ok = true;
@@ -634,8 +634,10 @@ bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt) 
     diag_error(path, 0, "cannot initialise the CSV parser");
     return false;
   }
-  while ((len = read_line(fp, &buf, &bufcap)) > 0) {
+  line_reader_init(&lr, fp);
+  while ((len = line_reader_next(&lr)) > 0) {
     const char *nul;
+    buf = lr.line;
     r.line++;
     if ((nul = memchr(buf, '\0', (size_t)len)) != NULL) {
       diag_error(path, r.line, "NUL byte at column %ld: not a text file", (long)(nul - buf) + 1);
@@ -681,7 +683,7 @@ bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt) 
       ok = false;
   }
   csv_free(&p);
-  free(buf);
+  line_reader_free(&lr);
   if (ok && r.nhdr == 0) {
     diag_error(path, 1, "empty file (no header row)");
     ok = false;

@@ -185,31 +185,77 @@ char *read_file(const char *path, size_t *len) {
   return s;
 }
 
-ssize_t read_line(FILE *fp, char **buf, size_t *cap) {
-  size_t n = 0;
-  int c;
-  for (;;) {
-    if (n + 2 > *cap) {
-      *cap = *cap ? 2 * *cap : 256;
-      *buf = xrealloc(*buf, *cap);
-    }
-    c = getc_unlocked(fp);
-    if (c == EOF)
-      break;
-    if (c == '\r') {
-      /* CR or CR LF: one line end either way */
-      c = getc_unlocked(fp);
-      if (c != '\n' && c != EOF)
-        ungetc(c, fp);
-      c = '\n';
-    }
-    (*buf)[n++] = (char)c;
-    if (c == '\n')
-      break;
+void line_reader_init(line_reader *r, FILE *fp) {
+  memset(r, 0, sizeof *r);
+  r->fp = fp;
+  r->cap = 1 << 16;
+  r->buf = xmalloc(r->cap);
+  r->line_cap = 256;
+  r->line = xmalloc(r->line_cap);
+}
+
+void line_reader_free(line_reader *r) {
+  free(r->buf);
+  free(r->line);
+  memset(r, 0, sizeof *r);
+}
+
+static void line_append(line_reader *r, size_t *n, const char *s, size_t len) {
+  if (*n + len + 2 > r->line_cap) {
+    while (*n + len + 2 > r->line_cap)
+      r->line_cap *= 2;
+    r->line = xrealloc(r->line, r->line_cap);
   }
-  (*buf)[n] = '\0';
-  if (n == 0 && ferror(fp))
-    return -1;
+  memcpy(r->line + *n, s, len);
+  *n += len;
+}
+
+/* The block is searched with memchr for the next LF and the next CR; the
+ * CR's position is kept until the reader passes it, so a file without CRs
+ * is scanned for them once a block, not once a line. */
+ssize_t line_reader_next(line_reader *r) {
+  size_t n = 0;
+  for (;;) {
+    if (r->pos == r->len) {
+      if (r->eof)
+        break;
+      r->len = fread(r->buf, 1, r->cap, r->fp);
+      r->pos = 0;
+      r->cr = 0;
+      r->cr_known = false;
+      if (r->len == 0) {
+        r->eof = true;
+        if (ferror(r->fp))
+          return -1;
+        break;
+      }
+    }
+    if (r->skip_lf) {
+      /* the LF of a CR LF */
+      r->skip_lf = false;
+      if (r->buf[r->pos] == '\n' && ++r->pos == r->len)
+        continue;
+    }
+    const char *start = r->buf + r->pos, *lf = memchr(start, '\n', r->len - r->pos);
+    if (!r->cr_known || r->cr < r->pos) {
+      const char *c = memchr(start, '\r', r->len - r->pos);
+      r->cr = c ? (size_t)(c - r->buf) : r->len;
+      r->cr_known = true;
+    }
+    size_t stop = lf ? (size_t)(lf - r->buf) : r->len;
+    bool cr = r->cr < stop;
+    if (cr)
+      stop = r->cr;
+    line_append(r, &n, start, stop - r->pos);
+    if (stop < r->len) {
+      r->pos = stop + 1;
+      r->skip_lf = cr;
+      line_append(r, &n, "\n", 1);
+      break;
+    }
+    r->pos = r->len;
+  }
+  r->line[n] = '\0';
   return (ssize_t)n;
 }
 

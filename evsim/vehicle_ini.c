@@ -307,8 +307,8 @@ static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long l
   map_reader R;
   struct csv_parser p;
   FILE *fp;
-  char *buf = NULL;
-  size_t cap = 0;
+  line_reader lr;
+  char *buf;
   ssize_t len;
 
   full = xmalloc(n);
@@ -327,7 +327,9 @@ static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long l
     return false;
   }
   csv_init(&p, CSV_APPEND_NULL | CSV_EMPTY_IS_NULL);
-  while (!R.failed && (len = read_line(fp, &buf, &cap)) > 0) {
+  line_reader_init(&lr, fp);
+  while (!R.failed && (len = line_reader_next(&lr)) > 0) {
+    buf = lr.line;
     R.line++;
     if (memchr(buf, '\0', (size_t)len)) {
       diag_error(full, R.line, "NUL byte in the line: not a text file");
@@ -341,7 +343,7 @@ static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long l
   if (!R.failed)
     csv_fini(&p, map_field, map_row, &R);
   csv_free(&p);
-  free(buf);
+  line_reader_free(&lr);
   fclose(fp);
   if (!R.failed && R.row < 3) {
     diag_error(full, R.line, "needs an rpm header row and at least 2 torque rows");

@@ -1,8 +1,9 @@
 /* evsim_fuzz.c: libFuzzer targets for evsim's readers (`make fuzz-evsim`).
  * One file, three targets, chosen at compile time:
  *   -DFUZZ_TRIP  the input is a trip log: trip_read_fp (CSV, libcsv), then
- *                sig_derive (acceleration, jerk, grade), sim_prepare and
- *                sim_run (the runtime's kernel) with the test car, so the
+ *                sig_derive (acceleration, jerk, grade), sim_prepare (gap's
+ *                whole-trip preparation) and sim_run (run's, in pieces)
+ *                with the test car on the runtime's kernel, so the
  *                whole path to the model sees it;
  *   -DFUZZ_INI   the input is a vehicle file: vehicle_load_text (inih);
  *   -DFUZZ_MAP   the input is a --map SPEC applied to a fixed log.
@@ -42,10 +43,10 @@ static void check_trip(trip *t)
   }
   sig_derive(t, &signal_defaults);
   sim_trip st;
-  sim_prepare(&st, &m, t, NAN_D, SIM_BETA_BRAKING);
+  sim_prepare(&st, &m, t, NAN_D, SIM_BETA_POSSIBLE);
   sample *s = xmalloc((t->n ? t->n : 1) * sizeof *s);
   run_totals tot;
-  sim_run(&m, &st, s, &tot);
+  sim_run(&m, t, NAN_D, s, &tot);
   for (size_t i = 0; i < t->n; i++)
     if (!isfinite(s[i].current_a) || !isfinite(s[i].soc_pct) || s[i].soc_pct > 100 + 1e-9) abort();
   if (!isfinite(tot.st.e_battery_j)) abort();
