@@ -151,10 +151,14 @@ static void drive_init(drive_c *c, const ev_vehicle *veh, const ev_tables *tb, c
   c->es = x->motor_eff_scale;
   /* the grade offset's angle is added to every sample's inclination, as
    * a rotation of the precomputed g cos / g sin */
-  double dg = atan(x->grade_offset_pct / 100.0);
-  c->cd = cos(dg);
-  c->sd = sin(dg);
-  c->has_grade = dg != 0;
+  c->has_grade = x->grade_offset_pct != 0;
+  c->cd = 1;
+  c->sd = 0;
+  if (c->has_grade) {
+    double dg = atan(x->grade_offset_pct / 100.0);
+    c->cd = cos(dg);
+    c->sd = sin(dg);
+  }
 }
 
 /* The regeneration share a cut-off leaves at speed v (m/s). */
