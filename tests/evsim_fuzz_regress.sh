@@ -17,9 +17,7 @@ for f in $D/trip/*; do
 done
 for f in $D/ini/*; do
   [ -f "$f" ] || continue
-  cp "$f" tests/evsim/fuzz.ini.tmp
-  $E run --vehicle tests/evsim/fuzz.ini.tmp tests/evsim/t_good.csv > /dev/null 2> $O/err; verdict "$f" $?
-  rm -f tests/evsim/fuzz.ini.tmp
+  $E run --vehicle "$f" tests/evsim/t_good.csv > /dev/null 2> $O/err; verdict "$f" $?
 done
 printf 'Time [s];Velocity [km/h]]];Coolant +500 [l/h];a-b;x*y;Ambient [\260C];I\n0;0;1;2;3;4;5\n1;10;1;2;3;4;-5\n2;20;1;2;3;4;6\n3;21;1;2;3;4;7\n' > $O/map.csv
 for f in $D/map/* $D/map-seeds/*; do
