@@ -29,7 +29,7 @@ $(B)/obj/%.o: %.c
 # ---------------------------------------------------------------- runtime
 # Freestanding C, no heap, no stdio: fuzzy evaluators and the EV model.
 RUNTIME_FZ_SRC = runtime/fz_eval.c
-RUNTIME_EV_SRC = runtime/ev.c
+RUNTIME_EV_SRC = runtime/ev.c runtime/ev_trip.c
 RUNTIME_FZ_OBJ = $(RUNTIME_FZ_SRC:%.c=$(B)/obj/%.o)
 RUNTIME_EV_OBJ = $(RUNTIME_EV_SRC:%.c=$(B)/obj/%.o)
 
@@ -134,9 +134,10 @@ firmware: $(B)/fclc
 	sh examples/firmware/build.sh
 
 # ---------------------------------------------------------------- evsim
-EVSIM_SRC = evsim/main.c evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c \
-            evsim/sim.c evsim/beta.c evsim/report.c evsim/fit.c
-EVSIM_SRC += evsim/gap.c evsim/gap_stats.c evsim/effects.c evsim/synth.c evsim/gap_report.c
+EVSIM_SRC = evsim/main.c evsim/util.c evsim/json.c evsim/trip.c evsim/signal.c \
+            evsim/vehicle_ini.c evsim/setup.c evsim/sim.c evsim/beta.c evsim/report.c evsim/fit.c
+EVSIM_SRC += evsim/gap.c evsim/gap_data.c evsim/gap_where.c evsim/gap_which.c evsim/gap_out.c \
+             evsim/gap_report.c evsim/gap_stats.c evsim/effects.c evsim/synth.c
 EVSIM_SRC += evsim/lint.c evsim/fitmotor.c
 EVSIM_OBJ = $(EVSIM_SRC:%.c=$(B)/obj/%.o)
 EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lm
@@ -170,6 +171,34 @@ $(B)/obj/evsim/beta.o: CPPFLAGS += -DEVSIM_COMPILED_FLMRB \
 $(B)/evsim: $(EVSIM_OBJ) $(B)/obj/evsim/fclc_loader.o $(EVSIM_FLMRB_OBJ) $(RUNTIME_EV_OBJ) \
             $(RUNTIME_FZ_OBJ)
 	$(CC) $(LDFLAGS) -o $@ $^ $(EVSIM_LIBS)
+
+# make fuzz-evsim: libFuzzer (tests/unit/evsim_fuzz.c) on evsim's readers, one
+# target after the other for FUZZ_SECONDS each: the trip CSV reader (then the
+# derivation and a run, so the model sees what it reads), the vehicle INI
+# reader and the --map parser.  Seeds: the test fixtures and models; a crash
+# lands in build/fuzz/ (keep it in tests/evsim/fuzz/TARGET/, which
+# tests/evsim_fuzz_regress.sh replays).  Needs clang.
+# (--regen full only: the beta source would pull in fclc's loader; a stub
+# stands in for it.)
+EVSIM_FUZZ_SRC = evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c evsim/setup.c \
+                 evsim/sim.c $(RUNTIME_EV_SRC)
+$(B)/fuzz/evsim_%: tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) evsim/evsim.h runtime/ev.h \
+                   runtime/ev_trip.h runtime/ev_eq.h
+	@mkdir -p $(B)/fuzz
+	$(FUZZ_CC) $(FUZZ_FLAGS) -Ievsim -DFUZZ_$$(echo $* | tr a-z A-Z) -o $@ \
+	    tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) -linih -lcsv -lm
+.PHONY: fuzz-evsim
+fuzz: fuzz-evsim
+fuzz-evsim: $(B)/fuzz/evsim_trip $(B)/fuzz/evsim_ini $(B)/fuzz/evsim_map
+	@for t in trip ini map; do \
+	  rm -rf $(B)/fuzz/evsim_$$t.seeds && mkdir -p $(B)/fuzz/evsim_$$t.seeds $(B)/fuzz/evsim_$$t.corpus; \
+	  case $$t in trip) seeds="tests/evsim/*.csv examples/trips/demo.csv" ;; \
+	    ini) seeds="tests/evsim/*.ini models/*.ini" ;; map) seeds="tests/evsim/fuzz/map-seeds/*" ;; esac; \
+	  for f in $$seeds tests/evsim/fuzz/$$t/*; do [ -f "$$f" ] && cp "$$f" $(B)/fuzz/evsim_$$t.seeds/$$(echo "$$f" | tr '/' '_'); done; \
+	  echo "fuzz-evsim: $$t for $(FUZZ_SECONDS) s"; \
+	  $(B)/fuzz/evsim_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+	    -artifact_prefix=$(B)/fuzz/evsim_$$t- $(B)/fuzz/evsim_$$t.corpus $(B)/fuzz/evsim_$$t.seeds || exit 1; \
+	done
 
 # The README's quick start: the demo trip under full and fuzzy regeneration,
 # side by side in the layout of the paper's Tables 3-6.
@@ -258,6 +287,13 @@ $(B)/obj/tests/unit/evsim_signal_test.o: CPPFLAGS += -Ievsim
 $(B)/evsim_signal_test: $(B)/obj/tests/unit/evsim_signal_test.o $(B)/obj/evsim/signal.o \
                         $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o
 	$(CC) $(LDFLAGS) -o $@ $^ -lcsv -lm
+
+# evsim: the line reader and JSON numbers (tests/evsim_util.sh).
+TEST_BINS += $(B)/evsim_util_test
+$(B)/obj/tests/unit/evsim_util_test.o: CPPFLAGS += -Ievsim
+$(B)/evsim_util_test: $(B)/obj/tests/unit/evsim_util_test.o $(B)/obj/evsim/util.o \
+                      $(B)/obj/evsim/json.o
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
 # evsim gap: statistics and the effect kernel against ev_step
 # (tests/gap_unit.sh); bench-gap times gap on ten 1-hour trips.

@@ -12,7 +12,10 @@
  * equations: over a trip's SOC window the five E_oc basis functions are
  * close to collinear, and forming H^T H would square that condition number.
  * Columns are scaled to unit norm first; the rank and the condition number
- * of the scaled H are printed, and a rank-deficient H is reported.
+ * of the scaled H are printed, and data that do not determine theta (a
+ * current that never varies, no charging, a constant SOC, a rank-deficient
+ * or ill-conditioned H, a resistance that is not positive) are an error
+ * that says which (fit_data_ok, fit_stage1_ok), with nothing written.
  *
  * Bins follow runtime/ev.h: soc_points are upper edges and bin i holds
  * (edge(i-1), edge(i)].  A bin with fewer than FIT_MIN_BIN samples of a sign
@@ -80,7 +83,7 @@ static bool read_trips(const char **paths, int n, const trip_options *to, double
       if (soc > 0 && soc < 1)
         push(s, mv[j], mi[j], soc);
       if (j + 1 < t.n) {
-        double q = mi[j] * (time[j + 1] - time[j]) / 3600;
+        double q = mi[j] * (time[j + 1] - time[j]) / EV_S_PER_H;
         ah += mi[j] > 0 ? q : eta_b * q;
       }
       if (isnan(s_first))
@@ -139,12 +142,76 @@ static double rmse(const ev_vehicle *b, const samples *s) {
   return s->n ? sqrt(se / (double)s->n) : NAN_D;
 }
 
-static const char fit_usage[] =
-    "usage: evsim fit-battery [--format canonical|tum-i3] [--map SPEC] TRIPS... -o BATTERY.ini\n"
-    "                         [--validate TRIPS...] [--charge-efficiency X] [--capacity AH]\n";
+/* What the data must hold for theta to be determined (each column of H
+ * must vary apart from the others): discharging and charging samples, a
+ * current that varies, an SOC that varies.  Says which is missing, as an
+ * error, and returns false when one is. */
+enum { FIT_MIN_SIGN = 20 };
+static bool fit_data_ok(const samples *s) {
+  size_t ndis = 0, nchg = 0;
+  double ilo = INF_D, ihi = -INF_D, slo = INF_D, shi = -INF_D;
+  for (size_t j = 0; j < s->n; j++) {
+    ndis += s->i[j] > 0, nchg += s->i[j] < 0;
+    ilo = fmin(ilo, s->i[j]), ihi = fmax(ihi, s->i[j]);
+    slo = fmin(slo, s->soc[j]), shi = fmax(shi, s->soc[j]);
+  }
+  if (ihi - ilo <= 1e-9 * fmax(1, fabs(ihi))) {
+    diag_error(NULL, 0, "fit-battery: the current never varies (%g A on every sample): R+ and "
+               "R- need logs where it does (driving, braking)", ihi);
+    return false;
+  }
+  if (ndis < FIT_MIN_SIGN || nchg < FIT_MIN_SIGN) {
+    diag_error(NULL, 0, "fit-battery: only %zu samples %s (I %s 0): %s needs at least %d; give "
+               "logs with %s", ndis < FIT_MIN_SIGN ? ndis : nchg,
+               ndis < FIT_MIN_SIGN ? "discharge" : "charge", ndis < FIT_MIN_SIGN ? ">" : "<",
+               ndis < FIT_MIN_SIGN ? "R+" : "R-", FIT_MIN_SIGN,
+               ndis < FIT_MIN_SIGN ? "driving" : "regenerative braking");
+    return false;
+  }
+  if (shi - slo < 0.01) {
+    diag_error(NULL, 0, "fit-battery: the SOC never varies by 1 pp (%.2f .. %.2f %%): the "
+               "open-circuit voltage terms K1..K4 need a range of SOC", 100 * slo, 100 * shi);
+    return false;
+  }
+  return true;
+}
+
+/* Stage 1 is solved but is it determined?  A rank-deficient or
+ * ill-conditioned H, or a resistance that is not positive, means the data
+ * cannot separate the parameters: an error, not a fit. */
+static const double FIT_MAX_COND = 1e10;
+static bool fit_stage1_ok(int rank, double cond, const double *theta) {
+  if (rank < NTHETA || !(cond <= FIT_MAX_COND)) {
+    diag_error(NULL, 0, "fit-battery: the data do not determine theta (rank %d of %d, "
+               "condition %.3g of the column-scaled H): the SOC range or the current's "
+               "variation is too small", rank, NTHETA, cond);
+    return false;
+  }
+  for (int k = 1; k <= 2; k++)
+    if (!(theta[k] > 0)) {
+      diag_error(NULL, 0, "fit-battery: the fitted %s is %.6g ohm, not positive: the data do "
+                 "not separate the resistance from the open-circuit voltage", k == 1 ? "R+" : "R-",
+                 theta[k]);
+      return false;
+    }
+  return true;
+}
+
+static const char fit_help[] =
+    "usage: evsim fit-battery [trip options] TRIPS... -o BATTERY.ini [--validate TRIPS...]\n"
+    "                         [--charge-efficiency X] [--capacity AH]\n"
+    "Fits the battery model of section 3.3 (theta = [K0, R+, R-, K1..K4] by least squares,\n"
+    "then R+ and R- per 10 % SOC bin) to the logged voltage, current and SOC of the\n"
+    "trips, prints the fit and its voltage RMSE, and writes the [battery] section.\n"
+    "  -o BATTERY.ini          where the [battery] section goes\n"
+    "  --validate TRIPS...     trips (after the option) scored with the fit, not fitted\n"
+    "  --charge-efficiency X   eta_b of eq 12, in (0, 1] (default 0.97; not fitted)\n"
+    "  --capacity AH           the capacity to write, instead of the coulomb-counting\n"
+    "                          estimate from the logged SOC\n"
+    "trip options:\n";
 
 int cmd_fit_battery(int argc, char **argv) {
-  trip_options to = {FMT_CANONICAL, NULL, 5.0};
+  trip_setup ts;
   const char **fit = xcalloc((size_t)argc, sizeof *fit), **val = xcalloc((size_t)argc, sizeof *val);
   const char *out = NULL;
   int nfit = 0, nval = 0, status = 1;
@@ -157,45 +224,40 @@ int cmd_fit_battery(int argc, char **argv) {
   int rank;
   size_t nbin_dis[NBINS] = {0}, nbin_chg[NBINS] = {0};
 
+  trip_setup_init(&ts);
   for (int i = 1; i < argc; i++) {
     const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-    if (strcmp(o, "--format") == 0 && v) {
-      if (!trip_format_parse(v, &to.format)) {
-        fputs(fit_usage, stderr);
+    int r = trip_setup_arg(&ts, TS_READ, argc, argv, &i);
+    if (r != 0) {
+      if (r < 0) {
         status = 2;
         goto done;
       }
-      i++;
-    } else if (strcmp(o, "--map") == 0 && v) {
-      to.map = v, i++;
+      continue;
+    }
+    if (is_help(o)) {
+      fputs(fit_help, stdout);
+      trip_setup_help(stdout, TS_READ);
+      status = 0;
+      goto done;
     } else if (strcmp(o, "-o") == 0 && v) {
       out = v, i++, in_val = false;
     } else if (strcmp(o, "--validate") == 0) {
       in_val = true;
     } else if (strcmp(o, "--charge-efficiency") == 0 && v) {
-      if (!parse_double(v, &eta_b) || !(eta_b > 0 && eta_b <= 1)) {
-        fprintf(stderr, "evsim: error: --charge-efficiency takes a number in (0, 1]\n");
-        status = 2;
+      if (!parse_double(v, &eta_b) || !(eta_b >= 0.5 && eta_b <= 1)) {
+        status = usage_error("fit-battery", "--charge-efficiency takes a number from 0.5 to 1");
         goto done;
       }
       i++;
     } else if (strcmp(o, "--capacity") == 0 && v) {
-      if (!parse_double(v, &cap_opt) || !(cap_opt > 0)) {
-        fprintf(stderr, "evsim: error: --capacity takes a positive number (Ah)\n");
-        status = 2;
-        goto done;
-      }
-      i++;
-    } else if (strcmp(o, "--max-gap") == 0 && v) {
-      if (!parse_double(v, &to.max_gap_s) || !(to.max_gap_s > 0)) {
-        fprintf(stderr, "evsim: error: --max-gap takes a positive number (s)\n");
-        status = 2;
+      if (!parse_double(v, &cap_opt) || !(cap_opt >= 0.1 && cap_opt <= 10000)) {
+        status = usage_error("fit-battery", "--capacity takes a number from 0.1 to 10000 (Ah)");
         goto done;
       }
       i++;
     } else if (o[0] == '-' && o[1]) {
-      fprintf(stderr, "evsim: error: unknown or incomplete option '%s'\n%s", o, fit_usage);
-      status = 2;
+      status = usage_error("fit-battery", "unknown option or missing value: '%s'", o);
       goto done;
     } else if (in_val) {
       val[nval++] = o;
@@ -204,19 +266,21 @@ int cmd_fit_battery(int argc, char **argv) {
     }
   }
   if (!out || nfit == 0) {
-    fprintf(stderr, "evsim: error: fit-battery needs trips and -o BATTERY.ini\n%s", fit_usage);
-    status = 2;
+    status = usage_error("fit-battery", "fit-battery needs trips and -o BATTERY.ini");
     goto done;
   }
   tc = xcalloc((size_t)nfit, sizeof *tc);
-  if (!read_trips(fit, nfit, &to, eta_b, &fs, tc) ||
-      (nval && !read_trips(val, nval, &to, eta_b, &vs, NULL)))
+  if (!read_trips(fit, nfit, &ts.trip, eta_b, &fs, tc) ||
+      (nval && !read_trips(val, nval, &ts.trip, eta_b, &vs, NULL)))
     goto done;
   if (fs.n < 10 * NTHETA) {
     diag_error(NULL, 0, "fit-battery: only %zu usable samples (need V, I and 0 < SOC < 100 %%)",
                fs.n);
     goto done;
   }
+
+  if (!fit_data_ok(&fs))
+    goto done;
 
   /* stage 1 */
   {
@@ -244,9 +308,8 @@ int cmd_fit_battery(int argc, char **argv) {
   }
   printf("stage 1    theta = [K0 R+ R- K1 K2 K3 K4], rank %d of %d, condition %.3g "
          "(column-scaled H)\n", rank, NTHETA, cond);
-  if (rank < NTHETA)
-    diag_warning(NULL, 0, "fit-battery: H is rank-deficient (rank %d of %d): the data do not "
-                 "determine every parameter; the minimum-norm solution is used", rank, NTHETA);
+  if (!fit_stage1_ok(rank, cond, theta))
+    goto done;
   printf("           K0 %.6f  R+ %.6f  R- %.6f\n           K1 %.6f  K2 %.6f  K3 %.6f  K4 %.6f\n",
          theta[0], theta[1], theta[2], theta[3], theta[4], theta[5], theta[6]);
 
@@ -324,13 +387,14 @@ int cmd_fit_battery(int argc, char **argv) {
       sxy += tc[k].ah_eff * tc[k].dsoc, sxx += tc[k].dsoc * tc[k].dsoc;
     cap = sxx > 0 ? sxy / sxx : NAN_D;
   }
-  printf("capacity   %.3f Ah by coulomb counting over the fit trips%s\n", cap,
-         isfinite(cap_opt) ? " (not used: --capacity given)" : "");
+  if (isfinite(cap) && cap > 0)
+    printf("capacity   %.3f Ah by coulomb counting over the fit trips%s\n", cap,
+           isfinite(cap_opt) ? " (not used: --capacity given)" : "");
   if (isfinite(cap_opt))
     cap = cap_opt;
-  if (!(cap > 0)) {
-    diag_error(NULL, 0, "fit-battery: cannot estimate the capacity (no SOC change); give "
-               "--capacity AH");
+  if (!(cap > 0) || !isfinite(cap)) {
+    diag_error(NULL, 0, "fit-battery: cannot estimate the capacity: the logged SOC does not "
+               "move with the charge drawn; give --capacity AH");
     goto done;
   }
   printf("voltage RMSE  stage 1 (one R+, R-) %.4f V, stage 2 (per bin) %.4f V on the fit data\n",

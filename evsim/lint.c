@@ -649,7 +649,7 @@ static bool read_columns(const char *path, const trip_options *topt, const char 
     const char *base = topt->map ? topt->map : "";
     size_t len = strlen(base) + strlen(e[k]) + (k + 1 < ne ? strlen(e[k + 1]) : 0) + 128;
     char *map = xmalloc(len);
-    snprintf(map, len, "%s%scurrent_a=,voltage_v=,soc_pct=,aux_w=,ambient_c=%s,motor_torque_nm=%s",
+    snprintf(map, len, "%s%scurrent_a=,voltage_v=,soc_pct=,aux_w=,extra_1=%s,extra_2=%s",
              base, *base ? "," : "", e[k], k + 1 < ne ? e[k + 1] : "");
     trip_options o = *topt;
     trip t2;
@@ -663,9 +663,9 @@ static bool read_columns(const char *path, const trip_options *topt, const char 
       ok = false;
     }
     if (ok) {
-      x[k] = t2.ch[CH_AMBIENT], t2.ch[CH_AMBIENT] = NULL;
+      x[k] = t2.ch[CH_EXTRA_1], t2.ch[CH_EXTRA_1] = NULL;
       if (k + 1 < ne)
-        x[k + 1] = t2.ch[CH_TORQUE], t2.ch[CH_TORQUE] = NULL;
+        x[k + 1] = t2.ch[CH_EXTRA_2], t2.ch[CH_EXTRA_2] = NULL;
     }
     trip_free(&t2);
     if (!ok)

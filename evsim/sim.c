@@ -1,27 +1,52 @@
-/* sim.c: one run of a trip through the runtime's EV model (runtime/ev.h).
+/* sim.c: the one simulation path of evsim (see evsim.h): the model, the
+ * preparation of a trip for runtime/ev_trip.h's kernel, a run with every
+ * per-sample output and the books, and the comparison with what the log
+ * measured.  run, compare, gap and synth all come through here.
  *
- * Each log row is one ev_step whose inputs are held until the next row
+ * Each log row is one sample whose inputs are held until the next row
  * (dt_i = t_(i+1) - t_i, the last row 0): the paper's rectangle rule.  So
  * the simulated SOC printed at row i is the SOC at t_i, which is what the
  * log's soc_pct at row i is compared with, and the measured energies of
  * eq 18-20 are summed with the same weights as the simulated ones.
  *
- * Under --regen fuzzy, beta is asked of the beta source only on braking
- * samples (tau_g < 0), the only ones it acts on: eq 5 reads it nowhere
- * else, and a 770-rule interpreter is the costliest part of a step.
- *
- * The accessory power of a step is the log's aux_w plus the vehicle's
- * accessory_base_w when the log has aux_w, else accessory_power_w.
- *
- * With the vehicle's weather keys (evsim.h) and an ambient_c channel, the
- * air density and rolling resistance of each step come from the ambient
- * temperature (vehicle_env); a missing ambient sample holds the last one
- * seen (leading ones take the first), as evsim gap does.
+ * The accessory power of a sample is the log's aux_w plus the vehicle's
+ * accessory_base_w when the log has aux_w, else accessory_power_w.  With
+ * the vehicle's weather keys and an ambient_c channel, the air density and
+ * rolling resistance of each sample come from the ambient temperature
+ * (vehicle_env); a missing ambient sample holds the last one seen (leading
+ * ones take the first).
  */
 #include "evsim.h"
 
-#include <math.h>
+#include <stdlib.h>
 #include <string.h>
+
+bool sim_model_open(sim_model *m, const trip_setup *s) {
+  memset(m, 0, sizeof *m);
+  m->regen = s->regen;
+  if (!vehicle_load(&m->veh, s->vehicle)) {
+    sim_model_close(m);
+    return false;
+  }
+  if (m->regen == EV_REGEN_FUZZY && !beta_open(&m->beta, s->fis)) {
+    sim_model_close(m);
+    return false;
+  }
+  m->tb = xmalloc(sizeof *m->tb);
+  ev_tables_init(m->tb, &m->veh.v);
+  return true;
+}
+
+void sim_model_close(sim_model *m) {
+  if (m->beta.fn)
+    beta_close(&m->beta);
+  if (m->veh.path)
+    vehicle_free(&m->veh);
+  free(m->tb);
+  memset(m, 0, sizeof *m);
+}
+
+/* ---- preparation ------------------------------------------------------ */
 
 static double first_finite(const double *x, size_t n) {
   for (size_t i = 0; x && i < n; i++)
@@ -30,130 +55,283 @@ static double first_finite(const double *x, size_t n) {
   return NAN_D;
 }
 
-void sim_run(const vehicle *veh, const trip *t, const sim_options *opt, sample *out,
-             run_totals *tot) {
-  const double *time = t->ch[CH_TIME], *spd = t->ch[CH_SPEED];
-  const double *mi = t->ch[CH_CURRENT], *mv = t->ch[CH_VOLTAGE], *ms = t->ch[CH_SOC];
-  const double *aux = t->ch[CH_AUX];
-  const double *amb = vehicle_env_varies(veh) ? t->ch[CH_AMBIENT] : NULL;
-  ev_vehicle vw = veh->v;   /* this step's weather, when amb */
-  const ev_vehicle *v = amb ? &vw : &veh->v;
-  double amb_c = first_finite(amb, t->n);
-  double soc0 = opt->soc0_pct, beta_sum = 0;
-  double cum_ms = 0, cum_mr = 0, cum_mb = 0; /* measured cumulative energies, J */
-  double se_s = 0, se_r = 0, se_b = 0, se_ia = 0, se_in = 0, se_soc = 0;
-  ev_state *st = &tot->st;
-
-  memset(tot, 0, sizeof *tot);
-  tot->regen = opt->regen;
-  if (isfinite(soc0)) {
-    tot->soc0_from = "--soc0";
-  } else if (isfinite(first_finite(ms, t->n))) {
-    soc0 = first_finite(ms, t->n);
-    tot->soc0_from = "the log";
-  } else {
-    /* not 100 %: eq 10's ln(1 - SOC) makes E_oc fall steeply near full */
-    soc0 = 90;
-    tot->soc0_from = "default, no soc_pct in the log; --soc0 sets it";
+/* x clamped to [lo, hi] (non-finite: 0), noting a change in *bad: the input
+ * limits of ev_step (runtime/ev.h), so extreme values cannot overflow */
+static double limit(double x, double lo, double hi, bool *bad) {
+  if (!isfinite(x)) {
+    *bad = true;
+    return 0;
   }
-  tot->soc0 = soc0 / 100;
-  ev_state_init(st, tot->soc0);
-  tot->soc_meas_final_pct = NAN_D;
+  if (x < lo || x > hi)
+    *bad = true;
+  return x < lo ? lo : x > hi ? hi : x;
+}
 
-  for (size_t i = 0; i < t->n; i++) {
-    ev_input in;
-    ev_out o;
-    double beta = NAN_D;
-    bool braking;
-    in.speed_ms = spd[i] / 3.6;
-    in.accel_ms2 = t->accel[i];
-    in.grade_pct = t->grade[i];
-    in.dt_s = i + 1 < t->n ? time[i + 1] - time[i] : 0;
-    in.aux_w = aux ? aux[i] + veh->accessory_base_w : v->accessory_power_w;
-    in.beta = 1;
+/* The preparation of samples i0 .. i0 + n - 1 of t into k's arrays (from
+ * index 0; k->n = n): the one place a log's sample becomes the kernel's.
+ * amb (n, or NULL when the log has no ambient) receives the ambient, the
+ * last one seen carried in *amb_last from one call to the next; k->rr,
+ * cold and warm are filled when they are not NULL.  Returns the number of
+ * samples clamped to the model's input limits. */
+static size_t fill(const sim_model *m, const trip *t, size_t i0, size_t n, ev_trip *k,
+                   double *amb, double *amb_last, sim_beta_where where, double *force) {
+  const vehicle *veh = &m->veh;
+  const ev_vehicle *v = &veh->v;
+  const double *time = t->ch[CH_TIME], *aux = t->ch[CH_AUX], *ch_amb = t->ch[CH_AMBIENT];
+  size_t nbad = 0;
+  k->n = n;
+  for (size_t j = 0; j < n; j++) {
+    size_t i = i0 + j;
+    bool bad = false;
+    double sp = limit(t->ch[CH_SPEED][i] / EV_KMH_PER_MS, 0, EV_SPEED_MAX, &bad);
+    double a = limit(t->accel[i], -EV_ACCEL_MAX, EV_ACCEL_MAX, &bad);
+    double grade = limit(t->grade[i], -EV_GRADE_MAX, EV_GRADE_MAX, &bad);
+    double dt = limit(i + 1 < t->n ? time[i + 1] - time[i] : 0, 0, EV_DT_MAX, &bad);
+    double acc = limit(aux ? aux[i] + veh->accessory_base_w : v->accessory_power_w, 0,
+                       EV_AUX_MAX, &bad);
+    double rho = v->air_density_kg_m3;
     if (amb) {
-      if (isfinite(amb[i]))
-        amb_c = amb[i];
-      vehicle_env(veh, amb_c, &vw.air_density_kg_m3, &vw.rolling_resistance);
+      if (isfinite(ch_amb[i]))
+        *amb_last = ch_amb[i];
+      amb[j] = *amb_last;
     }
-    if (opt->regen == EV_REGEN_FUZZY) {
-      ev_wheel_out w;
-      ev_wheel_gear(v, in.speed_ms, in.accel_ms2, in.grade_pct, &w);
-      if (w.torque_gearbox_nm < 0)
-        in.beta = opt->beta->fn(opt->beta->ctx, ev_accel_g(v, in.accel_ms2), t->jerk[i],
-                                in.grade_pct);
+    if (k->rr) {
+      double crr;
+      vehicle_env(veh, amb[j], &rho, &crr);
+      k->rr[j] = v->rolling_resistance > 0 ? crr / v->rolling_resistance : 1;
     }
-    ev_step(v, opt->regen, &in, st, &o);
-    braking = o.torque_gearbox_nm < 0;
-    if (braking) {
-      beta = opt->regen == EV_REGEN_FUZZY ? in.beta : opt->regen == EV_REGEN_FULL ? 1 : 0;
-      beta_sum += beta;
-      tot->n_braking++;
-    }
-    if (out) {
-      sample *s = &out[i];
-      s->time_s = time[i];
-      s->distance_m = t->dist_m[i];
-      s->speed_kmh = spd[i];
-      s->accel_ms2 = t->accel[i];
-      s->jerk_ms3 = t->jerk[i];
-      s->grade_pct = t->grade[i];
-      s->beta = beta;
-      s->torque_gearbox_nm = o.torque_gearbox_nm;
-      s->torque_motor_nm = o.torque_motor_nm;
-      s->torque_mech_nm = o.torque_mech_nm;
-      s->motor_efficiency = o.motor_efficiency;
-      s->power_w = o.power_w;
-      s->current_a = o.current_a;
-      s->voltage_v = o.voltage_v;
-      s->soc_pct = 100 * o.soc;
-    }
-    /* Tables 3 and 4 */
-    if (mi && isfinite(mi[i])) {
-      double d = o.current_a - mi[i];
-      se_ia += d * d;
-      tot->n_cur++;
-      if (mi[i] < 0) {
-        se_in += d * d;
-        tot->n_cur_neg++;
-      }
-    }
-    if (ms && isfinite(ms[i])) {
-      double d = o.soc - ms[i] / 100;
-      se_soc += d * d;
-      tot->n_soc++;
-      tot->soc_meas_final_pct = ms[i];
-    }
-    /* Table 6: measured eq 18-20 and the MSE of the cumulative curves */
-    if (mi && mv) {
-      if (isfinite(mi[i]) && isfinite(mv[i])) {
-        double p = mi[i] * mv[i] * in.dt_s;
-        if (mi[i] > 0)
-          cum_ms += p;
-        else
-          cum_mr -= p;
-        cum_mb += p;
-      }
-      {
-        double ds = (st->e_supplied_j - cum_ms) / 3.6e6;
-        double dr = (st->e_regenerated_j - cum_mr) / 3.6e6;
-        double db = (st->e_battery_j - cum_mb) / 3.6e6;
-        se_s += ds * ds, se_r += dr * dr, se_b += db * db;
-        tot->n_energy++;
-      }
+    ev_trip_sample(v, k, j, sp, a, grade, dt, ev_regen_beta(m->regen, 1), acc, rho);
+    nbad += bad;
+  }
+  if (k->cold) {
+    /* the cabin model runs from the log's start */
+    for (size_t j = 0; j < n; j++) {
+      double d = EV_CABIN_SET_POINT_C - amb[j];
+      k->cold[j] = d > 0 ? d : 0;
+      k->warm[j] = k->cold[j] * exp(-(time[i0 + j] - time[0]) / EV_CABIN_WARMUP_S);
     }
   }
+  if (m->regen == EV_REGEN_FUZZY) {
+    /* F_te < 0 (so tau_g < 0, eq 3) needs a < 0 or a downhill; the model
+     * as it is brakes where eq 1 says so (force: n scratch values) */
+    if (where == SIM_BETA_BRAKING) {
+      ev_ext x;
+      ev_ext_neutral(v, &x);
+      ev_trip_force(v, &x, k, force);
+    }
+    for (size_t j = 0; j < n; j++) {
+      double a = k->a[j], grade = t->grade[i0 + j], beta = 1;   /* grade: within +-30 % */
+      if ((a < 0 || grade < 0) && (where != SIM_BETA_BRAKING || force[j] < 0))
+        beta = m->beta.fn(m->beta.ctx, ev_accel_g(v, a), t->jerk[i0 + j], grade);
+      k->beta[j] = beta > 0 ? (beta < 1 ? beta : 1) : 0; /* NaN: 0 */
+    }
+  }
+  return nbad;
+}
+
+/* The initial SOC, and where it came from. */
+static double soc0_of(const trip *t, double soc0_pct, const char **from) {
+  double ms = first_finite(t->ch[CH_SOC], t->n);
+  if (isfinite(soc0_pct)) {
+    *from = "--soc0";
+    return soc0_pct;
+  }
+  if (isfinite(ms)) {
+    *from = "the log";
+    return ms;
+  }
+  *from = "default, no soc_pct in the log; --soc0 sets it";
+  return SIM_SOC0_DEFAULT_PCT;
+}
+
+void sim_prepare(sim_trip *s, const sim_model *m, const trip *t, double soc0_pct,
+                 sim_beta_where where) {
+  size_t n = t->n;
+  ev_trip *k = &s->k;
+  double amb_last = first_finite(t->ch[CH_AMBIENT], n), *force = NULL;
+  memset(s, 0, sizeof *s);
+  s->t = t;
+  k->dt = xmalloc_d(n), k->v = xmalloc_d(n), k->a = xmalloc_d(n), k->gc = xmalloc_d(n);
+  k->gs = xmalloc_d(n), k->ad = xmalloc_d(n), k->omega = xmalloc_d(n), k->rw = xmalloc_d(n);
+  k->beta = xmalloc_d(n), k->aux = xmalloc_d(n);
+  k->rj = xmalloc((n ? n : 1) * sizeof *k->rj);
+  if (isfinite(amb_last)) {
+    s->amb = xmalloc_d(n);
+    k->cold = xmalloc_d(n), k->warm = xmalloc_d(n);
+    if (vehicle_env_varies(&m->veh))
+      k->rr = xmalloc_d(n);
+  }
+  if (m->regen == EV_REGEN_FUZZY && where == SIM_BETA_BRAKING)
+    force = xmalloc_d(n);
+  s->n_bad = fill(m, t, 0, n, k, s->amb, &amb_last, where, force);
+  free(force);
+  s->soc0_pct = soc0_of(t, soc0_pct, &s->soc0_from);
+  k->soc0 = s->soc0_pct / 100;
+}
+
+void sim_trip_free(sim_trip *s) {
+  ev_trip *k = &s->k;
+  free(k->dt), free(k->v), free(k->a), free(k->gc), free(k->gs), free(k->ad);
+  free(k->omega), free(k->rj), free(k->rw), free(k->beta), free(k->aux);
+  free(k->rr), free(k->cold), free(k->warm);
+  free(s->amb);
+  memset(s, 0, sizeof *s);
+}
+
+/* ---- comparison ------------------------------------------------------- */
+
+void sim_compare_begin(sim_metrics *r) {
+  memset(r, 0, sizeof *r);
+  r->soc_end_error_pp = r->soc_meas_final_pct = NAN_D;
+}
+
+void sim_compare_add(sim_metrics *r, size_t n, const double *dt, const double *mi,
+                     const double *mv, const double *msoc, const double *i, const double *v,
+                     const double *soc) {
+  for (size_t k = 0; k < n; k++) {
+    double ci = mi ? mi[k] : NAN_D, cv = mv ? mv[k] : NAN_D;
+    if (isfinite(ci)) {
+      double d = i[k] - ci;
+      r->sse_current += d * d;
+      r->n_cur++;
+      if (ci < 0) {
+        r->sse_neg += d * d;
+        r->n_cur_neg++;
+      }
+    }
+    if (msoc && isfinite(msoc[k])) {
+      double d = soc[k] - msoc[k];
+      r->sse_soc += d * d;
+      r->n_soc++;
+      r->soc_end_error_pp = 100 * d;
+      r->soc_meas_final_pct = 100 * msoc[k];
+    }
+    /* Table 6: measured eq 18-20 and the MSE of the cumulative curves,
+     * the simulated ones summed over the same samples */
+    if (mi && mv) {
+      if (isfinite(ci) && isfinite(cv)) {
+        double pm = ci * cv * dt[k], ps = i[k] * v[k] * dt[k];
+        if (ci > 0)
+          r->m_supplied_j += pm;
+        else
+          r->m_recovered_j -= pm;
+        if (i[k] > 0)
+          r->s_supplied_j += ps;
+        else
+          r->s_recovered_j -= ps;
+        r->m_battery_j += pm;
+        r->s_battery_j += ps;
+      }
+      double ds = (r->s_supplied_j - r->m_supplied_j) / EV_J_PER_KWH;
+      double dr = (r->s_recovered_j - r->m_recovered_j) / EV_J_PER_KWH;
+      double db = (r->s_battery_j - r->m_battery_j) / EV_J_PER_KWH;
+      r->sse_cum[0] += ds * ds, r->sse_cum[1] += dr * dr, r->sse_cum[2] += db * db;
+      r->n_energy++;
+    }
+  }
+}
+
+void sim_compare_end(sim_metrics *r) {
+  double ne = (double)r->n_energy, mb = r->m_battery_j;
+  r->mse_current_all = r->n_cur ? r->sse_current / (double)r->n_cur : NAN_D;
+  r->rmse_current = sqrt(r->mse_current_all);
+  r->mse_current_neg = r->n_cur_neg ? r->sse_neg / (double)r->n_cur_neg : NAN_D;
+  r->mse_soc = r->n_soc ? r->sse_soc / (double)r->n_soc : NAN_D;
+  r->mse_e_supplied = r->n_energy ? r->sse_cum[0] / ne : NAN_D;
+  r->mse_e_recovered = r->n_energy ? r->sse_cum[1] / ne : NAN_D;
+  r->mse_e_battery = r->n_energy ? r->sse_cum[2] / ne : NAN_D;
+  r->energy_error_pct = r->n_energy && mb != 0 ? 100 * (mb - r->s_battery_j) / fabs(mb) : NAN_D;
+  if (!r->n_energy)
+    r->m_supplied_j = r->m_recovered_j = r->m_battery_j = r->s_supplied_j = r->s_recovered_j =
+        r->s_battery_j = NAN_D;
+}
+
+void sim_compare(const sim_meas *ms, const double *i, const double *v, const double *soc,
+                 sim_metrics *r) {
+  sim_compare_begin(r);
+  sim_compare_add(r, ms->n, ms->dt, ms->i, ms->v, ms->soc, i, v, soc);
+  sim_compare_end(r);
+}
+
+/* ---- a run ------------------------------------------------------------ */
+
+/* A run streams the trip through the kernel in chunks of SIM_CHUNK samples:
+ * the buffers stay in cache and a long trip costs no trip-sized arrays
+ * (on this project's virtual machines the first touch of a fresh page is
+ * dear: trip-sized arrays made a 112 km trip's simulation 4x slower). */
+enum { SIM_CHUNK = 1024 };
+enum { B_DT, B_V, B_A, B_GC, B_GS, B_AD, B_OM, B_RW, B_BETA, B_AUX, B_RR, B_COLD, B_WARM, B_AMB,
+       B_PM, B_TQ, B_TG, B_ETA, B_I, B_VT, B_SOC, B_P, B_R, B_KEEP, B_MSOC, B_F, B_COUNT };
+typedef struct {
+  double d[B_COUNT][SIM_CHUNK];
+  int rj[SIM_CHUNK];
+  unsigned char dfl[SIM_CHUNK], bfl[SIM_CHUNK];
+} chunk_buf;
+
+void sim_run(const sim_model *m, const trip *t, double soc0_pct, sample *out, run_totals *tot) {
+  const ev_vehicle *v = &m->veh.v;
+  const double *ms = t->ch[CH_SOC];
+  chunk_buf *c = xmalloc(sizeof *c);
+  double amb_last = first_finite(t->ch[CH_AMBIENT], t->n), beta_sum = 0;
+  bool has_amb = isfinite(amb_last);
+  ev_trip k = {0, c->d[B_DT], c->d[B_V], c->d[B_A], c->d[B_GC], c->d[B_GS], c->d[B_AD],
+               c->d[B_OM], c->rj, c->d[B_RW], c->d[B_BETA], c->d[B_AUX],
+               has_amb && vehicle_env_varies(&m->veh) ? c->d[B_RR] : NULL,
+               has_amb ? c->d[B_COLD] : NULL, has_amb ? c->d[B_WARM] : NULL, NULL, 0};
+  ev_drive_out d = {c->d[B_PM], c->d[B_TQ], c->d[B_TG], c->d[B_ETA], c->dfl};
+  ev_battery_trip_out b = {c->d[B_I], c->d[B_VT], c->d[B_SOC], NULL, c->d[B_P],
+                           c->d[B_R], c->d[B_KEEP], c->bfl, 0, 0};
+  const double *mi = t->ch[CH_CURRENT], *mv = t->ch[CH_VOLTAGE];
+  ev_ext x;
+  ev_ext_neutral(v, &x);
+  memset(tot, 0, sizeof *tot);
+  tot->regen = m->regen;
+  tot->soc0 = soc0_of(t, soc0_pct, &tot->soc0_from) / 100;
+  ev_state_init(&tot->st, tot->soc0);
+  sim_compare_begin(&tot->m);
+  for (size_t i0 = 0; i0 < t->n; i0 += SIM_CHUNK) {
+    size_t n = t->n - i0 < SIM_CHUNK ? t->n - i0 : SIM_CHUNK;
+    tot->st.n_bad_inputs +=
+        fill(m, t, i0, n, &k, has_amb ? c->d[B_AMB] : NULL, &amb_last, SIM_BETA_BRAKING,
+             c->d[B_F]);
+    k.soc0 = tot->st.soc;   /* the books carry the SOC from chunk to chunk */
+    ev_trip_drive(v, m->tb, &x, &k, &d);
+    ev_trip_battery(v, m->tb, &x, &k, d.pm, &b);
+    ev_trip_books(v, &x, &k, &d, &b, &tot->st);
+    for (size_t j = 0; j < n; j++) {
+      size_t i = i0 + j;
+      bool braking = d.tg[j] < 0;
+      double req = braking ? d.tq[j] * b.keep[j] : d.tq[j];
+      if (braking) {
+        beta_sum += k.beta[j];
+        tot->n_braking++;
+      }
+      if (out) {
+        sample *o = &out[i];
+        o->time_s = t->ch[CH_TIME][i];
+        o->distance_m = t->dist_m[i];
+        o->speed_kmh = t->ch[CH_SPEED][i];
+        o->accel_ms2 = t->accel[i];
+        o->jerk_ms3 = t->jerk[i];
+        o->grade_pct = t->grade[i];
+        o->beta = braking ? k.beta[j] : NAN_D;
+        o->torque_gearbox_nm = d.tg[j];
+        o->torque_motor_nm = req;
+        o->torque_mech_nm = braking ? d.tg[j] - req : 0;
+        o->motor_efficiency = d.eta[j];
+        o->power_w = b.p[j];
+        o->current_a = b.i[j];
+        o->voltage_v = b.v[j];
+        o->soc_pct = 100 * b.soc[j];
+      }
+      c->d[B_MSOC][j] = ms ? ms[i] / 100 : NAN_D;
+    }
+    sim_compare_add(&tot->m, n, k.dt, mi ? mi + i0 : NULL, mv ? mv + i0 : NULL,
+                    ms ? c->d[B_MSOC] : NULL, b.i, b.v, b.soc);
+  }
+  sim_compare_end(&tot->m);
   tot->beta_mean = tot->n_braking ? beta_sum / (double)tot->n_braking : NAN_D;
-  tot->mse_current_all = tot->n_cur ? se_ia / (double)tot->n_cur : NAN_D;
-  tot->rmse_current = sqrt(tot->mse_current_all);
-  tot->mse_current_neg = tot->n_cur_neg ? se_in / (double)tot->n_cur_neg : NAN_D;
-  tot->mse_soc = tot->n_soc ? se_soc / (double)tot->n_soc : NAN_D;
-  tot->m_supplied_j = tot->n_energy ? cum_ms : NAN_D;
-  tot->m_recovered_j = tot->n_energy ? cum_mr : NAN_D;
-  tot->m_battery_j = tot->n_energy ? cum_mb : NAN_D;
-  tot->mse_e_supplied = tot->n_energy ? se_s / (double)tot->n_energy : NAN_D;
-  tot->mse_e_recovered = tot->n_energy ? se_r / (double)tot->n_energy : NAN_D;
-  tot->mse_e_battery = tot->n_energy ? se_b / (double)tot->n_energy : NAN_D;
+  free(c);
 }
 
 /* A log's accessory channel is suspect when it claims more of the battery
@@ -181,8 +359,8 @@ void sim_check_aux(const vehicle *veh, const trip *t) {
   if (e_bat > 0 && e_aux > 0.6 * e_bat && t->dist_m[t->n - 1] > 1000)
     diag_warning(t->path, 0, "accessory power (aux_w + accessory_base_w) is %.0f %% of the "
                  "measured battery energy (%.2f of %.2f kWh) over %.1f km: the accessory "
-                 "channel looks implausible", 100 * e_aux / e_bat, e_aux / 3.6e6,
-                 e_bat / 3.6e6, t->dist_m[t->n - 1] / 1000);
+                 "channel looks implausible", 100 * e_aux / e_bat, e_aux / EV_J_PER_KWH,
+                 e_bat / EV_J_PER_KWH, t->dist_m[t->n - 1] / 1000);
   else if (nstill >= 100 && nover > nstill / 2)
     diag_warning(t->path, 0, "at standstill the accessory power exceeds the measured battery "
                  "power by more than 500 W on %zu of %zu samples: the accessory channel "

@@ -26,7 +26,8 @@
  * column named, up to a cap, and the log is rejected as a whole.
  *
  * The file is fed to libcsv one physical line at a time so that every
- * record knows the line it started on.
+ * record knows the line it started on; a line ends at LF, CR LF or a lone
+ * CR (line_reader), and a NUL byte is an error, not the end of a field.
  */
 #include "evsim.h"
 
@@ -37,13 +38,22 @@
 #include <string.h>
 
 const char *const channel_name[CH_COUNT] = {
-#define X(e, name, kind) name,
+#define X(e, name, kind, lo, hi, unit) name,
     TRIP_CHANNELS(X)
 #undef X
 };
 
 const channel_kind channel_kinds[CH_COUNT] = {
-#define X(e, name, kind) CHK_##kind,
+#define X(e, name, kind, lo, hi, unit) CHK_##kind,
+    TRIP_CHANNELS(X)
+#undef X
+};
+
+static const struct {
+  double lo, hi;
+  const char *unit;
+} channel_range[CH_COUNT] = {
+#define X(e, name, kind, lo, hi, unit) {lo, hi, unit},
     TRIP_CHANNELS(X)
 #undef X
 };
@@ -110,6 +120,8 @@ typedef struct {
   char **bad;    /* text of unparsable fields, for the message */
   double prev_time;
   bool failed;
+  bool header_bad; /* the header did not resolve: rows are not read */
+  int errors0;     /* diag_count() at the start: the cap is per log */
 } reader;
 
 /* ---- header ---------------------------------------------------------- */
@@ -268,7 +280,7 @@ static bool parse_expr(reader *r, const char *what, trip_channel c, const char *
 
 static bool apply_map(reader *r, const char *what, const char *spec) {
   const char *s = spec;
-  bool ok = true;
+  bool ok = true, seen[CH_COUNT] = {false};
   while (*s) {
     const char *end = strchr(s, ','), *eq;
     size_t n;
@@ -293,9 +305,14 @@ static bool apply_map(reader *r, const char *what, const char *spec) {
                    "grade_pct elevation_m current_a voltage_v soc_pct ambient_c motor_torque_nm aux_w)",
                    what, (int)n, s);
         ok = false;
+      } else if (seen[c]) {
+        diag_error(r->path, 1, "%s: channel '%s' is mapped twice", what, channel_name[c]);
+        ok = false;
       } else if (!parse_expr(r, what, (trip_channel)c, eq + 1, (size_t)(end - eq - 1))) {
         ok = false;
       }
+      if (c < CH_COUNT)
+        seen[c] = true;
     }
     s = *end ? end + 1 : end;
   }
@@ -363,7 +380,7 @@ static void on_field(void *data, size_t len, void *ctx) {
                                     r->hdr_latin1);
     return;
   }
-  if (f >= r->nhdr || !r->used[f])
+  if (r->header_bad || f >= r->nhdr || !r->used[f])
     return;
   if (!s || len == 0 || strspn((const char *)s, " \t\r") == len) {
     r->st[f] = F_EMPTY;
@@ -404,11 +421,15 @@ static void on_row(int term_char, void *ctx) {
   if (r->field == 0)
     r->row_line = r->line;
   if (r->in_header) {
+    /* resolved here, not after csv_parse returns: one chunk of input may
+     * hold the header and rows too */
     r->in_header = false;
     r->field = 0;
+    if (!resolve_header(r))
+      r->header_bad = true;
     return;
   }
-  if (diag_count() > DIAG_MAX_ERRORS) {
+  if (r->header_bad || diag_count() - r->errors0 > DIAG_MAX_ERRORS) {
     r->field = 0;
     return;
   }
@@ -431,7 +452,7 @@ static void on_row(int term_char, void *ctx) {
         sum += m->t[i].coef;
       } else if (col >= r->field || r->st[col] == F_EMPTY || r->st[col] == F_UNSET) {
         empty = true;
-        if (channel_kinds[c] != CHK_MEAS) {
+        if (channel_kinds[c] != CHK_MEAS && channel_kinds[c] != CHK_AUX) {
           row_error(r, "column '%s' is empty%s", col_label(r, (trip_channel)c, col), "");
           row_ok = false;
         }
@@ -467,28 +488,15 @@ static void on_row(int term_char, void *ctx) {
       row_ok = false;
     }
     r->prev_time = time;
-    if (v[CH_SPEED] < 0 || v[CH_SPEED] > 500) {
-      snprintf(a, sizeof a, "%g", v[CH_SPEED]);
-      row_error(r, "column '%s' out of range [0, 500] km/h: %s",
-                col_label(r, CH_SPEED, r->map[CH_SPEED].t[0].col), a);
-      row_ok = false;
-    }
-    if (r->map[CH_GRADE].nt && fabs(v[CH_GRADE]) > 100) {
-      snprintf(a, sizeof a, "%g", v[CH_GRADE]);
-      row_error(r, "column '%s' out of range [-100, 100] %%: %s",
-                col_label(r, CH_GRADE, r->map[CH_GRADE].t[0].col), a);
-      row_ok = false;
-    }
-    if (r->map[CH_SOC].nt && !isnan(v[CH_SOC]) && (v[CH_SOC] < 0 || v[CH_SOC] > 100)) {
-      snprintf(a, sizeof a, "%g", v[CH_SOC]);
-      row_error(r, "column '%s' out of range [0, 100] %%: %s",
-                col_label(r, CH_SOC, r->map[CH_SOC].t[0].col), a);
-      row_ok = false;
-    }
-    if (r->map[CH_VOLTAGE].nt && !isnan(v[CH_VOLTAGE]) && v[CH_VOLTAGE] <= 0) {
-      snprintf(a, sizeof a, "%g", v[CH_VOLTAGE]);
-      row_error(r, "column '%s' is not a positive voltage: %s",
-                col_label(r, CH_VOLTAGE, r->map[CH_VOLTAGE].t[0].col), a);
+    for (int c = 0; c < CH_COUNT; c++) {
+      double x = v[c], lo = channel_range[c].lo, hi = channel_range[c].hi;
+      if (!r->map[c].nt || isnan(x) || (x >= lo && x <= hi))
+        continue;
+      snprintf(a, sizeof a, "%g", x);
+      diag_error(r->path, r->row_line, "column '%s' out of range [%g, %g] %s: %s",
+                 col_label(r, (trip_channel)c, r->map[c].t[0].col), lo, hi,
+                 channel_range[c].unit, a);
+      r->failed = true;
       row_ok = false;
     }
   }
@@ -590,11 +598,23 @@ static void find_fills(trip *t) {
 }
 
 bool trip_read(trip *t, const char *path, const trip_options *opt) {
+  FILE *fp = fopen(path, "rb");
+  bool ok;
+  if (!fp) {
+    memset(t, 0, sizeof *t);
+    diag_error(path, 0, "cannot open: %s", strerror(errno));
+    return false;
+  }
+  ok = trip_read_fp(t, path, fp, opt);
+  fclose(fp);
+  return ok;
+}
+
+bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt) {
   reader r;
   struct csv_parser p;
-  FILE *fp;
-  char *buf = NULL;
-  size_t bufcap = 0;
+  line_reader lr;
+  char *buf;
   ssize_t len;
   int errors0 = diag_count();
   bool ok = true;
@@ -607,20 +627,23 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
   r.t = t;
   r.cap = 1024;
   r.in_header = true;
+  r.errors0 = errors0;
   t->line = xmalloc(r.cap * sizeof *t->line);
 
-  fp = fopen(path, "rb");
-  if (!fp) {
-    diag_error(path, 0, "cannot open: %s", strerror(errno));
-    return false;
-  }
   if (csv_init(&p, CSV_APPEND_NULL | CSV_EMPTY_IS_NULL) != 0) {
     diag_error(path, 0, "cannot initialise the CSV parser");
-    fclose(fp);
     return false;
   }
-  while ((len = getline(&buf, &bufcap, fp)) > 0) {
+  line_reader_init(&lr, fp);
+  while ((len = line_reader_next(&lr)) > 0) {
+    const char *nul;
+    buf = lr.line;
     r.line++;
+    if ((nul = memchr(buf, '\0', (size_t)len)) != NULL) {
+      diag_error(path, r.line, "NUL byte at column %ld: not a text file", (long)(nul - buf) + 1);
+      ok = false;
+      break;
+    }
     if (r.line == 1 && len >= 3 && memcmp(buf, "\xef\xbb\xbf", 3) == 0) {
       memmove(buf, buf + 3, (size_t)len - 2); /* a UTF-8 byte-order mark, with the NUL */
       len -= 3;
@@ -643,13 +666,11 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
       ok = false;
       break;
     }
-    if (!r.in_header && r.used == NULL) {
-      if (!resolve_header(&r)) {
-        ok = false;
-        break;
-      }
+    if (r.header_bad) {
+      ok = false;
+      break;
     }
-    if (diag_count() > DIAG_MAX_ERRORS)
+    if (diag_count() - errors0 > DIAG_MAX_ERRORS)
       break;
   }
   if (ferror(fp)) {
@@ -658,12 +679,11 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
   }
   if (ok) {
     csv_fini(&p, on_field, on_row, &r);
-    if (!r.in_header && r.used == NULL && !resolve_header(&r))
+    if (r.header_bad)
       ok = false;
   }
   csv_free(&p);
-  free(buf);
-  fclose(fp);
+  line_reader_free(&lr);
   if (ok && r.nhdr == 0) {
     diag_error(path, 1, "empty file (no header row)");
     ok = false;

@@ -15,27 +15,59 @@
 #include <string.h>
 #include <unistd.h>
 
-static int nerrors;
+static int nerrors, nother, nsuppressed;
 static bool quiet;
+static FILE *out_fp;
+static bool out_set;
 
+void diag_set_output(FILE *fp) {
+  out_fp = fp;
+  out_set = true;
+}
+
+static FILE *diag_fp(void) { return out_set ? out_fp : stderr; }
+
+/* One diagnostic, formatted whole and written with one call: stderr is
+ * unbuffered, and a message in pieces costs a system call a piece (and
+ * interleaves with other processes' output). */
 static void vdiag(const char *sev, const char *file, long line, const char *fmt,
                   va_list ap) {
+  char head[64], small[512], *msg = small;
+  va_list ap2;
+  int n;
   if (file && line > 0)
-    fprintf(stderr, "%s:%ld: %s: ", file, line, sev);
-  else if (file)
-    fprintf(stderr, "%s: %s: ", file, sev);
+    snprintf(head, sizeof head, ":%ld: %s: ", line, sev);
   else
-    fprintf(stderr, "evsim: %s: ", sev);
-  vfprintf(stderr, fmt, ap);
-  fputc('\n', stderr);
+    snprintf(head, sizeof head, ": %s: ", sev);
+  va_copy(ap2, ap);
+  n = vsnprintf(small, sizeof small, fmt, ap);
+  if (n >= (int)sizeof small) {
+    msg = xmalloc((size_t)n + 1);
+    vsnprintf(msg, (size_t)n + 1, fmt, ap2);
+  }
+  va_end(ap2);
+  {
+    const char *who = file ? file : "evsim";
+    size_t lw = strlen(who), lh = strlen(head), lm = strlen(msg);
+    char *all = xmalloc(lw + lh + lm + 2);
+    memcpy(all, who, lw);
+    memcpy(all + lw, head, lh);
+    memcpy(all + lw + lh, msg, lm);
+    all[lw + lh + lm] = '\n';
+    if (diag_fp())
+      fwrite(all, 1, lw + lh + lm + 1, diag_fp());
+    free(all);
+  }
+  if (msg != small)
+    free(msg);
 }
 
 void diag_error(const char *file, long line, const char *fmt, ...) {
   va_list ap;
   nerrors++;
   if (nerrors > DIAG_MAX_ERRORS) {
-    if (nerrors == DIAG_MAX_ERRORS + 1)
-      fprintf(stderr, "evsim: error: too many errors, stopping the list\n");
+    if (nerrors == DIAG_MAX_ERRORS + 1 && diag_fp())
+      fprintf(diag_fp(), "evsim: error: too many errors, stopping the list\n");
     return;
   }
   va_start(ap, fmt);
@@ -43,22 +75,37 @@ void diag_error(const char *file, long line, const char *fmt, ...) {
   va_end(ap);
 }
 
-void diag_warning(const char *file, long line, const char *fmt, ...) {
-  va_list ap;
+/* Warnings and notes share a cap: past it they are counted, and
+ * diag_finish says how many were not shown. */
+static void other(const char *sev, const char *file, long line, const char *fmt, va_list ap) {
   if (quiet)
     return;
+  if (++nother > DIAG_MAX_OTHER) {
+    nsuppressed++;
+    return;
+  }
+  vdiag(sev, file, line, fmt, ap);
+}
+
+void diag_warning(const char *file, long line, const char *fmt, ...) {
+  va_list ap;
   va_start(ap, fmt);
-  vdiag("warning", file, line, fmt, ap);
+  other("warning", file, line, fmt, ap);
   va_end(ap);
 }
 
 void diag_note(const char *file, long line, const char *fmt, ...) {
   va_list ap;
-  if (quiet)
-    return;
   va_start(ap, fmt);
-  vdiag("note", file, line, fmt, ap);
+  other("note", file, line, fmt, ap);
   va_end(ap);
+}
+
+void diag_finish(void) {
+  if (nsuppressed && diag_fp())
+    fprintf(diag_fp(), "evsim: note: %d more warnings and notes not shown (the first %d are)\n",
+            nsuppressed, DIAG_MAX_OTHER);
+  nsuppressed = 0;
 }
 
 int diag_count(void) { return nerrors; }
@@ -80,6 +127,7 @@ static void *check(void *p) {
 void *xmalloc(size_t n) { return check(malloc(n ? n : 1)); }
 void *xcalloc(size_t n, size_t size) { return check(calloc(n ? n : 1, size ? size : 1)); }
 void *xrealloc(void *p, size_t n) { return check(realloc(p, n ? n : 1)); }
+double *xmalloc_d(size_t n) { return xmalloc((n ? n : 1) * sizeof(double)); }
 
 char *xstrdup(const char *s) {
   size_t n = strlen(s) + 1;
@@ -102,6 +150,113 @@ bool parse_double(const char *s, double *out) {
     return false;
   *out = v;
   return true;
+}
+
+char *read_file(const char *path, size_t *len) {
+  FILE *fp = fopen(path, "rb");
+  size_t cap = 1 << 16, n = 0, got;
+  char *s;
+  if (!fp) {
+    diag_error(path, 0, "cannot open: %s", strerror(errno));
+    return NULL;
+  }
+  s = xmalloc(cap + 1);
+  while ((got = fread(s + n, 1, cap - n, fp)) > 0) {
+    n += got;
+    if (n == cap) {
+      if (cap >= READ_FILE_MAX) {
+        diag_error(path, 0, "larger than %d MB: not a file evsim reads whole", READ_FILE_MAX >> 20);
+        fclose(fp);
+        free(s);
+        return NULL;
+      }
+      s = xrealloc(s, (cap *= 2) + 1);
+    }
+  }
+  if (ferror(fp)) {
+    diag_error(path, 0, "read error: %s", strerror(errno));
+    fclose(fp);
+    free(s);
+    return NULL;
+  }
+  fclose(fp);
+  s[n] = '\0';
+  *len = n;
+  return s;
+}
+
+void line_reader_init(line_reader *r, FILE *fp) {
+  memset(r, 0, sizeof *r);
+  r->fp = fp;
+  r->cap = 1 << 16;
+  r->buf = xmalloc(r->cap);
+  r->line_cap = 256;
+  r->line = xmalloc(r->line_cap);
+}
+
+void line_reader_free(line_reader *r) {
+  free(r->buf);
+  free(r->line);
+  memset(r, 0, sizeof *r);
+}
+
+static void line_append(line_reader *r, size_t *n, const char *s, size_t len) {
+  if (*n + len + 2 > r->line_cap) {
+    while (*n + len + 2 > r->line_cap)
+      r->line_cap *= 2;
+    r->line = xrealloc(r->line, r->line_cap);
+  }
+  memcpy(r->line + *n, s, len);
+  *n += len;
+}
+
+/* The block is searched with memchr for the next LF and the next CR; the
+ * CR's position is kept until the reader passes it, so a file without CRs
+ * is scanned for them once a block, not once a line. */
+ssize_t line_reader_next(line_reader *r) {
+  size_t n = 0;
+  for (;;) {
+    if (r->pos == r->len) {
+      if (r->eof)
+        break;
+      r->len = fread(r->buf, 1, r->cap, r->fp);
+      r->pos = 0;
+      r->cr = 0;
+      r->cr_known = false;
+      if (r->len == 0) {
+        r->eof = true;
+        if (ferror(r->fp))
+          return -1;
+        break;
+      }
+    }
+    if (r->skip_lf) {
+      /* the LF of a CR LF */
+      r->skip_lf = false;
+      if (r->buf[r->pos] == '\n' && ++r->pos == r->len)
+        continue;
+    }
+    const char *start = r->buf + r->pos, *lf = memchr(start, '\n', r->len - r->pos);
+    if (!r->cr_known || r->cr < r->pos) {
+      const char *c = memchr(start, '\r', r->len - r->pos);
+      r->cr = c ? (size_t)(c - r->buf) : r->len;
+      r->cr_known = true;
+    }
+    size_t stop = lf ? (size_t)(lf - r->buf) : r->len;
+    bool cr = r->cr < stop;
+    if (cr)
+      stop = r->cr;
+    line_append(r, &n, start, stop - r->pos);
+    if (stop < r->len) {
+      r->pos = stop + 1;
+      r->skip_lf = cr;
+      line_append(r, &n, "\n", 1);
+      break;
+    }
+    r->pos = r->len;
+  }
+  r->line[n] = '\0';
+  return (ssize_t)n;
 }
 
 char *path_dir(const char *path) {

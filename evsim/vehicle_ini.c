@@ -13,7 +13,12 @@
  *
  * Debian's libinih is built without line numbers in the handler, so the
  * file is read through ini_parse_stream with a reader that counts lines:
- * inih calls the handler for a line before it reads the next one.
+ * inih calls the handler for a line before it reads the next one.  The
+ * reader serves the file from memory, one line a call whatever its end
+ * (LF, CR LF, CR), and a NUL byte is an error.  inih's line buffer is
+ * INI_MAX_LINE (200) bytes by default, too short for 32 soc_points: its
+ * run-time options (a heap buffer, ini_max_line) are set to the longest
+ * line of the file before each parse.
  */
 #include "evsim.h"
 
@@ -82,9 +87,9 @@ enum { NSECTIONS = 4 };
 
 typedef struct {
   vehicle *veh;
-  FILE *fp;
+  const char *text;           /* the whole file, NUL-terminated */
+  size_t len, pos;
   long line;
-  bool too_long;
   long key_line[NKEYS];       /* 0: not set */
   long section_line[NSECTIONS];
   int list_len[NKEYS];
@@ -93,22 +98,34 @@ typedef struct {
   int nerr;
 } loader;
 
-/* fgets-style reader for ini_parse_stream that counts lines and also notes
- * where each [section] starts (for "missing key" messages). */
+/* Length of the line at p (up to its end, not including it) and the
+ * length of its end: 1 (LF or CR), 2 (CR LF) or 0 at the end of the text. */
+static size_t line_span(const char *p, const char *end, size_t *eol) {
+  const char *q = p;
+  while (q < end && *q != '\n' && *q != '\r')
+    q++;
+  *eol = q == end ? 0 : (*q == '\r' && q + 1 < end && q[1] == '\n') ? 2 : 1;
+  return (size_t)(q - p);
+}
+
+/* fgets-style reader for ini_parse_stream over the text: one line a call
+ * (num is always large enough, see vehicle_load), counting lines and
+ * noting where each [section] starts (for "missing key" messages). */
 static char *reader(char *str, int num, void *stream) {
   loader *L = stream;
-  size_t n;
-  if (!fgets(str, num, L->fp))
+  size_t eol, n;
+  if (L->pos >= L->len)
     return NULL;
+  n = line_span(L->text + L->pos, L->text + L->len, &eol);
+  if (n + 2 > (size_t)num)
+    n = (size_t)num - 2; /* cannot happen: ini_max_line is the longest line */
+  memcpy(str, L->text + L->pos, n);
+  str[n] = '\n';
+  str[n + 1] = '\0';
+  L->pos += n + eol;
+  if (eol == 0)
+    L->pos = L->len;
   L->line++;
-  n = strlen(str);
-  if (n == (size_t)num - 1 && str[n - 1] != '\n' && !feof(L->fp)) {
-    int c;
-    while ((c = fgetc(L->fp)) != EOF && c != '\n')
-      ;
-    diag_error(L->veh->path, L->line, "line longer than %d characters", num - 2);
-    L->nerr++;
-  }
   {
     const char *p = str + strspn(str, " \t");
     if (*p == '[') {
@@ -290,8 +307,8 @@ static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long l
   map_reader R;
   struct csv_parser p;
   FILE *fp;
-  char *buf = NULL;
-  size_t cap = 0;
+  line_reader lr;
+  char *buf;
   ssize_t len;
 
   full = xmalloc(n);
@@ -310,8 +327,15 @@ static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long l
     return false;
   }
   csv_init(&p, CSV_APPEND_NULL | CSV_EMPTY_IS_NULL);
-  while (!R.failed && (len = getline(&buf, &cap, fp)) > 0) {
+  line_reader_init(&lr, fp);
+  while (!R.failed && (len = line_reader_next(&lr)) > 0) {
+    buf = lr.line;
     R.line++;
+    if (memchr(buf, '\0', (size_t)len)) {
+      diag_error(full, R.line, "NUL byte in the line: not a text file");
+      R.failed = true;
+      break;
+    }
     if (buf[0] == '#' || strspn(buf, " \t\r\n") == (size_t)len)
       continue;
     csv_parse(&p, buf, (size_t)len, map_field, map_row, &R);
@@ -319,7 +343,7 @@ static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long l
   if (!R.failed)
     csv_fini(&p, map_field, map_row, &R);
   csv_free(&p);
-  free(buf);
+  line_reader_free(&lr);
   fclose(fp);
   if (!R.failed && R.row < 3) {
     diag_error(full, R.line, "needs an rpm header row and at least 2 torque rows");
@@ -342,6 +366,19 @@ static int key_index(const char *section, const char *key) {
 }
 
 bool vehicle_load(vehicle *veh, const char *path) {
+  size_t len;
+  char *text = read_file(path, &len);
+  bool ok;
+  if (!text) {
+    memset(veh, 0, sizeof *veh);
+    return false; /* read_file said why */
+  }
+  ok = vehicle_load_text(veh, path, text, len);
+  free(text);
+  return ok;
+}
+
+bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t len) {
   loader L;
   int rc, errors0 = diag_count();
   memset(veh, 0, sizeof *veh);
@@ -349,13 +386,27 @@ bool vehicle_load(vehicle *veh, const char *path) {
   veh->path = xstrdup(path);
   veh->air_pressure_pa = 101325;
   L.veh = veh;
-  L.fp = fopen(path, "r");
-  if (!L.fp) {
-    diag_error(path, 0, "cannot open vehicle file: %s", strerror(errno));
-    return false;
+  L.text = text;
+  L.len = len;
+  {
+    /* a NUL byte is not text; the longest line sizes inih's buffer */
+    size_t longest = 0, eol;
+    long line = 1;
+    for (size_t p = 0; p < L.len; line++) {
+      size_t n = line_span(text + p, text + L.len, &eol);
+      const char *nul = memchr(text + p, '\0', n);
+      if (nul) {
+        diag_error(path, line, "NUL byte at column %zu: not a text file", (size_t)(nul - text - p) + 1);
+        return false;
+      }
+      longest = n > longest ? n : longest;
+      p += n + (eol ? eol : 1);
+    }
+    ini_use_stack = false;
+    ini_allow_realloc = false;
+    ini_max_line = ini_initial_alloc = (int)longest + 3;
   }
   rc = ini_parse_stream(reader, &L, on_key, &L);
-  fclose(L.fp);
   if (rc > 0) {
     diag_error(path, rc, "syntax error: expected '[section]' or 'key = value'");
     L.nerr++;
@@ -415,12 +466,24 @@ bool vehicle_load(vehicle *veh, const char *path) {
     for (int i = 0; i < nf && i < EV_CHECK_COUNT; i++) {
       const ev_check_desc *d = ev_check_info(fails[i]);
       int k = key_index(d->section, d->key);
-      diag_error(path, k >= 0 ? L.key_line[k] : 0, "'%s' %s", d->key, d->message);
+      long line = k >= 0 ? L.key_line[k] : 0;
+      if (d->is_range && k >= 0 && keys[k].type == K_NUM) {
+        diag_error(path, line, "'%s' %s, not %g", d->key, d->message, *field(veh, &keys[k]));
+      } else if (d->is_range && k >= 0 && keys[k].type == K_LIST) {
+        const double *x = field(veh, &keys[k]);
+        int j = 0;
+        while (j + 1 < veh->v.n_soc && x[j] >= d->lo && x[j] <= d->hi)
+          j++;
+        diag_error(path, line, "'%s' %s, not %g (item %d)", d->key, d->message, x[j], j + 1);
+      } else {
+        diag_error(path, line, "'%s' %s", d->key, d->message);
+      }
       L.nerr++;
     }
-    if (!isfinite(veh->accessory_base_w) || veh->accessory_base_w < 0) {
+    if (!(veh->accessory_base_w >= 0 && veh->accessory_base_w <= 100000)) {
       diag_error(path, L.key_line[key_index("vehicle", "accessory_base_w")],
-                 "'accessory_base_w' must be non-negative and finite");
+                 "'accessory_base_w' must be between 0 and 100000 W, not %g",
+                 veh->accessory_base_w);
       L.nerr++;
     }
     if (!(veh->air_pressure_pa >= 1e4 && veh->air_pressure_pa <= 2e5)) {

@@ -49,6 +49,13 @@
 extern "C" {
 #endif
 
+/* Units: the one place evsim and the runtime take their conversions from. */
+#define EV_PI            3.14159265358979323846
+#define EV_RPM_PER_RAD_S (60.0 / (2.0 * EV_PI))
+#define EV_KMH_PER_MS    3.6        /* km/h in 1 m/s                      */
+#define EV_S_PER_H       3600.0
+#define EV_J_PER_KWH     3.6e6
+
 #define EV_SOC_MAX 32       /* most SOC bins in the resistance tables     */
 #define EV_MAP_MAX 32       /* most torque rows / rpm columns in the map  */
 #define EV_SOC_EPS 1e-4     /* SOC clamp for the logs of eq 10, see ev_ocv */
@@ -60,7 +67,7 @@ extern "C" {
 #define EV_ACCEL_MAX   100.0   /* |m/s^2| (about 10 g)               */
 #define EV_GRADE_MAX  1000.0   /* |%| (84 degrees)                   */
 #define EV_DT_MAX     3600.0   /* s, one step                         */
-#define EV_AUX_MAX       1e6   /* |W| accessory power                 */
+#define EV_AUX_MAX       1e6   /* W accessory power (never negative)  */
 
 /* ------------------------------------------------------------ strategies */
 
@@ -123,81 +130,69 @@ typedef struct {
   double gravity_m_s2;            /* g                                      */
 } ev_vehicle;
 
-/* Validation results: X(enum suffix, INI section, INI key, message).  The
- * message completes "'<key>' ...", e.g. "'mass_kg' must be positive". */
-#define EV_CHECK_LIST(X) \
-  X(OK, "", "",                                      \
-    "is valid") \
-  X(MASS, "vehicle", "mass_kg",                      \
-    "must be positive and finite") \
-  X(CURB_MASS, "vehicle", "curb_mass_kg",            \
-    "must be positive, finite and not above mass_kg") \
-  X(FRONTAL_AREA, "vehicle", "frontal_area_m2",      \
-    "must be non-negative and finite") \
-  X(DRAG, "vehicle", "drag_coefficient",             \
-    "must be non-negative and finite") \
-  X(ROLLING, "vehicle", "rolling_resistance",        \
-    "must be non-negative and finite") \
-  X(WHEEL_RADIUS, "vehicle", "wheel_radius_m",       \
-    "must be positive and finite") \
-  X(GEAR_RATIO, "vehicle", "gear_ratio",             \
-    "must be positive and finite") \
-  X(TRANS_EFF, "vehicle", "transmission_efficiency", \
-    "must be in (0, 1]") \
-  X(ACCESSORY, "vehicle", "accessory_power_w",       \
-    "must be non-negative and finite") \
-  X(MAX_TORQUE, "motor", "max_torque_nm",            \
-    "must be positive and finite") \
-  X(MIN_TORQUE, "motor", "min_torque_nm",            \
-    "must be negative and finite") \
-  X(EFFICIENCY, "motor", "efficiency",               \
-    "must be in (0, 1]") \
-  X(MAP_SIZE, "motor", "efficiency_map",             \
-    "must have 2 to 32 torque rows and 2 to 32 rpm columns") \
-  X(MAP_TORQUE, "motor", "efficiency_map",           \
-    "torques (first column) must be finite, >= 0 and strictly ascending") \
-  X(MAP_RPM, "motor", "efficiency_map",              \
-    "rpm values (header row) must be finite, >= 0 and strictly ascending") \
-  X(MAP_VALUE, "motor", "efficiency_map",            \
-    "efficiencies must be in (0, 1]") \
-  X(K0, "battery", "k0",                             \
-    "must be finite") \
-  X(K1, "battery", "k1",                             \
-    "must be finite") \
-  X(K2, "battery", "k2",                             \
-    "must be finite") \
-  X(K3, "battery", "k3",                             \
-    "must be finite") \
-  X(K4, "battery", "k4",                             \
-    "must be finite") \
-  X(CAPACITY, "battery", "capacity_ah",              \
-    "must be positive and finite") \
-  X(CHARGE_EFF, "battery", "charge_efficiency",      \
-    "must be in (0, 1]") \
-  X(SOC_COUNT, "battery", "soc_points",              \
-    "must have 1 to 32 entries") \
-  X(SOC_POINTS, "battery", "soc_points",             \
-    "must be strictly ascending and in (0, 1]") \
-  X(R_DISCHARGE, "battery", "r_discharge_ohm",       \
-    "must all be positive and finite") \
-  X(R_CHARGE, "battery", "r_charge_ohm",             \
-    "must all be positive and finite") \
-  X(AIR_DENSITY, "environment", "air_density_kg_m3", \
-    "must be non-negative and finite") \
-  X(GRAVITY, "environment", "gravity_m_s2",          \
-    "must be positive and finite")
+/* Validation results, in the order they are checked.  Two kinds:
+ *   R(enum suffix, INI section, INI key, lo, hi, " unit"): a physical range,
+ *     lo <= value <= hi (every item of a list key); the bounds hold every
+ *     road vehicle from a city car to a bus, and keep the model finite
+ *     (gear_ratio 1e300 or capacity_ah 1e-300 are errors, not a run);
+ *   S(enum suffix, INI section, INI key, message): any other rule.
+ * A message completes "'<key>' ...", e.g. "'mass_kg' must be between 100
+ * and 100000 kg"; ev_check_desc gives the range's numbers too. */
+#define EV_CHECK_LIST(R, S)                                                   \
+  S(OK, "", "", "is valid")                                                   \
+  R(MASS, "vehicle", "mass_kg", 100, 100000, " kg")                           \
+  S(CURB_MASS, "vehicle", "curb_mass_kg",                                     \
+    "must be at least 50 kg and not above mass_kg")                           \
+  R(FRONTAL_AREA, "vehicle", "frontal_area_m2", 0, 20, " m^2")                \
+  R(DRAG, "vehicle", "drag_coefficient", 0, 2, "")                            \
+  R(ROLLING, "vehicle", "rolling_resistance", 0, 0.1, "")                     \
+  R(WHEEL_RADIUS, "vehicle", "wheel_radius_m", 0.1, 2, " m")                  \
+  R(GEAR_RATIO, "vehicle", "gear_ratio", 0.5, 50, "")                         \
+  R(TRANS_EFF, "vehicle", "transmission_efficiency", 0.5, 1, "")              \
+  R(ACCESSORY, "vehicle", "accessory_power_w", 0, 100000, " W")               \
+  R(MAX_TORQUE, "motor", "max_torque_nm", 1, 100000, " N m")                  \
+  R(MIN_TORQUE, "motor", "min_torque_nm", -100000, -1, " N m")                \
+  R(EFFICIENCY, "motor", "efficiency", 0.05, 1, "")                           \
+  S(MAP_SIZE, "motor", "efficiency_map",                                      \
+    "must have 2 to 32 torque rows and 2 to 32 rpm columns")                  \
+  S(MAP_TORQUE, "motor", "efficiency_map",                                    \
+    "torques (first column) must be strictly ascending, from 0 to 100000 N m") \
+  S(MAP_RPM, "motor", "efficiency_map",                                       \
+    "rpm values (header row) must be strictly ascending, from 0 to 100000")   \
+  S(MAP_VALUE, "motor", "efficiency_map",                                     \
+    "efficiencies must be between 0.01 and 1")                                \
+  R(K0, "battery", "k0", -1e6, 1e6, " V")                                     \
+  R(K1, "battery", "k1", -1e6, 1e6, " V")                                     \
+  R(K2, "battery", "k2", -1e6, 1e6, " V")                                     \
+  R(K3, "battery", "k3", -1e6, 1e6, " V")                                     \
+  R(K4, "battery", "k4", -1e6, 1e6, " V")                                     \
+  S(OCV, "battery", "k0",                                                     \
+    "with k1..k4 gives an open-circuit voltage (eq 10) outside 1 to 2000 V at 50 % SOC") \
+  R(CAPACITY, "battery", "capacity_ah", 0.1, 10000, " Ah")                    \
+  R(CHARGE_EFF, "battery", "charge_efficiency", 0.5, 1, "")                   \
+  S(SOC_COUNT, "battery", "soc_points", "must have 1 to 32 entries")          \
+  S(SOC_POINTS, "battery", "soc_points",                                      \
+    "must be strictly ascending and in (0, 1]")                               \
+  R(R_DISCHARGE, "battery", "r_discharge_ohm", 1e-5, 10, " ohm")              \
+  R(R_CHARGE, "battery", "r_charge_ohm", 1e-5, 10, " ohm")                    \
+  R(AIR_DENSITY, "environment", "air_density_kg_m3", 0, 5, " kg/m^3")         \
+  R(GRAVITY, "environment", "gravity_m_s2", 1, 30, " m/s^2")
 
 typedef enum {
-#define EV_X(e, sec, key, msg) EV_CHECK_##e,
-  EV_CHECK_LIST(EV_X)
-#undef EV_X
+#define EV_R(e, sec, key, lo, hi, unit) EV_CHECK_##e,
+#define EV_S(e, sec, key, msg) EV_CHECK_##e,
+  EV_CHECK_LIST(EV_R, EV_S)
+#undef EV_R
+#undef EV_S
   EV_CHECK_COUNT
 } ev_check;
 
 typedef struct {
   const char *section;   /* "vehicle", "motor", "battery", "environment" */
   const char *key;       /* the INI key, e.g. "mass_kg"                   */
-  const char *message;   /* e.g. "must be positive and finite"            */
+  const char *message;   /* e.g. "must be between 0.5 and 50"             */
+  int is_range;          /* an R check: the value must lie in [lo, hi]     */
+  double lo, hi;
 } ev_check_desc;
 
 /* The static description of a check code (never NULL; out-of-range codes
@@ -253,6 +248,10 @@ typedef struct {
 /* Motor efficiency at a torque (N m) and speed (rpm): the constant, or the
  * map at (|torque|, |rpm|), bilinear and clamped to the grid's edges. */
 double ev_motor_efficiency(const ev_vehicle *veh, double torque_nm, double rpm);
+
+/* The beta of eq 5 a strategy applies: 1 under full (eq 4), 0 under
+ * none, beta itself under fuzzy. */
+double ev_regen_beta(ev_regen regen, double beta);
 
 /* eq 4-7.  Traction (tau_g > 0): tau_req = min(tau_g, tau_max).  Braking
  * (tau_g < 0): full: tau_req = max(tau_g, tau_min); fuzzy: tau_req =
@@ -320,6 +319,20 @@ void ev_battery_current(double ocv_v, double r_ohm, double power_w,
 double ev_coulomb_count(const ev_vehicle *veh, double soc, double current_a,
                         double dt_s);
 
+/* A full battery takes no charge.  The most negative current that keeps
+ * the coulomb count of eq 12 at or below full (SOC 1) over dt_s:
+ * -(1 - soc) 3600 C / (eta_b dt), 0 at or above full, -HUGE_VAL when
+ * dt_s <= 0 (no charge moves).  capacity_ah and charge_eff as in eq 12. */
+double ev_charge_limit(double soc, double dt_s, double capacity_ah, double charge_eff);
+
+/* Holds a charging current at the limit i_min (ev_charge_limit): when
+ * out->current_a < i_min it becomes i_min, with V_t and the delivered
+ * power recomputed at the same E_oc and R.  Returns 1 when it did: the
+ * regenerative power the battery refused, power_w before minus after,
+ * goes to the friction brakes (ev_step shifts the motor's braking torque
+ * to the mechanical brake by that share). */
+int ev_battery_full(ev_battery_out *out, double i_min);
+
 /* ------------------------------------------------------------ one sample */
 
 typedef struct {
@@ -353,6 +366,8 @@ typedef struct {
 #define EV_FLAG_BAD_INPUT      1u  /* an input was non-finite or out of range */
 #define EV_FLAG_TORQUE_LIMITED 2u  /* traction tau_g > tau_max was cut        */
 #define EV_FLAG_POWER_CLAMPED  4u  /* battery could not deliver P_req         */
+#define EV_FLAG_BATTERY_FULL   8u  /* a full battery refused regenerated power,
+                                      which went to the friction brakes    */
 
 /* Running state and the energy books.  Every integral is a rectangle sum of
  * the sample's value times its dt (the paper's rectangle rule).  Wheel-side
@@ -376,15 +391,19 @@ typedef struct {
   unsigned long n_bad_inputs;      /* samples with EV_FLAG_BAD_INPUT       */
   unsigned long n_torque_limited;  /* samples with EV_FLAG_TORQUE_LIMITED  */
   unsigned long n_power_clamped;   /* samples with EV_FLAG_POWER_CLAMPED   */
+  unsigned long n_battery_full;    /* samples with EV_FLAG_BATTERY_FULL    */
+  double e_full_j;           /* wheel-side braking energy a full battery sent
+                                to the friction brakes (part of eq 16)       */
 } ev_state;
 
 /* Zeroes the books and sets soc (fraction; a non-finite value becomes 0). */
 void ev_state_init(ev_state *st, double soc0);
 
 /* One sample: Wheel & Gear, Power Driver, Energy Storage, then the books and
- * the coulomb count.  Input rule: a non-finite input is replaced by 0 and an
+ * the coulomb count: the trip kernel (ev_trip.h) on one sample, with the
+ * exact eq 10 and motor map (no tables) and no extensions.  Input rule: a non-finite input is replaced by 0 and an
  * out-of-range one is clamped (v to [0, EV_SPEED_MAX], |a| to EV_ACCEL_MAX,
- * |grade| to EV_GRADE_MAX, dt to [0, EV_DT_MAX], |aux_w| to EV_AUX_MAX, and
+ * |grade| to EV_GRADE_MAX, dt to [0, EV_DT_MAX], aux_w to [0, EV_AUX_MAX], and
  * beta to [0, 1], checked only under EV_REGEN_FUZZY); either sets EV_FLAG_BAD_INPUT and
  * counts in n_bad_inputs.
  * So every output is finite for a checked vehicle (ev_vehicle_check OK) and

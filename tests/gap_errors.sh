@@ -28,6 +28,8 @@ awk -F, -v OFS=, 'NR == 5 { $2 = "nan" } { print }' $d/ok.csv > $d/nan.csv
 expect "unknown effect 'warp'" $GAP_EVSIM synth --vehicle $GAP_VEH --effect warp=1 $d/nocur.csv -o $d/x.csv
 expect "needs a finite number" $GAP_EVSIM synth --vehicle $GAP_VEH --effect drag=fast $d/nocur.csv -o $d/x.csv
 expect "capacity must be positive" $GAP_EVSIM synth --vehicle $GAP_VEH --effect capacity=0 $d/nocur.csv -o $d/x.csv
+expect "effect 'aux_load' is given twice" $GAP_EVSIM synth --vehicle $GAP_VEH --effect aux_load=100,drag=1.1,aux_load=200 $d/nocur.csv -o $d/x.csv
+expect "effect 'drag' is named twice" $GAP_EVSIM gap --vehicle $GAP_VEH --effects drag,mass,drag $d/ok.csv --json $d/x.json
 expect "needs an 'ambient_c' channel" $GAP_EVSIM synth --vehicle $GAP_VEH --effect aux_temperature=50 $d/nocur.csv -o $d/x.csv
 expect "synth needs --vehicle, --effect" $GAP_EVSIM synth --vehicle $GAP_VEH $d/nocur.csv -o $d/x.csv
 expect "non-negative number" $GAP_EVSIM synth --vehicle $GAP_VEH --effect none --noise-a -1 $d/nocur.csv -o $d/x.csv
@@ -37,7 +39,7 @@ expect "unknown --regen" $GAP_EVSIM gap --vehicle $GAP_VEH --regen half $d/ok.cs
 expect "unknown effect 'bogus'" $GAP_EVSIM gap --vehicle $GAP_VEH --effects drag,bogus $d/ok.csv --json $d/x.json
 expect "no-such.csv" $GAP_EVSIM gap --vehicle $GAP_VEH $d/no-such.csv --json $d/x.json
 expect "every trip is a --train trip" $GAP_EVSIM gap --vehicle $GAP_VEH --train $d/ok.csv
-expect "gap needs --vehicle" $GAP_EVSIM gap $d/ok.csv
+expect "evsim: error: --vehicle V.ini is required" $GAP_EVSIM gap $d/ok.csv
 expect "too little data to hold any out" $GAP_EVSIM gap --vehicle $GAP_VEH $d/short.csv --json $d/x.json
 expect "cannot create directory" $GAP_EVSIM gap --vehicle $GAP_VEH $d/ok.csv --quiet --report /proc/no/such/dir --json $d/x.json
 [ ! -e $d/x.json ] && [ ! -e $d/x.csv ] || { echo "FAIL: an output file was written on error"; fail=1; }
