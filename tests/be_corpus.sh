@@ -44,7 +44,7 @@ fi
 
 be_need_fclc
 C=../shared/fcl-corpus
-[ -d $C ] || { echo "no $C (the shared FCL corpus): skipped"; exit 77; }
+need_shared $C
 be_workdir corpus
 export BE_CORPUS=$D
 be_engine || exit 1

@@ -6,7 +6,7 @@
 # result again gives the same text: the canonical form is a fixed point.
 . tests/be_lib.inc
 be_need_fclc
-[ -x build/be_same ] || { echo "no build/be_same: run make check"; exit 77; }
+need_built build/be_same
 be_workdir fcl
 n=0 fails=0
 be_models flmrb >$D/models.txt

@@ -4,9 +4,10 @@
 # bit-identical to the same C built for the host, on 2009 input vectors,
 # for both C back ends (examples/firmware/build.sh --check; `make firmware`
 # prints the flash and RAM table).  Skips without the ARM toolchain or QEMU.
-command -v arm-none-eabi-gcc >/dev/null 2>&1 || { echo "arm-none-eabi-gcc is not installed"; exit 77; }
-command -v qemu-system-arm >/dev/null 2>&1 || { echo "qemu-system-arm is not installed"; exit 77; }
-[ -x build/fclc ] || { echo "no build/fclc: run make first"; exit 77; }
+cd "$(dirname "$0")/.." || exit 2
+. tests/lib.sh
+need_cmd arm-none-eabi-gcc qemu-system-arm
+need_built build/fclc
 out=$(sh examples/firmware/build.sh --check 2>&1)
 rc=$?
 echo "$out"

@@ -8,7 +8,7 @@
 # would be the other reader; it is not installed by the CI script.)
 . tests/be_lib.inc
 be_need_fclc
-command -v fuzzylite >/dev/null 2>&1 || { echo "fuzzylite is not installed"; exit 77; }
+need_cmd fuzzylite
 be_workdir fis
 n=0 fails=0 k=0
 be_models flmrb >$D/models.txt

@@ -10,7 +10,7 @@
 # on the export must also equal fuzzylite on the original file (1e-9).
 . tests/be_lib.inc
 be_need_fclc
-command -v fuzzylite >/dev/null 2>&1 || { echo "fuzzylite is not installed"; exit 77; }
+need_cmd fuzzylite
 be_workdir fuzzylite
 n=0 fails=0 skipped=0
 be_models flmrb >$D/models.txt

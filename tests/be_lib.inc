@@ -4,14 +4,14 @@
 # ends (prefixes be_t, be_u) into DIR, builds the generated code with the
 # strict flags the generated code promises (gcc or $CC), and links
 # DIR/agree, the agreement harness of tests/unit/be_agree.c.
+. tests/lib.sh
 FCLC=${FCLC:-build/fclc}
 BE=build/tests/be
 CC=${CC:-cc}
 STRICT="-std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Werror"
 
 be_need_fclc() {
-  [ -x "$FCLC" ] || { echo "no $FCLC: run make first"; exit 77; }
-  [ -f build/libfclc.a ] || { echo "no build/libfclc.a: run make check"; exit 77; }
+  need_built "$FCLC" build/libfclc.a
 }
 
 be_engine() { # the table engine and the harness, once per real type

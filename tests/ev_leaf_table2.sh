@@ -6,10 +6,8 @@
 cd "$(dirname "$0")/.." || exit 2
 paper=../shared/paper/000_afd1c0d0ac9afe19.txt
 ini=${EV_INI:-models/leaf2011.ini}
-if [ ! -r "$paper" ]; then
-  echo "skip: $paper not found (the paper is not shipped with the project)"
-  exit 77
-fi
+. tests/lib.sh
+need_shared "$paper"
 # Table 2's text as one line: U+2212 minus as '-', "1, 761" as 1761, ohm sign.
 table=$(sed -n '/^ *Table 2: (a)/,/^5\.3\. /p' "$paper" |
         sed 's/\xe2\x88\x92/-/g; s/\([0-9]\), \([0-9][0-9][0-9]\)/\1\2/g; s/\[\xce\xa9\]/[ohm]/g' |

@@ -6,7 +6,7 @@
 # (skip where it is not installed).  Examples fclc does not load are listed
 # in tests/eval/hires.known and skipped here with the same reason.
 . tests/eval/lib.sh
-command -v fuzzylite >/dev/null 2>&1 || { echo "skip: the fuzzylite binary is not installed"; exit 77; }
+need_cmd fuzzylite
 known=tests/eval/hires.known
 fail=0 n=0
 for fcl in $(cd $S/fuzzylite/examples/mamdani && find . -name '*.fcl' | sed 's|^\./||' | sort); do

@@ -9,7 +9,7 @@
 # tsukamoto.fcl is checked against the fixed version's tsukamoto.fld
 # instead.  Misses with a reason are in tests/eval/sugeno.known.
 . tests/eval/lib.sh
-command -v fuzzylite >/dev/null 2>&1 || { echo "skip: the fuzzylite binary is not installed"; exit 77; }
+need_cmd fuzzylite
 known=tests/eval/sugeno.known
 E=$S/fuzzylite/examples
 fail=0 n=0

@@ -9,7 +9,8 @@
 #     under full and fuzzy regeneration, without an error.
 cd "$(dirname "$0")/.." || exit 2
 D=../shared/data/tum-bmw-i3
-if [ ! -d $D ]; then echo "skip: no $D (the shared TUM BMW i3 logs)"; exit 77; fi
+. tests/lib.sh
+need_shared $D
 E=build/evsim O=build/tests/evsim_tum
 mkdir -p $O
 fail=0

@@ -6,10 +6,8 @@
 cd "$(dirname "$0")/.." || exit 2
 mkdir -p build/tests
 corpus=../shared/fcl-corpus
-if [ ! -d "$corpus" ]; then
-  echo "skip: $corpus is absent"
-  exit 77
-fi
+. tests/lib.sh
+need_shared "$corpus"
 fclc=${FCLC:-build/fclc}
 list=tests/fclc/corpus.txt
 fail=0 acc=0 rej=0

@@ -4,7 +4,9 @@
 # must end normally on each: exit 0 or 1, no signal, no sanitizer report.
 cd "$(dirname "$0")/.." || exit 2
 mkdir -p build/tests
+. tests/lib.sh
 fclc=${FCLC:-build/fclc}
+need_built "$fclc"
 n=0 fail=0
 for f in tests/fclc/fuzz-regress/*; do
   [ -f "$f" ] || continue
@@ -17,8 +19,8 @@ for f in tests/fclc/fuzz-regress/*; do
   fi
 done
 if [ $n -eq 0 ]; then
-  echo "skip: make fuzz has found no crash yet (tests/fclc/fuzz-regress/ is empty)"
-  exit 77
+  echo "FAIL: tests/fclc/fuzz-regress/ holds no input: this test checks nothing"
+  exit 1
 fi
 echo "$n regression inputs, $fail failures"
 [ $fail -eq 0 ]

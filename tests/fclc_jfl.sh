@@ -4,8 +4,7 @@
 # which checks how every jFuzzyLogic shape is read (tests/unit/fclc_jfl_test.c).
 cd "$(dirname "$0")/.." || exit 2
 dir=../shared/fcl-corpus/jfuzzylogic/tests
-if [ ! -d "$dir" ]; then
-  echo "skip: $dir is absent"
-  exit 77
-fi
+. tests/lib.sh
+need_shared "$dir"
+need_built build/fclc_jfl_test
 exec build/fclc_jfl_test "$dir"

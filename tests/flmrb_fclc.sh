@@ -5,17 +5,14 @@
 #  - and, so that these checks can fail: a copy with the 8 rules of one cell
 #    deleted draws a coverage warning from `check` and no "full coverage"
 #    from `info`.
-# Skips (77) only when build/fclc cannot be built.
+# Fails when build/fclc is missing (make check builds it).
 cd "$(dirname "$0")/.." || exit 2
 fcl=models/flmrb.fcl
 fclc=${FCLC:-build/fclc}
 tmp=${TMPDIR:-/tmp}/flmrb_fclc.$$
 trap 'rm -f "$tmp".*' EXIT INT TERM
-[ -x $fclc ] || make -s $fclc >/dev/null 2>&1
-if [ ! -x $fclc ]; then
-  echo "build/fclc cannot be built (make build/fclc failed): check/info of $fcl not run"
-  exit 77
-fi
+. tests/lib.sh
+need_built $fclc
 fail=0
 bad() { echo "FAIL: $*"; fail=1; }
 

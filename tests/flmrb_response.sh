@@ -13,17 +13,14 @@
 #     evaluation done here by midpoint sampling of the aggregate (N = 20000),
 #     and at most 8 rules fire at each;
 #  5. out-of-range inputs act as the range ends, and NaN gives DEFAULT 0.
-# Skips (77) when build/fclc has no working `eval` yet.
+# A missing build/fclc or an `fclc eval` that fails is a failure.
 cd "$(dirname "$0")/.." || exit 2
 fcl=models/flmrb.fcl
 fclc=${FCLC:-build/fclc}
 tmp=${TMPDIR:-/tmp}/flmrb_response.$$
 trap 'rm -f "$tmp".*' EXIT INT TERM
-[ -x $fclc ] || make -s $fclc >/dev/null 2>&1
-if ! printf 'a jerk inclination\n-0.6 -3 -16\n' | $fclc eval $fcl >/dev/null 2>&1; then
-  echo "build/fclc eval is not available or fails on $fcl: response not checked"
-  exit 77
-fi
+. tests/lib.sh
+need_built $fclc
 fail=0
 
 # Runs fclc eval on FLD file $1, leaving "inputs... beta" rows in $1.out.

@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.." || exit 2
 . tests/gap/lib.sh
 d=build/tests/gap_inject
 mkdir -p $d
-gap_base_trip $d/base.csv || { echo "skip: no base trip"; exit 77; }
+gap_base_trip $d/base.csv || { echo "FAIL: no base trip"; exit 1; }
 fail=0
 # name=value[:value2]  JSON key  neutral  [2: the key is value2's]
 # (recovery is judged on value - neutral)

@@ -4,11 +4,11 @@
 # the injected effect as selected, and no reference to any other file.
 cd "$(dirname "$0")/.." || exit 2
 . tests/gap/lib.sh
-command -v gnuplot > /dev/null || { echo "skip: gnuplot is not installed"; exit 77; }
+need_cmd gnuplot
 d=build/tests/gap_report
 rm -rf $d
 mkdir -p $d
-gap_base_trip $d/base.csv || { echo "skip: no base trip"; exit 77; }
+gap_base_trip $d/base.csv || { echo "FAIL: no base trip"; exit 1; }
 $GAP_EVSIM synth --vehicle $GAP_VEH --effect aux_load=1500 --noise-a 2 --seed 3 $d/base.csv -o $d/log.csv || exit 1
 $GAP_EVSIM gap --vehicle $GAP_VEH $d/log.csv --quiet --report $d/report || exit 1
 p=$d/report/index.html

@@ -14,7 +14,7 @@
 cd "$(dirname "$0")/.." || exit 2
 . tests/gap/lib.sh
 S=../shared/data/tum-bmw-i3
-[ -r $S/TripB02.csv ] || { echo "skip: ../shared (TUM BMW i3 logs) is absent"; exit 77; }
+need_shared $S/TripB02.csv
 d=build/tests/gap_tum
 mkdir -p $d
 V=models/bmw_i3.ini

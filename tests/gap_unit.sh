@@ -3,5 +3,6 @@
 # time, block bootstrap, change points) on data with known answers, and the
 # effect kernel: equal to ev_step at neutral effects, each effect acting as
 # defined.  Built by `make check` (TEST_BINS); run from the repository root.
-[ -x build/gap_test ] || make -s build/gap_test || exit 1
+. tests/lib.sh
+need_built build/gap_test
 exec build/gap_test

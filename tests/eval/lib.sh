@@ -1,8 +1,9 @@
 # lib.sh: shared by the tests/eval_*.sh conformance tests (sourced).
 # Sets S (the FCL corpus), needs build/fclc, and skips (77) without ../shared.
+. tests/lib.sh
 S=../shared/fcl-corpus
-if [ ! -d ../shared ]; then echo "skip: ../shared (the FCL corpus) is absent"; exit 77; fi
-[ -x build/fclc ] || { echo "build/fclc is missing (run make)"; exit 1; }
+need_shared $S
+need_built build/fclc
 T=build/tests/${0##*/}.d
 T=${T%.sh.d}.d
 rm -rf "$T"; mkdir -p "$T"

@@ -4,6 +4,7 @@
 # (else the project's demo trip), rolling hills of +-3 % every 2 km and an
 # ambient temperature ramp from 2 to 12 degC, so that grade, speed and
 # temperature effects can be told apart.
+. tests/lib.sh
 GAP_EVSIM=build/evsim
 GAP_VEH=models/leaf2011.ini
 gap_base_trip() {
