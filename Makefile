@@ -234,8 +234,21 @@ bench: bench-gap
 bench-gap: $(B)/evsim
 	sh tests/gap/bench.sh
 
+# make check: every tests/*.sh, CHECK_JOBS at a time, a line each, the logs
+# of failures at the end (tests/run.sh; logs in build/tests/).  CI=true makes
+# it strict: a test may skip only through tests/lib.sh (an outside input is
+# absent).  make check-quick: QUICK_TESTS, a subset that covers each part
+# in under 30 s, for the edit loop.  SAN=1 builds and tests with ASan and
+# UBSan; the tests that link build/libfclc.a themselves get TEST_LDFLAGS.
+CHECK_JOBS ?= 2
+QUICK_TESTS = ev_unit fz_eval_unit gap_unit evsim_signal fclc_diag fclc_info flmrb_fclc eval_fld \
+              evsim_errors evsim_demo evsim_fuzzy_paths gap_errors be_cli
+CHECK_ENV = CI='$(CI)' TEST_LDFLAGS='$(LDFLAGS)'
+.PHONY: check-quick
 check: all $(TEST_BINS)
-	@tests/run.sh
+	@$(CHECK_ENV) tests/run.sh -j$(CHECK_JOBS)
+check-quick: all $(TEST_BINS)
+	@$(CHECK_ENV) tests/run.sh -j$(CHECK_JOBS) $(QUICK_TESTS:%=tests/%.sh)
 
 clean:
 	rm -rf $(B)

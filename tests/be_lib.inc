@@ -3,7 +3,9 @@
 # be_build DIR MODEL [fclc compile options]: compiles MODEL with both C back
 # ends (prefixes be_t, be_u) into DIR, builds the generated code with the
 # strict flags the generated code promises (gcc or $CC), and links
-# DIR/agree, the agreement harness of tests/unit/be_agree.c.
+# DIR/agree, the agreement harness of tests/unit/be_agree.c.  It links
+# build/libfclc.a with TEST_LDFLAGS (make check passes its LDFLAGS: with
+# SAN=1 the library is instrumented and needs the sanitizer runtimes).
 . tests/lib.sh
 FCLC=${FCLC:-build/fclc}
 BE=build/tests/be
@@ -41,7 +43,7 @@ be_build() {
   $CC $STRICT -O2 -Iruntime -c "$dir/u.c" -o "$dir/u.o" || return 1
   $CC -std=c11 -O2 -DBE_REAL=$real -Iruntime -I"$dir" -Itests/unit -c tests/unit/be_glue.c \
     -o "$dir/glue.o" || return 1
-  $CC -o "$dir/agree" $BE/agree_$real.o "$dir/glue.o" "$dir/t.o" "$dir/u.o" $BE/fz_table.o \
+  $CC ${TEST_LDFLAGS:-} -o "$dir/agree" $BE/agree_$real.o "$dir/glue.o" "$dir/t.o" "$dir/u.o" $BE/fz_table.o \
     build/libfclc.a -lm
 }
 
