@@ -22,7 +22,14 @@ TEST_BINS =
 .PHONY: all check bench demo fuzz firmware clean
 all: $(B)/fclc $(B)/evsim
 
-$(B)/obj/%.o: %.c
+# Objects remember the flags they were built with: when CC, CFLAGS, SAN or
+# CI change, build/flags changes and everything is rebuilt (so `make check
+# SAN=1` after a plain build tests instrumented code, and back).
+FLAGS_NOW := $(CC) $(ALL_CFLAGS) $(LDFLAGS)
+$(shell mkdir -p $(B) && { [ "$$(cat $(B)/flags 2>/dev/null)" = '$(FLAGS_NOW)' ] || \
+        echo '$(FLAGS_NOW)' > $(B)/flags; })
+
+$(B)/obj/%.o: %.c $(B)/flags
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -MMD -MP -c $< -o $@
 
@@ -54,7 +61,7 @@ $(B)/gen/lexer.c: fclc/lexer.l $(B)/gen/parser.h
 	flex --header-file=$(B)/gen/lexer.h -o $(B)/gen/lexer.c $<
 $(B)/gen/lexer.h: $(B)/gen/lexer.c ;
 # Generated scanners and parsers do not meet our warning list.
-$(B)/obj/gen/%.o: $(B)/gen/%.c
+$(B)/obj/gen/%.o: $(B)/gen/%.c $(B)/flags
 	@mkdir -p $(dir $@)
 	$(CC) -std=c11 $(CFLAGS) $(CPPFLAGS) -Wno-unused-function -c $< -o $@
 $(FCLC_SRC:%.c=$(B)/obj/%.o): $(B)/gen/parser.h $(B)/gen/lexer.h
