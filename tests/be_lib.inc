@@ -20,7 +20,7 @@ be_engine() { # the table engine and the harness, once per real type
   mkdir -p $BE
   for real in double float; do
     o=$BE/agree_$real.o
-    [ -f $o ] && [ $o -nt tests/unit/be_agree.c ] && continue
+    [ -f $o ] && [ $o -nt tests/unit/be_agree.c ] && [ $o -nt tests/unit/check.h ] && continue
     # written beside and renamed: other make check runs may share build/
     $CC -std=c11 -O2 -DBE_REAL=$real -Iruntime -Ifclc -Itests/unit -c tests/unit/be_agree.c \
       -o $o.$$ && mv $o.$$ $o || return 1

@@ -26,16 +26,9 @@
 #include <string.h>
 
 #include "be_glue.h"
+#include "check.h"
 #include "fclc.h"
 #include "fz_eval.h"
-
-#define ASSERT(c)                                                            \
-  do {                                                                       \
-    if (!(c)) {                                                              \
-      fprintf(stderr, "%s:%d: assertion failed: %s\n", __FILE__, __LINE__, #c); \
-      exit(1);                                                               \
-    }                                                                        \
-  } while (0)
 
 static unsigned long long rng = 0x9e3779b97f4a7c15ull;
 
@@ -81,7 +74,7 @@ static void check(state *s, const double *x)
   unsigned ni = m->ninputs, no = m->noutputs;
   BE_REAL xi[64], yt[64], yu[64];
   double xd[64], yr[64];
-  ASSERT(ni <= 64 && no <= 64);
+  REQUIRE(ni <= 64 && no <= 64);
   for (unsigned k = 0; k < ni; k++) {
     xi[k] = (BE_REAL)x[k];
     xd[k] = (double)xi[k];
@@ -90,7 +83,7 @@ static void check(state *s, const double *x)
     yr[k] = 4242.0 + k; /* the caller's previous value, for DEFAULT NC */
     yt[k] = yu[k] = (BE_REAL)yr[k];
   }
-  ASSERT(fz_eval(m, &s->opt, xd, yr, s->ws, s->wsz) == 0);
+  REQUIRE(fz_eval(m, &s->opt, xd, yr, s->ws, s->wsz) == 0);
   be_t_call(xi, yt);
   be_u_call(xi, yu);
   s->n++;
@@ -161,29 +154,29 @@ int main(int argc, char **argv)
       s.tol = strtod(argv[++i], NULL);
     else if (strcmp(argv[i], "--centroid") == 0 && i + 1 < argc) {
       const char *c = argv[++i];
-      ASSERT(strncmp(c, "sampled:", 8) == 0);
+      REQUIRE(strncmp(c, "sampled:", 8) == 0);
       s.opt.centroid = FZ_CENTROID_SAMPLED;
       s.opt.samples = (unsigned)strtoul(c + 8, NULL, 10);
       s.opt.rule = FZ_SAMPLE_MIDPOINT;
     } else
       path = argv[i];
   }
-  ASSERT(path != NULL);
+  REQUIRE(path != NULL);
   const fz_model *m = fclc_load(path, block);
-  ASSERT(m != NULL);
+  REQUIRE(m != NULL);
   s.m = m;
   s.wsz = fz_workspace_size(m);
   s.ws = malloc(s.wsz);
-  ASSERT(s.ws != NULL);
+  REQUIRE(s.ws != NULL);
   unsigned ni = m->ninputs;
   /* the structs hold BE_REAL fields only, in declaration order */
   if (ni)
-    ASSERT(be_sizes[0] == ni * sizeof(BE_REAL) && be_sizes[2] == be_sizes[0]);
+    REQUIRE(be_sizes[0] == ni * sizeof(BE_REAL) && be_sizes[2] == be_sizes[0]);
   if (m->noutputs)
-    ASSERT(be_sizes[1] == m->noutputs * sizeof(BE_REAL) && be_sizes[3] == be_sizes[1]);
+    REQUIRE(be_sizes[1] == m->noutputs * sizeof(BE_REAL) && be_sizes[3] == be_sizes[1]);
 
   double x[64];
-  ASSERT(ni <= 64);
+  REQUIRE(ni <= 64);
   for (unsigned long r = 0; r < nrand; r++) {
     for (unsigned k = 0; k < ni; k++)
       x[k] = random_in(&m->vars[m->inputs[k]]);

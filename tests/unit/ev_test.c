@@ -15,21 +15,12 @@
 #include <string.h>
 #include "ev.h"
 #include "ev_fixture.h"
+#include "check.h"
 
 /* math.h gives float NAN and INFINITY; -Wdouble-promotion wants them cast. */
 #define DNAN ((double)NAN)
 #define DINF ((double)INFINITY)
 
-static int failures, checks;
-
-#define ASSERT(e) do { checks++; if (!(e)) { failures++; \
-  fprintf(stderr, "%s:%d: assertion failed: %s\n", __FILE__, __LINE__, #e); } } while (0)
-
-/* |got - want| <= tol (absolute), printing both on failure. */
-#define CLOSE(got, want, tol) do { double g_ = (got), w_ = (want); checks++; \
-  if (!(fabs(g_ - w_) <= (tol))) { failures++; \
-    fprintf(stderr, "%s:%d: %s = %.12g, want %.12g (tol %g)\n", \
-            __FILE__, __LINE__, #got, g_, w_, (double)(tol)); } } while (0)
 
 /* Relative closeness, for books whose size varies. */
 #define RCLOSE(got, want, rel) CLOSE(got, want, (rel) * fabs(want) + 1e-300)
@@ -661,6 +652,5 @@ int main(void)
     test_energy_balance((ev_regen)r, 1, &mapped);
   }
   test_fuzz(&mapped);
-  printf("ev_test: %d checks, %d failed\n", checks, failures);
-  return failures != 0;
+  return check_summary("ev_test");
 }

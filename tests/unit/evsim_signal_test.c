@@ -19,14 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int failures;
-#define ASSERT(e)                                                             \
-  do {                                                                        \
-    if (!(e)) {                                                               \
-      fprintf(stderr, "%s:%d: assertion failed: %s\n", __FILE__, __LINE__, #e); \
-      failures++;                                                             \
-    }                                                                         \
-  } while (0)
+#include "check.h"
 
 /* deterministic jitter in [-1, 1) */
 static double jitter(unsigned *s) {
@@ -128,7 +121,5 @@ int main(void) {
   sine_case(1.0, 0.08, 0.16);
   test_grade(false);
   test_grade(true);
-  if (failures)
-    fprintf(stderr, "%d assertion(s) failed\n", failures);
-  return failures ? 1 : 0;
+  return check_summary("evsim_signal_test");
 }

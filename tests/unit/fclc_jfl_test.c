@@ -19,14 +19,7 @@
 #include "fclc.h"
 #include "fz_eval.h"
 
-static int failures;
-#define ASSERT(e)                                                          \
-  do {                                                                     \
-    if (!(e)) {                                                            \
-      fprintf(stderr, "%s:%d: ASSERT failed: %s\n", __FILE__, __LINE__, #e); \
-      failures++;                                                          \
-    }                                                                      \
-  } while (0)
+#include "check.h"
 
 static int find_var(const fz_model *m, const char *name) {
   for (unsigned i = 0; i < m->nvars; i++)
@@ -118,6 +111,5 @@ int main(int argc, char **argv) {
     snprintf(txt, sizeof txt, "on_line_variable_%d.txt", med);
     table(argv[1], "on_line_variable.fcl", txt, med);
   }
-  if (failures) fprintf(stderr, "%d failures\n", failures);
-  return failures ? 1 : 0;
+  return check_summary("fclc_jfl_test");
 }

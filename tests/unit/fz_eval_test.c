@@ -13,28 +13,7 @@
 
 #include "fz_eval.h"
 
-static int failures, checks;
-
-#define ASSERT(e)                                                          \
-  do {                                                                     \
-    checks++;                                                              \
-    if (!(e)) {                                                            \
-      failures++;                                                          \
-      fprintf(stderr, "%s:%d: assertion failed: %s\n", __FILE__, __LINE__, #e); \
-    }                                                                      \
-  } while (0)
-
-/* |got - want| <= tol, printing both on failure */
-#define NEAR(got, want, tol)                                               \
-  do {                                                                     \
-    double g_ = (got), w_ = (want);                                        \
-    checks++;                                                              \
-    if (!(fabs(g_ - w_) <= (tol))) {                                       \
-      failures++;                                                          \
-      fprintf(stderr, "%s:%d: %s = %.17g, expected %s = %.17g (tol %g)\n", \
-              __FILE__, __LINE__, #got, g_, #want, w_, (double)(tol));     \
-    }                                                                      \
-  } while (0)
+#include "check.h"
 
 /* ---------------------------------------------------------- model builder */
 
@@ -187,11 +166,11 @@ static void test_triangle(void) {
   single_model(&b, 0, 10);
   unsigned t = PTS(&b, "T", 2, 0, 4, 1, 8, 0);
   rule1(&b, 0, 0, 1, t);
-  NEAR(eval1(&b, 1.0), 14.0 / 3.0, 1e-14);
+  CLOSE(eval1(&b, 1.0), 14.0 / 3.0, 1e-14);
   b.vars[1].method = FZ_METHOD_COA;
-  NEAR(eval1(&b, 1.0), 8.0 - sqrt(12.0), 1e-14);
+  CLOSE(eval1(&b, 1.0), 8.0 - sqrt(12.0), 1e-14);
   b.vars[1].method = FZ_METHOD_LM;
-  NEAR(eval1(&b, 1.0), 4.0, 0.0);
+  CLOSE(eval1(&b, 1.0), 4.0, 0.0);
 }
 
 /* Trapezoid (0,0)(2,1)(4,1)(10,0) clipped at 0.5 is (0,0)(1,.5)(7,.5)(10,0):
@@ -204,15 +183,15 @@ static void test_clipped_trapezoid(void) {
   single_model(&b, 0, 10);
   unsigned t = PTS(&b, "T", 0, 0, 2, 1, 4, 1, 10, 0);
   rule1(&b, 0, 0, 1, t);
-  NEAR(eval1(&b, 0.5), 109.0 / 24.0, 1e-14);
+  CLOSE(eval1(&b, 0.5), 109.0 / 24.0, 1e-14);
   b.vars[1].method = FZ_METHOD_COA;
-  NEAR(eval1(&b, 0.5), 4.5, 1e-14);
+  CLOSE(eval1(&b, 0.5), 4.5, 1e-14);
   b.vars[1].method = FZ_METHOD_LM;
-  NEAR(eval1(&b, 0.5), 1.0, 1e-14);
+  CLOSE(eval1(&b, 0.5), 1.0, 1e-14);
   b.vars[1].method = FZ_METHOD_RM;
-  NEAR(eval1(&b, 0.5), 7.0, 1e-14);
+  CLOSE(eval1(&b, 0.5), 7.0, 1e-14);
   b.vars[1].method = FZ_METHOD_MM;
-  NEAR(eval1(&b, 0.5), 4.0, 1e-14);
+  CLOSE(eval1(&b, 0.5), 4.0, 1e-14);
 }
 
 /* L = (0,0)(4,1)(8,0) clipped at .75, R = (4,0)(8,1)(12,0) clipped at .6,
@@ -244,12 +223,12 @@ static void test_overlap_max(void) {
   mb b;
   double l[] = {0, 0, 4, 1, 8, 0}, r[] = {4, 0, 8, 1, 12, 0};
   PAIR(&b, 0.75, 0.6, 12, l, r);
-  NEAR(eval1(&b, 0.5), 35.88 / 6.11, 1e-13);
+  CLOSE(eval1(&b, 0.5), 35.88 / 6.11, 1e-13);
   /* the maxima: .75 on [3,5] */
   b.vars[1].method = FZ_METHOD_RM;
-  NEAR(eval1(&b, 0.5), 5.0, 1e-14);
+  CLOSE(eval1(&b, 0.5), 5.0, 1e-14);
   b.vars[1].method = FZ_METHOD_MM;
-  NEAR(eval1(&b, 0.5), 4.0, 1e-14);
+  CLOSE(eval1(&b, 0.5), 4.0, 1e-14);
 }
 
 /* PROD scales: A = (0,0)(1,1)(2,0) with 1, B = (2,0)(3,1)(4,0) with .5:
@@ -260,9 +239,9 @@ static void test_prod(void) {
   double ta[] = {0, 0, 1, 1, 2, 0}, tb[] = {2, 0, 3, 1, 4, 0};
   PAIR(&b, 1.0, 0.5, 4, ta, tb);
   b.blocks[0].act = FZ_TNORM_PROD;
-  NEAR(eval1(&b, 0.3), 5.0 / 3.0, 1e-14);
+  CLOSE(eval1(&b, 0.3), 5.0 / 3.0, 1e-14);
   b.blocks[0].act = FZ_TNORM_MIN;
-  NEAR(eval1(&b, 0.3), 13.0 / 7.0, 1e-14);
+  CLOSE(eval1(&b, 0.3), 13.0 / 7.0, 1e-14);
 }
 
 /* BSUM: A = (0,0)(2,1)(4,0) with 1, B = (1,0)(3,1)(5,0) clipped at .5,
@@ -279,9 +258,9 @@ static void test_bsum(void) {
   double ta[] = {0, 0, 2, 1, 4, 0}, tb[] = {1, 0, 3, 1, 5, 0};
   PAIR(&b, 1.0, 0.5, 5, ta, tb);
   b.vars[1].accu = FZ_SNORM_BSUM;
-  NEAR(eval1(&b, 0.3), 2.46, 1e-14);
+  CLOSE(eval1(&b, 0.3), 2.46, 1e-14);
   b.vars[1].accu = FZ_SNORM_NSUM;
-  NEAR(eval1(&b, 0.3), 2.46, 1e-14);
+  CLOSE(eval1(&b, 0.3), 2.46, 1e-14);
 }
 
 /* ASUM is not piecewise linear (quadrature): A = x on [0,1] at 1 and
@@ -293,7 +272,7 @@ static void test_asum(void) {
   PAIR(&b, 1.0, 0.5, 1, ta, tb);
   b.vars[1].accu = FZ_SNORM_ASUM;
   b.blocks[0].act = FZ_TNORM_PROD;
-  NEAR(eval1(&b, 0.3), 9.0 / 16.0, 1e-12);
+  CLOSE(eval1(&b, 0.3), 9.0 / 16.0, 1e-12);
 }
 
 /* Where the terms do not overlap, every accumulation equals MAX: COG of
@@ -306,7 +285,7 @@ static void test_snorm_disjoint(void) {
   PAIR(&b, 1.0, 0.5, 5, ta, tb);
   for (int s = 0; s < FZ_SNORM_COUNT; s++) {
     b.vars[1].accu = (uint8_t)s;
-    NEAR(eval1(&b, 0.3), 16.0 / 7.0, 1e-11);
+    CLOSE(eval1(&b, 0.3), 16.0 / 7.0, 1e-11);
   }
 }
 
@@ -319,7 +298,7 @@ static void test_coa(void) {
   unsigned t = PTS(&b, "T", 0, 0, 1, 1, 4, 0);
   rule1(&b, 0, 0, 1, t);
   b.vars[1].method = FZ_METHOD_COA;
-  NEAR(eval1(&b, 1.0), 4.0 - sqrt(6.0), 1e-14);
+  CLOSE(eval1(&b, 1.0), 4.0 - sqrt(6.0), 1e-14);
 }
 
 /* Two plateaus at the same height: A = (0,0)(1,1)(2,1)(3,0) and
@@ -334,27 +313,27 @@ static void test_maxima(void) {
   rule1(&b, 0, 0, 1, ta);
   rule1(&b, 0, 0, 1, tb);
   b.vars[1].method = FZ_METHOD_LM;
-  NEAR(eval1(&b, 0.8), 0.8, 1e-14);
+  CLOSE(eval1(&b, 0.8), 0.8, 1e-14);
   b.vars[1].method = FZ_METHOD_RM;
-  NEAR(eval1(&b, 0.8), 6.2, 1e-14);
+  CLOSE(eval1(&b, 0.8), 6.2, 1e-14);
   b.vars[1].method = FZ_METHOD_MM;
-  NEAR(eval1(&b, 0.8), 1.5, 1e-14);
+  CLOSE(eval1(&b, 0.8), 1.5, 1e-14);
   /* at degree .9 ... still plateaus; at 1 the second peak is a point */
   b.vars[1].method = FZ_METHOD_RM;
-  NEAR(eval1(&b, 1.0), 6.0, 1e-14);
+  CLOSE(eval1(&b, 1.0), 6.0, 1e-14);
   b.vars[1].method = FZ_METHOD_MM;
-  NEAR(eval1(&b, 1.0), 1.5, 1e-14);
+  CLOSE(eval1(&b, 1.0), 1.5, 1e-14);
   /* a rectangle's edges are its steps */
   mb r;
   single_model(&r, 0, 10);
   unsigned tr = PTS(&r, "R", 2, 0, 2, 1, 5, 1, 5, 0);
   rule1(&r, 0, 0, 1, tr);
   r.vars[1].method = FZ_METHOD_LM;
-  NEAR(eval1(&r, 0.5), 2.0, 0.0);
+  CLOSE(eval1(&r, 0.5), 2.0, 0.0);
   r.vars[1].method = FZ_METHOD_RM;
-  NEAR(eval1(&r, 0.5), 5.0, 0.0);
+  CLOSE(eval1(&r, 0.5), 5.0, 0.0);
   r.vars[1].method = FZ_METHOD_COG;
-  NEAR(eval1(&r, 0.5), 3.5, 1e-14);
+  CLOSE(eval1(&r, 0.5), 3.5, 1e-14);
 }
 
 /* (-2,0)(2,1)(6,0) on the range [0,10] is integrated over [0,6] only:
@@ -365,7 +344,7 @@ static void test_range_clip(void) {
   single_model(&b, 0, 10);
   unsigned t = PTS(&b, "T", -2, 0, 2, 1, 6, 0);
   rule1(&b, 0, 0, 1, t);
-  NEAR(eval1(&b, 1.0), 50.0 / 21.0, 1e-14);
+  CLOSE(eval1(&b, 1.0), 50.0 / 21.0, 1e-14);
   /* a left shoulder (0,1)(4,0) extends with 1 to the left of the range: on
    * [-2, 4] the aggregate is 1 on [-2,0] then 1 - x/4: area 2 + 2,
    * moment -2 + 8/3 - ... : int_{-2}^0 x = -2, int_0^4 x(1-x/4) = 8 - 16/3,
@@ -374,7 +353,7 @@ static void test_range_clip(void) {
   single_model(&s, -2, 4);
   unsigned ts = PTS(&s, "S", 0, 1, 4, 0);
   rule1(&s, 0, 0, 1, ts);
-  NEAR(eval1(&s, 1.0), 1.0 / 6.0, 1e-14);
+  CLOSE(eval1(&s, 1.0), 1.0 / 6.0, 1e-14);
 }
 
 /* Defaults: no rule fires (x = 0), or the fired term lies outside the
@@ -388,24 +367,24 @@ static void test_defaults(void) {
   b.vars[1].default_kind = FZ_DEFAULT_VALUE;
   b.vars[1].default_value = 7.0;
   double x = 0.0;
-  NEAR(eval_opt(&b, NULL, &x, -1.0), 7.0, 0.0);
+  CLOSE(eval_opt(&b, NULL, &x, -1.0), 7.0, 0.0);
   b.vars[1].default_kind = FZ_DEFAULT_NAN;
   ASSERT(isnan(eval_opt(&b, NULL, &x, -1.0)));
   b.vars[1].default_kind = FZ_DEFAULT_NC;
-  NEAR(eval_opt(&b, NULL, &x, 3.25), 3.25, 0.0);
+  CLOSE(eval_opt(&b, NULL, &x, 3.25), 3.25, 0.0);
   /* zero area */
   b.concls[0].term = (uint16_t)far;
   b.vars[1].default_kind = FZ_DEFAULT_VALUE;
   x = 1.0;
-  NEAR(eval_opt(&b, NULL, &x, -1.0), 7.0, 0.0);
+  CLOSE(eval_opt(&b, NULL, &x, -1.0), 7.0, 0.0);
   b.vars[1].method = FZ_METHOD_LM;
-  NEAR(eval_opt(&b, NULL, &x, -1.0), 7.0, 0.0);
+  CLOSE(eval_opt(&b, NULL, &x, -1.0), 7.0, 0.0);
   /* NaN input: DEFAULT (NC keeps) */
   b.concls[0].term = (uint16_t)t;
   x = (double)NAN;
-  NEAR(eval_opt(&b, NULL, &x, -1.0), 7.0, 0.0);
+  CLOSE(eval_opt(&b, NULL, &x, -1.0), 7.0, 0.0);
   b.vars[1].default_kind = FZ_DEFAULT_NC;
-  NEAR(eval_opt(&b, NULL, &x, 4.5), 4.5, 0.0);
+  CLOSE(eval_opt(&b, NULL, &x, 4.5), 4.5, 0.0);
 }
 
 /* Inputs are clamped to their range: x = 5 acts as x = 1, x = -3 as 0. */
@@ -416,44 +395,44 @@ static void test_clamp(void) {
   rule1(&b, 0, 0, 1, t);
   b.vars[1].default_kind = FZ_DEFAULT_VALUE;
   b.vars[1].default_value = -5.0;
-  NEAR(eval1(&b, 5.0), eval1(&b, 1.0), 0.0);
-  NEAR(eval1(&b, -3.0), -5.0, 0.0);
+  CLOSE(eval1(&b, 5.0), eval1(&b, 1.0), 0.0);
+  CLOSE(eval1(&b, -3.0), -5.0, 0.0);
 }
 
 static void test_norms(void) {
-  NEAR(fz_tnorm_apply(FZ_TNORM_MIN, 0.3, 0.6), 0.3, 0.0);
-  NEAR(fz_tnorm_apply(FZ_TNORM_PROD, 0.3, 0.6), 0.18, 1e-15);
-  NEAR(fz_tnorm_apply(FZ_TNORM_BDIF, 0.3, 0.6), 0.0, 0.0);
-  NEAR(fz_tnorm_apply(FZ_TNORM_BDIF, 0.7, 0.6), 0.3, 1e-15);
-  NEAR(fz_tnorm_apply(FZ_TNORM_EPROD, 0.3, 0.6), 0.18 / 1.28, 1e-15);
-  NEAR(fz_tnorm_apply(FZ_TNORM_HPROD, 0.3, 0.6), 0.25, 1e-15);
-  NEAR(fz_tnorm_apply(FZ_TNORM_HPROD, 0.0, 0.0), 0.0, 0.0);
-  NEAR(fz_tnorm_apply(FZ_TNORM_DPROD, 1.0, 0.6), 0.6, 0.0);
-  NEAR(fz_tnorm_apply(FZ_TNORM_DPROD, 0.3, 1.0), 0.3, 0.0);
-  NEAR(fz_tnorm_apply(FZ_TNORM_DPROD, 0.3, 0.6), 0.0, 0.0);
-  NEAR(fz_tnorm_apply(FZ_TNORM_NMIN, 0.7, 0.6), 0.6, 0.0);
-  NEAR(fz_tnorm_apply(FZ_TNORM_NMIN, 0.3, 0.6), 0.0, 0.0);
-  NEAR(fz_snorm_apply(FZ_SNORM_MAX, 0.3, 0.6), 0.6, 0.0);
-  NEAR(fz_snorm_apply(FZ_SNORM_ASUM, 0.3, 0.6), 0.72, 1e-15);
-  NEAR(fz_snorm_apply(FZ_SNORM_BSUM, 0.3, 0.6), 0.9, 1e-15);
-  NEAR(fz_snorm_apply(FZ_SNORM_BSUM, 0.7, 0.6), 1.0, 0.0);
-  NEAR(fz_snorm_apply(FZ_SNORM_ESUM, 0.3, 0.6), 0.9 / 1.18, 1e-15);
-  NEAR(fz_snorm_apply(FZ_SNORM_HSUM, 0.3, 0.6), 0.54 / 0.82, 1e-15);
-  NEAR(fz_snorm_apply(FZ_SNORM_HSUM, 1.0, 1.0), 1.0, 0.0);
-  NEAR(fz_snorm_apply(FZ_SNORM_DSUM, 0.0, 0.6), 0.6, 0.0);
-  NEAR(fz_snorm_apply(FZ_SNORM_DSUM, 0.3, 0.6), 1.0, 0.0);
-  NEAR(fz_snorm_apply(FZ_SNORM_NMAX, 0.3, 0.6), 0.6, 0.0);
-  NEAR(fz_snorm_apply(FZ_SNORM_NMAX, 0.7, 0.6), 1.0, 0.0);
-  NEAR(fz_snorm_apply(FZ_SNORM_NSUM, 0.3, 0.6), 0.9, 1e-15);
-  NEAR(fz_snorm_apply(FZ_SNORM_NSUM, 0.7, 0.6), 1.0, 0.0);
-  NEAR(fz_hedge_apply(FZ_HEDGE_NOT, 0.25), 0.75, 0.0);
-  NEAR(fz_hedge_apply(FZ_HEDGE_VERY, 0.25), 0.0625, 0.0);
-  NEAR(fz_hedge_apply(FZ_HEDGE_SOMEWHAT, 0.81), 0.9, 1e-15);
-  NEAR(fz_hedge_apply(FZ_HEDGE_EXTREMELY, 0.25), 0.125, 0.0);
-  NEAR(fz_hedge_apply(FZ_HEDGE_EXTREMELY, 0.75), 0.875, 0.0);
-  NEAR(fz_hedge_apply(FZ_HEDGE_SELDOM, 0.32), 0.4, 1e-15);
-  NEAR(fz_hedge_apply(FZ_HEDGE_SELDOM, 0.68), 0.6, 1e-15);
-  NEAR(fz_hedge_apply(FZ_HEDGE_ANY, 0.3), 1.0, 0.0);
+  CLOSE(fz_tnorm_apply(FZ_TNORM_MIN, 0.3, 0.6), 0.3, 0.0);
+  CLOSE(fz_tnorm_apply(FZ_TNORM_PROD, 0.3, 0.6), 0.18, 1e-15);
+  CLOSE(fz_tnorm_apply(FZ_TNORM_BDIF, 0.3, 0.6), 0.0, 0.0);
+  CLOSE(fz_tnorm_apply(FZ_TNORM_BDIF, 0.7, 0.6), 0.3, 1e-15);
+  CLOSE(fz_tnorm_apply(FZ_TNORM_EPROD, 0.3, 0.6), 0.18 / 1.28, 1e-15);
+  CLOSE(fz_tnorm_apply(FZ_TNORM_HPROD, 0.3, 0.6), 0.25, 1e-15);
+  CLOSE(fz_tnorm_apply(FZ_TNORM_HPROD, 0.0, 0.0), 0.0, 0.0);
+  CLOSE(fz_tnorm_apply(FZ_TNORM_DPROD, 1.0, 0.6), 0.6, 0.0);
+  CLOSE(fz_tnorm_apply(FZ_TNORM_DPROD, 0.3, 1.0), 0.3, 0.0);
+  CLOSE(fz_tnorm_apply(FZ_TNORM_DPROD, 0.3, 0.6), 0.0, 0.0);
+  CLOSE(fz_tnorm_apply(FZ_TNORM_NMIN, 0.7, 0.6), 0.6, 0.0);
+  CLOSE(fz_tnorm_apply(FZ_TNORM_NMIN, 0.3, 0.6), 0.0, 0.0);
+  CLOSE(fz_snorm_apply(FZ_SNORM_MAX, 0.3, 0.6), 0.6, 0.0);
+  CLOSE(fz_snorm_apply(FZ_SNORM_ASUM, 0.3, 0.6), 0.72, 1e-15);
+  CLOSE(fz_snorm_apply(FZ_SNORM_BSUM, 0.3, 0.6), 0.9, 1e-15);
+  CLOSE(fz_snorm_apply(FZ_SNORM_BSUM, 0.7, 0.6), 1.0, 0.0);
+  CLOSE(fz_snorm_apply(FZ_SNORM_ESUM, 0.3, 0.6), 0.9 / 1.18, 1e-15);
+  CLOSE(fz_snorm_apply(FZ_SNORM_HSUM, 0.3, 0.6), 0.54 / 0.82, 1e-15);
+  CLOSE(fz_snorm_apply(FZ_SNORM_HSUM, 1.0, 1.0), 1.0, 0.0);
+  CLOSE(fz_snorm_apply(FZ_SNORM_DSUM, 0.0, 0.6), 0.6, 0.0);
+  CLOSE(fz_snorm_apply(FZ_SNORM_DSUM, 0.3, 0.6), 1.0, 0.0);
+  CLOSE(fz_snorm_apply(FZ_SNORM_NMAX, 0.3, 0.6), 0.6, 0.0);
+  CLOSE(fz_snorm_apply(FZ_SNORM_NMAX, 0.7, 0.6), 1.0, 0.0);
+  CLOSE(fz_snorm_apply(FZ_SNORM_NSUM, 0.3, 0.6), 0.9, 1e-15);
+  CLOSE(fz_snorm_apply(FZ_SNORM_NSUM, 0.7, 0.6), 1.0, 0.0);
+  CLOSE(fz_hedge_apply(FZ_HEDGE_NOT, 0.25), 0.75, 0.0);
+  CLOSE(fz_hedge_apply(FZ_HEDGE_VERY, 0.25), 0.0625, 0.0);
+  CLOSE(fz_hedge_apply(FZ_HEDGE_SOMEWHAT, 0.81), 0.9, 1e-15);
+  CLOSE(fz_hedge_apply(FZ_HEDGE_EXTREMELY, 0.25), 0.125, 0.0);
+  CLOSE(fz_hedge_apply(FZ_HEDGE_EXTREMELY, 0.75), 0.875, 0.0);
+  CLOSE(fz_hedge_apply(FZ_HEDGE_SELDOM, 0.32), 0.4, 1e-15);
+  CLOSE(fz_hedge_apply(FZ_HEDGE_SELDOM, 0.68), 0.6, 1e-15);
+  CLOSE(fz_hedge_apply(FZ_HEDGE_ANY, 0.3), 1.0, 0.0);
 }
 
 /* Premise code: AND/OR per block, NOT, hedges, weights.  Two inputs with
@@ -479,18 +458,18 @@ static void test_premise(void) {
   concl(&b, 2, ty, 0, NULL);
   rule_end(&b);
   double in[2] = {0.3, 0.6};
-  NEAR(fz_rule_degree(&b.m, 0, in), 0.36, 1e-15);
+  CLOSE(fz_rule_degree(&b.m, 0, in), 0.36, 1e-15);
   b.blocks[0].and_op = FZ_TNORM_PROD;
   b.blocks[0].or_op = FZ_SNORM_ASUM;
   /* .3 * .4 = .12; .12 + .36 - .0432 = .4368 */
-  NEAR(fz_rule_degree(&b.m, 0, in), 0.4368, 1e-15);
+  CLOSE(fz_rule_degree(&b.m, 0, in), 0.4368, 1e-15);
   /* the output T = ramp clipped at .18: area .5 - .18^2/2 = .4838;
    * moment = int_0^.18 x^2 + .18 (1 - .18^2)/2 = .18^3/3 + .09 (1 - .0324) */
   b.blocks[0].and_op = FZ_TNORM_MIN;
   b.blocks[0].or_op = FZ_SNORM_MAX;
   double area = 0.18 * 1.0 - 0.18 * 0.18 / 2.0;
   double mom = 0.18 * 0.18 * 0.18 / 3.0 + 0.09 * (1.0 - 0.0324);
-  NEAR(eval_opt(&b, NULL, in, -1), mom / area, 1e-14);
+  CLOSE(eval_opt(&b, NULL, in, -1), mom / area, 1e-14);
 }
 
 /* fuzzylite 6 applies a consequent's hedges to the activation degree:
@@ -507,7 +486,7 @@ static void test_hedged_consequent(void) {
   single_model(&c, 0, 10);
   unsigned t2 = PTS(&c, "T", 0, 0, 2, 1, 4, 1, 10, 0);
   rule1(&c, 0, 0, 1, t2);
-  NEAR(eval1(&b, 0.6), eval1(&c, 0.36), 1e-15);
+  CLOSE(eval1(&b, 0.6), eval1(&c, 0.36), 1e-15);
 }
 
 /* Chained rules: a premise on an output reads the degree its term has been
@@ -528,7 +507,7 @@ static void test_chained(void) {
   single_model(&c, 0, 10);
   unsigned t2 = PTS(&c, "T", 0, 0, 2, 1, 4, 1, 10, 0);
   rule1(&c, 0, 0, 1, t2);
-  NEAR(eval1(&b, 0.7), eval1(&c, 0.7), 1e-15);
+  CLOSE(eval1(&b, 0.7), eval1(&c, 0.7), 1e-15);
 }
 
 /* Gaussian output (mean 3, sigma 1) fully fired on [0, 10]: the centroid is
@@ -548,28 +527,28 @@ static void test_gaussian(void) {
   rule1(&b, 0, 0, 1, t);
   double sq = sqrt(2.0 * 3.14159265358979323846);
   double want = 3.0 + (phi(-3.0) - phi(7.0)) / (sq * (Phi(7.0) - Phi(-3.0)));
-  NEAR(eval1(&b, 1.0), want, 1e-10 * want);
+  CLOSE(eval1(&b, 1.0), want, 1e-10 * want);
   /* clipped at .5: area = 2 s * .5 + 2 * sq * (Phi(-s) - Phi(-3)) over
    * [0, 3 - s] and [3 + s, 6] (same by symmetry) + sq (Phi(7) - Phi(3))
    * over [6, 10]; moment about 3 only from [6, 10]: phi(3) - phi(7) */
   double s = sqrt(2.0 * log(2.0));
   double area = s + 2.0 * sq * (Phi(-s) - Phi(-3.0)) + sq * (Phi(7.0) - Phi(3.0));
   double mom = phi(3.0) - phi(7.0);
-  NEAR(eval1(&b, 0.5), 3.0 + mom / area, 1e-10 * 3.0);
+  CLOSE(eval1(&b, 0.5), 3.0 + mom / area, 1e-10 * 3.0);
   /* COA of the full Gaussian: Phi(b) - Phi(-3) = (Phi(7) - Phi(-3)) / 2 */
   b.vars[1].method = FZ_METHOD_COA;
   double target = Phi(-3.0) + 0.5 * (Phi(7.0) - Phi(-3.0));
   double got = eval1(&b, 1.0);
-  NEAR(Phi(got - 3.0), target, 1e-12);
+  CLOSE(Phi(got - 3.0), target, 1e-12);
   /* maxima of the clipped one: the plateau [3 - s, 3 + s] */
   b.vars[1].method = FZ_METHOD_LM;
-  NEAR(eval1(&b, 0.5), 3.0 - s, 1e-9);
+  CLOSE(eval1(&b, 0.5), 3.0 - s, 1e-9);
   b.vars[1].method = FZ_METHOD_RM;
-  NEAR(eval1(&b, 0.5), 3.0 + s, 1e-9);
+  CLOSE(eval1(&b, 0.5), 3.0 + s, 1e-9);
   b.vars[1].method = FZ_METHOD_MM;
-  NEAR(eval1(&b, 0.5), 3.0, 1e-9);
+  CLOSE(eval1(&b, 0.5), 3.0, 1e-9);
   b.vars[1].method = FZ_METHOD_MM; /* unclipped: the peak */
-  NEAR(eval1(&b, 1.0), 3.0, 1e-6);
+  CLOSE(eval1(&b, 1.0), 3.0, 1e-6);
 }
 
 /* Maxima of smooth shapes are the shapes' own: a flat-topped Bell (centre
@@ -583,22 +562,22 @@ static void test_smooth_maxima(void) {
   rule1(&b, 0, 0, 1, t);
   for (int meth = FZ_METHOD_LM; meth <= FZ_METHOD_MM; meth++) {
     b.vars[1].method = (uint8_t)meth;
-    NEAR(eval1(&b, 1.0), 5.0, 0.0);
+    CLOSE(eval1(&b, 1.0), 5.0, 0.0);
   }
   b.vars[1].method = FZ_METHOD_LM;
-  NEAR(eval1(&b, 0.5), 4.0, 1e-12);
+  CLOSE(eval1(&b, 0.5), 4.0, 1e-12);
   b.vars[1].method = FZ_METHOD_RM;
-  NEAR(eval1(&b, 0.5), 6.0, 1e-12);
+  CLOSE(eval1(&b, 0.5), 6.0, 1e-12);
   mb g;
   single_model(&g, 0, 10);
   unsigned sg = SHAPE(&g, "S", FZ_SHAPE_SIGMOID, 3.0, 2.0);
   rule1(&g, 0, 0, 1, sg);
   g.vars[1].method = FZ_METHOD_LM;
-  NEAR(eval1(&g, 1.0), 10.0, 0.0);
+  CLOSE(eval1(&g, 1.0), 10.0, 0.0);
   /* clipped at .5 from the inflection on: LM 3, RM 10, MM 6.5 */
-  NEAR(eval1(&g, 0.5), 3.0, 1e-12);
+  CLOSE(eval1(&g, 0.5), 3.0, 1e-12);
   g.vars[1].method = FZ_METHOD_MM;
-  NEAR(eval1(&g, 0.5), 6.5, 1e-12);
+  CLOSE(eval1(&g, 0.5), 6.5, 1e-12);
 }
 
 /* Sampled mode, by hand: T = (0,0)(1.2,1)(4,0) on [0,4], N = 4.
@@ -614,29 +593,29 @@ static void test_sampled(void) {
   double x = 1.0;
   double sw = tri(.5) + tri(1.5) + tri(2.5) + tri(3.5);
   double sxw = .5 * tri(.5) + 1.5 * tri(1.5) + 2.5 * tri(2.5) + 3.5 * tri(3.5);
-  NEAR(eval_opt(&b, &o, &x, -1), sxw / sw, 1e-15);
+  CLOSE(eval_opt(&b, &o, &x, -1), sxw / sw, 1e-15);
   o.rule = FZ_SAMPLE_LEFT;
   sw = tri(0) + tri(1) + tri(2) + tri(3);
   sxw = 1 * tri(1) + 2 * tri(2) + 3 * tri(3);
-  NEAR(eval_opt(&b, &o, &x, -1), sxw / sw, 1e-15);
+  CLOSE(eval_opt(&b, &o, &x, -1), sxw / sw, 1e-15);
   o.rule = FZ_SAMPLE_EDGES;
   sw = tri(0) + tri(4.0 / 3) + tri(8.0 / 3) + tri(4);
   sxw = 4.0 / 3 * tri(4.0 / 3) + 8.0 / 3 * tri(8.0 / 3);
-  NEAR(eval_opt(&b, &o, &x, -1), sxw / sw, 1e-15);
+  CLOSE(eval_opt(&b, &o, &x, -1), sxw / sw, 1e-15);
   /* fuzzylite's bisector on 4 midpoints: left .5 (a=tri(.5)=.4167), then
    * right 3.5 (.1786), right 2.5 (.5357, total .7143 > .4167), left 1.5:
    * la = .4167 + .8929, ra = .7143; result (la*2.5 + ra*1.5) / (la + ra) */
   o.rule = FZ_SAMPLE_MIDPOINT;
   b.vars[1].method = FZ_METHOD_COA;
   double la = tri(.5) + tri(1.5), ra = tri(3.5) + tri(2.5);
-  NEAR(eval_opt(&b, &o, &x, -1), (la * 2.5 + ra * 1.5) / (la + ra), 1e-15);
+  CLOSE(eval_opt(&b, &o, &x, -1), (la * 2.5 + ra * 1.5) / (la + ra), 1e-15);
   /* the fuzzylite rule threshold: a degree of 1e-7 does not fire */
   b.vars[1].method = FZ_METHOD_COG;
   b.vars[1].default_kind = FZ_DEFAULT_VALUE;
   b.vars[1].default_value = 9;
   x = 1e-7;
   o.min_degree = 1e-6;
-  NEAR(eval_opt(&b, &o, &x, -1), 9.0, 0.0);
+  CLOSE(eval_opt(&b, &o, &x, -1), 9.0, 0.0);
   x = 1e-6;
   ASSERT(eval_opt(&b, &o, &x, -1) != 9.0);
   x = 1e-7;
@@ -659,9 +638,9 @@ static void test_singletons_sugeno(void) {
   rule1(&b, 0, dn, 1, s2);
   b.vars[1].method = FZ_METHOD_COGS;
   /* x = .75: (.75 * 2 + .25 * 8) / 1 = 3.5 */
-  NEAR(eval1(&b, 0.75), 3.5, 1e-15);
+  CLOSE(eval1(&b, 0.75), 3.5, 1e-15);
   b.vars[1].method = FZ_METHOD_COG; /* all singletons: as COGS */
-  NEAR(eval1(&b, 0.75), 3.5, 1e-15);
+  CLOSE(eval1(&b, 0.75), 3.5, 1e-15);
 
   mb s;
   mb_init(&s);
@@ -674,9 +653,9 @@ static void test_singletons_sugeno(void) {
   rule1(&s, 0, sdn, 1, c2);
   rule1(&s, 0, sup, 1, lin);
   s.vars[1].method = FZ_METHOD_WAVG;
-  NEAR(eval1(&s, 0.75), 0.25 * 2 + 0.75 * 3.25, 1e-15);
+  CLOSE(eval1(&s, 0.75), 0.25 * 2 + 0.75 * 3.25, 1e-15);
   s.vars[1].method = FZ_METHOD_WSUM;
-  NEAR(eval1(&s, 0.75), 0.25 * 2 + 0.75 * 3.25, 1e-15);
+  CLOSE(eval1(&s, 0.75), 0.25 * 2 + 0.75 * 3.25, 1e-15);
 }
 
 /* Membership of the smooth shapes at a few points, from their formulas. */
@@ -697,33 +676,33 @@ static void test_shapes(void) {
   unsigned gp = SHAPE(&b, "gp", FZ_SHAPE_GAUSSIANPRODUCT, 4.0, 1.0, 6.0, 2.0);
   unsigned pts = PTS(&b, "pts", 1, 0, 2, 1, 2, 0.5, 3, 0.5);
   const fz_model *m = &b.m;
-  NEAR(fz_membership(m, g, 7.0, NULL), exp(-0.5), 1e-15);
-  NEAR(fz_membership(m, bell, 7.0, NULL), 0.5, 1e-15);
-  NEAR(fz_membership(m, bell, 6.0, NULL), 1.0 / (1.0 + pow(0.5, 6.0)), 1e-15);
-  NEAR(fz_membership(m, ss, 3.0, NULL), 2.0 * 0.25 * 0.25, 1e-15);
-  NEAR(fz_membership(m, ss, 5.0, NULL), 1.0 - 2.0 * 0.25 * 0.25, 1e-15);
-  NEAR(fz_membership(m, zs, 3.0, NULL), 1.0 - 2.0 * 0.25 * 0.25, 1e-15);
-  NEAR(fz_membership(m, zs, 7.0, NULL), 0.0, 0.0);
-  NEAR(fz_membership(m, pi, 2.0, NULL), 0.5, 1e-15);
-  NEAR(fz_membership(m, pi, 4.0, NULL), 1.0, 0.0);
-  NEAR(fz_membership(m, pi, 7.5, NULL), 2.0 * 0.25 * 0.25, 1e-15);
-  NEAR(fz_membership(m, co, 6.0, NULL), 0.5, 1e-15);
-  NEAR(fz_membership(m, co, 7.5, NULL), 0.0, 0.0);
-  NEAR(fz_membership(m, cc, 4.0, NULL), 2.0 / 3.0, 1e-16); /* (6-2)/(12-2-4) */
-  NEAR(fz_membership(m, cc, 7.0, NULL), 1.0, 0.0);
-  NEAR(fz_membership(m, cd, 4.0, NULL), 2.0 / 3.0, 1e-16); /* (6-2)/(6-4+4) */
-  NEAR(fz_membership(m, sp, 6.0, NULL), exp(-5.0), 1e-15);
-  NEAR(fz_membership(m, sd, 5.0, NULL),
+  CLOSE(fz_membership(m, g, 7.0, NULL), exp(-0.5), 1e-15);
+  CLOSE(fz_membership(m, bell, 7.0, NULL), 0.5, 1e-15);
+  CLOSE(fz_membership(m, bell, 6.0, NULL), 1.0 / (1.0 + pow(0.5, 6.0)), 1e-15);
+  CLOSE(fz_membership(m, ss, 3.0, NULL), 2.0 * 0.25 * 0.25, 1e-15);
+  CLOSE(fz_membership(m, ss, 5.0, NULL), 1.0 - 2.0 * 0.25 * 0.25, 1e-15);
+  CLOSE(fz_membership(m, zs, 3.0, NULL), 1.0 - 2.0 * 0.25 * 0.25, 1e-15);
+  CLOSE(fz_membership(m, zs, 7.0, NULL), 0.0, 0.0);
+  CLOSE(fz_membership(m, pi, 2.0, NULL), 0.5, 1e-15);
+  CLOSE(fz_membership(m, pi, 4.0, NULL), 1.0, 0.0);
+  CLOSE(fz_membership(m, pi, 7.5, NULL), 2.0 * 0.25 * 0.25, 1e-15);
+  CLOSE(fz_membership(m, co, 6.0, NULL), 0.5, 1e-15);
+  CLOSE(fz_membership(m, co, 7.5, NULL), 0.0, 0.0);
+  CLOSE(fz_membership(m, cc, 4.0, NULL), 2.0 / 3.0, 1e-16); /* (6-2)/(12-2-4) */
+  CLOSE(fz_membership(m, cc, 7.0, NULL), 1.0, 0.0);
+  CLOSE(fz_membership(m, cd, 4.0, NULL), 2.0 / 3.0, 1e-16); /* (6-2)/(6-4+4) */
+  CLOSE(fz_membership(m, sp, 6.0, NULL), exp(-5.0), 1e-15);
+  CLOSE(fz_membership(m, sd, 5.0, NULL),
        fabs(1.0 / (1.0 + exp(-4.0)) - 1.0 / (1.0 + exp(8.0))), 1e-15);
-  NEAR(fz_membership(m, spr, 5.0, NULL),
+  CLOSE(fz_membership(m, spr, 5.0, NULL),
        1.0 / (1.0 + exp(-4.0)) / (1.0 + exp(-8.0)), 1e-15);
-  NEAR(fz_membership(m, gp, 5.0, NULL), 1.0, 0.0);
-  NEAR(fz_membership(m, gp, 3.0, NULL), exp(-0.5), 1e-15);
-  NEAR(fz_membership(m, gp, 8.0, NULL), exp(-0.5), 1e-15);
-  NEAR(fz_membership(m, pts, 0.0, NULL), 0.0, 0.0);   /* left of the first */
-  NEAR(fz_membership(m, pts, 1.5, NULL), 0.5, 0.0);
-  NEAR(fz_membership(m, pts, 2.0, NULL), 1.0, 0.0);   /* step: the larger */
-  NEAR(fz_membership(m, pts, 9.0, NULL), 0.5, 0.0);   /* right of the last */
+  CLOSE(fz_membership(m, gp, 5.0, NULL), 1.0, 0.0);
+  CLOSE(fz_membership(m, gp, 3.0, NULL), exp(-0.5), 1e-15);
+  CLOSE(fz_membership(m, gp, 8.0, NULL), exp(-0.5), 1e-15);
+  CLOSE(fz_membership(m, pts, 0.0, NULL), 0.0, 0.0);   /* left of the first */
+  CLOSE(fz_membership(m, pts, 1.5, NULL), 0.5, 0.0);
+  CLOSE(fz_membership(m, pts, 2.0, NULL), 1.0, 0.0);   /* step: the larger */
+  CLOSE(fz_membership(m, pts, 9.0, NULL), 0.5, 0.0);   /* right of the last */
 }
 
 /* Random piecewise-linear models: the exact COG and COA against 400000
@@ -790,7 +769,7 @@ static void test_workspace(void) {
   ASSERT(need > 0 && need <= sizeof ws);
   ASSERT(fz_eval(&b.m, NULL, &in, &out, ws, need - 1) == -1);
   ASSERT(fz_eval(&b.m, NULL, &in, &out, ws + 1, need) == 0); /* misaligned is fine */
-  NEAR(out, 14.0 / 3.0, 1e-14);
+  CLOSE(out, 14.0 / 3.0, 1e-14);
 }
 
 int main(void) {
@@ -817,6 +796,5 @@ int main(void) {
   test_shapes();
   test_random_pl();
   test_workspace();
-  printf("%d checks, %d failures\n", checks, failures);
-  return failures != 0;
+  return check_summary("fz_eval_test");
 }

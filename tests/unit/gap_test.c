@@ -12,13 +12,7 @@
 
 #include "evsim.h"
 
-static int checks, failures;
-#define ASSERT(e) do { checks++; if (!(e)) { failures++; \
-  fprintf(stderr, "%s:%d: assertion failed: %s\n", __FILE__, __LINE__, #e); } } while (0)
-#define CLOSE(got, want, tol) do { double g_ = (got), w_ = (want); checks++; \
-  if (!(fabs(g_ - w_) <= (tol))) { failures++; \
-    fprintf(stderr, "%s:%d: %s = %.12g, want %.12g (tol %g)\n", __FILE__, __LINE__, \
-            #got, g_, w_, (double)(tol)); } } while (0)
+#include "check.h"
 
 static double parab(void *ctx, double x) { (void)ctx; return (x - 1.7) * (x - 1.7) + 3; }
 static double vee(void *ctx, double x) { (void)ctx; return fabs(x - 2); }
@@ -453,6 +447,5 @@ int main(void)
   test_stats();
   test_kernel();
   test_weather();
-  printf("gap_test: %d checks, %d failures\n", checks, failures);
-  return failures != 0;
+  return check_summary("gap_test");
 }
