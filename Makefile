@@ -42,7 +42,7 @@ RUNTIME_EV_OBJ = $(RUNTIME_EV_SRC:%.c=$(B)/obj/%.o)
 
 # ---------------------------------------------------------------- fclc
 # lexer.l -> parser.y -> ast -> sema -> flat model (runtime/fz_model.h) -> back ends
-FCLC_SRC = fclc/main.c fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info.c
+FCLC_SRC = fclc/main.c fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info.c fclc/fileio.c
 # `fclc eval` (fld.c, eval.c) joins when its files exist; main.c has weak
 # fallbacks for cmd_eval and cmd_compile, so the front end links without them.
 FCLC_SRC += $(wildcard fclc/fld.c fclc/eval.c)
@@ -71,7 +71,7 @@ $(B)/fclc: $(FCLC_OBJ) $(RUNTIME_FZ_OBJ)
 
 # The front end without the commands: fclc_load and fclc_check_buffer, for
 # unit tests and the fuzz target.
-FCLC_FE_SRC = fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info.c
+FCLC_FE_SRC = fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info.c fclc/fileio.c
 FCLC_FE_OBJ = $(FCLC_FE_SRC:%.c=$(B)/obj/%.o) $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o
 
 # make bench: the front end's time on the 770-rule FLmRB, from memory.
@@ -164,8 +164,8 @@ $(B)/obj/evsim/beta.o: $(B)/gen/flmrb.h
 $(B)/obj/evsim/beta.o: CPPFLAGS += -DEVSIM_COMPILED_FLMRB \
                                    -DEVSIM_FLMRB_FCL='"$(CURDIR)/models/flmrb.fcl"'
 
-$(B)/evsim: $(EVSIM_OBJ) $(B)/obj/evsim/fclc_loader.o $(EVSIM_FLMRB_OBJ) $(RUNTIME_EV_OBJ) \
-            $(RUNTIME_FZ_OBJ)
+$(B)/evsim: $(EVSIM_OBJ) $(B)/obj/evsim/fclc_loader.o $(B)/obj/fclc/fileio.o $(EVSIM_FLMRB_OBJ) \
+            $(RUNTIME_EV_OBJ) $(RUNTIME_FZ_OBJ)
 	$(CC) $(LDFLAGS) -o $@ $^ $(EVSIM_LIBS)
 
 # The README's quick start: the demo trip under full and fuzzy regeneration,
@@ -226,7 +226,7 @@ $(B)/obj/tests/unit/fclc_jfl_test.o: $(B)/gen/parser.h
 TEST_BINS += $(B)/evsim_signal_test
 $(B)/obj/tests/unit/evsim_signal_test.o: CPPFLAGS += -Ievsim
 $(B)/evsim_signal_test: $(B)/obj/tests/unit/evsim_signal_test.o $(B)/obj/evsim/signal.o \
-                        $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o
+                        $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o $(B)/obj/fclc/fileio.o
 	$(CC) $(LDFLAGS) -o $@ $^ -lcsv -lm
 
 # evsim gap: statistics and the effect kernel against ev_step
@@ -234,7 +234,8 @@ $(B)/evsim_signal_test: $(B)/obj/tests/unit/evsim_signal_test.o $(B)/obj/evsim/s
 TEST_BINS += $(B)/gap_test
 $(B)/obj/tests/unit/gap_test.o: CPPFLAGS += -Ievsim
 $(B)/gap_test: $(B)/obj/tests/unit/gap_test.o $(B)/obj/evsim/gap_stats.o $(B)/obj/evsim/effects.o \
-               $(B)/obj/evsim/util.o $(B)/obj/evsim/vehicle_ini.o $(RUNTIME_EV_OBJ)
+               $(B)/obj/evsim/util.o $(B)/obj/evsim/vehicle_ini.o $(B)/obj/fclc/fileio.o \
+               $(RUNTIME_EV_OBJ)
 	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lm
 .PHONY: bench-gap
 bench: bench-gap

@@ -23,6 +23,7 @@
 #include <stdio.h>
 
 #include "ev.h"
+#include "fileio.h"
 
 /* double-typed NAN and INFINITY (the macros are float) */
 #define NAN_D ((double)NAN)
@@ -54,14 +55,17 @@ bool parse_double(const char *s, double *out);
 /* Directory part of a path ("." when it has none), freshly allocated. */
 char *path_dir(const char *path);
 
-/* An output file written atomically: to PATH.tmp.PID, renamed over PATH on
- * a clean close.  PATH "-" (or NULL) is stdout, written directly. */
+/* One output file, an output set of one (fclc/fileio.h): written beside
+ * PATH and renamed over it by out_close, only after standard output was
+ * flushed without error; "-" (or NULL) is stdout; special files are
+ * written in place.  Errors are reported here (diag_error).  A command with
+ * several outputs uses an fclc_outputs set, so that they land together. */
 typedef struct {
   FILE *fp;
-  char *path, *tmp;
+  fclc_outputs set;
 } outfile;
 FILE *out_open(outfile *o, const char *path);
-int out_close(outfile *o);    /* fflush/ferror/fclose/rename; 0 on success */
+int out_close(outfile *o);    /* stdout, then fflush/ferror/fclose/rename; 0 on success */
 void out_abort(outfile *o);   /* close and remove the temporary */
 
 /* ------------------------------------------------------------ trip.c */

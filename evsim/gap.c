@@ -2076,17 +2076,24 @@ int gap_analyse(gap_ctx *g, const gap_options *o)
   which(g);
   summary(g, &g->base, true, &g->sum1);
   if (!o->quiet) write_text(g, stdout);
-  /* the report first: when it fails, no JSON is left behind either */
-  int rc = o->report && gap_report(g, o->report) != 0;
-  if (o->json && rc == 0) {
-    outfile of;
-    FILE *fp = out_open(&of, o->json);
-    if (!fp) rc = 1;
-    else {
-      write_json(g, fp);
-      if (out_close(&of) != 0) rc = 1;
-    }
+  /* --report DIR and --json FILE are one output set (fclc/fileio.h): the
+   * report is drawn in a temporary directory, and both land together once
+   * standard output, too, was written */
+  fclc_outputs outs = { 0 };
+  const char *dir = o->report ? fclc_output_dir(&outs, o->report) : NULL;
+  FILE *fp = NULL;
+  if ((o->report && !dir) || (o->json && !(fp = fclc_output_file(&outs, o->json)))) {
+    diag_error(NULL, 0, "%s", outs.msg);
+    return 1;
   }
-  if (fflush(stdout) != 0 || ferror(stdout)) rc = 1;
-  return rc;
+  if (dir && gap_report(g, dir) != 0) {
+    fclc_output_discard(&outs);
+    return 1;
+  }
+  if (fp) write_json(g, fp);
+  if (fclc_output_commit(&outs) != 0) {
+    diag_error(NULL, 0, "%s", outs.msg);
+    return 1;
+  }
+  return 0;
 }

@@ -229,21 +229,14 @@ static bool inline_svg(FILE *fp, const char *dir, const char *name)
 {
   char buf[256];
   snprintf(buf, sizeof buf, "%s.svg", name);
-  char *p = path_in(dir, buf);
-  FILE *in = fopen(p, "rb");
-  if (!in) {
-    diag_error(p, 0, "cannot read: %s", strerror(errno));
+  char *p = path_in(dir, buf), msg[FCLC_IO_MSG];
+  size_t n;
+  char *s = fclc_read_file(p, &n, msg, sizeof msg);
+  if (!s) {
+    diag_error(NULL, 0, "%s", msg);
     free(p);
     return false;
   }
-  size_t cap = 1 << 16, n = 0, got;
-  char *s = xmalloc(cap + 1);
-  while ((got = fread(s + n, 1, cap - n, in)) > 0) {
-    n += got;
-    if (n == cap) s = xrealloc(s, (cap *= 2) + 1);
-  }
-  s[n] = 0;
-  fclose(in);
   const char *start = strstr(s, "<svg");
   if (!start) {
     diag_error(p, 0, "not an SVG file");

@@ -172,6 +172,7 @@ static int cmd_run(int argc, char **argv) {
   vehicle veh = {0};
   beta_source beta = {0};
   int rc = parse_run_args(argc, argv, &a), status = 0;
+  outfile of = {0}; /* -o: lands after the report on stdout was written */
   if (!rc && a.out && a.ntrips > 1)
     rc = usage("-o takes one trip");
   if (!rc && !vehicle_load(&veh, a.vehicle))
@@ -192,7 +193,6 @@ static int cmd_run(int argc, char **argv) {
     run_totals tot;
     sim_options so = {a.regen, &beta, a.soc0_pct};
     sample *s = NULL;
-    outfile of;
     double t0 = now_s(), t1, t2, t3, tr = 0;
     if (!load_trip(&t, a.trips[k], &a, &veh, &tr)) {
       status = 1;
@@ -209,13 +209,10 @@ static int cmd_run(int argc, char **argv) {
               "in %.2f ms = %.3g steps/s\n", t.path, 1e3 * tr, 1e3 * (t1 - t0 - tr), t.n,
               1e3 * (t3 - t2), (double)t.n / (t3 - t2));
     if (a.out) {
-      if (!out_open(&of, a.out)) {
+      if (!out_open(&of, a.out))
         status = 1;
-      } else {
+      else
         report_samples(of.fp, s, t.n);
-        if (out_close(&of) != 0)
-          status = 1;
-      }
       free(s);
     }
     if (status == 0 || a.ntrips > 1) {
@@ -237,6 +234,12 @@ static int cmd_run(int argc, char **argv) {
   if (fflush(stdout) != 0 || ferror(stdout)) {
     diag_error(NULL, 0, "error writing standard output");
     status = 1;
+  }
+  if (of.fp) {
+    if (status == 0)
+      status = out_close(&of) != 0;
+    else
+      out_abort(&of);
   }
   return status;
 }

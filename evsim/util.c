@@ -3,8 +3,10 @@
  *
  * Messages follow the GNU format (`file:line: error: message`) so editors
  * and CI logs can jump to the offending row of a log or key of a vehicle
- * file.  Output files go through a temporary and a rename so that a failed
- * run never leaves a half-written CSV or INI behind.
+ * file.  Output files are fclc/fileio.h's (shared with fclc): written to a
+ * temporary and renamed into place only when everything, standard output
+ * included, was written, so a failed run never leaves a half-written CSV or
+ * INI behind.
  */
 #include "evsim.h"
 
@@ -13,7 +15,6 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 static int nerrors;
 static bool quiet;
@@ -118,57 +119,22 @@ char *path_dir(const char *path) {
 }
 
 FILE *out_open(outfile *o, const char *path) {
-  size_t n;
-  o->path = o->tmp = NULL;
-  if (!path || strcmp(path, "-") == 0) {
-    o->fp = stdout;
-    return o->fp;
-  }
-  n = strlen(path) + 32;
-  o->path = xstrdup(path);
-  o->tmp = xmalloc(n);
-  snprintf(o->tmp, n, "%s.tmp.%ld", path, (long)getpid());
-  o->fp = fopen(o->tmp, "w");
-  if (!o->fp) {
-    diag_error(path, 0, "cannot write '%s': %s", o->tmp, strerror(errno));
-    free(o->path);
-    free(o->tmp);
-    o->path = o->tmp = NULL;
-  }
+  memset(o, 0, sizeof *o);
+  o->fp = fclc_output_file(&o->set, path);
+  if (!o->fp)
+    diag_error(NULL, 0, "%s", o->set.msg);
   return o->fp;
 }
 
 int out_close(outfile *o) {
-  int bad;
-  if (o->fp == stdout) {
-    bad = fflush(stdout) != 0 || ferror(stdout);
-    if (bad)
-      diag_error(NULL, 0, "error writing standard output");
-    return bad ? -1 : 0;
-  }
-  bad = fflush(o->fp) != 0;
-  bad |= ferror(o->fp) != 0;
-  bad |= fclose(o->fp) != 0;
   o->fp = NULL;
-  if (!bad && rename(o->tmp, o->path) != 0)
-    bad = 1;
-  if (bad) {
-    diag_error(o->path, 0, "cannot write: %s", strerror(errno));
-    remove(o->tmp);
-  }
-  free(o->path);
-  free(o->tmp);
-  o->path = o->tmp = NULL;
-  return bad ? -1 : 0;
+  if (fclc_output_commit(&o->set) == 0)
+    return 0;
+  diag_error(NULL, 0, "%s", o->set.msg);
+  return -1;
 }
 
 void out_abort(outfile *o) {
-  if (!o->fp || o->fp == stdout)
-    return;
-  fclose(o->fp);
   o->fp = NULL;
-  remove(o->tmp);
-  free(o->path);
-  free(o->tmp);
-  o->path = o->tmp = NULL;
+  fclc_output_discard(&o->set);
 }

@@ -7,21 +7,19 @@
  * Loads the model through the front end (fclc_load), then hands the flat
  * model to one printer (emit.h).  The C back ends write OUT.c and OUT.h (OUT.h
  * is OUT with .c replaced, or with .h appended); the others write OUT alone,
- * or standard output for `-o -`.  Every file is written to a temporary file
- * in the same directory and renamed over its final name only after the
- * printer finished and fflush/ferror/fclose all succeeded, so an error
- * leaves no file behind, half-written or otherwise.
+ * or standard output for `-o -`.  The files are one output set (fileio.h):
+ * both are checked before anything is written, and land together only after
+ * the printer finished and every write succeeded, so an error leaves no file
+ * behind, half-written or otherwise.
  */
-#define _POSIX_C_SOURCE 200809L /* mkstemp, fchmod, fdopen */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "emit.h"
 #include "fclc.h"
+#include "fileio.h"
 
 static const char *const kind_names[] = {
 #define X(e, name, h) name,
@@ -38,85 +36,6 @@ static const char usage[] =
   "usage: fclc compile MODEL.fcl -o OUT [--emit table|unrolled|fcl|fuzzylite|fis]\n"
   "                    [--real double|float] [--centroid exact|sampled:N[:midpoint|left|edges]]\n"
   "                    [--min-degree D] [--prefix NAME] [--block NAME]\n";
-
-/* An output file being written: the temporary beside its final name. */
-typedef struct {
-  const char *path;  /* final name, NULL for stdout */
-  char *tmp;
-  FILE *f;
-} outfile;
-
-static int out_open(outfile *o, const char *path)
-{
-  o->path = path;
-  o->tmp = NULL;
-  if (!path) {
-    o->f = stdout;
-    return 0;
-  }
-  size_t n = strlen(path);
-  o->tmp = emit_alloc(n + 16);
-  snprintf(o->tmp, n + 16, "%s.tmpXXXXXX", path);
-  int fd = mkstemp(o->tmp);
-  if (fd < 0) {
-    diag_fatal("cannot create '%s': %s", o->tmp, strerror(errno));
-    return -1;
-  }
-  /* mkstemp makes the file 0600; give it what a plain fopen would */
-  mode_t um = umask(0);
-  umask(um);
-  if (fchmod(fd, 0666 & ~um) != 0 || !(o->f = fdopen(fd, "w"))) {
-    diag_fatal("cannot write '%s': %s", o->tmp, strerror(errno));
-    close(fd);
-    unlink(o->tmp);
-    return -1;
-  }
-  return 0;
-}
-
-/* Flushes and closes; returns -1 (and removes the temporary) on error. */
-static int out_close(outfile *o)
-{
-  if (!o->f)
-    return 0;
-  int bad = fflush(o->f) != 0 || ferror(o->f);
-  int e = errno;
-  if (o->path) {
-    if (fclose(o->f) != 0 && !bad) {
-      bad = 1;
-      e = errno;
-    }
-  }
-  o->f = NULL;
-  if (bad) {
-    diag_fatal("error writing '%s': %s", o->path ? o->path : "standard output", strerror(e));
-    if (o->tmp)
-      unlink(o->tmp);
-    return -1;
-  }
-  return 0;
-}
-
-static void out_discard(outfile *o)
-{
-  if (o->f && o->path)
-    fclose(o->f);
-  o->f = NULL;
-  if (o->tmp)
-    unlink(o->tmp);
-}
-
-static int out_commit(outfile *o)
-{
-  if (!o->tmp)
-    return 0;
-  if (rename(o->tmp, o->path) != 0) {
-    diag_fatal("cannot rename '%s' to '%s': %s", o->tmp, o->path, strerror(errno));
-    unlink(o->tmp);
-    return -1;
-  }
-  return 0;
-}
 
 static int parse_centroid(const char *s, fz_options *c)
 {
@@ -271,39 +190,24 @@ static int compile_main(int argc, char **argv)
       }
   }
 
-  outfile fc = { 0 }, fh = { 0 };
-  if (out_open(&fc, strcmp(out, "-") == 0 ? NULL : out) != 0)
-    return 1;
-  if (hpath && out_open(&fh, hpath) != 0) {
-    out_discard(&fc);
+  /* the header first: a reader that sees the new OUT.c finds its header */
+  fclc_outputs outs = { 0 };
+  FILE *fh = NULL, *fc;
+  if ((hpath && !(fh = fclc_output_file(&outs, hpath))) || !(fc = fclc_output_file(&outs, out))) {
+    diag_fatal("%s", outs.msg);
     return 1;
   }
   static int (*const emitters[])(const fz_model *, const emit_opts *, FILE *, FILE *) = {
     emit_table, emit_unrolled, emit_fcl, emit_fuzzylite, emit_fis,
   };
-  int rc = emitters[o.kind](m, &o, fc.f, hpath ? fh.f : NULL);
-  if (rc != 0) {
-    out_discard(&fc);
-    out_discard(&fh);
+  if (emitters[o.kind](m, &o, fc, fh) != 0) {
+    fclc_output_discard(&outs);
     return 1;
   }
-  if (out_close(&fc) != 0) {
-    out_discard(&fh);
+  if (fclc_output_commit(&outs) != 0) {
+    diag_fatal("%s", outs.msg);
     return 1;
   }
-  if (hpath && out_close(&fh) != 0) {
-    if (fc.tmp)
-      unlink(fc.tmp);
-    return 1;
-  }
-  /* the header first: a reader that sees the new OUT.c finds its header */
-  if (hpath && out_commit(&fh) != 0) {
-    if (fc.tmp)
-      unlink(fc.tmp);
-    return 1;
-  }
-  if (out_commit(&fc) != 0)
-    return 1;
   return 0;
 }
 

@@ -16,36 +16,19 @@
 #include <string.h>
 
 #include "fclc.h"
+#include "fileio.h"
 
 /* The whole of path ("-" = stdin) as a NUL-terminated arena string. */
 static char *slurp(Arena *a, const char *path, size_t *len) {
-  FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
-  if (!f) {
-    diag_fatal("cannot open '%s': %s", path, strerror(errno));
+  char msg[FCLC_IO_MSG];
+  char *buf = fclc_read_file(path, len, msg, sizeof msg);
+  if (!buf) {
+    diag_fatal("%s", msg);
     return NULL;
   }
-  size_t cap = 1 << 16, n = 0;
-  char *buf = arena_alloc(a, cap);
-  for (;;) {
-    if (n + 1 >= cap) {
-      char *nb = arena_alloc(a, cap * 2);
-      memcpy(nb, buf, n);
-      buf = nb;
-      cap *= 2;
-    }
-    size_t got = fread(buf + n, 1, cap - n - 1, f);
-    n += got;
-    if (got == 0) break;
-  }
-  int err = ferror(f);
-  if (f != stdin) fclose(f);
-  if (err) {
-    diag_fatal("cannot read '%s'", path);
-    return NULL;
-  }
-  buf[n] = '\0';
-  *len = n;
-  return buf;
+  char *text = arena_strndup(a, buf, *len);
+  free(buf);
+  return text;
 }
 
 static bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }

@@ -38,6 +38,6 @@ $EVSIM run --vehicle $D/car.ini $D/t_good.csv >/dev/null || { echo "FAIL: good f
 echo keep > build/tests/evsim_keep.csv
 $EVSIM run --vehicle $D/car.ini $D/t_gap.csv -o build/tests/evsim_keep.csv 2>/dev/null
 [ "$(cat build/tests/evsim_keep.csv)" = keep ] || { echo "FAIL: -o clobbered by a failed run"; fail=1; }
-ls build/tests/evsim_keep.csv.tmp.* >/dev/null 2>&1 && { echo "FAIL: temporary left behind"; fail=1; }
+ls build/tests/evsim_keep.csv.tmp* >/dev/null 2>&1 && { echo "FAIL: temporary left behind"; fail=1; }
 echo "$n error cases checked"
 exit $fail
