@@ -42,13 +42,39 @@ RUNTIME_EV_OBJ = $(RUNTIME_EV_SRC:%.c=$(B)/obj/%.o)
 
 # ---------------------------------------------------------------- fclc
 # lexer.l -> parser.y -> ast -> sema -> flat model (runtime/fz_model.h) -> back ends
-FCLC_SRC = fclc/main.c fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info.c fclc/fileio.c
-# `fclc eval` (fld.c, eval.c) joins when its files exist; main.c has weak
-# fallbacks for cmd_eval and cmd_compile, so the front end links without them.
-FCLC_SRC += $(wildcard fclc/fld.c fclc/eval.c)
-FCLC_SRC += fclc/compile.c fclc/emit_util.c fclc/emit_plan.c fclc/emit_table.c fclc/emit_unrolled.c fclc/emit_fcl.c fclc/emit_fuzzylite.c fclc/emit_fis.c
+# The front end is a library, build/libfclc.a (public header fclc/libfclc.h,
+# every global symbol fclc_ or fz_; tests/lib_symbols.sh checks): load.c runs
+# the stages, fileio.c holds the file reader and the output files, and the
+# archive carries runtime/fz_eval.c, which evaluates what it loads.  info.c
+# is in it for coverage_block, which sema.c's coverage warnings call.
+# The fclc program is the commands over it.
+FCLC_LIB = $(B)/libfclc.a
+FCLC_LIB_SRC = fclc/load.c fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info.c fclc/fileio.c
 FCLC_GEN = $(B)/gen/parser.c $(B)/gen/lexer.c
-FCLC_OBJ = $(FCLC_SRC:%.c=$(B)/obj/%.o) $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o
+FCLC_LIB_OBJ = $(FCLC_LIB_SRC:%.c=$(B)/obj/%.o) $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o \
+               $(RUNTIME_FZ_OBJ)
+FCLC_SRC = fclc/main.c fclc/fld.c fclc/eval.c
+FCLC_SRC += fclc/compile.c fclc/emit_util.c fclc/emit_plan.c fclc/emit_table.c fclc/emit_unrolled.c fclc/emit_fcl.c fclc/emit_fuzzylite.c fclc/emit_fis.c
+FCLC_OBJ = $(FCLC_SRC:%.c=$(B)/obj/%.o)
+
+# BEGIN interim: until fclc's internal names carry the fclc_ prefix, the
+# archive is one object whose other globals are made local (they clash with
+# evsim's diag_*), and fclc links the objects themselves.  The prefix
+# rename's script deletes this block.
+OBJCOPY ?= objcopy
+FCLC_LIB_MEMBERS = $(B)/obj/libfclc-local.o
+FCLC_FRONT = $(FCLC_LIB_OBJ)
+$(B)/obj/libfclc-local.o: $(FCLC_LIB_OBJ)
+	$(CC) $(LDFLAGS) -r -nostdlib -o $@.tmp $^
+	$(OBJCOPY) --wildcard --keep-global-symbol='fclc_*' --keep-global-symbol='fz_*' $@.tmp $@
+	rm -f $@.tmp
+# END interim
+FCLC_LIB_MEMBERS ?= $(FCLC_LIB_OBJ)
+FCLC_FRONT ?= $(FCLC_LIB)
+
+$(FCLC_LIB): $(FCLC_LIB_MEMBERS)
+	rm -f $@
+	ar rcs $@ $^
 
 # One run makes both files: the header follows the source, so that a
 # parallel make does not run bison (or flex) twice at once.
@@ -64,20 +90,14 @@ $(B)/gen/lexer.h: $(B)/gen/lexer.c ;
 $(B)/obj/gen/%.o: $(B)/gen/%.c $(B)/flags
 	@mkdir -p $(dir $@)
 	$(CC) -std=c11 $(CFLAGS) $(CPPFLAGS) -Wno-unused-function -c $< -o $@
-$(FCLC_SRC:%.c=$(B)/obj/%.o): $(B)/gen/parser.h $(B)/gen/lexer.h
+$(FCLC_SRC:%.c=$(B)/obj/%.o) $(FCLC_LIB_SRC:%.c=$(B)/obj/%.o): $(B)/gen/parser.h $(B)/gen/lexer.h
 
-$(B)/fclc: $(FCLC_OBJ) $(RUNTIME_FZ_OBJ)
+$(B)/fclc: $(FCLC_OBJ) $(FCLC_FRONT)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
-
-# The front end without the commands: fclc_load and fclc_check_buffer, for
-# unit tests and the fuzz target.
-FCLC_FE_SRC = fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info.c fclc/fileio.c
-FCLC_FE_OBJ = $(FCLC_FE_SRC:%.c=$(B)/obj/%.o) $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o
 
 # make bench: the front end's time on the 770-rule FLmRB, from memory.
-$(B)/fclc_bench: $(B)/obj/tests/unit/fclc_bench.o $(FCLC_FE_OBJ) $(RUNTIME_FZ_OBJ)
+$(B)/fclc_bench: $(B)/obj/tests/unit/fclc_bench.o $(FCLC_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
-$(B)/obj/tests/unit/fclc_bench.o: $(B)/gen/parser.h
 .PHONY: bench-fclc
 bench: bench-fclc
 bench-fclc: $(B)/fclc_bench
@@ -91,9 +111,9 @@ FUZZ_SECONDS ?= 60
 FUZZ_CC ?= clang
 FUZZ_FLAGS = -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
              $(CPPFLAGS)
-$(B)/fuzz/fclc_fuzz: tests/unit/fclc_fuzz.c $(FCLC_FE_SRC) $(RUNTIME_FZ_SRC) $(FCLC_GEN)
+$(B)/fuzz/fclc_fuzz: tests/unit/fclc_fuzz.c $(FCLC_LIB_SRC) $(RUNTIME_FZ_SRC) $(FCLC_GEN)
 	@mkdir -p $(B)/fuzz
-	$(FUZZ_CC) $(FUZZ_FLAGS) -Wno-unused-function -o $@ tests/unit/fclc_fuzz.c $(FCLC_FE_SRC) \
+	$(FUZZ_CC) $(FUZZ_FLAGS) -Wno-unused-function -o $@ tests/unit/fclc_fuzz.c $(FCLC_LIB_SRC) \
 	    $(RUNTIME_FZ_SRC) $(FCLC_GEN) -lm
 .PHONY: fuzz-fclc
 fuzz: fuzz-fclc
@@ -107,11 +127,8 @@ fuzz-fclc: $(B)/fuzz/fclc_fuzz
 # ---------------------------------------------------------------- backends
 # fclc compile's back ends (fclc/compile.c, fclc/emit_*.c, runtime/fz_table.c).
 # Their tests (tests/be_*.sh) compile generated C per model and link it with
-# the front end (this archive: fclc without main.o) to compare with fz_eval.
-BE_LIB = $(B)/libfclc.a
-$(BE_LIB): $(filter-out $(B)/obj/fclc/main.o,$(FCLC_OBJ)) $(RUNTIME_FZ_OBJ)
-	rm -f $@
-	ar rcs $@ $^
+# the front end (build/libfclc.a) to compare with fz_eval.
+BE_LIB = $(FCLC_LIB)
 TEST_BINS += $(BE_LIB) $(B)/be_same
 $(B)/be_same: $(B)/obj/tests/unit/be_same.o $(BE_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
@@ -139,21 +156,12 @@ EVSIM_SRC += evsim/gap.c evsim/gap_stats.c evsim/effects.c evsim/synth.c evsim/g
 EVSIM_OBJ = $(EVSIM_SRC:%.c=$(B)/obj/%.o)
 EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lm
 
-# fclc's front end goes into evsim (for --fis F.fcl) as ONE object that
-# exports only the loader (fclc_load, fclc_release): its internal names
-# (diag_error, arena_*, ...) are made local, so they cannot clash with
-# evsim's own.  OBJCOPY comes with binutils, as ld does.
-OBJCOPY ?= objcopy
-EVSIM_FCLC_OBJ = $(B)/obj/fclc/arena.o $(B)/obj/fclc/diag.o $(B)/obj/fclc/ast.o \
-                 $(B)/obj/fclc/sema.o $(B)/obj/fclc/info.o $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o
-$(B)/obj/evsim/fclc_loader.o: $(EVSIM_FCLC_OBJ)
-	$(CC) $(LDFLAGS) -r -nostdlib -o $@.tmp $^
-	$(OBJCOPY) --keep-global-symbol=fclc_load --keep-global-symbol=fclc_release $@.tmp $@
-	rm -f $@.tmp
+# evsim links fclc's front end (--fis F.fcl; and fileio.c, its output
+# files) from build/libfclc.a, and the runtime's fz_eval with it.
 # The FLmRB of --regen fuzzy: `fclc compile` (table back end) writes
-# build/gen/flmrb.c, which runs on runtime/fz_table.c, and evsim links it
-# (EVSIM_COMPILED_FLMRB).  `--fis models/flmrb.fcl` reads the same file at run
-# time instead; tests/evsim_fuzzy_paths.sh checks the two agree exactly.
+# build/gen/flmrb.c, which runs on runtime/fz_table.c, and evsim links it, so
+# it needs no file at run time.  `--fis models/flmrb.fcl` reads the same file
+# at run time instead; tests/evsim_fuzzy_paths.sh checks the two agree.
 EVSIM_FLMRB_OBJ = $(B)/obj/gen/flmrb.o \
                   $(filter-out $(RUNTIME_FZ_OBJ),$(B)/obj/runtime/fz_table.o)
 $(B)/gen/flmrb.c: models/flmrb.fcl $(B)/fclc
@@ -161,11 +169,8 @@ $(B)/gen/flmrb.c: models/flmrb.fcl $(B)/fclc
 	$(B)/fclc compile models/flmrb.fcl -o $@
 $(B)/gen/flmrb.h: $(B)/gen/flmrb.c
 $(B)/obj/evsim/beta.o: $(B)/gen/flmrb.h
-$(B)/obj/evsim/beta.o: CPPFLAGS += -DEVSIM_COMPILED_FLMRB \
-                                   -DEVSIM_FLMRB_FCL='"$(CURDIR)/models/flmrb.fcl"'
 
-$(B)/evsim: $(EVSIM_OBJ) $(B)/obj/evsim/fclc_loader.o $(B)/obj/fclc/fileio.o $(EVSIM_FLMRB_OBJ) \
-            $(RUNTIME_EV_OBJ) $(RUNTIME_FZ_OBJ)
+$(B)/evsim: $(EVSIM_OBJ) $(EVSIM_FLMRB_OBJ) $(RUNTIME_EV_OBJ) $(FCLC_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(EVSIM_LIBS)
 
 # The README's quick start: the demo trip under full and fuzzy regeneration,
@@ -217,16 +222,15 @@ $(B)/fz_eval_test: $(B)/obj/tests/unit/fz_eval_test.o $(RUNTIME_FZ_OBJ)
 
 # fclc front end: jFuzzyLogic's membership tables (tests/fclc_jfl.sh).
 TEST_BINS += $(B)/fclc_jfl_test
-$(B)/fclc_jfl_test: $(B)/obj/tests/unit/fclc_jfl_test.o $(FCLC_FE_OBJ) $(RUNTIME_FZ_OBJ)
+$(B)/fclc_jfl_test: $(B)/obj/tests/unit/fclc_jfl_test.o $(FCLC_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
-$(B)/obj/tests/unit/fclc_jfl_test.o: $(B)/gen/parser.h
 
 # evsim: the differentiator and grade against analytic profiles
 # (tests/evsim_signal.sh runs it).
 TEST_BINS += $(B)/evsim_signal_test
 $(B)/obj/tests/unit/evsim_signal_test.o: CPPFLAGS += -Ievsim
 $(B)/evsim_signal_test: $(B)/obj/tests/unit/evsim_signal_test.o $(B)/obj/evsim/signal.o \
-                        $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o $(B)/obj/fclc/fileio.o
+                        $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o $(FCLC_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lcsv -lm
 
 # evsim gap: statistics and the effect kernel against ev_step
@@ -234,8 +238,7 @@ $(B)/evsim_signal_test: $(B)/obj/tests/unit/evsim_signal_test.o $(B)/obj/evsim/s
 TEST_BINS += $(B)/gap_test
 $(B)/obj/tests/unit/gap_test.o: CPPFLAGS += -Ievsim
 $(B)/gap_test: $(B)/obj/tests/unit/gap_test.o $(B)/obj/evsim/gap_stats.o $(B)/obj/evsim/effects.o \
-               $(B)/obj/evsim/util.o $(B)/obj/evsim/vehicle_ini.o $(B)/obj/fclc/fileio.o \
-               $(RUNTIME_EV_OBJ)
+               $(B)/obj/evsim/util.o $(B)/obj/evsim/vehicle_ini.o $(RUNTIME_EV_OBJ) $(FCLC_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lm
 .PHONY: bench-gap
 bench: bench-gap

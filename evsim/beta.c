@@ -3,16 +3,14 @@
  * A beta source is a function pointer with a context (evsim.h beta_fn), so
  * the simulator does not care which of the two implementations answers:
  *
- *  - run time: an FCL file read by fclc's own front end (fclc_load, linked
- *    into evsim as one object that exports only its loader API; see the
- *    Makefile's evsim section) and evaluated by the exact reference
- *    evaluator runtime/fz_eval.c.  `--fis FILE.fcl` picks any file; without
- *    it, and without a compiled FLmRB, it is the source tree's
- *    models/flmrb.fcl (EVSIM_FLMRB_FCL, set by the Makefile).
- *  - compiled: build/gen/flmrb.c, written by `fclc compile models/flmrb.fcl`
- *    and linked in when the Makefile defines EVSIM_COMPILED_FLMRB; then it
- *    is the default.  tests/evsim_fuzzy_paths.sh checks that the two give
- *    the same numbers.
+ *  - compiled, the default: build/gen/flmrb.c, written at build time by
+ *    `fclc compile models/flmrb.fcl` (table back end) and linked in, so the
+ *    binary needs no file at run time;
+ *  - run time, `--fis FILE.fcl`: any FCL file, read by fclc's front end
+ *    (libfclc.h, linked from build/libfclc.a) and evaluated by the exact
+ *    reference evaluator runtime/fz_eval.c.
+ * tests/evsim_fuzzy_paths.sh checks that the two give the same numbers for
+ * models/flmrb.fcl.
  *
  * The FIS's three inputs are found by name (a / accel / acceleration,
  * jerk, inclination / grade / slope) and otherwise taken in declaration
@@ -23,28 +21,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "flmrb.h"
 #include "fz_eval.h"
-#include "fz_model.h"
-
-/* fclc/fclc.h's loader API.  That header cannot be included next to
- * evsim.h (both have a diag_ section with different signatures); the two
- * never meet at link time because the front end is linked as one object
- * whose other symbols are local. */
-const fz_model *fclc_load(const char *path, const char *block);
-void fclc_release(void);
-
-/* fclc's info.c (linked because sema.c calls coverage_block) refers to
- * fclc_opt_block, which lives in fclc's main.c, which evsim does not link.
- * evsim never runs `fclc info`, so this stand-in is never called. */
-int fclc_opt_block(int argc, char **argv, int *i, const char **block);
-int fclc_opt_block(int argc, char **argv, int *i, const char **block) {
-  (void)argc, (void)argv, (void)i, (void)block;
-  return 0;
-}
-
-#ifndef EVSIM_FLMRB_FCL
-#define EVSIM_FLMRB_FCL "models/flmrb.fcl"
-#endif
+#include "libfclc.h"
 
 typedef struct {
   const fz_model *m;
@@ -141,9 +120,6 @@ static bool open_fis(beta_source *b, const char *path) {
   return true;
 }
 
-#ifdef EVSIM_COMPILED_FLMRB
-#include "flmrb.h"
-
 static double compiled_beta(void *ctx, double a_g, double jerk, double grade) {
   flmrb_inputs in = {a_g, jerk, grade};
   flmrb_outputs out;
@@ -151,19 +127,14 @@ static double compiled_beta(void *ctx, double a_g, double jerk, double grade) {
   flmrb_eval(&in, &out);
   return out.beta;
 }
-#endif
 
 bool beta_open(beta_source *b, const char *fis_path) {
   memset(b, 0, sizeof *b);
   if (fis_path)
     return open_fis(b, fis_path);
-#ifdef EVSIM_COMPILED_FLMRB
   b->fn = compiled_beta;
   b->name = "models/flmrb.fcl (compiled by fclc)";
   return true;
-#else
-  return open_fis(b, EVSIM_FLMRB_FCL);
-#endif
 }
 
 void beta_close(beta_source *b) {

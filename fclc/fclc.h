@@ -1,54 +1,19 @@
 /* fclc.h: the one internal header of the fclc compiler, in sections by file.
  *
- * The front end is a pipeline, one file per stage:
- *   lexer.l -> parser.y -> ast.c (syntax tree) -> sema.c (names resolved,
- *   everything checked) -> a flat fz_model (runtime/fz_model.h) per
- *   FUNCTION_BLOCK -> info.c / eval.c / compile.c, which read only the model.
- * Everything the front end allocates comes from one arena (arena.c) that is
- * freed once, by fclc_release().
+ * The front end is a pipeline, one file per stage, and a library
+ * (build/libfclc.a, public header libfclc.h):
+ *   load.c (reads the file, runs the stages in order) -> lexer.l ->
+ *   parser.y -> ast.c (syntax tree) -> sema.c (names resolved, everything
+ *   checked) -> a flat fz_model (runtime/fz_model.h) per FUNCTION_BLOCK.
+ * The commands read only the model: `fclc check` (main.c), info.c, eval.c,
+ * compile.c and its back ends (emit.h).  Everything the front end allocates
+ * comes from one arena (arena.c) that is freed once, by fclc_release().
+ * fileio.c (fileio.h) holds the whole-file reader and the output files.
  *
- * THE LOADER (what other parts of fclc call)
- *
- *   const fz_model *fclc_load(const char *path, const char *block);
- *       Reads path ("-" = stdin), parses, checks, prints every diagnostic on
- *       stderr (GNU format, errors capped at DIAG_MAX_ERRORS) and returns the
- *       model of FUNCTION_BLOCK `block`, or of the only FUNCTION_BLOCK when
- *       block is NULL.  Returns NULL when there was any error, when block
- *       names no FUNCTION_BLOCK, or when block is NULL and the file has
- *       several (the message lists them: pick one with --block).
- *   int fclc_load_all(const char *path, const fz_model *const **models);
- *       The same for every FUNCTION_BLOCK: returns how many (>= 1) and sets
- *       *models, or returns -1 on error.
- *   void fclc_release(void);
- *       Frees everything the loader allocated (all models it returned).
- *
- * Model facts the loader guarantees (beyond runtime/fz_model.h):
- *   - vars are ordered inputs (declaration order), then outputs, then VAR
- *     locals, so an input's index in vars equals its position in in[] and
- *     m->inputs[k] == k; param_var[i] holds such a vars index.
- *   - has_range == 0: no RANGE was written; min/max are estimated from the
- *     terms as jFuzzyLogic does (points: first..last x; TRIAN/TRAPE: ends;
- *     gauss: mean +- 4 sigma; gbell: mean +- width * 999^(1/2slope); sigm:
- *     center +- 9/|gain|; cosine: its support; singletons: their x), and
- *     are -HUGE_VAL/+HUGE_VAL when no term gives an extent (an input that is
- *     only used as a term parameter).  jFuzzyLogic never clamps such inputs.
- *   - output POINTS terms are clipped to an explicit RANGE (with a warning).
- *   - every rule premise tests inputs only; every conclusion names an output.
- *   - METHOD COGS (and jFuzzyLogic's COGF) is FZ_METHOD_COGS when all the
- *     output's terms are singletons, else FZ_METHOD_WAVG (fuzzylite writes
- *     COGS for its WeightedAverage, also over Linear and Tsukamoto terms);
- *     COGSS is FZ_METHOD_WSUM.  Linear FUNCTION terms become FZ_SHAPE_LINEAR
- *     with one coefficient per input (in order) and the constant last.
- *   - DEFAULT: FZ_DEFAULT_VALUE (0 when absent), FZ_DEFAULT_NAN, or
- *     FZ_DEFAULT_NC with default_value the value before `| NC` (NaN for a
- *     bare NC or `nan | NC`).
- *
- * HOW THE OTHER COMMANDS HOOK IN
- *   main.c dispatches `fclc eval` to cmd_eval (fclc/eval.c) and `fclc
- *   compile` to cmd_compile (fclc/compile.c), declared below; weak fallbacks
- *   in main.c stand in until those files are linked.  A command parses its
- *   options (fclc_opt_block handles --block), calls diag_reset() and
- *   fclc_load(), prints from the model, and calls fclc_release() at the end.
+ * A command parses its options (fclc_opt_block handles --block), calls
+ * diag_reset() (or fclc_configure) and fclc_load(), prints from the model,
+ * and calls fclc_release() at the end.  main.c dispatches to it through a
+ * table.  What libfclc.h and this header do not list is static.
  */
 #ifndef FCLC_H
 #define FCLC_H
@@ -58,8 +23,7 @@
 #include <stdint.h>
 
 #include "fz_model.h"
-
-#define FCLC_VERSION "0.1"
+#include "libfclc.h"
 
 #if defined(__GNUC__)
 #define FCLC_PRINTF(f, a) __attribute__((format(printf, f, a)))
@@ -67,14 +31,9 @@
 #define FCLC_PRINTF(f, a)
 #endif
 
-/* ---------------------------------------------------------------- loader (sema.c) */
-const fz_model *fclc_load(const char *path, const char *block);
-int fclc_load_all(const char *path, const fz_model *const **models);
-void fclc_release(void);
-/* Parses and checks a buffer (not NUL-terminated) as file `name`, without
- * printing diagnostics when quiet; returns the number of errors.  Frees all
- * it allocated.  This is the fuzz entry. */
-int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet);
+/* ---------------------------------------------------------------- load.c */
+/* libfclc.h: fclc_configure, fclc_load, fclc_load_all, fclc_release,
+ * fclc_errors, fclc_warnings, fclc_check_buffer, fclc_version. */
 
 /* ---------------------------------------------------------------- arena.c */
 typedef struct Arena Arena;
@@ -293,7 +252,6 @@ typedef struct {
 } Coverage;
 /* Returns 0, or -1 when the block has no rules or too many inputs. */
 int coverage_block(const fz_model *m, unsigned block, Coverage *c);
-int cmd_info(int argc, char **argv);
 
 /* ---------------------------------------------------------------- fld.c */
 /* An FLD data file (header of column names, rows of numbers), read whole
@@ -314,11 +272,13 @@ bool fld_read(Arena *a, const char *path, Fld *fld);
 /* A value as FLD writes it into buf[32]: %.9g, and nan / inf / -inf. */
 void fld_format_number(char *buf, double v);
 
-/* ---------------------------------------------------------------- main.c and the other commands */
-int cmd_check(int argc, char **argv);
-/* Written in fclc/eval.c and fclc/compile.c; main.c has weak fallbacks. */
-int cmd_eval(int argc, char **argv);
-int cmd_compile(int argc, char **argv);
+/* ---------------------------------------------------------------- the commands */
+/* `fclc NAME ARGS...` runs cmd_NAME(argc, argv) with argv[0] the command's
+ * name; each answers --help and returns the exit status. */
+int cmd_check(int argc, char **argv); /* main.c */
+int cmd_info(int argc, char **argv);  /* info.c */
+int cmd_eval(int argc, char **argv);  /* eval.c */
+int cmd_compile(int argc, char **argv); /* compile.c */
 /* Shared option parsing (info.c): "--block NAME" / "--block=NAME" at argv[*i];
  * returns 1 when it consumed an option, 0 when not, -1 on error. */
 int fclc_opt_block(int argc, char **argv, int *i, const char **block);

@@ -1,28 +1,12 @@
-/* main.c: the fclc driver.
+/* main.c: the fclc driver, and `fclc check`.
  *
- * Dispatches `fclc COMMAND ...` through a table; each command parses its own
- * options.  check and info live with the front end; eval and compile are
- * written elsewhere (fclc/eval.c, fclc/compile.c) and, until they are
- * linked, the weak fallbacks below say so.
+ * Dispatches `fclc COMMAND ...` through a table (COMMANDS below); each
+ * command parses its own options and answers --help.
  */
 #include <stdio.h>
 #include <string.h>
 
 #include "fclc.h"
-
-__attribute__((weak)) int cmd_eval(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "fclc: error: 'eval' is not built into this fclc\n");
-  return 2;
-}
-
-__attribute__((weak)) int cmd_compile(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "fclc: error: 'compile' is not built into this fclc\n");
-  return 2;
-}
 
 #define COMMANDS(X)                                                              \
   X("check", cmd_check, "check MODEL.fcl...   report diagnostics; exit 0 when there is no error") \
@@ -83,7 +67,7 @@ int cmd_check(int argc, char **argv) {
       continue;
     }
     if ((argv[i][0] == '-' && argv[i][1]) || strncmp(argv[i], "--block=", 8) == 0) continue;
-    diag_reset(quiet ? DIAG_ERRORS_ONLY : DIAG_ALL);
+    fclc_configure(&(fclc_options){.show = quiet ? FCLC_SHOW_ERRORS : FCLC_SHOW_ALL});
     if (block) {
       if (!fclc_load(argv[i], block)) bad++;
     } else {
@@ -105,7 +89,7 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (strcmp(argv[1], "--version") == 0) {
-    printf("fclc %s\n", FCLC_VERSION);
+    printf("fclc %s\n", fclc_version());
     return 0;
   }
   for (size_t i = 0; i < sizeof commands / sizeof *commands; i++)

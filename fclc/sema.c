@@ -18,7 +18,6 @@
  * Every error is reported (up to the cap); with any error no model is kept.
  */
 #include <ctype.h>
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1567,105 +1566,4 @@ int sema_file(Parser *p, fz_model ***models) {
   }
   *models = ms;
   return diag_errors() == errors0 ? n : -1;
-}
-
-/* ---------------------------------------------------------------- the loader */
-
-static Arena *loader_arena;
-
-/* Reads the whole file (or stdin for "-") into the arena; NULL on error. */
-static char *read_file(Arena *a, const char *path, size_t *len) {
-  FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
-  if (!f) {
-    diag_fatal("cannot open '%s': %s", path, strerror(errno));
-    return NULL;
-  }
-  size_t cap = 1 << 16, n = 0;
-  char *buf = malloc(cap);
-  while (buf) {
-    if (n == cap) {
-      char *nb = realloc(buf, cap * 2);
-      if (!nb) break;
-      buf = nb;
-      cap *= 2;
-    }
-    size_t got = fread(buf + n, 1, cap - n, f);
-    n += got;
-    if (got == 0) break;
-  }
-  bool bad = !buf || ferror(f);
-  if (f != stdin) fclose(f);
-  if (bad) {
-    free(buf);
-    diag_fatal("cannot read '%s'", path);
-    return NULL;
-  }
-  char *text = arena_strndup(a, buf, n);
-  free(buf);
-  /* a UTF-8 byte order mark reads as blanks, keeping columns */
-  if (n >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) memset(text, ' ', 3);
-  *len = n;
-  return text;
-}
-
-static int load(Arena *a, const char *path, const char *text, size_t len, fz_model ***models) {
-  Parser p = {0};
-  p.arena = a;
-  diag_set_source(path, text, len);
-  if (fclc_parse(&p, text, len) > 0) return -1;
-  int n = sema_file(&p, models);
-  if (n >= 0)
-    for (int i = 0; i < n; i++) (*models)[i]->source = path;
-  return n;
-}
-
-int fclc_load_all(const char *path, const fz_model *const **models) {
-  if (!loader_arena) loader_arena = arena_new();
-  size_t len;
-  char *text = read_file(loader_arena, path, &len);
-  if (!text) return -1;
-  fz_model **ms;
-  const char *p = strcmp(path, "-") == 0 ? "<stdin>" : arena_strndup(loader_arena, path, strlen(path));
-  int n = load(loader_arena, p, text, len, &ms);
-  if (n < 0) return -1;
-  *models = (const fz_model *const *)ms;
-  return n;
-}
-
-const fz_model *fclc_load(const char *path, const char *block) {
-  const fz_model *const *ms;
-  int n = fclc_load_all(path, &ms);
-  if (n < 0) return NULL;
-  char names[256];
-  size_t k = 0;
-  names[0] = '\0';
-  for (int i = 0; i < n && k < sizeof names - 40; i++)
-    k += (size_t)snprintf(names + k, sizeof names - k, "%s'%s'", i ? ", " : "", ms[i]->name);
-  if (block) {
-    for (int i = 0; i < n; i++)
-      if (strcmp(ms[i]->name, block) == 0) return ms[i];
-    diag_fatal("'%s' has no FUNCTION_BLOCK '%s' (it has %s)", path, block, names);
-    return NULL;
-  }
-  if (n != 1) {
-    diag_fatal("'%s' has %d FUNCTION_BLOCKs (%s): choose one with --block NAME", path, n, names);
-    return NULL;
-  }
-  return ms[0];
-}
-
-void fclc_release(void) {
-  arena_free(loader_arena);
-  loader_arena = NULL;
-}
-
-int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet) {
-  diag_reset(quiet ? DIAG_NOTHING : DIAG_ALL);
-  Arena *a = arena_new();
-  char *text = arena_strndup(a, buf, len);
-  fz_model **ms;
-  load(a, name, text, len, &ms);
-  int errors = diag_errors();
-  arena_free(a);
-  return errors;
 }

@@ -24,7 +24,7 @@
 
 #include "bt.h"
 #include "bu.h"
-#include "fclc.h"
+#include "libfclc.h"
 #include "fz_eval.h"
 
 static double now(void)

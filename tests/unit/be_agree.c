@@ -27,7 +27,7 @@
 
 #include "be_glue.h"
 #include "check.h"
-#include "fclc.h"
+#include "libfclc.h"
 #include "fz_eval.h"
 
 static unsigned long long rng = 0x9e3779b97f4a7c15ull;

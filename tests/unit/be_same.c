@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fclc.h"
+#include "libfclc.h"
 #include "fz_eval.h"
 
 static int bad;

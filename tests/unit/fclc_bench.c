@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <time.h>
 
-#include "fclc.h"
+#include "libfclc.h"
 
 int main(int argc, char **argv) {
   if (argc < 2) {

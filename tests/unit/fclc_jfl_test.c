@@ -16,7 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fclc.h"
+#include "libfclc.h"
 #include "fz_eval.h"
 
 #include "check.h"
@@ -39,7 +39,7 @@ static int find_term(const fz_model *m, int var, const char *name) {
 static void table(const char *dir, const char *fcl, const char *txt, double med) {
   char path[1024], line[1024];
   snprintf(path, sizeof path, "%s/%s", dir, fcl);
-  diag_reset(DIAG_ALL);
+  fclc_configure(NULL);
   const fz_model *m = fclc_load(path, NULL);
   ASSERT(m != NULL);
   if (!m) return;

@@ -1,0 +1,109 @@
+/* load.c: the loader, libfclc.h's entry points: reads a file and runs the
+ * front end's stages on it in order, each once, one way:
+ *
+ *   fclc_read_file (fileio.c) -> fclc_parse (lexer.l, parser.y: the syntax
+ *   tree of ast.c) -> sema_file (sema.c: names resolved, everything
+ *   checked, one flat fz_model per FUNCTION_BLOCK) -> the caller.
+ *
+ * Each stage calls only what comes after it (sema.c's coverage warnings
+ * call the coverage analysis, which reads only the model), and none calls a
+ * command, so the front end links alone (build/libfclc.a) into fclc, evsim
+ * and the tests.  Everything a load allocates comes from one arena, freed
+ * by fclc_release.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fclc.h"
+
+static Arena *loader_arena;
+
+const char *fclc_version(void) { return FCLC_VERSION; }
+
+void fclc_configure(const fclc_options *opt) {
+  fclc_show show = opt ? opt->show : FCLC_SHOW_ALL;
+  diag_reset(show == FCLC_SHOW_NOTHING ? DIAG_NOTHING
+             : show == FCLC_SHOW_ERRORS ? DIAG_ERRORS_ONLY
+                                        : DIAG_ALL);
+}
+
+int fclc_errors(void) { return diag_errors(); }
+int fclc_warnings(void) { return diag_warnings(); }
+
+/* The whole file (or stdin for "-") in the arena; NULL after an error. */
+static char *read_source(Arena *a, const char *path, size_t *len) {
+  char msg[FCLC_IO_MSG];
+  char *buf = fclc_read_file(path, len, msg, sizeof msg);
+  if (!buf) {
+    diag_fatal("%s", msg);
+    return NULL;
+  }
+  char *text = arena_strndup(a, buf, *len);
+  free(buf);
+  /* a UTF-8 byte order mark reads as blanks, keeping columns */
+  if (*len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) memset(text, ' ', 3);
+  return text;
+}
+
+static int load(Arena *a, const char *path, const char *text, size_t len, fz_model ***models) {
+  Parser p = {0};
+  p.arena = a;
+  diag_set_source(path, text, len);
+  if (fclc_parse(&p, text, len) > 0) return -1;
+  int n = sema_file(&p, models);
+  if (n >= 0)
+    for (int i = 0; i < n; i++) (*models)[i]->source = path;
+  return n;
+}
+
+int fclc_load_all(const char *path, const fz_model *const **models) {
+  if (!loader_arena) loader_arena = arena_new();
+  size_t len;
+  char *text = read_source(loader_arena, path, &len);
+  if (!text) return -1;
+  fz_model **ms;
+  const char *p = strcmp(path, "-") == 0 ? "<stdin>" : arena_strndup(loader_arena, path, strlen(path));
+  int n = load(loader_arena, p, text, len, &ms);
+  if (n < 0) return -1;
+  *models = (const fz_model *const *)ms;
+  return n;
+}
+
+const fz_model *fclc_load(const char *path, const char *block) {
+  const fz_model *const *ms;
+  int n = fclc_load_all(path, &ms);
+  if (n < 0) return NULL;
+  char names[256];
+  size_t k = 0;
+  names[0] = '\0';
+  for (int i = 0; i < n && k < sizeof names - 40; i++)
+    k += (size_t)snprintf(names + k, sizeof names - k, "%s'%s'", i ? ", " : "", ms[i]->name);
+  if (block) {
+    for (int i = 0; i < n; i++)
+      if (strcmp(ms[i]->name, block) == 0) return ms[i];
+    diag_fatal("'%s' has no FUNCTION_BLOCK '%s' (it has %s)", path, block, names);
+    return NULL;
+  }
+  if (n != 1) {
+    diag_fatal("'%s' has %d FUNCTION_BLOCKs (%s): choose one with --block NAME", path, n, names);
+    return NULL;
+  }
+  return ms[0];
+}
+
+void fclc_release(void) {
+  arena_free(loader_arena);
+  loader_arena = NULL;
+}
+
+int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet) {
+  diag_reset(quiet ? DIAG_NOTHING : DIAG_ALL);
+  Arena *a = arena_new();
+  char *text = arena_strndup(a, buf, len);
+  fz_model **ms;
+  load(a, name, text, len, &ms);
+  int errors = diag_errors();
+  arena_free(a);
+  return errors;
+}
