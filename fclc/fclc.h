@@ -31,10 +31,6 @@
 #define FCLC_PRINTF(f, a)
 #endif
 
-/* ---------------------------------------------------------------- load.c */
-/* libfclc.h: fclc_configure, fclc_load, fclc_load_all, fclc_release,
- * fclc_errors, fclc_warnings, fclc_check_buffer, fclc_version. */
-
 /* ---------------------------------------------------------------- arena.c */
 typedef struct Arena Arena;
 Arena *arena_new(void);
@@ -52,6 +48,13 @@ void arena_grow(Arena *a, void **v, size_t *cap, size_t sz);
       arena_grow((a), (void **)&(vec)->v, &(vec)->cap, sizeof *(vec)->v);     \
     (vec)->v[(vec)->n++] = (x);                                               \
   } while (0)
+
+/* ---------------------------------------------------------------- load.c */
+/* libfclc.h: fclc_configure, fclc_load, fclc_load_all, fclc_release,
+ * fclc_errors, fclc_warnings, fclc_check_buffer, fclc_version; and: */
+/* The whole of path ("-" = stdin) as a NUL-terminated arena string (*len
+ * not counting the NUL); NULL after reporting the error. */
+char *load_text(Arena *a, const char *path, size_t *len);
 
 /* ---------------------------------------------------------------- diag.c */
 /* A source span, 1-based, last_column inclusive (bison's YYLTYPE fields). */

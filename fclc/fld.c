@@ -16,20 +16,6 @@
 #include <string.h>
 
 #include "fclc.h"
-#include "fileio.h"
-
-/* The whole of path ("-" = stdin) as a NUL-terminated arena string. */
-static char *slurp(Arena *a, const char *path, size_t *len) {
-  char msg[FCLC_IO_MSG];
-  char *buf = fclc_read_file(path, len, msg, sizeof msg);
-  if (!buf) {
-    diag_fatal("%s", msg);
-    return NULL;
-  }
-  char *text = arena_strndup(a, buf, *len);
-  free(buf);
-  return text;
-}
 
 static bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
@@ -75,7 +61,7 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
   memset(fld, 0, sizeof *fld);
   fld->path = strcmp(path, "-") == 0 ? "<stdin>" : path;
   size_t len;
-  char *text = slurp(a, path, &len);
+  char *text = load_text(a, path, &len);
   if (!text) return false;
   fld->text = text;
   fld->len = len;

@@ -31,8 +31,7 @@ void fclc_configure(const fclc_options *opt) {
 int fclc_errors(void) { return diag_errors(); }
 int fclc_warnings(void) { return diag_warnings(); }
 
-/* The whole file (or stdin for "-") in the arena; NULL after an error. */
-static char *read_source(Arena *a, const char *path, size_t *len) {
+char *load_text(Arena *a, const char *path, size_t *len) {
   char msg[FCLC_IO_MSG];
   char *buf = fclc_read_file(path, len, msg, sizeof msg);
   if (!buf) {
@@ -41,8 +40,14 @@ static char *read_source(Arena *a, const char *path, size_t *len) {
   }
   char *text = arena_strndup(a, buf, *len);
   free(buf);
+  return text;
+}
+
+/* The FCL source in the arena; NULL after an error. */
+static char *read_source(Arena *a, const char *path, size_t *len) {
+  char *text = load_text(a, path, len);
   /* a UTF-8 byte order mark reads as blanks, keeping columns */
-  if (*len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) memset(text, ' ', 3);
+  if (text && *len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) memset(text, ' ', 3);
   return text;
 }
 
