@@ -36,6 +36,33 @@ static void usage(FILE *f) {
         f);
 }
 
+static void help(void) {
+  usage(stdout);
+  fputs("Evaluates MODEL with the reference evaluator on every row of INPUTS (FLD:\n"
+        "a header naming the input columns in any order, then rows of numbers;\n"
+        "standard input when INPUTS is absent or -) and writes FLD to stdout: the\n"
+        "inputs, then the outputs.  Columns naming outputs are ignored, so a\n"
+        "reference file can be fed back.  The whole input is checked first: on any\n"
+        "error nothing is written.\n"
+        "  --block NAME      the FUNCTION_BLOCK to evaluate (needed when MODEL has several)\n"
+        "  --centroid exact  the exact centroid (default): closed form for\n"
+        "                    piecewise-linear terms, adaptive quadrature for smooth ones\n"
+        "  --centroid sampled:N[:RULE]  N samples over the output range, as a\n"
+        "                    sampling peer does: RULE midpoint (default; fuzzylite 6 is\n"
+        "                    sampled:100), left (jFuzzyLogic: sampled:1000:left) or edges\n"
+        "                    (MATLAB: sampled:101:edges)\n"
+        "  --min-degree D    fire only rules whose degree is at least D, in [0, 1]\n"
+        "                    (default 0; 1e-6, fuzzylite's threshold, with the sampled\n"
+        "                    midpoint rule)\n"
+        "  --digits N        significant digits of the numbers printed, 1 to 17 (default 9)\n"
+        "  --memberships     print the degree of every term of every input (columns\n"
+        "                    var.term) instead of the outputs\n"
+        "  -h, --help        print this help\n"
+        "An output whose DEFAULT is NC keeps its value from the row before.\n"
+        "Exit status 0, or 1 on any error.\n",
+        stdout);
+}
+
 /* "--name VALUE" or "--name=VALUE" at argv[*i]: the value, or NULL when
  * argv[*i] is not that option; *missing is set when the value is absent. */
 static const char *opt_value(int argc, char **argv, int *i, const char *name, bool *missing) {
@@ -172,7 +199,7 @@ int cmd_eval(int argc, char **argv) {
     } else if (strcmp(a, "--memberships") == 0) {
       memberships = true;
     } else if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
-      usage(stdout);
+      help();
       return 0;
     } else if (a[0] == '-' && a[1] != '\0') {
       diag_fatal("unknown option '%s' for eval", a);

@@ -446,7 +446,13 @@ int cmd_info(int argc, char **argv) {
              "terms in canonical form, rule blocks with their operators (and, with --rules,\n"
              "every rule), the rule count, and each rule block's coverage: the regions of\n"
              "its inputs where no rule fires, exact over the cells between the terms'\n"
-             "breakpoints where the shapes and operators allow it, else sampled on a grid.\n");
+             "breakpoints where the shapes and operators allow it, else sampled on a grid.\n"
+             "  --block NAME  only the FUNCTION_BLOCK NAME (default: every one)\n"
+             "  --rules       also print every rule\n"
+             "  -h, --help    print this help\n"
+             "MODEL - reads standard input.  Errors go to stderr (warnings are left to\n"
+             "fclc check).  Exit status 0, 1 when the model has an error, 2 for a bad\n"
+             "command line.\n");
       return 0;
     }
     if (strcmp(argv[i], "--rules") == 0) {

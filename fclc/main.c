@@ -43,8 +43,14 @@ int cmd_check(int argc, char **argv) {
     if (r) continue;
     if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
       printf("usage: fclc check [--block NAME] [-q] MODEL.fcl...\n"
-             "Parses and checks each model; prints errors, warnings and notes on stderr\n"
-             "(-q: errors only).  Exit status 0 when no file has an error, 1 otherwise.\n");
+             "Parses and checks each model and prints its errors, warnings and notes on\n"
+             "stderr, in GNU format (file:line:col: error: ...); nothing goes to stdout.\n"
+             "  --block NAME  check only the FUNCTION_BLOCK NAME of each file (default:\n"
+             "                every one; a file without it is an error)\n"
+             "  -q            print errors only, no warnings or notes\n"
+             "  -h, --help    print this help\n"
+             "MODEL - reads standard input.  Exit status 0 when no file has an error, 1\n"
+             "when one has, 2 for a bad command line.\n");
       return 0;
     }
     if (strcmp(argv[i], "-q") == 0) {
