@@ -33,23 +33,27 @@ struct fclc_output {
 };
 
 #if defined(__GNUC__)
-__attribute__((format(printf, 2, 3)))
+static void say(fclc_outputs *o, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 #endif
-static void say(fclc_outputs *o, const char *fmt, ...) {
+
+static void say(fclc_outputs *o, const char *fmt, ...)
+{
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(o->msg, sizeof o->msg, fmt, ap);
   va_end(ap);
 }
 
-static char *dup_str(const char *s) {
+static char *dup_str(const char *s)
+{
   size_t n = strlen(s) + 1;
   char *d = malloc(n);
   return d ? memcpy(d, s, n) : NULL;
 }
 
 /* name + suffix, from malloc */
-static char *concat(const char *name, const char *suffix) {
+static char *concat(const char *name, const char *suffix)
+{
   size_t a = strlen(name), b = strlen(suffix);
   char *s = malloc(a + b + 1);
   if (s) {
@@ -59,14 +63,16 @@ static char *concat(const char *name, const char *suffix) {
   return s;
 }
 
-static mode_t current_umask(void) {
+static mode_t current_umask(void)
+{
   mode_t um = umask(0);
   umask(um);
   return um;
 }
 
 /* Removes the temporary directory dir and what we put in it. */
-static void remove_tree(const char *dir) {
+static void remove_tree(const char *dir)
+{
   DIR *d = opendir(dir);
   if (d) {
     struct dirent *e;
@@ -76,8 +82,10 @@ static void remove_tree(const char *dir) {
       if (!p) continue;
       sprintf(p, "%s/%s", dir, e->d_name);
       struct stat st;
-      if (lstat(p, &st) == 0 && S_ISDIR(st.st_mode)) remove_tree(p);
-      else unlink(p);
+      if (lstat(p, &st) == 0 && S_ISDIR(st.st_mode))
+        remove_tree(p);
+      else
+        unlink(p);
       free(p);
     }
     closedir(d);
@@ -85,12 +93,15 @@ static void remove_tree(const char *dir) {
   rmdir(dir);
 }
 
-static void release(fclc_output *f, bool remove_tmp) {
+static void release(fclc_output *f, bool remove_tmp)
+{
   if (f->fp && f->kind != OUT_STDOUT) fclose(f->fp);
   f->fp = NULL;
   if (f->tmp && remove_tmp) {
-    if (f->kind == OUT_DIR) remove_tree(f->tmp);
-    else unlink(f->tmp);
+    if (f->kind == OUT_DIR)
+      remove_tree(f->tmp);
+    else
+      unlink(f->tmp);
   }
   free(f->name);
   free(f->target);
@@ -98,7 +109,8 @@ static void release(fclc_output *f, bool remove_tmp) {
   memset(f, 0, sizeof *f);
 }
 
-void fclc_output_discard(fclc_outputs *o) {
+void fclc_output_discard(fclc_outputs *o)
+{
   for (size_t i = 0; i < o->n; i++) release(&o->v[i], true);
   free(o->v);
   o->v = NULL;
@@ -106,7 +118,8 @@ void fclc_output_discard(fclc_outputs *o) {
 }
 
 /* A new slot at the end of the set, or NULL (out of memory). */
-static fclc_output *slot(fclc_outputs *o, const char *name) {
+static fclc_output *slot(fclc_outputs *o, const char *name)
+{
   if (o->n == o->cap) {
     size_t cap = o->cap ? 2 * o->cap : 4;
     fclc_output *v = realloc(o->v, cap * sizeof *v);
@@ -123,7 +136,8 @@ static fclc_output *slot(fclc_outputs *o, const char *name) {
 
 /* Where name lands, into f->target, with its status in *st (exists false
  * for a new name).  false after saying why. */
-static bool resolve(fclc_outputs *o, fclc_output *f, struct stat *st, bool *exists) {
+static bool resolve(fclc_outputs *o, fclc_output *f, struct stat *st, bool *exists)
+{
   *exists = false;
   if (lstat(f->name, st) != 0) {
     if (errno != ENOENT) {
@@ -160,7 +174,8 @@ static bool resolve(fclc_outputs *o, fclc_output *f, struct stat *st, bool *exis
 
 /* Refuses a file or directory we may not write (as cp does without -f);
  * a file no one may write is refused even where we could (as root). */
-static bool writable(fclc_outputs *o, const fclc_output *f, const struct stat *st) {
+static bool writable(fclc_outputs *o, const fclc_output *f, const struct stat *st)
+{
   if (access(f->target, W_OK) == 0 && (st->st_mode & 0222)) return true;
   if (errno == EROFS)
     say(o, "cannot write '%s': %s", f->name, strerror(errno));
@@ -169,7 +184,8 @@ static bool writable(fclc_outputs *o, const fclc_output *f, const struct stat *s
   return false;
 }
 
-FILE *fclc_output_file(fclc_outputs *o, const char *path) {
+FILE *fclc_output_file(fclc_outputs *o, const char *path)
+{
   o->msg[0] = '\0';
   fclc_output *f = slot(o, path ? path : "-");
   struct stat st;
@@ -228,7 +244,8 @@ fail:
   return NULL;
 }
 
-const char *fclc_output_dir(fclc_outputs *o, const char *path) {
+const char *fclc_output_dir(fclc_outputs *o, const char *path)
+{
   o->msg[0] = '\0';
   fclc_output *f = slot(o, path);
   struct stat st;
@@ -267,7 +284,8 @@ fail:
 }
 
 /* Moves every entry of the temporary directory f->tmp into f->target. */
-static int merge_dir(fclc_outputs *o, fclc_output *f) {
+static int merge_dir(fclc_outputs *o, fclc_output *f)
+{
   DIR *d = opendir(f->tmp);
   if (!d) {
     say(o, "cannot write '%s': %s", f->name, strerror(errno));
@@ -297,7 +315,8 @@ static int merge_dir(fclc_outputs *o, fclc_output *f) {
   return rc;
 }
 
-int fclc_output_commit(fclc_outputs *o) {
+int fclc_output_commit(fclc_outputs *o)
+{
   o->msg[0] = '\0';
   errno = 0;
   if (fflush(stdout) != 0 || ferror(stdout)) {
@@ -345,8 +364,8 @@ int fclc_output_commit(fclc_outputs *o) {
     if (rc != 0) {
       if (landed) {
         size_t k = strlen(o->msg);
-        snprintf(o->msg + k, sizeof o->msg - k, " (after %zu other output%s had landed)",
-                 landed, landed == 1 ? "" : "s");
+        snprintf(o->msg + k, sizeof o->msg - k, " (after %zu other output%s had landed)", landed,
+                 landed == 1 ? "" : "s");
       }
       goto fail;
     }
@@ -364,7 +383,8 @@ fail:
   return -1;
 }
 
-char *fclc_read_file(const char *path, size_t *len, char *msg, size_t size) {
+char *fclc_read_file(const char *path, size_t *len, char *msg, size_t size)
+{
   bool in = strcmp(path, "-") == 0;
   const char *shown = in ? "standard input" : path;
   FILE *f = in ? stdin : fopen(path, "rb");

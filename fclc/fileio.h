@@ -42,7 +42,7 @@ typedef struct {
   fclc_output *v;
   size_t n, cap;
   char msg[FCLC_IO_MSG]; /* why the last call failed */
-} fclc_outputs;           /* zero-initialise: fclc_outputs o = {0}; */
+} fclc_outputs;          /* zero-initialise: fclc_outputs o = {0}; */
 
 /* Adds the file path to the set and returns where to write it, or NULL
  * after discarding the whole set (the reason in o->msg). */

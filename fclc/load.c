@@ -21,9 +21,10 @@ static Arena *loader_arena;
 
 const char *fclc_version(void) { return FCLC_VERSION; }
 
-void fclc_configure(const fclc_options *opt) {
+void fclc_configure(const fclc_options *opt)
+{
   fclc_show show = opt ? opt->show : FCLC_SHOW_ALL;
-  diag_reset(show == FCLC_SHOW_NOTHING ? DIAG_NOTHING
+  diag_reset(show == FCLC_SHOW_NOTHING  ? DIAG_NOTHING
              : show == FCLC_SHOW_ERRORS ? DIAG_ERRORS_ONLY
                                         : DIAG_ALL);
 }
@@ -31,7 +32,8 @@ void fclc_configure(const fclc_options *opt) {
 int fclc_errors(void) { return diag_errors(); }
 int fclc_warnings(void) { return diag_warnings(); }
 
-char *load_text(Arena *a, const char *path, size_t *len) {
+char *load_text(Arena *a, const char *path, size_t *len)
+{
   char msg[FCLC_IO_MSG];
   char *buf = fclc_read_file(path, len, msg, sizeof msg);
   if (!buf) {
@@ -44,14 +46,16 @@ char *load_text(Arena *a, const char *path, size_t *len) {
 }
 
 /* The FCL source in the arena; NULL after an error. */
-static char *read_source(Arena *a, const char *path, size_t *len) {
+static char *read_source(Arena *a, const char *path, size_t *len)
+{
   char *text = load_text(a, path, len);
   /* a UTF-8 byte order mark reads as blanks, keeping columns */
   if (text && *len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) memset(text, ' ', 3);
   return text;
 }
 
-static int load(Arena *a, const char *path, const char *text, size_t len, fz_model ***models) {
+static int load(Arena *a, const char *path, const char *text, size_t len, fz_model ***models)
+{
   Parser p = {0};
   p.arena = a;
   diag_set_source(path, text, len);
@@ -62,20 +66,23 @@ static int load(Arena *a, const char *path, const char *text, size_t len, fz_mod
   return n;
 }
 
-int fclc_load_all(const char *path, const fz_model *const **models) {
+int fclc_load_all(const char *path, const fz_model *const **models)
+{
   if (!loader_arena) loader_arena = arena_new();
   size_t len;
   char *text = read_source(loader_arena, path, &len);
   if (!text) return -1;
   fz_model **ms;
-  const char *p = strcmp(path, "-") == 0 ? "<stdin>" : arena_strndup(loader_arena, path, strlen(path));
+  const char *p =
+      strcmp(path, "-") == 0 ? "<stdin>" : arena_strndup(loader_arena, path, strlen(path));
   int n = load(loader_arena, p, text, len, &ms);
   if (n < 0) return -1;
   *models = (const fz_model *const *)ms;
   return n;
 }
 
-const fz_model *fclc_load(const char *path, const char *block) {
+const fz_model *fclc_load(const char *path, const char *block)
+{
   const fz_model *const *ms;
   int n = fclc_load_all(path, &ms);
   if (n < 0) return NULL;
@@ -97,12 +104,14 @@ const fz_model *fclc_load(const char *path, const char *block) {
   return ms[0];
 }
 
-void fclc_release(void) {
+void fclc_release(void)
+{
   arena_free(loader_arena);
   loader_arena = NULL;
 }
 
-int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet) {
+int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet)
+{
   diag_reset(quiet ? DIAG_NOTHING : DIAG_ALL);
   Arena *a = arena_new();
   char *text = arena_strndup(a, buf, len);

@@ -18,35 +18,36 @@
 
 static int checks, failures;
 
-#define ASSERT(e)                                                              \
-  do {                                                                         \
-    checks++;                                                                  \
-    if (!(e)) {                                                                \
-      failures++;                                                              \
+#define ASSERT(e)                                                               \
+  do {                                                                          \
+    checks++;                                                                   \
+    if (!(e)) {                                                                 \
+      failures++;                                                               \
       fprintf(stderr, "%s:%d: assertion failed: %s\n", __FILE__, __LINE__, #e); \
-    }                                                                          \
+    }                                                                           \
   } while (0)
 
-#define CLOSE(got, want, tol)                                                  \
-  do {                                                                         \
-    double g_ = (got), w_ = (want);                                            \
-    checks++;                                                                  \
-    if (!(fabs(g_ - w_) <= (tol))) {                                           \
-      failures++;                                                              \
-      fprintf(stderr, "%s:%d: %s = %.17g, want %s = %.17g (tol %g)\n", __FILE__, \
-              __LINE__, #got, g_, #want, w_, (double)(tol));                   \
-    }                                                                          \
+#define CLOSE(got, want, tol)                                                                    \
+  do {                                                                                           \
+    double g_ = (got), w_ = (want);                                                              \
+    checks++;                                                                                    \
+    if (!(fabs(g_ - w_) <= (tol))) {                                                             \
+      failures++;                                                                                \
+      fprintf(stderr, "%s:%d: %s = %.17g, want %s = %.17g (tol %g)\n", __FILE__, __LINE__, #got, \
+              g_, #want, w_, (double)(tol));                                                     \
+    }                                                                                            \
   } while (0)
 
-#define REQUIRE(e)                                                             \
-  do {                                                                         \
-    if (!(e)) {                                                                \
+#define REQUIRE(e)                                                              \
+  do {                                                                          \
+    if (!(e)) {                                                                 \
       fprintf(stderr, "%s:%d: assertion failed: %s\n", __FILE__, __LINE__, #e); \
-      exit(1);                                                                 \
-    }                                                                          \
+      exit(1);                                                                  \
+    }                                                                           \
   } while (0)
 
-static inline int check_summary(const char *name) {
+static inline int check_summary(const char *name)
+{
   printf("%s: %d checks, %d failures\n", name, checks, failures);
   return failures != 0;
 }
