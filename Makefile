@@ -255,6 +255,9 @@ CHECK_JOBS ?= 2
 QUICK_TESTS = ev_unit fz_eval_unit gap_unit evsim_signal fclc_diag fclc_info flmrb_fclc eval_fld \
               evsim_errors evsim_demo evsim_fuzzy_paths gap_errors be_cli
 CHECK_ENV = CI='$(CI)' TEST_LDFLAGS='$(LDFLAGS)'
+ifeq ($(SAN),1)
+CHECK_ENV += TEST_TIMEOUT=5400
+endif
 .PHONY: check-quick
 check: all $(TEST_BINS)
 	@$(CHECK_ENV) tests/run.sh -j$(CHECK_JOBS)
