@@ -276,8 +276,9 @@ bool fld_read(Arena *a, const char *path, Fld *fld);
 void fld_format_number(char *buf, double v);
 
 /* ---------------------------------------------------------------- the commands */
-/* `fclc NAME ARGS...` runs cmd_NAME(argc, argv) with argv[0] the command's
- * name; each answers --help and returns the exit status. */
+/* `fclc NAME ARGS...` runs NAME's function from main.c's COMMANDS table with
+ * argv[0] the command's name; each answers --help and returns the exit
+ * status. */
 int cmd_check(int argc, char **argv); /* main.c */
 int cmd_info(int argc, char **argv);  /* info.c */
 int cmd_eval(int argc, char **argv);  /* eval.c */
