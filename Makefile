@@ -56,11 +56,11 @@ FCLC_LIB_OBJ = $(FCLC_LIB_SRC:%.c=$(B)/obj/%.o) $(B)/obj/gen/parser.o $(B)/obj/g
 FCLC_SRC = fclc/main.c fclc/fld.c fclc/eval.c
 FCLC_SRC += fclc/compile.c fclc/emit_util.c fclc/emit_plan.c fclc/emit_table.c fclc/emit_unrolled.c fclc/emit_fcl.c fclc/emit_fuzzylite.c fclc/emit_fis.c
 FCLC_OBJ = $(FCLC_SRC:%.c=$(B)/obj/%.o)
-
 # BEGIN interim: until fclc's internal names carry the fclc_ prefix, the
 # archive is one object whose other globals are made local (they clash with
 # evsim's diag_*), and fclc links the objects themselves.  The prefix
-# rename's script deletes this block.
+# rename's script deletes this block and links $(FCLC_LIB_OBJ) and
+# $(FCLC_LIB) where it says $(FCLC_LIB_MEMBERS) and $(FCLC_FRONT).
 OBJCOPY ?= objcopy
 FCLC_LIB_MEMBERS = $(B)/obj/libfclc-local.o
 FCLC_FRONT = $(FCLC_LIB_OBJ)
@@ -69,8 +69,6 @@ $(B)/obj/libfclc-local.o: $(FCLC_LIB_OBJ)
 	$(OBJCOPY) --wildcard --keep-global-symbol='fclc_*' --keep-global-symbol='fz_*' $@.tmp $@
 	rm -f $@.tmp
 # END interim
-FCLC_LIB_MEMBERS ?= $(FCLC_LIB_OBJ)
-FCLC_FRONT ?= $(FCLC_LIB)
 
 $(FCLC_LIB): $(FCLC_LIB_MEMBERS)
 	rm -f $@
