@@ -441,7 +441,13 @@ static bool screen(gap_ctx *g, int e, const effect_box *b, fit_ctx *c, gap_resul
       gap_aug t = g->base;
       t.p[s][0] += hs;
       fit_ctx cs = fit_context(g, e, &t);
-      double fs0 = fit_fn(&cs, &nx), fsp = fit_fn(&cs, &xp);
+      /* fit_fn reads all of e's parameters: the others stay at the base */
+      double x0[GAP_PMAX], x1[GAP_PMAX];
+      memcpy(x0, g->base.p[e], sizeof x0);
+      memcpy(x1, g->base.p[e], sizeof x1);
+      x0[0] = nx;
+      x1[0] = xp;
+      double fs0 = fit_fn(&cs, x0), fsp = fit_fn(&cs, x1);
       double hss = 2 * (fs0 - f0) / (hs * hs);
       double hse = (fsp - fs0 - fp + f0) / (hs * h);
       if (hss > 0) cross += hse * hse / hss;
