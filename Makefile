@@ -251,7 +251,8 @@ bench-gap: $(B)/evsim
 # UBSan; the tests that link build/libfclc.a themselves get TEST_LDFLAGS.
 CHECK_JOBS ?= 2
 QUICK_TESTS = ev_unit fz_eval_unit gap_unit evsim_signal fclc_diag fclc_info flmrb_fclc eval_fld \
-              evsim_errors evsim_demo evsim_fuzzy_paths gap_errors be_cli
+              fclc_fuzz_regress evsim_errors evsim_demo evsim_fuzzy_paths gap_errors be_cli \
+              lib_symbols cli_help out_all_or_nothing
 CHECK_ENV = CI='$(CI)' TEST_LDFLAGS='$(LDFLAGS)'
 ifeq ($(SAN),1)
 CHECK_ENV += TEST_TIMEOUT=5400
