@@ -253,13 +253,17 @@ CHECK_JOBS ?= 2
 QUICK_TESTS = ev_unit fz_eval_unit gap_unit evsim_signal fclc_diag fclc_info flmrb_fclc eval_fld \
               fclc_fuzz_regress evsim_errors evsim_demo evsim_fuzzy_paths gap_errors be_cli \
               lib_symbols cli_help out_all_or_nothing
+# CHECK_SKIP names tests make check leaves out (CI's sanitizer run: the two
+# corpus-wide back-end tests, which take over 15 minutes each under ASan).
+CHECK_SKIP =
+CHECK_TESTS = $(filter-out tests/run.sh tests/lib.sh $(CHECK_SKIP:%=tests/%.sh),$(wildcard tests/*.sh))
 CHECK_ENV = CI='$(CI)' TEST_LDFLAGS='$(LDFLAGS)'
 ifeq ($(SAN),1)
 CHECK_ENV += TEST_TIMEOUT=5400
 endif
 .PHONY: check-quick
 check: all $(TEST_BINS)
-	@$(CHECK_ENV) tests/run.sh -j$(CHECK_JOBS)
+	@$(CHECK_ENV) tests/run.sh -j$(CHECK_JOBS) $(CHECK_TESTS)
 check-quick: all $(TEST_BINS)
 	@$(CHECK_ENV) tests/run.sh -j$(CHECK_JOBS) $(QUICK_TESTS:%=tests/%.sh)
 
