@@ -22,10 +22,11 @@ TEST_BINS =
 .PHONY: all check bench demo fuzz firmware clean
 all: $(B)/fclc $(B)/evsim
 
-# Objects remember the flags they were built with: when CC, CFLAGS, SAN or
-# CI change, build/flags changes and everything is rebuilt (so `make check
-# SAN=1` after a plain build tests instrumented code, and back).
-FLAGS_NOW := $(CC) $(ALL_CFLAGS) $(LDFLAGS)
+# Objects remember the flags they were built with: when CC, CFLAGS or SAN
+# change, build/flags changes and everything is rebuilt (so `make check
+# SAN=1` after a plain build tests instrumented code, and back).  -Werror
+# (CI=true) is left out: it changes no object, and CI builds from clean.
+FLAGS_NOW := $(CC) $(filter-out -Werror,$(ALL_CFLAGS)) $(LDFLAGS)
 $(shell mkdir -p $(B) && { [ "$$(cat $(B)/flags 2>/dev/null)" = '$(FLAGS_NOW)' ] || \
         echo '$(FLAGS_NOW)' > $(B)/flags; })
 
