@@ -254,8 +254,8 @@ CHECK_JOBS ?= 2
 QUICK_TESTS = ev_unit fz_eval_unit gap_unit evsim_signal fclc_diag fclc_info flmrb_fclc eval_fld \
               fclc_fuzz_regress evsim_errors evsim_demo evsim_fuzzy_paths gap_errors be_cli \
               lib_symbols cli_help out_all_or_nothing
-# CHECK_SKIP names tests make check leaves out (CI's sanitizer run: the two
-# corpus-wide back-end tests, which take over 15 minutes each under ASan).
+# CHECK_SKIP names tests make check leaves out (CHECK_SKIP="be_corpus be_fcl"
+# when the corpus-wide back-end tests are not what you are changing).
 CHECK_SKIP =
 CHECK_TESTS = $(filter-out tests/run.sh tests/lib.sh $(CHECK_SKIP:%=tests/%.sh),$(wildcard tests/*.sh))
 CHECK_ENV = CI='$(CI)' TEST_LDFLAGS='$(LDFLAGS)'
