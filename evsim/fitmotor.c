@@ -384,7 +384,10 @@ static const char fm_usage[] =
     "  --regen-map FILE  also write the generating side, (|T| w - L) / (|T| w), for a\n"
     "                    runtime that reads one (today's uses one map both ways)\n"
     "  --no-aux-repair   keep accessory pulses the battery does not show (see evsim lint)\n"
-    "  --format, --map, --max-gap   read the logs as `evsim run` does\n"
+    "  --format F        the log layout (canonical, tum-i3), as `evsim run` reads it\n"
+    "  --map SPEC        column mapping over the format's own, as for `evsim run`\n"
+    "  --max-gap S       a longer time step is an error (default 5 s)\n"
+    "  --iron linquad|power   the iron-loss form: k_i w + k_e w^2 (default) or k_i w^a\n"
     "Prints the coefficients, the fit's residuals and, per trip, the energy error of the\n"
     "loss model, of the written map as evsim applies it, and of the vehicle file's own\n"
     "motor efficiency.  Exit status: 0 written, 1 error, 2 bad usage.\n";

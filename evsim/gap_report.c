@@ -298,10 +298,11 @@ static bool inline_svg(FILE *fp, const char *dir, const char *name)
 {
   char buf[256];
   snprintf(buf, sizeof buf, "%s.svg", name);
-  char *p = path_in(dir, buf);
+  char *p = path_in(dir, buf), msg[FCLC_IO_MSG];
   size_t n;
-  char *s = read_file(p, &n);
+  char *s = fclc_read_file(p, &n, msg, sizeof msg);
   if (!s) {
+    diag_error(NULL, 0, "%s", msg);
     free(p);
     return false;
   }
@@ -440,79 +441,29 @@ static void write_html(const gap_ctx *g, const char *dir, FILE *fp, bool *ok)
         "page.</p>\n</body></html>\n", fp);
 }
 
-/* The files a report consists of, all in one directory. */
-static const char *const report_files[] = {
-  "residual.gp", "residual.svg", "residual.log", "share.gp", "share.svg", "share.log",
-  "current.gp", "current.svg", "current.log", "soc.gp", "soc.svg", "soc.log", "index.html",
-};
-enum { NREPORT_FILES = sizeof report_files / sizeof report_files[0] };
-
-/* Removes the staging directory and whatever is in it. */
-static void remove_staging(const char *tmp)
-{
-  DIR *d = opendir(tmp);
-  struct dirent *e;
-  while (d && (e = readdir(d)) != NULL) {
-    if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
-    char *p = path_in(tmp, e->d_name);
-    remove(p);
-    free(p);
-  }
-  if (d) closedir(d);
-  rmdir(tmp);
-}
-
-/* The report is made in a staging directory beside DIR and moved into
- * place only when every part of it is there, so a failure leaves DIR as it
- * was (absent, or an older report): a new DIR is the staging directory
- * renamed, an existing one receives the files one rename each. */
+/* Draws the report into dir, a fresh directory of the command's output
+ * set (fclc/fileio.h): it lands as the --report DIR, together with --json,
+ * only when every part of it is there, so a failure leaves DIR as it was. */
 int gap_report(const gap_ctx *g, const char *dir)
 {
-  struct stat sb;
-  bool exists = stat(dir, &sb) == 0;
-  if (exists && !S_ISDIR(sb.st_mode)) {
-    diag_error(dir, 0, "--report: exists and is not a directory");
-    return 1;
-  }
   if (g->ntr == 0) return 1;
-  size_t n = strlen(dir);
-  while (n > 1 && dir[n - 1] == '/') n--;
-  char *tmp = xmalloc(n + 16);
-  snprintf(tmp, n + 16, "%.*s.tmp.XXXXXX", (int)n, dir);
-  if (!mkdtemp(tmp)) {
-    diag_error(dir, 0, "--report: cannot create directory: %s", strerror(errno));
-    free(tmp);
-    return 1;
-  }
-  bool ok = plot_residual(g, tmp) && plot_share(g, tmp) && plot_current(g, tmp) &&
-            plot_soc(g, tmp);
+  bool ok = plot_residual(g, dir) && plot_share(g, dir) && plot_current(g, dir) &&
+            plot_soc(g, dir);
   if (ok) {
-    char *p = path_in(tmp, "index.html");
-    outfile o;
-    FILE *fp = out_open(&o, p);
-    free(p);
-    ok = fp != NULL;
-    if (ok) {
-      write_html(g, tmp, fp, &ok);
-      if (!ok) out_abort(&o);
-      else ok = out_close(&o) == 0;
-    }
-  }
-  if (ok && !exists && rename(tmp, dir) != 0) {
-    diag_error(dir, 0, "--report: cannot create directory: %s", strerror(errno));
-    ok = false;
-  } else if (ok && exists) {
-    for (int k = 0; ok && k < NREPORT_FILES; k++) {
-      char *from = path_in(tmp, report_files[k]), *to = path_in(dir, report_files[k]);
-      if (rename(from, to) != 0) {
-        diag_error(to, 0, "--report: cannot write: %s", strerror(errno));
+    char *p = path_in(dir, "index.html");
+    FILE *fp = fopen(p, "w");
+    if (!fp) {
+      diag_error(p, 0, "cannot write: %s", strerror(errno));
+      ok = false;
+    } else {
+      write_html(g, dir, fp, &ok);
+      if (fflush(fp) != 0 || ferror(fp)) {
+        diag_error(p, 0, "cannot write: %s", strerror(errno));
         ok = false;
       }
-      free(from);
-      free(to);
+      fclose(fp);
     }
+    free(p);
   }
-  if (!ok || exists) remove_staging(tmp);
-  free(tmp);
   return ok ? 0 : 1;
 }

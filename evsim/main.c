@@ -98,6 +98,7 @@ static int cmd_run(int argc, char **argv) {
   sim_model m;
   json_writer w;
   int rc = parse_run_args("run", run_help, argc, argv, &a), status = 0;
+  outfile of = {0}; /* -o: lands after the report on stdout was written */
   if (rc == 0 && a.out && a.ntrips > 1)
     rc = usage_error("run", "-o takes one trip");
   if (rc) {
@@ -116,7 +117,6 @@ static int cmd_run(int argc, char **argv) {
     trip t;
     run_totals tot;
     sample *s = NULL;
-    outfile of;
     double t0 = now_s(), t1, t2, t3;
     if (!trip_setup_load(&t, a.trips[k], &a.s, &m.veh)) {
       status = 1;
@@ -133,13 +133,10 @@ static int cmd_run(int argc, char **argv) {
               "(preparation and kernel) in %.2f ms = %.3g samples/s\n", t.path,
               1e3 * (t1 - t0), t.n, 1e3 * (t3 - t2), (double)t.n / (t3 - t2));
     if (a.out) {
-      if (!out_open(&of, a.out)) {
+      if (!out_open(&of, a.out))
         status = 1;
-      } else {
+      else
         report_samples(of.fp, s, t.n);
-        if (out_close(&of) != 0)
-          status = 1;
-      }
       free(s);
     }
     if (status == 0 || a.ntrips > 1) {
@@ -161,6 +158,12 @@ static int cmd_run(int argc, char **argv) {
   if (fflush(stdout) != 0 || ferror(stdout)) {
     diag_error(NULL, 0, "error writing standard output");
     status = 1;
+  }
+  if (of.fp) {
+    if (status == 0)
+      status = out_close(&of) != 0;
+    else
+      out_abort(&of);
   }
   return status;
 }

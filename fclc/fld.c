@@ -17,37 +17,6 @@
 
 #include "fclc.h"
 
-/* The whole of path ("-" = stdin) as a NUL-terminated arena string. */
-static char *slurp(Arena *a, const char *path, size_t *len) {
-  FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
-  if (!f) {
-    diag_fatal("cannot open '%s': %s", path, strerror(errno));
-    return NULL;
-  }
-  size_t cap = 1 << 16, n = 0;
-  char *buf = arena_alloc(a, cap);
-  for (;;) {
-    if (n + 1 >= cap) {
-      char *nb = arena_alloc(a, cap * 2);
-      memcpy(nb, buf, n);
-      buf = nb;
-      cap *= 2;
-    }
-    size_t got = fread(buf + n, 1, cap - n - 1, f);
-    n += got;
-    if (got == 0) break;
-  }
-  int err = ferror(f);
-  if (f != stdin) fclose(f);
-  if (err) {
-    diag_fatal("cannot read '%s'", path);
-    return NULL;
-  }
-  buf[n] = '\0';
-  *len = n;
-  return buf;
-}
-
 static bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
 /* Splits the line at s (up to the newline) into fields: start offsets in
@@ -92,7 +61,7 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
   memset(fld, 0, sizeof *fld);
   fld->path = strcmp(path, "-") == 0 ? "<stdin>" : path;
   size_t len;
-  char *text = slurp(a, path, &len);
+  char *text = load_text(a, path, &len);
   if (!text) return false;
   fld->text = text;
   fld->len = len;

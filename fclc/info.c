@@ -792,7 +792,14 @@ int cmd_info(int argc, char **argv) {
              "where no rule fires, exact over the cells between the terms' breakpoints\n"
              "where the shapes and operators allow it, else sampled on a grid, merged into\n"
              "boxes named by the terms nonzero there (or, in a gap, the terms bounding it).\n"
-             "--dialect reads the file as that tool does where they differ (default iec).\n");
+             "  --block NAME    only the FUNCTION_BLOCK NAME (default: every one)\n"
+             "  --dialect D     iec (default), jfuzzylogic or fuzzylite: read the file as\n"
+             "                  that tool does where they differ\n"
+             "  --rules         also print every rule\n"
+             "  -h, --help      print this help\n"
+             "MODEL - reads standard input.  Errors go to stderr (warnings are left to\n"
+             "fclc check).  Exit status 0, 1 when the model has an error, 2 for a bad\n"
+             "command line.\n");
       return 0;
     }
     if (strcmp(argv[i], "--rules") == 0) {

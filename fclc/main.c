@@ -1,28 +1,12 @@
-/* main.c: the fclc driver.
+/* main.c: the fclc driver, and `fclc check`.
  *
- * Dispatches `fclc COMMAND ...` through a table; each command parses its own
- * options.  check and info live with the front end; eval and compile are
- * written elsewhere (fclc/eval.c, fclc/compile.c) and, until they are
- * linked, the weak fallbacks below say so.
+ * Dispatches `fclc COMMAND ...` through a table (COMMANDS below); each
+ * command parses its own options and answers --help.
  */
 #include <stdio.h>
 #include <string.h>
 
 #include "fclc.h"
-
-__attribute__((weak)) int cmd_eval(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "fclc: error: 'eval' is not built into this fclc\n");
-  return 2;
-}
-
-__attribute__((weak)) int cmd_compile(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "fclc: error: 'compile' is not built into this fclc\n");
-  return 2;
-}
 
 #define COMMANDS(X)                                                              \
   X("check", cmd_check, "check MODEL.fcl...   report diagnostics; exit 0 when there is no error") \
@@ -65,9 +49,16 @@ int cmd_check(int argc, char **argv) {
     if (r) continue;
     if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
       printf("usage: fclc check [--block NAME] [--dialect iec|jfuzzylogic|fuzzylite] [-q] MODEL.fcl...\n"
-             "Parses and checks each model; prints errors, warnings and notes on stderr\n"
-             "(-q: errors only).  Exit status 0 when no file has an error, 1 otherwise.\n"
-             "--dialect reads the files as that tool does where they differ (default iec).\n");
+             "Parses and checks each model and prints its errors, warnings and notes on\n"
+             "stderr, in GNU format (file:line:col: error: ...); nothing goes to stdout.\n"
+             "  --block NAME  check only the FUNCTION_BLOCK NAME of each file (default:\n"
+             "                every one; a file without it is an error)\n"
+             "  --dialect D   iec (default), jfuzzylogic or fuzzylite: read the files as\n"
+             "                that tool does where they differ\n"
+             "  -q            print errors only, no warnings or notes\n"
+             "  -h, --help    print this help\n"
+             "MODEL - reads standard input.  Exit status 0 when no file has an error, 1\n"
+             "when one has, 2 for a bad command line.\n");
       return 0;
     }
     if (strcmp(argv[i], "-q") == 0) {
@@ -89,8 +80,9 @@ int cmd_check(int argc, char **argv) {
       i++;
       continue;
     }
-    if (argv[i][0] == '-' && argv[i][1]) continue;
-    diag_reset(quiet ? DIAG_ERRORS_ONLY : DIAG_ALL);
+    if ((argv[i][0] == '-' && argv[i][1]) || strncmp(argv[i], "--block=", 8) == 0) continue;
+    fclc_configure(&(fclc_options){.show = quiet ? FCLC_SHOW_ERRORS : FCLC_SHOW_ALL,
+                                    .dialect = fclc_dialect()});
     if (block) {
       if (!fclc_load(argv[i], block)) bad++;
     } else {
@@ -112,7 +104,7 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (strcmp(argv[1], "--version") == 0) {
-    printf("fclc %s\n", FCLC_VERSION);
+    printf("fclc %s\n", fclc_version());
     return 0;
   }
   for (size_t i = 0; i < sizeof commands / sizeof *commands; i++)

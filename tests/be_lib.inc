@@ -5,14 +5,16 @@
 # strict flags the generated code promises (gcc or $CC), and links
 # DIR/agree, the agreement harness of tests/unit/be_agree.c, for the --real
 # given (double, float or q16).
+# It links build/libfclc.a with TEST_LDFLAGS (make check passes its LDFLAGS:
+# with SAN=1 the library is instrumented and needs the sanitizer runtimes).
+. tests/lib.sh
 FCLC=${FCLC:-build/fclc}
 BE=build/tests/be
 CC=${CC:-cc}
 STRICT="-std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wfloat-equal -Wcast-qual -Wvla -Wundef -Wdouble-promotion -Werror"
 
 be_need_fclc() {
-  [ -x "$FCLC" ] || { echo "no $FCLC: run make first"; exit 77; }
-  [ -f build/libfclc.a ] || { echo "no build/libfclc.a: run make check"; exit 77; }
+  need_built "$FCLC" build/libfclc.a
 }
 
 be_ctype() { # be_ctype REAL: the C type of --real REAL
@@ -28,7 +30,7 @@ be_engine() { # the table engines and the harness, once per real type
     o=$BE/agree_$real.o
     q=
     [ $real = q16 ] && q=-DBE_Q16
-    if ! [ -f $o ] || ! [ $o -nt tests/unit/be_agree.c ]; then
+    if ! [ -f $o ] || ! [ $o -nt tests/unit/be_agree.c ] || ! [ $o -nt tests/unit/check.h ]; then
       # written beside and renamed: other make check runs may share build/
       $CC -std=c11 -O2 -DBE_REAL=$(be_ctype $real) $q -Iruntime -Ifclc -Itests/unit \
         -c tests/unit/be_agree.c -o $o.$$ && mv $o.$$ $o || return 1
@@ -59,7 +61,7 @@ be_build() {
   $CC $STRICT -O2 -Iruntime -c "$dir/u.c" -o "$dir/u.o" || return 1
   $CC -std=c11 -O2 -DBE_REAL=$(be_ctype $real) -DBE_TAG=$(be_tag $real) $q -Iruntime -I"$dir" \
     -Itests/unit -c tests/unit/be_glue.c -o "$dir/glue.o" || return 1
-  $CC -o "$dir/agree" $BE/agree_$real.o "$dir/glue.o" "$dir/t.o" "$dir/u.o" \
+  $CC ${TEST_LDFLAGS:-} -o "$dir/agree" $BE/agree_$real.o "$dir/glue.o" "$dir/t.o" "$dir/u.o" \
     $BE/fz_table_$(be_tag $real).o build/libfclc.a -lm
 }
 

@@ -6,7 +6,9 @@
 # is clean.  Skips without ../shared.
 cd "$(dirname "$0")/.." || exit 2
 D=../shared/data/tum-bmw-i3
-[ -f $D/TripA01.csv ] || { echo "no $D: skipped"; exit 77; }
+. tests/lib.sh
+need_shared $D/TripA01.csv
+need_built build/evsim
 E=build/evsim O=build/tests/evsim_lint_tum
 mkdir -p $O
 fail=0

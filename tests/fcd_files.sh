@@ -5,7 +5,8 @@
 # file whose .err has an error must fail (exit 1), any other must pass.
 # `sh tests/fcd_files.sh --update` rewrites the goldens (review the diff).
 cd "$(dirname "$0")/.." || exit 2
-[ -x build/fcd_test ] || make -s build/fcd_test || exit 1
+. tests/lib.sh
+need_built build/fcd_test
 update=false
 [ "${1:-}" = --update ] && update=true
 tmp=build/tests/fcd_files

@@ -4,5 +4,6 @@
 # trip, a callback can stop the read and keep a trip's arrays
 # (tests/unit/fcd_test.c).
 cd "$(dirname "$0")/.." || exit 2
-[ -x build/fcd_test ] || make -s build/fcd_test || exit 1
+. tests/lib.sh
+need_built build/fcd_test
 exec build/fcd_test

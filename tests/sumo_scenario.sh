@@ -8,7 +8,11 @@
 # each vehicle's totals in the battery-output within the rounding of
 # --precision 4: 0.05 Wh + 0.1 %.  Skips (77) where SUMO is absent.
 cd "$(dirname "$0")/.." || exit 2
-[ -x build/fcd_test ] || make -s build/fcd_test || exit 1
+. tests/lib.sh
+need_built build/fcd_test
+need_cmd sumo netconvert duarouter
+need_cmd_file() { [ -f "$1" ] || skip_ "$1 is absent (SUMO's tools: sh .ci/deps --sumo)"; }
+need_cmd_file "${SUMO_HOME:-/usr/share/sumo}/tools/randomTrips.py"
 dir=build/tests/sumo_scenario
 rm -rf "$dir"
 sh examples/sumo/build.sh "$dir" 3 20 300
