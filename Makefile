@@ -59,21 +59,8 @@ FCLC_SRC = fclc/main.c fclc/fld.c fclc/eval.c
 FCLC_SRC += fclc/grid.c fclc/plot.c fclc/diff.c fclc/simplify.c
 FCLC_SRC += fclc/compile.c fclc/emit_util.c fclc/emit_plan.c fclc/emit_table.c fclc/emit_unrolled.c fclc/emit_fcl.c fclc/emit_fuzzylite.c fclc/emit_fis.c
 FCLC_OBJ = $(FCLC_SRC:%.c=$(B)/obj/%.o)
-# BEGIN interim: until fclc's internal names carry the fclc_ prefix, the
-# archive is one object whose other globals are made local (they clash with
-# evsim's diag_*), and fclc links the objects themselves.  The prefix
-# rename's script deletes this block and links $(FCLC_LIB_OBJ) and
-# $(FCLC_LIB) where it says $(FCLC_LIB_MEMBERS) and $(FCLC_FRONT).
-OBJCOPY ?= objcopy
-FCLC_LIB_MEMBERS = $(B)/obj/libfclc-local.o
-FCLC_FRONT = $(FCLC_LIB_OBJ)
-$(B)/obj/libfclc-local.o: $(FCLC_LIB_OBJ)
-	$(CC) $(LDFLAGS) -r -nostdlib -o $@.tmp $^
-	$(OBJCOPY) --wildcard --keep-global-symbol='fclc_*' --keep-global-symbol='fz_*' $@.tmp $@
-	rm -f $@.tmp
-# END interim
 
-$(FCLC_LIB): $(FCLC_LIB_MEMBERS)
+$(FCLC_LIB): $(FCLC_LIB_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
@@ -81,11 +68,11 @@ $(FCLC_LIB): $(FCLC_LIB_MEMBERS)
 # parallel make does not run bison (or flex) twice at once.
 $(B)/gen/parser.c: fclc/parser.y
 	@mkdir -p $(B)/gen
-	bison -Wall -Werror --defines=$(B)/gen/parser.h -o $(B)/gen/parser.c $<
+	bison -Wall -Werror -p fclc_yy --defines=$(B)/gen/parser.h -o $(B)/gen/parser.c $<
 $(B)/gen/parser.h: $(B)/gen/parser.c ;
 $(B)/gen/lexer.c: fclc/lexer.l $(B)/gen/parser.h
 	@mkdir -p $(B)/gen
-	flex --header-file=$(B)/gen/lexer.h -o $(B)/gen/lexer.c $<
+	flex -P fclc_yy --header-file=$(B)/gen/lexer.h -o $(B)/gen/lexer.c $<
 $(B)/gen/lexer.h: $(B)/gen/lexer.c ;
 # Generated scanners and parsers do not meet our warning list.
 $(B)/obj/gen/%.o: $(B)/gen/%.c $(B)/flags
@@ -93,7 +80,7 @@ $(B)/obj/gen/%.o: $(B)/gen/%.c $(B)/flags
 	$(CC) -std=c11 $(CFLAGS) $(CPPFLAGS) -Wno-unused-function -c $< -o $@
 $(FCLC_SRC:%.c=$(B)/obj/%.o) $(FCLC_LIB_SRC:%.c=$(B)/obj/%.o): $(B)/gen/parser.h $(B)/gen/lexer.h
 
-$(B)/fclc: $(FCLC_OBJ) $(FCLC_FRONT)
+$(B)/fclc: $(FCLC_OBJ) $(FCLC_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
 # make bench: the front end's time on the 770-rule FLmRB, from memory.

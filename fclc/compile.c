@@ -231,7 +231,7 @@ static const char *opt_value(int argc, char **argv, int *i, const char *name)
   if (argv[*i][n] != 0)
     return NULL;
   if (*i + 1 >= argc) {
-    diag_fatal("option '%s' needs a value", name);
+    fclc_diag_fatal("option '%s' needs a value", name);
     exit(1);
   }
   return argv[++*i];
@@ -285,7 +285,7 @@ static int compile_main(int argc, char **argv)
       while (k < EMIT_KIND_COUNT && strcmp(kind_names[k], v) != 0)
         k++;
       if (k == EMIT_KIND_COUNT) {
-        diag_fatal("unknown back end '%s' (table, unrolled, fcl, fuzzylite, fis)", v);
+        fclc_diag_fatal("unknown back end '%s' (table, unrolled, fcl, fuzzylite, fis)", v);
         return 1;
       }
       o.kind = (emit_kind)k;
@@ -294,59 +294,59 @@ static int compile_main(int argc, char **argv)
       while (k < EMIT_REAL_COUNT && strcmp(emit_real_names[k], v) != 0)
         k++;
       if (k == EMIT_REAL_COUNT) {
-        diag_fatal("--real takes 'double', 'float' or 'q16', not '%s'", v);
+        fclc_diag_fatal("--real takes 'double', 'float' or 'q16', not '%s'", v);
         return 1;
       }
       o.real = (emit_real)k;
     } else if ((v = opt_value(argc, argv, &i, "--centroid"))) {
       if (parse_centroid(v, &o.centroid) != 0) {
-        diag_fatal("--centroid takes 'exact' or 'sampled:N[:midpoint|left|edges]', not '%s'", v);
+        fclc_diag_fatal("--centroid takes 'exact' or 'sampled:N[:midpoint|left|edges]', not '%s'", v);
         return 1;
       }
     } else if ((v = opt_value(argc, argv, &i, "--min-degree"))) {
       char *end;
       double d = strtod(v, &end);
       if (end == v || *end || !(d >= 0 && d <= 1)) {
-        diag_fatal("--min-degree takes a number in [0, 1], not '%s'", v);
+        fclc_diag_fatal("--min-degree takes a number in [0, 1], not '%s'", v);
         return 1;
       }
       min_degree = d;
     } else if ((v = opt_value(argc, argv, &i, "--prefix"))) {
       const char *why = bad_prefix(v);
       if (why) {
-        diag_fatal("--prefix '%s' %s", v, why);
+        fclc_diag_fatal("--prefix '%s' %s", v, why);
         return 1;
       }
       prefix = v;
     } else if (argv[i][0] == '-' && argv[i][1] != 0) {
-      diag_fatal("unknown option '%s'", argv[i]);
+      fclc_diag_fatal("unknown option '%s'", argv[i]);
       fputs(usage, stderr);
       return 1;
     } else if (!model) {
       model = argv[i];
     } else {
-      diag_fatal("more than one model file ('%s' and '%s')", model, argv[i]);
+      fclc_diag_fatal("more than one model file ('%s' and '%s')", model, argv[i]);
       return 1;
     }
   }
   if (!model || !out) {
-    diag_fatal(!model ? "no model file" : "no output file (-o OUT)");
+    fclc_diag_fatal(!model ? "no model file" : "no output file (-o OUT)");
     fputs(usage, stderr);
     return 1;
   }
   o.centroid.min_degree = min_degree;
   int two = kind_header[o.kind];
   if (two && strcmp(out, "-") == 0) {
-    diag_fatal("the C back ends write OUT.c and OUT.h; -o - is for fcl, fuzzylite and fis");
+    fclc_diag_fatal("the C back ends write OUT.c and OUT.h; -o - is for fcl, fuzzylite and fis");
     return 1;
   }
   size_t olen = strlen(out);
   if (two && (olen < 3 || strcmp(out + olen - 2, ".c") != 0 || out[olen - 3] == '/')) {
-    diag_fatal("the C back ends write OUT.c and OUT.h: '%s' does not end in .c", out);
+    fclc_diag_fatal("the C back ends write OUT.c and OUT.h: '%s' does not end in .c", out);
     return 1;
   }
   if (o.real != EMIT_REAL_DOUBLE && !two) {
-    diag_fatal("--real is for the C back ends (table, unrolled)");
+    fclc_diag_fatal("--real is for the C back ends (table, unrolled)");
     return 1;
   }
 
@@ -381,7 +381,7 @@ static int compile_main(int argc, char **argv)
     /* the header name goes into an #include "...": keep it printable */
     for (const char *s = o.header_name; *s; s++)
       if (*s == '"' || *s == '\\' || (unsigned char)*s < 32 || (unsigned char)*s > 126) {
-        diag_fatal("header name '%s' cannot be #included", o.header_name);
+        fclc_diag_fatal("header name '%s' cannot be #included", o.header_name);
         return 1;
       }
   }
@@ -390,7 +390,7 @@ static int compile_main(int argc, char **argv)
   fclc_outputs outs = { 0 };
   FILE *fh = NULL, *fc;
   if ((hpath && !(fh = fclc_output_file(&outs, hpath))) || !(fc = fclc_output_file(&outs, out))) {
-    diag_fatal("%s", outs.msg);
+    fclc_diag_fatal("%s", outs.msg);
     return 1;
   }
   static int (*const emitters[])(const fz_model *, const emit_opts *, FILE *, FILE *) = {
@@ -401,7 +401,7 @@ static int compile_main(int argc, char **argv)
     return 1;
   }
   if (fclc_output_commit(&outs) != 0) {
-    diag_fatal("%s", outs.msg);
+    fclc_diag_fatal("%s", outs.msg);
     return 1;
   }
   if (hpath && !quiet)
@@ -409,7 +409,7 @@ static int compile_main(int argc, char **argv)
   return 0;
 }
 
-int cmd_compile(int argc, char **argv)
+int fclc_cmd_compile(int argc, char **argv)
 {
   int rc = compile_main(argc, argv);
   emit_release();

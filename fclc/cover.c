@@ -203,7 +203,7 @@ static unsigned cover(Arena *a, Grid *g, Box **out) {
   VEC(Box) cand = {0};
   size_t hcap = 1024; /* a hash set of the candidates, at most half full */
   while (hcap < 2 * n_in * norders + 2) hcap <<= 1;
-  int32_t *hash = arena_alloc(a, sizeof *hash * hcap);
+  int32_t *hash = fclc_arena_alloc(a, sizeof *hash * hcap);
   for (size_t i = 0; i < hcap; i++) hash[i] = -1;
   for (uint64_t i = 0; i < g->cells; i++) {
     if (!g->in[i]) continue;
@@ -229,8 +229,8 @@ static unsigned cover(Arena *a, Grid *g, Box **out) {
       if (seen) continue;
       hash[slot] = (int32_t)cand.n;
       Box b;
-      b.lo = arena_alloc(a, sizeof *b.lo * d);
-      b.hi = arena_alloc(a, sizeof *b.hi * d);
+      b.lo = fclc_arena_alloc(a, sizeof *b.lo * d);
+      b.hi = fclc_arena_alloc(a, sizeof *b.hi * d);
       for (unsigned k = 0; k < d; k++) {
         b.lo[k] = (uint16_t)lo[k];
         b.hi[k] = (uint16_t)hi[k];
@@ -243,8 +243,8 @@ static unsigned cover(Arena *a, Grid *g, Box **out) {
   if (cand.n) qsort(cand.v, cand.n, sizeof *cand.v, cmp_box);
   /* greedy, lazily: a box's count of uncovered cells only falls, so the
    * top of a heap whose recount is unchanged is the best */
-  uint8_t *covered = arena_alloc(a, g->cells);
-  Heap h = {arena_alloc(a, sizeof(size_t) * (cand.n + 1)), arena_alloc(a, sizeof(int64_t) * (cand.n + 1)),
+  uint8_t *covered = fclc_arena_alloc(a, g->cells);
+  Heap h = {fclc_arena_alloc(a, sizeof(size_t) * (cand.n + 1)), fclc_arena_alloc(a, sizeof(int64_t) * (cand.n + 1)),
             cand.v, 0};
   for (size_t i = 0; i < cand.n; i++) {
     h.gain[i] = (int64_t)cand.v[i].vol;
@@ -288,7 +288,7 @@ static unsigned cover(Arena *a, Grid *g, Box **out) {
   return (unsigned)k;
 }
 
-unsigned cover_cells(Arena *a, unsigned d, const unsigned *n, const bool *sep, const uint8_t *in, uint16_t **lo,
+unsigned fclc_cover_cells(Arena *a, unsigned d, const unsigned *n, const bool *sep, const uint8_t *in, uint16_t **lo,
                      uint16_t **hi) {
   Grid g;
   memset(&g, 0, sizeof g);
@@ -302,12 +302,12 @@ unsigned cover_cells(Arena *a, unsigned d, const unsigned *n, const bool *sep, c
     g.cells *= n[k];
   }
   g.in = in;
-  g.pre = arena_alloc(a, sizeof *g.pre * g.cells);
+  g.pre = fclc_arena_alloc(a, sizeof *g.pre * g.cells);
   prefix_sums(&g);
   Box *boxes;
   unsigned nb = cover(a, &g, &boxes);
-  *lo = arena_alloc(a, sizeof **lo * d * (nb + 1u));
-  *hi = arena_alloc(a, sizeof **hi * d * (nb + 1u));
+  *lo = fclc_arena_alloc(a, sizeof **lo * d * (nb + 1u));
+  *hi = fclc_arena_alloc(a, sizeof **hi * d * (nb + 1u));
   for (unsigned j = 0; j < nb; j++)
     for (unsigned k = 0; k < d; k++) {
       (*lo)[j * d + k] = boxes[j].lo[k];

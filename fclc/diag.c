@@ -5,7 +5,7 @@
  *   	                 ^~~
  *
  * Errors are counted and capped (DIAG_MAX_ERRORS); once the cap is reached
- * the front end stops early and diag_capped() says so.  A note belongs to
+ * the front end stops early and fclc_diag_capped() says so.  A note belongs to
  * the diagnostic before it and is dropped with it.
  */
 #include <stdarg.h>
@@ -25,13 +25,13 @@ static struct {
   bool last_shown; /* was the last error or warning printed? */
 } D = {"<input>", "", 0, 0, 0, false, false, false, true};
 
-void diag_set_source(const char *file, const char *text, size_t len) {
+void fclc_diag_set_source(const char *file, const char *text, size_t len) {
   D.file = file;
   D.text = text;
   D.len = len;
 }
 
-void diag_reset(int show) {
+void fclc_diag_reset(int show) {
   D.errors = D.warnings = 0;
   D.quiet = show == DIAG_NOTHING;
   D.no_warnings = show == DIAG_ERRORS_ONLY;
@@ -39,9 +39,9 @@ void diag_reset(int show) {
   D.last_shown = true;
 }
 
-int diag_errors(void) { return D.errors; }
-int diag_warnings(void) { return D.warnings; }
-bool diag_capped(void) { return D.capped; }
+int fclc_diag_errors(void) { return D.errors; }
+int fclc_diag_warnings(void) { return D.warnings; }
+bool fclc_diag_capped(void) { return D.capped; }
 
 /* The source line `line` (1-based), without its newline. */
 static const char *source_line(int line, size_t *n) {
@@ -92,7 +92,7 @@ static void vreport(const char *kind, Loc loc, const char *fmt, va_list ap) {
   if (loc.first_line > 0) show_source(loc);
 }
 
-void diag_error(Loc loc, const char *fmt, ...) {
+void fclc_diag_error(Loc loc, const char *fmt, ...) {
   D.errors++;
   D.last_shown = !D.quiet && !D.capped;
   if (D.last_shown) {
@@ -107,7 +107,7 @@ void diag_error(Loc loc, const char *fmt, ...) {
   }
 }
 
-void diag_warning(Loc loc, const char *fmt, ...) {
+void fclc_diag_warning(Loc loc, const char *fmt, ...) {
   D.warnings++;
   D.last_shown = !D.quiet && !D.no_warnings && !D.capped;
   if (D.last_shown) {
@@ -118,7 +118,7 @@ void diag_warning(Loc loc, const char *fmt, ...) {
   }
 }
 
-void diag_note(Loc loc, const char *fmt, ...) {
+void fclc_diag_note(Loc loc, const char *fmt, ...) {
   if (!D.last_shown) return;
   va_list ap;
   va_start(ap, fmt);
@@ -126,7 +126,7 @@ void diag_note(Loc loc, const char *fmt, ...) {
   va_end(ap);
 }
 
-void diag_remark(Loc loc, const char *fmt, ...) {
+void fclc_diag_remark(Loc loc, const char *fmt, ...) {
   D.last_shown = !D.quiet && !D.no_warnings && !D.capped;
   if (!D.last_shown) return;
   va_list ap;
@@ -135,7 +135,7 @@ void diag_remark(Loc loc, const char *fmt, ...) {
   va_end(ap);
 }
 
-void diag_fatal(const char *fmt, ...) {
+void fclc_diag_fatal(const char *fmt, ...) {
   D.errors++;
   if (D.quiet) return;
   va_list ap;

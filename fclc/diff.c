@@ -97,7 +97,7 @@ static void num(char *b, size_t n, double v) {
 static char *term_text(Diff *d, const fz_model *m, unsigned t) {
   const fz_term *tm = &m->terms[t];
   size_t cap = 32 + 28u * tm->nparams, k = 0;
-  char *s = arena_alloc(d->ar, cap);
+  char *s = fclc_arena_alloc(d->ar, cap);
   bool pairs = tm->shape == FZ_SHAPE_POINTS || tm->shape == FZ_SHAPE_SINGLETONS;
   if (!pairs) k += (size_t)snprintf(s, cap, "%s", fclc_shape_name(tm->shape));
   if (tm->shape == FZ_SHAPE_SINGLETONS) k += (size_t)snprintf(s, cap, "SINGLETONS");
@@ -114,14 +114,14 @@ static char *term_text(Diff *d, const fz_model *m, unsigned t) {
 
 /* A premise back in infix form, from the postfix code. */
 static char *premise_text(Diff *d, const fz_model *m, const fz_rule *r) {
-  char **st = arena_alloc(d->ar, sizeof *st * (r->ncode + 1));
-  int *prec = arena_alloc(d->ar, sizeof *prec * (r->ncode + 1));
+  char **st = fclc_arena_alloc(d->ar, sizeof *st * (r->ncode + 1));
+  int *prec = fclc_arena_alloc(d->ar, sizeof *prec * (r->ncode + 1));
   unsigned sp = 0;
   for (uint32_t i = 0; i < r->ncode; i++) {
     const fz_code *c = &m->code[r->first_code + i];
     if (c->op == FZ_OP_TERM) {
       size_t cap = strlen(m->vars[c->var].name) + strlen(m->terms[c->term].name) + 16 + 12u * c->nhedges, k;
-      char *s = arena_alloc(d->ar, cap);
+      char *s = fclc_arena_alloc(d->ar, cap);
       k = (size_t)snprintf(s, cap, "%s IS", m->vars[c->var].name);
       for (int h = c->nhedges - 1; h >= 0; h--) k += (size_t)snprintf(s + k, cap - k, " %s", fclc_hedge_name(c->hedges[h]));
       if (!(c->nhedges == 1 && c->hedges[0] == FZ_HEDGE_ANY)) snprintf(s + k, cap - k, " %s", m->terms[c->term].name);
@@ -129,7 +129,7 @@ static char *premise_text(Diff *d, const fz_model *m, const fz_rule *r) {
       prec[sp++] = 3;
     } else if (c->op == FZ_OP_NOT && sp >= 1) {
       size_t cap = strlen(st[sp - 1]) + 8;
-      char *s = arena_alloc(d->ar, cap);
+      char *s = fclc_arena_alloc(d->ar, cap);
       snprintf(s, cap, prec[sp - 1] < 3 ? "NOT (%s)" : "NOT %s", st[sp - 1]);
       st[sp - 1] = s;
       prec[sp - 1] = 3;
@@ -138,7 +138,7 @@ static char *premise_text(Diff *d, const fz_model *m, const fz_rule *r) {
       const char *l = st[sp - 2], *rr = st[sp - 1];
       bool pl = prec[sp - 2] < p, pr = prec[sp - 1] <= p;
       size_t cap = strlen(l) + strlen(rr) + 12;
-      char *s = arena_alloc(d->ar, cap);
+      char *s = fclc_arena_alloc(d->ar, cap);
       snprintf(s, cap, "%s%s%s %s %s%s%s", pl ? "(" : "", l, pl ? ")" : "", p == 2 ? "AND" : "OR", pr ? "(" : "", rr,
                pr ? ")" : "");
       sp--;
@@ -155,7 +155,7 @@ static char *concl_text(Diff *d, const fz_model *m, const fz_rule *r) {
     const fz_concl *c = &m->concls[r->first_concl + i];
     cap += strlen(m->vars[c->var].name) + strlen(m->terms[c->term].name) + 8 + 12u * c->nhedges;
   }
-  char *s = arena_alloc(d->ar, cap);
+  char *s = fclc_arena_alloc(d->ar, cap);
   for (unsigned i = 0; i < r->nconcl; i++) {
     const fz_concl *c = &m->concls[r->first_concl + i];
     k += (size_t)snprintf(s + k, cap - k, "%s%s IS", i ? ", " : "", m->vars[c->var].name);
@@ -344,7 +344,7 @@ static int cmp_rule(const void *p, const void *q) {
 }
 
 static uint32_t *rules_by_number(Diff *d, const fz_model *m, const fz_block *b) {
-  uint32_t *v = arena_alloc(d->ar, sizeof *v * (b->nrules + 1));
+  uint32_t *v = fclc_arena_alloc(d->ar, sizeof *v * (b->nrules + 1));
   for (uint32_t i = 0; i < b->nrules; i++) v[i] = b->first_rule + i;
   sort_model = m;
   qsort(v, b->nrules, sizeof *v, cmp_rule);
@@ -427,8 +427,8 @@ static void structure(Diff *d) {
       d->changes++;
     }
   /* rule blocks: by name, then the unmatched ones in order */
-  bool *used = arena_alloc(d->ar, b->nblocks + 1u);
-  int *pair = arena_alloc(d->ar, sizeof *pair * (a->nblocks + 1u));
+  bool *used = fclc_arena_alloc(d->ar, b->nblocks + 1u);
+  int *pair = fclc_arena_alloc(d->ar, sizeof *pair * (a->nblocks + 1u));
   for (unsigned i = 0; i < a->nblocks; i++) {
     pair[i] = -1;
     for (unsigned j = 0; j < b->nblocks && pair[i] < 0; j++)
@@ -518,11 +518,11 @@ static bool linear_shape(unsigned s) {
 /* Keys of every term of every input on every elementary piece. */
 static void make_keys(Diff *d, Side *s, const Axis *ax) {
   const fz_model *m = s->m, *a = d->a;
-  s->key = arena_alloc(d->ar, sizeof *s->key * (a->ninputs + 1u));
+  s->key = fclc_arena_alloc(d->ar, sizeof *s->key * (a->ninputs + 1u));
   for (unsigned k = 0; k < a->ninputs; k++) {
     const fz_var *v = &m->vars[m->inputs[s->pos[k]]];
     unsigned ne = 2 * ax[k].nc - 1;
-    Key *kk = arena_alloc(d->ar, sizeof *kk * ne * (v->nterms + 1u));
+    Key *kk = fclc_arena_alloc(d->ar, sizeof *kk * ne * (v->nterms + 1u));
     for (unsigned e = 0; e < ne; e++) {
       double x1, x2, lo = ax[k].c[e / 2], hi = e % 2 ? ax[k].c[e / 2 + 1] : lo;
       if (e % 2) {
@@ -720,24 +720,24 @@ static void fmt_point(const fz_model *a, const double *x, char *b, size_t n) {
 static bool setup_side(Diff *d, Side *s, const fz_model *m, const unsigned *pos) {
   s->m = m;
   s->pos = pos;
-  unsigned *apos = arena_alloc(d->ar, sizeof *apos * (m->nvars + 1u));
+  unsigned *apos = fclc_arena_alloc(d->ar, sizeof *apos * (m->nvars + 1u));
   for (unsigned k = 0; k < d->a->ninputs; k++) apos[m->inputs[pos[k]]] = k;
   s->apos = apos;
-  s->fire = arena_alloc(d->ar, sizeof *s->fire * (m->nrules + 1u));
-  s->rules = arena_alloc(d->ar, sizeof *s->rules * (m->nrules + 1u));
-  s->blocks = arena_alloc(d->ar, sizeof *s->blocks * (m->nblocks + 1u));
+  s->fire = fclc_arena_alloc(d->ar, sizeof *s->fire * (m->nrules + 1u));
+  s->rules = fclc_arena_alloc(d->ar, sizeof *s->rules * (m->nrules + 1u));
+  s->blocks = fclc_arena_alloc(d->ar, sizeof *s->blocks * (m->nblocks + 1u));
   uint32_t maxcode = 1;
   for (uint32_t r = 0; r < m->nrules; r++)
     if (m->rules[r].ncode > maxcode) maxcode = m->rules[r].ncode;
-  s->stack = arena_alloc(d->ar, maxcode);
+  s->stack = fclc_arena_alloc(d->ar, maxcode);
   s->conj_only_ok = !m->param_var;
   s->sub = *m;
   s->sub.rules = s->rules;
   s->sub.blocks = s->blocks;
   s->wsn = fz_workspace_size(m);
-  s->ws = arena_alloc(d->ar, s->wsn);
-  s->in = arena_alloc(d->ar, sizeof *s->in * (m->ninputs + 1u));
-  s->out = arena_alloc(d->ar, sizeof *s->out * (m->noutputs + 1u));
+  s->ws = fclc_arena_alloc(d->ar, s->wsn);
+  s->in = fclc_arena_alloc(d->ar, sizeof *s->in * (m->ninputs + 1u));
+  s->out = fclc_arena_alloc(d->ar, sizeof *s->out * (m->noutputs + 1u));
   return true;
 }
 
@@ -758,7 +758,7 @@ static bool eval_side(Side *s, const double *in_a) {
 static int behaviour(Diff *d, double tol, unsigned subdiv, bool sample_all) {
   const fz_model *a = d->a, *b = d->b;
   unsigned n = a->ninputs;
-  unsigned *b_of_a = arena_alloc(d->ar, sizeof *b_of_a * (n + 1u)), *ident = arena_alloc(d->ar, sizeof *ident * (n + 1u));
+  unsigned *b_of_a = fclc_arena_alloc(d->ar, sizeof *b_of_a * (n + 1u)), *ident = fclc_arena_alloc(d->ar, sizeof *ident * (n + 1u));
   const char *why;
   printf("@@ behaviour\n");
   if (!grid_same_inputs(a, b, b_of_a, &why)) {
@@ -766,13 +766,13 @@ static int behaviour(Diff *d, double tol, unsigned subdiv, bool sample_all) {
     return 1;
   }
   for (unsigned k = 0; k < n; k++) ident[k] = k;
-  Axis *ax = arena_alloc(d->ar, sizeof *ax * (n + 1u));
+  Axis *ax = fclc_arena_alloc(d->ar, sizeof *ax * (n + 1u));
   double pieces = 1, points = 1;
   for (unsigned k = 0; k < n; k++) {
     const fz_var *x = &a->vars[a->inputs[k]], *y = &b->vars[b->inputs[b_of_a[k]]];
     double lo = x->min < y->min ? x->min : y->min, hi = x->max > y->max ? x->max : y->max;
     if (!isfinite(lo) || !isfinite(hi)) {
-      diag_fatal("cannot compare the behaviour: input '%s' has no finite range (no RANGE and no terms)", x->name);
+      fclc_diag_fatal("cannot compare the behaviour: input '%s' has no finite range (no RANGE and no terms)", x->name);
       return -1;
     }
     DVec v = {0};
@@ -804,7 +804,7 @@ static int behaviour(Diff *d, double tol, unsigned subdiv, bool sample_all) {
     while (pow(2.0 * (grid + 1) - 1, n) <= MAX_POINTS) grid++;
     for (unsigned k = 0; k < n; k++) {
       ax[k].nc = ax[k].hi > ax[k].lo ? grid : 1;
-      ax[k].c = arena_alloc(d->ar, sizeof(double) * grid);
+      ax[k].c = fclc_arena_alloc(d->ar, sizeof(double) * grid);
       for (unsigned i = 0; i < ax[k].nc; i++) ax[k].c[i] = ax[k].lo + (ax[k].hi - ax[k].lo) * i / (grid - 1);
       if (ax[k].nc > 1) ax[k].c[grid - 1] = ax[k].hi;
     }
@@ -816,7 +816,7 @@ static int behaviour(Diff *d, double tol, unsigned subdiv, bool sample_all) {
   make_keys(d, &sa, ax);
   make_keys(d, &sb, ax);
 
-  OutStat *os = arena_alloc(d->ar, sizeof *os * (a->noutputs + 1u));
+  OutStat *os = fclc_arena_alloc(d->ar, sizeof *os * (a->noutputs + 1u));
   unsigned ncmp = 0;
   for (unsigned o = 0; o < a->noutputs; o++) {
     const fz_var *x = &a->vars[a->outputs[o]];
@@ -828,15 +828,15 @@ static int behaviour(Diff *d, double tol, unsigned subdiv, bool sample_all) {
     os[o].comparable =
       !sample_all && same_output_setup(x, &b->vars[b->outputs[os[o].bo]]) && sa.conj_only_ok && sb.conj_only_ok &&
       memcmp(&a->min_degree, &b->min_degree, sizeof a->min_degree) == 0;
-    os[o].where = arena_alloc(d->ar, sizeof(double) * (n + 1u));
-    os[o].where_up = arena_alloc(d->ar, sizeof(double) * (n + 1u));
-    os[o].where_down = arena_alloc(d->ar, sizeof(double) * (n + 1u));
+    os[o].where = fclc_arena_alloc(d->ar, sizeof(double) * (n + 1u));
+    os[o].where_up = fclc_arena_alloc(d->ar, sizeof(double) * (n + 1u));
+    os[o].where_down = fclc_arena_alloc(d->ar, sizeof(double) * (n + 1u));
   }
   size_t acap = (size_t)(a->nconcls > b->nconcls ? a->nconcls : b->nconcls) + 1;
-  Act *la = arena_alloc(d->ar, sizeof *la * acap), *lb = arena_alloc(d->ar, sizeof *lb * acap);
-  unsigned *e = arena_alloc(d->ar, sizeof *e * (n + 1u)), *ix = arena_alloc(d->ar, sizeof *ix * (n + 1u));
-  double *x = arena_alloc(d->ar, sizeof *x * (n + 1u));
-  bool *cert = arena_alloc(d->ar, a->noutputs + 1u);
+  Act *la = fclc_arena_alloc(d->ar, sizeof *la * acap), *lb = fclc_arena_alloc(d->ar, sizeof *lb * acap);
+  unsigned *e = fclc_arena_alloc(d->ar, sizeof *e * (n + 1u)), *ix = fclc_arena_alloc(d->ar, sizeof *ix * (n + 1u));
+  double *x = fclc_arena_alloc(d->ar, sizeof *x * (n + 1u));
+  bool *cert = fclc_arena_alloc(d->ar, a->noutputs + 1u);
   uint64_t npieces = 0, ncells = 0, ncells_exact = 0, nevals = 0, total = (uint64_t)pieces;
   bool tty = isatty(fileno(stderr));
   for (unsigned k = 0; k < n; k++) e[k] = 0;
@@ -885,7 +885,7 @@ static int behaviour(Diff *d, double tol, unsigned subdiv, bool sample_all) {
           x[k] = e[k] % 2 ? lo + (ax[k].c[e[k] / 2 + 1] - lo) * (ix[k] + 1) / (subdiv + 1) : lo;
         }
         if (!eval_side(&sa, x) || !eval_side(&sb, x)) {
-          diag_fatal("internal error: evaluator workspace too small");
+          fclc_diag_fatal("internal error: evaluator workspace too small");
           return -1;
         }
         nevals++;
@@ -1003,13 +1003,13 @@ static int diff_main(int argc, char **argv, Diff *d) {
     } else if ((v = grid_opt(argc, argv, &i, "--tol", &missing))) {
       tol = strtod(v, &end);
       if (end == v || *end || !(tol >= 0) || !isfinite(tol)) {
-        diag_fatal("--tol takes a number >= 0, not '%s'", v);
+        fclc_diag_fatal("--tol takes a number >= 0, not '%s'", v);
         return 2;
       }
     } else if ((v = grid_opt(argc, argv, &i, "--subdiv", &missing))) {
       subdiv = strtol(v, &end, 10);
       if (end == v || *end || subdiv < 1 || subdiv > 64) {
-        diag_fatal("--subdiv takes a number from 1 to 64, not '%s'", v);
+        fclc_diag_fatal("--subdiv takes a number from 1 to 64, not '%s'", v);
         return 2;
       }
     } else if (strcmp(a, "--behaviour") == 0 || strcmp(a, "--behavior") == 0) {
@@ -1021,7 +1021,7 @@ static int diff_main(int argc, char **argv, Diff *d) {
     } else if (missing) {
       return 2;
     } else if (a[0] == '-' && a[1]) {
-      diag_fatal("unknown option '%s' for diff", a);
+      fclc_diag_fatal("unknown option '%s' for diff", a);
       fputs(usage_text, stderr);
       return 2;
     } else if (!paths[0]) {
@@ -1029,7 +1029,7 @@ static int diff_main(int argc, char **argv, Diff *d) {
     } else if (!paths[1]) {
       paths[1] = a;
     } else {
-      diag_fatal("diff compares two models ('%s' is one too many)", a);
+      fclc_diag_fatal("diff compares two models ('%s' is one too many)", a);
       return 2;
     }
   }
@@ -1038,10 +1038,10 @@ static int diff_main(int argc, char **argv, Diff *d) {
     return 2;
   }
   if (only_b && only_s) {
-    diag_fatal("--behaviour and --structure exclude each other");
+    fclc_diag_fatal("--behaviour and --structure exclude each other");
     return 2;
   }
-  diag_reset(DIAG_ERRORS_ONLY);
+  fclc_diag_reset(DIAG_ERRORS_ONLY);
   d->pa = paths[0];
   d->pb = paths[1];
   if (!(d->a = fclc_load(paths[0], block)) || !(d->b = fclc_load(paths[1], block))) return 2;
@@ -1060,7 +1060,7 @@ static int diff_main(int argc, char **argv, Diff *d) {
     if (r > 0) status = 1;
   }
   if (fflush(stdout) != 0 || ferror(stdout)) {
-    diag_fatal("error writing the report");
+    fclc_diag_fatal("error writing the report");
     return 2;
   }
   return status;
@@ -1069,9 +1069,9 @@ static int diff_main(int argc, char **argv, Diff *d) {
 int cmd_diff(int argc, char **argv) {
   Diff d;
   memset(&d, 0, sizeof d);
-  d.ar = arena_new();
+  d.ar = fclc_arena_new();
   int rc = diff_main(argc, argv, &d);
-  arena_free(d.ar);
+  fclc_arena_free(d.ar);
   fclc_release();
   return rc;
 }

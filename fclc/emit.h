@@ -280,6 +280,6 @@ int emit_c_file(const fz_model *m, const emit_opts *o, FILE *c, FILE *h, unsigne
                 emit_fast_fn fast, emit_check_fn check);
 
 /* ---------------------------------------------------------------- compile.c */
-int cmd_compile(int argc, char **argv);
+int fclc_cmd_compile(int argc, char **argv);
 
 #endif

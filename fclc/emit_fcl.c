@@ -117,7 +117,7 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
       if (fuzzylite)
         pat = FZ_ORIG_POINTS;
       else {
-        diag_fatal("term '%s' steps up and is read there at its first point (a peer's dialect); IEC FCL "
+        fclc_diag_fatal("term '%s' steps up and is read there at its first point (a peer's dialect); IEC FCL "
                    "reads a step at its larger value", t->name);
         return -1;
       }
@@ -144,7 +144,7 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
   case FZ_SHAPE_SINGLETON:
     if (fuzzylite) {
       if (!sugeno) {
-        diag_fatal("fuzzylite has no singleton term for %s term '%s'",
+        fclc_diag_fatal("fuzzylite has no singleton term for %s term '%s'",
                    m->vars[t->var].kind == FZ_VAR_INPUT ? "input" : "Mamdani output", t->name);
         return -1;
       }
@@ -154,7 +154,7 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
     break;
   case FZ_SHAPE_SINGLETONS:
     if (fuzzylite) {
-      diag_fatal("fuzzylite has no SINGLETONS term ('%s')", t->name);
+      fclc_diag_fatal("fuzzylite has no SINGLETONS term ('%s')", t->name);
       return -1;
     }
     fputs("SINGLETONS ", f);
@@ -164,7 +164,7 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
     /* jFuzzyLogic's DSIGM gain1 center1 gain2 center2 (max(0, a - b)) */
     static const unsigned o[] = { 1, 0, 2, 3 };
     if (fuzzylite) {
-      diag_fatal("fuzzylite has no DSIGM term ('%s'; its SigmoidDifference is |a - b|)", t->name);
+      fclc_diag_fatal("fuzzylite has no DSIGM term ('%s'; its SigmoidDifference is |a - b|)", t->name);
       return -1;
     }
     fputs("DSIGM", f);
@@ -174,7 +174,7 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
   case FZ_SHAPE_FUNCTION: {
     char fn[1024];
     if (!fclc_function_text(m, t, fn, sizeof fn, fuzzylite != 0)) {
-      diag_fatal("FUNCTION term '%s' cannot be written back", t->name);
+      fclc_diag_fatal("FUNCTION term '%s' cannot be written back", t->name);
       return -1;
     }
     fprintf(f, "%s %s", fuzzylite ? "Function" : "FUNCTION", fn);
@@ -182,7 +182,7 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
   }
   default:
     if (t->shape >= FZ_SHAPE_COUNT) {
-      diag_fatal("term '%s' has an unknown shape", t->name);
+      fclc_diag_fatal("term '%s' has an unknown shape", t->name);
       return -1;
     }
     fputs(fclc_shape_name(t->shape), f);
@@ -250,7 +250,7 @@ static int put_cond(rctx *x, const node *n, int paren)
   }
   if (c->op == FZ_OP_NOT) {
     if (x->fuzzylite) {
-      diag_fatal("rule %u: fuzzylite cannot negate a compound premise", x->rule);
+      fclc_diag_fatal("rule %u: fuzzylite cannot negate a compound premise", x->rule);
       return -1;
     }
     fputs("NOT ", x->f);
@@ -277,7 +277,7 @@ static int put_rule(rctx *x, const fz_rule *r, unsigned index)
   if (x->notes && x->notes[index])
     fprintf(x->f, x->fuzzylite ? "  // %s\n" : "  (* %s *)\n", x->notes[index]);
   if (!t) {
-    diag_fatal("rule %u has a malformed premise", x->rule);
+    fclc_diag_fatal("rule %u has a malformed premise", x->rule);
     return -1;
   }
   fprintf(x->f, "  RULE %u : %s ", x->rule, x->fuzzylite ? "if" : "IF");
@@ -337,12 +337,12 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
   if (fuzzylite) {
     for (unsigned v = 0; v < m->nvars; v++)
       if (m->vars[v].kind == FZ_VAR_LOCAL) {
-        diag_fatal("fuzzylite has no intermediate (VAR) variables ('%s')", m->vars[v].name);
+        fclc_diag_fatal("fuzzylite has no intermediate (VAR) variables ('%s')", m->vars[v].name);
         return -1;
       }
     for (unsigned t = 0; t < m->nterms; t++)
       if (param_is_var(m, &m->terms[t])) {
-        diag_fatal("fuzzylite terms cannot take a variable as a parameter ('%s')", m->terms[t].name);
+        fclc_diag_fatal("fuzzylite terms cannot take a variable as a parameter ('%s')", m->terms[t].name);
         return -1;
       }
     /* fuzzylite's COGS is a weighted average of every activation; the
@@ -351,7 +351,7 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
     unsigned *uses = emit_alloc(sizeof *uses * (m->nterms + 1u));
     for (unsigned c = 0; c < m->nconcls; c++)
       if (m->vars[m->concls[c].var].method == FZ_METHOD_COGS && ++uses[m->concls[c].term] > 1) {
-        diag_fatal("output '%s': fuzzylite's COGS does not accumulate the activations of term '%s' "
+        fclc_diag_fatal("output '%s': fuzzylite's COGS does not accumulate the activations of term '%s' "
                    "(concluded by several rules)",
                    m->vars[m->concls[c].var].name, m->terms[m->concls[c].term].name);
         return -1;

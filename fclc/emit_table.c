@@ -691,22 +691,22 @@ int emit_c_file(const fz_model *m, const emit_opts *o, FILE *c, FILE *h, unsigne
                pl.out[k].maxseg, m->vars[m->outputs[k]].name, maxseg);
     }
   if (pl.fast && EMIT_Q16(o) && (!plan_q16(m, &o->centroid, &pl) || (check && !check(m, o, &pl)))) {
-    diag_error(none, "--real q16 cannot be honoured: %s", pl.why);
+    fclc_diag_error(none, "--real q16 cannot be honoured: %s", pl.why);
     return -1;
   }
   if (!pl.fast) {
     if (EMIT_Q16(o)) {
-      diag_error(none, "--real q16 needs the fast path, which does not apply: %s", pl.why);
+      fclc_diag_error(none, "--real q16 needs the fast path, which does not apply: %s", pl.why);
       return -1;
     }
     if (o->require_fast) {
-      diag_error(none, "--require-fast: the fast path does not apply: %s", pl.why);
+      fclc_diag_error(none, "--require-fast: the fast path does not apply: %s", pl.why);
       return -1;
     }
-    diag_warning(none, "the fast path does not apply: %s; writing the general path instead (the "
+    fclc_diag_warning(none, "the fast path does not apply: %s; writing the general path instead (the "
                        "model as data for runtime/fz_eval.c, which needs libm)", pl.why);
     if (EMIT_FLOAT(o))
-      diag_warning(none, "--real float is not honoured on the general path: runtime/fz_eval.c "
+      fclc_diag_warning(none, "--real float is not honoured on the general path: runtime/fz_eval.c "
                          "computes in double; only the structs are float");
   }
   if (o->result) {

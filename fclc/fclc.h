@@ -11,7 +11,7 @@
  * fileio.c (fileio.h) holds the whole-file reader and the output files.
  *
  * A command parses its options (fclc_opt_block handles --block), calls
- * diag_reset() (or fclc_configure) and fclc_load(), prints from the model,
+ * fclc_diag_reset() (or fclc_configure) and fclc_load(), prints from the model,
  * and calls fclc_release() at the end.  main.c dispatches to it through a
  * table.  What libfclc.h and this header do not list is static.
  */
@@ -34,19 +34,19 @@
 
 /* ---------------------------------------------------------------- arena.c */
 typedef struct Arena Arena;
-Arena *arena_new(void);
-void *arena_alloc(Arena *a, size_t n); /* zeroed, aligned for any type; exits when out of memory */
-char *arena_strndup(Arena *a, const char *s, size_t n);
-void arena_free(Arena *a);
+Arena *fclc_arena_new(void);
+void *fclc_arena_alloc(Arena *a, size_t n); /* zeroed, aligned for any type; exits when out of memory */
+char *fclc_arena_strndup(Arena *a, const char *s, size_t n);
+void fclc_arena_free(Arena *a);
 /* Grows *v (elements of size sz, capacity *cap) to hold at least one more. */
-void arena_grow(Arena *a, void **v, size_t *cap, size_t sz);
+void fclc_arena_grow(Arena *a, void **v, size_t *cap, size_t sz);
 
 /* A growable array in an arena: VEC(T) v = {0}; VEC_PUSH(a, &v, x); */
 #define VEC(T) struct { T *v; size_t n, cap; }
 #define VEC_PUSH(a, vec, x)                                                   \
   do {                                                                        \
     if ((vec)->n == (vec)->cap)                                               \
-      arena_grow((a), (void **)&(vec)->v, &(vec)->cap, sizeof *(vec)->v);     \
+      fclc_arena_grow((a), (void **)&(vec)->v, &(vec)->cap, sizeof *(vec)->v);     \
     (vec)->v[(vec)->n++] = (x);                                               \
   } while (0)
 
@@ -55,7 +55,7 @@ void arena_grow(Arena *a, void **v, size_t *cap, size_t sz);
  * fclc_errors, fclc_warnings, fclc_check_buffer, fclc_version; and: */
 /* The whole of path ("-" = stdin) as a NUL-terminated arena string (*len
  * not counting the NUL); NULL after reporting the error. */
-char *load_text(Arena *a, const char *path, size_t *len);
+char *fclc_load_text(Arena *a, const char *path, size_t *len);
 
 /* ---------------------------------------------------------------- diag.c */
 /* A source span, 1-based, last_column inclusive (bison's YYLTYPE fields). */
@@ -66,21 +66,21 @@ typedef struct {
 #define DIAG_MAX_ERRORS 20
 
 /* The file the following diagnostics are about (text is kept, not copied). */
-void diag_set_source(const char *file, const char *text, size_t len);
-void diag_error(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
-void diag_warning(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
+void fclc_diag_set_source(const char *file, const char *text, size_t len);
+void fclc_diag_error(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
+void fclc_diag_warning(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
 /* A note that belongs to the error or warning just before it. */
-void diag_note(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
+void fclc_diag_note(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
 /* A note on its own (a default taken, a block ignored). */
-void diag_remark(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
+void fclc_diag_remark(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
 /* `fclc: error: ...` for errors with no place in a file. */
-void diag_fatal(const char *fmt, ...) FCLC_PRINTF(1, 2);
-int diag_errors(void);
-int diag_warnings(void);
-bool diag_capped(void);     /* the error cap was reached: stop early */
+void fclc_diag_fatal(const char *fmt, ...) FCLC_PRINTF(1, 2);
+int fclc_diag_errors(void);
+int fclc_diag_warnings(void);
+bool fclc_diag_capped(void);     /* the error cap was reached: stop early */
 /* Counts to zero, and what to print from now on. */
 enum { DIAG_ALL, DIAG_ERRORS_ONLY, DIAG_NOTHING };
-void diag_reset(int show);
+void fclc_diag_reset(int show);
 
 /* ---------------------------------------------------------------- ast.c */
 /* A singly linked list of pointers, with its length and tail. */
@@ -204,32 +204,32 @@ typedef struct {
   Loc held_loc;
   bool eof_error;    /* the file ended inside a comment or OPTION block */
   char last_text[48];/* text of the last identifier or number, for messages */
-  List comments;     /* Loc * of every comment, in order (ast_docs) */
+  List comments;     /* Loc * of every comment, in order (fclc_ast_docs) */
 } Parser;
 
-void list_push(Parser *p, List *l, void *item);
-Atom *ast_number(Parser *p, Loc loc, double v, bool negate);
-Atom *ast_ident(Parser *p, Loc loc, const char *id);
-Name *ast_name(Parser *p, Loc loc, const char *s);
-FBlock *ast_fblock(Parser *p, Loc loc, const char *name, Loc name_loc, List blocks);
-Block *ast_block(Parser *p, BlockKind kind, Loc loc, const char *name, Loc name_loc, List items);
-void ast_var_items(Parser *p, List *out, List names, const char *type, Loc type_loc,
+void fclc_list_push(Parser *p, List *l, void *item);
+Atom *fclc_ast_number(Parser *p, Loc loc, double v, bool negate);
+Atom *fclc_ast_ident(Parser *p, Loc loc, const char *id);
+Name *fclc_ast_name(Parser *p, Loc loc, const char *s);
+FBlock *fclc_ast_fblock(Parser *p, Loc loc, const char *name, Loc name_loc, List blocks);
+Block *fclc_ast_block(Parser *p, BlockKind kind, Loc loc, const char *name, Loc name_loc, List items);
+void fclc_ast_var_items(Parser *p, List *out, List names, const char *type, Loc type_loc,
                    Item *range);
-Item *ast_range(Parser *p, Loc loc, Atom *lo, Atom *hi);
-Item *ast_setting(Parser *p, ItemKind kind, Loc loc, const char *word, Loc word_loc);
-Item *ast_default(Parser *p, Loc loc, Atom *value, const char *nc, Loc nc_loc);
-Item *ast_term(Parser *p, Loc loc, const char *name, Loc name_loc, TermDef *value);
-TermDef *ast_tv(Parser *p, TermKind kind, Loc loc, const char *shape, Loc shape_loc,
+Item *fclc_ast_range(Parser *p, Loc loc, Atom *lo, Atom *hi);
+Item *fclc_ast_setting(Parser *p, ItemKind kind, Loc loc, const char *word, Loc word_loc);
+Item *fclc_ast_default(Parser *p, Loc loc, Atom *value, const char *nc, Loc nc_loc);
+Item *fclc_ast_term(Parser *p, Loc loc, const char *name, Loc name_loc, TermDef *value);
+TermDef *fclc_ast_tv(Parser *p, TermKind kind, Loc loc, const char *shape, Loc shape_loc,
                 List params, FExpr *fn);
-FExpr *ast_fexpr(Parser *p, char op, Loc loc, FExpr *l, FExpr *r, double v, const char *id);
-Item *ast_rule(Parser *p, Loc loc, Atom *name, Cond *premise, List concls, Atom *weight);
-Cond *ast_is(Parser *p, Loc loc, const char *var, Loc var_loc, List words);
-Cond *ast_cond(Parser *p, CondKind kind, Loc loc, Loc op_loc, Cond *l, Cond *r);
-Cond *ast_paren(Cond *c, Loc loc);
+FExpr *fclc_ast_fexpr(Parser *p, char op, Loc loc, FExpr *l, FExpr *r, double v, const char *id);
+Item *fclc_ast_rule(Parser *p, Loc loc, Atom *name, Cond *premise, List concls, Atom *weight);
+Cond *fclc_ast_is(Parser *p, Loc loc, const char *var, Loc var_loc, List words);
+Cond *fclc_ast_cond(Parser *p, CondKind kind, Loc loc, Loc op_loc, Cond *l, Cond *r);
+Cond *fclc_ast_paren(Cond *c, Loc loc);
 /* A comment from start (its opening) to end (its closing, or start). */
-void ast_comment(Parser *p, Loc start, Loc end);
+void fclc_ast_comment(Parser *p, Loc start, Loc end);
 /* Gives each variable declaration the comment that follows it on its line. */
-void ast_docs(Parser *p, const char *text, size_t len);
+void fclc_ast_docs(Parser *p, const char *text, size_t len);
 
 /* ---------------------------------------------------------------- parser.y, lexer.l */
 /* Parses text into p->fblocks; returns the number of syntax errors. */
@@ -238,7 +238,7 @@ int fclc_parse(Parser *p, const char *text, size_t len);
 /* ---------------------------------------------------------------- sema.c */
 /* Checks every FUNCTION_BLOCK of a parsed file and builds its model; returns
  * the number of models, or -1 when there was any error. */
-int sema_file(Parser *p, fz_model ***models);
+int fclc_sema_file(Parser *p, fz_model ***models);
 /* The dialect the next loads read FCL in (fz_dialect; FZ_DIALECT_IEC until
  * set): which peer's reading applies where they differ (sema.c's header). */
 void fclc_set_dialect(unsigned d);
@@ -272,10 +272,10 @@ typedef struct {
   const char *why;     /* why sampled (NULL when exact) */
 } Coverage;
 /* Returns 0, or -1 when the block has no rules or too many inputs. */
-int coverage_block(const fz_model *m, unsigned block, Coverage *c);
+int fclc_coverage_block(const fz_model *m, unsigned block, Coverage *c);
 /* The same, calling dead(ctx, lo, hi) for every cell (or sample) where no
  * rule fires, lo and hi indexed like c->inputs. */
-int coverage_walk(const fz_model *m, unsigned block, Coverage *c,
+int fclc_coverage_walk(const fz_model *m, unsigned block, Coverage *c,
                   void (*dead)(void *ctx, const double *lo, const double *hi), void *ctx);
 
 /* ---------------------------------------------------------------- cover.c */
@@ -283,7 +283,7 @@ int coverage_walk(const fz_model *m, unsigned block, Coverage *c,
  * cells along axis k, the last axis fastest), each box inside the set; when
  * sep[k] (sep may be NULL) the last cell of axis k joins no other.  Returns
  * how many; box j spans cells lo[j*d+k] .. hi[j*d+k] on axis k.  d <= 16. */
-unsigned cover_cells(Arena *a, unsigned d, const unsigned *n, const bool *sep, const uint8_t *in, uint16_t **lo,
+unsigned fclc_cover_cells(Arena *a, unsigned d, const unsigned *n, const bool *sep, const uint8_t *in, uint16_t **lo,
                      uint16_t **hi);
 
 /* ---------------------------------------------------------------- fld.c */
@@ -301,9 +301,9 @@ typedef struct {
   int *row_line;         /* source line of each row                       */
 } Fld;
 /* Reads path ("-" = stdin); returns false after reporting any error. */
-bool fld_read(Arena *a, const char *path, Fld *fld);
+bool fclc_fld_read(Arena *a, const char *path, Fld *fld);
 /* A value as FLD writes it into buf[32]: %.9g, and nan / inf / -inf. */
-void fld_format_number(char *buf, double v);
+void fclc_fld_format_number(char *buf, double v);
 
 /* ---------------------------------------------------------------- grid.c (the model tools' shared parts) */
 /* Breakpoints of variable var's terms strictly inside (lo, hi), appended to
@@ -335,10 +335,10 @@ const char *grid_opt(int argc, char **argv, int *i, const char *name, bool *miss
 /* `fclc NAME ARGS...` runs NAME's function from main.c's COMMANDS table with
  * argv[0] the command's name; each answers --help and returns the exit
  * status. */
-int cmd_check(int argc, char **argv); /* main.c */
-int cmd_info(int argc, char **argv);  /* info.c */
-int cmd_eval(int argc, char **argv);  /* eval.c */
-int cmd_compile(int argc, char **argv); /* compile.c */
+int fclc_cmd_check(int argc, char **argv); /* main.c */
+int fclc_cmd_info(int argc, char **argv);  /* info.c */
+int fclc_cmd_eval(int argc, char **argv);  /* eval.c */
+int fclc_cmd_compile(int argc, char **argv); /* compile.c */
 int cmd_plot(int argc, char **argv);     /* plot.c */
 int cmd_diff(int argc, char **argv);     /* diff.c */
 int cmd_simplify(int argc, char **argv); /* simplify.c */

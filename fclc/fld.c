@@ -57,24 +57,24 @@ static Loc loc_of(int line, int col, int len) {
   return l;
 }
 
-bool fld_read(Arena *a, const char *path, Fld *fld) {
+bool fclc_fld_read(Arena *a, const char *path, Fld *fld) {
   memset(fld, 0, sizeof *fld);
   fld->path = strcmp(path, "-") == 0 ? "<stdin>" : path;
   size_t len;
-  char *text = load_text(a, path, &len);
+  char *text = fclc_load_text(a, path, &len);
   if (!text) return false;
   fld->text = text;
   fld->len = len;
-  diag_set_source(fld->path, text, len);
-  int errors0 = diag_errors();
+  fclc_diag_set_source(fld->path, text, len);
+  int errors0 = fclc_diag_errors();
 
   size_t vcap = 0, lcap = 0;
   const char *s = text, *end = text + len;
   int line = 0;
   enum { MAXF = 4096 };
-  const char **f = arena_alloc(a, sizeof *f * MAXF);
-  int *flen = arena_alloc(a, sizeof *flen * MAXF);
-  while (s < end && !diag_capped()) {
+  const char **f = fclc_arena_alloc(a, sizeof *f * MAXF);
+  int *flen = fclc_arena_alloc(a, sizeof *flen * MAXF);
+  while (s < end && !fclc_diag_capped()) {
     const char *nl = memchr(s, '\n', (size_t)(end - s));
     const char *le = nl ? nl : end;
     line++;
@@ -88,20 +88,20 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
     if (fld->ncols == 0) {
       /* the header: column names */
       if (n > MAXF) {
-        diag_error(loc_of(line, 1, 1), "too many columns (%d; at most %d)", n, MAXF);
+        fclc_diag_error(loc_of(line, 1, 1), "too many columns (%d; at most %d)", n, MAXF);
         return false;
       }
       fld->header_line = line;
       fld->ncols = n;
-      fld->cols = arena_alloc(a, sizeof *fld->cols * (size_t)n);
-      fld->col_loc = arena_alloc(a, sizeof *fld->col_loc * (size_t)n);
+      fld->cols = fclc_arena_alloc(a, sizeof *fld->cols * (size_t)n);
+      fld->col_loc = fclc_arena_alloc(a, sizeof *fld->col_loc * (size_t)n);
       for (int i = 0; i < n; i++) {
-        fld->cols[i] = arena_strndup(a, f[i], (size_t)flen[i]);
+        fld->cols[i] = fclc_arena_strndup(a, f[i], (size_t)flen[i]);
         fld->col_loc[i] = loc_of(line, (int)(f[i] - s) + 1, flen[i]);
       }
       double v;
       if (parse_number(f[0], flen[0], &v))
-        diag_error(fld->col_loc[0],
+        fclc_diag_error(fld->col_loc[0],
                    "expected a header line naming the columns, found the number '%s'",
                    fld->cols[0]);
       s = nl ? nl + 1 : end;
@@ -111,19 +111,19 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
       Loc l = n > fld->ncols && n <= MAXF
                   ? loc_of(line, (int)(f[fld->ncols] - s) + 1, flen[fld->ncols])
                   : loc_of(line, (int)(le - s) + 1, 1);
-      diag_error(l, "expected %d fields as in the header, found %d", fld->ncols, n);
+      fclc_diag_error(l, "expected %d fields as in the header, found %d", fld->ncols, n);
     } else {
       if (fld->nrows * (size_t)fld->ncols + (size_t)n > vcap) {
         size_t nc = vcap ? vcap * 2 : 1024;
         while (nc < fld->nrows * (size_t)fld->ncols + (size_t)n) nc *= 2;
-        double *nv = arena_alloc(a, sizeof *nv * nc);
+        double *nv = fclc_arena_alloc(a, sizeof *nv * nc);
         if (fld->v) memcpy(nv, fld->v, sizeof *nv * fld->nrows * (size_t)fld->ncols);
         fld->v = nv;
         vcap = nc;
       }
       if (fld->nrows + 1 > lcap) {
         size_t nc = lcap ? lcap * 2 : 256;
-        int *nl2 = arena_alloc(a, sizeof *nl2 * nc);
+        int *nl2 = fclc_arena_alloc(a, sizeof *nl2 * nc);
         if (fld->row_line) memcpy(nl2, fld->row_line, sizeof *nl2 * fld->nrows);
         fld->row_line = nl2;
         lcap = nc;
@@ -132,7 +132,7 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
       bool ok = true;
       for (int i = 0; i < n; i++)
         if (!parse_number(f[i], flen[i], &row[i])) {
-          diag_error(loc_of(line, (int)(f[i] - s) + 1, flen[i]),
+          fclc_diag_error(loc_of(line, (int)(f[i] - s) + 1, flen[i]),
                      "column '%s' is not a number: '%.*s'", fld->cols[i], flen[i], f[i]);
           ok = false;
         }
@@ -140,11 +140,11 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
     }
     s = nl ? nl + 1 : end;
   }
-  if (fld->ncols == 0) diag_error(loc_of(line > 0 ? line : 1, 1, 1), "no header line");
-  return diag_errors() == errors0;
+  if (fld->ncols == 0) fclc_diag_error(loc_of(line > 0 ? line : 1, 1, 1), "no header line");
+  return fclc_diag_errors() == errors0;
 }
 
-void fld_format_number(char *buf, double v) {
+void fclc_fld_format_number(char *buf, double v) {
   if (isnan(v)) strcpy(buf, "nan"); /* not printf's "-nan" */
   else if (isinf(v)) strcpy(buf, v > 0 ? "inf" : "-inf");
   else snprintf(buf, 32, "%.9g", v);

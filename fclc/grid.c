@@ -135,13 +135,13 @@ bool outfile_open(OutFile *o, const char *path) {
   size_t n = strlen(path) + 16;
   o->tmp = malloc(n);
   if (!o->tmp) {
-    diag_fatal("out of memory");
+    fclc_diag_fatal("out of memory");
     return false;
   }
   snprintf(o->tmp, n, "%s.tmpXXXXXX", path);
   int fd = mkstemp(o->tmp);
   if (fd < 0) {
-    diag_fatal("cannot create a file beside '%s': %s", path, strerror(errno));
+    fclc_diag_fatal("cannot create a file beside '%s': %s", path, strerror(errno));
     free(o->tmp);
     o->tmp = NULL;
     return false;
@@ -149,7 +149,7 @@ bool outfile_open(OutFile *o, const char *path) {
   mode_t um = umask(0); /* mkstemp makes 0600; give what fopen would */
   umask(um);
   if (fchmod(fd, 0666 & ~um) != 0 || !(o->f = fdopen(fd, "w"))) {
-    diag_fatal("cannot write '%s': %s", o->tmp, strerror(errno));
+    fclc_diag_fatal("cannot write '%s': %s", o->tmp, strerror(errno));
     close(fd);
     unlink(o->tmp);
     free(o->tmp);
@@ -163,18 +163,18 @@ bool outfile_close(OutFile *o, bool keep) {
   bool ok = keep;
   if (o->f) {
     if (keep && (fflush(o->f) != 0 || ferror(o->f))) {
-      diag_fatal("error writing '%s': %s", o->path, strerror(errno));
+      fclc_diag_fatal("error writing '%s': %s", o->path, strerror(errno));
       ok = false;
     }
     if (o->f != stdout && fclose(o->f) != 0 && ok) {
-      diag_fatal("error writing '%s': %s", o->path, strerror(errno));
+      fclc_diag_fatal("error writing '%s': %s", o->path, strerror(errno));
       ok = false;
     }
   }
   o->f = NULL;
   if (o->tmp) {
     if (ok && rename(o->tmp, o->path) != 0) {
-      diag_fatal("cannot rename '%s' to '%s': %s", o->tmp, o->path, strerror(errno));
+      fclc_diag_fatal("cannot rename '%s' to '%s': %s", o->tmp, o->path, strerror(errno));
       ok = false;
     }
     if (!ok) unlink(o->tmp);
@@ -193,7 +193,7 @@ const char *grid_opt(int argc, char **argv, int *i, const char *name, bool *miss
   if (s[n] == '=') return s + n + 1;
   if (s[n] != '\0') return NULL;
   if (*i + 1 < argc) return argv[++*i];
-  diag_fatal("option '%s' needs a value", name);
+  fclc_diag_fatal("option '%s' needs a value", name);
   *missing = true;
   return NULL;
 }

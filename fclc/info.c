@@ -139,9 +139,9 @@ static void add_box(Coverage *c, const double *lo, const double *hi) {
   c->nboxes++;
 }
 
-int coverage_block(const fz_model *m, unsigned block, Coverage *c) { return coverage_walk(m, block, c, NULL, NULL); }
+int fclc_coverage_block(const fz_model *m, unsigned block, Coverage *c) { return fclc_coverage_walk(m, block, c, NULL, NULL); }
 
-int coverage_walk(const fz_model *m, unsigned block, Coverage *c,
+int fclc_coverage_walk(const fz_model *m, unsigned block, Coverage *c,
                   void (*dead)(void *ctx, const double *lo, const double *hi), void *ctx) {
   const fz_block *b = &m->blocks[block];
   memset(c, 0, sizeof *c);
@@ -382,7 +382,7 @@ static void print_rule(const fz_model *m, const fz_rule *r) {
   printf(";\n");
 }
 
-/* The dead cells coverage_walk reports, kept to merge them into boxes. */
+/* The dead cells fclc_coverage_walk reports, kept to merge them into boxes. */
 typedef struct {
   Arena *a;
   unsigned d;
@@ -449,7 +449,7 @@ static void print_hole_axis(const fz_model *m, unsigned var, const double *cut, 
 enum { MAX_HOLES_SHOWN = 12 };
 
 /* The holes as few boxes: the dead cells on the grid of the cut values
- * they use, covered by cover_cells. */
+ * they use, covered by fclc_cover_cells. */
 static void print_holes(const fz_model *m, const Coverage *c, Holes *h) {
   unsigned d = c->ninputs;
   size_t ncell = h->cells.n / (2 * (size_t)d);
@@ -457,7 +457,7 @@ static void print_holes(const fz_model *m, const Coverage *c, Holes *h) {
   unsigned n[16];
   uint64_t size = 1;
   for (unsigned k = 0; k < d; k++) {
-    cut[k] = arena_alloc(h->a, sizeof(double) * 2 * ncell);
+    cut[k] = fclc_arena_alloc(h->a, sizeof(double) * 2 * ncell);
     size_t nv = 0;
     for (size_t i = 0; i < ncell; i++) {
       cut[k][nv++] = h->cells.v[i * 2 * d + k];
@@ -472,7 +472,7 @@ static void print_holes(const fz_model *m, const Coverage *c, Holes *h) {
     size *= n[k];
     if (size > (1u << 24)) return; /* the example boxes are printed instead */
   }
-  uint8_t *in = arena_alloc(h->a, size);
+  uint8_t *in = fclc_arena_alloc(h->a, size);
   for (size_t i = 0; i < ncell; i++) {
     uint64_t at = 0;
     for (unsigned k = 0; k < d; k++) {
@@ -488,7 +488,7 @@ static void print_holes(const fz_model *m, const Coverage *c, Holes *h) {
     in[at] = 1;
   }
   uint16_t *blo, *bhi;
-  unsigned nb = cover_cells(h->a, d, n, NULL, in, &blo, &bhi);
+  unsigned nb = fclc_cover_cells(h->a, d, n, NULL, in, &blo, &bhi);
   /* in the order of their lower corners (selection sort: few boxes) */
   for (unsigned j = 0; j + 1 < nb; j++) {
     unsigned best = j;
@@ -520,7 +520,7 @@ static void print_holes(const fz_model *m, const Coverage *c, Holes *h) {
 
 static void print_coverage(const fz_model *m, unsigned b) {
   Coverage c;
-  Holes h = {arena_new(), 0, {0}};
+  Holes h = {fclc_arena_new(), 0, {0}};
   memset(&c, 0, sizeof c);
   /* the inputs are known only after the walk: count them first */
   uint8_t seen[65536 / 8] = {0};
@@ -532,9 +532,9 @@ static void print_coverage(const fz_model *m, unsigned b) {
         h.d++;
       }
     }
-  if (coverage_walk(m, b, &c, h.d ? on_dead : NULL, &h) != 0) {
+  if (fclc_coverage_walk(m, b, &c, h.d ? on_dead : NULL, &h) != 0) {
     printf("    coverage: not computed (%s)\n", c.why ? c.why : "no rules");
-    arena_free(h.a);
+    fclc_arena_free(h.a);
     return;
   }
   const char *unit = c.exact ? "cells" : "samples", *unit1 = c.exact ? "cell" : "sample";
@@ -542,7 +542,7 @@ static void print_coverage(const fz_model *m, unsigned b) {
   if (c.dead == 0) {
     printf("    coverage: full (%s: %llu %s)\n", how, (unsigned long long)c.cells, c.cells == 1 ? unit1 : unit);
     if (!c.exact) printf("      sampled because of %s\n", c.why);
-    arena_free(h.a);
+    fclc_arena_free(h.a);
     return;
   }
   printf("    coverage: no rule fires in %llu of %llu %s, %.4g%% of the input space (%s)\n",
@@ -560,7 +560,7 @@ static void print_coverage(const fz_model *m, unsigned b) {
     }
     if (c.dead > c.nboxes && c.nboxes == 8) printf("      ...\n");
   }
-  arena_free(h.a);
+  fclc_arena_free(h.a);
 }
 
 /* ---------------------------------------------------------------- partitions */
@@ -573,7 +573,7 @@ static void print_partition(const fz_model *m, const fz_var *v) {
   if (v->nterms == 0 || m->param_var || !isfinite(v->min) || !isfinite(v->max) || !(v->max > v->min)) return;
   for (unsigned t = v->first_term; t < v->first_term + v->nterms; t++)
     if (m->terms[t].shape != FZ_SHAPE_POINTS) return;
-  Arena *a = arena_new();
+  Arena *a = fclc_arena_new();
   DVec x = {0};
   VEC_PUSH(a, &x, v->min);
   VEC_PUSH(a, &x, v->max);
@@ -636,7 +636,7 @@ static void print_partition(const fz_model *m, const fz_var *v) {
   }
   if (bad > 6) printf("      ... and %u more\n", bad - 6);
   if (!bad) printf("    a strong partition (the memberships sum to 1 everywhere in the range)\n");
-  arena_free(a);
+  fclc_arena_free(a);
 }
 
 /* ---------------------------------------------------------------- rule pairs */
@@ -685,11 +685,11 @@ static int cmp_pkey(const void *a, const void *b) {
 static void print_rule_pairs(const fz_model *m, unsigned b, unsigned *conflicts, unsigned *dups) {
   const fz_block *blk = &m->blocks[b];
   if (blk->nrules < 2) return;
-  Arena *a = arena_new();
-  PKey *pk = arena_alloc(a, sizeof *pk * blk->nrules);
+  Arena *a = fclc_arena_new();
+  PKey *pk = fclc_arena_alloc(a, sizeof *pk * blk->nrules);
   for (uint32_t i = 0; i < blk->nrules; i++) {
     const fz_rule *r = &m->rules[blk->first_rule + i];
-    pk[i].key = arena_alloc(a, sizeof *pk[i].key * (r->ncode + 1));
+    pk[i].key = fclc_arena_alloc(a, sizeof *pk[i].key * (r->ncode + 1));
     pk[i].n = premise_key(m, r, pk[i].key);
     pk[i].rule = blk->first_rule + i;
   }
@@ -721,7 +721,7 @@ static void print_rule_pairs(const fz_model *m, unsigned b, unsigned *conflicts,
     i = j;
   }
   if (shown > 12) printf("    ... %u more conflicts and duplicates\n", shown - 12);
-  arena_free(a);
+  fclc_arena_free(a);
 }
 
 static void print_model(const fz_model *m, bool rules) {
@@ -774,7 +774,7 @@ int fclc_opt_block(int argc, char **argv, int *i, const char **block) {
   return 1;
 }
 
-int cmd_info(int argc, char **argv) {
+int fclc_cmd_info(int argc, char **argv) {
   const char *block = NULL, *path = NULL;
   bool rules = false;
   for (int i = 1; i < argc; i++) {
@@ -816,7 +816,7 @@ int cmd_info(int argc, char **argv) {
     fprintf(stderr, "usage: fclc info [--block NAME] [--dialect D] [--rules] MODEL.fcl\n");
     return 2;
   }
-  diag_reset(DIAG_ERRORS_ONLY);
+  fclc_diag_reset(DIAG_ERRORS_ONLY);
   const fz_model *const *ms;
   int n;
   const fz_model *one;

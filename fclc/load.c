@@ -2,7 +2,7 @@
  * front end's stages on it in order, each once, one way:
  *
  *   fclc_read_file (fileio.c) -> fclc_parse (lexer.l, parser.y: the syntax
- *   tree of ast.c) -> sema_file (sema.c: names resolved, everything
+ *   tree of ast.c) -> fclc_sema_file (sema.c: names resolved, everything
  *   checked, one flat fz_model per FUNCTION_BLOCK) -> the caller.
  *
  * Each stage calls only what comes after it (sema.c's coverage warnings
@@ -24,24 +24,24 @@ const char *fclc_version(void) { return FCLC_VERSION; }
 void fclc_configure(const fclc_options *opt)
 {
   fclc_show show = opt ? opt->show : FCLC_SHOW_ALL;
-  diag_reset(show == FCLC_SHOW_NOTHING  ? DIAG_NOTHING
+  fclc_diag_reset(show == FCLC_SHOW_NOTHING  ? DIAG_NOTHING
              : show == FCLC_SHOW_ERRORS ? DIAG_ERRORS_ONLY
                                         : DIAG_ALL);
   fclc_set_dialect(opt ? opt->dialect : FZ_DIALECT_IEC);
 }
 
-int fclc_errors(void) { return diag_errors(); }
-int fclc_warnings(void) { return diag_warnings(); }
+int fclc_errors(void) { return fclc_diag_errors(); }
+int fclc_warnings(void) { return fclc_diag_warnings(); }
 
-char *load_text(Arena *a, const char *path, size_t *len)
+char *fclc_load_text(Arena *a, const char *path, size_t *len)
 {
   char msg[FCLC_IO_MSG];
   char *buf = fclc_read_file(path, len, msg, sizeof msg);
   if (!buf) {
-    diag_fatal("%s", msg);
+    fclc_diag_fatal("%s", msg);
     return NULL;
   }
-  char *text = arena_strndup(a, buf, *len);
+  char *text = fclc_arena_strndup(a, buf, *len);
   free(buf);
   return text;
 }
@@ -49,7 +49,7 @@ char *load_text(Arena *a, const char *path, size_t *len)
 /* The FCL source in the arena; NULL after an error. */
 static char *read_source(Arena *a, const char *path, size_t *len)
 {
-  char *text = load_text(a, path, len);
+  char *text = fclc_load_text(a, path, len);
   /* a UTF-8 byte order mark reads as blanks, keeping columns */
   if (text && *len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) memset(text, ' ', 3);
   return text;
@@ -59,9 +59,9 @@ static int load(Arena *a, const char *path, const char *text, size_t len, fz_mod
 {
   Parser p = {0};
   p.arena = a;
-  diag_set_source(path, text, len);
+  fclc_diag_set_source(path, text, len);
   if (fclc_parse(&p, text, len) > 0) return -1;
-  int n = sema_file(&p, models);
+  int n = fclc_sema_file(&p, models);
   if (n >= 0)
     for (int i = 0; i < n; i++) (*models)[i]->source = path;
   return n;
@@ -69,13 +69,13 @@ static int load(Arena *a, const char *path, const char *text, size_t len, fz_mod
 
 int fclc_load_all(const char *path, const fz_model *const **models)
 {
-  if (!loader_arena) loader_arena = arena_new();
+  if (!loader_arena) loader_arena = fclc_arena_new();
   size_t len;
   char *text = read_source(loader_arena, path, &len);
   if (!text) return -1;
   fz_model **ms;
   const char *p =
-      strcmp(path, "-") == 0 ? "<stdin>" : arena_strndup(loader_arena, path, strlen(path));
+      strcmp(path, "-") == 0 ? "<stdin>" : fclc_arena_strndup(loader_arena, path, strlen(path));
   int n = load(loader_arena, p, text, len, &ms);
   if (n < 0) return -1;
   *models = (const fz_model *const *)ms;
@@ -95,11 +95,11 @@ const fz_model *fclc_load(const char *path, const char *block)
   if (block) {
     for (int i = 0; i < n; i++)
       if (strcmp(ms[i]->name, block) == 0) return ms[i];
-    diag_fatal("'%s' has no FUNCTION_BLOCK '%s' (it has %s)", path, block, names);
+    fclc_diag_fatal("'%s' has no FUNCTION_BLOCK '%s' (it has %s)", path, block, names);
     return NULL;
   }
   if (n != 1) {
-    diag_fatal("'%s' has %d FUNCTION_BLOCKs (%s): choose one with --block NAME", path, n, names);
+    fclc_diag_fatal("'%s' has %d FUNCTION_BLOCKs (%s): choose one with --block NAME", path, n, names);
     return NULL;
   }
   return ms[0];
@@ -107,18 +107,18 @@ const fz_model *fclc_load(const char *path, const char *block)
 
 void fclc_release(void)
 {
-  arena_free(loader_arena);
+  fclc_arena_free(loader_arena);
   loader_arena = NULL;
 }
 
 int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet)
 {
-  diag_reset(quiet ? DIAG_NOTHING : DIAG_ALL);
-  Arena *a = arena_new();
-  char *text = arena_strndup(a, buf, len);
+  fclc_diag_reset(quiet ? DIAG_NOTHING : DIAG_ALL);
+  Arena *a = fclc_arena_new();
+  char *text = fclc_arena_strndup(a, buf, len);
   fz_model **ms;
   load(a, name, text, len, &ms);
-  int errors = diag_errors();
-  arena_free(a);
+  int errors = fclc_diag_errors();
+  fclc_arena_free(a);
   return errors;
 }

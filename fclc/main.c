@@ -9,10 +9,10 @@
 #include "fclc.h"
 
 #define COMMANDS(X)                                                              \
-  X("check", cmd_check, "check MODEL.fcl...   report diagnostics; exit 0 when there is no error") \
-  X("info", cmd_info, "info MODEL.fcl       variables, terms, rule blocks and rule coverage")   \
-  X("eval", cmd_eval, "eval MODEL.fcl [INPUTS.fld]  evaluate rows of inputs (FLD) to outputs")  \
-  X("compile", cmd_compile, "compile MODEL.fcl ...  generate C (see fclc compile --help)")  \
+  X("check", fclc_cmd_check, "check MODEL.fcl...   report diagnostics; exit 0 when there is no error") \
+  X("info", fclc_cmd_info, "info MODEL.fcl       variables, terms, rule blocks and rule coverage")   \
+  X("eval", fclc_cmd_eval, "eval MODEL.fcl [INPUTS.fld]  evaluate rows of inputs (FLD) to outputs")  \
+  X("compile", fclc_cmd_compile, "compile MODEL.fcl ...  generate C (see fclc compile --help)")  \
   X("plot", cmd_plot, "plot MODEL.fcl --x VAR [--y VAR] -o F.svg  control surface, curves, terms") \
   X("diff", cmd_diff, "diff A.fcl B.fcl     structural and behavioural changes; exit 0 same, 1 different") \
   X("simplify", cmd_simplify, "simplify MODEL.fcl -o OUT.fcl  an equivalent model with fewer rules")
@@ -38,7 +38,7 @@ static void usage(FILE *f) {
 }
 
 /* check [--block NAME] [-q] FILE...: all FUNCTION_BLOCKs unless --block. */
-int cmd_check(int argc, char **argv) {
+int fclc_cmd_check(int argc, char **argv) {
   const char *block = NULL;
   bool quiet = false;
   int nfiles = 0, bad = 0;

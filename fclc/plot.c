@@ -150,7 +150,7 @@ static bool span(const Plot *p, unsigned k, double *lo, double *hi) {
     if (w->max > *hi) *hi = w->max;
   }
   if (!isfinite(*lo) || !isfinite(*hi) || !(*hi > *lo)) {
-    diag_fatal("input '%s' has no finite range to plot over", v->name);
+    fclc_diag_fatal("input '%s' has no finite range to plot over", v->name);
     return false;
   }
   return true;
@@ -291,7 +291,7 @@ static bool term_data(Plot *p, const fz_model *m, unsigned t, double lo, double 
   bool varp = false;
   for (unsigned i = 0; m->param_var && i < tm->nparams; i++) varp |= m->param_var[tm->first_param + i] >= 0;
   if (tm->shape == FZ_SHAPE_LINEAR) {
-    diag_fatal("--terms: '%s' is a Linear (Sugeno) term, a function of the inputs, not a membership function",
+    fclc_diag_fatal("--terms: '%s' is a Linear (Sugeno) term, a function of the inputs, not a membership function",
                tm->name);
     return false;
   }
@@ -337,7 +337,7 @@ static bool terms(Plot *p, FILE *f) {
   if (p->b) {
     int bv = grid_find_var(p->b, v->name, -1);
     if (bv < 0) {
-      diag_fatal("'%s' has no variable '%s'", p->bpath, v->name);
+      fclc_diag_fatal("'%s' has no variable '%s'", p->bpath, v->name);
       return false;
     }
     w = &p->b->vars[bv];
@@ -346,7 +346,7 @@ static bool terms(Plot *p, FILE *f) {
   if (w && w->min < lo) lo = w->min;
   if (w && w->max > hi) hi = w->max;
   if (!isfinite(lo) || !isfinite(hi) || !(hi > lo)) {
-    diag_fatal("variable '%s' has no finite range to plot over", v->name);
+    fclc_diag_fatal("variable '%s' has no finite range to plot over", v->name);
     return false;
   }
   char title[600];
@@ -391,7 +391,7 @@ static bool run_gnuplot(const char *script, size_t len, int fd) {
   FILE *err = tmpfile();
   int pfd[2];
   if (!err || pipe(pfd) != 0) {
-    diag_fatal("cannot run %s: %s", prog, strerror(errno));
+    fclc_diag_fatal("cannot run %s: %s", prog, strerror(errno));
     if (err) fclose(err);
     return false;
   }
@@ -407,7 +407,7 @@ static bool run_gnuplot(const char *script, size_t len, int fd) {
   posix_spawn_file_actions_destroy(&fa);
   close(pfd[0]);
   if (rc != 0) {
-    diag_fatal("cannot run %s: %s%s", prog, strerror(rc), rc == ENOENT ? " (install gnuplot-nox)" : "");
+    fclc_diag_fatal("cannot run %s: %s%s", prog, strerror(rc), rc == ENOENT ? " (install gnuplot-nox)" : "");
     close(pfd[1]);
     fclose(err);
     return false;
@@ -437,11 +437,11 @@ static bool run_gnuplot(const char *script, size_t len, int fd) {
   bool ok = wrote && st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0;
   if (!ok) {
     if (st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 127)
-      diag_fatal("cannot run %s (install gnuplot-nox)", prog);
+      fclc_diag_fatal("cannot run %s (install gnuplot-nox)", prog);
     else if (st != -1 && WIFSIGNALED(st))
-      diag_fatal("%s was killed by signal %d", prog, WTERMSIG(st));
+      fclc_diag_fatal("%s was killed by signal %d", prog, WTERMSIG(st));
     else
-      diag_fatal("%s failed (exit status %d)%s", prog, st != -1 && WIFEXITED(st) ? WEXITSTATUS(st) : -1,
+      fclc_diag_fatal("%s failed (exit status %d)%s", prog, st != -1 && WIFEXITED(st) ? WEXITSTATUS(st) : -1,
                  wrote ? "" : " before it read the whole script");
     char line[512];
     rewind(err);
@@ -456,7 +456,7 @@ static bool run_gnuplot(const char *script, size_t len, int fd) {
 static int input_pos(const fz_model *m, const char *name, const char *opt) {
   int v = grid_find_var(m, name, FZ_VAR_INPUT);
   if (v < 0) {
-    diag_fatal("%s: '%s' is not an input of '%s'", opt, name, m->name);
+    fclc_diag_fatal("%s: '%s' is not an input of '%s'", opt, name, m->name);
     return -1;
   }
   return v; /* inputs come first among vars */
@@ -468,7 +468,7 @@ static bool parse_fix(Plot *p, const char *s, bool *given) {
     const char *eq = strchr(s, '='), *end = strchr(s, ',');
     if (!end) end = s + strlen(s);
     if (!eq || eq > end) {
-      diag_fatal("--fix takes VAR=VALUE[,VAR=VALUE...], not '%.*s'", (int)(end - s), s);
+      fclc_diag_fatal("--fix takes VAR=VALUE[,VAR=VALUE...], not '%.*s'", (int)(end - s), s);
       return false;
     }
     char name[256];
@@ -479,16 +479,16 @@ static bool parse_fix(Plot *p, const char *s, bool *given) {
     snprintf(num, sizeof num, "%.*s", (int)(end - eq - 1), eq + 1);
     double v = strtod(num, &e);
     if (!num[0] || *e || !isfinite(v)) {
-      diag_fatal("--fix %s: '%s' is not a finite number", name, num);
+      fclc_diag_fatal("--fix %s: '%s' is not a finite number", name, num);
       return false;
     }
     const fz_var *x = &p->m->vars[p->m->inputs[k]];
     if (x->has_range && (v < x->min || v > x->max)) {
-      diag_fatal("--fix %s=%s is outside the range of '%s' [%g, %g]", name, num, name, x->min, x->max);
+      fclc_diag_fatal("--fix %s=%s is outside the range of '%s' [%g, %g]", name, num, name, x->min, x->max);
       return false;
     }
     if (given[k]) {
-      diag_fatal("--fix gives '%s' twice", name);
+      fclc_diag_fatal("--fix gives '%s' twice", name);
       return false;
     }
     given[k] = true;
@@ -527,7 +527,7 @@ static int plot_main(int argc, char **argv, Plot *p) {
       bpath = v;
     } else if ((v = grid_opt(argc, argv, &i, "--fix", &missing))) {
       if (nfix == sizeof fixes / sizeof *fixes) {
-        diag_fatal("too many --fix options");
+        fclc_diag_fatal("too many --fix options");
         return 1;
       }
       fixes[nfix++] = v;
@@ -535,7 +535,7 @@ static int plot_main(int argc, char **argv, Plot *p) {
       char *e;
       points = strtol(v, &e, 10);
       if (*e || points < 2 || points > 5000) {
-        diag_fatal("--points takes a number from 2 to 5000, not '%s'", v);
+        fclc_diag_fatal("--points takes a number from 2 to 5000, not '%s'", v);
         return 1;
       }
     } else if (strcmp(a, "--heatmap") == 0) {
@@ -543,28 +543,28 @@ static int plot_main(int argc, char **argv, Plot *p) {
     } else if (missing) {
       return 1;
     } else if (a[0] == '-' && a[1]) {
-      diag_fatal("unknown option '%s' for plot", a);
+      fclc_diag_fatal("unknown option '%s' for plot", a);
       fputs(usage_text, stderr);
       return 1;
     } else if (!path) {
       path = a;
     } else {
-      diag_fatal("plot takes one model ('%s' is one too many; --diff OTHER compares two)", a);
+      fclc_diag_fatal("plot takes one model ('%s' is one too many; --diff OTHER compares two)", a);
       return 1;
     }
     if (missing) return 1;
   }
   if (!path || !out || (!xs && !tv)) {
-    diag_fatal(!path ? "no model file" : !out ? "no output file (-o FILE.svg)" : "nothing to draw (--x VAR or --terms VAR)");
+    fclc_diag_fatal(!path ? "no model file" : !out ? "no output file (-o FILE.svg)" : "nothing to draw (--x VAR or --terms VAR)");
     fputs(usage_text, stderr);
     return 1;
   }
   if (tv && (xs || ys || p->heatmap || outname || nfix)) {
-    diag_fatal("--terms draws membership functions; it does not take --x, --y, --heatmap, --output or --fix");
+    fclc_diag_fatal("--terms draws membership functions; it does not take --x, --y, --heatmap, --output or --fix");
     return 1;
   }
   if (p->heatmap && !ys) {
-    diag_fatal("--heatmap needs --y (a map of one output over two inputs)");
+    fclc_diag_fatal("--heatmap needs --y (a map of one output over two inputs)");
     return 1;
   }
   size_t ol = strlen(out);
@@ -572,18 +572,18 @@ static int plot_main(int argc, char **argv, Plot *p) {
   else if (ol > 4 && strcmp(out + ol - 4, ".png") == 0) p->kind = TERM_PNG;
   else if (ol > 3 && strcmp(out + ol - 3, ".gp") == 0) p->kind = TERM_GP;
   else {
-    diag_fatal("-o '%s': the file name must end in .svg, .png or .gp", out);
+    fclc_diag_fatal("-o '%s': the file name must end in .svg, .png or .gp", out);
     return 1;
   }
   p->points = points ? (unsigned)points : ys ? 61u : 201u;
 
-  diag_reset(DIAG_ERRORS_ONLY);
+  fclc_diag_reset(DIAG_ERRORS_ONLY);
   p->path = path;
   p->m = fclc_load(path, block);
   if (!p->m) return 1;
   const fz_model *m = p->m;
   if (m->ninputs > 256 || m->noutputs > 256) {
-    diag_fatal("'%s' has more inputs or outputs than plot handles (256)", path);
+    fclc_diag_fatal("'%s' has more inputs or outputs than plot handles (256)", path);
     return 1;
   }
   if (bpath) {
@@ -592,32 +592,32 @@ static int plot_main(int argc, char **argv, Plot *p) {
     if (!p->b) return 1;
     const char *why;
     if (!grid_same_inputs(m, p->b, p->b_of_a, &why)) {
-      diag_fatal("--diff: '%s' and '%s' do not have the same inputs (%s)", path, bpath, why);
+      fclc_diag_fatal("--diff: '%s' and '%s' do not have the same inputs (%s)", path, bpath, why);
       return 1;
     }
   }
   p->x = p->y = p->out = p->terms = -1;
   if (tv && (p->terms = grid_find_var(m, tv, -1)) < 0) {
-    diag_fatal("--terms: '%s' is not a variable of '%s'", tv, m->name);
+    fclc_diag_fatal("--terms: '%s' is not a variable of '%s'", tv, m->name);
     return 1;
   }
   if (xs && (p->x = input_pos(m, xs, "--x")) < 0) return 1;
   if (ys && (p->y = input_pos(m, ys, "--y")) < 0) return 1;
   if (ys && p->x == p->y) {
-    diag_fatal("--x and --y name the same input '%s'", xs);
+    fclc_diag_fatal("--x and --y name the same input '%s'", xs);
     return 1;
   }
   if (outname) {
     int o = grid_find_var(m, outname, FZ_VAR_OUTPUT);
     if (o < 0) {
-      diag_fatal("--output: '%s' is not an output of '%s'", outname, m->name);
+      fclc_diag_fatal("--output: '%s' is not an output of '%s'", outname, m->name);
       return 1;
     }
     for (unsigned k = 0; k < m->noutputs; k++)
       if (m->outputs[k] == o) p->out = (int)k;
   }
   if (xs && m->noutputs == 0) {
-    diag_fatal("'%s' has no output to plot", path);
+    fclc_diag_fatal("'%s' has no output to plot", path);
     return 1;
   }
   if (ys && p->out < 0) {
@@ -631,21 +631,21 @@ static int plot_main(int argc, char **argv, Plot *p) {
     for (unsigned j = 0; j < p->b->noutputs; j++)
       if (strcmp(p->b->vars[p->b->outputs[j]].name, out_name(p, (int)k)) == 0) p->bout[k] = (int)j;
     if (xs && p->bout[k] < 0 && (p->out < 0 || p->out == (int)k)) {
-      diag_fatal("--diff: '%s' has no output '%s'", bpath, out_name(p, (int)k));
+      fclc_diag_fatal("--diff: '%s' has no output '%s'", bpath, out_name(p, (int)k));
       return 1;
     }
   }
 
   /* the held inputs: --fix, else the middle of the range (said on stderr
    * and in the title) */
-  p->fix = arena_alloc(p->a, sizeof *p->fix * (m->ninputs + 1u));
-  bool *given = arena_alloc(p->a, m->ninputs + 1u);
+  p->fix = fclc_arena_alloc(p->a, sizeof *p->fix * (m->ninputs + 1u));
+  bool *given = fclc_arena_alloc(p->a, m->ninputs + 1u);
   for (unsigned i = 0; i < nfix; i++)
     if (!parse_fix(p, fixes[i], given)) return 1;
   for (unsigned k = 0; k < m->ninputs; k++) {
     if ((int)k == p->x || (int)k == p->y) {
       if (given[k]) {
-        diag_fatal("--fix gives '%s', which is on an axis", in_name(p, (int)k));
+        fclc_diag_fatal("--fix gives '%s', which is on an axis", in_name(p, (int)k));
         return 1;
       }
       continue;
@@ -658,21 +658,21 @@ static int plot_main(int argc, char **argv, Plot *p) {
               x->name, p->fix[k], x->name);
   }
   p->wsn = fz_workspace_size(m);
-  p->ws = arena_alloc(p->a, p->wsn);
-  p->in = arena_alloc(p->a, sizeof *p->in * (m->ninputs + 1u));
-  p->out_a = arena_alloc(p->a, sizeof *p->out_a * (m->noutputs + 1u));
+  p->ws = fclc_arena_alloc(p->a, p->wsn);
+  p->in = fclc_arena_alloc(p->a, sizeof *p->in * (m->ninputs + 1u));
+  p->out_a = fclc_arena_alloc(p->a, sizeof *p->out_a * (m->noutputs + 1u));
   if (p->b) {
     p->bwsn = fz_workspace_size(p->b);
-    p->bws = arena_alloc(p->a, p->bwsn);
-    p->bin = arena_alloc(p->a, sizeof *p->bin * (p->b->ninputs + 1u));
-    p->out_b = arena_alloc(p->a, sizeof *p->out_b * (p->b->noutputs + 1u));
+    p->bws = fclc_arena_alloc(p->a, p->bwsn);
+    p->bin = fclc_arena_alloc(p->a, sizeof *p->bin * (p->b->ninputs + 1u));
+    p->out_b = fclc_arena_alloc(p->a, sizeof *p->out_b * (p->b->noutputs + 1u));
   }
 
   char *script = NULL;
   size_t len = 0;
   FILE *f = open_memstream(&script, &len);
   if (!f) {
-    diag_fatal("out of memory");
+    fclc_diag_fatal("out of memory");
     return 1;
   }
   bool ok = tv ? terms(p, f) : ys ? surface(p, f) : curves(p, f);
@@ -693,7 +693,7 @@ static int plot_main(int argc, char **argv, Plot *p) {
     ok = run_gnuplot(script, len, fileno(of.f));
     struct stat sb;
     if (ok && (fstat(fileno(of.f), &sb) != 0 || sb.st_size == 0)) {
-      diag_fatal("gnuplot wrote nothing");
+      fclc_diag_fatal("gnuplot wrote nothing");
       ok = false;
     }
   }
@@ -704,9 +704,9 @@ static int plot_main(int argc, char **argv, Plot *p) {
 int cmd_plot(int argc, char **argv) {
   Plot p;
   memset(&p, 0, sizeof p);
-  p.a = arena_new();
+  p.a = fclc_arena_new();
   int rc = plot_main(argc, argv, &p);
-  arena_free(p.a);
+  fclc_arena_free(p.a);
   fclc_release();
   return rc;
 }

@@ -111,8 +111,8 @@ static bool as_box(Simp *s, uint32_t r, uint64_t *set) {
   const fz_rule *ru = &m->rules[r];
   unsigned n = m->ninputs;
   /* the stack holds sets; single[k]: an OR-able set of one input */
-  uint64_t *st = arena_alloc(s->a, sizeof *st * n * (ru->ncode + 1));
-  int *single = arena_alloc(s->a, sizeof *single * (ru->ncode + 1));
+  uint64_t *st = fclc_arena_alloc(s->a, sizeof *st * n * (ru->ncode + 1));
+  int *single = fclc_arena_alloc(s->a, sizeof *single * (ru->ncode + 1));
   unsigned sp = 0;
   for (uint32_t i = 0; i < ru->ncode; i++) {
     const fz_code *c = &m->code[ru->first_code + i];
@@ -187,7 +187,7 @@ static const char *block_refusal(const fz_model *m, unsigned b, char *buf, size_
 /* "rules 1-3, 8" from sorted rule numbers */
 static const char *note_text(Simp *s, const uint32_t *num, unsigned n) {
   size_t cap = 32 + 24u * n, k = 0;
-  char *b = arena_alloc(s->a, cap);
+  char *b = fclc_arena_alloc(s->a, cap);
   k += (size_t)snprintf(b, cap, "from rule%s ", n == 1 ? "" : "s");
   size_t line = 0;
   for (unsigned i = 0; i < n;) {
@@ -319,7 +319,7 @@ static bool simplify_group(Simp *s, unsigned gi) {
       return false;
     }
   }
-  g.in = arena_alloc(s->a, g.cells);
+  g.in = fclc_arena_alloc(s->a, g.cells);
   unsigned lo[MAX_DIMS], hi[MAX_DIMS], c[MAX_DIMS];
   for (unsigned i = 0; i < s->nsr; i++) {
     if (s->sr[i].group != (int)gi) continue;
@@ -351,7 +351,7 @@ static bool simplify_group(Simp *s, unsigned gi) {
     }
   }
   uint16_t *blo, *bhi;
-  unsigned nb = cover_cells(s->a, g.d, g.n, g.absent, g.in, &blo, &bhi);
+  unsigned nb = fclc_cover_cells(s->a, g.d, g.n, g.absent, g.in, &blo, &bhi);
   if (nb >= s->g[gi].nrules) return false; /* no gain (a rule ORing terms far apart needs several boxes) */
   for (unsigned j = 0; j < nb; j++) box_rule(s, &g, gi, blo + j * g.d, bhi + j * g.d);
   return true;
@@ -385,31 +385,31 @@ static int simplify_main(int argc, char **argv, Simp *s) {
     } else if (missing) {
       return 1;
     } else if (a[0] == '-' && a[1]) {
-      diag_fatal("unknown option '%s' for simplify", a);
+      fclc_diag_fatal("unknown option '%s' for simplify", a);
       fputs(usage_text, stderr);
       return 1;
     } else if (!path) {
       path = a;
     } else {
-      diag_fatal("simplify takes one model ('%s' is one too many)", a);
+      fclc_diag_fatal("simplify takes one model ('%s' is one too many)", a);
       return 1;
     }
   }
   if (!path || !out) {
-    diag_fatal(!path ? "no model file" : "no output file (-o OUT.fcl)");
+    fclc_diag_fatal(!path ? "no model file" : "no output file (-o OUT.fcl)");
     fputs(usage_text, stderr);
     return 1;
   }
-  diag_reset(DIAG_ERRORS_ONLY);
+  fclc_diag_reset(DIAG_ERRORS_ONLY);
   const fz_model *m = s->m = fclc_load(path, block);
   if (!m) return 1;
 
   /* which rules can merge, and their groups */
-  s->sr = arena_alloc(s->a, sizeof *s->sr * (m->nrules + 1u));
-  s->g = arena_alloc(s->a, sizeof *s->g * (m->nrules + 1u));
-  fz_block *blocks = arena_alloc(s->a, sizeof *blocks * (m->nblocks + 1u));
-  uint8_t *merge = arena_alloc(s->a, m->nrules + 1u);
-  int *group_of = arena_alloc(s->a, sizeof *group_of * (m->nrules + 1u));
+  s->sr = fclc_arena_alloc(s->a, sizeof *s->sr * (m->nrules + 1u));
+  s->g = fclc_arena_alloc(s->a, sizeof *s->g * (m->nrules + 1u));
+  fz_block *blocks = fclc_arena_alloc(s->a, sizeof *blocks * (m->nblocks + 1u));
+  uint8_t *merge = fclc_arena_alloc(s->a, m->nrules + 1u);
+  int *group_of = fclc_arena_alloc(s->a, sizeof *group_of * (m->nrules + 1u));
   for (unsigned b = 0; b < m->nblocks; b++) {
     blocks[b] = m->blocks[b];
     char why[200];
@@ -423,7 +423,7 @@ static int simplify_main(int argc, char **argv, Simp *s) {
     if (!uses_or) blocks[b].or_op = FZ_SNORM_MAX; /* no rule used OR: the merged ones may */
     unsigned kept = 0;
     for (uint32_t r = m->blocks[b].first_rule; r < m->blocks[b].first_rule + m->blocks[b].nrules; r++) {
-      uint64_t *set = arena_alloc(s->a, sizeof *set * (m->ninputs + 1u));
+      uint64_t *set = fclc_arena_alloc(s->a, sizeof *set * (m->ninputs + 1u));
       if (m->ninputs > 64 || !as_box(s, r, set)) {
         kept++;
         continue;
@@ -457,12 +457,12 @@ static int simplify_main(int argc, char **argv, Simp *s) {
 
   /* in the order of the rules they replace, numbered from 1 */
   size_t nr = s->rules.n;
-  uint32_t *perm = arena_alloc(s->a, sizeof *perm * (nr + 1));
+  uint32_t *perm = fclc_arena_alloc(s->a, sizeof *perm * (nr + 1));
   for (size_t i = 0; i < nr; i++) perm[i] = (uint32_t)i;
   sort_simp = s;
   qsort(perm, nr, sizeof *perm, cmp_new_rule);
-  fz_rule *rules = arena_alloc(s->a, sizeof *rules * (nr + 1));
-  const char **notes = arena_alloc(s->a, sizeof *notes * (nr + 1));
+  fz_rule *rules = fclc_arena_alloc(s->a, sizeof *rules * (nr + 1));
+  const char **notes = fclc_arena_alloc(s->a, sizeof *notes * (nr + 1));
   for (size_t i = 0; i < nr; i++) {
     rules[i] = s->rules.v[perm[i]];
     rules[i].number = (uint32_t)i + 1;
@@ -511,9 +511,9 @@ static int simplify_main(int argc, char **argv, Simp *s) {
 int cmd_simplify(int argc, char **argv) {
   Simp s;
   memset(&s, 0, sizeof s);
-  s.a = arena_new();
+  s.a = fclc_arena_new();
   int rc = simplify_main(argc, argv, &s);
-  arena_free(s.a);
+  fclc_arena_free(s.a);
   emit_release();
   fclc_release();
   return rc;
