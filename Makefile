@@ -35,7 +35,7 @@ RUNTIME_EV_OBJ = $(RUNTIME_EV_SRC:%.c=$(B)/obj/%.o)
 
 # ---------------------------------------------------------------- fclc
 # lexer.l -> parser.y -> ast -> sema -> flat model (runtime/fz_model.h) -> back ends
-FCLC_SRC = fclc/main.c fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info.c
+FCLC_SRC = fclc/main.c fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info.c fclc/coverage.c
 # `fclc eval` (fld.c, eval.c) joins when its files exist; main.c has weak
 # fallbacks for cmd_eval and cmd_compile, so the front end links without them.
 FCLC_SRC += $(wildcard fclc/fld.c fclc/eval.c)
@@ -64,7 +64,7 @@ $(B)/fclc: $(FCLC_OBJ) $(RUNTIME_FZ_OBJ)
 
 # The front end without the commands: fclc_load and fclc_check_buffer, for
 # unit tests and the fuzz target.
-FCLC_FE_SRC = fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info.c
+FCLC_FE_SRC = fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/info.c fclc/coverage.c
 FCLC_FE_OBJ = $(FCLC_FE_SRC:%.c=$(B)/obj/%.o) $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o
 
 # make bench: the front end's time on the 770-rule FLmRB, from memory.
@@ -138,7 +138,8 @@ EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lm
 # evsim's own.  OBJCOPY comes with binutils, as ld does.
 OBJCOPY ?= objcopy
 EVSIM_FCLC_OBJ = $(B)/obj/fclc/arena.o $(B)/obj/fclc/diag.o $(B)/obj/fclc/ast.o \
-                 $(B)/obj/fclc/sema.o $(B)/obj/fclc/info.o $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o
+                 $(B)/obj/fclc/sema.o $(B)/obj/fclc/info.o $(B)/obj/fclc/coverage.o \
+                 $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o
 $(B)/obj/evsim/fclc_loader.o: $(EVSIM_FCLC_OBJ)
 	$(CC) $(LDFLAGS) -r -nostdlib -o $@.tmp $^
 	$(OBJCOPY) --keep-global-symbol=fclc_load --keep-global-symbol=fclc_release $@.tmp $@

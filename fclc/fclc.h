@@ -3,7 +3,8 @@
  * The front end is a pipeline, one file per stage:
  *   lexer.l -> parser.y -> ast.c (syntax tree) -> sema.c (names resolved,
  *   everything checked) -> a flat fz_model (runtime/fz_model.h) per
- *   FUNCTION_BLOCK -> info.c / eval.c / compile.c, which read only the model.
+ *   FUNCTION_BLOCK -> coverage.c / info.c / eval.c / compile.c, which read
+ *   only the model.
  * Everything the front end allocates comes from one arena (arena.c) that is
  * freed once, by fclc_release().
  *
@@ -277,7 +278,7 @@ const char *fclc_snorm_name(unsigned op);
 const char *fclc_method_name(unsigned m);
 const char *fclc_hedge_name(unsigned h);
 
-/* ---------------------------------------------------------------- info.c */
+/* ---------------------------------------------------------------- coverage.c */
 /* Coverage of one rule block: the regions of its inputs' space where no
  * rule of the block fires. */
 typedef struct {
@@ -293,6 +294,8 @@ typedef struct {
 } Coverage;
 /* Returns 0, or -1 when the block has no rules or too many inputs. */
 int coverage_block(const fz_model *m, unsigned block, Coverage *c);
+
+/* ---------------------------------------------------------------- info.c */
 int cmd_info(int argc, char **argv);
 
 /* ---------------------------------------------------------------- fld.c */
