@@ -215,6 +215,8 @@ typedef struct {
   int ninputs;
   bool any_param_var;
   int errors0;          /* diag_errors() when this block began */
+  int32_t *term_ix;     /* terms by (variable, name): see find_term */
+  size_t term_ix_cap;
 } Sema;
 
 static int find_var(Sema *s, const char *name) {
@@ -232,9 +234,41 @@ static void note_guess_var(Sema *s, const char *name) {
   }
 }
 
+/* Terms are found by (variable, name) in an open-addressing table of term
+ * indices, so that a variable with 10^4 terms and rules naming them all
+ * stays linear (a scan per lookup was quadratic). */
+static size_t term_slot(const Sema *s, int var, const char *name) {
+  uint64_t h = 1469598103934665603u ^ (uint64_t)(unsigned)var;
+  for (const char *c = name; *c; c++) h = (h ^ (unsigned char)*c) * 1099511628211u;
+  h ^= h >> 29;
+  return (size_t)h & (s->term_ix_cap - 1);
+}
+
+static void term_ix_put(Sema *s, int ti) {
+  const STerm *t = &s->terms.v[ti];
+  size_t k = term_slot(s, t->var, t->name);
+  while (s->term_ix[k] >= 0) k = (k + 1) & (s->term_ix_cap - 1);
+  s->term_ix[k] = ti;
+}
+
+/* Adds the term just pushed (the last one) to the table. */
+static void index_term(Sema *s) {
+  if (2 * s->terms.n > s->term_ix_cap) { /* grow, and put the others in again */
+    s->term_ix_cap = s->term_ix_cap ? 2 * s->term_ix_cap : 64;
+    s->term_ix = arena_alloc(s->a, s->term_ix_cap * sizeof *s->term_ix);
+    for (size_t i = 0; i < s->term_ix_cap; i++) s->term_ix[i] = -1;
+    for (size_t i = 0; i + 1 < s->terms.n; i++) term_ix_put(s, (int)i);
+  }
+  term_ix_put(s, (int)s->terms.n - 1);
+}
+
 static int find_term(Sema *s, const SVar *v, const char *name) {
-  for (size_t i = 0; i < v->terms.n; i++)
-    if (strcmp(s->terms.v[v->terms.v[i]].name, name) == 0) return v->terms.v[i];
+  if (!s->term_ix) return -1;
+  int var = (int)(v - s->vars.v);
+  for (size_t k = term_slot(s, var, name); s->term_ix[k] >= 0; k = (k + 1) & (s->term_ix_cap - 1)) {
+    const STerm *t = &s->terms.v[s->term_ix[k]];
+    if (t->var == var && strcmp(t->name, name) == 0) return s->term_ix[k];
+  }
   return -1;
 }
 
@@ -827,6 +861,7 @@ static void read_io_block(Sema *s, const Block *b) {
       }
       VEC_PUSH(s->a, &s->terms, t);
       VEC_PUSH(s->a, &v->terms, (int)s->terms.n - 1);
+      index_term(s);
       break;
     }
     case IT_RANGE:
