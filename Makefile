@@ -56,7 +56,7 @@ $(B)/gen/lexer.h: $(B)/gen/lexer.c ;
 # Generated scanners and parsers do not meet our warning list.
 $(B)/obj/gen/%.o: $(B)/gen/%.c
 	@mkdir -p $(dir $@)
-	$(CC) -std=c11 $(CFLAGS) $(CPPFLAGS) -Wno-unused-function -c $< -o $@
+	$(CC) -std=c11 $(CFLAGS) $(CPPFLAGS) -Wno-unused-function -MMD -MP -c $< -o $@
 $(FCLC_SRC:%.c=$(B)/obj/%.o): $(B)/gen/parser.h $(B)/gen/lexer.h
 
 $(B)/fclc: $(FCLC_OBJ) $(RUNTIME_FZ_OBJ)
