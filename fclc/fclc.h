@@ -119,6 +119,12 @@ bool diag_capped(void);     /* the error cap was reached: stop early */
 /* Counts to zero, and what to print from now on. */
 enum { DIAG_ALL, DIAG_ERRORS_ONLY, DIAG_NOTHING };
 void diag_reset(int show);
+/* The end of a file's diagnostics: says how many warnings of each kind
+ * were not shown (past the cap per kind), then flushes.  diag_set_source
+ * and diag_reset call it; so does exit. */
+void diag_end(void);
+/* Writes out what is buffered (stderr is written in blocks). */
+void diag_flush(void);
 
 /* ---------------------------------------------------------------- ast.c */
 /* A singly linked list of pointers, with its length and tail. */

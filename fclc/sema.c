@@ -1647,10 +1647,10 @@ static int load(Arena *a, const char *path, const char *text, size_t len, fz_mod
   Parser p = {0};
   p.arena = a;
   diag_set_source(path, text, len);
-  if (fclc_parse(&p, text, len) > 0) return -1;
-  int n = sema_file(&p, models);
+  int n = fclc_parse(&p, text, len) > 0 ? -1 : sema_file(&p, models);
   if (n >= 0)
     for (int i = 0; i < n; i++) (*models)[i]->source = path;
+  diag_end(); /* the file's diagnostics are all out before a command's output */
   return n;
 }
 
@@ -1690,6 +1690,7 @@ const fz_model *fclc_load(const char *path, const char *block) {
 }
 
 void fclc_release(void) {
+  diag_set_source("<input>", "", 0); /* diag keeps the text, freed here */
   arena_free(loader_arena);
   loader_arena = NULL;
 }
@@ -1701,6 +1702,7 @@ int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet)
   fz_model **ms;
   load(a, name, text, len, &ms);
   int errors = diag_errors();
+  diag_set_source("<input>", "", 0);
   arena_free(a);
   return errors;
 }
