@@ -235,6 +235,7 @@ typedef struct {
   List fblocks;      /* FBlock * */
   int syntax_errors; /* lexical and syntax errors */
   int line, col;     /* scanner position */
+  bool after_cr;     /* the last byte scanned was a '\r' */
   Loc comment;       /* start of the open comment or OPTION block */
   /* Blocks the scanner has seen opened and not yet closed, so that a
    * missing END_xxx is reported as such and supplied (lexer.l). */

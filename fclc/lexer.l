@@ -28,11 +28,16 @@
 
 #include "parser.h"
 
+/* Lines end at "\n", "\r\n" or a lone "\r" (old Mac files), as diag.c
+ * and fld.c count them; a "\r\n" split across two tokens is one end. */
 static void advance(Parser *p, Loc *l, const char *t, size_t n) {
   l->first_line = p->line;
   l->first_column = p->col;
   for (size_t i = 0; i < n; i++) {
-    if (t[i] == '\n') {
+    bool lf_of_crlf = t[i] == '\n' && p->after_cr;
+    p->after_cr = t[i] == '\r';
+    if (lf_of_crlf) continue;
+    if (t[i] == '\n' || t[i] == '\r') {
       p->line++;
       p->col = 1;
     } else {
@@ -77,8 +82,8 @@ WS      [ \t\r\f\v\n]
 %}
 
 [ \t\r\f\v\n]+          ;
-"//"[^\n]*              ;
-"#"[^\n]*               ;
+"//"[^\r\n]*            ;
+"#"[^\r\n]*             ;
 "/*"                    { yyextra->comment = *yylloc; BEGIN(CCOMMENT); }
 <CCOMMENT>"*/"          { BEGIN(INITIAL); }
 <CCOMMENT>[^*]+         ;
