@@ -152,6 +152,9 @@ WS      [ \t\r\f\v\n]
                           if (!isfinite(yylval->num)) {
                             lex_error(yyextra, *yylloc, "number out of range: '%s'", yytext);
                             yylval->num = 0;
+                          } else if (yylval->num == 0 && strcspn(yytext, "123456789") < strcspn(yytext, "eE")) {
+                            /* below the smallest subnormal: say what it became */
+                            diag_warning(*yylloc, "number '%s' is too small for a double and reads as 0", yytext);
                           }
                           return NUMBER;
                         }
