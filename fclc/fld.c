@@ -8,6 +8,11 @@
  * line and a caret under the field, and all of them up to the cap: the
  * whole file is read and checked before anything is evaluated, so a command
  * that writes its results afterwards writes nothing on bad input.
+ *
+ * Lines end at "\n", "\r\n" or a lone "\r" (spreadsheets on old Macs), as
+ * diag.c counts them; a UTF-8 byte order mark is read as blanks.  A number
+ * may be of any length; one that underflows reads as the nearest double
+ * (subnormal or zero), one beyond +-DBL_MAX is an error that says so.
  */
 #include <errno.h>
 #include <math.h>
@@ -70,17 +75,28 @@ static int split(const char *s, const char *end, const char **f, int *flen, int 
 }
 
 /* A field as a number: the whole field must be consumed.  strtod takes
- * nan, inf and infinity in any case, which is what FLD files contain. */
-static bool parse_number(const char *s, int len, double *v) {
-  char tmp[128];
-  if (len <= 0 || (size_t)len >= sizeof tmp) return false;
-  memcpy(tmp, s, (size_t)len);
-  tmp[len] = '\0';
+ * nan, inf and infinity in any case, which is what FLD files contain.  The
+ * text is NUL-terminated and a field ends at a blank or a line end, where
+ * strtod stops, so it reads the field in place, however long. */
+typedef enum { NUM_OK, NUM_BAD, NUM_RANGE } NumRead;
+static NumRead parse_number(const char *s, int len, double *v) {
+  if (len <= 0) return NUM_BAD;
   char *end;
   errno = 0;
-  *v = strtod(tmp, &end);
-  if (end != tmp + len) return false;
-  return errno != ERANGE || fabs(*v) < 1.0; /* underflow to 0 is fine */
+  *v = strtod(s, &end);
+  if (end != s + len) return NUM_BAD;
+  return errno == ERANGE && fabs(*v) >= 1.0 ? NUM_RANGE : NUM_OK; /* underflow is fine */
+}
+
+/* At most QUOTE_MAX bytes of a field in a message, then "...". */
+enum { QUOTE_MAX = 40 };
+#define QUOTE(f, n) ((n) > QUOTE_MAX ? QUOTE_MAX : (n)), (f), ((n) > QUOTE_MAX ? "..." : "")
+
+/* The end of the line starting at s, and the start of the next. */
+static const char *line_end(const char *s, const char *end, const char **next) {
+  while (s < end && *s != '\n' && *s != '\r') s++;
+  *next = s < end ? s + (s[0] == '\r' && s + 1 < end && s[1] == '\n' ? 2 : 1) : end;
+  return s;
 }
 
 static Loc loc_of(int line, int col, int len) {
@@ -94,6 +110,7 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
   size_t len;
   char *text = slurp(a, path, &len);
   if (!text) return false;
+  if (len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) memset(text, ' ', 3);
   fld->text = text;
   fld->len = len;
   diag_set_source(fld->path, text, len);
@@ -106,13 +123,12 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
   const char **f = arena_alloc(a, sizeof *f * MAXF);
   int *flen = arena_alloc(a, sizeof *flen * MAXF);
   while (s < end && !diag_capped()) {
-    const char *nl = memchr(s, '\n', (size_t)(end - s));
-    const char *le = nl ? nl : end;
+    const char *next, *le = line_end(s, end, &next);
     line++;
     const char *p = s;
     while (p < le && is_blank(*p)) p++;
     if (p == le || *p == '#') {
-      s = nl ? nl + 1 : end;
+      s = next;
       continue;
     }
     int n = split(s, le, f, flen, MAXF);
@@ -131,11 +147,11 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
         fld->col_loc[i] = loc_of(line, (int)(f[i] - s) + 1, flen[i]);
       }
       double v;
-      if (parse_number(f[0], flen[0], &v))
+      if (parse_number(f[0], flen[0], &v) == NUM_OK)
         diag_error(fld->col_loc[0],
-                   "expected a header line naming the columns, found the number '%s'",
-                   fld->cols[0]);
-      s = nl ? nl + 1 : end;
+                   "expected a header line naming the columns, found the number '%.*s%s'",
+                   QUOTE(f[0], flen[0]));
+      s = next;
       continue;
     }
     if (n != fld->ncols) {
@@ -161,17 +177,21 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
       }
       double *row = fld->v + fld->nrows * (size_t)fld->ncols;
       bool ok = true;
-      for (int i = 0; i < n; i++)
-        if (!parse_number(f[i], flen[i], &row[i])) {
-          diag_error(loc_of(line, (int)(f[i] - s) + 1, flen[i]),
-                     "column '%s' is not a number: '%.*s'", fld->cols[i], flen[i], f[i]);
-          ok = false;
-        }
+      for (int i = 0; i < n; i++) {
+        NumRead r = parse_number(f[i], flen[i], &row[i]);
+        if (r == NUM_OK) continue;
+        diag_error(loc_of(line, (int)(f[i] - s) + 1, flen[i]),
+                   r == NUM_RANGE ? "column '%s': number out of range (beyond +-1.8e308): '%.*s%s'"
+                                  : "column '%s' is not a number: '%.*s%s'",
+                   fld->cols[i], QUOTE(f[i], flen[i]));
+        ok = false;
+      }
       if (ok) fld->row_line[fld->nrows++] = line;
     }
-    s = nl ? nl + 1 : end;
+    s = next;
   }
   if (fld->ncols == 0) diag_error(loc_of(line > 0 ? line : 1, 1, 1), "no header line");
+  diag_end();
   return diag_errors() == errors0;
 }
 
