@@ -1568,7 +1568,18 @@ static fz_model *sema_fblock(Arena *a, const FBlock *fb, const char *source) {
   finish_outputs(&s);
   for (ListNode *n = fb->blocks.head; n; n = n->next) {
     const Block *b = n->item;
-    if (b->kind == BK_RULEBLOCK) read_rule_block(&s, b);
+    if (b->kind != BK_RULEBLOCK) continue;
+    /* two with one name: fuzzylite keeps both, jFuzzyLogic (a map by
+     * name) only the last, so the file means different things */
+    for (ListNode *e = fb->blocks.head; e != n && b->name.s; e = e->next) {
+      const Block *f = e->item;
+      if (f->kind == BK_RULEBLOCK && f->name.s && strcmp(f->name.s, b->name.s) == 0) {
+        diag_error(b->name.loc, "duplicate RULEBLOCK '%s'", b->name.s);
+        diag_note(f->name.loc, "the first '%s' is here", f->name.s);
+        break;
+      }
+    }
+    read_rule_block(&s, b);
   }
   finish_accu(&s);
   if (diag_errors() != s.errors0) return NULL;
