@@ -256,6 +256,10 @@ static int compile_main(int argc, char **argv)
   const fz_model *m = fclc_load(model, block);
   if (!m)
     return 1;
+  if (m->nvars == 0) { /* the back ends would print empty arrays */
+    diag_fatal("FUNCTION_BLOCK '%s' in '%s' is empty: there is nothing to compile", m->name, model);
+    return 1;
+  }
 
   o.source = model;
   o.prefix = emit_c_ident(prefix ? prefix : m->name && *m->name ? m->name : "fb");

@@ -1585,6 +1585,10 @@ static fz_model *sema_fblock(Arena *a, const FBlock *fb, const char *source) {
   if (diag_errors() != s.errors0) return NULL;
   warn_unused(&s);
   fz_model *m = build_model(&s, source);
+  if (m && m->noutputs == 0) /* valid FCL, but there is nothing to evaluate */
+    diag_warning(fb->name.s ? fb->name.loc : fb->loc, m->nvars ? "FUNCTION_BLOCK '%s' has no outputs: it computes nothing"
+                                                               : "FUNCTION_BLOCK '%s' is empty: no variables, no rules",
+                 m->name);
   if (m) warn_coverage(&s, m);
   return m;
 }
