@@ -47,8 +47,30 @@
  * no rule) its numbers come out digit for digit.  With left or edge samples
  * comparisons are exact and MM is the mean of every maximal sample (MATLAB).
  *
+ * Scaled before it is integrated.  Every x inside the defuzzifier is in
+ * units of sc = 2^e, with 2^e the power of two at or above the larger of
+ * |min| and |max| of the output's RANGE, so the range lies in [-1, 1]; every
+ * height is multiplied by ys = 2^k >= 1, so the highest activation lies in
+ * [0.5, 1].  Powers of two scale exactly, so where nothing overflowed or
+ * went subnormal before, every number comes out bit for bit as it would
+ * unscaled; where something did (a RANGE of +-1e160 and beyond, a rule
+ * degree of 1e-310) areas and moments stay finite and precise.  An output
+ * is always within its RANGE (or, without one, finite), or its DEFAULT.
+ *
+ * Bounded work and stack.  There is no recursion: the adaptive quadrature
+ * keeps the right halves it has still to do on a fixed stack of QUAD_DEPTH
+ * entries (the depth is capped), and gives up refining after QUAD_PANELS
+ * panels per interval; every bisection and search has a fixed iteration
+ * cap.  The largest frame is quad's (QUAD_DEPTH * 9 bytes and a few
+ * doubles); tests/fz_eval_strict.sh measures the worst call chain from
+ * gcc's -fcallgraph-info: 1800 bytes on x86-64 at -O2, 1624 on Cortex-M0
+ * and 1648 on M4F at -Os (it was ~9.6 KB on M0, quad recursing 50 deep).
+ *
  * Freestanding: no heap, no stdio, no static mutable state.  Everything that
  * varies per call lives in the caller's workspace, laid out by ws_layout().
+ * It compiles clean under -std=c99 -Wall -Wextra -Wpedantic -Wconversion
+ * -Wsign-conversion -Wshadow -Wfloat-equal -Wcast-qual -Wvla -Wundef
+ * -Wdouble-promotion with gcc and clang (tests/fz_eval_strict.sh).
  */
 #include <float.h>
 #include <math.h>
@@ -59,6 +81,10 @@
 #define FZ_PI 3.14159265358979323846
 #define FZ_NAN ((double)NAN) /* NAN is a float */
 
+/* a == b without -Wfloat-equal's complaint: false when either is NaN */
+static int feq(double a, double b) { return a >= b && a <= b; }
+static int is_nan(double a) { return !(a >= a); }
+
 /* ------------------------------------------------------------ operators */
 
 double fz_tnorm_apply(fz_tnorm op, double a, double b) {
@@ -67,8 +93,8 @@ double fz_tnorm_apply(fz_tnorm op, double a, double b) {
   case FZ_TNORM_PROD: return a * b;
   case FZ_TNORM_BDIF: return a + b - 1.0 > 0.0 ? a + b - 1.0 : 0.0;
   case FZ_TNORM_EPROD: return a * b / (2.0 - (a + b - a * b));
-  case FZ_TNORM_HPROD: return a + b == 0.0 ? 0.0 : a * b / (a + b - a * b);
-  case FZ_TNORM_DPROD: return a == 1.0 ? b : b == 1.0 ? a : 0.0;
+  case FZ_TNORM_HPROD: return feq(a + b, 0.0) ? 0.0 : a * b / (a + b - a * b);
+  case FZ_TNORM_DPROD: return feq(a, 1.0) ? b : feq(b, 1.0) ? a : 0.0;
   case FZ_TNORM_NMIN: return a + b > 1.0 ? (a < b ? a : b) : 0.0;
   default: return FZ_NAN;
   }
@@ -80,8 +106,8 @@ double fz_snorm_apply(fz_snorm op, double a, double b) {
   case FZ_SNORM_ASUM: return a + b - a * b;
   case FZ_SNORM_BSUM: return a + b < 1.0 ? a + b : 1.0;
   case FZ_SNORM_ESUM: return (a + b) / (1.0 + a * b);
-  case FZ_SNORM_HSUM: return a * b == 1.0 ? 1.0 : (a + b - 2.0 * a * b) / (1.0 - a * b);
-  case FZ_SNORM_DSUM: return a == 0.0 ? b : b == 0.0 ? a : 1.0;
+  case FZ_SNORM_HSUM: return feq(a * b, 1.0) ? 1.0 : (a + b - 2.0 * a * b) / (1.0 - a * b);
+  case FZ_SNORM_DSUM: return feq(a, 0.0) ? b : feq(b, 0.0) ? a : 1.0;
   case FZ_SNORM_NMAX: return a + b < 1.0 ? (a > b ? a : b) : 1.0;
   case FZ_SNORM_NSUM: return (a + b) / (a + b > 1.0 ? a + b : 1.0);
   default: return FZ_NAN;
@@ -146,7 +172,7 @@ static double points_mu(const fz_model *m, valsrc s, const fz_term *t, double x)
   double best = -1.0;
   for (unsigned i = 0; i < n; i++) {
     double xi = px(m, s, t, i);
-    if (xi == x) {
+    if (feq(xi, x)) {
       double yi = py(m, s, t, i);
       if (yi > best) best = yi;
     } else if (i + 1 < n && xi < x && x < px(m, s, t, i + 1)) {
@@ -175,16 +201,57 @@ static double sigmoid(double x, double inflection, double slope) {
   return 1.0 / (1.0 + exp(-slope * (x - inflection)));
 }
 
+/* Part j of a Linear term (see linear_value) as a mantissa times 2^*ex:
+ * the product c_j * in_j for j < np, else the constant; NaN or inf as it
+ * is when a factor is not finite. */
+static double linear_part(const fz_model *m, valsrc s, const fz_term *t, unsigned j, unsigned np,
+                          int *ex) {
+  double a = prm(m, s, t->first_param + (j < np ? j : t->nparams - 1u));
+  double b = j < np ? var_value(m, s, m->inputs[j]) : 1.0;
+  int ea = 0, eb = 0;
+  *ex = 0;
+  if (!isfinite(a) || !isfinite(b)) return a * b;
+  double ma = frexp(a, &ea), mb = frexp(b, &eb);
+  *ex = ea + eb;
+  return ma * mb;
+}
+
+/* A Linear term, c0*in0 + ... + c(np-1)*in(np-1) [+ k] over the inputs in
+ * order (k when it has one more parameter than there are inputs), times
+ * 2^-e.  The plain sum when that is finite; else the parts are summed
+ * relative to the largest, so that 1e308*x - 1e308*y is not inf - inf =
+ * NaN, and the result is +-inf only beyond DBL_MAX * 2^e. */
+static double linear_value(const fz_model *m, valsrc s, const fz_term *t, int e) {
+  unsigned n = t->nparams, np = n < m->ninputs ? n : m->ninputs;
+  unsigned nparts = np + (n > m->ninputs ? 1u : 0u);
+  double sum = 0.0;
+  for (unsigned k = 0; k < np; k++) sum += prm(m, s, t->first_param + k) * var_value(m, s, m->inputs[k]);
+  if (n > m->ninputs) sum += prm(m, s, t->first_param + n - 1u);
+  if (isfinite(sum)) return ldexp(sum, -e);
+  int emax = -4 * DBL_MAX_EXP, ex;
+  for (unsigned j = 0; j < nparts; j++) {
+    double v = linear_part(m, s, t, j, np, &ex);
+    if (!isfinite(v)) return sum; /* an infinite or NaN factor */
+    if (!feq(v, 0.0) && ex > emax) emax = ex;
+  }
+  double rel = 0.0;
+  for (unsigned j = 0; j < nparts; j++) {
+    double v = linear_part(m, s, t, j, np, &ex);
+    rel += ldexp(v, ex - emax);
+  }
+  return ldexp(rel, emax - e);
+}
+
 static double mu_term(const fz_model *m, valsrc s, unsigned ti, double x) {
   const fz_term *t = &m->terms[ti];
   uint32_t f = t->first_param;
 #define P(i) prm(m, s, f + (i))
   switch (t->shape) {
   case FZ_SHAPE_POINTS: return points_mu(m, s, t, x);
-  case FZ_SHAPE_SINGLETON: return x == P(0) ? 1.0 : 0.0;
+  case FZ_SHAPE_SINGLETON: return feq(x, P(0)) ? 1.0 : 0.0;
   case FZ_SHAPE_SINGLETONS:
     for (unsigned i = 0; i < t->nparams / 2u; i++)
-      if (px(m, s, t, i) == x) return py(m, s, t, i);
+      if (feq(px(m, s, t, i), x)) return py(m, s, t, i);
     return 0.0;
   case FZ_SHAPE_GAUSSIAN: {
     double u = (x - P(0)) / P(1);
@@ -219,15 +286,7 @@ static double mu_term(const fz_model *m, valsrc s, unsigned ti, double x) {
   }
   case FZ_SHAPE_SPIKE: return exp(-fabs(10.0 / P(1) * (x - P(0))));
   case FZ_SHAPE_CONSTANT: return P(0);
-  case FZ_SHAPE_LINEAR: {
-    /* c0*in0 + ... + c(n-1)*in(n-1) [+ k] over the inputs in order */
-    double sum = 0.0;
-    unsigned n = t->nparams;
-    for (unsigned k = 0; k < n && k < m->ninputs; k++)
-      sum += P(k) * var_value(m, s, m->inputs[k]);
-    if (n > m->ninputs) sum += P(n - 1);
-    return sum;
-  }
+  case FZ_SHAPE_LINEAR: return linear_value(m, s, t, 0);
   default: return FZ_NAN;
   }
 #undef P
@@ -306,11 +365,14 @@ typedef struct {
   fz_act *oa;           /* the activations of the output at hand        */
   unsigned noa;
   uint8_t accu;         /* its ACCU                                     */
+  /* its scales (see the top): x = xs * sc, heights times ys            */
+  int se;               /* sc = 2^se, isc = 2^-se                       */
+  double sc, isc, ys;
 } ctx;
 
 /* fuzzylite 6 compares with an absolute tolerance of 1e-6 (fl::macheps). */
 #define FL_EPS 1e-6
-static int fl_eq(double a, double b) { return a == b || fabs(a - b) < FL_EPS; }
+static int fl_eq(double a, double b) { return feq(a, b) || fabs(a - b) < FL_EPS; }
 static int fl_gt(double a, double b) { return !fl_eq(a, b) && a > b; }
 
 /* Activation degree of term `term` of output/local `var` so far: the ACCU
@@ -371,12 +433,16 @@ double fz_rule_degree(const fz_model *m, unsigned r, const double *in) {
   return premise(m, NULL, vs, stack, r);
 }
 
-/* Aggregate membership of the output at hand at x. */
+/* Membership of term t at the scaled x (x * sc is exact and finite for
+ * any x in the scaled range). */
+static double mu_at(const ctx *c, unsigned t, double x) { return mu_term(c->m, c->vs, t, x * c->sc); }
+
+/* Aggregate membership of the output at hand at the scaled x. */
 static double agg(const ctx *c, double x) {
   double y = 0.0;
   for (unsigned i = 0; i < c->noa; i++) {
     const fz_act *a = &c->oa[i];
-    double v = fz_tnorm_apply((fz_tnorm)a->act, mu_term(c->m, c->vs, a->term, x), a->w);
+    double v = fz_tnorm_apply((fz_tnorm)a->act, mu_at(c, a->term, x), a->w);
     y = fz_snorm_apply((fz_snorm)c->accu, y, v);
   }
   return y;
@@ -403,7 +469,7 @@ static void sort_unique(double *a, unsigned *n) {
   }
   unsigned k = 0;
   for (unsigned i = 0; i < *n; i++)
-    if (k == 0 || a[i] != a[k - 1]) a[k++] = a[i];
+    if (k == 0 || !feq(a[i], a[k - 1])) a[k++] = a[i];
   *n = k;
 }
 
@@ -426,16 +492,16 @@ static void clip_crossings(ctx *c, const fz_act *a, unsigned n0, double lo, doub
   cut[nc++] = hi;
   sort_unique(cut, &nc);
   for (unsigned k = 0; k + 1 < nc; k++) {
-    double x0 = cut[k], f0 = mu_term(c->m, c->vs, a->term, x0) - a->w;
+    double x0 = cut[k], f0 = mu_at(c, a->term, x0) - a->w;
     for (int j = 1; j <= CROSS_SCAN; j++) {
       double x1 = j == CROSS_SCAN ? cut[k + 1] : cut[k] + (cut[k + 1] - cut[k]) * j / CROSS_SCAN;
-      double f1 = mu_term(c->m, c->vs, a->term, x1) - a->w;
+      double f1 = mu_at(c, a->term, x1) - a->w;
       if ((f0 < 0.0 && f1 > 0.0) || (f0 > 0.0 && f1 < 0.0)) {
         double l = x0, r = x1, fl = f0;
         for (int it = 0; it < 200; it++) {
           double xm = 0.5 * (l + r);
           if (xm <= l || xm >= r) break;
-          double fm = mu_term(c->m, c->vs, a->term, xm) - a->w;
+          double fm = mu_at(c, a->term, xm) - a->w;
           if ((fm < 0.0) == (fl < 0.0)) { l = xm; fl = fm; } else r = xm;
         }
         bp_add(c, 0.5 * (l + r), lo, hi);
@@ -446,23 +512,26 @@ static void clip_crossings(ctx *c, const fz_act *a, unsigned n0, double lo, doub
   }
 }
 
+/* The landmarks are computed in the model's units and scaled (anything
+ * that overflows there lies outside every range); POINTS, whose crossings
+ * take differences of x, in scaled units. */
 static void shape_marks(ctx *c, const fz_act *a, double lo, double hi) {
   const fz_model *m = c->m;
   const fz_term *t = &m->terms[a->term];
   uint32_t f = t->first_param;
   unsigned n0 = c->nbp;
 #define P(i) prm(m, c->vs, f + (i))
-#define ADD(x) bp_add(c, (x), lo, hi)
+#define ADD(x) bp_add(c, (x) * c->isc, lo, hi)
   switch (t->shape) {
   case FZ_SHAPE_POINTS: {
     unsigned n = t->nparams / 2u;
     for (unsigned i = 0; i < n; i++) ADD(px(m, c->vs, t, i));
     if (a->act == FZ_TNORM_MIN) /* where the term crosses its clip level */
       for (unsigned i = 0; i + 1 < n; i++) {
-        double x0 = px(m, c->vs, t, i), x1 = px(m, c->vs, t, i + 1);
+        double x0 = px(m, c->vs, t, i) * c->isc, x1 = px(m, c->vs, t, i + 1) * c->isc;
         double y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1);
         if (x0 < x1 && (y0 - a->w) * (y1 - a->w) < 0.0)
-          ADD(x0 + (a->w - y0) * ((x1 - x0) / (y1 - y0)));
+          bp_add(c, x0 + (a->w - y0) * ((x1 - x0) / (y1 - y0)), lo, hi);
       }
     break;
   }
@@ -492,7 +561,7 @@ static void shape_marks(ctx *c, const fz_act *a, double lo, double hi) {
     ADD(P(0)); ADD(P(1)); ADD(0.5 * (P(0) + P(1)));
     break;
   case FZ_SHAPE_PISHAPE:
-    for (int k = 0; k < 4; k++) ADD(P(k));
+    for (unsigned k = 0; k < 4; k++) ADD(P(k));
     ADD(0.5 * (P(0) + P(1))); ADD(0.5 * (P(2) + P(3)));
     break;
   case FZ_SHAPE_COSINE:
@@ -514,7 +583,7 @@ static void shape_marks(ctx *c, const fz_act *a, double lo, double hi) {
 
 /* Value of activation a at x: its term under its ACT t-norm. */
 static double act_value(const ctx *c, const fz_act *a, double x) {
-  return fz_tnorm_apply((fz_tnorm)a->act, mu_term(c->m, c->vs, a->term, x), a->w);
+  return fz_tnorm_apply((fz_tnorm)a->act, mu_at(c, a->term, x), a->w);
 }
 
 /* Under MAX the aggregate has a kink wherever it passes from one activated
@@ -571,6 +640,7 @@ enum { SINK_AREA, SINK_COA, SINK_MAX, SINK_LM, SINK_RM, SINK_MM };
 
 typedef struct {
   int mode;
+  double ys;             /* heights are scaled by this (ctx.ys)      */
   double area, moment;   /* SINK_AREA                                */
   double target, cum;    /* SINK_COA: half the area; area so far     */
   double ymax, thr;      /* SINK_MAX; the others use thr             */
@@ -582,6 +652,8 @@ typedef struct {
 static void piece(sink *s, double x0, double x1, double y0, double y1) {
   double h = x1 - x0;
   if (!(h > 0.0)) return;
+  y0 *= s->ys;
+  y1 *= s->ys;
   switch (s->mode) {
   case SINK_AREA:
     s->area += 0.5 * h * (y0 + y1);
@@ -647,13 +719,13 @@ static void points_line(const ctx *c, const fz_term *t, double a, double b,
   unsigned n = t->nparams / 2u;
   double mid = 0.5 * (a + b);
   if (n == 0) { *ya = *yb = 0.0; return; }
-  if (mid <= px(m, c->vs, t, 0)) { *ya = *yb = py(m, c->vs, t, 0); return; }
+  if (mid <= px(m, c->vs, t, 0) * c->isc) { *ya = *yb = py(m, c->vs, t, 0); return; }
   for (unsigned i = 0; i + 1 < n; i++) {
-    double x0 = px(m, c->vs, t, i), x1 = px(m, c->vs, t, i + 1);
+    double x0 = px(m, c->vs, t, i) * c->isc, x1 = px(m, c->vs, t, i + 1) * c->isc;
     if (x0 < x1 && x0 <= mid && mid <= x1) {
       double y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1);
-      *ya = a == x0 ? y0 : y0 + (y1 - y0) * ((a - x0) / (x1 - x0));
-      *yb = b == x1 ? y1 : y0 + (y1 - y0) * ((b - x0) / (x1 - x0));
+      *ya = feq(a, x0) ? y0 : y0 + (y1 - y0) * ((a - x0) / (x1 - x0));
+      *yb = feq(b, x1) ? y1 : y0 + (y1 - y0) * ((b - x0) / (x1 - x0));
       return;
     }
   }
@@ -683,7 +755,7 @@ static void pl_walk(ctx *c, sink *s) {
       double t0 = 0.0;
       unsigned cur = 0;
       for (unsigned i = 1; i < c->noa; i++) {
-        if (ya[i] > ya[cur] || (ya[i] == ya[cur] && yb[i] - ya[i] > yb[cur] - ya[cur]))
+        if (ya[i] > ya[cur] || (feq(ya[i], ya[cur]) && yb[i] - ya[i] > yb[cur] - ya[cur]))
           cur = i;
       }
       for (;;) {
@@ -694,14 +766,14 @@ static void pl_walk(ctx *c, sink *s) {
           if (i == cur || !(si > scur)) continue;
           double t = (ya[cur] - ya[i]) / (si - scur);
           if (t < t0) t = t0;
-          if (t < tn || (t == tn && nxt != cur && si > yb[nxt] - ya[nxt])) {
+          if (t < tn || (feq(t, tn) && nxt != cur && si > yb[nxt] - ya[nxt])) {
             tn = t;
             nxt = i;
           }
         }
-        double y0 = t0 == 0.0 ? ya[cur] : ya[cur] + scur * t0;
-        double y1 = tn == 1.0 ? yb[cur] : ya[cur] + scur * tn;
-        piece(s, a + (b - a) * t0, tn == 1.0 ? b : a + (b - a) * tn, y0, y1);
+        double y0 = feq(t0, 0.0) ? ya[cur] : ya[cur] + scur * t0;
+        double y1 = feq(tn, 1.0) ? yb[cur] : ya[cur] + scur * tn;
+        piece(s, a + (b - a) * t0, feq(tn, 1.0) ? b : a + (b - a) * tn, y0, y1);
         if (nxt == cur || tn >= 1.0) break;
         t0 = tn;
         cur = nxt;
@@ -726,6 +798,7 @@ static void pl_walk(ctx *c, sink *s) {
 static int pl_defuzzify(ctx *c, fz_method method, double *res) {
   sink s = {0};
   s.mode = SINK_AREA;
+  s.ys = c->ys;
   if (method == FZ_METHOD_COG || method == FZ_METHOD_COA) {
     pl_walk(c, &s);
     if (!(s.area > 0.0)) return 0;
@@ -735,6 +808,7 @@ static int pl_defuzzify(ctx *c, fz_method method, double *res) {
     }
     double total = s.area;
     s = (sink){0};
+    s.ys = c->ys;
     s.mode = SINK_COA;
     s.target = 0.5 * total;
     s.result = FZ_NAN;
@@ -748,11 +822,12 @@ static int pl_defuzzify(ctx *c, fz_method method, double *res) {
   if (!(s.ymax > 0.0)) return 0;
   double thr = s.ymax * (1.0 - MAX_REL);
   s = (sink){0};
+  s.ys = c->ys;
   s.thr = thr;
   s.mode = method == FZ_METHOD_LM ? SINK_LM : method == FZ_METHOD_RM ? SINK_RM : SINK_MM;
   s.result = FZ_NAN;
   pl_walk(c, &s);
-  if (!(s.result == s.result)) return 0;
+  if (is_nan(s.result)) return 0;
   *res = s.mode == SINK_MM ? 0.5 * (s.result + s.end) : s.result;
   return 1;
 }
@@ -775,37 +850,72 @@ static const double gk_wg[4] = {
     0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
     0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
 
+/* The panels of one interval are halved at most QUAD_DEPTH times (a panel
+ * 2^-50 of the interval is near the resolution of a double), and after
+ * QUAD_PANELS panels the rest are taken as they are: the bound on the work
+ * when the tolerance cannot be met (a NaN, a shape too rough).  Smooth
+ * models need a few dozen panels per interval: the shared corpus at most
+ * 21 and depth 4, 600 random smooth models at most 79 and depth 37. */
 #define QUAD_DEPTH 50
+#define QUAD_PANELS 8192
 
-/* Area and first moment about xc of the aggregate over [a, b], adaptive:
- * accept a panel when Kronrod and Gauss agree to dens * width. */
-static void quad(const ctx *c, double a, double b, double xc, double dens, double mscale,
-                 int depth, double *area, double *mom) {
+/* One Gauss-Kronrod panel over [a, b]: the Kronrod and Gauss estimates of
+ * the area and of the first moment about xc, heights scaled by ys. */
+static void gk_panel(const ctx *c, double a, double b, double xc, double q[4]) {
   double hw = 0.5 * (b - a), mid = 0.5 * (a + b);
   double ka = 0.0, km = 0.0, ga = 0.0, gm = 0.0;
-  for (int i = 0; i < 8; i++) {
-    int npts = i == 7 ? 1 : 2;
-    for (int sgn = 0; sgn < npts; sgn++) {
+  for (unsigned i = 0; i < 8; i++) {
+    unsigned npts = i == 7 ? 1u : 2u;
+    for (unsigned sgn = 0; sgn < npts; sgn++) {
       double x = sgn ? mid - hw * gk_x[i] : mid + hw * gk_x[i];
-      double f = agg(c, x), g = (x - xc) * f;
+      double f = agg(c, x) * c->ys, g = (x - xc) * f;
       ka += gk_wk[i] * f;
       km += gk_wk[i] * g;
-      if (i & 1) {
+      if (i & 1u) {
         ga += gk_wg[i / 2] * f;
         gm += gk_wg[i / 2] * g;
       }
     }
   }
-  ka *= hw; km *= hw; ga *= hw; gm *= hw;
-  double tol = dens * (b - a);
-  if (depth >= QUAD_DEPTH ||
-      (fabs(ka - ga) <= tol && fabs(km - gm) <= tol * mscale) || mid <= a || mid >= b) {
-    *area += ka;
-    *mom += km;
-    return;
+  q[0] = ka * hw;
+  q[1] = km * hw;
+  q[2] = ga * hw;
+  q[3] = gm * hw;
+}
+
+/* Area and first moment about xc of the aggregate over [a, b], adaptive:
+ * a panel is accepted when Kronrod and Gauss agree to dens * width (and
+ * dens * width * mscale for the moment).  No recursion: the panel at hand
+ * is split, its left half done first and its right half kept on a stack
+ * (its right end and depth: the left end is where the last panel
+ * accepted ended), so the halves are summed in the order a depth-first
+ * recursion would, in at most QUAD_DEPTH * 9 bytes. */
+static void quad(const ctx *c, double a, double b, double xc, double dens, double mscale,
+                 double *area, double *mom) {
+  double right[QUAD_DEPTH];
+  unsigned char rdepth[QUAD_DEPTH];
+  unsigned sp = 0, depth = 0, panels = 0;
+  for (;;) {
+    double q[4], mid = 0.5 * (a + b), tol = dens * (b - a);
+    gk_panel(c, a, b, xc, q);
+    panels++;
+    if (depth >= QUAD_DEPTH || panels >= QUAD_PANELS ||
+        (fabs(q[0] - q[2]) <= tol && fabs(q[1] - q[3]) <= tol * mscale) || mid <= a || mid >= b) {
+      *area += q[0];
+      *mom += q[1];
+      if (sp == 0) return;
+      sp--;
+      a = b;
+      b = right[sp];
+      depth = rdepth[sp];
+      continue;
+    }
+    depth++; /* < QUAD_DEPTH here, and one entry per level is pending */
+    right[sp] = b;
+    rdepth[sp] = (unsigned char)depth;
+    sp++;
+    b = mid;
   }
-  quad(c, a, mid, xc, dens, mscale, depth + 1, area, mom);
-  quad(c, mid, b, xc, dens, mscale, depth + 1, area, mom);
 }
 
 /* An upper bound of the aggregate's height, to scale the tolerance. */
@@ -819,8 +929,8 @@ static double height_bound(const ctx *c) {
 
 static double quad_area(const ctx *c, double a, double b, double lo, double hi) {
   double A = 0.0, M = 0.0;
-  double dens = QUAD_REL * height_bound(c);
-  quad(c, a, b, 0.5 * (lo + hi), dens, hi - lo, 0, &A, &M);
+  double dens = QUAD_REL * height_bound(c) * c->ys;
+  quad(c, a, b, 0.5 * (lo + hi), dens, hi - lo, &A, &M);
   return A;
 }
 
@@ -845,7 +955,7 @@ static double golden_max(const ctx *c, double a, double b, double *ybest) {
 static double edge(const ctx *c, double xo, double xi, double thr) {
   for (int it = 0; it < 100; it++) {
     double xm = 0.5 * (xo + xi);
-    if (xm == xo || xm == xi) break;
+    if (feq(xm, xo) || feq(xm, xi)) break;
     if (agg(c, xm) >= thr) xi = xm; else xo = xm;
   }
   return xi;
@@ -880,21 +990,21 @@ static int num_maxima(ctx *c, fz_method method, double *res) {
       double x = i == GRID ? b : a + dx * i;
       int in = agg(c, x) >= thr;
       if (in) {
-        if (!(lm == lm)) lm = prev == prev ? edge(c, prev, x, thr) : x;
+        if (is_nan(lm)) lm = !is_nan(prev) ? edge(c, prev, x, thr) : x;
         if (!firstdone) inplateau = 1;
         rm = x;
       } else {
-        if (rm == rm && rm == prev) rm = edge(c, x, prev, thr);
+        if (!is_nan(rm) && feq(rm, prev)) rm = edge(c, x, prev, thr);
         if (inplateau && !firstdone) { mmend = edge(c, x, prev, thr); firstdone = 1; }
       }
       prev = x;
     }
   }
   if (inplateau && !firstdone) mmend = rm;
-  if (!(lm == lm)) lm = rm = mmend = xg; /* a peak narrower than the grid */
+  if (is_nan(lm)) lm = rm = mmend = xg; /* a peak narrower than the grid */
   if (xg < lm) lm = xg;
   if (xg > rm) rm = xg;
-  if (!(mmend == mmend)) mmend = lm;
+  if (is_nan(mmend)) mmend = lm;
   *res = method == FZ_METHOD_LM ? lm : method == FZ_METHOD_RM ? rm : 0.5 * (lm + mmend);
   return 1;
 }
@@ -911,13 +1021,15 @@ typedef struct { double v, l, r; } peak;
 
 /* The end of {mu >= w} going from `in` (inside) towards `out`: out itself
  * when the set reaches it, else bisected to the last bit. */
+#define BISECT_MAX 1200 /* more halvings than lie between any two doubles in [-2, 2] */
 static double level_edge(const ctx *c, const fz_act *a, double in, double out) {
-  if (mu_term(c->m, c->vs, a->term, out) >= a->w) return out;
-  for (;;) {
+  if (mu_at(c, a->term, out) >= a->w) return out;
+  for (int it = 0; it < BISECT_MAX; it++) {
     double xm = 0.5 * (in + out);
-    if (xm == in || xm == out) return in;
-    if (mu_term(c->m, c->vs, a->term, xm) >= a->w) in = xm; else out = xm;
+    if (!(xm > in || xm < in) || !(xm > out || xm < out)) return in;
+    if (mu_at(c, a->term, xm) >= a->w) in = xm; else out = xm;
   }
+  return in;
 }
 
 /* Where a term's activation peaks on [lo, hi]: p->l..p->r and the value.  Returns 0 when not
@@ -928,7 +1040,7 @@ static int term_peak(const ctx *c, const fz_act *a, double lo, double hi, peak *
   uint32_t f = t->first_param;
   double x = FZ_NAN, l = FZ_NAN, r = FZ_NAN;
 #define P(i) prm(m, c->vs, f + (i))
-#define CL(v) ((v) < lo ? lo : (v) > hi ? hi : (v))
+#define CL(v) ((v) * c->isc < lo ? lo : (v) * c->isc > hi ? hi : (v) * c->isc) /* scaled */
   switch (t->shape) {
   case FZ_SHAPE_GAUSSIAN: case FZ_SHAPE_BELL: case FZ_SHAPE_COSINE: case FZ_SHAPE_SPIKE:
     x = CL(P(0));
@@ -938,7 +1050,7 @@ static int term_peak(const ctx *c, const fz_act *a, double lo, double hi, peak *
     l = CL(P(0)); r = CL(P(2));
     break;
   case FZ_SHAPE_SIGMOID:
-    if (P(1) == 0.0) { l = lo; r = hi; } else x = P(1) > 0.0 ? hi : lo;
+    if (feq(P(1), 0.0)) { l = lo; r = hi; } else x = P(1) > 0.0 ? hi : lo;
     break;
   case FZ_SHAPE_SSHAPE: l = CL(P(1)); r = hi; break;
   case FZ_SHAPE_ZSHAPE: l = lo; r = CL(P(0)); break;
@@ -951,8 +1063,8 @@ static int term_peak(const ctx *c, const fz_act *a, double lo, double hi, peak *
   }
 #undef CL
 #undef P
-  if (x == x) l = r = x;
-  double mu = mu_term(m, c->vs, a->term, 0.5 * (l + r));
+  if (!is_nan(x)) l = r = x;
+  double mu = mu_at(c, a->term, 0.5 * (l + r));
   p->v = fz_tnorm_apply((fz_tnorm)a->act, mu, a->w);
   p->l = l;
   p->r = r;
@@ -1000,11 +1112,11 @@ static int quad_defuzzify(ctx *c, fz_method method, double lo, double hi, double
     if (c->accu == FZ_SNORM_MAX && envelope_maxima(c, method, lo, hi, res)) return 1;
     return num_maxima(c, method, res);
   }
-  double dens = QUAD_REL * height_bound(c), xc = 0.5 * (lo + hi);
+  double dens = QUAD_REL * height_bound(c) * c->ys, xc = 0.5 * (lo + hi);
   double A = 0.0, M = 0.0;
   for (unsigned k = 0; k + 1 < c->nbp; k++) {
     double a0 = A;
-    quad(c, c->bp[k], c->bp[k + 1], xc, dens, hi - lo, 0, &A, &M);
+    quad(c, c->bp[k], c->bp[k + 1], xc, dens, hi - lo, &A, &M);
     c->aux[k] = A - a0;
   }
   if (!(A > 0.0)) return 0;
@@ -1021,11 +1133,11 @@ static int quad_defuzzify(ctx *c, fz_method method, double lo, double hi, double
     double l = a, r = b, x = a + (b - a) * (c->aux[k] > 0.0 ? need / c->aux[k] : 0.5);
     for (int it = 0; it < 100 && r - l > 4.0 * DBL_EPSILON * (fabs(l) + fabs(r)); it++) {
       double F = quad_area(c, a, x, lo, hi) - need;
-      if (F == 0.0) break;
+      if (feq(F, 0.0)) break;
       if (F > 0.0) r = x; else l = x;
-      double f = agg(c, x), xn = f > 0.0 ? x - F / f : 0.5 * (l + r);
+      double f = agg(c, x) * c->ys, xn = f > 0.0 ? x - F / f : 0.5 * (l + r);
       if (!(xn > l && xn < r)) xn = 0.5 * (l + r);
-      if (xn == x) break;
+      if (feq(xn, x)) break;
       x = xn;
     }
     *res = x;
@@ -1043,10 +1155,10 @@ static int sampled_defuzzify(ctx *c, const fz_options *opt, fz_method method, do
   double dx = opt->rule == FZ_SAMPLE_EDGES ? (n > 1 ? (hi - lo) / (n - 1) : 0.0)
                                            : (hi - lo) / n;
 #define XS(i) (mid ? lo + ((i) + 0.5) * dx : lo + (i) * dx)
-  if (method == FZ_METHOD_COG) {
+  if (method == FZ_METHOD_COG) { /* heights scaled: only the ratio counts */
     double area = 0.0, mom = 0.0;
     for (unsigned i = 0; i < n; i++) {
-      double x = XS(i), y = agg(c, x);
+      double x = XS(i), y = agg(c, x) * c->ys;
       area += y;
       mom += y * x;
     }
@@ -1098,7 +1210,7 @@ static int sampled_defuzzify(ctx *c, const fz_options *opt, fz_method method, do
       }
     } else {
       if (y > ymax) { ymax = y; xs = xl = x; sum = x; cnt = 1; }
-      else if (y == ymax) { xl = x; sum += x; cnt++; }
+      else if (feq(y, ymax)) { xl = x; sum += x; cnt++; }
     }
   }
 #undef XS
@@ -1116,8 +1228,17 @@ static int is_point_valued(uint8_t shape) {
          shape == FZ_SHAPE_CONSTANT || shape == FZ_SHAPE_LINEAR;
 }
 
-/* Inverse of a monotonic term at degree w (Tsukamoto), NaN if not one. */
+/* Inverse of a monotonic term at degree w (Tsukamoto), NaN if not one;
+ * in scaled units, as lo and hi are. */
+static double inverse_raw(const ctx *c, const fz_act *a, double lo, double hi);
 static double inverse(const ctx *c, const fz_act *a, double lo, double hi) {
+  double w = a->w;
+  const fz_term *t = &c->m->terms[a->term];
+  if (t->shape == FZ_SHAPE_SIGMOID && (w >= 1.0 || w <= 0.0))
+    return inverse_raw(c, a, lo, hi); /* an end of the range */
+  return inverse_raw(c, a, lo, hi) * c->isc;
+}
+static double inverse_raw(const ctx *c, const fz_act *a, double lo, double hi) {
   const fz_model *m = c->m;
   const fz_term *t = &m->terms[a->term];
   uint32_t f = t->first_param;
@@ -1129,7 +1250,7 @@ static double inverse(const ctx *c, const fz_act *a, double lo, double hi) {
     for (unsigned i = 0; i + 1 < n; i++) {
       double y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1);
       double x0 = px(m, c->vs, t, i), x1 = px(m, c->vs, t, i + 1);
-      if ((y0 - w) * (y1 - w) <= 0.0 && y0 != y1) return x0 + (w - y0) * (x1 - x0) / (y1 - y0);
+      if ((y0 - w) * (y1 - w) <= 0.0 && !feq(y0, y1)) return x0 + (w - y0) * (x1 - x0) / (y1 - y0);
     }
     return FZ_NAN;
   }
@@ -1152,25 +1273,30 @@ static double inverse(const ctx *c, const fz_act *a, double lo, double hi) {
 #undef P
 }
 
-/* Value a term stands for in a weighted average. */
+/* Value a term stands for in a weighted average, scaled. */
 static double term_value(const ctx *c, const fz_act *a, double lo, double hi) {
   const fz_term *t = &c->m->terms[a->term];
   switch (t->shape) {
-  case FZ_SHAPE_SINGLETON: return prm(c->m, c->vs, t->first_param);
-  case FZ_SHAPE_CONSTANT:
-  case FZ_SHAPE_LINEAR: return mu_term(c->m, c->vs, a->term, a->w);
+  case FZ_SHAPE_SINGLETON: return prm(c->m, c->vs, t->first_param) * c->isc;
+  case FZ_SHAPE_CONSTANT: return prm(c->m, c->vs, t->first_param) * c->isc;
+  case FZ_SHAPE_LINEAR: return linear_value(c->m, c->vs, t, c->se);
   default: return inverse(c, a, lo, hi);
   }
 }
 
+/* The values are scaled by the largest finite one (point_extent), so the
+ * sums cannot overflow; a value beyond the doubles (+-inf) makes the result
+ * +-inf, which fz_eval bounds to the RANGE, or NaN (DEFAULT) when there are
+ * both. */
 static int weighted(const ctx *c, fz_method method, double lo, double hi, double *res) {
   double sum = 0.0, wsum = 0.0;
   for (unsigned i = 0; i < c->noa; i++) {
     const fz_act *a = &c->oa[i];
-    double z = term_value(c, a, lo, hi);
-    sum += a->w * z;
-    wsum += a->w;
+    double z = term_value(c, a, lo, hi), w = a->w * c->ys;
+    sum += w * z;
+    wsum += w;
   }
+  if (method == FZ_METHOD_WSUM) sum /= c->ys; /* a sum, not a ratio: unscale */
   if (method == FZ_METHOD_WSUM) { *res = sum; return c->noa > 0; }
   if (!(wsum > 0.0)) return 0;
   *res = sum / wsum;
@@ -1191,13 +1317,12 @@ static int singletons(ctx *c, fz_method method, double lo, double hi, double *re
     unsigned ns = t->shape == FZ_SHAPE_SINGLETONS ? t->nparams / 2u : 1u;
     for (unsigned k = 0; k < ns; k++) {
       double x, y = 1.0;
-      if (t->shape == FZ_SHAPE_SINGLETONS) { x = px(m, c->vs, t, k); y = py(m, c->vs, t, k); }
-      else if (t->shape == FZ_SHAPE_SINGLETON) x = prm(m, c->vs, t->first_param);
-      else x = term_value(c, a, lo, hi); /* Constant, Linear; Tsukamoto */
+      if (t->shape == FZ_SHAPE_SINGLETONS) { x = px(m, c->vs, t, k) * c->isc; y = py(m, c->vs, t, k); }
+      else x = term_value(c, a, lo, hi); /* Singleton, Constant, Linear; Tsukamoto */
       if (!(x >= lo && x <= hi)) continue;
       double v = fz_tnorm_apply((fz_tnorm)a->act, y, a->w);
       unsigned j = 0;
-      while (j < n && c->bp[j] != x) j++;
+      while (j < n && !feq(c->bp[j], x)) j++;
       if (j < n) c->aux[j] = fz_snorm_apply((fz_snorm)c->accu, c->aux[j], v);
       else if (n < c->bpcap) { c->bp[n] = x; c->aux[n] = fz_snorm_apply((fz_snorm)c->accu, 0.0, v); n++; }
     }
@@ -1212,15 +1337,15 @@ static int singletons(ctx *c, fz_method method, double lo, double hi, double *re
   }
   double sw = 0.0, sxw = 0.0, ymax = 0.0;
   for (unsigned j = 0; j < n; j++) {
-    sw += c->aux[j];
-    sxw += c->bp[j] * c->aux[j];
+    sw += c->aux[j] * c->ys;
+    sxw += c->bp[j] * (c->aux[j] * c->ys);
     if (c->aux[j] > ymax) ymax = c->aux[j];
   }
   if (!(sw > 0.0)) return 0;
   if (method == FZ_METHOD_COA) {
     double cum = 0.0;
     for (unsigned j = 0; j < n; j++) {
-      cum += c->aux[j];
+      cum += c->aux[j] * c->ys;
       if (cum >= 0.5 * sw) { *res = c->bp[j]; return 1; }
     }
     return 0;
@@ -1228,7 +1353,7 @@ static int singletons(ctx *c, fz_method method, double lo, double hi, double *re
   if (method == FZ_METHOD_LM || method == FZ_METHOD_RM || method == FZ_METHOD_MM) {
     double l = FZ_NAN, r = FZ_NAN;
     for (unsigned j = 0; j < n; j++)
-      if (c->aux[j] >= ymax * (1.0 - MAX_REL)) { if (!(l == l)) l = c->bp[j]; r = c->bp[j]; }
+      if (c->aux[j] >= ymax * (1.0 - MAX_REL)) { if (is_nan(l)) l = c->bp[j]; r = c->bp[j]; }
     *res = method == FZ_METHOD_LM ? l : method == FZ_METHOD_RM ? r : 0.5 * (l + r);
     return 1;
   }
@@ -1249,21 +1374,48 @@ static int is_exact_pl(const ctx *c) {
   return 1;
 }
 
-/* Defuzzifies output variable v; returns 0 when it takes its DEFAULT. */
-static int defuzzify(ctx *c, const fz_options *opt, unsigned v, double *res) {
-  const fz_model *m = c->m;
-  const fz_var *var = &m->vars[v];
-  double lo = var->min, hi = var->max;
-  fz_method method = (fz_method)var->method;
-  c->noa = 0;
-  c->accu = var->accu;
-  int allpoint = 1;
-  for (unsigned i = 0; i < c->nacts; i++)
-    if (c->acts[i].var == v) {
-      c->oa[c->noa++] = c->acts[i];
-      if (!is_point_valued(m->terms[c->acts[i].term].shape)) allpoint = 0;
+/* The scales of the output at hand (see the top): x = xs * 2^se with the
+ * range's larger end in [0.5, 1) (or 2^-1021 and 2^1023 at the extremes),
+ * heights times ys = 2^k >= 1 with the highest activation in [0.5, 1). */
+static void set_scales(ctx *c, double lo, double hi) {
+  int e = 0, k = 0;
+  double big = fmax(fabs(lo), fabs(hi)), w = 0.0;
+  if (big > 0.0) (void)frexp(big, &e);
+  if (e > DBL_MAX_EXP - 1) e = DBL_MAX_EXP - 1;
+  if (e < DBL_MIN_EXP) e = DBL_MIN_EXP;
+  c->se = e;
+  c->sc = ldexp(1.0, e);
+  c->isc = ldexp(1.0, -e);
+  for (unsigned i = 0; i < c->noa; i++)
+    if (c->oa[i].w > w) w = c->oa[i].w;
+  if (w > 0.0 && w < 0.5) {
+    (void)frexp(w, &k);
+    k = -k < 1020 ? -k : 1020;
+  }
+  c->ys = ldexp(1.0, k);
+}
+
+/* The largest finite |x| the activations stand for, at scale 1: an output
+ * of point values (singletons, Sugeno terms) is scaled by them, not by its
+ * range, which may be unbounded (no RANGE, Linear terms). */
+static double point_extent(const ctx *c, double lo, double hi) {
+  double big = 0.0;
+  for (unsigned i = 0; i < c->noa; i++) {
+    const fz_act *a = &c->oa[i];
+    const fz_term *t = &c->m->terms[a->term];
+    unsigned ns = t->shape == FZ_SHAPE_SINGLETONS ? t->nparams / 2u : 1u;
+    for (unsigned k = 0; k < ns; k++) {
+      double x = fabs(t->shape == FZ_SHAPE_SINGLETONS ? px(c->m, c->vs, t, k) : term_value(c, a, lo, hi));
+      if (x <= DBL_MAX && x > big) big = x;
     }
-  if (c->noa == 0) return 0;
+  }
+  return big;
+}
+
+/* Defuzzifies the output at hand over the scaled range [lo, hi] into the
+ * scaled *res; returns 0 when it takes its DEFAULT. */
+static int defuzzify_scaled(ctx *c, const fz_options *opt, fz_method method, int allpoint,
+                            double lo, double hi, double *res) {
   if (method == FZ_METHOD_WAVG || method == FZ_METHOD_WSUM) return weighted(c, method, lo, hi, res);
   if (method == FZ_METHOD_COGS || allpoint) return singletons(c, method, lo, hi, res);
   if (!(hi > lo)) return 0;
@@ -1273,6 +1425,47 @@ static int defuzzify(ctx *c, const fz_options *opt, unsigned v, double *res) {
   if (is_exact_pl(c) && 2u * c->noa <= c->bpcap) return pl_defuzzify(c, method, res);
   if (c->accu == FZ_SNORM_MAX) pair_crossings(c, lo, hi);
   return quad_defuzzify(c, method, lo, hi, res);
+}
+
+/* Defuzzifies output variable v; returns 0 when it takes its DEFAULT (no
+ * activation, no area, or no number). */
+static int defuzzify(ctx *c, const fz_options *opt, unsigned v, double *res) {
+  const fz_model *m = c->m;
+  const fz_var *var = &m->vars[v];
+  c->noa = 0;
+  c->accu = var->accu;
+  int allpoint = 1;
+  for (unsigned i = 0; i < c->nacts; i++)
+    if (c->acts[i].var == v) {
+      c->oa[c->noa++] = c->acts[i];
+      if (!is_point_valued(m->terms[c->acts[i].term].shape)) allpoint = 0;
+    }
+  if (c->noa == 0) return 0;
+  /* a range without RANGE may be unbounded: work within the doubles */
+  double lo = var->min > -DBL_MAX ? var->min : -DBL_MAX, hi = var->max < DBL_MAX ? var->max : DBL_MAX;
+  fz_method method = (fz_method)var->method;
+  if (method == FZ_METHOD_WAVG || method == FZ_METHOD_WSUM || method == FZ_METHOD_COGS || allpoint) {
+    set_scales(c, 0.0, 0.0);
+    set_scales(c, 0.0, point_extent(c, lo, hi));
+  } else {
+    set_scales(c, lo, hi);
+  }
+  double r, slo = lo * c->isc, shi = hi * c->isc;
+  if (!defuzzify_scaled(c, opt, method, allpoint, slo, shi, &r) || is_nan(r)) return 0;
+  /* what integrates or picks over the range lies in it but for rounding;
+   * a weighted average or sum of Sugeno terms may lie outside, as in
+   * fuzzylite (whose own cubic_approximator example does) */
+  if (method != FZ_METHOD_WAVG && method != FZ_METHOD_WSUM) r = r < slo ? slo : r > shi ? shi : r;
+  *res = r * c->sc;
+  return 1;
+}
+
+/* An output is finite: beyond the doubles (a weighted sum of huge Sugeno
+ * values) it is the end of its RANGE on that side, or +-DBL_MAX. */
+static double bound(const fz_var *var, double r) {
+  if (r > DBL_MAX) return var->has_range ? var->max : DBL_MAX;
+  if (r < -DBL_MAX) return var->has_range ? var->min : -DBL_MAX;
+  return r;
 }
 
 static void set_default(const fz_var *var, double *out) {
@@ -1306,7 +1499,7 @@ int fz_eval(const fz_model *m, const fz_options *opt, const double *in, double *
     double x = in[k];
     /* clamp to an explicit RANGE; a range estimated from the terms (no
      * RANGE written) is not a limit, and jFuzzyLogic does not clamp */
-    if (x != x) nan_in = 1;
+    if (is_nan(x)) nan_in = 1;
     else if (var->has_range && x < var->min) x = var->min;
     else if (var->has_range && x > var->max) x = var->max;
     c.val[m->inputs[k]] = x;
@@ -1340,7 +1533,7 @@ int fz_eval(const fz_model *m, const fz_options *opt, const double *in, double *
   for (uint16_t k = 0; k < m->noutputs; k++) {
     unsigned v = m->outputs[k];
     double r;
-    if (defuzzify(&c, opt, v, &r)) out[k] = r;
+    if (defuzzify(&c, opt, v, &r)) out[k] = bound(&m->vars[v], r);
     else set_default(&m->vars[v], &out[k]);
   }
   return 0;

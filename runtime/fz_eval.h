@@ -8,6 +8,13 @@
  * has_range == 0 it is only an estimate and is not enforced); a NaN input makes every
  * output take its DEFAULT.  out[] is read as well as written: an output
  * whose DEFAULT is NC keeps the value it had when no rule fires.
+ *
+ * Every output is finite: a centroid, bisector or maximum lies within the
+ * output's RANGE whatever its magnitude (the work is scaled, see
+ * fz_eval.c); a weighted average or sum of Sugeno terms may lie outside
+ * it, as in fuzzylite, but one beyond the doubles is the RANGE's end (or
+ * +-DBL_MAX without a RANGE); an output that is no number takes its
+ * DEFAULT.  Work, stack and time per call are bounded: no recursion.
  */
 #ifndef FZ_EVAL_H
 #define FZ_EVAL_H

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "fz_eval.h"
 
@@ -793,6 +794,165 @@ static void test_workspace(void) {
   NEAR(out, 14.0 / 3.0, 1e-14);
 }
 
+/* ------------------------------------------------ scale, bounds (issue 15) */
+
+static const fz_options sampled_rules[3] = {{FZ_CENTROID_SAMPLED, 100, FZ_SAMPLE_MIDPOINT, 0},
+                                            {FZ_CENTROID_SAMPLED, 1000, FZ_SAMPLE_LEFT, 0},
+                                            {FZ_CENTROID_SAMPLED, 101, FZ_SAMPLE_EDGES, 0}};
+
+/* Issue 15 item 2, the hang: RANGE +-1e160 with Gaussians at +-5e159, sigma
+ * 1e159.  The moments overflowed, inf - inf failed every tolerance, quad
+ * split every panel to depth 50.  Scaled, it is the model on +-1 (means
+ * +-0.5, sigma 0.1) times 1e160, to the quadrature's tolerance (the two
+ * scale by 2^-532 and 2^-1, so their roundings differ). */
+static void gauss_pair(mb *b, double s, int act) {
+  single_model(b, -s, s);
+  b->blocks[0].act = (uint8_t)act;
+  unsigned ga = SHAPE(b, "a", FZ_SHAPE_GAUSSIAN, -0.5 * s, 0.1 * s);
+  unsigned gb = SHAPE(b, "b", FZ_SHAPE_GAUSSIAN, 0.5 * s, 0.1 * s);
+  PTS(b, "down", 0, 1, 1, 0);
+  b->vars[0].nterms = 2; /* `down` is the input's second term */
+  b->terms[3].var = 0;
+  rule1(b, 0, 3, 1, ga);
+  rule1(b, 0, 0, 1, gb);
+}
+
+static void test_huge_range_smooth(void) {
+  mb big, unit;
+  for (int act = FZ_TNORM_MIN; act <= FZ_TNORM_PROD; act++)
+    for (int method = FZ_METHOD_COG; method <= FZ_METHOD_COA; method += FZ_METHOD_COA - FZ_METHOD_COG) {
+      gauss_pair(&big, 1e160, act);
+      gauss_pair(&unit, 1.0, act);
+      big.vars[1].method = unit.vars[1].method = (uint8_t)method;
+      for (double x = 0.0; x <= 1.0; x += 0.125) {
+        double y = eval1(&big, x), u = eval1(&unit, x);
+        ASSERT(isfinite(y) && y >= -1e160 && y <= 1e160);
+        NEAR(y / 1e160, u, 1e-10);
+      }
+      NEAR(eval1(&big, 0.25), -eval1(&big, 0.75), 1e-10 * 1e160);
+    }
+}
+
+/* Item 9: an exact COG of triangles on +-1e155 and on +-1e308 gave +-inf
+ * or NaN (the trapezoid moments overflow), the sampled modes on +-1e308
+ * the DEFAULT (the sample step is inf).  Now each is the model on +-1 times
+ * the range, in every mode. */
+static void tri_pair(mb *b, double s) {
+  single_model(b, -s, s);
+  unsigned ta = PTS(b, "a", -s, 0, -0.5 * s, 1, 0, 0);
+  unsigned tb = PTS(b, "b", 0, 0, 0.5 * s, 1, s, 0);
+  PTS(b, "down", 0, 1, 1, 0);
+  b->vars[0].nterms = 2;
+  b->terms[3].var = 0;
+  rule1(b, 0, 3, 1, ta);
+  rule1(b, 0, 0, 1, tb);
+  b->vars[1].default_kind = FZ_DEFAULT_VALUE;
+  b->vars[1].default_value = 0.0;
+}
+
+static void test_huge_range_pl(void) {
+  static const double scales[] = {1e155, 1e300, 1e308};
+  mb big, unit;
+  tri_pair(&unit, 1.0);
+  for (unsigned k = 0; k < sizeof scales / sizeof *scales; k++) {
+    double s = scales[k];
+    tri_pair(&big, s);
+    for (int mode = -1; mode < 3; mode++) {
+      const fz_options *o = mode < 0 ? NULL : &sampled_rules[mode];
+      for (double x = 0.0; x <= 1.0; x += 0.25) {
+        double y = eval_opt(&big, o, &x, -1.0), u = eval_opt(&unit, o, &x, -1.0);
+        ASSERT(isfinite(y) && y >= -s && y <= s);
+        NEAR(y / s, u, 1e-12);
+      }
+    }
+  }
+}
+
+/* Scaling is by a power of two, so it changes no bit where nothing
+ * overflowed before: the Bell model on [-5, 5] and on [-5, 5] * 2^40 give
+ * results that differ by exactly 2^40, COG and COA. */
+static void test_scale_is_exact(void) {
+  for (int method = FZ_METHOD_COG; method <= FZ_METHOD_COA; method++) {
+    if (method == FZ_METHOD_COGS) continue;
+    double y[2];
+    for (int k = 0; k < 2; k++) {
+      double s = k ? ldexp(1.0, 40) : 1.0;
+      mb b;
+      single_model(&b, -5 * s, 5 * s);
+      unsigned t1 = SHAPE(&b, "n", FZ_SHAPE_BELL, -1.67 * s, 1.67 * s, 8);
+      unsigned t2 = SHAPE(&b, "p", FZ_SHAPE_BELL, 3 * s, 1.67 * s, 8);
+      PTS(&b, "down", 0, 1, 1, 0);
+      b.vars[0].nterms = 2;
+      b.terms[3].var = 0;
+      rule1(&b, 0, 3, 1, t1);
+      rule1(&b, 0, 0, 1, t2);
+      b.vars[1].method = (uint8_t)method;
+      y[k] = eval1(&b, 0.3);
+    }
+    ASSERT(y[1] == ldexp(y[0], 40));
+  }
+}
+
+/* Item 9: Linear 1e308 1e308 (1e308 x + 1e308) overflowed to inf at x = 1:
+ * now the RANGE's end; below that the value itself, also beyond RANGE (a
+ * weighted average of Sugeno terms is not bounded by it, as in fuzzylite).
+ * And 1e308 x0 - 1e308 x1 at x0 = x1 = 10 is 0, not inf - inf. */
+static void test_linear_overflow(void) {
+  mb b;
+  single_model(&b, -1e308, 1e308);
+  b.vars[1].method = FZ_METHOD_WAVG;
+  b.vars[1].default_kind = FZ_DEFAULT_VALUE;
+  b.vars[1].default_value = -7.0;
+  unsigned t = SHAPE(&b, "lin", FZ_SHAPE_LINEAR, 1e308, 1e308);
+  rule1(&b, 0, 0, 1, t);
+  NEAR(eval1(&b, 0.5), 1.5e308, 1e294);
+  ASSERT(eval1(&b, 1.0) == 1e308);
+  b.vars[1].method = FZ_METHOD_WSUM;
+  ASSERT(eval1(&b, 1.0) == 1e308);
+  b.vars[1].min = -1;
+  b.vars[1].max = 1;
+  b.vars[1].method = FZ_METHOD_COGS; /* as point values: outside the range, not counted */
+  ASSERT(eval1(&b, 1.0) == -7.0);
+
+  mb d;
+  mb_init(&d);
+  mb_var(&d, "x0", FZ_VAR_INPUT, 0, 10);
+  PTS(&d, "up", 0, 0, 10, 1);
+  mb_var(&d, "x1", FZ_VAR_INPUT, 0, 10);
+  PTS(&d, "any", 0, 1, 10, 1);
+  mb_var(&d, "y", FZ_VAR_OUTPUT, -1, 1);
+  d.vars[2].method = FZ_METHOD_WAVG;
+  d.vars[2].default_kind = FZ_DEFAULT_VALUE;
+  d.vars[2].default_value = -7.0;
+  unsigned dt = SHAPE(&d, "diff", FZ_SHAPE_LINEAR, 1e308, -1e308);
+  rule1(&d, 0, 0, 2, dt);
+  double in[2] = {10, 10};
+  ASSERT(eval_opt(&d, NULL, in, -1.0) == 0.0);
+}
+
+/* Work is bounded: a Bell whose slope is NaN makes every panel NaN, which
+ * no tolerance accepts; the quadrature stops at its panel budget and the
+ * output takes its DEFAULT, quickly, in every method and ACCU. */
+static void test_nan_shape_is_bounded(void) {
+  mb b;
+  single_model(&b, 0, 10);
+  b.vars[1].default_kind = FZ_DEFAULT_VALUE;
+  b.vars[1].default_value = 3.0;
+  unsigned t = SHAPE(&b, "bad", FZ_SHAPE_BELL, 5, 2, (double)NAN);
+  rule1(&b, 0, 0, 1, t);
+  clock_t t0 = clock();
+  for (int method = FZ_METHOD_COG; method <= FZ_METHOD_MM; method++)
+    for (int accu = FZ_SNORM_MAX; accu <= FZ_SNORM_ASUM; accu++) {
+      if (method == FZ_METHOD_COGS) continue;
+      b.vars[1].method = (uint8_t)method;
+      b.vars[1].accu = (uint8_t)accu;
+      double y = eval1(&b, 0.7);
+      ASSERT(y == 3.0 || (y >= 0.0 && y <= 10.0));
+    }
+  double secs = (double)(clock() - t0) / CLOCKS_PER_SEC;
+  ASSERT(secs < 5.0);
+}
+
 int main(void) {
   test_triangle();
   test_clipped_trapezoid();
@@ -817,6 +977,11 @@ int main(void) {
   test_shapes();
   test_random_pl();
   test_workspace();
+  test_huge_range_smooth();
+  test_huge_range_pl();
+  test_scale_is_exact();
+  test_linear_overflow();
+  test_nan_shape_is_bounded();
   printf("%d checks, %d failures\n", checks, failures);
   return failures != 0;
 }
