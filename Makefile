@@ -76,26 +76,53 @@ bench: bench-fclc
 bench-fclc: $(B)/fclc_bench
 	$(B)/fclc_bench models/flmrb.fcl 200
 
-# make fuzz: libFuzzer on the parser and sema (tests/unit/fclc_fuzz.c), with
-# ASan and UBSan, for FUZZ_SECONDS, seeded from tests/fclc and ../shared's
-# FCL corpus; crashes land in build/fuzz/ (keep each as a test in
-# tests/fclc/fuzz-regress/).  Needs clang.
+# make fuzz: libFuzzer with ASan and UBSan on three targets in turn, each
+# for FUZZ_SECONDS (tests/unit/fclc_fuzz.c): parse (parser and sema), eval
+# (fz_eval's output contract on every model) and emit (every back end; the
+# FCL printers read back and compared).  Seeded from tests/fclc and
+# ../shared's FCL corpus; each grows build/fuzz/corpus-TARGET, and a crash
+# lands in build/fuzz/TARGET-crash-* (keep each as a test in
+# tests/fclc/fuzz-regress/).  make fuzz-cc then compiles the table and
+# unrolled C of every input in corpus-emit (cc -fsyntax-only).  Needs clang.
 FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?= parse eval emit
 FUZZ_CC ?= clang
 FUZZ_FLAGS = -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
              $(CPPFLAGS)
-$(B)/fuzz/fclc_fuzz: tests/unit/fclc_fuzz.c $(FCLC_FE_SRC) $(RUNTIME_FZ_SRC) $(FCLC_GEN)
+FCLC_EMIT_SRC = fclc/emit_util.c fclc/emit_plan.c fclc/emit_table.c fclc/emit_unrolled.c \
+                fclc/emit_fcl.c fclc/emit_fuzzylite.c fclc/emit_fis.c
+FUZZ_SRC = tests/unit/fclc_fuzz.c $(FCLC_FE_SRC) $(FCLC_EMIT_SRC) $(RUNTIME_FZ_SRC) $(FCLC_GEN)
+FUZZ_N_parse = 1
+FUZZ_N_eval = 2
+FUZZ_N_emit = 3
+# emit keeps going after a finding (its seeds hold known ones in the back
+# ends, tests/fclc/fuzz-regress/known.txt): each lands in emit-crash-*
+FUZZ_ARGS_emit = -fork=1 -ignore_crashes=1
+$(B)/fuzz/fclc_fuzz_parse $(B)/fuzz/fclc_fuzz_eval $(B)/fuzz/fclc_fuzz_emit: $(B)/fuzz/fclc_fuzz_%: $(FUZZ_SRC)
 	@mkdir -p $(B)/fuzz
-	$(FUZZ_CC) $(FUZZ_FLAGS) -Wno-unused-function -o $@ tests/unit/fclc_fuzz.c $(FCLC_FE_SRC) \
-	    $(RUNTIME_FZ_SRC) $(FCLC_GEN) -lm
-.PHONY: fuzz-fclc
+	$(FUZZ_CC) $(FUZZ_FLAGS) -DFCLC_FUZZ=$(FUZZ_N_$*) -Wno-unused-function -o $@ $(filter %.c,$^) -lm
+.PHONY: fuzz-fclc fuzz-cc
 fuzz: fuzz-fclc
-fuzz-fclc: $(B)/fuzz/fclc_fuzz
-	@rm -rf $(B)/fuzz/seeds && mkdir -p $(B)/fuzz/seeds $(B)/fuzz/corpus
-	@for f in tests/fclc/*/*.fcl models/*.fcl $$(find ../shared/fcl-corpus -name '*.fcl' 2>/dev/null); do \
+fuzz-fclc: $(FUZZ_TARGETS:%=$(B)/fuzz/fclc_fuzz_%) $(B)/fclc_fuzz_replay
+	@rm -rf $(B)/fuzz/seeds && mkdir -p $(B)/fuzz/seeds
+	@for f in tests/fclc/*/*.fcl tests/eval/*.fcl models/*.fcl $$(find ../shared/fcl-corpus -name '*.fcl' 2>/dev/null); do \
 	    cp "$$f" $(B)/fuzz/seeds/$$(echo "$$f" | tr '/' '_'); done
-	cd $(B)/fuzz && ./fclc_fuzz -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 \
-	    -dict=../../tests/fclc/fuzz.dict corpus seeds
+	@for t in $(FUZZ_TARGETS); do mkdir -p $(B)/fuzz/corpus-$$t; \
+	  echo "fuzz $$t: $(FUZZ_SECONDS) s"; \
+	  (cd $(B)/fuzz && ./fclc_fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 \
+	    -artifact_prefix=$$t- -print_final_stats=1 -dict=../../tests/fclc/fuzz.dict $(FUZZ_ARGS) \
+	    $$(case $$t in emit) echo "$(FUZZ_ARGS_emit)";; esac) corpus-$$t seeds) || exit 1; done
+	@for f in $$(ls $(B)/fuzz/*-crash-* $(B)/fuzz/*-timeout-* $(B)/fuzz/*-oom-* 2>/dev/null); do \
+	  echo "finding $$f: $$($(B)/fclc_fuzz_replay $$f 2>&1 | grep -m1 'fclc_fuzz:\|ERROR\|runtime error')"; done
+fuzz-cc: $(B)/fclc
+	sh tests/fclc/fuzz_cc.sh $(B)/fuzz/corpus-emit
+
+# The targets without libFuzzer: every file through all three (make check
+# replays tests/fclc/fuzz-regress/ with it, tests/fclc_fuzz_regress.sh).
+TEST_BINS += $(B)/fclc_fuzz_replay
+$(B)/fclc_fuzz_replay: $(B)/obj/tests/unit/fclc_fuzz.o $(B)/libfclc.a
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+$(B)/obj/tests/unit/fclc_fuzz.o: $(B)/gen/parser.h
 
 # ---------------------------------------------------------------- backends
 # fclc compile's back ends (fclc/compile.c, fclc/emit_*.c, runtime/fz_table.c).

@@ -69,6 +69,7 @@
 #endif
 
 /* ---------------------------------------------------------------- loader (sema.c) */
+typedef struct Arena Arena; /* arena.c */
 const fz_model *fclc_load(const char *path, const char *block);
 int fclc_load_all(const char *path, const fz_model *const **models);
 void fclc_release(void);
@@ -76,9 +77,15 @@ void fclc_release(void);
  * printing diagnostics when quiet; returns the number of errors.  Frees all
  * it allocated.  This is the fuzz entry. */
 int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet);
+/* Parses and checks text (len bytes, kept by diag until the next
+ * diag_set_source) as file `name` into models allocated from a; returns
+ * their number or -1, as fclc_load_all.  The fuzz targets' entry, for
+ * models that must outlive the loader's arena. */
+int fclc_load_text(Arena *a, const char *name, const char *text, size_t len,
+                   const fz_model *const **models);
 
 /* ---------------------------------------------------------------- arena.c */
-typedef struct Arena Arena;
+/* typedef struct Arena Arena; is above, with the loader */
 Arena *arena_new(void);
 void *arena_alloc(Arena *a, size_t n); /* zeroed, aligned for any type; exits when out of memory */
 char *arena_strndup(Arena *a, const char *s, size_t n);

@@ -1710,6 +1710,14 @@ void fclc_release(void) {
   loader_arena = NULL;
 }
 
+int fclc_load_text(Arena *a, const char *name, const char *text, size_t len,
+                   const fz_model *const **models) {
+  fz_model **ms;
+  int n = load(a, name, text, len, &ms);
+  if (n >= 0) *models = (const fz_model *const *)ms;
+  return n;
+}
+
 int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet) {
   diag_reset(quiet ? DIAG_NOTHING : DIAG_ALL);
   Arena *a = arena_new();
