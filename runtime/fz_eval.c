@@ -63,8 +63,8 @@
  * panels per interval; every bisection and search has a fixed iteration
  * cap.  The largest frame is quad's (QUAD_DEPTH * 9 bytes and a few
  * doubles); tests/fz_eval_strict.sh measures the worst call chain from
- * gcc's -fcallgraph-info: 1800 bytes on x86-64 at -O2, 1624 on Cortex-M0
- * and 1648 on M4F at -Os (it was ~9.6 KB on M0, quad recursing 50 deep).
+ * gcc's -fcallgraph-info: 1864 bytes on x86-64 at -O2, 1664 on Cortex-M0
+ * and 1688 on M4F at -Os (it was ~9.6 KB on M0, quad recursing 50 deep).
  *
  * Freestanding: no heap, no stdio, no static mutable state.  Everything that
  * varies per call lives in the caller's workspace, laid out by ws_layout().
@@ -197,8 +197,17 @@ static double zshape(double x, double a, double b) {
   return 0.0;
 }
 
+/* exp(-e) for e beyond EXP_ZERO is 0, and libm takes its slow path to say
+ * so: tails of Gaussians and spikes, and saturated sigmoids, skip it.  The
+ * values are the same to the bit. */
+#define EXP_ZERO 746.0
+static double exp_neg(double e) { return e > EXP_ZERO ? 0.0 : exp(-e); }
+
 static double sigmoid(double x, double inflection, double slope) {
-  return 1.0 / (1.0 + exp(-slope * (x - inflection)));
+  double t = -slope * (x - inflection);
+  if (t > 710.0) return 0.0; /* exp(t) is inf */
+  if (t < -EXP_ZERO) return 1.0; /* exp(t) is 0 */
+  return 1.0 / (1.0 + exp(t));
 }
 
 /* Part j of a Linear term (see linear_value) as a mantissa times 2^*ex:
@@ -255,12 +264,12 @@ static double mu_term(const fz_model *m, valsrc s, unsigned ti, double x) {
     return 0.0;
   case FZ_SHAPE_GAUSSIAN: {
     double u = (x - P(0)) / P(1);
-    return exp(-0.5 * u * u);
+    return exp_neg(0.5 * u * u);
   }
   case FZ_SHAPE_GAUSSIANPRODUCT: {
     double a = 1.0, b = 1.0;
-    if (x < P(0)) { double u = (x - P(0)) / P(1); a = exp(-0.5 * u * u); }
-    if (x > P(2)) { double u = (x - P(2)) / P(3); b = exp(-0.5 * u * u); }
+    if (x < P(0)) { double u = (x - P(0)) / P(1); a = exp_neg(0.5 * u * u); }
+    if (x > P(2)) { double u = (x - P(2)) / P(3); b = exp_neg(0.5 * u * u); }
     return a * b;
   }
   case FZ_SHAPE_BELL:
@@ -284,7 +293,7 @@ static double mu_term(const fz_model *m, valsrc s, unsigned ti, double x) {
     if (i <= e) return x < e ? (e - i) / (2.0 * e - i - x) : 1.0;
     return x > e ? (i - e) / (i - 2.0 * e + x) : 1.0;
   }
-  case FZ_SHAPE_SPIKE: return exp(-fabs(10.0 / P(1) * (x - P(0))));
+  case FZ_SHAPE_SPIKE: return exp_neg(fabs(10.0 / P(1) * (x - P(0))));
   case FZ_SHAPE_CONSTANT: return P(0);
   case FZ_SHAPE_LINEAR: return linear_value(m, s, t, 0);
   default: return FZ_NAN;
@@ -594,33 +603,40 @@ static double act_value(const ctx *c, const fz_act *a, double x) {
  * point too.  Every pair is scanned in PAIR_SCAN steps per split interval. */
 #define PAIR_SCAN 8
 static void pair_crossings(ctx *c, double lo, double hi) {
-  unsigned nb = c->nbp;
-  for (unsigned i = 0; i < c->noa; i++)
-    for (unsigned j = i + 1; j < c->noa; j++) {
-      const fz_act *ai = &c->oa[i], *aj = &c->oa[j];
-      if (ai->term == aj->term && ai->act == aj->act) continue;
-      for (unsigned k = 0; k + 1 < nb; k++) {
-        double a = c->bp[k], b = c->bp[k + 1];
-        double x0 = a, d0 = act_value(c, ai, a) - act_value(c, aj, a);
-        for (int s = 1; s <= PAIR_SCAN; s++) {
-          double x1 = s == PAIR_SCAN ? b : a + (b - a) * s / PAIR_SCAN;
-          double d1 = act_value(c, ai, x1) - act_value(c, aj, x1);
-          if ((d0 < 0.0 && d1 > 0.0) || (d0 > 0.0 && d1 < 0.0)) {
-            double l = x0, r = x1, dl = d0;
-            for (int it = 0; it < 200; it++) {
-              double xm = 0.5 * (l + r);
-              if (xm <= l || xm >= r) break;
-              double dm = act_value(c, ai, xm) - act_value(c, aj, xm);
-              if ((dm < 0.0) == (dl < 0.0)) { l = xm; dl = dm; } else r = xm;
-            }
-            double xc = 0.5 * (l + r);
-            if (act_value(c, ai, xc) >= agg(c, xc) * (1.0 - 1e-9)) bp_add(c, xc, lo, hi);
+  unsigned nb = c->nbp, n = c->noa;
+  /* each activation's value at the scan point before (v0) and at (v1):
+   * computed once per point, not once per pair, the pairs compared from
+   * them (aux holds 2 * noa doubles and is free here) */
+  double *v0 = c->aux, *v1 = c->aux + n;
+  if (2u * n > c->bpcap) return;
+  for (unsigned k = 0; k + 1 < nb; k++) {
+    double a = c->bp[k], b = c->bp[k + 1], x0 = a;
+    for (unsigned i = 0; i < n; i++) v0[i] = act_value(c, &c->oa[i], a);
+    for (int s = 1; s <= PAIR_SCAN; s++) {
+      double x1 = s == PAIR_SCAN ? b : a + (b - a) * s / PAIR_SCAN;
+      for (unsigned i = 0; i < n; i++) v1[i] = act_value(c, &c->oa[i], x1);
+      for (unsigned i = 0; i < n; i++)
+        for (unsigned j = i + 1; j < n; j++) {
+          const fz_act *ai = &c->oa[i], *aj = &c->oa[j];
+          if (ai->term == aj->term && ai->act == aj->act) continue;
+          double d0 = v0[i] - v0[j], d1 = v1[i] - v1[j];
+          if (!((d0 < 0.0 && d1 > 0.0) || (d0 > 0.0 && d1 < 0.0))) continue;
+          double l = x0, r = x1, dl = d0;
+          for (int it = 0; it < 200; it++) {
+            double xm = 0.5 * (l + r);
+            if (xm <= l || xm >= r) break;
+            double dm = act_value(c, ai, xm) - act_value(c, aj, xm);
+            if ((dm < 0.0) == (dl < 0.0)) { l = xm; dl = dm; } else r = xm;
           }
-          x0 = x1;
-          d0 = d1;
+          double xc = 0.5 * (l + r);
+          if (act_value(c, ai, xc) >= agg(c, xc) * (1.0 - 1e-9)) bp_add(c, xc, lo, hi);
         }
-      }
+      double *t = v0;
+      v0 = v1;
+      v1 = t;
+      x0 = x1;
     }
+  }
   sort_unique(c->bp, &c->nbp);
 }
 
