@@ -107,13 +107,14 @@ fuzz-fclc: $(FUZZ_TARGETS:%=$(B)/fuzz/fclc_fuzz_%) $(B)/fclc_fuzz_replay
 	@rm -rf $(B)/fuzz/seeds && mkdir -p $(B)/fuzz/seeds
 	@for f in tests/fclc/*/*.fcl tests/eval/*.fcl models/*.fcl $$(find ../shared/fcl-corpus -name '*.fcl' 2>/dev/null); do \
 	    cp "$$f" $(B)/fuzz/seeds/$$(echo "$$f" | tr '/' '_'); done
-	@for t in $(FUZZ_TARGETS); do mkdir -p $(B)/fuzz/corpus-$$t; \
+	@st=0; for t in $(FUZZ_TARGETS); do mkdir -p $(B)/fuzz/corpus-$$t; \
 	  echo "fuzz $$t: $(FUZZ_SECONDS) s"; \
 	  (cd $(B)/fuzz && ./fclc_fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 \
 	    -artifact_prefix=$$t- -print_final_stats=1 -dict=../../tests/fclc/fuzz.dict $(FUZZ_ARGS) \
-	    $$(case $$t in emit) echo "$(FUZZ_ARGS_emit)";; esac) corpus-$$t seeds) || exit 1; done
-	@for f in $$(ls $(B)/fuzz/*-crash-* $(B)/fuzz/*-timeout-* $(B)/fuzz/*-oom-* 2>/dev/null); do \
-	  echo "finding $$f: $$($(B)/fclc_fuzz_replay $$f 2>&1 | grep -m1 'fclc_fuzz:\|ERROR\|runtime error')"; done
+	    $$(case $$t in emit) echo "$(FUZZ_ARGS_emit)";; esac) corpus-$$t seeds) || st=1; done; \
+	for f in $$(ls $(B)/fuzz/*-crash-* $(B)/fuzz/*-timeout-* $(B)/fuzz/*-oom-* 2>/dev/null); do st=1; \
+	  echo "finding $$f: $$($(B)/fclc_fuzz_replay $$f 2>&1 | grep -m1 ' error: \|fclc_fuzz:\|ERROR\|runtime error')"; \
+	done; exit $$st
 fuzz-cc: $(B)/fclc
 	sh tests/fclc/fuzz_cc.sh $(B)/fuzz/corpus-emit
 
