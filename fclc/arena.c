@@ -32,13 +32,13 @@ static void *xmalloc(size_t n) {
   return p;
 }
 
-Arena *arena_new(void) {
+Arena *fclc_arena_new(void) {
   Arena *a = xmalloc(sizeof *a);
   a->chunks = NULL;
   return a;
 }
 
-void *arena_alloc(Arena *a, size_t n) {
+void *fclc_arena_alloc(Arena *a, size_t n) {
   const size_t align = sizeof(max_align_t);
   n = (n + align - 1) / align * align;
   if (n == 0) n = align;
@@ -57,23 +57,23 @@ void *arena_alloc(Arena *a, size_t n) {
   return p;
 }
 
-char *arena_strndup(Arena *a, const char *s, size_t n) {
-  char *d = arena_alloc(a, n + 1);
+char *fclc_arena_strndup(Arena *a, const char *s, size_t n) {
+  char *d = fclc_arena_alloc(a, n + 1);
   memcpy(d, s, n);
   d[n] = '\0';
   return d;
 }
 
 /* Doubling keeps pushes amortised O(1); the old copy stays in the arena. */
-void arena_grow(Arena *a, void **v, size_t *cap, size_t sz) {
+void fclc_arena_grow(Arena *a, void **v, size_t *cap, size_t sz) {
   size_t ncap = *cap ? *cap * 2 : 8;
-  void *nv = arena_alloc(a, ncap * sz);
+  void *nv = fclc_arena_alloc(a, ncap * sz);
   if (*v) memcpy(nv, *v, *cap * sz);
   *v = nv;
   *cap = ncap;
 }
 
-void arena_free(Arena *a) {
+void fclc_arena_free(Arena *a) {
   if (!a) return;
   for (Chunk *c = a->chunks, *next; c; c = next) {
     next = c->next;

@@ -7,8 +7,8 @@
  */
 #include "fclc.h"
 
-void list_push(Parser *p, List *l, void *item) {
-  ListNode *n = arena_alloc(p->arena, sizeof *n);
+void fclc_list_push(Parser *p, List *l, void *item) {
+  ListNode *n = fclc_arena_alloc(p->arena, sizeof *n);
   n->item = item;
   if (l->tail) l->tail->next = n;
   else l->head = n;
@@ -16,29 +16,29 @@ void list_push(Parser *p, List *l, void *item) {
   l->n++;
 }
 
-Atom *ast_number(Parser *p, Loc loc, double v, bool negate) {
-  Atom *a = arena_alloc(p->arena, sizeof *a);
+Atom *fclc_ast_number(Parser *p, Loc loc, double v, bool negate) {
+  Atom *a = fclc_arena_alloc(p->arena, sizeof *a);
   a->loc = loc;
   a->v = negate ? -v : v;
   return a;
 }
 
-Atom *ast_ident(Parser *p, Loc loc, const char *id) {
-  Atom *a = arena_alloc(p->arena, sizeof *a);
+Atom *fclc_ast_ident(Parser *p, Loc loc, const char *id) {
+  Atom *a = fclc_arena_alloc(p->arena, sizeof *a);
   a->loc = loc;
   a->id = id;
   return a;
 }
 
-Name *ast_name(Parser *p, Loc loc, const char *s) {
-  Name *n = arena_alloc(p->arena, sizeof *n);
+Name *fclc_ast_name(Parser *p, Loc loc, const char *s) {
+  Name *n = fclc_arena_alloc(p->arena, sizeof *n);
   n->s = s;
   n->loc = loc;
   return n;
 }
 
-FBlock *ast_fblock(Parser *p, Loc loc, const char *name, Loc name_loc, List blocks) {
-  FBlock *f = arena_alloc(p->arena, sizeof *f);
+FBlock *fclc_ast_fblock(Parser *p, Loc loc, const char *name, Loc name_loc, List blocks) {
+  FBlock *f = fclc_arena_alloc(p->arena, sizeof *f);
   f->loc = loc;
   f->name.s = name;
   f->name.loc = name ? name_loc : loc;
@@ -46,8 +46,8 @@ FBlock *ast_fblock(Parser *p, Loc loc, const char *name, Loc name_loc, List bloc
   return f;
 }
 
-Block *ast_block(Parser *p, BlockKind kind, Loc loc, const char *name, Loc name_loc, List items) {
-  Block *b = arena_alloc(p->arena, sizeof *b);
+Block *fclc_ast_block(Parser *p, BlockKind kind, Loc loc, const char *name, Loc name_loc, List items) {
+  Block *b = fclc_arena_alloc(p->arena, sizeof *b);
   b->kind = kind;
   b->loc = loc;
   b->name.s = name;
@@ -57,14 +57,14 @@ Block *ast_block(Parser *p, BlockKind kind, Loc loc, const char *name, Loc name_
 }
 
 static Item *item(Parser *p, ItemKind kind, Loc loc) {
-  Item *it = arena_alloc(p->arena, sizeof *it);
+  Item *it = fclc_arena_alloc(p->arena, sizeof *it);
   it->kind = kind;
   it->loc = loc;
   return it;
 }
 
 /* `a, b : REAL RANGE(...);` declares each name with the same type. */
-void ast_var_items(Parser *p, List *out, List names, const char *type, Loc type_loc,
+void fclc_ast_var_items(Parser *p, List *out, List names, const char *type, Loc type_loc,
                    Item *range) {
   for (ListNode *n = names.head; n; n = n->next) {
     Name *nm = n->item;
@@ -78,11 +78,11 @@ void ast_var_items(Parser *p, List *out, List names, const char *type, Loc type_
       it->hi = range->hi;
       it->range_loc = range->range_loc;
     }
-    list_push(p, out, it);
+    fclc_list_push(p, out, it);
   }
 }
 
-Item *ast_range(Parser *p, Loc loc, Atom *lo, Atom *hi) {
+Item *fclc_ast_range(Parser *p, Loc loc, Atom *lo, Atom *hi) {
   Item *it = item(p, IT_RANGE, loc);
   it->has_range = true;
   it->lo = *lo;
@@ -91,14 +91,14 @@ Item *ast_range(Parser *p, Loc loc, Atom *lo, Atom *hi) {
   return it;
 }
 
-Item *ast_setting(Parser *p, ItemKind kind, Loc loc, const char *word, Loc word_loc) {
+Item *fclc_ast_setting(Parser *p, ItemKind kind, Loc loc, const char *word, Loc word_loc) {
   Item *it = item(p, kind, loc);
   it->value.s = word;
   it->value.loc = word_loc;
   return it;
 }
 
-Item *ast_default(Parser *p, Loc loc, Atom *value, const char *nc, Loc nc_loc) {
+Item *fclc_ast_default(Parser *p, Loc loc, Atom *value, const char *nc, Loc nc_loc) {
   Item *it = item(p, IT_DEFAULT, loc);
   it->def = *value;
   it->def_nc.s = nc;
@@ -106,7 +106,7 @@ Item *ast_default(Parser *p, Loc loc, Atom *value, const char *nc, Loc nc_loc) {
   return it;
 }
 
-Item *ast_term(Parser *p, Loc loc, const char *name, Loc name_loc, TermDef *value) {
+Item *fclc_ast_term(Parser *p, Loc loc, const char *name, Loc name_loc, TermDef *value) {
   Item *it = item(p, IT_TERM, loc);
   value->name.s = name;
   value->name.loc = name_loc;
@@ -114,9 +114,9 @@ Item *ast_term(Parser *p, Loc loc, const char *name, Loc name_loc, TermDef *valu
   return it;
 }
 
-TermDef *ast_tv(Parser *p, TermKind kind, Loc loc, const char *shape, Loc shape_loc,
+TermDef *fclc_ast_tv(Parser *p, TermKind kind, Loc loc, const char *shape, Loc shape_loc,
                 List params, FExpr *fn) {
-  TermDef *t = arena_alloc(p->arena, sizeof *t);
+  TermDef *t = fclc_arena_alloc(p->arena, sizeof *t);
   t->kind = kind;
   t->loc = loc;
   t->shape.s = shape;
@@ -126,8 +126,8 @@ TermDef *ast_tv(Parser *p, TermKind kind, Loc loc, const char *shape, Loc shape_
   return t;
 }
 
-FExpr *ast_fexpr(Parser *p, char op, Loc loc, FExpr *l, FExpr *r, double v, const char *id) {
-  FExpr *e = arena_alloc(p->arena, sizeof *e);
+FExpr *fclc_ast_fexpr(Parser *p, char op, Loc loc, FExpr *l, FExpr *r, double v, const char *id) {
+  FExpr *e = fclc_arena_alloc(p->arena, sizeof *e);
   e->op = op;
   e->loc = loc;
   e->l = l;
@@ -137,9 +137,9 @@ FExpr *ast_fexpr(Parser *p, char op, Loc loc, FExpr *l, FExpr *r, double v, cons
   return e;
 }
 
-Item *ast_rule(Parser *p, Loc loc, Atom *name, Cond *premise, List concls, Atom *weight) {
+Item *fclc_ast_rule(Parser *p, Loc loc, Atom *name, Cond *premise, List concls, Atom *weight) {
   Item *it = item(p, IT_RULE, loc);
-  Rule *r = arena_alloc(p->arena, sizeof *r);
+  Rule *r = fclc_arena_alloc(p->arena, sizeof *r);
   r->loc = loc;
   r->name = *name;
   r->premise = premise;
@@ -152,8 +152,8 @@ Item *ast_rule(Parser *p, Loc loc, Atom *name, Cond *premise, List concls, Atom 
   return it;
 }
 
-Cond *ast_is(Parser *p, Loc loc, const char *var, Loc var_loc, List words) {
-  Cond *c = arena_alloc(p->arena, sizeof *c);
+Cond *fclc_ast_is(Parser *p, Loc loc, const char *var, Loc var_loc, List words) {
+  Cond *c = fclc_arena_alloc(p->arena, sizeof *c);
   c->kind = C_IS;
   c->loc = loc;
   c->var.s = var;
@@ -162,8 +162,8 @@ Cond *ast_is(Parser *p, Loc loc, const char *var, Loc var_loc, List words) {
   return c;
 }
 
-Cond *ast_cond(Parser *p, CondKind kind, Loc loc, Loc op_loc, Cond *l, Cond *r) {
-  Cond *c = arena_alloc(p->arena, sizeof *c);
+Cond *fclc_ast_cond(Parser *p, CondKind kind, Loc loc, Loc op_loc, Cond *l, Cond *r) {
+  Cond *c = fclc_arena_alloc(p->arena, sizeof *c);
   c->kind = kind;
   c->loc = loc;
   c->op_loc = op_loc;
@@ -172,7 +172,7 @@ Cond *ast_cond(Parser *p, CondKind kind, Loc loc, Loc op_loc, Cond *l, Cond *r) 
   return c;
 }
 
-Cond *ast_paren(Cond *c, Loc loc) {
+Cond *fclc_ast_paren(Cond *c, Loc loc) {
   c->paren = true;
   c->loc = loc;
   return c;

@@ -59,14 +59,14 @@ static int out_open(outfile *o, const char *path)
   snprintf(o->tmp, n + 16, "%s.tmpXXXXXX", path);
   int fd = mkstemp(o->tmp);
   if (fd < 0) {
-    diag_fatal("cannot create '%s': %s", o->tmp, strerror(errno));
+    fclc_diag_fatal("cannot create '%s': %s", o->tmp, strerror(errno));
     return -1;
   }
   /* mkstemp makes the file 0600; give it what a plain fopen would */
   mode_t um = umask(0);
   umask(um);
   if (fchmod(fd, 0666 & ~um) != 0 || !(o->f = fdopen(fd, "w"))) {
-    diag_fatal("cannot write '%s': %s", o->tmp, strerror(errno));
+    fclc_diag_fatal("cannot write '%s': %s", o->tmp, strerror(errno));
     close(fd);
     unlink(o->tmp);
     return -1;
@@ -89,7 +89,7 @@ static int out_close(outfile *o)
   }
   o->f = NULL;
   if (bad) {
-    diag_fatal("error writing '%s': %s", o->path ? o->path : "standard output", strerror(e));
+    fclc_diag_fatal("error writing '%s': %s", o->path ? o->path : "standard output", strerror(e));
     if (o->tmp)
       unlink(o->tmp);
     return -1;
@@ -111,7 +111,7 @@ static int out_commit(outfile *o)
   if (!o->tmp)
     return 0;
   if (rename(o->tmp, o->path) != 0) {
-    diag_fatal("cannot rename '%s' to '%s': %s", o->tmp, o->path, strerror(errno));
+    fclc_diag_fatal("cannot rename '%s' to '%s': %s", o->tmp, o->path, strerror(errno));
     unlink(o->tmp);
     return -1;
   }
@@ -172,7 +172,7 @@ static const char *opt_value(int argc, char **argv, int *i, const char *name)
   if (argv[*i][n] != 0)
     return NULL;
   if (*i + 1 >= argc) {
-    diag_fatal("option '%s' needs a value", name);
+    fclc_diag_fatal("option '%s' needs a value", name);
     exit(1);
   }
   return argv[++*i];
@@ -201,55 +201,55 @@ static int compile_main(int argc, char **argv)
       while (k < EMIT_KIND_COUNT && strcmp(kind_names[k], v) != 0)
         k++;
       if (k == EMIT_KIND_COUNT) {
-        diag_fatal("unknown back end '%s' (table, unrolled, fcl, fuzzylite, fis)", v);
+        fclc_diag_fatal("unknown back end '%s' (table, unrolled, fcl, fuzzylite, fis)", v);
         return 1;
       }
       o.kind = (emit_kind)k;
     } else if ((v = opt_value(argc, argv, &i, "--real"))) {
       if (strcmp(v, "double") && strcmp(v, "float")) {
-        diag_fatal("--real takes 'double' or 'float', not '%s'", v);
+        fclc_diag_fatal("--real takes 'double' or 'float', not '%s'", v);
         return 1;
       }
       o.real_float = strcmp(v, "float") == 0;
     } else if ((v = opt_value(argc, argv, &i, "--centroid"))) {
       if (parse_centroid(v, &o.centroid) != 0) {
-        diag_fatal("--centroid takes 'exact' or 'sampled:N[:midpoint|left|edges]', not '%s'", v);
+        fclc_diag_fatal("--centroid takes 'exact' or 'sampled:N[:midpoint|left|edges]', not '%s'", v);
         return 1;
       }
     } else if ((v = opt_value(argc, argv, &i, "--min-degree"))) {
       char *end;
       double d = strtod(v, &end);
       if (end == v || *end || !(d >= 0 && d <= 1)) {
-        diag_fatal("--min-degree takes a number in [0, 1], not '%s'", v);
+        fclc_diag_fatal("--min-degree takes a number in [0, 1], not '%s'", v);
         return 1;
       }
       min_degree = d;
     } else if ((v = opt_value(argc, argv, &i, "--prefix"))) {
       prefix = v;
     } else if (argv[i][0] == '-' && argv[i][1] != 0) {
-      diag_fatal("unknown option '%s'", argv[i]);
+      fclc_diag_fatal("unknown option '%s'", argv[i]);
       fputs(usage, stderr);
       return 1;
     } else if (!model) {
       model = argv[i];
     } else {
-      diag_fatal("more than one model file ('%s' and '%s')", model, argv[i]);
+      fclc_diag_fatal("more than one model file ('%s' and '%s')", model, argv[i]);
       return 1;
     }
   }
   if (!model || !out) {
-    diag_fatal(!model ? "no model file" : "no output file (-o OUT)");
+    fclc_diag_fatal(!model ? "no model file" : "no output file (-o OUT)");
     fputs(usage, stderr);
     return 1;
   }
   o.centroid.min_degree = min_degree;
   int two = kind_header[o.kind];
   if (two && strcmp(out, "-") == 0) {
-    diag_fatal("the C back ends write OUT.c and OUT.h; -o - is for fcl, fuzzylite and fis");
+    fclc_diag_fatal("the C back ends write OUT.c and OUT.h; -o - is for fcl, fuzzylite and fis");
     return 1;
   }
   if (prefix && !*prefix) {
-    diag_fatal("--prefix is empty");
+    fclc_diag_fatal("--prefix is empty");
     return 1;
   }
 
@@ -257,7 +257,7 @@ static int compile_main(int argc, char **argv)
   if (!m)
     return 1;
   if (m->nvars == 0) { /* the back ends would print empty arrays */
-    diag_fatal("FUNCTION_BLOCK '%s' in '%s' is empty: there is nothing to compile", m->name, model);
+    fclc_diag_fatal("FUNCTION_BLOCK '%s' in '%s' is empty: there is nothing to compile", m->name, model);
     return 1;
   }
 
@@ -270,7 +270,7 @@ static int compile_main(int argc, char **argv)
     /* the header name goes into an #include "...": keep it printable */
     for (const char *s = o.header_name; *s; s++)
       if (*s == '"' || *s == '\\' || (unsigned char)*s < 32 || (unsigned char)*s > 126) {
-        diag_fatal("header name '%s' cannot be #included", o.header_name);
+        fclc_diag_fatal("header name '%s' cannot be #included", o.header_name);
         return 1;
       }
   }
@@ -311,7 +311,7 @@ static int compile_main(int argc, char **argv)
   return 0;
 }
 
-int cmd_compile(int argc, char **argv)
+int fclc_cmd_compile(int argc, char **argv)
 {
   int rc = compile_main(argc, argv);
   emit_release();

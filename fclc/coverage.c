@@ -220,7 +220,7 @@ static bool sweep_fires(const Sweep *s, const double *in, uint32_t *hint) {
   return false;
 }
 
-int coverage_block(const fz_model *m, unsigned block, Coverage *c) {
+int fclc_coverage_block(const fz_model *m, unsigned block, Coverage *c) {
   const fz_block *b = &m->blocks[block];
   memset(c, 0, sizeof *c);
   if (b->nrules == 0) return -1;

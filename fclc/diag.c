@@ -5,7 +5,7 @@
  *   	                 ^~~
  *
  * Errors are counted and capped (DIAG_MAX_ERRORS); once the cap is reached
- * the front end stops early and diag_capped() says so.  Warnings and notes
+ * the front end stops early and fclc_diag_capped() says so.  Warnings and notes
  * on their own (remarks) are capped per kind, a kind being the message's
  * format: after DIAG_MAX_PER_KIND of one kind the rest are counted, and
  * diag_end() says how many were not shown.  A note belongs to the
@@ -129,7 +129,7 @@ static void index_lines(void) {
     if (line_end(p, end, &next) < next) D.line_at[D.nlines++] = (size_t)(next - s);
 }
 
-void diag_set_source(const char *file, const char *text, size_t len) {
+void fclc_diag_set_source(const char *file, const char *text, size_t len) {
   diag_end();
   free(D.line_at);
   D.line_at = NULL;
@@ -139,7 +139,7 @@ void diag_set_source(const char *file, const char *text, size_t len) {
   D.len = len;
 }
 
-void diag_reset(int show) {
+void fclc_diag_reset(int show) {
   diag_end();
   D.errors = D.warnings = 0;
   D.quiet = show == DIAG_NOTHING;
@@ -148,9 +148,9 @@ void diag_reset(int show) {
   D.last_shown = true;
 }
 
-int diag_errors(void) { return D.errors; }
-int diag_warnings(void) { return D.warnings; }
-bool diag_capped(void) { return D.capped; }
+int fclc_diag_errors(void) { return D.errors; }
+int fclc_diag_warnings(void) { return D.warnings; }
+bool fclc_diag_capped(void) { return D.capped; }
 
 /* The source line `line` (1-based), without its line end. */
 static const char *source_line(int line, size_t *n) {
@@ -248,7 +248,7 @@ void diag_end(void) {
   diag_flush();
 }
 
-void diag_error(Loc loc, const char *fmt, ...) {
+void fclc_diag_error(Loc loc, const char *fmt, ...) {
   D.errors++;
   D.last_shown = !D.quiet && !D.capped;
   if (D.last_shown) {
@@ -263,7 +263,7 @@ void diag_error(Loc loc, const char *fmt, ...) {
   }
 }
 
-void diag_warning(Loc loc, const char *fmt, ...) {
+void fclc_diag_warning(Loc loc, const char *fmt, ...) {
   D.warnings++;
   D.last_shown = !D.quiet && !D.no_warnings && !D.capped && kind_shows(fmt, false, loc);
   if (D.last_shown) {
@@ -274,7 +274,7 @@ void diag_warning(Loc loc, const char *fmt, ...) {
   }
 }
 
-void diag_note(Loc loc, const char *fmt, ...) {
+void fclc_diag_note(Loc loc, const char *fmt, ...) {
   if (!D.last_shown) return;
   va_list ap;
   va_start(ap, fmt);
@@ -282,7 +282,7 @@ void diag_note(Loc loc, const char *fmt, ...) {
   va_end(ap);
 }
 
-void diag_remark(Loc loc, const char *fmt, ...) {
+void fclc_diag_remark(Loc loc, const char *fmt, ...) {
   D.last_shown = !D.quiet && !D.no_warnings && !D.capped && kind_shows(fmt, true, loc);
   if (!D.last_shown) return;
   va_list ap;
@@ -291,7 +291,7 @@ void diag_remark(Loc loc, const char *fmt, ...) {
   va_end(ap);
 }
 
-void diag_fatal(const char *fmt, ...) {
+void fclc_diag_fatal(const char *fmt, ...) {
   D.errors++;
   if (D.quiet) return;
   va_list ap;

@@ -172,6 +172,6 @@ int emit_c_file(const fz_model *m, const emit_opts *o, FILE *c, FILE *h, unsigne
                 emit_fast_fn fast);
 
 /* ---------------------------------------------------------------- compile.c */
-int cmd_compile(int argc, char **argv);
+int fclc_cmd_compile(int argc, char **argv);
 
 #endif

@@ -131,7 +131,7 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
   case FZ_SHAPE_SINGLETON:
     if (fuzzylite) {
       if (!sugeno) {
-        diag_fatal("fuzzylite has no singleton term for Mamdani output term '%s'", t->name);
+        fclc_diag_fatal("fuzzylite has no singleton term for Mamdani output term '%s'", t->name);
         return -1;
       }
       fputs("Constant ", f);
@@ -140,7 +140,7 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
     break;
   case FZ_SHAPE_SINGLETONS:
     if (fuzzylite) {
-      diag_fatal("fuzzylite has no SINGLETONS term ('%s')", t->name);
+      fclc_diag_fatal("fuzzylite has no SINGLETONS term ('%s')", t->name);
       return -1;
     }
     fputs("SINGLETONS ", f);
@@ -150,7 +150,7 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
     /* jFuzzyLogic's DSIGM gain1 center1 gain2 center2 (max(0, a - b)) */
     static const unsigned o[] = { 1, 0, 2, 3 };
     if (fuzzylite) {
-      diag_fatal("fuzzylite has no DSIGM term ('%s'; its SigmoidDifference is |a - b|)", t->name);
+      fclc_diag_fatal("fuzzylite has no DSIGM term ('%s'; its SigmoidDifference is |a - b|)", t->name);
       return -1;
     }
     fputs("DSIGM", f);
@@ -159,7 +159,7 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
   }
   default:
     if (t->shape >= FZ_SHAPE_COUNT) {
-      diag_fatal("term '%s' has an unknown shape", t->name);
+      fclc_diag_fatal("term '%s' has an unknown shape", t->name);
       return -1;
     }
     fputs(fclc_shape_name(t->shape), f);
@@ -226,7 +226,7 @@ static int put_cond(rctx *x, const node *n, int paren)
   }
   if (c->op == FZ_OP_NOT) {
     if (x->fuzzylite) {
-      diag_fatal("rule %u: fuzzylite cannot negate a compound premise", x->rule);
+      fclc_diag_fatal("rule %u: fuzzylite cannot negate a compound premise", x->rule);
       return -1;
     }
     fputs("NOT ", x->f);
@@ -251,7 +251,7 @@ static int put_rule(rctx *x, const fz_rule *r, unsigned index)
   node *t = tree(m, r);
   x->rule = r->number ? r->number : index + 1;
   if (!t) {
-    diag_fatal("rule %u has a malformed premise", x->rule);
+    fclc_diag_fatal("rule %u has a malformed premise", x->rule);
     return -1;
   }
   fprintf(x->f, "  RULE %u : %s ", x->rule, x->fuzzylite ? "if" : "IF");
@@ -311,12 +311,12 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
   if (fuzzylite) {
     for (unsigned v = 0; v < m->nvars; v++)
       if (m->vars[v].kind == FZ_VAR_LOCAL) {
-        diag_fatal("fuzzylite has no intermediate (VAR) variables ('%s')", m->vars[v].name);
+        fclc_diag_fatal("fuzzylite has no intermediate (VAR) variables ('%s')", m->vars[v].name);
         return -1;
       }
     for (unsigned t = 0; t < m->nterms; t++)
       if (param_is_var(m, &m->terms[t])) {
-        diag_fatal("fuzzylite terms cannot take a variable as a parameter ('%s')", m->terms[t].name);
+        fclc_diag_fatal("fuzzylite terms cannot take a variable as a parameter ('%s')", m->terms[t].name);
         return -1;
       }
     /* fuzzylite's COGS is a weighted average of every activation; the
@@ -325,7 +325,7 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
     unsigned *uses = emit_alloc(sizeof *uses * (m->nterms + 1u));
     for (unsigned c = 0; c < m->nconcls; c++)
       if (m->vars[m->concls[c].var].method == FZ_METHOD_COGS && ++uses[m->concls[c].term] > 1) {
-        diag_fatal("output '%s': fuzzylite's COGS does not accumulate the activations of term '%s' "
+        fclc_diag_fatal("output '%s': fuzzylite's COGS does not accumulate the activations of term '%s' "
                    "(concluded by several rules)",
                    m->vars[m->concls[c].var].name, m->terms[m->concls[c].term].name);
         return -1;

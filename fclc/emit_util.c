@@ -20,14 +20,14 @@ static Arena *emit_arena;
 void *emit_alloc(size_t n)
 {
   if (!emit_arena)
-    emit_arena = arena_new();
-  return arena_alloc(emit_arena, n ? n : 1);
+    emit_arena = fclc_arena_new();
+  return fclc_arena_alloc(emit_arena, n ? n : 1);
 }
 
 void emit_release(void)
 {
   if (emit_arena)
-    arena_free(emit_arena);
+    fclc_arena_free(emit_arena);
   emit_arena = NULL;
 }
 

@@ -84,8 +84,8 @@ static bool map_columns(const fz_model *m, const Fld *fld, int *col_input, int *
       if (strcmp(m->vars[m->inputs[k]].name, name) == 0) {
         found = true;
         if (input_col[k] >= 0) {
-          diag_error(fld->col_loc[j], "duplicate column for input '%s'", name);
-          diag_note(fld->col_loc[input_col[k]], "first given here");
+          fclc_diag_error(fld->col_loc[j], "duplicate column for input '%s'", name);
+          fclc_diag_note(fld->col_loc[input_col[k]], "first given here");
           ok = false;
         } else {
           input_col[k] = j;
@@ -95,7 +95,7 @@ static bool map_columns(const fz_model *m, const Fld *fld, int *col_input, int *
     for (unsigned k = 0; k < m->noutputs && !found; k++)
       if (strcmp(m->vars[m->outputs[k]].name, name) == 0) found = true;
     if (!found) {
-      diag_error(fld->col_loc[j], "unknown column '%s': not a variable of '%s'", name,
+      fclc_diag_error(fld->col_loc[j], "unknown column '%s': not a variable of '%s'", name,
                  m->name);
       ok = false;
     }
@@ -103,7 +103,7 @@ static bool map_columns(const fz_model *m, const Fld *fld, int *col_input, int *
   for (unsigned k = 0; k < m->ninputs; k++)
     if (input_col[k] < 0) {
       Loc l = {fld->header_line, 1, fld->header_line, 1};
-      diag_error(l, "missing column for input '%s'", m->vars[m->inputs[k]].name);
+      fclc_diag_error(l, "missing column for input '%s'", m->vars[m->inputs[k]].name);
       ok = false;
     }
   return ok;
@@ -116,7 +116,7 @@ static void put_row(FILE *out, const double *v, unsigned n, int digits, bool sho
                     bool *first) {
   char buf[40];
   for (unsigned k = 0; k < n; k++) {
-    if (digits == 9 || v[k] != v[k] || v[k] - v[k] != 0.0) fld_format_number(buf, v[k]);
+    if (digits == 9 || v[k] != v[k] || v[k] - v[k] != 0.0) fclc_fld_format_number(buf, v[k]);
     else {
       /* the fewest digits that read back, without an exponent where %g
        * can do without one (10, not 1e+01) */
@@ -137,7 +137,7 @@ static void put_name(FILE *out, const char *a, const char *b, bool *first) {
   *first = false;
 }
 
-int cmd_eval(int argc, char **argv) {
+int fclc_cmd_eval(int argc, char **argv) {
   const char *model_path = NULL, *data_path = NULL, *block = NULL;
   fz_options opt = {FZ_CENTROID_EXACT, 0, FZ_SAMPLE_MIDPOINT, 0.0};
   bool min_given = false, memberships = false;
@@ -151,21 +151,21 @@ int cmd_eval(int argc, char **argv) {
     char *end;
     if ((v = opt_value(argc, argv, &i, "--centroid", &missing)) || missing) {
       if (!v || !parse_centroid(v, &opt)) {
-        diag_fatal("--centroid takes exact or sampled:N[:midpoint|left|edges], not '%s'",
+        fclc_diag_fatal("--centroid takes exact or sampled:N[:midpoint|left|edges], not '%s'",
                    v ? v : "");
         return 1;
       }
     } else if ((v = opt_value(argc, argv, &i, "--min-degree", &missing)) || missing) {
       opt.min_degree = v ? strtod(v, &end) : -1.0;
       if (!v || *end || !(opt.min_degree >= 0.0 && opt.min_degree <= 1.0)) {
-        diag_fatal("--min-degree takes a number in [0, 1], not '%s'", v ? v : "");
+        fclc_diag_fatal("--min-degree takes a number in [0, 1], not '%s'", v ? v : "");
         return 1;
       }
       min_given = true;
     } else if ((v = opt_value(argc, argv, &i, "--digits", &missing)) || missing) {
       long d = v ? strtol(v, &end, 10) : 0;
       if (!v || *end || d < 1 || d > 17) {
-        diag_fatal("--digits takes a number from 1 to 17, not '%s'", v ? v : "");
+        fclc_diag_fatal("--digits takes a number from 1 to 17, not '%s'", v ? v : "");
         return 1;
       }
       digits = (int)d;
@@ -175,7 +175,7 @@ int cmd_eval(int argc, char **argv) {
       usage(stdout);
       return 0;
     } else if (a[0] == '-' && a[1] != '\0') {
-      diag_fatal("unknown option '%s' for eval", a);
+      fclc_diag_fatal("unknown option '%s' for eval", a);
       usage(stderr);
       return 1;
     } else if (!model_path) {
@@ -183,7 +183,7 @@ int cmd_eval(int argc, char **argv) {
     } else if (!data_path) {
       data_path = a;
     } else {
-      diag_fatal("eval takes one model and at most one input file ('%s' is one too many)", a);
+      fclc_diag_fatal("eval takes one model and at most one input file ('%s' is one too many)", a);
       return 1;
     }
   }
@@ -198,25 +198,25 @@ int cmd_eval(int argc, char **argv) {
 
   const fz_model *m = fclc_load(model_path, block);
   if (!m) return 1;
-  Arena *arena = arena_new();
+  Arena *arena = fclc_arena_new();
   Fld fld;
   int status = 1;
   int *col_input = NULL, *input_col = NULL;
-  if (!fld_read(arena, data_path, &fld)) goto done;
-  col_input = arena_alloc(arena, sizeof *col_input * (size_t)(fld.ncols ? fld.ncols : 1));
-  input_col = arena_alloc(arena, sizeof *input_col * (size_t)(m->ninputs ? m->ninputs : 1));
+  if (!fclc_fld_read(arena, data_path, &fld)) goto done;
+  col_input = fclc_arena_alloc(arena, sizeof *col_input * (size_t)(fld.ncols ? fld.ncols : 1));
+  input_col = fclc_arena_alloc(arena, sizeof *input_col * (size_t)(m->ninputs ? m->ninputs : 1));
   if (!map_columns(m, &fld, col_input, input_col)) goto done;
 
   size_t wsn = fz_workspace_size(m);
-  void *ws = arena_alloc(arena, wsn);
-  double *in = arena_alloc(arena, sizeof *in * (size_t)(m->ninputs + 1));
-  double *out = arena_alloc(arena, sizeof *out * (size_t)(m->noutputs + 1));
+  void *ws = fclc_arena_alloc(arena, wsn);
+  double *in = fclc_arena_alloc(arena, sizeof *in * (size_t)(m->ninputs + 1));
+  double *out = fclc_arena_alloc(arena, sizeof *out * (size_t)(m->noutputs + 1));
   for (unsigned k = 0; k < m->noutputs; k++) out[k] = (double)NAN; /* NC before any row */
 
   /* one membership column per term of every input */
   unsigned nmu = 0;
   for (unsigned k = 0; k < m->ninputs; k++) nmu += m->vars[m->inputs[k]].nterms;
-  double *mu = arena_alloc(arena, sizeof *mu * (size_t)(nmu + 1));
+  double *mu = fclc_arena_alloc(arena, sizeof *mu * (size_t)(nmu + 1));
 
   FILE *o = stdout;
   bool first = true;
@@ -246,7 +246,7 @@ int cmd_eval(int argc, char **argv) {
       put_row(o, mu, nmu, digits, false, &first);
     } else {
       if (fz_eval(m, &opt, in, out, ws, wsn) != 0) {
-        diag_fatal("internal error: evaluator workspace too small");
+        fclc_diag_fatal("internal error: evaluator workspace too small");
         goto done;
       }
       put_row(o, out, m->noutputs, digits, false, &first);
@@ -254,12 +254,12 @@ int cmd_eval(int argc, char **argv) {
     fputc('\n', o);
   }
   if (fflush(o) != 0 || ferror(o)) {
-    diag_fatal("error writing the results to stdout");
+    fclc_diag_fatal("error writing the results to stdout");
     goto done;
   }
   status = 0;
 done:
-  arena_free(arena);
+  fclc_arena_free(arena);
   fclc_release();
   return status;
 }

@@ -45,10 +45,10 @@
  *     bare NC or `nan | NC`).
  *
  * HOW THE OTHER COMMANDS HOOK IN
- *   main.c dispatches `fclc eval` to cmd_eval (fclc/eval.c) and `fclc
- *   compile` to cmd_compile (fclc/compile.c), declared below; weak fallbacks
+ *   main.c dispatches `fclc eval` to fclc_cmd_eval (fclc/eval.c) and `fclc
+ *   compile` to fclc_cmd_compile (fclc/compile.c), declared below; weak fallbacks
  *   in main.c stand in until those files are linked.  A command parses its
- *   options (fclc_opt_block handles --block), calls diag_reset() and
+ *   options (fclc_opt_block handles --block), calls fclc_diag_reset() and
  *   fclc_load(), prints from the model, and calls fclc_release() at the end.
  */
 #ifndef FCLC_H
@@ -78,7 +78,7 @@ void fclc_release(void);
  * it allocated.  This is the fuzz entry. */
 int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet);
 /* Parses and checks text (len bytes, kept by diag until the next
- * diag_set_source) as file `name` into models allocated from a; returns
+ * fclc_diag_set_source) as file `name` into models allocated from a; returns
  * their number or -1, as fclc_load_all.  The fuzz targets' entry, for
  * models that must outlive the loader's arena. */
 int fclc_load_text(Arena *a, const char *name, const char *text, size_t len,
@@ -86,19 +86,19 @@ int fclc_load_text(Arena *a, const char *name, const char *text, size_t len,
 
 /* ---------------------------------------------------------------- arena.c */
 /* typedef struct Arena Arena; is above, with the loader */
-Arena *arena_new(void);
-void *arena_alloc(Arena *a, size_t n); /* zeroed, aligned for any type; exits when out of memory */
-char *arena_strndup(Arena *a, const char *s, size_t n);
-void arena_free(Arena *a);
+Arena *fclc_arena_new(void);
+void *fclc_arena_alloc(Arena *a, size_t n); /* zeroed, aligned for any type; exits when out of memory */
+char *fclc_arena_strndup(Arena *a, const char *s, size_t n);
+void fclc_arena_free(Arena *a);
 /* Grows *v (elements of size sz, capacity *cap) to hold at least one more. */
-void arena_grow(Arena *a, void **v, size_t *cap, size_t sz);
+void fclc_arena_grow(Arena *a, void **v, size_t *cap, size_t sz);
 
 /* A growable array in an arena: VEC(T) v = {0}; VEC_PUSH(a, &v, x); */
 #define VEC(T) struct { T *v; size_t n, cap; }
 #define VEC_PUSH(a, vec, x)                                                   \
   do {                                                                        \
     if ((vec)->n == (vec)->cap)                                               \
-      arena_grow((a), (void **)&(vec)->v, &(vec)->cap, sizeof *(vec)->v);     \
+      fclc_arena_grow((a), (void **)&(vec)->v, &(vec)->cap, sizeof *(vec)->v);     \
     (vec)->v[(vec)->n++] = (x);                                               \
   } while (0)
 
@@ -111,24 +111,24 @@ typedef struct {
 #define DIAG_MAX_ERRORS 20
 
 /* The file the following diagnostics are about (text is kept, not copied). */
-void diag_set_source(const char *file, const char *text, size_t len);
-void diag_error(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
-void diag_warning(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
+void fclc_diag_set_source(const char *file, const char *text, size_t len);
+void fclc_diag_error(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
+void fclc_diag_warning(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
 /* A note that belongs to the error or warning just before it. */
-void diag_note(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
+void fclc_diag_note(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
 /* A note on its own (a default taken, a block ignored). */
-void diag_remark(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
+void fclc_diag_remark(Loc loc, const char *fmt, ...) FCLC_PRINTF(2, 3);
 /* `fclc: error: ...` for errors with no place in a file. */
-void diag_fatal(const char *fmt, ...) FCLC_PRINTF(1, 2);
-int diag_errors(void);
-int diag_warnings(void);
-bool diag_capped(void);     /* the error cap was reached: stop early */
+void fclc_diag_fatal(const char *fmt, ...) FCLC_PRINTF(1, 2);
+int fclc_diag_errors(void);
+int fclc_diag_warnings(void);
+bool fclc_diag_capped(void);     /* the error cap was reached: stop early */
 /* Counts to zero, and what to print from now on. */
 enum { DIAG_ALL, DIAG_ERRORS_ONLY, DIAG_NOTHING };
-void diag_reset(int show);
+void fclc_diag_reset(int show);
 /* The end of a file's diagnostics: says how many warnings of each kind
- * were not shown (past the cap per kind), then flushes.  diag_set_source
- * and diag_reset call it; so does exit. */
+ * were not shown (past the cap per kind), then flushes.  fclc_diag_set_source
+ * and fclc_diag_reset call it; so does exit. */
 void diag_end(void);
 /* Writes out what is buffered (stderr is written in blocks). */
 void diag_flush(void);
@@ -257,25 +257,25 @@ typedef struct {
   char last_text[48];/* text of the last identifier or number, for messages */
 } Parser;
 
-void list_push(Parser *p, List *l, void *item);
-Atom *ast_number(Parser *p, Loc loc, double v, bool negate);
-Atom *ast_ident(Parser *p, Loc loc, const char *id);
-Name *ast_name(Parser *p, Loc loc, const char *s);
-FBlock *ast_fblock(Parser *p, Loc loc, const char *name, Loc name_loc, List blocks);
-Block *ast_block(Parser *p, BlockKind kind, Loc loc, const char *name, Loc name_loc, List items);
-void ast_var_items(Parser *p, List *out, List names, const char *type, Loc type_loc,
+void fclc_list_push(Parser *p, List *l, void *item);
+Atom *fclc_ast_number(Parser *p, Loc loc, double v, bool negate);
+Atom *fclc_ast_ident(Parser *p, Loc loc, const char *id);
+Name *fclc_ast_name(Parser *p, Loc loc, const char *s);
+FBlock *fclc_ast_fblock(Parser *p, Loc loc, const char *name, Loc name_loc, List blocks);
+Block *fclc_ast_block(Parser *p, BlockKind kind, Loc loc, const char *name, Loc name_loc, List items);
+void fclc_ast_var_items(Parser *p, List *out, List names, const char *type, Loc type_loc,
                    Item *range);
-Item *ast_range(Parser *p, Loc loc, Atom *lo, Atom *hi);
-Item *ast_setting(Parser *p, ItemKind kind, Loc loc, const char *word, Loc word_loc);
-Item *ast_default(Parser *p, Loc loc, Atom *value, const char *nc, Loc nc_loc);
-Item *ast_term(Parser *p, Loc loc, const char *name, Loc name_loc, TermDef *value);
-TermDef *ast_tv(Parser *p, TermKind kind, Loc loc, const char *shape, Loc shape_loc,
+Item *fclc_ast_range(Parser *p, Loc loc, Atom *lo, Atom *hi);
+Item *fclc_ast_setting(Parser *p, ItemKind kind, Loc loc, const char *word, Loc word_loc);
+Item *fclc_ast_default(Parser *p, Loc loc, Atom *value, const char *nc, Loc nc_loc);
+Item *fclc_ast_term(Parser *p, Loc loc, const char *name, Loc name_loc, TermDef *value);
+TermDef *fclc_ast_tv(Parser *p, TermKind kind, Loc loc, const char *shape, Loc shape_loc,
                 List params, FExpr *fn);
-FExpr *ast_fexpr(Parser *p, char op, Loc loc, FExpr *l, FExpr *r, double v, const char *id);
-Item *ast_rule(Parser *p, Loc loc, Atom *name, Cond *premise, List concls, Atom *weight);
-Cond *ast_is(Parser *p, Loc loc, const char *var, Loc var_loc, List words);
-Cond *ast_cond(Parser *p, CondKind kind, Loc loc, Loc op_loc, Cond *l, Cond *r);
-Cond *ast_paren(Cond *c, Loc loc);
+FExpr *fclc_ast_fexpr(Parser *p, char op, Loc loc, FExpr *l, FExpr *r, double v, const char *id);
+Item *fclc_ast_rule(Parser *p, Loc loc, Atom *name, Cond *premise, List concls, Atom *weight);
+Cond *fclc_ast_is(Parser *p, Loc loc, const char *var, Loc var_loc, List words);
+Cond *fclc_ast_cond(Parser *p, CondKind kind, Loc loc, Loc op_loc, Cond *l, Cond *r);
+Cond *fclc_ast_paren(Cond *c, Loc loc);
 
 /* ---------------------------------------------------------------- parser.y, lexer.l */
 /* Parses text into p->fblocks; returns the number of syntax errors. */
@@ -284,7 +284,7 @@ int fclc_parse(Parser *p, const char *text, size_t len);
 /* ---------------------------------------------------------------- sema.c */
 /* Checks every FUNCTION_BLOCK of a parsed file and builds its model; returns
  * the number of models, or -1 when there was any error. */
-int sema_file(Parser *p, fz_model ***models);
+int fclc_sema_file(Parser *p, fz_model ***models);
 /* Names of the enumerations, for printers. */
 const char *fclc_shape_name(unsigned shape);
 const char *fclc_tnorm_name(unsigned op);
@@ -307,10 +307,10 @@ typedef struct {
   const char *why;     /* why sampled (NULL when exact) */
 } Coverage;
 /* Returns 0, or -1 when the block has no rules or too many inputs. */
-int coverage_block(const fz_model *m, unsigned block, Coverage *c);
+int fclc_coverage_block(const fz_model *m, unsigned block, Coverage *c);
 
 /* ---------------------------------------------------------------- info.c */
-int cmd_info(int argc, char **argv);
+int fclc_cmd_info(int argc, char **argv);
 
 /* ---------------------------------------------------------------- fld.c */
 /* An FLD data file (header of column names, rows of numbers), read whole
@@ -327,15 +327,15 @@ typedef struct {
   int *row_line;         /* source line of each row                       */
 } Fld;
 /* Reads path ("-" = stdin); returns false after reporting any error. */
-bool fld_read(Arena *a, const char *path, Fld *fld);
+bool fclc_fld_read(Arena *a, const char *path, Fld *fld);
 /* A value as FLD writes it into buf[32]: %.9g, and nan / inf / -inf. */
-void fld_format_number(char *buf, double v);
+void fclc_fld_format_number(char *buf, double v);
 
 /* ---------------------------------------------------------------- main.c and the other commands */
-int cmd_check(int argc, char **argv);
+int fclc_cmd_check(int argc, char **argv);
 /* Written in fclc/eval.c and fclc/compile.c; main.c has weak fallbacks. */
-int cmd_eval(int argc, char **argv);
-int cmd_compile(int argc, char **argv);
+int fclc_cmd_eval(int argc, char **argv);
+int fclc_cmd_compile(int argc, char **argv);
 /* Shared option parsing (info.c): "--block NAME" / "--block=NAME" at argv[*i];
  * returns 1 when it consumed an option, 0 when not, -1 on error. */
 int fclc_opt_block(int argc, char **argv, int *i, const char **block);

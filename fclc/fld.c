@@ -26,14 +26,14 @@
 static char *slurp(Arena *a, const char *path, size_t *len) {
   FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
   if (!f) {
-    diag_fatal("cannot open '%s': %s", path, strerror(errno));
+    fclc_diag_fatal("cannot open '%s': %s", path, strerror(errno));
     return NULL;
   }
   size_t cap = 1 << 16, n = 0;
-  char *buf = arena_alloc(a, cap);
+  char *buf = fclc_arena_alloc(a, cap);
   for (;;) {
     if (n + 1 >= cap) {
-      char *nb = arena_alloc(a, cap * 2);
+      char *nb = fclc_arena_alloc(a, cap * 2);
       memcpy(nb, buf, n);
       buf = nb;
       cap *= 2;
@@ -45,7 +45,7 @@ static char *slurp(Arena *a, const char *path, size_t *len) {
   int err = ferror(f);
   if (f != stdin) fclose(f);
   if (err) {
-    diag_fatal("cannot read '%s'", path);
+    fclc_diag_fatal("cannot read '%s'", path);
     return NULL;
   }
   buf[n] = '\0';
@@ -104,7 +104,7 @@ static Loc loc_of(int line, int col, int len) {
   return l;
 }
 
-bool fld_read(Arena *a, const char *path, Fld *fld) {
+bool fclc_fld_read(Arena *a, const char *path, Fld *fld) {
   memset(fld, 0, sizeof *fld);
   fld->path = strcmp(path, "-") == 0 ? "<stdin>" : path;
   size_t len;
@@ -113,16 +113,16 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
   if (len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) memset(text, ' ', 3);
   fld->text = text;
   fld->len = len;
-  diag_set_source(fld->path, text, len);
-  int errors0 = diag_errors();
+  fclc_diag_set_source(fld->path, text, len);
+  int errors0 = fclc_diag_errors();
 
   size_t vcap = 0, lcap = 0;
   const char *s = text, *end = text + len;
   int line = 0;
   enum { MAXF = 4096 };
-  const char **f = arena_alloc(a, sizeof *f * MAXF);
-  int *flen = arena_alloc(a, sizeof *flen * MAXF);
-  while (s < end && !diag_capped()) {
+  const char **f = fclc_arena_alloc(a, sizeof *f * MAXF);
+  int *flen = fclc_arena_alloc(a, sizeof *flen * MAXF);
+  while (s < end && !fclc_diag_capped()) {
     const char *next, *le = line_end(s, end, &next);
     line++;
     const char *p = s;
@@ -135,20 +135,20 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
     if (fld->ncols == 0) {
       /* the header: column names */
       if (n > MAXF) {
-        diag_error(loc_of(line, 1, 1), "too many columns (%d; at most %d)", n, MAXF);
+        fclc_diag_error(loc_of(line, 1, 1), "too many columns (%d; at most %d)", n, MAXF);
         return false;
       }
       fld->header_line = line;
       fld->ncols = n;
-      fld->cols = arena_alloc(a, sizeof *fld->cols * (size_t)n);
-      fld->col_loc = arena_alloc(a, sizeof *fld->col_loc * (size_t)n);
+      fld->cols = fclc_arena_alloc(a, sizeof *fld->cols * (size_t)n);
+      fld->col_loc = fclc_arena_alloc(a, sizeof *fld->col_loc * (size_t)n);
       for (int i = 0; i < n; i++) {
-        fld->cols[i] = arena_strndup(a, f[i], (size_t)flen[i]);
+        fld->cols[i] = fclc_arena_strndup(a, f[i], (size_t)flen[i]);
         fld->col_loc[i] = loc_of(line, (int)(f[i] - s) + 1, flen[i]);
       }
       double v;
       if (parse_number(f[0], flen[0], &v) == NUM_OK)
-        diag_error(fld->col_loc[0],
+        fclc_diag_error(fld->col_loc[0],
                    "expected a header line naming the columns, found the number '%.*s%s'",
                    QUOTE(f[0], flen[0]));
       s = next;
@@ -158,19 +158,19 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
       Loc l = n > fld->ncols && n <= MAXF
                   ? loc_of(line, (int)(f[fld->ncols] - s) + 1, flen[fld->ncols])
                   : loc_of(line, (int)(le - s) + 1, 1);
-      diag_error(l, "expected %d fields as in the header, found %d", fld->ncols, n);
+      fclc_diag_error(l, "expected %d fields as in the header, found %d", fld->ncols, n);
     } else {
       if (fld->nrows * (size_t)fld->ncols + (size_t)n > vcap) {
         size_t nc = vcap ? vcap * 2 : 1024;
         while (nc < fld->nrows * (size_t)fld->ncols + (size_t)n) nc *= 2;
-        double *nv = arena_alloc(a, sizeof *nv * nc);
+        double *nv = fclc_arena_alloc(a, sizeof *nv * nc);
         if (fld->v) memcpy(nv, fld->v, sizeof *nv * fld->nrows * (size_t)fld->ncols);
         fld->v = nv;
         vcap = nc;
       }
       if (fld->nrows + 1 > lcap) {
         size_t nc = lcap ? lcap * 2 : 256;
-        int *nl2 = arena_alloc(a, sizeof *nl2 * nc);
+        int *nl2 = fclc_arena_alloc(a, sizeof *nl2 * nc);
         if (fld->row_line) memcpy(nl2, fld->row_line, sizeof *nl2 * fld->nrows);
         fld->row_line = nl2;
         lcap = nc;
@@ -180,7 +180,7 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
       for (int i = 0; i < n; i++) {
         NumRead r = parse_number(f[i], flen[i], &row[i]);
         if (r == NUM_OK) continue;
-        diag_error(loc_of(line, (int)(f[i] - s) + 1, flen[i]),
+        fclc_diag_error(loc_of(line, (int)(f[i] - s) + 1, flen[i]),
                    r == NUM_RANGE ? "column '%s': number out of range (beyond +-1.8e308): '%.*s%s'"
                                   : "column '%s' is not a number: '%.*s%s'",
                    fld->cols[i], QUOTE(f[i], flen[i]));
@@ -190,12 +190,12 @@ bool fld_read(Arena *a, const char *path, Fld *fld) {
     }
     s = next;
   }
-  if (fld->ncols == 0) diag_error(loc_of(line > 0 ? line : 1, 1, 1), "no header line");
+  if (fld->ncols == 0) fclc_diag_error(loc_of(line > 0 ? line : 1, 1, 1), "no header line");
   diag_end();
-  return diag_errors() == errors0;
+  return fclc_diag_errors() == errors0;
 }
 
-void fld_format_number(char *buf, double v) {
+void fclc_fld_format_number(char *buf, double v) {
   if (isnan(v)) strcpy(buf, "nan"); /* not printf's "-nan" */
   else if (isinf(v)) strcpy(buf, v > 0 ? "inf" : "-inf");
   else snprintf(buf, 32, "%.9g", v);

@@ -100,7 +100,7 @@ static void print_rule(const fz_model *m, const fz_rule *r) {
 
 static void print_coverage(const fz_model *m, unsigned b) {
   Coverage c;
-  if (coverage_block(m, b, &c) != 0) {
+  if (fclc_coverage_block(m, b, &c) != 0) {
     printf("    coverage: not computed (%s)\n", c.why ? c.why : "no rules");
     return;
   }
@@ -165,7 +165,7 @@ int fclc_opt_block(int argc, char **argv, int *i, const char **block) {
   return 1;
 }
 
-int cmd_info(int argc, char **argv) {
+int fclc_cmd_info(int argc, char **argv) {
   const char *block = NULL, *path = NULL;
   bool rules = false;
   for (int i = 1; i < argc; i++) {
@@ -195,7 +195,7 @@ int cmd_info(int argc, char **argv) {
     fprintf(stderr, "usage: fclc info [--block NAME] [--rules] MODEL.fcl\n");
     return 2;
   }
-  diag_reset(DIAG_ERRORS_ONLY);
+  fclc_diag_reset(DIAG_ERRORS_ONLY);
   const fz_model *const *ms;
   int n;
   const fz_model *one;

@@ -57,15 +57,15 @@ static void keep_text(Parser *p, const char *t, size_t n) {
 
 static void lex_error(Parser *p, Loc loc, const char *fmt, const char *text) {
   p->syntax_errors++;
-  diag_error(loc, fmt, text);
+  fclc_diag_error(loc, fmt, text);
 }
 
 #define YY_USER_ACTION advance(yyextra, yylloc, yytext, (size_t)yyleng);
 /* The scanner proper; yylex below wraps it to supply missing END_xxx. */
-#define YY_DECL int raw_lex(YYSTYPE *yylval_param, YYLTYPE *yylloc_param, yyscan_t yyscanner)
-int raw_lex(YYSTYPE *yylval_param, YYLTYPE *yylloc_param, yyscan_t yyscanner);
+#define YY_DECL int fclc_raw_lex(YYSTYPE *yylval_param, YYLTYPE *yylloc_param, yyscan_t yyscanner)
+int fclc_raw_lex(YYSTYPE *yylval_param, YYLTYPE *yylloc_param, yyscan_t yyscanner);
 /* Stop scanning once the error cap is reached: the parser then ends. */
-#define CAPPED() do { if (diag_capped()) return YYEOF; } while (0)
+#define CAPPED() do { if (fclc_diag_capped()) return YYEOF; } while (0)
 %}
 
 D       [0-9]
@@ -154,7 +154,7 @@ WS      [ \t\r\f\v\n]
                             yylval->num = 0;
                           } else if (yylval->num == 0 && strcspn(yytext, "123456789") < strcspn(yytext, "eE")) {
                             /* below the smallest subnormal: say what it became */
-                            diag_warning(*yylloc, "number '%s' is too small for a double and reads as 0", yytext);
+                            fclc_diag_warning(*yylloc, "number '%s' is too small for a double and reads as 0", yytext);
                           }
                           return NUMBER;
                         }
@@ -165,7 +165,7 @@ WS      [ \t\r\f\v\n]
                         }
 {ID}                    {
                           keep_text(yyextra, yytext, (size_t)yyleng);
-                          yylval->str = arena_strndup(yyextra->arena, yytext, (size_t)yyleng);
+                          yylval->str = fclc_arena_strndup(yyextra->arena, yytext, (size_t)yyleng);
                           return IDENT;
                         }
 ":="                    return ASSIGN;
@@ -216,7 +216,7 @@ int yylex(YYSTYPE *lval, YYLTYPE *lloc, yyscan_t scanner) {
     tok = p->held_tok;
     *lloc = p->held_loc;
   } else {
-    tok = raw_lex(lval, lloc, scanner);
+    tok = fclc_raw_lex(lval, lloc, scanner);
   }
   bool decl = block_end(tok) || tok == OPTION_BLOCK || tok == FUNCTION_BLOCK || tok == END_FUNCTION_BLOCK ||
               tok == YYEOF;
@@ -232,11 +232,11 @@ int yylex(YYSTYPE *lval, YYLTYPE *lloc, yyscan_t scanner) {
     p->fb_open = false;
   }
   if (end) {
-    if (!p->eof_error && !diag_capped()) {
+    if (!p->eof_error && !fclc_diag_capped()) {
       p->syntax_errors++;
-      if (tok == YYEOF) diag_error(*lloc, "missing %s at the end of the file", end_name(end));
-      else diag_error(*lloc, "missing %s before this", end_name(end));
-      diag_note(opened, "the block began here");
+      if (tok == YYEOF) fclc_diag_error(*lloc, "missing %s at the end of the file", end_name(end));
+      else fclc_diag_error(*lloc, "missing %s before this", end_name(end));
+      fclc_diag_note(opened, "the block began here");
     }
     p->held = true;
     p->held_tok = tok;
@@ -249,8 +249,8 @@ int yylex(YYSTYPE *lval, YYLTYPE *lloc, yyscan_t scanner) {
   if (closer && p->open_tok && tok != block_end(p->open_tok)) {
     /* FUZZIFY ... END_DEFUZZIFY: read it as the END that fits */
     p->syntax_errors++;
-    diag_error(*lloc, "%s does not close this block; expected %s", end_name(tok), end_name(block_end(p->open_tok)));
-    diag_note(p->open_loc, "the block began here");
+    fclc_diag_error(*lloc, "%s does not close this block; expected %s", end_name(tok), end_name(block_end(p->open_tok)));
+    fclc_diag_note(p->open_loc, "the block began here");
     tok = block_end(p->open_tok);
   }
   if (block_end(tok)) {
@@ -270,16 +270,16 @@ int yylex(YYSTYPE *lval, YYLTYPE *lloc, yyscan_t scanner) {
 int fclc_parse(Parser *p, const char *text, size_t len) {
   yyscan_t scanner;
   if (len > INT_MAX - 2) { /* flex counts in int */
-    diag_fatal("the file is too large (%zu bytes)", len);
+    fclc_diag_fatal("the file is too large (%zu bytes)", len);
     return 1;
   }
   if (yylex_init_extra(p, &scanner)) {
-    diag_fatal("cannot start the scanner");
+    fclc_diag_fatal("cannot start the scanner");
     return 1;
   }
   p->line = p->col = 1;
   YY_BUFFER_STATE buf = yy_scan_bytes(text, (int)len, scanner);
-  int rc = yyparse(scanner, p);
+  int rc = fclc_yyparse(scanner, p);
   yy_delete_buffer(buf, scanner);
   yylex_destroy(scanner);
   if (rc != 0 && p->syntax_errors == 0) p->syntax_errors = 1;

@@ -10,14 +10,14 @@
 
 #include "fclc.h"
 
-__attribute__((weak)) int cmd_eval(int argc, char **argv) {
+__attribute__((weak)) int fclc_cmd_eval(int argc, char **argv) {
   (void)argc;
   (void)argv;
   fprintf(stderr, "fclc: error: 'eval' is not built into this fclc\n");
   return 2;
 }
 
-__attribute__((weak)) int cmd_compile(int argc, char **argv) {
+__attribute__((weak)) int fclc_cmd_compile(int argc, char **argv) {
   (void)argc;
   (void)argv;
   fprintf(stderr, "fclc: error: 'compile' is not built into this fclc\n");
@@ -25,10 +25,10 @@ __attribute__((weak)) int cmd_compile(int argc, char **argv) {
 }
 
 #define COMMANDS(X)                                                              \
-  X("check", cmd_check, "check MODEL.fcl...   report diagnostics; exit 0 when there is no error") \
-  X("info", cmd_info, "info MODEL.fcl       variables, terms, rule blocks and rule coverage")   \
-  X("eval", cmd_eval, "eval MODEL.fcl [INPUTS.fld]  evaluate rows of inputs (FLD) to outputs")  \
-  X("compile", cmd_compile, "compile MODEL.fcl ...  generate C (see fclc compile --help)")
+  X("check", fclc_cmd_check, "check MODEL.fcl...   report diagnostics; exit 0 when there is no error") \
+  X("info", fclc_cmd_info, "info MODEL.fcl       variables, terms, rule blocks and rule coverage")   \
+  X("eval", fclc_cmd_eval, "eval MODEL.fcl [INPUTS.fld]  evaluate rows of inputs (FLD) to outputs")  \
+  X("compile", fclc_cmd_compile, "compile MODEL.fcl ...  generate C (see fclc compile --help)")
 
 static const struct {
   const char *name;
@@ -49,7 +49,7 @@ static void usage(FILE *f) {
 }
 
 /* check [--block NAME] [-q] FILE...: all FUNCTION_BLOCKs unless --block. */
-int cmd_check(int argc, char **argv) {
+int fclc_cmd_check(int argc, char **argv) {
   const char *block = NULL;
   bool quiet = false;
   int nfiles = 0, bad = 0;
@@ -83,7 +83,7 @@ int cmd_check(int argc, char **argv) {
       continue;
     }
     if ((argv[i][0] == '-' && argv[i][1]) || strncmp(argv[i], "--block=", 8) == 0) continue;
-    diag_reset(quiet ? DIAG_ERRORS_ONLY : DIAG_ALL);
+    fclc_diag_reset(quiet ? DIAG_ERRORS_ONLY : DIAG_ALL);
     if (block) {
       if (!fclc_load(argv[i], block)) bad++;
     } else {

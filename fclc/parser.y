@@ -31,12 +31,12 @@ static void yyerror(YYLTYPE *loc, yyscan_t scanner, Parser *p, const char *msg) 
     const char *at = strstr(msg, kinds[k]);
     if (!at) continue;
     size_t head = (size_t)(at - msg) + strlen(kinds[k]);
-    diag_error(*loc, "%.*s '%s'%s", (int)head, msg, p->last_text, msg + head);
+    fclc_diag_error(*loc, "%.*s '%s'%s", (int)head, msg, p->last_text, msg + head);
     return;
   }
   if (strcmp(msg, "memory exhausted") == 0)
     msg = "nested too deeply for the parser (its stack holds 10000 levels)";
-  diag_error(*loc, "%s", msg);
+  fclc_diag_error(*loc, "%s", msg);
 }
 static const List NOLIST;
 }
@@ -103,14 +103,14 @@ static const List NOLIST;
 
 file
   : %empty
-  | file fblock       { list_push(p, &p->fblocks, $2); }
+  | file fblock       { fclc_list_push(p, &p->fblocks, $2); }
   | file error        /* skip to the next FUNCTION_BLOCK */
   ;
 
 /* function_block_declaration ::= FUNCTION_BLOCK [name] {declaration} END_FUNCTION_BLOCK */
 fblock
   : FUNCTION_BLOCK opt_ident decls END_FUNCTION_BLOCK
-                      { $$ = ast_fblock(p, @1, $2, @2, $3); }
+                      { $$ = fclc_ast_fblock(p, @1, $2, @2, $3); }
   ;
 
 opt_ident
@@ -120,21 +120,21 @@ opt_ident
 
 decls
   : %empty            { $$ = NOLIST; }
-  | decls decl        { $$ = $1; if ($2) list_push(p, &$$, $2); }
+  | decls decl        { $$ = $1; if ($2) fclc_list_push(p, &$$, $2); }
   ;
 
 decl
   : var_block
   | io_block
   | rule_block
-  | OPTION_BLOCK      { $$ = ast_block(p, BK_OPTION, @1, NULL, @1, NOLIST); }
+  | OPTION_BLOCK      { $$ = fclc_ast_block(p, BK_OPTION, @1, NULL, @1, NOLIST); }
   | error             { $$ = NULL; }
   ;
 
 /* VAR_INPUT name : REAL; [RANGE := (lo .. hi);] ... END_VAR */
 var_block
   : var_kw var_items END_VAR
-                      { $$ = ast_block(p, $1, @1, NULL, @1, $2); }
+                      { $$ = fclc_ast_block(p, $1, @1, NULL, @1, $2); }
   ;
 
 var_kw
@@ -146,17 +146,17 @@ var_kw
 var_items
   : %empty            { $$ = NOLIST; }
   | var_items var_names ':' IDENT opt_range ';'
-                      { $$ = $1; ast_var_items(p, &$$, $2, $4, @4, $5); }
+                      { $$ = $1; fclc_ast_var_items(p, &$$, $2, $4, @4, $5); }
   | var_items range_spec opt_semi
-                      { $$ = $1; list_push(p, &$$, $2); }
+                      { $$ = $1; fclc_list_push(p, &$$, $2); }
   | var_items error ';'
                       { $$ = $1; }
   ;
 
 var_names
-  : IDENT             { $$ = NOLIST; list_push(p, &$$, ast_name(p, @1, $1)); }
+  : IDENT             { $$ = NOLIST; fclc_list_push(p, &$$, fclc_ast_name(p, @1, $1)); }
   | var_names ',' IDENT
-                      { $$ = $1; list_push(p, &$$, ast_name(p, @3, $3)); }
+                      { $$ = $1; fclc_list_push(p, &$$, fclc_ast_name(p, @3, $3)); }
   ;
 
 opt_range
@@ -167,7 +167,7 @@ opt_range
 /* RANGE := (lo .. hi) */
 range_spec
   : RANGE opt_assign '(' signed DOTS signed ')'
-                      { $$ = ast_range(p, @$, $4, $6); }
+                      { $$ = fclc_ast_range(p, @$, $4, $6); }
   ;
 
 opt_assign: %empty | ASSIGN ;
@@ -177,124 +177,124 @@ opt_semi: %empty | ';' ;
  * METHOD | DEFAULT | ACCU} END_DEFUZZIFY: sema.c says which fits where. */
 io_block
   : FUZZIFY IDENT io_items END_FUZZIFY
-                      { $$ = ast_block(p, BK_FUZZIFY, @1, $2, @2, $3); }
+                      { $$ = fclc_ast_block(p, BK_FUZZIFY, @1, $2, @2, $3); }
   | DEFUZZIFY IDENT io_items END_DEFUZZIFY
-                      { $$ = ast_block(p, BK_DEFUZZIFY, @1, $2, @2, $3); }
+                      { $$ = fclc_ast_block(p, BK_DEFUZZIFY, @1, $2, @2, $3); }
   ;
 
 io_items
   : %empty            { $$ = NOLIST; }
-  | io_items io_item  { $$ = $1; if ($2) list_push(p, &$$, $2); }
+  | io_items io_item  { $$ = $1; if ($2) fclc_list_push(p, &$$, $2); }
   ;
 
 io_item
   : term_item
   | range_spec opt_semi
   | METHOD ':' IDENT opt_semi
-                      { $$ = ast_setting(p, IT_METHOD, @1, $3, @3); }
+                      { $$ = fclc_ast_setting(p, IT_METHOD, @1, $3, @3); }
   | default_item
   | ACCU ':' IDENT opt_semi
-                      { $$ = ast_setting(p, IT_ACCU, @1, $3, @3); }
+                      { $$ = fclc_ast_setting(p, IT_ACCU, @1, $3, @3); }
   | error             { $$ = NULL; }
   ;
 
 /* DEFAULT := number | nan | NC [| NC]   (jFuzzyLogic also reads `DEFAULT = 0`) */
 default_item
   : DEFAULT default_assign default_value opt_nc opt_semi
-                      { $$ = ast_default(p, @1, $3, $4 ? $4->s : NULL, $4 ? $4->loc : @3); }
+                      { $$ = fclc_ast_default(p, @1, $3, $4 ? $4->s : NULL, $4 ? $4->loc : @3); }
   ;
 
 default_assign: ASSIGN | '=' ;
 
 default_value
   : signed
-  | IDENT             { $$ = ast_ident(p, @1, $1); }
+  | IDENT             { $$ = fclc_ast_ident(p, @1, $1); }
   ;
 
 opt_nc
   : %empty            { $$ = NULL; }
-  | '|' IDENT         { $$ = ast_name(p, @2, $2); }
+  | '|' IDENT         { $$ = fclc_ast_name(p, @2, $2); }
   ;
 
 /* TERM name := membership_function ; */
 term_item
   : TERM IDENT ASSIGN term_value opt_semi
-                      { $$ = ast_term(p, @1, $2, @2, $4); }
+                      { $$ = fclc_ast_term(p, @1, $2, @2, $4); }
   ;
 
 term_value
-  : points            { $$ = ast_tv(p, TV_POINTS, @$, NULL, @$, $1, NULL); }
-  | IDENT atoms       { $$ = ast_tv(p, TV_SHAPE, @$, $1, @1, $2, NULL); }
-  | IDENT points      { $$ = ast_tv(p, TV_SHAPE_POINTS, @$, $1, @1, $2, NULL); }
-  | signed            { List l = NOLIST; list_push(p, &l, $1);
-                        $$ = ast_tv(p, TV_NUMBER, @$, NULL, @$, l, NULL); }
-  | FUNCTION fexpr    { $$ = ast_tv(p, TV_FUNCTION, @$, NULL, @1, NOLIST, $2); }
+  : points            { $$ = fclc_ast_tv(p, TV_POINTS, @$, NULL, @$, $1, NULL); }
+  | IDENT atoms       { $$ = fclc_ast_tv(p, TV_SHAPE, @$, $1, @1, $2, NULL); }
+  | IDENT points      { $$ = fclc_ast_tv(p, TV_SHAPE_POINTS, @$, $1, @1, $2, NULL); }
+  | signed            { List l = NOLIST; fclc_list_push(p, &l, $1);
+                        $$ = fclc_ast_tv(p, TV_NUMBER, @$, NULL, @$, l, NULL); }
+  | FUNCTION fexpr    { $$ = fclc_ast_tv(p, TV_FUNCTION, @$, NULL, @1, NOLIST, $2); }
   ;
 
 atoms
   : %empty            { $$ = NOLIST; }
-  | atoms atom        { $$ = $1; list_push(p, &$$, $2); }
+  | atoms atom        { $$ = $1; fclc_list_push(p, &$$, $2); }
   ;
 
 atom
   : signed
-  | IDENT             { $$ = ast_ident(p, @1, $1); }
+  | IDENT             { $$ = fclc_ast_ident(p, @1, $1); }
   ;
 
 signed
-  : NUMBER            { $$ = ast_number(p, @$, $1, false); }
-  | '-' NUMBER        { $$ = ast_number(p, @$, $2, true); }
-  | '+' NUMBER        { $$ = ast_number(p, @$, $2, false); }
+  : NUMBER            { $$ = fclc_ast_number(p, @$, $1, false); }
+  | '-' NUMBER        { $$ = fclc_ast_number(p, @$, $2, true); }
+  | '+' NUMBER        { $$ = fclc_ast_number(p, @$, $2, false); }
   ;
 
 points
   : point
-  | points point      { $$ = $1; list_push(p, &$$, $2.head->item);
-                        list_push(p, &$$, $2.tail->item); }
+  | points point      { $$ = $1; fclc_list_push(p, &$$, $2.head->item);
+                        fclc_list_push(p, &$$, $2.tail->item); }
   ;
 
 point
   : '(' atom ',' atom ')'
-                      { $$ = NOLIST; list_push(p, &$$, $2); list_push(p, &$$, $4); }
+                      { $$ = NOLIST; fclc_list_push(p, &$$, $2); fclc_list_push(p, &$$, $4); }
   ;
 
 /* Sugeno FUNCTION expressions: parsed so sema.c can fold the linear ones. */
 fexpr
-  : NUMBER            { $$ = ast_fexpr(p, 'n', @$, NULL, NULL, $1, NULL); }
-  | IDENT             { $$ = ast_fexpr(p, 'i', @$, NULL, NULL, 0, $1); }
+  : NUMBER            { $$ = fclc_ast_fexpr(p, 'n', @$, NULL, NULL, $1, NULL); }
+  | IDENT             { $$ = fclc_ast_fexpr(p, 'i', @$, NULL, NULL, 0, $1); }
   | IDENT '(' fexpr ')'
-                      { $$ = ast_fexpr(p, 'c', @$, $3, NULL, 0, $1); }
+                      { $$ = fclc_ast_fexpr(p, 'c', @$, $3, NULL, 0, $1); }
   | '(' fexpr ')'     { $$ = $2; }
   | '-' fexpr %prec UMINUS
-                      { $$ = ast_fexpr(p, 'u', @$, $2, NULL, 0, NULL); }
-  | fexpr '+' fexpr   { $$ = ast_fexpr(p, '+', @$, $1, $3, 0, NULL); }
-  | fexpr '-' fexpr   { $$ = ast_fexpr(p, '-', @$, $1, $3, 0, NULL); }
-  | fexpr '*' fexpr   { $$ = ast_fexpr(p, '*', @$, $1, $3, 0, NULL); }
-  | fexpr '/' fexpr   { $$ = ast_fexpr(p, '/', @$, $1, $3, 0, NULL); }
-  | fexpr '%' fexpr   { $$ = ast_fexpr(p, '%', @$, $1, $3, 0, NULL); }
-  | fexpr '^' fexpr   { $$ = ast_fexpr(p, '^', @$, $1, $3, 0, NULL); }
+                      { $$ = fclc_ast_fexpr(p, 'u', @$, $2, NULL, 0, NULL); }
+  | fexpr '+' fexpr   { $$ = fclc_ast_fexpr(p, '+', @$, $1, $3, 0, NULL); }
+  | fexpr '-' fexpr   { $$ = fclc_ast_fexpr(p, '-', @$, $1, $3, 0, NULL); }
+  | fexpr '*' fexpr   { $$ = fclc_ast_fexpr(p, '*', @$, $1, $3, 0, NULL); }
+  | fexpr '/' fexpr   { $$ = fclc_ast_fexpr(p, '/', @$, $1, $3, 0, NULL); }
+  | fexpr '%' fexpr   { $$ = fclc_ast_fexpr(p, '%', @$, $1, $3, 0, NULL); }
+  | fexpr '^' fexpr   { $$ = fclc_ast_fexpr(p, '^', @$, $1, $3, 0, NULL); }
   ;
 
 /* RULEBLOCK [name] {AND | OR | ACT | ACCU | RULE} END_RULEBLOCK */
 rule_block
   : RULEBLOCK opt_ident rb_items END_RULEBLOCK
-                      { $$ = ast_block(p, BK_RULEBLOCK, @1, $2, $2 ? @2 : @1, $3); }
+                      { $$ = fclc_ast_block(p, BK_RULEBLOCK, @1, $2, $2 ? @2 : @1, $3); }
   ;
 
 rb_items
   : %empty            { $$ = NOLIST; }
-  | rb_items rb_item  { $$ = $1; if ($2) list_push(p, &$$, $2); }
+  | rb_items rb_item  { $$ = $1; if ($2) fclc_list_push(p, &$$, $2); }
   ;
 
 rb_item
   : AND_DEF ':' IDENT opt_semi
-                      { $$ = ast_setting(p, IT_AND, @1, $3, @3); }
+                      { $$ = fclc_ast_setting(p, IT_AND, @1, $3, @3); }
   | OR ':' IDENT opt_semi
-                      { $$ = ast_setting(p, IT_OR, @1, $3, @3); }
+                      { $$ = fclc_ast_setting(p, IT_OR, @1, $3, @3); }
   | ACT ':' IDENT opt_semi
-                      { $$ = ast_setting(p, IT_ACT, @1, $3, @3); }
+                      { $$ = fclc_ast_setting(p, IT_ACT, @1, $3, @3); }
   | ACCU ':' IDENT opt_semi
-                      { $$ = ast_setting(p, IT_ACCU, @1, $3, @3); }
+                      { $$ = fclc_ast_setting(p, IT_ACCU, @1, $3, @3); }
   | rule
   | error             { $$ = NULL; }
   ;
@@ -302,41 +302,41 @@ rb_item
 /* RULE n : IF condition THEN conclusion {, conclusion} [WITH w] [;] */
 rule
   : RULE rule_name ':' IF cond THEN concls opt_with opt_semi
-                      { $$ = ast_rule(p, @1, $2, $5, $7, $8); }
+                      { $$ = fclc_ast_rule(p, @1, $2, $5, $7, $8); }
   ;
 
 rule_name
-  : NUMBER            { $$ = ast_number(p, @1, $1, false); }
-  | IDENT             { $$ = ast_ident(p, @1, $1); }
+  : NUMBER            { $$ = fclc_ast_number(p, @1, $1, false); }
+  | IDENT             { $$ = fclc_ast_ident(p, @1, $1); }
   ;
 
 cond
-  : cond OR cond      { $$ = ast_cond(p, C_OR, @$, @2, $1, $3); }
-  | cond AND cond     { $$ = ast_cond(p, C_AND, @$, @2, $1, $3); }
-  | NOT cond          { $$ = ast_cond(p, C_NOT, @$, @1, $2, NULL); }
-  | '(' cond ')'      { $$ = ast_paren($2, @$); }
-  | IDENT IS words    { $$ = ast_is(p, @$, $1, @1, $3); }
+  : cond OR cond      { $$ = fclc_ast_cond(p, C_OR, @$, @2, $1, $3); }
+  | cond AND cond     { $$ = fclc_ast_cond(p, C_AND, @$, @2, $1, $3); }
+  | NOT cond          { $$ = fclc_ast_cond(p, C_NOT, @$, @1, $2, NULL); }
+  | '(' cond ')'      { $$ = fclc_ast_paren($2, @$); }
+  | IDENT IS words    { $$ = fclc_ast_is(p, @$, $1, @1, $3); }
   ;
 
 /* hedges, then the term: `very good`, `NOT high`, `not extremely Old` */
 words
-  : word              { $$ = NOLIST; list_push(p, &$$, $1); }
-  | words word        { $$ = $1; list_push(p, &$$, $2); }
+  : word              { $$ = NOLIST; fclc_list_push(p, &$$, $1); }
+  | words word        { $$ = $1; fclc_list_push(p, &$$, $2); }
   ;
 
 word
-  : IDENT             { $$ = ast_name(p, @1, $1); }
-  | NOT               { $$ = ast_name(p, @1, "not"); }
+  : IDENT             { $$ = fclc_ast_name(p, @1, $1); }
+  | NOT               { $$ = fclc_ast_name(p, @1, "not"); }
   ;
 
 concls
-  : concl             { $$ = NOLIST; list_push(p, &$$, $1); }
-  | concls ',' concl  { $$ = $1; list_push(p, &$$, $3); }
-  | concls AND concl  { $$ = $1; list_push(p, &$$, $3); }
+  : concl             { $$ = NOLIST; fclc_list_push(p, &$$, $1); }
+  | concls ',' concl  { $$ = $1; fclc_list_push(p, &$$, $3); }
+  | concls AND concl  { $$ = $1; fclc_list_push(p, &$$, $3); }
   ;
 
 concl
-  : IDENT IS words    { $$ = ast_is(p, @$, $1, @1, $3); }
+  : IDENT IS words    { $$ = fclc_ast_is(p, @$, $1, @1, $3); }
   ;
 
 opt_with

@@ -214,7 +214,7 @@ typedef struct {
   VEC(Loc) concl_locs;
   int ninputs;
   bool any_param_var;
-  int errors0;          /* diag_errors() when this block began */
+  int errors0;          /* fclc_diag_errors() when this block began */
   int32_t *term_ix;     /* terms by (variable, name): see find_term */
   size_t term_ix_cap;
 } Sema;
@@ -230,7 +230,7 @@ static void note_guess_var(Sema *s, const char *name) {
   for (size_t i = 0; i < s->vars.n; i++) guess(&g, s->vars.v[i].name);
   if (g.best) {
     int v = find_var(s, g.best);
-    diag_note(s->vars.v[v].loc, "did you mean '%s'?", g.best);
+    fclc_diag_note(s->vars.v[v].loc, "did you mean '%s'?", g.best);
   }
 }
 
@@ -255,7 +255,7 @@ static void term_ix_put(Sema *s, int ti) {
 static void index_term(Sema *s) {
   if (2 * s->terms.n > s->term_ix_cap) { /* grow, and put the others in again */
     s->term_ix_cap = s->term_ix_cap ? 2 * s->term_ix_cap : 64;
-    s->term_ix = arena_alloc(s->a, s->term_ix_cap * sizeof *s->term_ix);
+    s->term_ix = fclc_arena_alloc(s->a, s->term_ix_cap * sizeof *s->term_ix);
     for (size_t i = 0; i < s->term_ix_cap; i++) s->term_ix[i] = -1;
     for (size_t i = 0; i + 1 < s->terms.n; i++) term_ix_put(s, (int)i);
   }
@@ -291,12 +291,12 @@ static void declare_vars(Sema *s) {
       if (it->kind == IT_RANGE) {
         /* jFuzzyLogic: `x : REAL; RANGE := (0 .. 10);` belongs to x */
         if (!last) {
-          diag_error(it->loc, "RANGE before any variable declaration");
+          fclc_diag_error(it->loc, "RANGE before any variable declaration");
           continue;
         }
         if (last->has_range) {
-          diag_error(it->loc, "second RANGE for variable '%s'", last->name);
-          diag_note(last->range_loc, "the first RANGE is here");
+          fclc_diag_error(it->loc, "second RANGE for variable '%s'", last->name);
+          fclc_diag_note(last->range_loc, "the first RANGE is here");
           continue;
         }
         last->has_range = true;
@@ -308,13 +308,13 @@ static void declare_vars(Sema *s) {
       bool dup = false;
       for (size_t i = 0; i < decl.n; i++)
         if (strcmp(decl.v[i].name, it->var.s) == 0) {
-          diag_error(it->var.loc, "duplicate variable '%s'", it->var.s);
-          diag_note(decl.v[i].loc, "'%s' was declared here", it->var.s);
+          fclc_diag_error(it->var.loc, "duplicate variable '%s'", it->var.s);
+          fclc_diag_note(decl.v[i].loc, "'%s' was declared here", it->var.s);
           dup = true;
           break;
         }
       if (!ieq(it->value.s, "REAL"))
-        diag_error(it->value.loc, "unsupported type '%s' for variable '%s' (only REAL)", it->value.s,
+        fclc_diag_error(it->value.loc, "unsupported type '%s' for variable '%s' (only REAL)", it->value.s,
                    it->var.s);
       if (dup) {
         last = NULL;
@@ -349,17 +349,17 @@ static bool param_of(Sema *s, const Atom *at, Param *out) {
   out->v = at->v;
   if (!at->id) return true;
   if (ieq(at->id, "nan") || ieq(at->id, "inf")) {
-    diag_error(at->loc, "parameter must be a finite number, not '%s'", at->id);
+    fclc_diag_error(at->loc, "parameter must be a finite number, not '%s'", at->id);
     return false;
   }
   int v = find_var(s, at->id);
   if (v < 0) {
-    diag_error(at->loc, "undefined variable '%s' in a term parameter", at->id);
+    fclc_diag_error(at->loc, "undefined variable '%s' in a term parameter", at->id);
     note_guess_var(s, at->id);
     return false;
   }
   if (s->vars.v[v].kind != FZ_VAR_INPUT) {
-    diag_error(at->loc, "a term parameter may name an input, not %s '%s'",
+    fclc_diag_error(at->loc, "a term parameter may name an input, not %s '%s'",
                kind_name(s->vars.v[v].kind), at->id);
     return false;
   }
@@ -444,7 +444,7 @@ static void push_point(Sema *s, STerm *t, Param x, double y) {
 static bool check_order(const Param *p, int n, const char *shape) {
   for (int i = 1; i < n; i++)
     if (p[i - 1].var < 0 && p[i].var < 0 && p[i].v < p[i - 1].v) {
-      diag_error(p[i].loc, "%s parameters must not decrease: %g after %g", shape, p[i].v, p[i - 1].v);
+      fclc_diag_error(p[i].loc, "%s parameters must not decrease: %g after %g", shape, p[i].v, p[i - 1].v);
       return false;
     }
   return true;
@@ -458,12 +458,12 @@ static bool check_points(const STerm *t) {
   for (size_t i = 0; i < n; i++) {
     const Param *x = &t->params.v[2 * i], *y = &t->params.v[2 * i + 1];
     if (i > 0 && x->var < 0 && t->params.v[2 * i - 2].var < 0 && x->v < t->params.v[2 * i - 2].v) {
-      diag_error(x->loc, "x points not ascending: %g after %g in term '%s'", x->v,
+      fclc_diag_error(x->loc, "x points not ascending: %g after %g in term '%s'", x->v,
                  t->params.v[2 * i - 2].v, t->name);
       ok = false;
     }
     if (y->var < 0 && !(y->v >= 0 && y->v <= 1)) {
-      diag_error(y->loc, "membership %g outside [0, 1] in term '%s'", y->v, t->name);
+      fclc_diag_error(y->loc, "membership %g outside [0, 1] in term '%s'", y->v, t->name);
       ok = false;
     }
   }
@@ -575,7 +575,7 @@ static bool build_term(Sema *s, STerm *t, const TermDef *d, int var) {
     const char *why = NULL;
     Loc where = d->loc;
     if (!fold(s, d->fn, coef, &why, &where, 0)) {
-      diag_error(where, "unsupported FUNCTION term '%s': %s (only FUNCTION terms linear in the inputs are supported)",
+      fclc_diag_error(where, "unsupported FUNCTION term '%s': %s (only FUNCTION terms linear in the inputs are supported)",
                  t->name, why);
       return false;
     }
@@ -599,27 +599,27 @@ static bool build_term(Sema *s, STerm *t, const TermDef *d, int var) {
       VEC_PUSH(s->a, &t->params, p);
       return true;
     }
-    diag_error(d->shape.loc, "unknown shape '%s' for term '%s'", d->shape.s, t->name);
+    fclc_diag_error(d->shape.loc, "unknown shape '%s' for term '%s'", d->shape.s, t->name);
     Guess g = {d->shape.s, NULL, 0};
     for (size_t i = 0; i < sizeof spellings / sizeof *spellings; i++) guess(&g, spellings[i].name);
-    if (g.best) diag_note(d->shape.loc, "did you mean '%s'?", g.best);
+    if (g.best) fclc_diag_note(d->shape.loc, "did you mean '%s'?", g.best);
     return false;
   }
   t->shape = (uint8_t)sp->shape;
   t->orig = (uint8_t)sp->orig;
   bool wants_points = sp->how == SP_SINGLETONS;
   if (wants_points != (d->kind == TV_SHAPE_POINTS) && sp->how != SP_DISCRETE) {
-    diag_error(d->shape.loc, wants_points ? "'%s' takes (x, y) points" : "'%s' takes numbers, not (x, y) points",
+    fclc_diag_error(d->shape.loc, wants_points ? "'%s' takes (x, y) points" : "'%s' takes numbers, not (x, y) points",
                d->shape.s);
     return false;
   }
   if (sp->nparams >= 0 && nw != sp->nparams) {
-    diag_error(d->loc, "'%s' takes %d parameters, not %d%s", d->shape.s, sp->nparams, nw,
+    fclc_diag_error(d->loc, "'%s' takes %d parameters, not %d%s", d->shape.s, sp->nparams, nw,
                nw == sp->nparams + 1 ? " (a height parameter is not supported)" : "");
     return false;
   }
   if (sp->nparams == -2 && (nw == 0 || nw % 2)) {
-    diag_error(d->loc, "'%s' takes x y pairs, not %d numbers", d->shape.s, nw);
+    fclc_diag_error(d->loc, "'%s' takes x y pairs, not %d numbers", d->shape.s, nw);
     return false;
   }
   const Param *p = w.v;
@@ -646,7 +646,7 @@ static bool build_term(Sema *s, STerm *t, const TermDef *d, int var) {
     return true;
   case SP_RAMP: /* rising when start < end, falling when start > end */
     if (p[0].var >= 0 || p[1].var >= 0) {
-      diag_error(d->loc, "'Ramp' parameters must be numbers (its direction depends on them)");
+      fclc_diag_error(d->loc, "'Ramp' parameters must be numbers (its direction depends on them)");
       return false;
     }
     if (p[0].v < p[1].v) {
@@ -665,13 +665,13 @@ static bool build_term(Sema *s, STerm *t, const TermDef *d, int var) {
     return check_points(t);
   case SP_LINEAR:
     if (nw != s->ninputs && nw != s->ninputs + 1) {
-      diag_error(d->loc, "'Linear' takes one coefficient per input (%d) and an optional constant, not %d numbers",
+      fclc_diag_error(d->loc, "'Linear' takes one coefficient per input (%d) and an optional constant, not %d numbers",
                  s->ninputs, nw);
       return false;
     }
     for (int i = 0; i < nw; i++) {
       if (p[i].var >= 0) {
-        diag_error(p[i].loc, "'Linear' coefficients must be numbers");
+        fclc_diag_error(p[i].loc, "'Linear' coefficients must be numbers");
         return false;
       }
       VEC_PUSH(s->a, &t->params, p[i]);
@@ -682,7 +682,7 @@ static bool build_term(Sema *s, STerm *t, const TermDef *d, int var) {
       Param q = p[sp->map[i]];
       if (sp->scale[i] != 1) {
         if (q.var >= 0) {
-          diag_error(q.loc, "this parameter of '%s' must be a number", d->shape.s);
+          fclc_diag_error(q.loc, "this parameter of '%s' must be a number", d->shape.s);
           return false;
         }
         q.v *= sp->scale[i];
@@ -691,7 +691,7 @@ static bool build_term(Sema *s, STerm *t, const TermDef *d, int var) {
     }
     if (t->shape == FZ_SHAPE_GAUSSIANPRODUCT && p[0].var < 0 && p[2].var < 0 && p[0].v > p[2].v &&
         ieq(d->shape.s, "GAUSS2")) {
-      diag_error(p[2].loc, "GAUSS2 means must not decrease: %g after %g", p[2].v, p[0].v);
+      fclc_diag_error(p[2].loc, "GAUSS2 means must not decrease: %g after %g", p[2].v, p[0].v);
       return false;
     }
     (void)v;
@@ -809,8 +809,8 @@ static void clip_points(Sema *s, STerm *t, double lo, double hi) {
 
 static const Item *setting_once(const Item **slot, const Item *it, const char *what) {
   if (*slot) {
-    diag_error(it->loc, "%s given twice", what);
-    diag_note((*slot)->loc, "the first %s is here", what);
+    fclc_diag_error(it->loc, "%s given twice", what);
+    fclc_diag_note((*slot)->loc, "the first %s is here", what);
     return NULL;
   }
   return *slot = it;
@@ -821,20 +821,20 @@ static void read_io_block(Sema *s, const Block *b) {
   const char *kw = out ? "DEFUZZIFY" : "FUZZIFY";
   int vi = find_var(s, b->name.s);
   if (vi < 0) {
-    diag_error(b->name.loc, "%s of undefined variable '%s'", kw, b->name.s);
+    fclc_diag_error(b->name.loc, "%s of undefined variable '%s'", kw, b->name.s);
     note_guess_var(s, b->name.s);
     return;
   }
   SVar *v = &s->vars.v[vi];
   if (v->kind != (out ? FZ_VAR_OUTPUT : FZ_VAR_INPUT)) {
-    diag_error(b->name.loc, "%s of %s '%s' (%s)", kw, kind_name(v->kind), v->name,
+    fclc_diag_error(b->name.loc, "%s of %s '%s' (%s)", kw, kind_name(v->kind), v->name,
                out ? "DEFUZZIFY is for outputs" : "FUZZIFY is for inputs");
-    diag_note(v->loc, "'%s' was declared here", v->name);
+    fclc_diag_note(v->loc, "'%s' was declared here", v->name);
     return;
   }
   if (v->io) {
-    diag_error(b->name.loc, "second %s for variable '%s'", kw, v->name);
-    diag_note(v->io->name.loc, "the first is here");
+    fclc_diag_error(b->name.loc, "second %s for variable '%s'", kw, v->name);
+    fclc_diag_note(v->io->name.loc, "the first is here");
     return;
   }
   v->io = b;
@@ -846,8 +846,8 @@ static void read_io_block(Sema *s, const Block *b) {
       const TermDef *d = it->term;
       int dup = find_term(s, v, d->name.s);
       if (dup >= 0) {
-        diag_error(d->name.loc, "duplicate term '%s' for variable '%s'", d->name.s, v->name);
-        diag_note(s->terms.v[dup].loc, "'%s' was defined here", d->name.s);
+        fclc_diag_error(d->name.loc, "duplicate term '%s' for variable '%s'", d->name.s, v->name);
+        fclc_diag_note(s->terms.v[dup].loc, "'%s' was defined here", d->name.s);
         break;
       }
       STerm t = {0};
@@ -856,7 +856,7 @@ static void read_io_block(Sema *s, const Block *b) {
       t.var = vi;
       t.ok = build_term(s, &t, d, vi);
       if (t.ok && t.params.n > 65535) {
-        diag_error(d->loc, "term '%s' has too many points for the model (at most 32767)", t.name);
+        fclc_diag_error(d->loc, "term '%s' has too many points for the model (at most 32767)", t.name);
         t.ok = false;
       }
       VEC_PUSH(s->a, &s->terms, t);
@@ -867,8 +867,8 @@ static void read_io_block(Sema *s, const Block *b) {
     case IT_RANGE:
       if (!setting_once(&range, it, "RANGE")) break;
       if (v->has_range) {
-        diag_error(it->loc, "second RANGE for variable '%s'", v->name);
-        diag_note(v->range_loc, "the first RANGE is here");
+        fclc_diag_error(it->loc, "second RANGE for variable '%s'", v->name);
+        fclc_diag_note(v->range_loc, "the first RANGE is here");
         break;
       }
       v->has_range = true;
@@ -881,7 +881,7 @@ static void read_io_block(Sema *s, const Block *b) {
     case IT_ACCU: {
       const char *what = it->kind == IT_METHOD ? "METHOD" : it->kind == IT_DEFAULT ? "DEFAULT" : "ACCU";
       if (!out) {
-        diag_error(it->loc, "%s belongs in a DEFUZZIFY block, not in FUZZIFY", what);
+        fclc_diag_error(it->loc, "%s belongs in a DEFUZZIFY block, not in FUZZIFY", what);
         break;
       }
       setting_once(it->kind == IT_METHOD ? &v->method : it->kind == IT_DEFAULT ? &v->deflt : &v->accu, it,
@@ -900,7 +900,7 @@ static void finish_ranges(Sema *s) {
     SVar *v = &s->vars.v[i];
     if (v->has_range) {
       if (!(v->lo < v->hi)) {
-        diag_error(v->range_loc, "RANGE of '%s' is empty: min %g is not below max %g", v->name, v->lo, v->hi);
+        fclc_diag_error(v->range_loc, "RANGE of '%s' is empty: min %g is not below max %g", v->name, v->lo, v->hi);
         continue;
       }
     } else {
@@ -923,7 +923,7 @@ static void finish_ranges(Sema *s) {
           if (t->params.v[q].var >= 0) moving = true;
       }
       if (moving && v->kind == FZ_VAR_OUTPUT && v->io)
-        diag_warning(v->io->name.loc,
+        fclc_diag_warning(v->io->name.loc,
                      "output '%s' has no RANGE and terms whose parameters name inputs: its range [%g, %g] "
                      "is estimated from the constant ones only; give a RANGE",
                      v->name, lo, hi);
@@ -938,11 +938,11 @@ static void finish_ranges(Sema *s) {
       double a, b;
       if (!term_extent(t, &a, &b) || (a >= v->lo && b <= v->hi)) continue;
       if (t->shape == FZ_SHAPE_POINTS) {
-        diag_warning(t->loc, "term '%s' of output '%s' reaches outside its RANGE [%g, %g]; it is clipped",
+        fclc_diag_warning(t->loc, "term '%s' of output '%s' reaches outside its RANGE [%g, %g]; it is clipped",
                      t->name, v->name, v->lo, v->hi);
         clip_points(s, t, v->lo, v->hi);
       } else if (t->shape == FZ_SHAPE_SINGLETON || t->shape == FZ_SHAPE_SINGLETONS) {
-        diag_warning(t->loc, "term '%s' of output '%s' lies outside its RANGE [%g, %g]", t->name, v->name,
+        fclc_diag_warning(t->loc, "term '%s' of output '%s' lies outside its RANGE [%g, %g]", t->name, v->name,
                      v->lo, v->hi);
       }
     }
@@ -970,7 +970,7 @@ static void finish_outputs(Sema *s) {
          * WeightedAverage, also over Linear and Tsukamoto terms. */
         v->method_v = singletons ? FZ_METHOD_COGS : FZ_METHOD_WAVG;
         if (ieq(m, "COGF"))
-          diag_warning(ml, "METHOD COGF (jFuzzyLogic) is read as %s, the weighted average of the terms' values",
+          fclc_diag_warning(ml, "METHOD COGF (jFuzzyLogic) is read as %s, the weighted average of the terms' values",
                        singletons ? "COGS" : "WAVG");
       } else if (ieq(m, "COGSS")) {
         v->method_v = FZ_METHOD_WSUM;
@@ -979,24 +979,24 @@ static void finish_outputs(Sema *s) {
         for (k = 0; k < FZ_METHOD_COUNT; k++)
           if (ieq(method_names[k], m)) break;
         if (k == FZ_METHOD_COUNT) {
-          diag_error(ml, "unknown defuzzification METHOD '%s' (COG, COGS, COGF, COGSS, COA, LM, RM, MM)", m);
+          fclc_diag_error(ml, "unknown defuzzification METHOD '%s' (COG, COGS, COGF, COGSS, COA, LM, RM, MM)", m);
         } else {
           v->method_v = k;
           if (!points && k != FZ_METHOD_WAVG && k != FZ_METHOD_WSUM)
-            diag_error(ml, "METHOD %s cannot defuzzify the Linear or Constant terms of '%s' (use COGS)", m,
+            fclc_diag_error(ml, "METHOD %s cannot defuzzify the Linear or Constant terms of '%s' (use COGS)", m,
                        v->name);
         }
       }
     } else if (!points) {
       v->method_v = FZ_METHOD_WAVG;
     } else if (v->io) {
-      diag_remark(v->io->name.loc, "no METHOD for output '%s': COG is used", v->name);
+      fclc_diag_remark(v->io->name.loc, "no METHOD for output '%s': COG is used", v->name);
     }
 
     v->default_kind = FZ_DEFAULT_VALUE;
     v->default_v = 0;
     if (!v->deflt) {
-      if (v->io) diag_remark(v->io->name.loc, "no DEFAULT for output '%s': 0 is used when no rule fires", v->name);
+      if (v->io) fclc_diag_remark(v->io->name.loc, "no DEFAULT for output '%s': 0 is used when no rule fires", v->name);
       continue;
     }
     const Atom *d = &v->deflt->def;
@@ -1008,18 +1008,18 @@ static void finish_outputs(Sema *s) {
       v->default_kind = FZ_DEFAULT_NC;
       v->default_v = (double)NAN;
     } else if (d->id) {
-      diag_error(d->loc, "DEFAULT must be a number, nan or NC, not '%s'", d->id);
+      fclc_diag_error(d->loc, "DEFAULT must be a number, nan or NC, not '%s'", d->id);
       continue;
     } else {
       v->default_v = d->v;
       if (v->has_range && (d->v < v->lo || d->v > v->hi))
-        diag_error(d->loc, "DEFAULT %g of output '%s' is outside its RANGE [%g, %g]", d->v, v->name, v->lo,
+        fclc_diag_error(d->loc, "DEFAULT %g of output '%s' is outside its RANGE [%g, %g]", d->v, v->name, v->lo,
                    v->hi);
     }
     if (nc) {
       /* fuzzylite: `DEFAULT := nan | NC;` keeps the previous value, and the
        * value before '|' is taken while there is none */
-      if (!ieq(nc, "NC")) diag_error(v->deflt->def_nc.loc, "expected NC after '|', not '%s'", nc);
+      if (!ieq(nc, "NC")) fclc_diag_error(v->deflt->def_nc.loc, "expected NC after '|', not '%s'", nc);
       else v->default_kind = FZ_DEFAULT_NC;
     }
   }
@@ -1033,18 +1033,18 @@ static bool resolve_is(Sema *s, const Cond *c, bool premise, uint16_t *var, uint
                        uint8_t *hedges) {
   int vi = find_var(s, c->var.s);
   if (vi < 0) {
-    diag_error(c->var.loc, "undefined variable '%s'", c->var.s);
+    fclc_diag_error(c->var.loc, "undefined variable '%s'", c->var.s);
     note_guess_var(s, c->var.s);
     return false;
   }
   SVar *v = &s->vars.v[vi];
   if (premise && v->kind != FZ_VAR_INPUT) {
-    diag_error(c->var.loc, "rule premise tests %s '%s'; only inputs may be tested%s", kind_name(v->kind), v->name,
+    fclc_diag_error(c->var.loc, "rule premise tests %s '%s'; only inputs may be tested%s", kind_name(v->kind), v->name,
                v->kind == FZ_VAR_OUTPUT ? " (rules chained through outputs are not supported)" : "");
     return false;
   }
   if (!premise && v->kind != FZ_VAR_OUTPUT) {
-    diag_error(c->var.loc, "rule concludes %s '%s'; only outputs may be concluded", kind_name(v->kind), v->name);
+    fclc_diag_error(c->var.loc, "rule concludes %s '%s'; only outputs may be concluded", kind_name(v->kind), v->name);
     return false;
   }
   const Name *last = c->words.tail->item;
@@ -1059,16 +1059,16 @@ static bool resolve_is(Sema *s, const Cond *c, bool premise, uint16_t *var, uint
   }
   if (ti < 0) {
     if (find_hedge(last->s) >= 0 && c->words.n > 0)
-      diag_error(last->loc, "hedge '%s' needs a term of variable '%s' after it", last->s, v->name);
+      fclc_diag_error(last->loc, "hedge '%s' needs a term of variable '%s' after it", last->s, v->name);
     else
-      diag_error(last->loc, "undefined term '%s' for variable '%s'", last->s, v->name);
+      fclc_diag_error(last->loc, "undefined term '%s' for variable '%s'", last->s, v->name);
     Guess g = {last->s, NULL, 0};
     for (size_t k = 0; k < v->terms.n; k++) guess(&g, s->terms.v[v->terms.v[k]].name);
-    if (g.best) diag_note(s->terms.v[find_term(s, v, g.best)].loc, "did you mean '%s'?", g.best);
+    if (g.best) fclc_diag_note(s->terms.v[find_term(s, v, g.best)].loc, "did you mean '%s'?", g.best);
     return false;
   }
   if (nhedges > FZ_MAX_HEDGES) {
-    diag_error(c->var.loc, "too many hedges (at most %d)", FZ_MAX_HEDGES);
+    fclc_diag_error(c->var.loc, "too many hedges (at most %d)", FZ_MAX_HEDGES);
     return false;
   }
   bool ok = true;
@@ -1080,7 +1080,7 @@ static bool resolve_is(Sema *s, const Cond *c, bool premise, uint16_t *var, uint
       const Name *w = n->item;
       int h = find_hedge(w->s);
       if (h < 0) {
-        diag_error(w->loc, "unknown hedge '%s' (not, very, somewhat, extremely, seldom, any)", w->s);
+        fclc_diag_error(w->loc, "unknown hedge '%s' (not, very, somewhat, extremely, seldom, any)", w->s);
         ok = false;
       }
       hedges[nhedges - 1 - k] = (uint8_t)(h < 0 ? 0 : h); /* innermost first */
@@ -1111,7 +1111,7 @@ static bool compile_cond(Sema *s, const Cond *c) {
   case C_OR: {
     /* jFuzzyLogic reads `a OR b AND c` left to right as (a OR b) AND c */
     if (c->kind == C_OR && c->r->kind == C_AND && !c->r->paren)
-      diag_warning(c->op_loc,
+      fclc_diag_warning(c->op_loc,
                    "'OR' before an unparenthesised 'AND': this reads a OR (b AND c), jFuzzyLogic reads (a OR b) AND c; "
                    "add parentheses");
     bool ok = compile_cond(s, c->l);
@@ -1163,8 +1163,8 @@ static void check_rule_pairs(Sema *s, const SBlock *b, int bi) {
   if (n < 2) return;
   size_t cap = 1;
   while (cap < 2 * (size_t)n) cap <<= 1;
-  int32_t *slot = arena_alloc(s->a, cap * sizeof *slot);
-  int32_t *next = arena_alloc(s->a, n * sizeof *next);
+  int32_t *slot = fclc_arena_alloc(s->a, cap * sizeof *slot);
+  int32_t *next = fclc_arena_alloc(s->a, n * sizeof *next);
   for (size_t i = 0; i < cap; i++) slot[i] = -1;
   for (uint32_t i = 0; i < n; i++) {
     const SRule *r = &s->rules.v[b->first_rule + i];
@@ -1183,13 +1183,13 @@ static void check_rule_pairs(Sema *s, const SBlock *b, int bi) {
           char lr[40], lq[40];
           bool same = x->term == y->term && x->nhedges == y->nhedges && !memcmp(x->hedges, y->hedges, x->nhedges);
           if (same)
-            diag_warning(r->loc, "duplicate rule: %s repeats %s ('%s' is '%s')", rule_label(lr, sizeof lr, r),
+            fclc_diag_warning(r->loc, "duplicate rule: %s repeats %s ('%s' is '%s')", rule_label(lr, sizeof lr, r),
                          rule_label(lq, sizeof lq, q), s->vars.v[x->var].name, s->terms.v[x->term].name);
           else
-            diag_warning(r->loc, "conflicting rules: %s concludes '%s' is '%s', but %s with the same premise concludes '%s'",
+            fclc_diag_warning(r->loc, "conflicting rules: %s concludes '%s' is '%s', but %s with the same premise concludes '%s'",
                          rule_label(lr, sizeof lr, r), s->vars.v[x->var].name, s->terms.v[x->term].name,
                          rule_label(lq, sizeof lq, q), s->terms.v[y->term].name);
-          diag_note(q->loc, "the earlier rule is here");
+          fclc_diag_note(q->loc, "the earlier rule is here");
           reported = true;
         }
     }
@@ -1211,8 +1211,8 @@ static int number_seen(Sema *s, NumberSet *ns, uint32_t number, int rule) {
   if (2 * (ns->n + 1) > ns->cap) {
     NumberSet bigger = {0};
     bigger.cap = ns->cap ? 2 * ns->cap : 64;
-    bigger.key = arena_alloc(s->a, bigger.cap * sizeof *bigger.key);
-    bigger.rule = arena_alloc(s->a, bigger.cap * sizeof *bigger.rule);
+    bigger.key = fclc_arena_alloc(s->a, bigger.cap * sizeof *bigger.key);
+    bigger.rule = fclc_arena_alloc(s->a, bigger.cap * sizeof *bigger.rule);
     for (size_t i = 0; i < bigger.cap; i++) bigger.rule[i] = -1;
     for (size_t i = 0; i < ns->cap; i++)
       if (ns->rule[i] >= 0) number_seen(s, &bigger, ns->key[i], ns->rule[i]);
@@ -1245,19 +1245,19 @@ static void read_rule_block(Sema *s, const Block *b) {
     case IT_AND:
       if (!setting_once(&and_it, it, "AND")) break;
       if (!(and_op = find_op(and_names, sizeof and_names / sizeof *and_names, it->value.s)))
-        diag_error(it->value.loc, "unknown AND operator '%s' (MIN, PROD, BDIF, EPROD, HPROD, DPROD, NMIN)",
+        fclc_diag_error(it->value.loc, "unknown AND operator '%s' (MIN, PROD, BDIF, EPROD, HPROD, DPROD, NMIN)",
                    it->value.s);
       break;
     case IT_OR:
       if (!setting_once(&or_it, it, "OR")) break;
       if (!(or_op = find_op(or_names, sizeof or_names / sizeof *or_names, it->value.s)))
-        diag_error(it->value.loc, "unknown OR operator '%s' (MAX, ASUM, BSUM, ESUM, HSUM, DSUM, NMAX, NSUM)",
+        fclc_diag_error(it->value.loc, "unknown OR operator '%s' (MAX, ASUM, BSUM, ESUM, HSUM, DSUM, NMAX, NSUM)",
                    it->value.s);
       break;
     case IT_ACT: {
       if (!setting_once(&act_it, it, "ACT")) break;
       const OpName *o = find_op(and_names, sizeof and_names / sizeof *and_names, it->value.s);
-      if (!o) diag_error(it->value.loc, "unknown ACT operator '%s' (MIN, PROD or another t-norm)", it->value.s);
+      if (!o) fclc_diag_error(it->value.loc, "unknown ACT operator '%s' (MIN, PROD or another t-norm)", it->value.s);
       else blk.act = o->op;
       break;
     }
@@ -1266,9 +1266,9 @@ static void read_rule_block(Sema *s, const Block *b) {
       const OpName *o = find_op(or_names, sizeof or_names / sizeof *or_names, it->value.s);
       if (!o) {
         if (ieq(it->value.s, "SUM"))
-          diag_error(it->value.loc, "ACCU SUM (jFuzzyLogic's unbounded sum) is not supported; use BSUM or NSUM");
+          fclc_diag_error(it->value.loc, "ACCU SUM (jFuzzyLogic's unbounded sum) is not supported; use BSUM or NSUM");
         else
-          diag_error(it->value.loc, "unknown ACCU operator '%s' (MAX, BSUM, NSUM, ASUM, ...)", it->value.s);
+          fclc_diag_error(it->value.loc, "unknown ACCU operator '%s' (MAX, BSUM, NSUM, ASUM, ...)", it->value.s);
         blk.accu = NULL;
       } else {
         blk.accu_v = o->op;
@@ -1284,7 +1284,7 @@ static void read_rule_block(Sema *s, const Block *b) {
       ordinal++;
       if (!ru->name.id) {
         if (ru->name.v != floor(ru->name.v) || !(ru->name.v >= 0 && ru->name.v <= 4294967295.0))
-          diag_error(ru->name.loc, "rule number must be a whole number from 0 to 4294967295, not %g",
+          fclc_diag_error(ru->name.loc, "rule number must be a whole number from 0 to 4294967295, not %g",
                      ru->name.v);
         else
           r.number = (uint32_t)ru->name.v; /* cast only what fits: anything else is undefined */
@@ -1294,7 +1294,7 @@ static void read_rule_block(Sema *s, const Block *b) {
       }
       if (ru->has_weight) {
         if (ru->weight.id || !(ru->weight.v >= 0 && ru->weight.v <= 1))
-          diag_error(ru->weight.loc, "rule weight must be a number in [0, 1]");
+          fclc_diag_error(ru->weight.loc, "rule weight must be a number in [0, 1]");
         else
           r.weight = ru->weight.v;
       }
@@ -1311,23 +1311,23 @@ static void read_rule_block(Sema *s, const Block *b) {
         }
         for (size_t j = r.first_concl; j < s->concls.n; j++)
           if (s->concls.v[j].var == k.var) {
-            diag_warning(c->var.loc, "rule concludes '%s' twice", c->var.s);
-            diag_note(s->concl_locs.v[j], "the first conclusion is here");
+            fclc_diag_warning(c->var.loc, "rule concludes '%s' twice", c->var.s);
+            fclc_diag_note(s->concl_locs.v[j], "the first conclusion is here");
           }
         VEC_PUSH(s->a, &s->concls, k);
         VEC_PUSH(s->a, &s->concl_locs, c->var.loc);
       }
       r.nconcl = (uint32_t)s->concls.n - r.first_concl;
       if (r.nconcl > 65535) {
-        diag_error(ru->loc, "rule has too many conclusions for the model (at most 65535)");
+        fclc_diag_error(ru->loc, "rule has too many conclusions for the model (at most 65535)");
         ok = false;
       }
       if (!ok) break;
       if (r.numbered) {
         int j = number_seen(s, &numbers, r.number, (int)s->rules.n);
         if (j >= 0) {
-          diag_warning(ru->name.loc, "rule number %u used twice", (unsigned)r.number);
-          diag_note(s->rules.v[j].loc, "the first rule %u is here", (unsigned)r.number);
+          fclc_diag_warning(ru->name.loc, "rule number %u used twice", (unsigned)r.number);
+          fclc_diag_note(s->rules.v[j].loc, "the first rule %u is here", (unsigned)r.number);
         }
       }
       VEC_PUSH(s->a, &s->rules, r);
@@ -1351,7 +1351,7 @@ static void read_rule_block(Sema *s, const Block *b) {
                                   and_it->loc.first_column > or_it->loc.first_column)
                              ? and_op
                              : or_op;
-    diag_warning(last == and_op ? and_it->loc : or_it->loc,
+    fclc_diag_warning(last == and_op ? and_it->loc : or_it->loc,
                  "AND %s and OR %s are not De Morgan partners; jFuzzyLogic would pair %s with %s", tnorm_names[blk.and_op],
                  snorm_names[blk.or_op], last->name,
                  last == and_op ? snorm_names[and_op->dual] : tnorm_names[or_op->dual]);
@@ -1359,7 +1359,7 @@ static void read_rule_block(Sema *s, const Block *b) {
   if (!act_it) blk.act = FZ_TNORM_MIN;
   blk.nrules = (uint32_t)s->rules.n - blk.first_rule;
   VEC_PUSH(s->a, &s->blocks, blk);
-  if (diag_errors() == s->errors0) check_rule_pairs(s, &s->blocks.v[bi], bi);
+  if (fclc_diag_errors() == s->errors0) check_rule_pairs(s, &s->blocks.v[bi], bi);
 }
 
 /* Each output's ACCU: from its DEFUZZIFY, else from the rule blocks that
@@ -1373,9 +1373,9 @@ static void finish_accu(Sema *s) {
       own = find_op(or_names, sizeof or_names / sizeof *or_names, v->accu->value.s);
       if (!own) {
         if (ieq(v->accu->value.s, "SUM"))
-          diag_error(v->accu->value.loc, "ACCU SUM (jFuzzyLogic's unbounded sum) is not supported; use BSUM or NSUM");
+          fclc_diag_error(v->accu->value.loc, "ACCU SUM (jFuzzyLogic's unbounded sum) is not supported; use BSUM or NSUM");
         else
-          diag_error(v->accu->value.loc, "unknown ACCU operator '%s' (MAX, BSUM, NSUM, ASUM, ...)", v->accu->value.s);
+          fclc_diag_error(v->accu->value.loc, "unknown ACCU operator '%s' (MAX, BSUM, NSUM, ASUM, ...)", v->accu->value.s);
         continue;
       }
       v->accu_v = own->op;
@@ -1390,13 +1390,13 @@ static void finish_accu(Sema *s) {
           if (s->concls.v[s->rules.v[r].first_concl + c].var == i) concludes = true;
       if (!concludes) continue;
       if (own) {
-        diag_warning(blk->accu->loc, "ACCU for output '%s' is given in both DEFUZZIFY and RULEBLOCK; the DEFUZZIFY one (%s) is used",
+        fclc_diag_warning(blk->accu->loc, "ACCU for output '%s' is given in both DEFUZZIFY and RULEBLOCK; the DEFUZZIFY one (%s) is used",
                      v->name, snorm_names[v->accu_v]);
-        diag_note(v->accu->loc, "the DEFUZZIFY ACCU is here");
+        fclc_diag_note(v->accu->loc, "the DEFUZZIFY ACCU is here");
       } else if (from && from->accu_v != blk->accu_v) {
-        diag_error(blk->accu->loc, "conflicting ACCU for output '%s': %s here, %s in an earlier RULEBLOCK", v->name,
+        fclc_diag_error(blk->accu->loc, "conflicting ACCU for output '%s': %s here, %s in an earlier RULEBLOCK", v->name,
                    snorm_names[blk->accu_v], snorm_names[from->accu_v]);
-        diag_note(from->accu->loc, "the earlier ACCU is here");
+        fclc_diag_note(from->accu->loc, "the earlier ACCU is here");
       } else if (!from) {
         from = blk;
         v->accu_v = blk->accu_v;
@@ -1412,7 +1412,7 @@ static void finish_accu(Sema *s) {
       v->accu_v = FZ_SNORM_MAX;
       bool mamdani = v->method_v != FZ_METHOD_COGS && v->method_v != FZ_METHOD_WAVG && v->method_v != FZ_METHOD_WSUM;
       if (mamdani && v->io)
-        diag_remark(v->io->name.loc, "no ACCU for output '%s': MAX is used (jFuzzyLogic would use SUM)", v->name);
+        fclc_diag_remark(v->io->name.loc, "no ACCU for output '%s': MAX is used (jFuzzyLogic would use SUM)", v->name);
     }
   }
 }
@@ -1421,20 +1421,20 @@ static void warn_unused(Sema *s) {
   if (s->rules.n == 0) return;
   for (size_t i = 0; i < s->terms.n; i++)
     if (!s->terms.v[i].used && s->terms.v[i].ok)
-      diag_warning(s->terms.v[i].loc, "term '%s' of %s '%s' is not used by any rule", s->terms.v[i].name,
+      fclc_diag_warning(s->terms.v[i].loc, "term '%s' of %s '%s' is not used by any rule", s->terms.v[i].name,
                    kind_name(s->vars.v[s->terms.v[i].var].kind), s->vars.v[s->terms.v[i].var].name);
   for (size_t i = 0; i < s->vars.n; i++)
     if (s->vars.v[i].kind == FZ_VAR_OUTPUT && !s->vars.v[i].io)
-      diag_warning(s->vars.v[i].loc, "output '%s' has no DEFUZZIFY block", s->vars.v[i].name);
+      fclc_diag_warning(s->vars.v[i].loc, "output '%s' has no DEFUZZIFY block", s->vars.v[i].name);
 }
 
 /* ---------------------------------------------------------------- 5. the model */
 
 static fz_model *build_model(Sema *s, const char *source) {
   Arena *a = s->a;
-  fz_model *m = arena_alloc(a, sizeof *m);
+  fz_model *m = fclc_arena_alloc(a, sizeof *m);
   if (s->vars.n > 65535 || s->terms.n > 65535 || s->blocks.n > 65535) {
-    diag_error(s->fb->loc, "function block too large for the model (65535 variables, terms, rule blocks)");
+    fclc_diag_error(s->fb->loc, "function block too large for the model (65535 variables, terms, rule blocks)");
     return NULL;
   }
   m->name = s->fb->name.s ? s->fb->name.s : "";
@@ -1442,14 +1442,14 @@ static fz_model *build_model(Sema *s, const char *source) {
   m->nvars = (uint16_t)s->vars.n;
   m->nterms = (uint16_t)s->terms.n;
   m->nblocks = (uint16_t)s->blocks.n;
-  fz_var *vars = arena_alloc(a, (s->vars.n + 1) * sizeof *vars);
-  fz_term *terms = arena_alloc(a, (s->terms.n + 1) * sizeof *terms);
-  uint16_t *ins = arena_alloc(a, (s->vars.n + 1) * sizeof *ins);
-  uint16_t *outs = arena_alloc(a, (s->vars.n + 1) * sizeof *outs);
+  fz_var *vars = fclc_arena_alloc(a, (s->vars.n + 1) * sizeof *vars);
+  fz_term *terms = fclc_arena_alloc(a, (s->terms.n + 1) * sizeof *terms);
+  uint16_t *ins = fclc_arena_alloc(a, (s->vars.n + 1) * sizeof *ins);
+  uint16_t *outs = fclc_arena_alloc(a, (s->vars.n + 1) * sizeof *outs);
   size_t np = 0;
   for (size_t i = 0; i < s->terms.n; i++) np += s->terms.v[i].params.n;
-  double *params = arena_alloc(a, (np + 1) * sizeof *params);
-  int16_t *pvar = s->any_param_var ? arena_alloc(a, (np + 1) * sizeof *pvar) : NULL;
+  double *params = fclc_arena_alloc(a, (np + 1) * sizeof *params);
+  int16_t *pvar = s->any_param_var ? fclc_arena_alloc(a, (np + 1) * sizeof *pvar) : NULL;
   uint32_t nt = 0, pi = 0;
   for (size_t i = 0; i < s->vars.n; i++) {
     const SVar *sv = &s->vars.v[i];
@@ -1486,17 +1486,17 @@ static fz_model *build_model(Sema *s, const char *source) {
     }
   }
   m->nparams = pi;
-  fz_code *code = arena_alloc(a, (s->code.n + 1) * sizeof *code);
+  fz_code *code = fclc_arena_alloc(a, (s->code.n + 1) * sizeof *code);
   for (size_t i = 0; i < s->code.n; i++) {
     code[i] = s->code.v[i];
     if (code[i].op == FZ_OP_TERM) code[i].term = (uint16_t)s->terms.v[code[i].term].var;
   }
-  fz_concl *concls = arena_alloc(a, (s->concls.n + 1) * sizeof *concls);
+  fz_concl *concls = fclc_arena_alloc(a, (s->concls.n + 1) * sizeof *concls);
   for (size_t i = 0; i < s->concls.n; i++) {
     concls[i] = s->concls.v[i];
     concls[i].term = (uint16_t)s->terms.v[concls[i].term].var;
   }
-  fz_block *blocks = arena_alloc(a, (s->blocks.n + 1) * sizeof *blocks);
+  fz_block *blocks = fclc_arena_alloc(a, (s->blocks.n + 1) * sizeof *blocks);
   for (size_t i = 0; i < s->blocks.n; i++) {
     const SBlock *sb = &s->blocks.v[i];
     blocks[i].name = sb->name;
@@ -1506,7 +1506,7 @@ static fz_model *build_model(Sema *s, const char *source) {
     blocks[i].first_rule = sb->first_rule;
     blocks[i].nrules = sb->nrules;
   }
-  fz_rule *rules = arena_alloc(a, (s->rules.n + 1) * sizeof *rules);
+  fz_rule *rules = fclc_arena_alloc(a, (s->rules.n + 1) * sizeof *rules);
   for (size_t i = 0; i < s->rules.n; i++) {
     const SRule *sr = &s->rules.v[i];
     rules[i].first_code = sr->first_code;
@@ -1538,14 +1538,14 @@ static fz_model *build_model(Sema *s, const char *source) {
 static void warn_coverage(Sema *s, const fz_model *m) {
   for (unsigned b = 0; b < m->nblocks; b++) {
     Coverage c;
-    if (coverage_block(m, b, &c) != 0 || c.dead == 0) continue;
+    if (fclc_coverage_block(m, b, &c) != 0 || c.dead == 0) continue;
     char where[512];
     size_t n = 0;
     where[0] = '\0';
     for (unsigned k = 0; k < c.ninputs && n < sizeof where - 80; k++)
       n += (size_t)snprintf(where + n, sizeof where - n, "%s%s in [%g, %g]", k ? ", " : "",
                             m->vars[c.inputs[k]].name, c.lo[0][k], c.hi[0][k]);
-    diag_warning(s->blocks.v[b].loc, "no rule of %s%s%s fires for %s (%s: %llu of %llu %s)",
+    fclc_diag_warning(s->blocks.v[b].loc, "no rule of %s%s%s fires for %s (%s: %llu of %llu %s)",
                  m->blocks[b].name[0] ? "rule block '" : "the rule block", m->blocks[b].name,
                  m->blocks[b].name[0] ? "'" : "", where, c.exact ? "exact" : "sampled",
                  (unsigned long long)c.dead, (unsigned long long)c.cells,
@@ -1557,12 +1557,12 @@ static fz_model *sema_fblock(Arena *a, const FBlock *fb, const char *source) {
   Sema s = {0};
   s.a = a;
   s.fb = fb;
-  s.errors0 = diag_errors();
+  s.errors0 = fclc_diag_errors();
   declare_vars(&s);
   for (ListNode *n = fb->blocks.head; n; n = n->next) {
     const Block *b = n->item;
     if (b->kind == BK_FUZZIFY || b->kind == BK_DEFUZZIFY) read_io_block(&s, b);
-    if (b->kind == BK_OPTION) diag_remark(b->loc, "OPTION block ignored");
+    if (b->kind == BK_OPTION) fclc_diag_remark(b->loc, "OPTION block ignored");
   }
   finish_ranges(&s);
   finish_outputs(&s);
@@ -1574,31 +1574,31 @@ static fz_model *sema_fblock(Arena *a, const FBlock *fb, const char *source) {
     for (ListNode *e = fb->blocks.head; e != n && b->name.s; e = e->next) {
       const Block *f = e->item;
       if (f->kind == BK_RULEBLOCK && f->name.s && strcmp(f->name.s, b->name.s) == 0) {
-        diag_error(b->name.loc, "duplicate RULEBLOCK '%s'", b->name.s);
-        diag_note(f->name.loc, "the first '%s' is here", f->name.s);
+        fclc_diag_error(b->name.loc, "duplicate RULEBLOCK '%s'", b->name.s);
+        fclc_diag_note(f->name.loc, "the first '%s' is here", f->name.s);
         break;
       }
     }
     read_rule_block(&s, b);
   }
   finish_accu(&s);
-  if (diag_errors() != s.errors0) return NULL;
+  if (fclc_diag_errors() != s.errors0) return NULL;
   warn_unused(&s);
   fz_model *m = build_model(&s, source);
   if (m && m->noutputs == 0) /* valid FCL, but there is nothing to evaluate */
-    diag_warning(fb->name.s ? fb->name.loc : fb->loc, m->nvars ? "FUNCTION_BLOCK '%s' has no outputs: it computes nothing"
+    fclc_diag_warning(fb->name.s ? fb->name.loc : fb->loc, m->nvars ? "FUNCTION_BLOCK '%s' has no outputs: it computes nothing"
                                                                : "FUNCTION_BLOCK '%s' is empty: no variables, no rules",
                  m->name);
   if (m) warn_coverage(&s, m);
   return m;
 }
 
-int sema_file(Parser *p, fz_model ***models) {
-  int n = 0, errors0 = diag_errors();
-  fz_model **ms = arena_alloc(p->arena, ((size_t)p->fblocks.n + 1) * sizeof *ms);
+int fclc_sema_file(Parser *p, fz_model ***models) {
+  int n = 0, errors0 = fclc_diag_errors();
+  fz_model **ms = fclc_arena_alloc(p->arena, ((size_t)p->fblocks.n + 1) * sizeof *ms);
   if (p->fblocks.n == 0) {
     Loc none = {0, 0, 0, 0};
-    diag_error(none, "no FUNCTION_BLOCK in the file");
+    fclc_diag_error(none, "no FUNCTION_BLOCK in the file");
     return -1;
   }
   for (ListNode *fn = p->fblocks.head; fn; fn = fn->next) {
@@ -1606,17 +1606,17 @@ int sema_file(Parser *p, fz_model ***models) {
     for (ListNode *gn = p->fblocks.head; gn != fn; gn = gn->next) {
       const FBlock *g = gn->item;
       if (fb->name.s && g->name.s && strcmp(fb->name.s, g->name.s) == 0) {
-        diag_error(fb->name.loc, "duplicate FUNCTION_BLOCK '%s'", fb->name.s);
-        diag_note(g->name.loc, "the first '%s' is here", g->name.s);
+        fclc_diag_error(fb->name.loc, "duplicate FUNCTION_BLOCK '%s'", fb->name.s);
+        fclc_diag_note(g->name.loc, "the first '%s' is here", g->name.s);
         break;
       }
     }
     fz_model *m = sema_fblock(p->arena, fb, NULL);
     if (m) ms[n++] = m;
-    if (diag_capped()) break;
+    if (fclc_diag_capped()) break;
   }
   *models = ms;
-  return diag_errors() == errors0 ? n : -1;
+  return fclc_diag_errors() == errors0 ? n : -1;
 }
 
 /* ---------------------------------------------------------------- the loader */
@@ -1627,7 +1627,7 @@ static Arena *loader_arena;
 static char *read_file(Arena *a, const char *path, size_t *len) {
   FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
   if (!f) {
-    diag_fatal("cannot open '%s': %s", path, strerror(errno));
+    fclc_diag_fatal("cannot open '%s': %s", path, strerror(errno));
     return NULL;
   }
   size_t cap = 1 << 16, n = 0;
@@ -1647,10 +1647,10 @@ static char *read_file(Arena *a, const char *path, size_t *len) {
   if (f != stdin) fclose(f);
   if (bad) {
     free(buf);
-    diag_fatal("cannot read '%s'", path);
+    fclc_diag_fatal("cannot read '%s'", path);
     return NULL;
   }
-  char *text = arena_strndup(a, buf, n);
+  char *text = fclc_arena_strndup(a, buf, n);
   free(buf);
   /* a UTF-8 byte order mark reads as blanks, keeping columns */
   if (n >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) memset(text, ' ', 3);
@@ -1661,8 +1661,8 @@ static char *read_file(Arena *a, const char *path, size_t *len) {
 static int load(Arena *a, const char *path, const char *text, size_t len, fz_model ***models) {
   Parser p = {0};
   p.arena = a;
-  diag_set_source(path, text, len);
-  int n = fclc_parse(&p, text, len) > 0 ? -1 : sema_file(&p, models);
+  fclc_diag_set_source(path, text, len);
+  int n = fclc_parse(&p, text, len) > 0 ? -1 : fclc_sema_file(&p, models);
   if (n >= 0)
     for (int i = 0; i < n; i++) (*models)[i]->source = path;
   diag_end(); /* the file's diagnostics are all out before a command's output */
@@ -1670,12 +1670,12 @@ static int load(Arena *a, const char *path, const char *text, size_t len, fz_mod
 }
 
 int fclc_load_all(const char *path, const fz_model *const **models) {
-  if (!loader_arena) loader_arena = arena_new();
+  if (!loader_arena) loader_arena = fclc_arena_new();
   size_t len;
   char *text = read_file(loader_arena, path, &len);
   if (!text) return -1;
   fz_model **ms;
-  const char *p = strcmp(path, "-") == 0 ? "<stdin>" : arena_strndup(loader_arena, path, strlen(path));
+  const char *p = strcmp(path, "-") == 0 ? "<stdin>" : fclc_arena_strndup(loader_arena, path, strlen(path));
   int n = load(loader_arena, p, text, len, &ms);
   if (n < 0) return -1;
   *models = (const fz_model *const *)ms;
@@ -1694,19 +1694,19 @@ const fz_model *fclc_load(const char *path, const char *block) {
   if (block) {
     for (int i = 0; i < n; i++)
       if (strcmp(ms[i]->name, block) == 0) return ms[i];
-    diag_fatal("'%s' has no FUNCTION_BLOCK '%s' (it has %s)", path, block, names);
+    fclc_diag_fatal("'%s' has no FUNCTION_BLOCK '%s' (it has %s)", path, block, names);
     return NULL;
   }
   if (n != 1) {
-    diag_fatal("'%s' has %d FUNCTION_BLOCKs (%s): choose one with --block NAME", path, n, names);
+    fclc_diag_fatal("'%s' has %d FUNCTION_BLOCKs (%s): choose one with --block NAME", path, n, names);
     return NULL;
   }
   return ms[0];
 }
 
 void fclc_release(void) {
-  diag_set_source("<input>", "", 0); /* diag keeps the text, freed here */
-  arena_free(loader_arena);
+  fclc_diag_set_source("<input>", "", 0); /* diag keeps the text, freed here */
+  fclc_arena_free(loader_arena);
   loader_arena = NULL;
 }
 
@@ -1719,13 +1719,13 @@ int fclc_load_text(Arena *a, const char *name, const char *text, size_t len,
 }
 
 int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet) {
-  diag_reset(quiet ? DIAG_NOTHING : DIAG_ALL);
-  Arena *a = arena_new();
-  char *text = arena_strndup(a, buf, len);
+  fclc_diag_reset(quiet ? DIAG_NOTHING : DIAG_ALL);
+  Arena *a = fclc_arena_new();
+  char *text = fclc_arena_strndup(a, buf, len);
   fz_model **ms;
   load(a, name, text, len, &ms);
-  int errors = diag_errors();
-  diag_set_source("<input>", "", 0);
-  arena_free(a);
+  int errors = fclc_diag_errors();
+  fclc_diag_set_source("<input>", "", 0);
+  fclc_arena_free(a);
   return errors;
 }

@@ -124,8 +124,8 @@ static void *workspace(const fz_model *m, size_t *n) {
 /* ---------------------------------------------------------------- eval */
 
 static int fuzz_eval(const uint8_t *data, size_t size) {
-  diag_reset(DIAG_NOTHING);
-  Arena *a = arena_new();
+  fclc_diag_reset(DIAG_NOTHING);
+  Arena *a = fclc_arena_new();
   const fz_model *const *ms;
   int n = fclc_load_text(a, "fuzz.fcl", (const char *)data, size, &ms);
   uint64_t s = seed_of(data, size);
@@ -147,8 +147,8 @@ static int fuzz_eval(const uint8_t *data, size_t size) {
     }
     free(ws);
   }
-  diag_set_source("<input>", "", 0);
-  arena_free(a);
+  fclc_diag_set_source("<input>", "", 0);
+  fclc_arena_free(a);
   return 0;
 }
 
@@ -186,8 +186,8 @@ static int same(const fz_var *v, double x, double y, double tol) {
  * COGS over singletons as a weighted average of Constant terms. */
 static void check_reread(const fz_model *m, const mem *b, const char *what, uint64_t seed) {
   double tol = strcmp(what, "fcl") == 0 ? 0.0 : 1e-12;
-  diag_reset(DIAG_ERRORS_ONLY); /* why it does not read back, when it does not */
-  Arena *a = arena_new();
+  fclc_diag_reset(DIAG_ERRORS_ONLY); /* why it does not read back, when it does not */
+  Arena *a = fclc_arena_new();
   const fz_model *const *ms;
   int n = fclc_load_text(a, what, b->buf, b->len, &ms);
   if (n != 1) {
@@ -215,13 +215,13 @@ static void check_reread(const fz_model *m, const mem *b, const char *what, uint
   }
   free(wsm);
   free(wsr);
-  diag_set_source("<input>", "", 0);
-  arena_free(a);
+  fclc_diag_set_source("<input>", "", 0);
+  fclc_arena_free(a);
 }
 
 static int fuzz_emit(const uint8_t *data, size_t size) {
-  diag_reset(DIAG_NOTHING);
-  Arena *a = arena_new();
+  fclc_diag_reset(DIAG_NOTHING);
+  Arena *a = fclc_arena_new();
   const fz_model *const *ms;
   int n = fclc_load_text(a, "fuzz.fcl", (const char *)data, size, &ms);
   uint64_t seed = seed_of(data, size);
@@ -245,17 +245,17 @@ static int fuzz_emit(const uint8_t *data, size_t size) {
       int rc = emitters[k](m, &o, c.f, h.f);
       mem_close(&c);
       mem_close(&h);
-      diag_reset(DIAG_NOTHING); /* an emitter may refuse a model, with a message */
+      fclc_diag_reset(DIAG_NOTHING); /* an emitter may refuse a model, with a message */
       if (rc == 0 && (k == EMIT_FCL || k == EMIT_FUZZYLITE))
         check_reread(m, &c, k == EMIT_FCL ? "fcl" : "fuzzylite", seed);
       free(c.buf);
       free(h.buf);
       emit_release();
     }
-    diag_reset(DIAG_NOTHING);
+    fclc_diag_reset(DIAG_NOTHING);
   }
-  diag_set_source("<input>", "", 0);
-  arena_free(a);
+  fclc_diag_set_source("<input>", "", 0);
+  fclc_arena_free(a);
   return 0;
 }
 

@@ -46,7 +46,7 @@ static int find_term(const fz_model *m, int var, const char *name) {
 static void table(const char *dir, const char *fcl, const char *txt, double med) {
   char path[1024], line[1024];
   snprintf(path, sizeof path, "%s/%s", dir, fcl);
-  diag_reset(DIAG_ALL);
+  fclc_diag_reset(DIAG_ALL);
   const fz_model *m = fclc_load(path, NULL);
   ASSERT(m != NULL);
   if (!m) return;
