@@ -356,6 +356,10 @@ static int compile_main(int argc, char **argv)
   /* the dialect's firing threshold (fuzzylite's) holds in every back end */
   if (m->min_degree > o.centroid.min_degree)
     o.centroid.min_degree = m->min_degree;
+  if (m->nvars == 0) { /* the back ends would print empty arrays */
+    fclc_diag_fatal("FUNCTION_BLOCK '%s' in '%s' is empty: there is nothing to compile", m->name, model);
+    return 1;
+  }
 
   const char *base = strrchr(model, '/');
   o.source = base ? base + 1 : model;

@@ -6,7 +6,7 @@
  *   parser.y -> ast.c (syntax tree) -> sema.c (names resolved, everything
  *   checked) -> a flat fz_model (runtime/fz_model.h) per FUNCTION_BLOCK.
  * The commands read only the model: `fclc check` (main.c), info.c, eval.c,
- * compile.c and its back ends (emit.h).  Everything the front end allocates
+ * compile.c and its back ends (emit.h); coverage.c the coverage analysis.  Everything the front end allocates
  * comes from one arena (arena.c) that is freed once, by fclc_release().
  * fileio.c (fileio.h) holds the whole-file reader and the output files.
  *
@@ -56,6 +56,12 @@ void fclc_arena_grow(Arena *a, void **v, size_t *cap, size_t sz);
 /* The whole of path ("-" = stdin) as a NUL-terminated arena string (*len
  * not counting the NUL); NULL after reporting the error. */
 char *fclc_load_text(Arena *a, const char *path, size_t *len);
+/* Parses and checks text (len bytes, kept by diag until the next
+ * fclc_diag_set_source) as file `name` into models allocated from a; returns
+ * their number or -1, as fclc_load_all.  The fuzz targets' entry, for
+ * models that must outlive the loader's arena. */
+int fclc_load_buffer(Arena *a, const char *name, const char *text, size_t len,
+                     const fz_model *const **models);
 
 /* ---------------------------------------------------------------- diag.c */
 /* A source span, 1-based, last_column inclusive (bison's YYLTYPE fields). */
@@ -81,6 +87,12 @@ bool fclc_diag_capped(void);     /* the error cap was reached: stop early */
 /* Counts to zero, and what to print from now on. */
 enum { DIAG_ALL, DIAG_ERRORS_ONLY, DIAG_NOTHING };
 void fclc_diag_reset(int show);
+/* The end of a file's diagnostics: says how many warnings of each kind
+ * were not shown (past the cap per kind), then flushes.  fclc_diag_set_source
+ * and fclc_diag_reset call it; so does exit. */
+void fclc_diag_end(void);
+/* Writes out what is buffered (stderr is written in blocks). */
+void fclc_diag_flush(void);
 
 /* ---------------------------------------------------------------- ast.c */
 /* A singly linked list of pointers, with its length and tail. */
@@ -192,6 +204,7 @@ typedef struct {
   List fblocks;      /* FBlock * */
   int syntax_errors; /* lexical and syntax errors */
   int line, col;     /* scanner position */
+  bool after_cr;     /* the last byte scanned was a '\r' */
   Loc comment;       /* start of the open comment or OPTION block */
   /* Blocks the scanner has seen opened and not yet closed, so that a
    * missing END_xxx is reported as such and supplied (lexer.l). */
@@ -257,7 +270,7 @@ const char *fclc_snorm_name(unsigned op);
 const char *fclc_method_name(unsigned m);
 const char *fclc_hedge_name(unsigned h);
 
-/* ---------------------------------------------------------------- info.c */
+/* ---------------------------------------------------------------- coverage.c */
 /* Coverage of one rule block: the regions of its inputs' space where no
  * rule of the block fires. */
 typedef struct {

@@ -28,11 +28,16 @@
 
 #include "parser.h"
 
+/* Lines end at "\n", "\r\n" or a lone "\r" (old Mac files), as diag.c
+ * and fld.c count them; a "\r\n" split across two tokens is one end. */
 static void advance(Parser *p, Loc *l, const char *t, size_t n) {
   l->first_line = p->line;
   l->first_column = p->col;
   for (size_t i = 0; i < n; i++) {
-    if (t[i] == '\n') {
+    bool lf_of_crlf = t[i] == '\n' && p->after_cr;
+    p->after_cr = t[i] == '\r';
+    if (lf_of_crlf) continue;
+    if (t[i] == '\n' || t[i] == '\r') {
       p->line++;
       p->col = 1;
     } else {
@@ -77,8 +82,8 @@ WS      [ \t\r\f\v\n]
 %}
 
 [ \t\r\f\v\n]+          ;
-"//"[^\n]*              { fclc_ast_comment(yyextra, *yylloc, *yylloc); }
-"#"[^\n]*               { fclc_ast_comment(yyextra, *yylloc, *yylloc); }
+"//"[^\r\n]*             { fclc_ast_comment(yyextra, *yylloc, *yylloc); }
+"#"[^\r\n]*              { fclc_ast_comment(yyextra, *yylloc, *yylloc); }
 "/*"                    { yyextra->comment = *yylloc; BEGIN(CCOMMENT); }
 <CCOMMENT>"*/"          { BEGIN(INITIAL); fclc_ast_comment(yyextra, yyextra->comment, *yylloc); }
 <CCOMMENT>[^*]+         ;
@@ -147,6 +152,9 @@ WS      [ \t\r\f\v\n]
                           if (!isfinite(yylval->num)) {
                             lex_error(yyextra, *yylloc, "number out of range: '%s'", yytext);
                             yylval->num = 0;
+                          } else if (yylval->num == 0 && strcspn(yytext, "123456789") < strcspn(yytext, "eE")) {
+                            /* below the smallest subnormal: say what it became */
+                            fclc_diag_warning(*yylloc, "number '%s' is too small for a double and reads as 0", yytext);
                           }
                           return NUMBER;
                         }

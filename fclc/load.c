@@ -60,10 +60,10 @@ static int load(Arena *a, const char *path, const char *text, size_t len, fz_mod
   Parser p = {0};
   p.arena = a;
   fclc_diag_set_source(path, text, len);
-  if (fclc_parse(&p, text, len) > 0) return -1;
-  int n = fclc_sema_file(&p, models);
+  int n = fclc_parse(&p, text, len) > 0 ? -1 : fclc_sema_file(&p, models);
   if (n >= 0)
     for (int i = 0; i < n; i++) (*models)[i]->source = path;
+  fclc_diag_end(); /* the file's diagnostics are all out before a command's output */
   return n;
 }
 
@@ -107,8 +107,18 @@ const fz_model *fclc_load(const char *path, const char *block)
 
 void fclc_release(void)
 {
+  fclc_diag_set_source("<input>", "", 0); /* diag keeps the text, freed here */
   fclc_arena_free(loader_arena);
   loader_arena = NULL;
+}
+
+int fclc_load_buffer(Arena *a, const char *name, const char *text, size_t len,
+                     const fz_model *const **models)
+{
+  fz_model **ms;
+  int n = load(a, name, text, len, &ms);
+  if (n >= 0) *models = (const fz_model *const *)ms;
+  return n;
 }
 
 int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet)
@@ -119,6 +129,7 @@ int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet)
   fz_model **ms;
   load(a, name, text, len, &ms);
   int errors = fclc_diag_errors();
+  fclc_diag_set_source("<input>", "", 0);
   fclc_arena_free(a);
   return errors;
 }
