@@ -62,7 +62,7 @@ typedef struct {
 
 static const char usage_text[] =
   "usage: fclc diff A.fcl B.fcl [--tol T] [--subdiv S] [--behaviour | --structure] [--sample-all]\n"
-  "                 [--block NAME]\n";
+  "                 [--block NAME] [--dialect D]\n";
 
 static void help(void) {
   fputs(usage_text, stdout);
@@ -82,6 +82,8 @@ static void help(void) {
         "  --sample-all   sample every piece, also those proven unchanged (a check of\n"
         "                 the proof; slower)\n"
         "  --block NAME   the FUNCTION_BLOCK to compare (in both files)\n"
+        "  --dialect D    read the model files as that tool does: iec (default),\n"
+        "                 jfuzzylogic or fuzzylite\n"
         "Exit status: 0 same, 1 different, 2 error.\n",
         stdout);
 }
@@ -992,6 +994,7 @@ static int diff_main(int argc, char **argv, Diff *d) {
   bool only_b = false, only_s = false, sample_all = false;
   for (int i = 1; i < argc; i++) {
     int r = fclc_opt_block(argc, argv, &i, &block);
+    if (r == 0) r = fclc_opt_dialect(argc, argv, &i);
     if (r < 0) return 2;
     if (r) continue;
     bool missing = false;

@@ -13,6 +13,7 @@
  * Numbers print as the shortest text that reads back to the same double.
  * Names are the model's, which the front end read as FCL identifiers.
  */
+#include <math.h>
 #include <string.h>
 #include "emit.h"
 #include "fclc.h"
@@ -81,6 +82,16 @@ static int points_pattern(const fz_model *m, const fz_term *t)
 #undef XX
 }
 
+/* two points at one x, the second higher */
+static int steps_up(const fz_model *m, const fz_term *t)
+{
+  const double *p = m->params + t->first_param;
+  for (unsigned i = 0; i + 3 < t->nparams; i += 2)
+    if (!(p[i] < p[i + 2]) && !(p[i] > p[i + 2]) && p[i + 3] > p[i + 1])
+      return 1;
+  return 0;
+}
+
 static void put_points(FILE *f, const fz_model *m, const fz_term *t)
 {
   for (unsigned i = 0; i + 1 < t->nparams; i += 2) {
@@ -116,11 +127,29 @@ static int put_term(FILE *f, const fz_model *m, const fz_term *t, int fuzzylite,
     if (t->jump == FZ_JUMP_FIRST && (!fuzzylite || pat != FZ_ORIG_POINTS)) {
       if (fuzzylite)
         pat = FZ_ORIG_POINTS;
+      else if (m->dialect != FZ_DIALECT_IEC)
+        ; /* a point list, read back under the same dialect */
       else {
         fclc_diag_fatal("term '%s' steps up and is read there at its first point (a peer's dialect); IEC FCL "
                    "reads a step at its larger value", t->name);
         return -1;
       }
+    }
+    /* and a point list read under jFuzzyLogic's or fuzzylite's dialect
+     * takes a step up at its first point: where the model reads one at
+     * the larger value (a TRIAN or TRAPE of that dialect), only that
+     * spelling, which fclc reads in every dialect, keeps it */
+    if (!fuzzylite && m->dialect != FZ_DIALECT_IEC && t->jump == FZ_JUMP_MAX && steps_up(m, t)) {
+      int orig = points_pattern(m, t);
+      static const unsigned o3[] = { 0, 2, 4 }, o4[] = { 0, 2, 4, 6 };
+      if (orig != FZ_ORIG_TRIANGLE && orig != FZ_ORIG_TRAPEZOID) {
+        fclc_diag_fatal("term '%s' steps up and is read there at its larger value, which a point list "
+                        "does not say under --dialect %s", t->name, fclc_dialect_name(m->dialect));
+        return -1;
+      }
+      fputs(orig == FZ_ORIG_TRIANGLE ? "TRIAN" : "TRAPE", f);
+      put_params(f, m, t, orig == FZ_ORIG_TRIANGLE ? o3 : o4, orig == FZ_ORIG_TRIANGLE ? 3 : 4);
+      break;
     }
     const double *p = m->params + t->first_param;
     if (pat == FZ_ORIG_TRIANGLE) {
@@ -323,6 +352,23 @@ static int block_accu(const fz_model *m, const fz_block *b)
   return a;
 }
 
+/* fuzzylite needs a range to integrate over, so a variable without RANGE
+ * is given the one estimated from its terms, where that is a range fclc
+ * reads back as the same model: finite, not one point, holding the
+ * DEFAULT.  Otherwise it has none, as in the model (fuzzylite's own
+ * default is -inf .. inf, which it writes and fclc does not read). */
+static int stated_range(const fz_var *v, int fuzzylite)
+{
+  if (v->has_range)
+    return 1;
+  if (!fuzzylite || !isfinite(v->min) || !isfinite(v->max) || !(v->min < v->max))
+    return 0;
+  if (v->kind == FZ_VAR_OUTPUT && v->default_kind != FZ_DEFAULT_NAN && !isnan(v->default_value) &&
+      (v->default_value < v->min || v->default_value > v->max))
+    return 0;
+  return 1;
+}
+
 static void put_range(FILE *f, const fz_var *v)
 {
   fputs("  RANGE := (", f);
@@ -403,7 +449,7 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
     if (x->kind != FZ_VAR_INPUT)
       continue;
     fprintf(f, "\nFUZZIFY %s\n", x->name);
-    if (x->has_range || fuzzylite)
+    if (stated_range(x, fuzzylite))
       put_range(f, x);
     for (unsigned t = x->first_term; t < x->first_term + x->nterms; t++)
       if (put_term(f, m, &m->terms[t], fuzzylite, 0) != 0)
@@ -417,7 +463,7 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
     int sugeno = x->method == FZ_METHOD_COGS || x->method == FZ_METHOD_WAVG ||
                  x->method == FZ_METHOD_WSUM;
     fprintf(f, "\nDEFUZZIFY %s\n", x->name);
-    if (x->has_range || fuzzylite)
+    if (stated_range(x, fuzzylite))
       put_range(f, x);
     for (unsigned t = x->first_term; t < x->first_term + x->nterms; t++)
       if (put_term(f, m, &m->terms[t], fuzzylite, sugeno) != 0)

@@ -25,6 +25,7 @@
 
 #include "fz_model.h"
 #include "libfclc.h"
+#include "fileio.h"
 
 #if defined(__GNUC__)
 #define FCLC_PRINTF(f, a) __attribute__((format(printf, f, a)))
@@ -330,12 +331,12 @@ int grid_find_var(const fz_model *m, const char *name, int kind);
 /* b has the inputs of a, by name: b_of_a[k] is the position in b's in[] of
  * a's input k; else false with *why saying how they differ. */
 bool grid_same_inputs(const fz_model *a, const fz_model *b, unsigned *b_of_a, const char **why);
-/* An output file written atomically: outfile_open makes a temporary beside
- * path ("-" is stdout), outfile_close(keep) flushes, checks and renames it
- * into place, or (keep false, or any error) removes it; both report errors. */
+/* One output file of a command, in fileio.c's output set (so it lands
+ * whole or not at all, special files in place): outfile_open adds path
+ * ("-" is stdout), outfile_close(keep) commits it, or (keep false, or any
+ * error) discards it; both report errors. */
 typedef struct {
-  const char *path;
-  char *tmp;
+  fclc_outputs set;
   FILE *f;
 } OutFile;
 bool outfile_open(OutFile *o, const char *path);

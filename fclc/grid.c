@@ -10,13 +10,9 @@
  *   failed run leaves no file, whole or half.
  * - `--name VALUE` / `--name=VALUE` option values.
  */
-#define _POSIX_C_SOURCE 200809L /* mkstemp, fchmod, fdopen */
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "fclc.h"
 
@@ -127,61 +123,22 @@ bool grid_same_inputs(const fz_model *a, const fz_model *b, unsigned *b_of_a, co
 
 bool outfile_open(OutFile *o, const char *path) {
   memset(o, 0, sizeof *o);
-  o->path = path;
-  if (strcmp(path, "-") == 0) {
-    o->f = stdout;
-    return true;
-  }
-  size_t n = strlen(path) + 16;
-  o->tmp = malloc(n);
-  if (!o->tmp) {
-    fclc_diag_fatal("out of memory");
-    return false;
-  }
-  snprintf(o->tmp, n, "%s.tmpXXXXXX", path);
-  int fd = mkstemp(o->tmp);
-  if (fd < 0) {
-    fclc_diag_fatal("cannot create a file beside '%s': %s", path, strerror(errno));
-    free(o->tmp);
-    o->tmp = NULL;
-    return false;
-  }
-  mode_t um = umask(0); /* mkstemp makes 0600; give what fopen would */
-  umask(um);
-  if (fchmod(fd, 0666 & ~um) != 0 || !(o->f = fdopen(fd, "w"))) {
-    fclc_diag_fatal("cannot write '%s': %s", o->tmp, strerror(errno));
-    close(fd);
-    unlink(o->tmp);
-    free(o->tmp);
-    o->tmp = NULL;
-    return false;
-  }
-  return true;
+  o->f = fclc_output_file(&o->set, path);
+  if (!o->f) fclc_diag_fatal("%s", o->set.msg);
+  return o->f != NULL;
 }
 
 bool outfile_close(OutFile *o, bool keep) {
-  bool ok = keep;
-  if (o->f) {
-    if (keep && (fflush(o->f) != 0 || ferror(o->f))) {
-      fclc_diag_fatal("error writing '%s': %s", o->path, strerror(errno));
-      ok = false;
-    }
-    if (o->f != stdout && fclose(o->f) != 0 && ok) {
-      fclc_diag_fatal("error writing '%s': %s", o->path, strerror(errno));
-      ok = false;
-    }
-  }
   o->f = NULL;
-  if (o->tmp) {
-    if (ok && rename(o->tmp, o->path) != 0) {
-      fclc_diag_fatal("cannot rename '%s' to '%s': %s", o->tmp, o->path, strerror(errno));
-      ok = false;
-    }
-    if (!ok) unlink(o->tmp);
-    free(o->tmp);
-    o->tmp = NULL;
+  if (!keep) {
+    fclc_output_discard(&o->set);
+    return false;
   }
-  return ok;
+  if (fclc_output_commit(&o->set) != 0) {
+    fclc_diag_fatal("%s", o->set.msg);
+    return false;
+  }
+  return true;
 }
 
 /* ---------------------------------------------------------------- options */

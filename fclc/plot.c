@@ -63,7 +63,7 @@ typedef struct {
 
 static const char usage_text[] =
   "usage: fclc plot MODEL.fcl --x VAR [--y VAR] [--fix VAR=VALUE,...] [--output NAME]\n"
-  "                 [--diff OTHER.fcl] [--heatmap] [--points N] [--block NAME] -o FILE\n"
+  "                 [--diff OTHER.fcl] [--heatmap] [--points N] [--block NAME] [--dialect D] -o FILE\n"
   "       fclc plot MODEL.fcl --terms VAR [--diff OTHER.fcl] [--points N] -o FILE\n";
 
 static void help(void) {
@@ -84,6 +84,8 @@ static void help(void) {
         "                   61 for surfaces)\n"
         "  -o FILE          FILE.svg or FILE.png (gnuplot), or FILE.gp (the script)\n"
         "  --block NAME     the FUNCTION_BLOCK to draw (both files)\n"
+        "  --dialect D      read the model files as that tool does: iec (default),\n"
+        "                   jfuzzylogic or fuzzylite\n"
         "Runs gnuplot (or $FCLC_GNUPLOT) without a shell; FILE appears only when it\n"
         "is complete.  Exit 0 on success, 1 on any error.\n",
         stdout);
@@ -506,6 +508,7 @@ static int plot_main(int argc, char **argv, Plot *p) {
   long points = 0;
   for (int i = 1; i < argc; i++) {
     int r = fclc_opt_block(argc, argv, &i, &block);
+    if (r == 0) r = fclc_opt_dialect(argc, argv, &i);
     if (r < 0) return 1;
     if (r) continue;
     bool missing = false;

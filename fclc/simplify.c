@@ -56,7 +56,7 @@ typedef struct {
   uint8_t *in;
 } Grid;
 
-static const char usage_text[] = "usage: fclc simplify MODEL.fcl -o OUT.fcl [--block NAME] [-q]\n";
+static const char usage_text[] = "usage: fclc simplify MODEL.fcl -o OUT.fcl [--block NAME] [--dialect D] [-q]\n";
 
 static void help(void) {
   fputs(usage_text, stdout);
@@ -68,6 +68,8 @@ static void help(void) {
         "with fclc diff MODEL.fcl OUT.fcl.\n"
         "  -o OUT.fcl    the simplified model (- for standard output)\n"
         "  --block NAME  the FUNCTION_BLOCK to simplify\n"
+        "  --dialect D   read the model as that tool does: iec (default),\n"
+        "                jfuzzylogic or fuzzylite\n"
         "  -q            no summary on stderr\n"
         "Exit 0 on success, 1 on any error.\n",
         stdout);
@@ -371,6 +373,7 @@ static int simplify_main(int argc, char **argv, Simp *s) {
   bool quiet = false;
   for (int i = 1; i < argc; i++) {
     int r = fclc_opt_block(argc, argv, &i, &block);
+    if (r == 0) r = fclc_opt_dialect(argc, argv, &i);
     if (r < 0) return 1;
     if (r) continue;
     bool missing = false;
@@ -492,8 +495,10 @@ static int simplify_main(int argc, char **argv, Simp *s) {
            "   Rules with the same conclusion and weight whose premises differ in adjacent\n"
            "   terms of one input are merged with OR; under OR MAX and ACCU MAX the merged\n"
            "   rule fires as the max of those it replaces, so every output is unchanged\n"
-           "   (check: fclc diff %s THIS.fcl).  The original's comments are not kept. *)\n",
-           src, (unsigned)m->nrules, (unsigned)nr, src);
+           "   (check: fclc diff%s%s %s THIS.fcl).  The original's comments are not kept.%s *)\n",
+           src, (unsigned)m->nrules, (unsigned)nr, m->dialect ? " --dialect " : "",
+           m->dialect ? fclc_dialect_name(m->dialect) : "", src,
+           m->dialect ? "\n   It means what the original did when read with the same --dialect." : "");
   emit_opts o;
   memset(&o, 0, sizeof o);
   o.kind = EMIT_FCL;
