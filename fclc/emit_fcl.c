@@ -396,10 +396,31 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
      * which differs as soon as a term is concluded twice */
     unsigned *uses = emit_alloc(sizeof *uses * (m->nterms + 1u));
     for (unsigned c = 0; c < m->nconcls; c++)
-      if (m->vars[m->concls[c].var].method == FZ_METHOD_COGS && ++uses[m->concls[c].term] > 1) {
+      if (m->vars[m->concls[c].var].method == FZ_METHOD_COGS && m->vars[m->concls[c].var].accu != FZ_SNORM_SUM &&
+          ++uses[m->concls[c].term] > 1) {
         fclc_diag_fatal("output '%s': fuzzylite's COGS does not accumulate the activations of term '%s' "
                    "(concluded by several rules)",
                    m->vars[m->concls[c].var].name, m->terms[m->concls[c].term].name);
+        return -1;
+      }
+    /* nor those of two terms whose values meet: equal constants, or values
+     * that move with the inputs (Linear, Function, Tsukamoto), which the
+     * model accumulates with ACCU wherever they are equal; under ACCU SUM
+     * that is fuzzylite's sum of every activation */
+    for (unsigned t = 0; t < m->nterms; t++)
+      for (unsigned u = t + 1; uses[t] && u < m->nterms; u++) {
+        if (!uses[u] || m->terms[u].var != m->terms[t].var)
+          continue;
+        const fz_term *a = &m->terms[t], *b = &m->terms[u];
+        int ca = a->shape == FZ_SHAPE_SINGLETON || a->shape == FZ_SHAPE_CONSTANT;
+        int cb = b->shape == FZ_SHAPE_SINGLETON || b->shape == FZ_SHAPE_CONSTANT;
+        double va = m->params[a->first_param], vb = m->params[b->first_param];
+        if (ca && cb && (va < vb || va > vb))
+          continue;
+        fclc_diag_fatal("output '%s': terms '%s' and '%s' %s, where the model accumulates their activations "
+                        "with ACCU %s and fuzzylite's COGS counts each (ACCU SUM would agree)",
+                        m->vars[a->var].name, a->name, b->name, ca && cb ? "have one value" : "may take one value",
+                        fclc_snorm_name(m->vars[a->var].accu));
         return -1;
       }
   }

@@ -126,7 +126,8 @@ static const OpName *find_op(const OpName *t, size_t n, const char *s) {
 static int accu_op(const char *s) {
   const OpName *o = find_op(or_names, sizeof or_names / sizeof *or_names, s);
   if (o) return o->op;
-  return ieq(s, "SUM") ? FZ_SNORM_SUM : -1;
+  /* fuzzylite's name for it */
+  return ieq(s, "SUM") || ieq(s, "UnboundedSum") ? FZ_SNORM_SUM : -1;
 }
 
 static int find_hedge(const char *s) {
