@@ -378,6 +378,39 @@ static void put_range(FILE *f, const fz_var *v)
   fputs(");\n", f);
 }
 
+/* Whether some rule concludes term t. */
+static int concluded(const fz_model *m, unsigned t)
+{
+  for (unsigned c = 0; c < m->nconcls; c++)
+    if (m->concls[c].term == t)
+      return 1;
+  return 0;
+}
+
+/* The values a COGS term can take over the inputs' ranges: a constant's
+ * value, or a Linear term's by interval arithmetic; 0 when not known
+ * (Function terms, inputs without a finite range). */
+static int value_bounds(const fz_model *m, const fz_term *t, double *lo, double *hi)
+{
+  const double *p = m->params + t->first_param;
+  if (t->shape == FZ_SHAPE_SINGLETON || t->shape == FZ_SHAPE_CONSTANT) {
+    *lo = *hi = p[0];
+    return 1;
+  }
+  if (t->shape != FZ_SHAPE_LINEAR || param_is_var(m, t))
+    return 0;
+  *lo = *hi = t->nparams > m->ninputs ? p[t->nparams - 1] : 0.0;
+  for (unsigned k = 0; k < t->nparams && k < m->ninputs; k++) {
+    const fz_var *x = &m->vars[m->inputs[k]];
+    if (!isfinite(x->min) || !isfinite(x->max))
+      return 0;
+    double a = p[k] * x->min, b = p[k] * x->max;
+    *lo += a < b ? a : b;
+    *hi += a < b ? b : a;
+  }
+  return isfinite(*lo) && isfinite(*hi);
+}
+
 int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzylite)
 {
   if (fuzzylite) {
@@ -403,6 +436,23 @@ int emit_fcl_dialect(const fz_model *m, const emit_opts *o, FILE *f, int fuzzyli
                    m->vars[m->concls[c].var].name, m->terms[m->concls[c].term].name);
         return -1;
       }
+    /* the model drops a value outside the output's RANGE (as it clips any
+     * term to it); fuzzylite's weighted average keeps every value */
+    for (unsigned t = 0; t < m->nterms; t++) {
+      const fz_term *a = &m->terms[t];
+      const fz_var *y = &m->vars[a->var];
+      if (!uses[t] && !(y->method == FZ_METHOD_COGS && y->accu == FZ_SNORM_SUM && concluded(m, t)))
+        continue;
+      double lo, hi;
+      if (!isfinite(y->min) && !isfinite(y->max))
+        continue;
+      if (!value_bounds(m, a, &lo, &hi) || lo < y->min || hi > y->max) {
+        fclc_diag_fatal("output '%s': term '%s' %s outside the RANGE [%g, %g], where the model drops it and "
+                        "fuzzylite's COGS does not", y->name, a->name,
+                        value_bounds(m, a, &lo, &hi) ? "takes values" : "may take values", y->min, y->max);
+        return -1;
+      }
+    }
     /* nor those of two terms whose values meet: equal constants, or values
      * that move with the inputs (Linear, Function, Tsukamoto), which the
      * model accumulates with ACCU wherever they are equal; under ACCU SUM
