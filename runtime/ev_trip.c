@@ -216,6 +216,15 @@ void ev_trip_force(const ev_vehicle *veh, const ev_ext *x, const ev_trip *k, dou
   for (size_t i = 0; i < k->n; i++) f[i] = force_one(&c, k, i);
 }
 
+static inline void drive_store(const ev_drive_out *o, size_t i, const drive_s *s)
+{
+  o->pm[i] = s->pm;
+  if (o->tq) o->tq[i] = s->req;
+  if (o->tg) o->tg[i] = s->tg;
+  if (o->eta) o->eta[i] = s->eta;
+  if (o->flags) o->flags[i] = s->limited ? EV_FLAG_TORQUE_LIMITED : 0;
+}
+
 void ev_trip_drive(const ev_vehicle *veh, const ev_tables *tb, const ev_ext *x,
                    const ev_trip *k, const ev_drive_out *o)
 {
@@ -224,11 +233,7 @@ void ev_trip_drive(const ev_vehicle *veh, const ev_tables *tb, const ev_ext *x,
   drive_init(&c, veh, tb, x);
   for (size_t i = 0; i < k->n; i++) {
     drive_one(&c, k, i, &s);
-    o->pm[i] = s.pm;
-    if (o->tq) o->tq[i] = s.req;
-    if (o->tg) o->tg[i] = s.tg;
-    if (o->eta) o->eta[i] = s.eta;
-    if (o->flags) o->flags[i] = s.limited ? EV_FLAG_TORQUE_LIMITED : 0;
+    drive_store(o, i, &s);
   }
 }
 
@@ -293,6 +298,32 @@ static inline void battery_one(const battery_c *c, const ev_trip *k, size_t i, d
   s->soc_next = ev_eq12(soc, s->i, k->dt[i], c->cap_ah, c->eta_b);   /* eq 12 */
 }
 
+/* sample i's outputs, and its terms of the totals */
+static inline void battery_store(const battery_c *c, const ev_trip *k, ev_battery_trip_out *o,
+                                 size_t i, double soc, const battery_s *s, double *e_bat,
+                                 double *e_int)
+{
+  o->i[i] = s->i;
+  o->v[i] = s->vt;
+  o->soc[i] = soc;
+  if (o->vr) {
+    /* the voltage of the simulated current at the reference SOC */
+    double sr = k->soc_ref ? k->soc_ref[i] : soc;
+    o->vr[i] = sr == sr && sr != soc
+                   ? ocv_at(c->tb, c->veh, sr) - ev_resistance(c->veh, sr, s->p < 0) * c->rs * s->i
+                   : s->vt;
+  }
+  if (o->p) o->p[i] = s->p;
+  if (o->r) o->r[i] = s->r;
+  if (o->keep) o->keep[i] = s->keep;
+  if (o->flags)
+    o->flags[i] = (unsigned char)((s->clamped ? EV_FLAG_POWER_CLAMPED : 0) |
+                                  (s->full ? EV_FLAG_BATTERY_FULL : 0));
+  double dt = k->dt[i];
+  *e_bat += s->vt * s->i * dt;
+  *e_int += s->e * s->i * dt;
+}
+
 void ev_trip_battery(const ev_vehicle *veh, const ev_tables *tb, const ev_ext *x,
                      const ev_trip *k, const double *pm, ev_battery_trip_out *o)
 {
@@ -302,29 +333,49 @@ void ev_trip_battery(const ev_vehicle *veh, const ev_tables *tb, const ev_ext *x
   battery_init(&c, veh, tb, x);
   for (size_t i = 0; i < k->n; i++) {
     battery_one(&c, k, i, pm[i], soc, &s);
-    o->i[i] = s.i;
-    o->v[i] = s.vt;
-    o->soc[i] = soc;
-    if (o->vr) {
-      /* the voltage of the simulated current at the reference SOC */
-      double sr = k->soc_ref ? k->soc_ref[i] : soc;
-      o->vr[i] = sr == sr && sr != soc
-                     ? ocv_at(tb, veh, sr) - ev_resistance(veh, sr, s.p < 0) * c.rs * s.i
-                     : s.vt;
-    }
-    if (o->p) o->p[i] = s.p;
-    if (o->r) o->r[i] = s.r;
-    if (o->keep) o->keep[i] = s.keep;
-    if (o->flags)
-      o->flags[i] = (unsigned char)((s.clamped ? EV_FLAG_POWER_CLAMPED : 0) |
-                                    (s.full ? EV_FLAG_BATTERY_FULL : 0));
-    double dt = k->dt[i];
-    e_bat += s.vt * s.i * dt;
-    e_int += s.e * s.i * dt;
+    battery_store(&c, k, o, i, soc, &s, &e_bat, &e_int);
     soc = s.soc_next;
   }
   o->e_bat_j = e_bat;
   o->e_int_j = e_int;
+}
+
+/* ------------------------------------------------------------ in order */
+
+void ev_trip_window(const ev_trip *k, size_t i0, size_t n, ev_trip *w)
+{
+#define EV_AT(p) ((p) ? (p) + i0 : (p))
+  *w = *k;
+  w->n = n;
+  w->dt = EV_AT(k->dt), w->v = EV_AT(k->v), w->a = EV_AT(k->a), w->gc = EV_AT(k->gc);
+  w->gs = EV_AT(k->gs), w->ad = EV_AT(k->ad), w->omega = EV_AT(k->omega), w->rj = EV_AT(k->rj);
+  w->rw = EV_AT(k->rw), w->beta = EV_AT(k->beta), w->aux = EV_AT(k->aux), w->rr = EV_AT(k->rr);
+  w->cold = EV_AT(k->cold), w->warm = EV_AT(k->warm), w->soc_ref = EV_AT(k->soc_ref);
+#undef EV_AT
+}
+
+void ev_trip_run(const ev_vehicle *veh, const ev_tables *tb, const ev_ext *x, const ev_trip *k,
+                 ev_beta_hook hook, void *ctx, const ev_drive_out *d, ev_battery_trip_out *b)
+{
+  drive_c dc;
+  battery_c bc;
+  drive_s ds;
+  battery_s bs;
+  double soc = k->soc0, p_prev = 0, e_bat = 0, e_int = 0;
+  drive_init(&dc, veh, tb, x);
+  battery_init(&bc, veh, tb, x);
+  for (size_t i = 0; i < k->n; i++) {
+    double beta = hook(ctx, i, soc, p_prev);
+    k->beta[i] = beta > 0 ? (beta < 1 ? beta : 1) : 0;   /* NaN: 0 */
+    drive_one(&dc, k, i, &ds);
+    drive_store(d, i, &ds);
+    battery_one(&bc, k, i, ds.pm, soc, &bs);
+    battery_store(&bc, k, b, i, soc, &bs, &e_bat, &e_int);
+    p_prev = bs.vt * bs.i;
+    soc = bs.soc_next;
+  }
+  b->e_bat_j = e_bat;
+  b->e_int_j = e_int;
 }
 
 /* ------------------------------------------------------------ books */

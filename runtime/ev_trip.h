@@ -23,7 +23,8 @@
  * strategy is in it (full: 1, none: 0, fuzzy: the FIS's value), so the
  * kernel does not care where it came from.  A FIS whose inputs depend on
  * the simulated state (SOC, battery power) needs beta sample by sample:
- * loop ev_step, or the drive and battery stages over one sample at a time.
+ * ev_trip_run asks a hook for each sample's beta as the sample starts and
+ * runs both stages on it (or loop ev_step).
  *
  * Tables (ev_tables, optional): E_oc of eq 10 as a cubic Hermite table
  * (error below 1e-9 V on its range, the formula outside it) and a bucket
@@ -159,6 +160,25 @@ typedef struct {
  * coulomb count of eq 12 with the extension's capacity. */
 void ev_trip_battery(const ev_vehicle *veh, const ev_tables *tb, const ev_ext *x,
                      const ev_trip *k, const double *pm, ev_battery_trip_out *o);
+
+/* ------------------------------------------------------------ in order */
+
+/* Samples i0 .. i0 + n - 1 of k as a trip of their own: the same arrays,
+ * offset (NULL ones stay NULL), soc0 as in k. */
+void ev_trip_window(const ev_trip *k, size_t i0, size_t n, ev_trip *w);
+
+/* beta for sample i of a trip from the state it starts in: soc (fraction)
+ * is the SOC its current will be solved at, p_prev_w the battery's
+ * terminal power V_t I of sample i - 1 (W, + discharge; 0 for the first). */
+typedef double (*ev_beta_hook)(void *ctx, size_t i, double soc, double p_prev_w);
+
+/* The drive and battery stages in one pass, sample by sample: before
+ * sample i's drive stage k->beta[i] = hook(ctx, i, soc, p_prev_w), held in
+ * [0, 1] (NaN: 0).  Given the same betas, d and b come out as from
+ * ev_trip_drive then ev_trip_battery, to the bit (the same per-sample
+ * functions, in the same order). */
+void ev_trip_run(const ev_vehicle *veh, const ev_tables *tb, const ev_ext *x, const ev_trip *k,
+                 ev_beta_hook hook, void *ctx, const ev_drive_out *d, ev_battery_trip_out *b);
 
 /* The books of eq 15-20 (and the counters) of a simulated trip into st,
  * which must have been ev_state_init'ed: from the drive stage's tq, tg
