@@ -322,7 +322,15 @@ static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long l
   R.m = &veh->v.map;
   fp = fopen(full, "r");
   if (!fp) {
-    diag_error(ini_path, line, "cannot open efficiency map '%s': %s", full, strerror(errno));
+    /* a copied vehicle file most often fails here: say where the path led */
+    if (rel[0] == '/') {
+      diag_error(ini_path, line, "cannot open efficiency map '%s': %s", full, strerror(errno));
+    } else {
+      diag_error(ini_path, line, "cannot open efficiency map '%s' (the path '%s' is relative "
+                 "to the vehicle file's directory): %s", full, rel, strerror(errno));
+      diag_note(ini_path, line, "copy the map beside the vehicle file, or name it by a path "
+                "relative to that directory, or by an absolute one");
+    }
     free(full);
     return false;
   }
@@ -354,6 +362,24 @@ static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long l
   free(full);
   veh->v.has_map = 1;
   return !R.failed;
+}
+
+/* The motor's torque limits against the map's torque rows: beyond its
+ * last row the map holds that row's efficiency (ev_map_eff clamps), which
+ * is a guess the file should own, so it is said (a warning: a measured map
+ * often stops short of the peak torque, and the behaviour is defined). */
+static void map_covers_torque(const vehicle *veh, long max_line, long min_line,
+                              const char *map) {
+  const ev_eff_map *mp = &veh->v.map;
+  double top = mp->torque_nm[mp->n_torque - 1];
+  if (veh->v.max_torque_nm > top)
+    diag_warning(veh->path, max_line, "'max_torque_nm' is %g N m, beyond the largest torque of "
+                 "the efficiency map '%s' (%g N m): above it the motor's efficiency is the map's "
+                 "at %g N m", veh->v.max_torque_nm, map, top, top);
+  if (-veh->v.min_torque_nm > top)
+    diag_warning(veh->path, min_line, "'min_torque_nm' is %g N m, beyond the largest torque of "
+                 "the efficiency map '%s' (%g N m): regenerating harder than that, the motor's "
+                 "efficiency is the map's at %g N m", veh->v.min_torque_nm, map, top, top);
 }
 
 /* ---- the whole file --------------------------------------------------- */
@@ -460,6 +486,9 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
   if (L.nerr == 0 && L.map_path)
     if (!load_map(veh, path, L.map_path, L.key_line[key_index("motor", "efficiency_map")]))
       L.nerr++;
+  if (L.nerr == 0 && veh->v.has_map)
+    map_covers_torque(veh, L.key_line[key_index("motor", "max_torque_nm")],
+                      L.key_line[key_index("motor", "min_torque_nm")], L.map_path);
   if (L.nerr == 0) {
     ev_check fails[EV_CHECK_COUNT];
     int nf = ev_vehicle_check_all(&veh->v, fails, EV_CHECK_COUNT);
