@@ -16,11 +16,15 @@ endif
 CPPFLAGS += -Iruntime -Ifclc -Ibuild/gen
 ALL_CFLAGS = $(WARN) $(CFLAGS) $(CPPFLAGS)
 B = build
+# evsim's compiled model and where it is built (see the evsim section)
+FLMRB ?= models/flmrb.fcl
+FIS_DIR ?= $(B)/fis
+EVSIM_BIN ?= $(B)/evsim
 # Test programs `make check` builds; each section adds its own.
 TEST_BINS =
 
 .PHONY: all check bench demo fuzz firmware clean
-all: $(B)/fclc $(B)/evsim
+all: $(B)/fclc $(EVSIM_BIN)
 
 # Objects remember the flags they were built with: when CC, CFLAGS or SAN
 # change, build/flags changes and everything is rebuilt (so `make check
@@ -145,7 +149,7 @@ firmware: $(B)/fclc
 
 # ---------------------------------------------------------------- evsim
 EVSIM_SRC = evsim/main.c evsim/util.c evsim/json.c evsim/trip.c evsim/signal.c \
-            evsim/vehicle_ini.c evsim/setup.c evsim/sim.c evsim/beta.c evsim/report.c evsim/fit.c
+            evsim/vehicle_ini.c evsim/setup.c evsim/sim.c evsim/fis.c evsim/rulestats.c evsim/report.c evsim/fit.c
 EVSIM_SRC += evsim/gap.c evsim/gap_data.c evsim/gap_where.c evsim/gap_which.c evsim/gap_out.c \
              evsim/gap_report.c evsim/gap_stats.c evsim/effects.c evsim/synth.c
 EVSIM_SRC += evsim/lint.c evsim/fitmotor.c
@@ -154,19 +158,39 @@ EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lm
 
 # evsim links fclc's front end (--fis F.fcl; and fileio.c, its output
 # files) from build/libfclc.a, and the runtime's fz_eval with it.
-# The FLmRB of --regen fuzzy: `fclc compile` (table back end) writes
-# build/gen/flmrb.c, which runs on runtime/fz_table_d.c, and evsim links it, so
-# it needs no file at run time.  `--fis models/flmrb.fcl` reads the same file
-# at run time instead; tests/evsim_fuzzy_paths.sh checks the two agree.
-EVSIM_FLMRB_OBJ = $(B)/obj/gen/flmrb.o \
-                  $(filter-out $(RUNTIME_FZ_OBJ),$(B)/obj/runtime/fz_table_d.o)
-$(B)/gen/flmrb.c: models/flmrb.fcl $(B)/fclc
-	@mkdir -p $(B)/gen
-	$(B)/fclc compile -q models/flmrb.fcl -o $@
-$(B)/gen/flmrb.h: $(B)/gen/flmrb.c
-$(B)/obj/evsim/beta.o: $(B)/gen/flmrb.h
+# The model of --regen fuzzy: FLMRB (default models/flmrb.fcl; `make
+# FLMRB=path/to/model.fcl` compiles any other, whatever its FUNCTION_BLOCK
+# is called).  `fclc compile --prefix evsim_fis` writes it to FIS_DIR (table
+# back end, runtime/fz_table_d.c; a model off the fast path runs on
+# fz_eval), and build/evsim_fisgen (evsim/fisgen.c) the header that binds
+# its inputs to evsim's signals by name, or stops the build when it has an
+# input evsim does not provide.  evsim links them, so it needs no file at
+# run time.  `--fis models/flmrb.fcl` reads the same file at run time
+# instead; tests/evsim_fuzzy_paths.sh checks the two agree.  FIS_DIR and
+# EVSIM_BIN let a test build an evsim with another model beside the usual
+# one (tests/evsim_flmrb_make.sh), sharing every other object.
+# (FLMRB, FIS_DIR and EVSIM_BIN are set at the top.)
+# the model's path is part of what it is built from: another FLMRB rebuilds
+$(shell mkdir -p $(FIS_DIR) && { [ "$$(cat $(FIS_DIR)/model 2>/dev/null)" = '$(FLMRB)' ] || \
+        echo '$(FLMRB)' > $(FIS_DIR)/model; })
+EVSIM_FIS_OBJ = $(FIS_DIR)/evsim_fis.o $(FIS_DIR)/beta.o \
+                $(filter-out $(RUNTIME_FZ_OBJ),$(B)/obj/runtime/fz_table_d.o)
+$(B)/evsim_fisgen: $(B)/obj/evsim/fisgen.o $(B)/obj/evsim/fis.o $(B)/obj/evsim/util.o \
+                   $(B)/obj/fclc/emit_util.o $(FCLC_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+$(FIS_DIR)/evsim_fis.c: $(FLMRB) $(FIS_DIR)/model $(B)/fclc
+	$(B)/fclc compile -q --prefix evsim_fis $(FLMRB) -o $@
+$(FIS_DIR)/evsim_fis.h: $(FIS_DIR)/evsim_fis.c ;
+$(FIS_DIR)/evsim_fis_map.h: $(FLMRB) $(FIS_DIR)/model $(B)/evsim_fisgen
+	$(B)/evsim_fisgen $(FLMRB) $(FLMRB) -o $@
+$(FIS_DIR)/evsim_fis.o: $(FIS_DIR)/evsim_fis.c $(B)/flags
+	$(CC) -std=c11 $(CFLAGS) $(CPPFLAGS) -c $< -o $@
+$(FIS_DIR)/beta.o: evsim/beta.c evsim/evsim.h $(FIS_DIR)/evsim_fis.h $(FIS_DIR)/evsim_fis_map.h \
+                   $(B)/flags
+	$(CC) $(ALL_CFLAGS) -I$(FIS_DIR) -MMD -MP -c $< -o $@
+-include $(FIS_DIR)/beta.d
 
-$(B)/evsim: $(EVSIM_OBJ) $(EVSIM_FLMRB_OBJ) $(RUNTIME_EV_OBJ) $(FCLC_LIB)
+$(EVSIM_BIN): $(EVSIM_OBJ) $(EVSIM_FIS_OBJ) $(RUNTIME_EV_OBJ) $(FCLC_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(EVSIM_LIBS)
 
 # make fuzz-evsim: libFuzzer (tests/unit/evsim_fuzz.c) on evsim's readers, one
@@ -178,7 +202,7 @@ $(B)/evsim: $(EVSIM_OBJ) $(EVSIM_FLMRB_OBJ) $(RUNTIME_EV_OBJ) $(FCLC_LIB)
 # (--regen full only: the beta source would pull in fclc's loader; a stub
 # stands in for it.)
 EVSIM_FUZZ_SRC = evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c evsim/setup.c \
-                 evsim/sim.c fclc/fileio.c $(RUNTIME_EV_SRC)
+                 evsim/sim.c evsim/fis.c fclc/fileio.c $(RUNTIME_EV_SRC) $(RUNTIME_FZ_SRC)
 $(B)/fuzz/evsim_%: tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) evsim/evsim.h runtime/ev.h \
                    runtime/ev_trip.h runtime/ev_eq.h
 	@mkdir -p $(B)/fuzz

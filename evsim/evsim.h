@@ -25,6 +25,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <math.h>
 #include <stdio.h>
 #include <sys/types.h>
@@ -32,6 +33,7 @@
 #include "ev.h"
 #include "ev_trip.h"
 #include "fileio.h"
+#include "fz_model.h"
 
 /* double-typed NAN and INFINITY (the macros are float) */
 #define NAN_D ((double)NAN)
@@ -255,22 +257,97 @@ void json_bool(json_writer *w, const char *key, bool b);
 void json_string(json_writer *w, const char *key, const char *s);   /* NULL: null */
 void json_num_fmt(char *buf, size_t len, double x);
 
+/* ------------------------------------------------------------ fis.c */
+/* The signals evsim gives a FIS, each read by the input of that name or
+ * alias (case-insensitive): the --fis contract (README).  Kinds: SIGK_TRIP
+ * from the log (derived by signal.c); SIGK_DRIVE from the vehicle model's
+ * demand before beta (eq 1); SIGK_STATE from the simulated state, so a FIS
+ * that reads one is evaluated sample by sample in order (ev_trip_run).
+ * X(enum, name, unit, aliases (space-separated), kind, what it is) */
+typedef enum { SIGK_TRIP, SIGK_DRIVE, SIGK_STATE } fis_signal_kind;
+#define FIS_SIGNALS(X)                                                                    \
+  X(A, "a", "g", "accel acceleration", SIGK_TRIP,                                         \
+    "acceleration, negative when braking (the log's, in units of g)")                     \
+  X(JERK, "jerk", "m/s^3", "", SIGK_TRIP, "da/dt, negative while braking builds up")      \
+  X(INCLINATION, "inclination", "%", "grade slope", SIGK_TRIP,                            \
+    "road grade, positive uphill")                                                        \
+  X(SPEED, "speed", "km/h", "v velocity", SIGK_TRIP, "vehicle speed")                     \
+  X(POWER, "power", "kW", "wheel_power", SIGK_DRIVE,                                      \
+    "power at the wheels, F_te v of eq 1: negative when braking")                         \
+  X(SOC, "soc", "%", "state_of_charge", SIGK_STATE,                                       \
+    "simulated state of charge as the sample starts")                                     \
+  X(BATTERY_POWER, "battery_power", "kW", "p_battery", SIGK_STATE,                        \
+    "simulated battery power V_t I of the sample before (+ discharge; 0 at the start)")
+typedef enum {
+#define X(e, name, unit, aliases, kind, what) SIG_##e,
+  FIS_SIGNALS(X)
+#undef X
+  SIG_COUNT
+} fis_signal;
+#define SIG_BIT(s) (1u << (s))
+#define SIG_STATE_BITS (SIG_BIT(SIG_SOC) | SIG_BIT(SIG_BATTERY_POWER))
+#define SIG_DRIVE_BITS SIG_BIT(SIG_POWER)
+typedef struct {
+  const char *name, *unit, *aliases;
+  fis_signal_kind kind;
+  const char *what;
+} fis_signal_desc;
+extern const fis_signal_desc fis_signals[SIG_COUNT];
+/* The signal an input name reads, or -1. */
+int fis_signal_find(const char *name);
+/* One line per signal, for --help. */
+void fis_signals_help(FILE *fp, const char *indent);
+
+/* A model's inputs and output bound to evsim's signals: input k reads
+ * signal sig[k]; out is the output index of beta. */
+enum { FIS_MAX_INPUTS = 64 };
+typedef struct {
+  int nin, *sig, out;
+  unsigned need;           /* SIG_BIT of every signal read                */
+} fis_binding;
+/* false after an error for every input that is no signal and for a model
+ * without a beta output (path names the file in the messages). */
+bool fis_bind(const fz_model *m, const char *path, fis_binding *b);
+void fis_binding_free(fis_binding *b);
+/* beta.c: fclc_load for evsim (block NULL: the only FUNCTION_BLOCK): models stay
+ * loaded until every fis_load has had its fis_unload.  NULL after the
+ * front end's messages. */
+const fz_model *fis_load(const char *path, const char *block);
+void fis_unload(void);
+/* FNV-1a of a file's bytes: the compiled model names its source by it. */
+uint64_t fis_hash(const char *text, size_t len);
+/* The rules that fire at inputs `in` (m->inputs order), as fz_eval fires
+ * them (inputs clamped to an explicit RANGE, weight included, the model's
+ * min_degree; a NaN input fires none): their indices in fired[] and their
+ * degrees in deg[] (m->nrules each); returns how many, -1 when the model
+ * has more than FIS_MAX_INPUTS inputs. */
+int fis_degrees(const fz_model *m, const double *in, double *deg, unsigned *fired);
+
 /* ------------------------------------------------------------ beta.c */
-/* Regeneration factor from a fuzzy system: acceleration in g, jerk in
- * m/s^3, grade in %.  ctx is the source's own state. */
-typedef double (*beta_fn)(void *ctx, double a_g, double jerk_ms3, double grade_pct);
+/* Regeneration factor from a fuzzy system, given the sample's signals
+ * (sig[SIG_COUNT], those in `need` filled).  ctx is the source's own state. */
+typedef double (*beta_fn)(void *ctx, const double *sig);
 
 typedef struct {
   beta_fn fn;
   void *ctx;
-  const char *name;        /* for the summary: "compiled FLmRB", a path  */
+  const char *name;        /* for the summary: the model's file, and how  */
+  unsigned need;           /* SIG_BIT of every signal the FIS reads       */
   void (*release)(void *ctx);
 } beta_source;
 
 /* Opens the fuzzy beta source: the FCL file when fis_path is non-NULL,
- * else the built-in FLmRB (compiled in, or models/flmrb.fcl at run time). */
+ * else the model compiled into evsim (make FLMRB=..., default
+ * models/flmrb.fcl). */
 bool beta_open(beta_source *b, const char *fis_path);
 void beta_close(beta_source *b);
+/* The source as a model, for the rule degrees (--rule-stats): --fis's own,
+ * or for the compiled one its FCL file, read again and checked to be the
+ * file it was compiled from (else an error: rebuild, or pass --fis).  The
+ * model stays loaded until beta_close.  NULL after a message. */
+const fz_model *beta_model(beta_source *b, const fis_binding **bind);
+/* The file the compiled model was made from, and its FUNCTION_BLOCK. */
+extern const char beta_compiled_source[], beta_compiled_block[];
 
 /* ------------------------------------------------------------ setup.c */
 /* The trip options every command shares, parsed by one function with one
@@ -282,12 +359,15 @@ void beta_close(beta_source *b);
  * A command takes the groups in its mask; trip_setup_help prints them for
  * its --help. */
 enum { TS_MODEL = 1, TS_READ = 2, TS_SIGNAL = 4, TS_SOC0 = 8, TS_ALL = 15 };
+/* ... and --vehicle and --fis may each be given twice (compare's A and B) */
+enum { TS_TWO = 16 };
 /* SOC at the start of a log without soc_pct (not 100 %: eq 10's ln(1 - SOC)
  * makes E_oc fall steeply near full, and a full battery takes no charge) */
 #define SIM_SOC0_DEFAULT_PCT 90.0
 #define TRIP_MAX_GAP_DEFAULT_S 5.0
 typedef struct {
   const char *vehicle, *fis;
+  const char *vehicle_b, *fis_b;   /* the second of each, under TS_TWO    */
   ev_regen regen;
   bool regen_set;
   trip_options trip;       /* --format, --map, --max-gap                  */
@@ -423,6 +503,19 @@ typedef struct {
  * preparation as sim_prepare: `out` (may be NULL) receives one sample per
  * log row; soc0_pct as for sim_prepare. */
 void sim_run(const sim_model *m, const trip *t, double soc0_pct, sample *out, run_totals *tot);
+/* The same, showing obs each braking sample (tau_g < 0, where eq 5 reads
+ * beta) in order: its FIS signals (the state ones too), the beta applied,
+ * its braking energy at the wheels (eq 16 + 17) and the part regenerated
+ * (eq 17), in J, and the simulated current. */
+typedef struct {
+  const trip *t;
+  size_t i;                 /* the log row                                 */
+  double sig[SIG_COUNT];
+  double beta, e_brake_j, e_regen_j, current_a;
+} sim_braking;
+typedef void (*sim_observe_fn)(void *ctx, const sim_braking *s);
+void sim_run_observed(const sim_model *m, const trip *t, double soc0_pct, sample *out,
+                      run_totals *tot, sim_observe_fn obs, void *obs_ctx);
 /* Warns when the log's accessory channel cannot be right (see sim.c). */
 void sim_check_aux(const vehicle *veh, const trip *t);
 
@@ -433,9 +526,43 @@ void report_text(FILE *fp, const trip *t, const vehicle *veh, const run_totals *
  * whole object on one line) */
 void report_json(json_writer *w, const trip *t, const vehicle *veh, const run_totals *r,
                  const char *beta_name, bool block);
-void report_compare(FILE *fp, const trip *t, const vehicle *veh,
-                    const run_totals *full, const run_totals *fuzzy);
+/* evsim compare: Tables 3-6 with two columns, each a run of the trip, and
+ * with delta a third, the second minus the first.  what NULL: the
+ * default comparison (column 0 fuzzy, 1 full, the paper's heads). */
+typedef struct {
+  const char *label;       /* the column's head: "with FLmRB", "A"        */
+  const char *what;        /* what the column is (vehicle, regen, beta)    */
+  const vehicle *veh;
+  const run_totals *r;
+} compare_col;
+void report_compare(FILE *fp, const trip *t, const compare_col c[2], bool delta);
 void report_samples(FILE *fp, const sample *s, size_t n);
+
+/* ------------------------------------------------------------ rulestats.c */
+/* run --rule-stats: per rule, over the braking samples of a run or several
+ * (rulestats.c says what each figure is). */
+typedef struct {
+  size_t n;                 /* samples where it fired                      */
+  double sum, max;          /* of its degree there                         */
+  double e_brake_j, e_regen_j;  /* its share of their braking, regen energy */
+} rule_stat;
+typedef struct {
+  const fz_model *m;
+  const fis_binding *bind;
+  unsigned nrules;
+  rule_stat *r;
+  size_t samples, none;     /* braking samples; those where no rule fired  */
+  double e_brake_j, e_regen_j;
+  double *deg;
+  unsigned *fired;
+} rule_stats;
+/* false after a message (the model's file cannot be read) */
+bool rule_stats_begin(rule_stats *rs, beta_source *b);
+void rule_stats_add(void *ctx, const sim_braking *s);   /* a sim_observe_fn */
+/* The CSV, one row per rule in the model's order; a note on stderr says
+ * how many fired (path names the file). */
+void rule_stats_write(const rule_stats *rs, FILE *fp, const char *path);
+void rule_stats_free(rule_stats *rs);
 
 /* ------------------------------------------------------------ fit.c */
 int cmd_fit_battery(int argc, char **argv);

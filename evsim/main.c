@@ -23,7 +23,7 @@
 
 static const char run_help[] =
     "usage: evsim run --vehicle V.ini [trip options] [-o OUT.csv] [--json] [--profile]\n"
-    "                 TRIP.csv...\n"
+    "                 [--rule-stats RULES.csv] TRIP.csv...\n"
     "Simulates each trip log with the vehicle (Maia et al. 2015, eq 1-20) and prints a\n"
     "summary: distance, the energies of eq 15-20, the final SOC and, where the log\n"
     "measured them, the paper's Table 3, 4 and 6 metrics against the measurement.\n"
@@ -34,14 +34,27 @@ static const char run_help[] =
     "                     braking row (1 under full, 0 under none) and empty elsewhere\n"
     "  --json             the summary as JSON (several trips: one JSON array)\n"
     "  --profile          the time of each phase and the kernel's samples/s on stderr\n"
+    "  --rule-stats F.csv per rule of the FIS (--regen fuzzy), over the braking samples\n"
+    "                     of all the trips: the samples where it fired, its mean and\n"
+    "                     max degree there, and the braking energy it governed (each\n"
+    "                     braking sample's energy at the wheels, eq 16 + 17, shared\n"
+    "                     among the rules that fired in proportion to their degrees)\n"
+    "                     and the part of it regenerated (eq 17); README: rule-stats\n"
     "trip options:\n";
 
 static const char compare_help[] =
-    "usage: evsim compare --vehicle V.ini [trip options] TRIP.csv\n"
-    "Simulates the trip twice, with the FLmRB (--regen fuzzy, or --fis F.fcl) and with full\n"
-    "regeneration (the paper's 100 % baseline), and prints them side by side in the\n"
-    "layout of the paper's Tables 3-6.  --regen is not taken: compare sets it.\n"
-    "trip options:\n";
+    "usage: evsim compare --vehicle V.ini [trip options] TRIP.csv...\n"
+    "       evsim compare --vehicle V.ini --fis A.fcl --fis B.fcl [trip options] TRIP.csv...\n"
+    "       evsim compare --vehicle A.ini --vehicle B.ini [--regen R] [--fis F.fcl]\n"
+    "                     [trip options] TRIP.csv...\n"
+    "Simulates each trip twice and prints the two runs side by side in the layout of\n"
+    "the paper's Tables 3-6.  By default: with the FLmRB (--regen fuzzy: the compiled\n"
+    "model, or --fis F.fcl) and with full regeneration (the paper's 100 % baseline);\n"
+    "--regen is not taken then.  With --fis twice: two models, A and B, on the same\n"
+    "vehicle (or A on the first --vehicle and B on the second); with --vehicle twice:\n"
+    "two vehicles under the same --regen (default full; --fis implies fuzzy).  A and\n"
+    "B get a third column, B - A.\n"
+    "trip options (--vehicle and --fis may each be given twice):\n";
 
 static double now_s(void) {
   struct timespec ts;
@@ -51,21 +64,21 @@ static double now_s(void) {
 
 typedef struct {
   trip_setup s;
-  const char *out;
+  const char *out, *rule_stats;
   bool json, profile;
   const char **trips;
   int ntrips;
 } run_args;
 
 /* 0 parsed, 1 after --help (printed), 2 a usage error */
-static int parse_run_args(const char *cmd, const char *help, int argc, char **argv,
-                          run_args *a) {
+static int parse_run_args(const char *cmd, const char *help, unsigned mask, int argc,
+                          char **argv, run_args *a) {
   memset(a, 0, sizeof *a);
   trip_setup_init(&a->s);
   a->trips = xcalloc((size_t)argc, sizeof *a->trips);
   for (int i = 1; i < argc; i++) {
     const char *o = argv[i];
-    int r = trip_setup_arg(&a->s, TS_ALL, argc, argv, &i);
+    int r = trip_setup_arg(&a->s, mask, argc, argv, &i);
     if (r < 0)
       return 2;
     if (r > 0)
@@ -76,6 +89,8 @@ static int parse_run_args(const char *cmd, const char *help, int argc, char **ar
       return 1;
     } else if (strcmp(o, "-o") == 0 && i + 1 < argc) {
       a->out = argv[++i];
+    } else if (strcmp(o, "--rule-stats") == 0 && i + 1 < argc) {
+      a->rule_stats = argv[++i];
     } else if (strcmp(o, "--json") == 0) {
       a->json = true;
     } else if (strcmp(o, "--profile") == 0) {
@@ -97,15 +112,25 @@ static int cmd_run(int argc, char **argv) {
   run_args a;
   sim_model m;
   json_writer w;
-  int rc = parse_run_args("run", run_help, argc, argv, &a), status = 0;
-  outfile of = {0}; /* -o: lands after the report on stdout was written */
+  rule_stats rs;
+  int rc = parse_run_args("run", run_help, TS_ALL, argc, argv, &a), status = 0;
+  /* -o and --rule-stats land together, after the report on stdout */
+  fclc_outputs set = {0};
+  FILE *of = NULL, *rf = NULL;
   if (rc == 0 && a.out && a.ntrips > 1)
     rc = usage_error("run", "-o takes one trip");
+  if (rc == 0 && a.rule_stats && a.s.regen != EV_REGEN_FUZZY)
+    rc = usage_error("run", "--rule-stats needs a FIS: --regen fuzzy or --fis F.fcl");
   if (rc) {
     free(a.trips);
     return rc == 1 ? 0 : rc;
   }
   if (!sim_model_open(&m, &a.s)) {
+    free(a.trips);
+    return 1;
+  }
+  if (a.rule_stats && !rule_stats_begin(&rs, &m.beta)) {
+    sim_model_close(&m);
     free(a.trips);
     return 1;
   }
@@ -126,17 +151,19 @@ static int cmd_run(int argc, char **argv) {
     if (a.out)
       s = xmalloc((t.n ? t.n : 1) * sizeof *s);
     t2 = now_s();
-    sim_run(&m, &t, a.s.soc0_pct, s, &tot);
+    sim_run_observed(&m, &t, a.s.soc0_pct, s, &tot, a.rule_stats ? rule_stats_add : NULL, &rs);
     t3 = now_s();
     if (a.profile)
       fprintf(stderr, "evsim: profile: %s: read and derive %.1f ms, simulate %zu samples "
               "(preparation and kernel) in %.2f ms = %.3g samples/s\n", t.path,
               1e3 * (t1 - t0), t.n, 1e3 * (t3 - t2), (double)t.n / (t3 - t2));
     if (a.out) {
-      if (!out_open(&of, a.out))
+      if (!(of = fclc_output_file(&set, a.out))) {
+        diag_error(NULL, 0, "%s", set.msg);
         status = 1;
-      else
-        report_samples(of.fp, s, t.n);
+      } else {
+        report_samples(of, s, t.n);
+      }
       free(s);
     }
     if (status == 0 || a.ntrips > 1) {
@@ -153,57 +180,111 @@ static int cmd_run(int argc, char **argv) {
   }
   if (a.json && a.ntrips > 1)
     json_end(&w);
+  if (a.rule_stats && status == 0) {
+    if (!(rf = fclc_output_file(&set, a.rule_stats))) {
+      diag_error(NULL, 0, "%s", set.msg);
+      status = 1;
+    } else {
+      rule_stats_write(&rs, rf, a.rule_stats);
+    }
+  }
+  if (a.rule_stats)
+    rule_stats_free(&rs);
   sim_model_close(&m);
   free(a.trips);
   if (fflush(stdout) != 0 || ferror(stdout)) {
     diag_error(NULL, 0, "error writing standard output");
     status = 1;
   }
-  if (of.fp) {
-    if (status == 0)
-      status = out_close(&of) != 0;
-    else
-      out_abort(&of);
+  if (status == 0 && (of || rf)) {
+    if (fclc_output_commit(&set) != 0) {
+      diag_error(NULL, 0, "%s", set.msg);
+      status = 1;
+    }
+  } else {
+    fclc_output_discard(&set);
   }
   return status;
 }
 
+/* One side of a comparison: its model, its column and what it is. */
+typedef struct {
+  trip_setup s;
+  sim_model m;
+  run_totals r;
+  char what[600];
+} side;
+
+static void side_what(side *c) {
+  const sim_model *m = &c->m;
+  snprintf(c->what, sizeof c->what, "%s, --regen %s%s%s", m->veh.path, ev_regen_name(m->regen),
+           m->regen == EV_REGEN_FUZZY ? ", beta from " : "",
+           m->regen == EV_REGEN_FUZZY ? m->beta.name : "");
+}
+
 static int cmd_compare(int argc, char **argv) {
   run_args a;
-  sim_model m;
-  trip t;
-  run_totals full, fz;
-  int rc = parse_run_args("compare", compare_help, argc, argv, &a);
-  if (rc == 0 && (a.ntrips != 1 || a.out || a.s.regen_set || a.json))
-    rc = usage_error("compare", "compare takes one trip and no -o, --regen or --json");
+  side c[2];
+  bool ab;
+  int rc = parse_run_args("compare", compare_help, TS_ALL | TS_TWO, argc, argv, &a), status = 0;
+  if (rc == 0 && (a.out || a.json || a.rule_stats))
+    rc = usage_error("compare", "compare takes no -o, --json or --rule-stats");
+  /* A and B: two FIS or two vehicles; else the default, fuzzy vs full */
+  ab = a.s.fis_b || a.s.vehicle_b;
+  if (rc == 0 && !ab && a.s.regen_set)
+    rc = usage_error("compare", "--regen is compare's own unless --fis or --vehicle is given "
+                     "twice (A and B)");
+  if (rc == 0 && a.s.fis_b && a.s.regen != EV_REGEN_FUZZY)
+    rc = usage_error("compare", "two --fis compare two FIS under --regen fuzzy");
   if (rc) {
     free(a.trips);
     return rc == 1 ? 0 : rc;
   }
-  a.s.regen = EV_REGEN_FUZZY;
-  if (!sim_model_open(&m, &a.s)) {
+  memset(c, 0, sizeof c);
+  c[0].s = c[1].s = a.s;
+  c[0].s.vehicle_b = c[0].s.fis_b = c[1].s.vehicle_b = c[1].s.fis_b = NULL;
+  if (ab) {
+    if (a.s.vehicle_b)
+      c[1].s.vehicle = a.s.vehicle_b;
+    if (a.s.fis_b)
+      c[1].s.fis = a.s.fis_b;
+  } else {
+    c[0].s.regen = EV_REGEN_FUZZY;
+    c[1].s.regen = EV_REGEN_FULL;
+    c[1].s.fis = NULL;
+  }
+  if (!sim_model_open(&c[0].m, &c[0].s) || !sim_model_open(&c[1].m, &c[1].s)) {
+    sim_model_close(&c[0].m);
     free(a.trips);
     return 1;
   }
-  if (!trip_setup_load(&t, a.trips[0], &a.s, &m.veh)) {
-    sim_model_close(&m);
-    free(a.trips);
-    return 1;
+  side_what(&c[0]), side_what(&c[1]);
+  for (int k = 0; k < a.ntrips; k++) {
+    trip t;
+    compare_col col[2] = {{ab ? "A" : "with FLmRB", ab ? c[0].what : NULL, &c[0].m.veh, &c[0].r},
+                          {ab ? "B" : "without FLmRB", ab ? c[1].what : NULL, &c[1].m.veh,
+                           &c[1].r}};
+    if (!trip_setup_load(&t, a.trips[k], &a.s, &c[0].m.veh)) {
+      status = 1;
+      continue;
+    }
+    sim_run(&c[0].m, &t, a.s.soc0_pct, NULL, &c[0].r);
+    sim_run(&c[1].m, &t, a.s.soc0_pct, NULL, &c[1].r);
+    if (k)
+      fputc('\n', stdout);
+    if (!ab)
+      printf("beta     %s\n", c[0].m.beta.name);
+    report_compare(stdout, &t, col, ab);
+    trip_free(&t);
   }
-  m.regen = EV_REGEN_FULL;
-  sim_run(&m, &t, a.s.soc0_pct, NULL, &full);
-  m.regen = EV_REGEN_FUZZY;
-  sim_run(&m, &t, a.s.soc0_pct, NULL, &fz);
-  printf("beta     %s\n", m.beta.name);
-  report_compare(stdout, &t, &m.veh, &full, &fz);
-  trip_free(&t);
-  sim_model_close(&m);
+  sim_model_close(&c[0].m);
+  sim_model_close(&c[1].m);
   free(a.trips);
   if (fflush(stdout) != 0 || ferror(stdout)) {
     diag_error(NULL, 0, "error writing standard output");
     return 1;
   }
-  return 0;
+  return status;
 }
 
 static const struct {
@@ -211,7 +292,8 @@ static const struct {
   int (*fn)(int, char **);
 } commands[] = {
     {"run", "simulate trips: energies of eq 15-20, metrics against the log", cmd_run},
-    {"compare", "full vs fuzzy regeneration in the layout of Tables 3-6", cmd_compare},
+    {"compare", "two runs side by side in the layout of Tables 3-6: full vs fuzzy, two FIS "
+     "or two vehicles", cmd_compare},
     {"fit-battery", "fit the battery model to logged V, I and SOC (section 3.3)",
      cmd_fit_battery},
     {"gap", "where the simulation departs from logs, which effect, how far", cmd_gap},

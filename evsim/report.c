@@ -11,6 +11,7 @@
 #include "evsim.h"
 
 #include <math.h>
+#include <string.h>
 
 #define KWH(j) ((j) / EV_J_PER_KWH)
 
@@ -160,61 +161,77 @@ void report_json(json_writer *w, const trip *t, const vehicle *veh, const run_to
 
 /* ---- compare: Tables 3-6 ---------------------------------------------- */
 
-/* The two columns of Tables 3-5: with FLmRB (fuzzy), without (full). */
-static void row2(FILE *fp, const char *label, int prec, double x, double y) {
+/* Tables 3-5: a row of the two columns, and their difference (second -
+ * first) when the comparison has one. */
+static void row2(FILE *fp, bool delta, const char *label, int prec, double x, double y) {
   fprintf(fp, "  %-30s", label);
   if (prec < 0)
     numg(fp, 14, x), numg(fp, 16, y);
   else
     num(fp, 14, prec, x), num(fp, 16, prec, y);
+  if (delta && prec < 0)
+    numg(fp, 14, y - x);
+  else if (delta)
+    fprintf(fp, " %+14.*f", prec, y - x);
   fputc('\n', fp);
 }
 
-static void head2(FILE *fp, const char *title) {
-  fprintf(fp, "\n%s\n  %-30s %14s %16s\n", title, "", "with FLmRB", "without FLmRB");
+static void head2(FILE *fp, const compare_col c[2], bool delta, const char *title) {
+  fprintf(fp, "\n%s\n  %-30s %14s %16s", title, "", c[0].label, c[1].label);
+  if (delta)
+    fprintf(fp, " %14s", "B - A");
+  fputc('\n', fp);
 }
 
-void report_compare(FILE *fp, const trip *t, const vehicle *veh, const run_totals *full,
-                    const run_totals *fz) {
+void report_compare(FILE *fp, const trip *t, const compare_col c[2], bool delta) {
+  const run_totals *fz = c[0].r, *full = c[1].r;
   const ev_state *a = &fz->st, *b = &full->st;
   double brk_a = a->e_mech_brake_j + a->e_regen_j, brk_b = b->e_mech_brake_j + b->e_regen_j;
-  trip_header(fp, t, veh);
-  fprintf(fp, "columns  with FLmRB = --regen fuzzy; without FLmRB = --regen full (100 %% "
-          "regeneration up to the motor's limit, the paper's baseline)\n");
+  trip_header(fp, t, c[0].veh);
+  if (strcmp(c[1].veh->path, c[0].veh->path) != 0)
+    fprintf(fp, "vehicle  %s (B)\n", c[1].veh->path);
+  if (!c[0].what)
+    fprintf(fp, "columns  with FLmRB = --regen fuzzy; without FLmRB = --regen full (100 %% "
+            "regeneration up to the motor's limit, the paper's baseline)\n");
+  else
+    fprintf(fp, "columns  A = %s\n         B = %s\n", c[0].what, c[1].what);
 
-  head2(fp, "Table 3: battery current MSE [A^2], all samples and measured I < 0 only");
+  head2(fp, c, delta, "Table 3: battery current MSE [A^2], all samples and measured I < 0 only");
   if (fz->m.n_cur) {
-    row2(fp, "(all)", 2, fz->m.mse_current_all, full->m.mse_current_all);
-    row2(fp, "(neg)", 2, fz->m.mse_current_neg, full->m.mse_current_neg);
+    row2(fp, delta, "(all)", 2, fz->m.mse_current_all, full->m.mse_current_all);
+    row2(fp, delta, "(neg)", 2, fz->m.mse_current_neg, full->m.mse_current_neg);
   } else {
     fprintf(fp, "  (no measured current_a in the log)\n");
   }
 
-  head2(fp, "Table 4: battery SOC MSE (SOC as a fraction)");
+  head2(fp, c, delta, "Table 4: battery SOC MSE (SOC as a fraction)");
   if (fz->m.n_soc)
-    row2(fp, "SOC MSE", -1, fz->m.mse_soc, full->m.mse_soc);
+    row2(fp, delta, "SOC MSE", -1, fz->m.mse_soc, full->m.mse_soc);
   else
     fprintf(fp, "  (no measured soc_pct in the log)\n");
-  row2(fp, "final SOC [%]", 2, 100 * a->soc, 100 * b->soc);
+  row2(fp, delta, "final SOC [%]", 2, 100 * a->soc, 100 * b->soc);
   if (isfinite(fz->m.soc_meas_final_pct))
     fprintf(fp, "  %-30s %14.2f\n", "final SOC measured [%]", fz->m.soc_meas_final_pct);
 
-  head2(fp, "Table 5: traction energy, and energy used in braking");
-  row2(fp, "Traction energy [kWh]  total", 2, KWH(a->e_traction_j), KWH(b->e_traction_j));
-  row2(fp, "                       per km", 6, per_km(a->e_traction_j, fz),
+  head2(fp, c, delta, "Table 5: traction energy, and energy used in braking");
+  row2(fp, delta, "Traction energy [kWh]  total", 2, KWH(a->e_traction_j), KWH(b->e_traction_j));
+  row2(fp, delta, "                       per km", 6, per_km(a->e_traction_j, fz),
        per_km(b->e_traction_j, full));
-  row2(fp, "Braking energy [kWh]   total", 2, KWH(brk_a), KWH(brk_b));
-  row2(fp, "                       per km", 6, per_km(brk_a, fz), per_km(brk_b, full));
-  row2(fp, "Braking / traction energy [%]", 2, 100 * brk_a / a->e_traction_j,
+  row2(fp, delta, "Braking energy [kWh]   total", 2, KWH(brk_a), KWH(brk_b));
+  row2(fp, delta, "                       per km", 6, per_km(brk_a, fz), per_km(brk_b, full));
+  row2(fp, delta, "Braking / traction energy [%]", 2, 100 * brk_a / a->e_traction_j,
        100 * brk_b / b->e_traction_j);
-  row2(fp, "Recovered by regen. [kWh]", 2, KWH(a->e_regen_j), KWH(b->e_regen_j));
-  row2(fp, "Mechanical brake [kWh]", 2, KWH(a->e_mech_brake_j), KWH(b->e_mech_brake_j));
+  row2(fp, delta, "Recovered by regen. [kWh]", 2, KWH(a->e_regen_j), KWH(b->e_regen_j));
+  row2(fp, delta, "Mechanical brake [kWh]", 2, KWH(a->e_mech_brake_j), KWH(b->e_mech_brake_j));
 
   fprintf(fp, "\nTable 6: energy supplied by, and recovered to, the battery\n");
-  fprintf(fp, "  %-30s %18s %20s\n", "", "with FLmRB", "without FLmRB");
-  fprintf(fp, "  %-30s %7s %10s %9s %10s\n", "", "[kWh]", "MSE", "[kWh]", "MSE");
+  fprintf(fp, "  %-30s %18s %20s", "", c[0].label, c[1].label);
+  fprintf(fp, delta ? " %10s\n" : "\n", "B - A");
+  fprintf(fp, "  %-30s %7s %10s %9s %10s", "", "[kWh]", "MSE", "[kWh]", "MSE");
+  fprintf(fp, delta ? " %10s\n" : "\n", "[kWh]");
   /* simulated: over the samples that measured current and voltage where
-   * the log has them (as the measured figure), else the whole trip */
+   * the log has them (as the measured figure), else the whole trip; the
+   * measured row is the same for both (one log) */
 #define ROW6(label, meas, x, mx, y, my)                                                  \
   do {                                                                                   \
     fprintf(fp, "  %s\n", label);                                                        \
@@ -222,7 +239,10 @@ void report_compare(FILE *fp, const trip *t, const vehicle *veh, const run_total
       fprintf(fp, "  %-30s", "  measured"), num(fp, 7, 2, KWH(meas)), fprintf(fp, " %10s", ""), \
           num(fp, 9, 2, KWH(meas)), fputc('\n', fp);                                     \
     fprintf(fp, "  %-30s", "  simulated"), num(fp, 7, 2, KWH(x)), numg(fp, 10, mx),     \
-        num(fp, 9, 2, KWH(y)), numg(fp, 10, my), fputc('\n', fp);                       \
+        num(fp, 9, 2, KWH(y)), numg(fp, 10, my);                                         \
+    if (delta)                                                                           \
+      fprintf(fp, " %+10.3f", KWH(y) - KWH(x));                                          \
+    fputc('\n', fp);                                                                     \
   } while (0)
 #define SIM6(r, field, books) ((r)->m.n_energy ? (r)->m.field : (books))
   ROW6("Energy supplied (eq 18)", fz->m.m_supplied_j, SIM6(fz, s_supplied_j, a->e_supplied_j),
@@ -234,10 +254,15 @@ void report_compare(FILE *fp, const trip *t, const vehicle *veh, const run_total
        fz->m.mse_e_battery, SIM6(full, s_battery_j, b->e_battery_j), full->m.mse_e_battery);
 #undef SIM6
 #undef ROW6
-  if (fz->m.n_energy)
+  if (fz->m.n_energy) {
     fprintf(fp, "  (MSE: of the cumulative energy curves over the trip, [kWh^2])\n");
-  else
+    if (delta)
+      fprintf(fp, "  battery energy error [%%]      %7.2f %20.2f %+10.2f   (100 (measured - "
+              "simulated) / measured, eq 20)\n", fz->m.energy_error_pct,
+              full->m.energy_error_pct, full->m.energy_error_pct - fz->m.energy_error_pct);
+  } else {
     fprintf(fp, "  (no measured current_a and voltage_v in the log)\n");
+  }
 }
 
 /* ---- per-sample CSV --------------------------------------------------- */

@@ -63,10 +63,18 @@ int trip_setup_arg(trip_setup *s, unsigned mask, int argc, char **argv, int *i) 
     return -1;
   }
   v = argv[++*i];
-  if (strcmp(o, "--vehicle") == 0) {
-    s->vehicle = v;
-  } else if (strcmp(o, "--fis") == 0) {
-    s->fis = v;
+  if (strcmp(o, "--vehicle") == 0 || strcmp(o, "--fis") == 0) {
+    /* given twice: the second is compare's B (TS_TWO), else an error */
+    bool veh = o[2] == 'v';
+    const char **first = veh ? &s->vehicle : &s->fis, **second = veh ? &s->vehicle_b : &s->fis_b;
+    if (!*first) {
+      *first = v;
+    } else if ((mask & TS_TWO) && !*second) {
+      *second = v;
+    } else {
+      diag_error(NULL, 0, "%s given %s", o, mask & TS_TWO ? "more than twice" : "twice");
+      return -1;
+    }
   } else if (strcmp(o, "--regen") == 0) {
     if (ev_regen_parse(v, &s->regen) != 0) {
       diag_error(NULL, 0, "unknown --regen '%s' (full, fuzzy or none)", v);
@@ -99,9 +107,9 @@ bool trip_setup_done(trip_setup *s, bool need_vehicle) {
     diag_error(NULL, 0, "--vehicle V.ini is required");
     return false;
   }
-  if (s->fis && !s->regen_set)
+  if ((s->fis || s->fis_b) && !s->regen_set)
     s->regen = EV_REGEN_FUZZY;
-  if (s->fis && s->regen != EV_REGEN_FUZZY) {
+  if ((s->fis || s->fis_b) && s->regen != EV_REGEN_FUZZY) {
     diag_error(NULL, 0, "--fis goes with --regen fuzzy");
     return false;
   }
@@ -115,9 +123,11 @@ void trip_setup_help(FILE *fp, unsigned mask) {
           "                     the motor's limit; the default), fuzzy (eq 5, beta from the\n"
           "                     FLmRB compiled into evsim, or --fis), none (friction only)\n"
           "  --fis F.fcl        beta from this FCL file, evaluated at run time (implies\n"
-          "                     --regen fuzzy); inputs a [g], jerk [m/s^3], inclination [%],\n"
-          "                     output beta\n",
+          "                     --regen fuzzy): its inputs read evsim's signals by name,\n"
+          "                     its output is beta (README: the --fis contract); inputs:\n",
           fp);
+  if (mask & TS_MODEL)
+    fis_signals_help(fp, "                       ");
   if (mask & TS_READ)
     fputs("  --format F         the log's layout: canonical (the default: the channel names\n"
           "                     as columns) or tum-i3 (the TUM BMW i3 logs)\n"

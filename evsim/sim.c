@@ -67,6 +67,27 @@ static double limit(double x, double lo, double hi, bool *bad) {
   return x < lo ? lo : x > hi ? hi : x;
 }
 
+/* Does eq 5 read sample j's beta (sample i0 + j of t)?  Braking needs a
+ * < 0 or a downhill; SIM_BETA_BRAKING asks only where the vehicle as it is
+ * brakes (force: F_te of eq 1). */
+static bool beta_asked(const trip *t, size_t i0, const ev_trip *k, size_t j,
+                       sim_beta_where where, const double *force) {
+  return (k->a[j] < 0 || t->grade[i0 + j] < 0) && (where != SIM_BETA_BRAKING || force[j] < 0);
+}
+
+/* The signals of sample j that come from the log and the drive (fis.c;
+ * the state ones are state_beta's): what the kernel simulates, the grade
+ * as derived (within +-30 %), the power of the vehicle as it is. */
+static void fis_inputs(const sim_model *m, const trip *t, size_t i0, const ev_trip *k, size_t j,
+                       const double *force, double sig[SIG_COUNT]) {
+  sig[SIG_A] = ev_accel_g(&m->veh.v, k->a[j]);
+  sig[SIG_JERK] = t->jerk[i0 + j];
+  sig[SIG_INCLINATION] = t->grade[i0 + j];
+  sig[SIG_SPEED] = k->v[j] * EV_KMH_PER_MS;
+  sig[SIG_POWER] = force ? force[j] * k->v[j] / 1000 : NAN_D;
+  sig[SIG_SOC] = sig[SIG_BATTERY_POWER] = NAN_D;
+}
+
 /* The preparation of samples i0 .. i0 + n - 1 of t into k's arrays (from
  * index 0; k->n = n): the one place a log's sample becomes the kernel's.
  * amb (n, or NULL when the log has no ambient) receives the ambient, the
@@ -113,20 +134,53 @@ static size_t fill(const sim_model *m, const trip *t, size_t i0, size_t n, ev_tr
   }
   if (m->regen == EV_REGEN_FUZZY) {
     /* F_te < 0 (so tau_g < 0, eq 3) needs a < 0 or a downhill; the model
-     * as it is brakes where eq 1 says so (force: n scratch values) */
-    if (where == SIM_BETA_BRAKING) {
+     * as it is brakes where eq 1 says so (force: n scratch values, also
+     * the power signal).  A FIS that reads the simulated state gets its
+     * beta later, in order (state_beta). */
+    bool state = (m->beta.need & SIG_STATE_BITS) != 0;
+    if (force) {
       ev_ext x;
       ev_ext_neutral(v, &x);
       ev_trip_force(v, &x, k, force);
     }
     for (size_t j = 0; j < n; j++) {
-      double a = k->a[j], grade = t->grade[i0 + j], beta = 1;   /* grade: within +-30 % */
-      if ((a < 0 || grade < 0) && (where != SIM_BETA_BRAKING || force[j] < 0))
-        beta = m->beta.fn(m->beta.ctx, ev_accel_g(v, a), t->jerk[i0 + j], grade);
+      double beta = 1, sig[SIG_COUNT];
+      if (!state && beta_asked(t, i0, k, j, where, force)) {
+        fis_inputs(m, t, i0, k, j, force, sig);
+        beta = m->beta.fn(m->beta.ctx, sig);
+      }
       k->beta[j] = beta > 0 ? (beta < 1 ? beta : 1) : 0; /* NaN: 0 */
     }
   }
   return nbad;
+}
+
+/* A FIS that reads the simulated state: beta sample by sample as the
+ * kernel reaches it (ev_trip_run's hook), on samples i0 .. of t. */
+typedef struct {
+  const sim_model *m;
+  const trip *t;
+  size_t i0;
+  const ev_trip *k;
+  sim_beta_where where;
+  const double *force;
+  double p_first;          /* the battery power before sample i0 (W)       */
+} state_ctx;
+
+static double state_beta(void *ctx, size_t j, double soc, double p_prev_w) {
+  const state_ctx *c = ctx;
+  double sig[SIG_COUNT];
+  if (!beta_asked(c->t, c->i0, c->k, j, c->where, c->force))
+    return 1;
+  fis_inputs(c->m, c->t, c->i0, c->k, j, c->force, sig);
+  sig[SIG_SOC] = 100 * soc;
+  sig[SIG_BATTERY_POWER] = (j == 0 ? c->p_first : p_prev_w) / 1000;
+  return c->m->beta.fn(c->m->beta.ctx, sig);
+}
+
+/* Does the FIS need F_te for its signals? */
+static bool need_force(const sim_model *m) {
+  return (m->beta.need & (SIG_DRIVE_BITS | SIG_STATE_BITS)) != 0;
 }
 
 /* The initial SOC, and where it came from. */
@@ -161,12 +215,24 @@ void sim_prepare(sim_trip *s, const sim_model *m, const trip *t, double soc0_pct
     if (vehicle_env_varies(&m->veh))
       k->rr = xmalloc_d(n);
   }
-  if (m->regen == EV_REGEN_FUZZY && where == SIM_BETA_BRAKING)
+  if (m->regen == EV_REGEN_FUZZY && (where == SIM_BETA_BRAKING || need_force(m)))
     force = xmalloc_d(n);
   s->n_bad = fill(m, t, 0, n, k, s->amb, &amb_last, where, force);
-  free(force);
   s->soc0_pct = soc0_of(t, soc0_pct, &s->soc0_from);
   k->soc0 = s->soc0_pct / 100;
+  if (m->regen == EV_REGEN_FUZZY && (m->beta.need & SIG_STATE_BITS)) {
+    /* beta from the state of the vehicle as it is, sample by sample; the
+     * callers vary the model around these betas (gap, synth) */
+    state_ctx sc = {m, t, 0, k, where, force, 0};
+    double *pm = xmalloc_d(n), *bi = xmalloc_d(n), *bv = xmalloc_d(n), *bs = xmalloc_d(n);
+    ev_drive_out d = {pm, NULL, NULL, NULL, NULL};
+    ev_battery_trip_out b = {bi, bv, bs, NULL, NULL, NULL, NULL, NULL, 0, 0};
+    ev_ext x;
+    ev_ext_neutral(&m->veh.v, &x);
+    ev_trip_run(&m->veh.v, m->tb, &x, k, state_beta, &sc, &d, &b);
+    free(pm), free(bi), free(bv), free(bs);
+  }
+  free(force);
 }
 
 void sim_trip_free(sim_trip *s) {
@@ -269,7 +335,14 @@ typedef struct {
 } chunk_buf;
 
 void sim_run(const sim_model *m, const trip *t, double soc0_pct, sample *out, run_totals *tot) {
+  sim_run_observed(m, t, soc0_pct, out, tot, NULL, NULL);
+}
+
+void sim_run_observed(const sim_model *m, const trip *t, double soc0_pct, sample *out,
+                      run_totals *tot, sim_observe_fn obs, void *obs_ctx) {
   const ev_vehicle *v = &m->veh.v;
+  bool state = m->regen == EV_REGEN_FUZZY && (m->beta.need & SIG_STATE_BITS);
+  double p_prev = 0;   /* the battery power of the sample before, across chunks */
   const double *ms = t->ch[CH_SOC];
   chunk_buf *c = xmalloc(sizeof *c);
   double amb_last = first_finite(t->ch[CH_AMBIENT], t->n), beta_sum = 0;
@@ -295,8 +368,15 @@ void sim_run(const sim_model *m, const trip *t, double soc0_pct, sample *out, ru
         fill(m, t, i0, n, &k, has_amb ? c->d[B_AMB] : NULL, &amb_last, SIM_BETA_BRAKING,
              c->d[B_F]);
     k.soc0 = tot->st.soc;   /* the books carry the SOC from chunk to chunk */
-    ev_trip_drive(v, m->tb, &x, &k, &d);
-    ev_trip_battery(v, m->tb, &x, &k, d.pm, &b);
+    if (state) {
+      /* the hook's p_prev_w starts at 0 in each chunk: the first sample's
+       * is the last one of the chunk before */
+      state_ctx sc = {m, t, i0, &k, SIM_BETA_BRAKING, c->d[B_F], p_prev};
+      ev_trip_run(v, m->tb, &x, &k, state_beta, &sc, &d, &b);
+    } else {
+      ev_trip_drive(v, m->tb, &x, &k, &d);
+      ev_trip_battery(v, m->tb, &x, &k, d.pm, &b);
+    }
     ev_trip_books(v, &x, &k, &d, &b, &tot->st);
     for (size_t j = 0; j < n; j++) {
       size_t i = i0 + j;
@@ -305,7 +385,24 @@ void sim_run(const sim_model *m, const trip *t, double soc0_pct, sample *out, ru
       if (braking) {
         beta_sum += k.beta[j];
         tot->n_braking++;
+        if (obs) {
+          /* the sample's signals, its braking energy (eq 16 + 17 at the
+           * wheels) and the part regenerated (eq 17), as the books have them */
+          sim_braking sb;
+          double w = k.omega[j] * k.dt[j] / v->transmission_efficiency;
+          sb.t = t;
+          sb.i = i;
+          fis_inputs(m, t, i0, &k, j, c->d[B_F], sb.sig);
+          sb.sig[SIG_SOC] = 100 * b.soc[j];
+          sb.sig[SIG_BATTERY_POWER] = p_prev / 1000;
+          sb.beta = k.beta[j];
+          sb.e_brake_j = -d.tg[j] * w;
+          sb.e_regen_j = -req * w;
+          sb.current_a = b.i[j];
+          obs(obs_ctx, &sb);
+        }
       }
+      p_prev = b.v[j] * b.i[j];
       if (out) {
         sample *o = &out[i];
         o->time_s = t->ch[CH_TIME][i];

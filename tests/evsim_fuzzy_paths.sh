@@ -3,8 +3,9 @@
 # `fclc compile` (the default) and models/flmrb.fcl read at run time by
 # `--fis` (fclc's loader + runtime/fz_eval.c).  They must give byte-identical
 # per-sample outputs: on the demo trip, and on a real 10 Hz TUM trip when
-# ../shared is there.  Also: any FIS with three inputs works through --fis,
-# and one without them is rejected.
+# ../shared is there.  Also: a FIS whose inputs use the signals' aliases
+# works through --fis, and one with an input that is no signal is rejected.
+# (Other signals and the state path: tests/evsim_fis_signals.sh.)
 cd "$(dirname "$0")/.." || exit 2
 E=build/evsim V=models/leaf2011.ini O=build/tests/evsim_fuzzy
 mkdir -p $O
@@ -30,17 +31,19 @@ if [ -d $D ]; then
 else
   echo "note: no $D, real-trip comparison skipped"
 fi
-# another FIS (inputs not named a/jerk/inclination: taken in order)
+# another FIS (inputs named by aliases of the signals: accel, slope)
 $E run --vehicle $V --fis tests/evsim/beta_two_rules.fcl examples/trips/demo.csv --json \
   > $O/two.json 2> $O/two.err || { echo "FAIL: --fis beta_two_rules.fcl"; fail=1; }
-grep -q "note: inputs not named a, jerk, inclination" $O/two.err || { echo "FAIL: no note"; fail=1; }
-grep -q '"beta_mean": 0\.[0-9]' $O/two.json && echo "ok   --fis with another FIS" ||
+grep -q '"beta_mean": 0\.[0-9]' $O/two.json && echo "ok   --fis with another FIS (aliases)" ||
   { echo "FAIL: --fis beta_two_rules.fcl gave no beta"; fail=1; }
-$E run --vehicle $V --fis tests/evsim/beta_two_inputs.fcl examples/trips/demo.csv > /dev/null 2> $O/bad.err
+# an input that is no signal is an error naming it, and nothing runs
+$E run --vehicle $V --fis tests/evsim/beta_unknown_input.fcl examples/trips/demo.csv > $O/bad.out 2> $O/bad.err
 rc=$?
-if [ $rc -eq 1 ] && grep -q "error: --regen fuzzy needs a FIS with 3 inputs" $O/bad.err; then
-  echo "ok   a 2-input FIS is rejected"
+if [ $rc -eq 1 ] && [ ! -s $O/bad.out ] &&
+   grep -q "error: input 'decel' of FUNCTION_BLOCK 'two_rules' is not a signal evsim provides" $O/bad.err &&
+   grep -q "error: input 'j' of FUNCTION_BLOCK 'two_rules' is not a signal" $O/bad.err; then
+  echo "ok   inputs that are no signal are rejected, each named"
 else
-  echo "FAIL: 2-input FIS: exit $rc"; cat $O/bad.err; fail=1
+  echo "FAIL: unknown inputs: exit $rc"; cat $O/bad.err; fail=1
 fi
 exit $fail
