@@ -149,7 +149,8 @@ firmware: $(B)/fclc
 
 # ---------------------------------------------------------------- evsim
 EVSIM_SRC = evsim/main.c evsim/util.c evsim/json.c evsim/trip.c evsim/signal.c \
-            evsim/vehicle_ini.c evsim/setup.c evsim/sim.c evsim/fis.c evsim/rulestats.c evsim/report.c evsim/fit.c
+            evsim/vehicle_ini.c evsim/setup.c evsim/sim.c evsim/fis.c evsim/rulestats.c evsim/report.c evsim/fit.c \
+            evsim/tune.c
 EVSIM_SRC += evsim/gap.c evsim/gap_data.c evsim/gap_where.c evsim/gap_which.c evsim/gap_out.c \
              evsim/gap_report.c evsim/gap_stats.c evsim/effects.c evsim/synth.c
 EVSIM_SRC += evsim/lint.c evsim/fitmotor.c

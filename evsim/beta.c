@@ -41,6 +41,7 @@ typedef struct {
   void *ws;
   size_t ws_size;
   char *name;
+  bool borrowed;           /* m is the caller's (beta_open_model)          */
 } fis_ctx;
 
 /* fclc's loader keeps every model of the process in one arena that
@@ -86,7 +87,7 @@ static double compiled_beta(void *ctx, const double *sig) {
 
 static void fis_release(void *ctx) {
   fis_ctx *c = ctx;
-  if (c->m)
+  if (c->m && !c->borrowed)
     fis_unload();
   fis_binding_free(&c->bind);
   free(c->in);
@@ -125,6 +126,26 @@ static bool open_fis(beta_source *b, const char *path) {
   b->name = c->name;
   b->need = c->bind.need;
   b->release = fis_release;
+  return true;
+}
+
+bool beta_open_model(beta_source *b, const fz_model *m, const char *name) {
+  fis_ctx *c = xcalloc(1, sizeof *c);
+  memset(b, 0, sizeof *b);
+  if (!fis_bind(m, name, &c->bind)) {
+    fis_release(c);
+    return false;
+  }
+  c->m = m;
+  fis_ready(c);
+  c->name = xstrdup(name);
+  b->fn = fis_beta;
+  b->ctx = c;
+  b->name = c->name;
+  b->need = c->bind.need;
+  b->release = fis_release;
+  /* not loaded by fis_load: fis_release must not unload it */
+  c->borrowed = true;
   return true;
 }
 

@@ -266,18 +266,15 @@ void json_num_fmt(char *buf, size_t len, double x);
  * X(enum, name, unit, aliases (space-separated), kind, what it is) */
 typedef enum { SIGK_TRIP, SIGK_DRIVE, SIGK_STATE } fis_signal_kind;
 #define FIS_SIGNALS(X)                                                                    \
-  X(A, "a", "g", "accel acceleration", SIGK_TRIP,                                         \
-    "acceleration, negative when braking (the log's, in units of g)")                     \
-  X(JERK, "jerk", "m/s^3", "", SIGK_TRIP, "da/dt, negative while braking builds up")      \
-  X(INCLINATION, "inclination", "%", "grade slope", SIGK_TRIP,                            \
-    "road grade, positive uphill")                                                        \
+  X(A, "a", "g", "accel acceleration", SIGK_TRIP, "acceleration, negative when braking")  \
+  X(JERK, "jerk", "m/s^3", "", SIGK_TRIP, "da/dt")                                        \
+  X(INCLINATION, "inclination", "%", "grade slope", SIGK_TRIP, "road grade, + uphill")    \
   X(SPEED, "speed", "km/h", "v velocity", SIGK_TRIP, "vehicle speed")                     \
   X(POWER, "power", "kW", "wheel_power", SIGK_DRIVE,                                      \
-    "power at the wheels, F_te v of eq 1: negative when braking")                         \
-  X(SOC, "soc", "%", "state_of_charge", SIGK_STATE,                                       \
-    "simulated state of charge as the sample starts")                                     \
+    "power at the wheels, F_te v (eq 1), - braking")                                      \
+  X(SOC, "soc", "%", "state_of_charge", SIGK_STATE, "simulated SOC as the sample starts") \
   X(BATTERY_POWER, "battery_power", "kW", "p_battery", SIGK_STATE,                        \
-    "simulated battery power V_t I of the sample before (+ discharge; 0 at the start)")
+    "V_t I of the sample before, + discharge")
 typedef enum {
 #define X(e, name, unit, aliases, kind, what) SIG_##e,
   FIS_SIGNALS(X)
@@ -341,6 +338,9 @@ typedef struct {
  * models/flmrb.fcl). */
 bool beta_open(beta_source *b, const char *fis_path);
 void beta_close(beta_source *b);
+/* A source over a model in memory (not owned: it must outlive b), bound
+ * like --fis's; name is shown in summaries.  false after a message. */
+bool beta_open_model(beta_source *b, const fz_model *m, const char *name);
 /* The source as a model, for the rule degrees (--rule-stats): --fis's own,
  * or for the compiled one its FCL file, read again and checked to be the
  * file it was compiled from (else an error: rebuild, or pass --fis).  The
@@ -511,6 +511,7 @@ typedef struct {
   const trip *t;
   size_t i;                 /* the log row                                 */
   double sig[SIG_COUNT];
+  double soc;               /* the SOC its current is solved at (fraction) */
   double beta, e_brake_j, e_regen_j, current_a;
 } sim_braking;
 typedef void (*sim_observe_fn)(void *ctx, const sim_braking *s);
@@ -566,6 +567,9 @@ void rule_stats_free(rule_stats *rs);
 
 /* ------------------------------------------------------------ fit.c */
 int cmd_fit_battery(int argc, char **argv);
+
+/* ------------------------------------------------------------ tune.c */
+int cmd_tune(int argc, char **argv);
 
 /* ------------------------------------------------------------ gap.h */
 int cmd_gap(int argc, char **argv);

@@ -45,10 +45,14 @@ int fis_signal_find(const char *name) {
 void fis_signals_help(FILE *fp, const char *indent) {
   for (int s = 0; s < SIG_COUNT; s++) {
     const fis_signal_desc *d = &fis_signals[s];
-    char names[80];
-    snprintf(names, sizeof names, "%s [%s]%s%s", d->name, d->unit, *d->aliases ? " or " : "",
-             d->aliases);
-    fprintf(fp, "%s%-36s %s\n", indent, names, d->what);
+    fprintf(fp, "%s%s [%s]", indent, d->name, d->unit);
+    for (const char *p = d->aliases; *p;) {
+      size_t w = strcspn(p, " ");
+      fprintf(fp, ", %.*s", (int)w, p);
+      p += w;
+      p += strspn(p, " ");
+    }
+    fprintf(fp, ": %s\n", d->what);
   }
 }
 

@@ -292,10 +292,11 @@ static const struct {
   int (*fn)(int, char **);
 } commands[] = {
     {"run", "simulate trips: energies of eq 15-20, metrics against the log", cmd_run},
-    {"compare", "two runs side by side in the layout of Tables 3-6: full vs fuzzy, two FIS "
-     "or two vehicles", cmd_compare},
+    {"compare", "two runs in the layout of Tables 3-6: full vs fuzzy, two FIS, two cars",
+     cmd_compare},
     {"fit-battery", "fit the battery model to logged V, I and SOC (section 3.3)",
      cmd_fit_battery},
+    {"tune", "fit a FIS's rule base to logged braking (held-out trips stop it)", cmd_tune},
     {"gap", "where the simulation departs from logs, which effect, how far", cmd_gap},
     {"synth", "a log with injected effects, for injection and recovery", cmd_synth},
     {"lint", "flag implausible channels in trip logs (data-quality checks)", cmd_lint},

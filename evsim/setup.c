@@ -124,10 +124,11 @@ void trip_setup_help(FILE *fp, unsigned mask) {
           "                     FLmRB compiled into evsim, or --fis), none (friction only)\n"
           "  --fis F.fcl        beta from this FCL file, evaluated at run time (implies\n"
           "                     --regen fuzzy): its inputs read evsim's signals by name,\n"
-          "                     its output is beta (README: the --fis contract); inputs:\n",
+          "                     its output is beta (README: the --fis contract).  The\n"
+          "                     signals, by name [unit] and aliases:\n",
           fp);
   if (mask & TS_MODEL)
-    fis_signals_help(fp, "                       ");
+    fis_signals_help(fp, "      ");
   if (mask & TS_READ)
     fputs("  --format F         the log's layout: canonical (the default: the channel names\n"
           "                     as columns) or tum-i3 (the TUM BMW i3 logs)\n"

@@ -393,6 +393,7 @@ void sim_run_observed(const sim_model *m, const trip *t, double soc0_pct, sample
           sb.t = t;
           sb.i = i;
           fis_inputs(m, t, i0, &k, j, c->d[B_F], sb.sig);
+          sb.soc = b.soc[j];
           sb.sig[SIG_SOC] = 100 * b.soc[j];
           sb.sig[SIG_BATTERY_POWER] = p_prev / 1000;
           sb.beta = k.beta[j];
