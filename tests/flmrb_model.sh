@@ -1,5 +1,6 @@
 #!/bin/sh
-# flmrb_model: models/flmrb.fcl is what models/gen_flmrb.sh prints, and it has
+# flmrb_model: models/flmrb.fcl (the model; edited by hand) is what
+# models/gen_flmrb.sh (the record of its pattern) prints, and it has
 # the properties its header promises, checked on the text alone (no fclc):
 #  - the seven rules of Table 1 of Maia et al. (2015) read exactly as published;
 #  - 770 rules numbered 1..770 in order, premises following the paper's
@@ -20,7 +21,7 @@ bad() { echo "FAIL: $*"; fail=1; }
 if ! sh models/gen_flmrb.sh >"$tmp"; then
   bad "models/gen_flmrb.sh failed"
 elif ! cmp -s "$tmp" "$fcl"; then
-  bad "$fcl differs from the output of models/gen_flmrb.sh (regenerate it):"
+  bad "$fcl differs from the output of models/gen_flmrb.sh: a change to the committed reconstruction goes into the generator's tables (or an exception there), so that its documented pattern stays true; then sh models/gen_flmrb.sh > $fcl:"
   diff "$fcl" "$tmp" | head -n 20
 fi
 
