@@ -169,7 +169,7 @@ EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lm
 # run time.  `--fis models/flmrb.fcl` reads the same file at run time
 # instead; tests/evsim_fuzzy_paths.sh checks the two agree.  FIS_DIR and
 # EVSIM_BIN let a test build an evsim with another model beside the usual
-# one (tests/evsim_flmrb_make.sh), sharing every other object.
+# one (tests/evsim_i3_model.sh), sharing every other object.
 # (FLMRB, FIS_DIR and EVSIM_BIN are set at the top.)
 # the model's path is part of what it is built from: another FLMRB rebuilds
 $(shell mkdir -p $(FIS_DIR) && { [ "$$(cat $(FIS_DIR)/model 2>/dev/null)" = '$(FLMRB)' ] || \
