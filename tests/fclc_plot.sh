@@ -11,8 +11,8 @@
 #    file is untouched.
 # Skips when gnuplot or xmllint (libxml2-utils) is not installed.
 cd "$(dirname "$0")/.." || exit 2
-command -v gnuplot >/dev/null || { echo "gnuplot is not installed (Debian: gnuplot-nox)"; exit 77; }
-command -v xmllint >/dev/null || { echo "xmllint is not installed (Debian: libxml2-utils)"; exit 77; }
+. tests/lib.sh
+need_cmd gnuplot xmllint # Debian: gnuplot-nox, libxml2-utils (.ci/deps)
 fclc=${FCLC:-build/fclc}
 T=build/tests/fclc_plot
 rm -rf $T && mkdir -p $T
