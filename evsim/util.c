@@ -15,6 +15,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 static int nerrors, nother, nsuppressed;
 static bool quiet;
@@ -154,35 +155,15 @@ bool parse_double(const char *s, double *out) {
 }
 
 char *read_file(const char *path, size_t *len) {
-  FILE *fp = fopen(path, "rb");
-  size_t cap = 1 << 16, n = 0, got;
-  char *s;
-  if (!fp) {
-    diag_error(path, 0, "cannot open: %s", strerror(errno));
+  char msg[FCLC_IO_MSG];
+  struct stat st;
+  /* the size first: a huge file is refused before it is read */
+  if (stat(path, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > READ_FILE_MAX) {
+    diag_error(path, 0, "larger than %d MB: not a file evsim reads whole", READ_FILE_MAX >> 20);
     return NULL;
   }
-  s = xmalloc(cap + 1);
-  while ((got = fread(s + n, 1, cap - n, fp)) > 0) {
-    n += got;
-    if (n == cap) {
-      if (cap >= READ_FILE_MAX) {
-        diag_error(path, 0, "larger than %d MB: not a file evsim reads whole", READ_FILE_MAX >> 20);
-        fclose(fp);
-        free(s);
-        return NULL;
-      }
-      s = xrealloc(s, (cap *= 2) + 1);
-    }
-  }
-  if (ferror(fp)) {
-    diag_error(path, 0, "read error: %s", strerror(errno));
-    fclose(fp);
-    free(s);
-    return NULL;
-  }
-  fclose(fp);
-  s[n] = '\0';
-  *len = n;
+  char *s = fclc_read_file(path, len, msg, sizeof msg); /* fileio.c: the one whole-file reader */
+  if (!s) diag_error(path, 0, "%s", msg);
   return s;
 }
 
