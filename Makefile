@@ -146,7 +146,7 @@ firmware: $(B)/fclc
 # ---------------------------------------------------------------- evsim
 EVSIM_SRC = evsim/main.c evsim/util.c evsim/json.c evsim/trip.c evsim/signal.c \
             evsim/vehicle_ini.c evsim/setup.c evsim/sim.c evsim/beta.c evsim/report.c evsim/fit.c
-EVSIM_SRC += evsim/gap.c evsim/gap_data.c evsim/gap_where.c evsim/gap_which.c evsim/gap_out.c \
+EVSIM_SRC += evsim/gap.c evsim/gap_data.c evsim/gap_where.c evsim/gap_lin.c evsim/gap_which.c evsim/gap_out.c \
              evsim/gap_report.c evsim/gap_stats.c evsim/effects.c evsim/synth.c
 EVSIM_SRC += evsim/lint.c evsim/fitmotor.c
 EVSIM_OBJ = $(EVSIM_SRC:%.c=$(B)/obj/%.o)

@@ -1,42 +1,55 @@
 /* gap.c: `evsim gap`, the sim-to-real gap of one model on real logs: the
- * command line, the trips, and the order of the stages (see gap.h):
+ * command line, the trips, progress, and the order of the stages (see
+ * gap.h):
  *  1. every trip is simulated with the model as configured (sim.c's
- *     preparation and the runtime's kernel, as `evsim run` does); the time
- *     offset between the speed and current channels is estimated and
- *     removed when it matters (gap_data.c);
+ *     preparation and the runtime's kernel, as `evsim run` does); the
+ *     cross-validation units and folds are dealt; the time offset between
+ *     the speed and current channels is estimated and removed when it
+ *     matters (gap_data.c);
  *  2. where: the residual split by regime and bins, the worst segments
  *     (gap_where.c);
- *  3. which and how far: every effect fitted, scored on held-out data and
- *     selected by held-out BIC (gap_which.c);
+ *  3. which and how far: every effect fitted, cross-validated and
+ *     selected by held-out BIC, then the accessory statement
+ *     (gap_lin.c, gap_which.c);
  * then the text report, the JSON and the HTML report (gap_out.c,
  * gap_report.c).
  */
 #include "gap.h"
 
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <unistd.h>
 
 static void usage(FILE *fp)
 {
   fputs("usage: evsim gap --vehicle V.ini [trip options] TRIPS... [--train TRIPS...]\n"
         "                 [--effects NAME,...] [--force NAME,...] [--json OUT.json]\n"
-        "                 [--report DIR] [--fit-voltage] [--no-torque] [--bic-min X] [--quiet]\n"
+        "                 [--report DIR] [--folds K] [--fold-seed N] [--fit-voltage]\n"
+        "                 [--no-torque] [--bic-min X] [--progress] [--quiet]\n"
         "Where the simulation departs from logs that measured the battery current, which\n"
         "unmodelled effect causes it, and how far the held-out error shrinks once it is in\n"
-        "the model (README: evsim gap).  The held-out data are other trips (those after\n"
-        "--train are only trained on) or, for one trip, alternating 60 s blocks of it.\n"
-        "  --train TRIPS...   trips (after the option) used for fitting only\n"
+        "the model (README: evsim gap).  Effects are chosen by k-fold cross-validation: the\n"
+        "units (whole trips, or for one trip its 60 s blocks) are dealt to K folds, each\n"
+        "fold is fitted on the others and scored on its own, and the deal is repeated.\n"
+        "  --train TRIPS...   trips (after the option) used for fitting only: one fixed\n"
+        "                     split, the trips before them held out\n"
+        "  --folds K          folds (2 to 20; default 5, or every trip when there are\n"
+        "                     fewer; one trip with fewer than ten blocks: 2)\n"
+        "  --fold-seed N      another deal of the units to the folds (default 1)\n"
         "  --effects LIST     fit only these effects (comma-separated; default all)\n"
         "  --force LIST       fit these effects jointly and select them whatever the BIC\n"
         "                     says: a calibration of effects the model is known to lack\n"
         "  --bic-min X        the held-out BIC drop an effect needs to be selected\n"
-        "                     (default 6, \"strong\" evidence)\n"
+        "                     (default 6, \"strong\")\n"
         "  --fit-voltage      score the terminal voltage too (at the measured SOC)\n"
-        "  --no-torque        ignore a logged motor torque (by default it is scored: it\n"
-        "                     sees only the drive side, so it separates a road-load loss\n"
-        "                     from an accessory load)\n"
+        "  --no-torque        ignore a logged motor torque (by default it separates the\n"
+        "                     drive side from the battery side: the torque is scored, and\n"
+        "                     the battery power is simulated from the logged drive)\n"
         "  --json OUT.json    every figure as JSON (the schema is the README's)\n"
         "  --report DIR       a self-contained HTML page with SVG plots (needs gnuplot)\n"
+        "  --progress         progress on stderr (the default when stderr is a terminal)\n"
         "  --quiet            no text report on stdout (errors, warnings and notes stay)\n"
         "effects (NAME=V[:V2] in synth, NAME in --effects and --force):\n", fp);
   gap_effect_names(fp, "  ");
@@ -75,6 +88,9 @@ int cmd_gap(int argc, char **argv)
   memset(&o, 0, sizeof o);
   trip_setup_init(&o.s);
   o.bic_min = 6;
+  o.fold_seed = 1;
+  o.reps = GAP_REPS_DEFAULT;
+  o.progress = isatty(2);
   bool in_train = false;
   const char **paths = xcalloc((size_t)argc + 1, sizeof *paths);
   bool *train = xcalloc((size_t)argc + 1, sizeof *train);
@@ -97,6 +113,22 @@ int cmd_gap(int argc, char **argv)
     else if (strcmp(a, "--quiet") == 0) o.quiet = true;
     else if (strcmp(a, "--fit-voltage") == 0) o.fit_voltage = true;
     else if (strcmp(a, "--no-torque") == 0) o.no_torque = true;
+    else if (strcmp(a, "--progress") == 0) o.progress = true;
+    else if (strcmp(a, "--folds") == 0 && more) {
+      double k;
+      if (!parse_double(argv[++i], &k) || k != floor(k) || k < 2 || k > GAP_FOLDS_MAX) {
+        rc = usage_error("gap", "--folds needs a whole number from 2 to %d", GAP_FOLDS_MAX);
+        goto out;
+      }
+      o.folds = (int)k;
+    } else if (strcmp(a, "--fold-seed") == 0 && more) {
+      double k;
+      if (!parse_double(argv[++i], &k) || k != floor(k) || k < 0 || k > 4294967295.0) {
+        rc = usage_error("gap", "--fold-seed needs a whole number from 0 to 4294967295");
+        goto out;
+      }
+      o.fold_seed = (uint64_t)k;
+    }
     else if (strcmp(a, "--bic-min") == 0 && more) {
       if (!parse_double(argv[++i], &o.bic_min) || o.bic_min < 0 || o.bic_min > 1e6) {
         rc = usage_error("gap", "--bic-min needs a number from 0 to 1e6");
@@ -124,55 +156,115 @@ out:
   return rc;
 }
 
+/* ------------------------------------------------------------ progress */
+
+static double now_s(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* A line on stderr: what is being done and, once the work done says, the
+ * time left (the work is counted in sample-passes of the simulation,
+ * g->nsim_samples, against the expected g->work_total).  On a terminal the line is rewritten in place. */
+void gap_progress(gap_ctx *g, const char *fmt, ...)
+{
+  if (!g->progress) return;
+  char msg[160], left[48] = "";
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  double el = now_s() - g->t_start, done = (double)g->nsim_samples;
+  if (g->work_total > 0 && done > 0 && el > 0.2) {
+    double rest = el * (g->work_total - done) / done;
+    if (rest < 0) rest = 0;
+    snprintf(left, sizeof left, ", about %.0f s left", ceil(rest));
+  }
+  bool tty = isatty(2);
+  fprintf(stderr, tty ? "\r\033[Kgap: %s (%.1f s%s)" : "gap: %s (%.1f s%s)\n", msg, el, left);
+  fflush(stderr);
+}
+
+/* The end of the progress line on a terminal. */
+static void progress_end(gap_ctx *g)
+{
+  if (g->progress && isatty(2)) fputs("\r\033[K", stderr);
+}
+
 /* The stages, in order, once the trips are loaded. */
 static int gap_analyse(gap_ctx *g, const gap_options *o)
 {
   gap_aug_neutral(&g->m->veh.v, &g->base);
   g->bic_min = o->bic_min;
-  g->use[GAP_CI] = true;
   g->has_soc = false;
+  size_t nsamp = 0;
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
+    g->use[GAP_CI] |= !tr->cond;
+    g->use[GAP_CP] |= tr->cond;
     g->use[GAP_CV] |= tr->vm != NULL && g->fit_voltage;
     g->use[GAP_CS] |= tr->sm != NULL;
     g->use[GAP_CT] |= tr->tm != NULL;
     g->has_soc |= tr->sm != NULL;
+    nsamp += tr->n;
     if (tr->s.amb)
       for (size_t i = 0; i < tr->n; i++) g->amb_below_set += tr->s.amb[i] < EV_CABIN_SET_POINT_C;
   }
+  /* about 90 passes of every sample: the rounds' linearizations and
+   * refits, the energies; the estimate of the time left follows it */
+  g->work_total = 90.0 * (double)nsamp;
   gap_cache_drive(g);
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
-    gap_base_outputs(g, tr, &tr->base);
-    gap_base_outputs(g, tr, &tr->cur);
+    gap_predict(g, tr, &g->base, &tr->base);
     for (size_t i = 0; i < tr->n; i++)
       if (-tr->pm[i] > g->regen_pmax) g->regen_pmax = -tr->pm[i];
   }
   gap_make_folds(g);
-  size_t nf[2] = { 0, 0 };
+  if (o->folds > g->nfold && g->ntrain == 0)
+    diag_note(NULL, 0, "--folds %d: there are only %zu %s, so %d folds", o->folds, g->nunit,
+              g->ntr == 1 ? "blocks of 60 s" : "trips", g->nfold);
+  /* every fold needs current to train on and to hold out */
+  unsigned char *mask = xmalloc(g->nunit ? g->nunit : 1);
+  size_t *nu = xcalloc(g->nunit ? g->nunit : 1, sizeof *nu);
   for (size_t t = 0; t < g->ntr; t++)
     for (size_t i = 0; i < g->tr[t].n; i++)
-      if (g->tr[t].im[i] == g->tr[t].im[i]) nf[g->tr[t].fold[i]]++;
-  if (nf[0] < 10 || nf[1] < 10) {
-    diag_error(g->ntr == 1 ? g->tr[0].path : NULL, 0,
-               "too little data to hold any out (%zu training, %zu held-out samples with "
-               "current): give at least two minutes of log, or several trips", nf[0], nf[1]);
-    return 1;
+      nu[gap_unit_of(&g->tr[t], i)] += g->tr[t].im[i] == g->tr[t].im[i];
+  bool few = false;
+  for (int f = 0; f < g->nfold; f++) {
+    size_t nf[2] = { 0, 0 };
+    gap_fold_mask(g, 0, f, mask);
+    for (size_t u = 0; u < g->nunit; u++) nf[mask[u] == 1] += nu[u];
+    if (nf[0] < 10 || nf[1] < 10) {
+      diag_error(g->ntr == 1 ? g->tr[0].path : NULL, 0,
+                 "too little data to hold any out (%zu training, %zu held-out samples with "
+                 "current in fold %d): give at least two minutes of log, or several trips",
+                 nf[0], nf[1], f + 1);
+      few = true;
+      break;
+    }
   }
+  free(mask);
+  free(nu);
+  if (few) return 1;
   gap_classify(g);
   /* 1. alignment (uses the raw channels; leaves the chosen shift applied) */
-  gap_measure_tau(g);
+  gap_progress(g, "the time lag between speed and current");
   gap_time_lag(g);
+  for (size_t t = 0; t < g->ntr; t++) gap_base_outputs(g, &g->tr[t], &g->tr[t].cur);
   gap_measure_tau(g);
-  gap_score_base(g);
   gap_noise_weights(g);
   /* 2. where */
+  gap_progress(g, "where the residual is");
   gap_summary_of(g, &g->base, false, &g->sum0);
   gap_where(g);
   gap_worst_segments(g);
   /* 3. which and 4. how far */
   gap_which(g);
   gap_summary_of(g, &g->base, true, &g->sum1);
+  progress_end(g);
   if (!o->quiet) gap_write_text(g, stdout);
   /* --report DIR and --json FILE are one output set (fclc/fileio.h): the
    * report is drawn in a temporary directory, and both land together once
@@ -204,6 +296,11 @@ int gap_run(const gap_options *o, const char **paths, const bool *train, size_t 
   if (!sim_model_open(&m, &o->s)) goto out0;
   g->m = &m;
   g->fit_voltage = o->fit_voltage;
+  g->progress = o->progress;
+  g->t_start = now_s();
+  g->nfold = o->folds;
+  g->nrep = o->reps < 1 ? 1 : o->reps > GAP_REPS_MAX ? GAP_REPS_MAX : o->reps;
+  g->fold_seed = o->fold_seed;
   for (int e = 0; e < GAP_EFFECT_COUNT; e++) g->enabled[e] = o->effects == NULL;
   if (!effect_list(o->effects, "--effects", g->enabled) ||
       !effect_list(o->force, "--force", g->forced))
@@ -213,6 +310,7 @@ int gap_run(const gap_options *o, const char **paths, const bool *train, size_t 
   bool ok = true;
   for (size_t t = 0; t < np; t++) {
     gap_trip *tr = &g->tr[t];
+    gap_progress(g, "reading %s (%zu of %zu)", paths[t], t + 1, np);
     if (!trip_setup_load(&tr->t, paths[t], &o->s, &m.veh)) { ok = false; continue; }
     if (!tr->t.ch[CH_CURRENT] || tr->t.nmissing[CH_CURRENT] == tr->t.n) {
       diag_error(paths[t], 0, "gap needs a measured 'current_a' channel");
@@ -247,6 +345,8 @@ out2:
     if (g->tr[t].n) gap_free_trip(&g->tr[t]);
   free(g->tr);
   free(g->cells);
+  free(g->ufold);
+  progress_end(g);
 out1:
   sim_model_close(&m);
 out0:

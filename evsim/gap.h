@@ -5,14 +5,19 @@
  * it, and how far the gap shrinks once that effect is in the model.  The
  * pipeline, one file per stage:
  *
- *   gap.c        the command: options, trips, the order of the stages
+ *   gap.c        the command: options, trips, progress, the order of the
+ *                stages
  *   gap_data.c   trips as gap sees them (the model's prepared trip from
- *                sim.c, the measured channels, folds), scores, the time
- *                lag between channels, the baseline and final figures
+ *                sim.c, the measured channels, the logged drive, the
+ *                cross-validation units and folds), scores, the time lag
+ *                between channels, the baseline and final figures
  *   gap_where.c  regimes, bins and the worst segments of the residual
- *   gap_which.c  each effect fitted on training data and scored on
- *                held-out data, greedy selection by held-out BIC,
- *                collinear groups, joint entry, the all-data refit
+ *   gap_lin.c    the model linearized in the effects' parameters: one
+ *                simulation per parameter gives every unit's sufficient
+ *                statistics, on which every fit and every fold is solved
+ *   gap_which.c  k-fold cross-validated greedy selection by held-out BIC,
+ *                collinear groups, joint entry, the all-data refit, the
+ *                accessory statement
  *   gap_out.c    the text report and the JSON (gap_report.c: HTML)
  *
  * effects.c holds the effects: names, parameters, and their translation
@@ -132,18 +137,23 @@ void gap_battery(const sim_model *m, const gap_aug *a, const ev_trip *k, const d
                  gap_simout *o);
 
 /* ---------------------------------------- gap_data.c */
-enum { GAP_CI, GAP_CV, GAP_CS, GAP_CT, GAP_NCH };   /* current, voltage, SOC, torque */
+/* Scored channels: current, voltage, SOC, motor torque, and the battery
+ * power given the logged drive (where the log has motor torque, voltage
+ * and current: see gap_data.c). */
+enum { GAP_CI, GAP_CV, GAP_CS, GAP_CT, GAP_CP, GAP_NCH };
 enum { GAP_NREGIME = 5 };
-/* 60 s blocks: the held-out unit of one trip and the SOC's scoring unit */
+/* 60 s blocks: the SOC's scoring unit, and the cross-validation unit of
+ * one trip */
 enum { GAP_BLOCK_S = 60, GAP_MAXLAG_S = 3 };
+enum { GAP_FOLDS_DEFAULT = 5, GAP_FOLDS_MAX = 20, GAP_REPS_DEFAULT = 3, GAP_REPS_MAX = 8 };
 
 typedef struct {
   double rmse, energy_pct, soc_end_pp, e_meas_kwh, e_sim_kwh;
 } gap_summary;
 
 /* One trip as gap sees it: the log, the model's prepared trip, the
- * measured channels (aligned copies and raw), folds, and simulation
- * buffers. */
+ * measured channels (aligned copies and raw), the logged drive, its
+ * cross-validation units, and simulation buffers. */
 typedef struct {
   const char *path;
   trip t;
@@ -154,39 +164,40 @@ typedef struct {
   double *im, *vm, *sm;            /* measured I (A), V (V), SOC (fraction) */
   double *im_raw, *vm_raw;         /* before the time-lag shift            */
   double *tm;                      /* measured motor torque (N m) or NULL  */
-  unsigned char *fold, *brk, *regime;
+  /* The logged drive (cond): T_m omega (W; NaN where the torque is not
+   * measured) and the vehicle's motor efficiency at it.  The battery side
+   * of a trip with cond is simulated from it, not from the modelled drive. */
+  double *tmw, *eta_log;
+  bool cond;
+  unsigned char *brk, *regime;
   unsigned *blk;                   /* 60 s block of each sample            */
-  bool is_train, has_fold[2];
+  size_t unit0, nunit;             /* its units: the trip, or its blocks   */
+  bool is_train;
+  int fold;                        /* the fold holding it out (first
+                                      repetition); -1: --train, or blocks  */
   double *pm, *pmw;                /* drive stage: cached base, scratch    */
   double *tq;                      /* and its torque (when tm)             */
-  gap_simout base, cur, fin, work; /* baseline, current base, final, scratch */
+  /* predicted baseline, scored base (given the logged drive where cond),
+   * predicted final, scratch */
+  gap_simout base, cur, fin, work;
   gap_summary sum[2];              /* baseline, final figures of this trip */
+  gap_summary ho;                  /* final, its effects fitted without it */
+  bool has_ho;
 } gap_trip;
-
-typedef struct {
-  double sse[GAP_NCH];
-  size_t n[GAP_NCH];
-  double e_meas, e_sim;            /* battery energy over the scored samples, J */
-  double reg_sse[GAP_NREGIME];     /* current SSE split by regime          */
-  size_t reg_n[GAP_NREGIME];
-  double tq_sse[GAP_NREGIME];      /* motor torque SSE by regime (none at  */
-  size_t tq_n[GAP_NREGIME];        /* standstill)                          */
-  double soc_sse;                  /* SOC trajectory (per sample), fraction^2 */
-  size_t soc_n;
-} gap_score;
 
 typedef struct {
   int effect;
   bool applicable, fitted, selected, screened;
+  bool held_back;                  /* passed the BIC, but the held-out energy
+                                      error of the prediction grew with it */
   int round, group;
   double par[GAP_PMAX], sd[GAP_PMAX];
-  double nll_train, dbic, dbic0;   /* dbic: held-out BIC change at its round */
+  double dbic;                     /* cross-validated BIC change at its round */
   int joint_with;                  /* selected jointly with this effect, or -1 */
   int sel_pos;                     /* position in the selection order        */
   double ho_rmse[2], ho_volt[2], ho_soc[2], ho_energy[2];  /* before, after */
   double energy_kwh;
   long nsim_fit;
-  gap_aug joint;                   /* the model with it, selected ones refitted */
 } gap_result;
 
 typedef struct {
@@ -202,8 +213,99 @@ typedef struct {
   double t0, t1, km, mean, score;
 } gap_seg;
 
-enum { GAP_MAX_SEGMENTS = 8 };
+/* ---------------------------------------- gap_lin.c */
+/* Pieces of a score, each with its own variance: the current by regime
+ * (trips without the logged drive), the battery power given the logged
+ * drive, the voltage, the SOC's 60 s increments, the torque by moving
+ * regime; then two that are reported, not scored: the current over all
+ * samples and the SOC trajectory. */
+enum { GAP_K_CUR = 0, GAP_K_POW = GAP_NREGIME, GAP_K_VOLT, GAP_K_SOC, GAP_K_TQ,
+       GAP_K_CURALL = GAP_K_TQ + GAP_NREGIME - 1, GAP_K_SOCTR, GAP_NPIECE };
+enum { GAP_NSCORED = GAP_K_CURALL };
+/* columns: the residual, then a parameter's sensitivity (J) or the
+ * change an effect switched on at an anchor makes (offset) */
+enum { GAP_COL_RES, GAP_COL_J, GAP_COL_OFF };
+enum { GAP_LIN_MAXCOL = 2 + 3 * GAP_EFFECT_COUNT };
+
 typedef struct {
+  int kind, effect, param;
+  int ref;          /* the column whose model this one's differs from by h */
+  double h;
+  gap_aug aug;      /* the model this column simulates */
+} gap_col;
+
+/* Sufficient statistics of a set of units: per piece the count and the
+ * Gram matrix of [residual, columns...] (ncol x ncol, row-major), and the
+ * battery energies over the samples with a measured current: measured;
+ * of the scored simulation (e) and of the prediction, the model as a user
+ * runs it (ep): [0] at the base, [j] column j's change of it. */
+typedef struct {
+  int ncol;
+  double n[GAP_NPIECE];
+  double *G;        /* GAP_NPIECE x ncol x ncol */
+  double e_meas, *e, *ep;
+} gap_stats;
+
+typedef struct {
+  int ncol;
+  gap_col col[GAP_LIN_MAXCOL];
+  size_t nunit, nt;  /* nt: packed triangle of ncol */
+  double *G;         /* [unit][piece][nt] */
+  double *n;         /* [unit][piece] */
+  double *e;         /* [unit][1 + 2 ncol]: measured, then gap_stats.e, ep */
+} gap_lin;
+
+struct gap_ctx;
+/* Columns of a linearization at base: gap_lin_begin, then gap_lin_add_*
+ * (they return the column's index, or -1 when there is no room), then
+ * gap_lin_run simulates every column's model on every trip (one pass per
+ * column) and fills the per-unit statistics. */
+void gap_lin_begin(gap_lin *L, const gap_aug *base);
+int gap_lin_add_j(gap_lin *L, int effect, int param, double h, int ref);
+int gap_lin_add_offset(gap_lin *L, int effect, const double *value);
+void gap_lin_run(struct gap_ctx *g, gap_lin *L);
+void gap_lin_free(gap_lin *L);
+/* The statistics of the units with mask[u] (all when mask is NULL). */
+void gap_stats_init(gap_stats *S, int ncol);
+void gap_stats_free(gap_stats *S);
+void gap_lin_sum(const gap_lin *L, const unsigned char *mask, unsigned char want, gap_stats *S);
+void gap_stats_sub(gap_stats *S, const gap_stats *a, const gap_stats *b);   /* S = a - b */
+/* Model coefficients a[ncol] (a[0] unused): the residual after them is
+ * col 0 - sum_j a[j] col j. */
+double gap_lin_sse(const gap_stats *S, int k, const double *a);
+double gap_lin_nll(const struct gap_ctx *g, const gap_stats *S, const double *a);
+double gap_lin_m(const struct gap_ctx *g, const gap_stats *S);
+/* Minimises the NLL over the nfree coefficients free[] (the others as in
+ * a), each within [lo, hi]; returns the NLL. */
+double gap_lin_fit(const struct gap_ctx *g, const gap_stats *S, const int *free, int nfree,
+                   const double *lo, const double *hi, double *a);
+/* The NLL's Hessian in the free coefficients (nfree x nfree). */
+void gap_lin_hessian(const struct gap_ctx *g, const gap_stats *S, const int *free, int nfree,
+                     const double *a, double *H);
+
+/* ---------------------------------------- gap_data.c, the context */
+enum { GAP_MAX_SEGMENTS = 8 };
+
+/* What a single log (or several) says about the accessory load: the
+ * selected accessory effects' energy over the measured samples with its
+ * uncertainty, the direct evidence (power at standstill, the power
+ * balance given the logged drive) and a verdict. */
+typedef struct {
+  double kwh, sd_kwh, fold_sd_kwh;   /* the answer and its standard errors */
+  double fitted_kwh;                 /* with every other selected effect as fitted */
+  double balance_kwh;                /* sum (V I - P_m(logged torque) - P_acc(model)) dt */
+  double still_s, still_w;           /* standstill: time, mean power beyond the model's */
+  double measured_s;                 /* duration of the samples with a measured current */
+  bool cond;                         /* every trip gave its logged drive */
+  bool in_model;                     /* the accessory effects are selected */
+  int effect;                        /* the accessory effect (first), or -1 */
+  int confounder;                    /* the effect it cannot be told from, or -1 */
+  double rho;                        /* and their correlation */
+  const char *verdict;               /* one line; see gap_which.c */
+  char why[200];
+} gap_accessory;
+
+typedef struct gap_ctx {
   const sim_model *m;
   gap_trip *tr;
   size_t ntr, ntrain;
@@ -212,12 +314,17 @@ typedef struct {
   bool forced[GAP_EFFECT_COUNT];   /* --force: selected whatever the BIC says */
   bool fit_voltage;                /* --fit-voltage: score the voltage too */
   double bic_min;                  /* held-out BIC drop needed to select   */
-  double tau[2][GAP_NCH];          /* autocorrelation time per fold, channel */
+  /* cross-validation: units (a trip, or one trip's 60 s blocks), each
+   * held out by one of nfold folds in each of nrep repetitions */
+  int nfold, nrep;
+  uint64_t fold_seed;
+  size_t nunit;
+  unsigned char *ufold;            /* [rep * nunit + unit]; 255: never held out */
+  double tau[GAP_NCH];             /* autocorrelation time per channel */
   double wsens[GAP_NCH];
   double regen_pmax, lag_applied;
   size_t amb_below_set;
   gap_aug base;                    /* the model with the selected effects */
-  gap_score base_train, base_test; /* its scores, kept current */
   gap_result res[GAP_EFFECT_COUNT];
   int rank[GAP_EFFECT_COUNT], sel[GAP_EFFECT_COUNT], nsel;
   double cosm[GAP_EFFECT_COUNT][GAP_EFFECT_COUNT];
@@ -226,50 +333,66 @@ typedef struct {
   gap_seg seg[GAP_MAX_SEGMENTS];
   size_t nseg;
   gap_summary sum0, sum1;          /* baseline, final, over all trips */
-  long nsim;
+  gap_accessory acc;
+  long nsim;                       /* battery passes over one trip */
+  double nsim_samples;             /* and over how many samples in all */
+  /* progress on stderr (gap.c) */
+  bool progress;
+  double t_start, work_total;
 } gap_ctx;
 
-/* Does trip tr take part in scoring fold `fold`? */
-static inline bool gap_trip_in_fold(const gap_trip *tr, int fold) { return tr->has_fold[fold]; }
-
 /* Loads trip tr (tr->t already read and derived) for gap: the kernel's
- * prepared trip and the measured channels. */
+ * prepared trip, the measured channels and the logged drive. */
 void gap_prepare_trip(const sim_model *m, gap_trip *tr, double soc0_pct);
 void gap_free_trip(gap_trip *tr);
+/* Units and folds (--folds, --fold-seed; --train: one fixed split). */
 void gap_make_folds(gap_ctx *g);
+/* The unit of sample i of trip tr. */
+static inline size_t gap_unit_of(const gap_trip *tr, size_t i)
+{
+  return tr->unit0 + (tr->nunit > 1 ? tr->blk[i] : 0);
+}
+/* mask[u] = 1 where unit u is held out by fold f of repetition r, 2 where
+ * it trains it, 0 where it takes no part; returns the held-out count. */
+size_t gap_fold_mask(const gap_ctx *g, int r, int f, unsigned char *mask);
 
-/* Scores: a Gaussian NLL with one variance per piece (see gap_data.c). */
 double gap_chan_floor(int c);
-void gap_score_add(gap_score *s, const gap_trip *tr, const gap_simout *o, int fold);
-double gap_score_nll(const gap_ctx *g, const gap_score *s, int fold);
-double gap_score_m(const gap_ctx *g, const gap_score *s, int fold);
-double gap_score_rmse(const gap_score *s, int c);
-double gap_soc_rmse_pp(const gap_score *s);
-double gap_energy_pct(const gap_score *s);
+int gap_piece_chan(int k);
+double gap_soc_rmse_pp(double sse, double n);
 
 /* Simulation: trip tr under aug into o; `drive` says whether the drive
- * stage must be re-run (else the cached tr->pm of g->base is used). */
-void gap_sim_trip(const gap_ctx *g, gap_trip *tr, const gap_aug *aug, bool drive,
-                  gap_simout *o);
-void gap_eval_fold(gap_ctx *g, const gap_aug *aug, bool drive, int fold, gap_score *s);
-double gap_total_energy(gap_ctx *g, const gap_aug *aug, bool drive);
+ * stage must be re-run (else the cached tr->pm of g->base is used).
+ * gap_sim_trip scores (the battery side from the logged drive where
+ * tr->cond); gap_predict is the model as a user runs it. */
+void gap_sim_trip(gap_ctx *g, gap_trip *tr, const gap_aug *aug, bool drive, gap_simout *o);
+void gap_predict(gap_ctx *g, gap_trip *tr, const gap_aug *aug, gap_simout *o);
+/* The battery stage's input power of a trip with the logged drive, under
+ * motor-efficiency scale es, where the torque is logged (else pm). */
+void gap_logged_drive(const gap_trip *tr, double es, const double *pm, double *out, size_t i0,
+                      size_t n);
+/* Does aug differ from g->base in a drive-stage effect? */
+bool gap_drive_differs(const gap_ctx *g, const gap_aug *aug);
+double gap_total_energy(gap_ctx *g, const gap_aug *aug);   /* predicted, J */
 void gap_cache_drive(gap_ctx *g);     /* every trip's drive stage for g->base */
 void gap_base_outputs(gap_ctx *g, gap_trip *tr, gap_simout *o);
-void gap_score_base(gap_ctx *g);      /* g->base_train, base_test */
 
-/* A trip's measured channel c and a simulation's counterpart; is sample i
- * scored in channel c (torque: not at standstill)? */
-const double *gap_meas_of(const gap_trip *tr, int c);
-const double *gap_sim_of(const gap_simout *o, int c);
-bool gap_scored(const gap_trip *tr, int c, size_t i);
+/* A trip's measured channel c and a simulation's counterpart (power:
+ * V I, into buf); is sample i scored in channel c (torque: not at
+ * standstill)? */
+const double *gap_meas_of(const gap_trip *tr, int c, double *buf);
+const double *gap_sim_of(const gap_simout *o, int c, size_t n, double *buf);
+bool gap_scored(const gap_ctx *g, const gap_trip *tr, int c, size_t i);
 void gap_measure_tau(gap_ctx *g);
 void gap_noise_weights(gap_ctx *g);
-/* The time lag between speed and current: estimated, scored as the
- * time_lag effect, and removed from the measured channels when selected. */
+/* The time lag between speed and current: estimated on each fold's
+ * training units, scored as the time_lag effect on the held-out ones, and
+ * removed from the measured channels when selected. */
 void gap_time_lag(gap_ctx *g);
 /* Simulates every trip under aug into its base (or fin) outputs and sums
  * the baseline (or final) figures, per trip and over all. */
 void gap_summary_of(gap_ctx *g, const gap_aug *aug, bool final, gap_summary *s);
+/* The figures of o on trip tr (sim_compare's, as `evsim run` has them). */
+void gap_trip_summary(const gap_trip *tr, const gap_simout *o, gap_summary *s);
 
 /* ---------------------------------------- gap_where.c */
 extern const char *const gap_regime_names[GAP_NREGIME];
@@ -278,7 +401,8 @@ void gap_where(gap_ctx *g);           /* g->cells */
 void gap_worst_segments(gap_ctx *g);  /* g->seg */
 
 /* ---------------------------------------- gap_which.c */
-/* Fits, scores and selects the effects: g->res, g->sel, g->rank, g->base. */
+/* Fits, scores and selects the effects: g->res, g->sel, g->rank, g->base,
+ * g->acc, each trip's held-out figures. */
 void gap_which(gap_ctx *g);
 
 /* ---------------------------------------- gap_out.c */
@@ -295,9 +419,16 @@ typedef struct {
   trip_setup s;                    /* the trip options                    */
   const char *effects, *force, *json, *report;
   bool quiet, fit_voltage, no_torque;
+  bool progress;                   /* --progress (else: when stderr is a tty) */
   double bic_min;                  /* held-out BIC drop needed to select   */
+  int folds;                       /* --folds K (0: the default)           */
+  int reps;                        /* repetitions of the fold assignment   */
+  uint64_t fold_seed;              /* --fold-seed                          */
 } gap_options;
 int gap_run(const gap_options *o, const char **paths, const bool *train, size_t np);
+/* Progress on stderr (when g->progress): what is being done, and the
+ * time left once the work done so far says. */
+void gap_progress(gap_ctx *g, const char *fmt, ...) EVSIM_PRINTF(2, 3);
 
 /* ---------------------------------------- synth.c */
 /* y(t) = x(t - lag) by linear interpolation on the time stamps t, held at

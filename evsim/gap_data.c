@@ -2,151 +2,100 @@
  * scored on them.
  *
  * A trip is the log (trip.c), the model's prepared trip (sim.c: the same
- * preparation as `evsim run`), the measured channels and the folds: other
- * trips when several are given (or --train), else alternating 60 s blocks
- * of the one.
+ * preparation as `evsim run`), the measured channels, the logged drive and
+ * its cross-validation units: the trip itself when several are given, else
+ * its 60 s blocks.  The units are dealt to k folds (gap_make_folds); each
+ * fold is fitted on the others and scored on its own.
  *
  * The score of a model on a set of samples is a Gaussian negative log
  * likelihood with one unknown variance per piece, sum_k m_k/2 log(SSE_k /
- * n_k): the current in each of the five regimes (its error is seconds of
- * dynamic misfit in traction and next to nothing at standstill), the SOC
- * as its change over each 60 s block (a logged SOC is a coulomb count, a
- * random walk even for a perfect model), with --fit-voltage the voltage
- * at the measured SOC, and where the log has a motor torque (and not
- * --no-torque) the torque in each moving regime.  The torque sees only
- * the drive side: accessories, battery and motor efficiency do not move
- * it, so it tells a road-load effect from an accessory one where the
- * current alone cannot (a heater warming a cold cabin early in a trip
- * looks, in the current, much like a speed-dependent loss).  m_k = n_k /
- * tau: tau is the residual's autocorrelation time (batch means over 60 s),
- * measured on the baseline and again after each selection, so a log whose
- * residual persists for seconds is not counted as 10 independent samples
- * a second.
+ * n_k) (gap_lin.c computes it): the current in each of the five regimes
+ * (its error is seconds of dynamic misfit in traction and next to nothing
+ * at standstill), the SOC as its change over each 60 s block (a logged SOC
+ * is a coulomb count, a random walk even for a perfect model), with
+ * --fit-voltage the voltage at the measured SOC, and where the log has a
+ * motor torque (and not --no-torque) the torque in each moving regime.
+ * m_k = n_k / tau: tau is the residual's autocorrelation time (batch
+ * means over 60 s), measured on the baseline and again after each
+ * selection, so a log whose residual persists for seconds is not counted
+ * as 10 independent samples a second.
+ *
+ * Where the log has the motor torque, voltage and current, the physics
+ * separates the two sides of the car, and the score uses it: the torque
+ * sees only the drive side (road load, mass, grade, regeneration limits),
+ * and the battery side is simulated from the LOGGED drive (the motor's
+ * electrical power from the logged torque and speed through the vehicle's
+ * motor efficiency), so its residual is free of every road-load error and
+ * is scored as power: measured V I against the power the model asks of the
+ * battery, the power balance of the car.  An accessory load is then what
+ * the battery gives beyond the logged drive, at standstill and on the move
+ * alike; the battery model (resistance, open-circuit voltage) does not
+ * enter the power, so a voltage the model has wrong in the cold does not
+ * turn into accessory power.  The power is one piece over all regimes: an
+ * energy-consistent fit (the power at standstill, where its variance is
+ * smallest, would otherwise outweigh the rest).
  *
  * The time offset between the speed and current channels is estimated by
- * cross-correlation (+-3 s, sub-sample), scored as the time_lag effect
- * and removed from the measured channels when it matters.
+ * cross-correlation (+-3 s, sub-sample) on each fold's training units,
+ * scored as the time_lag effect on its held-out ones, and removed from the
+ * measured channels when it matters.
  */
 #include "gap.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-static const double soc_floor = 1e-5, cur_floor = 1e-3, volt_floor = 1e-3, tq_floor = 1e-2;
-
-/* ------------------------------------------------------------ scores */
+static const double soc_floor = 1e-5, cur_floor = 1e-3, volt_floor = 1e-3, tq_floor = 1e-2,
+                    pow_floor = 0.5;
 
 double gap_chan_floor(int c)
 {
-  return c == GAP_CI ? cur_floor : c == GAP_CV ? volt_floor : c == GAP_CT ? tq_floor : soc_floor;
+  return c == GAP_CI ? cur_floor : c == GAP_CV ? volt_floor : c == GAP_CT ? tq_floor
+       : c == GAP_CP ? pow_floor : soc_floor;
 }
 
-/* Adds trip tr's samples of fold `fold` to s.  Current and voltage count
- * per sample.  SOC counts per 60 s block, as the measured minus simulated
- * change of SOC over the block: a logged SOC is itself a coulomb count of
- * a noisy current, so its residual is a random walk even for a perfect
- * model, and a random walk fitted sample by sample looks like a trend
- * that any effect could "explain"; its increments are independent. */
-void gap_score_add(gap_score *s, const gap_trip *tr, const gap_simout *o, int fold)
+int gap_piece_chan(int k)
 {
-  size_t first = SIZE_MAX, last = SIZE_MAX;
-  for (size_t i = 0; i <= tr->n; i++) {
-    if (tr->sm && (i == tr->n || (i > 0 && tr->blk[i] != tr->blk[i - 1]))) {
-      if (first != SIZE_MAX && last != first) {
-        double d = (tr->sm[last] - tr->sm[first]) - (o->soc[last] - o->soc[first]);
-        s->sse[GAP_CS] += d * d;
-        s->n[GAP_CS]++;
-      }
-      first = last = SIZE_MAX;
-    }
-    if (i == tr->n) break;
-    if (tr->fold[i] != fold) continue;
-    double d = tr->im[i] - o->i[i];
-    if (d == d) {
-      s->sse[GAP_CI] += d * d;
-      s->n[GAP_CI]++;
-      s->reg_sse[tr->regime[i]] += d * d;
-      s->reg_n[tr->regime[i]]++;
-      double vm = tr->vm && tr->vm[i] == tr->vm[i] ? tr->vm[i] : o->v[i];
-      s->e_meas += vm * tr->im[i] * tr->s.k.dt[i];
-      s->e_sim += o->v[i] * o->i[i] * tr->s.k.dt[i];
-    }
-    if (tr->vm) {
-      d = tr->vm[i] - o->vr[i];
-      if (d == d) { s->sse[GAP_CV] += d * d; s->n[GAP_CV]++; }
-    }
-    if (tr->tm && tr->regime[i] != 0) {
-      d = tr->tm[i] - o->tq[i];
-      if (d == d) {
-        s->sse[GAP_CT] += d * d;
-        s->n[GAP_CT]++;
-        s->tq_sse[tr->regime[i]] += d * d;
-        s->tq_n[tr->regime[i]]++;
-      }
-    }
-    if (tr->sm && tr->sm[i] == tr->sm[i]) {
-      d = tr->sm[i] - o->soc[i];
-      s->soc_sse += d * d;
-      s->soc_n++;
-      if (first == SIZE_MAX) first = i;
-      last = i;
-    }
-  }
-}
-
-/* NLL of a score given the effective-size factors w_c = m_c / n_c. */
-double gap_score_nll(const gap_ctx *g, const gap_score *s, int fold)
-{
-  double nll = 0;
-  for (int c = 0; c < GAP_NCH; c++) {
-    if (!s->n[c] || !g->use[c]) continue;
-    double f = gap_chan_floor(c);
-    if (c == GAP_CI || c == GAP_CT) {
-      /* The current's error differs by regime: seconds of dynamic misfit
-       * in traction and braking, next to nothing at standstill.  One
-       * variance per regime lets the quiet regimes speak with their own
-       * (much larger) weight; with one pooled variance a heater and a
-       * rolling-resistance change, which differ mainly at standstill,
-       * fit a real log equally well.  The torque likewise (it is not
-       * scored at standstill, where the car stands on its brakes). */
-      const double *sse = c == GAP_CI ? s->reg_sse : s->tq_sse;
-      const size_t *nr = c == GAP_CI ? s->reg_n : s->tq_n;
-      for (int r = 0; r < GAP_NREGIME; r++) {
-        if (!nr[r]) continue;
-        double m = (double)nr[r] / g->tau[fold][c];
-        nll += 0.5 * m * log(sse[r] / (double)nr[r] + f * f);
-      }
-      continue;
-    }
-    double m = (double)s->n[c] / g->tau[fold][c];
-    nll += 0.5 * m * log(s->sse[c] / (double)s->n[c] + f * f);
-  }
-  return nll;
-}
-
-double gap_score_m(const gap_ctx *g, const gap_score *s, int fold)
-{
-  double m = 0;
-  for (int c = 0; c < GAP_NCH; c++)
-    if (s->n[c] && g->use[c]) m += (double)s->n[c] / g->tau[fold][c];
-  return m;
-}
-
-double gap_score_rmse(const gap_score *s, int c)
-{
-  return s->n[c] ? sqrt(s->sse[c] / (double)s->n[c]) : NAN_D;
+  if (k < GAP_K_POW || k == GAP_K_CURALL) return GAP_CI;
+  if (k == GAP_K_POW) return GAP_CP;
+  if (k == GAP_K_VOLT) return GAP_CV;
+  if (k == GAP_K_SOC || k == GAP_K_SOCTR) return GAP_CS;
+  return GAP_CT;
 }
 
 /* RMSE of the SOC trajectory (not of its block increments), in pp */
-double gap_soc_rmse_pp(const gap_score *s)
+double gap_soc_rmse_pp(double sse, double n)
 {
-  return s->soc_n ? 100 * sqrt(s->soc_sse / (double)s->soc_n) : NAN_D;
+  return n > 0 ? 100 * sqrt(sse / n) : NAN_D;
 }
 
 /* ------------------------------------------------------------ simulation */
 
-void gap_sim_trip(const gap_ctx *g, gap_trip *tr, const gap_aug *aug, bool drive,
-                     gap_simout *o)
+void gap_logged_drive(const gap_trip *tr, double es, const double *pm, double *out, size_t i0,
+                      size_t n)
+{
+  for (size_t j = 0; j < n; j++) {
+    double w = tr->tmw[i0 + j];
+    if (w != w) {
+      out[j] = pm[j];
+      continue;
+    }
+    double eta = tr->eta_log[i0 + j] * es;
+    if (eta > 1) eta = 1;
+    out[j] = w > 0 ? w / eta : w * eta;   /* eq 7 on the logged torque */
+  }
+}
+
+bool gap_drive_differs(const gap_ctx *g, const gap_aug *aug)
+{
+  for (int k = 0; k < GAP_EFFECT_COUNT; k++)
+    if (gap_effects[k].stage == GAP_STAGE_DRIVE &&
+        memcmp(aug->p[k], g->base.p[k], sizeof aug->p[k]) != 0)
+      return true;
+  return false;
+}
+
+void gap_sim_trip(gap_ctx *g, gap_trip *tr, const gap_aug *aug, bool drive, gap_simout *o)
 {
   const double *pm = tr->pm;
   if (drive) {
@@ -155,29 +104,31 @@ void gap_sim_trip(const gap_ctx *g, gap_trip *tr, const gap_aug *aug, bool drive
   } else if (tr->tm) {
     memcpy(o->tq, tr->tq, tr->n * sizeof *o->tq);
   }
-  gap_battery(g->m, aug, &tr->s.k, pm, o);
-}
-
-/* Score of aug on fold over all trips. */
-void gap_eval_fold(gap_ctx *g, const gap_aug *aug, bool drive, int fold, gap_score *s)
-{
-  memset(s, 0, sizeof *s);
-  for (size_t t = 0; t < g->ntr; t++) {
-    gap_trip *tr = &g->tr[t];
-    if (!gap_trip_in_fold(tr, fold)) continue;
-    gap_sim_trip(g, tr, aug, drive, &tr->work);
-    gap_score_add(s, tr, &tr->work, fold);
-    g->nsim++;
+  if (tr->cond) {
+    gap_logged_drive(tr, aug->p[GAP_E_MOTOR_EFF][0], pm, tr->pmw, 0, tr->n);
+    pm = tr->pmw;
   }
+  gap_battery(g->m, aug, &tr->s.k, pm, o);
+  g->nsim++;
+  g->nsim_samples += (double)tr->n;
 }
 
-double gap_total_energy(gap_ctx *g, const gap_aug *aug, bool drive)
+void gap_predict(gap_ctx *g, gap_trip *tr, const gap_aug *aug, gap_simout *o)
+{
+  gap_drive(g->m, aug, &tr->s.k, tr->pmw, tr->tm ? o->tq : NULL);
+  gap_battery(g->m, aug, &tr->s.k, tr->pmw, o);
+  g->nsim++;
+  g->nsim_samples += (double)tr->n;
+}
+
+/* The predicted battery energy at the terminals over all trips, J. */
+double gap_total_energy(gap_ctx *g, const gap_aug *aug)
 {
   double e = 0;
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
-    gap_sim_trip(g, tr, aug, drive, &tr->work);
-    e += tr->work.e_int_j;
+    gap_predict(g, tr, aug, &tr->work);
+    e += tr->work.e_bat_j;
   }
   return e;
 }
@@ -189,23 +140,131 @@ void gap_cache_drive(gap_ctx *g)
     gap_drive(g->m, &g->base, &g->tr[t].s.k, g->tr[t].pm, g->tr[t].tm ? g->tr[t].tq : NULL);
 }
 
-/* The cached base's battery stage (and torque) into o. */
+/* The scored simulation of the cached base into o. */
 void gap_base_outputs(gap_ctx *g, gap_trip *tr, gap_simout *o)
 {
-  gap_battery(g->m, &g->base, &tr->s.k, tr->pm, o);
-  if (tr->tm) memcpy(o->tq, tr->tq, tr->n * sizeof *o->tq);
+  gap_sim_trip(g, tr, &g->base, false, o);
 }
 
-double gap_energy_pct(const gap_score *s)
+/* ------------------------------------------------------------ channels */
+
+const double *gap_meas_of(const gap_trip *tr, int c, double *buf)
 {
-  return s->e_meas != 0 ? 100 * (s->e_meas - s->e_sim) / fabs(s->e_meas) : NAN_D;
+  if (c == GAP_CP) {
+    if (!tr->cond) return NULL;
+    for (size_t i = 0; i < tr->n; i++) buf[i] = tr->vm[i] * tr->im[i];
+    return buf;
+  }
+  return c == GAP_CI ? tr->im : c == GAP_CV ? tr->vm : c == GAP_CT ? tr->tm : tr->sm;
 }
 
-/* Re-scores the base model on both folds (after it changed). */
-void gap_score_base(gap_ctx *g)
+const double *gap_sim_of(const gap_simout *o, int c, size_t n, double *buf)
 {
-  gap_eval_fold(g, &g->base, false, 0, &g->base_train);
-  gap_eval_fold(g, &g->base, false, 1, &g->base_test);
+  if (c == GAP_CP) {
+    for (size_t i = 0; i < n; i++) buf[i] = o->v[i] * o->i[i];
+    return buf;
+  }
+  return c == GAP_CI ? o->i : c == GAP_CV ? o->vr : c == GAP_CT ? o->tq : o->soc;
+}
+
+/* Is sample i of trip tr scored in channel c?  The current only where the
+ * battery side is not scored as power; the torque not at standstill. */
+bool gap_scored(const gap_ctx *g, const gap_trip *tr, int c, size_t i)
+{
+  if (!g->use[c]) return false;
+  if (c == GAP_CI) return !tr->cond;
+  if (c == GAP_CP) return tr->cond;
+  return c != GAP_CT || tr->regime[i] != 0;
+}
+
+/* Autocorrelation time of each channel's residual under the scored base
+ * (tr->cur), pooled over the trips: n / sum (n_t / tau_t). */
+void gap_measure_tau(gap_ctx *g)
+{
+  for (int c = 0; c < GAP_NCH; c++) {
+    double num = 0, den = 0;
+    g->tau[c] = 1;      /* SOC: block increments, independent */
+    if (c == GAP_CS) continue;
+    for (size_t t = 0; t < g->ntr; t++) {
+      gap_trip *tr = &g->tr[t];
+      double *r = xmalloc_d(tr->n), *b1 = xmalloc_d(tr->n), *b2 = xmalloc_d(tr->n);
+      const double *meas = gap_meas_of(tr, c, b1), *sim = gap_sim_of(&tr->cur, c, tr->n, b2);
+      if (meas && sim) {
+        unsigned char *mask = xmalloc(tr->n ? tr->n : 1);
+        size_t m = 0;
+        for (size_t i = 0; i < tr->n; i++) {
+          r[i] = meas[i] - sim[i];
+          mask[i] = gap_scored(g, tr, c, i);
+          m += mask[i] && r[i] == r[i];
+        }
+        if (m > 1) {
+          double tau = gap_autocorr_time(r, mask, tr->brk, tr->n, tr->batch);
+          num += (double)m;
+          den += (double)m / tau;
+        }
+        free(mask);
+      }
+      free(r);
+      free(b1);
+      free(b2);
+    }
+    if (den > 0) g->tau[c] = num / den;
+  }
+}
+
+/* Noise level of each channel's baseline residual from its first
+ * differences (MAD / 0.6745 / sqrt 2), which a slowly varying misfit
+ * hardly touches; for SOC, of consecutive block increments.  The
+ * sensitivities of the collinearity check are weighted by 1 / noise, so
+ * a channel counts by what it can resolve, not by how badly the
+ * baseline misses it. */
+void gap_noise_weights(gap_ctx *g)
+{
+  for (int c = 0; c < GAP_NCH; c++) {
+    size_t m = 0;
+    double *d = NULL;
+    for (size_t t = 0; t < g->ntr; t++) {
+      gap_trip *tr = &g->tr[t];
+      double *b1 = xmalloc_d(tr->n), *b2 = xmalloc_d(tr->n);
+      const double *meas = gap_meas_of(tr, c, b1), *sim = gap_sim_of(&tr->cur, c, tr->n, b2);
+      if (!meas) {
+        free(b1);
+        free(b2);
+        continue;
+      }
+      d = xrealloc(d, (m + tr->n + 1) * sizeof *d);
+      double prev = NAN_D, inc0 = NAN_D;
+      size_t first = SIZE_MAX;
+      for (size_t i = 0; i <= tr->n; i++) {
+        if (c == GAP_CS) {
+          bool end = i == tr->n || (i > 0 && tr->blk[i] != tr->blk[i - 1]);
+          if (end && first != SIZE_MAX) {
+            size_t last = i - 1;
+            double inc = (meas[last] - meas[first]) - (sim[last] - sim[first]);
+            if (inc == inc && inc0 == inc0) d[m++] = inc - inc0;
+            inc0 = inc;
+            first = SIZE_MAX;
+          }
+          if (i < tr->n && meas[i] == meas[i] && first == SIZE_MAX) first = i;
+          continue;
+        }
+        if (i == tr->n) break;
+        double r = gap_scored(g, tr, c, i) ? meas[i] - sim[i] : NAN_D;
+        if (r == r && prev == prev) d[m++] = r - prev;
+        prev = r;
+      }
+      free(b1);
+      free(b2);
+    }
+    double sig = 0;
+    if (m > 1) {
+      for (size_t k = 0; k < m; k++) d[k] = fabs(d[k]);
+      sig = gap_quantile(d, m, 0.5) / 0.6745 / sqrt(2.0);
+    }
+    double f = gap_chan_floor(c);
+    g->wsens[c] = m > 1 && g->use[c] ? 1 / sqrt(sig * sig + f * f) : 0;
+    free(d);
+  }
 }
 
 /* ------------------------------------------------------------ time lag */
@@ -236,99 +295,228 @@ static void shift_measured(gap_trip *tr, double lag)
   }
 }
 
-static void shift_all(gap_ctx *g, double lag)
-{
-  for (size_t t = 0; t < g->ntr; t++) shift_measured(&g->tr[t], lag);
-}
+/* The lag is judged on the model's own current (and voltage), as a user
+ * runs it: per unit, the SSE of the current in each regime and of the
+ * voltage, with the baseline's simulated channels delayed by lag. */
+enum { LAG_NP = GAP_NREGIME + 1 };
+typedef struct { double sse[LAG_NP], n[LAG_NP]; } lag_unit;
 
-/* Score of the baseline with its simulated current and voltage delayed by
- * lag (the time_lag effect inside the simulator).  Delaying the smooth
- * simulated channels, not the noisy measured ones, matters: interpolating
- * noise between samples averages it, which would look like a gain. */
-static void lag_score(gap_ctx *g, double lag, int fold, gap_score *s)
+static void lag_units(gap_ctx *g, double lag, lag_unit *u)
 {
-  memset(s, 0, sizeof *s);
+  memset(u, 0, g->nunit * sizeof *u);
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
-    if (!gap_trip_in_fold(tr, fold)) continue;
     gap_delay(tr->time, tr->base.i, tr->n, lag, tr->work.i);
-    gap_delay(tr->time, tr->base.v, tr->n, lag, tr->work.v);
     gap_delay(tr->time, tr->base.vr, tr->n, lag, tr->work.vr);
-    memcpy(tr->work.soc, tr->base.soc, tr->n * sizeof *tr->work.soc);
-    /* the lag is the electrical channels' against speed: torque as is */
-    if (tr->tm) memcpy(tr->work.tq, tr->base.tq, tr->n * sizeof *tr->work.tq);
-    gap_score_add(s, tr, &tr->work, fold);
+    for (size_t i = 0; i < tr->n; i++) {
+      lag_unit *x = &u[gap_unit_of(tr, i)];
+      double d = tr->im_raw[i] - tr->work.i[i];
+      if (d == d) {
+        x->sse[tr->regime[i]] += d * d;
+        x->n[tr->regime[i]]++;
+      }
+      if (g->use[GAP_CV] && tr->vm_raw) {
+        d = tr->vm_raw[i] - tr->work.vr[i];
+        if (d == d) { x->sse[GAP_NREGIME] += d * d; x->n[GAP_NREGIME]++; }
+      }
+    }
   }
 }
 
-/* The training NLL of the baseline delayed by x[0] */
-static double lag_fn(void *vctx, const double *x)
+static double lag_nll(const gap_ctx *g, const lag_unit *u, const unsigned char *mask,
+                      unsigned char want, const double *tau, double *m_out, double *sse_cur,
+                      double *n_cur)
 {
-  gap_ctx *g = vctx;
-  gap_score s;
-  lag_score(g, x[0], 0, &s);
-  return gap_score_nll(g, &s, 0);
+  lag_unit s;
+  memset(&s, 0, sizeof s);
+  for (size_t k = 0; k < g->nunit; k++) {
+    if (mask && mask[k] != want) continue;
+    for (int p = 0; p < LAG_NP; p++) { s.sse[p] += u[k].sse[p]; s.n[p] += u[k].n[p]; }
+  }
+  double nll = 0, m = 0;
+  for (int p = 0; p < LAG_NP; p++) {
+    if (!(s.n[p] > 0)) continue;
+    int c = p < GAP_NREGIME ? GAP_CI : GAP_CV;
+    double f = gap_chan_floor(c), mm = s.n[p] / tau[c];
+    nll += 0.5 * mm * log(s.sse[p] / s.n[p] + f * f);
+    m += mm;
+  }
+  if (m_out) *m_out = m;
+  if (sse_cur) {
+    *sse_cur = *n_cur = 0;
+    for (int p = 0; p < GAP_NREGIME; p++) { *sse_cur += s.sse[p]; *n_cur += s.n[p]; }
+  }
+  return nll;
 }
 
-/* Cross-correlation of measured and simulated current, all trips pooled
- * on a 0.05 s lag grid; the peak refined by a parabola. */
-static double estimate_lag(gap_ctx *g)
+/* Cross-correlation of measured and simulated current on a 0.05 s lag
+ * grid, per unit: the sum of the products (grid[unit][step]) and the
+ * number of pairs in it (count[unit][step]).  The peak is taken of their
+ * ratio: the sum alone leans towards lag 0, where a unit has the most
+ * pairs, and a trip cut into 60 s blocks has 30 times as many ends as one
+ * trip (1.02 s found for 1.5 s injected). */
+enum { LAG_STEPS = 2 * GAP_MAXLAG_S * 20 };
+
+static void lag_grids(gap_ctx *g, double *grid, double *count)
 {
-  enum { STEPS = 2 * GAP_MAXLAG_S * 20 };
-  double grid[STEPS + 1] = { 0 };
+  memset(grid, 0, g->nunit * (LAG_STEPS + 1) * sizeof *grid);
+  memset(count, 0, g->nunit * (LAG_STEPS + 1) * sizeof *count);
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
     int ml = (int)ceil(GAP_MAXLAG_S / tr->dt_med);
     if (ml < 1 || (size_t)(2 * ml) >= tr->n) continue;
-    double *acc = xcalloc((size_t)(2 * ml + 1), sizeof *acc);
+    double *acc = xmalloc((size_t)(2 * ml + 1) * sizeof *acc);
     double ma = 0, mb = 0;
     size_t m = 0;
     for (size_t i = 0; i < tr->n; i++)
       if (tr->im_raw[i] == tr->im_raw[i]) { ma += tr->base.i[i]; mb += tr->im_raw[i]; m++; }
     if (m) { ma /= (double)m; mb /= (double)m; }
-    gap_xcorr_accum(tr->base.i, tr->im_raw, tr->n, ml, ma, mb, acc);
-    for (int s = 0; s <= STEPS; s++) {
-      double lag = -GAP_MAXLAG_S + s * 0.05, x = lag / tr->dt_med + ml;
-      int i = (int)floor(x);
-      if (i < 0 || i >= 2 * ml) continue;
-      double f = x - i;
-      grid[s] += acc[i] + f * (acc[i + 1] - acc[i]);
+    for (size_t a = 0; a < tr->n;) {
+      size_t u = gap_unit_of(tr, a), b = a;
+      while (b < tr->n && gap_unit_of(tr, b) == u) b++;
+      memset(acc, 0, (size_t)(2 * ml + 1) * sizeof *acc);
+      gap_xcorr_accum(tr->base.i + a, tr->im_raw + a, b - a, ml, ma, mb, acc);
+      for (int s = 0; s <= LAG_STEPS; s++) {
+        double lag = -GAP_MAXLAG_S + s * 0.05, x = lag / tr->dt_med + ml;
+        int i = (int)floor(x);
+        if (i < 0 || i >= 2 * ml) continue;
+        double f = x - i, n0 = (double)(b - a) - fabs((double)(i - ml)),
+               n1 = (double)(b - a) - fabs((double)(i + 1 - ml));
+        grid[u * (LAG_STEPS + 1) + (size_t)s] += acc[i] + f * (acc[i + 1] - acc[i]);
+        count[u * (LAG_STEPS + 1) + (size_t)s] += (n0 > 0 ? n0 : 0) + f * ((n1 > 0 ? n1 : 0) - (n0 > 0 ? n0 : 0));
+      }
+      a = b;
     }
     free(acc);
   }
-  double lag = gap_xcorr_peak(grid, STEPS / 2) * 0.05;
-  return lag;
 }
 
+static double lag_peak(const gap_ctx *g, const double *grid, const double *count,
+                       const unsigned char *mask, unsigned char want)
+{
+  double sum[LAG_STEPS + 1] = { 0 }, cnt[LAG_STEPS + 1] = { 0 };
+  for (size_t u = 0; u < g->nunit; u++) {
+    if (mask && mask[u] != want) continue;
+    for (int s = 0; s <= LAG_STEPS; s++) {
+      sum[s] += grid[u * (LAG_STEPS + 1) + (size_t)s];
+      cnt[s] += count[u * (LAG_STEPS + 1) + (size_t)s];
+    }
+  }
+  for (int s = 0; s <= LAG_STEPS; s++) sum[s] = cnt[s] > 0 ? sum[s] / cnt[s] : 0;
+  return gap_xcorr_peak(sum, LAG_STEPS / 2) * 0.05;
+}
+
+/* Autocorrelation time of the modelled current's residual (the lag's
+ * own score; the scored channels' tau is gap_measure_tau's). */
+static void lag_tau(gap_ctx *g, double *tau)
+{
+  for (int c = 0; c < GAP_NCH; c++) tau[c] = 1;
+  for (int c = GAP_CI; c <= GAP_CV; c++) {
+    double num = 0, den = 0;
+    for (size_t t = 0; t < g->ntr; t++) {
+      gap_trip *tr = &g->tr[t];
+      const double *meas = c == GAP_CI ? tr->im_raw : tr->vm_raw;
+      const double *sim = c == GAP_CI ? tr->base.i : tr->base.vr;
+      if (!meas) continue;
+      double *r = xmalloc_d(tr->n);
+      size_t m = 0;
+      for (size_t i = 0; i < tr->n; i++) { r[i] = meas[i] - sim[i]; m += r[i] == r[i]; }
+      if (m > 1) {
+        double tv = gap_autocorr_time(r, NULL, tr->brk, tr->n, tr->batch);
+        num += (double)m;
+        den += (double)m / tv;
+      }
+      free(r);
+    }
+    if (den > 0) tau[c] = num / den;
+  }
+}
+
+/* The lag minimising the NLL of the units in mask (want), on the grid of
+ * per-unit scores us[k] at lag lag0 + (k - LAG_NG) LAG_DG, refined by a
+ * parabola through the best grid point and its neighbours. */
+enum { LAG_NG = 20 };
+static const double LAG_DG = 0.05;
+
+static double lag_min(const gap_ctx *g, lag_unit *const *us, double lag0, const unsigned char *mask,
+                      unsigned char want, const double *tau)
+{
+  double f[2 * LAG_NG + 1];
+  int best = 0;
+  for (int k = 0; k <= 2 * LAG_NG; k++) {
+    f[k] = lag_nll(g, us[k], mask, want, tau, NULL, NULL, NULL);
+    if (f[k] < f[best]) best = k;
+  }
+  double off = 0;
+  if (best > 0 && best < 2 * LAG_NG) {
+    double den = f[best - 1] - 2 * f[best] + f[best + 1];
+    if (den > 0) off = 0.5 * (f[best - 1] - f[best + 1]) / den;
+  }
+  return lag0 + (best - LAG_NG + off) * LAG_DG;
+}
+
+/* The time lag: the cross-correlation's peak over all the data places a
+ * grid of +-1 s; on it each fold's training units give the lag of least
+ * NLL, which is scored on its held-out units against none; the lag
+ * reported (and removed when selected) is the all-data one. */
 void gap_time_lag(gap_ctx *g)
 {
   gap_result *r = &g->res[GAP_E_TIME_LAG];
-  double lag = estimate_lag(g);
-  r->applicable = true;
-  r->fitted = true;
+  double *grid = xmalloc_d(g->nunit * (LAG_STEPS + 1)), *count = xmalloc_d(g->nunit * (LAG_STEPS + 1));
+  lag_unit *u0 = xmalloc(g->nunit * sizeof *u0), *u1 = xmalloc(g->nunit * sizeof *u1);
+  lag_unit *us[2 * LAG_NG + 1];
+  unsigned char *mask = xmalloc(g->nunit);
+  double tau[GAP_NCH], m = 0;
+  lag_tau(g, tau);
+  lag_grids(g, grid, count);
+  double lag0 = lag_peak(g, grid, count, NULL, 0);
+  for (int k = 0; k <= 2 * LAG_NG; k++) {
+    us[k] = xmalloc(g->nunit * sizeof *us[k]);
+    lag_units(g, lag0 + (k - LAG_NG) * LAG_DG, us[k]);
+  }
+  double lag = lag_min(g, us, lag0, NULL, 0, tau);
+  r->applicable = r->fitted = true;
   r->round = 0;
   r->par[0] = lag;
-  /* uncertainty: curvature of the training NLL in the lag */
-  double h = 0.1, H, x = lag, fx = lag_fn(g, &x);
-  gap_hessian(lag_fn, g, 1, &x, &h, fx, &H);
+  /* uncertainty: curvature of the all-data NLL in the lag */
+  double h = 0.1, f[3];
+  for (int k = 0; k < 3; k++) {
+    lag_units(g, lag + (k - 1) * h, u1);
+    f[k] = lag_nll(g, u1, NULL, 0, tau, NULL, NULL, NULL);
+  }
+  double H = (f[0] - 2 * f[1] + f[2]) / (h * h);
   r->sd[0] = H > 0 ? sqrt(1 / H) : NAN_D;
-  r->nll_train = fx;
-  /* held-out: the baseline with and without the delay */
-  gap_score s0, s1;
-  lag_score(g, 0, 1, &s0);
-  lag_score(g, lag, 1, &s1);
-  r->dbic = 2 * (gap_score_nll(g, &s1, 1) - gap_score_nll(g, &s0, 1)) + log(gap_score_m(g, &s1, 1));
-  r->ho_rmse[0] = gap_score_rmse(&s0, GAP_CI);
-  r->ho_rmse[1] = gap_score_rmse(&s1, GAP_CI);
-  r->ho_volt[0] = gap_score_rmse(&s0, GAP_CV);
-  r->ho_volt[1] = gap_score_rmse(&s1, GAP_CV);
-  r->ho_soc[0] = r->ho_soc[1] = gap_soc_rmse_pp(&s0);
+  /* cross-validated: each fold's lag from its training units, scored on
+   * its held-out ones against none */
+  lag_units(g, 0, u0);
+  double d = 0, sse[2] = { 0, 0 }, nn = 0;
+  for (int rep = 0; rep < g->nrep; rep++)
+    for (int fo = 0; fo < g->nfold; fo++) {
+      if (!gap_fold_mask(g, rep, fo, mask)) continue;
+      double lf = lag_min(g, us, lag0, mask, 2, tau), s0, s1, n0, n1, mm;
+      lag_units(g, lf, u1);
+      double a = lag_nll(g, u0, mask, 1, tau, NULL, &s0, &n0);
+      double b = lag_nll(g, u1, mask, 1, tau, &mm, &s1, &n1);
+      d += (b - a) / g->nrep;
+      if (rep == 0) { sse[0] += s0; sse[1] += s1; nn += n0; m += mm; }
+    }
+  r->dbic = 2 * d + log(m > 1 ? m : 1);
+  r->ho_rmse[0] = nn > 0 ? sqrt(sse[0] / nn) : NAN_D;
+  r->ho_rmse[1] = nn > 0 ? sqrt(sse[1] / nn) : NAN_D;
+  r->ho_volt[0] = r->ho_volt[1] = NAN_D;
+  r->ho_soc[0] = r->ho_soc[1] = NAN_D;
   r->ho_energy[0] = r->ho_energy[1] = NAN_D;
   r->energy_kwh = 0;
   r->selected = r->dbic < -g->bic_min;
   g->lag_applied = r->selected ? lag : 0;
-  shift_all(g, g->lag_applied);
+  for (size_t t = 0; t < g->ntr; t++) shift_measured(&g->tr[t], g->lag_applied);
   if (r->selected) g->sel[g->nsel++] = GAP_E_TIME_LAG;
+  for (int k = 0; k <= 2 * LAG_NG; k++) free(us[k]);
+  free(grid);
+  free(count);
+  free(u0);
+  free(u1);
+  free(mask);
 }
 
 /* ------------------------------------------------------------ loading */
@@ -372,7 +560,7 @@ static void simout_free(gap_simout *o)
 
 /* The kernel's inputs are sim.c's, prepared as `evsim run` prepares them;
  * gap adds the measured channels, fraction SOC (the voltage's reference
- * SOC too), the folds' arrays and its simulation buffers. */
+ * SOC too), the logged drive, and its simulation buffers. */
 void gap_prepare_trip(const sim_model *m, gap_trip *tr, double soc0_pct)
 {
   const trip *t = &tr->t;
@@ -386,26 +574,47 @@ void gap_prepare_trip(const sim_model *m, gap_trip *tr, double soc0_pct)
   tr->im = dup_or_null(t->ch[CH_CURRENT], n);
   tr->vm_raw = dup_or_null(t->ch[CH_VOLTAGE], n);
   tr->vm = dup_or_null(t->ch[CH_VOLTAGE], n);
-  /* a torque channel with no value in it counts as absent */
+  /* a channel with no value in it counts as absent */
   tr->tm = t->ch[CH_TORQUE] && t->nmissing[CH_TORQUE] < n ? dup_or_null(t->ch[CH_TORQUE], n)
                                                          : NULL;
+  if (tr->vm && t->nmissing[CH_VOLTAGE] == n) {
+    free(tr->vm);
+    free(tr->vm_raw);
+    tr->vm = tr->vm_raw = NULL;
+  }
   tr->sm = NULL;
-  if (t->ch[CH_SOC]) {
+  if (t->ch[CH_SOC] && t->nmissing[CH_SOC] < n) {
     tr->sm = xmalloc_d(n);
     for (size_t i = 0; i < n; i++) tr->sm[i] = t->ch[CH_SOC][i] / 100;
   }
   tr->s.k.soc_ref = tr->sm;
+  /* the logged drive, where torque, voltage and current are all logged */
+  tr->cond = tr->tm && tr->vm;
+  tr->tmw = tr->eta_log = NULL;
+  if (tr->cond) {
+    const ev_vehicle *v = &m->veh.v;
+    tr->tmw = xmalloc_d(n);
+    tr->eta_log = xmalloc_d(n);
+    for (size_t i = 0; i < n; i++) {
+      double w = tr->s.k.omega[i], tq = tr->tm[i];
+      tr->tmw[i] = tq * w;
+      tr->eta_log[i] = tq == tq ? ev_motor_efficiency(v, tq, w * EV_RPM_PER_RAD_S) : 1;
+    }
+  }
   tr->pm = xmalloc_d(n);
   tr->pmw = xmalloc_d(n);
   tr->tq = tr->tm ? xmalloc_d(n) : NULL;
-  tr->fold = xcalloc(n ? n : 1, 1);
   tr->brk = xcalloc(n ? n : 1, 1);
   tr->blk = xcalloc(n ? n : 1, sizeof *tr->blk);
+  for (size_t i = 0; i < n; i++) tr->blk[i] = (unsigned)((tr->time[i] - tr->time[0]) / GAP_BLOCK_S);
   simout_alloc(&tr->base, n, tr->tm != NULL);
   simout_alloc(&tr->cur, n, tr->tm != NULL);
   simout_alloc(&tr->fin, n, tr->tm != NULL);
   simout_alloc(&tr->work, n, tr->tm != NULL);
   tr->dt_med = median_dt(tr->time, n);
+  size_t bl = (size_t)(GAP_BLOCK_S / tr->dt_med + 0.5);
+  tr->batch = bl < 2 ? 2 : bl;
+  tr->fold = -1;
 }
 
 void gap_free_trip(gap_trip *tr)
@@ -413,8 +622,8 @@ void gap_free_trip(gap_trip *tr)
   sim_trip_free(&tr->s);
   free(tr->regime);
   free(tr->im_raw); free(tr->im); free(tr->vm_raw); free(tr->vm); free(tr->sm);
-  free(tr->pm); free(tr->pmw); free(tr->tq); free(tr->tm); free(tr->fold); free(tr->brk);
-  free(tr->blk);
+  free(tr->tmw); free(tr->eta_log);
+  free(tr->pm); free(tr->pmw); free(tr->tq); free(tr->tm); free(tr->brk); free(tr->blk);
   simout_free(&tr->base);
   simout_free(&tr->cur);
   simout_free(&tr->fin);
@@ -424,126 +633,79 @@ void gap_free_trip(gap_trip *tr)
 
 /* ------------------------------------------------------------ folds */
 
+/* Units: each trip, or (one trip, no --train) each of its 60 s blocks.
+ * Folds: with --train one fixed split (the --train trips train, the
+ * others are held out); else k folds, the units dealt at random
+ * (--fold-seed) -- trips as they come, blocks in runs of k, one of each
+ * run to every fold, so each fold holds blocks from the whole trip.  The
+ * deal is repeated nrep times with different draws and the held-out
+ * scores averaged, so that no single deal decides a selection. */
 void gap_make_folds(gap_ctx *g)
 {
-  bool trips = g->ntrain > 0 || g->ntr > 1;
-  g->fold_mode = trips ? "trips" : "blocks";
+  bool blocks = g->ntr == 1 && g->ntrain == 0;
+  g->fold_mode = blocks ? "blocks" : "trips";
+  g->nunit = 0;
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
-    int tf = g->ntrain > 0 ? (tr->is_train ? 0 : 1) : (int)(t % 2);
-    size_t bl = (size_t)(GAP_BLOCK_S / tr->dt_med + 0.5);
-    if (bl < 2) bl = 2;
-    tr->has_fold[0] = tr->has_fold[1] = false;
-    int prev = -1;
-    for (size_t i = 0; i < tr->n; i++) {
-      tr->blk[i] = (unsigned)((tr->time[i] - tr->time[0]) / GAP_BLOCK_S);
-      int f = trips ? tf : (int)(tr->blk[i] % 2);
-      tr->fold[i] = (unsigned char)f;
-      tr->has_fold[f] = true;
-      /* batch boundaries for the autocorrelation time: trip start, block */
-      tr->brk[i] = i == 0 || f != prev;
-      prev = f;
+    tr->unit0 = g->nunit;
+    tr->nunit = blocks ? (size_t)tr->blk[tr->n - 1] + 1 : 1;
+    g->nunit += tr->nunit;
+    for (size_t i = 0; i < tr->n; i++)
+      tr->brk[i] = i == 0 || (blocks && tr->blk[i] != tr->blk[i - 1]);
+  }
+  int k = g->nfold;
+  if (g->ntrain > 0) {
+    g->nfold = g->nrep = 1;
+  } else if (blocks) {
+    if (k == 0) k = g->nunit >= 2 * GAP_FOLDS_DEFAULT ? GAP_FOLDS_DEFAULT : 2;
+    if ((size_t)k > g->nunit) k = (int)g->nunit;
+    g->nfold = k < 2 ? 2 : k;
+  } else {
+    if (k == 0) k = GAP_FOLDS_DEFAULT;
+    if ((size_t)k > g->ntr) k = (int)g->ntr;
+    g->nfold = k;
+    if ((size_t)k == g->ntr) g->nrep = 1;   /* leave one out: every deal is the same */
+  }
+  free(g->ufold);
+  g->ufold = xmalloc((size_t)g->nrep * (g->nunit ? g->nunit : 1));
+  for (int r = 0; r < g->nrep; r++) {
+    unsigned char *uf = g->ufold + (size_t)r * g->nunit;
+    gap_rng rng = { g->fold_seed * 0x9e3779b97f4a7c15ull + (uint64_t)r * 0xd1b54a32d192ed03ull + 1 };
+    if (g->ntrain > 0) {
+      for (size_t t = 0; t < g->ntr; t++) uf[g->tr[t].unit0] = g->tr[t].is_train ? 255 : 0;
+      continue;
     }
-    tr->batch = bl;
+    /* a random permutation of the units, then fold = position mod k
+     * (blocks: a permutation within each run of k consecutive blocks) */
+    size_t n = g->nunit, *perm = xmalloc(n * sizeof *perm);
+    for (size_t u = 0; u < n; u++) perm[u] = u;
+    size_t run = blocks ? (size_t)g->nfold : n;
+    for (size_t s = 0; s < n; s += run) {
+      size_t e = s + run < n ? s + run : n;
+      for (size_t u = e - 1; u > s; u--) {
+        size_t j = s + (size_t)(gap_rng_next(&rng) % (u - s + 1));
+        size_t x = perm[u]; perm[u] = perm[j]; perm[j] = x;
+      }
+    }
+    for (size_t p = 0; p < n; p++) uf[perm[p]] = (unsigned char)(blocks ? p % run : p % (size_t)g->nfold);
+    free(perm);
+  }
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    unsigned char f = g->ufold[tr->unit0];
+    tr->fold = blocks || f == 255 ? -1 : f;
   }
 }
 
-/* A trip's measured channel c and a simulation's counterpart. */
-const double *gap_meas_of(const gap_trip *tr, int c)
+size_t gap_fold_mask(const gap_ctx *g, int r, int f, unsigned char *mask)
 {
-  return c == GAP_CI ? tr->im : c == GAP_CV ? tr->vm : c == GAP_CT ? tr->tm : tr->sm;
-}
-
-const double *gap_sim_of(const gap_simout *o, int c)
-{
-  return c == GAP_CI ? o->i : c == GAP_CV ? o->vr : c == GAP_CT ? o->tq : o->soc;
-}
-
-/* Is sample i of trip tr scored in channel c?  (Torque: not at standstill.) */
-bool gap_scored(const gap_trip *tr, int c, size_t i)
-{
-  return c != GAP_CT || tr->regime[i] != 0;
-}
-
-/* Autocorrelation time of each channel's baseline residual on each fold. */
-void gap_measure_tau(gap_ctx *g)
-{
-  for (int f = 0; f < 2; f++)
-    for (int c = 0; c < GAP_NCH; c++) {
-      double num = 0, den = 0;
-      g->tau[f][c] = 1;      /* SOC: block increments, independent */
-      if (c == GAP_CS) continue;
-      for (size_t t = 0; t < g->ntr; t++) {
-        gap_trip *tr = &g->tr[t];
-        if (!gap_trip_in_fold(tr, f)) continue;
-        const double *meas = gap_meas_of(tr, c), *sim = gap_sim_of(&tr->cur, c);
-        if (!meas) continue;
-        double *r = xmalloc_d(tr->n);
-        unsigned char *mask = xmalloc(tr->n ? tr->n : 1);
-        size_t m = 0;
-        for (size_t i = 0; i < tr->n; i++) {
-          r[i] = meas[i] - sim[i];
-          mask[i] = tr->fold[i] == f && gap_scored(tr, c, i);
-          m += mask[i] && r[i] == r[i];
-        }
-        double tau = gap_autocorr_time(r, mask, tr->brk, tr->n, tr->batch);
-        num += (double)m;
-        den += (double)m / tau;
-        free(r);
-        free(mask);
-      }
-      if (den > 0) g->tau[f][c] = num / den;
-    }
-}
-
-/* Noise level of each channel's baseline residual from its first
- * differences (MAD / 0.6745 / sqrt 2), which a slowly varying misfit
- * hardly touches; for SOC, of consecutive block increments.  The
- * sensitivities of the collinearity check are weighted by 1 / noise, so
- * a channel counts by what it can resolve, not by how badly the
- * baseline misses it. */
-void gap_noise_weights(gap_ctx *g)
-{
-  for (int c = 0; c < GAP_NCH; c++) {
-    size_t cap = 0, m = 0;
-    double *d = NULL, prev = NAN_D;
-    for (size_t t = 0; t < g->ntr; t++) {
-      gap_trip *tr = &g->tr[t];
-      const double *meas = gap_meas_of(tr, c), *sim = gap_sim_of(&tr->base, c);
-      if (!meas) continue;
-      if (cap < tr->n + 1) { cap = tr->n + 1 + m; }
-      d = xrealloc(d, (m + tr->n + 1) * sizeof *d);
-      prev = NAN_D;
-      double inc0 = NAN_D;
-      size_t first = SIZE_MAX;
-      for (size_t i = 0; i <= tr->n; i++) {
-        if (c == GAP_CS) {
-          bool end = i == tr->n || (i > 0 && tr->blk[i] != tr->blk[i - 1]);
-          if (end && first != SIZE_MAX) {
-            size_t last = i - 1;
-            double inc = (meas[last] - meas[first]) - (sim[last] - sim[first]);
-            if (inc == inc && inc0 == inc0) d[m++] = inc - inc0;
-            inc0 = inc;
-            first = SIZE_MAX;
-          }
-          if (i < tr->n && meas[i] == meas[i] && first == SIZE_MAX) first = i;
-          continue;
-        }
-        if (i == tr->n) break;
-        double r = gap_scored(tr, c, i) ? meas[i] - sim[i] : NAN_D;
-        if (r == r && prev == prev) d[m++] = r - prev;
-        prev = r;
-      }
-    }
-    double sig = 0;
-    if (m > 1) {
-      for (size_t k = 0; k < m; k++) d[k] = fabs(d[k]);
-      sig = gap_quantile(d, m, 0.5) / 0.6745 / sqrt(2.0);
-    }
-    double f = gap_chan_floor(c);
-    g->wsens[c] = m > 1 && g->use[c] ? 1 / sqrt(sig * sig + f * f) : 0;
-    free(d);
+  const unsigned char *uf = g->ufold + (size_t)r * g->nunit;
+  size_t n = 0;
+  for (size_t u = 0; u < g->nunit; u++) {
+    mask[u] = uf[u] == f ? 1 : 2;
+    n += mask[u] == 1;
   }
+  return n;
 }
 
 /* ------------------------------------------------------------ summary */
@@ -562,6 +724,19 @@ static void summary_from(double sse, size_t n, double e_meas_j, double e_sim_j, 
   s->e_sim_kwh = e_sim_j / EV_J_PER_KWH;
 }
 
+static void compare(const gap_trip *tr, const gap_simout *o, sim_metrics *r)
+{
+  sim_meas ms = { tr->n, tr->s.k.dt, tr->im, tr->vm, tr->sm };
+  sim_compare(&ms, o->i, o->v, o->soc, r);
+}
+
+void gap_trip_summary(const gap_trip *tr, const gap_simout *o, gap_summary *s)
+{
+  sim_metrics r;
+  compare(tr, o, &r);
+  summary_from(r.sse_current, r.n_cur, r.m_battery_j, r.s_battery_j, r.soc_end_error_pp, s);
+}
+
 void gap_summary_of(gap_ctx *g, const gap_aug *aug, bool final, gap_summary *s)
 {
   double sse = 0, em = 0, es = 0, dsoc = 0;
@@ -569,11 +744,9 @@ void gap_summary_of(gap_ctx *g, const gap_aug *aug, bool final, gap_summary *s)
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
     gap_simout *o = final ? &tr->fin : &tr->base;
-    gap_drive(g->m, aug, &tr->s.k, tr->pmw, tr->tm ? o->tq : NULL);
-    gap_battery(g->m, aug, &tr->s.k, tr->pmw, o);
-    sim_meas ms = { tr->n, tr->s.k.dt, tr->im, tr->vm, tr->sm };
+    gap_predict(g, tr, aug, o);
     sim_metrics r;
-    sim_compare(&ms, o->i, o->v, o->soc, &r);
+    compare(tr, o, &r);
     summary_from(r.sse_current, r.n_cur, r.m_battery_j, r.s_battery_j, r.soc_end_error_pp,
                  &tr->sum[final]);
     sse += r.sse_current;

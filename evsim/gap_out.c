@@ -36,6 +36,15 @@ static void json_cell(json_writer *w, const gap_cell *cl)
   json_end(w);
 }
 
+static const char *const chan_key[GAP_NCH] = { "current", "voltage", "soc", "motor_torque",
+                                                "power_given_logged_drive" };
+
+/* "train", "heldout" or "blocks" */
+static const char *trip_role(const gap_ctx *g, const gap_trip *tr)
+{
+  return tr->is_train ? "train" : strcmp(g->fold_mode, "blocks") == 0 ? "blocks" : "heldout";
+}
+
 double gap_shrink_pct(const gap_result *r)
 {
   return r->ho_rmse[0] > 0 ? 100 * (r->ho_rmse[0] - r->ho_rmse[1]) / r->ho_rmse[0] : NAN_D;
@@ -64,18 +73,45 @@ void gap_write_json(const gap_ctx *g, FILE *fp)
   json_summary(&w, "baseline", &g->sum0, true);
   json_summary(&w, "final", &g->sum1, false);
   json_string(&w, "heldout", g->fold_mode);
+  json_count(&w, "folds", (size_t)g->nfold);
+  json_count(&w, "fold_deals", (size_t)g->nrep);
+  json_count(&w, "fold_seed", (size_t)g->fold_seed);
+  json_array(&w, "scored", JSON_INLINE);
+  for (int c = 0; c < GAP_NCH; c++)
+    if (g->use[c]) json_string(&w, NULL, chan_key[c]);
+  json_end(&w);
   json_number(&w, "time_lag_s", g->res[GAP_E_TIME_LAG].par[0]);
+  const gap_accessory *ac = &g->acc;
+  json_object(&w, "accessory", JSON_INLINE);
+  json_number(&w, "energy_kwh", ac->kwh);
+  json_number(&w, "sd_kwh", ac->sd_kwh);
+  json_number(&w, "fold_sd_kwh", ac->fold_sd_kwh);
+  json_number(&w, "fitted_kwh", ac->fitted_kwh);
+  json_bool(&w, "in_model", ac->in_model);
+  json_string(&w, "effect", ac->effect >= 0 ? gap_effects[ac->effect].name : NULL);
+  json_string(&w, "confounder", ac->confounder >= 0 ? gap_effects[ac->confounder].name : NULL);
+  json_number(&w, "correlation", ac->confounder >= 0 ? ac->rho : NAN_D);
+  json_number(&w, "balance_kwh", ac->balance_kwh);
+  json_number(&w, "standstill_s", ac->still_s);
+  json_number(&w, "standstill_w", ac->still_w);
+  json_number(&w, "measured_s", ac->measured_s);
+  json_bool(&w, "logged_drive", ac->cond);
+  json_string(&w, "verdict", ac->verdict);
+  json_string(&w, "why", ac->why);
+  json_end(&w);
   json_array(&w, "trips", JSON_BLOCK);
   for (size_t t = 0; t < g->ntr; t++) {
     const gap_trip *tr = &g->tr[t];
     json_object(&w, NULL, JSON_INLINE);
     json_string(&w, "trip", tr->path);
-    json_string(&w, "role", g->ntr > 1 || g->ntrain ? (tr->has_fold[0] ? "train" : "heldout")
-                                                    : "blocks");
+    json_string(&w, "role", trip_role(g, tr));
+    if (tr->fold >= 0) json_count(&w, "fold", (size_t)tr->fold + 1);
+    json_bool(&w, "logged_drive", tr->cond);
     json_number(&w, "duration_s", tr->time[tr->n - 1] - tr->time[0]);
     json_number(&w, "distance_km", tr->dist[tr->n - 1] / 1000);
     json_summary(&w, "baseline", &tr->sum[0], false);
     json_summary(&w, "final", &tr->sum[1], false);
+    if (tr->has_ho) json_summary(&w, "heldout", &tr->ho, false);
     json_end(&w);
   }
   json_end(&w);
@@ -121,6 +157,7 @@ void gap_write_json(const gap_ctx *g, FILE *fp)
     json_bool(&w, "applicable", r->fitted);
     json_bool(&w, "screened", r->screened);
     json_bool(&w, "forced", g->forced[r->effect]);
+    json_bool(&w, "held_back", r->held_back);
     json_number(&w, "heldout_energy_error_pct_before", r->ho_energy[0]);
     json_number(&w, "heldout_energy_error_pct_after", r->ho_energy[1]);
     json_number(&w, "heldout_soc_rmse_pp_before", r->ho_soc[0]);
@@ -195,12 +232,27 @@ static void print_cell(FILE *fp, const gap_cell *cl)
           fx(&b[2], "%.2f", cl->bias), cl->n, fx(&b[3], "%.3f", cl->energy_kwh));
 }
 
+/* "5 folds of trips, 3 deals (--fold-seed 1)" and the like */
+static const char *heldout_words(const gap_ctx *g, char *buf, size_t len)
+{
+  if (g->ntrain > 0) snprintf(buf, len, "the trips before --train");
+  else
+    snprintf(buf, len, "%d folds of %s, %d deal%s (--fold-seed %llu)", g->nfold,
+             strcmp(g->fold_mode, "blocks") == 0 ? "60 s blocks" : "trips", g->nrep,
+             g->nrep > 1 ? "s" : "", (unsigned long long)g->fold_seed);
+  return buf;
+}
+
 void gap_write_text(const gap_ctx *g, FILE *fp)
 {
   numbuf b[8];
-  fprintf(fp, "gap: %zu trip(s), %s held out; %s regeneration; scored: current%s%s%s\n",
-          g->ntr, g->fold_mode, ev_regen_name(g->m->regen), g->use[GAP_CS] ? ", soc" : "",
-          g->use[GAP_CV] ? ", voltage" : "", g->use[GAP_CT] ? ", motor torque" : "");
+  fprintf(fp, "gap: %zu trip(s); %s regeneration; held out: %s; scored:", g->ntr,
+          ev_regen_name(g->m->regen), heldout_words(g, b[0].s, sizeof b[0].s));
+  static const char *const words[GAP_NCH] = { "current", "voltage", "soc", "motor torque",
+                                              "battery power given the logged drive" };
+  for (int c = 0, k = 0; c < GAP_NCH; c++)
+    if (g->use[c]) fprintf(fp, "%s %s", k++ ? "," : "", words[c]);
+  fputc('\n', fp);
   fputs("baseline: ", fp);
   print_summary(fp, &g->sum0);
   fprintf(fp, "time lag: %s s (%s)\n", fx(&b[0], "%.2f", g->res[GAP_E_TIME_LAG].par[0]),
@@ -225,7 +277,7 @@ void gap_write_text(const gap_ctx *g, FILE *fp)
     fprintf(fp, "  %s  %.1f-%.1f s  %.2f km  mean residual %+.2f A\n", g->tr[s->trip].path,
             s->t0, s->t1, s->km, s->mean);
   }
-  fprintf(fp, "\nwhich (held-out, %s):\n", g->fold_mode);
+  fprintf(fp, "\nwhich (cross-validated, %s):\n", heldout_words(g, b[0].s, sizeof b[0].s));
   fprintf(fp, "  %-20s %-3s %9s %9s %7s %9s %9s  %s\n", "effect", "sel", "rmse", "after",
           "shrink", "dBIC", "kWh", "params");
   for (int k = 0; k < GAP_EFFECT_COUNT; k++) {
@@ -248,17 +300,32 @@ void gap_write_text(const gap_ctx *g, FILE *fp)
         fprintf(fp, " [collinear with %s]", gap_effects[e].name);
     if (r->joint_with >= 0 && r->selected)
       fprintf(fp, " [jointly with %s]", gap_effects[r->joint_with].name);
+    if (r->held_back) fputs(" [held back: the held-out energy error grows with it]", fp);
     if (g->forced[r->effect]) fputs(" [forced]", fp);
     fputc('\n', fp);
   }
+  const gap_accessory *ac = &g->acc;
+  fprintf(fp, "\naccessory: %s: %s\n", ac->verdict, ac->why);
+  if (ac->effect >= 0)
+    fprintf(fp, "  %s kWh +- %s (curvature), +- %s (over the folds) over the %.1f min with a "
+            "measured current, %s\n", fx(&b[0], "%.3f", ac->kwh), fx(&b[1], "%.3f", ac->sd_kwh),
+            fx(&b[2], "%.3f", ac->fold_sd_kwh), ac->measured_s / 60,
+            ac->in_model ? "in the model" : "not in the model");
+  fprintf(fp, "  evidence: %.0f s at standstill, %s W beyond the model's accessory power there",
+          ac->still_s, fx(&b[0], "%.0f", ac->still_w));
+  if (ac->cond)
+    fprintf(fp, "; power balance given the logged drive %s kWh", fx(&b[1], "%.3f", ac->balance_kwh));
+  fputc('\n', fp);
   if (g->ntr > 1) {
-    fprintf(fp, "\nper trip (baseline -> with the selected effects):\n");
+    fprintf(fp, "\nper trip (baseline -> with the selected effects; held out: fitted without "
+            "the trip):\n");
     for (size_t t = 0; t < g->ntr; t++) {
       const gap_trip *tr = &g->tr[t];
-      fprintf(fp, "  %-40s %-7s rmse %7s -> %7s A, energy %7s -> %7s %%\n", tr->path,
-              tr->has_fold[0] ? "train" : "heldout", fx(&b[0], "%.3f", tr->sum[0].rmse),
+      fprintf(fp, "  %-40s %-7s rmse %7s -> %7s A, energy %7s -> %7s %%, held out %7s %%\n",
+              tr->path, trip_role(g, tr), fx(&b[0], "%.3f", tr->sum[0].rmse),
               fx(&b[1], "%.3f", tr->sum[1].rmse), fx(&b[2], "%+.2f", tr->sum[0].energy_pct),
-              fx(&b[3], "%+.2f", tr->sum[1].energy_pct));
+              fx(&b[3], "%+.2f", tr->sum[1].energy_pct),
+              tr->has_ho ? fx(&b[4], "%+.2f", tr->ho.energy_pct) : "-");
     }
   }
   fprintf(fp, "\nhow far: current rmse %s -> %s A, energy error %s -> %s %%, ",

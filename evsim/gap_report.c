@@ -359,7 +359,7 @@ static void write_html(const gap_ctx *g, const char *dir, FILE *fp, bool *ok)
       const gap_trip *tr = &g->tr[t];
       fputs("<tr><td>", fp);
       html_escape(fp, tr->path);
-      fprintf(fp, "</td><td>%s</td><td>", tr->has_fold[0] ? "train" : "held out");
+      fprintf(fp, "</td><td>%s</td><td>", tr->is_train ? "train" : "held out");
       fmt(fp, "%.3f", tr->sum[0].rmse);
       fputs("</td><td>", fp);
       fmt(fp, "%.3f", tr->sum[1].rmse);

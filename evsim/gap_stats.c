@@ -268,29 +268,33 @@ void gap_hessian(gap_fnn f, void *ctx, int n, const double *x, const double *h,
     }
 }
 
-/* Inverse of a small symmetric positive definite matrix (n <= GAP_NM_MAX)
- * by Gauss-Jordan; false when it is singular or not positive definite. */
+/* Inverse of a small symmetric positive definite matrix by Gauss-Jordan;
+ * false when it is singular or not positive definite. */
 bool gap_invert_spd(int n, const double *H, double *inv)
 {
-  double a[GAP_NM_MAX][2 * GAP_NM_MAX];
+  if (n < 1) return false;
+  size_t w = 2 * (size_t)n;
+  double *a = xmalloc_d((size_t)n * w);
+  bool ok = true;
   for (int i = 0; i < n; i++)
-    for (int j = 0; j < 2 * n; j++)
-      a[i][j] = j < n ? H[i * n + j] : (j - n == i);
-  for (int c = 0; c < n; c++) {
-    if (!(a[c][c] > 0) || !isfinite(a[c][c])) return false;
-    double piv = a[c][c];
-    for (int j = 0; j < 2 * n; j++) a[c][j] /= piv;
+    for (size_t j = 0; j < w; j++)
+      a[(size_t)i * w + j] = j < (size_t)n ? H[i * n + (int)j] : (double)(j - (size_t)n == (size_t)i);
+  for (int c = 0; c < n && ok; c++) {
+    double piv = a[(size_t)c * w + (size_t)c];
+    if (!(piv > 0) || !isfinite(piv)) { ok = false; break; }
+    for (size_t j = 0; j < w; j++) a[(size_t)c * w + j] /= piv;
     for (int i = 0; i < n; i++)
       if (i != c) {
-        double m = a[i][c];
-        for (int j = 0; j < 2 * n; j++) a[i][j] -= m * a[c][j];
+        double m = a[(size_t)i * w + (size_t)c];
+        for (size_t j = 0; j < w; j++) a[(size_t)i * w + j] -= m * a[(size_t)c * w + j];
       }
   }
-  for (int i = 0; i < n; i++) {
-    for (int j = 0; j < n; j++) inv[i * n + j] = a[i][n + j];
-    if (!(inv[i * n + i] > 0)) return false;
+  for (int i = 0; i < n && ok; i++) {
+    for (int j = 0; j < n; j++) inv[i * n + j] = a[(size_t)i * w + (size_t)(n + j)];
+    if (!(inv[i * n + i] > 0)) ok = false;
   }
-  return true;
+  free(a);
+  return ok;
 }
 
 /* ------------------------------------------------------------ time lag */

@@ -1,470 +1,350 @@
 /* gap_which.c: which unmodelled effect causes the gap, and how far
  * adding it shrinks the held-out error.
  *
- * Every effect of effects.c is fitted on the training data and scored on
- * the held-out data (gap_data.c), then selected greedily while the
- * held-out BIC (2 NLL + k ln(sum m)) drops by more than --bic-min (6,
- * "strong"), or when --force names it (a calibration: the parameters of
- * effects the model is known to lack, fitted jointly whatever the BIC
- * says).  Candidates after the first are fitted jointly with the effects
- * already selected (Nelder-Mead), and a cheap three-point look (screen)
- * skips the full search for effects that cannot reach the threshold.
- * Effects whose residual sensitivities point the same way (|cos| >= 0.95)
- * are one collinear group; effects the held-out data cannot tell from the
- * one just taken join it jointly when the joint model passes too; after
- * the selection the selected parameters are refitted on all the data.
+ * Every round linearizes the model at the effects selected so far
+ * (gap_lin.c: one simulation per parameter) and judges every candidate
+ * effect by k-fold cross-validation: for each fold, the candidate and the
+ * selected effects are fitted jointly on the other folds' units and scored
+ * on the fold's own; the held-out NLLs are summed over the folds and
+ * averaged over the repetitions of the deal (gap_make_folds), and the
+ * held-out BIC (2 NLL + k ln(sum m)) against the selected effects alone
+ * must drop by more than --bic-min (6, "strong"); --force selects effects
+ * whatever it says (a calibration of effects the model is known to lack).
+ * Every unit is held out once in every deal, so the figure does not hang
+ * on one split, and the fits on the folds are small solves on sufficient
+ * statistics, so k folds cost no more simulations than one.
+ *
+ * The best candidate is taken; effects of other collinear groups that the
+ * held-out data cannot tell from it (they pass too, within --bic-min of
+ * it) are tested jointly with it and join it when the joint model passes;
+ * effects whose sensitivities point the same way (|cos| >= 0.95) are one
+ * collinear group and reported as such.  After each selection the
+ * selected effects are refitted on all the data by Gauss-Newton with true
+ * simulations (each step checked by the next linearization), the base
+ * moves there, and the next round linearizes at it.
+ *
+ * Threshold effects (the regeneration cut-off and power cap) do nothing
+ * at neutral, so their sensitivity there is nil: each is first switched on
+ * at two probe values (true simulations); one that gains is fitted alone
+ * on all the data, and linearized at that anchor.
+ *
+ * Finally the accessory statement: the energy of the selected accessory
+ * effects over the measured samples, its uncertainty (the fit's curvature
+ * and the spread over the folds), the direct evidence (standstill power,
+ * the power balance given the logged drive), and whether the data could
+ * tell it from the other effects at all.
  */
 #include "gap.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-enum { GAP_MAX_ROUNDS = 6, GAP_SENS_PER = 4 };
+enum { GAP_MAX_ROUNDS = 6 };
 static const double GAP_COLLINEAR = 0.95;   /* |cos| of two sensitivities */
+static const double GAP_SCREEN = 3;         /* NLL a threshold probe must gain */
 
-
-/* Search box, neutral start, probe (a realistic size for the sensitivity)
- * and Hessian step of each effect's parameters. */
+/* Search box, linearization step, and (threshold effects) the two probes
+ * of each effect's parameters. */
 typedef struct {
-  double lo[GAP_PMAX], hi[GAP_PMAX], probe[GAP_PMAX], h[GAP_PMAX];
+  double lo[GAP_PMAX], hi[GAP_PMAX], h[GAP_PMAX], probe[2][GAP_PMAX];
+  bool threshold;
 } effect_box;
 
 static bool effect_setup(const gap_ctx *g, int e, effect_box *b)
 {
   const ev_vehicle *v = &g->m->veh.v;
+  double pm = g->regen_pmax;
   memset(b, 0, sizeof *b);
   switch ((gap_effect)e) {
   case GAP_E_AUX_LOAD:
-    *b = (effect_box){ { -3000 }, { 12000 }, { 500 }, { 20 } };
+    *b = (effect_box){ { -3000 }, { 12000 }, { 200 }, { { 0 } }, false };
     return true;
   case GAP_E_AUX_TEMP:
-    /* the probe is the steady term alone (the collinearity check compares
-     * it with aux_load); the warm-up starts at none */
-    *b = (effect_box){ { -200, -400 }, { 800, 3000 }, { 50, 0 }, { 2, 8 } };
+    *b = (effect_box){ { -200, -400 }, { 800, 3000 }, { 20, 50 }, { { 0 } }, false };
     return g->amb_below_set > 0;
   case GAP_E_REGEN_CUTOFF:
-    *b = (effect_box){ { 0, 0 }, { 40, 25 }, { 12, 5 }, { 0.5, 0.5 } };
-    return g->regen_pmax > 0;
+    *b = (effect_box){ { 0, 0 }, { 40, 25 }, { 1, 1 }, { { 6, 5 }, { 12, 5 } }, true };
+    return pm > 0;
   case GAP_E_REGEN_CAP:
-    *b = (effect_box){ { 0.05 * g->regen_pmax }, { 1.02 * g->regen_pmax },
-                       { 0.5 * g->regen_pmax }, { 0.01 * g->regen_pmax } };
-    return g->regen_pmax > 2000;
+    *b = (effect_box){ { 0.05 * pm }, { 1.02 * pm }, { 0.02 * pm }, { { 0.5 * pm }, { 0.8 * pm } },
+                       true };
+    return pm > 2000;
   case GAP_E_MASS:
-    *b = (effect_box){ { -0.4 * v->mass_kg }, { 1.0 * v->mass_kg }, { 100 }, { 10 } };
+    *b = (effect_box){ { -0.4 * v->mass_kg }, { 1.0 * v->mass_kg }, { 50 }, { { 0 } }, false };
     return true;
   case GAP_E_ROLLING:
-    *b = (effect_box){ { 0 }, { 4 }, { 1.2 }, { 0.02 } };
+    *b = (effect_box){ { 0 }, { 4 }, { 0.05 }, { { 0 } }, false };
     return v->rolling_resistance > 0;
   case GAP_E_DRAG:
-    *b = (effect_box){ { 0.2 }, { 3 }, { 1.2 }, { 0.02 } };
+    *b = (effect_box){ { 0.2 }, { 3 }, { 0.05 }, { { 0 } }, false };
     return v->drag_coefficient * v->frontal_area_m2 > 0;
   case GAP_E_GRADE:
-    *b = (effect_box){ { -6 }, { 6 }, { 0.5 }, { 0.05 } };
+    *b = (effect_box){ { -6 }, { 6 }, { 0.2 }, { { 0 } }, false };
     return true;
   case GAP_E_TIME_LAG:
-    *b = (effect_box){ { -GAP_MAXLAG_S }, { GAP_MAXLAG_S }, { 0.5 }, { 0.05 } };
     return true;
   case GAP_E_BATTERY_R:
-    *b = (effect_box){ { 0.05 }, { 6 }, { 1.3 }, { 0.02 } };
+    *b = (effect_box){ { 0.05 }, { 6 }, { 0.1 }, { { 0 } }, false };
     return true;
   case GAP_E_CAPACITY:
-    *b = (effect_box){ { 0.3 * v->capacity_ah }, { 2.0 * v->capacity_ah },
-                       { 0.9 * v->capacity_ah }, { 0.005 * v->capacity_ah } };
+    *b = (effect_box){ { 0.3 * v->capacity_ah }, { 2.0 * v->capacity_ah }, { 0.02 * v->capacity_ah },
+                       { { 0 } }, false };
     return g->has_soc;
   case GAP_E_MOTOR_EFF:
-    *b = (effect_box){ { 0.6 }, { 1.15 }, { 0.97 }, { 0.005 } };
+    *b = (effect_box){ { 0.6 }, { 1.15 }, { 0.01 }, { { 0 } }, false };
     return true;
   default:
+    /* an effect without a box here is not fitted (add one) */
     return false;
   }
 }
 
-/* One search: effect e's parameters vary on top of `trial`. */
+static int np_of(int e) { return gap_effects[e].nparam; }
+
+/* ------------------------------------------------------------ layout */
+
+/* A linearization and where each effect's coefficients are in it. */
 typedef struct {
-  gap_ctx *g;
-  int e, fold;
-  bool drive, joint_hint;
-  gap_aug trial;
-} fit_ctx;
+  gap_lin L;
+  int jc[GAP_EFFECT_COUNT][GAP_PMAX];    /* J column of each parameter, or -1 */
+  int off[GAP_EFFECT_COUNT];             /* offset column (a threshold at an anchor), or -1 */
+  double at[GAP_EFFECT_COUNT][GAP_PMAX]; /* the value a zero coefficient means */
+} layout;
 
-static fit_ctx fit_context(gap_ctx *g, int e, const gap_aug *trial)
-{
-  fit_ctx c;
-  c.g = g;
-  c.e = e;
-  c.fold = 0;
-  /* the cached drive stage belongs to g->base: re-run it when e acts
-   * there or the trial differs from the base in a drive effect */
-  c.drive = gap_effects[e].stage == GAP_STAGE_DRIVE;
-  for (int k = 0; k < GAP_EFFECT_COUNT; k++)
-    if (gap_effects[k].stage == GAP_STAGE_DRIVE &&
-        memcmp(trial->p[k], g->base.p[k], sizeof trial->p[k]) != 0)
-      c.drive = true;
-  c.trial = *trial;
-  c.joint_hint = true;
-  return c;
-}
-
-static void with_params(const gap_ctx *g, int e, const double *x, gap_aug *a)
-{
-  *a = g->base;
-  for (int j = 0; j < gap_effects[e].nparam; j++) a->p[e][j] = x[j];
-}
-
-/* The training NLL with effect e's parameters at x[0 .. nparam - 1] on
- * top of the trial.  x has nparam values: callers that vary one
- * parameter of a two-parameter effect use fit_score / fit_fn1, which
- * keep the other at the trial's value (issue 15 #5: screen passed one
- * double where aux_temperature reads two). */
-static double fit_fn(void *vctx, const double *x)
-{
-  fit_ctx *c = vctx;
-  gap_aug a = c->trial;
-  gap_score s;
-  for (int j = 0; j < gap_effects[c->e].nparam; j++) a.p[c->e][j] = x[j];
-  gap_eval_fold(c->g, &a, c->drive, c->fold, &s);
-  return gap_score_nll(c->g, &s, c->fold);
-}
-
-/* fit_fn that also hands back the score. */
-static double fit_score(fit_ctx *c, double x, gap_score *s)
-{
-  gap_aug a = c->trial;
-  a.p[c->e][0] = x;
-  gap_eval_fold(c->g, &a, c->drive, c->fold, s);
-  return gap_score_nll(c->g, s, c->fold);
-}
-
-/* The pieces of a score that the NLL logs separately: the current per
- * regime, then voltage and SOC, then the torque per regime.  Returns
- * false past the last one. */
-static bool score_piece(const gap_ctx *g, const gap_score *s, int k, double *sse, size_t *n,
-                        int *chan)
-{
-  if (k < GAP_NREGIME) {
-    *sse = s->reg_sse[k];
-    *n = s->reg_n[k];
-    *chan = GAP_CI;
-    return true;
-  }
-  k -= GAP_NREGIME;
-  if (k >= 2 + GAP_NREGIME) return false;
-  if (k >= 2) {
-    *chan = GAP_CT;
-    *sse = g->use[GAP_CT] ? s->tq_sse[k - 2] : 0;
-    *n = g->use[GAP_CT] ? s->tq_n[k - 2] : 0;
-    return true;
-  }
-  *chan = k == 0 ? GAP_CV : GAP_CS;
-  *sse = g->use[*chan] ? s->sse[*chan] : 0;
-  *n = g->use[*chan] ? s->n[*chan] : 0;
-  return true;
-}
-
-/* An optimistic gain from three scores at x0 - h, x0, x0 + h: each piece's
- * SSE is close to a parabola in a small effect's parameter (the residual
- * is close to linear in it), so each piece's own best is read off its
- * parabola, and the largest m/2 log(SSE0 / SSEmin) is returned.  The NLL
- * itself, a sum of logs, is not close to a parabola: a fit that takes one
- * SSE down by orders of magnitude (a capacity that matches the SOC) looks
- * small to a parabola through the NLL, and small next to the current's
- * pieces to any local weighting of them. */
-static double sse_gain(const gap_ctx *g, const gap_score *sm, const gap_score *s0,
-                       const gap_score *sp, double h)
-{
-  double best = 0, sse[3];
-  size_t n;
-  int ch;
-  for (int k = 0; score_piece(g, s0, k, &sse[1], &n, &ch); k++) {
-    if (!n) continue;
-    score_piece(g, sm, k, &sse[0], &n, &ch);
-    score_piece(g, sp, k, &sse[2], &n, &ch);
-    double a = (sse[2] - 2 * sse[1] + sse[0]) / (2 * h * h), b = (sse[2] - sse[0]) / (2 * h);
-    if (!(a > 0)) continue;
-    double x = -b / (2 * a), q = sse[1] + b * x + a * x * x;
-    double f = gap_chan_floor(ch), m = (double)n / g->tau[0][ch];
-    if (q < 0) q = 0;
-    double gain = 0.5 * m * (log(sse[1] / (double)n + f * f) - log(q / (double)n + f * f));
-    if (gain > best) best = gain;
-  }
-  return best;
-}
-
-/* The NLL with the first parameter at x, any second one as in the trial. */
-static double fit_fn1(void *vctx, double x)
-{
-  gap_score s;
-  return fit_score(vctx, x, &s);
-}
-
-/* A cheap look before a full fit: for a smooth effect, a parabola through
- * the training NLL at neutral and neutral +- a quarter probe predicts the
- * best decrease; for the threshold effects (cap, cutoff), two probe
- * values.  An effect that cannot gain GAP_SCREEN in training NLL cannot
- * pass the held-out BIC either (that needs about ln(m)/2 + 3), so it keeps
- * the screen's estimate and is not searched.  Returns true if screened. */
-static const double GAP_SCREEN = 3;
-
-static bool screen(gap_ctx *g, int e, const effect_box *b, fit_ctx *c, gap_result *r)
-{
-  gap_aug n;
-  gap_aug_neutral(&g->m->veh.v, &n);
-  double f0 = gap_score_nll(g, &g->base_train, 0), gain, x[GAP_PMAX];
-  double nx = g->base.p[e][0];
-  if (e == GAP_E_REGEN_CAP || e == GAP_E_REGEN_CUTOFF) {
-    double pa[2][GAP_PMAX] = { { 0.5 * g->regen_pmax }, { 0.8 * g->regen_pmax } };
-    if (e == GAP_E_REGEN_CUTOFF) {
-      pa[0][0] = 6; pa[0][1] = 5; pa[1][0] = 12; pa[1][1] = 5;
-    }
-    double fa = fit_fn(c, pa[0]), fb = fit_fn(c, pa[1]);
-    gain = f0 - (fa < fb ? fa : fb);
-    memcpy(x, fa < fb ? pa[0] : pa[1], sizeof x);
-    if (gain >= GAP_SCREEN) return false;
-    /* no gain at either probe: report the neutral effect */
-    if (gain <= 0) memcpy(x, n.p[e], sizeof x);
-    for (int j = 0; j < GAP_PMAX; j++) { r->par[j] = x[j]; r->sd[j] = NAN_D; }
-  } else {
-    double h = 0.25 * (b->probe[0] - n.p[e][0]);
-    double xp = nx + h, xm = nx - h;
-    gap_score sp, sm;
-    double fp = fit_score(c, xp, &sp), fm = fit_score(c, xm, &sm);
-    double gs = sse_gain(g, &sm, &g->base_train, &sp, h);
-    double cur = (fp - 2 * f0 + fm) / (h * h), slope = (fp - fm) / (2 * h);
-    /* With effects already selected, what matters is the gain when they
-     * are refitted too: the curvature left after projecting out their
-     * directions (a Schur complement, the selected block taken as
-     * diagonal).  An effect that mostly says what a selected one says
-     * gains little; one that corrects a selected one can gain a lot. */
-    double cross = 0;
-    for (int k = 0; k < g->nsel && cur > 0; k++) {
-      int s = g->sel[k];
-      if (s == GAP_E_TIME_LAG || gap_effects[s].nparam != 1) continue;
-      gap_result *rs = &g->res[s];
-      effect_box bs;
-      effect_setup(g, s, &bs);
-      double hs = rs->sd[0] == rs->sd[0] && rs->sd[0] > bs.h[0] ? rs->sd[0] : bs.h[0];
-      gap_aug t = g->base;
-      t.p[s][0] += hs;
-      fit_ctx cs = fit_context(g, e, &t);
-      double fs0 = fit_fn1(&cs, nx), fsp = fit_fn1(&cs, xp);
-      double hss = 2 * (fs0 - f0) / (hs * hs);
-      double hse = (fsp - fs0 - fp + f0) / (hs * h);
-      if (hss > 0) cross += hse * hse / hss;
-    }
-    if (cur > 0 && cross > 0) cur = cross < 0.95 * cur ? cur - cross : 0.05 * cur;
-    if (cur > 0) {
-      gain = slope * slope / (2 * cur);
-      x[0] = nx - slope / cur;
-    } else {
-      gain = f0 - (fp < fm ? fp : fm);
-      x[0] = fp < fm ? xp : xm;
-    }
-    /* the joint refit is worth its cost only when the Schur gain says so
-     * or the solo fit gains (see fit_effect) */
-    c->joint_hint = gain >= GAP_SCREEN;
-    if (gain >= GAP_SCREEN || gs >= GAP_SCREEN) return false;
-    if (x[0] < b->lo[0]) x[0] = b->lo[0];
-    if (x[0] > b->hi[0]) x[0] = b->hi[0];
-    r->par[0] = x[0];
-    r->sd[0] = cur > 0 ? sqrt(1 / cur) : NAN_D;
-    for (int j = 1; j < GAP_PMAX; j++) { r->par[j] = g->base.p[e][j]; r->sd[j] = NAN_D; }
-  }
-  r->nll_train = f0 - gain;
-  r->screened = true;
-  return true;
-}
-
-/* Joint refit of a candidate e with the selected effects, by Nelder-Mead
- * over all their parameters at once (up to GAP_NM_MAX; beyond that, by
- * cycles of 1-D searches).  Greedy selection alone would let the first
- * effect keep what belongs to the second (a heater's power taking the
- * winter tyres' share), and coordinate descent crawls along exactly such
- * a collinear valley. */
 typedef struct {
-  fit_ctx c;
-  int n, eff[GAP_NM_MAX], par[GAP_NM_MAX];
-} joint_ctx;
+  bool in[GAP_EFFECT_COUNT];
+} effset;
 
-/* The search box of a joint fit: start, bounds, initial step (ksd
- * standard errors where the effect has one, else ten Hessian steps, and
- * never under ksd of those) and Hessian step of every parameter. */
+static void layout_free(layout *Y) { gap_lin_free(&Y->L); }
+
+/* Linearizes at g->base with columns for the effects in `with`: a
+ * threshold effect not selected is switched on at anchor[e]. */
+static void layout_run(gap_ctx *g, layout *Y, const effset *with, const bool *selected,
+                       double anchor[][GAP_PMAX])
+{
+  gap_lin_free(&Y->L);
+  gap_lin_begin(&Y->L, &g->base);
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+    Y->off[e] = -1;
+    for (int j = 0; j < GAP_PMAX; j++) Y->jc[e][j] = -1;
+    if (!with->in[e] || e == GAP_E_TIME_LAG) continue;
+    effect_box b;
+    effect_setup(g, e, &b);
+    int ref = 0;
+    for (int j = 0; j < np_of(e); j++) Y->at[e][j] = g->base.p[e][j];
+    if (b.threshold && !selected[e]) {
+      ref = Y->off[e] = gap_lin_add_offset(&Y->L, e, anchor[e]);
+      for (int j = 0; j < np_of(e); j++) Y->at[e][j] = anchor[e][j];
+    }
+    for (int j = 0; j < np_of(e); j++) Y->jc[e][j] = gap_lin_add_j(&Y->L, e, j, b.h[j], ref);
+  }
+  gap_lin_run(g, &Y->L);
+}
+
+/* A model in a layout: its free coefficients, their bounds, the fixed
+ * offsets switched on. */
 typedef struct {
-  double x[GAP_NM_MAX], lo[GAP_NM_MAX], hi[GAP_NM_MAX], step[GAP_NM_MAX], h[GAP_NM_MAX];
-} joint_box;
+  int nfree, free[GAP_LIN_MAXCOL], eff[GAP_LIN_MAXCOL], par[GAP_LIN_MAXCOL];
+  double lo[GAP_LIN_MAXCOL], hi[GAP_LIN_MAXCOL], a0[GAP_LIN_MAXCOL];
+  int k;   /* parameter count */
+} spec;
 
-/* Appends effect s's parameters, started from `from`; false when they do
- * not fit in GAP_NM_MAX. */
-static bool joint_add(const gap_ctx *g, joint_ctx *j, joint_box *jb, int s, const gap_aug *from,
-                      double ksd)
+static void make_spec(const gap_ctx *g, const layout *Y, const effset *s, spec *sp)
 {
-  effect_box b;
-  effect_setup(g, s, &b);
-  if (j->n + gap_effects[s].nparam > GAP_NM_MAX) return false;
-  for (int p = 0; p < gap_effects[s].nparam; p++) {
-    int n = j->n++;
-    jb->x[n] = from->p[s][p];
-    jb->lo[n] = b.lo[p];
-    jb->hi[n] = b.hi[p];
-    jb->h[n] = b.h[p];
-    double sd = g->res[s].sd[p];
-    jb->step[n] = sd == sd && sd > 0 ? ksd * sd : 10 * b.h[p];
-    if (jb->step[n] < ksd * b.h[p]) jb->step[n] = ksd * b.h[p];
-    j->eff[n] = s;
-    j->par[n] = p;
-  }
-  return true;
-}
-
-static double joint_fn(void *vctx, const double *x)
-{
-  joint_ctx *j = vctx;
-  gap_aug a = j->c.trial;
-  gap_score s;
-  for (int k = 0; k < j->n; k++) a.p[j->eff[k]][j->par[k]] = x[k];
-  gap_eval_fold(j->c.g, &a, true, 0, &s);
-  return gap_score_nll(j->c.g, &s, 0);
-}
-
-static void joint_refit(gap_ctx *g, int e, gap_aug *trial)
-{
-  joint_ctx j;
-  joint_box jb;
-  double f;
-  j.c = fit_context(g, e, trial);
-  j.n = 0;
-  for (int k = 0; k <= g->nsel; k++) {
-    int s = k < g->nsel ? g->sel[k] : e;
-    if (s == GAP_E_TIME_LAG || (k < g->nsel && s == e)) continue;
-    if (!joint_add(g, &j, &jb, s, trial, 4)) return;   /* too many: keep the greedy fit */
-  }
-  if (j.n < 2) return;
-  double *x = jb.x, *lo = jb.lo, *hi = jb.hi, *step = jb.step;
-  gap_nelder_mead(joint_fn, &j, j.n, x, step, lo, hi, 1e-3, 40 * j.n, &f);
-  for (int k = 0; k < j.n; k++) trial->p[j.eff[k]][j.par[k]] = x[k];
-}
-
-/* Fits effect e on the training fold on top of g->base; fills r->par, sd,
- * nll_train. */
-static void fit_effect(gap_ctx *g, int e, gap_result *r)
-{
-  effect_box b;
-  fit_ctx c = fit_context(g, e, &g->base);
-  int np = gap_effects[e].nparam;
-  long nsim0 = g->nsim;
-  effect_setup(g, e, &b);
-  double x[GAP_PMAX] = { 0 }, f = 0;
-  r->joint = g->base;
-  if (!g->forced[e] && screen(g, e, &b, &c, r)) {
-    for (int j = 0; j < np; j++) r->joint.p[e][j] = r->par[j];
-    r->nsim_fit = g->nsim - nsim0;
-    return;
-  }
-  if (np == 1) {
-    int nev;
-    x[0] = gap_brent_min(fit_fn1, &c, b.lo[0], b.hi[0], (b.hi[0] - b.lo[0]) * 2e-4, 40,
-                         &f, &nev);
-  } else if (e == GAP_E_REGEN_CUTOFF) {
-    /* A coarse scan of the cutoff speed with the default ramp finds the
-     * basin; Nelder-Mead then refines speed and ramp together. */
-    double best = INF_D;
-    for (double s = 0; s <= b.hi[0]; s += 4) {
-      double y[2] = { s, 5 };
-      double fy = fit_fn(&c, y);
-      if (fy < best) { best = fy; x[0] = y[0]; x[1] = y[1]; }
-    }
-    double step[2] = { 2, 2 };
-    gap_nelder_mead(fit_fn, &c, 2, x, step, b.lo, b.hi, 1e-4, 60, &f);
-  } else {
-    /* a smooth two-parameter effect: Nelder-Mead from neutral with steps
-     * of a fifth of the probe (the warm-up's, of the steady term's) */
-    gap_aug n;
-    gap_aug_neutral(&g->m->veh.v, &n);
-    double step[GAP_PMAX];
-    for (int j = 0; j < np; j++) {
-      x[j] = g->base.p[e][j];
-      double pr = b.probe[j] - n.p[e][j];
-      step[j] = pr != 0 ? 0.2 * pr : 0.2 * (b.probe[0] - n.p[e][0]) * (b.hi[j] / b.hi[0]);
-      if (fabs(step[j]) < 4 * b.h[j]) step[j] = 4 * b.h[j];
-    }
-    gap_nelder_mead(fit_fn, &c, np, x, step, b.lo, b.hi, 1e-4, 80, &f);
-  }
-  for (int j = 0; j < np; j++) r->par[j] = x[j];
-  r->nll_train = f;
-  /* Uncertainty from the curvature of the training NLL (the observed
-   * information), steps kept inside the box. */
-  double h[GAP_PMAX], H[GAP_PMAX * GAP_PMAX], inv[GAP_PMAX * GAP_PMAX];
-  for (int j = 0; j < np; j++) {
-    h[j] = b.h[j];
-    if (x[j] - h[j] < b.lo[j]) x[j] = b.lo[j] + h[j];
-    if (x[j] + h[j] > b.hi[j]) x[j] = b.hi[j] - h[j];
-  }
-  double fx = fit_fn(&c, x);
-  gap_hessian(fit_fn, &c, np, x, h, fx, H);
-  bool ok = gap_invert_spd(np, H, inv);
-  for (int j = 0; j < np; j++) r->sd[j] = ok ? sqrt(inv[j * np + j]) : NAN_D;
-  for (int j = 0; j < np; j++) r->joint.p[e][j] = r->par[j];
-  double f0 = gap_score_nll(g, &g->base_train, 0);
-  if (g->nsel > 0 && (c.joint_hint || g->forced[e] || f0 - r->nll_train >= GAP_SCREEN))
-    joint_refit(g, e, &r->joint);
-  for (int j = 0; j < np; j++) r->par[j] = r->joint.p[e][j];
-  r->nsim_fit = g->nsim - nsim0;
-}
-
-/* Held-out numbers of aug against the base: fills the before/after
- * fields and dbic; k is the effect's parameter count. */
-static void heldout(gap_ctx *g, const gap_aug *aug, bool drive, int k, gap_result *r)
-{
-  gap_score *s0 = &g->base_test, s1;
-  gap_eval_fold(g, aug, drive, 1, &s1);
-  double n0 = gap_score_nll(g, s0, 1), n1 = gap_score_nll(g, &s1, 1);
-  r->dbic = 2 * (n1 - n0) + k * log(gap_score_m(g, &s1, 1));
-  r->ho_rmse[0] = gap_score_rmse(s0, GAP_CI);
-  r->ho_rmse[1] = gap_score_rmse(&s1, GAP_CI);
-  r->ho_volt[0] = gap_score_rmse(s0, GAP_CV);
-  r->ho_volt[1] = gap_score_rmse(&s1, GAP_CV);
-  r->ho_soc[0] = gap_soc_rmse_pp(s0);
-  r->ho_soc[1] = gap_soc_rmse_pp(&s1);
-  r->ho_energy[0] = gap_energy_pct(s0);
-  r->ho_energy[1] = gap_energy_pct(&s1);
-}
-
-/* Residual sensitivity of effect e at its probe size, weighted per channel
- * as the NLL weighs it, over the training samples: GAP_SENS_PER values a
- * sample (current, voltage, SOC, torque). */
-static void sensitivity(gap_ctx *g, int e, float *out)
-{
-  effect_box b;
-  gap_aug a;
-  effect_setup(g, e, &b);
-  with_params(g, e, b.probe, &a);
-  bool drive = gap_effects[e].stage == GAP_STAGE_DRIVE;
-  size_t j = 0;
-  for (size_t t = 0; t < g->ntr; t++) {
-    gap_trip *tr = &g->tr[t];
-    if (!gap_trip_in_fold(tr, 0)) continue;
-    gap_sim_trip(g, tr, &a, drive, &tr->work);
-    /* SOC enters as its change over each block, as in score_add: the
-     * block's SOC increment difference sits at its last sample */
-    size_t first = SIZE_MAX, lastj = 0;
-    for (size_t i = 0; i <= tr->n; i++) {
-      if (tr->sm && first != SIZE_MAX && (i == tr->n || tr->blk[i] != tr->blk[i - 1])) {
-        size_t last = i - 1;
-        double d = (tr->work.soc[last] - tr->work.soc[first]) -
-                   (tr->cur.soc[last] - tr->cur.soc[first]);
-        out[lastj] = (float)(d * g->wsens[GAP_CS]);
-        first = SIZE_MAX;
-      }
-      if (i == tr->n) break;
-      if (tr->fold[i] != 0) continue;
-      if (first == SIZE_MAX) first = i;
-      out[j++] = (float)((tr->work.i[i] - tr->cur.i[i]) * g->wsens[GAP_CI]);
-      out[j++] = tr->vm ? (float)((tr->work.vr[i] - tr->cur.vr[i]) * g->wsens[GAP_CV]) : 0;
-      lastj = j;
-      out[j++] = 0;
-      out[j++] = tr->tm && tr->regime[i] != 0
-                     ? (float)((tr->work.tq[i] - tr->cur.tq[i]) * g->wsens[GAP_CT]) : 0;
+  memset(sp, 0, sizeof *sp);
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+    if (!s->in[e] || e == GAP_E_TIME_LAG) continue;
+    effect_box b;
+    effect_setup(g, e, &b);
+    if (Y->off[e] >= 0) sp->a0[Y->off[e]] = 1;
+    for (int j = 0; j < np_of(e); j++) {
+      int c = Y->jc[e][j];
+      if (c < 0) continue;
+      int q = sp->nfree++;
+      sp->free[q] = c;
+      sp->eff[q] = e;
+      sp->par[q] = j;
+      sp->lo[q] = b.lo[j] - Y->at[e][j];
+      sp->hi[q] = b.hi[j] - Y->at[e][j];
+      sp->k++;
     }
   }
+}
+
+/* ------------------------------------------------------------ cross-validation */
+
+typedef struct {
+  int n;                         /* nrep x nfold */
+  gap_stats all, *ho, *tr;
+  double m_all;
+} cvs;
+
+static void cv_build(gap_ctx *g, const layout *Y, cvs *cv)
+{
+  int nc = Y->L.ncol;
+  unsigned char *mask = xmalloc(g->nunit ? g->nunit : 1);
+  cv->n = g->nrep * g->nfold;
+  gap_stats_init(&cv->all, nc);
+  gap_lin_sum(&Y->L, NULL, 0, &cv->all);
+  cv->ho = xmalloc((size_t)cv->n * sizeof *cv->ho);
+  cv->tr = xmalloc((size_t)cv->n * sizeof *cv->tr);
+  for (int r = 0; r < g->nrep; r++)
+    for (int f = 0; f < g->nfold; f++) {
+      int q = r * g->nfold + f;
+      gap_stats_init(&cv->ho[q], nc);
+      gap_stats_init(&cv->tr[q], nc);
+      gap_fold_mask(g, r, f, mask);
+      gap_lin_sum(&Y->L, mask, 1, &cv->ho[q]);
+      gap_lin_sum(&Y->L, mask, 2, &cv->tr[q]);
+    }
+  free(mask);
+}
+
+static void cv_free(cvs *cv)
+{
+  gap_stats_free(&cv->all);
+  for (int q = 0; q < cv->n; q++) {
+    gap_stats_free(&cv->ho[q]);
+    gap_stats_free(&cv->tr[q]);
+  }
+  free(cv->ho);
+  free(cv->tr);
+}
+
+/* The cross-validated figures of a model. */
+typedef struct {
+  double nll;                    /* held-out NLL, summed over folds, mean over deals */
+  double m;                      /* held-out effective size (first deal) */
+  double rmse, volt, soc;
+  double energy;                 /* held-out energy error of the prediction, % */
+  double a_all[GAP_LIN_MAXCOL];  /* the all-data fit */
+  double nll_all;
+} cv_out;
+
+static double fold_fit(const gap_ctx *g, const gap_stats *S, const spec *sp, const double *start,
+                       double *a)
+{
+  memcpy(a, start, GAP_LIN_MAXCOL * sizeof *a);
+  return gap_lin_fit(g, S, sp->free, sp->nfree, sp->lo, sp->hi, a);
+}
+
+static void cv_eval(const gap_ctx *g, const cvs *cv, const spec *sp, cv_out *o)
+{
+  double a[GAP_LIN_MAXCOL];
+  memset(o, 0, sizeof *o);
+  o->nll_all = fold_fit(g, &cv->all, sp, sp->a0, o->a_all);
+  double sc = 0, nc = 0, sv = 0, nv = 0, ss = 0, ns = 0, em = 0, es = 0;
+  for (int r = 0; r < g->nrep; r++)
+    for (int f = 0; f < g->nfold; f++) {
+      int q = r * g->nfold + f;
+      const gap_stats *H = &cv->ho[q];
+      if (!(H->n[GAP_K_CURALL] + H->n[GAP_K_CUR] + H->n[GAP_K_CUR + 1] + H->n[GAP_K_CUR + 2] +
+            H->n[GAP_K_CUR + 3] + H->n[GAP_K_CUR + 4] > 0))
+        continue;
+      fold_fit(g, &cv->tr[q], sp, o->a_all, a);
+      o->nll += gap_lin_nll(g, H, a) / g->nrep;
+      if (r > 0) continue;
+      o->m += gap_lin_m(g, H);
+      for (int k = GAP_K_CUR; k < GAP_K_POW; k++) { sc += gap_lin_sse(H, k, a); nc += H->n[k]; }
+      sc += gap_lin_sse(H, GAP_K_CURALL, a);
+      nc += H->n[GAP_K_CURALL];
+      sv += gap_lin_sse(H, GAP_K_VOLT, a);
+      nv += H->n[GAP_K_VOLT];
+      ss += gap_lin_sse(H, GAP_K_SOCTR, a);
+      ns += H->n[GAP_K_SOCTR];
+      em += H->e_meas;
+      double e = H->ep[0];
+      for (int c = 1; c < cv->all.ncol; c++) e += a[c] * H->ep[c];
+      es += e;
+    }
+  o->rmse = nc > 0 ? sqrt(sc / nc) : NAN_D;
+  o->volt = nv > 0 && g->use[GAP_CV] ? sqrt(sv / nv) : NAN_D;
+  o->soc = gap_soc_rmse_pp(ss, ns);
+  o->energy = em != 0 ? 100 * (em - es) / fabs(em) : NAN_D;
+}
+
+/* Parameters and their standard errors of the effects of sp at a (the
+ * all-data fit), from the curvature of the all-data NLL. */
+static void params_of(const gap_ctx *g, const layout *Y, const gap_stats *S, const spec *sp,
+                      const double *a, double par[][GAP_PMAX], double sd[][GAP_PMAX])
+{
+  double H[GAP_LIN_MAXCOL * GAP_LIN_MAXCOL], inv[GAP_LIN_MAXCOL * GAP_LIN_MAXCOL];
+  int n = sp->nfree;
+  gap_lin_hessian(g, S, sp->free, n, a, H);
+  bool ok = gap_invert_spd(n, H, inv);
+  for (int q = 0; q < n; q++) {
+    int e = sp->eff[q], j = sp->par[q];
+    par[e][j] = Y->at[e][j] + a[sp->free[q]];
+    double v = ok ? inv[q * n + q] : NAN_D;
+    sd[e][j] = v > 0 ? sqrt(v) : NAN_D;
+  }
+}
+
+/* ------------------------------------------------------------ refits */
+
+/* The model aug with the effects of sp at coefficients a. */
+static void aug_at(const layout *Y, const spec *sp, const double *a, gap_aug *aug)
+{
+  for (int q = 0; q < sp->nfree; q++) {
+    int e = sp->eff[q], j = sp->par[q];
+    aug->p[e][j] = Y->at[e][j] + a[sp->free[q]];
+  }
+}
+
+/* Fits the effects in s on all the data with true simulations, starting
+ * from *theta (and the rest of the model as in it): Gauss-Newton on the
+ * NLL, each step checked by the true NLL at the next linearization and
+ * halved when it got worse, until a step would gain less than GN_TOL.
+ * Each linearization has the columns of `with` (s among them; threshold
+ * effects not in `at_value` switched on at their anchors), so the last
+ * one, Y, is the next round's: it is taken AT *theta, the fit (the step
+ * it would still take is below GN_TOL).  sd gets the standard errors.
+ * g->base is left as it was. */
+static const double GN_TOL = 0.05;   /* NLL; the BIC threshold is 6 */
+
+static void gn_fit(gap_ctx *g, const effset *s, const effset *with, const bool *at_value,
+                   double anchor[][GAP_PMAX], gap_aug *theta, double sd[][GAP_PMAX], layout *Y)
+{
+  const gap_aug keep = g->base;
+  double par[GAP_EFFECT_COUNT][GAP_PMAX];
+  gap_aug good = *theta, cur = *theta;
+  double good_nll = INF_D;
+  for (int it = 0, halvings = 0; it < 12; it++) {
+    g->base = cur;
+    gap_cache_drive(g);
+    layout_run(g, Y, with, at_value, anchor);
+    gap_stats S;
+    gap_stats_init(&S, Y->L.ncol);
+    gap_lin_sum(&Y->L, NULL, 0, &S);
+    spec sp;
+    make_spec(g, Y, s, &sp);
+    double a[GAP_LIN_MAXCOL];
+    memcpy(a, sp.a0, sizeof a);
+    double nll0 = gap_lin_nll(g, &S, a);
+    if (nll0 > good_nll + 1e-9 * (1 + fabs(good_nll)) && halvings < 4) {
+      /* the step made it worse: halve it, back towards the last good point */
+      gap_stats_free(&S);
+      halvings++;
+      for (int e = 0; e < GAP_EFFECT_COUNT; e++)
+        if (s->in[e])
+          for (int j = 0; j < np_of(e); j++) cur.p[e][j] = 0.5 * (good.p[e][j] + cur.p[e][j]);
+      /* the fifth time, the last good point itself */
+      if (halvings == 4) cur = good;
+      continue;
+    }
+    halvings = 0;
+    double nll1 = gap_lin_fit(g, &S, sp.free, sp.nfree, sp.lo, sp.hi, a);
+    params_of(g, Y, &S, &sp, a, par, sd);
+    gap_stats_free(&S);
+    if (nll0 - nll1 < GN_TOL) break;
+    good = cur;
+    good_nll = nll0;
+    aug_at(Y, &sp, a, &cur);
+  }
+  *theta = cur;
+  /* the sd above are at the fit's linearization; the point is Y's */
+  g->base = keep;
+  gap_cache_drive(g);
 }
 
 /* ------------------------------------------------------------ which */
@@ -477,7 +357,14 @@ static int cmp_rank(int a, int b, const void *ctx)
   const gap_result *x = &g->res[a], *y = &g->res[b];
   if (x->selected != y->selected) return x->selected ? -1 : 1;
   if (x->selected) return x->sel_pos - y->sel_pos;
-  if (x->applicable != y->applicable) return x->applicable ? -1 : 1;
+  if (x->fitted != y->fitted) return x->fitted ? -1 : 1;
+  return (x->dbic > y->dbic) - (x->dbic < y->dbic);
+}
+
+static int cmp_dbic(int a, int b, const void *ctx)
+{
+  const gap_ctx *g = ctx;
+  const gap_result *x = &g->res[a], *y = &g->res[b];
   return (x->dbic > y->dbic) - (x->dbic < y->dbic);
 }
 
@@ -487,35 +374,39 @@ static int find_root(int *parent, int x)
   return x;
 }
 
-/* Collinear groups: effects whose probe sensitivities have |cos| above
- * GAP_COLLINEAR are joined (union-find). */
-static void collinearity(gap_ctx *g)
+/* The direction of an effect in a layout: its offset where it has one,
+ * else its first parameter's sensitivity. */
+static int direction(const layout *Y, int e)
 {
-  size_t ntrain = 0;
-  for (size_t t = 0; t < g->ntr; t++)
-    for (size_t i = 0; i < g->tr[t].n; i++) ntrain += g->tr[t].fold[i] == 0;
-  size_t len = GAP_SENS_PER * ntrain;
-  float *sv[GAP_EFFECT_COUNT] = { 0 };
-  int parent[GAP_EFFECT_COUNT];
-  for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
-    parent[e] = e;
-    if (!g->res[e].applicable || e == GAP_E_TIME_LAG) continue;
-    sv[e] = xmalloc((len ? len : 1) * sizeof(float));
-    sensitivity(g, e, sv[e]);
-  }
+  return Y->off[e] >= 0 ? Y->off[e] : Y->jc[e][0];
+}
+
+/* Collinear groups: effects whose sensitivities (each channel weighted by
+ * 1 / its noise) have |cos| above GAP_COLLINEAR are joined (union-find). */
+static void collinearity(gap_ctx *g, const layout *Y, const gap_stats *S)
+{
+  int parent[GAP_EFFECT_COUNT], nc = S->ncol;
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) parent[e] = e;
   for (int a = 0; a < GAP_EFFECT_COUNT; a++)
     for (int b = 0; b < GAP_EFFECT_COUNT; b++) {
       g->cosm[a][b] = a == b ? 1 : 0;
-      if (a < b && sv[a] && sv[b]) {
-        double c = gap_cosine(sv[a], sv[b], len);
-        g->cosm[a][b] = g->cosm[b][a] = c;
-        if (fabs(c) >= GAP_COLLINEAR) parent[find_root(parent, a)] = find_root(parent, b);
+      int ca = direction(Y, a), cb = direction(Y, b);
+      if (a >= b || ca < 0 || cb < 0 || !g->res[a].applicable || !g->res[b].applicable) continue;
+      double ab = 0, aa = 0, bb = 0;
+      for (int k = 0; k < GAP_NSCORED; k++) {
+        int c = gap_piece_chan(k);
+        if (!g->use[c] || !(S->n[k] > 0)) continue;
+        const double *G = S->G + (size_t)k * (size_t)nc * (size_t)nc;
+        double w = g->wsens[c] * g->wsens[c];
+        ab += w * G[ca * nc + cb];
+        aa += w * G[ca * nc + ca];
+        bb += w * G[cb * nc + cb];
       }
+      double cs = aa > 0 && bb > 0 ? ab / sqrt(aa * bb) : 0;
+      g->cosm[a][b] = g->cosm[b][a] = cs;
+      if (fabs(cs) >= GAP_COLLINEAR) parent[find_root(parent, a)] = find_root(parent, b);
     }
-  for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
-    g->res[e].group = find_root(parent, e);
-    free(sv[e]);
-  }
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) g->res[e].group = find_root(parent, e);
 }
 
 static bool same_group(const gap_ctx *g, int a, int b)
@@ -523,138 +414,451 @@ static bool same_group(const gap_ctx *g, int a, int b)
   return g->res[a].group == g->res[b].group;
 }
 
-static void fit_and_score(gap_ctx *g, int e, int round)
+/* The effects selected so far, plus e (-1: none). */
+static effset selected_plus(const gap_ctx *g, int e)
+{
+  effset s;
+  memset(&s, 0, sizeof s);
+  for (int k = 0; k < g->nsel; k++) s.in[g->sel[k]] = g->sel[k] != GAP_E_TIME_LAG;
+  if (e >= 0) s.in[e] = true;
+  return s;
+}
+
+/* Threshold effects not selected: the better of two probes, by true
+ * simulation; one that gains is fitted alone on all the data (on top of
+ * the base) and is linearized at that fit. */
+static void anchors(gap_ctx *g, const bool *selected, double anchor[][GAP_PMAX], double *gain)
+{
+  layout P;
+  memset(&P, 0, sizeof P);
+  gap_lin_begin(&P.L, &g->base);
+  int col[GAP_EFFECT_COUNT][2];
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+    effect_box b;
+    col[e][0] = col[e][1] = -1;
+    if (!g->res[e].applicable || selected[e] || !effect_setup(g, e, &b) || !b.threshold) continue;
+    for (int p = 0; p < 2; p++) col[e][p] = gap_lin_add_offset(&P.L, e, b.probe[p]);
+  }
+  if (P.L.ncol == 1) return;
+  gap_lin_run(g, &P.L);
+  gap_stats S;
+  gap_stats_init(&S, P.L.ncol);
+  gap_lin_sum(&P.L, NULL, 0, &S);
+  double a[GAP_LIN_MAXCOL] = { 0 };
+  double f0 = gap_lin_nll(g, &S, a);
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+    if (col[e][0] < 0) continue;
+    effect_box b;
+    effect_setup(g, e, &b);
+    double f[2];
+    for (int p = 0; p < 2; p++) {
+      memset(a, 0, sizeof a);
+      a[col[e][p]] = 1;
+      f[p] = gap_lin_nll(g, &S, a);
+    }
+    int bp = f[1] < f[0];
+    memcpy(anchor[e], b.probe[bp], sizeof anchor[e]);
+    gap_result *r = &g->res[e];
+    r->screened = f0 - f[bp] < GAP_SCREEN && !g->forced[e];
+    if (!r->screened) {
+      effset s;
+      memset(&s, 0, sizeof s);
+      s.in[e] = true;
+      gap_aug th = g->base;
+      memcpy(th.p[e], anchor[e], sizeof th.p[e]);
+      double sd[GAP_EFFECT_COUNT][GAP_PMAX];
+      layout Y;
+      memset(&Y, 0, sizeof Y);
+      long n0 = g->nsim;
+      bool all[GAP_EFFECT_COUNT];
+      for (int k = 0; k < GAP_EFFECT_COUNT; k++) all[k] = true;
+      gn_fit(g, &s, &s, all, anchor, &th, sd, &Y);
+      layout_free(&Y);
+      r->nsim_fit += g->nsim - n0;
+      memcpy(anchor[e], th.p[e], sizeof anchor[e]);
+    }
+    gain[e] = f0 - f[bp];
+  }
+  gap_stats_free(&S);
+  layout_free(&P);
+}
+
+/* Does the held-out energy error of the prediction get worse (by more
+ * than a point) from before to after? */
+static bool worse_energy(double before, double after)
+{
+  return isfinite(before) && isfinite(after) && fabs(after) > fabs(before) + 1;
+}
+
+/* Records the cross-validated figures of the model o (the selected
+ * effects and e) against those of the selected effects alone, o0. */
+static void record(gap_ctx *g, int e, int round, const layout *Y, const cvs *cv, const spec *sp,
+                   const cv_out *o, const cv_out *o0, int k)
 {
   gap_result *r = &g->res[e];
-  fit_effect(g, e, r);
-  fit_ctx c = fit_context(g, e, &r->joint);
-  heldout(g, &r->joint, c.drive, gap_effects[e].nparam, r);
+  double par[GAP_EFFECT_COUNT][GAP_PMAX], sd[GAP_EFFECT_COUNT][GAP_PMAX];
+  params_of(g, Y, &cv->all, sp, o->a_all, par, sd);
+  for (int j = 0; j < GAP_PMAX; j++) {
+    r->par[j] = j < np_of(e) ? par[e][j] : g->base.p[e][j];
+    r->sd[j] = j < np_of(e) ? sd[e][j] : NAN_D;
+  }
+  r->dbic = 2 * (o->nll - o0->nll) + k * log(o->m > 1 ? o->m : 1);
+  r->ho_rmse[0] = o0->rmse;
+  r->ho_rmse[1] = o->rmse;
+  r->ho_volt[0] = o0->volt;
+  r->ho_volt[1] = o->volt;
+  r->ho_soc[0] = o0->soc;
+  r->ho_soc[1] = o->soc;
+  r->ho_energy[0] = o0->energy;
+  r->ho_energy[1] = o->energy;
   r->round = round;
   r->fitted = true;
 }
 
-/* Alternatives the held-out data cannot tell from the effect just taken:
- * effects of other collinear groups that passed this round too, within
- * g->bic_min of it.  On the winter i3 logs with the heating withheld,
- * drag (-83) and rolling_resistance (-78) are such a pair, and swapping
- * the training and held-out halves reverses their order; taking one
- * would pretend to tell them apart, and the accessory load would absorb
- * the road load the other one carries.  They are refitted jointly with
- * it (one Nelder-Mead over all the selected parameters) and join as a
- * group when the joint model passes the threshold on held-out data too;
- * every member then shows the group's held-out figures. */
-static int cmp_dbic(int a, int b, const void *ctx)
+/* Selects e: into g->sel, and the model's start for the refit. */
+static void take(gap_ctx *g, int e)
 {
-  const gap_ctx *g = ctx;
-  const gap_result *x = &g->res[a], *y = &g->res[b];
-  return (x->dbic > y->dbic) - (x->dbic < y->dbic);
+  g->res[e].selected = true;
+  g->sel[g->nsel++] = e;
 }
 
-static void ties(gap_ctx *g, int best, int round)
+/* Refits every selected effect on all the data from start (true
+ * simulations), moves the base there, and re-measures what depends on it;
+ * Y keeps the refit's last linearization. */
+static void refit_selected(gap_ctx *g, gap_aug *start, const effset *with, const bool *selected,
+                           double anchor[][GAP_PMAX], layout *Y)
 {
-  int cand[GAP_EFFECT_COUNT], nc = 0, tie[GAP_EFFECT_COUNT], nt = 0, npar = 0;
+  effset s = selected_plus(g, -1);
+  double sd[GAP_EFFECT_COUNT][GAP_PMAX];
+  long n0 = g->nsim;
+  gap_progress(g, "refitting the selected effects on all the data");
+  gn_fit(g, &s, with, selected, anchor, start, sd, Y);
+  g->base = *start;
+  gap_cache_drive(g);
+  for (int k = 0; k < g->nsel; k++) {
+    int e = g->sel[k];
+    if (e == GAP_E_TIME_LAG) continue;
+    for (int j = 0; j < np_of(e); j++) {
+      g->res[e].par[j] = g->base.p[e][j];
+      g->res[e].sd[j] = sd[e][j];
+    }
+    g->res[e].nsim_fit += (g->nsim - n0) / g->nsel;
+  }
+  /* the residual's persistence was partly the effect just added */
+  for (size_t t = 0; t < g->ntr; t++) gap_base_outputs(g, &g->tr[t], &g->tr[t].cur);
+  gap_measure_tau(g);
+}
+
+/* Alternatives the held-out data cannot tell from the effect just taken:
+ * effects of other collinear groups that passed this round too, within
+ * --bic-min of it.  On the winter i3 logs with the heating withheld, drag
+ * and rolling_resistance are such a pair; taking one would pretend to
+ * tell them apart.  They are fitted jointly with it and join as a group
+ * when the joint model passes on held-out data too; every member then
+ * shows the group's held-out figures.  Returns the joint model's spec
+ * and figures in sp, o when they join. */
+static bool ties(gap_ctx *g, int best, int round, const layout *Y, const cvs *cv,
+                 const cv_out *o0, spec *sp, cv_out *o)
+{
+  int cand[GAP_EFFECT_COUNT], nc = 0, tie[GAP_EFFECT_COUNT], nt = 0;
   const gap_result *rb = &g->res[best];
   for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
     const gap_result *x = &g->res[e];
     if (e == best || e == GAP_E_TIME_LAG || x->selected || !x->fitted || x->round != round)
       continue;
-    if (x->dbic < -g->bic_min && x->dbic - rb->dbic < g->bic_min) cand[nc++] = e;
+    if (x->dbic < -g->bic_min && !x->held_back && x->dbic - rb->dbic < g->bic_min) cand[nc++] = e;
   }
   gap_sort(cand, nc, cmp_dbic, g);
   for (int k = 0; k < nc; k++) {
-    bool dup = false;
+    bool dup = same_group(g, cand[k], best);
     for (int s = 0; s < g->nsel; s++) dup |= same_group(g, cand[k], g->sel[s]);
     for (int j = 0; j < nt; j++) dup |= same_group(g, cand[k], tie[j]);
     if (!dup) tie[nt++] = cand[k];
   }
-  if (nt == 0) return;
-  int nsel0 = g->nsel;
-  gap_aug trial = g->base;
-  npar = gap_effects[best].nparam;
+  if (nt == 0) return false;
+  effset J = selected_plus(g, best);
+  int k = np_of(best);
   for (int j = 0; j < nt; j++) {
-    memcpy(trial.p[tie[j]], g->res[tie[j]].par, sizeof trial.p[0]);
-    npar += gap_effects[tie[j]].nparam;
-    if (j + 1 < nt) g->sel[g->nsel++] = tie[j];
+    J.in[tie[j]] = true;
+    k += np_of(tie[j]);
   }
-  joint_refit(g, tie[nt - 1], &trial);
-  g->nsel = nsel0;
-  /* held-out: the joint model against g->base_test, the score of the
-   * model before this round */
-  gap_result jr = *rb;
-  heldout(g, &trial, true, npar, &jr);
-  if (!(jr.dbic < -g->bic_min)) return;
-  for (int j = 0; j < nt; j++) {
-    gap_result *x = &g->res[tie[j]];
-    x->selected = true;
-    x->joint_with = best;
-    g->sel[g->nsel++] = tie[j];
-  }
+  make_spec(g, Y, &J, sp);
+  cv_eval(g, cv, sp, o);
+  double dbic = 2 * (o->nll - o0->nll) + k * log(o->m > 1 ? o->m : 1);
+  if (!(dbic < -g->bic_min) || worse_energy(o0->energy, o->energy)) return false;
+  double par[GAP_EFFECT_COUNT][GAP_PMAX], sd[GAP_EFFECT_COUNT][GAP_PMAX];
+  params_of(g, Y, &cv->all, sp, o->a_all, par, sd);
   for (int j = -1; j < nt; j++) {
-    gap_result *x = &g->res[j < 0 ? best : tie[j]];
-    x->dbic = jr.dbic;
-    x->ho_rmse[1] = jr.ho_rmse[1];
-    x->ho_volt[1] = jr.ho_volt[1];
-    x->ho_soc[1] = jr.ho_soc[1];
-    x->ho_energy[1] = jr.ho_energy[1];
-    x->joint = trial;
+    int e = j < 0 ? best : tie[j];
+    gap_result *x = &g->res[e];
+    x->dbic = dbic;
+    x->ho_rmse[1] = o->rmse;
+    x->ho_volt[1] = o->volt;
+    x->ho_soc[1] = o->soc;
+    x->ho_energy[1] = o->energy;
+    for (int p = 0; p < np_of(e); p++) { x->par[p] = par[e][p]; x->sd[p] = sd[e][p]; }
+    if (j >= 0) {
+      take(g, e);
+      x->joint_with = best;
+    }
   }
   g->res[best].joint_with = tie[0];
-  g->base = trial;
+  return true;
 }
 
-/* After the selection: the selected effects' parameters refitted jointly
- * on all the data (training and held-out, each fold with its own
- * variances), so that the reported parameters and energies do not hang
- * on which half trained them (on the winter i3 logs the two halves give
- * 75 and 87 W/degC); the held-out figures stay those of the training
- * fit, which is what they measure.  The uncertainties are from the
- * curvature of the all-data NLL, the parameters' joint inverse. */
-static double all_fn(void *vctx, const double *x)
+/* ------------------------------------------------------------ afterwards */
+
+/* Each trip's figures with the selected effects fitted without it (its
+ * fold's training units; --train: the training trips), by the last
+ * refit's linearization: its fold's coefficients, then a true simulation
+ * of the model as a user runs it. */
+static void heldout_trips(gap_ctx *g, const layout *Y, const cvs *cv, const spec *sp,
+                          const double *a_all)
 {
-  joint_ctx *j = vctx;
-  gap_aug a = j->c.trial;
-  gap_score s0, s1;
-  for (int k = 0; k < j->n; k++) a.p[j->eff[k]][j->par[k]] = x[k];
-  gap_eval_fold(j->c.g, &a, true, 0, &s0);
-  gap_eval_fold(j->c.g, &a, true, 1, &s1);
-  return gap_score_nll(j->c.g, &s0, 0) + gap_score_nll(j->c.g, &s1, 1);
+  double a[GAP_LIN_MAXCOL];
+  for (int f = 0; f < g->nfold; f++) {
+    gap_aug th = g->base;
+    fold_fit(g, &cv->tr[f], sp, a_all, a);
+    aug_at(Y, sp, a, &th);
+    for (size_t t = 0; t < g->ntr; t++) {
+      gap_trip *tr = &g->tr[t];
+      if (tr->fold != f) continue;
+      gap_predict(g, tr, &th, &tr->work);
+      gap_trip_summary(tr, &tr->work, &tr->ho);
+      tr->has_ho = true;
+    }
+  }
 }
 
-static void refit_all(gap_ctx *g)
+/* The accessory power the model asks over the samples with a measured
+ * current, J: the battery stage with no motor power gives the accessory
+ * power alone (the trip's, plus whatever the effects add). */
+static double acc_energy(gap_ctx *g, const gap_aug *a)
 {
-  joint_ctx j;
-  joint_box jb;
-  double f;
-  /* the context only carries g and the trial: all_fn re-runs the drive stage */
-  j.c = fit_context(g, GAP_E_TIME_LAG, &g->base);
-  j.n = 0;
-  for (int k = 0; k < g->nsel; k++) {
-    int s = g->sel[k];
-    if (s == GAP_E_TIME_LAG) continue;
-    if (!joint_add(g, &j, &jb, s, &g->base, 2)) return;   /* too many: keep the training fit */
+  double e = 0;
+  const ev_vehicle *v = &g->m->veh.v;
+  ev_ext x;
+  gap_aug_ext(v, a, &x);
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    for (size_t i = 0; i < tr->n; i++) tr->pmw[i] = 0;
+    ev_battery_trip_out b = { tr->work.i, tr->work.v, tr->work.soc, NULL, tr->work.vr,
+                              NULL, NULL, NULL, 0, 0 };
+    ev_trip_battery(v, g->m->tb, &x, &tr->s.k, tr->pmw, &b);
+    for (size_t i = 0; i < tr->n; i++)
+      if (tr->im[i] == tr->im[i]) e += tr->work.vr[i] * tr->s.k.dt[i];
+    g->nsim++;
+    g->nsim_samples += (double)tr->n;
   }
-  if (j.n == 0) return;
-  double *x = jb.x, *lo = jb.lo, *hi = jb.hi, *step = jb.step, *h = jb.h;
-  gap_nelder_mead(all_fn, &j, j.n, x, step, lo, hi, 1e-3, 40 * j.n, &f);
-  double H[GAP_NM_MAX * GAP_NM_MAX], inv[GAP_NM_MAX * GAP_NM_MAX];
-  for (int k = 0; k < j.n; k++) {
-    if (x[k] - h[k] < lo[k]) x[k] = lo[k] + h[k];
-    if (x[k] + h[k] > hi[k]) x[k] = hi[k] - h[k];
+  return e;
+}
+
+/* The direct evidence: the power at standstill beyond the model's
+ * accessory input, and (trips with the logged drive) the power balance
+ * sum (V I - P_m(logged torque) - P_acc) dt. */
+static void evidence(gap_ctx *g, gap_accessory *ac)
+{
+  double es = 0, eb = 0;
+  ac->cond = true;
+  ac->still_s = ac->measured_s = 0;
+  for (size_t t = 0; t < g->ntr; t++) {
+    gap_trip *tr = &g->tr[t];
+    const ev_trip *k = &tr->s.k;
+    ac->cond &= tr->cond;
+    if (tr->cond) gap_logged_drive(tr, 1, tr->pm, tr->pmw, 0, tr->n);
+    for (size_t i = 0; i < tr->n; i++) {
+      if (!(tr->im[i] == tr->im[i])) continue;
+      ac->measured_s += k->dt[i];
+      double vm = tr->vm && tr->vm[i] == tr->vm[i] ? tr->vm[i] : NAN_D;
+      if (vm != vm) continue;
+      double p = vm * tr->im[i] - k->aux[i];
+      if (k->v[i] == 0) {
+        ac->still_s += k->dt[i];
+        es += p * k->dt[i];
+      }
+      if (tr->cond && tr->tmw[i] == tr->tmw[i]) eb += (p - tr->pmw[i]) * k->dt[i];
+    }
   }
-  f = all_fn(&j, x);
-  gap_hessian(all_fn, &j, j.n, x, h, f, H);
-  bool ok = gap_invert_spd(j.n, H, inv);
-  for (int k = 0; k < j.n; k++) {
-    gap_result *r = &g->res[j.eff[k]];
-    g->base.p[j.eff[k]][j.par[k]] = x[k];
-    r->par[j.par[k]] = x[k];
-    r->sd[j.par[k]] = ok ? sqrt(inv[k * j.n + k]) : NAN_D;
+  ac->still_w = ac->still_s > 0 ? es / ac->still_s : NAN_D;
+  ac->balance_kwh = ac->cond ? eb / EV_J_PER_KWH : NAN_D;
+}
+
+/* Does effect e change the accessory power?  (Battery-side effects only:
+ * an accessory is not a property of the drive.) */
+static bool is_accessory(gap_ctx *g, int e, double e_base)
+{
+  if (gap_effects[e].stage != GAP_STAGE_AUX || !g->res[e].applicable) return false;
+  gap_aug a = g->base;
+  for (int j = 0; j < np_of(e); j++) a.p[e][j] += 1;
+  return fabs(acc_energy(g, &a) - e_base) > 1e-6;
+}
+
+/* The accessory statement (see gap.h): what the data say about the
+ * accessory load, with its uncertainty, and whether they can tell it
+ * from the other effects at all.  The accessory effects are the selected
+ * ones, or (none selected) the best candidate fitted on top of the
+ * selection.  When its estimate is correlated with another selected
+ * effect (|rho| >= 0.5: on one winter trip, the motor efficiency trades
+ * against a heater whose power the accessory effect's shape does not
+ * follow exactly), the data cannot tell the two apart; the answer is then
+ * the one with that effect at the vehicle's value -- what the vehicle
+ * file, calibrated on other data, says -- and the verdict says so. */
+static void accessory(gap_ctx *g, const layout *Y, const cvs *cv, const spec *sel_sp)
+{
+  gap_accessory *ac = &g->acc;
+  gap_aug n;
+  gap_aug_neutral(&g->m->veh.v, &n);
+  memset(ac, 0, sizeof *ac);
+  ac->effect = ac->confounder = -1;
+  ac->sd_kwh = ac->fold_sd_kwh = NAN_D;
+  evidence(g, ac);
+  double e_base = acc_energy(g, &g->base);
+  bool acc[GAP_EFFECT_COUNT] = { false };
+  int best = -1;
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+    acc[e] = is_accessory(g, e, e_base);
+    if (!acc[e]) continue;
+    if (g->res[e].selected) {
+      ac->in_model = true;
+      if (ac->effect < 0) ac->effect = e;
+    } else if (g->res[e].fitted && (best < 0 || g->res[e].dbic < g->res[best].dbic)) {
+      best = e;
+    }
+  }
+  spec sp = *sel_sp;
+  if (!ac->in_model) {
+    if (best < 0) {
+      ac->verdict = "no accessory effect applies";
+      snprintf(ac->why, sizeof ac->why, "none of the accessory effects could be fitted");
+      return;
+    }
+    effset s = selected_plus(g, best);
+    make_spec(g, Y, &s, &sp);
+    ac->effect = best;
+  }
+  double a_all[GAP_LIN_MAXCOL];
+  fold_fit(g, &cv->all, &sp, sp.a0, a_all);
+  gap_aug fit = g->base;
+  aug_at(Y, &sp, a_all, &fit);
+  double e_fit = acc_energy(g, &fit);
+  ac->fitted_kwh = (e_fit - acc_energy(g, &n)) / EV_J_PER_KWH;
+  /* the accessory energy is linear in the accessory coefficients */
+  int nf = sp.nfree;
+  double grad[GAP_LIN_MAXCOL] = { 0 };
+  bool is_acc[GAP_LIN_MAXCOL] = { false };
+  for (int q = 0; q < nf; q++) {
+    if (!acc[sp.eff[q]]) continue;
+    gap_aug a = fit;
+    a.p[sp.eff[q]][sp.par[q]] += 1;
+    grad[q] = (acc_energy(g, &a) - e_fit) / EV_J_PER_KWH;
+    is_acc[q] = true;
+  }
+  /* its standard error, and its correlation with each other effect */
+  double *H = xmalloc_d((size_t)nf * (size_t)nf), *C = xmalloc_d((size_t)nf * (size_t)nf);
+  gap_lin_hessian(g, &cv->all, sp.free, nf, a_all, H);
+  bool conf[GAP_EFFECT_COUNT] = { false };
+  if (gap_invert_spd(nf, H, C)) {
+    double var = 0, cg[GAP_LIN_MAXCOL];
+    for (int p = 0; p < nf; p++) {
+      cg[p] = 0;
+      for (int q = 0; q < nf; q++) cg[p] += C[p * nf + q] * grad[q];
+      var += grad[p] * cg[p];
+    }
+    ac->sd_kwh = var > 0 ? sqrt(var) : NAN_D;
+    for (int p = 0; p < nf; p++) {
+      if (is_acc[p] || !(var > 0) || !(C[p * nf + p] > 0)) continue;
+      double rho = cg[p] / sqrt(var * C[p * nf + p]);
+      int e = sp.eff[p];
+      if (fabs(rho) >= 0.5) conf[e] = true;
+      if (fabs(rho) > fabs(ac->rho)) {
+        ac->rho = rho;
+        ac->confounder = e;
+      }
+    }
+  }
+  free(H);
+  free(C);
+  /* the spread over the folds (the first deal): jackknife */
+  if (g->nfold > 1 && g->ntrain == 0) {
+    double ef[GAP_FOLDS_MAX], mean = 0, a[GAP_LIN_MAXCOL];
+    for (int f = 0; f < g->nfold; f++) {
+      fold_fit(g, &cv->tr[f], &sp, a_all, a);
+      ef[f] = ac->fitted_kwh;
+      for (int q = 0; q < nf; q++) ef[f] += grad[q] * (a[sp.free[q]] - a_all[sp.free[q]]);
+      mean += ef[f] / g->nfold;
+    }
+    double ss = 0;
+    for (int f = 0; f < g->nfold; f++) ss += (ef[f] - mean) * (ef[f] - mean);
+    ac->fold_sd_kwh = sqrt((g->nfold - 1) * ss / g->nfold);
+  }
+  /* the effects it cannot be told from held at the vehicle's values (a
+   * threshold effect, whose neutral is no value, stays as fitted) */
+  ac->kwh = ac->fitted_kwh;
+  bool any_conf = false;
+  if (ac->confounder >= 0 && fabs(ac->rho) >= 0.5) {
+    double a[GAP_LIN_MAXCOL], lo[GAP_LIN_MAXCOL], hi[GAP_LIN_MAXCOL];
+    int fr[GAP_LIN_MAXCOL], m = 0;
+    memcpy(a, a_all, sizeof a);
+    for (int q = 0; q < nf; q++) {
+      int c = sp.free[q], e = sp.eff[q], j = sp.par[q];
+      if (conf[e] && isfinite(n.p[e][j])) {
+        a[c] = n.p[e][j] - Y->at[e][j];
+        any_conf = true;
+      } else {
+        fr[m] = c;
+        lo[m] = sp.lo[q];
+        hi[m] = sp.hi[q];
+        m++;
+      }
+    }
+    if (any_conf) {
+      gap_lin_fit(g, &cv->all, fr, m, lo, hi, a);
+      for (int q = 0; q < nf; q++)
+        if (is_acc[q]) ac->kwh += grad[q] * (a[sp.free[q]] - a_all[sp.free[q]]);
+    }
+  }
+  double sd = ac->sd_kwh;
+  if (ac->fold_sd_kwh > sd || !(sd == sd)) sd = ac->fold_sd_kwh;
+  double rel = fabs(ac->kwh) > 0 && sd == sd ? sd / fabs(ac->kwh) : NAN_D;
+  const gap_result *r = &g->res[ac->effect];
+  if (!ac->in_model && !r->held_back) {
+    ac->verdict = "no accessory load beyond the vehicle's is supported by these data";
+    snprintf(ac->why, sizeof ac->why, "the best accessory effect, %s, would add %.3f +- %.3f kWh "
+             "but its held-out BIC change is %+.1f (selection needs below %.0f)",
+             gap_effects[ac->effect].name, ac->kwh, sd, r->dbic, -g->bic_min);
+  } else if (!ac->in_model) {
+    ac->verdict = "an accessory load is seen, but not added to the model";
+    snprintf(ac->why, sizeof ac->why, "%s (%.3f +- %.3f kWh) passes the held-out BIC, but with it "
+             "the held-out energy error of the prediction grows from %+.1f to %+.1f %%: the drive "
+             "side is off by about as much", gap_effects[ac->effect].name, ac->kwh, sd,
+             r->ho_energy[0], r->ho_energy[1]);
+  } else if (any_conf) {
+    bool road = gap_effects[ac->confounder].stage == GAP_STAGE_DRIVE &&
+                ac->confounder != GAP_E_MOTOR_EFF;
+    ac->verdict = road ? "cannot tell the accessory load from the road load on these data"
+                       : "cannot tell the accessory load from another effect on these data";
+    snprintf(ac->why, sizeof ac->why, "it moves with %s (correlation %+.2f): %.3f kWh with %s at "
+             "the vehicle's value, %.3f kWh with it fitted", gap_effects[ac->confounder].name,
+             ac->rho, ac->kwh, gap_effects[ac->confounder].name, ac->fitted_kwh);
+  } else if (!(rel <= 0.15)) {
+    ac->verdict = "uncertain";
+    snprintf(ac->why, sizeof ac->why, "its standard error is %.0f %% of it", 100 * rel);
+  } else {
+    ac->verdict = ac->cond ? "separated from the road load by the logged motor torque"
+                           : "separated from the other effects";
+    snprintf(ac->why, sizeof ac->why, "standard error %.0f %% of it; its largest correlation "
+             "with another selected effect %+.2f", 100 * rel, ac->rho);
   }
 }
 
-/* Greedy forward selection by held-out BIC. */
+/* ------------------------------------------------------------ the stage */
+
 void gap_which(gap_ctx *g)
 {
+  double anchor[GAP_EFFECT_COUNT][GAP_PMAX] = { { 0 } }, gain[GAP_EFFECT_COUNT] = { 0 };
+  bool selected[GAP_EFFECT_COUNT] = { false };
+  gap_aug neutral;
+  gap_aug_neutral(&g->m->veh.v, &neutral);
   for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
     effect_box b;
     gap_result *r = &g->res[e];
@@ -662,65 +866,155 @@ void gap_which(gap_ctx *g)
     r->effect = e;
     r->group = e;
     r->joint_with = -1;
+    if (b.threshold) memcpy(anchor[e], b.probe[1], sizeof anchor[e]);
     if (!r->applicable && e != GAP_E_TIME_LAG) {
-      /* listed with nulls, so the JSON always names all twelve */
+      /* listed with nulls, so the JSON always names every effect */
       for (int j = 0; j < GAP_PMAX; j++) r->par[j] = r->sd[j] = NAN_D;
       for (int j = 0; j < 2; j++)
         r->ho_rmse[j] = r->ho_volt[j] = r->ho_soc[j] = r->ho_energy[j] = NAN_D;
       r->dbic = r->energy_kwh = NAN_D;
     }
   }
+  layout Y;
+  memset(&Y, 0, sizeof Y);
+  cvs cv;
+  spec sp0, sp;
+  cv_out o0, o;
+  /* forced effects: selected first, jointly, whatever the BIC says */
+  effset F;
+  memset(&F, 0, sizeof F);
+  bool any_forced = false;
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++)
+    if (g->forced[e] && g->res[e].applicable && e != GAP_E_TIME_LAG) F.in[e] = any_forced = true;
+  /* the threshold effects' anchors, once: the probes and the fit on top
+   * of the vehicle as it is */
+  gap_progress(g, "probing the threshold effects");
+  anchors(g, selected, anchor, gain);
+  effset W;
+  memset(&W, 0, sizeof W);
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) W.in[e] = g->res[e].applicable && e != GAP_E_TIME_LAG;
+  bool have = false;   /* Y is the layout at g->base, every column in it */
+  if (any_forced) {
+    gap_progress(g, "fitting the forced effects");
+    layout_run(g, &Y, &F, selected, anchor);
+    cv_build(g, &Y, &cv);
+    effset none;
+    memset(&none, 0, sizeof none);
+    make_spec(g, &Y, &none, &sp0);
+    make_spec(g, &Y, &F, &sp);
+    cv_eval(g, &cv, &sp0, &o0);
+    cv_eval(g, &cv, &sp, &o);
+    gap_aug start = g->base;
+    aug_at(&Y, &sp, o.a_all, &start);
+    for (int e = 0; e < GAP_EFFECT_COUNT; e++)
+      if (F.in[e]) {
+        record(g, e, 1, &Y, &cv, &sp, &o, &o0, sp.k);
+        take(g, e);
+        selected[e] = true;
+      }
+    cv_free(&cv);
+    refit_selected(g, &start, &W, selected, anchor, &Y);
+    have = true;
+  }
   for (int round = 1; round <= GAP_MAX_ROUNDS; round++) {
-    int best = -1;
+    long n0 = g->nsim;
+    if (!have) {
+      gap_progress(g, "round %d: linearizing at the selected effects", round);
+      layout_run(g, &Y, &W, selected, anchor);
+      have = true;
+    }
+    cv_build(g, &Y, &cv);
+    if (round == 1) collinearity(g, &Y, &cv.all);
+    effset S0 = selected_plus(g, -1);
+    make_spec(g, &Y, &S0, &sp0);
+    cv_eval(g, &cv, &sp0, &o0);
+    int best = -1, ncand = 0;
+    bool cand[GAP_EFFECT_COUNT];
     for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
       gap_result *r = &g->res[e];
-      if (!r->applicable || r->selected || e == GAP_E_TIME_LAG) continue;
-      bool blocked = false;
-      for (int s = 0; s < g->nsel; s++) blocked |= same_group(g, e, g->sel[s]);
-      if (blocked && !g->forced[e]) continue;
-      /* after round 1, only effects that helped on held-out data at all */
-      if (round > 1 && !(g->res[e].dbic0 < 0) && !g->forced[e]) continue;
-      fit_and_score(g, e, round);
-      if (round == 1) r->dbic0 = r->dbic;
-      /* a forced effect passes; the best of those passing is taken */
-      if ((r->dbic < -g->bic_min || g->forced[e]) && (best < 0 || r->dbic < g->res[best].dbic))
+      cand[e] = W.in[e] && !r->selected;
+      for (int s = 0; s < g->nsel && cand[e]; s++) cand[e] = !same_group(g, e, g->sel[s]);
+      ncand += cand[e];
+    }
+    for (int e = 0, k = 0; e < GAP_EFFECT_COUNT; e++) {
+      gap_result *r = &g->res[e];
+      if (!cand[e]) continue;
+      gap_progress(g, "round %d: cross-validating %s (%d of %d)", round, gap_effects[e].name,
+                   ++k, ncand);
+      effset Se = selected_plus(g, e);
+      make_spec(g, &Y, &Se, &sp);
+      cv_eval(g, &cv, &sp, &o);
+      record(g, e, round, &Y, &cv, &sp, &o, &o0, np_of(e));
+      r->nsim_fit += (g->nsim - n0) / (ncand ? ncand : 1);
+      effect_box b;
+      effect_setup(g, e, &b);
+      if (b.threshold && r->screened && !(gain[e] > 0))
+        for (int j = 0; j < GAP_PMAX; j++) { r->par[j] = neutral.p[e][j]; r->sd[j] = NAN_D; }
+      /* the prediction is what the model is for: an effect that makes its
+       * held-out energy worse is held back, whatever the fit says */
+      r->held_back = r->dbic < -g->bic_min && worse_energy(r->ho_energy[0], r->ho_energy[1]);
+      if (r->dbic < -g->bic_min && !r->held_back && (best < 0 || r->dbic < g->res[best].dbic))
         best = e;
     }
-    if (round == 1) collinearity(g);
-    if (best < 0) break;
-    /* a group is reported by its best member; take it */
-    gap_result *r = &g->res[best];
-    r->selected = true;
-    g->sel[g->nsel++] = best;
-    g->base = r->joint;
-    if (!g->forced[best]) ties(g, best, round);
-    for (int k = 0; k < g->nsel; k++) {
-      int sk = g->sel[k];
-      if (sk != GAP_E_TIME_LAG) memcpy(g->res[sk].par, g->base.p[sk], sizeof g->res[sk].par);
+    if (best < 0) {
+      cv_free(&cv);
+      break;
     }
-    gap_cache_drive(g);
-    /* the residual's persistence was partly the effect just added */
-    for (size_t t = 0; t < g->ntr; t++)
-      gap_base_outputs(g, &g->tr[t], &g->tr[t].cur);
-    gap_measure_tau(g);
-    gap_score_base(g);
+    /* after the first round, only the effects that helped on held-out
+     * data at all are candidates (and linearized) */
+    if (round == 1)
+      for (int e = 0; e < GAP_EFFECT_COUNT; e++)
+        if (W.in[e] && !g->res[e].selected && !(g->res[e].dbic < 0) && !g->forced[e])
+          W.in[e] = false;
+    /* the best, and what the held-out data cannot tell from it */
+    effset Sb = selected_plus(g, best);
+    make_spec(g, &Y, &Sb, &sp);
+    cv_eval(g, &cv, &sp, &o);
+    take(g, best);
+    spec spj;
+    cv_out oj;
+    if (ties(g, best, round, &Y, &cv, &o0, &spj, &oj)) {
+      sp = spj;
+      o = oj;
+    }
+    gap_aug start = g->base;
+    aug_at(&Y, &sp, o.a_all, &start);
+    for (int k = 0; k < g->nsel; k++) selected[g->sel[k]] = true;
+    cv_free(&cv);
+    refit_selected(g, &start, &W, selected, anchor, &Y);
   }
-  refit_all(g);
-  /* energy each effect adds: a selected one against the final model
-   * without it, any other against the final model with it */
-  double e_fin = gap_total_energy(g, &g->base, true);
+  /* the figures that need the final model: each trip held out, the
+   * energy of each effect, the accessory statement */
+  /* Y is linearized at the final base (the last round's, or the last
+   * refit's) */
+  effset S = selected_plus(g, -1);
+  cv_build(g, &Y, &cv);
+  make_spec(g, &Y, &S, &sp);
+  double a_all[GAP_LIN_MAXCOL];
+  fold_fit(g, &cv.all, &sp, sp.a0, a_all);
+  gap_progress(g, "the held-out figures of each trip");
+  if (g->ntrain > 0 || strcmp(g->fold_mode, "trips") == 0) heldout_trips(g, &Y, &cv, &sp, a_all);
+  gap_progress(g, "the energy of each effect");
+  double e_fin = gap_total_energy(g, &g->base);
   for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
     gap_result *r = &g->res[e];
     if (!r->fitted || e == GAP_E_TIME_LAG) continue;
-    gap_aug a = g->base, n;
-    gap_aug_neutral(&g->m->veh.v, &n);
-    if (r->selected) memcpy(a.p[e], n.p[e], sizeof a.p[e]);
-    else memcpy(a.p[e], r->par, sizeof a.p[e]);
-    double e1 = gap_total_energy(g, &a, true);
+    gap_aug a = g->base;
+    bool finite = true;
+    for (int j = 0; j < np_of(e); j++) finite &= isfinite(r->par[j]);
+    if (r->selected) memcpy(a.p[e], neutral.p[e], sizeof a.p[e]);
+    else if (finite) memcpy(a.p[e], r->par, sizeof a.p[e]);
+    else {
+      r->energy_kwh = 0;
+      continue;
+    }
+    double e1 = gap_total_energy(g, &a);
     r->energy_kwh = (r->selected ? e_fin - e1 : e1 - e_fin) / EV_J_PER_KWH;
   }
+  accessory(g, &Y, &cv, &sp);
+  cv_free(&cv);
+  layout_free(&Y);
   for (int k = 0; k < g->nsel; k++) g->res[g->sel[k]].sel_pos = k;
   for (int e = 0; e < GAP_EFFECT_COUNT; e++) g->rank[e] = e;
   gap_sort(g->rank, GAP_EFFECT_COUNT, cmp_rank, g);
 }
-

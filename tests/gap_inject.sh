@@ -4,7 +4,7 @@
 # aux_temperature twice: steady, and with a cabin warm-up)
 # into a 30 min synthetic trip; `evsim gap`, not told which, must rank it
 # first (or its collinear group first), select it, recover its parameter
-# within 20 % (of the change from neutral, for scales and the capacity),
+# within 5 % (of the change from neutral, for scales and the capacity),
 # and shrink the held-out error (current RMSE; SOC RMSE for capacity).
 # Then two effects at once, and a clean log that must select nothing.
 cd "$(dirname "$0")/.." || exit 2
@@ -40,7 +40,7 @@ while read -r spec key neutral which; do
   fi
   verdict=$(awk -v g="$got" -v v="$val" -v z="$neutral" -v b="$b" -v a="$a" 'BEGIN {
     err = (g - v) / (v - z); if (err < 0) err = -err
-    r = (err <= 0.2) ? "ok" : "param"
+    r = (err <= 0.05) ? "ok" : "param"
     if (!(a < b)) r = r "+noshrink"
     printf "%s %.1f", r, 100 * err }')
   echo "$name: injected $val, top $top, fitted $key=$got (error ${verdict#* } %), held-out $b -> $a"

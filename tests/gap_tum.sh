@@ -2,10 +2,10 @@
 # gap_tum: withheld-effect checks on the shared BMW i3 logs (skips without
 # ../shared).  Winter (B trips, 1-7.5 degC) read WITHOUT their heating and
 # A/C columns: the top effect must be an accessory load, selected, and the
-# accessory energy it estimates (the sum over the selected accessory
-# effects) must be within 15 % of the heating + A/C energy that was
-# withheld.  Summer (A trips) with the logged accessory power fed in: no
-# accessory effect may be selected.
+# accessory energy gap states (its accessory statement: the selected
+# accessory effects' energy over the measured samples) must be within 15 %
+# of the heating + A/C energy that was withheld.  Summer (A trips) with
+# the logged accessory power fed in: no accessory effect may be selected.
 #
 # The withheld energy is integrated here from the raw logs, over the
 # samples gap analyses: the stretches it reports as logger fills (notes on
@@ -38,13 +38,11 @@ done | awk '{ s += $1 } END { printf "%.4f", s }')
 nfill=$(grep -c "exact straight line" $d/winter.err)
 top=$(gap_first_effect $d/winter.json)
 line=$(gap_effect_line $d/winter.json "$top")
-est=$(for a in aux_load aux_temperature; do
-  l=$(gap_effect_line $d/winter.json $a)
-  [ "$(gap_field "$l" selected)" = true ] && gap_field "$l" energy_kwh
-done | awk '{ s += $1 } END { printf "%.4f", s }')
+est=$(gap_accessory $d/winter.json energy_kwh)
 echo "winter: top effect $top (selected: $(gap_field "$line" selected)), accessory energy" \
      "estimate $est kWh, withheld heating + A/C $withheld kWh ($nfill logger fills left out)"
 echo "winter: selected: [$(gap_selected $d/winter.json | tr '\n' ' ')]"
+echo "winter: accessory verdict: $(sed -n 's/.*"accessory": {.*"verdict": "\([^"]*\)".*/\1/p' $d/winter.json)"
 case $top in aux_load|aux_temperature) ;; *) echo "FAIL: top winter effect is $top"; fail=1 ;; esac
 [ "$(gap_field "$line" selected)" = true ] || { echo "FAIL: $top not selected"; fail=1; }
 [ "$nfill" -ge 1 ] || { echo "FAIL: the TripB02 fill was not reported"; fail=1; }

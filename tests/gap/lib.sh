@@ -53,3 +53,6 @@ gap_param() {         # LINE KEY -> the fitted parameter KEY of an effect line
   printf '%s\n' "$1" | sed -n 's/.*"params": {\([^}]*\)}.*/\1/p' |
     sed -n "s/.*\"$2\": \(null\|[-+0-9.eE][-+0-9.eE]*\).*/\1/p"
 }
+gap_accessory() {     # JSON KEY -> a number of the accessory statement
+  sed -n "s/.*\"accessory\": {\(.*\)/\1/p" "$1" | sed -n "s/.*\"$2\": \(true\|false\|null\|[-+0-9.eE][-+0-9.eE]*\).*/\1/p" | head -n 1
+}
