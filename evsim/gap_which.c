@@ -228,23 +228,30 @@ static double fold_fit(const gap_ctx *g, const gap_stats *S, const spec *sp, con
   return gap_lin_fit(g, S, sp->free, sp->nfree, sp->lo, sp->hi, a);
 }
 
+/* The held-out NLL of a deal is that of the cross-validated residuals
+ * pooled over its folds, one variance per piece: every sample predicted
+ * by the fit without its fold.  (Summing each fold's own NLL, with its
+ * own variances, made the figure hang on how the units were grouped: on
+ * single winter trips a near-threshold effect came and went with the
+ * seed.) */
 static void cv_eval(const gap_ctx *g, const cvs *cv, const spec *sp, cv_out *o)
 {
   double a[GAP_LIN_MAXCOL];
   memset(o, 0, sizeof *o);
   o->nll_all = fold_fit(g, &cv->all, sp, sp->a0, o->a_all);
   double sc = 0, nc = 0, sv = 0, nv = 0, ss = 0, ns = 0, em = 0, es = 0;
-  for (int r = 0; r < g->nrep; r++)
+  for (int r = 0; r < g->nrep; r++) {
+    double sse[GAP_NPIECE] = { 0 }, nk[GAP_NPIECE] = { 0 };
     for (int f = 0; f < g->nfold; f++) {
       int q = r * g->nfold + f;
       const gap_stats *H = &cv->ho[q];
-      if (!(H->n[GAP_K_CURALL] + H->n[GAP_K_CUR] + H->n[GAP_K_CUR + 1] + H->n[GAP_K_CUR + 2] +
-            H->n[GAP_K_CUR + 3] + H->n[GAP_K_CUR + 4] > 0))
-        continue;
       fold_fit(g, &cv->tr[q], sp, o->a_all, a);
-      o->nll += gap_lin_nll(g, H, a) / g->nrep;
+      for (int k = 0; k < GAP_NSCORED; k++) {
+        if (!(H->n[k] > 0)) continue;
+        sse[k] += gap_lin_sse(H, k, a);
+        nk[k] += H->n[k];
+      }
       if (r > 0) continue;
-      o->m += gap_lin_m(g, H);
       for (int k = GAP_K_CUR; k < GAP_K_POW; k++) { sc += gap_lin_sse(H, k, a); nc += H->n[k]; }
       sc += gap_lin_sse(H, GAP_K_CURALL, a);
       nc += H->n[GAP_K_CURALL];
@@ -257,6 +264,14 @@ static void cv_eval(const gap_ctx *g, const cvs *cv, const spec *sp, cv_out *o)
       for (int c = 1; c < cv->all.ncol; c++) e += a[c] * H->ep[c];
       es += e;
     }
+    for (int k = 0; k < GAP_NSCORED; k++) {
+      int c = gap_piece_chan(k);
+      if (!(nk[k] > 0) || !g->use[c]) continue;
+      double f = gap_chan_floor(c), m = nk[k] / g->tau[c];
+      o->nll += 0.5 * m * log(sse[k] / nk[k] + f * f) / g->nrep;
+      if (r == 0) o->m += m;
+    }
+  }
   o->rmse = nc > 0 ? sqrt(sc / nc) : NAN_D;
   o->volt = nv > 0 && g->use[GAP_CV] ? sqrt(sv / nv) : NAN_D;
   o->soc = gap_soc_rmse_pp(ss, ns);
@@ -822,8 +837,10 @@ static void accessory(gap_ctx *g, const layout *Y, const cvs *cv, const spec *se
   double rel = fabs(ac->kwh) > 0 && sd == sd ? sd / fabs(ac->kwh) : NAN_D;
   const gap_result *r = &g->res[ac->effect];
   if (!ac->in_model && !r->held_back) {
-    ac->verdict = "no accessory load beyond the vehicle's is supported by these data";
-    snprintf(ac->why, sizeof ac->why, "the best accessory effect, %s, would add %.3f +- %.3f kWh "
+    /* not selected: none beyond the vehicle's, or too few data to say */
+    ac->verdict = fabs(ac->kwh) <= 2 * sd ? "no accessory load beyond the vehicle's"
+                                          : "too little data to establish the accessory load";
+    snprintf(ac->why, sizeof ac->why, "the best accessory effect, %s, would add %.3f +- %.3f kWh, "
              "but its held-out BIC change is %+.1f (selection needs below %.0f)",
              gap_effects[ac->effect].name, ac->kwh, sd, r->dbic, -g->bic_min);
   } else if (!ac->in_model) {
@@ -960,6 +977,20 @@ void gap_which(gap_ctx *g)
       cv_free(&cv);
       break;
     }
+    /* members of a collinear group whose BICs are within 2 ("not worth
+     * more than a bare mention") cannot be told apart: the group is taken
+     * by its simplest member (fewest parameters, then the order of the
+     * effect list), not by whichever the deal put first (on single winter
+     * trips aux_load and aux_temperature come within 1 of each other) */
+    int simplest = best;
+    for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+      const gap_result *r = &g->res[e];
+      if (e == best || !cand[e] || !same_group(g, e, best) || r->held_back ||
+          !(r->dbic < -g->bic_min) || !(r->dbic < g->res[best].dbic + 2))
+        continue;
+      if (np_of(e) < np_of(simplest) || (np_of(e) == np_of(simplest) && e < simplest)) simplest = e;
+    }
+    best = simplest;
     /* after the first round, only the effects that helped on held-out
      * data at all are candidates (and linearized) */
     if (round == 1)
