@@ -177,7 +177,7 @@ void gap_progress(gap_ctx *g, const char *fmt, ...)
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
   double el = now_s() - g->t_start, done = (double)g->nsim_samples;
-  if (g->work_total > 0 && done > 0 && el > 0.2) {
+  if (g->work_total > 0 && done > 0) {
     double rest = el * (g->work_total - done) / done;
     if (rest < 0) rest = 0;
     snprintf(left, sizeof left, ", about %.0f s left", ceil(rest));

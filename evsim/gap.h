@@ -301,8 +301,7 @@ typedef struct {
   int effect;                        /* the accessory effect (first), or -1 */
   int confounder;                    /* the effect it cannot be told from, or -1 */
   double rho;                        /* and their correlation */
-  const char *verdict;               /* one line; see gap_which.c */
-  char why[200];
+  char verdict[96], why[200];        /* one line each; see gap_which.c */
 } gap_accessory;
 
 typedef struct gap_ctx {

@@ -743,7 +743,7 @@ static void accessory(gap_ctx *g, const layout *Y, const cvs *cv, const spec *se
   spec sp = *sel_sp;
   if (!ac->in_model) {
     if (best < 0) {
-      ac->verdict = "no accessory effect applies";
+      snprintf(ac->verdict, sizeof ac->verdict, "%s", "no accessory effect applies");
       snprintf(ac->why, sizeof ac->why, "none of the accessory effects could be fitted");
       return;
     }
@@ -838,13 +838,15 @@ static void accessory(gap_ctx *g, const layout *Y, const cvs *cv, const spec *se
   const gap_result *r = &g->res[ac->effect];
   if (!ac->in_model && !r->held_back) {
     /* not selected: none beyond the vehicle's, or too few data to say */
-    ac->verdict = fabs(ac->kwh) <= 2 * sd ? "no accessory load beyond the vehicle's"
-                                          : "too little data to establish the accessory load";
+    snprintf(ac->verdict, sizeof ac->verdict, "%s",
+             fabs(ac->kwh) <= 2 * sd ? "no accessory load beyond the vehicle's"
+                                     : "too little data to establish the accessory load");
     snprintf(ac->why, sizeof ac->why, "the best accessory effect, %s, would add %.3f +- %.3f kWh, "
              "but its held-out BIC change is %+.1f (selection needs below %.0f)",
              gap_effects[ac->effect].name, ac->kwh, sd, r->dbic, -g->bic_min);
   } else if (!ac->in_model) {
-    ac->verdict = "an accessory load is seen, but not added to the model";
+    snprintf(ac->verdict, sizeof ac->verdict, "%s",
+             "an accessory load is seen, but not added to the model");
     snprintf(ac->why, sizeof ac->why, "%s (%.3f +- %.3f kWh) passes the held-out BIC, but with it "
              "the held-out energy error of the prediction grows from %+.1f to %+.1f %%: the drive "
              "side is off by about as much", gap_effects[ac->effect].name, ac->kwh, sd,
@@ -852,17 +854,18 @@ static void accessory(gap_ctx *g, const layout *Y, const cvs *cv, const spec *se
   } else if (any_conf) {
     bool road = gap_effects[ac->confounder].stage == GAP_STAGE_DRIVE &&
                 ac->confounder != GAP_E_MOTOR_EFF;
-    ac->verdict = road ? "cannot tell the accessory load from the road load on these data"
-                       : "cannot tell the accessory load from another effect on these data";
+    snprintf(ac->verdict, sizeof ac->verdict, "cannot tell the accessory load from %s%s on "
+             "these data", road ? "the road load, " : "", gap_effects[ac->confounder].name);
     snprintf(ac->why, sizeof ac->why, "it moves with %s (correlation %+.2f): %.3f kWh with %s at "
              "the vehicle's value, %.3f kWh with it fitted", gap_effects[ac->confounder].name,
              ac->rho, ac->kwh, gap_effects[ac->confounder].name, ac->fitted_kwh);
   } else if (!(rel <= 0.15)) {
-    ac->verdict = "uncertain";
+    snprintf(ac->verdict, sizeof ac->verdict, "%s", "uncertain");
     snprintf(ac->why, sizeof ac->why, "its standard error is %.0f %% of it", 100 * rel);
   } else {
-    ac->verdict = ac->cond ? "separated from the road load by the logged motor torque"
-                           : "separated from the other effects";
+    snprintf(ac->verdict, sizeof ac->verdict, "%s",
+             ac->cond ? "separated from the road load by the logged motor torque"
+                      : "separated from the other effects");
     snprintf(ac->why, sizeof ac->why, "standard error %.0f %% of it; its largest correlation "
              "with another selected effect %+.2f", 100 * rel, ac->rho);
   }

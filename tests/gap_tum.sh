@@ -22,19 +22,7 @@ fail=0
 $GAP_EVSIM gap --vehicle $V --format tum-i3 --map aux_w= $S/TripB*.csv --json $d/winter.json \
   > $d/winter.txt 2> $d/winter.err || { echo "FAIL: gap on the winter trips"; cat $d/winter.err; exit 1; }
 # heating + A/C energy of the logs outside the fills, kWh
-withheld=$(for f in $S/TripB*.csv; do
-  fills=$(sed -n "s|^$f:[0-9]*: note: the current is an exact straight line from \([0-9.]*\) s to \([0-9.]*\) s.*|\1 \2|p" \
-          $d/winter.err | tr '\n' ' ')
-  iconv -f latin1 -t utf8 $f | awk -F';' -v fills="$fills" 'NR == 1 {
-      nf = split(fills, fl, " ")
-      for (i = 1; i <= NF; i++) {
-        if ($i ~ /^Heating Power CAN/) h = i; if ($i ~ /^AirCon Power/) a = i; if ($i ~ /^Time/) c = i }
-      next }
-    { t = $c; out = 0
-      for (k = 1; k < nf; k += 2) if (pt >= fl[k] - 1e-6 && pt <= fl[k + 1] + 1e-6) out = 1
-      if (NR > 2 && !out) e += (ph + pa) * 1000 * (t - pt); ph = $h; pa = $a; pt = t }
-    END { printf "%.6f\n", e / 3.6e6 }'
-done | awk '{ s += $1 } END { printf "%.4f", s }')
+withheld=$(for f in $S/TripB*.csv; do gap_withheld $f $d/winter.err; done | awk '{ s += $1 } END { printf "%.4f", s }')
 nfill=$(grep -c "exact straight line" $d/winter.err)
 top=$(gap_first_effect $d/winter.json)
 line=$(gap_effect_line $d/winter.json "$top")
@@ -42,7 +30,7 @@ est=$(gap_accessory $d/winter.json energy_kwh)
 echo "winter: top effect $top (selected: $(gap_field "$line" selected)), accessory energy" \
      "estimate $est kWh, withheld heating + A/C $withheld kWh ($nfill logger fills left out)"
 echo "winter: selected: [$(gap_selected $d/winter.json | tr '\n' ' ')]"
-echo "winter: accessory verdict: $(sed -n 's/.*"accessory": {.*"verdict": "\([^"]*\)".*/\1/p' $d/winter.json)"
+echo "winter: accessory verdict: $(gap_verdict $d/winter.json)"
 case $top in aux_load|aux_temperature) ;; *) echo "FAIL: top winter effect is $top"; fail=1 ;; esac
 [ "$(gap_field "$line" selected)" = true ] || { echo "FAIL: $top not selected"; fail=1; }
 [ "$nfill" -ge 1 ] || { echo "FAIL: the TripB02 fill was not reported"; fail=1; }

@@ -56,3 +56,21 @@ gap_param() {         # LINE KEY -> the fitted parameter KEY of an effect line
 gap_accessory() {     # JSON KEY -> a number of the accessory statement
   sed -n "s/.*\"accessory\": {\(.*\)/\1/p" "$1" | sed -n "s/.*\"$2\": \(true\|false\|null\|[-+0-9.eE][-+0-9.eE]*\).*/\1/p" | head -n 1
 }
+gap_withheld() {      # TRIP.csv GAP-STDERR -> heating + A/C energy of a tum-i3 log, kWh
+  # (Heating Power CAN and AirCon Power, the channels --format tum-i3 sums
+  # into aux_w), over the samples gap analyses: the logger fills it notes
+  # on its stderr are left out
+  fills=$(sed -n "s|^$1:[0-9]*: note: the current is an exact straight line from \([0-9.]*\) s to \([0-9.]*\) s.*|\1 \2|p" "$2" | tr '\n' ' ')
+  iconv -f latin1 -t utf8 "$1" | awk -F';' -v fills="$fills" 'NR == 1 {
+      nf = split(fills, fl, " ")
+      for (i = 1; i <= NF; i++) {
+        if ($i ~ /^Heating Power CAN/) h = i; if ($i ~ /^AirCon Power/) a = i; if ($i ~ /^Time/) c = i }
+      next }
+    { t = $c; out = 0
+      for (k = 1; k < nf; k += 2) if (pt >= fl[k] - 1e-6 && pt <= fl[k + 1] + 1e-6) out = 1
+      if (NR > 2 && !out) e += (ph + pa) * 1000 * (t - pt); ph = $h; pa = $a; pt = t }
+    END { printf "%.6f\n", e / 3.6e6 }'
+}
+gap_verdict() {       # JSON -> the accessory statement's verdict
+  sed -n 's/.*"accessory": {.*"verdict": "\([^"]*\)".*/\1/p' "$1"
+}
