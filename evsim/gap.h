@@ -365,10 +365,12 @@ double gap_soc_rmse_pp(double sse, double n);
  * tr->cond); gap_predict is the model as a user runs it. */
 void gap_sim_trip(gap_ctx *g, gap_trip *tr, const gap_aug *aug, bool drive, gap_simout *o);
 void gap_predict(gap_ctx *g, gap_trip *tr, const gap_aug *aug, gap_simout *o);
-/* The battery stage's input power of a trip with the logged drive, under
- * motor-efficiency scale es, where the torque is logged (else pm). */
-void gap_logged_drive(const gap_trip *tr, double es, const double *pm, double *out, size_t i0,
-                      size_t n);
+/* The battery stage's input power of samples i0 .. i0 + n - 1 of a trip
+ * with the logged drive, under motor-efficiency scale es: where the torque
+ * is not logged (a fill), the base's modelled drive (tr->pm), whatever
+ * the model, so that nothing but the motor efficiency and the battery
+ * side moves the battery simulation of such a trip. */
+void gap_logged_drive(const gap_trip *tr, double es, double *out, size_t i0, size_t n);
 /* Does aug differ from g->base in a drive-stage effect? */
 bool gap_drive_differs(const gap_ctx *g, const gap_aug *aug);
 double gap_total_energy(gap_ctx *g, const gap_aug *aug);   /* predicted, J */

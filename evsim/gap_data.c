@@ -71,13 +71,12 @@ double gap_soc_rmse_pp(double sse, double n)
 
 /* ------------------------------------------------------------ simulation */
 
-void gap_logged_drive(const gap_trip *tr, double es, const double *pm, double *out, size_t i0,
-                      size_t n)
+void gap_logged_drive(const gap_trip *tr, double es, double *out, size_t i0, size_t n)
 {
   for (size_t j = 0; j < n; j++) {
     double w = tr->tmw[i0 + j];
     if (w != w) {
-      out[j] = pm[j];
+      out[j] = tr->pm[i0 + j];
       continue;
     }
     double eta = tr->eta_log[i0 + j] * es;
@@ -105,7 +104,7 @@ void gap_sim_trip(gap_ctx *g, gap_trip *tr, const gap_aug *aug, bool drive, gap_
     memcpy(o->tq, tr->tq, tr->n * sizeof *o->tq);
   }
   if (tr->cond) {
-    gap_logged_drive(tr, aug->p[GAP_E_MOTOR_EFF][0], pm, tr->pmw, 0, tr->n);
+    gap_logged_drive(tr, aug->p[GAP_E_MOTOR_EFF][0], tr->pmw, 0, tr->n);
     pm = tr->pmw;
   }
   gap_battery(g->m, aug, &tr->s.k, pm, o);

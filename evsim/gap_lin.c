@@ -106,7 +106,7 @@ static ev_trip slice(const ev_trip *k, size_t i0, size_t n, double soc0)
 /* One column's chunk of outputs and the state it carries. */
 typedef struct {
   double *pm, *tq, *pb, *i, *v, *soc, *vr;
-  bool drive;
+  bool drive, same_battery;   /* same_battery: the battery run of its reference */
   double soc_next;        /* SOC after the chunk */
   double s_first, s_last; /* simulated SOC at the block's first and last measured sample */
   double es, cap_ah;
@@ -158,6 +158,9 @@ static void run_trip(gap_ctx *g, gap_lin *L, gap_trip *tr, colbuf *cb, double *s
   for (int c = 0; c < nc; c++) {
     cb[c].soc_next = tr->s.k.soc0;
     cb[c].drive = gap_drive_differs(g, &L->col[c].aug);
+    int e = L->col[c].effect;
+    cb[c].same_battery = c > 0 && e >= 0 && gap_effects[e].stage == GAP_STAGE_DRIVE &&
+                         e != GAP_E_MOTOR_EFF;
     cb[c].es = L->col[c].aug.p[GAP_E_MOTOR_EFF][0];
     ev_ext x;
     gap_aug_ext(&g->m->veh.v, &L->col[c].aug, &x);
@@ -179,26 +182,39 @@ static void run_trip(gap_ctx *g, gap_lin *L, gap_trip *tr, colbuf *cb, double *s
         pm = b->pm;
         tq = b->tq;
       }
-      if (tr->cond) {
-        gap_logged_drive(tr, b->es, pm, b->pb, i0, len);
-        pm = b->pb;
-      }
-      gap_simout o = { b->i, b->v, b->soc, b->vr, 0, 0, NULL };
-      gap_battery(g->m, &L->col[c].aug, &k, pm, &o);
-      b->soc_next = ev_eq12(b->soc[len - 1], b->i[len - 1], k.dt[len - 1], b->cap_ah, eta_b);
-      yi[c] = b->i;
-      yv[c] = b->vr;
-      ys[c] = b->soc;
       yt[c] = tq;
       double *p = pw + (size_t)c * CHUNK, *q = pp + (size_t)c * CHUNK;
-      for (size_t j = 0; j < len; j++) p[j] = b->v[j] * b->i[j];
-      yp[c] = p;
+      if (tr->cond && b->same_battery) {
+        /* given the logged drive, a road-load change moves only the torque
+         * and the prediction: the battery run is its reference's */
+        const colbuf *r = &cb[L->col[c].ref];
+        b->soc_next = r->soc_next;
+        yi[c] = yi[L->col[c].ref];
+        yv[c] = yv[L->col[c].ref];
+        ys[c] = ys[L->col[c].ref];
+        yp[c] = yp[L->col[c].ref];
+        memcpy(b->pb, r->pb, len * sizeof *b->pb);
+      } else {
+        if (tr->cond) {
+          gap_logged_drive(tr, b->es, b->pb, i0, len);
+          pm = b->pb;
+        }
+        gap_simout o = { b->i, b->v, b->soc, b->vr, 0, 0, NULL };
+        gap_battery(g->m, &L->col[c].aug, &k, pm, &o);
+        b->soc_next = ev_eq12(b->soc[len - 1], b->i[len - 1], k.dt[len - 1], b->cap_ah, eta_b);
+        yi[c] = b->i;
+        yv[c] = b->vr;
+        ys[c] = b->soc;
+        for (size_t j = 0; j < len; j++) p[j] = b->v[j] * b->i[j];
+        yp[c] = p;
+      }
       /* the prediction's terminal power: the battery delivers what is asked
        * (the modelled drive and the accessories), where the scored run
        * was given the logged drive instead */
       if (tr->cond) {
         const double *pmod = b->drive ? b->pm : tr->pm + i0;
-        for (size_t j = 0; j < len; j++) q[j] = p[j] - b->pb[j] + pmod[j];
+        const double *pc = yp[c];
+        for (size_t j = 0; j < len; j++) q[j] = pc[j] - b->pb[j] + pmod[j];
         yq[c] = q;
       } else {
         yq[c] = p;
@@ -281,7 +297,7 @@ void gap_lin_run(gap_ctx *g, gap_lin *L)
   for (int c = 0; c < nc; c++) {
     double *p = buf + (size_t)c * 7 * CHUNK;
     cb[c] = (colbuf){ p, p + CHUNK, p + 2 * CHUNK, p + 3 * CHUNK, p + 4 * CHUNK, p + 5 * CHUNK,
-                      p + 6 * CHUNK, false, 0, 0, 0, 1, 0 };
+                      p + 6 * CHUNK, false, false, 0, 0, 0, 1, 0 };
   }
   for (size_t t = 0; t < g->ntr; t++) {
     run_trip(g, L, &g->tr[t], cb, buf + (size_t)nc * 7 * CHUNK);

@@ -680,7 +680,7 @@ static void evidence(gap_ctx *g, gap_accessory *ac)
     gap_trip *tr = &g->tr[t];
     const ev_trip *k = &tr->s.k;
     ac->cond &= tr->cond;
-    if (tr->cond) gap_logged_drive(tr, 1, tr->pm, tr->pmw, 0, tr->n);
+    if (tr->cond) gap_logged_drive(tr, 1, tr->pmw, 0, tr->n);
     for (size_t i = 0; i < tr->n; i++) {
       if (!(tr->im[i] == tr->im[i])) continue;
       ac->measured_s += k->dt[i];
