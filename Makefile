@@ -310,6 +310,11 @@ $(B)/lint_test: $(B)/obj/tests/unit/lint_test.o $(B)/obj/evsim/lint.o $(B)/obj/e
 bench: bench-gap
 bench-gap: $(B)/evsim
 	sh tests/gap/bench.sh
+# bench-gap-tum: gap against run on 10 h of the shared i3 logs (skips without ../shared).
+.PHONY: bench-gap-tum
+bench: bench-gap-tum
+bench-gap-tum: $(B)/evsim
+	@sh tests/gap/bench_tum.sh || [ $$? -eq 77 ]
 
 # make check: every tests/*.sh, CHECK_JOBS at a time, a line each, the logs
 # of failures at the end (tests/run.sh; logs in build/tests/).  CI=true makes
