@@ -58,6 +58,8 @@ int diag_count(void);             /* errors so far */
 /* Where diagnostics go (stderr by default; NULL: nowhere, for the fuzz
  * targets, which feed millions of bad inputs). */
 void diag_set_output(FILE *fp);
+/* A progress line is open on the terminal: the next diagnostic clears it. */
+void diag_line_open(void);
 bool diag_quiet_set(bool quiet);  /* drop warnings and notes; returns old */
 
 void *xmalloc(size_t n);

@@ -19,6 +19,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -166,8 +167,12 @@ static double now_s(void)
 }
 
 /* A line on stderr: what is being done and, once the work done says, the
- * time left (the work is counted in sample-passes of the simulation,
- * g->nsim_samples, against the expected g->work_total).  On a terminal the line is rewritten in place. */
+ * time left.  While the trips are read, that is the reading's, from the
+ * bytes read so far; then the effects' fits', their work counted in
+ * sample-passes of the simulation (g->nsim_samples, against the expected
+ * g->work_total) at the rate measured since they started (the short
+ * stages between, the time lag and where, get no estimate).  On a
+ * terminal the line is rewritten in place. */
 void gap_progress(gap_ctx *g, const char *fmt, ...)
 {
   if (!g->progress) return;
@@ -176,15 +181,25 @@ void gap_progress(gap_ctx *g, const char *fmt, ...)
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
-  double el = now_s() - g->t_start, done = (double)g->nsim_samples;
-  if (g->work_total > 0 && done > 0) {
-    double rest = el * (g->work_total - done) / done;
+  double t = now_s(), el = t - g->t_start, done = g->nsim_samples - g->done0;
+  if (g->t_work == 0 && g->bytes_done > 0 && g->bytes_total > g->bytes_done) {
+    double rest = el * (g->bytes_total - g->bytes_done) / g->bytes_done;
+    snprintf(left, sizeof left, ", about %.0f s left to read", ceil(rest));
+  } else if (g->t_work > 0 && g->work_total > 0 && done > 0) {
+    double rest = (t - g->t_work) * (g->work_total - done) / done;
     if (rest < 0) rest = 0;
     snprintf(left, sizeof left, ", about %.0f s left", ceil(rest));
   }
   bool tty = isatty(2);
   fprintf(stderr, tty ? "\r\033[Kgap: %s (%.1f s%s)" : "gap: %s (%.1f s%s)\n", msg, el, left);
   fflush(stderr);
+  if (tty) diag_line_open();
+}
+
+void gap_progress_mark(gap_ctx *g)
+{
+  g->t_work = now_s();
+  g->done0 = g->nsim_samples;
 }
 
 /* The end of the progress line on a terminal. */
@@ -212,9 +227,11 @@ static int gap_analyse(gap_ctx *g, const gap_options *o)
     if (tr->s.amb)
       for (size_t i = 0; i < tr->n; i++) g->amb_below_set += tr->s.amb[i] < EV_CABIN_SET_POINT_C;
   }
-  /* about 90 passes of every sample: the rounds' linearizations and
-   * refits, the energies; the estimate of the time left follows it */
-  g->work_total = 90.0 * (double)nsamp;
+  /* about 55 passes of every sample in the effects' fits: the rounds'
+   * linearizations and refits, the energies (41 to 98, median 54, on the
+   * shared i3 logs from one trip to nineteen and on make bench-gap); the
+   * estimate of the time left follows it */
+  g->work_total = 55.0 * (double)nsamp;
   gap_cache_drive(g);
   for (size_t t = 0; t < g->ntr; t++) {
     gap_trip *tr = &g->tr[t];
@@ -308,9 +325,16 @@ int gap_run(const gap_options *o, const char **paths, const bool *train, size_t 
   for (int e = 0; e < GAP_EFFECT_COUNT; e++) g->enabled[e] |= g->forced[e];
   g->tr = xcalloc(np, sizeof *g->tr);
   bool ok = true;
+  double *bytes = xcalloc(np ? np : 1, sizeof *bytes);
+  for (size_t t = 0; t < np; t++) {
+    struct stat st;
+    bytes[t] = stat(paths[t], &st) == 0 ? (double)st.st_size : 0;
+    g->bytes_total += bytes[t];
+  }
   for (size_t t = 0; t < np; t++) {
     gap_trip *tr = &g->tr[t];
     gap_progress(g, "reading %s (%zu of %zu)", paths[t], t + 1, np);
+    g->bytes_done += bytes[t];
     if (!trip_setup_load(&tr->t, paths[t], &o->s, &m.veh)) { ok = false; continue; }
     if (!tr->t.ch[CH_CURRENT] || tr->t.nmissing[CH_CURRENT] == tr->t.n) {
       diag_error(paths[t], 0, "gap needs a measured 'current_a' channel");
@@ -334,6 +358,7 @@ int gap_run(const gap_options *o, const char **paths, const bool *train, size_t 
     g->ntr = t + 1;
     g->ntrain += train[t];
   }
+  free(bytes);
   if (!ok) goto out2;
   if (g->ntrain == np) {
     diag_error(NULL, 0, "gap: every trip is a --train trip; name some to analyse");

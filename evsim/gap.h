@@ -338,6 +338,8 @@ typedef struct gap_ctx {
   /* progress on stderr (gap.c) */
   bool progress;
   double t_start, work_total;
+  double t_work, done0;            /* when the effects' fits started, and the work done then */
+  double bytes_total, bytes_done;  /* of the trip files, while reading */
 } gap_ctx;
 
 /* Loads trip tr (tr->t already read and derived) for gap: the kernel's
@@ -430,6 +432,8 @@ int gap_run(const gap_options *o, const char **paths, const bool *train, size_t 
 /* Progress on stderr (when g->progress): what is being done, and the
  * time left once the work done so far says. */
 void gap_progress(gap_ctx *g, const char *fmt, ...) EVSIM_PRINTF(2, 3);
+/* The start of the effects' fits, the work that the time left is measured on. */
+void gap_progress_mark(gap_ctx *g);
 
 /* ---------------------------------------- synth.c */
 /* y(t) = x(t - lag) by linear interpolation on the time stamps t, held at

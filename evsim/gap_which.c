@@ -908,6 +908,7 @@ void gap_which(gap_ctx *g)
     if (g->forced[e] && g->res[e].applicable && e != GAP_E_TIME_LAG) F.in[e] = any_forced = true;
   /* the threshold effects' anchors, once: the probes and the fit on top
    * of the vehicle as it is */
+  gap_progress_mark(g);
   gap_progress(g, "probing the threshold effects");
   anchors(g, selected, anchor, gain);
   effset W;

@@ -28,6 +28,11 @@ void diag_set_output(FILE *fp) {
 
 static FILE *diag_fp(void) { return out_set ? out_fp : stderr; }
 
+/* A progress line left open on the terminal (no newline): the next
+ * diagnostic clears it first, so that it starts a line of its own. */
+static bool line_open;
+void diag_line_open(void) { line_open = true; }
+
 /* One diagnostic, formatted whole and written with one call: stderr is
  * unbuffered, and a message in pieces costs a system call a piece (and
  * interleaves with other processes' output). */
@@ -55,6 +60,9 @@ static void vdiag(const char *sev, const char *file, long line, const char *fmt,
     memcpy(all + lw, head, lh);
     memcpy(all + lw + lh, msg, lm);
     all[lw + lh + lm] = '\n';
+    if (diag_fp() && line_open)
+      fputs("\r\033[K", diag_fp());
+    line_open = false;
     if (diag_fp())
       fwrite(all, 1, lw + lh + lm + 1, diag_fp());
     free(all);
