@@ -1,17 +1,21 @@
 /* gap_report.c: `evsim gap --report DIR`, one self-contained HTML page.
  *
- * DIR/index.html holds the answers as tables and four plots drawn by
+ * DIR/index.html holds the answers as tables (the figures before and
+ * after the selected effects, over all trips and per trip; the regime
+ * shares; the effects with their uncertainties) and plots drawn by
  * gnuplot (Debian's gnuplot-nox, SVG terminal) and inlined as <svg>, so
  * the page needs no other file:
- *   residual.svg  measured - simulated current over distance, the
- *                 background shaded by regime;
  *   share.svg     each regime's share of the squared error, 95 % CI;
- *   current.svg   measured vs simulated current (baseline and with the
- *                 selected effects) around the worst segment;
- *   soc.svg       measured vs simulated SOC over all trips, same models.
+ *   trip-NNN.svg  for trip NNN (1-based, in the order given), over the
+ *                 whole trip: measured vs simulated battery current and
+ *                 SOC, the baseline and with the selected effects, over
+ *                 time; the residual (measured - simulated current) over
+ *                 the trip's distance, before and after, on a background
+ *                 shaded by regime.
  * The gnuplot scripts carry their data inline (datablocks) and stay in DIR
- * beside the SVGs, so a plot can be redrawn or restyled by hand.  Data are
- * averaged into at most a few thousand points per plot.  gnuplot runs
+ * beside the SVGs, so a plot can be redrawn or restyled by hand
+ * (`gnuplot trip-001.gp`).  Data are averaged into bins, at most
+ * TRIP_PTS per series of a trip.  gnuplot runs once, on all the scripts,
  * without a shell, in the directory (run_gnuplot), and the report appears
  * whole or not at all (gap_report).
  */
@@ -27,7 +31,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-enum { MAXPTS = 3000 };
+enum { TRIP_PTS = 1200, DIST_PTS = 600 };
 
 static const char *const regime_color[GAP_NREGIME] = {
   "#9e9e9e", "#e6550d", "#3182bd", "#6baed6", "#31a354"
@@ -64,19 +68,28 @@ static void show_log(const char *dir, const char *name)
   free(p);
 }
 
-/* Runs gnuplot on DIR/NAME.gp (written by the caller) with DIR as its
- * working directory and its output in DIR/NAME.log: fork and exec, no
- * shell, so a directory name is only ever a name.  True on success. */
-static bool run_gnuplot(const char *dir, const char *name)
+/* Runs one gnuplot on the scripts DIR/NAMES[k].gp (written by the caller;
+ * each begins with a reset) with DIR as its working directory and its
+ * output in DIR/NAMES[0].log: fork and exec, no shell, so a directory name
+ * is only ever a name.  True on success. */
+static bool run_gnuplot(const char *dir, char *const *names, size_t n)
 {
-  char script[256], log[256];
-  snprintf(script, sizeof script, "%s.gp", name);
+  const char *name = names[0];
+  char log[256];
   snprintf(log, sizeof log, "%s.log", name);
+  char **argv = xmalloc((n + 2) * sizeof *argv);
+  argv[0] = (char *)"gnuplot";
+  for (size_t k = 0; k < n; k++) {
+    argv[k + 1] = xmalloc(strlen(names[k]) + 4);
+    sprintf(argv[k + 1], "%s.gp", names[k]);
+  }
+  argv[n + 1] = NULL;
+  bool ok = false;
   fflush(NULL);
   pid_t pid = fork();
   if (pid < 0) {
     diag_error(NULL, 0, "--report: cannot start gnuplot: %s", strerror(errno));
-    return false;
+    goto out;
   }
   if (pid == 0) {
     int fd;
@@ -84,7 +97,7 @@ static bool run_gnuplot(const char *dir, const char *name)
     dup2(fd, 1);
     dup2(fd, 2);
     close(fd);
-    execlp("gnuplot", "gnuplot", script, (char *)NULL);
+    execvp("gnuplot", argv);
     fprintf(stderr, "cannot run gnuplot: %s\n", strerror(errno));
     _exit(127);
   }
@@ -92,17 +105,21 @@ static bool run_gnuplot(const char *dir, const char *name)
   while (waitpid(pid, &st, 0) < 0)
     if (errno != EINTR) {
       diag_error(NULL, 0, "--report: waiting for gnuplot: %s", strerror(errno));
-      return false;
+      goto out;
     }
   if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
     if (WIFEXITED(st) && WEXITSTATUS(st) == 127)
       diag_error(NULL, 0, "--report: cannot run gnuplot (is gnuplot-nox installed?)");
     else
-      diag_error(NULL, 0, "--report: gnuplot failed on %s", script);
+      diag_error(NULL, 0, "--report: gnuplot failed on %s%s", argv[1], n > 1 ? " or after it" : "");
     show_log(dir, name);
-    return false;
+    goto out;
   }
-  return true;
+  ok = true;
+out:
+  for (size_t k = 1; k <= n; k++) free(argv[k]);
+  free(argv);
+  return ok;
 }
 
 /* A string for a gnuplot script: single-quoted, where only '' means '. */
@@ -116,7 +133,7 @@ static void gp_quote(FILE *fp, const char *s)
   fputc('\'', fp);
 }
 
-static FILE *open_script(const char *dir, const char *name, outfile *o)
+static FILE *open_script(const char *dir, const char *name, int height, outfile *o)
 {
   char buf[256];
   snprintf(buf, sizeof buf, "%s.gp", name);
@@ -124,73 +141,17 @@ static FILE *open_script(const char *dir, const char *name, outfile *o)
   FILE *fp = out_open(o, p);
   free(p);
   if (fp)
-    fprintf(fp, "# %s.gp: written by evsim gap --report; data inline\n"
-            "set terminal svg size 900,360 dynamic font 'sans,11' background '#ffffff'\n"
+    fprintf(fp, "# %s.gp: written by evsim gap --report; data inline\nreset\n"
+            "set terminal svg size 900,%d dynamic font 'sans,11' background '#ffffff'\n"
             "set output '%s.svg'\nset grid lc '#dddddd'\nset key outside top center horizontal\n",
-            name, name);
+            name, height, name);
   return fp;
-}
-
-/* Residual over cumulative distance, averaged per distance bin; each bin
- * carries its most common regime. */
-static bool plot_residual(const gap_ctx *g, const char *dir)
-{
-  double total = 0;
-  for (size_t t = 0; t < g->ntr; t++) total += g->tr[t].dist[g->tr[t].n - 1] / 1000;
-  double w = total > 0 ? total / MAXPTS : 1;
-  outfile o;
-  FILE *fp = open_script(dir, "residual", &o);
-  if (!fp) return false;
-  fputs("$D << EOD\n", fp);
-  double off = 0, ymax = 1;
-  for (size_t t = 0; t < g->ntr; t++) {
-    const gap_trip *tr = &g->tr[t];
-    double sum = 0;
-    size_t n = 0, cnt[GAP_NREGIME] = { 0 };
-    double b0 = 0;
-    for (size_t i = 0; i <= tr->n; i++) {
-      double km = i < tr->n ? tr->dist[i] / 1000 : INF_D;
-      if (km - b0 >= w && n > 0) {
-        int best = 0;
-        for (int r = 1; r < GAP_NREGIME; r++)
-          if (cnt[r] > cnt[best]) best = r;
-        double mean = sum / (double)n;
-        if (fabs(mean) > ymax) ymax = fabs(mean);
-        fprintf(fp, "%.4f %.4f %d\n", off + b0 + w / 2, mean, best + 1);
-        sum = 0;
-        n = 0;
-        memset(cnt, 0, sizeof cnt);
-        b0 = km;
-      }
-      if (i == tr->n) break;
-      double r = tr->im[i] - tr->base.i[i];
-      if (r != r) continue;
-      sum += r;
-      n++;
-      cnt[tr->regime[i]]++;
-    }
-    off += tr->dist[tr->n - 1] / 1000;
-  }
-  fputs("EOD\n", fp);
-  for (int r = 0; r < GAP_NREGIME; r++)
-    fprintf(fp, "set linetype %d lc rgb '%s'\n", r + 1, regime_color[r]);
-  fprintf(fp, "set xlabel 'distance, all trips (km)'\nset ylabel 'measured - simulated current (A)'\n"
-          "set xrange [0:%.4f]\nset yrange [%.3f:%.3f]\nset style fill transparent solid 0.25 noborder\n",
-          off, -1.1 * ymax, 1.1 * ymax);
-  fprintf(fp, "plot ");
-  for (int r = 0; r < GAP_NREGIME; r++)
-    fprintf(fp, "$D using ($3 == %d ? $1 : 1/0):(0):($1 - %.5f):($1 + %.5f):(%.3f):(%.3f) "
-            "with boxxyerror lt %d title '%s', ", r + 1, w / 2, w / 2, -1.1 * ymax, 1.1 * ymax,
-            r + 1, regime_label[r]);
-  fputs("$D using 1:2 with lines lc rgb '#000000' lw 1 title 'residual (bin mean)'\n", fp);
-  if (out_close(&o) != 0) return false;
-  return run_gnuplot(dir, "residual");
 }
 
 static bool plot_share(const gap_ctx *g, const char *dir)
 {
   outfile o;
-  FILE *fp = open_script(dir, "share", &o);
+  FILE *fp = open_script(dir, "share", 360, &o);
   if (!fp) return false;
   fputs("$D << EOD\n", fp);
   for (int c = 0; c < GAP_NREGIME; c++) {
@@ -205,82 +166,150 @@ static bool plot_share(const gap_ctx *g, const char *dir)
         "set xrange [-0.6:4.6]\nset boxwidth 0.6\nset style fill solid 0.7 noborder\nunset key\n"
         "plot $D using 1:3:($1 + 1):xtic(2) with boxes lc variable, "
         "$D using 1:3:4:5 with yerrorbars lc rgb '#000000' pt 0\n", fp);
-  if (out_close(&o) != 0) return false;
-  return run_gnuplot(dir, "share");
+  return out_close(&o) == 0;
 }
 
-/* Current around the worst segment (at most 10 minutes of it). */
-static bool plot_current(const gap_ctx *g, const char *dir)
+
+/* Bin means of a trip's series over time: current and SOC, measured and
+ * simulated before and after the selected effects.  A bin with no
+ * measured sample (a logger fill) has NaN there, which breaks the line. */
+static void trip_time_data(FILE *fp, const gap_trip *tr)
 {
-  const gap_trip *tr = &g->tr[g->nseg ? g->seg[0].trip : 0];
-  double t0 = g->nseg ? g->seg[0].t0 : tr->time[0];
-  double t1 = g->nseg ? g->seg[0].t1 : tr->time[tr->n - 1];
-  if (t1 - t0 > 600) {
-    double mid = 0.5 * (t0 + t1);
-    t0 = mid - 300;
-    t1 = mid + 300;
-  }
-  t0 -= 30;
-  t1 += 30;
-  size_t n = 0;
-  for (size_t i = 0; i < tr->n; i++) n += tr->time[i] >= t0 && tr->time[i] <= t1;
-  size_t step = n / MAXPTS + 1;
-  outfile o;
-  FILE *fp = open_script(dir, "current", &o);
-  if (!fp) return false;
-  fputs("$D << EOD\n", fp);
-  size_t k = 0;
-  for (size_t i = 0; i < tr->n; i++) {
-    if (tr->time[i] < t0 || tr->time[i] > t1) continue;
-    if (k++ % step) continue;
-    if (tr->im[i] != tr->im[i]) continue;
-    fprintf(fp, "%.2f %.3f %.3f %.3f\n", tr->time[i], tr->im[i], tr->base.i[i], tr->fin.i[i]);
+  double t0 = tr->time[0], T = tr->time[tr->n - 1] - t0;
+  double w = T > 0 ? T / TRIP_PTS : 1;
+  double sum[6] = { 0 };
+  size_t cnt[6] = { 0 };
+  size_t b = 0;
+  fputs("$T << EOD\n", fp);
+  for (size_t i = 0; i <= tr->n; i++) {
+    size_t bi = i < tr->n ? (size_t)((tr->time[i] - t0) / w) : (size_t)-1;
+    if (i < tr->n && bi >= TRIP_PTS) bi = TRIP_PTS - 1;   /* the last sample */
+    if (bi != b && (cnt[1] || i == tr->n)) {
+      fprintf(fp, "%.4f", ((double)b + 0.5) * w / 60);
+      for (int k = 0; k < 6; k++)
+        if (cnt[k]) fprintf(fp, " %.4f", sum[k] / (double)cnt[k]);
+        else fputs(" NaN", fp);
+      fputc('\n', fp);
+      memset(sum, 0, sizeof sum);
+      memset(cnt, 0, sizeof cnt);
+    }
+    if (i == tr->n) break;
+    b = bi;
+    double x[6] = { tr->im[i], tr->base.i[i], tr->fin.i[i],
+                    tr->sm ? 100 * tr->sm[i] : NAN_D, 100 * tr->base.soc[i], 100 * tr->fin.soc[i] };
+    for (int k = 0; k < 6; k++)
+      if (x[k] == x[k]) {
+        sum[k] += x[k];
+        cnt[k]++;
+      }
   }
   fputs("EOD\n", fp);
+}
+
+/* The residual before and after, over the trip's distance: bin means,
+ * each bin with its most common regime.  Returns the largest |mean|. */
+static double trip_dist_data(FILE *fp, const gap_trip *tr, double *wkm)
+{
+  double km = tr->dist[tr->n - 1] / 1000, w = km > 0 ? km / DIST_PTS : 1, ymax = 1;
+  double s0 = 0, s1 = 0, b0 = 0, last = 0;
+  size_t n = 0, cnt[GAP_NREGIME] = { 0 };
+  *wkm = w;
+  fputs("$R << EOD\n", fp);
+  for (size_t i = 0; i <= tr->n; i++) {
+    double d = i < tr->n ? tr->dist[i] / 1000 : INF_D;
+    if (d - b0 >= w && n > 0) {
+      int best = 0;
+      for (int r = 1; r < GAP_NREGIME; r++)
+        if (cnt[r] > cnt[best]) best = r;
+      double m0 = s0 / (double)n, m1 = s1 / (double)n;
+      if (fabs(m0) > ymax) ymax = fabs(m0);
+      if (fabs(m1) > ymax) ymax = fabs(m1);
+      /* a blank line breaks the lines across bins with no measured sample */
+      if (b0 - last > 1.5 * w) fputc('\n', fp);
+      last = b0;
+      fprintf(fp, "%.4f %.4f %.4f %d\n", b0 + w / 2, m0, m1, best + 1);
+      s0 = s1 = 0;
+      n = 0;
+      memset(cnt, 0, sizeof cnt);
+      b0 = floor(d / w) * w;
+    }
+    if (i == tr->n) break;
+    double r0 = tr->im[i] - tr->base.i[i], r1 = tr->im[i] - tr->fin.i[i];
+    if (r0 != r0 || r1 != r1) continue;
+    s0 += r0;
+    s1 += r1;
+    n++;
+    cnt[tr->regime[i]]++;
+  }
+  fputs("EOD\n", fp);
+  return ymax;
+}
+
+static const char *const series3 =
+  "with lines lc rgb '#000000' lw 1.2 title 'measured', "
+  "$T using 1:%d with lines lc rgb '#e6550d' title 'simulated, baseline', "
+  "$T using 1:%d with lines lc rgb '#3182bd' title 'simulated, with selected effects'\n";
+
+/* trip-NNN.gp: the three panels of trip t. */
+static bool trip_script(const gap_ctx *g, size_t t, const char *dir, const char *name)
+{
+  const gap_trip *tr = &g->tr[t];
+  outfile o;
+  FILE *fp = open_script(dir, name, 860, &o);
+  if (!fp) return false;
+  trip_time_data(fp, tr);
+  double w, ymax = trip_dist_data(fp, tr, &w);
+  for (int r = 0; r < GAP_NREGIME; r++)
+    fprintf(fp, "set linetype %d lc rgb '%s'\n", r + 1, regime_color[r]);
   /* the trip's name is data: quoted for gnuplot, and no enhanced-text markup */
-  char *lab = xmalloc(strlen(tr->path) + 32);
-  sprintf(lab, "time in %s (s)", tr->path);
-  fputs("set xlabel ", fp);
+  char *lab = xmalloc(strlen(tr->path) + 64);
+  sprintf(lab, "trip %zu: %s", t + 1, tr->path);
+  fputs("set multiplot layout 3,1 title ", fp);
   gp_quote(fp, lab);
   free(lab);
-  fputs(" noenhanced\nset ylabel 'battery current (A, + discharge)'\n"
-        "plot $D using 1:2 with lines lc rgb '#000000' lw 1.2 title 'measured', "
-        "$D using 1:3 with lines lc rgb '#e6550d' title 'simulated, baseline', "
-        "$D using 1:4 with lines lc rgb '#3182bd' title 'simulated, with selected effects'\n", fp);
-  if (out_close(&o) != 0) return false;
-  return run_gnuplot(dir, "current");
+  fputs(" noenhanced\n", fp);
+  fputs("set autoscale xfix\nset xlabel 'time (min)'\nset ylabel 'battery current (A, + discharge)'\n"
+        "plot $T using 1:2 ", fp);
+  fprintf(fp, series3, 3, 4);
+  fputs("set ylabel 'SOC (%)'\nplot $T using 1:5 ", fp);
+  fprintf(fp, series3, 6, 7);
+  fprintf(fp, "set xlabel 'distance (km)'\nset ylabel 'measured - simulated current (A)'\n"
+          "set xrange [0:%.4f]\nset yrange [%.3f:%.3f]\n"
+          "set style fill transparent solid 0.25 noborder\nplot ",
+          tr->dist[tr->n - 1] / 1000 > 0 ? tr->dist[tr->n - 1] / 1000 : 1, -1.1 * ymax, 1.1 * ymax);
+  for (int r = 0; r < GAP_NREGIME; r++)
+    fprintf(fp, "$R using ($4 == %d ? $1 : 1/0):(0):($1 - %.5f):($1 + %.5f):(%.3f):(%.3f) "
+            "with boxxyerror lt %d title '%s', ", r + 1, w / 2, w / 2, -1.1 * ymax, 1.1 * ymax,
+            r + 1, regime_label[r]);
+  fputs("$R using 1:2 with lines lc rgb '#000000' lw 1 title 'residual, baseline', "
+        "$R using 1:3 with lines lc rgb '#3182bd' lw 1 title 'residual, with selected effects'\n"
+        "unset multiplot\n", fp);
+  return out_close(&o) == 0;
 }
 
-static bool plot_soc(const gap_ctx *g, const char *dir)
+static void trip_name(char *buf, size_t n, size_t t)
 {
-  size_t total = 0;
-  for (size_t t = 0; t < g->ntr; t++) total += g->tr[t].n;
-  size_t step = total / MAXPTS + 1, k = 0;
-  outfile o;
-  FILE *fp = open_script(dir, "soc", &o);
-  if (!fp) return false;
-  fputs("$D << EOD\n", fp);
-  double off = 0;
-  for (size_t t = 0; t < g->ntr; t++) {
-    const gap_trip *tr = &g->tr[t];
-    for (size_t i = 0; i < tr->n; i++) {
-      if (k++ % step) continue;
-      double m = tr->sm && tr->sm[i] == tr->sm[i] ? 100 * tr->sm[i] : NAN_D;
-      if (m == m) fprintf(fp, "%.2f %.4f %.4f %.4f\n", (off + tr->time[i] - tr->time[0]) / 60, m,
-                          100 * tr->base.soc[i], 100 * tr->fin.soc[i]);
-      else fprintf(fp, "%.2f NaN %.4f %.4f\n", (off + tr->time[i] - tr->time[0]) / 60,
-                   100 * tr->base.soc[i], 100 * tr->fin.soc[i]);
-    }
-    fputs("\n", fp);   /* a blank line breaks the lines between trips */
-    off += tr->time[tr->n - 1] - tr->time[0];
+  snprintf(buf, n, "trip-%03zu", t + 1);
+}
+
+/* All the scripts, then one gnuplot over them. */
+static bool plot_all(const gap_ctx *g, const char *dir)
+{
+  size_t n = g->ntr + 1;
+  char **names = xcalloc(n, sizeof *names);
+  bool ok = true;
+  names[0] = xmalloc(8);
+  strcpy(names[0], "share");
+  ok = plot_share(g, dir);
+  for (size_t t = 0; ok && t < g->ntr; t++) {
+    names[t + 1] = xmalloc(32);
+    trip_name(names[t + 1], 32, t);
+    ok = trip_script(g, t, dir, names[t + 1]);
   }
-  fputs("EOD\n", fp);
-  fputs("set xlabel 'time, all trips back to back (min)'\nset ylabel 'SOC (%)'\n"
-        "plot $D using 1:2 with lines lc rgb '#000000' lw 1.2 title 'measured', "
-        "$D using 1:3 with lines lc rgb '#e6550d' title 'simulated, baseline', "
-        "$D using 1:4 with lines lc rgb '#3182bd' title 'simulated, with selected effects'\n", fp);
-  if (out_close(&o) != 0) return false;
-  return run_gnuplot(dir, "soc");
+  if (ok) ok = run_gnuplot(dir, names, n);
+  for (size_t k = 0; k < n; k++) free(names[k]);
+  free(names);
+  return ok;
 }
 
 static void html_escape(FILE *fp, const char *s)
@@ -352,27 +381,39 @@ static void write_html(const gap_ctx *g, const char *dir, FILE *fp, bool *ok)
     fputs("</td></tr>\n", fp);
   }
   fputs("</table>\n", fp);
-  if (g->ntr > 1) {
-    fputs("<table><tr><th>trip</th><th>role</th><th>current RMSE (A)</th><th>with effects</th>"
-          "<th>energy error (%)</th><th>with effects</th></tr>\n", fp);
-    for (size_t t = 0; t < g->ntr; t++) {
-      const gap_trip *tr = &g->tr[t];
-      fputs("<tr><td>", fp);
-      html_escape(fp, tr->path);
-      fprintf(fp, "</td><td>%s</td><td>", tr->is_train ? "train" : "held out");
-      fmt(fp, "%.3f", tr->sum[0].rmse);
-      fputs("</td><td>", fp);
-      fmt(fp, "%.3f", tr->sum[1].rmse);
-      fputs("</td><td>", fp);
-      fmt(fp, "%+.2f", tr->sum[0].energy_pct);
-      fputs("</td><td>", fp);
-      fmt(fp, "%+.2f", tr->sum[1].energy_pct);
-      fputs("</td></tr>\n", fp);
+  fputs("<table><tr><th>trip</th><th>role</th><th>duration (min)</th><th>distance (km)</th>"
+        "<th>current RMSE (A)</th><th>with effects</th><th>energy error (%)</th>"
+        "<th>with effects</th><th>SOC end error (pp)</th><th>with effects</th></tr>\n", fp);
+  for (size_t t = 0; t < g->ntr; t++) {
+    const gap_trip *tr = &g->tr[t];
+    char name[32];
+    trip_name(name, sizeof name, t);
+    fprintf(fp, "<tr><td><a href=\"#%s\">%zu</a> ", name, t + 1);
+    html_escape(fp, tr->path);
+    fprintf(fp, "</td><td>%s</td><td>%.1f</td><td>%.2f</td><td>",
+            tr->is_train ? "train" : strcmp(g->fold_mode, "blocks") == 0 ? "blocks" : "held out",
+            (tr->time[tr->n - 1] - tr->time[0]) / 60, tr->dist[tr->n - 1] / 1000);
+    const double v[6] = { tr->sum[0].rmse, tr->sum[1].rmse, tr->sum[0].energy_pct,
+                          tr->sum[1].energy_pct, tr->sum[0].soc_end_pp, tr->sum[1].soc_end_pp };
+    for (int k = 0; k < 6; k++) {
+      if (k) fputs("</td><td>", fp);
+      fmt(fp, k < 2 ? "%.3f" : "%+.2f", v[k]);
     }
-    fputs("</table>\n", fp);
+    fputs("</td></tr>\n", fp);
   }
-  fputs("<h2>Residual over distance</h2>\n", fp);
-  *ok &= inline_svg(fp, dir, "residual");
+  fputs("</table>\n", fp);
+  const gap_accessory *ac = &g->acc;
+  fputs("<p><b>Accessory load</b>: ", fp);
+  html_escape(fp, ac->verdict);
+  fputs(" (", fp);
+  html_escape(fp, ac->why);
+  fputs("); ", fp);
+  fmt(fp, "%.3f", ac->kwh);
+  fputs(" &plusmn; ", fp);
+  fmt(fp, "%.3f", ac->sd_kwh > ac->fold_sd_kwh ? ac->sd_kwh : ac->fold_sd_kwh);
+  fputs(" kWh over the measured samples; the power balance given the logged drive: ", fp);
+  fmt(fp, "%.3f", ac->balance_kwh);
+  fputs(" kWh.</p>\n", fp);
   fputs("<h2>Error share by regime</h2>\n", fp);
   *ok &= inline_svg(fp, dir, "share");
   fputs("<table><tr><th>regime</th><th>share</th><th>95% CI</th><th>bias (A)</th>"
@@ -433,10 +474,17 @@ static void write_html(const gap_ctx *g, const char *dir, FILE *fp, bool *ok)
     fmt(fp, "%+.3f", r->energy_kwh);
     fputs("</td></tr>\n", fp);
   }
-  fputs("</table>\n<h2>Current around the worst segment</h2>\n", fp);
-  *ok &= inline_svg(fp, dir, "current");
-  fputs("<h2>SOC</h2>\n", fp);
-  *ok &= inline_svg(fp, dir, "soc");
+  fputs("</table>\n<h2>Each trip: current, SOC and the residual over distance</h2>\n"
+        "<p>Bin means over the whole trip; the residual's background is shaded by the "
+        "regime most of each bin is in.</p>\n", fp);
+  for (size_t t = 0; t < g->ntr; t++) {
+    char name[32];
+    trip_name(name, sizeof name, t);
+    fprintf(fp, "<h3 id=\"%s\">%zu ", name, t + 1);
+    html_escape(fp, g->tr[t].path);
+    fputs("</h3>\n", fp);
+    *ok &= inline_svg(fp, dir, name);
+  }
   fputs("<p>Made by <code>evsim gap --report</code>; plots by gnuplot, scripts beside this "
         "page.</p>\n</body></html>\n", fp);
 }
@@ -447,8 +495,7 @@ static void write_html(const gap_ctx *g, const char *dir, FILE *fp, bool *ok)
 int gap_report(const gap_ctx *g, const char *dir)
 {
   if (g->ntr == 0) return 1;
-  bool ok = plot_residual(g, dir) && plot_share(g, dir) && plot_current(g, dir) &&
-            plot_soc(g, dir);
+  bool ok = plot_all(g, dir);
   if (ok) {
     char *p = path_in(dir, "index.html");
     FILE *fp = fopen(p, "w");

@@ -18,13 +18,13 @@ cd $d || exit 2
 # a name with a quote and a space, and a trip name with a quote (in a plot label)
 $E gap --vehicle $V "it's a log.csv" --quiet --report "O'Brien report" 2> err.txt ||
   { echo "FAIL: --report \"O'Brien report\""; cat err.txt; fail=1; }
-if [ -s "O'Brien report/index.html" ] && [ "$(grep -o '<svg' "O'Brien report/index.html" | wc -l)" -eq 4 ]; then
-  echo "ok   --report \"O'Brien report\": index.html with 4 plots"
+if [ -s "O'Brien report/index.html" ] && [ "$(grep -o '<svg' "O'Brien report/index.html" | wc -l)" -eq 2 ]; then
+  echo "ok   --report \"O'Brien report\": index.html with 2 plots (shares, the trip)"
 else
   echo "FAIL: no complete report in \"O'Brien report\""; fail=1
 fi
-grep -q "it's a log.csv" "O'Brien report/current.svg" && echo "ok   the trip name with a quote is in the current plot's label" ||
-  { echo "FAIL: the trip name is not in current.svg"; fail=1; }
+grep -q "it's a log.csv" "O'Brien report/trip-001.svg" && echo "ok   the trip name with a quote is in the trip plot's title" ||
+  { echo "FAIL: the trip name is not in trip-001.svg"; fail=1; }
 # the issue's injection: the name is a name, and nothing runs
 name="rep'; touch INJECTED; echo '"
 $E gap --vehicle $V "it's a log.csv" --quiet --report "$name" 2> err.txt ||
