@@ -301,7 +301,7 @@ typedef struct {
   int effect;                        /* the accessory effect (first), or -1 */
   int confounder;                    /* the effect it cannot be told from, or -1 */
   double rho;                        /* and their correlation */
-  char verdict[96], why[200];        /* one line each; see gap_which.c */
+  char verdict[96], why[256];        /* one line each; see gap_which.c */
 } gap_accessory;
 
 typedef struct gap_ctx {

@@ -837,13 +837,25 @@ static void accessory(gap_ctx *g, const layout *Y, const cvs *cv, const spec *se
   double rel = fabs(ac->kwh) > 0 && sd == sd ? sd / fabs(ac->kwh) : NAN_D;
   const gap_result *r = &g->res[ac->effect];
   if (!ac->in_model && !r->held_back) {
-    /* not selected: none beyond the vehicle's, or too few data to say */
+    /* not selected: none beyond the vehicle's, or too few data to say.
+     * An estimate that does not differ from zero is no evidence of
+     * absence: "none" needs the estimate's two-sigma bound and, given the
+     * logged drive, the direct power balance both below 5 % of the
+     * battery energy; else the load may be there, unresolved (on a
+     * 6-minute winter trip: 0.096 +- 0.069 kWh against 0.446 kWh of
+     * battery energy, the heater seen at 4.7 kW at standstill). */
+    double small = 0.05 * fabs(g->sum0.e_meas_kwh);
+    bool none = sd == sd && sd > 0 && fabs(ac->kwh) + 2 * sd <= small &&
+                (!ac->cond || fabs(ac->balance_kwh) <= small);
     snprintf(ac->verdict, sizeof ac->verdict, "%s",
-             fabs(ac->kwh) <= 2 * sd ? "no accessory load beyond the vehicle's"
-                                     : "too little data to establish the accessory load");
-    snprintf(ac->why, sizeof ac->why, "the best accessory effect, %s, would add %.3f +- %.3f kWh, "
-             "but its held-out BIC change is %+.1f (selection needs below %.0f)",
-             gap_effects[ac->effect].name, ac->kwh, sd, r->dbic, -g->bic_min);
+             none ? "no accessory load beyond the vehicle's (under 5 % of the battery energy)"
+                  : "too little data to establish the accessory load");
+    char bal[64] = "";
+    if (ac->cond) snprintf(bal, sizeof bal, "the power balance %.3f kWh, ", ac->balance_kwh);
+    snprintf(ac->why, sizeof ac->why, "the best accessory effect, %s, would add %.3f +- %.3f kWh "
+             "(%sthe battery energy %.3f kWh), but its held-out BIC change is %+.1f (selection "
+             "needs below %.0f)", gap_effects[ac->effect].name, ac->kwh, sd, bal,
+             g->sum0.e_meas_kwh, r->dbic, -g->bic_min);
   } else if (!ac->in_model) {
     snprintf(ac->verdict, sizeof ac->verdict, "%s",
              "an accessory load is seen, but not added to the model");

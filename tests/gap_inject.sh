@@ -111,4 +111,16 @@ $GAP_EVSIM synth --vehicle $GAP_VEH --effect none --noise-a 2 --noise-v 0.3 --se
 sel=$(gap_selected $d/clean.json | tr '\n' ' ')
 echo "clean log: selected: [${sel}]"
 [ -z "$sel" ] || { echo "FAIL clean: selected $sel"; fail=1; }
+v=$(gap_verdict $d/clean.json)
+echo "clean log: accessory verdict: $v"
+case $v in "no accessory load beyond the vehicle's"*) ;; *) echo "FAIL clean: the verdict is not 'none'"; fail=1 ;; esac
+# the base trip cut to 150 s, with 600 W added and 80 A of noise: the load
+# is there, too few data resolve it (the estimate is within two standard
+# errors of zero), and gap must not say there is none (it did)
+awk -F, 'NR == 1 || $1 <= 150' $d/base.csv > $d/short.csv
+$GAP_EVSIM synth --vehicle $GAP_VEH --effect aux_load=600 --noise-a 80 --noise-v 0.3 --seed 9 \
+  $d/short.csv -o $d/short_acc.csv && $GAP_EVSIM gap --vehicle $GAP_VEH $d/short_acc.csv --json $d/short.json --quiet || fail=1
+v=$(gap_verdict $d/short.json)
+echo "150 s, 600 W, 80 A noise: accessory verdict: $v ($(gap_accessory $d/short.json energy_kwh) +- $(gap_accessory $d/short.json sd_kwh) kWh)"
+case $v in "no accessory load"*) echo "FAIL short: a load that is there called none"; fail=1 ;; esac
 exit $fail

@@ -5,7 +5,9 @@
 # tum-i3 --map aux_w=); gap's accessory statement must come within 15 %
 # of the withheld heating + A/C energy on at least 80 % of the trips, and
 # on every trip the battery energy error after the selected effects must
-# be no worse in magnitude than before.  Nothing here is tuned per trip,
+# be no worse in magnitude than before; where the estimate is out of 15 %,
+# the verdict must not be a confident one ("separated from the road load",
+# "no accessory load").  Nothing here is tuned per trip,
 # and gap never sees the withheld channel.  Prints the README's table
 # (markdown) with the totals; `sh tests/gap_tum_single.sh` reproduces it.
 cd "$(dirname "$0")/.." || exit 2
@@ -36,15 +38,20 @@ for f in $S/TripB*.csv; do
     worse = (e1 < 0 ? -e1 : e1) > (e0 < 0 ? -e0 : e0) + 0.005
     printf "| %s | %.1f | %.3f | %.3f | %.3f | %.2f%s | %s | %.3f | %+.1f -> %+.1f %%%s | %s |\n",
       b, m / 60, w, e, s, r, ok ? "" : " (out)", verdict, bal, e0, e1, worse ? " (WORSE)" : "", sel
-    print b, ok, worse > "/dev/stderr" }' 2>> $d/verdicts
+    # a confident verdict (separated, or none) on an estimate out of 15 %
+    conf = verdict ~ /^(separated|no accessory load)/ && !ok
+    print b, ok, worse, conf > "/dev/stderr" }' 2>> $d/verdicts
 done
 n=$(wc -l < $d/verdicts)
 ok=$(awk '$2 == 1' $d/verdicts | wc -l)
 worse=$(awk '$3 == 1' $d/verdicts | wc -l)
+wrong=$(awk '$4 == 1 { printf "%s ", $1 }' $d/verdicts)
 echo
 echo "single winter trips, heating withheld: the accessory estimate within 15 % on $ok of $n;" \
      "energy error worse after the selected effects on $worse"
 [ "$n" -eq 19 ] || { echo "FAIL: $n of the 19 winter trips analysed"; fail=1; }
 [ $((ok * 5)) -ge $((n * 4)) ] || { echo "FAIL: within 15 % on fewer than 80 % of the trips"; fail=1; }
 [ "$worse" -eq 0 ] || { echo "FAIL: the energy error got worse on $worse trip(s)"; fail=1; }
+# where the estimate is off, gap must have said it cannot be sure
+[ -z "$wrong" ] || { echo "FAIL: a confident verdict on an estimate out of 15 %: $wrong"; fail=1; }
 exit $fail
