@@ -843,10 +843,12 @@ static void accessory(gap_ctx *g, const layout *Y, const cvs *cv, const spec *se
      * logged drive, the direct power balance both below 5 % of the
      * battery energy; else the load may be there, unresolved (on a
      * 6-minute winter trip: 0.096 +- 0.069 kWh against 0.446 kWh of
-     * battery energy, the heater seen at 4.7 kW at standstill). */
+     * battery energy, the heater seen at 4.7 kW at standstill).  An
+     * estimate held at its bound has no standard error: the balance
+     * alone decides, where there is one. */
     double small = 0.05 * fabs(g->sum0.e_meas_kwh);
-    bool none = sd == sd && sd > 0 && fabs(ac->kwh) + 2 * sd <= small &&
-                (!ac->cond || fabs(ac->balance_kwh) <= small);
+    bool bounded = sd == sd && sd > 0 ? fabs(ac->kwh) + 2 * sd <= small : ac->cond;
+    bool none = bounded && (!ac->cond || fabs(ac->balance_kwh) <= small);
     snprintf(ac->verdict, sizeof ac->verdict, "%s",
              none ? "no accessory load beyond the vehicle's (under 5 % of the battery energy)"
                   : "too little data to establish the accessory load");
