@@ -10,6 +10,8 @@
 # "no accessory load").  Nothing here is tuned per trip,
 # and gap never sees the withheld channel.  Prints the README's table
 # (markdown) with the totals; `sh tests/gap_tum_single.sh` reproduces it.
+# GAP_EXTRA passes more gap options (GAP_EXTRA='--fold-seed 2': another
+# deal of the blocks to the folds).
 cd "$(dirname "$0")/.." || exit 2
 . tests/gap/lib.sh
 S=../shared/data/tum-bmw-i3
@@ -22,7 +24,7 @@ echo "| trip | min | withheld kWh | gap's estimate kWh | +- sd | ratio | verdict
 echo "|---|---|---|---|---|---|---|---|---|---|"
 for f in $S/TripB*.csv; do
   b=$(basename $f .csv)
-  $GAP_EVSIM gap --vehicle $V --format tum-i3 --map aux_w= $f --json $d/$b.json --quiet 2> $d/$b.err ||
+  $GAP_EVSIM gap --vehicle $V --format tum-i3 --map aux_w= $f --json $d/$b.json --quiet ${GAP_EXTRA:-} 2> $d/$b.err ||
     { echo "FAIL $b: gap failed"; sed 's/^/    /' $d/$b.err; fail=1; continue; }
   w=$(gap_withheld $f $d/$b.err)
   est=$(gap_accessory $d/$b.json energy_kwh)
