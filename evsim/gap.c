@@ -49,8 +49,11 @@ static void usage(FILE *fp)
         "                     drive side from the battery side: the torque is scored, and\n"
         "                     the battery power is simulated from the logged drive)\n"
         "  --json OUT.json    every figure as JSON (the schema is the README's)\n"
-        "  --report DIR       a self-contained HTML page with SVG plots (needs gnuplot)\n"
-        "  --progress         progress on stderr (the default when stderr is a terminal)\n"
+        "  --report DIR       a self-contained HTML page with SVG plots (needs gnuplot):\n"
+        "                     the tables, and each trip's current, SOC and residual over\n"
+        "                     the whole trip, before and after the selected effects\n"
+        "  --progress         progress on stderr (the default when stderr is a terminal):\n"
+        "                     the trip being read, the effect being fitted, the time left\n"
         "  --quiet            no text report on stdout (errors, warnings and notes stay)\n"
         "effects (NAME=V[:V2] in synth, NAME in --effects and --force):\n", fp);
   gap_effect_names(fp, "  ");
