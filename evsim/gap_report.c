@@ -70,11 +70,11 @@ static void show_log(const char *dir, const char *name)
 
 /* Runs one gnuplot on the scripts DIR/NAMES[k].gp (written by the caller;
  * each begins with a reset) with DIR as its working directory and its
- * output in DIR/NAMES[0].log: fork and exec, no shell, so a directory name
+ * output in DIR/gnuplot.log: fork and exec, no shell, so a directory name
  * is only ever a name.  True on success. */
 static bool run_gnuplot(const char *dir, char *const *names, size_t n)
 {
-  const char *name = names[0];
+  const char *name = "gnuplot";
   char log[256];
   snprintf(log, sizeof log, "%s.log", name);
   char **argv = xmalloc((n + 2) * sizeof *argv);
