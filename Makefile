@@ -179,7 +179,7 @@ firmware: $(B)/fclc
 EVSIM_SRC = evsim/main.c evsim/util.c evsim/json.c evsim/trip.c evsim/signal.c \
             evsim/vehicle_ini.c evsim/setup.c evsim/sim.c evsim/fis.c evsim/rulestats.c evsim/report.c evsim/fit.c \
             evsim/tune.c
-EVSIM_SRC += evsim/gap.c evsim/gap_data.c evsim/gap_where.c evsim/gap_which.c evsim/gap_out.c \
+EVSIM_SRC += evsim/gap.c evsim/gap_data.c evsim/gap_where.c evsim/gap_lin.c evsim/gap_which.c evsim/gap_out.c \
              evsim/gap_report.c evsim/gap_stats.c evsim/effects.c evsim/synth.c
 EVSIM_SRC += evsim/lint.c evsim/fitmotor.c
 EVSIM_OBJ = $(EVSIM_SRC:%.c=$(B)/obj/%.o)
@@ -363,6 +363,11 @@ $(B)/lint_test: $(B)/obj/tests/unit/lint_test.o $(B)/obj/evsim/lint.o $(B)/obj/e
 bench: bench-gap
 bench-gap: $(B)/evsim
 	sh tests/gap/bench.sh
+# bench-gap-tum: gap against run on 10 h of the shared i3 logs (skips without ../shared).
+.PHONY: bench-gap-tum
+bench: bench-gap-tum
+bench-gap-tum: $(B)/evsim
+	@sh tests/gap/bench_tum.sh || [ $$? -eq 77 ]
 
 # make check: every tests/*.sh, CHECK_JOBS at a time, a line each, the logs
 # of failures at the end (tests/run.sh; logs in build/tests/).  CI=true makes

@@ -4,7 +4,7 @@
 # aux_temperature twice: steady, and with a cabin warm-up)
 # into a 30 min synthetic trip; `evsim gap`, not told which, must rank it
 # first (or its collinear group first), select it, recover its parameter
-# within 20 % (of the change from neutral, for scales and the capacity),
+# within 5 % (of the change from neutral, for scales and the capacity),
 # and shrink the held-out error (current RMSE; SOC RMSE for capacity).
 # Then two effects at once, and a clean log that must select nothing.
 cd "$(dirname "$0")/.." || exit 2
@@ -40,7 +40,7 @@ while read -r spec key neutral which; do
   fi
   verdict=$(awk -v g="$got" -v v="$val" -v z="$neutral" -v b="$b" -v a="$a" 'BEGIN {
     err = (g - v) / (v - z); if (err < 0) err = -err
-    r = (err <= 0.2) ? "ok" : "param"
+    r = (err <= 0.05) ? "ok" : "param"
     if (!(a < b)) r = r "+noshrink"
     printf "%s %.1f", r, 100 * err }')
   echo "$name: injected $val, top $top, fitted $key=$got (error ${verdict#* } %), held-out $b -> $a"
@@ -111,4 +111,16 @@ $GAP_EVSIM synth --vehicle $GAP_VEH --effect none --noise-a 2 --noise-v 0.3 --se
 sel=$(gap_selected $d/clean.json | tr '\n' ' ')
 echo "clean log: selected: [${sel}]"
 [ -z "$sel" ] || { echo "FAIL clean: selected $sel"; fail=1; }
+v=$(gap_verdict $d/clean.json)
+echo "clean log: accessory verdict: $v"
+case $v in "no accessory load beyond the vehicle's"*) ;; *) echo "FAIL clean: the verdict is not 'none'"; fail=1 ;; esac
+# the base trip cut to 150 s, with 600 W added and 80 A of noise: the load
+# is there, too few data resolve it (the estimate is within two standard
+# errors of zero), and gap must not say there is none (it did)
+awk -F, 'NR == 1 || $1 <= 150' $d/base.csv > $d/short.csv
+$GAP_EVSIM synth --vehicle $GAP_VEH --effect aux_load=600 --noise-a 80 --noise-v 0.3 --seed 9 \
+  $d/short.csv -o $d/short_acc.csv && $GAP_EVSIM gap --vehicle $GAP_VEH $d/short_acc.csv --json $d/short.json --quiet || fail=1
+v=$(gap_verdict $d/short.json)
+echo "150 s, 600 W, 80 A noise: accessory verdict: $v ($(gap_accessory $d/short.json energy_kwh) +- $(gap_accessory $d/short.json sd_kwh) kWh)"
+case $v in "no accessory load"*) echo "FAIL short: a load that is there called none"; fail=1 ;; esac
 exit $fail
