@@ -149,8 +149,10 @@ EVSIM_SRC = evsim/main.c evsim/util.c evsim/json.c evsim/trip.c evsim/signal.c \
 EVSIM_SRC += evsim/gap.c evsim/gap_data.c evsim/gap_where.c evsim/gap_which.c evsim/gap_out.c \
              evsim/gap_report.c evsim/gap_stats.c evsim/effects.c evsim/synth.c
 EVSIM_SRC += evsim/lint.c evsim/fitmotor.c
+# fleets: SUMO's fcd-output (fcd.c, expat), JSON lines, batch, summary (jansson)
+EVSIM_SRC += evsim/fcd.c evsim/fleet.c evsim/batch.c evsim/summary.c evsim/jsonl.c
 EVSIM_OBJ = $(EVSIM_SRC:%.c=$(B)/obj/%.o)
-EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lm
+EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lexpat -ljansson -lm
 
 # evsim links fclc's front end (--fis F.fcl; and fileio.c, its output
 # files) from build/libfclc.a, and the runtime's fz_eval with it.
@@ -178,12 +180,12 @@ $(B)/evsim: $(EVSIM_OBJ) $(EVSIM_FLMRB_OBJ) $(RUNTIME_EV_OBJ) $(FCLC_LIB)
 # (--regen full only: the beta source would pull in fclc's loader; a stub
 # stands in for it.)
 EVSIM_FUZZ_SRC = evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c evsim/setup.c \
-                 evsim/sim.c fclc/fileio.c $(RUNTIME_EV_SRC)
+                 evsim/sim.c evsim/fcd.c fclc/fileio.c $(RUNTIME_EV_SRC)
 $(B)/fuzz/evsim_%: tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) evsim/evsim.h runtime/ev.h \
                    runtime/ev_trip.h runtime/ev_eq.h
 	@mkdir -p $(B)/fuzz
 	$(FUZZ_CC) $(FUZZ_FLAGS) -Ievsim -DFUZZ_$$(echo $* | tr a-z A-Z) -o $@ \
-	    tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) -linih -lcsv -lm
+	    tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) -linih -lcsv -lexpat -lm
 .PHONY: fuzz-evsim
 fuzz: fuzz-evsim
 fuzz-evsim: $(B)/fuzz/evsim_trip $(B)/fuzz/evsim_ini $(B)/fuzz/evsim_map
@@ -226,8 +228,8 @@ bench-evsim: $(B)/evsim $(B)/bench/trip112km_10hz.csv
 # (tests/fcd_unit.sh, tests/fcd_files.sh) and reads SUMO's own output
 # (tests/sumo_scenario.sh); bench-fcd times it on a generated 1 GB file;
 # `make sumo-demo` runs the scenario of examples/sumo/.
-FCD_OBJ = $(B)/obj/evsim/fcd.o $(B)/obj/evsim/util.o
-FCD_LIBS = -lexpat -lm
+FCD_OBJ = $(B)/obj/evsim/fcd.o $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o
+FCD_LIBS = -lexpat -lcsv -lm
 TEST_BINS += $(B)/fcd_test
 $(B)/obj/tests/unit/fcd_test.o: CPPFLAGS += -Ievsim
 $(B)/fcd_test: $(B)/obj/tests/unit/fcd_test.o $(FCD_OBJ) $(FCLC_LIB)
@@ -281,8 +283,8 @@ $(B)/fclc_jfl_test: $(B)/obj/tests/unit/fclc_jfl_test.o $(FCLC_LIB)
 TEST_BINS += $(B)/evsim_signal_test
 $(B)/obj/tests/unit/evsim_signal_test.o: CPPFLAGS += -Ievsim
 $(B)/evsim_signal_test: $(B)/obj/tests/unit/evsim_signal_test.o $(B)/obj/evsim/signal.o \
-                        $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o $(FCLC_LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ -lcsv -lm
+                        $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o $(B)/obj/evsim/fcd.o $(FCLC_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ -lcsv -lexpat -lm
 
 # evsim: the line reader and JSON numbers (tests/evsim_util.sh).
 TEST_BINS += $(B)/evsim_util_test
@@ -303,8 +305,9 @@ $(B)/gap_test: $(B)/obj/tests/unit/gap_test.o $(B)/obj/evsim/gap_stats.o $(B)/ob
 TEST_BINS += $(B)/lint_test
 $(B)/obj/tests/unit/lint_test.o: CPPFLAGS += -Ievsim
 $(B)/lint_test: $(B)/obj/tests/unit/lint_test.o $(B)/obj/evsim/lint.o $(B)/obj/evsim/util.o \
-                $(B)/obj/evsim/trip.o $(B)/obj/evsim/vehicle_ini.o $(RUNTIME_EV_OBJ) $(FCLC_LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lm
+                $(B)/obj/evsim/trip.o $(B)/obj/evsim/fcd.o $(B)/obj/evsim/vehicle_ini.o \
+                $(RUNTIME_EV_OBJ) $(FCLC_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lexpat -lm
 
 .PHONY: bench-gap
 bench: bench-gap

@@ -55,6 +55,11 @@ void diag_error(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(
 void diag_warning(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(3, 4);
 void diag_note(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(3, 4);
 int diag_count(void);             /* errors so far */
+/* The first error since diag_mark() (NULL: none) and the last error, as
+ * printed: what a trip's JSON error line says (fleet.c). */
+void diag_mark(void);
+const char *diag_first_error(void);
+const char *diag_last_error(void);
 /* Where diagnostics go (stderr by default; NULL: nowhere, for the fuzz
  * targets, which feed millions of bad inputs). */
 void diag_set_output(FILE *fp);
@@ -143,7 +148,8 @@ extern const channel_kind channel_kinds[CH_COUNT];
 /* Input layouts.  X(enum, --format name) */
 #define TRIP_FORMATS(X) \
   X(CANONICAL, "canonical") \
-  X(TUM_I3, "tum-i3")
+  X(TUM_I3, "tum-i3") \
+  X(SUMO_FCD, "sumo-fcd")   /* SUMO's fcd-output XML, a trip per vehicle (fleet.c) */
 
 typedef enum {
 #define X(e, name) FMT_##e,
@@ -164,7 +170,12 @@ typedef struct {
   double *ch[CH_COUNT]; /* NULL when the log has no such column          */
   size_t nmissing[CH_COUNT]; /* empty MEAS fields (stored as NaN)         */
   long *line;           /* source line of each sample                    */
-  /* derived by signal.c */
+  /* a vehicle's trip from SUMO's fcd-output (fleet.c); NULL for a log:
+   * its id and vType, and how its trip ended (fcd.h: left, end, error) */
+  char *vid, *vtype;
+  const char *vend;
+  /* derived by signal.c (accel is kept when the reader gave it: SUMO's
+   * own acceleration, so only jerk is differentiated) */
   double *dist_m, *accel, *jerk, *grade;
   size_t grade_clamped, elev_steps;
 } trip;
@@ -243,6 +254,8 @@ typedef struct {
   FILE *fp;
   int depth;
   json_level level[JSON_MAX_DEPTH];
+  bool compact;   /* every container inline: a document on one line (JSON
+                     Lines); json_begin clears it */
 } json_writer;
 void json_begin(json_writer *w, FILE *fp);
 /* key: the member's name in an object, NULL in an array or at the top */
@@ -433,9 +446,81 @@ void report_text(FILE *fp, const trip *t, const vehicle *veh, const run_totals *
  * whole object on one line) */
 void report_json(json_writer *w, const trip *t, const vehicle *veh, const run_totals *r,
                  const char *beta_name, bool block);
+/* Its members, into an object the caller opened (fleet.c adds by_regen) */
+void report_json_members(json_writer *w, const trip *t, const vehicle *veh, const run_totals *r,
+                         const char *beta_name);
 void report_compare(FILE *fp, const trip *t, const vehicle *veh,
                     const run_totals *full, const run_totals *fuzzy);
 void report_samples(FILE *fp, const sample *s, size_t n);
+
+/* ------------------------------------------------------------ fcd.c */
+/* SUMO's fcd-output XML as trips (fcd.h is the reader).  Under --format
+ * sumo-fcd an input is FILE (every vehicle's trip), FILE#ID (vehicle ID's
+ * first trip) or FILE#ID@K (its K-th); a path that exists is a FILE. */
+/* trip_read under --format sumo-fcd: the one trip PATH names (FILE#ID, or
+ * a file of one trip).  false after a message. */
+bool fcd_read_trip(trip *t, const char *path, const trip_options *opt);
+/* Is path a whole fcd file (every vehicle's trip) under opt? */
+bool fcd_whole_file(const char *path, const trip_options *opt);
+/* The file part of FILE#ID[@K] (freshly allocated). */
+char *fcd_file_of(const char *path);
+/* The reader's trip f as t, its arrays taken over (f is freed); check:
+ * the --max-gap test (false after an error; not for a trip the file's
+ * error cut short, which is reported as such). */
+struct fcd_trip_s;
+bool fcd_take_trip(trip *t, struct fcd_trip_s *f, const char *file, const trip_options *o,
+                   bool check);
+
+/* ------------------------------------------------------------ fleet.c */
+/* Many trips at once (see fleet.c): SUMO's fcd-output as trips, one JSON
+ * line per trip, the fleet summary.  Under --format sumo-fcd, FILE is
+ * every vehicle's trip, FILE#ID vehicle ID's, FILE#ID@K its K-th. */
+/* Each trip of an input, read and derived with the setup's options (as
+ * trip_setup_load): a log or FILE#ID is one; a whole fcd file is every
+ * vehicle's, streamed as the reader hands them over.  fn owns t (it must
+ * trip_free it); err is NULL, or the trip's first error as printed (t then
+ * holds what is known: path, vehicle, samples read).  fn returning false
+ * stops.  true when every trip was read without an error. */
+typedef bool (*fleet_trip_fn)(void *ctx, const char *input, trip *t, const char *err);
+bool fleet_each(const char *path, const trip_setup *s, const vehicle *veh, fleet_trip_fn fn,
+                void *ctx);
+
+/* Totals over trips (vehicle-hours, km, kWh) under the trips' own --regen,
+ * and under fuzzy, full and none for those simulated with FLEET_BY_REGEN:
+ * kwh and by[k] hold battery supplied, recovered, total. */
+/* A trip under fuzzy, full and none (FLEET_BY_REGEN): battery supplied,
+ * recovered, total kWh and the final SOC % of each. */
+typedef struct {
+  double r[3][4];
+} fleet_by;
+typedef struct {
+  size_t trips, failed, samples, n_by;
+  double hours, km, kwh[3], by[3][3];
+} fleet_sum;
+void fleet_sum_add(fleet_sum *f, size_t samples, double duration_s, double km, double supplied,
+                   double recovered, double total, const fleet_by *by);
+void fleet_sum_text(FILE *fp, const fleet_sum *f, const char *regen);
+void fleet_sum_json(json_writer *w, const char *key, const fleet_sum *f);
+
+enum { FLEET_BY_REGEN = 1 };   /* also simulate under fuzzy, full and none */
+/* Every trip of an input, each one JSON line on fp (run --json-lines and
+ * batch alike; sum may be NULL); 0, or 1 when any trip failed (it has an
+ * error line). */
+int fleet_lines(const sim_model *m, const trip_setup *s, const char *path, unsigned flags,
+                FILE *fp, fleet_sum *sum);
+/* The same as a table, one row per trip (run's text for an fcd file). */
+int fleet_table(const sim_model *m, const trip_setup *s, const char *path, unsigned flags,
+                FILE *fp, fleet_sum *sum);
+/* A trip's JSON line: run's record on one line (+ by_regen when by). */
+void fleet_run_line(FILE *fp, const sim_model *m, const trip *t, const run_totals *tot,
+                    const fleet_by *by);
+/* A failed trip's line: {"trip", ["vehicle_id", ...,] "error"} */
+void fleet_error_line(FILE *fp, const char *input, const trip *t, const char *err);
+
+/* ------------------------------------------------------------ batch.c */
+int cmd_batch(int argc, char **argv);
+/* ------------------------------------------------------------ summary.c */
+int cmd_summary(int argc, char **argv);
 
 /* ------------------------------------------------------------ fit.c */
 int cmd_fit_battery(int argc, char **argv);

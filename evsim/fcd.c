@@ -522,6 +522,146 @@ static void XMLCALL on_end(void *ud, const XML_Char *name) {
     r->root_closed = true;
 }
 
+/* ---- evsim trips (evsim.h): FILE, FILE#ID, FILE#ID@K ---------------------------------------- */
+
+typedef struct {
+  char *file, *id; /* id NULL: the whole file                              */
+  long k;          /* the K-th trip of id, from 1                          */
+} selection;
+
+/* A path that exists is a file, whatever it holds; otherwise the part
+ * after its last '#' is a vehicle id, and a trailing @K (digits) a count. */
+static void sel_parse(const char *path, selection *s) {
+  struct stat sb;
+  const char *h = strrchr(path, '#');
+  memset(s, 0, sizeof *s);
+  s->k = 1;
+  if (!h || h == path || strcmp(path, "-") == 0 || stat(path, &sb) == 0) {
+    s->file = xstrdup(path);
+    return;
+  }
+  s->file = xmalloc((size_t)(h - path) + 1);
+  memcpy(s->file, path, (size_t)(h - path));
+  s->file[h - path] = '\0';
+  s->id = xstrdup(h + 1);
+  char *at = strrchr(s->id, '@');
+  if (at && at[1] && strspn(at + 1, "0123456789") == strlen(at + 1)) {
+    s->k = strtol(at + 1, NULL, 10);
+    *at = '\0';
+    if (s->k < 1)
+      s->k = 1;
+  }
+}
+
+static void sel_free(selection *s) {
+  free(s->file);
+  free(s->id);
+}
+
+bool fcd_whole_file(const char *path, const trip_options *opt) {
+  selection s;
+  bool whole;
+  if (opt->format != FMT_SUMO_FCD)
+    return false;
+  sel_parse(path, &s);
+  whole = s.id == NULL;
+  sel_free(&s);
+  return whole;
+}
+
+char *fcd_file_of(const char *path) {
+  selection s;
+  char *f;
+  sel_parse(path, &s);
+  f = s.file;
+  free(s.id);
+  return f;
+}
+
+/* ---- an fcd trip as a trip ------------------------------------------- */
+
+bool fcd_take_trip(trip *t, fcd_trip *f, const char *file, const trip_options *o, bool check) {
+  memset(t, 0, sizeof *t);
+  t->path = xstrdup(file);
+  t->vid = f->id, t->vtype = f->type, t->vend = fcd_end_name[f->end];
+  t->n = f->n;
+  t->ch[CH_TIME] = f->time_s, t->ch[CH_SPEED] = f->speed_kmh;
+  t->ch[CH_GRADE] = f->grade_pct, t->ch[CH_ELEV] = f->elevation_m;
+  t->accel = f->accel_ms2;
+  t->line = f->line;
+  memset(f, 0, sizeof *f);
+  fcd_trip_free(f);
+  for (size_t i = 1; check && i < t->n; i++) {
+    double dt = t->ch[CH_TIME][i] - t->ch[CH_TIME][i - 1];
+    if (dt > o->max_gap_s) {
+      diag_error(t->path, t->line[i], "vehicle '%s': a time step of %g s, longer than --max-gap "
+                 "%g s", t->vid, dt, o->max_gap_s);
+      return false;
+    }
+  }
+  return true;
+}
+
+/* ---- one trip of a file (trip_read) ---------------------------------- */
+
+typedef struct {
+  const selection *sel;
+  long seen;
+  fcd_trip *got;
+  bool more;
+} one_ctx;
+
+static bool one_trip(void *ctx, fcd_trip *f) {
+  one_ctx *c = ctx;
+  if (c->sel->id) {
+    if (strcmp(f->id, c->sel->id) != 0 || ++c->seen < c->sel->k) {
+      fcd_trip_free(f);
+      return true;
+    }
+    c->got = f;
+    return false; /* found: the rest of the file is not read */
+  }
+  if (c->got) {
+    c->more = true;
+    fcd_trip_free(f);
+    return false;
+  }
+  c->got = f;
+  return true;
+}
+
+bool fcd_read_trip(trip *t, const char *path, const trip_options *opt) {
+  selection sel;
+  one_ctx c = {&sel, 0, NULL, false};
+  fcd_options fo = {one_trip, &c, true};
+  int e0 = diag_count();
+  bool ok;
+  sel_parse(path, &sel);
+  fcd_read(sel.file, &fo, NULL);
+  memset(t, 0, sizeof *t);
+  ok = diag_count() == e0;
+  if (ok && c.more)
+    diag_error(sel.file, 0, "holds more than one trip: name one as %s#ID (vehicle ID's trip; "
+               "#ID@K its K-th), or give the whole file to evsim run, which takes every one",
+               sel.file);
+  else if (ok && !c.got && sel.id && c.seen)
+    diag_error(sel.file, 0, "vehicle '%s' has %ld trip%s, not %ld", sel.id, c.seen,
+               c.seen == 1 ? "" : "s", sel.k);
+  else if (ok && !c.got && sel.id)
+    diag_error(sel.file, 0, "no vehicle '%s' in the file", sel.id);
+  else if (ok && !c.got)
+    diag_error(sel.file, 0, "no vehicle in the file");
+  ok = diag_count() == e0 && c.got;
+  if (ok)
+    ok = fcd_take_trip(t, c.got, sel.file, opt, true);
+  else if (c.got)
+    fcd_trip_free(c.got);
+  if (!ok)
+    trip_free(t);
+  sel_free(&sel);
+  return ok;
+}
+
 /* ---- the read loop --------------------------------------------------- */
 
 static void xml_error(reader *r, bool at_eof) {

@@ -71,7 +71,7 @@ extern const char *const fcd_road_name[FCD_ROAD_COUNT];
 /* One vehicle's trip, in evsim's canonical units.  The callback owns it:
  * it frees it with fcd_trip_free, and may keep it or take its arrays
  * (setting the pointers to NULL) first.  Arrays are exactly n long. */
-typedef struct {
+typedef struct fcd_trip_s {
   char *id;              /* the vehicle's id                              */
   char *type;            /* its vType ("" when the file has no type)      */
   size_t n;              /* samples, >= 1                                 */

@@ -20,7 +20,8 @@ static void usage(FILE *fp)
 {
   fputs("usage: evsim gap --vehicle V.ini [trip options] TRIPS... [--train TRIPS...]\n"
         "                 [--effects NAME,...] [--force NAME,...] [--json OUT.json]\n"
-        "                 [--report DIR] [--fit-voltage] [--no-torque] [--bic-min X] [--quiet]\n"
+        "                 [--report DIR] [--json-lines] [--per-trip] [--fit-voltage]\n"
+        "                 [--no-torque] [--bic-min X] [--quiet]\n"
         "Where the simulation departs from logs that measured the battery current, which\n"
         "unmodelled effect causes it, and how far the held-out error shrinks once it is in\n"
         "the model (README: evsim gap).  The held-out data are other trips (those after\n"
@@ -36,6 +37,10 @@ static void usage(FILE *fp)
         "                     sees only the drive side, so it separates a road-load loss\n"
         "                     from an accessory load)\n"
         "  --json OUT.json    every figure as JSON (the schema is the README's)\n"
+        "  --json-lines       the same JSON on one line on stdout, no text report; a\n"
+        "                     failure is a line {\"trip\", \"error\"} (for GNU parallel)\n"
+        "  --per-trip         each trip analysed on its own, one JSON line each (a fleet:\n"
+        "                     evsim batch --command gap, evsim summary; README: Fleets)\n"
         "  --report DIR       a self-contained HTML page with SVG plots (needs gnuplot)\n"
         "  --quiet            no text report on stdout (errors, warnings and notes stay)\n"
         "effects (NAME=V[:V2] in synth, NAME in --effects and --force):\n", fp);
@@ -69,7 +74,9 @@ static bool effect_list(const char *list, const char *opt, bool *set)
   return ok;
 }
 
-int cmd_gap(int argc, char **argv)
+int cmd_gap(int argc, char **argv) { return gap_command(argc, argv, stdout, false); }
+
+int gap_command(int argc, char **argv, FILE *lines, bool check_only)
 {
   gap_options o;
   memset(&o, 0, sizeof o);
@@ -95,6 +102,8 @@ int cmd_gap(int argc, char **argv)
     else if (strcmp(a, "--effects") == 0 && more) o.effects = argv[++i];
     else if (strcmp(a, "--force") == 0 && more) o.force = argv[++i];
     else if (strcmp(a, "--quiet") == 0) o.quiet = true;
+    else if (strcmp(a, "--json-lines") == 0) o.lines = lines, o.quiet = true;
+    else if (strcmp(a, "--per-trip") == 0) o.per_trip = true, o.lines = lines, o.quiet = true;
     else if (strcmp(a, "--fit-voltage") == 0) o.fit_voltage = true;
     else if (strcmp(a, "--no-torque") == 0) o.no_torque = true;
     else if (strcmp(a, "--bic-min") == 0 && more) {
@@ -113,11 +122,19 @@ int cmd_gap(int argc, char **argv)
     }
   }
   if (!trip_setup_done(&o.s, true)) goto out;
+  if (o.per_trip && (in_train || o.report || o.json)) {
+    rc = usage_error("gap", "--per-trip goes without --train, --report and --json");
+    goto out;
+  }
+  if (check_only) { rc = 0; goto out; }   /* evsim batch --command gap */
   if (np == 0) {
     rc = usage_error("gap", "gap needs --vehicle and at least one trip");
     goto out;
   }
-  rc = gap_run(&o, paths, train, np);
+  diag_mark();
+  rc = o.per_trip ? fleet_gap_per_trip(&o, paths, np) : gap_run(&o, paths, train, np);
+  if (rc == 1 && o.lines && !o.per_trip)   /* one line in, one line out */
+    fleet_error_line(o.lines, np == 1 ? paths[0] : NULL, NULL, diag_first_error());
 out:
   free(paths);
   free(train);
@@ -188,7 +205,8 @@ static int gap_analyse(gap_ctx *g, const gap_options *o)
     fclc_output_discard(&outs);
     return 1;
   }
-  if (fp) gap_write_json(g, fp);
+  if (fp) gap_write_json(g, fp, false);
+  if (o->lines) gap_write_json(g, o->lines, true);
   if (fclc_output_commit(&outs) != 0) {
     diag_error(NULL, 0, "%s", outs.msg);
     return 1;

@@ -283,7 +283,7 @@ void gap_which(gap_ctx *g);
 
 /* ---------------------------------------- gap_out.c */
 void gap_write_text(const gap_ctx *g, FILE *fp);
-void gap_write_json(const gap_ctx *g, FILE *fp);
+void gap_write_json(const gap_ctx *g, FILE *fp, bool one_line);
 double gap_shrink_pct(const gap_result *r);
 
 /* ---------------------------------------- gap_report.c */
@@ -296,8 +296,16 @@ typedef struct {
   const char *effects, *force, *json, *report;
   bool quiet, fit_voltage, no_torque;
   double bic_min;                  /* held-out BIC drop needed to select   */
+  FILE *lines;                     /* --json-lines, --per-trip: JSON lines here */
+  bool per_trip;                   /* --per-trip: each trip its own analysis */
 } gap_options;
 int gap_run(const gap_options *o, const char **paths, const bool *train, size_t np);
+/* cmd_gap writing its JSON lines to `lines`; check_only: parse the options,
+ * run nothing (0: they are good) (evsim batch --command gap). */
+int gap_command(int argc, char **argv, FILE *lines, bool check_only);
+/* fleet.c: --per-trip, each trip's analysis a JSON line on o->lines (a
+ * failed one an error line); 0, or 1 when any failed. */
+int fleet_gap_per_trip(const gap_options *o, const char **paths, size_t np);
 
 /* ---------------------------------------- synth.c */
 /* y(t) = x(t - lag) by linear interpolation on the time stamps t, held at

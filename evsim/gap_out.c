@@ -56,10 +56,11 @@ static void json_summary(json_writer *w, const char *key, const gap_summary *s, 
 
 /* The schema is the README's (stable): one trip, regime, bin, segment or
  * effect a line. */
-void gap_write_json(const gap_ctx *g, FILE *fp)
+void gap_write_json(const gap_ctx *g, FILE *fp, bool one_line)
 {
   json_writer w;
   json_begin(&w, fp);
+  w.compact = one_line;
   json_object(&w, NULL, JSON_BLOCK);
   json_summary(&w, "baseline", &g->sum0, true);
   json_summary(&w, "final", &g->sum1, false);

@@ -69,13 +69,15 @@ static void member(json_writer *w, const char *key) {
 void json_begin(json_writer *w, FILE *fp) {
   w->fp = fp;
   w->depth = 0;
+  w->compact = false;
 }
 
 static void begin(json_writer *w, const char *key, bool block, char c) {
   member(w, key);
   fputc(c, w->fp);
   if (w->depth < JSON_MAX_DEPTH) {
-    w->level[w->depth].block = block && (w->depth == 0 || w->level[w->depth - 1].block);
+    w->level[w->depth].block =
+        block && !w->compact && (w->depth == 0 || w->level[w->depth - 1].block);
     w->level[w->depth].first = true;
     w->level[w->depth].close = c == '{' ? '}' : ']';
   }

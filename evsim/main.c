@@ -22,8 +22,8 @@
 #include <time.h>
 
 static const char run_help[] =
-    "usage: evsim run --vehicle V.ini [trip options] [-o OUT.csv] [--json] [--profile]\n"
-    "                 TRIP.csv...\n"
+    "usage: evsim run --vehicle V.ini [trip options] [-o OUT.csv] [--json | --json-lines]\n"
+    "                 [--compare-regen] [--profile] TRIP.csv...\n"
     "Simulates each trip log with the vehicle (Maia et al. 2015, eq 1-20) and prints a\n"
     "summary: distance, the energies of eq 15-20, the final SOC and, where the log\n"
     "measured them, the paper's Table 3, 4 and 6 metrics against the measurement.\n"
@@ -33,6 +33,13 @@ static const char run_help[] =
     "                     current_a voltage_v soc_pct; beta is the factor applied on a\n"
     "                     braking row (1 under full, 0 under none) and empty elsewhere\n"
     "  --json             the summary as JSON (several trips: one JSON array)\n"
+    "  --json-lines       each trip's summary as one JSON line (the --json record), a\n"
+    "                     failed trip as {\"trip\", \"error\"} (exit 1): one line per\n"
+    "                     trip, for GNU parallel and evsim batch; an fcd file's\n"
+    "                     vehicles one line each (README: Fleets)\n"
+    "  --compare-regen    also simulate each trip under fuzzy, full and none: the JSON\n"
+    "                     line gains by_regen, an fcd file's table two columns and its\n"
+    "                     fleet summary a row each\n"
     "  --profile          the time of each phase and the kernel's samples/s on stderr\n"
     "trip options:\n";
 
@@ -52,7 +59,7 @@ static double now_s(void) {
 typedef struct {
   trip_setup s;
   const char *out;
-  bool json, profile;
+  bool json, json_lines, compare_regen, profile;
   const char **trips;
   int ntrips;
 } run_args;
@@ -78,6 +85,10 @@ static int parse_run_args(const char *cmd, const char *help, int argc, char **ar
       a->out = argv[++i];
     } else if (strcmp(o, "--json") == 0) {
       a->json = true;
+    } else if (strcmp(o, "--json-lines") == 0) {
+      a->json_lines = true;
+    } else if (strcmp(o, "--compare-regen") == 0) {
+      a->compare_regen = true;
     } else if (strcmp(o, "--profile") == 0) {
       a->profile = true;
     } else if (o[0] == '-' && o[1]) {
@@ -99,15 +110,60 @@ static int cmd_run(int argc, char **argv) {
   json_writer w;
   int rc = parse_run_args("run", run_help, argc, argv, &a), status = 0;
   outfile of = {0}; /* -o: lands after the report on stdout was written */
-  if (rc == 0 && a.out && a.ntrips > 1)
+  bool fleet = false;
+  for (int k = 0; rc == 0 && k < a.ntrips; k++)
+    fleet |= fcd_whole_file(a.trips[k], &a.s.trip);
+  if (rc == 0 && a.out && (a.ntrips > 1 || fleet))
     rc = usage_error("run", "-o takes one trip");
+  if (rc == 0 && a.json_lines && (a.json || a.out || a.profile))
+    rc = usage_error("run", "--json-lines goes without --json, -o and --profile");
+  if (rc == 0 && fleet && a.json)
+    rc = usage_error("run", "an fcd file's vehicles are JSON lines: --json-lines");
+  if (rc == 0 && a.compare_regen && !a.json_lines && !fleet)
+    rc = usage_error("run", "--compare-regen goes with --json-lines or an fcd file");
   if (rc) {
     free(a.trips);
     return rc == 1 ? 0 : rc;
   }
-  if (!sim_model_open(&m, &a.s)) {
-    free(a.trips);
-    return 1;
+  {
+    /* --compare-regen needs the FLmRB open whatever --regen says */
+    trip_setup ms = a.s;
+    if (a.compare_regen)
+      ms.regen = EV_REGEN_FUZZY;
+    if (!sim_model_open(&m, &ms)) {
+      free(a.trips);
+      return 1;
+    }
+    m.regen = a.s.regen;
+  }
+  if (a.json_lines || fleet) {
+    /* one line (or table row) per trip, an fcd file's streamed (fleet.c) */
+    unsigned flags = a.compare_regen ? FLEET_BY_REGEN : 0;
+    for (int k = 0; k < a.ntrips; k++) {
+      fleet_sum sum = {0};
+      if (a.json_lines) {
+        status |= fleet_lines(&m, &a.s, a.trips[k], flags, stdout, NULL);
+        continue;
+      }
+      if (k)
+        fputc('\n', stdout);
+      if (fcd_whole_file(a.trips[k], &a.s.trip)) {
+        status |= fleet_table(&m, &a.s, a.trips[k], flags, stdout, &sum);
+        fprintf(stdout, "\n");
+        fleet_sum_text(stdout, &sum, ev_regen_name(m.regen));
+      } else {
+        trip t;
+        run_totals tot;
+        if (!trip_setup_load(&t, a.trips[k], &a.s, &m.veh)) {
+          status = 1;
+          continue;
+        }
+        sim_run(&m, &t, a.s.soc0_pct, NULL, &tot);
+        report_text(stdout, &t, &m.veh, &tot, m.beta.name);
+        trip_free(&t);
+      }
+    }
+    a.ntrips = 0;
   }
   json_begin(&w, stdout);
   /* several trips with --json: one JSON array of the summaries */
@@ -212,6 +268,8 @@ static const struct {
 } commands[] = {
     {"run", "simulate trips: energies of eq 15-20, metrics against the log", cmd_run},
     {"compare", "full vs fuzzy regeneration in the layout of Tables 3-6", cmd_compare},
+    {"batch", "a manifest of trips, one JSON line each, in parallel, restartable", cmd_batch},
+    {"summary", "the fleet summary of JSON lines (run, batch, gap --per-trip)", cmd_summary},
     {"fit-battery", "fit the battery model to logged V, I and SOC (section 3.3)",
      cmd_fit_battery},
     {"gap", "where the simulation departs from logs, which effect, how far", cmd_gap},

@@ -35,14 +35,18 @@ static void numg(FILE *fp, int w, double x) {
 }
 
 static const char *grade_source(const trip *t) {
+  if (t->vid)
+    return t->ch[CH_GRADE] ? "from SUMO's slope" : "from SUMO's z";
   return t->ch[CH_GRADE] ? "logged grade_pct" : "from elevation_m";
 }
 
 static void trip_header(FILE *fp, const trip *t, const vehicle *veh) {
   const double *time = t->ch[CH_TIME];
-  fprintf(fp, "trip     %s: %zu samples, %.1f s, %.3f km, grade %s",
-          t->path, t->n, time[t->n - 1] - time[0], t->dist_m[t->n - 1] / 1000,
-          grade_source(t));
+  fprintf(fp, "trip     %s", t->path);
+  if (t->vid)
+    fprintf(fp, " vehicle '%s' (type '%s', from %.1f s, %s)", t->vid, t->vtype, time[0], t->vend);
+  fprintf(fp, ": %zu samples, %.1f s, %.3f km, grade %s", t->n, time[t->n - 1] - time[0],
+          t->dist_m[t->n - 1] / 1000, grade_source(t));
   if (t->elev_steps)
     fprintf(fp, " (%zu GPS steps removed)", t->elev_steps);
   if (t->grade_clamped)
@@ -111,9 +115,21 @@ void report_text(FILE *fp, const trip *t, const vehicle *veh, const run_totals *
 
 void report_json(json_writer *w, const trip *t, const vehicle *veh, const run_totals *r,
                  const char *beta_name, bool block) {
-  const ev_state *s = &r->st;
   json_object(w, NULL, block);
+  report_json_members(w, t, veh, r, beta_name);
+  json_end(w);
+}
+
+void report_json_members(json_writer *w, const trip *t, const vehicle *veh, const run_totals *r,
+                         const char *beta_name) {
+  const ev_state *s = &r->st;
   json_string(w, "trip", t->path);
+  if (t->vid) { /* a vehicle of SUMO's fcd-output (fleet.c) */
+    json_string(w, "vehicle_id", t->vid);
+    json_string(w, "vehicle_type", t->vtype);
+    json_string(w, "trip_end", t->vend);
+    json_number(w, "time_start_s", t->ch[CH_TIME][0]);
+  }
   json_string(w, "vehicle", veh->path);
   json_string(w, "regen", ev_regen_name(r->regen));
   json_string(w, "beta_source", r->regen == EV_REGEN_FUZZY ? beta_name : NULL);
@@ -155,7 +171,6 @@ void report_json(json_writer *w, const trip *t, const vehicle *veh, const run_to
   json_number(w, "supplied_mse_kwh2", r->m.mse_e_supplied);
   json_number(w, "recovered_mse_kwh2", r->m.mse_e_recovered);
   json_number(w, "total_mse_kwh2", r->m.mse_e_battery);
-  json_end(w);
 }
 
 /* ---- compare: Tables 3-6 ---------------------------------------------- */

@@ -75,7 +75,7 @@ int trip_setup_arg(trip_setup *s, unsigned mask, int argc, char **argv, int *i) 
     s->regen_set = true;
   } else if (strcmp(o, "--format") == 0) {
     if (!trip_format_parse(v, &s->trip.format)) {
-      diag_error(NULL, 0, "unknown --format '%s' (canonical or tum-i3)", v);
+      diag_error(NULL, 0, "unknown --format '%s' (canonical, tum-i3 or sumo-fcd)", v);
       return -1;
     }
   } else if (strcmp(o, "--map") == 0) {
@@ -101,6 +101,10 @@ bool trip_setup_done(trip_setup *s, bool need_vehicle) {
   }
   if (s->fis && !s->regen_set)
     s->regen = EV_REGEN_FUZZY;
+  if (s->trip.format == FMT_SUMO_FCD && s->trip.map) {
+    diag_error(NULL, 0, "--map goes with CSV logs, not --format sumo-fcd");
+    return false;
+  }
   if (s->fis && s->regen != EV_REGEN_FUZZY) {
     diag_error(NULL, 0, "--fis goes with --regen fuzzy");
     return false;
@@ -120,7 +124,9 @@ void trip_setup_help(FILE *fp, unsigned mask) {
           fp);
   if (mask & TS_READ)
     fputs("  --format F         the log's layout: canonical (the default: the channel names\n"
-          "                     as columns) or tum-i3 (the TUM BMW i3 logs)\n"
+          "                     as columns), tum-i3 (the TUM BMW i3 logs) or sumo-fcd\n"
+          "                     (SUMO's --fcd-output XML: each vehicle's trip; FILE#ID is\n"
+          "                     vehicle ID's, FILE#ID@K its K-th trip)\n"
           "  --map SPEC         CHANNEL=EXPR,... over the log's columns: a leading - flips a\n"
           "                     sign, *k scales, + sums, an empty EXPR drops the channel\n"
           "  --max-gap S        a longer step between two samples is an error (default 5 s)\n",

@@ -207,8 +207,10 @@ void sig_derive(trip *t, const signal_options *opt) {
   size_t n = t->n;
   const double *time = t->ch[CH_TIME];
   double *v = xmalloc(n * sizeof *v);
+  bool given = t->accel != NULL; /* SUMO's acceleration (fleet.c) */
   t->dist_m = xmalloc(n * sizeof *t->dist_m);
-  t->accel = xmalloc(n * sizeof *t->accel);
+  if (!given)
+    t->accel = xmalloc(n * sizeof *t->accel);
   t->jerk = xmalloc(n * sizeof *t->jerk);
   t->grade = xmalloc(n * sizeof *t->grade);
   for (size_t i = 0; i < n; i++)
@@ -218,7 +220,8 @@ void sig_derive(trip *t, const signal_options *opt) {
   t->dist_m[0] = 0;
   for (size_t i = 1; i < n; i++)
     t->dist_m[i] = t->dist_m[i - 1] + v[i - 1] * (time[i] - time[i - 1]);
-  sig_derivative(time, v, n, opt->accel_window_s, t->accel);
+  if (!given)
+    sig_derivative(time, v, n, opt->accel_window_s, t->accel);
   sig_derivative(time, t->accel, n, opt->jerk_window_s, t->jerk);
   if (t->ch[CH_GRADE])
     memcpy(t->grade, t->ch[CH_GRADE], n * sizeof *t->grade);

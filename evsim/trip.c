@@ -598,8 +598,11 @@ static void find_fills(trip *t) {
 }
 
 bool trip_read(trip *t, const char *path, const trip_options *opt) {
-  FILE *fp = fopen(path, "rb");
+  FILE *fp;
   bool ok;
+  if (opt->format == FMT_SUMO_FCD)
+    return fcd_read_trip(t, path, opt); /* one vehicle of an fcd file */
+  fp = fopen(path, "rb");
   if (!fp) {
     memset(t, 0, sizeof *t);
     diag_error(path, 0, "cannot open: %s", strerror(errno));
@@ -716,5 +719,7 @@ void trip_free(trip *t) {
   free(t->jerk);
   free(t->grade);
   free(t->path);
+  free(t->vid);
+  free(t->vtype);
   memset(t, 0, sizeof *t);
 }

@@ -63,8 +63,31 @@ static void vdiag(const char *sev, const char *file, long line, const char *fmt,
     free(msg);
 }
 
+/* The first error since diag_mark and the last one, as printed (without
+ * the newline), kept even past the cap: a batch puts them in a trip's
+ * error line. */
+static char err_first[512], err_last[512];
+static bool err_first_set;
+
+void diag_mark(void) { err_first_set = false; }
+const char *diag_first_error(void) { return err_first_set ? err_first : NULL; }
+const char *diag_last_error(void) { return err_last[0] ? err_last : NULL; }
+
+static void remember(const char *file, long line, const char *fmt, va_list ap) {
+  int n = file && line > 0 ? snprintf(err_last, sizeof err_last, "%s:%ld: error: ", file, line)
+                           : snprintf(err_last, sizeof err_last, "%s: error: ", file ? file : "evsim");
+  if (n > 0 && (size_t)n < sizeof err_last)
+    vsnprintf(err_last + n, sizeof err_last - (size_t)n, fmt, ap);
+  if (!err_first_set)
+    memcpy(err_first, err_last, sizeof err_first);
+  err_first_set = true;
+}
+
 void diag_error(const char *file, long line, const char *fmt, ...) {
   va_list ap;
+  va_start(ap, fmt);
+  remember(file, line, fmt, ap);
+  va_end(ap);
   nerrors++;
   if (nerrors > DIAG_MAX_ERRORS) {
     if (nerrors == DIAG_MAX_ERRORS + 1 && diag_fp())
