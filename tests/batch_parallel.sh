@@ -1,0 +1,83 @@
+#!/bin/sh
+# batch_parallel: `evsim batch` and the README's GNU parallel recipe give
+# byte-identical JSON lines for the same manifest: -j 1, -j 2 and parallel -k
+# over logs with per-trip options, a failing log (its error line), and
+# vehicles of an fcd file (FILE#ID).  parallel's exit status counts the
+# failed jobs; --results gives the same lines in order; a parallel run
+# killed (SIGKILL) at a random point and continued with --joblog --resume
+# gives the same bytes as one that was not.  Skips where GNU parallel is absent.
+cd "$(dirname "$0")/.." || exit 2
+. tests/lib.sh
+need_built build/evsim build/fcd_test
+need_cmd parallel
+d=build/tests/batch_parallel
+rm -rf $d && mkdir -p $d
+E=build/evsim
+V=models/leaf2011.ini
+fail=0
+build/fcd_test --gen 6 120 60 > $d/fcd.xml
+{
+  for i in $(seq 1 12); do
+    case $((i % 4)) in
+    0) echo "examples/trips/demo.csv --regen fuzzy --soc0 $((40 + i))" ;;
+    1) echo "examples/trips/demo.csv --soc0 $((30 + 2 * i))" ;;
+    2) echo "'$d/fcd.xml#veh$((i % 6))' --format sumo-fcd --regen fuzzy" ;;
+    3) echo "tests/evsim/t_good.csv --regen none --max-gap 4" ;;
+    esac
+  done
+  echo "tests/evsim/t_nan.csv"
+  echo "examples/trips/demo.csv --accel-window 3"
+} > $d/manifest.txt
+$E batch --vehicle $V $d/manifest.txt > $d/j1.jsonl 2>$d/j1.err
+rc=$?
+[ $rc -eq 1 ] || { echo "FAIL: batch with a failing trip exited $rc, not 1"; fail=1; }
+[ "$(wc -l < $d/j1.jsonl)" -eq 14 ] || { echo "FAIL: $(wc -l < $d/j1.jsonl) lines for 14 trips"; fail=1; }
+[ "$(grep -c '"error"' $d/j1.jsonl)" -eq 1 ] || { echo "FAIL: not one error line"; fail=1; }
+grep -q '^{"trip": "tests/evsim/t_nan.csv", "error": "tests/evsim/t_nan.csv:3: error: ' $d/j1.jsonl ||
+  { echo "FAIL: the failed trip's line"; grep t_nan $d/j1.jsonl; fail=1; }
+$E batch -j 2 --vehicle $V -o $d/j2.jsonl $d/manifest.txt 2>/dev/null
+cmp $d/j1.jsonl $d/j2.jsonl || { echo "FAIL: -j 2 differs from -j 1"; fail=1; }
+# the manifest from stdin
+$E batch -j 2 --vehicle $V - < $d/manifest.txt > $d/stdin.jsonl 2>/dev/null
+cmp $d/j1.jsonl $d/stdin.jsonl || { echo "FAIL: the manifest from stdin differs"; fail=1; }
+
+# the recipe: one job per manifest line, its options unquoted into the command
+parallel -k -j2 --joblog $d/par.log "$E run --vehicle $V --json-lines {=uq=}" \
+  :::: $d/manifest.txt > $d/par.jsonl 2>/dev/null
+rc=$?
+[ $rc -eq 1 ] || { echo "FAIL: parallel exited $rc, not 1 (one failed job)"; fail=1; }
+cmp $d/j1.jsonl $d/par.jsonl || { echo "FAIL: GNU parallel's lines differ from batch's"; fail=1; }
+awk 'NR > 1 && $7 != 0 { n++ } END { exit n != 1 }' $d/par.log ||
+  { echo "FAIL: the joblog does not record one failed job"; fail=1; }
+# exact order with retries: --results, then the files in job order
+parallel -j2 --results "$d/res/{#}" "$E run --vehicle $V --json-lines {=uq=}" \
+  :::: $d/manifest.txt > /dev/null 2>&1
+for i in $(seq 1 14); do cat $d/res/$i; done > $d/res.jsonl
+cmp $d/j1.jsonl $d/res.jsonl || { echo "FAIL: --results in job order differs"; fail=1; }
+
+# killed at a random point, then --resume: 40 trips at 10 Hz, so that
+# the kill lands in the middle
+sh examples/trips/gen_demo.sh 10 1 > $d/t10.csv
+for i in $(seq 1 40); do echo "$d/t10.csv --soc0 $((30 + i))"; done > $d/m40.txt
+$E batch --vehicle $V $d/m40.txt > $d/m40.jsonl || { echo "FAIL: batch of 40"; fail=1; }
+for k in 1 2; do
+  rm -f $d/kill.jsonl $d/kill.log
+  delay=$(awk -v s="$$$k" 'BEGIN { srand(s); printf "%.2f", 0.5 + rand() }')
+  parallel -k -j2 --joblog $d/kill.log "$E run --vehicle $V --json-lines {=uq=}" \
+    :::: $d/m40.txt > $d/kill.jsonl 2>/dev/null &
+  pid=$!
+  sleep "$delay"
+  kill -KILL $pid 2>/dev/null
+  wait $pid 2>/dev/null
+  sleep 0.5   # the killed parallel's last jobs end on their own
+  got=$(wc -l < $d/kill.jsonl)
+  parallel -k -j2 --joblog $d/kill.log --resume "$E run --vehicle $V --json-lines {=uq=}" \
+    :::: $d/m40.txt >> $d/kill.jsonl 2>/dev/null
+  if cmp -s $d/m40.jsonl $d/kill.jsonl; then
+    echo "parallel killed after ${delay} s with $got of 40 lines, resumed: identical"
+  else
+    echo "FAIL: parallel killed after ${delay} s ($got lines) and resumed differs"; fail=1
+  fi
+done
+[ $fail -eq 0 ] && echo "batch -j 1, -j 2, stdin, GNU parallel -k, --results and a resumed parallel: the same 14 lines"
+exit $fail
