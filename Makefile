@@ -223,11 +223,12 @@ bench-evsim: $(B)/evsim $(B)/bench/trip112km_10hz.csv
 	@sh examples/trips/tum_i3_summary.sh || [ $$? -eq 77 ]
 
 # ---------------------------------------------------------------- sumo / fcd
-# SUMO's fcd-output XML streamed into trips with expat (evsim/fcd.c, fcd.h),
-# standing alone until evsim's commands take it.  build/fcd_test checks it
+# SUMO's fcd-output XML streamed into trips with expat (evsim/fcd.c, fcd.h;
+# evsim's --format sumo-fcd).  build/fcd_test checks the reader
 # (tests/fcd_unit.sh, tests/fcd_files.sh) and reads SUMO's own output
 # (tests/sumo_scenario.sh); bench-fcd times it on a generated 1 GB file;
-# `make sumo-demo` runs the scenario of examples/sumo/.
+# `make sumo-demo` runs the scenario of examples/sumo/ and prints evsim's
+# energy per vehicle beside SUMO's battery device (tests/sumo_evsim.sh).
 FCD_OBJ = $(B)/obj/evsim/fcd.o $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o
 FCD_LIBS = -lexpat -lcsv -lm
 TEST_BINS += $(B)/fcd_test
@@ -246,7 +247,7 @@ bench-fcd: $(B)/fcd_test $(B)/bench/fcd_1gb.xml
 	  /usr/bin/time -v $(B)/fcd_test --bench $(B)/bench/fcd_1gb.xml 2> $(B)/bench/fcd_time.txt; \
 	  grep -E 'Maximum resident|Elapsed' $(B)/bench/fcd_time.txt | sed 's/^[[:space:]]*/bench-fcd: /'; \
 	else $(B)/fcd_test --bench $(B)/bench/fcd_1gb.xml; fi
-sumo-demo: $(B)/fcd_test
+sumo-demo: $(B)/evsim
 	sh examples/sumo/demo.sh || [ $$? -eq 77 ]
 
 # ---------------------------------------------------------------- tests
