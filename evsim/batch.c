@@ -47,6 +47,7 @@
 static const char batch_help[] =
     "usage: evsim batch [--command run|gap] [trip options] [run or gap options]\n"
     "                   [-j N] [-o OUT.jsonl] [--resume] MANIFEST\n"
+    "(MANIFEST last.)\n"
     "Runs every trip of MANIFEST (one a line: a path, then optionally options for that\n"
     "trip alone, which override the command line's; '-' reads it from stdin; blank\n"
     "lines and #-comments skipped) and writes one JSON line per trip, in the\n"
@@ -498,10 +499,8 @@ static int parse(int argc, char **argv, batch_opts *o) {
       o->progress = true;
     } else if (!o->gap && strcmp(a, "--compare-regen") == 0) {
       o->flags |= FLEET_BY_REGEN;
-    } else if (a[0] != '-' || strcmp(a, "-") == 0) {
-      if (o->manifest)
-        return usage_error("batch", "one manifest, not '%s' and '%s'", o->manifest, a);
-      o->manifest = a;
+    } else if (i == argc - 1 && (a[0] != '-' || strcmp(a, "-") == 0)) {
+      o->manifest = a; /* last, so that gap's options may take any values */
     } else if (o->gap) {
       o->pass[o->npass++] = argv[i]; /* gap's own parser judges them */
     } else {
@@ -513,7 +512,7 @@ static int parse(int argc, char **argv, batch_opts *o) {
     }
   }
   if (!o->manifest)
-    return usage_error("batch", "no manifest given (the last argument; - for stdin)");
+    return usage_error("batch", "no manifest given (the last argument, - for stdin)");
   if (o->resume && (!o->out || strcmp(o->out, "-") == 0))
     return usage_error("batch", "--resume continues an output file: give -o OUT");
   for (int i = 0; i < o->npass; i++)
