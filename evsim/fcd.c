@@ -39,12 +39,21 @@ const char *const fcd_road_name[FCD_ROAD_COUNT] = {
 enum { CHUNK = 1 << 18, FIRST_CAP = 16, PROGRESS_BYTES = 1 << 25 };
 static const double deg = 3.14159265358979323846 / 180;
 
+/* A sample as held until its trip ends: all of it in one place.  The
+ * vehicles of a timestep lie all over memory, so a sample per channel
+ * array cost a cache miss per channel (with 2,500 vehicles in flight the
+ * reader's own time was twice expat's); the trip's arrays are made at
+ * delivery, in one sequential pass. */
+typedef struct {
+  double t, v, a, g, z;
+  long line;
+} held_sample;
+
 /* A vehicle in flight. */
 typedef struct veh {
   char *id, *type;
   size_t n, cap;
-  double *t, *v, *a, *g, *z;
-  long *line;
+  held_sample *s;
   size_t seen;            /* the timestep of its last sample (1-based)  */
   unsigned hash;
   struct veh *next;       /* hash chain                                 */
@@ -156,16 +165,9 @@ static veh *add_vehicle(reader *r, const char *id, const char *type, unsigned h)
 static void veh_free(veh *v) {
   free(v->id);
   free(v->type);
-  free(v->t);
-  free(v->v);
-  free(v->a);
-  free(v->g);
-  free(v->z);
-  free(v->line);
+  free(v->s);
   free(v);
 }
-
-static double *fit(double *p, size_t n) { return p ? xrealloc(p, n * sizeof *p) : NULL; }
 
 /* Hands v's trip to the callback (or frees it once the read has stopped). */
 static void deliver(reader *r, veh *v, fcd_end end) {
@@ -175,21 +177,30 @@ static void deliver(reader *r, veh *v, fcd_end end) {
     return;
   }
   fcd_trip *t = xmalloc(sizeof *t);
+  size_t n = v->n;
   t->id = v->id;
   t->type = v->type;
-  t->n = v->n;
-  t->time_s = fit(v->t, v->n);
-  t->speed_kmh = fit(v->v, v->n);
-  t->accel_ms2 = fit(v->a, v->n);
-  t->elevation_m = fit(v->z, v->n);
-  t->line = xrealloc(v->line, v->n * sizeof *t->line);
-  if (r->road == FCD_ROAD_SLOPE) {
-    t->grade_pct = fit(v->g, v->n);
-  } else {
-    free(v->g);
-    t->grade_pct = r->road == FCD_ROAD_FLAT ? xcalloc(v->n, sizeof *t->grade_pct) : NULL;
+  t->n = n;
+  t->time_s = xmalloc_d(n);
+  t->speed_kmh = xmalloc_d(n);
+  t->accel_ms2 = r->has[OPT_ACCEL] ? xmalloc_d(n) : NULL;
+  t->elevation_m = r->has[OPT_Z] ? xmalloc_d(n) : NULL;
+  t->grade_pct = r->road == FCD_ROAD_SLOPE  ? xmalloc_d(n)
+                 : r->road == FCD_ROAD_FLAT ? xcalloc(n, sizeof *t->grade_pct)
+                                            : NULL;
+  t->line = xmalloc(n * sizeof *t->line);
+  for (size_t i = 0; i < n; i++) {
+    const held_sample *h = &v->s[i];
+    t->time_s[i] = h->t, t->speed_kmh[i] = h->v, t->line[i] = h->line;
+    if (t->accel_ms2)
+      t->accel_ms2[i] = h->a;
+    if (t->elevation_m)
+      t->elevation_m[i] = h->z;
+    if (r->road == FCD_ROAD_SLOPE)
+      t->grade_pct[i] = h->g;
   }
   t->end = end;
+  free(v->s);
   free(v);
   r->st->trips++;
   if (!r->opt->on_trip(r->opt->ctx, t)) {
@@ -371,17 +382,9 @@ static bool number(reader *r, const char *id, const char *name, const char *s, l
   return false;
 }
 
-static void grow(veh *v, const bool *has) {
+static void grow(veh *v) {
   v->cap = v->cap ? 2 * v->cap : FIRST_CAP;
-  v->t = xrealloc(v->t, v->cap * sizeof *v->t);
-  v->v = xrealloc(v->v, v->cap * sizeof *v->v);
-  v->line = xrealloc(v->line, v->cap * sizeof *v->line);
-  if (has[OPT_ACCEL])
-    v->a = xrealloc(v->a, v->cap * sizeof *v->a);
-  if (has[OPT_SLOPE])
-    v->g = xrealloc(v->g, v->cap * sizeof *v->g);
-  if (has[OPT_Z])
-    v->z = xrealloc(v->z, v->cap * sizeof *v->z);
+  v->s = xrealloc(v->s, v->cap * sizeof *v->s);
 }
 
 /* vehicle -> '<vehicle' 'id=' ID 'speed=' M/S ['type=' T] ['acceleration=' M/S2]
@@ -461,22 +464,19 @@ static void vehicle_elem(reader *r, const XML_Char **atts) {
     w = add_vehicle(r, id, type, h);
   } else if (w->seen == r->step) {
     diag_error(r->path, line, "vehicle '%s' appears twice in the timestep of line %ld (first at "
-               "line %ld)", id, r->step_line, w->line[w->n - 1]);
+               "line %ld)", id, r->step_line, w->s[w->n - 1].line);
     failed(r);
     return;
   }
   if (w->n == w->cap)
-    grow(w, r->has);
-  w->t[w->n] = r->step_time;
-  w->v[w->n] = v * 3.6;
-  w->line[w->n] = line;
-  if (r->has[OPT_ACCEL])
-    w->a[w->n] = x[OPT_ACCEL];
-  if (r->has[OPT_SLOPE])
-    w->g[w->n] = 100 * tan(x[OPT_SLOPE] * deg);
-  if (r->has[OPT_Z])
-    w->z[w->n] = x[OPT_Z];
-  w->n++;
+    grow(w);
+  held_sample *hs = &w->s[w->n++];
+  hs->t = r->step_time;
+  hs->v = v * 3.6;
+  hs->line = line;
+  hs->a = x[OPT_ACCEL];
+  hs->g = r->has[OPT_SLOPE] ? 100 * tan(x[OPT_SLOPE] * deg) : 0;
+  hs->z = x[OPT_Z];
   w->seen = r->step;
   if (++r->held > r->st->held_max)
     r->st->held_max = r->held;
