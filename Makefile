@@ -247,6 +247,12 @@ bench-fcd: $(B)/fcd_test $(B)/bench/fcd_1gb.xml
 	  /usr/bin/time -v $(B)/fcd_test --bench $(B)/bench/fcd_1gb.xml 2> $(B)/bench/fcd_time.txt; \
 	  grep -E 'Maximum resident|Elapsed' $(B)/bench/fcd_time.txt | sed 's/^[[:space:]]*/bench-fcd: /'; \
 	else $(B)/fcd_test --bench $(B)/bench/fcd_1gb.xml; fi
+# bench-fleet: fleets at scale (tests/fleet/bench.sh): a 10,000-vehicle fcd
+# file and 1,000 trip CSVs through batch and GNU parallel, per stage and core.
+.PHONY: bench-fleet
+bench: bench-fleet
+bench-fleet: $(B)/evsim $(B)/fcd_test
+	sh tests/fleet/bench.sh
 sumo-demo: $(B)/evsim
 	sh examples/sumo/demo.sh || [ $$? -eq 77 ]
 

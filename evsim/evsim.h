@@ -502,7 +502,8 @@ void fleet_sum_add(fleet_sum *f, size_t samples, double duration_s, double km, d
 void fleet_sum_text(FILE *fp, const fleet_sum *f, const char *regen);
 void fleet_sum_json(json_writer *w, const char *key, const fleet_sum *f);
 
-enum { FLEET_BY_REGEN = 1 };   /* also simulate under fuzzy, full and none */
+enum { FLEET_BY_REGEN = 1,     /* also simulate under fuzzy, full and none */
+       FLEET_PROFILE = 2 };    /* CPU time of each stage on stderr           */
 /* Every trip of an input, each one JSON line on fp (run --json-lines and
  * batch alike; sum may be NULL); 0, or 1 when any trip failed (it has an
  * error line). */

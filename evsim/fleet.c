@@ -30,6 +30,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 /* ---- every trip of an input ------------------------------------------ */
 
@@ -114,7 +115,16 @@ typedef struct {
   FILE *fp;
   fleet_sum *sum;
   int status;
+  double t_sim, t_json, t_last; /* FLEET_PROFILE: CPU seconds       */
+  size_t n_trips, n_samples;
 } lines_ctx;
+
+/* CPU time of this process (the machine is shared: wall time says little) */
+static double cpu_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 /* The trip as evsim run simulates it, and with FLEET_BY_REGEN under each
  * strategy (by[k]: supplied, recovered, total kWh, final SOC). */
@@ -167,8 +177,13 @@ static bool line_of(void *ctx, const char *input, trip *t, const char *err) {
   } else {
     run_totals tot;
     fleet_by by;
+    double t0 = (c->flags & FLEET_PROFILE) ? cpu_s() : 0, t1, t2;
     simulate(c->m, c->s, t, c->flags, &tot, &by);
+    t1 = (c->flags & FLEET_PROFILE) ? cpu_s() : 0;
     fleet_run_line(c->fp, c->m, t, &tot, (c->flags & FLEET_BY_REGEN) ? &by : NULL);
+    t2 = (c->flags & FLEET_PROFILE) ? cpu_s() : 0;
+    c->t_sim += t1 - t0, c->t_json += t2 - t1;
+    c->n_trips++, c->n_samples += t->n;
     if (c->sum)
       fleet_sum_add(c->sum, t->n, tot.st.time_s, tot.st.distance_m / 1000,
                     KWH(tot.st.e_supplied_j), KWH(tot.st.e_regenerated_j),
@@ -180,9 +195,17 @@ static bool line_of(void *ctx, const char *input, trip *t, const char *err) {
 
 int fleet_lines(const sim_model *m, const trip_setup *s, const char *path, unsigned flags,
                 FILE *fp, fleet_sum *sum) {
-  lines_ctx c = {m, s, flags, fp, sum, 0};
+  lines_ctx c = {m, s, flags, fp, sum, 0, 0, 0, 0, 0, 0};
+  double t0 = (flags & FLEET_PROFILE) ? cpu_s() : 0;
   if (!fleet_each(path, s, &m->veh, line_of, &c))
     c.status = 1;
+  if (flags & FLEET_PROFILE) {
+    double all = cpu_s() - t0, rd = all - c.t_sim - c.t_json;
+    fprintf(stderr, "evsim: profile: %s: %zu trips, %zu samples in %.3f s CPU: read and derive "
+            "%.3f s (%.3g samples/s), simulate %.3f s (%.3g samples/s), JSON %.3f s (%.3g "
+            "trips/s)\n", path, c.n_trips, c.n_samples, all, rd, (double)c.n_samples / rd,
+            c.t_sim, (double)c.n_samples / c.t_sim, c.t_json, (double)c.n_trips / c.t_json);
+  }
   return c.status;
 }
 
@@ -227,7 +250,7 @@ static bool row_of(void *ctx, const char *input, trip *t, const char *err) {
 
 int fleet_table(const sim_model *m, const trip_setup *s, const char *path, unsigned flags,
                 FILE *fp, fleet_sum *sum) {
-  table_ctx c = {{m, s, flags, fp, sum, 0}, 0};
+  table_ctx c = {{m, s, flags, fp, sum, 0, 0, 0, 0, 0, 0}, 0};
   if (!fleet_each(path, s, &m->veh, row_of, &c))
     c.l.status = 1;
   return c.l.status;

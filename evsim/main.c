@@ -115,8 +115,8 @@ static int cmd_run(int argc, char **argv) {
     fleet |= fcd_whole_file(a.trips[k], &a.s.trip);
   if (rc == 0 && a.out && (a.ntrips > 1 || fleet))
     rc = usage_error("run", "-o takes one trip");
-  if (rc == 0 && a.json_lines && (a.json || a.out || a.profile))
-    rc = usage_error("run", "--json-lines goes without --json, -o and --profile");
+  if (rc == 0 && a.json_lines && (a.json || a.out))
+    rc = usage_error("run", "--json-lines goes without --json and -o");
   if (rc == 0 && fleet && a.json)
     rc = usage_error("run", "an fcd file's vehicles are JSON lines: --json-lines");
   if (rc == 0 && a.compare_regen && !a.json_lines && !fleet)
@@ -138,7 +138,7 @@ static int cmd_run(int argc, char **argv) {
   }
   if (a.json_lines || fleet) {
     /* one line (or table row) per trip, an fcd file's streamed (fleet.c) */
-    unsigned flags = a.compare_regen ? FLEET_BY_REGEN : 0;
+    unsigned flags = (a.compare_regen ? FLEET_BY_REGEN : 0) | (a.profile ? FLEET_PROFILE : 0);
     for (int k = 0; k < a.ntrips; k++) {
       fleet_sum sum = {0};
       if (a.json_lines) {

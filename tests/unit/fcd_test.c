@@ -3,9 +3,12 @@
  *   fcd_test                      self-checks (below), exit 1 on a failure
  *   fcd_test --dump FILE          every trip and its samples, then a summary
  *                                 (tests/fcd_files.sh compares with goldens)
- *   fcd_test --gen N T LIFE       writes a synthetic fcd file to stdout: N
+ *   fcd_test --gen N T LIFE [MAX] writes a synthetic fcd file to stdout: N
  *                                 vehicles in flight at 1 Hz for T seconds,
  *                                 each for LIFE seconds, lines as SUMO's
+ *                                 (MAX: no more than MAX vehicles depart)
+ *   fcd_test --expat FILE         expat alone on FILE, empty handlers: the
+ *                                 bound of any expat-based reader (bench)
  *   fcd_test --bench FILE         reads FILE, prints MB/s, trips/s, max RSS
  *   fcd_test --sumo-energy PARAMS FILE
  *                                 per trip, the energy SUMO's battery device
@@ -32,6 +35,7 @@
 #include "evsim.h"
 #include "fcd.h"
 
+#include <expat.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
@@ -65,7 +69,7 @@ static int failures;
 static double gen_speed(long k, long i) { return 8 + 6 * sin(0.05 * (double)i + (double)k); }
 static double gen_accel(long k, long i) { return 0.3 * cos(0.05 * (double)i + (double)k); }
 
-static void gen(FILE *fp, long nveh, long secs, long life) {
+static void gen(FILE *fp, long nveh, long secs, long life, long maxveh) {
   fprintf(fp, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\n<fcd-export "
               "xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
               "xsi:noNamespaceSchemaLocation=\"http://sumo.dlr.de/xsd/fcd_file.xsd\">\n");
@@ -74,7 +78,7 @@ static void gen(FILE *fp, long nveh, long secs, long life) {
     fprintf(fp, "    <timestep time=\"%ld.00\">\n", t);
     for (long k = first < 0 ? 0 : first; k <= last; k++) {
       long dep = k * life / nveh, i = t - dep;
-      if (dep > t || i >= life)
+      if (dep > t || i >= life || (maxveh > 0 && k >= maxveh))
         continue;
       double v = gen_speed(k, i);
       fprintf(fp, "        <vehicle id=\"veh%ld\" x=\"%.2f\" y=\"%.2f\" angle=\"%.2f\" "
@@ -97,7 +101,7 @@ static char *gen_file(long nveh, long secs, long life) {
     perror("fcd_test: mkstemp");
     exit(2);
   }
-  gen(fp, nveh, secs, life);
+  gen(fp, nveh, secs, life, 0);
   if (fclose(fp) != 0) {
     perror("fcd_test: write");
     exit(2);
@@ -371,6 +375,38 @@ static int bench(const char *path) {
   return ok ? 0 : 1;
 }
 
+/* expat with handlers that do nothing, in the reader's chunks */
+static void XMLCALL no_start(void *ud, const XML_Char *n, const XML_Char **a) {
+  (void)ud, (void)n, (void)a;
+}
+static void XMLCALL no_end(void *ud, const XML_Char *n) { (void)ud, (void)n; }
+
+static int expat_only(const char *path) {
+  FILE *fp = fopen(path, "rb");
+  XML_Parser p = XML_ParserCreate(NULL);
+  unsigned long long bytes = 0;
+  struct rusage ru;
+  bool ok = fp && p;
+  if (!ok)
+    return 1;
+  XML_SetElementHandler(p, no_start, no_end);
+  for (bool eof = false; ok && !eof;) {
+    void *buf = XML_GetBuffer(p, 1 << 18);
+    size_t n = fread(buf, 1, 1 << 18, fp);
+    eof = n < (1 << 18);
+    bytes += n;
+    ok = XML_ParseBuffer(p, (int)n, eof) == XML_STATUS_OK;
+  }
+  getrusage(RUSAGE_SELF, &ru);
+  double cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+               (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+  printf("bench-fcd: expat alone (empty handlers): %.1f MB in %.2f s CPU, %.0f MB/s per CPU "
+         "second\n", (double)bytes / 1e6, cpu, (double)bytes / 1e6 / cpu);
+  XML_ParserFree(p);
+  fclose(fp);
+  return ok ? 0 : 1;
+}
+
 /* SUMO 1.15's Energy model (src/utils/emissions/HelpersEnergy.cpp, restated
  * in examples/sumo/README.md): power at the wheels from the Euler step,
  * divided by eta_prop when positive, times eta_recup when negative.  SUMO
@@ -448,12 +484,15 @@ int main(int argc, char **argv) {
     return dump(argv[2]);
   if (argc == 3 && strcmp(argv[1], "--bench") == 0)
     return bench(argv[2]);
-  if (argc == 5 && strcmp(argv[1], "--gen") == 0) {
-    gen(stdout, atol(argv[2]), atol(argv[3]), atol(argv[4]));
+  if (argc == 3 && strcmp(argv[1], "--expat") == 0)
+    return expat_only(argv[2]);
+  if ((argc == 5 || argc == 6) && strcmp(argv[1], "--gen") == 0) {
+    gen(stdout, atol(argv[2]), atol(argv[3]), atol(argv[4]), argc == 6 ? atol(argv[5]) : 0);
     return fflush(stdout) == 0 && !ferror(stdout) ? 0 : 1;
   }
   if (argc != 1) {
-    fprintf(stderr, "usage: fcd_test [--dump FILE | --bench FILE | --gen N SECONDS LIFE]\n");
+    fprintf(stderr, "usage: fcd_test [--dump FILE | --bench FILE | --expat FILE | --gen N SECONDS "
+                    "LIFE [MAX]]\n");
     return 2;
   }
   diag_quiet_set(true);
