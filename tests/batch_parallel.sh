@@ -5,7 +5,9 @@
 # vehicles of an fcd file (FILE#ID).  parallel's exit status counts the
 # failed jobs; --results gives the same lines in order; a parallel run
 # killed (SIGKILL) at a random point and continued with --joblog --resume
-# gives the same bytes as one that was not.  Skips where GNU parallel is absent.
+# gives the same bytes as one that was not; a failed job rerun by
+# --resume-failed (through --sshlogin :) completes the same lines.  Skips
+# where GNU parallel is absent.
 cd "$(dirname "$0")/.." || exit 2
 . tests/lib.sh
 need_built build/evsim build/fcd_test
@@ -79,5 +81,27 @@ for k in 1 2; do
     echo "FAIL: parallel killed after ${delay} s ($got lines) and resumed differs"; fail=1
   fi
 done
-[ $fail -eq 0 ] && echo "batch -j 1, -j 2, stdin, GNU parallel -k, --results and a resumed parallel: the same 14 lines"
+# --resume-failed: a trip that failed (its log not there yet) is run again,
+# and only it; with --results in job order the lines are batch's.  Through
+# --sshlogin ':' (GNU parallel's name for this machine: there is no ssh
+# host here), so that the recipe's option is the one tested.
+mkdir -p $d/rf
+printf '%s\n' examples/trips/demo.csv $d/rf/late.csv tests/evsim/t_good.csv > $d/rf.txt
+rf() {
+  parallel -S : -j2 --joblog $d/rf.log "$@" --results "$d/rf/out/{#}" \
+    "$E run --vehicle $V --json-lines {=uq=}" :::: $d/rf.txt > /dev/null 2>&1
+}
+rf
+rc=$?
+[ $rc -eq 1 ] || { echo "FAIL: --sshlogin : with one missing log exited $rc, not 1"; fail=1; }
+cp tests/evsim/t_good.csv $d/rf/late.csv
+t1=$(ls -l --time-style=+%s.%N $d/rf/out/1 | awk '{ print $6 }')
+sleep 0.05
+rf --resume-failed || { echo "FAIL: --resume-failed exited $?"; fail=1; }
+t2=$(ls -l --time-style=+%s.%N $d/rf/out/1 | awk '{ print $6 }')
+[ "$t1" = "$t2" ] || { echo "FAIL: --resume-failed ran a job that had succeeded"; fail=1; }
+cat $d/rf/out/1 $d/rf/out/2 $d/rf/out/3 > $d/rf.jsonl
+$E batch --vehicle $V $d/rf.txt > $d/rf_batch.jsonl || { echo "FAIL: batch of rf.txt"; fail=1; }
+cmp $d/rf.jsonl $d/rf_batch.jsonl || { echo "FAIL: --resume-failed's lines differ from batch's"; fail=1; }
+[ $fail -eq 0 ] && echo "batch -j 1, -j 2, stdin, GNU parallel -k, --results, a resumed parallel and --resume-failed: the same lines"
 exit $fail
