@@ -1,7 +1,8 @@
 /* fcd.c: SUMO fcd-output XML to per-vehicle trips, streamed (see fcd.h).
  *
  * expat parses the file in fixed-size chunks; each <vehicle> element of a
- * <timestep> is appended to its vehicle's arrays.  The vehicles in flight
+ * <timestep> is appended to its vehicle's samples (one record each: its
+ * arrays are made when the trip ends).  The vehicles in flight
  * are a hash table by id (for the lookup per sample) and a list in order of
  * appearance (so that trips ending together are delivered in a fixed
  * order).  At </timestep> every vehicle in flight that was not in it has

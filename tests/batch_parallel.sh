@@ -5,9 +5,9 @@
 # vehicles of an fcd file (FILE#ID).  parallel's exit status counts the
 # failed jobs; --results gives the same lines in order; a parallel run
 # killed (SIGKILL) at a random point and continued with --joblog --resume
-# gives the same bytes as one that was not; a failed job rerun by
-# --resume-failed (through --sshlogin :) completes the same lines.  Skips
-# where GNU parallel is absent.
+# gives the same bytes as one that was not; --pipe chunks through evsim
+# batch - give them too; a failed job rerun by --resume-failed (through
+# --sshlogin :) completes the same lines.  Skips where GNU parallel is absent.
 cd "$(dirname "$0")/.." || exit 2
 . tests/lib.sh
 need_built build/evsim build/fcd_test
@@ -51,6 +51,12 @@ rc=$?
 cmp $d/j1.jsonl $d/par.jsonl || { echo "FAIL: GNU parallel's lines differ from batch's"; fail=1; }
 awk 'NR > 1 && $7 != 0 { n++ } END { exit n != 1 }' $d/par.log ||
   { echo "FAIL: the joblog does not record one failed job"; fail=1; }
+# many short trips: a chunk of manifest lines per job, evsim batch reading
+# it from stdin (-): the same lines; the chunk with the failing log exits 1
+parallel --pipe -N 4 -k -j2 "$E batch --vehicle $V -" < $d/manifest.txt > $d/pipe.jsonl 2>/dev/null
+rc=$?
+[ $rc -eq 1 ] || { echo "FAIL: parallel --pipe exited $rc, not 1 (one failed chunk)"; fail=1; }
+cmp $d/j1.jsonl $d/pipe.jsonl || { echo "FAIL: parallel --pipe's lines differ from batch's"; fail=1; }
 # exact order with retries: --results, then the files in job order
 parallel -j2 --results "$d/res/{#}" "$E run --vehicle $V --json-lines {=uq=}" \
   :::: $d/manifest.txt > /dev/null 2>&1

@@ -11,7 +11,9 @@
 #      in flight, to show the memory does not grow with the file;
 #  (b) FLEET_TRIPS (1,000) trip CSVs at 10 Hz (the demo route, each with its
 #      own speed scale) through evsim batch -j 2 and through GNU parallel
-#      -j 2 (evsim run --json-lines per trip): the same bytes, and their times.
+#      -j 2 (evsim run --json-lines per trip, and --pipe: evsim batch per 100
+#      manifest lines): the same bytes, and their times.
+# FLEET_PARTS=a or b runs one part (default: both).
 # The 5 GB fcd file is removed at the end (it is regenerated in a minute).
 set -eu
 cd "$(dirname "$0")/../.."
@@ -21,6 +23,7 @@ B=build/bench
 N=${FLEET_VEHICLES:-10000}
 NT=${FLEET_TRIPS:-1000}
 INFLIGHT=${FLEET_IN_FLIGHT:-2500}
+PARTS=${FLEET_PARTS:-ab}
 mkdir -p $B
 # CPU seconds, max RSS (MB) and wall seconds of a command, from /usr/bin/time -v
 timed() {
@@ -38,6 +41,7 @@ fig() { # what cpu rss wall trips samples hz
 }
 
 # ---- (a) SUMO vehicles from one fcd file
+case $PARTS in *a*)
 T=$(( (N - 1) * 3600 / INFLIGHT + 3600 ))
 f=$B/fcd_fleet.xml
 echo "bench-fleet: (a) generating $N vehicles x 1 h at 1 Hz, $INFLIGHT in flight ($T s)"
@@ -61,9 +65,10 @@ build/fcd_test --gen $INFLIGHT $Tq 3600 $q > $f
 set -- $(timed /dev/null $E run --vehicle $V --regen fuzzy --format sumo-fcd $f --json-lines)
 fig "the same, a quarter of the file ($q vehicles)" $1 $2 $3 $q $((q * 3600)) 1
 rm -f $f
+;; esac
 
 # ---- (b) trip CSVs at 10 Hz through batch and GNU parallel
-d=$B/trips10hz
+case $PARTS in *b*)d=$B/trips10hz
 if [ "$(ls $d 2>/dev/null | wc -l)" -ne "$NT" ]; then
   echo "bench-fleet: (b) generating $NT trips at 10 Hz"
   rm -rf $d && mkdir -p $d
@@ -87,7 +92,13 @@ if command -v parallel >/dev/null; then
   fig "    GNU parallel -j 2 -k, evsim run per trip" $1 $2 $3 $NT $samples 10
   cmp -s $B/batch2.jsonl $B/par.jsonl && echo "bench-fleet:     batch and parallel: the same $NT lines, byte for byte" ||
     { echo "bench-fleet: batch and parallel differ"; exit 1; }
+  set -- $(timed /dev/null parallel -j2 true :::: $B/manifest10hz.txt)
+  fig "    GNU parallel -j 2 running true per line" $1 $2 $3 $NT $samples 10
+  set -- $(timed $B/pipe.jsonl parallel --pipe -N 100 -k -j2 "$E batch --vehicle $V --regen fuzzy -" < $B/manifest10hz.txt)
+  fig "    GNU parallel --pipe -N 100 -j 2, evsim batch -" $1 $2 $3 $NT $samples 10
+  cmp -s $B/batch2.jsonl $B/pipe.jsonl || { echo "bench-fleet: batch and parallel --pipe differ"; exit 1; }
 fi
 cmp -s $B/batch1.jsonl $B/batch2.jsonl || { echo "bench-fleet: -j 1 and -j 2 differ"; exit 1; }
 $E run --vehicle $V --regen fuzzy --json-lines --profile $d/trip0001.csv 2>&1 >/dev/null |
   sed 's/^evsim: profile: [^:]*: /bench-fleet:   one trip'"'"'s split: /'
+;; esac
