@@ -20,6 +20,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 static const char run_help[] =
     "usage: evsim run --vehicle V.ini [trip options] [-o OUT.csv] [--json | --json-lines]\n"
@@ -288,7 +291,22 @@ static void usage(FILE *fp) {
   fputs("evsim COMMAND --help tells more; evsim --version prints the version.\n", fp);
 }
 
+/* A fleet of logs allocates and frees megabytes per trip, trip after trip
+ * (run or gap over many logs, a worker of batch).  Above glibc's mmap
+ * threshold each is a fresh mapping whose pages fault in zeroed, and a
+ * freed heap top is handed back to be faulted in again; kept on the heap,
+ * the pages are reused (measured on 200 trips at 10 Hz: 47,000 page faults
+ * become 600, a third less CPU; README: Fleets at scale).  The cost: freed
+ * memory is kept until exit, bounded by the peak. */
+static void keep_heap(void) {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 32 << 20); /* glibc's maximum on 64-bit */
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
 int main(int argc, char **argv) {
+  keep_heap();
   if (argc < 2) {
     usage(stderr);
     return 2;
