@@ -63,14 +63,19 @@ parallel -j2 --results "$d/res/{#}" "$E run --vehicle $V --json-lines {=uq=}" \
 for i in $(seq 1 14); do cat $d/res/$i; done > $d/res.jsonl
 cmp $d/j1.jsonl $d/res.jsonl || { echo "FAIL: --results in job order differs"; fail=1; }
 
-# killed at a random point, then --resume: 40 trips at 10 Hz, so that
-# the kill lands in the middle
+# killed at a random point, then --resume: 40 trips at 10 Hz, killed at 10
+# to 90 % of an uninterrupted parallel run's time (timed here: the load of
+# the machine sets it), so that the kill lands in the middle
 sh examples/trips/gen_demo.sh 10 1 > $d/t10.csv
 for i in $(seq 1 40); do echo "$d/t10.csv --soc0 $((30 + i))"; done > $d/m40.txt
 $E batch --vehicle $V $d/m40.txt > $d/m40.jsonl || { echo "FAIL: batch of 40"; fail=1; }
+t0=$(date +%s.%N)
+parallel -k -j2 "$E run --vehicle $V --json-lines {=uq=}" :::: $d/m40.txt > $d/p40.jsonl 2>/dev/null
+secs=$(echo "$t0 $(date +%s.%N)" | awk '{ print $2 - $1 }')
+cmp -s $d/m40.jsonl $d/p40.jsonl || { echo "FAIL: parallel's 40 lines differ from batch's"; fail=1; }
 for k in 1 2; do
   rm -f $d/kill.jsonl $d/kill.log
-  delay=$(awk -v s="$$$k" 'BEGIN { srand(s); printf "%.2f", 0.5 + rand() }')
+  delay=$(awk -v s="$$$k" -v t="$secs" 'BEGIN { srand(s); printf "%.2f", t * (0.1 + 0.8 * rand()) }')
   parallel -k -j2 --joblog $d/kill.log "$E run --vehicle $V --json-lines {=uq=}" \
     :::: $d/m40.txt > $d/kill.jsonl 2>/dev/null &
   pid=$!
