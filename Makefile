@@ -182,8 +182,10 @@ EVSIM_SRC = evsim/main.c evsim/util.c evsim/json.c evsim/trip.c evsim/signal.c \
 EVSIM_SRC += evsim/gap.c evsim/gap_data.c evsim/gap_where.c evsim/gap_lin.c evsim/gap_which.c evsim/gap_out.c \
              evsim/gap_report.c evsim/gap_stats.c evsim/effects.c evsim/synth.c
 EVSIM_SRC += evsim/lint.c evsim/fitmotor.c
+# fleets: SUMO's fcd-output (fcd.c, expat), JSON lines, batch, summary (jansson)
+EVSIM_SRC += evsim/fcd.c evsim/fleet.c evsim/batch.c evsim/summary.c evsim/jsonl.c
 EVSIM_OBJ = $(EVSIM_SRC:%.c=$(B)/obj/%.o)
-EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lm
+EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lexpat -ljansson -lm
 
 # evsim links fclc's front end (--fis F.fcl; and fileio.c, its output
 # files) from build/libfclc.a, and the runtime's fz_eval with it.
@@ -231,12 +233,12 @@ $(EVSIM_BIN): $(EVSIM_OBJ) $(EVSIM_FIS_OBJ) $(RUNTIME_EV_OBJ) $(FCLC_LIB)
 # (--regen full only: the beta source would pull in fclc's loader; a stub
 # stands in for it.)
 EVSIM_FUZZ_SRC = evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c evsim/setup.c \
-                 evsim/sim.c evsim/fis.c fclc/fileio.c $(RUNTIME_EV_SRC) $(RUNTIME_FZ_SRC)
+                 evsim/sim.c evsim/fis.c evsim/fcd.c fclc/fileio.c $(RUNTIME_EV_SRC) $(RUNTIME_FZ_SRC)
 $(B)/fuzz/evsim_%: tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) evsim/evsim.h runtime/ev.h \
                    runtime/ev_trip.h runtime/ev_eq.h
 	@mkdir -p $(B)/fuzz
 	$(FUZZ_CC) $(FUZZ_FLAGS) -Ievsim -DFUZZ_$$(echo $* | tr a-z A-Z) -o $@ \
-	    tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) -linih -lcsv -lm
+	    tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) -linih -lcsv -lexpat -lm
 .PHONY: fuzz-evsim
 fuzz: fuzz-evsim
 fuzz-evsim: $(B)/fuzz/evsim_trip $(B)/fuzz/evsim_ini $(B)/fuzz/evsim_map
@@ -274,13 +276,14 @@ bench-evsim: $(B)/evsim $(B)/bench/trip112km_10hz.csv
 	@sh examples/trips/tum_i3_summary.sh || [ $$? -eq 77 ]
 
 # ---------------------------------------------------------------- sumo / fcd
-# SUMO's fcd-output XML streamed into trips with expat (evsim/fcd.c, fcd.h),
-# standing alone until evsim's commands take it.  build/fcd_test checks it
+# SUMO's fcd-output XML streamed into trips with expat (evsim/fcd.c, fcd.h;
+# evsim's --format sumo-fcd).  build/fcd_test checks the reader
 # (tests/fcd_unit.sh, tests/fcd_files.sh) and reads SUMO's own output
 # (tests/sumo_scenario.sh); bench-fcd times it on a generated 1 GB file;
-# `make sumo-demo` runs the scenario of examples/sumo/.
-FCD_OBJ = $(B)/obj/evsim/fcd.o $(B)/obj/evsim/util.o
-FCD_LIBS = -lexpat -lm
+# `make sumo-demo` runs the scenario of examples/sumo/ and prints evsim's
+# energy per vehicle beside SUMO's battery device (tests/sumo_evsim.sh).
+FCD_OBJ = $(B)/obj/evsim/fcd.o $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o
+FCD_LIBS = -lexpat -lcsv -lm
 TEST_BINS += $(B)/fcd_test
 $(B)/obj/tests/unit/fcd_test.o: CPPFLAGS += -Ievsim
 $(B)/fcd_test: $(B)/obj/tests/unit/fcd_test.o $(FCD_OBJ) $(FCLC_LIB)
@@ -297,7 +300,13 @@ bench-fcd: $(B)/fcd_test $(B)/bench/fcd_1gb.xml
 	  /usr/bin/time -v $(B)/fcd_test --bench $(B)/bench/fcd_1gb.xml 2> $(B)/bench/fcd_time.txt; \
 	  grep -E 'Maximum resident|Elapsed' $(B)/bench/fcd_time.txt | sed 's/^[[:space:]]*/bench-fcd: /'; \
 	else $(B)/fcd_test --bench $(B)/bench/fcd_1gb.xml; fi
-sumo-demo: $(B)/fcd_test
+# bench-fleet: fleets at scale (tests/fleet/bench.sh): a 10,000-vehicle fcd
+# file and 1,000 trip CSVs through batch and GNU parallel, per stage and core.
+.PHONY: bench-fleet
+bench: bench-fleet
+bench-fleet: $(B)/evsim $(B)/fcd_test
+	sh tests/fleet/bench.sh
+sumo-demo: $(B)/evsim
 	sh examples/sumo/demo.sh || [ $$? -eq 77 ]
 
 # ---------------------------------------------------------------- tests
@@ -334,8 +343,8 @@ $(B)/fclc_jfl_test: $(B)/obj/tests/unit/fclc_jfl_test.o $(FCLC_LIB)
 TEST_BINS += $(B)/evsim_signal_test
 $(B)/obj/tests/unit/evsim_signal_test.o: CPPFLAGS += -Ievsim
 $(B)/evsim_signal_test: $(B)/obj/tests/unit/evsim_signal_test.o $(B)/obj/evsim/signal.o \
-                        $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o $(FCLC_LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ -lcsv -lm
+                        $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o $(B)/obj/evsim/fcd.o $(FCLC_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ -lcsv -lexpat -lm
 
 # evsim: the line reader and JSON numbers (tests/evsim_util.sh).
 TEST_BINS += $(B)/evsim_util_test
@@ -356,8 +365,9 @@ $(B)/gap_test: $(B)/obj/tests/unit/gap_test.o $(B)/obj/evsim/gap_stats.o $(B)/ob
 TEST_BINS += $(B)/lint_test
 $(B)/obj/tests/unit/lint_test.o: CPPFLAGS += -Ievsim
 $(B)/lint_test: $(B)/obj/tests/unit/lint_test.o $(B)/obj/evsim/lint.o $(B)/obj/evsim/util.o \
-                $(B)/obj/evsim/trip.o $(B)/obj/evsim/vehicle_ini.o $(RUNTIME_EV_OBJ) $(FCLC_LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lm
+                $(B)/obj/evsim/trip.o $(B)/obj/evsim/fcd.o $(B)/obj/evsim/vehicle_ini.o \
+                $(RUNTIME_EV_OBJ) $(FCLC_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lexpat -lm
 
 .PHONY: bench-gap
 bench: bench-gap

@@ -1,7 +1,8 @@
 /* fcd.c: SUMO fcd-output XML to per-vehicle trips, streamed (see fcd.h).
  *
  * expat parses the file in fixed-size chunks; each <vehicle> element of a
- * <timestep> is appended to its vehicle's arrays.  The vehicles in flight
+ * <timestep> is appended to its vehicle's samples (one record each: its
+ * arrays are made when the trip ends).  The vehicles in flight
  * are a hash table by id (for the lookup per sample) and a list in order of
  * appearance (so that trips ending together are delivered in a fixed
  * order).  At </timestep> every vehicle in flight that was not in it has
@@ -39,12 +40,21 @@ const char *const fcd_road_name[FCD_ROAD_COUNT] = {
 enum { CHUNK = 1 << 18, FIRST_CAP = 16, PROGRESS_BYTES = 1 << 25 };
 static const double deg = 3.14159265358979323846 / 180;
 
+/* A sample as held until its trip ends: all of it in one place.  The
+ * vehicles of a timestep lie all over memory, so a sample per channel
+ * array cost a cache miss per channel (with 2,500 vehicles in flight the
+ * reader's own time was twice expat's); the trip's arrays are made at
+ * delivery, in one sequential pass. */
+typedef struct {
+  double t, v, a, g, z;
+  long line;
+} held_sample;
+
 /* A vehicle in flight. */
 typedef struct veh {
   char *id, *type;
   size_t n, cap;
-  double *t, *v, *a, *g, *z;
-  long *line;
+  held_sample *s;
   size_t seen;            /* the timestep of its last sample (1-based)  */
   unsigned hash;
   struct veh *next;       /* hash chain                                 */
@@ -156,16 +166,9 @@ static veh *add_vehicle(reader *r, const char *id, const char *type, unsigned h)
 static void veh_free(veh *v) {
   free(v->id);
   free(v->type);
-  free(v->t);
-  free(v->v);
-  free(v->a);
-  free(v->g);
-  free(v->z);
-  free(v->line);
+  free(v->s);
   free(v);
 }
-
-static double *fit(double *p, size_t n) { return p ? xrealloc(p, n * sizeof *p) : NULL; }
 
 /* Hands v's trip to the callback (or frees it once the read has stopped). */
 static void deliver(reader *r, veh *v, fcd_end end) {
@@ -175,21 +178,30 @@ static void deliver(reader *r, veh *v, fcd_end end) {
     return;
   }
   fcd_trip *t = xmalloc(sizeof *t);
+  size_t n = v->n;
   t->id = v->id;
   t->type = v->type;
-  t->n = v->n;
-  t->time_s = fit(v->t, v->n);
-  t->speed_kmh = fit(v->v, v->n);
-  t->accel_ms2 = fit(v->a, v->n);
-  t->elevation_m = fit(v->z, v->n);
-  t->line = xrealloc(v->line, v->n * sizeof *t->line);
-  if (r->road == FCD_ROAD_SLOPE) {
-    t->grade_pct = fit(v->g, v->n);
-  } else {
-    free(v->g);
-    t->grade_pct = r->road == FCD_ROAD_FLAT ? xcalloc(v->n, sizeof *t->grade_pct) : NULL;
+  t->n = n;
+  t->time_s = xmalloc_d(n);
+  t->speed_kmh = xmalloc_d(n);
+  t->accel_ms2 = r->has[OPT_ACCEL] ? xmalloc_d(n) : NULL;
+  t->elevation_m = r->has[OPT_Z] ? xmalloc_d(n) : NULL;
+  t->grade_pct = r->road == FCD_ROAD_SLOPE  ? xmalloc_d(n)
+                 : r->road == FCD_ROAD_FLAT ? xcalloc(n, sizeof *t->grade_pct)
+                                            : NULL;
+  t->line = xmalloc(n * sizeof *t->line);
+  for (size_t i = 0; i < n; i++) {
+    const held_sample *h = &v->s[i];
+    t->time_s[i] = h->t, t->speed_kmh[i] = h->v, t->line[i] = h->line;
+    if (t->accel_ms2)
+      t->accel_ms2[i] = h->a;
+    if (t->elevation_m)
+      t->elevation_m[i] = h->z;
+    if (r->road == FCD_ROAD_SLOPE)
+      t->grade_pct[i] = h->g;
   }
   t->end = end;
+  free(v->s);
   free(v);
   r->st->trips++;
   if (!r->opt->on_trip(r->opt->ctx, t)) {
@@ -371,17 +383,9 @@ static bool number(reader *r, const char *id, const char *name, const char *s, l
   return false;
 }
 
-static void grow(veh *v, const bool *has) {
+static void grow(veh *v) {
   v->cap = v->cap ? 2 * v->cap : FIRST_CAP;
-  v->t = xrealloc(v->t, v->cap * sizeof *v->t);
-  v->v = xrealloc(v->v, v->cap * sizeof *v->v);
-  v->line = xrealloc(v->line, v->cap * sizeof *v->line);
-  if (has[OPT_ACCEL])
-    v->a = xrealloc(v->a, v->cap * sizeof *v->a);
-  if (has[OPT_SLOPE])
-    v->g = xrealloc(v->g, v->cap * sizeof *v->g);
-  if (has[OPT_Z])
-    v->z = xrealloc(v->z, v->cap * sizeof *v->z);
+  v->s = xrealloc(v->s, v->cap * sizeof *v->s);
 }
 
 /* vehicle -> '<vehicle' 'id=' ID 'speed=' M/S ['type=' T] ['acceleration=' M/S2]
@@ -461,22 +465,19 @@ static void vehicle_elem(reader *r, const XML_Char **atts) {
     w = add_vehicle(r, id, type, h);
   } else if (w->seen == r->step) {
     diag_error(r->path, line, "vehicle '%s' appears twice in the timestep of line %ld (first at "
-               "line %ld)", id, r->step_line, w->line[w->n - 1]);
+               "line %ld)", id, r->step_line, w->s[w->n - 1].line);
     failed(r);
     return;
   }
   if (w->n == w->cap)
-    grow(w, r->has);
-  w->t[w->n] = r->step_time;
-  w->v[w->n] = v * 3.6;
-  w->line[w->n] = line;
-  if (r->has[OPT_ACCEL])
-    w->a[w->n] = x[OPT_ACCEL];
-  if (r->has[OPT_SLOPE])
-    w->g[w->n] = 100 * tan(x[OPT_SLOPE] * deg);
-  if (r->has[OPT_Z])
-    w->z[w->n] = x[OPT_Z];
-  w->n++;
+    grow(w);
+  held_sample *hs = &w->s[w->n++];
+  hs->t = r->step_time;
+  hs->v = v * 3.6;
+  hs->line = line;
+  hs->a = x[OPT_ACCEL];
+  hs->g = r->has[OPT_SLOPE] ? 100 * tan(x[OPT_SLOPE] * deg) : 0;
+  hs->z = x[OPT_Z];
   w->seen = r->step;
   if (++r->held > r->st->held_max)
     r->st->held_max = r->held;
@@ -520,6 +521,181 @@ static void XMLCALL on_end(void *ud, const XML_Char *name) {
     step_end(r);
   else if (d == 0)
     r->root_closed = true;
+}
+
+/* ---- evsim trips (evsim.h): FILE, FILE#ID, FILE#ID@K ---------------------------------------- */
+
+typedef struct {
+  char *file, *id; /* id NULL: the whole file                              */
+  long k;          /* the K-th trip of id, from 1                          */
+} selection;
+
+/* A path that exists is a file, whatever it holds; otherwise the part
+ * after its last '#' is a vehicle id, and a trailing @K (digits) a count. */
+static void sel_parse(const char *path, selection *s) {
+  struct stat sb;
+  const char *h = strrchr(path, '#');
+  memset(s, 0, sizeof *s);
+  s->k = 1;
+  if (!h || h == path || strcmp(path, "-") == 0 || stat(path, &sb) == 0) {
+    s->file = xstrdup(path);
+    return;
+  }
+  s->file = xmalloc((size_t)(h - path) + 1);
+  memcpy(s->file, path, (size_t)(h - path));
+  s->file[h - path] = '\0';
+  s->id = xstrdup(h + 1);
+  char *at = strrchr(s->id, '@');
+  if (at && at[1] && strspn(at + 1, "0123456789") == strlen(at + 1)) {
+    s->k = strtol(at + 1, NULL, 10);
+    *at = '\0';
+    if (s->k < 1)
+      s->k = 1;
+  }
+}
+
+static void sel_free(selection *s) {
+  free(s->file);
+  free(s->id);
+}
+
+bool fcd_whole_file(const char *path, const trip_options *opt) {
+  selection s;
+  bool whole;
+  if (opt->format != FMT_SUMO_FCD)
+    return false;
+  sel_parse(path, &s);
+  whole = s.id == NULL;
+  sel_free(&s);
+  return whole;
+}
+
+char *fcd_file_of(const char *path) {
+  selection s;
+  char *f;
+  sel_parse(path, &s);
+  f = s.file;
+  free(s.id);
+  return f;
+}
+
+/* ---- an fcd trip as a trip ------------------------------------------- */
+
+/* A SUMO vehicle moves in steps: between t_i and t_(i+1) its speed goes
+ * from v_i to v_(i+1) at the acceleration SUMO writes at t_(i+1) (with
+ * Euler integration, SUMO's default, exactly (v_(i+1) - v_i) / dt), on the
+ * slope it writes there.  evsim holds sample i over [t_i, t_(i+1)] (the
+ * rectangle rule of its books), so sample i gets that step's acceleration
+ * and slope and the mean of the two speeds: then m a v dt is the change of
+ * kinetic energy, 0.5 m (v_(i+1)^2 - v_i^2), as SUMO's battery device books
+ * it.  Pairing v_i with the acceleration written at t_i instead (the step
+ * before) adds m a^2 dt / 2 in every step, accelerating or braking: 20 % of
+ * the demo fleet's net energy (examples/sumo/README.md).  Without the
+ * acceleration attribute it is that difference quotient: SUMO's speeds are
+ * exact, there is no noise for a smoothing differentiator to remove. */
+static void steps(trip *t) {
+  double *time = t->ch[CH_TIME], *v = t->ch[CH_SPEED], *a = t->accel, *g = t->ch[CH_GRADE];
+  size_t n = t->n;
+  bool slope = g && !t->ch[CH_ELEV];
+  if (!a) {
+    a = t->accel = xmalloc_d(n);
+    a[n - 1] = 0;
+    for (size_t i = 0; i + 1 < n; i++)
+      a[i] = (v[i + 1] - v[i]) / EV_KMH_PER_MS / (time[i + 1] - time[i]);
+    if (n > 1)
+      a[n - 1] = a[n - 2];
+  } else {
+    for (size_t i = 0; i + 1 < n; i++)
+      a[i] = a[i + 1];
+  }
+  for (size_t i = 0; i + 1 < n; i++) {
+    v[i] = 0.5 * (v[i] + v[i + 1]);
+    if (slope)
+      g[i] = g[i + 1];
+  }
+}
+
+bool fcd_take_trip(trip *t, fcd_trip *f, const char *file, const trip_options *o, bool check) {
+  memset(t, 0, sizeof *t);
+  t->path = xstrdup(file);
+  t->vid = f->id, t->vtype = f->type, t->vend = fcd_end_name[f->end];
+  t->n = f->n;
+  t->ch[CH_TIME] = f->time_s, t->ch[CH_SPEED] = f->speed_kmh;
+  t->ch[CH_GRADE] = f->grade_pct, t->ch[CH_ELEV] = f->elevation_m;
+  t->accel = f->accel_ms2;
+  t->line = f->line;
+  memset(f, 0, sizeof *f);
+  fcd_trip_free(f);
+  steps(t);
+  for (size_t i = 1; check && i < t->n; i++) {
+    double dt = t->ch[CH_TIME][i] - t->ch[CH_TIME][i - 1];
+    if (dt > o->max_gap_s) {
+      diag_error(t->path, t->line[i], "vehicle '%s': a time step of %g s, longer than --max-gap "
+                 "%g s", t->vid, dt, o->max_gap_s);
+      return false;
+    }
+  }
+  return true;
+}
+
+/* ---- one trip of a file (trip_read) ---------------------------------- */
+
+typedef struct {
+  const selection *sel;
+  long seen;
+  fcd_trip *got;
+  bool more;
+} one_ctx;
+
+static bool one_trip(void *ctx, fcd_trip *f) {
+  one_ctx *c = ctx;
+  if (c->sel->id) {
+    if (strcmp(f->id, c->sel->id) != 0 || ++c->seen < c->sel->k) {
+      fcd_trip_free(f);
+      return true;
+    }
+    c->got = f;
+    return false; /* found: the rest of the file is not read */
+  }
+  if (c->got) {
+    c->more = true;
+    fcd_trip_free(f);
+    return false;
+  }
+  c->got = f;
+  return true;
+}
+
+bool fcd_read_trip(trip *t, const char *path, const trip_options *opt) {
+  selection sel;
+  one_ctx c = {&sel, 0, NULL, false};
+  fcd_options fo = {one_trip, &c, true};
+  int e0 = diag_count();
+  bool ok;
+  sel_parse(path, &sel);
+  fcd_read(sel.file, &fo, NULL);
+  memset(t, 0, sizeof *t);
+  ok = diag_count() == e0;
+  if (ok && c.more)
+    diag_error(sel.file, 0, "holds more than one trip: name one as %s#ID (vehicle ID's trip; "
+               "#ID@K its K-th), or give the whole file to evsim run, which takes every one",
+               sel.file);
+  else if (ok && !c.got && sel.id && c.seen)
+    diag_error(sel.file, 0, "vehicle '%s' has %ld trip%s, not %ld", sel.id, c.seen,
+               c.seen == 1 ? "" : "s", sel.k);
+  else if (ok && !c.got && sel.id)
+    diag_error(sel.file, 0, "no vehicle '%s' in the file", sel.id);
+  else if (ok && !c.got)
+    diag_error(sel.file, 0, "no vehicle in the file");
+  ok = diag_count() == e0 && c.got;
+  if (ok)
+    ok = fcd_take_trip(t, c.got, sel.file, opt, true);
+  else if (c.got)
+    fcd_trip_free(c.got);
+  if (!ok)
+    trip_free(t);
+  sel_free(&sel);
+  return ok;
 }
 
 /* ---- the read loop --------------------------------------------------- */

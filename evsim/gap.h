@@ -410,7 +410,7 @@ void gap_which(gap_ctx *g);
 
 /* ---------------------------------------- gap_out.c */
 void gap_write_text(const gap_ctx *g, FILE *fp);
-void gap_write_json(const gap_ctx *g, FILE *fp);
+void gap_write_json(const gap_ctx *g, FILE *fp, bool one_line);
 double gap_shrink_pct(const gap_result *r);
 
 /* ---------------------------------------- gap_report.c */
@@ -427,8 +427,16 @@ typedef struct {
   int folds;                       /* --folds K (0: the default)           */
   int reps;                        /* repetitions of the fold assignment   */
   uint64_t fold_seed;              /* --fold-seed                          */
+  FILE *lines;                     /* --json-lines, --per-trip: JSON lines here */
+  bool per_trip;                   /* --per-trip: each trip its own analysis */
 } gap_options;
 int gap_run(const gap_options *o, const char **paths, const bool *train, size_t np);
+/* cmd_gap writing its JSON lines to `lines`; check_only: parse the options,
+ * run nothing (0: they are good) (evsim batch --command gap). */
+int gap_command(int argc, char **argv, FILE *lines, bool check_only);
+/* fleet.c: --per-trip, each trip's analysis a JSON line on o->lines (a
+ * failed one an error line); 0, or 1 when any failed. */
+int fleet_gap_per_trip(const gap_options *o, const char **paths, size_t np);
 /* Progress on stderr (when g->progress): what is being done, and the
  * time left once the work done so far says. */
 void gap_progress(gap_ctx *g, const char *fmt, ...) EVSIM_PRINTF(2, 3);
