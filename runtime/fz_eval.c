@@ -83,8 +83,44 @@
 
 #include "fz_eval.h"
 
-#define FZ_PI 3.14159265358979323846
-#define FZ_NAN ((double)NAN) /* NAN is a float */
+/* The precision.  This file is the double evaluator, the exact reference;
+ * runtime/fz_eval_f.c defines FZ_EVAL_FLOAT and includes it to make the
+ * float one (fz_eval_f over an fz_model_f, fz_eval.h), which has no double
+ * anywhere: every type is `real`, every constant K(c) (a constant of the
+ * precision), every libm call FN(f) (f or its float version fF), and the
+ * tolerances that cannot be met in float are FZ_TOL(double's, float's). */
+#ifdef FZ_EVAL_FLOAT
+typedef float real;
+#define FN(fn) fn##f
+#define R_MAX FLT_MAX
+#define R_EPSILON FLT_EPSILON
+#define R_MAX_EXP FLT_MAX_EXP
+#define R_MIN_EXP FLT_MIN_EXP
+#define FZ_TOL(d, f) K(f)
+#define fz_model fz_model_f
+#define fz_var fz_var_f
+#define fz_rule fz_rule_f
+#define fz_options fz_options_f
+#define fz_workspace_size fz_workspace_size_f
+#define fz_eval fz_eval_f
+#define fz_membership fz_membership_f
+#define fz_tnorm_apply fz_tnorm_apply_f
+#define fz_snorm_apply fz_snorm_apply_f
+#define fz_hedge_apply fz_hedge_apply_f
+#define fz_rule_degree fz_rule_degree_f
+#else
+typedef double real;
+#define FN(fn) fn
+#define R_MAX DBL_MAX
+#define R_EPSILON DBL_EPSILON
+#define R_MAX_EXP DBL_MAX_EXP
+#define R_MIN_EXP DBL_MIN_EXP
+#define FZ_TOL(d, f) K(d)
+#endif
+#define K(c) ((real)(c))
+
+#define FZ_PI K(3.14159265358979323846)
+#define FZ_NAN ((real)NAN) /* NAN is a float */
 
 /* a == b without -Wfloat-equal's complaint: false when either is NaN */
 /* Kept out of line where inlining would put their frames into every
@@ -96,49 +132,49 @@
 #define FZ_NOINLINE
 #endif
 
-static int feq(double a, double b) { return a >= b && a <= b; }
-static int is_nan(double a) { return !(a >= a); }
+static int feq(real a, real b) { return a >= b && a <= b; }
+static int is_nan(real a) { return !(a >= a); }
 
 /* ------------------------------------------------------------ operators */
 
-double fz_tnorm_apply(fz_tnorm op, double a, double b) {
+real fz_tnorm_apply(fz_tnorm op, real a, real b) {
   switch (op) {
   case FZ_TNORM_MIN: return a < b ? a : b;
   case FZ_TNORM_PROD: return a * b;
-  case FZ_TNORM_BDIF: return a + b - 1.0 > 0.0 ? a + b - 1.0 : 0.0;
-  case FZ_TNORM_EPROD: return a * b / (2.0 - (a + b - a * b));
-  case FZ_TNORM_HPROD: return feq(a + b, 0.0) ? 0.0 : a * b / (a + b - a * b);
-  case FZ_TNORM_DPROD: return feq(a, 1.0) ? b : feq(b, 1.0) ? a : 0.0;
-  case FZ_TNORM_NMIN: return a + b > 1.0 ? (a < b ? a : b) : 0.0;
+  case FZ_TNORM_BDIF: return a + b - K(1.0) > K(0.0) ? a + b - K(1.0) : K(0.0);
+  case FZ_TNORM_EPROD: return a * b / (K(2.0) - (a + b - a * b));
+  case FZ_TNORM_HPROD: return feq(a + b, K(0.0)) ? K(0.0) : a * b / (a + b - a * b);
+  case FZ_TNORM_DPROD: return feq(a, K(1.0)) ? b : feq(b, K(1.0)) ? a : K(0.0);
+  case FZ_TNORM_NMIN: return a + b > K(1.0) ? (a < b ? a : b) : K(0.0);
   default: return FZ_NAN;
   }
 }
 
-double fz_snorm_apply(fz_snorm op, double a, double b) {
+real fz_snorm_apply(fz_snorm op, real a, real b) {
   switch (op) {
   case FZ_SNORM_MAX: return a > b ? a : b;
   case FZ_SNORM_ASUM: return a + b - a * b;
-  case FZ_SNORM_BSUM: return a + b < 1.0 ? a + b : 1.0;
-  case FZ_SNORM_ESUM: return (a + b) / (1.0 + a * b);
-  case FZ_SNORM_HSUM: return feq(a * b, 1.0) ? 1.0 : (a + b - 2.0 * a * b) / (1.0 - a * b);
-  case FZ_SNORM_DSUM: return feq(a, 0.0) ? b : feq(b, 0.0) ? a : 1.0;
-  case FZ_SNORM_NMAX: return a + b < 1.0 ? (a > b ? a : b) : 1.0;
-  case FZ_SNORM_NSUM: return (a + b) / (a + b > 1.0 ? a + b : 1.0);
+  case FZ_SNORM_BSUM: return a + b < K(1.0) ? a + b : K(1.0);
+  case FZ_SNORM_ESUM: return (a + b) / (K(1.0) + a * b);
+  case FZ_SNORM_HSUM: return feq(a * b, K(1.0)) ? K(1.0) : (a + b - K(2.0) * a * b) / (K(1.0) - a * b);
+  case FZ_SNORM_DSUM: return feq(a, K(0.0)) ? b : feq(b, K(0.0)) ? a : K(1.0);
+  case FZ_SNORM_NMAX: return a + b < K(1.0) ? (a > b ? a : b) : K(1.0);
+  case FZ_SNORM_NSUM: return (a + b) / (a + b > K(1.0) ? a + b : K(1.0));
   case FZ_SNORM_SUM: return a + b;
   default: return FZ_NAN;
   }
 }
 
-double fz_hedge_apply(fz_hedge h, double mu) {
+real fz_hedge_apply(fz_hedge h, real mu) {
   switch (h) {
-  case FZ_HEDGE_NOT: return 1.0 - mu;
+  case FZ_HEDGE_NOT: return K(1.0) - mu;
   case FZ_HEDGE_VERY: return mu * mu;
-  case FZ_HEDGE_SOMEWHAT: return sqrt(mu);
+  case FZ_HEDGE_SOMEWHAT: return FN(sqrt)(mu);
   case FZ_HEDGE_EXTREMELY:
-    return mu <= 0.5 ? 2.0 * mu * mu : 1.0 - 2.0 * (1.0 - mu) * (1.0 - mu);
+    return mu <= K(0.5) ? K(2.0) * mu * mu : K(1.0) - K(2.0) * (K(1.0) - mu) * (K(1.0) - mu);
   case FZ_HEDGE_SELDOM:
-    return mu <= 0.5 ? sqrt(0.5 * mu) : 1.0 - sqrt(0.5 * (1.0 - mu));
-  case FZ_HEDGE_ANY: return 1.0;
+    return mu <= K(0.5) ? FN(sqrt)(K(0.5) * mu) : K(1.0) - FN(sqrt)(K(0.5) * (K(1.0) - mu));
+  case FZ_HEDGE_ANY: return K(1.0);
   default: return FZ_NAN;
   }
 }
@@ -149,11 +185,11 @@ double fz_hedge_apply(fz_hedge h, double mu) {
  * an array indexed by variable (inside fz_eval) or the caller's in[] in
  * m->inputs order (the public fz_membership). */
 typedef struct {
-  const double *v;
+  const real *v;
   int by_var;
 } valsrc;
 
-static double var_value(const fz_model *m, valsrc s, unsigned var) {
+static real var_value(const fz_model *m, valsrc s, unsigned var) {
   if (s.by_var) return s.v[var];
   if (s.v)
     for (unsigned k = 0; k < m->ninputs; k++)
@@ -161,17 +197,17 @@ static double var_value(const fz_model *m, valsrc s, unsigned var) {
   return FZ_NAN;
 }
 
-static double prm(const fz_model *m, valsrc s, uint32_t i) {
+static real prm(const fz_model *m, valsrc s, uint32_t i) {
   if (m->param_var && m->param_var[i] >= 0)
     return var_value(m, s, (unsigned)m->param_var[i]);
   return m->params[i];
 }
 
 /* Point i of a POINTS or SINGLETONS term. */
-static double px(const fz_model *m, valsrc s, const fz_term *t, unsigned i) {
+static real px(const fz_model *m, valsrc s, const fz_term *t, unsigned i) {
   return prm(m, s, t->first_param + 2 * i);
 }
-static double py(const fz_model *m, valsrc s, const fz_term *t, unsigned i) {
+static real py(const fz_model *m, valsrc s, const fz_term *t, unsigned i) {
   return prm(m, s, t->first_param + 2 * i + 1);
 }
 
@@ -180,64 +216,64 @@ static double py(const fz_model *m, valsrc s, const fz_term *t, unsigned i) {
 /* POINTS: linear interpolation, constant beyond the ends, and at a vertical
  * step the first listed value or the larger one, as the term's jump says
  * (fz_model.h). */
-static double points_mu(const fz_model *m, valsrc s, const fz_term *t, double x) {
+static real points_mu(const fz_model *m, valsrc s, const fz_term *t, real x) {
   unsigned n = t->nparams / 2;
-  if (n == 0) return 0.0;
+  if (n == 0) return K(0.0);
   if (x < px(m, s, t, 0)) return py(m, s, t, 0);
   if (x > px(m, s, t, n - 1)) return py(m, s, t, n - 1);
-  double best = -1.0;
+  real best = -K(1.0);
   for (unsigned i = 0; i < n; i++) {
-    double xi = px(m, s, t, i);
+    real xi = px(m, s, t, i);
     if (feq(xi, x)) {
-      double yi = py(m, s, t, i);
+      real yi = py(m, s, t, i);
       if (t->jump == FZ_JUMP_FIRST) return yi;
       if (yi > best) best = yi;
     } else if (i + 1 < n && xi < x && x < px(m, s, t, i + 1)) {
-      double x1 = px(m, s, t, i + 1), y0 = py(m, s, t, i), y1 = py(m, s, t, i + 1);
+      real x1 = px(m, s, t, i + 1), y0 = py(m, s, t, i), y1 = py(m, s, t, i + 1);
       return y0 + (y1 - y0) * ((x - xi) / (x1 - xi));
     }
   }
   return best;
 }
 
-static double sshape(double x, double a, double b) {
-  if (x <= a) return 0.0;
-  if (x <= 0.5 * (a + b)) { double u = (x - a) / (b - a); return 2.0 * u * u; }
-  if (x < b) { double u = (x - b) / (b - a); return 1.0 - 2.0 * u * u; }
-  return 1.0;
+static real sshape(real x, real a, real b) {
+  if (x <= a) return K(0.0);
+  if (x <= K(0.5) * (a + b)) { real u = (x - a) / (b - a); return K(2.0) * u * u; }
+  if (x < b) { real u = (x - b) / (b - a); return K(1.0) - K(2.0) * u * u; }
+  return K(1.0);
 }
 
-static double zshape(double x, double a, double b) {
-  if (x <= a) return 1.0;
-  if (x <= 0.5 * (a + b)) { double u = (x - a) / (b - a); return 1.0 - 2.0 * u * u; }
-  if (x < b) { double u = (x - b) / (b - a); return 2.0 * u * u; }
-  return 0.0;
+static real zshape(real x, real a, real b) {
+  if (x <= a) return K(1.0);
+  if (x <= K(0.5) * (a + b)) { real u = (x - a) / (b - a); return K(1.0) - K(2.0) * u * u; }
+  if (x < b) { real u = (x - b) / (b - a); return K(2.0) * u * u; }
+  return K(0.0);
 }
 
 /* exp(-e) for e beyond EXP_ZERO is 0, and libm takes its slow path to say
  * so: tails of Gaussians and spikes, and saturated sigmoids, skip it.  The
  * values are the same to the bit. */
-#define EXP_ZERO 746.0
-static double exp_neg(double e) { return e > EXP_ZERO ? 0.0 : exp(-e); }
+#define EXP_ZERO K(746.0)
+static real exp_neg(real e) { return e > EXP_ZERO ? K(0.0) : FN(exp)(-e); }
 
-static double sigmoid(double x, double inflection, double slope) {
-  double t = -slope * (x - inflection);
-  if (t > 710.0) return 0.0; /* exp(t) is inf */
-  if (t < -EXP_ZERO) return 1.0; /* exp(t) is 0 */
-  return 1.0 / (1.0 + exp(t));
+static real sigmoid(real x, real inflection, real slope) {
+  real t = -slope * (x - inflection);
+  if (t > K(710.0)) return K(0.0); /* exp(t) is inf */
+  if (t < -EXP_ZERO) return K(1.0); /* exp(t) is 0 */
+  return K(1.0) / (K(1.0) + FN(exp)(t));
 }
 
 /* Part j of a Linear term (see linear_value) as a mantissa times 2^*ex:
  * the product c_j * in_j for j < np, else the constant; NaN or inf as it
  * is when a factor is not finite. */
-static double linear_part(const fz_model *m, valsrc s, const fz_term *t, unsigned j, unsigned np,
+static real linear_part(const fz_model *m, valsrc s, const fz_term *t, unsigned j, unsigned np,
                           int *ex) {
-  double a = prm(m, s, t->first_param + (j < np ? j : t->nparams - 1u));
-  double b = j < np ? var_value(m, s, m->inputs[j]) : 1.0;
+  real a = prm(m, s, t->first_param + (j < np ? j : t->nparams - 1u));
+  real b = j < np ? var_value(m, s, m->inputs[j]) : K(1.0);
   int ea = 0, eb = 0;
   *ex = 0;
   if (!isfinite(a) || !isfinite(b)) return a * b;
-  double ma = frexp(a, &ea), mb = frexp(b, &eb);
+  real ma = FN(frexp)(a, &ea), mb = FN(frexp)(b, &eb);
   *ex = ea + eb;
   return ma * mb;
 }
@@ -247,36 +283,36 @@ static double linear_part(const fz_model *m, valsrc s, const fz_term *t, unsigne
  * 2^-e.  The plain sum when that is finite; else the parts are summed
  * relative to the largest, so that 1e308*x - 1e308*y is not inf - inf =
  * NaN, and the result is +-inf only beyond DBL_MAX * 2^e. */
-FZ_NOINLINE static double linear_value(const fz_model *m, valsrc s, const fz_term *t, int e) {
+FZ_NOINLINE static real linear_value(const fz_model *m, valsrc s, const fz_term *t, int e) {
   unsigned n = t->nparams, np = n < m->ninputs ? n : m->ninputs;
   unsigned nparts = np + (n > m->ninputs ? 1u : 0u);
-  double sum = 0.0;
+  real sum = K(0.0);
   for (unsigned k = 0; k < np; k++) sum += prm(m, s, t->first_param + k) * var_value(m, s, m->inputs[k]);
   if (n > m->ninputs) sum += prm(m, s, t->first_param + n - 1u);
-  if (isfinite(sum)) return ldexp(sum, -e);
-  int emax = -4 * DBL_MAX_EXP, ex;
+  if (isfinite(sum)) return FN(ldexp)(sum, -e);
+  int emax = -4 * R_MAX_EXP, ex;
   for (unsigned j = 0; j < nparts; j++) {
-    double v = linear_part(m, s, t, j, np, &ex);
+    real v = linear_part(m, s, t, j, np, &ex);
     if (!isfinite(v)) return sum; /* an infinite or NaN factor */
-    if (!feq(v, 0.0) && ex > emax) emax = ex;
+    if (!feq(v, K(0.0)) && ex > emax) emax = ex;
   }
-  double rel = 0.0;
+  real rel = K(0.0);
   for (unsigned j = 0; j < nparts; j++) {
-    double v = linear_part(m, s, t, j, np, &ex);
-    rel += ldexp(v, ex - emax);
+    real v = linear_part(m, s, t, j, np, &ex);
+    rel += FN(ldexp)(v, ex - emax);
   }
-  return ldexp(rel, emax - e);
+  return FN(ldexp)(rel, emax - e);
 }
 
 /* A FUNCTION term's expression at x (fz_model.h): postfix over a stack the
  * front end has bounded by FZ_FUNCTION_STACK. */
-FZ_NOINLINE static double function_mu(const fz_model *m, valsrc s, const fz_term *t, double x) {
-  double st[FZ_FUNCTION_STACK];
+FZ_NOINLINE static real function_mu(const fz_model *m, valsrc s, const fz_term *t, real x) {
+  real st[FZ_FUNCTION_STACK];
   unsigned sp = 0;
   for (unsigned k = 0; k + 1 < t->nparams; k += 2) {
     uint32_t i = t->first_param + k;
     int op = (int)m->params[i];
-    double a, b;
+    real a, b;
     if (op == FZ_FOP_NUM || op == FZ_FOP_VAR || op == FZ_FOP_X) {
       if (sp >= FZ_FUNCTION_STACK) return FZ_NAN;
       st[sp++] = op == FZ_FOP_X ? x : prm(m, s, i + 1);
@@ -286,23 +322,23 @@ FZ_NOINLINE static double function_mu(const fz_model *m, valsrc s, const fz_term
     a = st[sp - 1];
     switch (op) {
     case FZ_FOP_NEG: st[sp - 1] = -a; continue;
-    case FZ_FOP_EXP: st[sp - 1] = exp(a); continue;
-    case FZ_FOP_LN: st[sp - 1] = log(a); continue;
-    case FZ_FOP_LOG10: st[sp - 1] = log10(a); continue;
-    case FZ_FOP_SIN: st[sp - 1] = sin(a); continue;
-    case FZ_FOP_COS: st[sp - 1] = cos(a); continue;
-    case FZ_FOP_TAN: st[sp - 1] = tan(a); continue;
-    case FZ_FOP_ABS: st[sp - 1] = fabs(a); continue;
-    case FZ_FOP_SQRT: st[sp - 1] = sqrt(a); continue;
-    case FZ_FOP_ASIN: st[sp - 1] = asin(a); continue;
-    case FZ_FOP_ACOS: st[sp - 1] = acos(a); continue;
-    case FZ_FOP_ATAN: st[sp - 1] = atan(a); continue;
-    case FZ_FOP_SINH: st[sp - 1] = sinh(a); continue;
-    case FZ_FOP_COSH: st[sp - 1] = cosh(a); continue;
-    case FZ_FOP_TANH: st[sp - 1] = tanh(a); continue;
-    case FZ_FOP_FLOOR: st[sp - 1] = floor(a); continue;
-    case FZ_FOP_CEIL: st[sp - 1] = ceil(a); continue;
-    case FZ_FOP_ROUND: st[sp - 1] = round(a); continue;
+    case FZ_FOP_EXP: st[sp - 1] = FN(exp)(a); continue;
+    case FZ_FOP_LN: st[sp - 1] = FN(log)(a); continue;
+    case FZ_FOP_LOG10: st[sp - 1] = FN(log10)(a); continue;
+    case FZ_FOP_SIN: st[sp - 1] = FN(sin)(a); continue;
+    case FZ_FOP_COS: st[sp - 1] = FN(cos)(a); continue;
+    case FZ_FOP_TAN: st[sp - 1] = FN(tan)(a); continue;
+    case FZ_FOP_ABS: st[sp - 1] = FN(fabs)(a); continue;
+    case FZ_FOP_SQRT: st[sp - 1] = FN(sqrt)(a); continue;
+    case FZ_FOP_ASIN: st[sp - 1] = FN(asin)(a); continue;
+    case FZ_FOP_ACOS: st[sp - 1] = FN(acos)(a); continue;
+    case FZ_FOP_ATAN: st[sp - 1] = FN(atan)(a); continue;
+    case FZ_FOP_SINH: st[sp - 1] = FN(sinh)(a); continue;
+    case FZ_FOP_COSH: st[sp - 1] = FN(cosh)(a); continue;
+    case FZ_FOP_TANH: st[sp - 1] = FN(tanh)(a); continue;
+    case FZ_FOP_FLOOR: st[sp - 1] = FN(floor)(a); continue;
+    case FZ_FOP_CEIL: st[sp - 1] = FN(ceil)(a); continue;
+    case FZ_FOP_ROUND: st[sp - 1] = FN(round)(a); continue;
     default: break;
     }
     if (sp < 2) return FZ_NAN;
@@ -314,60 +350,60 @@ FZ_NOINLINE static double function_mu(const fz_model *m, valsrc s, const fz_term
     case FZ_FOP_SUB: st[sp - 1] = a - b; break;
     case FZ_FOP_MUL: st[sp - 1] = a * b; break;
     case FZ_FOP_DIV: st[sp - 1] = a / b; break;
-    case FZ_FOP_POW: st[sp - 1] = pow(a, b); break;
-    case FZ_FOP_MOD: st[sp - 1] = fmod(a, b); break;
+    case FZ_FOP_POW: st[sp - 1] = FN(pow)(a, b); break;
+    case FZ_FOP_MOD: st[sp - 1] = FN(fmod)(a, b); break;
     case FZ_FOP_MIN: st[sp - 1] = a < b ? a : b; break;
     case FZ_FOP_MAX: st[sp - 1] = a > b ? a : b; break;
-    case FZ_FOP_ATAN2: st[sp - 1] = atan2(a, b); break;
+    case FZ_FOP_ATAN2: st[sp - 1] = FN(atan2)(a, b); break;
     default: return FZ_NAN;
     }
   }
   return sp == 1 ? st[0] : FZ_NAN;
 }
 
-static double mu_term(const fz_model *m, valsrc s, unsigned ti, double x) {
+static real mu_term(const fz_model *m, valsrc s, unsigned ti, real x) {
   const fz_term *t = &m->terms[ti];
   uint32_t f = t->first_param;
 #define P(i) prm(m, s, f + (i))
   switch (t->shape) {
   case FZ_SHAPE_POINTS: return points_mu(m, s, t, x);
-  case FZ_SHAPE_SINGLETON: return feq(x, P(0)) ? 1.0 : 0.0;
+  case FZ_SHAPE_SINGLETON: return feq(x, P(0)) ? K(1.0) : K(0.0);
   case FZ_SHAPE_SINGLETONS:
     for (unsigned i = 0; i < t->nparams / 2u; i++)
       if (feq(px(m, s, t, i), x)) return py(m, s, t, i);
-    return 0.0;
+    return K(0.0);
   case FZ_SHAPE_GAUSSIAN: {
-    double u = (x - P(0)) / P(1);
-    return exp_neg(0.5 * u * u);
+    real u = (x - P(0)) / P(1);
+    return exp_neg(K(0.5) * u * u);
   }
   case FZ_SHAPE_GAUSSIANPRODUCT: {
-    double a = 1.0, b = 1.0;
-    if (x < P(0)) { double u = (x - P(0)) / P(1); a = exp_neg(0.5 * u * u); }
-    if (x > P(2)) { double u = (x - P(2)) / P(3); b = exp_neg(0.5 * u * u); }
+    real a = K(1.0), b = K(1.0);
+    if (x < P(0)) { real u = (x - P(0)) / P(1); a = exp_neg(K(0.5) * u * u); }
+    if (x > P(2)) { real u = (x - P(2)) / P(3); b = exp_neg(K(0.5) * u * u); }
     return a * b;
   }
   case FZ_SHAPE_BELL:
-    return 1.0 / (1.0 + pow(fabs((x - P(0)) / P(1)), 2.0 * P(2)));
+    return K(1.0) / (K(1.0) + FN(pow)(FN(fabs)((x - P(0)) / P(1)), K(2.0) * P(2)));
   case FZ_SHAPE_SIGMOID: return sigmoid(x, P(0), P(1));
   case FZ_SHAPE_SIGMOIDDIFFERENCE:
-    return fabs(sigmoid(x, P(0), P(1)) - sigmoid(x, P(3), P(2)));
+    return FN(fabs)(sigmoid(x, P(0), P(1)) - sigmoid(x, P(3), P(2)));
   case FZ_SHAPE_SIGMOIDPRODUCT: return sigmoid(x, P(0), P(1)) * sigmoid(x, P(3), P(2));
   case FZ_SHAPE_DSIGMOID: /* jFuzzyLogic's DSIGM: the difference, floored at 0 */
-    return fmax(0.0, sigmoid(x, P(0), P(1)) - sigmoid(x, P(3), P(2)));
+    return FN(fmax)(K(0.0), sigmoid(x, P(0), P(1)) - sigmoid(x, P(3), P(2)));
   case FZ_SHAPE_SSHAPE: return sshape(x, P(0), P(1));
   case FZ_SHAPE_ZSHAPE: return zshape(x, P(0), P(1));
   case FZ_SHAPE_PISHAPE: return sshape(x, P(0), P(1)) * zshape(x, P(2), P(3));
   case FZ_SHAPE_COSINE: {
-    double c = P(0), w = P(1);
-    if (x < c - 0.5 * w || x > c + 0.5 * w) return 0.0;
-    return 0.5 * (1.0 + cos(2.0 / w * FZ_PI * (x - c)));
+    real c = P(0), w = P(1);
+    if (x < c - K(0.5) * w || x > c + K(0.5) * w) return K(0.0);
+    return K(0.5) * (K(1.0) + FN(cos)(K(2.0) / w * FZ_PI * (x - c)));
   }
   case FZ_SHAPE_CONCAVE: {
-    double i = P(0), e = P(1);
-    if (i <= e) return x < e ? (e - i) / (2.0 * e - i - x) : 1.0;
-    return x > e ? (i - e) / (i - 2.0 * e + x) : 1.0;
+    real i = P(0), e = P(1);
+    if (i <= e) return x < e ? (e - i) / (K(2.0) * e - i - x) : K(1.0);
+    return x > e ? (i - e) / (i - K(2.0) * e + x) : K(1.0);
   }
-  case FZ_SHAPE_SPIKE: return exp_neg(fabs(10.0 / P(1) * (x - P(0))));
+  case FZ_SHAPE_SPIKE: return exp_neg(FN(fabs)(K(10.0) / P(1) * (x - P(0))));
   case FZ_SHAPE_CONSTANT: return P(0);
   case FZ_SHAPE_LINEAR: return linear_value(m, s, t, 0);
   case FZ_SHAPE_FUNCTION: return function_mu(m, s, t, x);
@@ -376,7 +412,7 @@ static double mu_term(const fz_model *m, valsrc s, unsigned ti, double x) {
 #undef P
 }
 
-double fz_membership(const fz_model *m, unsigned t, double x, const double *in) {
+real fz_membership(const fz_model *m, unsigned t, real x, const real *in) {
   valsrc s = {in, 0};
   return mu_term(m, s, t, x);
 }
@@ -386,7 +422,7 @@ double fz_membership(const fz_model *m, unsigned t, double x, const double *in) 
 /* One activated output term: which term, how strongly, and the ACT t-norm
  * of the rule block that fired it. */
 typedef struct {
-  double w;
+  real w;
   uint16_t var, term;
   uint8_t act;
 } fz_act;
@@ -423,13 +459,13 @@ static ws_layout_t ws_layout(const fz_model *m) {
   L.maxcode = maxcode;
   L.bpcap = bpcap;
   size_t off = 0;
-  L.val = off;   off += sizeof(double) * (m->nvars ? m->nvars : 1u);
-  L.stack = off; off += sizeof(double) * maxcode;
-  L.bp = off;    off += sizeof(double) * bpcap;
-  L.aux = off;   off += sizeof(double) * bpcap;
+  L.val = off;   off += sizeof(real) * (m->nvars ? m->nvars : 1u);
+  L.stack = off; off += sizeof(real) * maxcode;
+  L.bp = off;    off += sizeof(real) * bpcap;
+  L.aux = off;   off += sizeof(real) * bpcap;
   L.acts = off;  off += sizeof(fz_act) * (m->nconcls ? m->nconcls : 1u);
   L.oacts = off; off += sizeof(fz_act) * (m->nconcls ? m->nconcls : 1u);
-  L.total = off + sizeof(double); /* slack to align the caller's buffer */
+  L.total = off + sizeof(real); /* slack to align the caller's buffer */
   return L;
 }
 
@@ -440,9 +476,9 @@ size_t fz_workspace_size(const fz_model *m) { return ws_layout(m).total; }
 typedef struct {
   const fz_model *m;
   valsrc vs;            /* by variable, into val[]                      */
-  double *val;          /* value of each input variable                 */
-  double *stack;        /* premise evaluation                           */
-  double *bp, *aux;     /* breakpoints of one output; per-interval data */
+  real *val;          /* value of each input variable                 */
+  real *stack;        /* premise evaluation                           */
+  real *bp, *aux;     /* breakpoints of one output; per-interval data */
   unsigned bpcap, nbp;
   fz_act *acts;         /* every activation, in firing order            */
   unsigned nacts;
@@ -451,19 +487,19 @@ typedef struct {
   uint8_t accu;         /* its ACCU                                     */
   /* its scales (see the top): x = xs * sc, heights times ys            */
   int se;               /* sc = 2^se, isc = 2^-se                       */
-  double sc, isc, ys;
+  real sc, isc, ys;
 } ctx;
 
 /* fuzzylite 6 compares with an absolute tolerance of 1e-6 (fl::macheps). */
-#define FL_EPS 1e-6
-static int fl_eq(double a, double b) { return feq(a, b) || fabs(a - b) < FL_EPS; }
-static int fl_gt(double a, double b) { return !fl_eq(a, b) && a > b; }
+#define FL_EPS K(1e-6)
+static int fl_eq(real a, real b) { return feq(a, b) || FN(fabs)(a - b) < FL_EPS; }
+static int fl_gt(real a, real b) { return !fl_eq(a, b) && a > b; }
 
 /* Activation degree of term `term` of output/local `var` so far: the ACCU
  * fold of its activations (fuzzylite's Aggregated::activationDegree). */
-static double fired_degree(const ctx *c, unsigned var, unsigned term) {
+static real fired_degree(const ctx *c, unsigned var, unsigned term) {
   uint8_t accu = c->m->vars[var].accu;
-  double d = 0.0;
+  real d = K(0.0);
   for (unsigned i = 0; i < c->nacts; i++)
     if (c->acts[i].var == var && c->acts[i].term == term)
       d = fz_snorm_apply((fz_snorm)accu, d, c->acts[i].w);
@@ -472,7 +508,7 @@ static double fired_degree(const ctx *c, unsigned var, unsigned term) {
 
 /* Premise degree of rule r.  With c == NULL (the public entry) a premise on
  * an output has no activations to read and counts 0. */
-static double premise(const fz_model *m, const ctx *c, valsrc vs, double *stack,
+static real premise(const fz_model *m, const ctx *c, valsrc vs, real *stack,
                       unsigned r) {
   const fz_rule *rule = &m->rules[r];
   const fz_block *b = &m->blocks[rule->block];
@@ -481,18 +517,18 @@ static double premise(const fz_model *m, const ctx *c, valsrc vs, double *stack,
     const fz_code *op = &m->code[rule->first_code + k];
     switch (op->op) {
     case FZ_OP_TERM: {
-      double d;
+      real d;
       if (m->vars[op->var].kind == FZ_VAR_INPUT)
         d = mu_term(m, vs, op->term, var_value(m, vs, op->var));
       else
-        d = c ? fired_degree(c, op->var, op->term) : 0.0;
+        d = c ? fired_degree(c, op->var, op->term) : K(0.0);
       for (unsigned h = 0; h < op->nhedges; h++) d = fz_hedge_apply((fz_hedge)op->hedges[h], d);
       stack[sp++] = d;
       break;
     }
     case FZ_OP_NOT:
       if (sp < 1) return FZ_NAN;
-      stack[sp - 1] = 1.0 - stack[sp - 1];
+      stack[sp - 1] = K(1.0) - stack[sp - 1];
       break;
     case FZ_OP_AND:
     case FZ_OP_OR:
@@ -508,10 +544,10 @@ static double premise(const fz_model *m, const ctx *c, valsrc vs, double *stack,
   return sp == 1 ? stack[0] : FZ_NAN;
 }
 
-double fz_rule_degree(const fz_model *m, unsigned r, const double *in) {
+real fz_rule_degree(const fz_model *m, unsigned r, const real *in) {
   /* The public entry has no workspace: evaluate with a small stack and give
    * up (NaN) on a premise deeper than it. */
-  double stack[64];
+  real stack[64];
   valsrc vs = {in, 0};
   if (m->rules[r].ncode > 64) return FZ_NAN;
   return premise(m, NULL, vs, stack, r);
@@ -519,14 +555,14 @@ double fz_rule_degree(const fz_model *m, unsigned r, const double *in) {
 
 /* Membership of term t at the scaled x (x * sc is exact and finite for
  * any x in the scaled range). */
-static double mu_at(const ctx *c, unsigned t, double x) { return mu_term(c->m, c->vs, t, x * c->sc); }
+static real mu_at(const ctx *c, unsigned t, real x) { return mu_term(c->m, c->vs, t, x * c->sc); }
 
 /* Aggregate membership of the output at hand at the scaled x. */
-static double agg(const ctx *c, double x) {
-  double y = 0.0;
+static real agg(const ctx *c, real x) {
+  real y = K(0.0);
   for (unsigned i = 0; i < c->noa; i++) {
     const fz_act *a = &c->oa[i];
-    double v = fz_tnorm_apply((fz_tnorm)a->act, mu_at(c, a->term, x), a->w);
+    real v = fz_tnorm_apply((fz_tnorm)a->act, mu_at(c, a->term, x), a->w);
     y = fz_snorm_apply((fz_snorm)c->accu, y, v);
   }
   return y;
@@ -534,18 +570,18 @@ static double agg(const ctx *c, double x) {
 
 /* ------------------------------------------------------- breakpoint sets */
 
-static void bp_add(ctx *c, double x, double lo, double hi) {
+static void bp_add(ctx *c, real x, real lo, real hi) {
   if (!(x > lo && x < hi)) return; /* also drops NaN */
   if (c->nbp < c->bpcap) c->bp[c->nbp++] = x;
 }
 
 /* Shell sort, then drop duplicates: a few hundred values at most. */
-static void sort_unique(double *a, unsigned *n) {
+static void sort_unique(real *a, unsigned *n) {
   static const unsigned gaps[] = {701, 301, 132, 57, 23, 10, 4, 1};
   for (unsigned g = 0; g < sizeof gaps / sizeof gaps[0]; g++) {
     unsigned gap = gaps[g];
     for (unsigned i = gap; i < *n; i++) {
-      double v = a[i];
+      real v = a[i];
       unsigned j = i;
       for (; j >= gap && a[j - gap] > v; j -= gap) a[j] = a[j - gap];
       a[j] = v;
@@ -568,27 +604,27 @@ static void sort_unique(double *a, unsigned *n) {
  * so; each piece is scanned in 16 steps for a change of sign, which is
  * then bisected to the last bit. */
 #define CROSS_SCAN 16
-static void clip_crossings(ctx *c, const fz_act *a, unsigned n0, double lo, double hi) {
-  double cut[20];
+static void clip_crossings(ctx *c, const fz_act *a, unsigned n0, real lo, real hi) {
+  real cut[20];
   unsigned nc = 0;
   cut[nc++] = lo;
   for (unsigned i = n0; i < c->nbp && nc < 19; i++) cut[nc++] = c->bp[i];
   cut[nc++] = hi;
   sort_unique(cut, &nc);
   for (unsigned k = 0; k + 1 < nc; k++) {
-    double x0 = cut[k], f0 = mu_at(c, a->term, x0) - a->w;
+    real x0 = cut[k], f0 = mu_at(c, a->term, x0) - a->w;
     for (int j = 1; j <= CROSS_SCAN; j++) {
-      double x1 = j == CROSS_SCAN ? cut[k + 1] : cut[k] + (cut[k + 1] - cut[k]) * j / CROSS_SCAN;
-      double f1 = mu_at(c, a->term, x1) - a->w;
-      if ((f0 < 0.0 && f1 > 0.0) || (f0 > 0.0 && f1 < 0.0)) {
-        double l = x0, r = x1, fl = f0;
+      real x1 = j == CROSS_SCAN ? cut[k + 1] : cut[k] + (cut[k + 1] - cut[k]) * (real)j / CROSS_SCAN;
+      real f1 = mu_at(c, a->term, x1) - a->w;
+      if ((f0 < K(0.0) && f1 > K(0.0)) || (f0 > K(0.0) && f1 < K(0.0))) {
+        real l = x0, r = x1, fl = f0;
         for (int it = 0; it < 200; it++) {
-          double xm = 0.5 * (l + r);
+          real xm = K(0.5) * (l + r);
           if (xm <= l || xm >= r) break;
-          double fm = mu_at(c, a->term, xm) - a->w;
-          if ((fm < 0.0) == (fl < 0.0)) { l = xm; fl = fm; } else r = xm;
+          real fm = mu_at(c, a->term, xm) - a->w;
+          if ((fm < K(0.0)) == (fl < K(0.0))) { l = xm; fl = fm; } else r = xm;
         }
-        bp_add(c, 0.5 * (l + r), lo, hi);
+        bp_add(c, K(0.5) * (l + r), lo, hi);
       }
       x0 = x1;
       f0 = f1;
@@ -599,7 +635,7 @@ static void clip_crossings(ctx *c, const fz_act *a, unsigned n0, double lo, doub
 /* The landmarks are computed in the model's units and scaled (anything
  * that overflows there lies outside every range); POINTS, whose crossings
  * take differences of x, in scaled units. */
-static void shape_marks(ctx *c, const fz_act *a, double lo, double hi) {
+static void shape_marks(ctx *c, const fz_act *a, real lo, real hi) {
   const fz_model *m = c->m;
   const fz_term *t = &m->terms[a->term];
   uint32_t f = t->first_param;
@@ -612,68 +648,68 @@ static void shape_marks(ctx *c, const fz_act *a, double lo, double hi) {
     for (unsigned i = 0; i < n; i++) ADD(px(m, c->vs, t, i));
     if (a->act == FZ_TNORM_MIN) /* where the term crosses its clip level */
       for (unsigned i = 0; i + 1 < n; i++) {
-        double x0 = px(m, c->vs, t, i) * c->isc, x1 = px(m, c->vs, t, i + 1) * c->isc;
-        double y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1), w = a->w;
+        real x0 = px(m, c->vs, t, i) * c->isc, x1 = px(m, c->vs, t, i + 1) * c->isc;
+        real y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1), w = a->w;
         /* measured from the end whose value is nearer the level, so that
          * the crossing's distance from it keeps its precision relative to
          * |w - y| there: a rule firing at 1e-300 still cuts (0,1)-(20,0)
          * 2e-299 before 20, not at 0 */
-        if (x0 < x1 && (y0 - w) * (y1 - w) < 0.0)
+        if (x0 < x1 && (y0 - w) * (y1 - w) < K(0.0))
           bp_add(c,
-                 fabs(y1 - w) < fabs(y0 - w) ? x1 - (w - y1) * ((x1 - x0) / (y0 - y1))
+                 FN(fabs)(y1 - w) < FN(fabs)(y0 - w) ? x1 - (w - y1) * ((x1 - x0) / (y0 - y1))
                                              : x0 + (w - y0) * ((x1 - x0) / (y1 - y0)),
                  lo, hi);
       }
     break;
   }
   case FZ_SHAPE_GAUSSIAN:
-    for (int k = -2; k <= 2; k++) ADD(P(0) + k * 3.0 * P(1));
+    for (int k = -2; k <= 2; k++) ADD(P(0) + (real)k * K(3.0) * P(1));
     break;
   case FZ_SHAPE_GAUSSIANPRODUCT:
     ADD(P(0)); ADD(P(2));
-    ADD(P(0) - 3.0 * P(1)); ADD(P(0) - 6.0 * P(1));
-    ADD(P(2) + 3.0 * P(3)); ADD(P(2) + 6.0 * P(3));
+    ADD(P(0) - K(3.0) * P(1)); ADD(P(0) - K(6.0) * P(1));
+    ADD(P(2) + K(3.0) * P(3)); ADD(P(2) + K(6.0) * P(3));
     break;
   case FZ_SHAPE_BELL:
-    for (int k = -2; k <= 2; k++) ADD(P(0) + k * 2.0 * P(1));
+    for (int k = -2; k <= 2; k++) ADD(P(0) + (real)k * K(2.0) * P(1));
     break;
   case FZ_SHAPE_SIGMOID:
-    for (int k = -2; k <= 2; k++) ADD(P(0) + k * 4.0 / fabs(P(1)));
+    for (int k = -2; k <= 2; k++) ADD(P(0) + (real)k * K(4.0) / FN(fabs)(P(1)));
     break;
   case FZ_SHAPE_SIGMOIDDIFFERENCE:
   case FZ_SHAPE_SIGMOIDPRODUCT:
   case FZ_SHAPE_DSIGMOID:
     ADD(P(0)); ADD(P(3));
-    ADD(P(0) - 4.0 / fabs(P(1))); ADD(P(0) + 4.0 / fabs(P(1)));
-    ADD(P(3) - 4.0 / fabs(P(2))); ADD(P(3) + 4.0 / fabs(P(2)));
+    ADD(P(0) - K(4.0) / FN(fabs)(P(1))); ADD(P(0) + K(4.0) / FN(fabs)(P(1)));
+    ADD(P(3) - K(4.0) / FN(fabs)(P(2))); ADD(P(3) + K(4.0) / FN(fabs)(P(2)));
     break;
   case FZ_SHAPE_SSHAPE:
   case FZ_SHAPE_ZSHAPE:
-    ADD(P(0)); ADD(P(1)); ADD(0.5 * (P(0) + P(1)));
+    ADD(P(0)); ADD(P(1)); ADD(K(0.5) * (P(0) + P(1)));
     break;
   case FZ_SHAPE_PISHAPE:
     for (unsigned k = 0; k < 4; k++) ADD(P(k));
-    ADD(0.5 * (P(0) + P(1))); ADD(0.5 * (P(2) + P(3)));
+    ADD(K(0.5) * (P(0) + P(1))); ADD(K(0.5) * (P(2) + P(3)));
     break;
   case FZ_SHAPE_COSINE:
-    ADD(P(0)); ADD(P(0) - 0.5 * P(1)); ADD(P(0) + 0.5 * P(1));
+    ADD(P(0)); ADD(P(0) - K(0.5) * P(1)); ADD(P(0) + K(0.5) * P(1));
     break;
   case FZ_SHAPE_CONCAVE:
     ADD(P(0)); ADD(P(1));
     break;
   case FZ_SHAPE_SPIKE:
-    for (int k = -2; k <= 2; k++) ADD(P(0) + k * 0.3 * P(1));
+    for (int k = -2; k <= 2; k++) ADD(P(0) + (real)k * K(0.3) * P(1));
     break;
   default: break;
   }
 #undef ADD
 #undef P
-  if (t->shape != FZ_SHAPE_POINTS && a->act == FZ_TNORM_MIN && a->w > 0.0 && a->w < 1.0)
+  if (t->shape != FZ_SHAPE_POINTS && a->act == FZ_TNORM_MIN && a->w > K(0.0) && a->w < K(1.0))
     clip_crossings(c, a, n0, lo, hi);
 }
 
 /* Value of activation a at x: its term under its ACT t-norm. */
-static double act_value(const ctx *c, const fz_act *a, double x) {
+static real act_value(const ctx *c, const fz_act *a, real x) {
   return fz_tnorm_apply((fz_tnorm)a->act, mu_at(c, a->term, x), a->w);
 }
 
@@ -684,36 +720,36 @@ static double act_value(const ctx *c, const fz_act *a, double x) {
  * before the next landmark), so each one on the envelope becomes a split
  * point too.  Every pair is scanned in PAIR_SCAN steps per split interval. */
 #define PAIR_SCAN 8
-static void pair_crossings(ctx *c, double lo, double hi) {
+static void pair_crossings(ctx *c, real lo, real hi) {
   unsigned nb = c->nbp, n = c->noa;
   /* each activation's value at the scan point before (v0) and at (v1):
    * computed once per point, not once per pair, the pairs compared from
    * them (aux holds 2 * noa doubles and is free here) */
-  double *v0 = c->aux, *v1 = c->aux + n;
+  real *v0 = c->aux, *v1 = c->aux + n;
   if (2u * n > c->bpcap) return;
   for (unsigned k = 0; k + 1 < nb; k++) {
-    double a = c->bp[k], b = c->bp[k + 1], x0 = a;
+    real a = c->bp[k], b = c->bp[k + 1], x0 = a;
     for (unsigned i = 0; i < n; i++) v0[i] = act_value(c, &c->oa[i], a);
     for (int s = 1; s <= PAIR_SCAN; s++) {
-      double x1 = s == PAIR_SCAN ? b : a + (b - a) * s / PAIR_SCAN;
+      real x1 = s == PAIR_SCAN ? b : a + (b - a) * (real)s / PAIR_SCAN;
       for (unsigned i = 0; i < n; i++) v1[i] = act_value(c, &c->oa[i], x1);
       for (unsigned i = 0; i < n; i++)
         for (unsigned j = i + 1; j < n; j++) {
           const fz_act *ai = &c->oa[i], *aj = &c->oa[j];
           if (ai->term == aj->term && ai->act == aj->act) continue;
-          double d0 = v0[i] - v0[j], d1 = v1[i] - v1[j];
-          if (!((d0 < 0.0 && d1 > 0.0) || (d0 > 0.0 && d1 < 0.0))) continue;
-          double l = x0, r = x1, dl = d0;
+          real d0 = v0[i] - v0[j], d1 = v1[i] - v1[j];
+          if (!((d0 < K(0.0) && d1 > K(0.0)) || (d0 > K(0.0) && d1 < K(0.0)))) continue;
+          real l = x0, r = x1, dl = d0;
           for (int it = 0; it < 200; it++) {
-            double xm = 0.5 * (l + r);
+            real xm = K(0.5) * (l + r);
             if (xm <= l || xm >= r) break;
-            double dm = act_value(c, ai, xm) - act_value(c, aj, xm);
-            if ((dm < 0.0) == (dl < 0.0)) { l = xm; dl = dm; } else r = xm;
+            real dm = act_value(c, ai, xm) - act_value(c, aj, xm);
+            if ((dm < K(0.0)) == (dl < K(0.0))) { l = xm; dl = dm; } else r = xm;
           }
-          double xc = 0.5 * (l + r);
-          if (act_value(c, ai, xc) >= agg(c, xc) * (1.0 - 1e-9)) bp_add(c, xc, lo, hi);
+          real xc = K(0.5) * (l + r);
+          if (act_value(c, ai, xc) >= agg(c, xc) * (K(1.0) - FZ_TOL(1e-9, 1e-5))) bp_add(c, xc, lo, hi);
         }
-      double *t = v0;
+      real *t = v0;
       v0 = v1;
       v1 = t;
       x0 = x1;
@@ -723,7 +759,7 @@ static void pair_crossings(ctx *c, double lo, double hi) {
 }
 
 /* Fills c->bp with lo, hi and every landmark of the activated terms. */
-static void collect_marks(ctx *c, double lo, double hi) {
+static void collect_marks(ctx *c, real lo, real hi) {
   c->nbp = 0;
   c->bp[c->nbp++] = lo;
   c->bp[c->nbp++] = hi;
@@ -738,39 +774,39 @@ enum { SINK_AREA, SINK_COA, SINK_MAX, SINK_LM, SINK_RM, SINK_MM };
 
 typedef struct {
   int mode;
-  double ys;             /* heights are scaled by this (ctx.ys)      */
-  double area, moment;   /* SINK_AREA                                */
-  double target, cum;    /* SINK_COA: half the area; area so far     */
-  double ymax, thr;      /* SINK_MAX; the others use thr             */
-  double result, end;    /* LM/RM/COA result; MM plateau end         */
+  real ys;             /* heights are scaled by this (ctx.ys)      */
+  real area, moment;   /* SINK_AREA                                */
+  real target, cum;    /* SINK_COA: half the area; area so far     */
+  real ymax, thr;      /* SINK_MAX; the others use thr             */
+  real result, end;    /* LM/RM/COA result; MM plateau end         */
   int state;             /* 0 searching, 1 found (in a plateau), 2 done */
 } sink;
 
 /* One linear piece from (x0, y0) to (x1, y1), x0 < x1. */
-static void piece(sink *s, double x0, double x1, double y0, double y1) {
-  double h = x1 - x0;
-  if (!(h > 0.0)) return;
+static void piece(sink *s, real x0, real x1, real y0, real y1) {
+  real h = x1 - x0;
+  if (!(h > K(0.0))) return;
   y0 *= s->ys;
   y1 *= s->ys;
   switch (s->mode) {
   case SINK_AREA:
-    s->area += 0.5 * h * (y0 + y1);
+    s->area += K(0.5) * h * (y0 + y1);
     /* first moment of the trapezoid: h/6 (x0 (2 y0 + y1) + x1 (y0 + 2 y1)) */
-    s->moment += h / 6.0 * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1));
+    s->moment += h / K(6.0) * (x0 * (K(2.0) * y0 + y1) + x1 * (y0 + K(2.0) * y1));
     break;
   case SINK_COA: {
     if (s->state) return;
-    double pa = 0.5 * h * (y0 + y1);
-    if (pa > 0.0 && s->cum + pa >= s->target) {
+    real pa = K(0.5) * h * (y0 + y1);
+    if (pa > K(0.0) && s->cum + pa >= s->target) {
       /* area from x0 to x0 + u is y0 u + k u^2 / 2 with k the slope; solve
        * for `need` in the form that is stable for either sign of k */
       /* in units of the piece's height, so that y0 * y0 cannot underflow
        * when the degree is tiny */
-      double sc = y0 > y1 ? y0 : y1;
-      double need = (s->target - s->cum) / sc, z0 = y0 / sc, k = (y1 - y0) / sc / h;
-      double disc = z0 * z0 + 2.0 * k * need;
-      double u = 2.0 * need / (z0 + sqrt(disc > 0.0 ? disc : 0.0));
-      if (!(u >= 0.0)) u = 0.0;
+      real sc = y0 > y1 ? y0 : y1;
+      real need = (s->target - s->cum) / sc, z0 = y0 / sc, k = (y1 - y0) / sc / h;
+      real disc = z0 * z0 + K(2.0) * k * need;
+      real u = K(2.0) * need / (z0 + FN(sqrt)(disc > K(0.0) ? disc : K(0.0)));
+      if (!(u >= K(0.0))) u = K(0.0);
       if (u > h) u = h;
       s->result = x0 + u;
       s->state = 2;
@@ -814,19 +850,19 @@ static void piece(sink *s, double x0, double x1, double y0, double y1) {
 
 /* The line a POINTS term follows over [a, b], which holds no breakpoint of
  * the term: values at the two ends (one-sided limits at a step). */
-static void points_line(const ctx *c, const fz_term *t, double a, double b,
-                        double *ya, double *yb) {
+static void points_line(const ctx *c, const fz_term *t, real a, real b,
+                        real *ya, real *yb) {
   const fz_model *m = c->m;
   unsigned n = t->nparams / 2u;
-  double mid = 0.5 * (a + b);
-  if (n == 0) { *ya = *yb = 0.0; return; }
+  real mid = K(0.5) * (a + b);
+  if (n == 0) { *ya = *yb = K(0.0); return; }
   if (mid <= px(m, c->vs, t, 0) * c->isc) { *ya = *yb = py(m, c->vs, t, 0); return; }
   for (unsigned i = 0; i + 1 < n; i++) {
-    double x0 = px(m, c->vs, t, i) * c->isc, x1 = px(m, c->vs, t, i + 1) * c->isc;
+    real x0 = px(m, c->vs, t, i) * c->isc, x1 = px(m, c->vs, t, i + 1) * c->isc;
     if (x0 < x1 && x0 <= mid && mid <= x1) {
       /* each end from the nearer point, so a value near y0 or y1 keeps
        * its precision relative to its distance from it */
-      double y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1);
+      real y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1);
       *ya = feq(a, x0) ? y0 : a - x0 <= x1 - a ? y0 + (y1 - y0) * ((a - x0) / (x1 - x0))
                                                 : y1 + (y0 - y1) * ((x1 - a) / (x1 - x0));
       *yb = feq(b, x1) ? y1 : b - x0 <= x1 - b ? y0 + (y1 - y0) * ((b - x0) / (x1 - x0))
@@ -839,9 +875,9 @@ static void points_line(const ctx *c, const fz_term *t, double a, double b,
 
 /* Walks the linear pieces of the aggregate over [lo, hi] in order. */
 static void pl_walk(ctx *c, sink *s) {
-  double *ya = c->aux, *yb = c->aux + c->noa; /* aux holds 2 * noa doubles */
+  real *ya = c->aux, *yb = c->aux + c->noa; /* aux holds 2 * noa doubles */
   for (unsigned k = 0; k + 1 < c->nbp; k++) {
-    double a = c->bp[k], b = c->bp[k + 1];
+    real a = c->bp[k], b = c->bp[k + 1];
     if (!(b > a)) continue;
     for (unsigned i = 0; i < c->noa; i++) {
       const fz_act *act = &c->oa[i];
@@ -851,7 +887,7 @@ static void pl_walk(ctx *c, sink *s) {
          * level on the whole interval or below it.  Decided at the middle,
          * so that a crossing rounded onto a or b (a tiny degree, where the
          * line's value there is all rounding) cannot tilt the clip */
-        if (0.5 * (ya[i] + yb[i]) >= act->w) ya[i] = yb[i] = act->w;
+        if (K(0.5) * (ya[i] + yb[i]) >= act->w) ya[i] = yb[i] = act->w;
         if (ya[i] > act->w) ya[i] = act->w;
         if (yb[i] > act->w) yb[i] = act->w;
       } else {
@@ -862,67 +898,67 @@ static void pl_walk(ctx *c, sink *s) {
     if (c->accu == FZ_SNORM_MAX) {
       /* upper envelope of the lines, walked left to right: each switch
        * moves to a strictly steeper line, so at most noa pieces */
-      double t0 = 0.0;
+      real t0 = K(0.0);
       unsigned cur = 0;
       for (unsigned i = 1; i < c->noa; i++) {
         if (ya[i] > ya[cur] || (feq(ya[i], ya[cur]) && yb[i] - ya[i] > yb[cur] - ya[cur]))
           cur = i;
       }
       for (;;) {
-        double scur = yb[cur] - ya[cur], tn = 1.0;
+        real scur = yb[cur] - ya[cur], tn = K(1.0);
         unsigned nxt = cur;
         for (unsigned i = 0; i < c->noa; i++) {
-          double si = yb[i] - ya[i];
+          real si = yb[i] - ya[i];
           if (i == cur || !(si > scur)) continue;
-          double t = (ya[cur] - ya[i]) / (si - scur);
+          real t = (ya[cur] - ya[i]) / (si - scur);
           if (t < t0) t = t0;
           if (t < tn || (feq(t, tn) && nxt != cur && si > yb[nxt] - ya[nxt])) {
             tn = t;
             nxt = i;
           }
         }
-        double y0 = feq(t0, 0.0) ? ya[cur] : ya[cur] + scur * t0;
-        double y1 = feq(tn, 1.0) ? yb[cur] : ya[cur] + scur * tn;
-        piece(s, a + (b - a) * t0, feq(tn, 1.0) ? b : a + (b - a) * tn, y0, y1);
-        if (nxt == cur || tn >= 1.0) break;
+        real y0 = feq(t0, K(0.0)) ? ya[cur] : ya[cur] + scur * t0;
+        real y1 = feq(tn, K(1.0)) ? yb[cur] : ya[cur] + scur * tn;
+        piece(s, a + (b - a) * t0, feq(tn, K(1.0)) ? b : a + (b - a) * tn, y0, y1);
+        if (nxt == cur || tn >= K(1.0)) break;
         t0 = tn;
         cur = nxt;
       }
     } else { /* BSUM, NSUM: the sum, capped at 1; SUM: the sum */
-      double sa = 0.0, sb = 0.0;
+      real sa = K(0.0), sb = K(0.0);
       for (unsigned i = 0; i < c->noa; i++) { sa += ya[i]; sb += yb[i]; }
       if (c->accu == FZ_SNORM_SUM) {
         piece(s, a, b, sa, sb);
-      } else if ((sa - 1.0) * (sb - 1.0) < 0.0) {
-        double xm = a + (b - a) * ((1.0 - sa) / (sb - sa));
-        piece(s, a, xm, sa < 1.0 ? sa : 1.0, 1.0);
-        piece(s, xm, b, 1.0, sb < 1.0 ? sb : 1.0);
+      } else if ((sa - K(1.0)) * (sb - K(1.0)) < K(0.0)) {
+        real xm = a + (b - a) * ((K(1.0) - sa) / (sb - sa));
+        piece(s, a, xm, sa < K(1.0) ? sa : K(1.0), K(1.0));
+        piece(s, xm, b, K(1.0), sb < K(1.0) ? sb : K(1.0));
       } else {
-        piece(s, a, b, sa < 1.0 ? sa : 1.0, sb < 1.0 ? sb : 1.0);
+        piece(s, a, b, sa < K(1.0) ? sa : K(1.0), sb < K(1.0) ? sb : K(1.0));
       }
     }
   }
 }
 
 /* Relative tolerance at which two maxima are one (rounding only). */
-#define MAX_REL 1e-12
+#define MAX_REL FZ_TOL(1e-12, 1e-6)
 
-static int pl_defuzzify(ctx *c, fz_method method, double *res) {
+static int pl_defuzzify(ctx *c, fz_method method, real *res) {
   sink s = {0};
   s.mode = SINK_AREA;
   s.ys = c->ys;
   if (method == FZ_METHOD_COG || method == FZ_METHOD_COA) {
     pl_walk(c, &s);
-    if (!(s.area > 0.0)) return 0;
+    if (!(s.area > K(0.0))) return 0;
     if (method == FZ_METHOD_COG) {
       *res = s.moment / s.area;
       return 1;
     }
-    double total = s.area;
+    real total = s.area;
     s = (sink){0};
     s.ys = c->ys;
     s.mode = SINK_COA;
-    s.target = 0.5 * total;
+    s.target = K(0.5) * total;
     s.result = FZ_NAN;
     pl_walk(c, &s);
     if (s.state != 2) return 0;
@@ -931,8 +967,8 @@ static int pl_defuzzify(ctx *c, fz_method method, double *res) {
   }
   s.mode = SINK_MAX;
   pl_walk(c, &s);
-  if (!(s.ymax > 0.0)) return 0;
-  double thr = s.ymax * (1.0 - MAX_REL);
+  if (!(s.ymax > K(0.0))) return 0;
+  real thr = s.ymax * (K(1.0) - MAX_REL);
   s = (sink){0};
   s.ys = c->ys;
   s.thr = thr;
@@ -940,7 +976,7 @@ static int pl_defuzzify(ctx *c, fz_method method, double *res) {
   s.result = FZ_NAN;
   pl_walk(c, &s);
   if (is_nan(s.result)) return 0;
-  *res = s.mode == SINK_MM ? 0.5 * (s.result + s.end) : s.result;
+  *res = s.mode == SINK_MM ? K(0.5) * (s.result + s.end) : s.result;
   return 1;
 }
 
@@ -948,19 +984,19 @@ static int pl_defuzzify(ctx *c, fz_method method, double *res) {
 
 /* Gauss-Kronrod 7/15 abscissae (Kronrod nodes; the odd ones are Gauss's)
  * and weights. */
-static const double gk_x[8] = {
-    0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
-    0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
-    0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
-    0.207784955007898467600689403773245, 0.0};
-static const double gk_wk[8] = {
-    0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
-    0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
-    0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
-    0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
-static const double gk_wg[4] = {
-    0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
-    0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
+static const real gk_x[8] = {
+    K(0.991455371120812639206854697526329), K(0.949107912342758524526189684047851),
+    K(0.864864423359769072789712788640926), K(0.741531185599394439863864773280788),
+    K(0.586087235467691130294144845693013), K(0.405845151377397166906606412076961),
+    K(0.207784955007898467600689403773245), K(0.0)};
+static const real gk_wk[8] = {
+    K(0.022935322010529224963732008058970), K(0.063092092629978553290700663189204),
+    K(0.104790010322250183839876322541518), K(0.140653259715525918745189590510238),
+    K(0.169004726639267902826583426598550), K(0.190350578064785409913256402421014),
+    K(0.204432940075298892414161999234649), K(0.209482141084727828012999174891714)};
+static const real gk_wg[4] = {
+    K(0.129484966168869693270611432679082), K(0.279705391489276667901467771423780),
+    K(0.381830050505118944950369775488975), K(0.417959183673469387755102040816327)};
 
 /* The panels of one interval are halved at most QUAD_DEPTH times (a panel
  * 2^-50 of the interval is near the resolution of a double), and after
@@ -973,14 +1009,14 @@ static const double gk_wg[4] = {
 
 /* One Gauss-Kronrod panel over [a, b]: the Kronrod and Gauss estimates of
  * the area and of the first moment about xc, heights scaled by ys. */
-static void gk_panel(const ctx *c, double a, double b, double xc, double q[4]) {
-  double hw = 0.5 * (b - a), mid = 0.5 * (a + b);
-  double ka = 0.0, km = 0.0, ga = 0.0, gm = 0.0;
+static void gk_panel(const ctx *c, real a, real b, real xc, real q[4]) {
+  real hw = K(0.5) * (b - a), mid = K(0.5) * (a + b);
+  real ka = K(0.0), km = K(0.0), ga = K(0.0), gm = K(0.0);
   for (unsigned i = 0; i < 8; i++) {
     unsigned npts = i == 7 ? 1u : 2u;
     for (unsigned sgn = 0; sgn < npts; sgn++) {
-      double x = sgn ? mid - hw * gk_x[i] : mid + hw * gk_x[i];
-      double f = agg(c, x) * c->ys, g = (x - xc) * f;
+      real x = sgn ? mid - hw * gk_x[i] : mid + hw * gk_x[i];
+      real f = agg(c, x) * c->ys, g = (x - xc) * f;
       ka += gk_wk[i] * f;
       km += gk_wk[i] * g;
       if (i & 1u) {
@@ -1002,17 +1038,17 @@ static void gk_panel(const ctx *c, double a, double b, double xc, double q[4]) {
  * (its right end and depth: the left end is where the last panel
  * accepted ended), so the halves are summed in the order a depth-first
  * recursion would, in at most QUAD_DEPTH * 9 bytes. */
-static void quad(const ctx *c, double a, double b, double xc, double dens, double mscale,
-                 double *area, double *mom) {
-  double right[QUAD_DEPTH];
+static void quad(const ctx *c, real a, real b, real xc, real dens, real mscale,
+                 real *area, real *mom) {
+  real right[QUAD_DEPTH];
   unsigned char rdepth[QUAD_DEPTH];
   unsigned sp = 0, depth = 0, panels = 0;
   for (;;) {
-    double q[4], mid = 0.5 * (a + b), tol = dens * (b - a);
+    real q[4], mid = K(0.5) * (a + b), tol = dens * (b - a);
     gk_panel(c, a, b, xc, q);
     panels++;
     if (depth >= QUAD_DEPTH || panels >= QUAD_PANELS ||
-        (fabs(q[0] - q[2]) <= tol && fabs(q[1] - q[3]) <= tol * mscale) || mid <= a || mid >= b) {
+        (FN(fabs)(q[0] - q[2]) <= tol && FN(fabs)(q[1] - q[3]) <= tol * mscale) || mid <= a || mid >= b) {
       *area += q[0];
       *mom += q[1];
       if (sp == 0) return;
@@ -1031,18 +1067,18 @@ static void quad(const ctx *c, double a, double b, double xc, double dens, doubl
 }
 
 /* An upper bound of the aggregate's height, to scale the tolerance. */
-static double height_bound(const ctx *c) {
-  double h = 0.0;
-  for (unsigned i = 0; i < c->noa; i++) h += c->oa[i].w > 0.0 ? c->oa[i].w : 0.0;
-  return h < 1.0 || c->accu == FZ_SNORM_SUM ? h : 1.0;
+static real height_bound(const ctx *c) {
+  real h = K(0.0);
+  for (unsigned i = 0; i < c->noa; i++) h += c->oa[i].w > K(0.0) ? c->oa[i].w : K(0.0);
+  return h < K(1.0) || c->accu == FZ_SNORM_SUM ? h : K(1.0);
 }
 
-#define QUAD_REL 1e-13
+#define QUAD_REL FZ_TOL(1e-13, 2e-6)
 
-static double quad_area(const ctx *c, double a, double b, double lo, double hi) {
-  double A = 0.0, M = 0.0;
-  double dens = QUAD_REL * height_bound(c) * c->ys;
-  quad(c, a, b, 0.5 * (lo + hi), dens, hi - lo, &A, &M);
+static real quad_area(const ctx *c, real a, real b, real lo, real hi) {
+  real A = K(0.0), M = K(0.0);
+  real dens = QUAD_REL * height_bound(c) * c->ys;
+  quad(c, a, b, K(0.5) * (lo + hi), dens, hi - lo, &A, &M);
   return A;
 }
 
@@ -1051,11 +1087,11 @@ static double quad_area(const ctx *c, double a, double b, double lo, double hi) 
  * the edges of the set where the aggregate is within MAX_REL of its peak. */
 #define GRID 64
 
-static double golden_max(const ctx *c, double a, double b, double *ybest) {
-  const double r = 0.6180339887498949;
-  double x1 = b - r * (b - a), x2 = a + r * (b - a);
-  double f1 = agg(c, x1), f2 = agg(c, x2);
-  for (int it = 0; it < 90 && b - a > 0.0; it++) {
+static real golden_max(const ctx *c, real a, real b, real *ybest) {
+  const real r = K(0.6180339887498949);
+  real x1 = b - r * (b - a), x2 = a + r * (b - a);
+  real f1 = agg(c, x1), f2 = agg(c, x2);
+  for (int it = 0; it < 90 && b - a > K(0.0); it++) {
     if (f1 >= f2) { b = x2; x2 = x1; f2 = f1; x1 = b - r * (b - a); f1 = agg(c, x1); }
     else { a = x1; x1 = x2; f1 = f2; x2 = a + r * (b - a); f2 = agg(c, x2); }
   }
@@ -1064,42 +1100,42 @@ static double golden_max(const ctx *c, double a, double b, double *ybest) {
 }
 
 /* Edge of {agg >= thr} between xo (outside) and xi (inside). */
-static double edge(const ctx *c, double xo, double xi, double thr) {
+static real edge(const ctx *c, real xo, real xi, real thr) {
   for (int it = 0; it < 100; it++) {
-    double xm = 0.5 * (xo + xi);
+    real xm = K(0.5) * (xo + xi);
     if (feq(xm, xo) || feq(xm, xi)) break;
     if (agg(c, xm) >= thr) xi = xm; else xo = xm;
   }
   return xi;
 }
 
-static int num_maxima(ctx *c, fz_method method, double *res) {
-  double ymax = -1.0, xbest = FZ_NAN, dxbest = 0.0;
+static int num_maxima(ctx *c, fz_method method, real *res) {
+  real ymax = -K(1.0), xbest = FZ_NAN, dxbest = K(0.0);
   unsigned kbest = 0;
   for (unsigned k = 0; k + 1 < c->nbp; k++) {
-    double a = c->bp[k], b = c->bp[k + 1], dx = (b - a) / GRID;
+    real a = c->bp[k], b = c->bp[k + 1], dx = (b - a) / GRID;
     for (int i = 0; i <= GRID; i++) {
-      double x = i == GRID ? b : a + dx * i, y = agg(c, x);
+      real x = i == GRID ? b : a + dx * (real)i, y = agg(c, x);
       if (y > ymax) { ymax = y; xbest = x; dxbest = dx; kbest = k; }
     }
   }
-  if (!(ymax > 0.0)) return 0;
+  if (!(ymax > K(0.0))) return 0;
   /* refine the peak inside the split interval that holds it */
-  double lo = c->bp[kbest], hi = c->bp[kbest + 1], yg;
-  double ga = xbest - dxbest > lo ? xbest - dxbest : lo;
-  double gb = xbest + dxbest < hi ? xbest + dxbest : hi;
-  double xg = golden_max(c, ga, gb, &yg);
+  real lo = c->bp[kbest], hi = c->bp[kbest + 1], yg;
+  real ga = xbest - dxbest > lo ? xbest - dxbest : lo;
+  real gb = xbest + dxbest < hi ? xbest + dxbest : hi;
+  real xg = golden_max(c, ga, gb, &yg);
   if (yg > ymax) ymax = yg; else xg = xbest;
   /* a plateau is where the aggregate equals its peak exactly: clipped
    * levels compare equal bit for bit, smooth peaks are single points */
-  double thr = ymax;
-  double lm = FZ_NAN, rm = FZ_NAN, mmend = FZ_NAN;
-  double prev = FZ_NAN;
+  real thr = ymax;
+  real lm = FZ_NAN, rm = FZ_NAN, mmend = FZ_NAN;
+  real prev = FZ_NAN;
   int inplateau = 0, firstdone = 0;
   for (unsigned k = 0; k + 1 < c->nbp; k++) {
-    double a = c->bp[k], b = c->bp[k + 1], dx = (b - a) / GRID;
+    real a = c->bp[k], b = c->bp[k + 1], dx = (b - a) / GRID;
     for (int i = 0; i <= GRID; i++) {
-      double x = i == GRID ? b : a + dx * i;
+      real x = i == GRID ? b : a + dx * (real)i;
       int in = agg(c, x) >= thr;
       if (in) {
         if (is_nan(lm)) lm = !is_nan(prev) ? edge(c, prev, x, thr) : x;
@@ -1117,7 +1153,7 @@ static int num_maxima(ctx *c, fz_method method, double *res) {
   if (xg < lm) lm = xg;
   if (xg > rm) rm = xg;
   if (is_nan(mmend)) mmend = lm;
-  *res = method == FZ_METHOD_LM ? lm : method == FZ_METHOD_RM ? rm : 0.5 * (lm + mmend);
+  *res = method == FZ_METHOD_LM ? lm : method == FZ_METHOD_RM ? rm : K(0.5) * (lm + mmend);
   return 1;
 }
 
@@ -1129,15 +1165,15 @@ static int num_maxima(ctx *c, fz_method method, double *res) {
  * shapes here are quasi-concave: each level set is one interval).  Smooth
  * peaks so stay points, even where a flat-topped Bell rounds to 1.0 over a
  * wide stretch.  Returns 0 when a term is of a shape this does not know. */
-typedef struct { double v, l, r; } peak;
+typedef struct { real v, l, r; } peak;
 
 /* The end of {mu >= w} going from `in` (inside) towards `out`: out itself
  * when the set reaches it, else bisected to the last bit. */
 #define BISECT_MAX 1200 /* more halvings than lie between any two doubles in [-2, 2] */
-static double level_edge(const ctx *c, const fz_act *a, double in, double out) {
+static real level_edge(const ctx *c, const fz_act *a, real in, real out) {
   if (mu_at(c, a->term, out) >= a->w) return out;
   for (int it = 0; it < BISECT_MAX; it++) {
-    double xm = 0.5 * (in + out);
+    real xm = K(0.5) * (in + out);
     if (!(xm > in || xm < in) || !(xm > out || xm < out)) return in;
     if (mu_at(c, a->term, xm) >= a->w) in = xm; else out = xm;
   }
@@ -1146,11 +1182,11 @@ static double level_edge(const ctx *c, const fz_act *a, double in, double out) {
 
 /* Where a term's activation peaks on [lo, hi]: p->l..p->r and the value.  Returns 0 when not
  * known in closed form (left to the numeric search). */
-static int term_peak(const ctx *c, const fz_act *a, double lo, double hi, peak *p) {
+static int term_peak(const ctx *c, const fz_act *a, real lo, real hi, peak *p) {
   const fz_model *m = c->m;
   const fz_term *t = &m->terms[a->term];
   uint32_t f = t->first_param;
-  double x = FZ_NAN, l = FZ_NAN, r = FZ_NAN;
+  real x = FZ_NAN, l = FZ_NAN, r = FZ_NAN;
 #define P(i) prm(m, c->vs, f + (i))
 #define CL(v) ((v) * c->isc < lo ? lo : (v) * c->isc > hi ? hi : (v) * c->isc) /* scaled */
   switch (t->shape) {
@@ -1162,7 +1198,7 @@ static int term_peak(const ctx *c, const fz_act *a, double lo, double hi, peak *
     l = CL(P(0)); r = CL(P(2));
     break;
   case FZ_SHAPE_SIGMOID:
-    if (feq(P(1), 0.0)) { l = lo; r = hi; } else x = P(1) > 0.0 ? hi : lo;
+    if (feq(P(1), K(0.0))) { l = lo; r = hi; } else x = P(1) > K(0.0) ? hi : lo;
     break;
   case FZ_SHAPE_SSHAPE: l = CL(P(1)); r = hi; break;
   case FZ_SHAPE_ZSHAPE: l = lo; r = CL(P(0)); break;
@@ -1176,7 +1212,7 @@ static int term_peak(const ctx *c, const fz_act *a, double lo, double hi, peak *
 #undef CL
 #undef P
   if (!is_nan(x)) l = r = x;
-  double mu = mu_at(c, a->term, 0.5 * (l + r));
+  real mu = mu_at(c, a->term, K(0.5) * (l + r));
   p->v = fz_tnorm_apply((fz_tnorm)a->act, mu, a->w);
   p->l = l;
   p->r = r;
@@ -1188,20 +1224,20 @@ static int term_peak(const ctx *c, const fz_act *a, double lo, double hi, peak *
   return 1;
 }
 
-static int envelope_maxima(ctx *c, fz_method method, double lo, double hi, double *res) {
+static int envelope_maxima(ctx *c, fz_method method, real lo, real hi, real *res) {
   peak *pk = (peak *)(void *)c->aux; /* 3 doubles per activation fit in aux */
   if (3u * c->noa > c->bpcap) return 0;
-  double ymax = 0.0;
+  real ymax = K(0.0);
   for (unsigned i = 0; i < c->noa; i++) {
     if (!term_peak(c, &c->oa[i], lo, hi, &pk[i])) return 0;
     if (pk[i].v > ymax) ymax = pk[i].v;
   }
-  if (!(ymax > 0.0)) return 0;
+  if (!(ymax > K(0.0))) return 0;
   /* the peaks that reach the maximum, merged left to right: LM is the first
    * left end, RM the last right end, MM the middle of the first piece */
-  double lm = hi, rm = lo, first_l = hi, first_r = hi;
+  real lm = hi, rm = lo, first_l = hi, first_r = hi;
   for (unsigned i = 0; i < c->noa; i++) {
-    if (pk[i].v < ymax * (1.0 - MAX_REL)) continue;
+    if (pk[i].v < ymax * (K(1.0) - MAX_REL)) continue;
     if (pk[i].l < lm) lm = pk[i].l;
     if (pk[i].r > rm) rm = pk[i].r;
   }
@@ -1210,45 +1246,45 @@ static int envelope_maxima(ctx *c, fz_method method, double lo, double hi, doubl
   for (int grown = 1; grown;) { /* grow the first piece while peaks touch it */
     grown = 0;
     for (unsigned i = 0; i < c->noa; i++)
-      if (pk[i].v >= ymax * (1.0 - MAX_REL) && pk[i].l <= first_r && pk[i].r > first_r) {
+      if (pk[i].v >= ymax * (K(1.0) - MAX_REL) && pk[i].l <= first_r && pk[i].r > first_r) {
         first_r = pk[i].r;
         grown = 1;
       }
   }
-  *res = method == FZ_METHOD_LM ? lm : method == FZ_METHOD_RM ? rm : 0.5 * (first_l + first_r);
+  *res = method == FZ_METHOD_LM ? lm : method == FZ_METHOD_RM ? rm : K(0.5) * (first_l + first_r);
   return 1;
 }
 
-static int quad_defuzzify(ctx *c, fz_method method, double lo, double hi, double *res) {
+static int quad_defuzzify(ctx *c, fz_method method, real lo, real hi, real *res) {
   if (method != FZ_METHOD_COG && method != FZ_METHOD_COA) {
     if (c->accu == FZ_SNORM_MAX && envelope_maxima(c, method, lo, hi, res)) return 1;
     return num_maxima(c, method, res);
   }
-  double dens = QUAD_REL * height_bound(c) * c->ys, xc = 0.5 * (lo + hi);
-  double A = 0.0, M = 0.0;
+  real dens = QUAD_REL * height_bound(c) * c->ys, xc = K(0.5) * (lo + hi);
+  real A = K(0.0), M = K(0.0);
   for (unsigned k = 0; k + 1 < c->nbp; k++) {
-    double a0 = A;
+    real a0 = A;
     quad(c, c->bp[k], c->bp[k + 1], xc, dens, hi - lo, &A, &M);
     c->aux[k] = A - a0;
   }
-  if (!(A > 0.0)) return 0;
+  if (!(A > K(0.0))) return 0;
   if (method == FZ_METHOD_COG) {
     *res = xc + M / A;
     return 1;
   }
   /* bisector: the interval where the running area passes half, then Newton
    * on F(x) = area(a..x) - need, kept inside a shrinking bracket */
-  double half = 0.5 * A, cum = 0.0;
+  real half = K(0.5) * A, cum = K(0.0);
   for (unsigned k = 0; k + 1 < c->nbp; k++) {
     if (cum + c->aux[k] < half && k + 2 < c->nbp) { cum += c->aux[k]; continue; }
-    double a = c->bp[k], b = c->bp[k + 1], need = half - cum;
-    double l = a, r = b, x = a + (b - a) * (c->aux[k] > 0.0 ? need / c->aux[k] : 0.5);
-    for (int it = 0; it < 100 && r - l > 4.0 * DBL_EPSILON * (fabs(l) + fabs(r)); it++) {
-      double F = quad_area(c, a, x, lo, hi) - need;
-      if (feq(F, 0.0)) break;
-      if (F > 0.0) r = x; else l = x;
-      double f = agg(c, x) * c->ys, xn = f > 0.0 ? x - F / f : 0.5 * (l + r);
-      if (!(xn > l && xn < r)) xn = 0.5 * (l + r);
+    real a = c->bp[k], b = c->bp[k + 1], need = half - cum;
+    real l = a, r = b, x = a + (b - a) * (c->aux[k] > K(0.0) ? need / c->aux[k] : K(0.5));
+    for (int it = 0; it < 100 && r - l > K(4.0) * R_EPSILON * (FN(fabs)(l) + FN(fabs)(r)); it++) {
+      real F = quad_area(c, a, x, lo, hi) - need;
+      if (feq(F, K(0.0))) break;
+      if (F > K(0.0)) r = x; else l = x;
+      real f = agg(c, x) * c->ys, xn = f > K(0.0) ? x - F / f : K(0.5) * (l + r);
+      if (!(xn > l && xn < r)) xn = K(0.5) * (l + r);
       if (feq(xn, x)) break;
       x = xn;
     }
@@ -1268,25 +1304,25 @@ static int quad_defuzzify(ctx *c, fz_method method, double lo, double hi, double
  * it walks the samples backwards too, replaying the drift from one of
  * JFL_MARKS checkpoints. */
 #define JFL_MARKS 64
-static int jfl_sampled(ctx *c, unsigned n, fz_method method, double lo, double hi, double *res) {
-  double step = (hi - lo) / n, x = lo;
+static int jfl_sampled(ctx *c, unsigned n, fz_method method, real lo, real hi, real *res) {
+  real step = (hi - lo) / (real)n, x = lo;
   if (method == FZ_METHOD_COG) {
-    double sum = 0.0, wsum = 0.0;
+    real sum = K(0.0), wsum = K(0.0);
     for (unsigned i = 0; i < n; i++, x += step) {
-      double y = agg(c, x);
+      real y = agg(c, x);
       sum += y;
       wsum += x * y;
     }
-    if (sum <= 0.0) return 0;
+    if (sum <= K(0.0)) return 0;
     *res = wsum / sum;
     return 1;
   }
   if (method == FZ_METHOD_COA) {
-    double mark[JFL_MARKS + 1];
+    real mark[JFL_MARKS + 1];
     unsigned span = n / JFL_MARKS + 1;
     for (unsigned i = 0; i < n; i++, x += step)
       if (i % span == 0) mark[i / span] = x;
-    double slo = 0.0, shi = 0.0, xl = lo;
+    real slo = K(0.0), shi = K(0.0), xl = lo;
     unsigned low = 0, high = n - 1;
     while (low < high) {
       if (slo <= shi) {
@@ -1295,57 +1331,57 @@ static int jfl_sampled(ctx *c, unsigned n, fz_method method, double lo, double h
         slo += agg(c, xl);
       } else {
         high--;
-        double xh = mark[high / span];
+        real xh = mark[high / span];
         for (unsigned i = high / span * span; i < high; i++) xh += step;
         shi += agg(c, xh);
       }
     }
-    if (slo <= 0.0) return 0;
-    *res = lo + step * low;
+    if (slo <= K(0.0)) return 0;
+    *res = lo + step * (real)low;
     return 1;
   }
   /* maxima: LM the first sample above all before it, RM the last at least
    * as high, MM the mean of every sample equal to the maximum */
-  double ymax = 0.0, xm = 0.0, sum = 0.0;
+  real ymax = K(0.0), xm = K(0.0), sum = K(0.0);
   unsigned cnt = 0;
   for (unsigned i = 0; i < n; i++, x += step) {
-    double y = agg(c, x);
+    real y = agg(c, x);
     if (method == FZ_METHOD_LM ? y > ymax : y >= ymax) {
       ymax = y;
-      xm = lo + step * i;
+      xm = lo + step * (real)i;
     }
   }
-  if (ymax <= 0.0) return 0;
+  if (ymax <= K(0.0)) return 0;
   if (method == FZ_METHOD_MM) {
     x = lo;
     for (unsigned i = 0; i < n; i++, x += step)
       if (feq(agg(c, x), ymax)) {
-        sum += lo + step * i;
+        sum += lo + step * (real)i;
         cnt++;
       }
-    xm = sum / cnt;
+    xm = sum / (real)cnt;
   }
   *res = xm;
   return 1;
 }
 
-static int sampled_defuzzify(ctx *c, const fz_options *opt, fz_method method, double lo,
-                             double hi, double *res) {
+static int sampled_defuzzify(ctx *c, const fz_options *opt, fz_method method, real lo,
+                             real hi, real *res) {
   unsigned n = opt->samples ? opt->samples : 100;
   if (c->m->dialect == FZ_DIALECT_JFUZZYLOGIC && opt->rule == FZ_SAMPLE_LEFT)
     return jfl_sampled(c, n, method, lo, hi, res);
   int mid = opt->rule == FZ_SAMPLE_MIDPOINT;
-  double dx = opt->rule == FZ_SAMPLE_EDGES ? (n > 1 ? (hi - lo) / (n - 1) : 0.0)
-                                           : (hi - lo) / n;
-#define XS(i) (mid ? lo + ((i) + 0.5) * dx : lo + (i) * dx)
+  real dx = opt->rule == FZ_SAMPLE_EDGES ? (n > 1 ? (hi - lo) / (real)(n - 1) : K(0.0))
+                                           : (hi - lo) / (real)n;
+#define XS(i) (mid ? lo + ((real)(i) + K(0.5)) * dx : lo + (real)(i) * dx)
   if (method == FZ_METHOD_COG) { /* heights scaled: only the ratio counts */
-    double area = 0.0, mom = 0.0;
+    real area = K(0.0), mom = K(0.0);
     for (unsigned i = 0; i < n; i++) {
-      double x = XS(i), y = agg(c, x) * c->ys;
+      real x = XS(i), y = agg(c, x) * c->ys;
       area += y;
       mom += y * x;
     }
-    if (!(area > 0.0)) return 0;
+    if (!(area > K(0.0))) return 0;
     *res = mom / area;
     return 1;
   }
@@ -1353,22 +1389,22 @@ static int sampled_defuzzify(ctx *c, const fz_options *opt, fz_method method, do
     if (mid) {
       /* fuzzylite 6 Bisector: grow areas from both ends, the smaller first,
        * then weigh the two last points inversely by the areas */
-      double la = 0.0, ra = 0.0, xl = lo, xr = hi;
+      real la = K(0.0), ra = K(0.0), xl = lo, xr = hi;
       unsigned l = 0, r = 0;
       for (unsigned k = 0; k < n; k++) {
-        if (la < ra || fl_eq(la, ra)) { xl = lo + (l + 0.5) * dx; la += agg(c, xl); l++; }
-        else { xr = hi - (r + 0.5) * dx; ra += agg(c, xr); r++; }
+        if (la < ra || fl_eq(la, ra)) { xl = lo + ((real)l + K(0.5)) * dx; la += agg(c, xl); l++; }
+        else { xr = hi - ((real)r + K(0.5)) * dx; ra += agg(c, xr); r++; }
       }
-      if (!(la + ra > 0.0)) return 0;
+      if (!(la + ra > K(0.0))) return 0;
       *res = (la * xr + ra * xl) / (la + ra);
       return 1;
     }
-    double total = 0.0, cum = 0.0;
+    real total = K(0.0), cum = K(0.0);
     for (unsigned i = 0; i < n; i++) total += agg(c, XS(i));
-    if (!(total > 0.0)) return 0;
+    if (!(total > K(0.0))) return 0;
     for (unsigned i = 0; i < n; i++) {
       cum += agg(c, XS(i));
-      if (cum >= 0.5 * total) { *res = XS(i); return 1; }
+      if (cum >= K(0.5) * total) { *res = XS(i); return 1; }
     }
     *res = XS(n - 1);
     return 1;
@@ -1376,11 +1412,11 @@ static int sampled_defuzzify(ctx *c, const fz_options *opt, fz_method method, do
   /* maxima: fuzzylite compares with its tolerance, the others exactly;
    * MM is the first plateau's middle for fuzzylite, the mean of every
    * maximal sample otherwise (MATLAB's mom) */
-  double ymax = -1.0, xs = FZ_NAN, xl = FZ_NAN, sum = 0.0;
+  real ymax = -K(1.0), xs = FZ_NAN, xl = FZ_NAN, sum = K(0.0);
   unsigned cnt = 0;
   int same = 0;
   for (unsigned i = 0; i < n; i++) {
-    double x = XS(i), y = agg(c, x);
+    real x = XS(i), y = agg(c, x);
     if (mid) {
       if (method == FZ_METHOD_RM) {
         if (y > ymax || fl_eq(y, ymax)) { ymax = y; xl = x; }
@@ -1397,10 +1433,10 @@ static int sampled_defuzzify(ctx *c, const fz_options *opt, fz_method method, do
     }
   }
 #undef XS
-  if (!(ymax > 0.0)) return 0;
+  if (!(ymax > K(0.0))) return 0;
   if (method == FZ_METHOD_LM) *res = xs;
   else if (method == FZ_METHOD_RM) *res = xl;
-  else *res = mid ? 0.5 * (xs + xl) : sum / cnt;
+  else *res = mid ? K(0.5) * (xs + xl) : sum / (real)cnt;
   return 1;
 }
 
@@ -1416,33 +1452,33 @@ static int is_point_valued(uint8_t shape) {
  * 0 or 1 take an end of the range, the S and Z shapes pick the nearer of
  * two candidates (the second off its side), Concave divides by its
  * membership at w.  Fixed in fuzzylite 7; reproduced under its dialect. */
-static double fl6_inverse(const ctx *c, const fz_act *a, double lo, double hi) {
+static real fl6_inverse(const ctx *c, const fz_act *a, real lo, real hi) {
   const fz_model *m = c->m;
   const fz_term *t = &m->terms[a->term];
   uint32_t f = t->first_param;
-  double w = a->w;
+  real w = a->w;
 #define P(i) prm(m, c->vs, f + (i))
   switch (t->shape) {
   case FZ_SHAPE_SIGMOID:
-    if (fl_eq(w, 1.0)) return P(1) >= 0.0 || fl_eq(P(1), 0.0) ? hi : lo;
-    if (fl_eq(w, 0.0)) return P(1) >= 0.0 || fl_eq(P(1), 0.0) ? lo : hi;
-    return P(0) + log(1.0 / w - 1.0) / -P(1);
+    if (fl_eq(w, K(1.0))) return P(1) >= K(0.0) || fl_eq(P(1), K(0.0)) ? hi : lo;
+    if (fl_eq(w, K(0.0))) return P(1) >= K(0.0) || fl_eq(P(1), K(0.0)) ? lo : hi;
+    return P(0) + FN(log)(K(1.0) / w - K(1.0)) / -P(1);
   case FZ_SHAPE_SSHAPE:
   case FZ_SHAPE_ZSHAPE: {
-    double d = P(1) - P(0), s = t->shape == FZ_SHAPE_SSHAPE ? w : -(w - 1.0);
-    double za = P(0) + sqrt(0.5 * s * d * d);
-    double zb = P(1) + sqrt((t->shape == FZ_SHAPE_SSHAPE ? -0.5 * (w - 1.0) : 0.5 * w) * d * d);
-    return fabs(w - mu_term(m, c->vs, a->term, za)) < fabs(w - mu_term(m, c->vs, a->term, zb)) ? za : zb;
+    real d = P(1) - P(0), s = t->shape == FZ_SHAPE_SSHAPE ? w : -(w - K(1.0));
+    real za = P(0) + FN(sqrt)(K(0.5) * s * d * d);
+    real zb = P(1) + FN(sqrt)((t->shape == FZ_SHAPE_SSHAPE ? -K(0.5) * (w - K(1.0)) : K(0.5) * w) * d * d);
+    return FN(fabs)(w - mu_term(m, c->vs, a->term, za)) < FN(fabs)(w - mu_term(m, c->vs, a->term, zb)) ? za : zb;
   }
   case FZ_SHAPE_CONCAVE: {
     /* its membership at w with fuzzylite's comparisons (Concave::membership) */
-    double i = P(0), e = P(1), mu = 1.0;
+    real i = P(0), e = P(1), mu = K(1.0);
     if (i <= e || fl_eq(i, e)) {
-      if (w < e && !fl_eq(w, e)) mu = (e - i) / (2.0 * e - i - w);
+      if (w < e && !fl_eq(w, e)) mu = (e - i) / (K(2.0) * e - i - w);
     } else if (fl_gt(w, e)) {
-      mu = (i - e) / (i - 2.0 * e + w);
+      mu = (i - e) / (i - K(2.0) * e + w);
     }
-    return (i - e) / mu + 2.0 * e - i;
+    return (i - e) / mu + K(2.0) * e - i;
   }
   default: return FZ_NAN;
   }
@@ -1451,44 +1487,44 @@ static double fl6_inverse(const ctx *c, const fz_act *a, double lo, double hi) {
 
 /* Inverse of a monotonic term at degree w (Tsukamoto), NaN if not one;
  * in scaled units, as lo and hi are. */
-static double inverse_raw(const ctx *c, const fz_act *a, double lo, double hi);
-static double inverse(const ctx *c, const fz_act *a, double lo, double hi) {
-  double w = a->w;
+static real inverse_raw(const ctx *c, const fz_act *a, real lo, real hi);
+static real inverse(const ctx *c, const fz_act *a, real lo, real hi) {
+  real w = a->w;
   const fz_term *t = &c->m->terms[a->term];
-  int end = c->m->dialect == FZ_DIALECT_FUZZYLITE ? fl_eq(w, 1.0) || fl_eq(w, 0.0) : w >= 1.0 || w <= 0.0;
+  int end = c->m->dialect == FZ_DIALECT_FUZZYLITE ? fl_eq(w, K(1.0)) || fl_eq(w, K(0.0)) : w >= K(1.0) || w <= K(0.0);
   if (t->shape == FZ_SHAPE_SIGMOID && end) return inverse_raw(c, a, lo, hi); /* an end of the range */
   return inverse_raw(c, a, lo, hi) * c->isc;
 }
-static double inverse_raw(const ctx *c, const fz_act *a, double lo, double hi) {
+static real inverse_raw(const ctx *c, const fz_act *a, real lo, real hi) {
   const fz_model *m = c->m;
   const fz_term *t = &m->terms[a->term];
   uint32_t f = t->first_param;
-  double w = a->w;
+  real w = a->w;
   if (m->dialect == FZ_DIALECT_FUZZYLITE && t->shape != FZ_SHAPE_POINTS) return fl6_inverse(c, a, lo, hi);
 #define P(i) prm(m, c->vs, f + (i))
   switch (t->shape) {
   case FZ_SHAPE_POINTS: { /* first x where the points reach w */
     unsigned n = t->nparams / 2u;
     for (unsigned i = 0; i + 1 < n; i++) {
-      double y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1);
-      double x0 = px(m, c->vs, t, i), x1 = px(m, c->vs, t, i + 1);
-      if ((y0 - w) * (y1 - w) <= 0.0 && !feq(y0, y1)) return x0 + (w - y0) * (x1 - x0) / (y1 - y0);
+      real y0 = py(m, c->vs, t, i), y1 = py(m, c->vs, t, i + 1);
+      real x0 = px(m, c->vs, t, i), x1 = px(m, c->vs, t, i + 1);
+      if ((y0 - w) * (y1 - w) <= K(0.0) && !feq(y0, y1)) return x0 + (w - y0) * (x1 - x0) / (y1 - y0);
     }
     return FZ_NAN;
   }
   case FZ_SHAPE_SIGMOID:
-    if (w >= 1.0) return P(1) >= 0.0 ? hi : lo;
-    if (w <= 0.0) return P(1) >= 0.0 ? lo : hi;
-    return P(0) - log(1.0 / w - 1.0) / P(1);
+    if (w >= K(1.0)) return P(1) >= K(0.0) ? hi : lo;
+    if (w <= K(0.0)) return P(1) >= K(0.0) ? lo : hi;
+    return P(0) - FN(log)(K(1.0) / w - K(1.0)) / P(1);
   case FZ_SHAPE_SSHAPE:
   case FZ_SHAPE_ZSHAPE: {
-    double s = P(0), e = P(1), v = t->shape == FZ_SHAPE_SSHAPE ? w : 1.0 - w;
-    return v <= 0.5 ? s + (e - s) * sqrt(0.5 * v) : e - (e - s) * sqrt(0.5 * (1.0 - v));
+    real s = P(0), e = P(1), v = t->shape == FZ_SHAPE_SSHAPE ? w : K(1.0) - w;
+    return v <= K(0.5) ? s + (e - s) * FN(sqrt)(K(0.5) * v) : e - (e - s) * FN(sqrt)(K(0.5) * (K(1.0) - v));
   }
   case FZ_SHAPE_CONCAVE: {
-    double i = P(0), e = P(1);
-    if (!(w > 0.0)) return FZ_NAN;
-    return i <= e ? 2.0 * e - i - (e - i) / w : 2.0 * e - i + (i - e) / w;
+    real i = P(0), e = P(1);
+    if (!(w > K(0.0))) return FZ_NAN;
+    return i <= e ? K(2.0) * e - i - (e - i) / w : K(2.0) * e - i + (i - e) / w;
   }
   default: return FZ_NAN;
   }
@@ -1496,7 +1532,7 @@ static double inverse_raw(const ctx *c, const fz_act *a, double lo, double hi) {
 }
 
 /* Value a term stands for in a weighted average, scaled. */
-static double term_value(const ctx *c, const fz_act *a, double lo, double hi) {
+static real term_value(const ctx *c, const fz_act *a, real lo, real hi) {
   const fz_term *t = &c->m->terms[a->term];
   switch (t->shape) {
   case FZ_SHAPE_SINGLETON: return prm(c->m, c->vs, t->first_param) * c->isc;
@@ -1511,17 +1547,17 @@ static double term_value(const ctx *c, const fz_act *a, double lo, double hi) {
  * sums cannot overflow; a value beyond the doubles (+-inf) makes the result
  * +-inf, which fz_eval bounds to the RANGE, or NaN (DEFAULT) when there are
  * both. */
-static int weighted(const ctx *c, fz_method method, double lo, double hi, double *res) {
-  double sum = 0.0, wsum = 0.0;
+static int weighted(const ctx *c, fz_method method, real lo, real hi, real *res) {
+  real sum = K(0.0), wsum = K(0.0);
   for (unsigned i = 0; i < c->noa; i++) {
     const fz_act *a = &c->oa[i];
-    double z = term_value(c, a, lo, hi), w = a->w * c->ys;
+    real z = term_value(c, a, lo, hi), w = a->w * c->ys;
     sum += w * z;
     wsum += w;
   }
   if (method == FZ_METHOD_WSUM) sum /= c->ys; /* a sum, not a ratio: unscale */
   if (method == FZ_METHOD_WSUM) { *res = sum; return c->noa > 0; }
-  if (!(wsum > 0.0)) return 0;
+  if (!(wsum > K(0.0))) return 0;
   *res = sum / wsum;
   return 1;
 }
@@ -1531,7 +1567,7 @@ static int weighted(const ctx *c, fz_method method, double lo, double hi, double
  * are dropped as any term is clipped to it.  A term that is not a spike
  * stands for the x where it reaches its degree (Tsukamoto: monotonic terms;
  * fuzzylite writes its WeightedAverage as COGS). */
-static int singletons(ctx *c, fz_method method, double lo, double hi, double *res) {
+static int singletons(ctx *c, fz_method method, real lo, real hi, real *res) {
   const fz_model *m = c->m;
   unsigned n = 0;
   for (unsigned i = 0; i < c->noa; i++) {
@@ -1539,45 +1575,45 @@ static int singletons(ctx *c, fz_method method, double lo, double hi, double *re
     const fz_term *t = &m->terms[a->term];
     unsigned ns = t->shape == FZ_SHAPE_SINGLETONS ? t->nparams / 2u : 1u;
     for (unsigned k = 0; k < ns; k++) {
-      double x, y = 1.0;
+      real x, y = K(1.0);
       if (t->shape == FZ_SHAPE_SINGLETONS) { x = px(m, c->vs, t, k) * c->isc; y = py(m, c->vs, t, k); }
       else x = term_value(c, a, lo, hi); /* Singleton, Constant, Linear; Tsukamoto */
       if (!(x >= lo && x <= hi)) continue;
-      double v = fz_tnorm_apply((fz_tnorm)a->act, y, a->w);
+      real v = fz_tnorm_apply((fz_tnorm)a->act, y, a->w);
       unsigned j = 0;
       while (j < n && !feq(c->bp[j], x)) j++;
       if (j < n) c->aux[j] = fz_snorm_apply((fz_snorm)c->accu, c->aux[j], v);
-      else if (n < c->bpcap) { c->bp[n] = x; c->aux[n] = fz_snorm_apply((fz_snorm)c->accu, 0.0, v); n++; }
+      else if (n < c->bpcap) { c->bp[n] = x; c->aux[n] = fz_snorm_apply((fz_snorm)c->accu, K(0.0), v); n++; }
     }
   }
   /* insertion sort by x, carrying the weights */
   for (unsigned i = 1; i < n; i++) {
-    double x = c->bp[i], v = c->aux[i];
+    real x = c->bp[i], v = c->aux[i];
     unsigned j = i;
     for (; j > 0 && c->bp[j - 1] > x; j--) { c->bp[j] = c->bp[j - 1]; c->aux[j] = c->aux[j - 1]; }
     c->bp[j] = x;
     c->aux[j] = v;
   }
-  double sw = 0.0, sxw = 0.0, ymax = 0.0;
+  real sw = K(0.0), sxw = K(0.0), ymax = K(0.0);
   for (unsigned j = 0; j < n; j++) {
     sw += c->aux[j] * c->ys;
     sxw += c->bp[j] * (c->aux[j] * c->ys);
     if (c->aux[j] > ymax) ymax = c->aux[j];
   }
-  if (!(sw > 0.0)) return 0;
+  if (!(sw > K(0.0))) return 0;
   if (method == FZ_METHOD_COA) {
-    double cum = 0.0;
+    real cum = K(0.0);
     for (unsigned j = 0; j < n; j++) {
       cum += c->aux[j] * c->ys;
-      if (cum >= 0.5 * sw) { *res = c->bp[j]; return 1; }
+      if (cum >= K(0.5) * sw) { *res = c->bp[j]; return 1; }
     }
     return 0;
   }
   if (method == FZ_METHOD_LM || method == FZ_METHOD_RM || method == FZ_METHOD_MM) {
-    double l = FZ_NAN, r = FZ_NAN;
+    real l = FZ_NAN, r = FZ_NAN;
     for (unsigned j = 0; j < n; j++)
-      if (c->aux[j] >= ymax * (1.0 - MAX_REL)) { if (is_nan(l)) l = c->bp[j]; r = c->bp[j]; }
-    *res = method == FZ_METHOD_LM ? l : method == FZ_METHOD_RM ? r : 0.5 * (l + r);
+      if (c->aux[j] >= ymax * (K(1.0) - MAX_REL)) { if (is_nan(l)) l = c->bp[j]; r = c->bp[j]; }
+    *res = method == FZ_METHOD_LM ? l : method == FZ_METHOD_RM ? r : K(0.5) * (l + r);
     return 1;
   }
   *res = sxw / sw; /* COG, COGS */
@@ -1601,36 +1637,36 @@ static int is_exact_pl(const ctx *c) {
 /* The scales of the output at hand (see the top): x = xs * 2^se with the
  * range's larger end in [0.5, 1) (or 2^-1021 and 2^1023 at the extremes),
  * heights times ys = 2^k >= 1 with the highest activation in [0.5, 1). */
-static void set_scales(ctx *c, double lo, double hi) {
+static void set_scales(ctx *c, real lo, real hi) {
   int e = 0, k = 0;
-  double big = fmax(fabs(lo), fabs(hi)), w = 0.0;
-  if (big > 0.0) (void)frexp(big, &e);
-  if (e > DBL_MAX_EXP - 1) e = DBL_MAX_EXP - 1;
-  if (e < DBL_MIN_EXP) e = DBL_MIN_EXP;
+  real big = FN(fmax)(FN(fabs)(lo), FN(fabs)(hi)), w = K(0.0);
+  if (big > K(0.0)) (void)FN(frexp)(big, &e);
+  if (e > R_MAX_EXP - 1) e = R_MAX_EXP - 1;
+  if (e < R_MIN_EXP) e = R_MIN_EXP;
   c->se = e;
-  c->sc = ldexp(1.0, e);
-  c->isc = ldexp(1.0, -e);
+  c->sc = FN(ldexp)(K(1.0), e);
+  c->isc = FN(ldexp)(K(1.0), -e);
   for (unsigned i = 0; i < c->noa; i++)
     if (c->oa[i].w > w) w = c->oa[i].w;
-  if (w > 0.0 && w < 0.5) {
-    (void)frexp(w, &k);
+  if (w > K(0.0) && w < K(0.5)) {
+    (void)FN(frexp)(w, &k);
     k = -k < 1020 ? -k : 1020;
   }
-  c->ys = ldexp(1.0, k);
+  c->ys = FN(ldexp)(K(1.0), k);
 }
 
 /* The largest finite |x| the activations stand for, at scale 1: an output
  * of point values (singletons, Sugeno terms) is scaled by them, not by its
  * range, which may be unbounded (no RANGE, Linear terms). */
-static double point_extent(const ctx *c, double lo, double hi) {
-  double big = 0.0;
+static real point_extent(const ctx *c, real lo, real hi) {
+  real big = K(0.0);
   for (unsigned i = 0; i < c->noa; i++) {
     const fz_act *a = &c->oa[i];
     const fz_term *t = &c->m->terms[a->term];
     unsigned ns = t->shape == FZ_SHAPE_SINGLETONS ? t->nparams / 2u : 1u;
     for (unsigned k = 0; k < ns; k++) {
-      double x = fabs(t->shape == FZ_SHAPE_SINGLETONS ? px(c->m, c->vs, t, k) : term_value(c, a, lo, hi));
-      if (x <= DBL_MAX && x > big) big = x;
+      real x = FN(fabs)(t->shape == FZ_SHAPE_SINGLETONS ? px(c->m, c->vs, t, k) : term_value(c, a, lo, hi));
+      if (x <= R_MAX && x > big) big = x;
     }
   }
   return big;
@@ -1639,7 +1675,7 @@ static double point_extent(const ctx *c, double lo, double hi) {
 /* Defuzzifies the output at hand over the scaled range [lo, hi] into the
  * scaled *res; returns 0 when it takes its DEFAULT. */
 static int defuzzify_scaled(ctx *c, const fz_options *opt, fz_method method, int allpoint,
-                            double lo, double hi, double *res) {
+                            real lo, real hi, real *res) {
   if (method == FZ_METHOD_WAVG || method == FZ_METHOD_WSUM) return weighted(c, method, lo, hi, res);
   if (method == FZ_METHOD_COGS || allpoint) return singletons(c, method, lo, hi, res);
   if (!(hi > lo)) return 0;
@@ -1653,7 +1689,7 @@ static int defuzzify_scaled(ctx *c, const fz_options *opt, fz_method method, int
 
 /* Defuzzifies output variable v; returns 0 when it takes its DEFAULT (no
  * activation, no area, or no number). */
-static int defuzzify(ctx *c, const fz_options *opt, unsigned v, double *res) {
+static int defuzzify(ctx *c, const fz_options *opt, unsigned v, real *res) {
   const fz_model *m = c->m;
   const fz_var *var = &m->vars[v];
   c->noa = 0;
@@ -1666,15 +1702,15 @@ static int defuzzify(ctx *c, const fz_options *opt, unsigned v, double *res) {
     }
   if (c->noa == 0) return 0;
   /* a range without RANGE may be unbounded: work within the doubles */
-  double lo = var->min > -DBL_MAX ? var->min : -DBL_MAX, hi = var->max < DBL_MAX ? var->max : DBL_MAX;
+  real lo = var->min > -R_MAX ? var->min : -R_MAX, hi = var->max < R_MAX ? var->max : R_MAX;
   fz_method method = (fz_method)var->method;
   if (method == FZ_METHOD_WAVG || method == FZ_METHOD_WSUM || method == FZ_METHOD_COGS || allpoint) {
-    set_scales(c, 0.0, 0.0);
-    set_scales(c, 0.0, point_extent(c, lo, hi));
+    set_scales(c, K(0.0), K(0.0));
+    set_scales(c, K(0.0), point_extent(c, lo, hi));
   } else {
     set_scales(c, lo, hi);
   }
-  double r, slo = lo * c->isc, shi = hi * c->isc;
+  real r, slo = lo * c->isc, shi = hi * c->isc;
   if (!defuzzify_scaled(c, opt, method, allpoint, slo, shi, &r) || is_nan(r)) return 0;
   /* what integrates or picks over the range lies in it but for rounding;
    * a weighted average or sum of Sugeno terms may lie outside, as in
@@ -1686,45 +1722,45 @@ static int defuzzify(ctx *c, const fz_options *opt, unsigned v, double *res) {
 
 /* An output is finite: beyond the doubles (a weighted sum of huge Sugeno
  * values) it is the end of its RANGE on that side, or +-DBL_MAX. */
-static double bound(const fz_var *var, double r) {
-  if (r > DBL_MAX) return var->has_range ? var->max : DBL_MAX;
-  if (r < -DBL_MAX) return var->has_range ? var->min : -DBL_MAX;
+static real bound(const fz_var *var, real r) {
+  if (r > R_MAX) return var->has_range ? var->max : R_MAX;
+  if (r < -R_MAX) return var->has_range ? var->min : -R_MAX;
   return r;
 }
 
-static void set_default(const fz_var *var, double *out) {
+static void set_default(const fz_var *var, real *out) {
   if (var->default_kind == FZ_DEFAULT_NC) return;
   *out = var->default_kind == FZ_DEFAULT_NAN ? FZ_NAN : var->default_value;
 }
 
-int fz_eval(const fz_model *m, const fz_options *opt, const double *in, double *out,
+int fz_eval(const fz_model *m, const fz_options *opt, const real *in, real *out,
             void *ws, size_t ws_size) {
   ws_layout_t L = ws_layout(m);
   if (!ws || ws_size < L.total) return -1;
-  uintptr_t base = ((uintptr_t)ws + (sizeof(double) - 1)) & ~(uintptr_t)(sizeof(double) - 1);
+  uintptr_t base = ((uintptr_t)ws + (sizeof(real) - 1)) & ~(uintptr_t)(sizeof(real) - 1);
   char *p = (char *)base;
   ctx c = {0};
   c.m = m;
-  c.val = (double *)(void *)(p + L.val);
-  c.stack = (double *)(void *)(p + L.stack);
-  c.bp = (double *)(void *)(p + L.bp);
-  c.aux = (double *)(void *)(p + L.aux);
+  c.val = (real *)(void *)(p + L.val);
+  c.stack = (real *)(void *)(p + L.stack);
+  c.bp = (real *)(void *)(p + L.bp);
+  c.aux = (real *)(void *)(p + L.aux);
   c.bpcap = L.bpcap;
   c.acts = (fz_act *)(void *)(p + L.acts);
   c.oa = (fz_act *)(void *)(p + L.oacts);
   c.vs.v = c.val;
   c.vs.by_var = 1;
-  double min_degree = opt ? opt->min_degree : 0.0;
+  real min_degree = opt ? opt->min_degree : K(0.0);
   if (m->min_degree > min_degree) min_degree = m->min_degree;
 
   int nan_in = 0;
-  for (uint16_t k = 0; k < m->nvars; k++) c.val[k] = 0.0;
+  for (uint16_t k = 0; k < m->nvars; k++) c.val[k] = K(0.0);
   /* a FUNCTION term may read an output: the value it has so far (the
    * caller's out[] until it is defuzzified, as fuzzylite does) */
   for (uint16_t k = 0; k < m->noutputs; k++) c.val[m->outputs[k]] = out[k];
   for (uint16_t k = 0; k < m->ninputs; k++) {
     const fz_var *var = &m->vars[m->inputs[k]];
-    double x = in[k];
+    real x = in[k];
     /* clamp to an explicit RANGE; a range estimated from the terms (no
      * RANGE written) is not a limit, and jFuzzyLogic does not clamp */
     if (is_nan(x)) nan_in = 1;
@@ -1742,11 +1778,11 @@ int fz_eval(const fz_model *m, const fz_options *opt, const double *in, double *
     const fz_block *blk = &m->blocks[b];
     for (uint32_t r = blk->first_rule; r < blk->first_rule + blk->nrules; r++) {
       const fz_rule *rule = &m->rules[r];
-      double d = rule->weight * premise(m, &c, c.vs, c.stack, r);
-      if (!(d > 0.0 && d >= min_degree)) continue; /* also NaN */
+      real d = rule->weight * premise(m, &c, c.vs, c.stack, r);
+      if (!(d > K(0.0) && d >= min_degree)) continue; /* also NaN */
       for (uint16_t k = 0; k < rule->nconcl; k++) {
         const fz_concl *cc = &m->concls[rule->first_concl + k];
-        double w = d;
+        real w = d;
         /* fuzzylite 6 applies a consequent's hedges to the degree */
         for (unsigned h = 0; h < cc->nhedges; h++) w = fz_hedge_apply((fz_hedge)cc->hedges[h], w);
         fz_act *a = &c.acts[c.nacts++];
@@ -1760,7 +1796,7 @@ int fz_eval(const fz_model *m, const fz_options *opt, const double *in, double *
 
   for (uint16_t k = 0; k < m->noutputs; k++) {
     unsigned v = m->outputs[k];
-    double r;
+    real r;
     if (defuzzify(&c, opt, v, &r)) out[k] = bound(&m->vars[v], r);
     else set_default(&m->vars[v], &out[k]);
     c.val[v] = out[k];

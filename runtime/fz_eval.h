@@ -38,36 +38,41 @@ typedef enum {
   FZ_SAMPLE_EDGES        /* x_i = min + i (max-min)/(N-1), i < N (MATLAB linspace) */
 } fz_sample_rule;
 
-typedef struct {
-  fz_centroid_mode centroid;
-  unsigned samples;      /* FZ_CENTROID_SAMPLED: N                               */
-  fz_sample_rule rule;
-  /* A rule fires when its degree (weight included) is > 0 and >= min_degree.
-   * 0 (the default) is exact; fuzzylite 6 behaves as 1e-6, the tolerance of
-   * its comparisons (fl::fuzzylite::macheps).  The model's own min_degree
-   * (its dialect's) applies too: the larger of the two.                        */
-  double min_degree;
-} fz_options;
+/* The options and the functions, in double (fz_options, fz_eval, ...:
+ * runtime/fz_eval.c, the exact reference) and in float (fz_options_f,
+ * fz_eval_f, ... over an fz_model_f: runtime/fz_eval_f.c, the same code
+ * computing in float with float libm, for FPU-single cores).  Link the
+ * object of the precision you call. */
+#define FZ_EVAL_API(R, S)                                                          \
+  typedef struct {                                                                 \
+    fz_centroid_mode centroid;                                                     \
+    unsigned samples; /* FZ_CENTROID_SAMPLED: N */                                 \
+    fz_sample_rule rule;                                                           \
+    /* A rule fires when its degree (weight included) is > 0 and >= min_degree.   \
+     * 0 (the default) is exact; fuzzylite 6 behaves as 1e-6, the tolerance of     \
+     * its comparisons (fl::fuzzylite::macheps).  The model's own min_degree      \
+     * (its dialect's) applies too: the larger of the two. */                      \
+    R min_degree;                                                                  \
+  } fz_options##S;                                                                 \
+  /* Bytes of workspace fz_eval needs for this model (0 never). */                 \
+  size_t fz_workspace_size##S(const fz_model##S *m);                               \
+  /* Evaluates every rule block; returns 0, or -1 if ws_size is too small. */      \
+  int fz_eval##S(const fz_model##S *m, const fz_options##S *opt, const R *in,      \
+                 R *out, void *ws, size_t ws_size);                                \
+  /* Membership of term t at x; `in` supplies variable-valued parameters           \
+   * (may be NULL when m->param_var is NULL). */                                   \
+  R fz_membership##S(const fz_model##S *m, unsigned t, R x, const R *in);          \
+  R fz_tnorm_apply##S(fz_tnorm op, R a, R b);                                      \
+  R fz_snorm_apply##S(fz_snorm op, R a, R b);                                      \
+  R fz_hedge_apply##S(fz_hedge h, R mu);                                           \
+  /* Premise degree of rule r (before its weight) given each input's value in      \
+   * `in` (m->inputs order).  A premise on an output (fuzzylite's chained          \
+   * rules) counts 0 here; fz_eval reads it from the activations so far. */        \
+  R fz_rule_degree##S(const fz_model##S *m, unsigned r, const R *in);
 
-/* Bytes of workspace fz_eval needs for this model (0 never). */
-size_t fz_workspace_size(const fz_model *m);
-
-/* Evaluates every rule block; returns 0, or -1 if ws_size is too small. */
-int fz_eval(const fz_model *m, const fz_options *opt, const double *in,
-            double *out, void *ws, size_t ws_size);
-
-/* Membership of term t at x; `in` supplies variable-valued parameters
- * (may be NULL when m->param_var is NULL). */
-double fz_membership(const fz_model *m, unsigned t, double x, const double *in);
-
-double fz_tnorm_apply(fz_tnorm op, double a, double b);
-double fz_snorm_apply(fz_snorm op, double a, double b);
-double fz_hedge_apply(fz_hedge h, double mu);
-
-/* Premise degree of rule r (before its weight) given each input's value in
- * `in` (m->inputs order).  A premise on an output (fuzzylite's chained
- * rules) counts 0 here; fz_eval reads it from the activations so far. */
-double fz_rule_degree(const fz_model *m, unsigned r, const double *in);
+FZ_EVAL_API(double, )
+FZ_EVAL_API(float, _f)
+#undef FZ_EVAL_API
 
 #ifdef __cplusplus
 }

@@ -212,22 +212,6 @@ typedef enum {
 } fz_default_kind;
 
 typedef struct {
-  const char *name;       /* as written in the FCL file                    */
-  uint8_t kind;           /* fz_var_kind                                   */
-  uint8_t has_range;      /* RANGE given; else min/max are from the terms  */
-  uint16_t first_term;    /* index into fz_model.terms                     */
-  uint16_t nterms;
-  double min, max;        /* universe of discourse                         */
-  /* outputs only */
-  uint8_t method;         /* fz_method                                     */
-  uint8_t accu;           /* fz_snorm used to accumulate this output       */
-  uint8_t default_kind;   /* fz_default_kind                               */
-  double default_value;
-  const char *doc;        /* the comment after its declaration, or NULL:   */
-                          /* `a : REAL; (* acceleration [g] *)`            */
-} fz_var;
-
-typedef struct {
   const char *name;
   uint16_t var;           /* owning variable                               */
   uint8_t shape;          /* fz_shape                                      */
@@ -259,16 +243,6 @@ typedef struct {
 } fz_concl;
 
 typedef struct {
-  uint32_t first_code, ncode;     /* premise, into fz_model.code           */
-  uint32_t first_concl;           /* into fz_model.concls                  */
-  uint16_t nconcl;
-  uint16_t block;                 /* owning rule block                     */
-  double weight;                  /* WITH w; 1 when absent                 */
-  uint32_t number;                /* the number written after RULE         */
-  uint32_t line;                  /* source line, for diagnostics          */
-} fz_rule;
-
-typedef struct {
   const char *name;               /* may be "" (fuzzylite writes none)     */
   uint8_t and_op;                 /* fz_tnorm                              */
   uint8_t or_op;                  /* fz_snorm                              */
@@ -276,30 +250,15 @@ typedef struct {
   uint32_t first_rule, nrules;
 } fz_block;
 
-typedef struct {
-  const char *name;               /* FUNCTION_BLOCK name                   */
-  const char *source;             /* file it came from (for printers)      */
-  uint8_t dialect;                /* fz_dialect the file was read in       */
-  /* A rule fires only when its degree is at least this (and > 0): 0, or
-   * fuzzylite's 1e-6 (the tolerance of its comparisons). */
-  double min_degree;
-  uint16_t nvars, nterms, nblocks;
-  uint32_t nparams, ncode, nconcls, nrules;
-  const fz_var *vars;
-  const fz_term *terms;
-  const double *params;
-  const int16_t *param_var;       /* NULL when no parameter names a variable */
-  const fz_block *blocks;
-  const fz_rule *rules;
-  const fz_code *code;
-  const fz_concl *concls;
-  /* Convenience, filled by the front end: inputs and outputs in declaration
-   * order (indices into vars), so an evaluator's in[]/out[] arrays follow
-   * them.  Locals (VAR) are neither. */
-  uint16_t ninputs, noutputs;
-  const uint16_t *inputs;
-  const uint16_t *outputs;
-} fz_model;
+/* fz_var, fz_rule, fz_model: in double, and in float for the float
+ * general path (fz_var_f, fz_rule_f, fz_model_f: the same fields, float
+ * where these have double). */
+#define FZ_MR double
+#define FZ_MS(n) n
+#include "fz_model_real.h"
+#define FZ_MR float
+#define FZ_MS(n) n##_f
+#include "fz_model_real.h"
 
 #ifdef __cplusplus
 }
