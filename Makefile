@@ -36,7 +36,7 @@ $(B)/obj/%.o: %.c $(B)/flags
 
 # ---------------------------------------------------------------- runtime
 # Freestanding C, no heap, no stdio: fuzzy evaluators and the EV model.
-RUNTIME_FZ_SRC = runtime/fz_eval.c
+RUNTIME_FZ_SRC = runtime/fz_eval.c runtime/fz_eval_f.c
 RUNTIME_EV_SRC = runtime/ev.c runtime/ev_trip.c
 RUNTIME_FZ_OBJ = $(RUNTIME_FZ_SRC:%.c=$(B)/obj/%.o)
 RUNTIME_EV_OBJ = $(RUNTIME_EV_SRC:%.c=$(B)/obj/%.o)

@@ -67,7 +67,8 @@ static const char usage[] =
   "  --require-fast       an error, not a warning, when the model is outside the\n"
   "                       fast path (the message names the term or operator);\n"
   "                       without it such a model compiles to the general path:\n"
-  "                       the model as data for runtime/fz_eval.c (double, libm)\n"
+  "                       the model as data for runtime/fz_eval.c (double, libm;\n"
+  "                       with --real float runtime/fz_eval_f.c, float, libm)\n"
   "  --centroid MODE      exact (default): the centroid from the breakpoints of the\n"
   "                       aggregate; sampled:N[:midpoint|left|edges]: at N points,\n"
   "                       to reproduce a sampling peer (fuzzylite 6 is\n"
@@ -211,7 +212,8 @@ static void summary(const fz_model *m, const emit_opts *o, const char *out, cons
   } else {
     snprintf(inc, sizeof inc, "-I %s -I %s", sh_word(dir_of(out)), sh_word(rt));
     snprintf(files, sizeof files, "%s %s", sh_word(out),
-             sh_word(path_join(rt, fast ? emit_real_files[o->real] : "fz_eval.c")));
+             sh_word(path_join(rt, fast ? emit_real_files[o->real]
+                                       : EMIT_FLOAT(o) ? "fz_eval_f.c" : "fz_eval.c")));
   }
   fprintf(stderr, "fclc: compile and link with: %s %s%s\n", inc, files, libs);
   /* a C++ compiler would compile the .c files as C++ */

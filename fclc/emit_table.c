@@ -11,6 +11,7 @@
  *
  * The header (emit_header) is the same for every C back end.
  */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -169,13 +170,14 @@ void emit_header(const fz_model *m, const emit_opts *o, const emit_names *n, FIL
     fputs(" * Precision: Q16.16 fixed point.  Every field is an int32_t holding\n"
           " *   round(value * 65536) (1.5 is 98304); no floating point is used.\n", h);
   else if (!fast && EMIT_FLOAT(o))
-    fputs(" * Precision: the fields are float; the general path computes in double\n"
-          " *   (runtime/fz_eval.c).\n", h);
+    fputs(" * Precision: float throughout (the general path in float,\n"
+          " *   runtime/fz_eval_f.c).\n", h);
   else
     fprintf(h, " * Precision: %s throughout.\n", R);
   if (!fast)
-    fputs(" * Build: compile its .c file and runtime/fz_eval.c with runtime/ on the\n"
-          " *   include path, and link with -lm (fclc compile prints the command).\n", h);
+    fprintf(h, " * Build: compile its .c file and runtime/%s with runtime/ on the\n"
+               " *   include path, and link with -lm (fclc compile prints the command).\n",
+            EMIT_FLOAT(o) ? "fz_eval_f.c" : "fz_eval.c");
   else if (o->kind == EMIT_TABLE)
     fprintf(h, " * Build: compile its .c file and runtime/%s with runtime/ on the\n"
                " *   include path (fclc compile prints the command).\n",
@@ -267,10 +269,47 @@ static int model_nonfinite(const fz_model *m)
   return 0;
 }
 
-static void put_d(FILE *f, const char *field, double v)
+/* v as a literal of the general path's precision: in float, rounded to
+ * float first (beyond the floats it is INFINITY, from <math.h>) */
+static void lit(char *b, size_t size, double v, int fl)
+{
+  emit_c_real(b, size, fl ? (double)(float)v : v, fl, 0);
+}
+
+/* The first finite number of m that is beyond the floats (|x| > FLT_MAX),
+ * in words, or NULL: --real float cannot hold such a model. */
+static const char *beyond_float(const fz_model *m, char *why, size_t size)
+{
+#define BIG(x) ((x) - (x) == 0 && ((x) > (double)FLT_MAX || (x) < -(double)FLT_MAX))
+  for (unsigned v = 0; v < m->nvars; v++) {
+    const fz_var *x = &m->vars[v];
+    if (BIG(x->min) || BIG(x->max) || BIG(x->default_value)) {
+      snprintf(why, size, "the range or DEFAULT of '%s' (%g .. %g) is beyond the floats", x->name,
+               x->min, x->max);
+      return why;
+    }
+  }
+  for (unsigned t = 0; t < m->nterms; t++)
+    for (unsigned i = 0; i < m->terms[t].nparams; i++)
+      if (BIG(m->params[m->terms[t].first_param + i])) {
+        snprintf(why, size, "term '%s' of '%s' has %g, beyond the floats", m->terms[t].name,
+                 m->vars[m->terms[t].var].name, m->params[m->terms[t].first_param + i]);
+        return why;
+      }
+  for (unsigned r = 0; r < m->nrules; r++)
+    if (BIG(m->rules[r].weight)) {
+      snprintf(why, size, "rule %u has weight %g, beyond the floats", (unsigned)m->rules[r].number,
+               m->rules[r].weight);
+      return why;
+    }
+#undef BIG
+  return NULL;
+}
+
+static void put_d(FILE *f, const char *field, double v, int fl)
 {
   char b[64];
-  emit_c_real(b, sizeof b, v, 0, 0);
+  lit(b, sizeof b, v, fl);
   fprintf(f, " .%s = %s,", field, b);
 }
 
@@ -278,26 +317,34 @@ void emit_general(const fz_model *m, const emit_opts *o, const emit_names *n,
                   const char *why, FILE *c)
 {
   const char *p = o->prefix;
+  /* --real float: the model in float for runtime/fz_eval_f.c (fz_model_f,
+   * fz_eval_f), which computes in float */
+  const int fl = EMIT_FLOAT(o);
+  const char *S = fl ? "_f" : "", *R = fl ? "float" : "double";
   char cm[256];
   emit_comment_text(cm, sizeof cm, why);
-  fprintf(c, "/* General path (%s): the model as fz_model data, evaluated by the\n"
-             " * reference evaluator.  Link with runtime/fz_eval.c. */\n", cm);
+  if (fl)
+    fprintf(c, "/* General path (%s): the model as fz_model_f data, evaluated in float\n"
+               " * by the general evaluator.  Link with runtime/fz_eval_f.c. */\n", cm);
+  else
+    fprintf(c, "/* General path (%s): the model as fz_model data, evaluated by the\n"
+               " * reference evaluator.  Link with runtime/fz_eval.c. */\n", cm);
   fprintf(c, "#include \"%s\"\n#include \"fz_eval.h\"\n", o->header_name);
-  if (model_nonfinite(m))
+  if (fl || model_nonfinite(m))
     fputs("#include <math.h>\n", c);
   fputc('\n', c);
 
-  fprintf(c, "static const fz_var %s_vars[] = {\n", p);
+  fprintf(c, "static const fz_var%s %s_vars[] = {\n", S, p);
   for (unsigned v = 0; v < m->nvars; v++) {
     const fz_var *x = &m->vars[v];
     char *id = emit_c_ident(x->name);
     fprintf(c, "  { .name = \"%s\", .kind = %u, .has_range = %u, .first_term = %u, .nterms = %u,\n   ",
             id, x->kind, x->has_range, x->first_term, x->nterms);
-    put_d(c, "min", x->min);
-    put_d(c, "max", x->max);
+    put_d(c, "min", x->min, fl);
+    put_d(c, "max", x->max, fl);
     fprintf(c, " .method = %u, .accu = %u, .default_kind = %u,", x->method, x->accu,
             x->default_kind);
-    put_d(c, "default_value", x->default_value);
+    put_d(c, "default_value", x->default_value, fl);
     fputs(" },\n", c);
   }
   fputs("};\n\n", c);
@@ -314,7 +361,16 @@ void emit_general(const fz_model *m, const emit_opts *o, const emit_names *n,
     fputs("  { .name = \"\" },\n", c);
   fputs("};\n\n", c);
 
-  arr_real(c, &(emit_opts){ .prefix = p }, "params", V_DEG, NULL, m->params, m->nparams);
+  {
+    wrap w = { c, 100 };
+    arr_begin(c, R, p, "params");
+    for (unsigned i = 0; i < m->nparams; i++) {
+      char b[64];
+      lit(b, sizeof b, m->params[i], fl);
+      wput(&w, b);
+    }
+    arr_end(c, (int)m->nparams);
+  }
   if (m->param_var) {
     wrap w = { c, 80 };
     arr_begin(c, "int16_t", p, "param_var");
@@ -337,13 +393,13 @@ void emit_general(const fz_model *m, const emit_opts *o, const emit_names *n,
     fputs("  { .name = \"\" },\n", c);
   fputs("};\n\n", c);
 
-  fprintf(c, "static const fz_rule %s_rules[] = {\n", p);
+  fprintf(c, "static const fz_rule%s %s_rules[] = {\n", S, p);
   for (unsigned r = 0; r < m->nrules; r++) {
     const fz_rule *x = &m->rules[r];
     fprintf(c, "  { .first_code = %u, .ncode = %u, .first_concl = %u, .nconcl = %u, .block = %u,",
             (unsigned)x->first_code, (unsigned)x->ncode, (unsigned)x->first_concl, x->nconcl,
             x->block);
-    put_d(c, "weight", x->weight);
+    put_d(c, "weight", x->weight, fl);
     fprintf(c, " .number = %u, .line = %u },\n", (unsigned)x->number, (unsigned)x->line);
   }
   if (!m->nrules)
@@ -376,8 +432,8 @@ void emit_general(const fz_model *m, const emit_opts *o, const emit_names *n,
 
   char *fbname = emit_c_ident(m->name ? m->name : "");
   char mdeg[64];
-  emit_c_real(mdeg, sizeof mdeg, m->min_degree, 0, 0);
-  fprintf(c, "\nstatic const fz_model %s_model = {\n"
+  lit(mdeg, sizeof mdeg, m->min_degree, fl);
+  fprintf(c, "\nstatic const fz_model%s %s_model = {\n"
              "  .name = \"%s\", .source = \"\", .dialect = %u, .min_degree = %s,\n"
              "  .nvars = %u, .nterms = %u, .nblocks = %u,\n"
              "  .nparams = %u, .ncode = %u, .nconcls = %u, .nrules = %u,\n"
@@ -386,27 +442,28 @@ void emit_general(const fz_model *m, const emit_opts *o, const emit_names *n,
              "  .code = %s_code, .concls = %s_concls,\n"
              "  .ninputs = %u, .noutputs = %u, .inputs = %s_input_vars,\n  .outputs = %s_output_vars,\n"
              "};\n\n",
-          p, fbname, m->dialect, mdeg, m->nvars, m->nterms, m->nblocks, (unsigned)m->nparams, (unsigned)m->ncode,
+          S, p, fbname, m->dialect, mdeg, m->nvars, m->nterms, m->nblocks, (unsigned)m->nparams, (unsigned)m->ncode,
           (unsigned)m->nconcls, (unsigned)m->nrules, p, p, p, m->param_var ? p : "0",
           m->param_var ? "_param_var" : "", p, p, p, p, m->ninputs, m->noutputs, p, p);
 
   static const char *const rules[] = { "FZ_SAMPLE_MIDPOINT", "FZ_SAMPLE_LEFT", "FZ_SAMPLE_EDGES" };
   char md[64];
-  emit_c_real(md, sizeof md, o->centroid.min_degree, 0, 0);
-  fprintf(c, "static const fz_options %s_options = {\n  .centroid = %s, .samples = %uu, .rule = %s,\n"
-             "  .min_degree = %s,\n};\n\n", p,
+  lit(md, sizeof md, o->centroid.min_degree, fl);
+  fprintf(c, "static const fz_options%s %s_options = {\n  .centroid = %s, .samples = %uu, .rule = %s,\n"
+             "  .min_degree = %s,\n};\n\n", S, p,
           o->centroid.centroid == FZ_CENTROID_SAMPLED ? "FZ_CENTROID_SAMPLED" : "FZ_CENTROID_EXACT",
           o->centroid.samples, rules[o->centroid.rule % 3], md);
 
-  size_t ws = fz_workspace_size(m);
+  size_t ws = fl ? fz_workspace_size_f(fclc_model_float(m)) : fz_workspace_size(m);
+  size_t rs = fl ? sizeof(float) : sizeof(double);
   fprintf(c, "void %s_eval(const %s_inputs *in, %s_outputs *out)\n{\n", p, p, p);
-  fprintf(c, "  double x[%u]%s, y[%u];\n", m->ninputs ? m->ninputs : 1u,
+  fprintf(c, "  %s x[%u]%s, y[%u];\n", R, m->ninputs ? m->ninputs : 1u,
           m->ninputs ? "" : " = { 0 }", m->noutputs ? m->noutputs : 1u);
-  fprintf(c, "  double ws[%lu]; /* fz_workspace_size: %lu bytes */\n",
-          (unsigned long)((ws + sizeof(double) - 1) / sizeof(double)), (unsigned long)ws);
-  copy_in(c, m, n, EMIT_FLOAT(o) ? "(double)" : "");
-  fprintf(c, "  (void)fz_eval(&%s_model, &%s_options, x, y, ws, sizeof ws);\n", p, p);
-  copy_out(c, m, n, EMIT_FLOAT(o) ? "(float)" : "");
+  fprintf(c, "  %s ws[%lu]; /* fz_workspace_size%s: %lu bytes */\n", R,
+          (unsigned long)((ws + rs - 1) / rs), S, (unsigned long)ws);
+  copy_in(c, m, n, "");
+  fprintf(c, "  (void)fz_eval%s(&%s_model, &%s_options, x, y, ws, sizeof ws);\n", S, p, p);
+  copy_out(c, m, n, "");
   if (!m->noutputs)
     fputs("  (void)out;\n", c);
   if (!m->ninputs)
@@ -682,6 +739,11 @@ int emit_c_file(const fz_model *m, const emit_opts *o, FILE *c, FILE *h, unsigne
   emit_names n;
   plan pl;
   const Loc none = { 0, 0, 0, 0 };
+  char big[300];
+  if (EMIT_FLOAT(o) && beyond_float(m, big, sizeof big)) {
+    fclc_diag_error(none, "--real float cannot be honoured: %s", big);
+    return -1;
+  }
   emit_make_names(m, &n);
   plan_build(m, &o->centroid, &pl);
   for (unsigned k = 0; pl.fast && k < pl.nout; k++)
@@ -704,10 +766,8 @@ int emit_c_file(const fz_model *m, const emit_opts *o, FILE *c, FILE *h, unsigne
       return -1;
     }
     fclc_diag_warning(none, "the fast path does not apply: %s; writing the general path instead (the "
-                       "model as data for runtime/fz_eval.c, which needs libm)", pl.why);
-    if (EMIT_FLOAT(o))
-      fclc_diag_warning(none, "--real float is not honoured on the general path: runtime/fz_eval.c "
-                         "computes in double; only the structs are float");
+                       "model as data for runtime/%s, which needs libm)", pl.why,
+                       EMIT_FLOAT(o) ? "fz_eval_f.c, in float" : "fz_eval.c");
   }
   if (o->result) {
     o->result->fast = pl.fast;

@@ -86,6 +86,10 @@ int fclc_load_all(const char *path, const fz_model *const **models);
 /* Frees everything the loads allocated (all models they returned). */
 void fclc_release(void);
 
+/* m in float (fz_model_f, for runtime/fz_eval_f.c): each real rounded to
+ * float; freed with the models by fclc_release. */
+const fz_model_f *fclc_model_float(const fz_model *m);
+
 /* Errors and warnings since fclc_configure. */
 int fclc_errors(void);
 int fclc_warnings(void);

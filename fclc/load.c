@@ -133,3 +133,40 @@ int fclc_check_buffer(const char *name, const char *buf, size_t len, bool quiet)
   fclc_arena_free(a);
   return errors;
 }
+
+/* The model in float for the float general path (runtime/fz_eval_f.c): the
+ * same arrays, each real rounded to float (a value beyond the floats
+ * becomes +-inf, as a float build of the generated data would hold it). */
+const fz_model_f *fclc_model_float(const fz_model *m)
+{
+  if (!loader_arena) loader_arena = fclc_arena_new();
+  Arena *a = loader_arena;
+  fz_model_f *f = fclc_arena_alloc(a, sizeof *f);
+  fz_var_f *v = fclc_arena_alloc(a, sizeof *v * (m->nvars ? m->nvars : 1u));
+  fz_rule_f *r = fclc_arena_alloc(a, sizeof *r * (m->nrules ? m->nrules : 1u));
+  float *p = fclc_arena_alloc(a, sizeof *p * (m->nparams ? m->nparams : 1u));
+  for (unsigned k = 0; k < m->nvars; k++) {
+    const fz_var *x = &m->vars[k];
+    v[k] = (fz_var_f){ .name = x->name, .kind = x->kind, .has_range = x->has_range,
+                       .first_term = x->first_term, .nterms = x->nterms, .min = (float)x->min,
+                       .max = (float)x->max, .method = x->method, .accu = x->accu,
+                       .default_kind = x->default_kind, .default_value = (float)x->default_value,
+                       .doc = x->doc };
+  }
+  for (unsigned k = 0; k < m->nrules; k++) {
+    const fz_rule *x = &m->rules[k];
+    r[k] = (fz_rule_f){ .first_code = x->first_code, .ncode = x->ncode,
+                        .first_concl = x->first_concl, .nconcl = x->nconcl, .block = x->block,
+                        .weight = (float)x->weight, .number = x->number, .line = x->line };
+  }
+  for (uint32_t k = 0; k < m->nparams; k++)
+    p[k] = (float)m->params[k];
+  *f = (fz_model_f){ .name = m->name, .source = m->source, .dialect = m->dialect,
+                     .min_degree = (float)m->min_degree, .nvars = m->nvars, .nterms = m->nterms,
+                     .nblocks = m->nblocks, .nparams = m->nparams, .ncode = m->ncode,
+                     .nconcls = m->nconcls, .nrules = m->nrules, .vars = v, .terms = m->terms,
+                     .params = p, .param_var = m->param_var, .blocks = m->blocks, .rules = r,
+                     .code = m->code, .concls = m->concls, .ninputs = m->ninputs,
+                     .noutputs = m->noutputs, .inputs = m->inputs, .outputs = m->outputs };
+  return f;
+}

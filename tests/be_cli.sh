@@ -52,7 +52,7 @@ $FCLC compile tests/be/names.fcl -o $D/x.c --real q16 2>&1 | grep -q "DEFAULT na
 
 # no silent fallback: a Gaussian term takes the general path with a warning
 # naming it; --require-fast and --real q16 make that an error and write
-# nothing; --real float says the general path computes in double
+# nothing; --real float is honoured there: runtime/fz_eval_f.c, in float
 $FCLC compile tests/be/gauss.fcl -o $D/g.c 2>$D/err.txt || fail "gauss.fcl: $(cat $D/err.txt)"
 grep -q "warning: the fast path does not apply: input term 'mid' of 'x' is Gaussian" $D/err.txt ||
   fail "gauss.fcl: no warning naming the Gaussian term: $(cat $D/err.txt)"
@@ -65,8 +65,10 @@ for opt in --require-fast "--real q16" "--require-fast --emit unrolled"; do
   [ ! -e $D/g.c ] && [ ! -e $D/g.h ] || fail "gauss.fcl $opt wrote a file"
 done
 $FCLC compile tests/be/gauss.fcl -o $D/g.c --real float 2>$D/err.txt || fail "gauss.fcl --real float"
-grep -q "warning: --real float is not honoured on the general path" $D/err.txt ||
-  fail "gauss.fcl --real float: no warning that it computes in double"
+grep -q "general path instead (the model as data for runtime/fz_eval_f.c, in float" $D/err.txt ||
+  fail "gauss.fcl --real float: the warning does not say runtime/fz_eval_f.c, in float: $(cat $D/err.txt)"
+grep -q "fz_eval_f(&" $D/g.c && ! grep -q "double" $D/g.c ||
+  fail "gauss.fcl --real float: the general path is not fz_eval_f over float data"
 $FCLC compile --require-fast models/flmrb.fcl -o $D/f.c 2>/dev/null || fail "--require-fast refused FLmRB"
 
 # a model with an error: exit 1, OUT.c untouched, no temporaries

@@ -1,7 +1,8 @@
 #!/bin/sh
 # A C program and a C++ program each link FLmRB's table (double), unrolled
 # (double), table float, table q16 and unrolled q16 code, and a general-path
-# model (tests/be/gauss.fcl, which needs fz_eval.c and -lm), in one build,
+# model (tests/be/gauss.fcl) in double (fz_eval.c, -lm) and in float
+# (--real float: fz_eval_f.c, -lm), in one build,
 # knowing only what `fclc compile` prints: the function to call and its
 # header (the "call:" line), and the words to add to the compile line
 # ("compile and link with:"), each word used once; for C++ the .c files
@@ -9,7 +10,8 @@
 # programs are written from those lines (inputs set by position, the first
 # output read by position), built with -Wall -Wextra -Werror, and must agree:
 # every FLmRB variant within its precision's bound of the double table code
-# at 200 inputs over the ranges, the general-path model with fclc eval.
+# at 200 inputs over the ranges, the general-path model with fclc eval
+# (double within 1e-8, float within 1e-4 of its output's range, 10).
 . tests/be_lib.inc
 be_need_fclc
 be_workdir link
@@ -26,9 +28,11 @@ EOT
 done
 $FCLC compile tests/be/gauss.fcl -o $D/g.c 2>$D/g.log || fail "gauss.fcl: $(cat $D/g.log)"
 grep -q "general path" $D/g.log || fail "gauss.fcl did not take the general path"
+$FCLC compile tests/be/gauss.fcl -o $D/gf.c --real float 2>$D/gf.log || fail "gauss.fcl --real float: $(cat $D/gf.log)"
+grep -q "fz_eval_f.c" $D/gf.log || fail "gauss.fcl --real float does not link fz_eval_f.c: $(cat $D/gf.log)"
 
 # what the summaries say: the calls, and the words (each once)
-cat $D/t.log $D/u.log $D/tf.log $D/tq.log $D/uq.log $D/g.log >$D/all.log
+cat $D/t.log $D/u.log $D/tf.log $D/tq.log $D/uq.log $D/g.log $D/gf.log >$D/all.log
 words() { # words PREFIX: the words after PREFIX on the lines that start with it, once each
   sed -n "s/^fclc: $1 //p" $D/all.log | tr ' ' '\n' | awk '
     $0 == "" { next }
@@ -46,7 +50,7 @@ grep -q '^fclc: from C++: compile the .c files with a C compiler' $D/all.log || 
 # each from its "wrote" line
 sed -n 's/^fclc: call: void \([A-Za-z0-9_]*\)_eval(.*); from \(.*\)$/\1 \2/p' $D/all.log >$D/calls.txt
 sed -n 's/^fclc: wrote .*, --emit [a-z]*, \([a-z0-9]*\).*/\1/p' $D/all.log >$D/types.txt
-[ "$(wc -l <$D/calls.txt)" -eq 6 ] && [ "$(wc -l <$D/types.txt)" -eq 6 ] || fail "expected 6 call and wrote lines"
+[ "$(wc -l <$D/calls.txt)" -eq 7 ] && [ "$(wc -l <$D/types.txt)" -eq 7 ] || fail "expected 7 call and wrote lines"
 paste -d ' ' $D/calls.txt $D/types.txt | awk -v gen="$1" '
   BEGIN { print "#include <math.h>\n#include <stdio.h>\n#include <stdlib.h>\n#include <string.h>" }
   { name[NR] = $1; hdr[NR] = $2; type[NR] = $3 == "q16" ? "int32_t" : $3; n = NR
@@ -65,13 +69,13 @@ paste -d ' ' $D/calls.txt $D/types.txt | awk -v gen="$1" '
     }
     print "  }\n  return y;\n}\n"
     printf "int main(int argc, char **argv)\n{\n  double x[3];\n  int i, k;\n  (void)argc;\n"
-    printf "  if (argv[1]) { /* the general-path model at one point */\n"
-    printf "    x[0] = atof(argv[1]);\n    printf(\"%%.9g\\n\", run(%d, x, 1));\n    return 0;\n  }\n", n - 1
+    printf "  if (argv[1]) { /* the general-path model at one point: double, float */\n"
+    printf "    x[0] = atof(argv[1]);\n    printf(\"%%.9g %%.9g\\n\", run(%d, x, 1), run(%d, x, 1));\n    return 0;\n  }\n", n - 2, n - 1
     printf "  srand(7);\n  for (i = 0; i < 200; i++) {\n"
     printf "    x[0] = -0.7 + 0.75 * rand() / (double)RAND_MAX;\n"
     printf "    x[1] = -3.5 + 7.0 * rand() / (double)RAND_MAX;\n"
     printf "    x[2] = -20.0 + 40.0 * rand() / (double)RAND_MAX;\n"
-    printf "    for (k = 1; k < %d; k++) {\n", n - 1
+    printf "    for (k = 1; k < %d; k++) {\n", n - 2
     printf "      double ref = run(0, x, 3), d = fabs(run(k, x, 3) - ref), tol = k == 1 ? 1e-12 : k == 2 ? 2e-6 : 1e-4;\n"
     printf "      if (!(d <= tol)) {\n        printf(\"variant %%d differs by %%g at %%g %%g %%g\\n\", k, d, x[0], x[1], x[2]);\n"
     printf "        return 1;\n      }\n    }\n  }\n  printf(\"agree\\n\");\n  return 0;\n}\n"
@@ -108,7 +112,9 @@ fi
 printf 'x\n0.3\n' >$D/g.fld
 want=$($FCLC eval tests/be/gauss.fcl $D/g.fld | awk 'NR == 2 { print $2 }')
 got=$($D/app_c 0.3)
-awk -v a="$want" -v b="$got" 'BEGIN { d = a - b; exit !(d < 1e-8 && d > -1e-8) }' ||
-  fail "the general-path model gives $got, fclc eval $want"
+echo "$got" | awk -v a="$want" '{ d = a - $1; f = a - $2
+  exit !(d < 1e-8 && d > -1e-8 && f < 1e-3 && f > -1e-3) }' ||
+  fail "the general-path model gives (double, float) $got, fclc eval $want"
+echo "general path at x = 0.3: fclc eval $want, double and float: $got"
 be_done
 echo "ok"

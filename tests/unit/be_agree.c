@@ -6,7 +6,7 @@
  * same model and evaluate it with fz_eval.
  *
  *   be_agree MODEL.fcl [--block B] [--random N] [--reps R] [--tol T]
- *            [--centroid sampled:N[:left|edges]] [--dialect D]
+ *            [--centroid sampled:N[:left|edges]] [--dialect D] [--float-data]
  *
  * Input vectors: N uniform random ones over each input's range widened by a
  * tenth on each side (so clamping is exercised), then for each input every
@@ -22,7 +22,8 @@
  * left out (Q16.16 has none).
  *
  * Agreement: both NaN, or |a - b| <= tol * max(1, |min|, |max|) of the
- * output's range.  Prints the largest differences; exits 1 on any failure.
+ * output's range (with --float-data, max(that, |reference|): a weighted
+ * Sugeno output may lie beyond its range, and float's error is relative).  Prints the largest differences; exits 1 on any failure.
  */
 #include <math.h>
 #include <stdio.h>
@@ -51,6 +52,7 @@ typedef struct {
   void *ws;
   size_t wsz;
   double tol;
+  int rel;                /* --float-data: the scale is at least |ref| too */
   unsigned long n, fails;
   double worst[2];        /* table, unrolled: largest scaled difference */
   double worst_abs[2];
@@ -110,6 +112,8 @@ static void check(state *s, const double *x)
   for (unsigned k = 0; k < no; k++) {
     const fz_var *v = &m->vars[m->outputs[k]];
     double scale = fmax(1.0, fmax(fabs(lo_of(v)), fabs(hi_of(v))));
+    if (s->rel && isfinite(yr[k])) /* a Sugeno output beyond its range */
+      scale = fmax(scale, fabs(yr[k]));
     double got[2] = { from_be(yt[k]), from_be(yu[k]) };
     for (int b = 0; b < 2; b++) {
       double d;
@@ -156,9 +160,38 @@ static unsigned marks(const fz_model *m, unsigned k, double *out, unsigned cap)
   return j;
 }
 
+/* --float-data: m with every number rounded to float, as the float general
+ * path's data holds it (fclc_model_float), so the reference sees the model
+ * the float code evaluates and the difference is the float arithmetic's
+ * (a term edge at -0.001 is -0.0010000000475 in both). */
+static const fz_model *float_data(const fz_model *m)
+{
+  const fz_model_f *f = fclc_model_float(m);
+  fz_model *d = malloc(sizeof *d);
+  fz_var *v = malloc(sizeof *v * (m->nvars + 1u));
+  fz_rule *r = malloc(sizeof *r * (m->nrules + 1u));
+  double *p = malloc(sizeof *p * (m->nparams + 1u));
+  REQUIRE(d && v && r && p);
+  *d = *m;
+  memcpy(v, m->vars, sizeof *v * m->nvars);
+  memcpy(r, m->rules, sizeof *r * m->nrules);
+  for (unsigned k = 0; k < m->nvars; k++) {
+    v[k].min = f->vars[k].min;
+    v[k].max = f->vars[k].max;
+    v[k].default_value = f->vars[k].default_value;
+  }
+  for (unsigned k = 0; k < m->nrules; k++)
+    r[k].weight = f->rules[k].weight;
+  for (unsigned k = 0; k < m->nparams; k++)
+    p[k] = f->params[k];
+  d->vars = v, d->rules = r, d->params = p, d->min_degree = f->min_degree;
+  return d;
+}
+
 int main(int argc, char **argv)
 {
   const char *path = NULL, *block = NULL;
+  int float_model = 0;
   unsigned long nrand = 100000, reps = 3;
   state s;
   memset(&s, 0, sizeof s);
@@ -180,7 +213,9 @@ int main(int argc, char **argv)
       s.opt.samples = (unsigned)strtoul(c + 8, &end, 10);
       s.opt.rule = strcmp(end, ":left") == 0 ? FZ_SAMPLE_LEFT
                    : strcmp(end, ":edges") == 0 ? FZ_SAMPLE_EDGES : FZ_SAMPLE_MIDPOINT;
-    } else if (strcmp(argv[i], "--dialect") == 0 && i + 1 < argc)
+    } else if (strcmp(argv[i], "--float-data") == 0)
+      float_model = 1;
+    else if (strcmp(argv[i], "--dialect") == 0 && i + 1 < argc)
       ASSERT(fclc_opt_dialect(argc, argv, &i) == 1);
     else
       path = argv[i];
@@ -188,6 +223,9 @@ int main(int argc, char **argv)
   REQUIRE(path != NULL);
   const fz_model *m = fclc_load(path, block);
   REQUIRE(m != NULL);
+  if (float_model)
+    m = float_data(m);
+  s.rel = float_model;
   s.m = m;
   s.wsz = fz_workspace_size(m);
   s.ws = malloc(s.wsz);
