@@ -18,3 +18,8 @@ echo "$out"
 # all twelve runs, each bit-identical, each with a stack figure
 [ "$(echo "$out" | grep -c 'bit-identical')" -eq 12 ] || exit 1
 ! echo "$out" | grep -q 'stack unknown' || { echo "FAIL: a stack depth is unknown"; exit 1; }
+# the general path (tests/be/gauss.fcl on fz_eval.c and fz_eval_f.c), M0
+# and M4F: a flash and a stack figure each (and no soft double in the float
+# image: build.sh fails otherwise)
+[ "$(echo "$out" | grep -c '^m[04]f* \(double\|float\) general: flash [0-9]* B (fz_eval_*f*.o [0-9]* B), stack [0-9]')" -eq 4 ] ||
+  { echo "FAIL: not four general-path lines with flash and stack"; exit 1; }

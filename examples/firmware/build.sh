@@ -136,11 +136,70 @@ EOT
     done
   done
 done
+# the general path: a model outside the fast path (tests/be/gauss.fcl, one
+# Gaussian term) as data for runtime/fz_eval.c (double) or fz_eval_f.c
+# (--real float), with newlib's libm.  Flash and RAM as above; stack: the
+# wrapper's frame (-fstack-usage: it holds the workspace) plus the
+# evaluator's worst chain over its call graph (-fcallgraph-info=su and
+# tests/eval/stack.awk, as tests/fz_eval_strict.sh measures it; libm's
+# frames not counted), and, where stack.awk above can follow every call
+# (not on M0, whose libm calls through registers), the whole chain with
+# newlib's frames.  Not run under QEMU (newlib's libm and the host's round differently, so there
+# is no bit-identical reference) and so no cycles.
+for tg in $targets; do
+  IFS=: read -r name flags machine model <<EOT
+$tg
+EOT
+  eval cpu=\$$flags
+  for real in double float; do
+    case $real in double) tag=d ev=fz_eval ;; float) tag=f ev=fz_eval_f ;; esac
+    o=$D/$name-$real-general
+    rm -rf $o
+    mkdir -p $o
+    $FCLC compile -q tests/be/gauss.fcl -o $o/gauss.c --real $real --prefix gauss 2>/dev/null || exit 1
+    objs=
+    for s in $o/gauss.c runtime/$ev.c; do
+      b=$o/$(basename $s .c).o
+      (cd $o && arm-none-eabi-gcc $cpu $COMMON -I../../../runtime -fstack-usage -fcallgraph-info=su \
+        -c ../../../$s -o $(basename $b)) || exit 1
+      objs="$objs $b"
+    done
+    entry=gauss_${tag}_eval
+    arm-none-eabi-gcc $cpu -nostdlib -nostartfiles -Wl,--gc-sections -Wl,-e,$entry \
+      -T $F/link.ld -o $o/model.elf $objs -lm -lc_nano -lgcc || exit 1
+    set -- $(arm-none-eabi-size $o/model.elf | awk 'NR == 2 { print $1, $2 + $3 }')
+    text=$1 ram=$2
+    arm-none-eabi-objdump -d --no-show-raw-insn $o/model.elf >$o/model.dis
+    awk -f $F/stack.awk -v entry=$entry $o/*.su $o/model.dis >$o/stack.txt
+    whole=$(awk '$1 == "stack" && $2 != "unknown" { print $2 }' $o/stack.txt)
+    wrap=$(awk -F'\t' -v e=$entry '$1 ~ ":" e "$" { print $2 }' $o/gauss.su)
+    if ! cg=$(awk -f tests/eval/stack.awk $o/$ev.ci); then
+      echo "FAIL: $o: recursion in $ev.c: $cg"; fail=1
+    fi
+    cg=$(echo "$cg" | awk '/^worst/ { print $2 }')
+    stack=
+    [ -n "$wrap" ] && [ -n "$cg" ] && stack=$((wrap + cg))
+    [ -n "$stack" ] || { echo "FAIL: $o: no stack figure (wrapper '$wrap', $ev '$cg')"; fail=1; }
+    [ -n "$whole" ] && stack="$stack (with libm $whole)"
+    ev_text=$(arm-none-eabi-size -A $o/$ev.o | awk '$1 ~ /^\.text/ { t += $2 } END { print t }')
+    if [ $real = float ] && arm-none-eabi-nm $o/model.elf | grep -q ' __aeabi_d'; then
+      echo "FAIL: the float general path $o/model.elf holds soft-double routines"
+      fail=1
+    fi
+    if [ $check = 1 ]; then
+      echo "$name $real general: flash $text B ($ev.o $ev_text B), stack ${stack:-unknown} B"
+      continue
+    fi
+    echo "| $name ($flags) | $real | general: gauss.fcl, $ev.c ($ev_text B) | $text B | $ram B | ${stack:-unknown} B | - | - | not run (libm) |"
+  done
+done
 [ $check = 1 ] && exit $fail
 
 echo
 echo "stack: the deepest call path (examples/firmware/stack.awk); cycles: a model of"
 echo "zero-wait-state cores (examples/firmware/cycles.awk), not a measurement."
+echo "general: tests/be/gauss.fcl (one Gaussian term) on the general evaluator, with"
+echo "newlib's libm; the evaluator's own code in parentheses (its .text, -Os)."
 
 # MISRA C:2012 (cppcheck's addon): the engine and the generated FLmRB
 if ! command -v cppcheck >/dev/null 2>&1 || ! command -v python3 >/dev/null 2>&1; then
