@@ -68,8 +68,9 @@
  * panels per interval; every bisection and search has a fixed iteration
  * cap.  The largest frame is quad's (QUAD_DEPTH * 9 bytes and a few
  * doubles); tests/fz_eval_strict.sh measures the worst call chain from
- * gcc's -fcallgraph-info: 1864 bytes on x86-64 at -O2, 1664 on Cortex-M0
- * and 1688 on M4F at -Os (it was ~9.6 KB on M0, quad recursing 50 deep).
+ * gcc's -fcallgraph-info: 2376 bytes on x86-64 at -O2, 2128 on Cortex-M0
+ * and 2152 on M4F at -Os (it was ~9.6 KB on M0, quad recursing 50 deep);
+ * the float build 1688, 1288 and 1272.
  *
  * Freestanding: no heap, no stdio, no static mutable state.  Everything that
  * varies per call lives in the caller's workspace, laid out by ws_layout().
