@@ -1,19 +1,22 @@
 #!/bin/sh
-# --real float on the general path (issue 11): a model outside the fast
-# path compiled with --real float runs on runtime/fz_eval_f.c, the general
-# evaluator in float (fz_model_f data, float libm), and agrees with the
+# --real float on the general path (issue 11).  A model outside the fast
+# path compiled with --real float is fz_model_f data for runtime/fz_eval_f.c,
+# the general evaluator in float (float libm, no double), and agrees with the
 # double evaluator, the exact reference, within TOL = 1e-4 of the output's
 # scale (tests/unit/be_agree.c: |a - b| <= TOL * max(1, |min|, |max|,
-# |reference|); the
-# reference sees the inputs and, with --float-data, the model's numbers
-# rounded to float as the float code holds them, so the figure is the float
-# arithmetic's: a term edge at -0.001 is the same float in both, where a
-# double edge would switch a rule on at an input the float one does not).
-# Models:
-# this repository's general-path test models and every general-path model
-# of the shared corpus (when ../shared is there), each FUNCTION_BLOCK, 300
-# random inputs plus every breakpoint, corner, NaN and inf (be_agree).  A
-# model whose numbers lie beyond the floats is refused with a message,
+# |reference|); with --float-data the reference sees the inputs and the
+# model's numbers rounded to float, as the float code holds them, so the
+# figure is the float arithmetic's: a term edge at -0.001 is the same float
+# in both, where a double edge would switch a rule on at an input the float
+# one does not).
+# 1. The generated code: this repository's general-path models compiled with
+#    --real float (both back ends, strict flags) call fz_eval_f and agree.
+# 2. The evaluator on every model of the shared corpus (when ../shared is
+#    there), each FUNCTION_BLOCK, fast path or not: be_agree built with
+#    BE_EVAL_F calls fz_eval_f on the model in float directly, one binary for
+#    all (no compile per model).  300 random inputs plus every breakpoint,
+#    corner, NaN and inf each.
+# A model whose numbers lie beyond the floats is refused with a message,
 # never written with inf in it.
 # Known and stated (README), where float's 24 bits are not enough for the
 # model's arithmetic, not a defect of the code (KNOWN: corpus file, the
@@ -33,34 +36,38 @@ TOL=1e-4
 KNOWN="fuzzylite/examples/tsukamoto/tsukamoto.fcl:1 jfuzzylogic/fcl/trust/MamdaniFewRules.fcl:1e-2
        jfuzzylogic/fcl/trust/SingletonFewRules.fcl:1e-2"
 fail=0 n=0
-{
-  echo "tests/be/gauss.fcl -"
-  echo "tests/eval/two_blocks.fcl first"
-  echo "tests/eval/two_blocks.fcl second"
-  for f in tests/eval/dialect/jfl_*.fcl; do echo "$f -"; done
-  be_models
-} >$D/models.txt
-while read -r f b; do
-  n=$((n + 1))
+# 1. generated code
+for fb in tests/be/gauss.fcl:- tests/eval/dialect/jfl_andor.fcl:- tests/eval/dialect/jfl_functions.fcl:- \
+    tests/eval/dialect/fl_function.fcl:-; do
+  f=${fb%:*} b=${fb#*:} n=$((n + 1))
   opt=
   [ "$b" = - ] || opt="--block $b"
   # shellcheck disable=SC2086 # opt is meant to split
-  $FCLC compile -q "$f" $opt -o $D/probe.c 2>/dev/null || continue
-  [ "$(be_path $D/probe.c)" = general ] || continue
-  # shellcheck disable=SC2086
   if ! be_build $D/m$n "$f" $opt --real float >$D/m$n.log 2>&1; then
-    if grep -q 'cannot be honoured: .*beyond the floats' $D/m$n.log; then
-      echo "refused (beyond the floats): $f $opt"; continue
-    fi
     echo "FAIL build: $f $opt"; grep -v 'warning:\|note:' $D/m$n.log | head -5; fail=1; continue
   fi
+  [ "$(be_path $D/m$n/t.c)" = general ] || { echo "FAIL: $f $opt is not on the general path"; fail=1; }
   grep -q 'fz_eval_f(' $D/m$n/t.c || { echo "FAIL: $f $opt: the float general path does not call fz_eval_f"; fail=1; }
   # shellcheck disable=SC2086
+  if out=$($D/m$n/agree "$f" $opt --random 1000 --tol $TOL --float-data 2>&1); then
+    echo "ok (generated) $(echo "$out" | tail -n 1)"
+  else
+    echo "FAIL $f $opt"; echo "$out" | tail -n 8 | sed 's/^/  /'; fail=1
+  fi
+done
+# 2. the evaluator on the corpus, one binary
+$CC -std=c11 -O2 -DBE_REAL=float -DBE_EVAL_F -Iruntime -Ifclc -Itests/unit \
+  -o $D/agree_f tests/unit/be_agree.c build/libfclc.a -lm || exit 1
+be_models >$D/models.txt
+while read -r f b; do
+  opt=
+  [ "$b" = - ] || opt="--block $b"
   tol=$TOL tag=ok
   for k in $KNOWN; do
     case "$f" in *"/fcl-corpus/${k%:*}") tol=${k#*:} tag="known (float, held to $tol)" ;; esac
   done
-  if out=$($D/m$n/agree "$f" $opt --random 300 --reps 1 --tol $tol --float-data 2>&1); then
+  # shellcheck disable=SC2086
+  if out=$($D/agree_f "$f" $opt --random 300 --reps 1 --tol $tol --float-data 2>&1); then
     echo "$tag $(echo "$out" | tail -n 1)"
   else
     echo "FAIL $f $opt"; echo "$out" | tail -n 8 | sed 's/^/  /'; fail=1
@@ -74,5 +81,5 @@ if $FCLC compile tests/eval/hang_gauss_1e160.fcl -o $D/big.c --real float 2>$D/b
   echo "FAIL: a range of 1e160 under --real float: $(cat $D/big.err)"; fail=1
 fi
 [ $fail -eq 0 ] || exit 1
-echo "float general path agrees with fz_eval within $TOL of the output scale"
+echo "the float general path agrees with fz_eval within $TOL of the output scale"
 be_done

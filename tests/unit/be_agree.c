@@ -21,6 +21,11 @@
  * (saturated), the reference sees that value / 65536, and NaN inputs are
  * left out (Q16.16 has none).
  *
+ * With BE_EVAL_F (BE_REAL float) there is no generated code: the "table"
+ * and "unrolled" slots both call runtime/fz_eval_f.c on the model in float
+ * (fclc_model_float), so one binary checks the float general evaluator on
+ * any number of models (tests/be_float_general.sh).
+ *
  * Agreement: both NaN, or |a - b| <= tol * max(1, |min|, |max|) of the
  * output's range (with --float-data, max(that, |reference|): a weighted
  * Sugeno output may lie beyond its range, and float's error is relative).  Prints the largest differences; exits 1 on any failure.
@@ -57,6 +62,22 @@ typedef struct {
   double worst[2];        /* table, unrolled: largest scaled difference */
   double worst_abs[2];
 } state;
+
+#ifdef BE_EVAL_F
+static const fz_model_f *ef_m;
+static fz_options_f ef_opt;
+static void *ef_ws;
+static size_t ef_wsz;
+const size_t be_sizes[4] = { 0, 0, 0, 0 };
+void be_t_call(const float *x, float *y)
+{
+  REQUIRE(fz_eval_f(ef_m, &ef_opt, x, y, ef_ws, ef_wsz) == 0);
+}
+void be_u_call(const float *x, float *y)
+{
+  be_t_call(x, y);
+}
+#endif
 
 static double lo_of(const fz_var *v)
 {
@@ -231,11 +252,20 @@ int main(int argc, char **argv)
   s.ws = malloc(s.wsz);
   REQUIRE(s.ws != NULL);
   unsigned ni = m->ninputs;
+#ifdef BE_EVAL_F
+  ef_m = fclc_model_float(m);
+  ef_opt = (fz_options_f){ .centroid = s.opt.centroid, .samples = s.opt.samples,
+                           .rule = s.opt.rule, .min_degree = (float)s.opt.min_degree };
+  ef_wsz = fz_workspace_size_f(ef_m);
+  ef_ws = malloc(ef_wsz);
+  REQUIRE(ef_ws != NULL);
+#else
   /* the structs hold BE_REAL fields only, in declaration order */
   if (ni)
     REQUIRE(be_sizes[0] == ni * sizeof(BE_REAL) && be_sizes[2] == be_sizes[0]);
   if (m->noutputs)
     REQUIRE(be_sizes[1] == m->noutputs * sizeof(BE_REAL) && be_sizes[3] == be_sizes[1]);
+#endif
 
   double x[64];
   REQUIRE(ni <= 64);
