@@ -177,8 +177,8 @@ $(B)/evsim: $(EVSIM_OBJ) $(EVSIM_FLMRB_OBJ) $(RUNTIME_EV_OBJ) $(FCLC_LIB)
 # tests/evsim_fuzz_regress.sh replays).  Needs clang.
 # (--regen full only: the beta source would pull in fclc's loader; a stub
 # stands in for it.)
-EVSIM_FUZZ_SRC = evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c evsim/setup.c \
-                 evsim/sim.c fclc/fileio.c $(RUNTIME_EV_SRC)
+EVSIM_FUZZ_SRC = evsim/util.c evsim/trip.c evsim/lint.c evsim/signal.c evsim/vehicle_ini.c \
+                 evsim/setup.c evsim/sim.c fclc/fileio.c $(RUNTIME_EV_SRC)
 $(B)/fuzz/evsim_%: tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) evsim/evsim.h runtime/ev.h \
                    runtime/ev_trip.h runtime/ev_eq.h
 	@mkdir -p $(B)/fuzz
@@ -280,9 +280,12 @@ $(B)/fclc_jfl_test: $(B)/obj/tests/unit/fclc_jfl_test.o $(FCLC_LIB)
 # (tests/evsim_signal.sh runs it).
 TEST_BINS += $(B)/evsim_signal_test
 $(B)/obj/tests/unit/evsim_signal_test.o: CPPFLAGS += -Ievsim
-$(B)/evsim_signal_test: $(B)/obj/tests/unit/evsim_signal_test.o $(B)/obj/evsim/signal.o \
-                        $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o $(FCLC_LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ -lcsv -lm
+# (the reader lints what it reads: trip.o needs lint.o, and lint.o the setup)
+EVSIM_READ_OBJ = $(B)/obj/evsim/trip.o $(B)/obj/evsim/lint.o $(B)/obj/evsim/setup.o \
+                 $(B)/obj/evsim/signal.o $(B)/obj/evsim/vehicle_ini.o $(B)/obj/evsim/util.o
+$(B)/evsim_signal_test: $(B)/obj/tests/unit/evsim_signal_test.o $(EVSIM_READ_OBJ) \
+                        $(RUNTIME_EV_OBJ) $(FCLC_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lm
 
 # evsim: the line reader and JSON numbers (tests/evsim_util.sh).
 TEST_BINS += $(B)/evsim_util_test
@@ -302,8 +305,7 @@ $(B)/gap_test: $(B)/obj/tests/unit/gap_test.o $(B)/obj/evsim/gap_stats.o $(B)/ob
 # (tests/evsim_lint_unit.sh).
 TEST_BINS += $(B)/lint_test
 $(B)/obj/tests/unit/lint_test.o: CPPFLAGS += -Ievsim
-$(B)/lint_test: $(B)/obj/tests/unit/lint_test.o $(B)/obj/evsim/lint.o $(B)/obj/evsim/util.o \
-                $(B)/obj/evsim/trip.o $(B)/obj/evsim/vehicle_ini.o $(RUNTIME_EV_OBJ) $(FCLC_LIB)
+$(B)/lint_test: $(B)/obj/tests/unit/lint_test.o $(EVSIM_READ_OBJ) $(RUNTIME_EV_OBJ) $(FCLC_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lm
 
 .PHONY: bench-gap

@@ -109,12 +109,11 @@ void out_abort(outfile *o);   /* close and remove the temporary */
  *  MEAS: measured only, compared with the simulation; an empty field means
  *        "not measured at this sample" and is left out of the metrics
  *  OPT:  optional input; every field a finite number when present
- *  AUX:  read for the data-quality checks only (evsim lint maps other
- *        columns of a log here: another heating channel, a distance);
- *        empty fields allowed, no range, never compared or fill-marked
  * A value outside its range is an error at its line: what no road car's
  * log can mean (a current of 10 kA, accessories that feed the battery),
- * so the model is never fed it.  time_s has no range: it must increase. */
+ * so the model is never fed it.  time_s has no range: it must increase.
+ * battery_c (the pack's temperature) is an input of the battery-resistance
+ * temperature model; like ambient_c it may have gaps, held by sim.c. */
 #define TRIP_CHANNELS(X)                                      \
   X(TIME, "time_s", REQ, -INF_D, INF_D, "s")                  \
   X(SPEED, "speed_kmh", REQ, 0, 500, "km/h")                  \
@@ -126,8 +125,7 @@ void out_abort(outfile *o);   /* close and remove the temporary */
   X(AMBIENT, "ambient_c", MEAS, -60, 70, "degC")              \
   X(TORQUE, "motor_torque_nm", MEAS, -20000, 20000, "N m")    \
   X(AUX, "aux_w", OPT, 0, 200000, "W")                        \
-  X(EXTRA_1, "extra_1", AUX, -INF_D, INF_D, "")               \
-  X(EXTRA_2, "extra_2", AUX, -INF_D, INF_D, "")
+  X(BATTERY_C, "battery_c", MEAS, -60, 100, "degC")
 
 typedef enum {
 #define X(e, name, kind, lo, hi, unit) CH_##e,
@@ -136,7 +134,7 @@ typedef enum {
   CH_COUNT
 } trip_channel;
 
-typedef enum { CHK_REQ, CHK_ROAD, CHK_MEAS, CHK_OPT, CHK_AUX } channel_kind;
+typedef enum { CHK_REQ, CHK_ROAD, CHK_MEAS, CHK_OPT } channel_kind;
 extern const char *const channel_name[CH_COUNT];
 extern const channel_kind channel_kinds[CH_COUNT];
 
@@ -152,11 +150,37 @@ typedef enum {
   FMT_COUNT
 } trip_format;
 
+/* A named extra column: a --map expression over the log's columns, read
+ * beside the channels for the checks and choices the reader and lint make
+ * (another heating channel, a logged distance), never simulated, compared
+ * or range-checked; empty fields are NaN.  A format's own extras are
+ * optional (left out where the log lacks a column); a command's are
+ * required. */
+typedef struct {
+  const char *name;        /* e.g. "heat_lin_w"                           */
+  const char *expr;        /* e.g. "Heating Power LIN [W]"                */
+} trip_extra;
+enum { TRIP_EXTRA_MAX = 16, TRIP_AUX_MAX = 8 };
+
+/* Zero-initialised means the defaults (but max_gap_s, which must be set). */
 typedef struct {
   trip_format format;
   const char *map;      /* --map SPEC, applied over the format's own map */
   double max_gap_s;     /* a longer time step is an error                */
+  const trip_extra *extra; /* required extra columns                     */
+  int nextra;
+  /* The accessory channel (see trip.c): further candidates (--aux-alt, a
+   * --map expression each), no format defaults (--no-aux-alt), and no
+   * repair of the pulses the battery does not show (--no-aux-repair). */
+  const char *aux_alt[TRIP_AUX_MAX - 1];
+  int naux_alt;
+  bool no_aux_alt, no_aux_repair;
 } trip_options;
+
+/* A stretch of samples, first and last inclusive. */
+typedef struct { size_t i0, i1; } trip_span;
+
+struct lint_aux_choice;    /* lint.h */
 
 typedef struct {
   char *path;
@@ -164,6 +188,15 @@ typedef struct {
   double *ch[CH_COUNT]; /* NULL when the log has no such column          */
   size_t nmissing[CH_COUNT]; /* empty MEAS fields (stored as NaN)         */
   long *line;           /* source line of each sample                    */
+  int nextra;           /* named extra columns (trip_options.extra and the
+                           format's own that the log has)                 */
+  char *extra_name[TRIP_EXTRA_MAX];
+  double *extra[TRIP_EXTRA_MAX];
+  trip_span *fill;      /* logger fills the reader found (lint_fills)    */
+  size_t nfill;
+  /* how the accessory channel was chosen among its candidates (NULL: the
+   * log has no aux_w) */
+  struct lint_aux_choice *aux_choice;
   /* derived by signal.c */
   double *dist_m, *accel, *jerk, *grade;
   size_t grade_clamped, elev_steps;
@@ -175,6 +208,8 @@ bool trip_read(trip *t, const char *path, const trip_options *opt);
 /* The same from an open stream; path names it in messages. */
 bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt);
 void trip_free(trip *t);
+/* The extra column called name, or NULL when the trip has none. */
+const double *trip_extra_of(const trip *t, const char *name);
 
 /* ------------------------------------------------------------ signal.c */
 /* Smoothing differentiator (see signal.c): local quadratic least squares
@@ -275,13 +310,16 @@ void beta_close(beta_source *b);
 /* ------------------------------------------------------------ setup.c */
 /* The trip options every command shares, parsed by one function with one
  * set of defaults (trip_setup_init):
- *   --vehicle V.ini  --regen full|fuzzy|none  --fis F.fcl      (TS_MODEL)
- *   --format canonical|tum-i3  --map SPEC  --max-gap S          (TS_READ)
+ *   --vehicle V.ini                                             (TS_VEHICLE)
+ *   --regen full|fuzzy|none  --fis F.fcl                        (TS_REGEN)
+ *   --format canonical|tum-i3  --map SPEC  --max-gap S  --aux-alt EXPR
+ *   --no-aux-alt  --no-aux-repair  --strict                     (TS_READ)
  *   --accel-window S  --jerk-window S  --grade-window M         (TS_SIGNAL)
  *   --soc0 PCT                                                  (TS_SOC0)
  * A command takes the groups in its mask; trip_setup_help prints them for
  * its --help. */
-enum { TS_MODEL = 1, TS_READ = 2, TS_SIGNAL = 4, TS_SOC0 = 8, TS_ALL = 15 };
+enum { TS_VEHICLE = 1, TS_READ = 2, TS_SIGNAL = 4, TS_SOC0 = 8, TS_REGEN = 16,
+       TS_MODEL = TS_VEHICLE | TS_REGEN, TS_ALL = 31 };
 /* SOC at the start of a log without soc_pct (not 100 %: eq 10's ln(1 - SOC)
  * makes E_oc fall steeply near full, and a full battery takes no charge) */
 #define SIM_SOC0_DEFAULT_PCT 90.0
@@ -290,7 +328,8 @@ typedef struct {
   const char *vehicle, *fis;
   ev_regen regen;
   bool regen_set;
-  trip_options trip;       /* --format, --map, --max-gap                  */
+  trip_options trip;       /* --format, --map, --max-gap, the accessory's  */
+  bool strict;             /* --strict: lint findings are errors          */
   signal_options sig;      /* the windows of signal.c                     */
   double soc0_pct;         /* --soc0; NaN: the log's first soc_pct, else
                               SIM_SOC0_DEFAULT_PCT                         */
@@ -304,9 +343,10 @@ int trip_setup_arg(trip_setup *s, unsigned mask, int argc, char **argv, int *i);
  * --vehicle is required when need_vehicle.  false after a message. */
 bool trip_setup_done(trip_setup *s, bool need_vehicle);
 void trip_setup_help(FILE *fp, unsigned mask);
-/* Reads a log and derives a, jerk and grade with the setup's options;
- * with a vehicle, also checks its accessory channel (sim_check_aux).
- * false after printing the errors (t is freed then). */
+/* Reads a log, lints it (lint.h: the findings as warnings, or as errors
+ * with --strict, which fail the load; the base load and capacity from the
+ * vehicle when there is one) and derives a, jerk and grade with the
+ * setup's options.  false after printing the errors (t is freed then). */
 bool trip_setup_load(trip *t, const char *path, const trip_setup *s, const vehicle *veh);
 /* "--help" or "-h" */
 bool is_help(const char *arg);
@@ -423,8 +463,6 @@ typedef struct {
  * preparation as sim_prepare: `out` (may be NULL) receives one sample per
  * log row; soc0_pct as for sim_prepare. */
 void sim_run(const sim_model *m, const trip *t, double soc0_pct, sample *out, run_totals *tot);
-/* Warns when the log's accessory channel cannot be right (see sim.c). */
-void sim_check_aux(const vehicle *veh, const trip *t);
 
 /* ------------------------------------------------------------ report.c */
 void report_text(FILE *fp, const trip *t, const vehicle *veh, const run_totals *r,
@@ -439,6 +477,12 @@ void report_samples(FILE *fp, const sample *s, size_t n);
 
 /* ------------------------------------------------------------ fit.c */
 int cmd_fit_battery(int argc, char **argv);
+/* Scales the columns of the m x n column-major A to unit norm before a
+ * least-squares solve, the factors in scale[n] (1 for a zero column): the
+ * solve is then well-conditioned whatever the columns' units, and the
+ * solution of the original problem is x_c = y_c scale[c] (fit-battery,
+ * fit-motor). */
+void lsq_unit_columns(double *A, size_t m, int n, double *scale);
 
 /* ------------------------------------------------------------ gap.h */
 int cmd_gap(int argc, char **argv);

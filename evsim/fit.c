@@ -99,6 +99,17 @@ static bool read_trips(const char **paths, int n, const trip_options *to, double
   return ok;
 }
 
+void lsq_unit_columns(double *A, size_t m, int n, double *scale) {
+  for (int c = 0; c < n; c++) {
+    double ss = 0;
+    for (size_t r = 0; r < m; r++)
+      ss += A[(size_t)c * m + r] * A[(size_t)c * m + r];
+    scale[c] = ss > 0 ? 1 / sqrt(ss) : 1;
+    for (size_t r = 0; r < m; r++)
+      A[(size_t)c * m + r] *= scale[c];
+  }
+}
+
 /* Least squares min |A x - b| for an m x n column-major A (overwritten),
  * columns scaled to unit norm.  Writes x (n), returns the rank and sets
  * *cond to s_max / s_min of the scaled matrix (inf when rank-deficient). */
@@ -107,14 +118,7 @@ static int lsq(double *A, size_t m, int n, const double *b, double *x, double *c
   double scale[NTHETA];
   lapack_int rank = 0, info;
   memcpy(bb, b, m * sizeof *bb);
-  for (int c = 0; c < n; c++) {
-    double ss = 0;
-    for (size_t r = 0; r < m; r++)
-      ss += A[c * m + r] * A[c * m + r];
-    scale[c] = ss > 0 ? 1 / sqrt(ss) : 1;
-    for (size_t r = 0; r < m; r++)
-      A[c * m + r] *= scale[c];
-  }
+  lsq_unit_columns(A, m, n, scale);
   info = LAPACKE_dgelsd(LAPACK_COL_MAJOR, (lapack_int)m, n, 1, A, (lapack_int)m, bb,
                         (lapack_int)m, sv, 1e-12, &rank);
   if (info != 0) {

@@ -15,9 +15,10 @@
  * the torque and the current are logged by different units, and a block
  * mean of a linear model is the model of the block means.  Only moving
  * samples (above --min-speed) with every channel measured are used;
- * logger fills are already NaN (trip.c).  Accessory pulses the battery
- * does not show (the i3's CAN heating channel) are replaced first
- * (lint_aux_choose), or they would be read as motor losses.
+ * logger fills are already NaN and the accessory channel is the one the
+ * battery confirms, its pulses the battery does not show replaced (the
+ * i3's CAN heating channel; trip.c), or they would be read as motor
+ * losses.
  *
  * The constant term absorbs any error of the base load as well as the
  * inverter's own constant losses: they cannot be told apart from these
@@ -26,7 +27,6 @@
  */
 #include "evsim.h"
 #include "fitmotor.h"
-#include "lint.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -79,20 +79,18 @@ static void push(fm_data *d, double t, double w, double pel, double dt, int blk)
 }
 
 typedef struct {
-  trip_options topt;
+  trip_setup s;
+  const vehicle *veh;
   double base_w, min_kmh, avg_s;
   double rg;            /* G / r: motor rad/s per m/s */
-  bool repair_aux;
 } fm_opts;
 
 /* Reads one trip's usable samples into d (blocks numbered on from
  * d->nblk); false after printing why. */
 static bool read_trip(const char *path, const fm_opts *o, fm_data *d, size_t *first) {
   trip t;
-  if (!trip_read(&t, path, &o->topt)) {
-    trip_free(&t);
+  if (!trip_setup_load(&t, path, &o->s, o->veh))
     return false;
-  }
   const double *time = t.ch[CH_TIME], *v = t.ch[CH_SPEED], *tq = t.ch[CH_TORQUE];
   const double *mi = t.ch[CH_CURRENT], *mv = t.ch[CH_VOLTAGE];
   if (!tq || !mi || !mv) {
@@ -100,23 +98,7 @@ static bool read_trip(const char *path, const fm_opts *o, fm_data *d, size_t *fi
     trip_free(&t);
     return false;
   }
-  double *aux = NULL;
-  if (t.ch[CH_AUX]) {
-    aux = xmalloc(t.n * sizeof *aux);
-    memcpy(aux, t.ch[CH_AUX], t.n * sizeof *aux);
-    if (o->repair_aux) {
-      double *p = xmalloc(t.n * sizeof *p), *dr = xmalloc(t.n * sizeof *dr);
-      for (size_t i = 0; i < t.n; i++)
-        p[i] = mi[i] * mv[i], dr[i] = tq[i] * v[i];
-      lint_aux_cand c = {"aux_w", t.ch[CH_AUX]};
-      lint_aux_choice ch;
-      lint_aux_choose(&c, 1, time, p, dr, t.n, aux, &ch);
-      if (ch.repaired)
-        diag_note(path, 0, "accessory: %s", ch.why);
-      free(p);
-      free(dr);
-    }
-  }
+  const double *aux = t.ch[CH_AUX];
   *first = d->n;
   double blk_t0 = NAN_D;
   int blk = d->nblk - 1;
@@ -135,7 +117,6 @@ static bool read_trip(const char *path, const fm_opts *o, fm_data *d, size_t *fi
     push(d, tq[i], v[i] / 3.6 * o->rg, pel, dt, blk);
   }
   d->nblk = blk + 1;
-  free(aux);
   trip_free(&t);
   return true;
 }
@@ -177,14 +158,7 @@ static double lsq(const double *X0, const double *y0, int m, int nc, double *b, 
   double scale[FM_NP];
   memcpy(X, X0, (size_t)m * (size_t)nc * sizeof *X);
   memcpy(y, y0, (size_t)m * sizeof *y);
-  for (int c = 0; c < nc; c++) {
-    double ss = 0;
-    for (int r = 0; r < m; r++)
-      ss += X[c * m + r] * X[c * m + r];
-    scale[c] = ss > 0 ? 1 / sqrt(ss) : 1;
-    for (int r = 0; r < m; r++)
-      X[c * m + r] *= scale[c];
-  }
+  lsq_unit_columns(X, (size_t)m, nc, scale);
   lapack_int info = LAPACKE_dgels(LAPACK_COL_MAJOR, 'N', m, nc, 1, X, m, y, m);
   *ok = info == 0;
   for (int c = 0; c < nc; c++)
@@ -364,10 +338,9 @@ static void report(const char *what, fm_trip *tr, int n) {
 /* ---- the command ----------------------------------------------------- */
 
 static const char fm_usage[] =
-    "usage: evsim fit-motor --vehicle V.ini [--format F] [--map SPEC] [--max-gap S]\n"
-    "                       TRIPS... -o MAP.csv [--validate TRIPS...] [--iron linquad|power]\n"
-    "                       [--base-w W] [--min-speed KMH] [--average S] [--regen-map FILE]\n"
-    "                       [--no-aux-repair]\n"
+    "usage: evsim fit-motor --vehicle V.ini [trip options] TRIPS... -o MAP.csv\n"
+    "                       [--validate TRIPS...] [--iron linquad|power] [--base-w W]\n"
+    "                       [--min-speed KMH] [--average S] [--regen-map FILE]\n"
     "Fits the motor + inverter losses L = k_c T^2 + k_i w + k_e w^2 + c (--iron linquad,\n"
     "the default) or k_c T^2 + k_i w^a + c (--iron power) to logs with motor_torque_nm,\n"
     "speed, current_a and voltage_v, where P_el = V I - aux_w - base is the drive's\n"
@@ -381,19 +354,16 @@ static const char fm_usage[] =
     "  --base-w W        base load subtracted with aux_w (default: accessory_base_w)\n"
     "  --min-speed KMH   samples below it are left out (default 5)\n"
     "  --average S       block length the samples are averaged over (default 1 s)\n"
-    "  --regen-map FILE  also write the generating side, (|T| w - L) / (|T| w), for a\n"
-    "                    runtime that reads one (today's uses one map both ways)\n"
-    "  --no-aux-repair   keep accessory pulses the battery does not show (see evsim lint)\n"
-    "  --format F        the log layout (canonical, tum-i3), as `evsim run` reads it\n"
-    "  --map SPEC        column mapping over the format's own, as for `evsim run`\n"
-    "  --max-gap S       a longer time step is an error (default 5 s)\n"
+    "  --regen-map FILE  also write the generating side, (|T| w - L) / (|T| w): the map\n"
+    "                    of `efficiency_map_regen =` (braking uses it, traction the other)\n"
     "  --iron linquad|power   the iron-loss form: k_i w + k_e w^2 (default) or k_i w^a\n"
     "Prints the coefficients, the fit's residuals and, per trip, the energy error of the\n"
     "loss model, of the written map as evsim applies it, and of the vehicle file's own\n"
-    "motor efficiency.  Exit status: 0 written, 1 error, 2 bad usage.\n";
+    "motor efficiency.  Exit status: 0 written, 1 error, 2 bad usage.\n"
+    "trip options:\n";
 
 int cmd_fit_motor(int argc, char **argv) {
-  fm_opts o = {{FMT_CANONICAL, NULL, 5.0}, NAN_D, 5, 1, 0, true};
+  fm_opts o = {.base_w = NAN_D, .min_kmh = 5, .avg_s = 1};
   const char *veh_path = NULL, *out = NULL, *regen_out = NULL;
   const char **fitp = xcalloc((size_t)argc, sizeof *fitp), **valp = xcalloc((size_t)argc, sizeof *valp);
   int nfit = 0, nval = 0, status = 2;
@@ -403,42 +373,37 @@ int cmd_fit_motor(int argc, char **argv) {
   fm_data fd = {0}, vd = {0};
   fm_trip *tr = NULL;
   size_t *first = NULL;
+  trip_setup_init(&o.s);
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
     double *num = NULL, lo = 0;
-    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+    int r = trip_setup_arg(&o.s, TS_VEHICLE | TS_READ, argc, argv, &i);
+    if (r < 0)
+      goto done;
+    if (r > 0)
+      continue;
+    if (is_help(a)) {
       fputs(fm_usage, stdout);
+      trip_setup_help(stdout, TS_VEHICLE | TS_READ);
       status = 0;
       goto done;
     } else if (strcmp(a, "--validate") == 0) {
       in_val = true;
       continue;
-    } else if (strcmp(a, "--no-aux-repair") == 0) {
-      o.repair_aux = false;
-      continue;
     } else if (a[0] == '-' && a[1] && !v) {
-      fprintf(stderr, "evsim: error: option '%s' needs a value\n%s", a, fm_usage);
+      usage_error("fit-motor", "option '%s' needs a value", a);
       goto done;
-    } else if (strcmp(a, "--vehicle") == 0) {
-      veh_path = v;
     } else if (strcmp(a, "-o") == 0) {
       out = v, in_val = false;
     } else if (strcmp(a, "--regen-map") == 0) {
       regen_out = v;
-    } else if (strcmp(a, "--format") == 0) {
-      if (!trip_format_parse(v, &o.topt.format)) {
-        fprintf(stderr, "evsim: error: --format takes canonical or tum-i3\n");
-        goto done;
-      }
-    } else if (strcmp(a, "--map") == 0) {
-      o.topt.map = v;
     } else if (strcmp(a, "--iron") == 0) {
       if (strcmp(v, "linquad") == 0)
         iron = FM_IRON_LINQUAD;
       else if (strcmp(v, "power") == 0)
         iron = FM_IRON_POWER;
       else {
-        fprintf(stderr, "evsim: error: --iron takes linquad or power\n");
+        usage_error("fit-motor", "--iron takes linquad or power");
         goto done;
       }
     } else if (strcmp(a, "--base-w") == 0) {
@@ -447,10 +412,8 @@ int cmd_fit_motor(int argc, char **argv) {
       num = &o.min_kmh;
     } else if (strcmp(a, "--average") == 0) {
       num = &o.avg_s, lo = 0.01;
-    } else if (strcmp(a, "--max-gap") == 0) {
-      num = &o.topt.max_gap_s, lo = 1e-6;
     } else if (a[0] == '-' && a[1]) {
-      fprintf(stderr, "evsim: error: unknown option '%s'\n%s", a, fm_usage);
+      usage_error("fit-motor", "unknown option '%s'", a);
       goto done;
     } else {
       if (in_val)
@@ -460,18 +423,22 @@ int cmd_fit_motor(int argc, char **argv) {
       continue;
     }
     if (num && (!parse_double(v, num) || *num < lo)) {
-      fprintf(stderr, "evsim: error: %s needs a number >= %g\n", a, lo);
+      usage_error("fit-motor", "%s needs a number >= %g", a, lo);
       goto done;
     }
     i++;
   }
-  if (!veh_path || !out || nfit == 0) {
-    fprintf(stderr, "evsim: error: fit-motor needs --vehicle, trips and -o MAP.csv\n%s", fm_usage);
+  if (!trip_setup_done(&o.s, true))
+    goto done;
+  veh_path = o.s.vehicle;
+  if (!out || nfit == 0) {
+    usage_error("fit-motor", "fit-motor needs --vehicle, trips and -o MAP.csv");
     goto done;
   }
   status = 1;
   if (!vehicle_load(&veh, veh_path))
     goto done;
+  o.veh = &veh;
   o.rg = veh.v.gear_ratio / veh.v.wheel_radius_m;
   if (isnan(o.base_w))
     o.base_w = veh.accessory_base_w;

@@ -25,11 +25,10 @@
  * The thresholds were set on the 43 TUM i3 trips (README, `evsim lint`):
  * where a real log lies and where a fault lies, with room between.
  *
- * Extra columns (the other heating channels, a logged distance, the
- * current before the reader marked its fills) are read through trip_read
- * itself, the log read again with a --map that routes them onto measured
- * channels the pass does not otherwise use: the reader's parsing, header
- * handling and line numbers, without a second CSV reader.
+ * Extra columns (the other heating channels, a logged distance) are the
+ * reader's named extra columns (trip_options.extra); the fills and the
+ * accessory channel's choice are the reader's, made with lint_fills and
+ * lint_aux_choose, so that every command sees the log as lint judges it.
  */
 #include "lint.h"
 
@@ -52,8 +51,16 @@ const lint_options lint_defaults = {
     .elev_jump_m = 8,
     .soc_tol_pp = 0.5,
     .dist_m = NULL,
-    .current_raw = NULL,
 };
+
+void lint_options_of(lint_options *o, const vehicle *veh) {
+  *o = lint_defaults;
+  if (veh) {
+    o->base_w = veh->accessory_base_w;
+    o->capacity_ah = veh->v.capacity_ah;
+    o->charge_eff = veh->v.charge_efficiency;
+  }
+}
 
 static void add(lint_report *r, lint_check c, size_t i0, size_t i1, const char *fmt, ...)
     EVSIM_PRINTF(5, 6);
@@ -158,18 +165,16 @@ lint_span *lint_fills(const double *time, const double *c, size_t n, size_t *nsp
 }
 
 bool lint_fill(const trip *t, const lint_options *o, lint_report *r) {
-  const double *c = o->current_raw ? o->current_raw : t->ch[CH_CURRENT];
   const double *time = t->ch[CH_TIME];
-  size_t ns;
-  if (!c)
+  const lint_span *sp = t->fill;
+  (void)o;
+  if (!t->ch[CH_CURRENT])
     return false;
-  lint_span *sp = lint_fills(time, c, t->n, &ns);
-  for (size_t k = 0; k < ns; k++)
+  for (size_t k = 0; k < t->nfill; k++)
     add(r, LINT_FILL, sp[k].i0, sp[k].i1,
         "the current is an exact straight line from %.1f s to %.1f s (%.0f s) in a log "
         "whose current is noisy elsewhere: a logger fill, not a measurement",
         time[sp[k].i0], time[sp[k].i1], time[sp[k].i1] - time[sp[k].i0]);
-  free(sp);
   return true;
 }
 
@@ -366,8 +371,41 @@ bool lint_distance(const trip *t, const lint_options *o, lint_report *r) {
   return true;
 }
 
+bool lint_aux_pulses(const trip *t, const lint_options *o, lint_report *r) {
+  const lint_aux_choice *ch = t->aux_choice;
+  (void)o;
+  if (!ch)
+    return false;
+  if (ch->nunconf[0])
+    add(r, LINT_AUX_PULSE, ch->first_unconf[0], ch->first_unconf[0],
+        "'%s' has %zu pulses (%zu samples, %.3f kWh) that the battery power does not show, "
+        "the first at %.1f s: power the battery never delivered", ch->name[0], ch->nunconf[0],
+        ch->unconf_samples[0], ch->unconf_j[0] / 3.6e6, t->ch[CH_TIME][ch->first_unconf[0]]);
+  return true;
+}
+
+size_t lint_print(const trip *t, const lint_report *r, bool strict, unsigned skip) {
+  size_t shown[LINT_CHECK_COUNT] = {0};
+  for (size_t k = 0; k < r->n; k++) {
+    const lint_finding *f = &r->f[k];
+    if ((skip >> f->check & 1) || shown[f->check]++ >= LINT_PRINT_MAX)
+      continue;
+    long line = t->line[f->i0];
+    if (strict)
+      diag_error(t->path, line, "%s [%s]", f->msg, lint_check_name[f->check]);
+    else
+      diag_warning(t->path, line, "%s [%s]", f->msg, lint_check_name[f->check]);
+  }
+  for (int c = 0; c < LINT_CHECK_COUNT; c++)
+    if (shown[c] > LINT_PRINT_MAX)
+      diag_note(t->path, 0, "%zu more [%s] findings not shown", shown[c] - LINT_PRINT_MAX,
+                lint_check_name[c]);
+  return r->n;
+}
+
 size_t lint_trip(const trip *t, const lint_options *o, lint_report *r) {
   size_t n0 = r->n;
+  lint_aux_pulses(t, o, r);
   lint_fill(t, o, r);
   lint_aux_battery(t, o, r);
   lint_elevation(t, o, r);
@@ -500,6 +538,9 @@ int lint_aux_choose(const lint_aux_cand *c, int nc, const double *time, const do
   ch->chosen = -1;
   if (nc < 1 || nc > LINT_AUX_MAX)
     return -1;
+  ch->nc = nc;
+  for (int k = 0; k < nc; k++)
+    snprintf(ch->name[k], sizeof ch->name[k], "%s", c[k].name);
   for (int k = 0; k < nc; k++) {
     np[k] = find_pulses(time, c[k].w, n, &ps[k]);
     ch->npulse[k] = np[k];
@@ -562,15 +603,16 @@ int lint_aux_choose(const lint_aux_cand *c, int nc, const double *time, const do
 
 /* ---- the command ----------------------------------------------------- */
 
+
 static const char lint_usage[] =
-    "usage: evsim lint [--format canonical|tum-i3] [--map SPEC] [--max-gap S]\n"
-    "                  [--vehicle V.ini] [--strict] [--distance EXPR] [--aux-alt EXPR]...\n"
-    "                  [--no-aux-alt] [--elev-jump M] [--soc-tol PP] [--aux-margin W] TRIPS...\n"
+    "usage: evsim lint [trip options] [--distance EXPR] [--elev-jump M] [--soc-tol PP]\n"
+    "                  [--aux-margin W] TRIPS...\n"
     "Checks each trip log for channels that cannot be measurements of what they claim\n"
     "and prints `file:line: warning: ... [check]` for each finding (first "
     "5 per check),\n"
     "then one line per trip on stdout: `TRIP: clean` or `TRIP: flagged: CHECK (N), ...`,\n"
     "and, where the log has accessory channels to choose from, `TRIP: accessory: ...`.\n"
+    "run, gap and the other commands make the same checks on every trip they read.\n"
     "Checks: aux-over-battery  accessory power above the battery power at standstill, or\n"
     "                          over 60 % of the battery energy of a moving trip\n"
     "        elevation-jump    elevation moving more than --elev-jump while the car stands\n"
@@ -581,227 +623,47 @@ static const char lint_usage[] =
     "        aux-pulses        accessory pulses (a step up of over 1 kW back down within\n"
     "                          3 s) that the battery power does not show\n"
     "Options:\n"
-    "  --format F        the log layout (canonical, tum-i3), as `evsim run` reads it\n"
-    "  --map SPEC        column mapping over the format's own, as for `evsim run`\n"
-    "  --max-gap S       a longer time step is an error (default 5 s)\n"
-    "  --vehicle V.ini   take accessory_base_w (added to aux_w), capacity_ah and\n"
-    "                    charge_efficiency from the vehicle (default: 0 W, capacity\n"
-    "                    fitted to each log, 0.97)\n"
-    "  --strict          findings are errors: exit 1 when any trip is flagged\n"
     "  --distance EXPR   the log's distance in metres, a --map expression over its\n"
     "                    columns (e.g. 'Odometer [km]*1000'); without it the distance\n"
     "                    check does not run\n"
-    "  --aux-alt EXPR    another accessory channel (W; --map expression) to choose\n"
-    "                    from against aux_w; repeatable.  With --format tum-i3 the\n"
-    "                    alternatives default to 'Heating Power LIN [W]' and the\n"
-    "                    heater's voltage x current, each plus the A/C, where present\n"
-    "  --no-aux-alt      no default alternatives (aux_w alone is checked for pulses)\n"
     "  --elev-jump M     elevation change a stop may show (default 8 m, or 30 % of the\n"
     "                    distance covered around it when larger)\n"
     "  --soc-tol PP      SOC departure from the coulomb count allowed (default 0.5 pp)\n"
     "  --aux-margin W    standstill excess of aux over the battery allowed (default 800)\n"
+    "  (--vehicle V.ini: accessory_base_w, added to aux_w, capacity_ah and\n"
+    "   charge_efficiency from the vehicle; default 0 W, capacity fitted to each log, 0.97)\n"
     "Exit status: 0 no error (and, with --strict, nothing flagged); 1 a log could\n"
-    "not be read, or --strict and a finding; 2 bad usage.\n";
-
-/* The right-hand side of `chan=` in a map spec, or NULL (freshly allocated). */
-static char *map_entry(const char *map, const char *chan) {
-  size_t cl = strlen(chan);
-  for (const char *s = map; s && *s;) {
-    const char *end = strchr(s, ',');
-    if (!end)
-      end = s + strlen(s);
-    while (*s == ' ')
-      s++;
-    if ((size_t)(end - s) > cl && memcmp(s, chan, cl) == 0 && s[cl] == '=') {
-      size_t len = (size_t)(end - s) - cl - 1;
-      char *e = xmalloc(len + 1);
-      memcpy(e, s + cl + 1, len);
-      e[len] = '\0';
-      return e;
-    }
-    s = *end ? end + 1 : end;
-  }
-  return NULL;
-}
-
-/* Does the header line of path contain the (ASCII) column name? */
-static bool header_has(const char *path, const char *name) {
-  FILE *fp = fopen(path, "rb");
-  char *line = NULL;
-  size_t cap = 0;
-  bool has = false;
-  if (!fp)
-    return false;
-  if (getline(&line, &cap, fp) > 0)
-    has = strstr(line, name) != NULL;
-  free(line);
-  fclose(fp);
-  return has;
-}
-
-/* Reads expressions e[0..ne-1] (--map syntax over the log's columns) as
- * measured channels, two per pass of trip_read; x[k] receives an
- * xmalloc'd array of n values (NaN where a field is empty).  false after
- * printing the reader's errors. */
-static bool read_columns(const char *path, const trip_options *topt, const char *const *e,
-                         int ne, size_t n, double **x) {
-  for (int k = 0; k < ne; k++)
-    x[k] = NULL;
-  for (int k = 0; k < ne; k += 2) {
-    const char *base = topt->map ? topt->map : "";
-    size_t len = strlen(base) + strlen(e[k]) + (k + 1 < ne ? strlen(e[k + 1]) : 0) + 128;
-    char *map = xmalloc(len);
-    snprintf(map, len, "%s%scurrent_a=,voltage_v=,soc_pct=,aux_w=,extra_1=%s,extra_2=%s",
-             base, *base ? "," : "", e[k], k + 1 < ne ? e[k + 1] : "");
-    trip_options o = *topt;
-    trip t2;
-    o.map = map;
-    bool quiet = diag_quiet_set(true);
-    bool ok = trip_read(&t2, path, &o);
-    diag_quiet_set(quiet);
-    free(map);
-    if (ok && t2.n != n) {
-      diag_error(path, 0, "internal error: a second reading gave %zu samples, not %zu", t2.n, n);
-      ok = false;
-    }
-    if (ok) {
-      x[k] = t2.ch[CH_EXTRA_1], t2.ch[CH_EXTRA_1] = NULL;
-      if (k + 1 < ne)
-        x[k + 1] = t2.ch[CH_EXTRA_2], t2.ch[CH_EXTRA_2] = NULL;
-    }
-    trip_free(&t2);
-    if (!ok)
-      return false;
-  }
-  return true;
-}
-
-enum { LINT_PRINT_MAX = 5 };
+    "not be read, or --strict and a finding; 2 bad usage.\n"
+    "trip options:\n";
 
 typedef struct {
-  trip_options topt;
+  trip_setup s;
   lint_options lo;
-  bool strict, no_alt;
   const char *distance;
-  const char *alt[LINT_AUX_MAX];
-  int nalt;
 } lint_args;
 
 /* Lints one log; returns 0 clean, 1 flagged, -1 unreadable. */
 static int lint_one(const char *path, const lint_args *a) {
   trip t;
+  trip_options o = a->s.trip;
+  trip_extra dist = {"distance_m", a->distance};
+  if (a->distance)
+    o.extra = &dist, o.nextra = 1;
   bool quiet = diag_quiet_set(true); /* lint reports the fills itself */
-  bool ok = trip_read(&t, path, &a->topt);
+  bool ok = trip_read(&t, path, &o);
   diag_quiet_set(quiet);
   if (!ok) {
     trip_free(&t);
     return -1;
   }
-  /* extra columns: the raw current, the accessory alternatives, distance */
-  const char *e[2 * LINT_AUX_MAX + 6];
-  int ne = 0, i_cur = -1, i_ac = -1, i_lin = -1, i_hv = -1, i_hi = -1, i_alt = -1, i_dist = -1;
-  char *cur_expr = NULL;
-  bool tum = a->topt.format == FMT_TUM_I3;
-  if (t.ch[CH_CURRENT]) {
-    cur_expr = a->topt.map ? map_entry(a->topt.map, "current_a") : NULL;
-    if (!cur_expr)
-      cur_expr = xstrdup(tum ? "-Battery Current [A]" : "current_a");
-    i_cur = ne, e[ne++] = cur_expr;
-  }
-  if (t.ch[CH_AUX] && tum && !a->no_alt && a->nalt == 0) {
-    bool has_ac = header_has(path, "AirCon Power [kW]");
-    if (header_has(path, "Heating Power LIN [W]"))
-      i_lin = ne, e[ne++] = has_ac ? "Heating Power LIN [W]+AirCon Power [kW]*1000"
-                                   : "Heating Power LIN [W]";
-    if (header_has(path, "Heater Voltage [V]") && header_has(path, "Heater Current [A]")) {
-      i_hv = ne, e[ne++] = "Heater Voltage [V]";
-      i_hi = ne, e[ne++] = "Heater Current [A]";
-      if (has_ac)
-        i_ac = ne, e[ne++] = "AirCon Power [kW]*1000";
-    }
-  }
-  if (t.ch[CH_AUX] && a->nalt) {
-    i_alt = ne;
-    for (int k = 0; k < a->nalt; k++)
-      e[ne++] = a->alt[k];
-  }
-  if (a->distance)
-    i_dist = ne, e[ne++] = a->distance;
-  double *x[2 * LINT_AUX_MAX + 6];
-  if (!read_columns(path, &a->topt, e, ne, t.n, x)) {
-    free(cur_expr);
-    trip_free(&t);
-    return -1;
-  }
-
   lint_report r = {0};
   lint_options lo = a->lo;
-  lo.current_raw = i_cur >= 0 ? x[i_cur] : NULL;
-  lo.dist_m = i_dist >= 0 ? x[i_dist] : NULL;
-  trip tt = t; /* the trip as the checks see it: aux_w as chosen below */
-  double *aux_used = NULL, *vxi = NULL;
-  lint_aux_choice ch;
-  int nc = 0;
-  if (t.ch[CH_AUX]) {
-    lint_aux_cand c[LINT_AUX_MAX];
-    char *aux0 = a->topt.map ? map_entry(a->topt.map, "aux_w") : NULL;
-    c[nc].name = aux0 ? aux0 : tum ? "Heating Power CAN [kW]+AirCon Power [kW] (aux_w)" : "aux_w";
-    c[nc++].w = t.ch[CH_AUX];
-    if (i_lin >= 0)
-      c[nc].name = e[i_lin], c[nc++].w = x[i_lin];
-    if (i_hv >= 0) {
-      vxi = xmalloc(t.n * sizeof *vxi);
-      for (size_t k = 0; k < t.n; k++)
-        vxi[k] = x[i_hv][k] * x[i_hi][k] + (i_ac >= 0 ? x[i_ac][k] : 0);
-      c[nc].name = i_ac >= 0 ? "Heater Voltage [V] x Heater Current [A] + AirCon Power [kW]"
-                             : "Heater Voltage [V] x Heater Current [A]";
-      c[nc++].w = vxi;
-    }
-    for (int k = 0; k < a->nalt && nc < LINT_AUX_MAX; k++)
-      c[nc].name = a->alt[k], c[nc++].w = x[i_alt + k];
-    double *p = NULL, *drive = NULL;
-    if (t.ch[CH_CURRENT] && t.ch[CH_VOLTAGE]) {
-      p = xmalloc(t.n * sizeof *p);
-      for (size_t k = 0; k < t.n; k++)
-        p[k] = t.ch[CH_CURRENT][k] * t.ch[CH_VOLTAGE][k];
-    }
-    if (t.ch[CH_TORQUE]) {
-      drive = xmalloc(t.n * sizeof *drive);
-      for (size_t k = 0; k < t.n; k++)
-        drive[k] = t.ch[CH_TORQUE][k] * t.ch[CH_SPEED][k];
-    }
-    aux_used = xmalloc(t.n * sizeof *aux_used);
-    lint_aux_choose(c, nc, t.ch[CH_TIME], p, drive, t.n, aux_used, &ch);
-    if (ch.nunconf[0])
-      add(&r, LINT_AUX_PULSE, ch.first_unconf[0], ch.first_unconf[0],
-          "'%s' has %zu pulses (%zu samples, %.3f kWh) that the battery power does not show, "
-          "the first at %.1f s: power the battery never delivered", c[0].name, ch.nunconf[0],
-          ch.unconf_samples[0], ch.unconf_j[0] / 3.6e6, t.ch[CH_TIME][ch.first_unconf[0]]);
-    if (nc > 1 || ch.nunconf[0])
-      printf("%s: accessory: %s\n", path, ch.why);
-    tt.ch[CH_AUX] = aux_used;
-    free(p);
-    free(drive);
-    free(aux0);
-  }
-  lint_trip(&tt, &lo, &r);
-
-  /* findings, in sample order within each check */
-  size_t shown[LINT_CHECK_COUNT] = {0};
-  for (size_t k = 0; k < r.n; k++) {
-    const lint_finding *f = &r.f[k];
-    if (shown[f->check]++ >= LINT_PRINT_MAX)
-      continue;
-    long line = t.line[f->i0];
-    if (a->strict)
-      diag_error(path, line, "%s [%s]", f->msg, lint_check_name[f->check]);
-    else
-      diag_warning(path, line, "%s [%s]", f->msg, lint_check_name[f->check]);
-  }
-  for (int c = 0; c < LINT_CHECK_COUNT; c++)
-    if (shown[c] > LINT_PRINT_MAX)
-      diag_note(path, 0, "%zu more [%s] findings not shown", shown[c] - LINT_PRINT_MAX,
-                lint_check_name[c]);
+  lo.dist_m = trip_extra_of(&t, "distance_m");
+  lint_trip(&t, &lo, &r);
+  const lint_aux_choice *ch = t.aux_choice;
+  if (ch && (ch->nc > 1 || ch->nunconf[0]))
+    printf("%s: accessory: %s\n", path, ch->why);
+  lint_print(&t, &r, a->s.strict, 0);
   if (r.n == 0) {
     printf("%s: clean\n", path);
   } else {
@@ -815,102 +677,69 @@ static int lint_one(const char *path, const lint_args *a) {
   }
   int rc = r.n ? 1 : 0;
   lint_report_free(&r);
-  for (int k = 0; k < ne; k++)
-    free(x[k]);
-  free(vxi);
-  free(aux_used);
-  free(cur_expr);
   trip_free(&t);
   return rc;
 }
 
-static bool num_opt(const char *o, const char *v, double lo, double *out) {
-  if (!v || !parse_double(v, out) || !(*out >= lo)) {
-    fprintf(stderr, "evsim: error: %s needs a number >= %g\n", o, lo);
-    return false;
-  }
-  return true;
+static int num_opt(const char *o, const char *v, double *out) {
+  if (!v || !parse_double(v, out) || !(*out >= 0))
+    return usage_error("lint", "%s needs a number >= 0", o);
+  return 0;
 }
 
 int cmd_lint(int argc, char **argv) {
   lint_args a;
   memset(&a, 0, sizeof a);
-  a.topt.format = FMT_CANONICAL;
-  a.topt.max_gap_s = 5.0;
+  trip_setup_init(&a.s);
   a.lo = lint_defaults;
-  const char *veh_path = NULL;
   const char **paths = xcalloc((size_t)argc, sizeof *paths);
   int np = 0, status = 0;
-  for (int i = 1; i < argc; i++) {
+  for (int i = 1; i < argc && status == 0; i++) {
     const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-    bool val = true;
-    if (strcmp(o, "--help") == 0 || strcmp(o, "-h") == 0) {
+    int r = trip_setup_arg(&a.s, TS_VEHICLE | TS_READ, argc, argv, &i);
+    if (r < 0) {
+      status = 2;
+    } else if (r > 0) {
+      continue;
+    } else if (is_help(o)) {
       fputs(lint_usage, stdout);
+      trip_setup_help(stdout, TS_VEHICLE | TS_READ);
       free(paths);
       return 0;
-    } else if (strcmp(o, "--strict") == 0) {
-      a.strict = true, val = false;
-    } else if (strcmp(o, "--no-aux-alt") == 0) {
-      a.no_alt = true, val = false;
-    } else if (o[0] == '-' && o[1] && !v) {
-      fprintf(stderr, "evsim: error: unknown option or missing value: '%s'\n%s", o, lint_usage);
-      status = 2;
-      break;
-    } else if (strcmp(o, "--format") == 0) {
-      if (!trip_format_parse(v, &a.topt.format)) {
-        fprintf(stderr, "evsim: error: --format takes canonical or tum-i3\n");
-        status = 2;
-        break;
-      }
-    } else if (strcmp(o, "--map") == 0) {
-      a.topt.map = v;
-    } else if (strcmp(o, "--vehicle") == 0) {
-      veh_path = v;
-    } else if (strcmp(o, "--distance") == 0) {
-      a.distance = v;
-    } else if (strcmp(o, "--aux-alt") == 0) {
-      if (a.nalt == LINT_AUX_MAX - 1) {
-        fprintf(stderr, "evsim: error: at most %d --aux-alt\n", LINT_AUX_MAX - 1);
-        status = 2;
-        break;
-      }
-      a.alt[a.nalt++] = v;
-    } else if (strcmp(o, "--max-gap") == 0) {
-      if (!num_opt(o, v, 1e-6, &a.topt.max_gap_s)) { status = 2; break; }
+    } else if (strcmp(o, "--distance") == 0 && v) {
+      a.distance = v, i++;
     } else if (strcmp(o, "--elev-jump") == 0) {
-      if (!num_opt(o, v, 0, &a.lo.elev_jump_m)) { status = 2; break; }
+      status = num_opt(o, v, &a.lo.elev_jump_m), i++;
     } else if (strcmp(o, "--soc-tol") == 0) {
-      if (!num_opt(o, v, 0, &a.lo.soc_tol_pp)) { status = 2; break; }
+      status = num_opt(o, v, &a.lo.soc_tol_pp), i++;
     } else if (strcmp(o, "--aux-margin") == 0) {
-      if (!num_opt(o, v, 0, &a.lo.aux_margin_w)) { status = 2; break; }
+      status = num_opt(o, v, &a.lo.aux_margin_w), i++;
     } else if (o[0] == '-' && o[1]) {
-      fprintf(stderr, "evsim: error: unknown option '%s'\n%s", o, lint_usage);
-      status = 2;
-      break;
+      status = usage_error("lint", "unknown option or missing value: '%s'", o);
     } else {
-      paths[np++] = o, val = false;
+      paths[np++] = o;
     }
-    if (val)
-      i++;
   }
-  if (status == 0 && np == 0) {
-    fprintf(stderr, "evsim: error: no trip log given\n%s", lint_usage);
+  if (status == 0 && np == 0)
+    status = usage_error("lint", "no trip log given");
+  if (status == 0 && !trip_setup_done(&a.s, false))
     status = 2;
-  }
-  if (status == 0 && veh_path) {
+  if (status == 0 && a.s.vehicle) {
     vehicle veh;
-    if (!vehicle_load(&veh, veh_path)) {
+    if (!vehicle_load(&veh, a.s.vehicle)) {
       status = 1;
     } else {
-      a.lo.base_w = veh.accessory_base_w;
-      a.lo.capacity_ah = veh.v.capacity_ah;
-      a.lo.charge_eff = veh.v.charge_efficiency;
+      lint_options lo;
+      lint_options_of(&lo, &veh);
+      a.lo.base_w = lo.base_w;
+      a.lo.capacity_ah = lo.capacity_ah;
+      a.lo.charge_eff = lo.charge_eff;
     }
     vehicle_free(&veh);
   }
   for (int k = 0, bad = 0; status == 0 && k < np; k++) {
     int rc = lint_one(paths[k], &a);
-    bad |= rc < 0 || (rc > 0 && a.strict);
+    bad |= rc < 0 || (rc > 0 && a.s.strict);
     if (k + 1 == np)
       status = bad;
   }

@@ -4,8 +4,11 @@
  * thresholds are where they are.
  *
  * The checks are functions over arrays or a const trip, so that the
- * reader (trip.c) and `run` / `gap` can call the same ones: nothing here
- * prints except cmd_lint.
+ * reader (trip.c) and every command (trip_setup_load, setup.c) call the
+ * same ones: the reader marks the logger fills and chooses the accessory
+ * channel with them, and run, gap and the others lint each trip they
+ * load, findings as warnings (errors with --strict).  Nothing here prints
+ * but lint_print and cmd_lint.
  */
 #ifndef EVSIM_LINT_H
 #define EVSIM_LINT_H
@@ -52,10 +55,11 @@ typedef struct {
   double elev_jump_m;   /* elevation change a stop may not exceed         */
   double soc_tol_pp;    /* SOC track vs coulomb count                     */
   const double *dist_m; /* logged distance per sample, or NULL            */
-  const double *current_raw; /* current before the reader marked fills
-                           (NULL: the trip's own)                         */
 } lint_options;
 extern const lint_options lint_defaults;
+/* lint_defaults with the vehicle's base load, capacity and eta_b (veh
+ * may be NULL). */
+void lint_options_of(lint_options *o, const vehicle *veh);
 
 /* ---- logger fills ---------------------------------------------------- */
 /* Stretches of LINT_FILL_MIN_S or more over which the current is an exact
@@ -64,7 +68,7 @@ extern const lint_options lint_defaults;
  * NULL when there are none.  Independent of how much of the log the
  * fills take: the noise is measured outside the candidate stretches. */
 enum { LINT_FILL_MIN_S = 30 };
-typedef struct { size_t i0, i1; } lint_span;
+typedef trip_span lint_span;
 lint_span *lint_fills(const double *time, const double *current, size_t n, size_t *nspan);
 
 /* ---- the checks ------------------------------------------------------ */
@@ -72,11 +76,21 @@ lint_span *lint_fills(const double *time, const double *current, size_t n, size_
  * appends nothing and returns false (not applicable). */
 bool lint_aux_battery(const trip *t, const lint_options *o, lint_report *r);
 bool lint_elevation(const trip *t, const lint_options *o, lint_report *r);
+/* the fills the reader found (t->fill) */
 bool lint_fill(const trip *t, const lint_options *o, lint_report *r);
 bool lint_soc(const trip *t, const lint_options *o, lint_report *r);
 bool lint_distance(const trip *t, const lint_options *o, lint_report *r);
+/* the accessory pulses the battery does not show in the channel the log
+ * names aux_w (the reader's choice, t->aux_choice) */
+bool lint_aux_pulses(const trip *t, const lint_options *o, lint_report *r);
 /* All of the above; returns the number of findings added. */
 size_t lint_trip(const trip *t, const lint_options *o, lint_report *r);
+/* Prints a trip's findings, the first LINT_PRINT_MAX of each check, as
+ * `file:line: warning: ... [check]` (error: with strict), and a note of
+ * how many more; skip: checks not to print (bit 1 << check).  Returns the
+ * number of findings. */
+enum { LINT_PRINT_MAX = 5 };
+size_t lint_print(const trip *t, const lint_report *r, bool strict, unsigned skip);
 
 /* ---- the accessory channel ------------------------------------------- */
 /* Pulses: an upward step of more than LINT_PULSE_W between two samples
@@ -97,8 +111,10 @@ typedef struct {
   const double *w;      /* accessory power, W, per sample (NaN: missing)   */
 } lint_aux_cand;
 
-enum { LINT_AUX_MAX = 8 };
-typedef struct {
+enum { LINT_AUX_MAX = TRIP_AUX_MAX };
+typedef struct lint_aux_choice {
+  int nc;               /* candidates                                     */
+  char name[LINT_AUX_MAX][128]; /* their names                            */
   int chosen;           /* index of the candidate to use                  */
   bool repaired;        /* its unconfirmed pulses were replaced (out)     */
   size_t npulse[LINT_AUX_MAX], nunconf[LINT_AUX_MAX], unconf_samples[LINT_AUX_MAX];

@@ -8,6 +8,7 @@
  * started it at 90 %, so the two disagreed on the same log.
  */
 #include "evsim.h"
+#include "lint.h"
 
 #include <stdarg.h>
 #include <string.h>
@@ -47,10 +48,26 @@ static int number(const char *opt, const char *v, double lo, double hi, double *
 int trip_setup_arg(trip_setup *s, unsigned mask, int argc, char **argv, int *i) {
   const char *o = argv[*i], *v;
   int g = 0;
-  if (strcmp(o, "--vehicle") == 0 || strcmp(o, "--regen") == 0 || strcmp(o, "--fis") == 0)
-    g = TS_MODEL;
-  else if (strcmp(o, "--format") == 0 || strcmp(o, "--map") == 0 || strcmp(o, "--max-gap") == 0)
+  if (strcmp(o, "--vehicle") == 0)
+    g = TS_VEHICLE;
+  else if (strcmp(o, "--regen") == 0 || strcmp(o, "--fis") == 0)
+    g = TS_REGEN;
+  else if (strcmp(o, "--format") == 0 || strcmp(o, "--map") == 0 || strcmp(o, "--max-gap") == 0 ||
+           strcmp(o, "--aux-alt") == 0)
     g = TS_READ;
+  else if (strcmp(o, "--no-aux-alt") == 0 || strcmp(o, "--no-aux-repair") == 0 ||
+           strcmp(o, "--strict") == 0) {
+    /* the flags of TS_READ, without a value */
+    if (!(mask & TS_READ))
+      return 0;
+    if (strcmp(o, "--strict") == 0)
+      s->strict = true;
+    else if (strcmp(o, "--no-aux-alt") == 0)
+      s->trip.no_aux_alt = true;
+    else
+      s->trip.no_aux_repair = true;
+    return 1;
+  }
   else if (strcmp(o, "--accel-window") == 0 || strcmp(o, "--jerk-window") == 0 ||
            strcmp(o, "--grade-window") == 0)
     g = TS_SIGNAL;
@@ -80,6 +97,12 @@ int trip_setup_arg(trip_setup *s, unsigned mask, int argc, char **argv, int *i) 
     }
   } else if (strcmp(o, "--map") == 0) {
     s->trip.map = v;
+  } else if (strcmp(o, "--aux-alt") == 0) {
+    if (s->trip.naux_alt == TRIP_AUX_MAX - 1) {
+      diag_error(NULL, 0, "at most %d --aux-alt", TRIP_AUX_MAX - 1);
+      return -1;
+    }
+    s->trip.aux_alt[s->trip.naux_alt++] = v;
   } else if (strcmp(o, "--max-gap") == 0) {
     return number(o, v, 1e-3, EV_DT_MAX, &s->trip.max_gap_s);
   } else if (strcmp(o, "--accel-window") == 0) {
@@ -109,9 +132,10 @@ bool trip_setup_done(trip_setup *s, bool need_vehicle) {
 }
 
 void trip_setup_help(FILE *fp, unsigned mask) {
-  if (mask & TS_MODEL)
-    fputs("  --vehicle V.ini    the vehicle file (README: Vehicles)\n"
-          "  --regen STRATEGY   regenerative braking: full (eq 4, all braking electric up to\n"
+  if (mask & TS_VEHICLE)
+    fputs("  --vehicle V.ini    the vehicle file (README: Vehicles)\n", fp);
+  if (mask & TS_REGEN)
+    fputs("  --regen STRATEGY   regenerative braking: full (eq 4, all braking electric up to\n"
           "                     the motor's limit; the default), fuzzy (eq 5, beta from the\n"
           "                     FLmRB compiled into evsim, or --fis), none (friction only)\n"
           "  --fis F.fcl        beta from this FCL file, evaluated at run time (implies\n"
@@ -123,7 +147,16 @@ void trip_setup_help(FILE *fp, unsigned mask) {
           "                     as columns) or tum-i3 (the TUM BMW i3 logs)\n"
           "  --map SPEC         CHANNEL=EXPR,... over the log's columns: a leading - flips a\n"
           "                     sign, *k scales, + sums, an empty EXPR drops the channel\n"
-          "  --max-gap S        a longer step between two samples is an error (default 5 s)\n",
+          "  --max-gap S        a longer step between two samples is an error (default 5 s)\n"
+          "  --aux-alt EXPR     another accessory channel (W; a --map expression) to choose\n"
+          "                     from: the one the battery confirms is used (README: evsim\n"
+          "                     lint); repeatable.  With --format tum-i3 the log's other\n"
+          "                     heating channels (Heating Power LIN, the heater's V x I,\n"
+          "                     each plus the A/C) are candidates where present\n"
+          "  --no-aux-alt       no format candidates: aux_w as mapped (and --aux-alt)\n"
+          "  --no-aux-repair    keep the accessory pulses the battery does not show (by\n"
+          "                     default they are replaced by the line around them)\n"
+          "  --strict           data-quality findings (evsim lint's checks) are errors\n",
           fp);
   if (mask & TS_SIGNAL)
     fputs("  --accel-window S   the differentiator's window for acceleration (default 2 s)\n"
@@ -141,8 +174,19 @@ bool trip_setup_load(trip *t, const char *path, const trip_setup *s, const vehic
     trip_free(t);
     return false;
   }
+  lint_options lo;
+  lint_report r = {0};
+  lint_options_of(&lo, veh);
+  lint_trip(t, &lo, &r);
+  /* the reader has noted its fills and the accessory pulses it replaced
+   * already; --strict makes them errors too */
+  unsigned noted = 1u << LINT_FILL | 1u << LINT_AUX_PULSE;
+  size_t nf = lint_print(t, &r, s->strict, s->strict ? 0 : noted);
+  lint_report_free(&r);
+  if (s->strict && nf > 0) {
+    trip_free(t);
+    return false;
+  }
   sig_derive(t, &s->sig);
-  if (veh)
-    sim_check_aux(veh, t);
   return true;
 }

@@ -333,36 +333,3 @@ void sim_run(const sim_model *m, const trip *t, double soc0_pct, sample *out, ru
   tot->beta_mean = tot->n_braking ? beta_sum / (double)tot->n_braking : NAN_D;
   free(c);
 }
-
-/* A log's accessory channel is suspect when it claims more of the battery
- * than a moving car can spare (TripA06: heating 4.7 of 5.0 kWh at 30 degC),
- * or more than the battery gives at standstill. */
-void sim_check_aux(const vehicle *veh, const trip *t) {
-  const double *aux = t->ch[CH_AUX], *mi = t->ch[CH_CURRENT], *mv = t->ch[CH_VOLTAGE];
-  const double *time = t->ch[CH_TIME];
-  double e_aux = 0, e_bat = 0;
-  size_t nstill = 0, nover = 0;
-  if (!aux || !mi || !mv)
-    return;
-  for (size_t i = 0; i + 1 < t->n; i++) {
-    double dt = time[i + 1] - time[i], a = aux[i] + veh->accessory_base_w, p;
-    if (!isfinite(mi[i]) || !isfinite(mv[i]))
-      continue;
-    p = mi[i] * mv[i];
-    e_aux += a * dt;
-    e_bat += p * dt;
-    if (t->ch[CH_SPEED][i] == 0) {
-      nstill++;
-      nover += a > p + 500;
-    }
-  }
-  if (e_bat > 0 && e_aux > 0.6 * e_bat && t->dist_m[t->n - 1] > 1000)
-    diag_warning(t->path, 0, "accessory power (aux_w + accessory_base_w) is %.0f %% of the "
-                 "measured battery energy (%.2f of %.2f kWh) over %.1f km: the accessory "
-                 "channel looks implausible", 100 * e_aux / e_bat, e_aux / EV_J_PER_KWH,
-                 e_bat / EV_J_PER_KWH, t->dist_m[t->n - 1] / 1000);
-  else if (nstill >= 100 && nover > nstill / 2)
-    diag_warning(t->path, 0, "at standstill the accessory power exceeds the measured battery "
-                 "power by more than 500 W on %zu of %zu samples: the accessory channel "
-                 "looks implausible", nover, nstill);
-}

@@ -30,6 +30,7 @@
  * CR (line_reader), and a NUL byte is an error, not the end of a field.
  */
 #include "evsim.h"
+#include "lint.h"
 
 #include <csv.h>
 #include <errno.h>
@@ -73,7 +74,20 @@ static const char tum_i3_map[] =
     "time_s=Time [s],speed_kmh=Velocity [km/h],elevation_m=Elevation [m],"
     "current_a=-Battery Current [A],voltage_v=Battery Voltage [V],soc_pct=SoC [%],"
     "ambient_c=Ambient Temperature [\xc2\xb0" "C],motor_torque_nm=Motor Torque [Nm],"
+    "battery_c=Battery Temperature [\xc2\xb0" "C],"
     "aux_w=Heating Power CAN [kW]*1000+AirCon Power [kW]*1000";
+
+/* The i3's other heating channels, where a log has them (the summer logs
+ * mostly do not): the candidates of the accessory channel besides the CAN
+ * one, which carries ~1 s pulses of 5.5 kW that the battery never
+ * delivers (README: evsim lint). */
+static const trip_extra tum_i3_extra[] = {
+    {"heat_lin_w", "Heating Power LIN [W]"},
+    {"heater_v", "Heater Voltage [V]"},
+    {"heater_a", "Heater Current [A]"},
+    {"aircon_w", "AirCon Power [kW]*1000"},
+};
+enum { TUM_I3_NEXTRA = sizeof tum_i3_extra / sizeof tum_i3_extra[0] };
 
 bool trip_format_parse(const char *s, trip_format *out) {
   for (int f = 0; f < FMT_COUNT; f++)
@@ -96,6 +110,9 @@ typedef struct {
   int nt;        /* 0: channel absent */
 } chan_map;
 
+/* What the reader fills: the channels, then the extra columns. */
+enum { NTARGET = CH_COUNT + TRIP_EXTRA_MAX };
+
 /* Field state of the current row. */
 typedef enum { F_UNSET, F_OK, F_EMPTY, F_BAD } fstate;
 
@@ -110,7 +127,13 @@ typedef struct {
   int nhdr, hdr_cap;
   bool hdr_latin1;
   /* map */
-  chan_map map[CH_COUNT];
+  chan_map map[NTARGET];
+  const char *aux_expr; /* aux_w's expression as mapped (for messages)   */
+  size_t aux_expr_len;
+  int nx;               /* extras asked for: targets CH_COUNT .. + nx     */
+  const char *xname[TRIP_EXTRA_MAX];
+  bool xoptional[TRIP_EXTRA_MAX];
+  int xslot[TRIP_EXTRA_MAX]; /* index in t->extra, -1: left out           */
   bool *used;    /* per header column: some channel reads it */
   /* current row */
   long line, row_line;
@@ -178,10 +201,16 @@ static int find_column(const reader *r, const char *name, size_t len) {
   return found;
 }
 
+static const char *target_name(const reader *r, int c) {
+  return c < CH_COUNT ? channel_name[c] : r->xname[c - CH_COUNT];
+}
+
 /* expr -> term { ('+' | '-') term }      term -> ['-'] (COLUMN | NUMBER) ['*' NUMBER]
- * `what` names the map for messages. */
-static bool parse_expr(reader *r, const char *what, trip_channel c, const char *s,
-                       size_t len) {
+ * into target c (a channel, or CH_COUNT + k for extra k).  `what` names
+ * the map for messages.  With `optional`, a column the header lacks
+ * leaves the target absent, quietly. */
+static bool parse_expr(reader *r, const char *what, int c, const char *s, size_t len,
+                       bool optional) {
   chan_map *m = &r->map[c];
   size_t p = 0;
   m->nt = 0;
@@ -223,15 +252,23 @@ static bool parse_expr(reader *r, const char *what, trip_channel c, const char *
              s[q - 1] != 'e' && s[q - 1] != 'E'))
         q++;
       if (q - p == 0 || q - p >= sizeof buf) {
+        if (optional) {
+          m->nt = 0;
+          return false;
+        }
         diag_error(r->path, 1, "%s: no column '%.*s' for '%s' in the header", what,
-                   (int)(len - p), s + p, channel_name[c]);
+                   (int)(len - p), s + p, target_name(r, c));
         return false;
       }
       memcpy(buf, s + p, q - p);
       buf[q - p] = '\0';
       if (!parse_double(buf, &k)) {
+        if (optional) {
+          m->nt = 0;
+          return false;
+        }
         diag_error(r->path, 1, "%s: no column '%s' for '%s' in the header", what, buf,
-                   channel_name[c]);
+                   target_name(r, c));
         return false;
       }
       p = q;
@@ -246,20 +283,22 @@ static bool parse_expr(reader *r, const char *what, trip_channel c, const char *
              s[q - 1] != 'E'))
         q++;
       if (q - p == 0 || q - p >= sizeof buf) {
-        diag_error(r->path, 1, "%s: '%s': expected a number after '*'", what, channel_name[c]);
+        diag_error(r->path, 1, "%s: '%s': expected a number after '*'", what, target_name(r, c));
         return false;
       }
       memcpy(buf, s + p, q - p);
       buf[q - p] = '\0';
       if (!parse_double(buf, &f)) {
-        diag_error(r->path, 1, "%s: '%s': scale '%s' is not a number", what, channel_name[c], buf);
+        diag_error(r->path, 1, "%s: '%s': scale '%s' is not a number", what, target_name(r, c),
+                   buf);
         return false;
       }
       k *= f;
       p = q;
     }
     if (m->nt == MAX_TERMS) {
-      diag_error(r->path, 1, "%s: '%s' has more than %d terms", what, channel_name[c], MAX_TERMS);
+      diag_error(r->path, 1, "%s: '%s' has more than %d terms", what, target_name(r, c),
+                 MAX_TERMS);
       return false;
     }
     m->t[m->nt].col = col;
@@ -270,7 +309,7 @@ static bool parse_expr(reader *r, const char *what, trip_channel c, const char *
     if (p == len)
       return true;
     if (s[p] != '+' && s[p] != '-') {
-      diag_error(r->path, 1, "%s: '%s': unexpected '%.*s'", what, channel_name[c],
+      diag_error(r->path, 1, "%s: '%s': unexpected '%.*s'", what, target_name(r, c),
                  (int)(len - p), s + p);
       return false;
     }
@@ -302,14 +341,17 @@ static bool apply_map(reader *r, const char *what, const char *spec) {
           break;
       if (c == CH_COUNT) {
         diag_error(r->path, 1, "%s: unknown channel '%.*s' (channels: time_s speed_kmh "
-                   "grade_pct elevation_m current_a voltage_v soc_pct ambient_c motor_torque_nm aux_w)",
-                   what, (int)n, s);
+                   "grade_pct elevation_m current_a voltage_v soc_pct ambient_c motor_torque_nm "
+                   "aux_w battery_c)", what, (int)n, s);
         ok = false;
       } else if (seen[c]) {
         diag_error(r->path, 1, "%s: channel '%s' is mapped twice", what, channel_name[c]);
         ok = false;
-      } else if (!parse_expr(r, what, (trip_channel)c, eq + 1, (size_t)(end - eq - 1))) {
+      } else if (!parse_expr(r, what, c, eq + 1, (size_t)(end - eq - 1), false)) {
         ok = false;
+      } else if (c == CH_AUX) {
+        r->aux_expr = eq + 1;
+        r->aux_expr_len = (size_t)(end - eq - 1);
       }
       if (c < CH_COUNT)
         seen[c] = true;
@@ -317,6 +359,33 @@ static bool apply_map(reader *r, const char *what, const char *spec) {
     s = *end ? end + 1 : end;
   }
   return ok;
+}
+
+static const char *const aux_alt_name[TRIP_AUX_MAX - 1] = {
+    "aux_alt_1", "aux_alt_2", "aux_alt_3", "aux_alt_4", "aux_alt_5", "aux_alt_6", "aux_alt_7"};
+
+/* Extra column `name` = expr into the next target; false when a required
+ * one does not resolve (after the message). */
+static bool add_extra(reader *r, const char *what, const char *name, const char *expr,
+                      bool optional) {
+  int k = r->nx;
+  if (k == TRIP_EXTRA_MAX) {
+    diag_error(r->path, 1, "%s: more than %d extra columns", what, TRIP_EXTRA_MAX);
+    return false;
+  }
+  r->nx++;
+  r->xname[k] = name;
+  r->xoptional[k] = optional;
+  r->xslot[k] = -1;
+  if (!parse_expr(r, what, CH_COUNT + k, expr, strlen(expr), optional)) {
+    r->map[CH_COUNT + k].nt = 0;
+    return optional;
+  }
+  if (r->map[CH_COUNT + k].nt == 0 && !optional) {
+    diag_error(r->path, 1, "%s: '%s' is empty", what, name);
+    return false;
+  }
+  return true;
 }
 
 static bool resolve_header(reader *r) {
@@ -336,6 +405,19 @@ static bool resolve_header(reader *r) {
     ok = apply_map(r, "--format tum-i3", tum_i3_map) && ok;
   if (r->opt->map)
     ok = apply_map(r, "--map", r->opt->map) && ok;
+  if (r->map[CH_AUX].nt && !r->aux_expr) {
+    r->aux_expr = "aux_w";
+    r->aux_expr_len = 5;
+  }
+  /* the extra columns: the format's own (optional), the command's, the
+   * accessory channel's further candidates */
+  if (r->opt->format == FMT_TUM_I3)
+    for (int k = 0; k < TUM_I3_NEXTRA; k++)
+      ok = add_extra(r, "--format tum-i3", tum_i3_extra[k].name, tum_i3_extra[k].expr, true) && ok;
+  for (int k = 0; k < r->opt->nextra; k++)
+    ok = add_extra(r, "extra column", r->opt->extra[k].name, r->opt->extra[k].expr, false) && ok;
+  for (int k = 0; k < r->opt->naux_alt && k < TRIP_AUX_MAX - 1; k++)
+    ok = add_extra(r, "--aux-alt", aux_alt_name[k], r->opt->aux_alt[k], false) && ok;
   if (!ok)
     return false;
   for (int c = 0; c < CH_COUNT; c++)
@@ -350,7 +432,7 @@ static bool resolve_header(reader *r) {
   if (r->map[CH_GRADE].nt && r->map[CH_ELEV].nt)
     r->map[CH_ELEV].nt = 0; /* a logged grade is better than one derived from GPS */
   r->used = xcalloc((size_t)r->nhdr, sizeof *r->used);
-  for (int c = 0; c < CH_COUNT; c++)
+  for (int c = 0; c < CH_COUNT + r->nx; c++)
     for (int i = 0; i < r->map[c].nt; i++)
       if (r->map[c].t[i].col >= 0)
         r->used[r->map[c].t[i].col] = true;
@@ -360,6 +442,13 @@ static bool resolve_header(reader *r) {
   for (int c = 0; c < CH_COUNT; c++)
     if (r->map[c].nt)
       r->t->ch[c] = xmalloc(r->cap * sizeof(double));
+  for (int k = 0; k < r->nx; k++)
+    if (r->map[CH_COUNT + k].nt) {
+      trip *t = r->t;
+      r->xslot[k] = t->nextra;
+      t->extra_name[t->nextra] = xstrdup(r->xname[k]);
+      t->extra[t->nextra++] = xmalloc(r->cap * sizeof(double));
+    }
   return ok;
 }
 
@@ -399,12 +488,14 @@ static void grow(reader *r) {
   for (int c = 0; c < CH_COUNT; c++)
     if (t->ch[c])
       t->ch[c] = xrealloc(t->ch[c], r->cap * sizeof(double));
+  for (int k = 0; k < t->nextra; k++)
+    t->extra[k] = xrealloc(t->extra[k], r->cap * sizeof(double));
   t->line = xrealloc(t->line, r->cap * sizeof *t->line);
 }
 
-/* Column name of channel c for messages: the log's own name when mapped. */
-static const char *col_label(const reader *r, trip_channel c, int col) {
-  return col >= 0 ? r->hdr[col] : channel_name[c];
+/* Column name of target c for messages: the log's own name when mapped. */
+static const char *col_label(const reader *r, int c, int col) {
+  return col >= 0 ? r->hdr[col] : target_name(r, c);
 }
 
 static void row_error(reader *r, const char *fmt, const char *a, const char *b) {
@@ -415,7 +506,7 @@ static void row_error(reader *r, const char *fmt, const char *a, const char *b) 
 static void on_row(int term_char, void *ctx) {
   reader *r = ctx;
   trip *t = r->t;
-  double v[CH_COUNT];
+  double v[NTARGET];
   bool row_ok = true;
   (void)term_char;
   if (r->field == 0)
@@ -440,8 +531,9 @@ static void on_row(int term_char, void *ctx) {
     row_error(r, "row has %s fields, the header has %s", a, b);
     row_ok = false;
   }
-  for (int c = 0; c < CH_COUNT && row_ok; c++) {
+  for (int c = 0; c < CH_COUNT + r->nx && row_ok; c++) {
     const chan_map *m = &r->map[c];
+    bool may_be_empty = c >= CH_COUNT || channel_kinds[c] == CHK_MEAS;
     double sum = 0;
     bool empty = false;
     if (!m->nt)
@@ -452,13 +544,12 @@ static void on_row(int term_char, void *ctx) {
         sum += m->t[i].coef;
       } else if (col >= r->field || r->st[col] == F_EMPTY || r->st[col] == F_UNSET) {
         empty = true;
-        if (channel_kinds[c] != CHK_MEAS && channel_kinds[c] != CHK_AUX) {
-          row_error(r, "column '%s' is empty%s", col_label(r, (trip_channel)c, col), "");
+        if (!may_be_empty) {
+          row_error(r, "column '%s' is empty%s", col_label(r, c, col), "");
           row_ok = false;
         }
       } else if (r->st[col] == F_BAD) {
-        row_error(r, "column '%s' is not a number: '%s'", col_label(r, (trip_channel)c, col),
-                  r->bad[col]);
+        row_error(r, "column '%s' is not a number: '%s'", col_label(r, c, col), r->bad[col]);
         row_ok = false;
       } else {
         sum += m->t[i].coef * r->val[col];
@@ -494,7 +585,7 @@ static void on_row(int term_char, void *ctx) {
         continue;
       snprintf(a, sizeof a, "%g", x);
       diag_error(r->path, r->row_line, "column '%s' out of range [%g, %g] %s: %s",
-                 col_label(r, (trip_channel)c, r->map[c].t[0].col), lo, hi,
+                 col_label(r, c, r->map[c].t[0].col), lo, hi,
                  channel_range[c].unit, a);
       r->failed = true;
       row_ok = false;
@@ -510,34 +601,22 @@ static void on_row(int term_char, void *ctx) {
       if (isnan(v[c]))
         t->nmissing[c]++;
     }
+  for (int k = 0; k < r->nx; k++)
+    if (r->xslot[k] >= 0)
+      t->extra[r->xslot[k]][t->n] = v[CH_COUNT + k];
   t->line[t->n] = r->row_line;
   t->n++;
 }
 
-/* Logger fills.  A stretch of FILL_MIN_S or more over which the battery
- * current is an exact straight line (every second difference within the
- * log's 0.01 A rounding) is not a measurement but a dropout the logger
- * filled, by interpolation or by holding the last value: on the 43 TUM i3
- * trips the longest real stretch is 9.6 s, while TripB02 has 160 s of
- * linear ramps in every channel (its heating power climbs to 40 kW) and
- * TripB28 ends with 162 s of held values.  The test is made only on a log
- * whose current is otherwise noisy (median second difference at least
- * twice the rounding): a noise-free simulated log is smooth everywhere.
- * In a fill the measured channels are marked not measured (NaN) and the
- * accessory power is held at its last value before it; a note names the
- * stretch. */
-enum { FILL_MIN_S = 30 };
-static const double fill_tol = 0.0105;
-
-static int cmp_dbl(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-static double d2_abs(const double *c, size_t i) {
-  return fabs(c[i + 1] - 2 * c[i] + c[i - 1]);
-}
-
+/* Logger fills (lint_fills: 30 s or more over which the battery current is
+ * an exact straight line, in a log whose current is noisy elsewhere, how
+ * much of the log the fills take): not a measurement but a dropout the
+ * logger filled, by interpolation or by holding the last value.  On the
+ * 43 TUM i3 trips the longest real stretch is 9.6 s, while TripB02 has
+ * 160 s of linear ramps in every channel (its heating power climbs to
+ * 40 kW) and TripB28 ends with 162 s of held values.  In a fill the
+ * measured channels are marked not measured (NaN) and the accessory power
+ * is held at its last value before it; a note names the stretch. */
 static void mark_fill(trip *t, size_t a, size_t b) {
   const double *time = t->ch[CH_TIME];
   for (int c = 0; c < CH_COUNT; c++) {
@@ -560,41 +639,98 @@ static void mark_fill(trip *t, size_t a, size_t b) {
 }
 
 static void find_fills(trip *t) {
-  const double *c = t->ch[CH_CURRENT], *time = t->ch[CH_TIME];
-  size_t n = t->n, m = 0;
-  if (!c || n < 3)
+  t->fill = lint_fills(t->ch[CH_TIME], t->ch[CH_CURRENT], t->n, &t->nfill);
+  for (size_t k = 0; k < t->nfill; k++)
+    mark_fill(t, t->fill[k].i0, t->fill[k].i1);
+}
+
+/* The accessory channel the battery confirms.  Candidates: aux_w as
+ * mapped; with --format tum-i3 and its own aux_w, the log's other heating
+ * channels plus the A/C where it has them (Heating Power LIN, the heater's
+ * V x I); then --aux-alt.  lint_aux_choose keeps the one with the least
+ * energy in pulses the battery power does not show (ties: the first), and
+ * replaces the pulses the chosen one still has by the line joining the
+ * levels around them (not with --no-aux-repair).  A candidate with a value
+ * that is not a plausible accessory power (empty, negative, above the
+ * channel's range) is not one.  Run after the reading, before the fills
+ * are marked: it reads the measured battery power. */
+static void choose_aux(trip *t, const reader *r) {
+  const trip_options *o = r->opt;
+  size_t n = t->n;
+  lint_aux_cand c[LINT_AUX_MAX];
+  char name0[128];
+  double *own[LINT_AUX_MAX] = {NULL};
+  int nc = 0;
+  if (!t->ch[CH_AUX])
     return;
-  double *d = xmalloc(n * sizeof *d);
-  for (size_t i = 1; i + 1 < n; i++)
-    if (!isnan(c[i - 1]) && !isnan(c[i]) && !isnan(c[i + 1]))
-      d[m++] = d2_abs(c, i);
-  bool noisy = false;
-  if (m > 0) {
-    qsort(d, m, sizeof *d, cmp_dbl);
-    noisy = d[m / 2] >= 2 * fill_tol;
-  }
-  free(d);
-  if (!noisy)
-    return;
-  /* runs of interior points i with |c[i+1] - 2 c[i] + c[i-1]| <= tol:
-   * samples i - 1 .. i + 1 all lie on the line */
-  size_t start = 0;
-  bool in = false;
-  for (size_t i = 1; i <= n; i++) {
-    bool lin = i + 1 < n && !isnan(c[i - 1]) && !isnan(c[i]) && !isnan(c[i + 1]) &&
-               d2_abs(c, i) <= fill_tol * (1 + 1e-9 * fabs(c[i]));
-    if (lin && !in) {
-      start = i - 1;
-      in = true;
-    } else if (!lin && in) {
-      size_t end = i; /* the last point on the line */
-      if (end >= n)
-        end = n - 1;
-      if (time[end] - time[start] >= FILL_MIN_S)
-        mark_fill(t, start, end);
-      in = false;
+  snprintf(name0, sizeof name0, "%.*s", (int)r->aux_expr_len, r->aux_expr);
+  c[nc].name = name0, c[nc++].w = t->ch[CH_AUX];
+  bool tum_own = o->format == FMT_TUM_I3 && r->aux_expr >= tum_i3_map &&
+                 r->aux_expr < tum_i3_map + sizeof tum_i3_map;
+  if (tum_own && !o->no_aux_alt) {
+    const double *lin = trip_extra_of(t, "heat_lin_w"), *hv = trip_extra_of(t, "heater_v");
+    const double *ha = trip_extra_of(t, "heater_a"), *ac = trip_extra_of(t, "aircon_w");
+    for (int k = 0; k < 2; k++) {
+      if (k == 0 ? !lin : !(hv && ha))
+        continue;
+      double *w = own[nc] = xmalloc(n * sizeof *w);
+      for (size_t i = 0; i < n; i++)
+        w[i] = (k == 0 ? lin[i] : hv[i] * ha[i]) + (ac ? ac[i] : 0);
+      c[nc].name = k == 0 ? (ac ? "Heating Power LIN [W]+AirCon Power [kW]*1000"
+                                : "Heating Power LIN [W]")
+                          : (ac ? "Heater Voltage [V]*Heater Current [A]+AirCon Power [kW]*1000"
+                                : "Heater Voltage [V]*Heater Current [A]");
+      c[nc++].w = w;
     }
   }
+  for (int k = 0; k < o->naux_alt && nc < LINT_AUX_MAX; k++) {
+    const double *w = trip_extra_of(t, aux_alt_name[k]);
+    if (w)
+      c[nc].name = o->aux_alt[k], c[nc++].w = w;
+  }
+  /* only plausible candidates (the first, aux_w, passed the range check) */
+  int m = 1;
+  for (int k = 1; k < nc; k++) {
+    bool ok = true;
+    for (size_t i = 0; i < n && ok; i++)
+      ok = c[k].w[i] >= 0 && c[k].w[i] <= 200000;
+    if (ok)
+      c[m++] = c[k];
+  }
+  nc = m;
+  double *p = NULL, *drive = NULL;
+  const double *mi = t->ch[CH_CURRENT], *mv = t->ch[CH_VOLTAGE], *tq = t->ch[CH_TORQUE];
+  if (mi && mv) {
+    p = xmalloc(n * sizeof *p);
+    for (size_t i = 0; i < n; i++)
+      p[i] = mi[i] * mv[i];
+  }
+  if (tq) {
+    drive = xmalloc(n * sizeof *drive);
+    for (size_t i = 0; i < n; i++)
+      drive[i] = tq[i] * t->ch[CH_SPEED][i];
+  }
+  double *aux = xmalloc(n * sizeof *aux);
+  t->aux_choice = xmalloc(sizeof *t->aux_choice);
+  lint_aux_choose(c, nc, t->ch[CH_TIME], p, drive, n, o->no_aux_repair ? NULL : aux,
+                  t->aux_choice);
+  if (o->no_aux_repair)
+    memcpy(aux, c[t->aux_choice->chosen].w, n * sizeof *aux);
+  free(t->ch[CH_AUX]);
+  t->ch[CH_AUX] = aux;
+  if (t->aux_choice->chosen != 0 || t->aux_choice->repaired)
+    diag_note(t->path, 0, "accessory: %s", t->aux_choice->why);
+  for (int k = 0; k < LINT_AUX_MAX; k++)
+    free(own[k]);
+  free(p);
+  free(drive);
+}
+
+const double *trip_extra_of(const trip *t, const char *name) {
+  for (int k = 0; k < t->nextra; k++)
+    if (strcmp(t->extra_name[k], name) == 0)
+      return t->extra[k];
+  return NULL;
 }
 
 bool trip_read(trip *t, const char *path, const trip_options *opt) {
@@ -696,20 +832,28 @@ bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt) 
     if (r.bad)
       free(r.bad[i]);
   }
+  ok = ok && !r.failed && diag_count() == errors0;
+  if (ok) {
+    choose_aux(t, &r);
+    find_fills(t);
+  }
   free(r.hdr);
   free(r.used);
   free(r.val);
   free(r.st);
   free(r.bad);
-  ok = ok && !r.failed && diag_count() == errors0;
-  if (ok)
-    find_fills(t);
   return ok;
 }
 
 void trip_free(trip *t) {
   for (int c = 0; c < CH_COUNT; c++)
     free(t->ch[c]);
+  for (int k = 0; k < t->nextra; k++) {
+    free(t->extra[k]);
+    free(t->extra_name[k]);
+  }
+  free(t->fill);
+  free(t->aux_choice);
   free(t->line);
   free(t->dist_m);
   free(t->accel);

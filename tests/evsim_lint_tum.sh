@@ -17,7 +17,7 @@ $E lint --format tum-i3 --vehicle models/bmw_i3.ini --strict $D/TripA01.csv $D/T
 cat $O/out.txt
 [ $rc -eq 1 ] || { echo "FAIL: --strict on flagged trips exited $rc"; fail=1; }
 expect() { grep -q "$1" $O/"$2" && echo "ok   $3" || { echo "FAIL: $3"; fail=1; }; }
-expect "TripA01.csv: accessory: 'Heating Power LIN \[W\]+AirCon Power \[kW\]\*1000' (the battery confirms it); 'Heating Power CAN \[kW\]+AirCon Power \[kW\] (aux_w)' has 7 pulses (70 samples" \
+expect "TripA01.csv: accessory: 'Heating Power LIN \[W\]+AirCon Power \[kW\]\*1000' (the battery confirms it); 'Heating Power CAN \[kW\]\*1000+AirCon Power \[kW\]\*1000' has 7 pulses (70 samples" \
   out.txt "A01: LIN chosen over CAN's 7 pulses"
 expect "TripA01.csv: flagged: aux-pulses (1)$" out.txt "A01 flagged for its pulses only"
 expect "TripA06.csv:2: error: the accessory power .* is 112 % of the battery energy" err.txt "A06: heating over the battery energy"
