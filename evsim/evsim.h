@@ -249,6 +249,11 @@ typedef struct {
   bool air_density_from_ambient;
   double air_pressure_pa;
   double rolling_temp_coeff;
+  /* [log] current_lag_s: the logged current and voltage lag the speed by
+   * this much (s); compared at t + lag, as gap's time_lag effect.  [log]
+   * describes how the car's logs are made (their elevation source's grade
+   * offset is ev_vehicle's grade_offset_pct), not the car. */
+  double current_lag_s;
 } vehicle;
 
 /* Air density (kg/m^3) and rolling resistance coefficient at ambient
@@ -459,6 +464,11 @@ typedef struct {
   sim_metrics m;            /* measured vs simulated                      */
 } run_totals;
 
+/* y[k] = x(t[i0 + k] + lag), k < m, by linear interpolation on the time
+ * stamps t (n of them), NaN outside them: a logged channel lag seconds
+ * later, as gap's time_lag effect and [log] current_lag_s compare it. */
+void sim_shift(const double *t, const double *x, size_t n, double lag, size_t i0, size_t m,
+               double *y);
 /* Simulates a trip as it is (run, compare), in pieces through the same
  * preparation as sim_prepare: `out` (may be NULL) receives one sample per
  * log row; soc0_pct as for sim_prepare. */

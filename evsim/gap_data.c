@@ -213,27 +213,14 @@ void gap_score_base(gap_ctx *g)
 /* Re-samples the measured channels at t + lag (linear, NaN outside). */
 static void shift_measured(gap_trip *tr, double lag)
 {
-  const double *t = tr->time;
-  size_t n = tr->n, j = 0;
+  size_t n = tr->n;
   if (lag == 0) {
     memcpy(tr->im, tr->im_raw, n * sizeof *tr->im);
     if (tr->vm) memcpy(tr->vm, tr->vm_raw, n * sizeof *tr->vm);
     return;
   }
-  for (size_t i = 0; i < n; i++) {
-    double ts = t[i] + lag;
-    if (ts < t[0] || ts > t[n - 1]) {
-      tr->im[i] = NAN_D;
-      if (tr->vm) tr->vm[i] = NAN_D;
-      continue;
-    }
-    while (j + 1 < n && t[j + 1] < ts) j++;
-    while (j > 0 && t[j] > ts) j--;
-    size_t j1 = j + 1 < n ? j + 1 : j;
-    double f = j1 > j ? (ts - t[j]) / (t[j1] - t[j]) : 0;
-    tr->im[i] = tr->im_raw[j] + f * (tr->im_raw[j1] - tr->im_raw[j]);
-    if (tr->vm) tr->vm[i] = tr->vm_raw[j] + f * (tr->vm_raw[j1] - tr->vm_raw[j]);
-  }
+  sim_shift(tr->time, tr->im_raw, n, lag, 0, n, tr->im);
+  if (tr->vm) sim_shift(tr->time, tr->vm_raw, n, lag, 0, n, tr->vm);
 }
 
 static void shift_all(gap_ctx *g, double lag)
@@ -386,6 +373,14 @@ void gap_prepare_trip(const sim_model *m, gap_trip *tr, double soc0_pct)
   tr->im = dup_or_null(t->ch[CH_CURRENT], n);
   tr->vm_raw = dup_or_null(t->ch[CH_VOLTAGE], n);
   tr->vm = dup_or_null(t->ch[CH_VOLTAGE], n);
+  if (m->veh.current_lag_s != 0) {
+    /* the vehicle's [log] current_lag_s, as `evsim run` compares: gap's
+     * time_lag is then a lag on top of it */
+    if (tr->im) sim_shift(tr->time, t->ch[CH_CURRENT], n, m->veh.current_lag_s, 0, n, tr->im);
+    if (tr->vm) sim_shift(tr->time, t->ch[CH_VOLTAGE], n, m->veh.current_lag_s, 0, n, tr->vm);
+    if (tr->im) memcpy(tr->im_raw, tr->im, n * sizeof *tr->im);
+    if (tr->vm) memcpy(tr->vm_raw, tr->vm, n * sizeof *tr->vm);
+  }
   /* a torque channel with no value in it counts as absent */
   tr->tm = t->ch[CH_TORQUE] && t->nmissing[CH_TORQUE] < n ? dup_or_null(t->ch[CH_TORQUE], n)
                                                          : NULL;

@@ -14,7 +14,12 @@
  * the vehicle's weather keys and an ambient_c channel, the air density and
  * rolling resistance of each sample come from the ambient temperature
  * (vehicle_env); a missing ambient sample holds the last one seen (leading
- * ones take the first).
+ * ones take the first), and so does a missing battery temperature.  The
+ * temperature extensions (the cabin, the drivetrain's and tyres' warm-up,
+ * the battery's resistance over its temperature: ev_trip_warmup) run from
+ * the log's first sample, time and distance alike.  With the vehicle's
+ * [log] current_lag_s the measured current and voltage are compared at
+ * t + lag (sim_shift), as gap's time_lag effect does.
  */
 #include "evsim.h"
 
@@ -67,17 +72,30 @@ static double limit(double x, double lo, double hi, bool *bad) {
   return x < lo ? lo : x > hi ? hi : x;
 }
 
+/* The last ambient and battery temperatures seen, carried from one piece
+ * of a trip to the next. */
+typedef struct {
+  double amb, bat;
+} held;
+
+static held held_start(const trip *t) {
+  held h = {first_finite(t->ch[CH_AMBIENT], t->n), first_finite(t->ch[CH_BATTERY_C], t->n)};
+  return h;
+}
+
 /* The preparation of samples i0 .. i0 + n - 1 of t into k's arrays (from
  * index 0; k->n = n): the one place a log's sample becomes the kernel's.
  * amb (n, or NULL when the log has no ambient) receives the ambient, the
- * last one seen carried in *amb_last from one call to the next; k->rr,
- * cold and warm are filled when they are not NULL.  Returns the number of
- * samples clamped to the model's input limits. */
+ * last one seen carried in *h from one call to the next, and likewise the
+ * battery temperature; k->rr, cold, warm, dw, tw and bt are filled when
+ * they are not NULL.  Returns the number of samples clamped to the
+ * model's input limits. */
 static size_t fill(const sim_model *m, const trip *t, size_t i0, size_t n, ev_trip *k,
-                   double *amb, double *amb_last, sim_beta_where where, double *force) {
+                   double *amb, held *h, sim_beta_where where, double *force) {
   const vehicle *veh = &m->veh;
   const ev_vehicle *v = &veh->v;
   const double *time = t->ch[CH_TIME], *aux = t->ch[CH_AUX], *ch_amb = t->ch[CH_AMBIENT];
+  const double *ch_bat = t->ch[CH_BATTERY_C];
   size_t nbad = 0;
   k->n = n;
   for (size_t j = 0; j < n; j++) {
@@ -92,24 +110,20 @@ static size_t fill(const sim_model *m, const trip *t, size_t i0, size_t n, ev_tr
     double rho = v->air_density_kg_m3;
     if (amb) {
       if (isfinite(ch_amb[i]))
-        *amb_last = ch_amb[i];
-      amb[j] = *amb_last;
+        h->amb = ch_amb[i];
+      amb[j] = h->amb;
     }
+    if (ch_bat && isfinite(ch_bat[i]))
+      h->bat = ch_bat[i];
     if (k->rr) {
       double crr;
       vehicle_env(veh, amb[j], &rho, &crr);
       k->rr[j] = v->rolling_resistance > 0 ? crr / v->rolling_resistance : 1;
     }
     ev_trip_sample(v, k, j, sp, a, grade, dt, ev_regen_beta(m->regen, 1), acc, rho);
+    /* the warm-up terms run from the log's start */
+    ev_trip_warmup(v, k, j, time[i] - time[0], t->dist_m[i], amb ? amb[j] : 0, h->bat);
     nbad += bad;
-  }
-  if (k->cold) {
-    /* the cabin model runs from the log's start */
-    for (size_t j = 0; j < n; j++) {
-      double d = EV_CABIN_SET_POINT_C - amb[j];
-      k->cold[j] = d > 0 ? d : 0;
-      k->warm[j] = k->cold[j] * exp(-(time[i0 + j] - time[0]) / EV_CABIN_WARMUP_S);
-    }
   }
   if (m->regen == EV_REGEN_FUZZY) {
     /* F_te < 0 (so tau_g < 0, eq 3) needs a < 0 or a downhill; the model
@@ -148,22 +162,25 @@ void sim_prepare(sim_trip *s, const sim_model *m, const trip *t, double soc0_pct
                  sim_beta_where where) {
   size_t n = t->n;
   ev_trip *k = &s->k;
-  double amb_last = first_finite(t->ch[CH_AMBIENT], n), *force = NULL;
+  held h = held_start(t);
+  double *force = NULL;
   memset(s, 0, sizeof *s);
   s->t = t;
   k->dt = xmalloc_d(n), k->v = xmalloc_d(n), k->a = xmalloc_d(n), k->gc = xmalloc_d(n);
   k->gs = xmalloc_d(n), k->ad = xmalloc_d(n), k->omega = xmalloc_d(n), k->rw = xmalloc_d(n);
   k->beta = xmalloc_d(n), k->aux = xmalloc_d(n);
   k->rj = xmalloc((n ? n : 1) * sizeof *k->rj);
-  if (isfinite(amb_last)) {
+  if (isfinite(h.amb)) {
     s->amb = xmalloc_d(n);
-    k->cold = xmalloc_d(n), k->warm = xmalloc_d(n);
+    k->cold = xmalloc_d(n), k->warm = xmalloc_d(n), k->dw = xmalloc_d(n), k->tw = xmalloc_d(n);
     if (vehicle_env_varies(&m->veh))
       k->rr = xmalloc_d(n);
   }
+  if (isfinite(h.bat))
+    k->bt = xmalloc_d(n);
   if (m->regen == EV_REGEN_FUZZY && where == SIM_BETA_BRAKING)
     force = xmalloc_d(n);
-  s->n_bad = fill(m, t, 0, n, k, s->amb, &amb_last, where, force);
+  s->n_bad = fill(m, t, 0, n, k, s->amb, &h, where, force);
   free(force);
   s->soc0_pct = soc0_of(t, soc0_pct, &s->soc0_from);
   k->soc0 = s->soc0_pct / 100;
@@ -173,7 +190,7 @@ void sim_trip_free(sim_trip *s) {
   ev_trip *k = &s->k;
   free(k->dt), free(k->v), free(k->a), free(k->gc), free(k->gs), free(k->ad);
   free(k->omega), free(k->rj), free(k->rw), free(k->beta), free(k->aux);
-  free(k->rr), free(k->cold), free(k->warm);
+  free(k->rr), free(k->cold), free(k->warm), free(k->dw), free(k->tw), free(k->bt);
   free(s->amb);
   memset(s, 0, sizeof *s);
 }
@@ -255,13 +272,46 @@ void sim_compare(const sim_meas *ms, const double *i, const double *v, const dou
 
 /* ---- a run ------------------------------------------------------------ */
 
+void sim_shift(const double *t, const double *x, size_t n, double lag, size_t i0, size_t m,
+               double *y) {
+  size_t j = 0;
+  for (size_t k = 0; k < m; k++) {
+    size_t i = i0 + k;
+    double ts = t[i] + lag;
+    if (ts < t[0] || ts > t[n - 1]) {
+      y[k] = NAN_D;
+      continue;
+    }
+    /* from the last cell (the samples come in order) or a fresh search */
+    if (k == 0) {
+      size_t lo = 0, hi = n - 1;
+      while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (t[mid] < ts)
+          lo = mid;
+        else
+          hi = mid;
+      }
+      j = lo;
+    }
+    while (j + 1 < n && t[j + 1] < ts)
+      j++;
+    while (j > 0 && t[j] > ts)
+      j--;
+    size_t j1 = j + 1 < n ? j + 1 : j;
+    double f = j1 > j ? (ts - t[j]) / (t[j1] - t[j]) : 0;
+    y[k] = x[j] + f * (x[j1] - x[j]);
+  }
+}
+
 /* A run streams the trip through the kernel in chunks of SIM_CHUNK samples:
  * the buffers stay in cache and a long trip costs no trip-sized arrays
  * (on this project's virtual machines the first touch of a fresh page is
  * dear: trip-sized arrays made a 112 km trip's simulation 4x slower). */
 enum { SIM_CHUNK = 1024 };
 enum { B_DT, B_V, B_A, B_GC, B_GS, B_AD, B_OM, B_RW, B_BETA, B_AUX, B_RR, B_COLD, B_WARM, B_AMB,
-       B_PM, B_TQ, B_TG, B_ETA, B_I, B_VT, B_SOC, B_P, B_R, B_KEEP, B_MSOC, B_F, B_COUNT };
+       B_DW, B_TW, B_BT, B_PM, B_TQ, B_TG, B_ETA, B_I, B_VT, B_SOC, B_P, B_R, B_KEEP, B_MSOC, B_F,
+       B_MI, B_MV, B_COUNT };
 typedef struct {
   double d[B_COUNT][SIM_CHUNK];
   int rj[SIM_CHUNK];
@@ -272,16 +322,20 @@ void sim_run(const sim_model *m, const trip *t, double soc0_pct, sample *out, ru
   const ev_vehicle *v = &m->veh.v;
   const double *ms = t->ch[CH_SOC];
   chunk_buf *c = xmalloc(sizeof *c);
-  double amb_last = first_finite(t->ch[CH_AMBIENT], t->n), beta_sum = 0;
-  bool has_amb = isfinite(amb_last);
+  held h = held_start(t);
+  double beta_sum = 0;
+  bool has_amb = isfinite(h.amb);
   ev_trip k = {0, c->d[B_DT], c->d[B_V], c->d[B_A], c->d[B_GC], c->d[B_GS], c->d[B_AD],
                c->d[B_OM], c->rj, c->d[B_RW], c->d[B_BETA], c->d[B_AUX],
                has_amb && vehicle_env_varies(&m->veh) ? c->d[B_RR] : NULL,
-               has_amb ? c->d[B_COLD] : NULL, has_amb ? c->d[B_WARM] : NULL, NULL, 0};
+               has_amb ? c->d[B_COLD] : NULL, has_amb ? c->d[B_WARM] : NULL, NULL, 0,
+               has_amb ? c->d[B_DW] : NULL, has_amb ? c->d[B_TW] : NULL,
+               isfinite(h.bat) ? c->d[B_BT] : NULL};
   ev_drive_out d = {c->d[B_PM], c->d[B_TQ], c->d[B_TG], c->d[B_ETA], c->dfl};
   ev_battery_trip_out b = {c->d[B_I], c->d[B_VT], c->d[B_SOC], NULL, c->d[B_P],
                            c->d[B_R], c->d[B_KEEP], c->bfl, 0, 0};
   const double *mi = t->ch[CH_CURRENT], *mv = t->ch[CH_VOLTAGE];
+  double lag = m->veh.current_lag_s;
   ev_ext x;
   ev_ext_neutral(v, &x);
   memset(tot, 0, sizeof *tot);
@@ -292,8 +346,7 @@ void sim_run(const sim_model *m, const trip *t, double soc0_pct, sample *out, ru
   for (size_t i0 = 0; i0 < t->n; i0 += SIM_CHUNK) {
     size_t n = t->n - i0 < SIM_CHUNK ? t->n - i0 : SIM_CHUNK;
     tot->st.n_bad_inputs +=
-        fill(m, t, i0, n, &k, has_amb ? c->d[B_AMB] : NULL, &amb_last, SIM_BETA_BRAKING,
-             c->d[B_F]);
+        fill(m, t, i0, n, &k, has_amb ? c->d[B_AMB] : NULL, &h, SIM_BETA_BRAKING, c->d[B_F]);
     k.soc0 = tot->st.soc;   /* the books carry the SOC from chunk to chunk */
     ev_trip_drive(v, m->tb, &x, &k, &d);
     ev_trip_battery(v, m->tb, &x, &k, d.pm, &b);
@@ -326,8 +379,19 @@ void sim_run(const sim_model *m, const trip *t, double soc0_pct, sample *out, ru
       }
       c->d[B_MSOC][j] = ms ? ms[i] / 100 : NAN_D;
     }
-    sim_compare_add(&tot->m, n, k.dt, mi ? mi + i0 : NULL, mv ? mv + i0 : NULL,
-                    ms ? c->d[B_MSOC] : NULL, b.i, b.v, b.soc);
+    const double *pmi = mi ? mi + i0 : NULL, *pmv = mv ? mv + i0 : NULL;
+    if (lag != 0) {
+      /* the measured channels at t + lag ([log] current_lag_s) */
+      if (mi) {
+        sim_shift(t->ch[CH_TIME], mi, t->n, lag, i0, n, c->d[B_MI]);
+        pmi = c->d[B_MI];
+      }
+      if (mv) {
+        sim_shift(t->ch[CH_TIME], mv, t->n, lag, i0, n, c->d[B_MV]);
+        pmv = c->d[B_MV];
+      }
+    }
+    sim_compare_add(&tot->m, n, k.dt, pmi, pmv, ms ? c->d[B_MSOC] : NULL, b.i, b.v, b.soc);
   }
   sim_compare_end(&tot->m);
   tot->beta_mean = tot->n_braking ? beta_sum / (double)tot->n_braking : NAN_D;

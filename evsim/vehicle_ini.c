@@ -7,6 +7,11 @@
  * runtime/ev.h), and evsim's own optional keys: `accessory_base_w` (see
  * below) and the weather keys `air_density_from_ambient`, `air_pressure_pa`
  * and `rolling_resistance_temp_coeff` (evsim.h; vehicle_env at the end).
+ * The model's extensions, the vehicle-file forms of `evsim gap`'s effects
+ * ([accessory], [regen], [drivetrain], [log] and optional keys of
+ * [vehicle], [motor] and [battery]; README: Vehicles), are optional fields
+ * of ev_vehicle with the runtime's range checks; vehicle_write (at the
+ * end) writes a vehicle file back with some keys changed.
  * Unknown sections and keys, duplicates, bad numbers and missing keys are
  * errors at their line; range checks are the runtime's own
  * (ev_vehicle_check_all), reported at the line of the key they name.
@@ -30,7 +35,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef enum { K_NUM, K_LIST, K_MAP, K_OWN, K_BOOL } key_type;
+typedef enum { K_NUM, K_LIST, K_MAP, K_OWN, K_BOOL, K_MAP_REGEN } key_type;
 
 /* X(section, key, type, offset of the field in ev_vehicle (K_OWN, K_BOOL:
  * in evsim's vehicle), required) */
@@ -66,7 +71,31 @@ typedef enum { K_NUM, K_LIST, K_MAP, K_OWN, K_BOOL } key_type;
   X("environment", "gravity_m_s2", K_NUM, offsetof(ev_vehicle, gravity_m_s2), 1)     \
   X("environment", "air_density_from_ambient", K_BOOL,                                 \
     offsetof(vehicle, air_density_from_ambient), 0)                                    \
-  X("environment", "air_pressure_pa", K_OWN, offsetof(vehicle, air_pressure_pa), 0)
+  X("environment", "air_pressure_pa", K_OWN, offsetof(vehicle, air_pressure_pa), 0)  \
+  VEH_EXT_KEYS(X)
+
+/* The extensions (optional; ev.h's ev_vehicle, defaults in vehicle_load_text) */
+#define VEH_EXT_KEYS(X)                                                                \
+  X("motor", "efficiency_map_regen", K_MAP_REGEN, 0, 0)                                \
+  X("motor", "efficiency_scale", K_NUM, offsetof(ev_vehicle, efficiency_scale), 0)     \
+  X("accessory", "base_w", K_OWN, offsetof(vehicle, accessory_base_w), 0)              \
+  X("accessory", "temp_coeff_w_per_k", K_NUM, offsetof(ev_vehicle, acc_temp_coeff_w_per_k), 0) \
+  X("accessory", "warmup_w_per_k", K_NUM, offsetof(ev_vehicle, acc_warmup_w_per_k), 0) \
+  X("accessory", "set_point_c", K_NUM, offsetof(ev_vehicle, acc_set_point_c), 0)       \
+  X("accessory", "warmup_s", K_NUM, offsetof(ev_vehicle, acc_warmup_s), 0)             \
+  X("regen", "cutoff_speed_kmh", K_NUM, offsetof(ev_vehicle, regen_cutoff_kmh), 0)     \
+  X("regen", "cutoff_ramp_kmh", K_NUM, offsetof(ev_vehicle, regen_ramp_kmh), 0)        \
+  X("regen", "power_cap_w", K_NUM, offsetof(ev_vehicle, regen_power_cap_w), 0)         \
+  X("drivetrain", "cold_force_n_per_k", K_NUM, offsetof(ev_vehicle, drive_cold_n_per_k), 0) \
+  X("drivetrain", "warm_c", K_NUM, offsetof(ev_vehicle, drive_warm_c), 0)              \
+  X("drivetrain", "warmup_s", K_NUM, offsetof(ev_vehicle, drive_warmup_s), 0)          \
+  X("vehicle", "tyre_cold_coeff_per_k", K_NUM, offsetof(ev_vehicle, tyre_cold_per_k), 0) \
+  X("vehicle", "tyre_warm_c", K_NUM, offsetof(ev_vehicle, tyre_warm_c), 0)             \
+  X("vehicle", "tyre_warmup_m", K_NUM, offsetof(ev_vehicle, tyre_warmup_m), 0)         \
+  X("battery", "resistance_b_k", K_NUM, offsetof(ev_vehicle, r_temp_b_k), 0)           \
+  X("battery", "resistance_ref_c", K_NUM, offsetof(ev_vehicle, r_ref_c), 0)            \
+  X("log", "grade_offset_pct", K_NUM, offsetof(ev_vehicle, grade_offset_pct), 0)       \
+  X("log", "current_lag_s", K_OWN, offsetof(vehicle, current_lag_s), 0)
 
 typedef struct {
   const char *section, *key;
@@ -82,8 +111,9 @@ static const key_desc keys[] = {
 };
 enum { NKEYS = sizeof keys / sizeof keys[0] };
 
-static const char *const sections[] = {"vehicle", "motor", "battery", "environment"};
-enum { NSECTIONS = 4 };
+static const char *const sections[] = {"vehicle", "motor", "battery", "environment",
+                                       "accessory", "regen", "drivetrain", "log"};
+enum { NSECTIONS = 8 };
 
 typedef struct {
   vehicle *veh;
@@ -93,7 +123,7 @@ typedef struct {
   long key_line[NKEYS];       /* 0: not set */
   long section_line[NSECTIONS];
   int list_len[NKEYS];
-  char *map_path;             /* as written */
+  char *map_path, *map_regen_path; /* as written */
   char last_bad_section[64];  /* report an unknown section once */
   int nerr;
 } loader;
@@ -156,7 +186,8 @@ static int on_key(void *user, const char *section, const char *name, const char 
       L->nerr++;
     } else if (strcmp(section, L->last_bad_section) != 0) {
       diag_error(path, L->line, "unknown section '[%s]' (expected [vehicle], [motor], "
-                 "[battery] or [environment])", section);
+                 "[battery], [environment], [accessory], [regen], [drivetrain] or [log])",
+                 section);
       snprintf(L->last_bad_section, sizeof L->last_bad_section, "%s", section);
       L->nerr++;
     }
@@ -229,11 +260,12 @@ static int on_key(void *user, const char *section, const char *name, const char 
     break;
   }
   case K_MAP:
+  case K_MAP_REGEN:
     if (!*value) {
-      diag_error(path, L->line, "'efficiency_map' needs a file name");
+      diag_error(path, L->line, "'%s' needs a file name", name);
       L->nerr++;
     }
-    L->map_path = xstrdup(value);
+    *(keys[i].type == K_MAP ? &L->map_path : &L->map_regen_path) = xstrdup(value);
     break;
   }
   return 1;
@@ -301,7 +333,8 @@ static void map_row(int c, void *ctx) {
   R->field = 0;
 }
 
-static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long line) {
+static bool load_map(vehicle *veh, ev_eff_map *map, const char *ini_path, const char *rel,
+                     long line) {
   char *dir = path_dir(ini_path), *full;
   size_t n = strlen(dir) + strlen(rel) + 2;
   map_reader R;
@@ -319,7 +352,7 @@ static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long l
   free(dir);
   memset(&R, 0, sizeof R);
   R.path = full;
-  R.m = &veh->v.map;
+  R.m = map;
   fp = fopen(full, "r");
   if (!fp) {
     diag_error(ini_path, line, "cannot open efficiency map '%s': %s", full, strerror(errno));
@@ -352,7 +385,10 @@ static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long l
   if (R.failed)
     diag_note(ini_path, line, "efficiency map named here");
   free(full);
-  veh->v.has_map = 1;
+  if (map == &veh->v.map)
+    veh->v.has_map = 1;
+  else
+    veh->v.has_map_regen = 1;
   return !R.failed;
 }
 
@@ -385,6 +421,14 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
   memset(&L, 0, sizeof L);
   veh->path = xstrdup(path);
   veh->air_pressure_pa = 101325;
+  veh->v.efficiency_scale = 1;
+  veh->v.acc_set_point_c = EV_CABIN_SET_POINT_C;
+  veh->v.acc_warmup_s = EV_CABIN_WARMUP_S;
+  veh->v.drive_warm_c = EV_DRIVE_WARM_C;
+  veh->v.drive_warmup_s = EV_DRIVE_WARMUP_S;
+  veh->v.tyre_warm_c = EV_TYRE_WARM_C;
+  veh->v.tyre_warmup_m = EV_TYRE_WARMUP_M;
+  veh->v.r_ref_c = EV_R_REF_C;
   L.veh = veh;
   L.text = text;
   L.len = len;
@@ -457,8 +501,22 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
         L.nerr++;
       }
   }
+  if (L.nerr == 0 && L.key_line[key_index("vehicle", "accessory_base_w")] &&
+      L.key_line[key_index("accessory", "base_w")]) {
+    diag_error(path, L.key_line[key_index("accessory", "base_w")],
+               "both 'base_w' in [accessory] and 'accessory_base_w' in [vehicle]: one name "
+               "for the base load");
+    diag_note(path, L.key_line[key_index("vehicle", "accessory_base_w")],
+              "'accessory_base_w' is set here");
+    L.nerr++;
+  }
   if (L.nerr == 0 && L.map_path)
-    if (!load_map(veh, path, L.map_path, L.key_line[key_index("motor", "efficiency_map")]))
+    if (!load_map(veh, &veh->v.map, path, L.map_path,
+                  L.key_line[key_index("motor", "efficiency_map")]))
+      L.nerr++;
+  if (L.nerr == 0 && L.map_regen_path)
+    if (!load_map(veh, &veh->v.map_regen, path, L.map_regen_path,
+                  L.key_line[key_index("motor", "efficiency_map_regen")]))
       L.nerr++;
   if (L.nerr == 0) {
     ev_check fails[EV_CHECK_COUNT];
@@ -486,6 +544,11 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
                  veh->accessory_base_w);
       L.nerr++;
     }
+    if (!(veh->current_lag_s >= -30 && veh->current_lag_s <= 30)) {
+      diag_error(path, L.key_line[key_index("log", "current_lag_s")],
+                 "'current_lag_s' must be between -30 and 30 s, not %g", veh->current_lag_s);
+      L.nerr++;
+    }
     if (!(veh->air_pressure_pa >= 1e4 && veh->air_pressure_pa <= 2e5)) {
       diag_error(path, L.key_line[key_index("environment", "air_pressure_pa")],
                  "'air_pressure_pa' must be between 10000 and 200000 Pa");
@@ -499,6 +562,7 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
     }
   }
   free(L.map_path);
+  free(L.map_regen_path);
   return L.nerr == 0 && diag_count() == errors0;
 }
 

@@ -83,6 +83,20 @@ static int ascending(const double *x, int n, double lo, double hi)
   return 1;
 }
 
+/* The four checks of a map, from the first (MAP_SIZE or MAP_REGEN_SIZE). */
+static void check_map(const ev_eff_map *m, unsigned char *bad4)
+{
+  if (m->n_torque < 2 || m->n_torque > EV_MAP_MAX || m->n_rpm < 2 || m->n_rpm > EV_MAP_MAX) {
+    bad4[0] = 1;
+    return;
+  }
+  bad4[1] = !ascending(m->torque_nm, m->n_torque, 0, 100000);
+  bad4[2] = !ascending(m->rpm, m->n_rpm, 0, 100000);
+  for (int i = 0; i < m->n_torque; i++)
+    for (int j = 0; j < m->n_rpm; j++)
+      if (!(m->eff[i][j] >= 0.01 && m->eff[i][j] <= 1)) bad4[3] = 1;
+}
+
 /* One flag per check; index EV_CHECK_OK unused.  A NaN is outside every
  * range. */
 static void check_flags(const ev_vehicle *v, unsigned char bad[EV_CHECK_COUNT])
@@ -100,21 +114,10 @@ static void check_flags(const ev_vehicle *v, unsigned char bad[EV_CHECK_COUNT])
   bad[EV_CHECK_ACCESSORY] = !in_range(EV_CHECK_ACCESSORY, v->accessory_power_w);
   bad[EV_CHECK_MAX_TORQUE] = !in_range(EV_CHECK_MAX_TORQUE, v->max_torque_nm);
   bad[EV_CHECK_MIN_TORQUE] = !in_range(EV_CHECK_MIN_TORQUE, v->min_torque_nm);
-  if (!v->has_map) {
+  if (!v->has_map)
     bad[EV_CHECK_EFFICIENCY] = !in_range(EV_CHECK_EFFICIENCY, v->efficiency);
-  } else {
-    const ev_eff_map *m = &v->map;
-    if (m->n_torque < 2 || m->n_torque > EV_MAP_MAX ||
-        m->n_rpm < 2 || m->n_rpm > EV_MAP_MAX) {
-      bad[EV_CHECK_MAP_SIZE] = 1;
-    } else {
-      bad[EV_CHECK_MAP_TORQUE] = !ascending(m->torque_nm, m->n_torque, 0, 100000);
-      bad[EV_CHECK_MAP_RPM] = !ascending(m->rpm, m->n_rpm, 0, 100000);
-      for (int i = 0; i < m->n_torque; i++)
-        for (int j = 0; j < m->n_rpm; j++)
-          if (!(m->eff[i][j] >= 0.01 && m->eff[i][j] <= 1)) bad[EV_CHECK_MAP_VALUE] = 1;
-    }
-  }
+  else
+    check_map(&v->map, &bad[EV_CHECK_MAP_SIZE]);
   for (int i = 0; i < 5; i++)
     bad[EV_CHECK_K0 + i] = !in_range((ev_check)(EV_CHECK_K0 + i), v->k[i]);
   if (!(bad[EV_CHECK_K0] | bad[EV_CHECK_K1] | bad[EV_CHECK_K2] | bad[EV_CHECK_K3] |
@@ -135,6 +138,18 @@ static void check_flags(const ev_vehicle *v, unsigned char bad[EV_CHECK_COUNT])
   }
   bad[EV_CHECK_AIR_DENSITY] = !in_range(EV_CHECK_AIR_DENSITY, v->air_density_kg_m3);
   bad[EV_CHECK_GRAVITY] = !in_range(EV_CHECK_GRAVITY, v->gravity_m_s2);
+  /* the extensions: 0 (unset) is in every range but the scale's */
+  if (v->has_map_regen) check_map(&v->map_regen, &bad[EV_CHECK_MAP_REGEN_SIZE]);
+  bad[EV_CHECK_EFF_SCALE] = !(v->efficiency_scale == 0 ||
+                              (v->efficiency_scale >= 0.5 && v->efficiency_scale <= 1.5));
+  /* in EV_CHECK_LIST order, ACC_TEMP .. GRADE_OFFSET */
+  const double ext[] = { v->acc_temp_coeff_w_per_k, v->acc_warmup_w_per_k, v->acc_set_point_c,
+                         v->acc_warmup_s, v->regen_cutoff_kmh, v->regen_ramp_kmh,
+                         v->regen_power_cap_w, v->drive_cold_n_per_k, v->drive_warm_c,
+                         v->drive_warmup_s, v->tyre_cold_per_k, v->tyre_warm_c, v->tyre_warmup_m,
+                         v->r_temp_b_k, v->r_ref_c, v->grade_offset_pct };
+  for (int c = EV_CHECK_ACC_TEMP; c <= EV_CHECK_GRADE_OFFSET; c++)
+    bad[c] = !in_range((ev_check)c, ext[c - EV_CHECK_ACC_TEMP]);
 }
 
 int ev_vehicle_check_all(const ev_vehicle *veh, ev_check *out, int max)
@@ -196,10 +211,18 @@ void ev_wheel_gear(const ev_vehicle *veh, double v_ms, double a_ms2,
 double ev_motor_efficiency(const ev_vehicle *veh, double torque_nm, double rpm)
 {
   int j;
-  double w;
-  if (!veh->has_map) return veh->efficiency;
-  ev_map_rpm(&veh->map, rpm, &j, &w);
-  return ev_map_eff(&veh->map, torque_nm, j, w, 0);
+  double w, eta = veh->efficiency, es = veh->efficiency_scale;
+  const ev_eff_map *m = torque_nm < 0 && veh->has_map_regen ? &veh->map_regen
+                        : veh->has_map ? &veh->map : 0;
+  if (m) {
+    ev_map_rpm(m, rpm, &j, &w);
+    eta = ev_map_eff(m, torque_nm, j, w, 0);
+  }
+  if (es > 0 && es != 1) {
+    eta *= es;
+    if (eta > 1) eta = 1;
+  }
+  return eta;
 }
 
 double ev_regen_beta(ev_regen regen, double beta)

@@ -40,7 +40,22 @@
  *   - 2..EV_MAP_MAX rows and 2..EV_MAP_MAX rpm columns; every row has the
  *     same number of cells as the header.
  *   The map is looked up at (|tau_req|, |rpm|), bilinear, clamped at the
- *   edges: motoring and generating share it (the paper gives one map).
+ *   edges.  Motoring and generating share it (the paper gives one map),
+ *   unless the vehicle has a generating-side map too (`efficiency_map_regen
+ *   = F.csv`, the same format): then braking samples (tau_req < 0) use
+ *   that one.  A motor's losses make the two sides differ: with losses L
+ *   at |T| w, eta = T w / (T w + L) motoring and (|T| w - L) / (|T| w)
+ *   generating, so one map overstates the recovered power by L x / (1 + x),
+ *   x = L / |T| w (`evsim fit-motor --regen-map` writes both).
+ *
+ * Extensions: the vehicle-file forms of `evsim gap`'s effects (accessory
+ * heating, a regeneration cut-off and cap, warm-up losses of the
+ * drivetrain and tyres, battery resistance over temperature, a grade
+ * offset of the logs' elevation source), optional fields that are 0 for
+ * the paper's model; the trip kernel (ev_trip.h) applies them, through
+ * ev_ext_neutral.  ev_step applies those that need no per-sample
+ * temperature or time (the cut-off, the cap, the efficiency scale, the
+ * generating map, the grade offset).
  */
 #ifndef EV_H
 #define EV_H
@@ -128,6 +143,37 @@ typedef struct {
   /* [environment] */
   double air_density_kg_m3;       /* rho                                    */
   double gravity_m_s2;            /* g                                      */
+  /* ---- extensions: optional, 0 is the paper's model (ev_trip.h) ------- */
+  /* [motor] */
+  int has_map_regen;              /* 1: braking uses map_regen             */
+  ev_eff_map map_regen;           /* efficiency_map_regen: generating side */
+  double efficiency_scale;        /* x eta_m (capped at 1); 0 means 1       */
+  /* [accessory]: cabin heating, P = k (T_set - T_amb)+ (steady) + k_w
+   * (T_set - T_amb)+ exp(-t / tau) (warm-up from the trip's start) */
+  double acc_temp_coeff_w_per_k;  /* k, W/K                                 */
+  double acc_warmup_w_per_k;      /* k_w, W/K                               */
+  double acc_set_point_c;         /* T_set, degC                            */
+  double acc_warmup_s;            /* tau, s (0: no warm-up term)            */
+  /* [regen] */
+  double regen_cutoff_kmh;        /* no regeneration at or below this speed */
+  double regen_ramp_kmh;          /* ... full from cut-off + ramp           */
+  double regen_power_cap_w;       /* largest regenerative electrical power (0: none) */
+  /* [drivetrain]: reducer and bearing drag falling as the oil warms, a
+   * force at the wheel dF = k_d (T_warm - T_amb)+ exp(-t / tau_d) */
+  double drive_cold_n_per_k;      /* k_d, N/K                               */
+  double drive_warm_c;            /* T_warm, degC                           */
+  double drive_warmup_s;          /* tau_d, s (0: no term)                  */
+  /* [vehicle] tyres warming over distance: mu_rr x (1 + k_t (T_warm -
+   * T_amb)+ exp(-s / s_t)) */
+  double tyre_cold_per_k;         /* k_t, 1/K                               */
+  double tyre_warm_c;             /* T_warm, degC                           */
+  double tyre_warmup_m;           /* s_t, m (0: no term)                    */
+  /* [battery] resistance over the pack temperature T (Arrhenius):
+   * R(T) = R exp(B (1/T - 1/T_ref)), T from the log's battery_c */
+  double r_temp_b_k;              /* B = E_a / R_gas, K (0: none)           */
+  double r_ref_c;                 /* T_ref, degC: where R was fitted        */
+  /* [log] the logs' elevation source */
+  double grade_offset_pct;        /* added to every sample's grade, %       */
 } ev_vehicle;
 
 /* Validation results, in the order they are checked.  Two kinds:
@@ -176,7 +222,32 @@ typedef struct {
   R(R_DISCHARGE, "battery", "r_discharge_ohm", 1e-5, 10, " ohm")              \
   R(R_CHARGE, "battery", "r_charge_ohm", 1e-5, 10, " ohm")                    \
   R(AIR_DENSITY, "environment", "air_density_kg_m3", 0, 5, " kg/m^3")         \
-  R(GRAVITY, "environment", "gravity_m_s2", 1, 30, " m/s^2")
+  R(GRAVITY, "environment", "gravity_m_s2", 1, 30, " m/s^2")                  \
+  S(MAP_REGEN_SIZE, "motor", "efficiency_map_regen",                          \
+    "must have 2 to 32 torque rows and 2 to 32 rpm columns")                  \
+  S(MAP_REGEN_TORQUE, "motor", "efficiency_map_regen",                        \
+    "torques (first column) must be strictly ascending, from 0 to 100000 N m") \
+  S(MAP_REGEN_RPM, "motor", "efficiency_map_regen",                           \
+    "rpm values (header row) must be strictly ascending, from 0 to 100000")   \
+  S(MAP_REGEN_VALUE, "motor", "efficiency_map_regen",                         \
+    "efficiencies must be between 0.01 and 1")                                \
+  S(EFF_SCALE, "motor", "efficiency_scale", "must be between 0.5 and 1.5")    \
+  R(ACC_TEMP, "accessory", "temp_coeff_w_per_k", -500, 2000, " W/K")          \
+  R(ACC_WARMUP, "accessory", "warmup_w_per_k", -500, 5000, " W/K")            \
+  R(ACC_SET, "accessory", "set_point_c", -20, 40, " degC")                    \
+  R(ACC_WARMUP_S, "accessory", "warmup_s", 0, 36000, " s")                    \
+  R(REGEN_CUT, "regen", "cutoff_speed_kmh", 0, 60, " km/h")                   \
+  R(REGEN_RAMP, "regen", "cutoff_ramp_kmh", 0, 60, " km/h")                   \
+  R(REGEN_CAP, "regen", "power_cap_w", 0, 10000000, " W")                     \
+  R(DRIVE_COLD, "drivetrain", "cold_force_n_per_k", -50, 500, " N/K")         \
+  R(DRIVE_WARM, "drivetrain", "warm_c", -20, 60, " degC")                     \
+  R(DRIVE_WARMUP, "drivetrain", "warmup_s", 0, 36000, " s")                   \
+  R(TYRE_COLD, "vehicle", "tyre_cold_coeff_per_k", -0.01, 0.1, " /K")         \
+  R(TYRE_WARM, "vehicle", "tyre_warm_c", -20, 60, " degC")                    \
+  R(TYRE_WARMUP, "vehicle", "tyre_warmup_m", 0, 1000000, " m")                \
+  R(R_TEMP_B, "battery", "resistance_b_k", -2000, 20000, " K")                \
+  R(R_REF, "battery", "resistance_ref_c", -40, 80, " degC")                   \
+  R(GRADE_OFFSET, "log", "grade_offset_pct", -10, 10, " %")
 
 typedef enum {
 #define EV_R(e, sec, key, lo, hi, unit) EV_CHECK_##e,
@@ -246,7 +317,9 @@ typedef struct {
 } ev_driver_out;
 
 /* Motor efficiency at a torque (N m) and speed (rpm): the constant, or the
- * map at (|torque|, |rpm|), bilinear and clamped to the grid's edges. */
+ * map at (|torque|, |rpm|), bilinear and clamped to the grid's edges (the
+ * generating-side map for a negative torque when the vehicle has one),
+ * times efficiency_scale, capped at 1. */
 double ev_motor_efficiency(const ev_vehicle *veh, double torque_nm, double rpm);
 
 /* The beta of eq 5 a strategy applies: 1 under full (eq 4), 0 under

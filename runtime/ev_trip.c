@@ -18,10 +18,18 @@ void ev_ext_neutral(const ev_vehicle *veh, ev_ext *x)
   *x = z;
   x->rolling_scale = 1;
   x->drag_scale = 1;
-  x->regen_power_cap_w = HUGE_VAL;
-  x->motor_eff_scale = 1;
+  x->grade_offset_pct = veh->grade_offset_pct;
+  x->regen_cutoff_kmh = veh->regen_cutoff_kmh;
+  x->regen_ramp_kmh = veh->regen_ramp_kmh;
+  x->regen_power_cap_w = veh->regen_power_cap_w > 0 ? veh->regen_power_cap_w : HUGE_VAL;
+  x->motor_eff_scale = veh->efficiency_scale > 0 ? veh->efficiency_scale : 1;
+  x->aux_w_per_degc = veh->acc_temp_coeff_w_per_k;
+  x->aux_warmup_w_per_degc = veh->acc_warmup_w_per_k;
   x->battery_r_scale = 1;
   x->capacity_ah = veh->capacity_ah;
+  x->drive_cold_n_per_k = veh->drive_cold_n_per_k;
+  x->tyre_cold_per_k = veh->tyre_cold_per_k;
+  x->battery_r_b_k = veh->r_temp_b_k;
 }
 
 /* ------------------------------------------------------------ tables */
@@ -48,6 +56,9 @@ void ev_tables_init(ev_tables *tb, const ev_vehicle *veh)
   /* tq_cell[b] is the cell of the bucket's lower edge: never past the
    * right cell for any torque in the bucket, so a short forward search
    * from it ends where a search from 0 does. */
+  tb->regen_same_rpm = veh->has_map && veh->has_map_regen && veh->map.n_rpm == veh->map_regen.n_rpm;
+  for (int j = 0; tb->regen_same_rpm && j < veh->map.n_rpm; j++)
+    tb->regen_same_rpm = veh->map.rpm[j] == veh->map_regen.rpm[j];
   tb->tq_bucket = 0;
   for (int b = 0; b <= EV_TQ_RES; b++) tb->tq_cell[b] = 0;
   if (veh->has_map) {
@@ -77,10 +88,17 @@ double ev_tables_ocv(const ev_tables *tb, const ev_vehicle *veh, double soc)
 
 /* The motor efficiency at a torque in the sample's rpm cell: the map's
  * bilinear value, its torque row found from the bucket table when there
- * is one (the same cells and arithmetic, so the same bits). */
+ * is one (the same cells and arithmetic, so the same bits).  Braking with
+ * a generating-side map: that map, its rpm cell found from omega unless
+ * its grid is the traction map's (and so the sample's). */
 static inline double eff_at(const ev_tables *tb, const ev_vehicle *veh, double torque, int j,
-                            double w)
+                            double w, double omega)
 {
+  if (torque < 0 && veh->has_map_regen) {
+    const ev_eff_map *mr = &veh->map_regen;
+    if (!(tb && tb->regen_same_rpm)) ev_map_rpm(mr, omega * EV_RPM_PER_RAD_S, &j, &w);
+    return ev_map_eff(mr, torque, j, w, 0);
+  }
   if (!veh->has_map) return veh->efficiency;
   const ev_eff_map *mp = &veh->map;
   int from = 0;
@@ -114,13 +132,24 @@ void ev_trip_sample(const ev_vehicle *veh, ev_trip *k, size_t i, double v_ms, do
   if (veh->has_map) ev_map_rpm(&veh->map, k->omega[i] * EV_RPM_PER_RAD_S, &k->rj[i], &k->rw[i]);
 }
 
-void ev_trip_cabin(ev_trip *k, const double *amb_c, const double *time_s)
+/* (t_set - t)+ exp(-x / x0), 0 when x0 <= 0 */
+static double decay(double t_set, double t, double x, double x0)
 {
-  for (size_t i = 0; i < k->n; i++) {
-    double d = EV_CABIN_SET_POINT_C - amb_c[i];
+  double d = t_set - t;
+  return d > 0 && x0 > 0 ? d * exp(-x / x0) : 0;
+}
+
+void ev_trip_warmup(const ev_vehicle *veh, ev_trip *k, size_t i, double t_s, double s_m,
+                    double amb_c, double bat_c)
+{
+  if (k->cold) {
+    double d = veh->acc_set_point_c - amb_c;
     k->cold[i] = d > 0 ? d : 0;
-    k->warm[i] = k->cold[i] * exp(-(time_s[i] - time_s[0]) / EV_CABIN_WARMUP_S);
   }
+  if (k->warm) k->warm[i] = decay(veh->acc_set_point_c, amb_c, t_s, veh->acc_warmup_s);
+  if (k->dw) k->dw[i] = decay(veh->drive_warm_c, amb_c, t_s, veh->drive_warmup_s);
+  if (k->tw) k->tw[i] = decay(veh->tyre_warm_c, amb_c, s_m, veh->tyre_warmup_m);
+  if (k->bt) k->bt[i] = 1 / (bat_c + 273.15) - 1 / (veh->r_ref_c + 273.15);
 }
 
 /* ------------------------------------------------------------ drive */
@@ -128,7 +157,7 @@ void ev_trip_cabin(ev_trip *k, const double *amb_c, const double *time_s)
 typedef struct {
   const ev_vehicle *veh;
   const ev_tables *tb;
-  double mass, mtot, mu_m, cda, rg, eta_t, tmax, tmin, cut, ramp, cap, es, cd, sd;
+  double mass, mtot, mu_m, cda, rg, eta_t, tmax, tmin, cut, ramp, cap, es, cd, sd, kd, kt;
   int has_cut, has_grade;
 } drive_c;
 
@@ -149,6 +178,8 @@ static void drive_init(drive_c *c, const ev_vehicle *veh, const ev_tables *tb, c
   c->has_cut = c->cut > 0 || c->ramp > 0;
   c->cap = x->regen_power_cap_w;
   c->es = x->motor_eff_scale;
+  c->kd = x->drive_cold_n_per_k;
+  c->kt = x->tyre_cold_per_k;
   /* the grade offset's angle is added to every sample's inclination, as
    * a rotation of the precomputed g cos / g sin */
   c->has_grade = x->grade_offset_pct != 0;
@@ -185,7 +216,11 @@ static inline double force_one(const drive_c *c, const ev_trip *k, size_t i)
     gc = c2;
   }
   double mu_m = k->rr ? c->mu_m * k->rr[i] : c->mu_m;
-  return ev_eq1(mu_m, c->cda, c->mass, c->mtot, gc, gs, k->ad[i], k->a[i]);
+  if (k->tw && c->kt != 0) mu_m *= 1 + c->kt * k->tw[i];   /* cold tyres */
+  double f = ev_eq1(mu_m, c->cda, c->mass, c->mtot, gc, gs, k->ad[i], k->a[i]);
+  /* a cold drivetrain's drag: a force at the wheel against the motion */
+  if (k->dw && c->kd != 0 && k->v[i] > 0) f += c->kd * k->dw[i];
+  return f;
 }
 
 /* eq 1-7 for sample i */
@@ -196,7 +231,7 @@ static inline void drive_one(const drive_c *c, const ev_trip *k, size_t i, drive
   double b = k->beta[i];
   if (c->has_cut && s->tg < 0) b *= cutoff_factor(k->v[i], c->cut, c->ramp);
   s->req = ev_eq45(s->tg, b, c->tmax, c->tmin, &s->limited);
-  double eta = eff_at(c->tb, c->veh, s->req, k->rj[i], k->rw[i]);
+  double eta = eff_at(c->tb, c->veh, s->req, k->rj[i], k->rw[i], k->omega[i]);
   if (c->es != 1) {
     eta *= c->es;
     if (eta > 1) eta = 1;
@@ -237,7 +272,7 @@ void ev_trip_drive(const ev_vehicle *veh, const ev_tables *tb, const ev_ext *x,
 typedef struct {
   const ev_vehicle *veh;
   const ev_tables *tb;
-  double extra, slope, warm, rs, cap_ah, eta_b;
+  double extra, slope, warm, rs, cap_ah, eta_b, rb;
 } battery_c;
 
 static void battery_init(battery_c *c, const ev_vehicle *veh, const ev_tables *tb,
@@ -249,6 +284,7 @@ static void battery_init(battery_c *c, const ev_vehicle *veh, const ev_tables *t
   c->slope = x->aux_w_per_degc;
   c->warm = x->aux_warmup_w_per_degc;
   c->rs = x->battery_r_scale;
+  c->rb = x->battery_r_b_k;
   c->cap_ah = x->capacity_ah;
   c->eta_b = veh->charge_efficiency;
 }
@@ -262,9 +298,16 @@ static inline double acc_power(const battery_c *c, const ev_trip *k, size_t i)
 }
 
 typedef struct {
-  double p, acc, e, r, i, vt, keep, soc_next;
+  double p, acc, e, r, rf, i, vt, keep, soc_next;
   int clamped, full;
 } battery_s;
+
+/* The resistance factor of sample i: the scale, and the pack temperature
+ * (Arrhenius) where the trip has it. */
+static inline double r_factor(const battery_c *c, const ev_trip *k, size_t i)
+{
+  return k->bt && c->rb != 0 ? c->rs * exp(c->rb * k->bt[i]) : c->rs;
+}
 
 /* eq 8-12 for sample i at soc */
 static inline void battery_one(const battery_c *c, const ev_trip *k, size_t i, double pm,
@@ -273,7 +316,8 @@ static inline void battery_one(const battery_c *c, const ev_trip *k, size_t i, d
   double p = pm + (s->acc = acc_power(c, k, i));
   ev_battery_out bo;
   s->e = ocv_at(c->tb, c->veh, soc);
-  s->r = ev_resistance(c->veh, soc, p < 0) * c->rs;
+  s->rf = r_factor(c, k, i);
+  s->r = ev_resistance(c->veh, soc, p < 0) * s->rf;
   ev_battery_current(s->e, s->r, p, &bo);   /* eq 8-11 */
   s->clamped = bo.clamped;
   s->full = 0;
@@ -309,7 +353,7 @@ void ev_trip_battery(const ev_vehicle *veh, const ev_tables *tb, const ev_ext *x
       /* the voltage of the simulated current at the reference SOC */
       double sr = k->soc_ref ? k->soc_ref[i] : soc;
       o->vr[i] = sr == sr && sr != soc
-                     ? ocv_at(tb, veh, sr) - ev_resistance(veh, sr, s.p < 0) * c.rs * s.i
+                     ? ocv_at(tb, veh, sr) - ev_resistance(veh, sr, s.p < 0) * s.rf * s.i
                      : s.vt;
     }
     if (o->p) o->p[i] = s.p;
@@ -409,7 +453,7 @@ unsigned ev_step(const ev_vehicle *veh, ev_regen regen, const ev_input *in,
   double k_dt, k_v, k_a, k_gc, k_gs, k_ad, k_om, k_rw, k_beta, k_aux;
   int k_rj;
   ev_trip k = { 1, &k_dt, &k_v, &k_a, &k_gc, &k_gs, &k_ad, &k_om, &k_rj, &k_rw, &k_beta,
-                &k_aux, 0, 0, 0, 0, st->soc };
+                &k_aux, 0, 0, 0, 0, st->soc, 0, 0, 0 };
   ev_trip_sample(veh, &k, 0, v, a, grade, dt, beta, aux, veh->air_density_kg_m3);
   ev_ext x;
   ev_ext_neutral(veh, &x);

@@ -12,12 +12,15 @@
  *   battery  ev_trip_battery  eq 8-12  P_m + accessories -> I, V_t, SOC
  *   books    ev_trip_books    eq 15-20 the energies of a simulated trip
  *
- * The model's extensions (ev_ext) are physical parameters, each neutral
- * by default, that `evsim gap` fits and a vehicle file can set: extra
- * mass, road-load scales, a grade offset, a regeneration cut-off and
- * power cap, a motor-efficiency scale, accessory loads (constant, per
+ * The model's extensions (ev_ext) are physical parameters that `evsim
+ * gap` fits and a vehicle file sets (the extension fields of ev_vehicle):
+ * extra mass, road-load scales, a grade offset, a regeneration cut-off
+ * and power cap, a motor-efficiency scale, accessory loads (constant, per
  * degree of cold, and a cabin warm-up), a battery-resistance scale and
- * the capacity.  At neutral they leave the paper's model as it is.
+ * its temperature dependence, the capacity, and the warm-up losses of
+ * the drivetrain (over time) and the tyres (over distance).
+ * ev_ext_neutral gives the vehicle as its file describes it; with a
+ * vehicle whose extension fields are 0, the paper's model.
  *
  * beta: the regeneration factor of eq 5 per sample, in [0, 1]; the
  * strategy is in it (full: 1, none: 0, fuzzy: the FIS's value), so the
@@ -40,28 +43,45 @@
 
 /* ------------------------------------------------------------ extensions */
 
+/* Each with its value in ev_ext_neutral: the vehicle's field, or neutral. */
 typedef struct {
   double extra_mass_kg;         /* added to m_v of eq 1 (not to m_I)         0 */
   double rolling_scale;         /* x mu_rr                                    1 */
   double drag_scale;            /* x C_d A                                    1 */
-  double grade_offset_pct;      /* added to every sample's grade              0 */
-  double regen_cutoff_kmh;      /* no regeneration at or below this speed,    0 */
-  double regen_ramp_kmh;        /* ... full above it plus this ramp           0 */
-  double regen_power_cap_w;     /* largest regenerative electrical power    inf */
-  double motor_eff_scale;       /* x eta_m, capped at 1                       1 */
+  double grade_offset_pct;      /* added to every sample's grade  grade_offset_pct */
+  double regen_cutoff_kmh;      /* no regeneration at or below this speed,
+                                                               regen_cutoff_kmh */
+  double regen_ramp_kmh;        /* ... full above it plus this ramp  regen_ramp_kmh */
+  double regen_power_cap_w;     /* largest regenerative electrical power
+                                                 regen_power_cap_w (0: inf) */
+  double motor_eff_scale;       /* x eta_m, capped at 1  efficiency_scale (0: 1) */
   double aux_extra_w;           /* constant accessory load                    0 */
-  double aux_w_per_degc;        /* per degC of ambient below the set point    0 */
-  double aux_warmup_w_per_degc; /* the same, decaying from the trip's start   0 */
+  double aux_w_per_degc;        /* per K of ambient below the set point
+                                                         acc_temp_coeff_w_per_k */
+  double aux_warmup_w_per_degc; /* the same, decaying from the trip's start
+                                                             acc_warmup_w_per_k */
   double battery_r_scale;       /* x R+ and R-                                1 */
-  double capacity_ah;           /* C of eq 12                      the vehicle's */
+  double capacity_ah;           /* C of eq 12                       capacity_ah */
+  double drive_cold_n_per_k;    /* wheel force per K below the drivetrain's
+                                   warm temperature, decaying from the start
+                                                             drive_cold_n_per_k */
+  double tyre_cold_per_k;       /* mu_rr excess per K below the tyres' warm
+                                   temperature, decaying over distance
+                                                                tyre_cold_per_k */
+  double battery_r_b_k;         /* Arrhenius B of R over battery_c  r_temp_b_k */
 } ev_ext;
 
-/* The cabin model behind aux_w_per_degc and aux_warmup_w_per_degc: the
- * set point and the warm-up's time constant (ev_trip_cabin). */
+/* Defaults of the set points and time constants behind the temperature
+ * extensions, for a vehicle file that does not give them. */
 #define EV_CABIN_SET_POINT_C 18.0
 #define EV_CABIN_WARMUP_S    300.0
+#define EV_DRIVE_WARM_C      20.0
+#define EV_DRIVE_WARMUP_S    600.0
+#define EV_TYRE_WARM_C       20.0
+#define EV_TYRE_WARMUP_M     10000.0
+#define EV_R_REF_C           25.0
 
-/* Every extension at neutral: the vehicle as it is. */
+/* Every extension as the vehicle has it: the vehicle as it is. */
 void ev_ext_neutral(const ev_vehicle *veh, ev_ext *x);
 
 /* ------------------------------------------------------------ tables */
@@ -72,6 +92,7 @@ typedef struct {
   double ocv_e[EV_OCV_N + 1], ocv_d[EV_OCV_N + 1];   /* E_oc and h dE/dsoc */
   double tq_bucket;                                  /* torque per bucket   */
   int tq_cell[EV_TQ_RES + 1];                        /* map row of a bucket */
+  int regen_same_rpm;   /* the generating map's rpm grid is the traction map's */
 } ev_tables;
 
 void ev_tables_init(ev_tables *tb, const ev_vehicle *veh);
@@ -97,10 +118,14 @@ typedef struct {
   double *beta;    /* regeneration factor in [0, 1]                         */
   double *aux;     /* accessory power, W (>= 0)                             */
   double *rr;      /* rolling resistance factor (weather), or NULL (1)      */
-  double *cold;    /* degC of ambient below the cabin set point, or NULL    */
-  double *warm;    /* cold x exp(-(t - t0) / EV_CABIN_WARMUP_S), or NULL    */
+  double *cold;    /* K of ambient below the cabin set point, or NULL       */
+  double *warm;    /* cold x exp(-t / acc_warmup_s), or NULL                */
   const double *soc_ref; /* a reference SOC per sample (NaN: none), or NULL */
   double soc0;     /* SOC at the first sample, fraction                     */
+  /* the warm-up factors of ev_trip_warmup, each or NULL (no such term):   */
+  double *dw;      /* (drive_warm_c - T_amb)+ exp(-t / drive_warmup_s), K   */
+  double *tw;      /* (tyre_warm_c - T_amb)+ exp(-s / tyre_warmup_m), K     */
+  double *bt;      /* 1 / T_bat - 1 / T_ref, 1/K (kelvin)                   */
 } ev_trip;
 
 /* Fills sample i of k from its physical values: speed v (m/s), a, grade
@@ -110,9 +135,14 @@ typedef struct {
 void ev_trip_sample(const ev_vehicle *veh, ev_trip *k, size_t i, double v_ms, double a_ms2,
                     double grade_pct, double dt_s, double beta, double aux_w, double rho);
 
-/* k->cold and k->warm from ambient temperatures amb (degC, finite) and
- * time stamps (s): the cabin model of the aux extensions. */
-void ev_trip_cabin(ev_trip *k, const double *amb_c, const double *time_s);
+/* Sample i's temperature factors (those of cold, warm, dw, tw, bt that
+ * are not NULL) from the time t_s (s) and distance s_m (m) since the
+ * trip's start, the ambient and the battery temperatures (degC, finite
+ * where their arrays are used), with the vehicle's set points and time
+ * constants: the cabin, drivetrain, tyre and battery models of the
+ * extensions.  A time or distance constant of 0 makes that factor 0. */
+void ev_trip_warmup(const ev_vehicle *veh, ev_trip *k, size_t i, double t_s, double s_m,
+                    double amb_c, double bat_c);
 
 /* ------------------------------------------------------------ stages */
 
