@@ -45,6 +45,14 @@ const gap_effect_info gap_effects[GAP_EFFECT_COUNT] = {
     "battery capacity" },
   [GAP_E_MOTOR_EFF] = { "motor_efficiency", GAP_STAGE_DRIVE, 1, { "scale", 0 },
     "motor efficiency scale (capped at 1)" },
+  [GAP_E_DRIVE_WARMUP] = { "drivetrain_warmup", GAP_STAGE_DRIVE, 1, { "n_per_k", 0 },
+    "drivetrain drag at the wheel per K of ambient below its warm temperature, decaying "
+    "from the log's start (time constant: the vehicle's [drivetrain] warmup_s)" },
+  [GAP_E_TYRE_WARMUP] = { "tyre_warmup", GAP_STAGE_DRIVE, 1, { "per_k", 0 },
+    "rolling resistance excess per K of ambient below the tyres' warm temperature, "
+    "decaying over the distance driven (the vehicle's tyre_warmup_m)" },
+  [GAP_E_R_TEMP] = { "resistance_temperature", GAP_STAGE_AUX, 1, { "b_k", 0 },
+    "battery resistance over the logged battery temperature, R exp(B (1/T - 1/T_ref))" },
 };
 
 int gap_effect_lookup(const char *name)
@@ -71,33 +79,46 @@ void gap_effect_names(FILE *fp, const char *indent)
 
 void gap_aug_neutral(const ev_vehicle *v, gap_aug *a)
 {
+  ev_ext x;
+  ev_ext_neutral(v, &x);
   memset(a, 0, sizeof *a);
-  a->p[GAP_E_REGEN_CAP][0] = INF_D;
+  a->p[GAP_E_AUX_TEMP][0] = x.aux_w_per_degc;
+  a->p[GAP_E_AUX_TEMP][1] = x.aux_warmup_w_per_degc;
+  a->p[GAP_E_REGEN_CUTOFF][0] = x.regen_cutoff_kmh;
+  a->p[GAP_E_REGEN_CUTOFF][1] = x.regen_ramp_kmh;
+  a->p[GAP_E_REGEN_CAP][0] = x.regen_power_cap_w;
   a->p[GAP_E_ROLLING][0] = 1;
   a->p[GAP_E_DRAG][0] = 1;
+  a->p[GAP_E_GRADE][0] = x.grade_offset_pct;
   a->p[GAP_E_BATTERY_R][0] = 1;
-  a->p[GAP_E_CAPACITY][0] = v->capacity_ah;
+  a->p[GAP_E_CAPACITY][0] = x.capacity_ah;
   a->p[GAP_E_MOTOR_EFF][0] = 1;
+  a->p[GAP_E_DRIVE_WARMUP][0] = x.drive_cold_n_per_k;
+  a->p[GAP_E_TYRE_WARMUP][0] = x.tyre_cold_per_k;
+  a->p[GAP_E_R_TEMP][0] = x.battery_r_b_k;
 }
 
-/* The effects' values as the kernel's extensions (time_lag is not one:
- * it shifts the logged channels, gap_data.c). */
+/* The effects' values as the kernel's extensions, over the vehicle's own
+ * (time_lag is not one: it shifts the logged channels, gap_data.c). */
 void gap_aug_ext(const ev_vehicle *v, const gap_aug *a, ev_ext *x)
 {
   ev_ext_neutral(v, x);
-  x->aux_extra_w = a->p[GAP_E_AUX_LOAD][0];
+  x->aux_extra_w += a->p[GAP_E_AUX_LOAD][0];
   x->aux_w_per_degc = a->p[GAP_E_AUX_TEMP][0];
   x->aux_warmup_w_per_degc = a->p[GAP_E_AUX_TEMP][1];
   x->regen_cutoff_kmh = a->p[GAP_E_REGEN_CUTOFF][0];
   x->regen_ramp_kmh = a->p[GAP_E_REGEN_CUTOFF][1];
   x->regen_power_cap_w = a->p[GAP_E_REGEN_CAP][0];
-  x->extra_mass_kg = a->p[GAP_E_MASS][0];
-  x->rolling_scale = a->p[GAP_E_ROLLING][0];
-  x->drag_scale = a->p[GAP_E_DRAG][0];
+  x->extra_mass_kg += a->p[GAP_E_MASS][0];
+  x->rolling_scale *= a->p[GAP_E_ROLLING][0];
+  x->drag_scale *= a->p[GAP_E_DRAG][0];
   x->grade_offset_pct = a->p[GAP_E_GRADE][0];
-  x->battery_r_scale = a->p[GAP_E_BATTERY_R][0];
+  x->battery_r_scale *= a->p[GAP_E_BATTERY_R][0];
   x->capacity_ah = a->p[GAP_E_CAPACITY][0];
-  x->motor_eff_scale = a->p[GAP_E_MOTOR_EFF][0];
+  x->motor_eff_scale *= a->p[GAP_E_MOTOR_EFF][0];
+  x->drive_cold_n_per_k = a->p[GAP_E_DRIVE_WARMUP][0];
+  x->tyre_cold_per_k = a->p[GAP_E_TYRE_WARMUP][0];
+  x->battery_r_b_k = a->p[GAP_E_R_TEMP][0];
 }
 
 /* ------------------------------------------------------------ the kernel */
@@ -178,6 +199,9 @@ bool gap_aug_parse(const ev_vehicle *v, const char *spec, gap_aug *a, const char
     case GAP_E_GRADE: if (fabs(x) > 30) bad = "the offset must be within +-30 %"; break;
     case GAP_E_TIME_LAG: if (fabs(x) > 30) bad = "the lag must be within +-30 s"; break;
     case GAP_E_MASS: if (x + v->mass_kg <= 0) bad = "the total mass must stay positive"; break;
+    case GAP_E_DRIVE_WARMUP: if (x < -50 || x > 500) bad = "must be within -50..500 N/K"; break;
+    case GAP_E_TYRE_WARMUP: if (x < -0.01 || x > 0.1) bad = "must be within -0.01..0.1 /K"; break;
+    case GAP_E_R_TEMP: if (x < -2000 || x > 20000) bad = "must be within -2000..20000 K"; break;
     default: break;
     }
     if (bad) {

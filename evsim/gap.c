@@ -138,7 +138,7 @@ static int gap_analyse(gap_ctx *g, const gap_options *o)
     g->use[GAP_CT] |= tr->tm != NULL;
     g->has_soc |= tr->sm != NULL;
     if (tr->s.amb)
-      for (size_t i = 0; i < tr->n; i++) g->amb_below_set += tr->s.amb[i] < EV_CABIN_SET_POINT_C;
+      for (size_t i = 0; i < tr->n; i++) g->amb_below_set += tr->s.amb[i] < g->m->veh.v.acc_set_point_c;
   }
   gap_cache_drive(g);
   for (size_t t = 0; t < g->ntr; t++) {

@@ -80,7 +80,10 @@ void gap_sort(int *idx, int n, int (*cmp)(int a, int b, const void *ctx), const 
   X(TIME_LAG, "time_lag", GAP_STAGE_LAG)             \
   X(BATTERY_R, "battery_resistance", GAP_STAGE_AUX)  \
   X(CAPACITY, "capacity", GAP_STAGE_AUX)             \
-  X(MOTOR_EFF, "motor_efficiency", GAP_STAGE_DRIVE)
+  X(MOTOR_EFF, "motor_efficiency", GAP_STAGE_DRIVE)  \
+  X(DRIVE_WARMUP, "drivetrain_warmup", GAP_STAGE_DRIVE) \
+  X(TYRE_WARMUP, "tyre_warmup", GAP_STAGE_DRIVE)     \
+  X(R_TEMP, "resistance_temperature", GAP_STAGE_AUX)
 
 typedef enum { GAP_STAGE_DRIVE, GAP_STAGE_AUX, GAP_STAGE_LAG } gap_stage;
 typedef enum {
@@ -103,8 +106,13 @@ int gap_effect_lookup(const char *name);   /* -1 when unknown */
 /* "aux_load aux_temperature ..." for --help */
 void gap_effect_names(FILE *fp, const char *indent);
 
-/* Parameter values of every effect (neutral = the model as configured):
- * the optimisers' view, one vector per effect. */
+/* Parameter values of every effect (neutral = the model as configured,
+ * its vehicle file's extensions included): the optimisers' view, one
+ * vector per effect.  An effect's value is absolute where the vehicle has
+ * the same quantity (aux_temperature's coefficients, the cut-off, the
+ * cap, the grade offset, the capacity, the warm-up coefficients, B), a
+ * scale of it (rolling, drag, battery_resistance, motor_efficiency) or an
+ * addition (aux_load, mass). */
 typedef struct { double p[GAP_EFFECT_COUNT][GAP_PMAX]; } gap_aug;
 void gap_aug_neutral(const ev_vehicle *v, gap_aug *a);
 /* The kernel's extensions that the effects' values mean. */

@@ -7,17 +7,25 @@
 #include <string.h>
 
 /* The params object of an effect; sd = true writes params_sd, where the
- * fixed set point and warm-up time constant of aux_temperature have no
- * uncertainty (0). */
+ * fixed set points and time constants of the temperature effects (the
+ * vehicle's) have no uncertainty (0). */
 static void json_params(json_writer *w, const char *key, const gap_result *r, const double *v,
-                        bool sd)
+                        bool sd, const ev_vehicle *veh)
 {
   const gap_effect_info *ei = &gap_effects[r->effect];
   json_object(w, key, JSON_INLINE);
   for (int j = 0; j < ei->nparam; j++) json_number(w, ei->pname[j], v[j]);
   if (r->effect == GAP_E_AUX_TEMP) {
-    json_number(w, "set_point_c", sd ? 0 : EV_CABIN_SET_POINT_C);
-    json_number(w, "warmup_s", sd ? 0 : EV_CABIN_WARMUP_S);
+    json_number(w, "set_point_c", sd ? 0 : veh->acc_set_point_c);
+    json_number(w, "warmup_s", sd ? 0 : veh->acc_warmup_s);
+  } else if (r->effect == GAP_E_DRIVE_WARMUP) {
+    json_number(w, "warm_c", sd ? 0 : veh->drive_warm_c);
+    json_number(w, "warmup_s", sd ? 0 : veh->drive_warmup_s);
+  } else if (r->effect == GAP_E_TYRE_WARMUP) {
+    json_number(w, "warm_c", sd ? 0 : veh->tyre_warm_c);
+    json_number(w, "warmup_m", sd ? 0 : veh->tyre_warmup_m);
+  } else if (r->effect == GAP_E_R_TEMP) {
+    json_number(w, "ref_c", sd ? 0 : veh->r_ref_c);
   }
   json_end(w);
 }
@@ -111,8 +119,8 @@ void gap_write_json(const gap_ctx *g, FILE *fp)
     const gap_result *r = &g->res[g->rank[k]];
     json_object(&w, NULL, JSON_INLINE);
     json_string(&w, "name", gap_effects[r->effect].name);
-    json_params(&w, "params", r, r->par, false);
-    json_params(&w, "params_sd", r, r->sd, true);
+    json_params(&w, "params", r, r->par, false, &g->m->veh.v);
+    json_params(&w, "params_sd", r, r->sd, true, &g->m->veh.v);
     json_number(&w, "energy_kwh", r->energy_kwh);
     json_number(&w, "heldout_rmse_before", r->ho_rmse[0]);
     json_number(&w, "heldout_rmse_after", r->ho_rmse[1]);
@@ -235,6 +243,7 @@ void gap_write_text(const gap_ctx *g, FILE *fp)
               !g->enabled[r->effect] ? "not in --effects"
               : r->effect == GAP_E_AUX_TEMP ? "needs ambient_c below the set point"
               : r->effect == GAP_E_CAPACITY ? "needs soc_pct"
+              : r->effect == GAP_E_R_TEMP ? "needs battery_c"
               : "the logs do not exercise it");
       continue;
     }

@@ -74,6 +74,19 @@ static bool effect_setup(const gap_ctx *g, int e, effect_box *b)
   case GAP_E_MOTOR_EFF:
     *b = (effect_box){ { 0.6 }, { 1.15 }, { 0.97 }, { 0.005 } };
     return true;
+  case GAP_E_DRIVE_WARMUP:
+    *b = (effect_box){ { -20 }, { 200 }, { 10 }, { 0.5 } };
+    return g->amb_below_set > 0;
+  case GAP_E_TYRE_WARMUP:
+    *b = (effect_box){ { -0.01 }, { 0.1 }, { 0.01 }, { 0.0005 } };
+    return g->amb_below_set > 0;
+  case GAP_E_R_TEMP: {
+    /* the logs' battery temperature (battery_c) */
+    *b = (effect_box){ { -2000 }, { 15000 }, { 3000 }, { 50 } };
+    bool any = false;
+    for (size_t t = 0; t < g->ntr; t++) any |= g->tr[t].s.k.bt != NULL;
+    return any;
+  }
   default:
     return false;
   }

@@ -26,7 +26,8 @@ static void usage(FILE *fp)
         "                   [--noise-v SIGMA] [--seed N] [trip options] TRIP.csv -o LOG.csv\n"
         "Simulates the trip with the effects injected and writes a log in the canonical\n"
         "format with measured channels (current_a, voltage_v, soc_pct) for evsim gap to\n"
-        "find: injection and recovery.  Speed, grade, ambient_c and aux_w are copied.\n"
+        "find: injection and recovery.  Speed, grade, ambient_c, battery_c and aux_w are\n"
+        "copied.\n"
         "  --effect LIST      NAME=VALUE[:V2],... or none; two values for aux_temperature\n"
         "                     (w_per_degc[:warmup_w_per_degc]) and regen_cutoff_speed\n"
         "                     (speed_kmh[:ramp_kmh], ramp 5 km/h when absent)\n"
@@ -101,9 +102,19 @@ int cmd_synth(int argc, char **argv)
     diag_error(in_path, 0, "synth needs at least two samples");
     goto out;
   }
-  if ((aug.p[GAP_E_AUX_TEMP][0] != 0 || aug.p[GAP_E_AUX_TEMP][1] != 0) && !t.ch[CH_AMBIENT]) {
-    diag_error(in_path, 0, "aux_temperature needs an 'ambient_c' channel in the trip");
-    goto out;
+  {
+    gap_aug n0;
+    gap_aug_neutral(&m.veh.v, &n0);
+    for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+      bool amb = e == GAP_E_AUX_TEMP || e == GAP_E_DRIVE_WARMUP || e == GAP_E_TYRE_WARMUP;
+      bool bat = e == GAP_E_R_TEMP;
+      if (!(amb || bat) || memcmp(aug.p[e], n0.p[e], sizeof aug.p[e]) == 0) continue;
+      if ((amb && !t.ch[CH_AMBIENT]) || (bat && !t.ch[CH_BATTERY_C])) {
+        diag_error(in_path, 0, "%s needs %s channel in the trip", gap_effects[e].name,
+                   amb ? "an 'ambient_c'" : "a 'battery_c'");
+        goto out;
+      }
+    }
   }
   sim_prepare(&st, &m, &t, ts.soc0_pct, SIM_BETA_POSSIBLE);   /* no reference SOC: the physical voltage */
   size_t n = t.n;
@@ -124,9 +135,9 @@ int cmd_synth(int argc, char **argv)
   outfile of;
   FILE *fp = out_open(&of, out_path);
   if (!fp) { sim_trip_free(&st); goto out; }
-  const double *amb = t.ch[CH_AMBIENT], *aux = t.ch[CH_AUX];
-  fprintf(fp, "time_s,speed_kmh,grade_pct%s%s,current_a,voltage_v,soc_pct\n",
-          amb ? ",ambient_c" : "", aux ? ",aux_w" : "");
+  const double *amb = t.ch[CH_AMBIENT], *aux = t.ch[CH_AUX], *bat = t.ch[CH_BATTERY_C];
+  fprintf(fp, "time_s,speed_kmh,grade_pct%s%s%s,current_a,voltage_v,soc_pct\n",
+          amb ? ",ambient_c" : "", bat ? ",battery_c" : "", aux ? ",aux_w" : "");
   /* the BMS's SOC: eq 12 of the logged (noisy) current, with the injected
    * capacity */
   ev_vehicle bms = m.veh.v;
@@ -134,8 +145,10 @@ int cmd_synth(int argc, char **argv)
   double soc = st.k.soc0;
   for (size_t i = 0; i < n; i++) {
     fprintf(fp, "%.17g,%.17g,%.17g", time[i], t.ch[CH_SPEED][i], t.grade[i]);
-    if (amb) {
-      if (amb[i] == amb[i]) fprintf(fp, ",%.17g", amb[i]);
+    for (int c = 0; c < 2; c++) {
+      const double *x = c == 0 ? amb : bat;
+      if (!x) continue;
+      if (x[i] == x[i]) fprintf(fp, ",%.17g", x[i]);
       else fputs(",", fp);
     }
     if (aux) fprintf(fp, ",%.17g", aux[i]);
