@@ -11,11 +11,11 @@
  * values in the optimisers' form (gap_aug: a vector per effect), and
  * translates that into the kernel's extensions.
  */
+#include "gap.h" /* first: it sets _POSIX_C_SOURCE (open_memstream) */
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-#include "gap.h"
 
 const gap_effect_info gap_effects[GAP_EFFECT_COUNT] = {
   [GAP_E_AUX_LOAD] = { "aux_load", GAP_STAGE_AUX, 1, { "power_w", 0 },
@@ -213,5 +213,202 @@ bool gap_aug_parse(const ev_vehicle *v, const char *spec, gap_aug *a, const char
     if (gap_effects[e].nparam > 1) a->p[e][1] = y;
   }
   free(buf);
+  return ok;
+}
+
+/* ------------------------------------------------------------ the vehicle */
+
+typedef struct {
+  vehicle_edit *ed;
+  int n, max;
+  bool ok;
+} edits;
+
+static void num(char *buf, size_t len, double x) { json_num_fmt(buf, len, x); }
+
+/* Adds section.key = x, commented "gap: what (was: old)" (old: NAN_D for
+ * a key the file may not have). */
+static void put(edits *E, const char *sec, const char *key, double x, const char *what,
+                double old)
+{
+  if (E->n == E->max) {
+    E->ok = false;
+    return;
+  }
+  vehicle_edit *e = &E->ed[E->n++];
+  char o[40];
+  e->section = sec;
+  e->key = key;
+  num(e->value, sizeof e->value, x);
+  num(o, sizeof o, old);
+  snprintf(e->comment, sizeof e->comment, "gap: %s%s%s%s", what, isfinite(old) ? " (was " : "",
+           isfinite(old) ? o : "", isfinite(old) ? ")" : "");
+}
+
+/* "name param = x +- sd" of effect e's parameter j */
+static void fitted(const gap_ctx *g, int e, int j, char *buf, size_t len)
+{
+  double x = e == GAP_E_TIME_LAG ? g->lag_applied : g->base.p[e][j], sd = g->res[e].sd[j];
+  char s[40] = "not identifiable";
+  if (isfinite(sd)) snprintf(s, sizeof s, "%.2g", sd);
+  snprintf(buf, len, "%s %s = %.6g +- %s", gap_effects[e].name, gap_effects[e].pname[j], x, s);
+}
+
+int gap_vehicle_edits(const gap_ctx *g, vehicle_edit *ed, int max)
+{
+  const vehicle *veh = &g->m->veh;
+  const ev_vehicle *v = &veh->v;
+  edits E = { ed, 0, max, true };
+  char w[2][160];
+  bool logged = false, constant = false;
+  for (size_t t = 0; t < g->ntr; t++) {
+    logged |= g->tr[t].t.ch[CH_AUX] != NULL;
+    constant |= g->tr[t].t.ch[CH_AUX] == NULL;
+  }
+  for (int k = 0; k < g->nsel; k++) {
+    int e = g->sel[k];
+    const double *p = g->base.p[e];
+    for (int j = 0; j < gap_effects[e].nparam; j++) fitted(g, e, j, w[j], sizeof w[j]);
+    switch ((gap_effect)e) {
+    case GAP_E_AUX_LOAD:
+      /* the base load: added to aux_w where the log has it, else the constant */
+      if (logged)
+        put(&E, "vehicle", "accessory_base_w", veh->accessory_base_w + p[0], w[0],
+            veh->accessory_base_w);
+      if (constant)
+        put(&E, "vehicle", "accessory_power_w", v->accessory_power_w + p[0], w[0],
+            v->accessory_power_w);
+      break;
+    case GAP_E_AUX_TEMP:
+      put(&E, "accessory", "temp_coeff_w_per_k", p[0], w[0], v->acc_temp_coeff_w_per_k);
+      put(&E, "accessory", "warmup_w_per_k", p[1], w[1], v->acc_warmup_w_per_k);
+      put(&E, "accessory", "set_point_c", v->acc_set_point_c, "the set point it was fitted with", NAN_D);
+      put(&E, "accessory", "warmup_s", v->acc_warmup_s, "the time constant it was fitted with", NAN_D);
+      break;
+    case GAP_E_REGEN_CUTOFF:
+      put(&E, "regen", "cutoff_speed_kmh", p[0], w[0], v->regen_cutoff_kmh);
+      put(&E, "regen", "cutoff_ramp_kmh", p[1], w[1], v->regen_ramp_kmh);
+      break;
+    case GAP_E_REGEN_CAP:
+      put(&E, "regen", "power_cap_w", p[0], w[0], v->regen_power_cap_w > 0 ? v->regen_power_cap_w : NAN_D);
+      break;
+    case GAP_E_MASS:
+      put(&E, "vehicle", "mass_kg", v->mass_kg + p[0], w[0], v->mass_kg);
+      break;
+    case GAP_E_ROLLING:
+      put(&E, "vehicle", "rolling_resistance", v->rolling_resistance * p[0], w[0],
+          v->rolling_resistance);
+      break;
+    case GAP_E_DRAG:
+      put(&E, "vehicle", "drag_coefficient", v->drag_coefficient * p[0], w[0], v->drag_coefficient);
+      break;
+    case GAP_E_GRADE:
+      put(&E, "log", "grade_offset_pct", p[0], w[0], v->grade_offset_pct);
+      break;
+    case GAP_E_TIME_LAG:
+      put(&E, "log", "current_lag_s", veh->current_lag_s + g->lag_applied, w[0], veh->current_lag_s);
+      break;
+    case GAP_E_BATTERY_R:
+      for (int side = 0; side < 2; side++) {
+        const double *r = side ? v->r_charge_ohm : v->r_discharge_ohm;
+        char list[512] = "", x[40];
+        for (int i = 0; i < v->n_soc; i++) {
+          num(x, sizeof x, r[i] * p[0]);
+          size_t l = strlen(list);
+          snprintf(list + l, sizeof list - l, "%s%s", i ? " " : "", x);
+        }
+        put(&E, "battery", side ? "r_charge_ohm" : "r_discharge_ohm", 0, w[0], NAN_D);
+        if (E.ok) snprintf(E.ed[E.n - 1].value, sizeof E.ed[0].value, "%s", list);
+      }
+      break;
+    case GAP_E_CAPACITY:
+      put(&E, "battery", "capacity_ah", p[0], w[0], v->capacity_ah);
+      break;
+    case GAP_E_MOTOR_EFF: {
+      double es = v->efficiency_scale > 0 ? v->efficiency_scale : 1;
+      if (!v->has_map && es == 1 && v->efficiency * p[0] <= 1)
+        put(&E, "motor", "efficiency", v->efficiency * p[0], w[0], v->efficiency);
+      else
+        put(&E, "motor", "efficiency_scale", es * p[0], w[0], es);
+      break;
+    }
+    case GAP_E_DRIVE_WARMUP:
+      put(&E, "drivetrain", "cold_force_n_per_k", p[0], w[0], v->drive_cold_n_per_k);
+      put(&E, "drivetrain", "warm_c", v->drive_warm_c, "the warm temperature it was fitted with", NAN_D);
+      put(&E, "drivetrain", "warmup_s", v->drive_warmup_s, "the time constant it was fitted with", NAN_D);
+      break;
+    case GAP_E_TYRE_WARMUP:
+      put(&E, "vehicle", "tyre_cold_coeff_per_k", p[0], w[0], v->tyre_cold_per_k);
+      put(&E, "vehicle", "tyre_warm_c", v->tyre_warm_c, "the warm temperature it was fitted with", NAN_D);
+      put(&E, "vehicle", "tyre_warmup_m", v->tyre_warmup_m, "the distance constant it was fitted with", NAN_D);
+      break;
+    case GAP_E_R_TEMP:
+      put(&E, "battery", "resistance_b_k", p[0], w[0], v->r_temp_b_k);
+      put(&E, "battery", "resistance_ref_c", v->r_ref_c, "the reference it was fitted with", NAN_D);
+      break;
+    default:
+      break;
+    }
+  }
+  if (!E.ok) {
+    diag_error(NULL, 0, "--write-vehicle: more than %d keys to write", max);
+    return -1;
+  }
+  return E.n;
+}
+
+bool gap_write_vehicle(const gap_ctx *g, FILE *fp, const char *out_path, const char *cmd)
+{
+  enum { MAX_EDITS = 64 };
+  vehicle_edit ed[MAX_EDITS];
+  int n = gap_vehicle_edits(g, ed, MAX_EDITS);
+  if (n < 0) return false;
+  /* the header: how it was made, from what, and what it should reproduce */
+  char *hdr = NULL, *text = NULL;
+  size_t hlen = 0, tlen = 0;
+  FILE *h = open_memstream(&hdr, &hlen);
+  if (!h) {
+    diag_error(out_path, 0, "cannot build the vehicle file in memory");
+    return false;
+  }
+  fprintf(h, "Written by `evsim gap --write-vehicle` from %s, with the effects gap\n"
+             "selected turned into vehicle keys (README: evsim gap).  The command:\n  %s\n"
+             "Trips (%zu; held out: %s):\n", g->m->veh.path, cmd, g->ntr, g->fold_mode);
+  for (size_t t = 0; t < g->ntr; t++)
+    fprintf(h, "  %s%s\n", g->tr[t].path, g->tr[t].is_train ? " (--train)" : "");
+  fprintf(h, "Selected effects, refitted jointly on all the trips (+- one standard error):\n");
+  if (g->nsel == 0) fprintf(h, "  none: the vehicle is as it was\n");
+  for (int k = 0; k < g->nsel; k++) {
+    int e = g->sel[k];
+    for (int j = 0; j < gap_effects[e].nparam; j++) {
+      char w[160];
+      fitted(g, e, j, w, sizeof w);
+      fprintf(h, "  %s%s\n", w, g->forced[e] ? " (--force)" : "");
+    }
+  }
+  const gap_summary *s = &g->sum1;
+  fprintf(h, "gap's final figures on these trips, which `evsim run --vehicle` with this file\n"
+             "gives too (the same trip options): current rmse %.6g A, energy error %+.6g %%\n"
+             "(measured %.6g kWh, simulated %.6g kWh)\n", s->rmse, s->energy_pct, s->e_meas_kwh,
+          s->e_sim_kwh);
+  fprintf(h, "Below: %s as it was, each changed or added key commented 'gap:'.\n",
+          g->m->veh.path);
+  bool ok = fclose(h) == 0;
+  FILE *b = ok ? open_memstream(&text, &tlen) : NULL;
+  ok = b && vehicle_write(b, &g->m->veh, out_path, hdr, ed, n);
+  if (b && fclose(b) != 0) ok = false;
+  if (ok) {
+    /* what is written must load, every key within its range */
+    vehicle chk;
+    ok = vehicle_load_text(&chk, out_path, text, tlen);
+    vehicle_free(&chk);
+    if (!ok) diag_note(out_path, 0, "not written: the vehicle with the fitted effects is not valid");
+  }
+  if (ok && fwrite(text, 1, tlen, fp) != tlen) {
+    diag_error(out_path, 0, "write error");
+    ok = false;
+  }
+  free(hdr);
+  free(text);
   return ok;
 }

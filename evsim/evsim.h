@@ -263,6 +263,21 @@ void vehicle_env(const vehicle *veh, double amb_c, double *rho, double *crr);
 bool vehicle_env_varies(const vehicle *veh);
 
 bool vehicle_load(vehicle *veh, const char *path);
+/* A key to write: its section, name, value as text and a comment (may be
+ * NULL). */
+typedef struct {
+  const char *section, *key;
+  char value[512];
+  char comment[256];
+} vehicle_edit;
+/* Writes veh's file (as it is on disk) to fp with the edits: a key the
+ * file has gets its new value and comment in place, the others are added
+ * at the end of their section (a new section at the end of the file);
+ * header, lines split at '\n', comes first as comments; map paths are
+ * rewritten to name the same files from out_path's directory.  false
+ * after an error message (the file cannot be read). */
+bool vehicle_write(FILE *fp, const vehicle *veh, const char *out_path, const char *header,
+                   const vehicle_edit *ed, int n);
 /* The same from the file's text (len bytes, NUL-terminated, freed by the
  * caller); path names it in messages and locates the efficiency map. */
 bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t len);

@@ -20,7 +20,8 @@ static void usage(FILE *fp)
 {
   fputs("usage: evsim gap --vehicle V.ini [trip options] TRIPS... [--train TRIPS...]\n"
         "                 [--effects NAME,...] [--force NAME,...] [--json OUT.json]\n"
-        "                 [--report DIR] [--fit-voltage] [--no-torque] [--bic-min X] [--quiet]\n"
+        "                 [--report DIR] [--write-vehicle OUT.ini] [--fit-voltage] [--no-torque]\n"
+        "                 [--bic-min X] [--quiet]\n"
         "Where the simulation departs from logs that measured the battery current, which\n"
         "unmodelled effect causes it, and how far the held-out error shrinks once it is in\n"
         "the model (README: evsim gap).  The held-out data are other trips (those after\n"
@@ -37,6 +38,10 @@ static void usage(FILE *fp)
         "                     from an accessory load)\n"
         "  --json OUT.json    every figure as JSON (the schema is the README's)\n"
         "  --report DIR       a self-contained HTML page with SVG plots (needs gnuplot)\n"
+        "  --write-vehicle OUT.ini  the vehicle with the selected effects turned into its\n"
+        "                     keys (README: Vehicles), commented with this command, the\n"
+        "                     trips and the fitted values: `evsim run --vehicle OUT.ini` on\n"
+        "                     the same trips gives gap's final figures\n"
         "  --quiet            no text report on stdout (errors, warnings and notes stay)\n"
         "effects (NAME=V[:V2] in synth, NAME in --effects and --force):\n", fp);
   gap_effect_names(fp, "  ");
@@ -92,6 +97,7 @@ int cmd_gap(int argc, char **argv)
       goto out;
     } else if (strcmp(a, "--json") == 0 && more) o.json = argv[++i];
     else if (strcmp(a, "--report") == 0 && more) o.report = argv[++i];
+    else if (strcmp(a, "--write-vehicle") == 0 && more) o.write_vehicle = argv[++i];
     else if (strcmp(a, "--effects") == 0 && more) o.effects = argv[++i];
     else if (strcmp(a, "--force") == 0 && more) o.force = argv[++i];
     else if (strcmp(a, "--quiet") == 0) o.quiet = true;
@@ -117,7 +123,22 @@ int cmd_gap(int argc, char **argv)
     rc = usage_error("gap", "gap needs --vehicle and at least one trip");
     goto out;
   }
-  rc = gap_run(&o, paths, train, np);
+  {
+    /* the command line, for --write-vehicle's header */
+    size_t len = 16;
+    for (int i = 1; i < argc; i++) len += strlen(argv[i]) + 3;
+    char *cmd = xmalloc(len);
+    strcpy(cmd, "evsim gap");
+    for (int i = 1; i < argc; i++) {
+      bool q = strpbrk(argv[i], " \t'\"$;&|*?()<>") != NULL;
+      strcat(cmd, q ? " '" : " ");
+      strcat(cmd, argv[i]);
+      if (q) strcat(cmd, "'");
+    }
+    o.cmd = cmd;
+    rc = gap_run(&o, paths, train, np);
+    free(cmd);
+  }
 out:
   free(paths);
   free(train);
@@ -174,17 +195,19 @@ static int gap_analyse(gap_ctx *g, const gap_options *o)
   gap_which(g);
   gap_summary_of(g, &g->base, true, &g->sum1);
   if (!o->quiet) gap_write_text(g, stdout);
-  /* --report DIR and --json FILE are one output set (fclc/fileio.h): the
-   * report is drawn in a temporary directory, and both land together once
-   * standard output, too, was written */
+  /* --report DIR, --json FILE and --write-vehicle FILE are one output set
+   * (fclc/fileio.h): the report is drawn in a temporary directory, and all
+   * land together once standard output, too, was written */
   fclc_outputs outs = { 0 };
   const char *dir = o->report ? fclc_output_dir(&outs, o->report) : NULL;
-  FILE *fp = NULL;
-  if ((o->report && !dir) || (o->json && !(fp = fclc_output_file(&outs, o->json)))) {
+  FILE *fp = NULL, *fv = NULL;
+  if ((o->report && !dir) || (o->json && !(fp = fclc_output_file(&outs, o->json))) ||
+      (o->write_vehicle && !(fv = fclc_output_file(&outs, o->write_vehicle)))) {
     diag_error(NULL, 0, "%s", outs.msg);
     return 1;
   }
-  if (dir && gap_report(g, dir) != 0) {
+  if ((dir && gap_report(g, dir) != 0) ||
+      (fv && !gap_write_vehicle(g, fv, o->write_vehicle, o->cmd))) {
     fclc_output_discard(&outs);
     return 1;
   }

@@ -121,6 +121,18 @@ void gap_aug_ext(const ev_vehicle *v, const gap_aug *a, ev_ext *x);
  * prints an error naming `what` and returns false on a bad list. */
 bool gap_aug_parse(const ev_vehicle *v, const char *spec, gap_aug *a, const char *what);
 
+/* The selected effects (g->sel, their values g->base) as vehicle keys
+ * (README: evsim gap --write-vehicle) into ed[max]: how many, or -1 after
+ * an error message. */
+struct gap_ctx;
+int gap_vehicle_edits(const struct gap_ctx *g, vehicle_edit *ed, int max);
+/* Writes the analysed vehicle with them to fp, commented with the command
+ * line cmd, the trips, the fitted values with their uncertainties and the
+ * final figures; the result is loaded back first (as out_path) so that a
+ * key out of its range is an error and nothing is written.  false after
+ * an error message. */
+bool gap_write_vehicle(const struct gap_ctx *g, FILE *fp, const char *out_path, const char *cmd);
+
 /* Outputs of a simulated trip. */
 typedef struct {
   double *i, *v, *soc;  /* A, V, fraction (soc before the sample's count) */
@@ -211,7 +223,7 @@ typedef struct {
 } gap_seg;
 
 enum { GAP_MAX_SEGMENTS = 8 };
-typedef struct {
+typedef struct gap_ctx {
   const sim_model *m;
   gap_trip *tr;
   size_t ntr, ntrain;
@@ -302,6 +314,8 @@ int gap_report(const gap_ctx *g, const char *dir);
 typedef struct {
   trip_setup s;                    /* the trip options                    */
   const char *effects, *force, *json, *report;
+  const char *write_vehicle;       /* --write-vehicle OUT.ini              */
+  const char *cmd;                 /* the command line, for its header     */
   bool quiet, fit_voltage, no_torque;
   double bic_min;                  /* held-out BIC drop needed to select   */
 } gap_options;

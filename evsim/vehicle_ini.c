@@ -25,6 +25,7 @@
  * run-time options (a heap buffer, ini_max_line) are set to the longest
  * line of the file before each parse.
  */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "evsim.h"
 
 #include <csv.h>
@@ -600,4 +601,190 @@ void vehicle_env(const vehicle *veh, double amb_c, double *rho, double *crr) {
 void vehicle_free(vehicle *veh) {
   free(veh->path);
   memset(veh, 0, sizeof *veh);
+}
+
+/* ---- writing a vehicle file back -------------------------------------- */
+
+/* path (relative to from_dir, or absolute) as a path that names the same
+ * file from to_dir: relative when both resolve (realpath), else as it
+ * was.  Freshly allocated. */
+static char *path_from(const char *from_dir, const char *path, const char *to_dir) {
+  size_t n = strlen(from_dir) + strlen(path) + 2;
+  char *full = xmalloc(n), *rf, *rt, *out;
+  if (path[0] == '/')
+    snprintf(full, n, "%s", path);
+  else
+    snprintf(full, n, "%s/%s", from_dir, path);
+  rf = realpath(full, NULL);
+  rt = realpath(to_dir, NULL);
+  if (!rf || !rt) {
+    out = xstrdup(full);
+  } else {
+    /* c: the end of the longest common leading directory ('/' in rf),
+     * then one ".." for each directory of rt after it */
+    size_t c = 0, up = 0;
+    for (size_t k = 0;; k++) {
+      if ((rt[k] == '/' || rt[k] == '\0') && rf[k] == '/')
+        c = k;
+      if (rt[k] == '\0' || rf[k] != rt[k])
+        break;
+    }
+    for (size_t j = c; rt[j]; j++)
+      up += rt[j] == '/' && rt[j + 1] != '\0';
+    c++;
+    out = xmalloc(3 * up + strlen(rf + c) + 1);
+    out[0] = '\0';
+    for (size_t u = 0; u < up; u++)
+      strcat(out, "../");
+    strcat(out, rf + c);
+  }
+  free(full);
+  free(rf);
+  free(rt);
+  return out;
+}
+
+/* Is line (len n) the header of section sec, and which section does it
+ * open?  Writes the name into name[cap]; false when it is no header. */
+static bool section_header(const char *p, size_t n, char *name, size_t cap) {
+  while (n && (*p == ' ' || *p == '\t'))
+    p++, n--;
+  if (!n || *p != '[')
+    return false;
+  const char *e = memchr(p, ']', n);
+  if (!e)
+    return false;
+  snprintf(name, cap, "%.*s", (int)(e - p - 1), p + 1);
+  return true;
+}
+
+/* The key of a `key = value` line into key[cap]; false for any other. */
+static bool key_line(const char *p, size_t n, char *key, size_t cap) {
+  while (n && (*p == ' ' || *p == '\t'))
+    p++, n--;
+  if (!n || *p == ';' || *p == '#' || *p == '[')
+    return false;
+  const char *eq = memchr(p, '=', n);
+  if (!eq)
+    return false;
+  size_t k = (size_t)(eq - p);
+  while (k && (p[k - 1] == ' ' || p[k - 1] == '\t'))
+    k--;
+  snprintf(key, cap, "%.*s", (int)k, p);
+  return k > 0;
+}
+
+/* Does edit e set section.key?  [accessory] base_w is [vehicle]
+ * accessory_base_w by another name. */
+static bool edit_is(const vehicle_edit *e, const char *sec, const char *key) {
+  if (strcmp(e->section, sec) == 0 && strcmp(e->key, key) == 0)
+    return true;
+  bool base_e = strcmp(e->key, "accessory_base_w") == 0 || strcmp(e->key, "base_w") == 0;
+  return base_e && ((strcmp(sec, "vehicle") == 0 && strcmp(key, "accessory_base_w") == 0) ||
+                    (strcmp(sec, "accessory") == 0 && strcmp(key, "base_w") == 0));
+}
+
+static void put_edit(FILE *fp, const vehicle_edit *e) {
+  fprintf(fp, "%s = %s", e->key, e->value);
+  if (e->comment[0])
+    fprintf(fp, "   ; %s", e->comment);
+  fputc('\n', fp);
+}
+
+/* The keys of section sec not yet written. */
+static void put_rest(FILE *fp, const char *sec, const vehicle_edit *ed, int n, bool *done) {
+  for (int k = 0; k < n; k++)
+    if (!done[k] && strcmp(ed[k].section, sec) == 0) {
+      put_edit(fp, &ed[k]);
+      done[k] = true;
+    }
+}
+
+bool vehicle_write(FILE *fp, const vehicle *veh, const char *out_path, const char *header,
+                   const vehicle_edit *ed, int n) {
+  size_t len;
+  char *text = read_file(veh->path, &len);
+  if (!text)
+    return false;
+  bool *done = xcalloc((size_t)(n > 0 ? n : 1), sizeof *done);
+  char sec[64] = "", key[128], *in_dir = path_dir(veh->path), *out_dir = path_dir(out_path);
+  for (const char *h = header; h && *h;) {
+    const char *e = strchr(h, '\n');
+    size_t l = e ? (size_t)(e - h) : strlen(h);
+    fprintf(fp, ";%s%.*s\n", l ? " " : "", (int)l, h);
+    h += l + (e != NULL);
+  }
+  /* blank and comment lines after a section's last key wait (held) until
+   * the next key or section: the section's new keys go before them */
+  size_t held0 = 0, held1 = 0;
+  for (size_t p = 0; p < len;) {
+    size_t eol, l = line_span(text + p, text + len, &eol), next = p + l + (eol ? eol : 1);
+    const char *line = text + p;
+    char name[64];
+    bool hdr = section_header(line, l, name, sizeof name);
+    bool is_key = !hdr && key_line(line, l, key, sizeof key);
+    if (!hdr && !is_key && sec[0]) {
+      if (held1 == held0)
+        held0 = p;
+      held1 = next;
+      p = next;
+      continue;
+    }
+    if (hdr)
+      put_rest(fp, sec, ed, n, done);   /* the keys new to the section before */
+    if (held1 > held0)
+      fwrite(text + held0, 1, held1 - held0, fp);
+    held0 = held1 = 0;
+    if (hdr) {
+      snprintf(sec, sizeof sec, "%s", name);
+      fprintf(fp, "%.*s\n", (int)l, line);
+    } else if (is_key) {
+      int k = 0;
+      while (k < n && !edit_is(&ed[k], sec, key))
+        k++;
+      if (k < n) {
+        vehicle_edit e = ed[k];
+        e.key = key;   /* under the file's own name */
+        put_edit(fp, &e);
+        done[k] = true;
+      } else if (strcmp(key, "efficiency_map") == 0 || strcmp(key, "efficiency_map_regen") == 0) {
+        /* the map named from where the new file is */
+        const char *v = (const char *)memchr(line, '=', l) + 1, *end = line + l;
+        while (v < end && (*v == ' ' || *v == '\t'))
+          v++;
+        const char *c = v;
+        while (c < end && *c != ';' && *c != '#')
+          c++;
+        const char *ve = c;
+        while (ve > v && (ve[-1] == ' ' || ve[-1] == '\t'))
+          ve--;
+        char *rel = xmalloc((size_t)(ve - v) + 1), *np;
+        memcpy(rel, v, (size_t)(ve - v));
+        rel[ve - v] = '\0';
+        np = path_from(in_dir, rel, out_dir);
+        fprintf(fp, "%s = %s%s%.*s\n", key, np, c < end ? "   " : "", (int)(end - c), c);
+        free(rel);
+        free(np);
+      } else {
+        fprintf(fp, "%.*s\n", (int)l, line);
+      }
+    } else {
+      fprintf(fp, "%.*s\n", (int)l, line);
+    }
+    p = next;
+  }
+  put_rest(fp, sec, ed, n, done);
+  if (held1 > held0)
+    fwrite(text + held0, 1, held1 - held0, fp);
+  /* sections the file does not have, in the order of the edits */
+  for (int k = 0; k < n; k++)
+    if (!done[k]) {
+      fprintf(fp, "\n[%s]\n", ed[k].section);
+      put_rest(fp, ed[k].section, ed, n, done);
+    }
+  free(in_dir);
+  free(out_dir);
+  free(done);
+  free(text);
+  return true;
 }
