@@ -299,6 +299,7 @@ $(B)/evsim_util_test: $(B)/obj/tests/unit/evsim_util_test.o $(B)/obj/evsim/util.
 TEST_BINS += $(B)/gap_test
 $(B)/obj/tests/unit/gap_test.o: CPPFLAGS += -Ievsim
 $(B)/gap_test: $(B)/obj/tests/unit/gap_test.o $(B)/obj/evsim/gap_stats.o $(B)/obj/evsim/effects.o \
+               $(B)/obj/evsim/json.o \
                $(B)/obj/evsim/util.o $(B)/obj/evsim/vehicle_ini.o $(RUNTIME_EV_OBJ) $(FCLC_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lm
 # evsim lint: the fill finder and the accessory channel choice
