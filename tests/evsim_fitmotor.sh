@@ -6,9 +6,10 @@
 # linquad within 3 % (k_c, k_e, c) and 5 % (k_i), the power law's exponent
 # within 0.03; its map must load in evsim and predict the held-out log's
 # drive energy within 1 % (the loss model) and, on a log that only drives,
-# within 1 % as the map (one map serves both ways in runtime/ev.h, so on a
-# log that also regenerates it cannot be as close).  Then bad input:
-# nothing written, exit 1.
+# within 1 % as the map (one map serves both ways, so on a log that also
+# regenerates it cannot be as close); with the generating side's map too
+# (--regen-map, efficiency_map_regen) the log that regenerates is within
+# 1 % as well.  Then bad input: nothing written, exit 1.
 cd "$(dirname "$0")/.." || exit 2
 E=build/evsim O=build/tests/evsim_fitmotor V=tests/evsim/car.ini
 mkdir -p $O
@@ -61,6 +62,19 @@ sed "s|^efficiency = .*|efficiency_map = map.csv|" $V > $O/car_map.ini
 $E run --vehicle $O/car_map.ini $O/val.csv > $O/run.txt 2> $O/run.err && ok "the map loads (evsim run)" ||
   { bad "evsim run with the map"; cat $O/run.err; }
 grep -q "^# L = " $O/map.csv && grep -q "^torque_nm.rpm,0," $O/map.csv && ok "map header and grid" || bad "map header"
+# the generating side: with efficiency_map_regen too, braking uses the
+# --regen-map, and the held-out log that drives and regenerates is
+# predicted as closely as the one that only drives (one map: 5 % off)
+$E fit-motor --vehicle $V $O/fit.csv -o $O/map.csv --regen-map $O/rmap.csv > /dev/null 2> $O/rfit.err ||
+  { bad "fit-motor --regen-map failed"; cat $O/rfit.err; }
+sed "s|^efficiency = .*|efficiency_map = map.csv\nefficiency_map_regen = rmap.csv|" $V > $O/car_maps.ini
+$E fit-motor --vehicle $O/car_maps.ini $O/fit.csv -o $O/map2.csv --validate $O/val.csv > $O/fit2.txt 2> $O/fit2.err ||
+  { bad "fit-motor with both maps in the vehicle"; cat $O/fit2.err; }
+one=$(pct val.csv 5)
+two=$(sed -n '/^validation/,$p' $O/fit2.txt | awk '$1 == "val.csv" { x = $6; sub(/%/, "", x); print x < 0 ? -x : x }')
+awk -v a="$one" -v b="$two" 'BEGIN { exit !(a != "" && b != "" && b < 1 && b < a / 4) }' &&
+  ok "generating-side map: the log that regenerates within $two % (one map both ways: $one %)" ||
+  bad "generating-side map: $two % (one map $one %)"
 
 gen $O/pfit.csv 3 power 0.15 0.3 0 1.6 250
 $E fit-motor --vehicle $V --iron power $O/pfit.csv -o $O/pmap.csv > $O/pfit.txt 2> $O/pfit.err ||

@@ -164,7 +164,7 @@ static int k_rj[NK];
 static void fill_trip(const ev_vehicle *v, ev_trip *k, double *beta)
 {
   ev_trip z = { NK, k_dt, k_v, k_a, k_gc, k_gs, k_ad, k_om, k_rj, k_rw, beta, k_aux,
-                NULL, k_cold, k_warm, NULL, 0.9 };
+                NULL, k_cold, k_warm, NULL, 0.9, NULL, NULL, NULL };
   *k = z;
   for (int i = 0; i < NK; i++)
     ev_trip_sample(v, k, (size_t)i, kv[i], ka[i], kg[i], i + 1 < NK ? kt[i + 1] - kt[i] : 0,
@@ -482,10 +482,72 @@ static void test_weather(void)
   remove(p);
 }
 
+/* A generating-side map (efficiency_map_regen): braking samples take
+ * their efficiency from it, traction ones from the traction map, in the
+ * kernel with and without tables and in ev_step alike; its rpm cell is
+ * found from the speed when its grid differs from the traction map's. */
+static void test_regen_map(void)
+{
+  static vehicle veh;
+  ASSERT(vehicle_load(&veh, "models/leaf2011.ini"));
+  if (failures) return;
+  ev_vehicle *v = &veh.v;
+  for (int grid = 0; grid < 2; grid++) {
+    v->has_map_regen = 1;
+    v->map_regen = v->map;
+    for (int i = 0; i < v->map.n_torque; i++)
+      for (int j = 0; j < v->map.n_rpm; j++) v->map_regen.eff[i][j] = 0.8 * v->map.eff[i][j];
+    if (grid)   /* another rpm grid: every column 7 % further out */
+      for (int j = 1; j < v->map.n_rpm; j++) v->map_regen.rpm[j] = 1.07 * v->map.rpm[j];
+    ASSERT(ev_vehicle_check(v) == EV_CHECK_OK);
+    ev_tables *tb = xmalloc(sizeof *tb);
+    ev_tables_init(tb, v);
+    ASSERT(tb->regen_same_rpm == !grid);
+    make_profile();
+    static double beta[NK], pm[NK], pm0[NK], eta[NK], eta0[NK], tq[NK];
+    for (int i = 0; i < NK; i++) beta[i] = 1;
+    ev_trip k;
+    fill_trip(v, &k, beta);
+    ev_ext x;
+    ev_ext_neutral(v, &x);
+    ev_drive_out d = { pm, tq, NULL, eta, NULL }, d0 = { pm0, NULL, NULL, eta0, NULL };
+    ev_trip_drive(v, tb, &x, &k, &d);
+    ev_trip_drive(v, NULL, &x, &k, &d0);
+    int nb = 0, bad = 0, bad0 = 0;
+    double worst = 0;
+    ev_state st;
+    ev_state_init(&st, 0.9);
+    for (int i = 0; i < NK; i++) {
+      double rpm = k.omega[i] * EV_RPM_PER_RAD_S;
+      double want = ev_motor_efficiency(v, tq[i], rpm);
+      bad += fabs(eta[i] - want) > 1e-12;
+      bad0 += eta0[i] != eta[i];
+      if (tq[i] < 0) {
+        nb++;
+        v->has_map_regen = 0;
+        worst = fmax(worst, fabs(eta[i] / ev_motor_efficiency(v, tq[i], rpm) - 0.8));
+        v->has_map_regen = 1;
+      }
+      ev_input in = { kv[i], ka[i], kg[i], k.dt[i], 1, v->accessory_power_w };
+      ev_out out;
+      ev_step(v, EV_REGEN_FULL, &in, &st, &out);
+      bad0 += out.motor_efficiency != eta0[i];
+    }
+    ASSERT(nb > NK / 10);
+    ASSERT(bad == 0);
+    ASSERT(bad0 == 0);
+    if (!grid) CLOSE(worst, 0, 1e-12);   /* the same grid: exactly 0.8 x the traction map */
+    else ASSERT(worst > 1e-6 && worst < 0.1);
+    free(tb);
+  }
+  vehicle_free(&veh);
+}
+
 int main(void)
 {
   test_stats();
   test_kernel();
   test_weather();
+  test_regen_map();
   return check_summary("gap_test");
 }
