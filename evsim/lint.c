@@ -77,7 +77,18 @@ static void add(lint_report *r, lint_check c, size_t i0, size_t i1, const char *
   va_start(ap, fmt);
   vsnprintf(f->msg, sizeof f->msg, fmt, ap);
   va_end(ap);
+  f->resolved = false;
   r->per_check[c]++;
+  r->nflag++;
+}
+
+/* The last finding added is one the reader has dealt with. */
+static void resolve_last(lint_report *r) {
+  lint_finding *f = &r->f[r->n - 1];
+  f->resolved = true;
+  r->per_check[f->check]--;
+  r->resolved[f->check]++;
+  r->nflag--;
 }
 
 void lint_report_free(lint_report *r) {
@@ -376,11 +387,17 @@ bool lint_aux_pulses(const trip *t, const lint_options *o, lint_report *r) {
   (void)o;
   if (!ch)
     return false;
-  if (ch->nunconf[0])
+  if (ch->nunconf[0]) {
+    bool other = ch->chosen != 0 && ch->nunconf[ch->chosen] == 0;
     add(r, LINT_AUX_PULSE, ch->first_unconf[0], ch->first_unconf[0],
         "'%s' has %zu pulses (%zu samples, %.3f kWh) that the battery power does not show, "
-        "the first at %.1f s: power the battery never delivered", ch->name[0], ch->nunconf[0],
-        ch->unconf_samples[0], ch->unconf_j[0] / 3.6e6, t->ch[CH_TIME][ch->first_unconf[0]]);
+        "the first at %.1f s: power the battery never delivered%s%s%s", ch->name[0],
+        ch->nunconf[0], ch->unconf_samples[0], ch->unconf_j[0] / 3.6e6,
+        t->ch[CH_TIME][ch->first_unconf[0]], other ? "; '" : ch->repaired ? "; replaced" : "",
+        other ? ch->name[ch->chosen] : "", other ? "' is used" : "");
+    if (other || ch->repaired)
+      resolve_last(r);
+  }
   return true;
 }
 
@@ -391,7 +408,9 @@ size_t lint_print(const trip *t, const lint_report *r, bool strict, unsigned ski
     if ((skip >> f->check & 1) || shown[f->check]++ >= LINT_PRINT_MAX)
       continue;
     long line = t->line[f->i0];
-    if (strict)
+    if (f->resolved)
+      diag_note(t->path, line, "%s [%s]", f->msg, lint_check_name[f->check]);
+    else if (strict)
       diag_error(t->path, line, "%s [%s]", f->msg, lint_check_name[f->check]);
     else
       diag_warning(t->path, line, "%s [%s]", f->msg, lint_check_name[f->check]);
@@ -400,7 +419,7 @@ size_t lint_print(const trip *t, const lint_report *r, bool strict, unsigned ski
     if (shown[c] > LINT_PRINT_MAX)
       diag_note(t->path, 0, "%zu more [%s] findings not shown", shown[c] - LINT_PRINT_MAX,
                 lint_check_name[c]);
-  return r->n;
+  return r->nflag;
 }
 
 size_t lint_trip(const trip *t, const lint_options *o, lint_report *r) {
@@ -664,18 +683,20 @@ static int lint_one(const char *path, const lint_args *a) {
   if (ch && (ch->nc > 1 || ch->nunconf[0]))
     printf("%s: accessory: %s\n", path, ch->why);
   lint_print(&t, &r, a->s.strict, 0);
-  if (r.n == 0) {
-    printf("%s: clean\n", path);
-  } else {
-    printf("%s: flagged:", path);
-    for (int c = 0, first = 1; c < LINT_CHECK_COUNT; c++)
-      if (r.per_check[c]) {
-        printf("%s %s (%zu)", first ? "" : ",", lint_check_name[c], r.per_check[c]);
-        first = 0;
-      }
-    putchar('\n');
-  }
-  int rc = r.n ? 1 : 0;
+  printf("%s: %s", path, r.nflag ? "flagged:" : "clean");
+  for (int c = 0, first = 1; c < LINT_CHECK_COUNT; c++)
+    if (r.per_check[c]) {
+      printf("%s %s (%zu)", first ? "" : ",", lint_check_name[c], r.per_check[c]);
+      first = 0;
+    }
+  for (int c = 0, first = 1; c < LINT_CHECK_COUNT; c++)
+    if (r.resolved[c]) {
+      printf("%s %s (%zu)", first ? "; resolved by the reader:" : ",", lint_check_name[c],
+             r.resolved[c]);
+      first = 0;
+    }
+  putchar('\n');
+  int rc = r.nflag ? 1 : 0;
   lint_report_free(&r);
   trip_free(&t);
   return rc;

@@ -35,13 +35,17 @@ extern const char *const lint_check_name[LINT_CHECK_COUNT];
 typedef struct {
   lint_check check;
   size_t i0, i1;       /* samples the finding spans (inclusive)          */
+  bool resolved;       /* the reader has dealt with it (accessory pulses it
+                          replaced, or a channel it chose instead): a note,
+                          not a flag                                      */
   char msg[320];
 } lint_finding;
 
 typedef struct {
   lint_finding *f;
   size_t n, cap;
-  size_t per_check[LINT_CHECK_COUNT];
+  size_t nflag;        /* findings not resolved: what flags a trip       */
+  size_t per_check[LINT_CHECK_COUNT], resolved[LINT_CHECK_COUNT];
 } lint_report;
 
 void lint_report_free(lint_report *r);
@@ -86,9 +90,9 @@ bool lint_aux_pulses(const trip *t, const lint_options *o, lint_report *r);
 /* All of the above; returns the number of findings added. */
 size_t lint_trip(const trip *t, const lint_options *o, lint_report *r);
 /* Prints a trip's findings, the first LINT_PRINT_MAX of each check, as
- * `file:line: warning: ... [check]` (error: with strict), and a note of
- * how many more; skip: checks not to print (bit 1 << check).  Returns the
- * number of findings. */
+ * `file:line: warning: ... [check]` (error: with strict; a resolved one
+ * as a note), and a note of how many more; skip: checks not to print (bit
+ * 1 << check).  Returns the number of findings that flag the trip. */
 enum { LINT_PRINT_MAX = 5 };
 size_t lint_print(const trip *t, const lint_report *r, bool strict, unsigned skip);
 

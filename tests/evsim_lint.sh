@@ -63,7 +63,13 @@ check elev elevation-jump
 check fill logger-fill
 check soc soc-vs-current
 check dist speed-vs-distance --distance distance_m
-check pulse aux-pulses
+check pulse aux-pulses --no-aux-repair
+# by default the reader replaces the pulses the battery does not show: the
+# finding is a note, and the trip is clean
+$E lint $O/pulse-1.csv > $O/pulse-r.out 2> $O/pulse-r.err
+grep -q "^$O/pulse-1.csv: clean; resolved by the reader: aux-pulses (1)$" $O/pulse-r.out &&
+  grep -q "note: .*; replaced \[aux-pulses\]" $O/pulse-r.err && ok "repaired pulses: a note, the trip clean" ||
+  { bad "repaired pulses"; cat $O/pulse-r.out $O/pulse-r.err; }
 
 # the fill that is most of the log: trip.c's own check (run) misses it today,
 # lint's is independent of the fill's share
