@@ -17,7 +17,12 @@
  * ones take the first), and so does a missing battery temperature.  The
  * temperature extensions (the cabin, the drivetrain's and tyres' warm-up,
  * the battery's resistance over its temperature: ev_trip_warmup) run from
- * the log's first sample, time and distance alike.  With the vehicle's
+ * the log's first sample, time and distance alike.  The drivetrain and
+ * the tyres start at the pack's first logged temperature where the log
+ * has battery_c: all soak toward the ambient while the car is parked, and
+ * only the pack is measured, so a trip that starts warm (right after
+ * another: TripB13, 20 degC at 6 degC ambient) is not taken for a cold
+ * start; else at the ambient.  With the vehicle's
  * [log] current_lag_s the measured current and voltage are compared at
  * t + lag (sim_shift), as gap's time_lag effect does.
  */
@@ -75,11 +80,12 @@ static double limit(double x, double lo, double hi, bool *bad) {
 /* The last ambient and battery temperatures seen, carried from one piece
  * of a trip to the next. */
 typedef struct {
-  double amb, bat;
+  double amb, bat, bat0;
 } held;
 
 static held held_start(const trip *t) {
-  held h = {first_finite(t->ch[CH_AMBIENT], t->n), first_finite(t->ch[CH_BATTERY_C], t->n)};
+  held h = {first_finite(t->ch[CH_AMBIENT], t->n), first_finite(t->ch[CH_BATTERY_C], t->n), 0};
+  h.bat0 = h.bat;
   return h;
 }
 
@@ -122,7 +128,7 @@ static size_t fill(const sim_model *m, const trip *t, size_t i0, size_t n, ev_tr
     }
     ev_trip_sample(v, k, j, sp, a, grade, dt, ev_regen_beta(m->regen, 1), acc, rho);
     /* the warm-up terms run from the log's start */
-    ev_trip_warmup(v, k, j, time[i] - time[0], t->dist_m[i], amb ? amb[j] : 0, h->bat);
+    ev_trip_warmup(v, k, j, time[i] - time[0], t->dist_m[i], amb ? amb[j] : 0, h->bat, h->bat0);
     nbad += bad;
   }
   if (m->regen == EV_REGEN_FUZZY) {

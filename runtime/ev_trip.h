@@ -123,8 +123,9 @@ typedef struct {
   const double *soc_ref; /* a reference SOC per sample (NaN: none), or NULL */
   double soc0;     /* SOC at the first sample, fraction                     */
   /* the warm-up factors of ev_trip_warmup, each or NULL (no such term):   */
-  double *dw;      /* (drive_warm_c - T_amb)+ exp(-t / drive_warmup_s), K   */
-  double *tw;      /* (tyre_warm_c - T_amb)+ exp(-s / tyre_warmup_m), K     */
+  double *dw;      /* (drive_warm_c - T_0)+ exp(-t / drive_warmup_s), K,
+                      T_0 the drivetrain's temperature at the start        */
+  double *tw;      /* (tyre_warm_c - T_0)+ exp(-s / tyre_warmup_m), K       */
   double *bt;      /* 1 / T_bat - 1 / T_ref, 1/K (kelvin)                   */
 } ev_trip;
 
@@ -138,11 +139,12 @@ void ev_trip_sample(const ev_vehicle *veh, ev_trip *k, size_t i, double v_ms, do
 /* Sample i's temperature factors (those of cold, warm, dw, tw, bt that
  * are not NULL) from the time t_s (s) and distance s_m (m) since the
  * trip's start, the ambient and the battery temperatures (degC, finite
- * where their arrays are used), with the vehicle's set points and time
+ * where their arrays are used) and the drivetrain's and tyres' temperature
+ * at the start, T_0 (degC; NaN: the ambient), with the vehicle's set points and time
  * constants: the cabin, drivetrain, tyre and battery models of the
  * extensions.  A time or distance constant of 0 makes that factor 0. */
 void ev_trip_warmup(const ev_vehicle *veh, ev_trip *k, size_t i, double t_s, double s_m,
-                    double amb_c, double bat_c);
+                    double amb_c, double bat_c, double drive0_c);
 
 /* ------------------------------------------------------------ stages */
 

@@ -169,7 +169,7 @@ static void fill_trip(const ev_vehicle *v, ev_trip *k, double *beta)
   for (int i = 0; i < NK; i++)
     ev_trip_sample(v, k, (size_t)i, kv[i], ka[i], kg[i], i + 1 < NK ? kt[i + 1] - kt[i] : 0,
                    beta[i], v->accessory_power_w, v->air_density_kg_m3);
-  for (int i = 0; i < NK; i++) ev_trip_warmup(v, k, (size_t)i, kt[i] - kt[0], 0, kamb[i], 0);
+  for (int i = 0; i < NK; i++) ev_trip_warmup(v, k, (size_t)i, kt[i] - kt[0], 0, kamb[i], 0, NAN_D);
 }
 
 static void run(const sim_model *m, const gap_aug *a, const ev_trip *k, double *pm, gap_simout *o)

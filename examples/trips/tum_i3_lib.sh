@@ -1,0 +1,35 @@
+# examples/trips/tum_i3_lib.sh: the calibration loop on TUM i3 logs, shared by
+# tum_i3_calibrate.sh (which writes models/bmw_i3.ini) and tum_i3_cv.sh (which
+# cross-validates it trip by trip).  Sourced; needs E (evsim), D (the logs).
+#
+#   tum_i3_clean LINT.txt          the trips `evsim lint` does not flag, and
+#                                  (stderr) those it does, with the reason
+#   tum_i3_calibrate DIR NAME START.ini TRIPS...
+#       1. fit-motor on the trips' logged torque, current and voltage:
+#          DIR/NAME_motor.csv and DIR/NAME_motor_regen.csv (both sides);
+#       2. START.ini with those maps named (efficiency -> efficiency_map,
+#          efficiency_map_regen): DIR/NAME_start.ini;
+#       3. gap on the trips, $TUM_GAP (default below) and --write-vehicle:
+#          DIR/NAME.ini.  $TUM_READ: trip options of every step.
+# The trips are names (A01, B03, ...) of $D/TripXXX.csv.
+TUM_READ=${TUM_READ:---format tum-i3}
+TUM_GAP=${TUM_GAP:---force drag,rolling_resistance}
+tum_i3_files() { for t in "$@"; do printf '%s/Trip%s.csv\n' "$D" "$t"; done; }
+tum_i3_clean() {
+  sed -n 's|.*/Trip\([AB][0-9]*\)\.csv: clean.*|\1|p' "$1"
+  sed -n 's|.*/Trip\([AB][0-9]*\)\.csv: flagged: \(.*\)|excluded: \1 (\2)|p' "$1" >&2
+}
+tum_i3_calibrate() {
+  dir=$1 name=$2 start=$3; shift 3
+  # shellcheck disable=SC2046
+  $E fit-motor --vehicle "$start" $TUM_READ $(tum_i3_files "$@") -o "$dir/${name}_motor.csv" \
+    --regen-map "$dir/${name}_motor_regen.csv" > "$dir/$name.motor.txt" 2> "$dir/$name.motor.err" ||
+    { cat "$dir/$name.motor.err" >&2; return 1; }
+  sed "s|^efficiency = .*|efficiency_map = ${name}_motor.csv   ; fitted by evsim fit-motor\\
+efficiency_map_regen = ${name}_motor_regen.csv   ; its generating side (--regen-map)|" \
+    "$start" > "$dir/${name}_start.ini"
+  # shellcheck disable=SC2046,SC2086
+  $E gap --vehicle "$dir/${name}_start.ini" $TUM_READ $TUM_GAP $(tum_i3_files "$@") --quiet \
+    --json "$dir/$name.json" --write-vehicle "$dir/$name.ini" 2> "$dir/$name.gap.err" ||
+    { cat "$dir/$name.gap.err" >&2; return 1; }
+}
