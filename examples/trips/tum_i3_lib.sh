@@ -5,8 +5,12 @@
 #   tum_i3_clean LINT.txt          the trips `evsim lint` does not flag, and
 #                                  (stderr) those it does, with the reason
 #   tum_i3_calibrate DIR NAME START.ini TRIPS...
-#       1. fit-motor on the trips' logged torque, current and voltage:
-#          DIR/NAME_motor.csv and DIR/NAME_motor_regen.csv (both sides);
+#       1. fit-motor on the logged torque, current and voltage of the
+#          summer (A) trips among TRIPS (all of TRIPS when none is; or the
+#          trips $TUM_MOTOR names), read with $TUM_MOTOR_READ (default
+#          $TUM_READ): DIR/NAME_motor.csv and DIR/NAME_motor_regen.csv (both
+#          sides).  Summer only: the motor map is the warm drive; what the
+#          cold adds is gap's to find (drivetrain_warmup, tyre_warmup);
 #       2. START.ini with those maps named (efficiency -> efficiency_map,
 #          efficiency_map_regen): DIR/NAME_start.ini;
 #       3. gap on the trips, $TUM_GAP (default below) and --write-vehicle:
@@ -21,8 +25,10 @@ tum_i3_clean() {
 }
 tum_i3_calibrate() {
   dir=$1 name=$2 start=$3; shift 3
-  # shellcheck disable=SC2046
-  $E fit-motor --vehicle "$start" $TUM_READ $(tum_i3_files "$@") -o "$dir/${name}_motor.csv" \
+  motor=${TUM_MOTOR:-$(printf '%s\n' "$@" | grep '^A')}
+  [ -n "$motor" ] || motor="$*"
+  # shellcheck disable=SC2046,SC2086
+  $E fit-motor --vehicle "$start" ${TUM_MOTOR_READ:-$TUM_READ} $(tum_i3_files $motor) -o "$dir/${name}_motor.csv" \
     --regen-map "$dir/${name}_motor_regen.csv" > "$dir/$name.motor.txt" 2> "$dir/$name.motor.err" ||
     { cat "$dir/$name.motor.err" >&2; return 1; }
   sed "s|^efficiency = .*|efficiency_map = ${name}_motor.csv   ; fitted by evsim fit-motor\\
