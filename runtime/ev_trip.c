@@ -147,7 +147,9 @@ void ev_trip_warmup(const ev_vehicle *veh, ev_trip *k, size_t i, double t_s, dou
     double d = veh->acc_set_point_c - amb_c;
     k->cold[i] = d > 0 ? d : 0;
   }
-  if (k->warm) k->warm[i] = decay(veh->acc_set_point_c, amb_c, t_s, veh->acc_warmup_s);
+  /* the cabin warms from where the car is at the start too: from the
+   * ambient after a night out, barely after a trip just ended */
+  if (k->warm) k->warm[i] = decay(veh->acc_set_point_c, d0 > amb_c ? d0 : amb_c, t_s, veh->acc_warmup_s);
   if (k->dw) k->dw[i] = decay(veh->drive_warm_c, d0, t_s, veh->drive_warmup_s);
   if (k->tw) k->tw[i] = decay(veh->tyre_warm_c, d0, s_m, veh->tyre_warmup_m);
   if (k->bt) k->bt[i] = 1 / (bat_c + 273.15) - 1 / (veh->r_ref_c + 273.15);

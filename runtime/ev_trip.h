@@ -119,7 +119,7 @@ typedef struct {
   double *aux;     /* accessory power, W (>= 0)                             */
   double *rr;      /* rolling resistance factor (weather), or NULL (1)      */
   double *cold;    /* K of ambient below the cabin set point, or NULL       */
-  double *warm;    /* cold x exp(-t / acc_warmup_s), or NULL                */
+  double *warm;    /* (set point - max(T_0, ambient))+ exp(-t / acc_warmup_s), or NULL */
   const double *soc_ref; /* a reference SOC per sample (NaN: none), or NULL */
   double soc0;     /* SOC at the first sample, fraction                     */
   /* the warm-up factors of ev_trip_warmup, each or NULL (no such term):   */
