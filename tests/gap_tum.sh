@@ -4,8 +4,8 @@
 # A/C columns: the top effect must be an accessory load, selected, and the
 # accessory energy it estimates (the sum over the selected accessory
 # effects) must be within 15 % of the heating + A/C energy that was
-# withheld.  Summer (A trips) with the logged accessory power fed in: no
-# accessory effect may be selected.
+# withheld.  Summer (the A trips lint does not flag) with the logged
+# accessory power fed in: no accessory effect may be selected.
 #
 # The withheld energy is integrated here from the raw logs, over the
 # samples gap analyses: the stretches it reports as logger fills (notes on
@@ -53,7 +53,13 @@ awk -v e="$est" -v w="$withheld" 'BEGIN { r = e / w
     (r >= 0.85 && r <= 1.15) ? "yes" : "NO"
   exit !(r >= 0.85 && r <= 1.15) }' || { echo "FAIL: the accessory estimate is not within 15 % of the withheld energy"; fail=1; }
 
-$GAP_EVSIM gap --vehicle $V --format tum-i3 $S/TripA*.csv --json $d/summer.json \
+# the summer trips whose channels evsim lint does not flag (A03 A05 A06 A08
+# A13 log heating the battery does not deliver: they want a negative load)
+$GAP_EVSIM lint --format tum-i3 --vehicle $V $S/TripA*.csv > $d/summer.lint 2> /dev/null
+clean=$(sed -n 's|: clean.*||p' $d/summer.lint)
+[ "$(echo "$clean" | wc -w)" -ge 15 ] || { echo "FAIL: lint left $(echo "$clean" | wc -w) clean summer trips"; exit 1; }
+# shellcheck disable=SC2086
+$GAP_EVSIM gap --vehicle $V --format tum-i3 $clean --json $d/summer.json \
   > $d/summer.txt 2> $d/summer.err || { echo "FAIL: gap on the summer trips"; cat $d/summer.err; exit 1; }
 sel=$(gap_selected $d/summer.json | tr '\n' ' ')
 for a in aux_load aux_temperature; do

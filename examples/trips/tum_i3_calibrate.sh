@@ -4,7 +4,7 @@
 # models/bmw_i3_spec.ini with evsim's loop (tum_i3_lib.sh) on every shared
 # TUM i3 trip that `evsim lint` does not flag, summer and winter:
 #   1. evsim lint: the trips it flags are left out, listed with the reason;
-#   2. evsim fit-motor on the clean trips (both sides of the motor map);
+#   2. evsim fit-motor on the clean summer trips (both sides of the map);
 #   3. evsim gap --write-vehicle on them, the road load forced ($TUM_GAP),
 #      any other effect selected by gap's held-out BIC.
 # The files are made in build/calibrate and copied into models/ only when
@@ -26,7 +26,7 @@ tum_i3_calibrate $O bmw_i3 models/bmw_i3_spec.ini $clean || exit 1
   echo "; models/bmw_i3.ini: made by \`sh examples/trips/tum_i3_calibrate.sh\` (do not edit by"
   echo "; hand; edit models/bmw_i3_spec.ini or the loop and run it again).  The loop:"
   echo ";   build/evsim lint $TUM_READ --vehicle models/bmw_i3_spec.ini ../shared/data/tum-bmw-i3/Trip*.csv"
-  echo ";   build/evsim fit-motor --vehicle models/bmw_i3_spec.ini $TUM_READ CLEAN TRIPS \\"
+  echo ";   build/evsim fit-motor --vehicle models/bmw_i3_spec.ini $TUM_READ CLEAN SUMMER TRIPS \\"
   echo ";       -o bmw_i3_motor.csv --regen-map bmw_i3_motor_regen.csv"
   echo ";   (bmw_i3_spec.ini naming the two maps: bmw_i3_start.ini)"
   echo ";   build/evsim gap --vehicle bmw_i3_start.ini $TUM_READ $TUM_GAP CLEAN TRIPS \\"
@@ -42,7 +42,7 @@ tum_i3_calibrate $O bmw_i3 models/bmw_i3_spec.ini $clean || exit 1
 } > $O/bmw_i3.out.ini
 $E run --vehicle $O/bmw_i3.out.ini $TUM_READ $(tum_i3_files $clean) > /dev/null 2>&1 ||
   { echo "tum_i3_calibrate: the written vehicle does not run"; exit 1; }
-sed -n 's/^; gap.s final figures/&/p; /^; gap.s final figures/,/^; (measured/p' $O/bmw_i3.ini
+sed -n '/^; gap.s final figures/,/^; (measured/p' $O/bmw_i3.ini
 cp $O/bmw_i3_motor.csv models/bmw_i3_motor.csv
 cp $O/bmw_i3_motor_regen.csv models/bmw_i3_motor_regen.csv
 cp $O/bmw_i3.out.ini models/bmw_i3.ini
