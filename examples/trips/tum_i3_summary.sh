@@ -12,10 +12,11 @@ for r in full fuzzy; do
   build/evsim run --vehicle models/bmw_i3.ini --format tum-i3 --regen $r --json \
     "$D"/TripA*.csv > $O/tum_$r.json 2> $O/tum_$r.err || { cat $O/tum_$r.err; exit 1; }
 done
+build/evsim lint --format tum-i3 --vehicle models/bmw_i3.ini "$D"/TripA*.csv > $O/tum_lint.txt 2> /dev/null
 for r in full fuzzy; do
   sed -n 's/^ *"\(trip\|measured_total_kwh\|battery_total_kwh\|current_rmse_a\|measured_recovered_kwh\|battery_recovered_kwh\)": "*\([^",]*\)"*,*$/\1 \2/p' \
     $O/tum_$r.json
-done | awk -v flagged="$(sed -n 's/.*\/\(Trip[^:]*\.csv\): warning: .*accessory.*/\1/p' $O/tum_full.err | tr '\n' ' ')" '
+done | awk -v flagged="$(sed -n 's/.*\/\(Trip[^:]*\.csv\): flagged:.*/\1/p' $O/tum_lint.txt | tr '\n' ' ')" '
   $1 == "trip" { n++; k = (n - 1) % 24; r = n <= 24 ? "full" : "fuzzy"; name[k] = $2; sub(/.*\//, "", name[k]) }
   $1 == "measured_total_kwh" { em[k] = $2 }
   $1 == "battery_total_kwh" { es[r, k] = $2 }
@@ -42,7 +43,7 @@ done | awk -v flagged="$(sed -n 's/.*\/\(Trip[^:]*\.csv\): warning: .*accessory.
     printf "worst full %.1f %%, fuzzy %.1f %%\n", af[23], az[23]
     printf "  median current RMSE full %.2f A, fuzzy %.2f A; ", med(jf, 24), med(jz, 24)
     printf "worst full %.2f A, fuzzy %.2f A\n", jf[23], jz[23]
-    printf "%d trips without an accessory channel flagged implausible (flagged: %s):\n", m, flagged
+    printf "%d trips evsim lint does not flag (flagged: %s):\n", m, flagged
     printf "  median |energy error| full %.1f %%, fuzzy %.1f %%; ", med(bf, m), med(bz, m)
     printf "worst full %.1f %%, fuzzy %.1f %%\n", bf[m-1], bz[m-1]
     printf "  median current RMSE full %.2f A, fuzzy %.2f A; ", med(cf, m), med(cz, m)
