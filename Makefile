@@ -197,7 +197,7 @@ EVSIM_LIBS = -linih -lcsv -llapacke -llapack -lm
 # run time.  `--fis models/flmrb.fcl` reads the same file at run time
 # instead; tests/evsim_fuzzy_paths.sh checks the two agree.  FIS_DIR and
 # EVSIM_BIN let a test build an evsim with another model beside the usual
-# one (tests/evsim_i3_model.sh), sharing every other object.
+# one (tests/evsim_i3_fcl.sh), sharing every other object.
 # (FLMRB, FIS_DIR and EVSIM_BIN are set at the top.)
 # the model's path is part of what it is built from: another FLMRB rebuilds
 $(shell mkdir -p $(FIS_DIR) && { [ "$$(cat $(FIS_DIR)/model 2>/dev/null)" = '$(FLMRB)' ] || \
@@ -230,8 +230,8 @@ $(EVSIM_BIN): $(EVSIM_OBJ) $(EVSIM_FIS_OBJ) $(RUNTIME_EV_OBJ) $(FCLC_LIB)
 # tests/evsim_fuzz_regress.sh replays).  Needs clang.
 # (--regen full only: the beta source would pull in fclc's loader; a stub
 # stands in for it.)
-EVSIM_FUZZ_SRC = evsim/util.c evsim/trip.c evsim/signal.c evsim/vehicle_ini.c evsim/setup.c \
-                 evsim/sim.c evsim/fis.c fclc/fileio.c $(RUNTIME_EV_SRC) $(RUNTIME_FZ_SRC)
+EVSIM_FUZZ_SRC = evsim/util.c evsim/trip.c evsim/lint.c evsim/signal.c evsim/vehicle_ini.c \
+                 evsim/setup.c evsim/sim.c evsim/fis.c fclc/fileio.c $(RUNTIME_EV_SRC) $(RUNTIME_FZ_SRC)
 $(B)/fuzz/evsim_%: tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) evsim/evsim.h runtime/ev.h \
                    runtime/ev_trip.h runtime/ev_eq.h
 	@mkdir -p $(B)/fuzz
@@ -333,9 +333,13 @@ $(B)/fclc_jfl_test: $(B)/obj/tests/unit/fclc_jfl_test.o $(FCLC_LIB)
 # (tests/evsim_signal.sh runs it).
 TEST_BINS += $(B)/evsim_signal_test
 $(B)/obj/tests/unit/evsim_signal_test.o: CPPFLAGS += -Ievsim
-$(B)/evsim_signal_test: $(B)/obj/tests/unit/evsim_signal_test.o $(B)/obj/evsim/signal.o \
-                        $(B)/obj/evsim/util.o $(B)/obj/evsim/trip.o $(FCLC_LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ -lcsv -lm
+# (the reader lints what it reads: trip.o needs lint.o, and lint.o the setup)
+EVSIM_READ_OBJ = $(B)/obj/evsim/trip.o $(B)/obj/evsim/lint.o $(B)/obj/evsim/setup.o \
+                 $(B)/obj/evsim/signal.o $(B)/obj/evsim/vehicle_ini.o $(B)/obj/evsim/util.o \
+                 $(B)/obj/evsim/fis.o
+$(B)/evsim_signal_test: $(B)/obj/tests/unit/evsim_signal_test.o $(EVSIM_READ_OBJ) \
+                        $(RUNTIME_EV_OBJ) $(FCLC_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lm
 
 # evsim: the line reader and JSON numbers (tests/evsim_util.sh).
 TEST_BINS += $(B)/evsim_util_test
@@ -349,14 +353,14 @@ $(B)/evsim_util_test: $(B)/obj/tests/unit/evsim_util_test.o $(B)/obj/evsim/util.
 TEST_BINS += $(B)/gap_test
 $(B)/obj/tests/unit/gap_test.o: CPPFLAGS += -Ievsim
 $(B)/gap_test: $(B)/obj/tests/unit/gap_test.o $(B)/obj/evsim/gap_stats.o $(B)/obj/evsim/effects.o \
+               $(B)/obj/evsim/json.o \
                $(B)/obj/evsim/util.o $(B)/obj/evsim/vehicle_ini.o $(RUNTIME_EV_OBJ) $(FCLC_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lm
 # evsim lint: the fill finder and the accessory channel choice
 # (tests/evsim_lint_unit.sh).
 TEST_BINS += $(B)/lint_test
 $(B)/obj/tests/unit/lint_test.o: CPPFLAGS += -Ievsim
-$(B)/lint_test: $(B)/obj/tests/unit/lint_test.o $(B)/obj/evsim/lint.o $(B)/obj/evsim/util.o \
-                $(B)/obj/evsim/trip.o $(B)/obj/evsim/vehicle_ini.o $(RUNTIME_EV_OBJ) $(FCLC_LIB)
+$(B)/lint_test: $(B)/obj/tests/unit/lint_test.o $(EVSIM_READ_OBJ) $(RUNTIME_EV_OBJ) $(FCLC_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lm
 
 .PHONY: bench-gap

@@ -7,6 +7,11 @@
  * runtime/ev.h), and evsim's own optional keys: `accessory_base_w` (see
  * below) and the weather keys `air_density_from_ambient`, `air_pressure_pa`
  * and `rolling_resistance_temp_coeff` (evsim.h; vehicle_env at the end).
+ * The model's extensions, the vehicle-file forms of `evsim gap`'s effects
+ * ([accessory], [regen], [drivetrain], [log] and optional keys of
+ * [vehicle], [motor] and [battery]; README: Vehicles), are optional fields
+ * of ev_vehicle with the runtime's range checks; vehicle_write (at the
+ * end) writes a vehicle file back with some keys changed.
  * Unknown sections and keys, duplicates, bad numbers and missing keys are
  * errors at their line; range checks are the runtime's own
  * (ev_vehicle_check_all), reported at the line of the key they name.
@@ -20,6 +25,7 @@
  * run-time options (a heap buffer, ini_max_line) are set to the longest
  * line of the file before each parse.
  */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "evsim.h"
 
 #include <csv.h>
@@ -30,7 +36,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef enum { K_NUM, K_LIST, K_MAP, K_OWN, K_BOOL } key_type;
+typedef enum { K_NUM, K_LIST, K_MAP, K_OWN, K_BOOL, K_MAP_REGEN } key_type;
 
 /* X(section, key, type, offset of the field in ev_vehicle (K_OWN, K_BOOL:
  * in evsim's vehicle), required) */
@@ -66,7 +72,31 @@ typedef enum { K_NUM, K_LIST, K_MAP, K_OWN, K_BOOL } key_type;
   X("environment", "gravity_m_s2", K_NUM, offsetof(ev_vehicle, gravity_m_s2), 1)     \
   X("environment", "air_density_from_ambient", K_BOOL,                                 \
     offsetof(vehicle, air_density_from_ambient), 0)                                    \
-  X("environment", "air_pressure_pa", K_OWN, offsetof(vehicle, air_pressure_pa), 0)
+  X("environment", "air_pressure_pa", K_OWN, offsetof(vehicle, air_pressure_pa), 0)  \
+  VEH_EXT_KEYS(X)
+
+/* The extensions (optional; ev.h's ev_vehicle, defaults in vehicle_load_text) */
+#define VEH_EXT_KEYS(X)                                                                \
+  X("motor", "efficiency_map_regen", K_MAP_REGEN, 0, 0)                                \
+  X("motor", "efficiency_scale", K_NUM, offsetof(ev_vehicle, efficiency_scale), 0)     \
+  X("accessory", "base_w", K_OWN, offsetof(vehicle, accessory_base_w), 0)              \
+  X("accessory", "temp_coeff_w_per_k", K_NUM, offsetof(ev_vehicle, acc_temp_coeff_w_per_k), 0) \
+  X("accessory", "warmup_w_per_k", K_NUM, offsetof(ev_vehicle, acc_warmup_w_per_k), 0) \
+  X("accessory", "set_point_c", K_NUM, offsetof(ev_vehicle, acc_set_point_c), 0)       \
+  X("accessory", "warmup_s", K_NUM, offsetof(ev_vehicle, acc_warmup_s), 0)             \
+  X("regen", "cutoff_speed_kmh", K_NUM, offsetof(ev_vehicle, regen_cutoff_kmh), 0)     \
+  X("regen", "cutoff_ramp_kmh", K_NUM, offsetof(ev_vehicle, regen_ramp_kmh), 0)        \
+  X("regen", "power_cap_w", K_NUM, offsetof(ev_vehicle, regen_power_cap_w), 0)         \
+  X("drivetrain", "cold_force_n_per_k", K_NUM, offsetof(ev_vehicle, drive_cold_n_per_k), 0) \
+  X("drivetrain", "warm_c", K_NUM, offsetof(ev_vehicle, drive_warm_c), 0)              \
+  X("drivetrain", "warmup_s", K_NUM, offsetof(ev_vehicle, drive_warmup_s), 0)          \
+  X("vehicle", "tyre_cold_coeff_per_k", K_NUM, offsetof(ev_vehicle, tyre_cold_per_k), 0) \
+  X("vehicle", "tyre_warm_c", K_NUM, offsetof(ev_vehicle, tyre_warm_c), 0)             \
+  X("vehicle", "tyre_warmup_m", K_NUM, offsetof(ev_vehicle, tyre_warmup_m), 0)         \
+  X("battery", "resistance_b_k", K_NUM, offsetof(ev_vehicle, r_temp_b_k), 0)           \
+  X("battery", "resistance_ref_c", K_NUM, offsetof(ev_vehicle, r_ref_c), 0)            \
+  X("log", "grade_offset_pct", K_NUM, offsetof(ev_vehicle, grade_offset_pct), 0)       \
+  X("log", "current_lag_s", K_OWN, offsetof(vehicle, current_lag_s), 0)
 
 typedef struct {
   const char *section, *key;
@@ -82,8 +112,9 @@ static const key_desc keys[] = {
 };
 enum { NKEYS = sizeof keys / sizeof keys[0] };
 
-static const char *const sections[] = {"vehicle", "motor", "battery", "environment"};
-enum { NSECTIONS = 4 };
+static const char *const sections[] = {"vehicle", "motor", "battery", "environment",
+                                       "accessory", "regen", "drivetrain", "log"};
+enum { NSECTIONS = 8 };
 
 typedef struct {
   vehicle *veh;
@@ -93,7 +124,7 @@ typedef struct {
   long key_line[NKEYS];       /* 0: not set */
   long section_line[NSECTIONS];
   int list_len[NKEYS];
-  char *map_path;             /* as written */
+  char *map_path, *map_regen_path; /* as written */
   char last_bad_section[64];  /* report an unknown section once */
   int nerr;
 } loader;
@@ -156,7 +187,8 @@ static int on_key(void *user, const char *section, const char *name, const char 
       L->nerr++;
     } else if (strcmp(section, L->last_bad_section) != 0) {
       diag_error(path, L->line, "unknown section '[%s]' (expected [vehicle], [motor], "
-                 "[battery] or [environment])", section);
+                 "[battery], [environment], [accessory], [regen], [drivetrain] or [log])",
+                 section);
       snprintf(L->last_bad_section, sizeof L->last_bad_section, "%s", section);
       L->nerr++;
     }
@@ -229,11 +261,12 @@ static int on_key(void *user, const char *section, const char *name, const char 
     break;
   }
   case K_MAP:
+  case K_MAP_REGEN:
     if (!*value) {
-      diag_error(path, L->line, "'efficiency_map' needs a file name");
+      diag_error(path, L->line, "'%s' needs a file name", name);
       L->nerr++;
     }
-    L->map_path = xstrdup(value);
+    *(keys[i].type == K_MAP ? &L->map_path : &L->map_regen_path) = xstrdup(value);
     break;
   }
   return 1;
@@ -301,7 +334,8 @@ static void map_row(int c, void *ctx) {
   R->field = 0;
 }
 
-static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long line) {
+static bool load_map(vehicle *veh, ev_eff_map *map, const char *ini_path, const char *rel,
+                     long line) {
   char *dir = path_dir(ini_path), *full;
   size_t n = strlen(dir) + strlen(rel) + 2;
   map_reader R;
@@ -319,7 +353,7 @@ static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long l
   free(dir);
   memset(&R, 0, sizeof R);
   R.path = full;
-  R.m = &veh->v.map;
+  R.m = map;
   fp = fopen(full, "r");
   if (!fp) {
     /* a copied vehicle file most often fails here: say where the path led */
@@ -360,7 +394,10 @@ static bool load_map(vehicle *veh, const char *ini_path, const char *rel, long l
   if (R.failed)
     diag_note(ini_path, line, "efficiency map named here");
   free(full);
-  veh->v.has_map = 1;
+  if (map == &veh->v.map)
+    veh->v.has_map = 1;
+  else
+    veh->v.has_map_regen = 1;
   return !R.failed;
 }
 
@@ -411,6 +448,14 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
   memset(&L, 0, sizeof L);
   veh->path = xstrdup(path);
   veh->air_pressure_pa = 101325;
+  veh->v.efficiency_scale = 1;
+  veh->v.acc_set_point_c = EV_CABIN_SET_POINT_C;
+  veh->v.acc_warmup_s = EV_CABIN_WARMUP_S;
+  veh->v.drive_warm_c = EV_DRIVE_WARM_C;
+  veh->v.drive_warmup_s = EV_DRIVE_WARMUP_S;
+  veh->v.tyre_warm_c = EV_TYRE_WARM_C;
+  veh->v.tyre_warmup_m = EV_TYRE_WARMUP_M;
+  veh->v.r_ref_c = EV_R_REF_C;
   L.veh = veh;
   L.text = text;
   L.len = len;
@@ -483,8 +528,22 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
         L.nerr++;
       }
   }
+  if (L.nerr == 0 && L.key_line[key_index("vehicle", "accessory_base_w")] &&
+      L.key_line[key_index("accessory", "base_w")]) {
+    diag_error(path, L.key_line[key_index("accessory", "base_w")],
+               "both 'base_w' in [accessory] and 'accessory_base_w' in [vehicle]: one name "
+               "for the base load");
+    diag_note(path, L.key_line[key_index("vehicle", "accessory_base_w")],
+              "'accessory_base_w' is set here");
+    L.nerr++;
+  }
   if (L.nerr == 0 && L.map_path)
-    if (!load_map(veh, path, L.map_path, L.key_line[key_index("motor", "efficiency_map")]))
+    if (!load_map(veh, &veh->v.map, path, L.map_path,
+                  L.key_line[key_index("motor", "efficiency_map")]))
+      L.nerr++;
+  if (L.nerr == 0 && L.map_regen_path)
+    if (!load_map(veh, &veh->v.map_regen, path, L.map_regen_path,
+                  L.key_line[key_index("motor", "efficiency_map_regen")]))
       L.nerr++;
   if (L.nerr == 0 && veh->v.has_map)
     map_covers_torque(veh, L.key_line[key_index("motor", "max_torque_nm")],
@@ -515,6 +574,11 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
                  veh->accessory_base_w);
       L.nerr++;
     }
+    if (!(veh->current_lag_s >= -30 && veh->current_lag_s <= 30)) {
+      diag_error(path, L.key_line[key_index("log", "current_lag_s")],
+                 "'current_lag_s' must be between -30 and 30 s, not %g", veh->current_lag_s);
+      L.nerr++;
+    }
     if (!(veh->air_pressure_pa >= 1e4 && veh->air_pressure_pa <= 2e5)) {
       diag_error(path, L.key_line[key_index("environment", "air_pressure_pa")],
                  "'air_pressure_pa' must be between 10000 and 200000 Pa");
@@ -528,6 +592,7 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
     }
   }
   free(L.map_path);
+  free(L.map_regen_path);
   return L.nerr == 0 && diag_count() == errors0;
 }
 
@@ -565,4 +630,190 @@ void vehicle_env(const vehicle *veh, double amb_c, double *rho, double *crr) {
 void vehicle_free(vehicle *veh) {
   free(veh->path);
   memset(veh, 0, sizeof *veh);
+}
+
+/* ---- writing a vehicle file back -------------------------------------- */
+
+/* path (relative to from_dir, or absolute) as a path that names the same
+ * file from to_dir: relative when both resolve (realpath), else as it
+ * was.  Freshly allocated. */
+static char *path_from(const char *from_dir, const char *path, const char *to_dir) {
+  size_t n = strlen(from_dir) + strlen(path) + 2;
+  char *full = xmalloc(n), *rf, *rt, *out;
+  if (path[0] == '/')
+    snprintf(full, n, "%s", path);
+  else
+    snprintf(full, n, "%s/%s", from_dir, path);
+  rf = realpath(full, NULL);
+  rt = realpath(to_dir, NULL);
+  if (!rf || !rt) {
+    out = xstrdup(full);
+  } else {
+    /* c: the end of the longest common leading directory ('/' in rf),
+     * then one ".." for each directory of rt after it */
+    size_t c = 0, up = 0;
+    for (size_t k = 0;; k++) {
+      if ((rt[k] == '/' || rt[k] == '\0') && rf[k] == '/')
+        c = k;
+      if (rt[k] == '\0' || rf[k] != rt[k])
+        break;
+    }
+    for (size_t j = c; rt[j]; j++)
+      up += rt[j] == '/' && rt[j + 1] != '\0';
+    c++;
+    out = xmalloc(3 * up + strlen(rf + c) + 1);
+    out[0] = '\0';
+    for (size_t u = 0; u < up; u++)
+      strcat(out, "../");
+    strcat(out, rf + c);
+  }
+  free(full);
+  free(rf);
+  free(rt);
+  return out;
+}
+
+/* Is line (len n) the header of section sec, and which section does it
+ * open?  Writes the name into name[cap]; false when it is no header. */
+static bool section_header(const char *p, size_t n, char *name, size_t cap) {
+  while (n && (*p == ' ' || *p == '\t'))
+    p++, n--;
+  if (!n || *p != '[')
+    return false;
+  const char *e = memchr(p, ']', n);
+  if (!e)
+    return false;
+  snprintf(name, cap, "%.*s", (int)(e - p - 1), p + 1);
+  return true;
+}
+
+/* The key of a `key = value` line into key[cap]; false for any other. */
+static bool key_line(const char *p, size_t n, char *key, size_t cap) {
+  while (n && (*p == ' ' || *p == '\t'))
+    p++, n--;
+  if (!n || *p == ';' || *p == '#' || *p == '[')
+    return false;
+  const char *eq = memchr(p, '=', n);
+  if (!eq)
+    return false;
+  size_t k = (size_t)(eq - p);
+  while (k && (p[k - 1] == ' ' || p[k - 1] == '\t'))
+    k--;
+  snprintf(key, cap, "%.*s", (int)k, p);
+  return k > 0;
+}
+
+/* Does edit e set section.key?  [accessory] base_w is [vehicle]
+ * accessory_base_w by another name. */
+static bool edit_is(const vehicle_edit *e, const char *sec, const char *key) {
+  if (strcmp(e->section, sec) == 0 && strcmp(e->key, key) == 0)
+    return true;
+  bool base_e = strcmp(e->key, "accessory_base_w") == 0 || strcmp(e->key, "base_w") == 0;
+  return base_e && ((strcmp(sec, "vehicle") == 0 && strcmp(key, "accessory_base_w") == 0) ||
+                    (strcmp(sec, "accessory") == 0 && strcmp(key, "base_w") == 0));
+}
+
+static void put_edit(FILE *fp, const vehicle_edit *e) {
+  fprintf(fp, "%s = %s", e->key, e->value);
+  if (e->comment[0])
+    fprintf(fp, "   ; %s", e->comment);
+  fputc('\n', fp);
+}
+
+/* The keys of section sec not yet written. */
+static void put_rest(FILE *fp, const char *sec, const vehicle_edit *ed, int n, bool *done) {
+  for (int k = 0; k < n; k++)
+    if (!done[k] && strcmp(ed[k].section, sec) == 0) {
+      put_edit(fp, &ed[k]);
+      done[k] = true;
+    }
+}
+
+bool vehicle_write(FILE *fp, const vehicle *veh, const char *out_path, const char *header,
+                   const vehicle_edit *ed, int n) {
+  size_t len;
+  char *text = read_file(veh->path, &len);
+  if (!text)
+    return false;
+  bool *done = xcalloc((size_t)(n > 0 ? n : 1), sizeof *done);
+  char sec[64] = "", key[128], *in_dir = path_dir(veh->path), *out_dir = path_dir(out_path);
+  for (const char *h = header; h && *h;) {
+    const char *e = strchr(h, '\n');
+    size_t l = e ? (size_t)(e - h) : strlen(h);
+    fprintf(fp, ";%s%.*s\n", l ? " " : "", (int)l, h);
+    h += l + (e != NULL);
+  }
+  /* blank and comment lines after a section's last key wait (held) until
+   * the next key or section: the section's new keys go before them */
+  size_t held0 = 0, held1 = 0;
+  for (size_t p = 0; p < len;) {
+    size_t eol, l = line_span(text + p, text + len, &eol), next = p + l + (eol ? eol : 1);
+    const char *line = text + p;
+    char name[64];
+    bool hdr = section_header(line, l, name, sizeof name);
+    bool is_key = !hdr && key_line(line, l, key, sizeof key);
+    if (!hdr && !is_key && sec[0]) {
+      if (held1 == held0)
+        held0 = p;
+      held1 = next;
+      p = next;
+      continue;
+    }
+    if (hdr)
+      put_rest(fp, sec, ed, n, done);   /* the keys new to the section before */
+    if (held1 > held0)
+      fwrite(text + held0, 1, held1 - held0, fp);
+    held0 = held1 = 0;
+    if (hdr) {
+      snprintf(sec, sizeof sec, "%s", name);
+      fprintf(fp, "%.*s\n", (int)l, line);
+    } else if (is_key) {
+      int k = 0;
+      while (k < n && !edit_is(&ed[k], sec, key))
+        k++;
+      if (k < n) {
+        vehicle_edit e = ed[k];
+        e.key = key;   /* under the file's own name */
+        put_edit(fp, &e);
+        done[k] = true;
+      } else if (strcmp(key, "efficiency_map") == 0 || strcmp(key, "efficiency_map_regen") == 0) {
+        /* the map named from where the new file is */
+        const char *v = (const char *)memchr(line, '=', l) + 1, *end = line + l;
+        while (v < end && (*v == ' ' || *v == '\t'))
+          v++;
+        const char *c = v;
+        while (c < end && *c != ';' && *c != '#')
+          c++;
+        const char *ve = c;
+        while (ve > v && (ve[-1] == ' ' || ve[-1] == '\t'))
+          ve--;
+        char *rel = xmalloc((size_t)(ve - v) + 1), *np;
+        memcpy(rel, v, (size_t)(ve - v));
+        rel[ve - v] = '\0';
+        np = path_from(in_dir, rel, out_dir);
+        fprintf(fp, "%s = %s%s%.*s\n", key, np, c < end ? "   " : "", (int)(end - c), c);
+        free(rel);
+        free(np);
+      } else {
+        fprintf(fp, "%.*s\n", (int)l, line);
+      }
+    } else {
+      fprintf(fp, "%.*s\n", (int)l, line);
+    }
+    p = next;
+  }
+  put_rest(fp, sec, ed, n, done);
+  if (held1 > held0)
+    fwrite(text + held0, 1, held1 - held0, fp);
+  /* sections the file does not have, in the order of the edits */
+  for (int k = 0; k < n; k++)
+    if (!done[k]) {
+      fprintf(fp, "\n[%s]\n", ed[k].section);
+      put_rest(fp, ed[k].section, ed, n, done);
+    }
+  free(in_dir);
+  free(out_dir);
+  free(done);
+  free(text);
+  return true;
 }
