@@ -36,8 +36,12 @@ expect const "the current never varies (20 A on every sample)" --capacity 65
 expect const "the current never varies"
 expect nocharge "only 0 samples charge (I < 0): R- needs"
 expect flatsoc "the SOC never varies by 1 pp"
-# a log that determines the model: the simulator's own (synth, no noise)
-$E synth --vehicle models/leaf2011.ini --effect none examples/trips/demo.csv -o $O/good.csv || fail=1
+# a log that determines the model: the simulator's own, with a little noise
+# (noise-free, its cruises and stops are exactly straight lines of current,
+# which the reader takes for logger fills, as it must: no real sensor
+# draws one)
+$E synth --vehicle models/leaf2011.ini --effect none --noise-a 0.05 --noise-v 0.01 \
+  examples/trips/demo.csv -o $O/good.csv || fail=1
 $E fit-battery $O/good.csv -o $O/good.ini > $O/good.out 2> $O/good.err || { echo "FAIL: good log"; cat $O/good.err; fail=1; }
 rmse=$(sed -n 's/.*stage 2 (per bin) \([0-9.]*\) V on the fit data/\1/p' $O/good.out)
 cap=$(sed -n 's/^capacity   \([0-9.]*\) Ah.*/\1/p' $O/good.out)

@@ -2,7 +2,7 @@
 # Input layouts give the same simulation as the canonical log they encode:
 #  - --format tum-i3 on a small log written the TUM way (';', latin-1 degree
 #    signs, "Velocity [km/h]]]", current negative when discharging, heating
-#    and A/C in kW, a trailing row with blank SoC);
+#    and A/C in kW, a battery temperature, a trailing row with blank SoC);
 #  - a generic --map with a sign flip, a scale and a sum of columns.
 # The per-sample outputs must be byte-identical to the canonical run's.
 cd "$(dirname "$0")/.." || exit 2
@@ -22,8 +22,8 @@ awk 'BEGIN {
 awk -F, 'NR == 1 {
   printf "Time [s];Velocity [km/h]]];Elevation [m];Battery Current [A];Battery Voltage [V];"
   printf "SoC [%%];Regenerative Braking Signal ;Ambient Temperature [\260C];"
-  printf "Heating Power CAN [kW];AirCon Power [kW];Motor Torque [Nm]\n"; next }
-{ printf "%s;%s;%s;%.2f;%s;%s;0;%s;%.3f;0.4;0\n", $1, $2, $3, -$4, $5, $6, $7, ($8 - 400) / 1000 }' \
+  printf "Heating Power CAN [kW];AirCon Power [kW];Motor Torque [Nm];Battery Temperature [\260C]\n"; next }
+{ printf "%s;%s;%s;%.2f;%s;%s;0;%s;%.3f;0.4;0;20\n", $1, $2, $3, -$4, $5, $6, $7, ($8 - 400) / 1000 }' \
   $O/canon.csv > $O/tum.csv
 # a generic layout: current in mA with the other sign, aux as two columns
 awk -F, 'NR == 1 { print "t,v (km/h),alt,I_mA,U,charge,T_amb,P1 [W],P2 [W]"; next }
