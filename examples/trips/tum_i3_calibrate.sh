@@ -40,6 +40,7 @@ tum_i3_calibrate $O bmw_i3 models/bmw_i3_spec.ini $clean || exit 1
   echo ";"
   cat $O/bmw_i3.ini
 } > $O/bmw_i3.out.ini
+# shellcheck disable=SC2046,SC2086
 $E run --vehicle $O/bmw_i3.out.ini $TUM_READ $(tum_i3_files $clean) > /dev/null 2>&1 ||
   { echo "tum_i3_calibrate: the written vehicle does not run"; exit 1; }
 sed -n '/^; gap.s final figures/,/^; (measured/p' $O/bmw_i3.ini

@@ -41,7 +41,7 @@ if [ -n "$withheld" ]; then
 fi
 : > $O/pred.txt
 for k in $(seq 0 $((K - 1))); do
-  train= test=
+  train='' test=''
   for s in $seasons; do
     i=0
     for t in $(echo "$clean" | grep "^$s"); do

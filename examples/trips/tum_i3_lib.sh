@@ -1,3 +1,4 @@
+# shellcheck shell=sh
 # examples/trips/tum_i3_lib.sh: the calibration loop on TUM i3 logs, shared by
 # tum_i3_calibrate.sh (which writes models/bmw_i3.ini) and tum_i3_cv.sh (which
 # cross-validates it trip by trip).  Sourced; needs E (evsim), D (the logs).
