@@ -139,8 +139,9 @@ void ev_trip_sample(const ev_vehicle *veh, ev_trip *k, size_t i, double v_ms, do
 /* Sample i's temperature factors (those of cold, warm, dw, tw, bt that
  * are not NULL) from the time t_s (s) and distance s_m (m) since the
  * trip's start, the ambient and the battery temperatures (degC, finite
- * where their arrays are used) and the drivetrain's and tyres' temperature
- * at the start, T_0 (degC; NaN: the ambient), with the vehicle's set points and time
+ * where their arrays are used) and the car's temperature at the start, T_0
+ * (degC; NaN: the ambient; the drivetrain and tyres warm from T_0, the cabin
+ * from the warmer of T_0 and the ambient), with the vehicle's set points and time
  * constants: the cabin, drivetrain, tyre and battery models of the
  * extensions.  A time or distance constant of 0 makes that factor 0. */
 void ev_trip_warmup(const ev_vehicle *veh, ev_trip *k, size_t i, double t_s, double s_m,
