@@ -15,10 +15,12 @@
 #       2. START.ini with those maps named (efficiency -> efficiency_map,
 #          efficiency_map_regen): DIR/NAME_start.ini;
 #       3. gap on the trips, $TUM_GAP (default below) and --write-vehicle:
-#          DIR/NAME.ini.  $TUM_READ: trip options of every step.
+#          DIR/NAME.ini.  $TUM_READ: trip options of every step; $TUM_SIM:
+#          those of the simulation only (gap and run: --regen fuzzy).
 # The trips are names (A01, B03, ...) of $D/TripXXX.csv.
 TUM_READ=${TUM_READ:---format tum-i3}
 TUM_GAP=${TUM_GAP:---force drag,rolling_resistance}
+TUM_SIM=${TUM_SIM:-}
 tum_i3_files() { for t in "$@"; do printf '%s/Trip%s.csv\n' "$D" "$t"; done; }
 tum_i3_clean() {
   sed -n 's|.*/Trip\([AB][0-9]*\)\.csv: clean.*|\1|p' "$1"
@@ -36,7 +38,7 @@ tum_i3_calibrate() {
 efficiency_map_regen = ${name}_motor_regen.csv   ; its generating side (--regen-map)|" \
     "$start" > "$dir/${name}_start.ini"
   # shellcheck disable=SC2046,SC2086
-  $E gap --vehicle "$dir/${name}_start.ini" $TUM_READ $TUM_GAP $(tum_i3_files "$@") --quiet \
+  $E gap --vehicle "$dir/${name}_start.ini" $TUM_READ $TUM_SIM $TUM_GAP $(tum_i3_files "$@") --quiet \
     --json "$dir/$name.json" --write-vehicle "$dir/$name.ini" 2> "$dir/$name.gap.err" ||
     { cat "$dir/$name.gap.err" >&2; return 1; }
 }
