@@ -210,6 +210,9 @@ typedef struct {
   bool applicable, fitted, selected, screened;
   bool held_back;                  /* passed the BIC, but the held-out energy
                                       error of the prediction grew with it */
+  int undone;                      /* the round that took it, undone (the final
+                                      energy error grew): 0 when none */
+  double undone_pct;               /* the final energy error with that round, % */
   int round, group;
   double par[GAP_PMAX], sd[GAP_PMAX];
   double dbic;                     /* cross-validated BIC change at its round */
@@ -353,6 +356,9 @@ typedef struct gap_ctx {
   size_t nseg;
   gap_summary sum0, sum1;          /* baseline, final, over all trips */
   gap_accessory acc;
+  /* selection rounds undone because the final energy error grew (gap_which.c) */
+  char undone[GAP_EFFECT_COUNT][192];
+  int nundone;
   long nsim;                       /* battery passes over one trip */
   double nsim_samples;             /* and over how many samples in all */
   /* progress on stderr (gap.c) */

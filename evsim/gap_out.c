@@ -89,6 +89,9 @@ void gap_write_json(const gap_ctx *g, FILE *fp)
     if (g->use[c]) json_string(&w, NULL, chan_key[c]);
   json_end(&w);
   json_number(&w, "time_lag_s", g->res[GAP_E_TIME_LAG].par[0]);
+  json_array(&w, "notes", JSON_INLINE);
+  for (int k = 0; k < g->nundone; k++) json_string(&w, NULL, g->undone[k]);
+  json_end(&w);
   const gap_accessory *ac = &g->acc;
   json_object(&w, "accessory", JSON_INLINE);
   json_number(&w, "energy_kwh", ac->kwh);
@@ -166,6 +169,7 @@ void gap_write_json(const gap_ctx *g, FILE *fp)
     json_bool(&w, "screened", r->screened);
     json_bool(&w, "forced", g->forced[r->effect]);
     json_bool(&w, "held_back", r->held_back);
+    json_bool(&w, "undone", r->undone > 0);
     json_number(&w, "heldout_energy_error_pct_before", r->ho_energy[0]);
     json_number(&w, "heldout_energy_error_pct_after", r->ho_energy[1]);
     json_number(&w, "heldout_soc_rmse_pp_before", r->ho_soc[0]);
@@ -310,9 +314,11 @@ void gap_write_text(const gap_ctx *g, FILE *fp)
     if (r->joint_with >= 0 && r->selected)
       fprintf(fp, " [jointly with %s]", gap_effects[r->joint_with].name);
     if (r->held_back) fputs(" [held back: the held-out energy error grows with it]", fp);
+    if (r->undone) fprintf(fp, " [undone with round %d: the energy error grew]", r->undone);
     if (g->forced[r->effect]) fputs(" [forced]", fp);
     fputc('\n', fp);
   }
+  for (int k = 0; k < g->nundone; k++) fprintf(fp, "note: %s\n", g->undone[k]);
   const gap_accessory *ac = &g->acc;
   fprintf(fp, "\naccessory: %s: %s\n", ac->verdict, ac->why);
   if (ac->effect >= 0)

@@ -849,7 +849,7 @@ static void accessory(gap_ctx *g, const layout *Y, const cvs *cv, const spec *se
   if (ac->fold_sd_kwh > sd || !(sd == sd)) sd = ac->fold_sd_kwh;
   double rel = fabs(ac->kwh) > 0 && sd == sd ? sd / fabs(ac->kwh) : NAN_D;
   const gap_result *r = &g->res[ac->effect];
-  if (!ac->in_model && !r->held_back) {
+  if (!ac->in_model && !r->held_back && !r->undone) {
     /* not selected: none beyond the vehicle's, or too few data to say.
      * An estimate that does not differ from zero is no evidence of
      * absence: "none" needs the estimate's two-sigma bound and, given the
@@ -871,6 +871,13 @@ static void accessory(gap_ctx *g, const layout *Y, const cvs *cv, const spec *se
              "(%sthe battery energy %.3f kWh), but its held-out BIC change is %+.1f (selection "
              "needs below %.0f)", gap_effects[ac->effect].name, ac->kwh, sd, bal,
              g->sum0.e_meas_kwh, r->dbic, -g->bic_min);
+  } else if (!ac->in_model && r->undone) {
+    snprintf(ac->verdict, sizeof ac->verdict, "%s",
+             "an accessory load is seen, but not added to the model");
+    snprintf(ac->why, sizeof ac->why, "%s (%.3f +- %.3f kWh) passes the held-out BIC, but its "
+             "round (%d) was undone: with it the battery energy error grew from %+.1f to %+.1f "
+             "%%: the drive side is off by about as much", gap_effects[ac->effect].name, ac->kwh,
+             sd, r->undone, g->sum0.energy_pct, r->undone_pct);
   } else if (!ac->in_model) {
     snprintf(ac->verdict, sizeof ac->verdict, "%s",
              "an accessory load is seen, but not added to the model");
@@ -896,6 +903,100 @@ static void accessory(gap_ctx *g, const layout *Y, const cvs *cv, const spec *se
     snprintf(ac->why, sizeof ac->why, "standard error %.0f %% of it; its largest correlation "
              "with another selected effect %+.2f", 100 * rel, ac->rho);
   }
+}
+
+/* ------------------------------------------------------------ the guard */
+
+/* What a selection round changes, as it was before the round took its
+ * effects: the selected set, the base model, the candidates' figures (the
+ * round's, at that base) and the effects linearized. */
+typedef struct {
+  int round, nsel, sel[GAP_EFFECT_COUNT];
+  gap_aug base;
+  gap_result res[GAP_EFFECT_COUNT];
+  bool selected[GAP_EFFECT_COUNT];
+  effset W;
+} round_snap;
+
+static void snap_take(const gap_ctx *g, int round, const bool *selected, const effset *W,
+                      round_snap *z)
+{
+  z->round = round;
+  z->nsel = g->nsel;
+  memcpy(z->sel, g->sel, sizeof z->sel);
+  z->base = g->base;
+  memcpy(z->res, g->res, sizeof z->res);
+  memcpy(z->selected, selected, sizeof z->selected);
+  z->W = *W;
+}
+
+/* The battery energy error of the model aug over the samples with a
+ * measured current, as gap reports it (`final`). */
+static double final_energy_pct(gap_ctx *g, const gap_aug *aug)
+{
+  gap_summary s;
+  gap_summary_of(g, aug, true, &s);
+  return s.energy_pct;
+}
+
+/* Is the energy error after larger in magnitude than before? */
+static bool energy_grew(double before, double after)
+{
+  return isfinite(before) && isfinite(after) && fabs(after) > fabs(before);
+}
+
+/* The prediction is what the model is for: the selection must not leave
+ * its battery energy error larger in magnitude than the baseline's.  The
+ * per-effect check (worse_energy) allows a point of held-out noise, so
+ * several effects, or one just within it, can still add up to a worse
+ * answer (a single winter trip, its heating withheld: capacity, then
+ * aux_load from the power balance given the logged drive, while the
+ * modelled drive side was too heavy: +4.3 -> -5.0 %).  Undoes the
+ * selection rounds from the last one -- the selected set, the base and
+ * the figures as they were before the round took its effects -- until
+ * the error is no longer larger; returns whether any was undone.  Forced
+ * effects stay (the user asked for them). */
+static bool undo_rounds(gap_ctx *g, round_snap *snap, int nsnap, bool *selected, effset *W)
+{
+  double e0 = g->sum0.energy_pct, e1 = final_energy_pct(g, &g->base);
+  bool any = false;
+  while (nsnap > 0 && energy_grew(e0, e1)) {
+    const round_snap *z = &snap[--nsnap];
+    char names[128] = "";
+    size_t len = 0;
+    for (int k = z->nsel; k < g->nsel && len < sizeof names; k++)
+      len += (size_t)snprintf(names + len, sizeof names - len, "%s%s", k > z->nsel ? ", " : "",
+                              gap_effects[g->sel[k]].name);
+    int undone[GAP_EFFECT_COUNT], nu = 0;
+    for (int k = z->nsel; k < g->nsel; k++) undone[nu++] = g->sel[k];
+    long nsim_fit[GAP_EFFECT_COUNT];
+    for (int e = 0; e < GAP_EFFECT_COUNT; e++) nsim_fit[e] = g->res[e].nsim_fit;
+    memcpy(g->res, z->res, sizeof g->res);
+    for (int e = 0; e < GAP_EFFECT_COUNT; e++) g->res[e].nsim_fit = nsim_fit[e];
+    for (int k = 0; k < nu; k++) {
+      g->res[undone[k]].undone = z->round;
+      g->res[undone[k]].undone_pct = e1;
+    }
+    g->nsel = z->nsel;
+    memcpy(g->sel, z->sel, sizeof g->sel);
+    g->base = z->base;
+    memcpy(selected, z->selected, GAP_EFFECT_COUNT * sizeof *selected);
+    *W = z->W;
+    double e = final_energy_pct(g, &g->base);
+    if (g->nundone < GAP_EFFECT_COUNT)
+      snprintf(g->undone[g->nundone++], sizeof g->undone[0],
+               "round %d (%s) undone: with it the battery energy error grew from %+.2f %% "
+               "(baseline) to %+.2f %%; without it %+.2f %%", z->round, names, e0, e1, e);
+    e1 = e;
+    any = true;
+  }
+  if (any) {
+    /* what depends on the base, as the refit leaves it */
+    gap_cache_drive(g);
+    for (size_t t = 0; t < g->ntr; t++) gap_base_outputs(g, &g->tr[t], &g->tr[t].cur);
+    gap_measure_tau(g);
+  }
+  return any;
 }
 
 /* ------------------------------------------------------------ the stage */
@@ -942,6 +1043,8 @@ void gap_which(gap_ctx *g)
   memset(&W, 0, sizeof W);
   for (int e = 0; e < GAP_EFFECT_COUNT; e++) W.in[e] = g->res[e].applicable && e != GAP_E_TIME_LAG;
   bool have = false;   /* Y is the layout at g->base, every column in it */
+  round_snap snap[GAP_MAX_ROUNDS];
+  int nsnap = 0;
   if (any_forced) {
     gap_progress(g, "fitting the forced effects");
     layout_run(g, &Y, &F, selected, anchor);
@@ -1022,6 +1125,7 @@ void gap_which(gap_ctx *g)
       if (np_of(e) < np_of(simplest) || (np_of(e) == np_of(simplest) && e < simplest)) simplest = e;
     }
     best = simplest;
+    snap_take(g, round, selected, &W, &snap[nsnap++]);
     /* after the first round, only the effects that helped on held-out
      * data at all are candidates (and linearized) */
     if (round == 1)
@@ -1044,6 +1148,10 @@ void gap_which(gap_ctx *g)
     for (int k = 0; k < g->nsel; k++) selected[g->sel[k]] = true;
     cv_free(&cv);
     refit_selected(g, &start, &W, selected, anchor, &Y);
+  }
+  if (undo_rounds(g, snap, nsnap, selected, &W)) {
+    gap_progress(g, "linearizing at the selection left");
+    layout_run(g, &Y, &W, selected, anchor);
   }
   /* the figures that need the final model: each trip held out, the
    * energy of each effect, the accessory statement */
