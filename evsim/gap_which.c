@@ -939,10 +939,14 @@ static double final_energy_pct(gap_ctx *g, const gap_aug *aug)
   return s.energy_pct;
 }
 
-/* Is the energy error after larger in magnitude than before? */
+/* Is the energy error after larger in magnitude than before?  By more
+ * than the simulation's rounding, GAP_ENERGY_EPS points: an effect that
+ * does not move the energy (capacity, the battery's resistance on a clean
+ * log) changes it by under 1e-6 points, either way. */
+static const double GAP_ENERGY_EPS = 1e-4;
 static bool energy_grew(double before, double after)
 {
-  return isfinite(before) && isfinite(after) && fabs(after) > fabs(before);
+  return isfinite(before) && isfinite(after) && fabs(after) > fabs(before) + GAP_ENERGY_EPS;
 }
 
 /* The prediction is what the model is for: the selection must not leave

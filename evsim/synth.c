@@ -9,7 +9,8 @@
  *              interpolation), plus Gaussian noise --noise-a;
  *   voltage_v  simulated terminal voltage, delayed alike, plus --noise-v;
  *   soc_pct    what a battery management system would log: the coulomb
- *              count of the noisy current with the injected capacity.
+ *              count of the noisy current with the injected capacity;
+ *   motor_torque_nm  (--torque) the simulated motor torque, exact.
  * Speed and grade are written at full precision (%.17g), so `evsim gap`
  * derives exactly the kinematics the simulation used.  The noise comes
  * from a seeded generator (--seed): the same command writes the same file.
@@ -34,6 +35,8 @@ static void usage(FILE *fp)
         "  --noise-a SIGMA    Gaussian noise on the current, A (default 0)\n"
         "  --noise-v SIGMA    Gaussian noise on the voltage, V (default 0)\n"
         "  --seed N           the noise generator's seed (default 1): same command, same file\n"
+        "  --torque           write the simulated motor torque too (motor_torque_nm, exact):\n"
+        "                     evsim gap then has the logged drive, as on the i3 logs\n"
         "  -o LOG.csv         the log to write\n"
         "effects:\n", fp);
   gap_effect_names(fp, "  ");
@@ -60,6 +63,7 @@ int cmd_synth(int argc, char **argv)
   const char *out_path = NULL, *in_path = NULL, *spec = NULL;
   trip_setup ts;
   double noise_a = 0, noise_v = 0, seed = 1;
+  bool torque = false;
   trip_setup_init(&ts);
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -74,6 +78,7 @@ int cmd_synth(int argc, char **argv)
     else if (strcmp(a, "--noise-a") == 0 && more) num = &noise_a;
     else if (strcmp(a, "--noise-v") == 0 && more) num = &noise_v;
     else if (strcmp(a, "--seed") == 0 && more) num = &seed;
+    else if (strcmp(a, "--torque") == 0) torque = true;
     else if (a[0] == '-' && a[1]) return usage_error("synth", "unknown option or missing value: '%s'", a);
     else if (!in_path) in_path = a;
     else return usage_error("synth", "synth takes one trip, not '%s' too", a);
@@ -118,10 +123,10 @@ int cmd_synth(int argc, char **argv)
   }
   sim_prepare(&st, &m, &t, ts.soc0_pct, SIM_BETA_POSSIBLE);   /* no reference SOC: the physical voltage */
   size_t n = t.n;
-  buf = xmalloc(7 * n * sizeof *buf);
-  double *pm = buf, *ci = buf + n, *cv = buf + 2 * n;
+  buf = xmalloc(8 * n * sizeof *buf);
+  double *pm = buf, *ci = buf + n, *cv = buf + 2 * n, *tq = buf + 7 * n;
   gap_simout o = { buf + 3 * n, buf + 4 * n, buf + 5 * n, buf + 6 * n, 0, 0, NULL };
-  gap_drive(&m, &aug, &st.k, pm, NULL);
+  gap_drive(&m, &aug, &st.k, pm, tq);
   gap_battery(&m, &aug, &st.k, pm, &o);
   const double *time = t.ch[CH_TIME];
   double lag = aug.p[GAP_E_TIME_LAG][0];
@@ -136,8 +141,9 @@ int cmd_synth(int argc, char **argv)
   FILE *fp = out_open(&of, out_path);
   if (!fp) { sim_trip_free(&st); goto out; }
   const double *amb = t.ch[CH_AMBIENT], *aux = t.ch[CH_AUX], *bat = t.ch[CH_BATTERY_C];
-  fprintf(fp, "time_s,speed_kmh,grade_pct%s%s%s,current_a,voltage_v,soc_pct\n",
-          amb ? ",ambient_c" : "", bat ? ",battery_c" : "", aux ? ",aux_w" : "");
+  fprintf(fp, "time_s,speed_kmh,grade_pct%s%s%s,current_a,voltage_v,soc_pct%s\n",
+          amb ? ",ambient_c" : "", bat ? ",battery_c" : "", aux ? ",aux_w" : "",
+          torque ? ",motor_torque_nm" : "");
   /* the BMS's SOC: eq 12 of the logged (noisy) current, with the injected
    * capacity */
   ev_vehicle bms = m.veh.v;
@@ -152,7 +158,9 @@ int cmd_synth(int argc, char **argv)
       else fputs(",", fp);
     }
     if (aux) fprintf(fp, ",%.17g", aux[i]);
-    fprintf(fp, ",%.6f,%.6f,%.6f\n", ci[i], cv[i], 100 * soc);
+    fprintf(fp, ",%.6f,%.6f,%.6f", ci[i], cv[i], 100 * soc);
+    if (torque) fprintf(fp, ",%.17g", tq[i]);
+    fputc('\n', fp);
     soc = ev_coulomb_count(&bms, soc, ci[i], st.k.dt[i]);
   }
   sim_trip_free(&st);
