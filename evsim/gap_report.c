@@ -414,6 +414,11 @@ static void write_html(const gap_ctx *g, const char *dir, FILE *fp, bool *ok)
   fputs(" kWh over the measured samples; the power balance given the logged drive: ", fp);
   fmt(fp, "%.3f", ac->balance_kwh);
   fputs(" kWh.</p>\n", fp);
+  for (int k = 0; k < g->nundone; k++) {
+    fputs("<p><b>Note</b>: ", fp);
+    html_escape(fp, g->undone[k]);
+    fputs(".</p>\n", fp);
+  }
   fputs("<h2>Error share by regime</h2>\n", fp);
   *ok &= inline_svg(fp, dir, "share");
   fputs("<table><tr><th>regime</th><th>share</th><th>95% CI</th><th>bias (A)</th>"

@@ -749,7 +749,11 @@ static void accessory(gap_ctx *g, const layout *Y, const cvs *cv, const spec *se
     if (g->res[e].selected) {
       ac->in_model = true;
       if (ac->effect < 0) ac->effect = e;
-    } else if (g->res[e].fitted && (best < 0 || g->res[e].dbic < g->res[best].dbic)) {
+    } else if (g->res[e].fitted &&
+               (best < 0 || g->res[e].undone > g->res[best].undone ||
+                (g->res[e].undone == g->res[best].undone && g->res[e].dbic < g->res[best].dbic))) {
+      /* the best candidate; one whose round was undone first (it was the
+       * selection's answer) */
       best = e;
     }
   }
