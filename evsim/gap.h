@@ -85,7 +85,10 @@ void gap_sort(int *idx, int n, int (*cmp)(int a, int b, const void *ctx), const 
   X(TIME_LAG, "time_lag", GAP_STAGE_LAG)             \
   X(BATTERY_R, "battery_resistance", GAP_STAGE_AUX)  \
   X(CAPACITY, "capacity", GAP_STAGE_AUX)             \
-  X(MOTOR_EFF, "motor_efficiency", GAP_STAGE_DRIVE)
+  X(MOTOR_EFF, "motor_efficiency", GAP_STAGE_DRIVE)  \
+  X(DRIVE_WARMUP, "drivetrain_warmup", GAP_STAGE_DRIVE) \
+  X(TYRE_WARMUP, "tyre_warmup", GAP_STAGE_DRIVE)     \
+  X(R_TEMP, "resistance_temperature", GAP_STAGE_AUX)
 
 typedef enum { GAP_STAGE_DRIVE, GAP_STAGE_AUX, GAP_STAGE_LAG } gap_stage;
 typedef enum {
@@ -108,8 +111,13 @@ int gap_effect_lookup(const char *name);   /* -1 when unknown */
 /* "aux_load aux_temperature ..." for --help */
 void gap_effect_names(FILE *fp, const char *indent);
 
-/* Parameter values of every effect (neutral = the model as configured):
- * the optimisers' view, one vector per effect. */
+/* Parameter values of every effect (neutral = the model as configured,
+ * its vehicle file's extensions included): the optimisers' view, one
+ * vector per effect.  An effect's value is absolute where the vehicle has
+ * the same quantity (aux_temperature's coefficients, the cut-off, the
+ * cap, the grade offset, the capacity, the warm-up coefficients, B), a
+ * scale of it (rolling, drag, battery_resistance, motor_efficiency) or an
+ * addition (aux_load, mass). */
 typedef struct { double p[GAP_EFFECT_COUNT][GAP_PMAX]; } gap_aug;
 void gap_aug_neutral(const ev_vehicle *v, gap_aug *a);
 /* The kernel's extensions that the effects' values mean. */
@@ -117,6 +125,18 @@ void gap_aug_ext(const ev_vehicle *v, const gap_aug *a, ev_ext *x);
 /* Parses NAME=V[:V2][,NAME=V...] into a (starting from its values);
  * prints an error naming `what` and returns false on a bad list. */
 bool gap_aug_parse(const ev_vehicle *v, const char *spec, gap_aug *a, const char *what);
+
+/* The selected effects (g->sel, their values g->base) as vehicle keys
+ * (README: evsim gap --write-vehicle) into ed[max]: how many, or -1 after
+ * an error message. */
+struct gap_ctx;
+int gap_vehicle_edits(const struct gap_ctx *g, vehicle_edit *ed, int max);
+/* Writes the analysed vehicle with them to fp, commented with the command
+ * line cmd, the trips, the fitted values with their uncertainties and the
+ * final figures; the result is loaded back first (as out_path) so that a
+ * key out of its range is an error and nothing is written.  false after
+ * an error message. */
+bool gap_write_vehicle(const struct gap_ctx *g, FILE *fp, const char *out_path, const char *cmd);
 
 /* Outputs of a simulated trip. */
 typedef struct {
@@ -190,6 +210,9 @@ typedef struct {
   bool applicable, fitted, selected, screened;
   bool held_back;                  /* passed the BIC, but the held-out energy
                                       error of the prediction grew with it */
+  int undone;                      /* the round that took it, undone (the final
+                                      energy error grew): 0 when none */
+  double undone_pct;               /* the final energy error with that round, % */
   int round, group;
   double par[GAP_PMAX], sd[GAP_PMAX];
   double dbic;                     /* cross-validated BIC change at its round */
@@ -333,6 +356,9 @@ typedef struct gap_ctx {
   size_t nseg;
   gap_summary sum0, sum1;          /* baseline, final, over all trips */
   gap_accessory acc;
+  /* selection rounds undone because the final energy error grew (gap_which.c) */
+  char undone[GAP_EFFECT_COUNT][192];
+  int nundone;
   long nsim;                       /* battery passes over one trip */
   double nsim_samples;             /* and over how many samples in all */
   /* progress on stderr (gap.c) */
@@ -421,6 +447,8 @@ int gap_report(const gap_ctx *g, const char *dir);
 typedef struct {
   trip_setup s;                    /* the trip options                    */
   const char *effects, *force, *json, *report;
+  const char *write_vehicle;       /* --write-vehicle OUT.ini              */
+  const char *cmd;                 /* the command line, for its header     */
   bool quiet, fit_voltage, no_torque;
   bool progress;                   /* --progress (else: when stderr is a tty) */
   double bic_min;                  /* held-out BIC drop needed to select   */

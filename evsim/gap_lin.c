@@ -87,18 +87,14 @@ void gap_lin_free(gap_lin *L)
 /* ------------------------------------------------------------ simulation */
 
 /* Samples i0 .. i0 + n - 1 of k as a trip of their own, starting at soc0:
- * every per-sample array offset.  The assertion catches a field added to
- * ev_trip without being sliced here. */
+ * every per-sample array offset (ev_trip_window).  The assertion catches a
+ * field added to ev_trip that the window may not know. */
 static ev_trip slice(const ev_trip *k, size_t i0, size_t n, double soc0)
 {
-  _Static_assert(sizeof(ev_trip) == sizeof(size_t) + 15 * sizeof(double *) + sizeof(double),
-                 "ev_trip has a new field: slice it here too");
-  ev_trip s = *k;
-  s.n = n;
-#define OFF(f) if (s.f) s.f += i0
-  OFF(dt); OFF(v); OFF(a); OFF(gc); OFF(gs); OFF(ad); OFF(omega); OFF(rj); OFF(rw);
-  OFF(beta); OFF(aux); OFF(rr); OFF(cold); OFF(warm); OFF(soc_ref);
-#undef OFF
+  _Static_assert(sizeof(ev_trip) == sizeof(size_t) + 18 * sizeof(double *) + sizeof(double),
+                 "ev_trip has a new field: slice it in ev_trip_window too");
+  ev_trip s;
+  ev_trip_window(k, i0, n, &s);
   s.soc0 = soc0;
   return s;
 }

@@ -9,7 +9,8 @@
  *              interpolation), plus Gaussian noise --noise-a;
  *   voltage_v  simulated terminal voltage, delayed alike, plus --noise-v;
  *   soc_pct    what a battery management system would log: the coulomb
- *              count of the noisy current with the injected capacity.
+ *              count of the noisy current with the injected capacity;
+ *   motor_torque_nm  (--torque) the simulated motor torque, exact.
  * Speed and grade are written at full precision (%.17g), so `evsim gap`
  * derives exactly the kinematics the simulation used.  The noise comes
  * from a seeded generator (--seed): the same command writes the same file.
@@ -26,13 +27,16 @@ static void usage(FILE *fp)
         "                   [--noise-v SIGMA] [--seed N] [trip options] TRIP.csv -o LOG.csv\n"
         "Simulates the trip with the effects injected and writes a log in the canonical\n"
         "format with measured channels (current_a, voltage_v, soc_pct) for evsim gap to\n"
-        "find: injection and recovery.  Speed, grade, ambient_c and aux_w are copied.\n"
+        "find: injection and recovery.  Speed, grade, ambient_c, battery_c and aux_w are\n"
+        "copied.\n"
         "  --effect LIST      NAME=VALUE[:V2],... or none; two values for aux_temperature\n"
         "                     (w_per_degc[:warmup_w_per_degc]) and regen_cutoff_speed\n"
         "                     (speed_kmh[:ramp_kmh], ramp 5 km/h when absent)\n"
         "  --noise-a SIGMA    Gaussian noise on the current, A (default 0)\n"
         "  --noise-v SIGMA    Gaussian noise on the voltage, V (default 0)\n"
         "  --seed N           the noise generator's seed (default 1): same command, same file\n"
+        "  --torque           write the simulated motor torque too (motor_torque_nm, exact):\n"
+        "                     evsim gap then has the logged drive, as on the i3 logs\n"
         "  -o LOG.csv         the log to write\n"
         "effects:\n", fp);
   gap_effect_names(fp, "  ");
@@ -59,6 +63,7 @@ int cmd_synth(int argc, char **argv)
   const char *out_path = NULL, *in_path = NULL, *spec = NULL;
   trip_setup ts;
   double noise_a = 0, noise_v = 0, seed = 1;
+  bool torque = false;
   trip_setup_init(&ts);
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -73,6 +78,7 @@ int cmd_synth(int argc, char **argv)
     else if (strcmp(a, "--noise-a") == 0 && more) num = &noise_a;
     else if (strcmp(a, "--noise-v") == 0 && more) num = &noise_v;
     else if (strcmp(a, "--seed") == 0 && more) num = &seed;
+    else if (strcmp(a, "--torque") == 0) torque = true;
     else if (a[0] == '-' && a[1]) return usage_error("synth", "unknown option or missing value: '%s'", a);
     else if (!in_path) in_path = a;
     else return usage_error("synth", "synth takes one trip, not '%s' too", a);
@@ -101,16 +107,26 @@ int cmd_synth(int argc, char **argv)
     diag_error(in_path, 0, "synth needs at least two samples");
     goto out;
   }
-  if ((aug.p[GAP_E_AUX_TEMP][0] != 0 || aug.p[GAP_E_AUX_TEMP][1] != 0) && !t.ch[CH_AMBIENT]) {
-    diag_error(in_path, 0, "aux_temperature needs an 'ambient_c' channel in the trip");
-    goto out;
+  {
+    gap_aug n0;
+    gap_aug_neutral(&m.veh.v, &n0);
+    for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+      bool amb = e == GAP_E_AUX_TEMP || e == GAP_E_DRIVE_WARMUP || e == GAP_E_TYRE_WARMUP;
+      bool bat = e == GAP_E_R_TEMP;
+      if (!(amb || bat) || memcmp(aug.p[e], n0.p[e], sizeof aug.p[e]) == 0) continue;
+      if ((amb && !t.ch[CH_AMBIENT]) || (bat && !t.ch[CH_BATTERY_C])) {
+        diag_error(in_path, 0, "%s needs %s channel in the trip", gap_effects[e].name,
+                   amb ? "an 'ambient_c'" : "a 'battery_c'");
+        goto out;
+      }
+    }
   }
   sim_prepare(&st, &m, &t, ts.soc0_pct, SIM_BETA_POSSIBLE);   /* no reference SOC: the physical voltage */
   size_t n = t.n;
-  buf = xmalloc(7 * n * sizeof *buf);
-  double *pm = buf, *ci = buf + n, *cv = buf + 2 * n;
+  buf = xmalloc(8 * n * sizeof *buf);
+  double *pm = buf, *ci = buf + n, *cv = buf + 2 * n, *tq = buf + 7 * n;
   gap_simout o = { buf + 3 * n, buf + 4 * n, buf + 5 * n, buf + 6 * n, 0, 0, NULL };
-  gap_drive(&m, &aug, &st.k, pm, NULL);
+  gap_drive(&m, &aug, &st.k, pm, tq);
   gap_battery(&m, &aug, &st.k, pm, &o);
   const double *time = t.ch[CH_TIME];
   double lag = aug.p[GAP_E_TIME_LAG][0];
@@ -124,9 +140,10 @@ int cmd_synth(int argc, char **argv)
   outfile of;
   FILE *fp = out_open(&of, out_path);
   if (!fp) { sim_trip_free(&st); goto out; }
-  const double *amb = t.ch[CH_AMBIENT], *aux = t.ch[CH_AUX];
-  fprintf(fp, "time_s,speed_kmh,grade_pct%s%s,current_a,voltage_v,soc_pct\n",
-          amb ? ",ambient_c" : "", aux ? ",aux_w" : "");
+  const double *amb = t.ch[CH_AMBIENT], *aux = t.ch[CH_AUX], *bat = t.ch[CH_BATTERY_C];
+  fprintf(fp, "time_s,speed_kmh,grade_pct%s%s%s,current_a,voltage_v,soc_pct%s\n",
+          amb ? ",ambient_c" : "", bat ? ",battery_c" : "", aux ? ",aux_w" : "",
+          torque ? ",motor_torque_nm" : "");
   /* the BMS's SOC: eq 12 of the logged (noisy) current, with the injected
    * capacity */
   ev_vehicle bms = m.veh.v;
@@ -134,12 +151,16 @@ int cmd_synth(int argc, char **argv)
   double soc = st.k.soc0;
   for (size_t i = 0; i < n; i++) {
     fprintf(fp, "%.17g,%.17g,%.17g", time[i], t.ch[CH_SPEED][i], t.grade[i]);
-    if (amb) {
-      if (amb[i] == amb[i]) fprintf(fp, ",%.17g", amb[i]);
+    for (int c = 0; c < 2; c++) {
+      const double *x = c == 0 ? amb : bat;
+      if (!x) continue;
+      if (x[i] == x[i]) fprintf(fp, ",%.17g", x[i]);
       else fputs(",", fp);
     }
     if (aux) fprintf(fp, ",%.17g", aux[i]);
-    fprintf(fp, ",%.6f,%.6f,%.6f\n", ci[i], cv[i], 100 * soc);
+    fprintf(fp, ",%.6f,%.6f,%.6f", ci[i], cv[i], 100 * soc);
+    if (torque) fprintf(fp, ",%.17g", tq[i]);
+    fputc('\n', fp);
     soc = ev_coulomb_count(&bms, soc, ci[i], st.k.dt[i]);
   }
   sim_trip_free(&st);

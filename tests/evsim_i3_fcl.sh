@@ -12,7 +12,7 @@
 #     examples/trips/tum_i3_heldout.sh.  Skipped without ../shared, after 1-2.
 cd "$(dirname "$0")/.." || exit 2
 . tests/lib.sh
-E=build/evsim F=build/fclc M=models/bmw_i3.fcl O=build/tests/evsim_i3_model
+E=build/evsim F=build/fclc M=models/bmw_i3.fcl O=build/tests/evsim_i3_fcl
 need_built $E $F
 rm -rf $O && mkdir -p $O
 fail=0
