@@ -25,6 +25,9 @@
 #include "emit.h"
 #include "fclc.h"
 
+/* The largest |x| of a range or point the fast path takes. */
+#define FAST_MAX_X 1e100
+
 static int not_fast(plan *p, const char *fmt, ...)
 {
   va_list ap;
@@ -423,6 +426,23 @@ void plan_build(const fz_model *m, const fz_options *centroid, plan *p)
   }
   p->and_op = b->and_op == FZ_TNORM_PROD;
   p->act = b->act == FZ_TNORM_PROD;
+  /* the tables hold differences and the centroid sums up to cubes of x:
+   * beyond FAST_MAX_X they can overflow, where fz_eval.c scales first */
+  for (unsigned v = 0; v < m->nvars; v++) {
+    const fz_var *x = &m->vars[v];
+    if (fabs(x->min) > FAST_MAX_X || fabs(x->max) > FAST_MAX_X) {
+      not_fast(p, "the range of '%s' reaches %g (the fast path takes magnitudes up to %g)", x->name,
+               fabs(x->min) > fabs(x->max) ? x->min : x->max, FAST_MAX_X);
+      return;
+    }
+  }
+  for (unsigned t = 0; t < m->nterms; t++)
+    for (unsigned i = 0; m->terms[t].shape == FZ_SHAPE_POINTS && i < m->terms[t].nparams; i += 2)
+      if (fabs(m->params[m->terms[t].first_param + i]) > FAST_MAX_X) {
+        not_fast(p, "term '%s' has a point at %g (the fast path takes magnitudes up to %g)",
+                 m->terms[t].name, m->params[m->terms[t].first_param + i], FAST_MAX_X);
+        return;
+      }
 
   for (unsigned i = 0; i < m->ninputs; i++) {
     const fz_var *v = &m->vars[m->inputs[i]];
