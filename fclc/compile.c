@@ -266,9 +266,7 @@ static int compile_main(int argc, char **argv)
   o.kind = EMIT_TABLE;
   o.result = &res;
   for (int i = 1; i < argc; i++) {
-    int r = fclc_opt_block(argc, argv, &i, &block);
-    if (r == 0)
-      r = fclc_opt_dialect(argc, argv, &i);
+    int r = fclc_opt_model(argc, argv, &i, &block);
     if (r < 0)
       return 1;
     if (r > 0)

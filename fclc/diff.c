@@ -993,8 +993,7 @@ static int diff_main(int argc, char **argv, Diff *d) {
   long subdiv = 4;
   bool only_b = false, only_s = false, sample_all = false;
   for (int i = 1; i < argc; i++) {
-    int r = fclc_opt_block(argc, argv, &i, &block);
-    if (r == 0) r = fclc_opt_dialect(argc, argv, &i);
+    int r = fclc_opt_model(argc, argv, &i, &block);
     if (r < 0) return 2;
     if (r) continue;
     bool missing = false;

@@ -182,8 +182,7 @@ int fclc_cmd_eval(int argc, char **argv) {
   bool min_given = false, memberships = false;
   int digits = 9;
   for (int i = 1; i < argc; i++) {
-    int r = fclc_opt_block(argc, argv, &i, &block);
-    if (r == 0) r = fclc_opt_dialect(argc, argv, &i);
+    int r = fclc_opt_model(argc, argv, &i, &block);
     if (r < 0) return 1;
     if (r > 0) continue;
     const char *a = argv[i], *v;

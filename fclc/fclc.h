@@ -359,5 +359,8 @@ int cmd_simplify(int argc, char **argv); /* simplify.c */
 /* Shared option parsing (info.c): "--block NAME" / "--block=NAME" at argv[*i];
  * returns 1 when it consumed an option, 0 when not, -1 on error. */
 int fclc_opt_block(int argc, char **argv, int *i, const char **block);
+/* The options every command reading a model takes: --block and --dialect
+ * (fclc_opt_dialect); returns as fclc_opt_block. */
+int fclc_opt_model(int argc, char **argv, int *i, const char **block);
 
 #endif

@@ -485,6 +485,11 @@ static void print_model(const fz_model *m, bool rules) {
   printf("\n");
 }
 
+int fclc_opt_model(int argc, char **argv, int *i, const char **block) {
+  int r = fclc_opt_block(argc, argv, i, block);
+  return r ? r : fclc_opt_dialect(argc, argv, i);
+}
+
 /* Shared by the commands (fclc.h): --block NAME or --block=NAME. */
 int fclc_opt_block(int argc, char **argv, int *i, const char **block) {
   const char *a = argv[*i];
@@ -505,8 +510,7 @@ int fclc_cmd_info(int argc, char **argv) {
   const char *block = NULL, *path = NULL;
   bool rules = false;
   for (int i = 1; i < argc; i++) {
-    int r = fclc_opt_block(argc, argv, &i, &block);
-    if (r == 0) r = fclc_opt_dialect(argc, argv, &i);
+    int r = fclc_opt_model(argc, argv, &i, &block);
     if (r < 0) return 2;
     if (r) continue;
     if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {

@@ -43,8 +43,7 @@ int fclc_cmd_check(int argc, char **argv) {
   bool quiet = false;
   int nfiles = 0, bad = 0;
   for (int i = 1; i < argc; i++) {
-    int r = fclc_opt_block(argc, argv, &i, &block);
-    if (r == 0) r = fclc_opt_dialect(argc, argv, &i);
+    int r = fclc_opt_model(argc, argv, &i, &block);
     if (r < 0) return 2;
     if (r) continue;
     if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {

@@ -507,8 +507,7 @@ static int plot_main(int argc, char **argv, Plot *p) {
   unsigned nfix = 0;
   long points = 0;
   for (int i = 1; i < argc; i++) {
-    int r = fclc_opt_block(argc, argv, &i, &block);
-    if (r == 0) r = fclc_opt_dialect(argc, argv, &i);
+    int r = fclc_opt_model(argc, argv, &i, &block);
     if (r < 0) return 1;
     if (r) continue;
     bool missing = false;

@@ -372,8 +372,7 @@ static int simplify_main(int argc, char **argv, Simp *s) {
   const char *path = NULL, *out = NULL, *block = NULL, *v;
   bool quiet = false;
   for (int i = 1; i < argc; i++) {
-    int r = fclc_opt_block(argc, argv, &i, &block);
-    if (r == 0) r = fclc_opt_dialect(argc, argv, &i);
+    int r = fclc_opt_model(argc, argv, &i, &block);
     if (r < 0) return 1;
     if (r) continue;
     bool missing = false;
