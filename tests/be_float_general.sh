@@ -57,7 +57,7 @@ for fb in tests/be/gauss.fcl:- tests/eval/dialect/jfl_andor.fcl:- tests/eval/dia
 done
 # 2. the evaluator on the corpus, one binary
 $CC -std=c11 -O2 -DBE_REAL=float -DBE_EVAL_F -Iruntime -Ifclc -Itests/unit \
-  -o $D/agree_f tests/unit/be_agree.c build/libfclc.a -lm || exit 1
+  ${TEST_LDFLAGS:-} -o $D/agree_f tests/unit/be_agree.c build/libfclc.a -lm || exit 1
 be_models >$D/models.txt
 while read -r f b; do
   opt=
