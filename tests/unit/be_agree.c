@@ -310,6 +310,13 @@ int main(int argc, char **argv)
   printf("%s: %lu vectors, max |table - ref| %.3g (scaled %.3g), max |unrolled - ref| %.3g "
          "(scaled %.3g), tol %.3g, %lu failures\n",
          path, s.n, s.worst_abs[0], s.worst[0], s.worst_abs[1], s.worst[1], s.tol, s.fails);
+  if (float_model) { /* float_data's copy */
+    free((void *)m->vars), free((void *)m->rules), free((void *)m->params);
+    free((void *)m);
+  }
+#ifdef BE_EVAL_F
+  free(ef_ws);
+#endif
   fclc_release();
   free(s.ws);
   return s.fails ? 1 : 0;
