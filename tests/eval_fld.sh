@@ -29,16 +29,7 @@ build/fclc eval $M <$T/in.fld >$T/got2 2>/dev/null && cmp -s $T/want $T/got2 ||
   { echo "FAIL: stdin"; fail=1; }
 
 # bad input: the first line of each diagnostic, exit 1, empty stdout
-bad() { # name, input (printf format), expected first error line
-  printf "$2" >$T/$1.fld
-  build/fclc eval $M $T/$1.fld >$T/$1.out 2>$T/$1.err
-  rc=$?
-  first=$(grep -m1 'error:' $T/$1.err)
-  if [ $rc -ne 1 ] || [ -s $T/$1.out ] || [ "$first" != "$3" ]; then
-    echo "FAIL $1: exit $rc, stdout $(wc -c <$T/$1.out) bytes, got: $first"
-    echo "   expected: $3"; fail=1
-  else echo "ok $1: $first"; fi
-}
+. tests/eval/fld_bad.inc
 bad unknown 'a b c\n1 1 1\n' "$T/unknown.fld:1:5: error: unknown column 'c': not a variable of 'T'"
 bad missing 'a\n1\n' "$T/missing.fld:1:1: error: missing column for input 'b'"
 bad notnum 'a b\n1 1\n1 x1\n' "$T/notnum.fld:3:3: error: column 'b' is not a number: 'x1'"

@@ -30,16 +30,7 @@ good long_numeral "a b\n$one 1\n" '1 1 5 6.66666667'
 # underflow: 1e-400 reads as 0 (no rule on a fires: y takes its DEFAULT -1)
 good underflow 'a b\n1e-400 1\n' '0 1 -1 6.66666667'
 
-bad() { # name, input (printf format), expected first error line
-  printf "$2" >$T/$1.fld
-  build/fclc eval $M $T/$1.fld >$T/$1.out 2>$T/$1.err
-  rc=$?
-  first=$(grep -m1 'error:' $T/$1.err)
-  if [ $rc -ne 1 ] || [ -s $T/$1.out ] || [ "$first" != "$3" ]; then
-    echo "FAIL $1: exit $rc, stdout $(wc -c <$T/$1.out) bytes, got: $first"
-    echo "   expected: $3"; fail=1
-  else echo "ok   $1"; fi
-}
+. tests/eval/fld_bad.inc
 bad overflow 'a b\n1e999 1\n' \
   "$T/overflow.fld:2:1: error: column 'a': number out of range (beyond +-1.8e308): '1e999'"
 # line numbers count every kind of line end
