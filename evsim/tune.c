@@ -1203,10 +1203,11 @@ static char *header(const tuner *T, const tpath *P, int argc, char **argv, const
   {
     char *t = xmalloc(strlen(out) + strlen(start) + strlen(m->name) + 200);
     sprintf(t, "%s: the rule base of %s (FUNCTION_BLOCK %s) tuned to logged braking by evsim "
-            "tune (README: evsim tune).  Made with:", base_name(out), start, m->name);
+            "tune (README: evsim tune).", base_name(out), start, m->name);
     sb_para(&b, "(* ", t);
     free(t);
   }
+  sb_printf(&b, "   Made with:\n");
   sb_printf(&b, "     evsim tune");
   col = 15;
   for (int i = 1; i < argc; i++) {
