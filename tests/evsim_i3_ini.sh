@@ -21,8 +21,8 @@ O=build/tests/evsim_i3_ini
 mkdir -p $O
 fail=0
 # the cross-validated figures (tum_i3_cv.sh), per season: median, worst |%|
-SUMMER_MEDIAN=4.7 SUMMER_WORST=16.9   # measured 4.63, 16.80 (A15)
-WINTER_MEDIAN=4.2 WINTER_WORST=23.6   # measured 4.19, 23.53 (B13)
+SUMMER_MEDIAN=6.1 SUMMER_WORST=13.0   # measured 6.04, 12.98 (A15)
+WINTER_MEDIAN=4.3 WINTER_WORST=21.2   # measured 4.25, 21.13 (B13)
 
 # 1. the header against lint
 $E lint --format tum-i3 --vehicle models/bmw_i3_spec.ini $D/Trip*.csv > $O/lint.txt 2> $O/lint.err

@@ -4,7 +4,9 @@
 #     held-out voltage RMSE must stay below 2.5 V.  Why 2.5 V: on A13-A24 the
 #     fitted E_oc alone (R = 0) gives 3.9 V, a constant voltage 6.2 V, the
 #     resistances with the wrong sign 6.5 V; the per-bin fit gives 1.56 V.
-#     And models/bmw_i3.ini must hold exactly this fit.
+#     And models/bmw_i3_spec.ini (where the calibration loop starts) must
+#     hold exactly this fit, and models/bmw_i3.ini its keys that the loop's
+#     gap did not change (those are commented 'gap:').
 #  2. `evsim run --format tum-i3` on every shared trip (43) in one process,
 #     under full and fuzzy regeneration, without an error.
 cd "$(dirname "$0")/.." || exit 2
@@ -25,19 +27,29 @@ cat $O/fit.txt
 rmse=$(sed -n 's/^voltage RMSE  \([0-9.]*\) V on 12 validation trips.*/\1/p' $O/fit.txt)
 awk -v r="$rmse" 'BEGIN { exit !(r != "" && r > 0 && r < 2.5) }' &&
   echo "ok   held-out voltage RMSE $rmse V < 2.5 V" || { echo "FAIL held-out RMSE '$rmse'"; fail=1; }
-# the committed model carries this fit (same keys, same printed values)
+# the committed spec carries this fit (same keys, same printed values)
 keys='^\(k[0-4]\|capacity_ah\|soc_points\|r_discharge_ohm\|r_charge_ohm\) *='
 grep "$keys" $O/battery.ini | sed 's/ *;.*//; s/  */ /g' > $O/fit.keys
-sed -n '/^\[battery\]/,/^\[/p' models/bmw_i3.ini | grep "$keys" | sed 's/ *;.*//; s/  */ /g' > $O/model.keys
+sed -n '/^\[battery\]/,/^\[/p' models/bmw_i3_spec.ini | grep "$keys" | sed 's/ *;.*//; s/  */ /g' > $O/model.keys
+# and the calibrated file the spec's battery keys, but for those gap changed
+sed -n '/^\[battery\]/,/^\[/p' models/bmw_i3.ini | grep "$keys" | grep -v '; gap:' |
+  sed 's/ *;.*//; s/  */ /g' > $O/calibrated.keys
+ngap=$(sed -n '/^\[battery\]/,/^\[/p' models/bmw_i3.ini | grep "$keys" | grep -c '; gap:')
+if [ $(($(wc -l < $O/calibrated.keys) + ngap)) -eq 9 ] && grep -qxFf $O/calibrated.keys $O/model.keys &&
+   [ "$(grep -cxFf $O/model.keys $O/calibrated.keys)" -eq "$(wc -l < $O/calibrated.keys)" ]; then
+  echo "ok   models/bmw_i3.ini [battery]: the spec's keys, $ngap changed by gap (commented)"
+else
+  diff -u $O/model.keys $O/calibrated.keys; echo "FAIL: models/bmw_i3.ini [battery] is not the spec's but for gap's keys"; fail=1
+fi
 # numerically, to 1e-6 relative (another LAPACK/BLAS may round the last digits differently)
 if paste -d' ' $O/model.keys $O/fit.keys | awk '
      { n = NF / 2; if (NF % 2 || $1 != $(n + 1)) bad = 1
        for (i = 3; i <= n; i++) { a = $i; b = $(n + i); d = a - b; d = d < 0 ? -d : d
          m = a < 0 ? -a : a; if (d > 1e-6 * m + 1e-5) { print "  " $1 ": " a " vs " b; bad = 1 } } }
      END { exit bad || NR != 9 }'; then
-  echo "ok   models/bmw_i3.ini [battery] is this fit"
+  echo "ok   models/bmw_i3_spec.ini [battery] is this fit"
 else
-  diff -u $O/model.keys $O/fit.keys; echo "FAIL: models/bmw_i3.ini [battery] differs from the fit"; fail=1
+  diff -u $O/model.keys $O/fit.keys; echo "FAIL: models/bmw_i3_spec.ini [battery] differs from the fit"; fail=1
 fi
 
 # the two strategies in parallel (CI has 2 cores)

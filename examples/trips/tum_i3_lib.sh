@@ -19,7 +19,15 @@
 #          those of the simulation only (gap and run: --regen fuzzy).
 # The trips are names (A01, B03, ...) of $D/TripXXX.csv.
 TUM_READ=${TUM_READ:---format tum-i3}
-TUM_GAP=${TUM_GAP:---force drag,rolling_resistance}
+# The road load is forced (the spec's Cd and tyre class are not this car's
+# on these roads); mass and capacity are not candidates: both are measured
+# (the curb weight published, the capacity by coulomb counting against the
+# logged SoC), and left free gap traded 57 kg of mass against rolling
+# resistance, to 1243 kg, below the car with its driver (1270 kg).
+TUM_EFFECTS=aux_load,aux_temperature,regen_cutoff_speed,regen_power_cap,rolling_resistance,drag
+TUM_EFFECTS=$TUM_EFFECTS,grade_offset,time_lag,battery_resistance,motor_efficiency
+TUM_EFFECTS=$TUM_EFFECTS,drivetrain_warmup,tyre_warmup,resistance_temperature
+TUM_GAP=${TUM_GAP:---force drag,rolling_resistance --effects $TUM_EFFECTS}
 TUM_SIM=${TUM_SIM:-}
 tum_i3_files() { for t in "$@"; do printf '%s/Trip%s.csv\n' "$D" "$t"; done; }
 tum_i3_clean() {
