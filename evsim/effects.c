@@ -53,6 +53,9 @@ const gap_effect_info gap_effects[GAP_EFFECT_COUNT] = {
     "decaying over the distance driven (the vehicle's tyre_warmup_m)" },
   [GAP_E_R_TEMP] = { "resistance_temperature", GAP_STAGE_AUX, 1, { "b_k", 0 },
     "battery resistance over the logged battery temperature, R exp(B (1/T - 1/T_ref))" },
+  [GAP_E_REGEN_COLD] = { "regen_cold_cap", GAP_STAGE_DRIVE, 1, { "w_per_k", 0 },
+    "the regenerative power a cold pack accepts: the vehicle's [regen] cold_cap_max_w, "
+    "less this per K of logged battery temperature below its cold_c" },
 };
 
 int gap_effect_lookup(const char *name)
@@ -96,6 +99,7 @@ void gap_aug_neutral(const ev_vehicle *v, gap_aug *a)
   a->p[GAP_E_DRIVE_WARMUP][0] = x.drive_cold_n_per_k;
   a->p[GAP_E_TYRE_WARMUP][0] = x.tyre_cold_per_k;
   a->p[GAP_E_R_TEMP][0] = x.battery_r_b_k;
+  a->p[GAP_E_REGEN_COLD][0] = x.regen_cold_w_per_k;
 }
 
 /* The effects' values as the kernel's extensions, over the vehicle's own
@@ -119,6 +123,7 @@ void gap_aug_ext(const ev_vehicle *v, const gap_aug *a, ev_ext *x)
   x->drive_cold_n_per_k = a->p[GAP_E_DRIVE_WARMUP][0];
   x->tyre_cold_per_k = a->p[GAP_E_TYRE_WARMUP][0];
   x->battery_r_b_k = a->p[GAP_E_R_TEMP][0];
+  x->regen_cold_w_per_k = a->p[GAP_E_REGEN_COLD][0];
 }
 
 /* ------------------------------------------------------------ the kernel */
@@ -202,6 +207,10 @@ bool gap_aug_parse(const ev_vehicle *v, const char *spec, gap_aug *a, const char
     case GAP_E_DRIVE_WARMUP: if (x < -50 || x > 500) bad = "must be within -50..500 N/K"; break;
     case GAP_E_TYRE_WARMUP: if (x < -0.01 || x > 0.1) bad = "must be within -0.01..0.1 /K"; break;
     case GAP_E_R_TEMP: if (x < -2000 || x > 20000) bad = "must be within -2000..20000 K"; break;
+    case GAP_E_REGEN_COLD:
+      if (!(v->regen_cold_max_w > 0)) bad = "the vehicle has no [regen] cold_cap_max_w to lower";
+      else if (!(x >= 0 && x <= 1e6)) bad = "must be within 0..1e6 W/K";
+      break;
     default: break;
     }
     if (bad) {
@@ -345,6 +354,11 @@ int gap_vehicle_edits(const gap_ctx *g, vehicle_edit *ed, int max)
     case GAP_E_R_TEMP:
       put(&E, "battery", "resistance_b_k", p[0], w[0], v->r_temp_b_k);
       put(&E, "battery", "resistance_ref_c", v->r_ref_c, "the reference it was fitted with", NAN_D);
+      break;
+    case GAP_E_REGEN_COLD:
+      put(&E, "regen", "cold_w_per_k", p[0], w[0], v->regen_cold_w_per_k);
+      put(&E, "regen", "cold_cap_max_w", v->regen_cold_max_w, "the cap it was fitted with", NAN_D);
+      put(&E, "regen", "cold_c", v->regen_cold_c, "the temperature it was fitted with", NAN_D);
       break;
     default:
       break;

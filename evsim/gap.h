@@ -88,7 +88,8 @@ void gap_sort(int *idx, int n, int (*cmp)(int a, int b, const void *ctx), const 
   X(MOTOR_EFF, "motor_efficiency", GAP_STAGE_DRIVE)  \
   X(DRIVE_WARMUP, "drivetrain_warmup", GAP_STAGE_DRIVE) \
   X(TYRE_WARMUP, "tyre_warmup", GAP_STAGE_DRIVE)     \
-  X(R_TEMP, "resistance_temperature", GAP_STAGE_AUX)
+  X(R_TEMP, "resistance_temperature", GAP_STAGE_AUX) \
+  X(REGEN_COLD, "regen_cold_cap", GAP_STAGE_DRIVE)
 
 typedef enum { GAP_STAGE_DRIVE, GAP_STAGE_AUX, GAP_STAGE_LAG } gap_stage;
 typedef enum {

@@ -26,6 +26,9 @@ static void json_params(json_writer *w, const char *key, const gap_result *r, co
     json_number(w, "warmup_m", sd ? 0 : veh->tyre_warmup_m);
   } else if (r->effect == GAP_E_R_TEMP) {
     json_number(w, "ref_c", sd ? 0 : veh->r_ref_c);
+  } else if (r->effect == GAP_E_REGEN_COLD) {
+    json_number(w, "max_w", sd ? 0 : veh->regen_cold_max_w);
+    json_number(w, "cold_c", sd ? 0 : veh->regen_cold_c);
   }
   json_end(w);
 }
@@ -300,7 +303,7 @@ void gap_write_text(const gap_ctx *g, FILE *fp)
               !g->enabled[r->effect] ? "not in --effects"
               : r->effect == GAP_E_AUX_TEMP ? "needs ambient_c below the set point"
               : r->effect == GAP_E_CAPACITY ? "needs soc_pct"
-              : r->effect == GAP_E_R_TEMP ? "needs battery_c"
+              : r->effect == GAP_E_R_TEMP || r->effect == GAP_E_REGEN_COLD ? "needs battery_c"
               : "the logs do not exercise it");
       continue;
     }

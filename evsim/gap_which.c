@@ -99,6 +99,15 @@ static bool effect_setup(const gap_ctx *g, int e, effect_box *b)
   case GAP_E_TYRE_WARMUP:
     *b = (effect_box){ { -0.01 }, { 0.1 }, { 0.01 }, { { 0 } }, false };
     return g->amb_below_set > 0;
+  case GAP_E_REGEN_COLD: {
+    /* a cap that binds only once it is strong enough: probed, like the
+     * other caps; needs the logs' battery temperature */
+    double cm = v->regen_cold_max_w;
+    *b = (effect_box){ { 0 }, { cm }, { 0.005 * cm }, { { 0.04 * cm }, { 0.08 * cm } }, true };
+    bool any = false;
+    for (size_t t = 0; t < g->ntr; t++) any |= g->tr[t].s.k.bt != NULL;
+    return cm > 0 && pm > 2000 && any;
+  }
   case GAP_E_R_TEMP: {
     /* the logs' battery temperature (battery_c) */
     *b = (effect_box){ { -2000 }, { 15000 }, { 3000 }, { { 0 } }, false };

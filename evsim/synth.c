@@ -112,7 +112,7 @@ int cmd_synth(int argc, char **argv)
     gap_aug_neutral(&m.veh.v, &n0);
     for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
       bool amb = e == GAP_E_AUX_TEMP || e == GAP_E_DRIVE_WARMUP || e == GAP_E_TYRE_WARMUP;
-      bool bat = e == GAP_E_R_TEMP;
+      bool bat = e == GAP_E_R_TEMP || e == GAP_E_REGEN_COLD;
       if (!(amb || bat) || memcmp(aug.p[e], n0.p[e], sizeof aug.p[e]) == 0) continue;
       if ((amb && !t.ch[CH_AMBIENT]) || (bat && !t.ch[CH_BATTERY_C])) {
         diag_error(in_path, 0, "%s needs %s channel in the trip", gap_effects[e].name,

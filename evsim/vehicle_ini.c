@@ -87,6 +87,9 @@ typedef enum { K_NUM, K_LIST, K_MAP, K_OWN, K_BOOL, K_MAP_REGEN } key_type;
   X("regen", "cutoff_speed_kmh", K_NUM, offsetof(ev_vehicle, regen_cutoff_kmh), 0)     \
   X("regen", "cutoff_ramp_kmh", K_NUM, offsetof(ev_vehicle, regen_ramp_kmh), 0)        \
   X("regen", "power_cap_w", K_NUM, offsetof(ev_vehicle, regen_power_cap_w), 0)         \
+  X("regen", "cold_cap_max_w", K_NUM, offsetof(ev_vehicle, regen_cold_max_w), 0)       \
+  X("regen", "cold_c", K_NUM, offsetof(ev_vehicle, regen_cold_c), 0)                   \
+  X("regen", "cold_w_per_k", K_NUM, offsetof(ev_vehicle, regen_cold_w_per_k), 0)       \
   X("drivetrain", "cold_force_n_per_k", K_NUM, offsetof(ev_vehicle, drive_cold_n_per_k), 0) \
   X("drivetrain", "warm_c", K_NUM, offsetof(ev_vehicle, drive_warm_c), 0)              \
   X("drivetrain", "warmup_s", K_NUM, offsetof(ev_vehicle, drive_warmup_s), 0)          \
@@ -456,6 +459,7 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
   veh->v.tyre_warm_c = EV_TYRE_WARM_C;
   veh->v.tyre_warmup_m = EV_TYRE_WARMUP_M;
   veh->v.r_ref_c = EV_R_REF_C;
+  veh->v.regen_cold_c = EV_REGEN_COLD_C;
   L.veh = veh;
   L.text = text;
   L.len = len;

@@ -145,7 +145,8 @@ static void check_flags(const ev_vehicle *v, unsigned char bad[EV_CHECK_COUNT])
   /* in EV_CHECK_LIST order, ACC_TEMP .. GRADE_OFFSET */
   const double ext[] = { v->acc_temp_coeff_w_per_k, v->acc_warmup_w_per_k, v->acc_set_point_c,
                          v->acc_warmup_s, v->regen_cutoff_kmh, v->regen_ramp_kmh,
-                         v->regen_power_cap_w, v->drive_cold_n_per_k, v->drive_warm_c,
+                         v->regen_power_cap_w, v->regen_cold_max_w, v->regen_cold_c,
+                         v->regen_cold_w_per_k, v->drive_cold_n_per_k, v->drive_warm_c,
                          v->drive_warmup_s, v->tyre_cold_per_k, v->tyre_warm_c, v->tyre_warmup_m,
                          v->r_temp_b_k, v->r_ref_c, v->grade_offset_pct };
   for (int c = EV_CHECK_ACC_TEMP; c <= EV_CHECK_GRADE_OFFSET; c++)

@@ -158,6 +158,12 @@ typedef struct {
   double regen_cutoff_kmh;        /* no regeneration at or below this speed */
   double regen_ramp_kmh;          /* ... full from cut-off + ramp           */
   double regen_power_cap_w;       /* largest regenerative electrical power (0: none) */
+  /* ... and a cold pack's: the pack accepts less charge when cold, so the
+   * regenerative power is held at P_c - k_c (T_c - T)+ (never below 0), T
+   * the pack temperature (the log's battery_c) */
+  double regen_cold_max_w;        /* P_c, W (0: no cold cap)                */
+  double regen_cold_c;            /* T_c, degC                              */
+  double regen_cold_w_per_k;      /* k_c, W/K                               */
   /* [drivetrain]: reducer and bearing drag falling as the oil warms, a
    * force at the wheel dF = k_d (T_warm - T_amb)+ exp(-t / tau_d) */
   double drive_cold_n_per_k;      /* k_d, N/K                               */
@@ -239,6 +245,9 @@ typedef struct {
   R(REGEN_CUT, "regen", "cutoff_speed_kmh", 0, 60, " km/h")                   \
   R(REGEN_RAMP, "regen", "cutoff_ramp_kmh", 0, 60, " km/h")                   \
   R(REGEN_CAP, "regen", "power_cap_w", 0, 10000000, " W")                     \
+  R(REGEN_COLD_MAX, "regen", "cold_cap_max_w", 0, 10000000, " W")             \
+  R(REGEN_COLD_C, "regen", "cold_c", -40, 80, " degC")                        \
+  R(REGEN_COLD_K, "regen", "cold_w_per_k", 0, 1000000, " W/K")                \
   R(DRIVE_COLD, "drivetrain", "cold_force_n_per_k", -50, 500, " N/K")         \
   R(DRIVE_WARM, "drivetrain", "warm_c", -20, 60, " degC")                     \
   R(DRIVE_WARMUP, "drivetrain", "warmup_s", 0, 36000, " s")                   \

@@ -22,6 +22,7 @@ void ev_ext_neutral(const ev_vehicle *veh, ev_ext *x)
   x->regen_cutoff_kmh = veh->regen_cutoff_kmh;
   x->regen_ramp_kmh = veh->regen_ramp_kmh;
   x->regen_power_cap_w = veh->regen_power_cap_w > 0 ? veh->regen_power_cap_w : HUGE_VAL;
+  x->regen_cold_w_per_k = veh->regen_cold_w_per_k;
   x->motor_eff_scale = veh->efficiency_scale > 0 ? veh->efficiency_scale : 1;
   x->aux_w_per_degc = veh->acc_temp_coeff_w_per_k;
   x->aux_warmup_w_per_degc = veh->acc_warmup_w_per_k;
@@ -161,6 +162,7 @@ typedef struct {
   const ev_vehicle *veh;
   const ev_tables *tb;
   double mass, mtot, mu_m, cda, rg, eta_t, tmax, tmin, cut, ramp, cap, es, cd, sd, kd, kt;
+  double cold_max, cold_c, cold_k, inv_ref;   /* the cold pack's cap (cold_k 0: none) */
   int has_cut, has_grade;
 } drive_c;
 
@@ -180,6 +182,10 @@ static void drive_init(drive_c *c, const ev_vehicle *veh, const ev_tables *tb, c
   c->ramp = x->regen_ramp_kmh;
   c->has_cut = c->cut > 0 || c->ramp > 0;
   c->cap = x->regen_power_cap_w;
+  c->cold_max = veh->regen_cold_max_w;
+  c->cold_c = veh->regen_cold_c;
+  c->cold_k = veh->regen_cold_max_w > 0 ? x->regen_cold_w_per_k : 0;
+  c->inv_ref = 1 / (veh->r_ref_c + 273.15);
   c->es = x->motor_eff_scale;
   c->kd = x->drive_cold_n_per_k;
   c->kt = x->tyre_cold_per_k;
@@ -241,9 +247,19 @@ static inline void drive_one(const drive_c *c, const ev_trip *k, size_t i, drive
   }
   s->eta = eta;
   s->pm = ev_eq7(s->req, k->omega[i], eta);
-  if (s->pm < -c->cap) {
-    s->pm = -c->cap;
-    s->req = -c->cap / (eta * k->omega[i]);   /* the torque that recovers the cap */
+  double cap = c->cap;
+  if (c->cold_k != 0 && k->bt) {
+    /* the pack's temperature from bt = 1 / T - 1 / T_ref (ev_trip_warmup) */
+    double t = 1 / (k->bt[i] + c->inv_ref) - 273.15;
+    if (t < c->cold_c) {
+      double cc = c->cold_max - c->cold_k * (c->cold_c - t);
+      if (cc < 0) cc = 0;
+      if (cc < cap) cap = cc;
+    }
+  }
+  if (s->pm < -cap) {
+    s->pm = -cap;
+    s->req = cap > 0 ? -cap / (eta * k->omega[i]) : 0;   /* the torque that recovers the cap */
   }
 }
 

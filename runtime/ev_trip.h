@@ -55,6 +55,8 @@ typedef struct {
   double regen_ramp_kmh;        /* ... full above it plus this ramp  regen_ramp_kmh */
   double regen_power_cap_w;     /* largest regenerative electrical power
                                                  regen_power_cap_w (0: inf) */
+  double regen_cold_w_per_k;    /* the cold pack's cap falls by this per K
+                                                             regen_cold_w_per_k */
   double motor_eff_scale;       /* x eta_m, capped at 1  efficiency_scale (0: 1) */
   double aux_extra_w;           /* constant accessory load                    0 */
   double aux_w_per_degc;        /* per K of ambient below the set point
@@ -81,6 +83,7 @@ typedef struct {
 #define EV_TYRE_WARM_C       20.0
 #define EV_TYRE_WARMUP_M     10000.0
 #define EV_R_REF_C           25.0
+#define EV_REGEN_COLD_C      15.0
 
 /* Every extension as the vehicle has it: the vehicle as it is. */
 void ev_ext_neutral(const ev_vehicle *veh, ev_ext *x);

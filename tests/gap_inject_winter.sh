@@ -8,6 +8,8 @@
 #   drivetrain_warmup       10 N/K below 20 degC, decaying with 600 s
 #   tyre_warmup             0.02 /K below 20 degC, decaying over 10 km
 #   resistance_temperature  B = 3000 K (R x 2.1 at 5 degC against 25)
+#   regen_cold_cap          2500 W/K below 15 degC from a 30 kW cap (a
+#                           vehicle with [regen] cold_cap_max_w: 5 kW at 5 degC)
 # Then the drivetrain's warm-up with the cabin's (both decay from the
 # start: one is a road load, the other an accessory load), the three of
 # them with --fit-voltage (the battery's resistance shows in the voltage),
@@ -67,6 +69,30 @@ $GAP_EVSIM synth --vehicle $GAP_VEH \
 echo "the three with --fit-voltage: selected $(gap_selected $d/three.json | tr '\n' ' ')"
 recovered $d/three.json drivetrain_warmup n_per_k 10 aux_temperature warmup_w_per_degc 250 \
   resistance_temperature b_k 3000
+
+# the cold pack's regeneration cap: on a vehicle that has one to lower
+sed 's|^efficiency_map *= *\([^/][^ ]*\)|efficiency_map = '"$PWD"'/models/\1|' $GAP_VEH > $d/cold.ini
+printf '\n[regen]\ncold_cap_max_w = 30000\ncold_c = 15\n' >> $d/cold.ini
+if $GAP_EVSIM synth --vehicle $d/cold.ini --effect regen_cold_cap=2500 --noise-a 2 --noise-v 0.3 \
+     --seed 7 $d/base.csv -o $d/cold.csv &&
+   $GAP_EVSIM gap --vehicle $d/cold.ini $d/cold.csv --json $d/cold.json --quiet; then
+  top=$(gap_first_effect $d/cold.json)
+  line=$(gap_effect_line $d/cold.json regen_cold_cap)
+  got=$(gap_param "$line" w_per_k)
+  b=$(gap_field "$line" heldout_rmse_before) a=$(gap_field "$line" heldout_rmse_after)
+  echo "regen_cold_cap: injected 2500, top $top, selected $(gap_field "$line" selected), fitted w_per_k=$got, held-out $b -> $a"
+  [ "$top" = regen_cold_cap ] || { echo "FAIL regen_cold_cap: ranked first is $top"; fail=1; }
+  [ "$(gap_field "$line" selected)" = true ] || { echo "FAIL regen_cold_cap: not selected"; fail=1; }
+  within "$got" 2500 5 || { echo "FAIL regen_cold_cap: $got is not within 5 % of 2500"; fail=1; }
+  awk -v b="$b" -v a="$a" 'BEGIN { exit !(a < b) }' || { echo "FAIL regen_cold_cap: no shrink"; fail=1; }
+  $GAP_EVSIM synth --vehicle $d/cold.ini --effect none --noise-a 2 --noise-v 0.3 --seed 9 \
+    $d/base.csv -o $d/cold0.csv && $GAP_EVSIM gap --vehicle $d/cold.ini $d/cold0.csv --json $d/cold0.json --quiet || fail=1
+  sel=$(gap_selected $d/cold0.json | tr '\n' ' ')
+  echo "clean log, vehicle with a cold cap: selected: [${sel}]"
+  [ -z "$sel" ] || { echo "FAIL clean (cold cap vehicle): selected $sel"; fail=1; }
+else
+  echo "FAIL regen_cold_cap: synth or gap"; fail=1
+fi
 
 $GAP_EVSIM synth --vehicle $GAP_VEH --effect none --noise-a 2 --noise-v 0.3 --seed 9 \
   $d/base.csv -o $d/clean.csv && $GAP_EVSIM gap --vehicle $GAP_VEH $d/clean.csv --json $d/clean.json --quiet || fail=1

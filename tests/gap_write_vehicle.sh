@@ -29,7 +29,7 @@ fail=0
 # check NAME [gap options]: gap --write-vehicle, then run on the written vehicle
 check() {
   name=$1; shift
-  $GAP_EVSIM gap --vehicle $GAP_VEH $d/t1.csv $d/t2.csv "$@" --json $d/$name.json \
+  $GAP_EVSIM gap --vehicle ${VEH:-$GAP_VEH} $d/t1.csv $d/t2.csv "$@" --json $d/$name.json \
     --write-vehicle $d/out/$name.ini --quiet 2> $d/$name.err ||
     { echo "FAIL $name: gap"; cat $d/$name.err; fail=1; return; }
   $GAP_EVSIM run --vehicle $d/out/$name.ini --json $d/t1.csv $d/t2.csv > $d/$name.run.json 2> $d/$name.run.err ||
@@ -60,6 +60,12 @@ b=aux_temperature,regen_power_cap,rolling_resistance,drag,grade_offset,battery_r
 check force_a --effects $a --force $a
 check force_b --effects $b --force $b
 check force_c --effects motor_efficiency,tyre_warmup --force motor_efficiency,tyre_warmup
+# the cold pack's regeneration cap needs a vehicle with one to lower
+sed 's|^efficiency_map *= *\([^/][^ ]*\)|efficiency_map = '"$PWD"'/models/\1|' $GAP_VEH > $d/cold.ini
+printf '\n[regen]\ncold_cap_max_w = 30000\ncold_c = 15\n' >> $d/cold.ini
+VEH=$d/cold.ini check force_d --effects regen_cold_cap --force regen_cold_cap
+grep -q "^cold_w_per_k = .*; gap: regen_cold_cap w_per_k" $d/out/force_d.ini ||
+  { echo "FAIL force_d: no cold_w_per_k key"; fail=1; }
 # the header: the command, the trips, the final figures
 grep -q "^;   evsim gap --vehicle $GAP_VEH $d/t1.csv $d/t2.csv --json" $d/out/auto.ini &&
   grep -q "^;   $d/t2.csv$" $d/out/auto.ini && grep -q "^; gives too (the same trip options): current rmse" $d/out/auto.ini ||

@@ -26,7 +26,7 @@ TUM_READ=${TUM_READ:---format tum-i3}
 # resistance, to 1243 kg, below the car with its driver (1270 kg).
 TUM_EFFECTS=aux_load,aux_temperature,regen_cutoff_speed,regen_power_cap,rolling_resistance,drag
 TUM_EFFECTS=$TUM_EFFECTS,grade_offset,time_lag,battery_resistance,motor_efficiency
-TUM_EFFECTS=$TUM_EFFECTS,drivetrain_warmup,tyre_warmup,resistance_temperature
+TUM_EFFECTS=$TUM_EFFECTS,drivetrain_warmup,tyre_warmup,resistance_temperature,regen_cold_cap
 TUM_GAP=${TUM_GAP:---force drag,rolling_resistance --effects $TUM_EFFECTS}
 TUM_SIM=${TUM_SIM:-}
 tum_i3_files() { for t in "$@"; do printf '%s/Trip%s.csv\n' "$D" "$t"; done; }
