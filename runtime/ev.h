@@ -49,8 +49,9 @@
  *   x = L / |T| w (`evsim fit-motor --regen-map` writes both).
  *
  * Extensions: the vehicle-file forms of `evsim gap`'s effects (accessory
- * heating, a regeneration cut-off and cap, warm-up losses of the
- * drivetrain and tyres, battery resistance over temperature, a grade
+ * heating, a regeneration cut-off and cap, a cold pack's regeneration
+ * cap, warm-up losses of the drivetrain and tyres, battery resistance over
+ * temperature, a grade
  * offset of the logs' elevation source), optional fields that are 0 for
  * the paper's model; the trip kernel (ev_trip.h) applies them, through
  * ev_ext_neutral.  ev_step applies those that need no per-sample
