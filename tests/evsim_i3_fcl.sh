@@ -8,8 +8,12 @@
 #     models/bmw_i3.fcl gives at run time;
 #  3. on a summer trip its tuning did not use (TripA14: not in the header's
 #     training or held-out lists), its Table 3 braking current MSE (I < 0)
-#     is lower than flmrb.fcl's.  The figures on all held-out trips:
-#     examples/trips/tum_i3_heldout.sh.  Skipped without ../shared, after 1-2.
+#     is lower than flmrb.fcl's;
+#  4. on all twelve held-out summer trips (A13-A24,
+#     examples/trips/tum_i3_heldout.sh), its median and mean Table 3 MSE
+#     are lower than both flmrb.fcl's and --regen full's, and its median
+#     |energy error| no larger than full's.  Skipped without ../shared,
+#     after 1-2.
 cd "$(dirname "$0")/.." || exit 2
 . tests/lib.sh
 E=build/evsim F=build/fclc M=models/bmw_i3.fcl O=build/tests/evsim_i3_fcl
@@ -61,4 +65,17 @@ awk -v a="$a" -v b="$b" 'BEGIN { exit !(a != "" && b != "" && a + 0 < b + 0) }' 
   bad "$T: bmw_i3.fcl '$a' is not below flmrb.fcl '$b' A^2"
 awk -v a="$a" -v c="$c" 'BEGIN { d = a - c; exit !(c != "" && d * d <= 1e-18 * a * a) }' &&
   ok "compiled into evsim: $c A^2, as --fis" || bad "compiled into evsim '$c', --fis '$a'"
+# 4. the held-out table: median and mean lines are "NAME | full flmrb MODEL | full flmrb MODEL"
+sh examples/trips/tum_i3_heldout.sh > $O/heldout.txt 2>&1 || { bad "tum_i3_heldout.sh"; cat $O/heldout.txt; }
+for row in median mean; do
+  line=$(grep "^$row " $O/heldout.txt | tr -d '|')
+  set -- $line
+  awk -v f="$2" -v l="$3" -v m="$4" 'BEGIN { exit !(m + 0 < f + 0 && m + 0 < l + 0) }' &&
+    ok "A13-A24 $row Table 3 MSE: bmw_i3.fcl $4 < full $2 and flmrb.fcl $3 A^2" ||
+    bad "A13-A24 $row Table 3 MSE: bmw_i3.fcl '$4', full '$2', flmrb.fcl '$3' A^2"
+  [ $row = median ] || continue
+  awk -v f="$5" -v m="$7" 'BEGIN { exit !(m + 0 <= f + 0) }' &&
+    ok "A13-A24 median |energy error|: bmw_i3.fcl $7 <= full $5 %" ||
+    bad "A13-A24 median |energy error|: bmw_i3.fcl '$7' above full '$5' %"
+done
 exit $fail
