@@ -50,6 +50,14 @@ typedef struct {
   bool threshold;
 } effect_box;
 
+/* Does any trip log the battery's temperature (battery_c)? */
+static bool logs_battery_temp(const gap_ctx *g)
+{
+  for (size_t t = 0; t < g->ntr; t++)
+    if (g->tr[t].s.k.bt) return true;
+  return false;
+}
+
 static bool effect_setup(const gap_ctx *g, int e, effect_box *b)
 {
   const ev_vehicle *v = &g->m->veh.v;
@@ -104,17 +112,12 @@ static bool effect_setup(const gap_ctx *g, int e, effect_box *b)
      * other caps; needs the logs' battery temperature */
     double cm = v->regen_cold_max_w;
     *b = (effect_box){ { 0 }, { cm }, { 0.005 * cm }, { { 0.04 * cm }, { 0.08 * cm } }, true };
-    bool any = false;
-    for (size_t t = 0; t < g->ntr; t++) any |= g->tr[t].s.k.bt != NULL;
-    return cm > 0 && pm > 2000 && any;
+    return cm > 0 && pm > 2000 && logs_battery_temp(g);
   }
-  case GAP_E_R_TEMP: {
+  case GAP_E_R_TEMP:
     /* the logs' battery temperature (battery_c) */
     *b = (effect_box){ { -2000 }, { 15000 }, { 3000 }, { { 0 } }, false };
-    bool any = false;
-    for (size_t t = 0; t < g->ntr; t++) any |= g->tr[t].s.k.bt != NULL;
-    return any;
-  }
+    return logs_battery_temp(g);
   default:
     /* an effect without a box here is not fitted (add one) */
     return false;

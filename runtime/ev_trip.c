@@ -247,14 +247,14 @@ static inline void drive_one(const drive_c *c, const ev_trip *k, size_t i, drive
   }
   s->eta = eta;
   s->pm = ev_eq7(s->req, k->omega[i], eta);
+  if (!(s->pm < 0)) return;
   double cap = c->cap;
   if (c->cold_k != 0 && k->bt) {
     /* the pack's temperature from bt = 1 / T - 1 / T_ref (ev_trip_warmup) */
     double t = 1 / (k->bt[i] + c->inv_ref) - 273.15;
     if (t < c->cold_c) {
       double cc = c->cold_max - c->cold_k * (c->cold_c - t);
-      if (cc < 0) cc = 0;
-      if (cc < cap) cap = cc;
+      if (cc < cap) cap = cc > 0 ? cc : 0;
     }
   }
   if (s->pm < -cap) {
