@@ -197,6 +197,10 @@ typedef struct {
   size_t n;
   double *ch[CH_COUNT]; /* NULL when the log has no such column          */
   size_t nmissing[CH_COUNT]; /* empty MEAS fields (stored as NaN)         */
+  /* per channel, the columns the format's map names that the log lacks
+   * ("'AirCon Power [kW]'"; NULL: none): the channel is then the sum of
+   * the others, or absent (evsim lint: missing-column) */
+  char *fmt_missing[CH_COUNT];
   long *line;           /* source line of each sample                    */
   /* a vehicle's trip from SUMO's fcd-output (fleet.c); NULL for a log:
    * its id and vType, and how its trip ended (fcd.h: left, end, error) */

@@ -86,17 +86,25 @@ typedef struct {
 } fm_opts;
 
 /* Reads one trip's usable samples into d (blocks numbered on from
- * d->nblk); false after printing why. */
-static bool read_trip(const char *path, const fm_opts *o, fm_data *d, size_t *first) {
+ * d->nblk); false after printing why.  A log without the torque, current
+ * or voltage is left out with a warning (*skipped set): a fleet's logs
+ * need not all carry them. */
+static bool read_trip(const char *path, const fm_opts *o, fm_data *d, size_t *first,
+                      int *skipped) {
   trip t;
+  *first = d->n;
   if (!trip_setup_load(&t, path, &o->s, o->veh))
     return false;
   const double *time = t.ch[CH_TIME], *v = t.ch[CH_SPEED], *tq = t.ch[CH_TORQUE];
   const double *mi = t.ch[CH_CURRENT], *mv = t.ch[CH_VOLTAGE];
   if (!tq || !mi || !mv) {
-    diag_error(path, 1, "fit-motor needs the columns motor_torque_nm, current_a and voltage_v");
+    diag_warning(path, 1, "left out of the fit: it has no %s%s%s%s%s (fit-motor needs the "
+                 "motor torque, battery current and voltage)", tq ? "" : "motor_torque_nm",
+                 !tq && (!mi || !mv) ? ", " : "", mi ? "" : "current_a", !mi && !mv ? ", " : "",
+                 mv ? "" : "voltage_v");
+    (*skipped)++;
     trip_free(&t);
-    return false;
+    return true;
   }
   const double *aux = t.ch[CH_AUX];
   *first = d->n;
@@ -327,6 +335,10 @@ static void report(const char *what, fm_trip *tr, int n) {
       break;
     const char *name = strrchr(r->path, '/') ? strrchr(r->path, '/') + 1 : r->path;
     double e = r->e_el_j;
+    if (k < n && r->n == 0) {
+      printf("  %-28s %8d  (no usable samples)\n", name, 0);
+      continue;
+    }
 #define PCT(x) (e != 0 ? 100 * ((x) - e) / fabs(e) : 0.0)
     printf("  %-28s %8zu %8.3fk %+7.2f%% %+7.2f%% %+7.2f%% %9.1f\n", name, r->n, e / 3.6e6,
            PCT(r->e_model_j), PCT(r->e_map_j), PCT(r->e_const_j),
@@ -446,12 +458,18 @@ int cmd_fit_motor(int argc, char **argv) {
   tr = xcalloc((size_t)(nfit + nval), sizeof *tr);
   first = xcalloc((size_t)(nfit + nval + 1), sizeof *first);
   bool ok = true;
+  int skipped = 0, skipped_val = 0;
   for (int k = 0; k < nfit; k++)
-    ok = read_trip(fitp[k], &o, &fd, &first[k]) && ok;
+    ok = read_trip(fitp[k], &o, &fd, &first[k], &skipped) && ok;
   for (int k = 0; k < nval; k++)
-    ok = read_trip(valp[k], &o, &vd, &first[nfit + k]) && ok;
+    ok = read_trip(valp[k], &o, &vd, &first[nfit + k], &skipped_val) && ok;
   if (!ok)
     goto done;
+  if (skipped == nfit) {
+    diag_error(NULL, 0, "fit-motor: none of the %d fit trips has the columns motor_torque_nm, "
+               "current_a and voltage_v", nfit);
+    goto done;
+  }
   if (fd.nblk < 20) {
     diag_error(NULL, 0, "fit-motor: only %d usable blocks of samples (moving, with torque, "
                "current and voltage); need 20", fd.nblk);
@@ -467,7 +485,11 @@ int cmd_fit_motor(int argc, char **argv) {
     wmax = fmax(wmax, fabs(fd.w[k]));
   double rpm_max = ceil(wmax * 60 / (2 * FM_PI) / 500) * 500;
   printf("fit data   %d trips, %zu samples in %d blocks of %g s; base load %.0f W + aux_w "
-         "subtracted; speed >= %g km/h\n", nfit, fd.n, fd.nblk, o.avg_s, o.base_w, o.min_kmh);
+         "subtracted; speed >= %g km/h\n", nfit - skipped, fd.n, fd.nblk, o.avg_s, o.base_w,
+         o.min_kmh);
+  if (skipped + skipped_val)
+    printf("left out   %d trips without the torque, current or voltage (the warnings above)\n",
+           skipped + skipped_val);
   describe(stdout, "losses     ", &m);
   printf("residual   block RMSE %.1f W\n", rmse);
   if (m.kc < 0 || m.ki < 0 || m.ke < 0 || m.c < 0)

@@ -21,7 +21,17 @@
  *                      never delivered (the i3's `Heating Power CAN [kW]`
  *                      pulses to 5.52 kW for about 1 s while the battery,
  *                      `Heating Power LIN [W]` and the heater's V x I show
- *                      nothing).
+ *                      nothing);
+ *   charging           a car that stands still cannot regenerate, and its
+ *                      pack feeds the accessories: a pack that takes charge
+ *                      there is on a charger, which no simulation of the
+ *                      drive holds (the TUM dataset's trips with a fast
+ *                      charge on the way, TripB04 and TripB09 in its
+ *                      Overview.xlsx);
+ *   missing-column     a column the log's format names for a channel the
+ *                      simulation reads is not in the log (an i3 log
+ *                      without `AirCon Power [kW]` simulates a summer trip
+ *                      with no A/C).
  * The thresholds were set on the 43 TUM i3 trips (README, `evsim lint`):
  * where a real log lies and where a fault lies, with room between.
  *
@@ -103,6 +113,18 @@ static int cmp_dbl(const void *a, const void *b) {
 
 /* Standstill: below this speed the car covers under 14 cm per second. */
 static const double STILL_KMH = 0.5;
+
+/* The next stop at or after sample *i: samples *i .. *j - 1 below
+ * STILL_KMH; false when there is none. */
+static bool next_stop(const double *v, size_t n, size_t *i, size_t *j) {
+  while (*i < n && !(v[*i] < STILL_KMH))
+    (*i)++;
+  if (*i >= n)
+    return false;
+  for (*j = *i; *j < n && v[*j] < STILL_KMH; (*j)++)
+    ;
+  return true;
+}
 
 /* ---- logger fills ---------------------------------------------------- */
 
@@ -191,6 +213,21 @@ bool lint_fill(const trip *t, const lint_options *o, lint_report *r) {
 
 /* ---- accessory power against the battery ------------------------------ */
 
+/* The median logged current over samples i .. j - 1 (NaN: none finite). */
+static double still_median_current(const double *c, size_t i, size_t j) {
+  double *x = xmalloc((j - i) * sizeof *x), med = NAN_D;
+  size_t m = 0;
+  for (size_t k = i; k < j; k++)
+    if (isfinite(c[k]))
+      x[m++] = c[k];
+  if (m) {
+    qsort(x, m, sizeof *x, cmp_dbl);
+    med = x[m / 2];
+  }
+  free(x);
+  return med;
+}
+
 /* A stop shorter than this says little (the current settles in ~1 s);
  * over a longer one the median excess is robust to the odd sample. */
 static const double AUX_STILL_MIN_S = 10;
@@ -219,18 +256,15 @@ bool lint_aux_battery(const trip *t, const lint_options *o, lint_report *r) {
         "the accessory power (aux_w + %.0f W base) is %.0f %% of the battery energy (%.2f of "
         "%.2f kWh) over %.1f km: a moving car cannot spare that",
         o->base_w, 100 * e_aux / e_bat, e_aux / 3.6e6, e_bat / 3.6e6, dist / 1000);
-  for (size_t i = 0; i < n;) {
-    if (!(v[i] < STILL_KMH)) {
-      i++;
-      continue;
-    }
-    size_t j = i, m = 0;
-    while (j < n && v[j] < STILL_KMH)
-      j++;
+  for (size_t i = 0, j; next_stop(v, n, &i, &j); i = j) {
+    size_t m = 0;
     for (size_t k = i; k < j; k++)
       if (isfinite(mi[k]) && isfinite(mv[k]))
         ex[m++] = aux[k] + o->base_w - mi[k] * mv[k];
-    if (time[j - 1] - time[i] >= AUX_STILL_MIN_S && m > 0) {
+    /* a stop on a charger is the charging check's (the excess there is the
+     * charger's power, not the channel's fault) */
+    if (time[j - 1] - time[i] >= AUX_STILL_MIN_S && m > 0 &&
+        !(still_median_current(mi, i, j) < -LINT_CHARGE_A)) {
       qsort(ex, m, sizeof *ex, cmp_dbl);
       double med = ex[m / 2];
       if (med > o->aux_margin_w)
@@ -239,9 +273,63 @@ bool lint_aux_battery(const trip *t, const lint_options *o, lint_report *r) {
             "exceeds the battery power by %.0f W (median): power the battery never delivered",
             time[i], time[j - 1], o->base_w, med);
     }
-    i = j;
   }
   free(ex);
+  return true;
+}
+
+/* ---- charging at standstill ------------------------------------------ */
+
+/* The pack of a car that stands feeds its accessories (the i3's ~570 W is
+ * +1.6 A at 360 V); a median of 2 A or more INTO the pack over a stop of
+ * AUX_STILL_MIN_S or more is a charger, with room for a current sensor's
+ * offset.  One finding per charging stop, with the charge it took. */
+bool lint_charging(const trip *t, const lint_options *o, lint_report *r) {
+  const double *c = t->ch[CH_CURRENT], *mv = t->ch[CH_VOLTAGE];
+  const double *time = t->ch[CH_TIME], *v = t->ch[CH_SPEED];
+  size_t n = t->n;
+  (void)o;
+  if (!c)
+    return false;
+  for (size_t i = 0, j; next_stop(v, n, &i, &j); i = j) {
+    double med;
+    if (time[j - 1] - time[i] >= AUX_STILL_MIN_S &&
+        (med = still_median_current(c, i, j)) < -LINT_CHARGE_A) {
+      double ah = 0, kwh = 0;
+      for (size_t k = i; k + 1 < j; k++) {
+        double dt = time[k + 1] - time[k];
+        if (!isfinite(c[k]))
+          continue;
+        ah -= c[k] * dt / 3600;
+        if (mv && isfinite(mv[k]))
+          kwh -= c[k] * mv[k] * dt / 3.6e6;
+      }
+      char e[48] = "";
+      if (mv)
+        snprintf(e, sizeof e, ", %.2f kWh", kwh);
+      add(r, LINT_CHARGE, i, j - 1,
+          "standing still from %.1f s to %.1f s (%.0f s), the battery takes %.1f A (median; "
+          "%.2f Ah%s): a charger, which the simulation of a drive does not hold, and the log's "
+          "energy and SOC include it",
+          time[i], time[j - 1], time[j - 1] - time[i], -med, ah, e);
+    }
+  }
+  return true;
+}
+
+/* ---- the format's columns ------------------------------------------- */
+
+bool lint_missing(const trip *t, const lint_options *o, lint_report *r) {
+  static const int sim_reads[] = {CH_AUX, CH_AMBIENT, CH_BATTERY_C, CH_SOC};
+  (void)o;
+  for (size_t k = 0; k < sizeof sim_reads / sizeof sim_reads[0]; k++) {
+    int c = sim_reads[k];
+    if (t->fmt_missing[c])
+      add(r, LINT_MISSING, 0, 0, "the log has no %s, which its format reads into %s: %s",
+          t->fmt_missing[c], channel_name[c],
+          t->ch[c] ? "the channel is the sum of the others, short of what the car did"
+                   : "the channel is absent, and the simulation goes without it");
+  }
   return true;
 }
 
@@ -255,14 +343,7 @@ bool lint_elevation(const trip *t, const lint_options *o, lint_report *r) {
   size_t n = t->n;
   if (!h)
     return false;
-  for (size_t i = 0; i < n;) {
-    if (!(v[i] < STILL_KMH)) {
-      i++;
-      continue;
-    }
-    size_t j = i;
-    while (j < n && v[j] < STILL_KMH)
-      j++;
+  for (size_t i = 0, j; next_stop(v, n, &i, &j); i = j) {
     /* the stop and the samples either side: a jump on arrival counts */
     size_t a = i > 0 ? i - 1 : 0, b = j < n ? j : n - 1;
     double lo = h[a], hi = h[a], ds = 0;
@@ -283,7 +364,6 @@ bool lint_elevation(const trip *t, const lint_options *o, lint_report *r) {
           "(%.1f m travelled): a GPS jump or drift, and any grade derived from it is wrong",
           hi - lo, h[k0], h[k1], time[k1] - time[k0], ds);
     }
-    i = j;
   }
   return true;
 }
@@ -427,6 +507,8 @@ size_t lint_trip(const trip *t, const lint_options *o, lint_report *r) {
   lint_aux_pulses(t, o, r);
   lint_fill(t, o, r);
   lint_aux_battery(t, o, r);
+  lint_charging(t, o, r);
+  lint_missing(t, o, r);
   lint_elevation(t, o, r);
   lint_soc(t, o, r);
   lint_distance(t, o, r);
@@ -629,7 +711,8 @@ static const char lint_usage[] =
     "Checks each trip log for channels that cannot be measurements of what they claim\n"
     "and prints `file:line: warning: ... [check]` for each finding (first "
     "5 per check),\n"
-    "then one line per trip on stdout: `TRIP: clean` or `TRIP: flagged: CHECK (N), ...`,\n"
+    "then one line per trip on stdout: `TRIP: clean`, `TRIP: flagged: CHECK (N), ...` or\n"
+    "`TRIP: unreadable: ERROR` (its first error, also on stderr as file:line: error:),\n"
     "and, where the log has accessory channels to choose from, `TRIP: accessory: ...`.\n"
     "run, gap and the other commands make the same checks on every trip they read.\n"
     "Checks: aux-over-battery  accessory power above the battery power at standstill, or\n"
@@ -641,6 +724,11 @@ static const char lint_usage[] =
     "        speed-vs-distance speed not integrating to the --distance column (2 %, 20 m)\n"
     "        aux-pulses        accessory pulses (a step up of over 1 kW back down within\n"
     "                          3 s) that the battery power does not show\n"
+    "        charging          the battery taking 2 A or more (median) over a stop of\n"
+    "                          10 s or more: a charger, which no drive simulation holds\n"
+    "        missing-column    a column the --format names for a channel the simulation\n"
+    "                          reads (accessory, ambient or battery temperature, SOC)\n"
+    "                          is not in the log (the channel short or absent)\n"
     "Options:\n"
     "  --distance EXPR   the log's distance in metres, a --map expression over its\n"
     "                    columns (e.g. 'Odometer [km]*1000'); without it the distance\n"
@@ -669,12 +757,24 @@ static int lint_one(const char *path, const lint_args *a) {
   if (a->distance)
     o.extra = &dist, o.nextra = 1;
   bool quiet = diag_quiet_set(true); /* lint reports the fills itself */
+  diag_mark();
   bool ok = trip_read(&t, path, &o);
   diag_quiet_set(quiet);
   if (!ok) {
+    /* the error is on stderr; the trip's line says so too, with its first
+     * error, so that a list of clean trips can say why one is missing */
+    const char *e = diag_first_error(), *m = e ? strstr(e, ": error: ") : NULL;
+    printf("%s: unreadable: %s\n", path, m ? m + 9 : "(see the error above)");
     trip_free(&t);
     return -1;
   }
+  /* (the reader's notes were quiet) the format's columns the log lacks
+   * that the simulation does not read: a note; those it reads are
+   * lint_missing's findings */
+  for (int c = 0; c < CH_COUNT; c++)
+    if (t.fmt_missing[c] && c != CH_AUX && c != CH_AMBIENT && c != CH_BATTERY_C && c != CH_SOC)
+      diag_note(path, 1, "the log has no %s: %s is absent (only compared with, not simulated)",
+                t.fmt_missing[c], channel_name[c]);
   lint_report r = {0};
   lint_options lo = a->lo;
   lo.dist_m = trip_extra_of(&t, "distance_m");

@@ -22,7 +22,9 @@
   X(FILL, "logger-fill")                \
   X(SOC, "soc-vs-current")              \
   X(DISTANCE, "speed-vs-distance")      \
-  X(AUX_PULSE, "aux-pulses")
+  X(AUX_PULSE, "aux-pulses")           \
+  X(CHARGE, "charging")                \
+  X(MISSING, "missing-column")
 
 typedef enum {
 #define X(e, name) LINT_##e,
@@ -84,6 +86,16 @@ bool lint_elevation(const trip *t, const lint_options *o, lint_report *r);
 bool lint_fill(const trip *t, const lint_options *o, lint_report *r);
 bool lint_soc(const trip *t, const lint_options *o, lint_report *r);
 bool lint_distance(const trip *t, const lint_options *o, lint_report *r);
+/* stops on which the pack takes LINT_CHARGE_A or more (median, into the
+ * pack) for 10 s or more: a charger */
+#define LINT_CHARGE_A 2.0
+bool lint_charging(const trip *t, const lint_options *o, lint_report *r);
+/* the format's columns the log lacks (t->fmt_missing) for a channel the
+ * simulation reads (the accessory load, the ambient and battery
+ * temperatures, the SOC): what is simulated is not what the car did; the
+ * columns only compared with (torque, current, voltage) are the reader's
+ * note alone */
+bool lint_missing(const trip *t, const lint_options *o, lint_report *r);
 /* the accessory pulses the battery does not show in the channel the log
  * names aux_w (the reader's choice, t->aux_choice) */
 bool lint_aux_pulses(const trip *t, const lint_options *o, lint_report *r);

@@ -131,6 +131,11 @@ typedef struct {
   const char *aux_expr; /* aux_w's expression as mapped (for messages)   */
   size_t aux_expr_len;
   int nx;               /* extras asked for: targets CH_COUNT .. + nx     */
+  /* per channel, the columns the format's map names that the log lacks
+   * (its terms left out; all of them: the channel absent), and whether
+   * --map set the channel itself */
+  char fmt_missing[CH_COUNT][160];
+  bool user_mapped[CH_COUNT];
   const char *xname[TRIP_EXTRA_MAX];
   bool xoptional[TRIP_EXTRA_MAX];
   int xslot[TRIP_EXTRA_MAX]; /* index in t->extra, -1: left out           */
@@ -208,9 +213,10 @@ static const char *target_name(const reader *r, int c) {
 /* expr -> term { ('+' | '-') term }      term -> ['-'] (COLUMN | NUMBER) ['*' NUMBER]
  * into target c (a channel, or CH_COUNT + k for extra k).  `what` names
  * the map for messages.  With `optional`, a column the header lacks
- * leaves the target absent, quietly. */
+ * leaves the target absent, quietly.  With `missing` (cap bytes), a column
+ * the header lacks is a term left out, its name appended there. */
 static bool parse_expr(reader *r, const char *what, int c, const char *s, size_t len,
-                       bool optional) {
+                       bool optional, char *missing, size_t cap) {
   chan_map *m = &r->map[c];
   size_t p = 0;
   m->nt = 0;
@@ -222,6 +228,7 @@ static bool parse_expr(reader *r, const char *what, int c, const char *s, size_t
     double sign = 1, k = 1;
     int col = -1;
     size_t best = 0;
+    bool skip = false;
     while (p < len && s[p] == ' ')
       p++;
     if (p < len && (s[p] == '-' || s[p] == '+')) {
@@ -251,7 +258,20 @@ static bool parse_expr(reader *r, const char *what, int c, const char *s, size_t
       while (q < len && s[q] != '+' && s[q] != '*' && !(s[q] == '-' && q > p &&
              s[q - 1] != 'e' && s[q - 1] != 'E'))
         q++;
-      if (q - p == 0 || q - p >= sizeof buf) {
+      if (missing && q > p && q - p < sizeof buf) {
+        memcpy(buf, s + p, q - p);
+        buf[q - p] = '\0';
+        skip = !parse_double(buf, &k);
+      } else if (missing && q > p) {
+        skip = true;
+      }
+      if (skip) {
+        size_t used = strlen(missing);
+        if (used + 1 < cap)
+          snprintf(missing + used, cap - used, "%s'%.*s'", used ? ", " : "", (int)(q - p),
+                   s + p);
+        k = 1;
+      } else if (q - p == 0 || q - p >= sizeof buf) {
         if (optional) {
           m->nt = 0;
           return false;
@@ -260,9 +280,9 @@ static bool parse_expr(reader *r, const char *what, int c, const char *s, size_t
                    (int)(len - p), s + p, target_name(r, c));
         return false;
       }
-      memcpy(buf, s + p, q - p);
-      buf[q - p] = '\0';
-      if (!parse_double(buf, &k)) {
+      memcpy(buf, s + p, skip ? 0 : q - p);
+      buf[skip ? 0 : q - p] = '\0';
+      if (!skip && !parse_double(buf, &k)) {
         if (optional) {
           m->nt = 0;
           return false;
@@ -296,14 +316,16 @@ static bool parse_expr(reader *r, const char *what, int c, const char *s, size_t
       k *= f;
       p = q;
     }
-    if (m->nt == MAX_TERMS) {
-      diag_error(r->path, 1, "%s: '%s' has more than %d terms", what, target_name(r, c),
-                 MAX_TERMS);
-      return false;
+    if (!skip) { /* (the term of a column the log lacks is left out) */
+      if (m->nt == MAX_TERMS) {
+        diag_error(r->path, 1, "%s: '%s' has more than %d terms", what, target_name(r, c),
+                   MAX_TERMS);
+        return false;
+      }
+      m->t[m->nt].col = col;
+      m->t[m->nt].coef = sign * k;
+      m->nt++;
     }
-    m->t[m->nt].col = col;
-    m->t[m->nt].coef = sign * k;
-    m->nt++;
     while (p < len && s[p] == ' ')
       p++;
     if (p == len)
@@ -317,7 +339,9 @@ static bool parse_expr(reader *r, const char *what, int c, const char *s, size_t
   }
 }
 
-static bool apply_map(reader *r, const char *what, const char *spec) {
+/* A format's map (`format`) leaves out the columns a log lacks, except
+ * those of the channels every trip needs; the user's --map does not. */
+static bool apply_map(reader *r, const char *what, const char *spec, bool format) {
   const char *s = spec;
   bool ok = true, seen[CH_COUNT] = {false};
   while (*s) {
@@ -347,14 +371,19 @@ static bool apply_map(reader *r, const char *what, const char *spec) {
       } else if (seen[c]) {
         diag_error(r->path, 1, "%s: channel '%s' is mapped twice", what, channel_name[c]);
         ok = false;
-      } else if (!parse_expr(r, what, c, eq + 1, (size_t)(end - eq - 1), false)) {
+      } else if (!parse_expr(r, what, c, eq + 1, (size_t)(end - eq - 1), false,
+                             format && channel_kinds[c] != CHK_REQ ? r->fmt_missing[c] : NULL,
+                             sizeof r->fmt_missing[c])) {
         ok = false;
       } else if (c == CH_AUX) {
         r->aux_expr = eq + 1;
         r->aux_expr_len = (size_t)(end - eq - 1);
       }
-      if (c < CH_COUNT)
+      if (c < CH_COUNT) {
         seen[c] = true;
+        if (!format)
+          r->user_mapped[c] = true;
+      }
     }
     s = *end ? end + 1 : end;
   }
@@ -377,7 +406,7 @@ static bool add_extra(reader *r, const char *what, const char *name, const char 
   r->xname[k] = name;
   r->xoptional[k] = optional;
   r->xslot[k] = -1;
-  if (!parse_expr(r, what, CH_COUNT + k, expr, strlen(expr), optional)) {
+  if (!parse_expr(r, what, CH_COUNT + k, expr, strlen(expr), optional, NULL, 0)) {
     r->map[CH_COUNT + k].nt = 0;
     return optional;
   }
@@ -402,9 +431,15 @@ static bool resolve_header(reader *r) {
     }
   }
   if (r->opt->format == FMT_TUM_I3)
-    ok = apply_map(r, "--format tum-i3", tum_i3_map) && ok;
+    ok = apply_map(r, "--format tum-i3", tum_i3_map, true) && ok;
   if (r->opt->map)
-    ok = apply_map(r, "--map", r->opt->map) && ok;
+    ok = apply_map(r, "--map", r->opt->map, false) && ok;
+  /* the format's columns this log lacks, where --map did not say instead */
+  for (int c = 0; c < CH_COUNT; c++)
+    if (r->fmt_missing[c][0] && !r->user_mapped[c] && (r->t->fmt_missing[c] = xstrdup(r->fmt_missing[c])))
+      diag_note(r->path, 1, "--format %s: the log has no %s: %s %s", format_name[r->opt->format],
+                r->fmt_missing[c], channel_name[c],
+                r->map[c].nt ? "is the sum of the format's other columns for it" : "is absent");
   if (r->map[CH_AUX].nt && !r->aux_expr) {
     r->aux_expr = "aux_w";
     r->aux_expr_len = 5;
@@ -663,7 +698,24 @@ static void choose_aux(trip *t, const reader *r) {
   int nc = 0;
   if (!t->ch[CH_AUX])
     return;
-  snprintf(name0, sizeof name0, "%.*s", (int)r->aux_expr_len, r->aux_expr);
+  if (r->fmt_missing[CH_AUX][0] && !r->user_mapped[CH_AUX]) {
+    /* the format's sum without the columns this log lacks */
+    size_t len = 0;
+    name0[0] = '\0';
+    for (int k = 0; k < r->map[CH_AUX].nt && len + 1 < sizeof name0; k++) {
+      const term *tm = &r->map[CH_AUX].t[k];
+      double a = fabs(tm->coef);
+      int w = tm->col >= 0 ? snprintf(name0 + len, sizeof name0 - len, "%s%s",
+                                      tm->coef < 0 ? "-" : k ? "+" : "", r->hdr[tm->col])
+                           : snprintf(name0 + len, sizeof name0 - len, "%s%g",
+                                      tm->coef < 0 ? "-" : k ? "+" : "", a);
+      if (w > 0 && len + (size_t)w < sizeof name0 && a != 1 && tm->col >= 0)
+        w += snprintf(name0 + len + (size_t)w, sizeof name0 - len - (size_t)w, "*%g", a);
+      len = w > 0 && len + (size_t)w < sizeof name0 ? len + (size_t)w : sizeof name0 - 1;
+    }
+  } else {
+    snprintf(name0, sizeof name0, "%.*s", (int)r->aux_expr_len, r->aux_expr);
+  }
   c[nc].name = name0, c[nc++].w = t->ch[CH_AUX];
   bool tum_own = o->format == FMT_TUM_I3 && r->aux_expr >= tum_i3_map &&
                  r->aux_expr < tum_i3_map + sizeof tum_i3_map;
@@ -830,15 +882,15 @@ bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt) 
     diag_error(path, r.line + 1, "needs at least 2 data rows, found %zu", t->n);
     ok = false;
   }
+  ok = ok && !r.failed && diag_count() == errors0;
+  if (ok) {
+    choose_aux(t, &r); /* (names its candidates by the header) */
+    find_fills(t);
+  }
   for (int i = 0; i < r.nhdr; i++) {
     free(r.hdr[i]);
     if (r.bad)
       free(r.bad[i]);
-  }
-  ok = ok && !r.failed && diag_count() == errors0;
-  if (ok) {
-    choose_aux(t, &r);
-    find_fills(t);
   }
   free(r.hdr);
   free(r.used);
@@ -855,6 +907,8 @@ void trip_free(trip *t) {
     free(t->extra[k]);
     free(t->extra_name[k]);
   }
+  for (int c = 0; c < CH_COUNT; c++)
+    free(t->fmt_missing[c]);
   free(t->fill);
   free(t->aux_choice);
   free(t->line);

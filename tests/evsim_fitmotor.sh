@@ -87,8 +87,16 @@ sed -n 's/^losses *L = \([^ ]*\) T^2 + \([^ ]*\) w^\([^ ]*\) + \([^ ]*\) .*/\1 \
 # bad input: a log without torque, a missing file; nothing is written
 awk -F, -v OFS=, '{ NF = 5; print }' $O/fit.csv > $O/notorque.csv
 $E fit-motor --vehicle $V $O/notorque.csv -o $O/bad.csv > /dev/null 2> $O/bad.err; rc=$?
-[ $rc -eq 1 ] && [ ! -e $O/bad.csv ] && grep -q "notorque.csv:1: error: fit-motor needs the columns motor_torque_nm" $O/bad.err &&
+[ $rc -eq 1 ] && [ ! -e $O/bad.csv ] && grep -q "notorque.csv:1: warning: left out of the fit: it has no motor_torque_nm" $O/bad.err &&
+  grep -q "error: fit-motor: none of the 1 fit trips has the columns motor_torque_nm" $O/bad.err &&
   ok "no torque column: error, exit 1, nothing written" || { bad "no torque column (exit $rc)"; cat $O/bad.err; }
+# beside a log with the columns, one without is left out (a warning) and
+# the fit is the one without it
+$E fit-motor --vehicle $V $O/fit.csv -o $O/one.csv > $O/one.txt 2>&1
+$E fit-motor --vehicle $V $O/notorque.csv $O/fit.csv -o $O/two.csv > $O/two.txt 2> $O/two.err; rc=$?
+[ $rc -eq 0 ] && grep -q "left out   1 trips" $O/two.txt && grep -q "notorque.csv *0  (no usable samples)" $O/two.txt &&
+  [ "$(grep '^losses' $O/one.txt)" = "$(grep '^losses' $O/two.txt)" ] &&
+  ok "a log without torque among others: left out, the same fit" || { bad "log without torque among others (exit $rc)"; cat $O/two.txt $O/two.err; }
 $E fit-motor --vehicle $V $O/nothere.csv -o $O/bad.csv > /dev/null 2>&1; rc=$?
 [ $rc -eq 1 ] && [ ! -e $O/bad.csv ] && ok "missing log: exit 1" || bad "missing log (exit $rc)"
 $E fit-motor --vehicle $V $O/fit.csv > /dev/null 2>&1; [ $? -eq 2 ] && ok "no -o: exit 2" || bad "no -o exit"

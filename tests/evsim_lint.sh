@@ -36,6 +36,8 @@ mk() {
       if (kind == "fill" && !fault && t >= 300 && t < 320) c = 5 + (t - 300) / 10  # 20 s: real
       if (kind == "elev" && t >= 120 && t < 160) h = fault ? 520 : 500.5
       if (kind == "soc" && fault && t >= 300) off = 2; else off = 0
+      # on a charger through the second stop: 60 A into the pack
+      if (kind == "charge" && fault && v == 0 && t >= 400) c = -60 + (s / 2147483648 - 0.5) * 2
       printf "%.1f,%.3f,%.2f,%.2f,370,%.2f,%.1f", t, v, h, c, soc - off, aux
       if (kind == "dist") printf ",%.2f", fault ? 0.9 * d : d
       printf "\n"
@@ -44,7 +46,7 @@ mk() {
     } }' > "$1"
 }
 
-for k in aux elev fill soc dist pulse; do
+for k in aux elev fill soc dist pulse charge; do
   mk $O/$k-0.csv $k 0
   mk $O/$k-1.csv $k 1
 done
@@ -64,6 +66,11 @@ check fill logger-fill
 check soc soc-vs-current
 check dist speed-vs-distance --distance distance_m
 check pulse aux-pulses --no-aux-repair
+check charge charging
+grep -q "standing still from 400.0 s to 459.9 s (60 s), the battery takes 60.0 A (median; [01][.][0-9]* Ah" \
+  $O/charge-1.err && ! grep -q "aux-over-battery" $O/charge-1.out &&
+  ok "charging: the stop and its charge named, not an accessory fault" ||
+  { bad "charging finding"; cat $O/charge-1.out $O/charge-1.err; }
 # by default the reader replaces the pulses the battery does not show: the
 # finding is a note, and the trip is clean
 $E lint $O/pulse-1.csv > $O/pulse-r.out 2> $O/pulse-r.err
@@ -110,9 +117,42 @@ $E lint --help > $O/help.txt && grep -q -- "--strict" $O/help.txt && grep -q -- 
   grep -q "Exit status" $O/help.txt && ok "--help" || bad "--help"
 $E lint > /dev/null 2>&1; [ $? -eq 2 ] && ok "no trips: exit 2" || bad "no trips exit"
 $E lint --bogus x.csv > /dev/null 2>&1; [ $? -eq 2 ] && ok "unknown option: exit 2" || bad "unknown option exit"
-$E lint $O/missing.csv 2> $O/missing.err; rc=$?
+$E lint $O/missing.csv > /dev/null 2> $O/missing.err; rc=$?
 [ $rc -eq 1 ] && grep -q "missing.csv: error: cannot open" $O/missing.err && ok "unreadable log: exit 1" ||
   bad "unreadable log (exit $rc)"
+# a log that cannot be read still gets its line on stdout, with the reason
+awk -F, -v OFS=, 'NR > 1 && $1 >= 300 { $1 += 60 } { print }' $O/elev-0.csv > $O/gap60.csv
+$E lint $O/gap60.csv $O/elev-0.csv > $O/gap60.out 2> $O/gap60.err; rc=$?
+[ $rc -eq 1 ] && grep -q "^$O/gap60.csv: unreadable: gap of 60.1 s in time_s" $O/gap60.out &&
+  grep -q "^$O/gap60.csv:3002: error: gap of 60.1 s" $O/gap60.err && grep -q "^$O/elev-0.csv: clean" $O/gap60.out &&
+  ok "unreadable log: its line on stdout with the error, the others linted" ||
+  { bad "unreadable line (exit $rc)"; cat $O/gap60.out $O/gap60.err; }
+
+# --format tum-i3 on a log without two of its columns (the i3 logs' column
+# sets vary): the motor torque is only compared with, so its absence is a
+# note; the A/C is part of the accessory load the simulation reads, so a
+# log without it is flagged (missing-column), unless --map says otherwise
+awk -F, 'NR == 1 { print "Time [s];Velocity [km/h];Elevation [m];Battery Current [A];Battery Voltage [V];" \
+    "SoC [%];Ambient Temperature [\260C];Battery Temperature [\260C];Heating Power CAN [kW]"; next }
+  { printf "%s;%s;%s;%.2f;%s;%s;20;25;%.3f\n", $1, $2, $3, -$4, $5, $6, $7 / 1000 }' $O/elev-0.csv > $O/tum.csv
+$E lint --format tum-i3 $O/tum.csv > $O/tum.out 2> $O/tum.err; rc=$?
+[ $rc -eq 0 ] && grep -q "^$O/tum.csv: flagged: missing-column (1)" $O/tum.out &&
+  grep -q "tum.csv:1: note: the log has no 'Motor Torque \[Nm\]': motor_torque_nm is absent" $O/tum.err &&
+  grep -q "warning: the log has no 'AirCon Power \[kW\]', which its format reads into aux_w" $O/tum.err &&
+  ! grep -q "Motor Torque.*missing-column" $O/tum.err &&
+  ok "tum-i3 without the torque (a note) and the A/C (missing-column)" ||
+  { bad "tum-i3 missing columns (exit $rc)"; cat $O/tum.out $O/tum.err; }
+$E lint --format tum-i3 --map aux_w= $O/tum.csv > $O/tum2.out 2> $O/tum2.err
+grep -q "^$O/tum.csv: clean" $O/tum2.out && ! grep -q "AirCon" $O/tum2.err &&
+  ok "tum-i3 with --map aux_w=: the A/C not needed, clean" || { bad "tum-i3 --map aux_w="; cat $O/tum2.out $O/tum2.err; }
+$E run --vehicle tests/evsim/car.ini --format tum-i3 --json $O/tum.csv > $O/tum.json 2> /dev/null &&
+  grep -q '"battery_supplied_kwh"' $O/tum.json && ok "tum-i3 without the torque and the A/C: run simulates it" ||
+  bad "run on the tum-i3 log without two columns"
+sed 's/;Velocity \[km\/h\]/;Speed/' $O/tum.csv > $O/tum-nov.csv
+$E lint --format tum-i3 $O/tum-nov.csv > $O/tum-nov.out 2> $O/tum-nov.err; rc=$?
+[ $rc -eq 1 ] && grep -q "no column 'Velocity \[km/h\]' for 'speed_kmh'" $O/tum-nov.err &&
+  ok "tum-i3 without the speed: an error still" || { bad "tum-i3 without the speed (exit $rc)"; cat $O/tum-nov.err; }
+
 $E lint --distance no_such_column $O/dist-0.csv > /dev/null 2> $O/nocol.err; rc=$?
 [ $rc -eq 1 ] && grep -q "no column 'no_such_column'" $O/nocol.err && ok "missing --distance column: exit 1" ||
   { bad "missing --distance column (exit $rc)"; cat $O/nocol.err; }

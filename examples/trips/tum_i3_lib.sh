@@ -4,7 +4,8 @@
 # cross-validates it trip by trip).  Sourced; needs E (evsim), D (the logs).
 #
 #   tum_i3_clean LINT.txt          the trips `evsim lint` does not flag, and
-#                                  (stderr) those it does, with the reason
+#                                  (stderr) those it flags or cannot read,
+#                                  with the reason
 #   tum_i3_calibrate DIR NAME START.ini TRIPS...
 #       1. fit-motor on the logged torque, current and voltage of the
 #          summer (A) trips among TRIPS (all of TRIPS when none is; or the
@@ -32,7 +33,8 @@ TUM_SIM=${TUM_SIM:-}
 tum_i3_files() { for t in "$@"; do printf '%s/Trip%s.csv\n' "$D" "$t"; done; }
 tum_i3_clean() {
   sed -n 's|.*/Trip\([AB][0-9]*\)\.csv: clean.*|\1|p' "$1"
-  sed -n 's|.*/Trip\([AB][0-9]*\)\.csv: flagged: \(.*\)|excluded: \1 (\2)|p' "$1" >&2
+  sed -n 's|.*/Trip\([AB][0-9]*\)\.csv: flagged: \(.*\)|excluded: \1 (\2)|p
+          s|.*/Trip\([AB][0-9]*\)\.csv: unreadable: \(.*\)|excluded: \1 (unreadable: \2)|p' "$1" >&2
 }
 tum_i3_calibrate() {
   dir=$1 name=$2 start=$3; shift 3
