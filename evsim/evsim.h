@@ -212,6 +212,9 @@ typedef struct {
   double *extra[TRIP_EXTRA_MAX];
   trip_span *fill;      /* logger fills the reader found (lint_fills)    */
   size_t nfill;
+  /* stops on a charger the reader found (lint_charges), measured as read */
+  struct lint_charge *charge;
+  size_t ncharge;
   /* how the accessory channel was chosen among its candidates (NULL: the
    * log has no aux_w) */
   struct lint_aux_choice *aux_choice;

@@ -281,38 +281,55 @@ bool lint_aux_battery(const trip *t, const lint_options *o, lint_report *r) {
 /* ---- charging at standstill ------------------------------------------ */
 
 /* The pack of a car that stands feeds its accessories (the i3's ~570 W is
- * +1.6 A at 360 V); a median of 2 A or more INTO the pack over a stop of
- * AUX_STILL_MIN_S or more is a charger, with room for a current sensor's
- * offset.  One finding per charging stop, with the charge it took. */
-bool lint_charging(const trip *t, const lint_options *o, lint_report *r) {
-  const double *c = t->ch[CH_CURRENT], *mv = t->ch[CH_VOLTAGE];
-  const double *time = t->ch[CH_TIME], *v = t->ch[CH_SPEED];
-  size_t n = t->n;
-  (void)o;
-  if (!c)
-    return false;
+ * +1.6 A at 360 V; the shared trips' stops draw at least 0.6 A); a median
+ * of 2 A or more INTO the pack over a stop of AUX_STILL_MIN_S or more is
+ * a charger, with room for a current sensor's offset. */
+lint_charge *lint_charges(const double *time, const double *v, const double *c,
+                          const double *mv, size_t n, size_t *nspan) {
+  lint_charge *sp = NULL;
+  size_t ns = 0, cap = 0;
+  *nspan = 0;
+  if (!c || !time || !v)
+    return NULL;
   for (size_t i = 0, j; next_stop(v, n, &i, &j); i = j) {
     double med;
-    if (time[j - 1] - time[i] >= AUX_STILL_MIN_S &&
-        (med = still_median_current(c, i, j)) < -LINT_CHARGE_A) {
-      double ah = 0, kwh = 0;
-      for (size_t k = i; k + 1 < j; k++) {
-        double dt = time[k + 1] - time[k];
-        if (!isfinite(c[k]))
-          continue;
-        ah -= c[k] * dt / 3600;
-        if (mv && isfinite(mv[k]))
-          kwh -= c[k] * mv[k] * dt / 3.6e6;
-      }
-      char e[48] = "";
-      if (mv)
-        snprintf(e, sizeof e, ", %.2f kWh", kwh);
-      add(r, LINT_CHARGE, i, j - 1,
-          "standing still from %.1f s to %.1f s (%.0f s), the battery takes %.1f A (median; "
-          "%.2f Ah%s): a charger, which the simulation of a drive does not hold, and the log's "
-          "energy and SOC include it",
-          time[i], time[j - 1], time[j - 1] - time[i], -med, ah, e);
+    if (!(time[j - 1] - time[i] >= AUX_STILL_MIN_S &&
+          (med = still_median_current(c, i, j)) < -LINT_CHARGE_A))
+      continue;
+    if (ns == cap) {
+      cap = cap ? 2 * cap : 4;
+      sp = xrealloc(sp, cap * sizeof *sp);
     }
+    lint_charge *g = &sp[ns++];
+    g->i0 = i, g->i1 = j - 1, g->median_a = -med, g->ah = 0, g->kwh = 0;
+    for (size_t k = i; k + 1 < j; k++) {
+      double dt = time[k + 1] - time[k];
+      if (!isfinite(c[k]))
+        continue;
+      g->ah -= c[k] * dt / 3600;
+      if (mv && isfinite(mv[k]))
+        g->kwh -= c[k] * mv[k] * dt / 3.6e6;
+    }
+  }
+  *nspan = ns;
+  return sp;
+}
+
+bool lint_charging(const trip *t, const lint_options *o, lint_report *r) {
+  const double *time = t->ch[CH_TIME];
+  (void)o;
+  if (!t->ch[CH_CURRENT])
+    return false;
+  for (size_t k = 0; k < t->ncharge; k++) {
+    const lint_charge *g = &t->charge[k];
+    char e[48] = "";
+    if (t->ch[CH_VOLTAGE])
+      snprintf(e, sizeof e, ", %.2f kWh", g->kwh);
+    add(r, LINT_CHARGE, g->i0, g->i1,
+        "standing still from %.1f s to %.1f s (%.0f s), the battery takes %.1f A (median; "
+        "%.2f Ah%s): a charger, which the simulation of a drive does not hold; the reader "
+        "leaves its measurements out, and the logged SOC after it includes the charge",
+        time[g->i0], time[g->i1], time[g->i1] - time[g->i0], g->median_a, g->ah, e);
   }
   return true;
 }
@@ -384,8 +401,11 @@ bool lint_soc(const trip *t, const lint_options *o, lint_report *r) {
   double *q = xmalloc(n * sizeof *q), acc = 0;
   double sq = 0, ss = 0, sqq = 0, sqs = 0, qlo = INF_D, qhi = -INF_D, s_first = NAN_D,
          s_last = NAN_D;
-  size_t m = 0;
+  size_t m = 0, kc = 0;
   for (size_t i = 0; i < n; i++) {
+    /* a charger's charge, measured before the reader left it out, counts */
+    if (kc < t->ncharge && i == t->charge[kc].i1 + 1)
+      acc -= o->charge_eff * t->charge[kc++].ah;
     q[i] = acc;
     if (i + 1 < n && isfinite(c[i])) {
       double d = c[i] * (time[i + 1] - time[i]) / 3600;

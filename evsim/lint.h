@@ -77,6 +77,18 @@ enum { LINT_FILL_MIN_S = 30 };
 typedef trip_span lint_span;
 lint_span *lint_fills(const double *time, const double *current, size_t n, size_t *nspan);
 
+/* ---- stops on a charger ---------------------------------------------- */
+/* The stops (speed below 0.5 km/h) of 10 s or more over which the median
+ * current (+ discharge) is -LINT_CHARGE_A or lower, with what they took
+ * (voltage may be NULL: kwh 0).  xmalloc'd, *nspan of them; NULL: none. */
+typedef struct lint_charge {
+  size_t i0, i1;        /* first and last sample                          */
+  double median_a;      /* into the pack, A (> 0)                         */
+  double ah, kwh;       /* charge and energy taken                        */
+} lint_charge;
+lint_charge *lint_charges(const double *time, const double *speed, const double *current,
+                          const double *voltage, size_t n, size_t *nspan);
+
 /* ---- the checks ------------------------------------------------------ */
 /* Each appends its findings to r; a check whose channels the log lacks
  * appends nothing and returns false (not applicable). */
@@ -87,7 +99,7 @@ bool lint_fill(const trip *t, const lint_options *o, lint_report *r);
 bool lint_soc(const trip *t, const lint_options *o, lint_report *r);
 bool lint_distance(const trip *t, const lint_options *o, lint_report *r);
 /* stops on which the pack takes LINT_CHARGE_A or more (median, into the
- * pack) for 10 s or more: a charger */
+ * pack) for 10 s or more: a charger (the reader's, t->charge) */
 #define LINT_CHARGE_A 2.0
 bool lint_charging(const trip *t, const lint_options *o, lint_report *r);
 /* the format's columns the log lacks (t->fmt_missing) for a channel the

@@ -673,6 +673,31 @@ static void mark_fill(trip *t, size_t a, size_t b) {
             t->ch[CH_AUX] && a > 0 ? " and the accessory power is held" : "");
 }
 
+/* Stops on a charger (lint_charges): the pack takes charge from outside,
+ * which a simulation of the drive cannot hold, so the measured channels
+ * of the stop are marked not measured, as in a fill; the accessory power
+ * (the heating runs on the charger too) is kept. */
+static void find_charges(trip *t) {
+  t->charge = lint_charges(t->ch[CH_TIME], t->ch[CH_SPEED], t->ch[CH_CURRENT],
+                           t->ch[CH_VOLTAGE], t->n, &t->ncharge);
+  for (size_t k = 0; k < t->ncharge; k++) {
+    const lint_charge *g = &t->charge[k];
+    for (int c = 0; c < CH_COUNT; c++) {
+      if (!t->ch[c] || channel_kinds[c] != CHK_MEAS)
+        continue;
+      for (size_t i = g->i0; i <= g->i1; i++) {
+        if (!isnan(t->ch[c][i]))
+          t->nmissing[c]++;
+        t->ch[c][i] = NAN_D;
+      }
+    }
+    diag_note(t->path, t->line[g->i0],
+              "standing still from %.1f s to %.1f s the battery takes %.1f A (median, %.2f Ah): "
+              "on a charger; its measured channels are not used",
+              t->ch[CH_TIME][g->i0], t->ch[CH_TIME][g->i1], g->median_a, g->ah);
+  }
+}
+
 static void find_fills(trip *t) {
   t->fill = lint_fills(t->ch[CH_TIME], t->ch[CH_CURRENT], t->n, &t->nfill);
   for (size_t k = 0; k < t->nfill; k++)
@@ -885,6 +910,7 @@ bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt) 
   ok = ok && !r.failed && diag_count() == errors0;
   if (ok) {
     choose_aux(t, &r); /* (names its candidates by the header) */
+    find_charges(t);
     find_fills(t);
   }
   for (int i = 0; i < r.nhdr; i++) {
@@ -910,6 +936,7 @@ void trip_free(trip *t) {
   for (int c = 0; c < CH_COUNT; c++)
     free(t->fmt_missing[c]);
   free(t->fill);
+  free(t->charge);
   free(t->aux_choice);
   free(t->line);
   free(t->dist_m);

@@ -71,6 +71,18 @@ grep -q "standing still from 400.0 s to 459.9 s (60 s), the battery takes 60.0 A
   $O/charge-1.err && ! grep -q "aux-over-battery" $O/charge-1.out &&
   ok "charging: the stop and its charge named, not an accessory fault" ||
   { bad "charging finding"; cat $O/charge-1.out $O/charge-1.err; }
+# the reader leaves the charger's measurements out (0.37 kWh into the pack,
+# against 1.19 kWh the log's battery gives in all): run's measured energy
+# is within 2 % of the same log without the charger, and it says so
+for k in 0 1; do
+  $E run --vehicle tests/evsim/car.ini --json $O/charge-$k.csv > $O/charge-$k.json 2> $O/charge-$k.run.err
+done
+m0=$(sed -n 's/.*"measured_total_kwh": \([^,]*\),.*/\1/p' $O/charge-0.json)
+m1=$(sed -n 's/.*"measured_total_kwh": \([^,]*\),.*/\1/p' $O/charge-1.json)
+grep -q "note: standing still from 400.0 s to 459.9 s the battery takes 60.0 A .*on a charger; its measured channels are not used" \
+  $O/charge-1.run.err && awk -v a="$m0" -v b="$m1" 'BEGIN { exit !(a > 1 && b > 0.98 * a && b < 1.02 * a) }' &&
+  ok "run leaves the charger out: measured $m1 kWh against $m0 without it" ||
+  { bad "run on the charging log: measured $m1 kWh against $m0"; cat $O/charge-1.run.err; }
 # by default the reader replaces the pulses the battery does not show: the
 # finding is a note, and the trip is clean
 $E lint $O/pulse-1.csv > $O/pulse-r.out 2> $O/pulse-r.err

@@ -51,7 +51,8 @@ wrong=$(awk '$4 == 1 { printf "%s ", $1 }' $d/verdicts)
 echo
 echo "single winter trips, heating withheld: the accessory estimate within 15 % on $ok of $n;" \
      "energy error worse after the selected effects on $worse"
-[ "$n" -eq 19 ] || { echo "FAIL: $n of the 19 winter trips analysed"; fail=1; }
+nb=$(ls $S/TripB*.csv | wc -l)
+[ "$n" -eq "$nb" ] || { echo "FAIL: $n of the $nb winter trips analysed"; fail=1; }
 [ $((ok * 5)) -ge $((n * 4)) ] || { echo "FAIL: within 15 % on fewer than 80 % of the trips"; fail=1; }
 [ "$worse" -eq 0 ] || { echo "FAIL: the energy error got worse on $worse trip(s)"; fail=1; }
 # where the estimate is off, gap must have said it cannot be sure
