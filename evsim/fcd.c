@@ -343,41 +343,9 @@ static void decide_schema(reader *r, const bool *has, long line) {
                              "acceleration to be derived from speed");
 }
 
-/* A plain decimal such as SUMO writes ("-12.3456"), up to 15 digits: the
- * digits as an integer, exact in a double, divided by an exact power of
- * ten, is the correctly rounded value (Clinger's fast path), the same
- * double strtod gives.  Anything else goes to parse_double. */
-static bool fast_decimal(const char *s, double *out) {
-  static const double p10[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
-                               1e12, 1e13, 1e14, 1e15};
-  unsigned long long m = 0;
-  int digits = 0, frac = -1;
-  bool neg = *s == '-';
-  if (neg)
-    s++;
-  for (;; s++) {
-    if (*s >= '0' && *s <= '9') {
-      m = m * 10 + (unsigned)(*s - '0');
-      digits++;
-      if (frac >= 0)
-        frac++;
-    } else if (*s == '.' && frac < 0) {
-      frac = 0;
-    } else {
-      break;
-    }
-  }
-  if (*s || digits == 0 || digits > 15)
-    return false;
-  *out = (double)m / p10[frac > 0 ? frac : 0];
-  if (neg)
-    *out = -*out;
-  return true;
-}
-
 static bool number(reader *r, const char *id, const char *name, const char *s, long line,
                    double *out) {
-  if (fast_decimal(s, out) || parse_double(s, out))
+  if (parse_double(s, out))
     return true;
   diag_error(r->path, line, "vehicle '%s': '%s' is not a number: '%s'", id, name, s);
   return false;

@@ -167,6 +167,39 @@ char *xstrdup(const char *s) {
   return memcpy(xmalloc(n), s, n);
 }
 
+/* A plain decimal such as loggers and SUMO write ("-12.3456"), up to 15
+ * digits: the digits as an integer, exact in a double, divided by an
+ * exact power of ten, is the correctly rounded value (Clinger's fast
+ * path), the same double strtod gives, at a fraction of its cost (strtod
+ * was a sixth of a batch run's time).  Anything else: false. */
+static bool fast_decimal(const char *s, double *out) {
+  static const double p10[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+                               1e12, 1e13, 1e14, 1e15};
+  unsigned long long m = 0;
+  int digits = 0, frac = -1;
+  bool neg = *s == '-';
+  if (neg)
+    s++;
+  for (;; s++) {
+    if (*s >= '0' && *s <= '9') {
+      m = m * 10 + (unsigned)(*s - '0');
+      digits++;
+      if (frac >= 0)
+        frac++;
+    } else if (*s == '.' && frac < 0) {
+      frac = 0;
+    } else {
+      break;
+    }
+  }
+  if (*s || digits == 0 || digits > 15)
+    return false;
+  *out = (double)m / p10[frac > 0 ? frac : 0];
+  if (neg)
+    *out = -*out;
+  return true;
+}
+
 bool parse_double(const char *s, double *out) {
   char *end;
   double v;
@@ -174,6 +207,8 @@ bool parse_double(const char *s, double *out) {
     s++;
   if (!*s)
     return false;
+  if (fast_decimal(s, out))
+    return true;
   errno = 0;
   v = strtod(s, &end);
   while (*end == ' ' || *end == '\t' || *end == '\r')

@@ -3,7 +3,10 @@
  *    the 64 KB block, lines longer than a block, NUL bytes, no final end:
  *    against a plain reference splitter, on generated texts;
  *  - json_num_fmt: every number reads back as the same double, in the
- *    shortest of %.15g, %.16g, %.17g; non-finite numbers are null.
+ *    shortest of %.15g, %.16g, %.17g; non-finite numbers are null;
+ *  - parse_double: its fast path for plain decimals gives strtod's double
+ *    bit for bit (random digits, signs and point positions, 1-17 digits),
+ *    and what it must refuse it refuses.
  * Run by tests/evsim_util.sh. */
 #include "evsim.h"
 
@@ -128,10 +131,36 @@ static void test_json_numbers(void)
   ASSERT(bad == 0);
 }
 
+static void test_parse_double(void)
+{
+  char buf[40];
+  int bad = 0;
+  for (int i = 0; i < 300000; i++) {
+    uint64_t u = next();
+    int nd = 1 + (int)(u % 17), point = (int)((u >> 8) % (unsigned)(nd + 1)), k = 0;
+    if (u >> 16 & 1) buf[k++] = '-';
+    for (int d = 0; d < nd; d++) {
+      if (d == point && d > 0) buf[k++] = '.';
+      buf[k++] = (char)('0' + (next() % 10));
+    }
+    buf[k] = '\0';
+    double x = NAN_D, y = strtod(buf, NULL);
+    bad += !parse_double(buf, &x) || memcmp(&x, &y, sizeof x) != 0;
+  }
+  ASSERT(bad == 0);
+  double x;
+  ASSERT(parse_double(" 12.5\r", &x) && x == 12.5);
+  ASSERT(parse_double("1e3", &x) && x == 1000);
+  ASSERT(parse_double("-0", &x) && x == 0 && signbit(x));
+  ASSERT(!parse_double("nan", &x) && !parse_double("1.2.3", &x) && !parse_double("-", &x));
+  ASSERT(!parse_double(".", &x) && !parse_double("", &x) && !parse_double("12a", &x));
+}
+
 int main(void)
 {
   test_lines();
   test_json_numbers();
+  test_parse_double();
   printf("evsim_util_test: %d checks, %d failures\n", checks, failures);
   return failures != 0;
 }
