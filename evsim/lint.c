@@ -301,7 +301,7 @@ lint_charge *lint_charges(const double *time, const double *v, const double *c,
       sp = xrealloc(sp, cap * sizeof *sp);
     }
     lint_charge *g = &sp[ns++];
-    g->i0 = i, g->i1 = j - 1, g->median_a = -med, g->ah = 0, g->kwh = 0;
+    g->i0 = i, g->i1 = j - 1, g->median_a = -med, g->ah = 0, g->kwh = 0, g->soc_pp = NAN_D;
     for (size_t k = i; k + 1 < j; k++) {
       double dt = time[k + 1] - time[k];
       if (!isfinite(c[k]))
@@ -322,14 +322,17 @@ bool lint_charging(const trip *t, const lint_options *o, lint_report *r) {
     return false;
   for (size_t k = 0; k < t->ncharge; k++) {
     const lint_charge *g = &t->charge[k];
-    char e[48] = "";
+    char e[48] = "", s[80] = "";
     if (t->ch[CH_VOLTAGE])
       snprintf(e, sizeof e, ", %.2f kWh", g->kwh);
+    if (isfinite(g->soc_pp))
+      snprintf(s, sizeof s, ", and lowers the logged SOC after it by the %.1f pp it gained",
+               g->soc_pp);
     add(r, LINT_CHARGE, g->i0, g->i1,
         "standing still from %.1f s to %.1f s (%.0f s), the battery takes %.1f A (median; "
         "%.2f Ah%s): a charger, which the simulation of a drive does not hold; the reader "
-        "leaves its measurements out, and the logged SOC after it includes the charge",
-        time[g->i0], time[g->i1], time[g->i1] - time[g->i0], g->median_a, g->ah, e);
+        "leaves its measurements out%s",
+        time[g->i0], time[g->i1], time[g->i1] - time[g->i0], g->median_a, g->ah, e, s);
   }
   return true;
 }
@@ -401,11 +404,8 @@ bool lint_soc(const trip *t, const lint_options *o, lint_report *r) {
   double *q = xmalloc(n * sizeof *q), acc = 0;
   double sq = 0, ss = 0, sqq = 0, sqs = 0, qlo = INF_D, qhi = -INF_D, s_first = NAN_D,
          s_last = NAN_D;
-  size_t m = 0, kc = 0;
+  size_t m = 0;
   for (size_t i = 0; i < n; i++) {
-    /* a charger's charge, measured before the reader left it out, counts */
-    if (kc < t->ncharge && i == t->charge[kc].i1 + 1)
-      acc -= o->charge_eff * t->charge[kc++].ah;
     q[i] = acc;
     if (i + 1 < n && isfinite(c[i])) {
       double d = c[i] * (time[i + 1] - time[i]) / 3600;

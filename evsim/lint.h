@@ -85,6 +85,8 @@ typedef struct lint_charge {
   size_t i0, i1;        /* first and last sample                          */
   double median_a;      /* into the pack, A (> 0)                         */
   double ah, kwh;       /* charge and energy taken                        */
+  double soc_pp;        /* the logged SOC's gain over the stop (NaN: no
+                           SOC either side), set by the reader            */
 } lint_charge;
 lint_charge *lint_charges(const double *time, const double *speed, const double *current,
                           const double *voltage, size_t n, size_t *nspan);

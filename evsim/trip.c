@@ -674,14 +674,30 @@ static void mark_fill(trip *t, size_t a, size_t b) {
 }
 
 /* Stops on a charger (lint_charges): the pack takes charge from outside,
- * which a simulation of the drive cannot hold, so the measured channels
- * of the stop are marked not measured, as in a fill; the accessory power
- * (the heating runs on the charger too) is kept. */
+ * which a simulation of the drive cannot hold, so the log is read as if
+ * the stop had been a plain one: its measured channels are marked not
+ * measured, as in a fill, and the logged SOC after it is lowered by what
+ * it gained over the stop (the current over the stop is left out, so the
+ * coulomb count and the SOC still agree); the accessory power (the heating
+ * runs on the charger too) is kept. */
 static void find_charges(trip *t) {
+  double *s = t->ch[CH_SOC];
   t->charge = lint_charges(t->ch[CH_TIME], t->ch[CH_SPEED], t->ch[CH_CURRENT],
                            t->ch[CH_VOLTAGE], t->n, &t->ncharge);
   for (size_t k = 0; k < t->ncharge; k++) {
-    const lint_charge *g = &t->charge[k];
+    lint_charge *g = &t->charge[k];
+    if (s) {
+      size_t a = g->i0, b = g->i1 + 1;
+      while (a > 0 && !isfinite(s[a - 1]))
+        a--;
+      while (b < t->n && !isfinite(s[b]))
+        b++;
+      if (a > 0 && b < t->n) {
+        g->soc_pp = s[b] - s[a - 1];
+        for (size_t i = b; i < t->n; i++)
+          s[i] -= g->soc_pp;
+      }
+    }
     for (int c = 0; c < CH_COUNT; c++) {
       if (!t->ch[c] || channel_kinds[c] != CHK_MEAS)
         continue;
@@ -691,10 +707,14 @@ static void find_charges(trip *t) {
         t->ch[c][i] = NAN_D;
       }
     }
+    char sn[80] = "";
+    if (isfinite(g->soc_pp))
+      snprintf(sn, sizeof sn, ", and the logged SOC after it is lowered by the %.1f pp it gained",
+               g->soc_pp);
     diag_note(t->path, t->line[g->i0],
               "standing still from %.1f s to %.1f s the battery takes %.1f A (median, %.2f Ah): "
-              "on a charger; its measured channels are not used",
-              t->ch[CH_TIME][g->i0], t->ch[CH_TIME][g->i1], g->median_a, g->ah);
+              "on a charger; its measured channels are not used%s",
+              t->ch[CH_TIME][g->i0], t->ch[CH_TIME][g->i1], g->median_a, g->ah, sn);
   }
 }
 

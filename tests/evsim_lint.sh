@@ -83,6 +83,15 @@ grep -q "note: standing still from 400.0 s to 459.9 s the battery takes 60.0 A .
   $O/charge-1.run.err && awk -v a="$m0" -v b="$m1" 'BEGIN { exit !(a > 1 && b > 0.98 * a && b < 1.02 * a) }' &&
   ok "run leaves the charger out: measured $m1 kWh against $m0 without it" ||
   { bad "run on the charging log: measured $m1 kWh against $m0"; cat $O/charge-1.run.err; }
+# and the logged SOC after it is lowered by the 1.6 pp the charger gave
+# (the log's SOC is counted from its current): it ends within 0.2 pp of the
+# log without the charger
+s0=$(sed -n 's/.*"soc_measured_final_pct": \([^,]*\),.*/\1/p' $O/charge-0.json)
+s1=$(sed -n 's/.*"soc_measured_final_pct": \([^,]*\),.*/\1/p' $O/charge-1.json)
+grep -q "the logged SOC after it is lowered by the 1.[0-9] pp it gained" $O/charge-1.run.err &&
+  awk -v a="$s0" -v b="$s1" 'BEGIN { d = a - b; exit !(a > 50 && d < 0.2 && d > -0.2) }' &&
+  ok "the SOC after the charger: $s1 % at the end against $s0 % without it" ||
+  { bad "SOC after the charger: $s1 against $s0"; cat $O/charge-1.run.err; }
 # by default the reader replaces the pulses the battery does not show: the
 # finding is a note, and the trip is clean
 $E lint $O/pulse-1.csv > $O/pulse-r.out 2> $O/pulse-r.err
