@@ -2,7 +2,8 @@
 # evsim_fuzz_regress (issue 15 #16): inputs that `make fuzz-evsim` found
 # (or that sit at its edges) replayed through evsim itself: each must end
 # with exit 0 or 1 and a message, never a crash.  tests/evsim/fuzz/trip/*
-# are trip logs, ini/* vehicle files, map/* --map specs on a fixed log.
+# are trip logs (--format tum-i3 when they start with 'T', as the fuzz
+# target reads them), ini/* vehicle files, map/* --map specs on a fixed log.
 cd "$(dirname "$0")/.." || exit 2
 E=build/evsim D=tests/evsim/fuzz O=build/tests/evsim_fuzz_regress
 rm -rf $O && mkdir -p $O
@@ -13,7 +14,8 @@ verdict() { # NAME RC
 }
 for f in $D/trip/*; do
   [ -f "$f" ] || continue
-  $E run --vehicle tests/evsim/car.ini "$f" > /dev/null 2> $O/err; verdict "$f" $?
+  fmt=canonical; [ "$(head -c 1 "$f")" = T ] && fmt=tum-i3
+  $E run --vehicle tests/evsim/car.ini --format $fmt "$f" > /dev/null 2> $O/err; verdict "$f" $?
 done
 for f in $D/ini/*; do
   [ -f "$f" ] || continue

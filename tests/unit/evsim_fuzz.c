@@ -1,6 +1,8 @@
 /* evsim_fuzz.c: libFuzzer targets for evsim's readers (`make fuzz-evsim`).
  * One file, three targets, chosen at compile time:
- *   -DFUZZ_TRIP  the input is a trip log: trip_read_fp (CSV, libcsv), then
+ *   -DFUZZ_TRIP  the input is a trip log (read as --format tum-i3 when it
+ *                starts with 'T', as the i3 logs' "Time [s]" does, else
+ *                canonical): trip_read_fp (CSV, libcsv), then
  *                sig_derive (acceleration, jerk, grade), sim_prepare (gap's
  *                whole-trip preparation) and sim_run (run's, in pieces)
  *                with the test car on the runtime's kernel, so the
@@ -71,7 +73,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   memcpy(text, data, size);
   text[size] = 0;
 #ifdef FUZZ_TRIP
-  trip_options opt = { FMT_CANONICAL, NULL, 5 };
+  trip_options opt = { size && data[0] == 'T' ? FMT_TUM_I3 : FMT_CANONICAL, NULL, 5 };
   FILE *fp = fmemopen(text, size ? size : 1, "rb");
   trip t;
   if (fp) {
