@@ -215,6 +215,9 @@ typedef struct {
   /* stops on a charger the reader found (lint_charges), measured as read */
   struct lint_charge *charge;
   size_t ncharge;
+  /* the checks of evsim lint that flag the log (bit 1 << lint_check),
+   * set by trip_setup_load: run's JSON record names them */
+  unsigned lint_flags;
   /* how the accessory channel was chosen among its candidates (NULL: the
    * log has no aux_w) */
   struct lint_aux_choice *aux_choice;

@@ -9,6 +9,7 @@
  * or null (JSON), never as 0.
  */
 #include "evsim.h"
+#include "lint.h"
 
 #include <math.h>
 #include <string.h>
@@ -172,6 +173,12 @@ void report_json_members(json_writer *w, const trip *t, const vehicle *veh, cons
   json_number(w, "supplied_mse_kwh2", r->m.mse_e_supplied);
   json_number(w, "recovered_mse_kwh2", r->m.mse_e_recovered);
   json_number(w, "total_mse_kwh2", r->m.mse_e_battery);
+  /* the data-quality checks that flag the log (evsim lint) */
+  json_array(w, "lint", false);
+  for (int c = 0; c < LINT_CHECK_COUNT; c++)
+    if (t->lint_flags >> c & 1)
+      json_string(w, NULL, lint_check_name[c]);
+  json_end(w);
 }
 
 /* ---- compare: Tables 3-6 ---------------------------------------------- */

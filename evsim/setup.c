@@ -195,6 +195,9 @@ bool trip_setup_load(trip *t, const char *path, const trip_setup *s, const vehic
   lint_report r = {0};
   lint_options_of(&lo, veh);
   lint_trip(t, &lo, &r);
+  for (size_t k = 0; k < r.n; k++)
+    if (!r.f[k].resolved)
+      t->lint_flags |= 1u << r.f[k].check;
   /* the reader has noted its fills and the accessory pulses it replaced
    * already; --strict makes them errors too */
   unsigned noted = 1u << LINT_FILL | 1u << LINT_AUX_PULSE;

@@ -30,7 +30,8 @@ static const char summary_help[] =
     "--per-trip or GNU parallel ('-' reads stdin): for simulation records, the trips,\n"
     "vehicle-hours, km and battery energy (with by_regen: under fuzzy, full and none);\n"
     "for gap records, each trip's diagnosis on a line and, per effect, how often it was\n"
-    "selected and the distribution of its parameters; failed trips with their error.\n"
+    "selected and the distribution of its parameters; failed trips with their error;\n"
+    "the trips evsim lint's checks flag (the run records' \"lint\"), per check.\n"
     "  --json             the summary as one JSON object\n"
     "  --quiet            no per-trip lines (gap) and no error list, totals only\n";
 
@@ -52,6 +53,11 @@ typedef struct {
   size_t nrmse;
   effect_stat *eff;
   int neff;
+  /* the run records that lint flags, and per check how many */
+  size_t lint_trips;
+  char *lint_name[32];
+  size_t lint_n[32];
+  int nlint;
   bool json, quiet;
 } summary;
 
@@ -98,6 +104,22 @@ static void run_record(summary *s, const jl_value *j) {
     snprintf(s->regen, sizeof s->regen, "%s", regen);
   else if (regen && strcmp(regen, s->regen) != 0)
     snprintf(s->regen, sizeof s->regen, "mixed");
+  const jl_value *lint = jl_get(j, "lint");
+  s->lint_trips += jl_len(lint) > 0;
+  for (size_t i = 0; i < jl_len(lint); i++) {
+    const char *c = jl_str(jl_at(lint, i));
+    int k = 0;
+    if (!c)
+      continue;
+    while (k < s->nlint && strcmp(s->lint_name[k], c) != 0)
+      k++;
+    if (k == s->nlint) {
+      if (s->nlint == 32)
+        continue;
+      s->lint_name[s->nlint++] = xstrdup(c);
+    }
+    s->lint_n[k]++;
+  }
   fleet_sum_add(&s->run, (size_t)num(j, "samples"), num(j, "duration_s"), num(j, "distance_km"),
                 num(j, "battery_supplied_kwh"), num(j, "battery_recovered_kwh"),
                 num(j, "battery_total_kwh"), have_by ? &b : NULL);
@@ -273,6 +295,11 @@ int cmd_summary(int argc, char **argv) {
     if (s.run.trips) {
       json_string(&w, "regen", s.regen);
       fleet_sum_json(&w, "run", &s.run);
+      json_object(&w, "lint", JSON_BLOCK);
+      json_count(&w, "flagged_trips", s.lint_trips);
+      for (int k = 0; k < s.nlint; k++)
+        json_count(&w, s.lint_name[k], s.lint_n[k]);
+      json_end(&w);
     }
     if (s.gap_trips)
       effects_json(&w, &s);
@@ -281,6 +308,12 @@ int cmd_summary(int argc, char **argv) {
     s.run.failed = s.gap_trips ? 0 : s.errors;
     if (s.run.trips || (!s.gap_trips && s.errors)) {
       fleet_sum_text(stdout, &s.run, s.regen[0] ? s.regen : "-");
+      if (s.run.trips) {
+        printf("lint     %zu of %zu trips flagged", s.lint_trips, s.run.trips);
+        for (int k = 0; k < s.nlint; k++)
+          printf("%s %s %zu", k ? "," : ":", s.lint_name[k], s.lint_n[k]);
+        putchar('\n');
+      }
     }
     if (s.gap_trips) {
       if (s.errors)
@@ -294,6 +327,8 @@ int cmd_summary(int argc, char **argv) {
       free(s.eff[k].pname[p]), free(s.eff[k].v[p]);
   }
   free(s.eff);
+  for (int k = 0; k < s.nlint; k++)
+    free(s.lint_name[k]);
   if (fflush(stdout) != 0 || ferror(stdout)) {
     diag_error(NULL, 0, "error writing standard output");
     return 1;

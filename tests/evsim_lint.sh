@@ -83,6 +83,15 @@ grep -q "note: standing still from 400.0 s to 459.9 s the battery takes 60.0 A .
   $O/charge-1.run.err && awk -v a="$m0" -v b="$m1" 'BEGIN { exit !(a > 1 && b > 0.98 * a && b < 1.02 * a) }' &&
   ok "run leaves the charger out: measured $m1 kWh against $m0 without it" ||
   { bad "run on the charging log: measured $m1 kWh against $m0"; cat $O/charge-1.run.err; }
+# run's JSON record names the checks that flag the log, and the fleet
+# summary counts them
+grep -q '"lint": \["charging"\]' $O/charge-1.json && grep -q '"lint": \[\]' $O/charge-0.json &&
+  ok "run's JSON: \"lint\": [\"charging\"] on the charging log, [] on the other" ||
+  bad "run's JSON lint field"
+$E run --vehicle tests/evsim/car.ini --json-lines $O/charge-1.csv $O/charge-0.csv $O/elev-1.csv \
+  2> /dev/null | $E summary - > $O/summary.txt
+grep -q "^lint     2 of 3 trips flagged: charging 1, elevation-jump 1$" $O/summary.txt &&
+  ok "summary: $(grep '^lint' $O/summary.txt)" || { bad "summary's lint line"; cat $O/summary.txt; }
 # and the logged SOC after it is lowered by the 1.6 pp the charger gave
 # (the log's SOC is counted from its current): it ends within 0.2 pp of the
 # log without the charger
