@@ -198,9 +198,9 @@ bool trip_setup_load(trip *t, const char *path, const trip_setup *s, const vehic
   for (size_t k = 0; k < r.n; k++)
     if (!r.f[k].resolved)
       t->lint_flags |= 1u << r.f[k].check;
-  /* the reader has noted its fills and the accessory pulses it replaced
-   * already; --strict makes them errors too */
-  unsigned noted = 1u << LINT_FILL | 1u << LINT_AUX_PULSE;
+  /* the reader has noted its fills, its charger stops and the accessory
+   * pulses it replaced already; --strict makes them errors too */
+  unsigned noted = 1u << LINT_FILL | 1u << LINT_AUX_PULSE | 1u << LINT_CHARGE;
   size_t nf = lint_print(t, &r, s->strict, s->strict ? 0 : noted);
   lint_report_free(&r);
   if (s->strict && nf > 0) {
