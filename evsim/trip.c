@@ -435,11 +435,14 @@ static bool resolve_header(reader *r) {
   if (r->opt->map)
     ok = apply_map(r, "--map", r->opt->map, false) && ok;
   /* the format's columns this log lacks, where --map did not say instead */
-  for (int c = 0; c < CH_COUNT; c++)
-    if (r->fmt_missing[c][0] && !r->user_mapped[c] && (r->t->fmt_missing[c] = xstrdup(r->fmt_missing[c])))
-      diag_note(r->path, 1, "--format %s: the log has no %s: %s %s", format_name[r->opt->format],
-                r->fmt_missing[c], channel_name[c],
-                r->map[c].nt ? "is the sum of the format's other columns for it" : "is absent");
+  for (int c = 0; c < CH_COUNT; c++) {
+    if (!r->fmt_missing[c][0] || r->user_mapped[c])
+      continue;
+    r->t->fmt_missing[c] = xstrdup(r->fmt_missing[c]);
+    diag_note(r->path, 1, "--format %s: the log has no %s: %s %s", format_name[r->opt->format],
+              r->fmt_missing[c], channel_name[c],
+              r->map[c].nt ? "is the sum of the format's other columns for it" : "is absent");
+  }
   if (r->map[CH_AUX].nt && !r->aux_expr) {
     r->aux_expr = "aux_w";
     r->aux_expr_len = 5;
