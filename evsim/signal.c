@@ -71,6 +71,16 @@ void sig_derivative(const double *t, const double *y, size_t n, double window_s,
                     double *dydt) {
   double h = window_s / 2;
   size_t lo = 0, hi = 0;
+  /* brk[k]: how many of the steps t[j+1] - t[j], 1 <= j < k, differ from
+   * the step before them by more than float noise; samples a .. b lie on
+   * a uniform grid when brk[b] == brk[a + 1] */
+  size_t *brk = xmalloc((n ? n : 1) * sizeof *brk);
+  if (n)
+    brk[0] = 0;
+  for (size_t k = 0; k + 1 < n; k++) {
+    double d = t[k + 1] - t[k], d0 = k ? t[k] - t[k - 1] : d;
+    brk[k + 1] = brk[k] + (fabs(d - d0) > 1e-9 * fabs(d0));
+  }
   for (size_t i = 0; i < n; i++) {
     double S[5] = {0}, T[3] = {0}, c1 = 0;
     size_t a, b;
@@ -85,6 +95,17 @@ void sig_derivative(const double *t, const double *y, size_t n, double window_s,
       a = i - 1; /* at least one neighbour a side */
     if (b == i && i + 1 < n)
       b = i + 1;
+    if (i > a && b - i == i - a && brk[b] == brk[a + 1]) {
+      /* a symmetric window on a uniform grid: the quadratic term is even,
+       * so the slope is the line's, sum k (y_i+k - y_i-k) / (2 dt sum k^2):
+       * the Savitzky-Golay weights, one multiply-add a pair */
+      size_t m = i - a;
+      double num = 0, dt = (t[b] - t[a]) / (double)(2 * m);
+      for (size_t k = 1; k <= m; k++)
+        num += (double)k * (y[i + k] - y[i - k]);
+      dydt[i] = num / (dt * (double)(m * (m + 1) * (2 * m + 1)) / 3);
+      continue;
+    }
     /* scale the offsets by the window so the sums stay near 1 */
     {
       /* time is increasing: the widest offset is at one end of the window */
@@ -103,6 +124,7 @@ void sig_derivative(const double *t, const double *y, size_t n, double window_s,
       dydt[i] = c1 / sc;
     }
   }
+  free(brk);
 }
 
 /* Least-squares slope of (x, y) over the bins within +-half of x[k]. */
