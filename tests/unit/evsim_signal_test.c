@@ -43,6 +43,23 @@ static void test_quadratic_exact(void) {
   }
   printf("quadratic, irregular steps: worst |dy/dt error| %.3g\n", worst);
   ASSERT(worst < 1e-9);
+  /* a uniform 10 Hz grid from a decimal clock (the symmetric windows take
+   * the Savitzky-Golay weights, the ends and a jittered stretch the general
+   * solve): exact for the quadratic everywhere, and the same as the
+   * general solve on the jittered copy where the grids agree */
+  double u[N], z[N];
+  worst = 0;
+  for (int i = 0; i < N; i++) {
+    u[i] = (1000 + i) / 10.0 + (i >= 200 && i < 210 ? 0.003 * jitter(&s) : 0);
+    z[i] = 3 + 1.5 * u[i] - 0.2 * u[i] * u[i];
+  }
+  sig_derivative(u, z, N, 2.0, d);
+  for (int i = 0; i < N; i++) {
+    double e = fabs(d[i] - (1.5 - 0.4 * u[i]));
+    worst = e > worst ? e : worst;
+  }
+  printf("quadratic, uniform grid with a jittered stretch: worst |dy/dt error| %.3g\n", worst);
+  ASSERT(worst < 1e-9);
 }
 
 static void sine_case(double dt, double tol_a, double tol_j) {
