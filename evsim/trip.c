@@ -439,6 +439,8 @@ static bool resolve_header(reader *r) {
     if (!r->fmt_missing[c][0] || r->user_mapped[c])
       continue;
     r->t->fmt_missing[c] = xstrdup(r->fmt_missing[c]);
+    if (c == CH_AUX && r->map[c].nt)
+      continue; /* choose_aux says what stands in for it */
     diag_note(r->path, 1, "--format %s: the log has no %s: %s %s", format_name[r->opt->format],
               r->fmt_missing[c], channel_name[c],
               r->map[c].nt ? "is the sum of the format's other columns for it" : "is absent");
@@ -744,6 +746,8 @@ static void choose_aux(trip *t, const reader *r) {
   char name0[128];
   double *own[LINT_AUX_MAX] = {NULL};
   int nc = 0;
+  bool whole = false; /* the format's short sum replaced by a whole channel */
+  bool wh[LINT_AUX_MAX] = {false};
   if (!t->ch[CH_AUX])
     return;
   if (r->fmt_missing[CH_AUX][0] && !r->user_mapped[CH_AUX]) {
@@ -782,6 +786,8 @@ static void choose_aux(trip *t, const reader *r) {
                                 : "Heater Voltage [V]*Heater Current [A]");
       c[nc++].w = w;
     }
+    for (int k = 1; k < nc; k++)
+      wh[k] = ac != NULL; /* another heating channel with the A/C */
   }
   for (int k = 0; k < o->naux_alt && nc < LINT_AUX_MAX; k++) {
     const double *w = trip_extra_of(t, aux_alt_name[k]);
@@ -795,9 +801,20 @@ static void choose_aux(trip *t, const reader *r) {
     for (size_t i = 0; i < n && ok; i++)
       ok = c[k].w[i] >= 0 && c[k].w[i] <= 200000;
     if (ok)
-      c[m++] = c[k];
+      wh[m] = wh[k], c[m++] = c[k];
   }
   nc = m;
+  /* the format's sum short of a column (the log has no CAN heating) while
+   * another heating channel with the A/C is whole: the whole ones only */
+  for (int k = 1; k < nc && t->fmt_missing[CH_AUX] && !whole; k++)
+    whole = wh[k];
+  if (whole) {
+    m = 0;
+    for (int k = 1; k < nc; k++)
+      if (wh[k])
+        c[m++] = c[k];
+    nc = m;
+  }
   double *p = NULL, *drive = NULL;
   const double *mi = t->ch[CH_CURRENT], *mv = t->ch[CH_VOLTAGE], *tq = t->ch[CH_TORQUE];
   if (mi && mv) {
@@ -818,7 +835,16 @@ static void choose_aux(trip *t, const reader *r) {
     memcpy(aux, c[t->aux_choice->chosen].w, n * sizeof *aux);
   free(t->ch[CH_AUX]);
   t->ch[CH_AUX] = aux;
-  if (t->aux_choice->chosen != 0 || t->aux_choice->repaired)
+  if (t->fmt_missing[CH_AUX])
+    diag_note(t->path, 1, "--format %s: the log has no %s: aux_w is %s", format_name[o->format],
+              t->fmt_missing[CH_AUX],
+              whole ? "another heating channel with the A/C, whole (below)"
+                    : "the sum of the format's other columns for it");
+  if (whole) {
+    free(t->fmt_missing[CH_AUX]);
+    t->fmt_missing[CH_AUX] = NULL;
+  }
+  if (t->aux_choice->chosen != 0 || t->aux_choice->repaired || whole)
     diag_note(t->path, 0, "accessory: %s", t->aux_choice->why);
   for (int k = 0; k < LINT_AUX_MAX; k++)
     free(own[k]);

@@ -178,6 +178,17 @@ grep -q "^$O/tum.csv: clean" $O/tum2.out && ! grep -q "AirCon" $O/tum2.err &&
 $E run --vehicle tests/evsim/car.ini --format tum-i3 --json $O/tum.csv > $O/tum.json 2> /dev/null &&
   grep -q '"battery_supplied_kwh"' $O/tum.json && ok "tum-i3 without the torque and the A/C: run simulates it" ||
   bad "run on the tum-i3 log without two columns"
+# without the CAN heating but with the LIN one and the A/C, the accessory
+# load is whole: that channel stands in, and the log is clean
+awk -F';' -v OFS=';' 'NR == 1 { $9 = "Heating Power LIN [W]"; print $0, "AirCon Power [kW]"; next }
+  { $9 = $9 * 1000; print $0, "0.2" }' $O/tum.csv > $O/tum-lin.csv
+$E lint --format tum-i3 $O/tum-lin.csv > $O/tum-lin.out 2> $O/tum-lin.err
+$E run --vehicle tests/evsim/car.ini --format tum-i3 $O/tum-lin.csv > /dev/null 2>> $O/tum-lin.err
+grep -q "^$O/tum-lin.csv: clean" $O/tum-lin.out &&
+  grep -q "no 'Heating Power CAN \[kW\]': aux_w is another heating channel with the A/C, whole" $O/tum-lin.err &&
+  grep -q "accessory: 'Heating Power LIN \[W\]+AirCon Power \[kW\]\*1000'" $O/tum-lin.err &&
+  ok "tum-i3 without the CAN heating: LIN + A/C stands in, clean" ||
+  { bad "tum-i3 without the CAN heating"; cat $O/tum-lin.out $O/tum-lin.err; }
 sed 's/;Velocity \[km\/h\]/;Speed/' $O/tum.csv > $O/tum-nov.csv
 $E lint --format tum-i3 $O/tum-nov.csv > $O/tum-nov.out 2> $O/tum-nov.err; rc=$?
 [ $rc -eq 1 ] && grep -q "no column 'Velocity \[km/h\]' for 'speed_kmh'" $O/tum-nov.err &&
