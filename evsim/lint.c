@@ -261,10 +261,9 @@ bool lint_aux_battery(const trip *t, const lint_options *o, lint_report *r) {
     for (size_t k = i; k < j; k++)
       if (isfinite(mi[k]) && isfinite(mv[k]))
         ex[m++] = aux[k] + o->base_w - mi[k] * mv[k];
-    /* a stop on a charger is the charging check's (the excess there is the
-     * charger's power, not the channel's fault) */
-    if (time[j - 1] - time[i] >= AUX_STILL_MIN_S && m > 0 &&
-        !(still_median_current(mi, i, j) < -LINT_CHARGE_A)) {
+    /* (a stop on a charger has no measured current here: the reader left it
+     * out, t->charge) */
+    if (time[j - 1] - time[i] >= AUX_STILL_MIN_S && m > 0) {
       qsort(ex, m, sizeof *ex, cmp_dbl);
       double med = ex[m / 2];
       if (med > o->aux_margin_w)

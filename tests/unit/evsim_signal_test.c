@@ -27,37 +27,36 @@ static double jitter(unsigned *s) {
   return ((*s >> 8) & 0xffff) / 32768.0 - 1;
 }
 
+/* The differentiator on y = 3 + 1.5 t - 0.2 t^2 at the times t: the worst
+ * error against the exact slope (a quadratic fit is exact for it). */
+static double quadratic_worst(const double *t, int n) {
+  double y[400], d[400], worst = 0;
+  for (int i = 0; i < n; i++)
+    y[i] = 3 + 1.5 * t[i] - 0.2 * t[i] * t[i];
+  sig_derivative(t, y, (size_t)n, 2.0, d);
+  for (int i = 0; i < n; i++) {
+    double e = fabs(d[i] - (1.5 - 0.4 * t[i]));
+    worst = e > worst ? e : worst;
+  }
+  return worst;
+}
+
 static void test_quadratic_exact(void) {
   enum { N = 400 };
-  double t[N], y[N], d[N], worst = 0;
+  double t[N], worst;
   unsigned s = 1;
   t[0] = 0;
   for (int i = 1; i < N; i++)
     t[i] = t[i - 1] + 0.1 * (1 + 0.4 * jitter(&s)); /* 0.06 .. 0.14 s steps */
-  for (int i = 0; i < N; i++)
-    y[i] = 3 + 1.5 * t[i] - 0.2 * t[i] * t[i];
-  sig_derivative(t, y, N, 2.0, d);
-  for (int i = 0; i < N; i++) {
-    double e = fabs(d[i] - (1.5 - 0.4 * t[i]));
-    worst = e > worst ? e : worst;
-  }
+  worst = quadratic_worst(t, N);
   printf("quadratic, irregular steps: worst |dy/dt error| %.3g\n", worst);
   ASSERT(worst < 1e-9);
   /* a uniform 10 Hz grid from a decimal clock (the symmetric windows take
    * the Savitzky-Golay weights, the ends and a jittered stretch the general
-   * solve): exact for the quadratic everywhere, and the same as the
-   * general solve on the jittered copy where the grids agree */
-  double u[N], z[N];
-  worst = 0;
-  for (int i = 0; i < N; i++) {
-    u[i] = (1000 + i) / 10.0 + (i >= 200 && i < 210 ? 0.003 * jitter(&s) : 0);
-    z[i] = 3 + 1.5 * u[i] - 0.2 * u[i] * u[i];
-  }
-  sig_derivative(u, z, N, 2.0, d);
-  for (int i = 0; i < N; i++) {
-    double e = fabs(d[i] - (1.5 - 0.4 * u[i]));
-    worst = e > worst ? e : worst;
-  }
+   * solve): exact for the quadratic through both paths */
+  for (int i = 0; i < N; i++)
+    t[i] = (1000 + i) / 10.0 + (i >= 200 && i < 210 ? 0.003 * jitter(&s) : 0);
+  worst = quadratic_worst(t, N);
   printf("quadratic, uniform grid with a jittered stretch: worst |dy/dt error| %.3g\n", worst);
   ASSERT(worst < 1e-9);
 }
