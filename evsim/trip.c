@@ -657,8 +657,8 @@ static void on_row(int term_char, void *ctx) {
  * 40 kW) and TripB28 ends with 162 s of held values.  In a fill the
  * measured channels are marked not measured (NaN) and the accessory power
  * is held at its last value before it; a note names the stretch. */
-static void mark_fill(trip *t, size_t a, size_t b) {
-  const double *time = t->ch[CH_TIME];
+/* Samples a .. b of every measured channel marked not measured. */
+static void mark_unmeasured(trip *t, size_t a, size_t b) {
   for (int c = 0; c < CH_COUNT; c++) {
     if (!t->ch[c] || channel_kinds[c] != CHK_MEAS)
       continue;
@@ -668,6 +668,11 @@ static void mark_fill(trip *t, size_t a, size_t b) {
       t->ch[c][i] = NAN_D;
     }
   }
+}
+
+static void mark_fill(trip *t, size_t a, size_t b) {
+  const double *time = t->ch[CH_TIME];
+  mark_unmeasured(t, a, b);
   if (t->ch[CH_AUX] && a > 0)
     for (size_t i = a; i <= b; i++)
       t->ch[CH_AUX][i] = t->ch[CH_AUX][a - 1];
@@ -703,15 +708,7 @@ static void find_charges(trip *t) {
           s[i] -= g->soc_pp;
       }
     }
-    for (int c = 0; c < CH_COUNT; c++) {
-      if (!t->ch[c] || channel_kinds[c] != CHK_MEAS)
-        continue;
-      for (size_t i = g->i0; i <= g->i1; i++) {
-        if (!isnan(t->ch[c][i]))
-          t->nmissing[c]++;
-        t->ch[c][i] = NAN_D;
-      }
-    }
+    mark_unmeasured(t, g->i0, g->i1);
     char sn[80] = "";
     if (isfinite(g->soc_pp))
       snprintf(sn, sizeof sn, ", and the logged SOC after it is lowered by the %.1f pp it gained",
@@ -748,8 +745,12 @@ static void choose_aux(trip *t, const reader *r) {
   int nc = 0;
   bool whole = false; /* the format's short sum replaced by a whole channel */
   bool wh[LINT_AUX_MAX] = {false};
-  if (!t->ch[CH_AUX])
+  if (!t->ch[CH_AUX]) {
+    if (t->fmt_missing[CH_AUX]) /* (resolve_header left this note here) */
+      diag_note(t->path, 1, "--format %s: the log has no %s: aux_w is absent",
+                format_name[o->format], t->fmt_missing[CH_AUX]);
     return;
+  }
   if (r->fmt_missing[CH_AUX][0] && !r->user_mapped[CH_AUX]) {
     /* the format's sum without the columns this log lacks */
     size_t len = 0;
