@@ -85,8 +85,11 @@ typedef struct {
 /* Splits a line into words as sh does for a simple command, without
  * expansions: blanks separate words, '...' keeps everything, "..." all but
  * \\ \" \$ \` escapes, \ escapes a character outside quotes.  words[k]
- * point into one allocation, *store.  false on an unclosed quote. */
-static bool split_words(const char *s, char ***words, int *n, char **store) {
+ * point into one allocation, *store; cols (NULL, or room for
+ * strlen(s) / 2 + 2) gets the column where each starts.  false on an
+ * unclosed quote, *n then counting the word that has it. */
+static bool split_words(const char *s, char ***words, int *n, char **store, long *cols) {
+  const char *s0 = s;
   size_t len = strlen(s);
   char *o = xmalloc(len + 1), **w = xmalloc((len / 2 + 2) * sizeof *w);
   int k = 0;
@@ -98,7 +101,10 @@ static bool split_words(const char *s, char ***words, int *n, char **store) {
       s++;
     if (!*s)
       break;
+    if (cols)
+      cols[k] = (long)(s - s0) + 1;
     w[k++] = o;
+    *n = k;
     while (*s && *s != ' ' && *s != '\t' && *s != '\r' && *s != '\n') {
       word = true;
       if (*s == '\'') {
@@ -214,10 +220,11 @@ static int entry_error(FILE *fp, const char *path) {
 static int run_entry(const batch_opts *o, model_cache *mc, const char *text, long lineno,
                      FILE *fp) {
   char **w, *store;
+  long *col = xmalloc((strlen(text) / 2 + 2) * sizeof *col);
   int n = 0, rc = 1;
   diag_mark();
-  if (!split_words(text, &w, &n, &store) || n == 0) {
-    diag_error(o->manifest, lineno, "unclosed quote");
+  if (!split_words(text, &w, &n, &store, col) || n == 0) {
+    diag_error_at(o->manifest, lineno, n ? col[n - 1] : 1, "unclosed quote");
     rc = entry_error(fp, text);
   } else if (o->gap) {
     /* evsim gap PASSED... ENTRY-OPTIONS... --json-lines PATH, as parallel runs it */
@@ -234,7 +241,7 @@ static int run_entry(const batch_opts *o, model_cache *mc, const char *text, lon
     argv[argc] = NULL;
     rc = gap_command(argc, argv, fp, false);
     if (rc == 2) { /* a usage error of the entry's options: no line yet */
-      diag_error(o->manifest, lineno, "bad options for this trip (above)");
+      diag_error_at(o->manifest, lineno, n > 1 ? col[1] : 1, "bad options for this trip (above)");
       rc = entry_error(fp, w[0]);
     }
     free(argv);
@@ -245,14 +252,17 @@ static int run_entry(const batch_opts *o, model_cache *mc, const char *text, lon
     for (int i = 1; i < n && r > 0; i++) {
       r = trip_setup_arg(&ts, TS_ALL, n, w, &i);
       if (r == 0)
-        diag_error(o->manifest, lineno, "'%s' is not a trip option (a manifest line is a "
-                   "path and trip options)", w[i]);
+        diag_error_at(o->manifest, lineno, col[i],
+                      "'%s' is not a trip option (a manifest line is a path and trip options)",
+                      w[i]);
     }
     if (r <= 0 || !trip_setup_done(&ts, true)) {
       rc = entry_error(fp, w[0]);
     } else if (fcd_whole_file(w[0], &ts.trip)) {
-      diag_error(o->manifest, lineno, "'%s' is a whole fcd file: a batch entry is one trip "
-                 "(FILE#ID); evsim run --json-lines takes every vehicle of a file", w[0]);
+      diag_error_at(o->manifest, lineno, col[0],
+                    "'%s' is a whole fcd file: a batch entry is one trip (FILE#ID); evsim run "
+                    "--json-lines takes every vehicle of a file",
+                    w[0]);
       rc = entry_error(fp, w[0]);
     } else if (!(m = cache_get(mc, &ts, o->flags))) {
       rc = entry_error(fp, w[0]);
@@ -262,6 +272,7 @@ static int run_entry(const batch_opts *o, model_cache *mc, const char *text, lon
   }
   free(w);
   free(store);
+  free(col);
   return rc;
 }
 
@@ -443,7 +454,7 @@ static bool read_done(int fd, const char *path, done_lines *d) {
 static bool same_trip(const done_lines *d, long k, const char *text) {
   char **w, *store, *file = NULL;
   int n = 0;
-  bool ok = split_words(text, &w, &n, &store) && n > 0;
+  bool ok = split_words(text, &w, &n, &store, NULL) && n > 0;
   if (ok) {
     file = fcd_file_of(w[0]); /* FILE#ID's line names FILE */
     ok = strcmp(d->trip[k], w[0]) == 0 || strcmp(d->trip[k], file) == 0;
@@ -696,7 +707,7 @@ int cmd_batch(int argc, char **argv) {
                    WIFSIGNALED(wst) ? WTERMSIG(wst) : WEXITSTATUS(wst));
         r = &ring[ws[k].busy % window];
         fp = open_memstream(&r->buf, &r->len);
-        split_words(ws[k].text, &w, &n, &words);
+        split_words(ws[k].text, &w, &n, &words, NULL);
         fleet_error_line(fp, n ? w[0] : ws[k].text, NULL, diag_first_error());
         fclose(fp);
         free(w);

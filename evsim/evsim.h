@@ -46,8 +46,10 @@
 #endif
 
 /* ------------------------------------------------------------ util.c */
-/* Diagnostics in GNU format on stderr: `file:line: error: message`
- * (line 0 omits it), each written with one call.  Errors are counted;
+/* Diagnostics in GNU format on stderr: `file:line:col: error: message`
+ * (the _at forms, col the 1-based byte column of the field, key or value
+ * at fault; the others and col 0 omit it, line 0 omits the line too), each
+ * written with one call.  Errors are counted;
  * after DIAG_MAX_ERRORS further errors are dropped and one "too many
  * errors" line is printed.  Past DIAG_MAX_OTHER warnings and notes the
  * rest are counted, and diag_finish (at exit) says how many. */
@@ -56,6 +58,10 @@ void diag_finish(void);
 void diag_error(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(3, 4);
 void diag_warning(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(3, 4);
 void diag_note(const char *file, long line, const char *fmt, ...) EVSIM_PRINTF(3, 4);
+void diag_error_at(const char *file, long line, long col, const char *fmt, ...) EVSIM_PRINTF(4, 5);
+void diag_warning_at(const char *file, long line, long col, const char *fmt, ...)
+    EVSIM_PRINTF(4, 5);
+void diag_note_at(const char *file, long line, long col, const char *fmt, ...) EVSIM_PRINTF(4, 5);
 int diag_count(void);             /* errors so far */
 /* The first error since diag_mark() (NULL: none) and the last error, as
  * printed: what a trip's JSON error line says (fleet.c). */
@@ -92,6 +98,10 @@ typedef struct {
   bool eof, skip_lf, cr_known;
 } line_reader;
 void line_reader_init(line_reader *r, FILE *fp);
+/* The 1-based byte column where field f (0-based) of a CSV line starts,
+ * past its leading blanks (delimiters inside quotes do not count), or 0
+ * when the line has fewer fields: the column of a message about it. */
+long csv_field_col(const char *line, size_t len, char delim, int f);
 ssize_t line_reader_next(line_reader *r);
 void line_reader_free(line_reader *r);
 /* Directory part of a path ("." when it has none), freshly allocated. */

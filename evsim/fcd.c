@@ -234,6 +234,9 @@ static void failed(reader *r) {
 }
 
 static long cur_line(const reader *r) { return (long)XML_GetCurrentLineNumber(r->p); }
+/* The column of the element being handled (its '<'), for messages only:
+ * asked for on the error paths, not for every sample. */
+static long cur_col(const reader *r) { return (long)XML_GetCurrentColumnNumber(r->p) + 1; }
 
 /* ---- attributes ------------------------------------------------------ */
 
@@ -287,14 +290,15 @@ static void step_begin(reader *r, const XML_Char **atts) {
   r->step_time_ok = false;
   r->st->timesteps++;
   if (!s) {
-    diag_error(r->path, line, "<timestep> without a 'time' attribute");
+    diag_error_at(r->path, line, cur_col(r), "<timestep> without a 'time' attribute");
     failed(r);
   } else if (!parse_time(s, &r->step_time)) {
-    diag_error(r->path, line, "timestep 'time' is not a time: '%s'", s);
+    diag_error_at(r->path, line, cur_col(r), "timestep 'time' is not a time: '%s'", s);
     failed(r);
   } else if (r->prev_line && !(r->step_time > r->prev_time)) {
-    diag_error(r->path, line, "time does not increase: timestep %s after %g (line %ld)", s,
-               r->prev_time, r->prev_line);
+    diag_error_at(r->path, line, cur_col(r),
+                  "time does not increase: timestep %s after %g (line %ld)", s, r->prev_time,
+                  r->prev_line);
     failed(r);
   } else {
     r->step_time_ok = true;
@@ -333,21 +337,21 @@ static void decide_schema(reader *r, const bool *has, long line) {
   r->st->has_slope = has[OPT_SLOPE];
   r->st->has_z = has[OPT_Z];
   r->st->road = r->road;
-  diag_note(r->path, line, "%s; %s",
-            r->road == FCD_ROAD_SLOPE ? "road grade from the 'slope' attribute (degrees)"
-            : r->road == FCD_ROAD_ELEVATION
-                ? "no 'slope' attribute: road grade to be derived from the elevation 'z'"
-                : "no 'slope' or 'z' attribute: the road is taken as flat",
-            has[OPT_ACCEL] ? "acceleration from the 'acceleration' attribute"
-                           : "no 'acceleration' attribute (SUMO's --fcd-output.acceleration): "
-                             "acceleration to be derived from speed");
+  diag_note_at(r->path, line, cur_col(r), "%s; %s",
+               r->road == FCD_ROAD_SLOPE ? "road grade from the 'slope' attribute (degrees)"
+               : r->road == FCD_ROAD_ELEVATION
+                   ? "no 'slope' attribute: road grade to be derived from the elevation 'z'"
+                   : "no 'slope' or 'z' attribute: the road is taken as flat",
+               has[OPT_ACCEL] ? "acceleration from the 'acceleration' attribute"
+                              : "no 'acceleration' attribute (SUMO's --fcd-output.acceleration): "
+                                "acceleration to be derived from speed");
 }
 
 static bool number(reader *r, const char *id, const char *name, const char *s, long line,
                    double *out) {
   if (parse_double(s, out))
     return true;
-  diag_error(r->path, line, "vehicle '%s': '%s' is not a number: '%s'", id, name, s);
+  diag_error_at(r->path, line, cur_col(r), "vehicle '%s': '%s' is not a number: '%s'", id, name, s);
   return false;
 }
 
@@ -383,7 +387,7 @@ static void vehicle_elem(reader *r, const XML_Char **atts) {
     }
   }
   if (!id) {
-    diag_error(r->path, line, "<vehicle> without an 'id' attribute");
+    diag_error_at(r->path, line, cur_col(r), "<vehicle> without an 'id' attribute");
     failed(r);
     return;
   }
@@ -392,32 +396,36 @@ static void vehicle_elem(reader *r, const XML_Char **atts) {
   if (!r->schema)
     decide_schema(r, has, line);
   if (!speed) {
-    diag_error(r->path, line, "vehicle '%s' without a 'speed' attribute", id);
+    diag_error_at(r->path, line, cur_col(r), "vehicle '%s' without a 'speed' attribute", id);
     ok = false;
   } else if (!number(r, id, "speed", speed, line, &v)) {
     ok = false;
   } else if (v < 0 || v * 3.6 > 500) {
-    diag_error(r->path, line, "vehicle '%s': speed out of range [0, 500] km/h: %s m/s", id, speed);
+    diag_error_at(r->path, line, cur_col(r),
+                  "vehicle '%s': speed out of range [0, 500] km/h: %s m/s", id, speed);
     ok = false;
   }
   for (int o = 0; o < OPT_COUNT; o++) {
     if (r->has[o] && !val[o]) {
-      diag_error(r->path, line, "vehicle '%s' has no '%s' attribute (the file's first vehicle, "
-                 "line %ld, has one)", id, opt_name[o], r->schema_line);
+      diag_error_at(r->path, line, cur_col(r),
+                    "vehicle '%s' has no '%s' attribute (the file's first vehicle, "
+                    "line %ld, has one)",
+                    id, opt_name[o], r->schema_line);
       ok = false;
     } else if (!r->has[o] && val[o]) {
       if (!r->warned[o])
-        diag_warning(r->path, line, "vehicle '%s' has a '%s' attribute, the file's first vehicle "
-                     "(line %ld) none: ignored in the whole file", id, opt_name[o],
-                     r->schema_line);
+        diag_warning_at(r->path, line, cur_col(r),
+                        "vehicle '%s' has a '%s' attribute, the file's first vehicle "
+                        "(line %ld) none: ignored in the whole file",
+                        id, opt_name[o], r->schema_line);
       r->warned[o] = true;
     } else if (val[o] && !number(r, id, opt_name[o], val[o], line, &x[o])) {
       ok = false;
     }
   }
   if (ok && r->has[OPT_SLOPE] && !(fabs(x[OPT_SLOPE]) < 90)) {
-    diag_error(r->path, line, "vehicle '%s': slope out of range (-90, 90) degrees: %s", id,
-               val[OPT_SLOPE]);
+    diag_error_at(r->path, line, cur_col(r),
+                  "vehicle '%s': slope out of range (-90, 90) degrees: %s", id, val[OPT_SLOPE]);
     ok = false;
   }
   if (!ok) {
@@ -432,8 +440,10 @@ static void vehicle_elem(reader *r, const XML_Char **atts) {
   if (!w) {
     w = add_vehicle(r, id, type, h);
   } else if (w->seen == r->step) {
-    diag_error(r->path, line, "vehicle '%s' appears twice in the timestep of line %ld (first at "
-               "line %ld)", id, r->step_line, w->s[w->n - 1].line);
+    diag_error_at(r->path, line, cur_col(r),
+                  "vehicle '%s' appears twice in the timestep of line %ld (first at "
+                  "line %ld)",
+                  id, r->step_line, w->s[w->n - 1].line);
     failed(r);
     return;
   }
@@ -459,8 +469,10 @@ static void XMLCALL on_start(void *ud, const XML_Char *name, const XML_Char **at
   if (d == 0) {
     r->root_seen = true;
     if (strcmp(name, "fcd-export") != 0) {
-      diag_error(r->path, cur_line(r), "root element is <%s>, not SUMO's fcd-output "
-                 "<fcd-export>", name);
+      diag_error_at(r->path, cur_line(r), cur_col(r),
+                    "root element is <%s>, not SUMO's fcd-output "
+                    "<fcd-export>",
+                    name);
       failed(r);
       r->stopped = true;
       XML_StopParser(r->p, XML_FALSE);
@@ -471,7 +483,7 @@ static void XMLCALL on_start(void *ud, const XML_Char *name, const XML_Char **at
     if (d == 2 && r->in_step) {
       vehicle_elem(r, atts);
     } else {
-      diag_error(r->path, cur_line(r), "<vehicle> outside a <timestep>");
+      diag_error_at(r->path, cur_line(r), cur_col(r), "<vehicle> outside a <timestep>");
       failed(r);
     }
   }
@@ -670,8 +682,7 @@ bool fcd_read_trip(trip *t, const char *path, const trip_options *opt) {
 
 static void xml_error(reader *r, bool at_eof) {
   enum XML_Error code = XML_GetErrorCode(r->p);
-  long line = (long)XML_GetCurrentLineNumber(r->p);
-  unsigned long col = (unsigned long)XML_GetCurrentColumnNumber(r->p) + 1;
+  long line = (long)XML_GetCurrentLineNumber(r->p), col = cur_col(r);
   long long byte = (long long)XML_GetCurrentByteIndex(r->p);
   if (at_eof && r->st->bytes == 0) {
     diag_error(r->path, 0, "empty file (no <fcd-export> element)");
@@ -679,14 +690,17 @@ static void xml_error(reader *r, bool at_eof) {
              (code == XML_ERROR_NO_ELEMENTS || code == XML_ERROR_UNCLOSED_TOKEN ||
               code == XML_ERROR_PARTIAL_CHAR || code == XML_ERROR_UNCLOSED_CDATA_SECTION)) {
     if (r->in_step)
-      diag_error(r->path, line, "truncated file: it ends inside the <timestep> of line %ld "
-                 "(column %lu, byte %lld: %s)", r->step_line, col, byte, XML_ErrorString(code));
+      diag_error_at(r->path, line, col,
+                    "truncated file: it ends inside the <timestep> of line "
+                    "%ld (byte %lld: %s)",
+                    r->step_line, byte, XML_ErrorString(code));
     else
-      diag_error(r->path, line, "truncated file: it ends before </fcd-export> (column %lu, "
-                 "byte %lld: %s)", col, byte, XML_ErrorString(code));
+      diag_error_at(r->path, line, col,
+                    "truncated file: it ends before </fcd-export> (byte "
+                    "%lld: %s)",
+                    byte, XML_ErrorString(code));
   } else {
-    diag_error(r->path, line, "malformed XML: %s (column %lu, byte %lld)",
-               XML_ErrorString(code), col, byte);
+    diag_error_at(r->path, line, col, "malformed XML: %s (byte %lld)", XML_ErrorString(code), byte);
   }
   failed(r);
 }

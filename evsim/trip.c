@@ -143,6 +143,13 @@ typedef struct {
   /* current row */
   long line, row_line;
   int field;
+  /* the line being parsed (for the columns of messages), its length
+   * without the line end, the bytes of a byte-order mark taken off its
+   * start, and the delimiter */
+  const char *buf;
+  size_t buf_len;
+  int bom;
+  char delim;
   double *val;
   fstate *st;
   char **bad;    /* text of unparsable fields, for the message */
@@ -192,13 +199,25 @@ static char *header_cell(const unsigned char *s, size_t n, bool latin1) {
   return o;
 }
 
+/* The column where field f of the row being read starts, or 0 when the
+ * row began on an earlier line (a quoted line break): what a message
+ * points at. */
+static long field_col(const reader *r, int f) {
+  long c;
+  if (!r->buf || r->row_line != r->line)
+    return 0;
+  c = csv_field_col(r->buf, r->buf_len, r->delim, f);
+  return c ? c + r->bom : 0;
+}
+
 static int find_column(const reader *r, const char *name, size_t len) {
   int found = -1;
   for (int i = 0; i < r->nhdr; i++)
     if (strlen(r->hdr[i]) == len && memcmp(r->hdr[i], name, len) == 0) {
       if (found >= 0) {
-        diag_error(r->path, 1, "column '%s' appears twice in the header (columns %d and %d)",
-                   r->hdr[i], found + 1, i + 1);
+        diag_error_at(r->path, 1, field_col(r, i),
+                      "column '%s' appears twice in the header (columns %d and %d)", r->hdr[i],
+                      found + 1, i + 1);
         return -2;
       }
       found = i;
@@ -276,8 +295,8 @@ static bool parse_expr(reader *r, const char *what, int c, const char *s, size_t
           m->nt = 0;
           return false;
         }
-        diag_error(r->path, 1, "%s: no column '%.*s' for '%s' in the header", what,
-                   (int)(len - p), s + p, target_name(r, c));
+        diag_error_at(r->path, 1, 1, "%s: no column '%.*s' for '%s' in the header", what,
+                      (int)(len - p), s + p, target_name(r, c));
         return false;
       }
       memcpy(buf, s + p, skip ? 0 : q - p);
@@ -287,8 +306,8 @@ static bool parse_expr(reader *r, const char *what, int c, const char *s, size_t
           m->nt = 0;
           return false;
         }
-        diag_error(r->path, 1, "%s: no column '%s' for '%s' in the header", what, buf,
-                   target_name(r, c));
+        diag_error_at(r->path, 1, 1, "%s: no column '%s' for '%s' in the header", what, buf,
+                      target_name(r, c));
         return false;
       }
       p = q;
@@ -303,14 +322,15 @@ static bool parse_expr(reader *r, const char *what, int c, const char *s, size_t
              s[q - 1] != 'E'))
         q++;
       if (q - p == 0 || q - p >= sizeof buf) {
-        diag_error(r->path, 1, "%s: '%s': expected a number after '*'", what, target_name(r, c));
+        diag_error_at(r->path, 1, 1, "%s: '%s': expected a number after '*'", what,
+                      target_name(r, c));
         return false;
       }
       memcpy(buf, s + p, q - p);
       buf[q - p] = '\0';
       if (!parse_double(buf, &f)) {
-        diag_error(r->path, 1, "%s: '%s': scale '%s' is not a number", what, target_name(r, c),
-                   buf);
+        diag_error_at(r->path, 1, 1, "%s: '%s': scale '%s' is not a number", what,
+                      target_name(r, c), buf);
         return false;
       }
       k *= f;
@@ -318,8 +338,8 @@ static bool parse_expr(reader *r, const char *what, int c, const char *s, size_t
     }
     if (!skip) { /* (the term of a column the log lacks is left out) */
       if (m->nt == MAX_TERMS) {
-        diag_error(r->path, 1, "%s: '%s' has more than %d terms", what, target_name(r, c),
-                   MAX_TERMS);
+        diag_error_at(r->path, 1, 1, "%s: '%s' has more than %d terms", what, target_name(r, c),
+                      MAX_TERMS);
         return false;
       }
       m->t[m->nt].col = col;
@@ -331,8 +351,8 @@ static bool parse_expr(reader *r, const char *what, int c, const char *s, size_t
     if (p == len)
       return true;
     if (s[p] != '+' && s[p] != '-') {
-      diag_error(r->path, 1, "%s: '%s': unexpected '%.*s'", what, target_name(r, c),
-                 (int)(len - p), s + p);
+      diag_error_at(r->path, 1, 1, "%s: '%s': unexpected '%.*s'", what, target_name(r, c),
+                    (int)(len - p), s + p);
       return false;
     }
     /* the sign of the next term is read as its unary sign */
@@ -352,7 +372,7 @@ static bool apply_map(reader *r, const char *what, const char *spec, bool format
       end = s + strlen(s);
     eq = memchr(s, '=', (size_t)(end - s));
     if (!eq) {
-      diag_error(r->path, 1, "%s: '%.*s' is not CHANNEL=COLUMN", what, (int)(end - s), s);
+      diag_error_at(r->path, 1, 1, "%s: '%.*s' is not CHANNEL=COLUMN", what, (int)(end - s), s);
       ok = false;
     } else {
       while (*s == ' ')
@@ -364,12 +384,14 @@ static bool apply_map(reader *r, const char *what, const char *spec, bool format
         if (strlen(channel_name[c]) == n && memcmp(channel_name[c], s, n) == 0)
           break;
       if (c == CH_COUNT) {
-        diag_error(r->path, 1, "%s: unknown channel '%.*s' (channels: time_s speed_kmh "
-                   "grade_pct elevation_m current_a voltage_v soc_pct ambient_c motor_torque_nm "
-                   "aux_w battery_c)", what, (int)n, s);
+        diag_error_at(r->path, 1, 1,
+                      "%s: unknown channel '%.*s' (channels: time_s speed_kmh "
+                      "grade_pct elevation_m current_a voltage_v soc_pct ambient_c motor_torque_nm "
+                      "aux_w battery_c)",
+                      what, (int)n, s);
         ok = false;
       } else if (seen[c]) {
-        diag_error(r->path, 1, "%s: channel '%s' is mapped twice", what, channel_name[c]);
+        diag_error_at(r->path, 1, 1, "%s: channel '%s' is mapped twice", what, channel_name[c]);
         ok = false;
       } else if (!parse_expr(r, what, c, eq + 1, (size_t)(end - eq - 1), false,
                              format && channel_kinds[c] != CHK_REQ ? r->fmt_missing[c] : NULL,
@@ -399,7 +421,7 @@ static bool add_extra(reader *r, const char *what, const char *name, const char 
                       bool optional) {
   int k = r->nx;
   if (k == TRIP_EXTRA_MAX) {
-    diag_error(r->path, 1, "%s: more than %d extra columns", what, TRIP_EXTRA_MAX);
+    diag_error_at(r->path, 1, 1, "%s: more than %d extra columns", what, TRIP_EXTRA_MAX);
     return false;
   }
   r->nx++;
@@ -411,7 +433,7 @@ static bool add_extra(reader *r, const char *what, const char *name, const char 
     return optional;
   }
   if (r->map[CH_COUNT + k].nt == 0 && !optional) {
-    diag_error(r->path, 1, "%s: '%s' is empty", what, name);
+    diag_error_at(r->path, 1, 1, "%s: '%s' is empty", what, name);
     return false;
   }
   return true;
@@ -462,11 +484,11 @@ static bool resolve_header(reader *r) {
     return false;
   for (int c = 0; c < CH_COUNT; c++)
     if (channel_kinds[c] == CHK_REQ && r->map[c].nt == 0) {
-      diag_error(r->path, 1, "missing column '%s'", channel_name[c]);
+      diag_error_at(r->path, 1, 1, "missing column '%s'", channel_name[c]);
       ok = false;
     }
   if (r->map[CH_GRADE].nt == 0 && r->map[CH_ELEV].nt == 0) {
-    diag_error(r->path, 1, "missing column 'grade_pct' or 'elevation_m'");
+    diag_error_at(r->path, 1, 1, "missing column 'grade_pct' or 'elevation_m'");
     ok = false;
   }
   if (r->map[CH_GRADE].nt && r->map[CH_ELEV].nt)
@@ -538,8 +560,8 @@ static const char *col_label(const reader *r, int c, int col) {
   return col >= 0 ? r->hdr[col] : target_name(r, c);
 }
 
-static void row_error(reader *r, const char *fmt, const char *a, const char *b) {
-  diag_error(r->path, r->row_line, fmt, a, b);
+static void row_error(reader *r, long col, const char *fmt, const char *a, const char *b) {
+  diag_error_at(r->path, r->row_line, col, fmt, a, b);
   r->failed = true;
 }
 
@@ -568,7 +590,8 @@ static void on_row(int term_char, void *ctx) {
     char a[32], b[32];
     snprintf(a, sizeof a, "%d", r->field);
     snprintf(b, sizeof b, "%d", r->nhdr);
-    row_error(r, "row has %s fields, the header has %s", a, b);
+    row_error(r, r->field > r->nhdr ? field_col(r, r->nhdr) : (long)r->buf_len + 1 + r->bom,
+              "row has %s fields, the header has %s", a, b);
     row_ok = false;
   }
   for (int c = 0; c < CH_COUNT + r->nx && row_ok; c++) {
@@ -585,11 +608,12 @@ static void on_row(int term_char, void *ctx) {
       } else if (col >= r->field || r->st[col] == F_EMPTY || r->st[col] == F_UNSET) {
         empty = true;
         if (!may_be_empty) {
-          row_error(r, "column '%s' is empty%s", col_label(r, c, col), "");
+          row_error(r, field_col(r, col), "column '%s' is empty%s", col_label(r, c, col), "");
           row_ok = false;
         }
       } else if (r->st[col] == F_BAD) {
-        row_error(r, "column '%s' is not a number: '%s'", col_label(r, c, col), r->bad[col]);
+        row_error(r, field_col(r, col), "column '%s' is not a number: '%s'", col_label(r, c, col),
+                  r->bad[col]);
         row_ok = false;
       } else {
         sum += m->t[i].coef * r->val[col];
@@ -610,12 +634,14 @@ static void on_row(int term_char, void *ctx) {
     if (t->n > 0 && !(time > r->prev_time)) {
       snprintf(a, sizeof a, "%g", time);
       snprintf(b, sizeof b, "%g", r->prev_time);
-      row_error(r, "time_s does not increase (%s after %s)", a, b);
+      row_error(r, field_col(r, r->map[CH_TIME].t[0].col), "time_s does not increase (%s after %s)",
+                a, b);
       row_ok = false;
     } else if (t->n > 0 && time - r->prev_time > r->opt->max_gap_s) {
       snprintf(a, sizeof a, "%g", time - r->prev_time);
       snprintf(b, sizeof b, "%g", r->opt->max_gap_s);
-      row_error(r, "gap of %s s in time_s (more than --max-gap %s s)", a, b);
+      row_error(r, field_col(r, r->map[CH_TIME].t[0].col),
+                "gap of %s s in time_s (more than --max-gap %s s)", a, b);
       row_ok = false;
     }
     r->prev_time = time;
@@ -624,9 +650,9 @@ static void on_row(int term_char, void *ctx) {
       if (!r->map[c].nt || isnan(x) || (x >= lo && x <= hi))
         continue;
       snprintf(a, sizeof a, "%g", x);
-      diag_error(r->path, r->row_line, "column '%s' out of range [%g, %g] %s: %s",
-                 col_label(r, c, r->map[c].t[0].col), lo, hi,
-                 channel_range[c].unit, a);
+      diag_error_at(r->path, r->row_line, field_col(r, r->map[c].t[0].col),
+                    "column '%s' out of range [%g, %g] %s: %s", col_label(r, c, r->map[c].t[0].col),
+                    lo, hi, channel_range[c].unit, a);
       r->failed = true;
       row_ok = false;
     }
@@ -906,29 +932,38 @@ bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt) 
     buf = lr.line;
     r.line++;
     if ((nul = memchr(buf, '\0', (size_t)len)) != NULL) {
-      diag_error(path, r.line, "NUL byte at column %ld: not a text file", (long)(nul - buf) + 1);
+      diag_error_at(path, r.line, (long)(nul - buf) + 1, "NUL byte: not a text file");
       ok = false;
       break;
     }
+    r.bom = 0;
     if (r.line == 1 && len >= 3 && memcmp(buf, "\xef\xbb\xbf", 3) == 0) {
       memmove(buf, buf + 3, (size_t)len - 2); /* a UTF-8 byte-order mark, with the NUL */
       len -= 3;
+      r.bom = 3;
     }
+    r.buf = buf;
+    r.buf_len = (size_t)len;
+    while (r.buf_len && (buf[r.buf_len - 1] == '\n' || buf[r.buf_len - 1] == '\r'))
+      r.buf_len--;
     if (r.in_header && r.nhdr == 0 && r.field == 0) {
       /* choose the delimiter and encoding from the header line */
       char delim = opt->format == FMT_TUM_I3 ? ';' : ',';
       if (opt->format == FMT_CANONICAL && !memchr(buf, ',', (size_t)len))
         delim = memchr(buf, ';', (size_t)len) ? ';' : memchr(buf, '\t', (size_t)len) ? '\t' : ',';
       csv_set_delim(&p, (unsigned char)delim);
+      r.delim = delim;
       r.hdr_latin1 = !utf8_valid((unsigned char *)buf, (size_t)len);
       if (strspn(buf, " \t\r\n") == (size_t)len) {
-        diag_error(path, r.line, "empty header row");
+        diag_error_at(path, r.line, 1, "empty header row");
         ok = false;
         break;
       }
     }
-    if (csv_parse(&p, buf, (size_t)len, on_field, on_row, &r) != (size_t)len) {
-      diag_error(path, r.line, "malformed CSV: %s", csv_strerror(csv_error(&p)));
+    size_t done = csv_parse(&p, buf, (size_t)len, on_field, on_row, &r);
+    if (done != (size_t)len) {
+      diag_error_at(path, r.line, (long)done + 1 + r.bom, "malformed CSV: %s",
+                    csv_strerror(csv_error(&p)));
       ok = false;
       break;
     }
@@ -951,10 +986,10 @@ bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt) 
   csv_free(&p);
   line_reader_free(&lr);
   if (ok && r.nhdr == 0) {
-    diag_error(path, 1, "empty file (no header row)");
+    diag_error_at(path, 1, 1, "empty file (no header row)");
     ok = false;
   } else if (ok && !r.failed && t->n < 2) {
-    diag_error(path, r.line + 1, "needs at least 2 data rows, found %zu", t->n);
+    diag_error_at(path, r.line + 1, 1, "needs at least 2 data rows, found %zu", t->n);
     ok = false;
   }
   ok = ok && !r.failed && diag_count() == errors0;

@@ -1,12 +1,13 @@
 /* util.c: diagnostics, allocation that cannot fail, number parsing and
  * atomically written output files, shared by every evsim stage.
  *
- * Messages follow the GNU format (`file:line: error: message`) so editors
- * and CI logs can jump to the offending row of a log or key of a vehicle
- * file.  Output files are fclc/fileio.h's (shared with fclc): written to a
+ * Messages follow the GNU format (`file:line:col: error: message`, the
+ * column where a field, key or value is at fault) so editors and CI logs
+ * can jump to the offending cell of a log or value of a vehicle file.
+ * Output files are fclc/fileio.h's (shared with fclc): written to a
  * temporary and renamed into place only when everything, standard output
- * included, was written, so a failed run never leaves a half-written CSV or
- * INI behind.
+ * included, was written, so a failed run never leaves a half-written CSV
+ * or INI behind.
  */
 #include "evsim.h"
 
@@ -37,12 +38,14 @@ void diag_line_open(void) { line_open = true; }
 /* One diagnostic, formatted whole and written with one call: stderr is
  * unbuffered, and a message in pieces costs a system call a piece (and
  * interleaves with other processes' output). */
-static void vdiag(const char *sev, const char *file, long line, const char *fmt,
+static void vdiag(const char *sev, const char *file, long line, long col, const char *fmt,
                   va_list ap) {
-  char head[64], small[512], *msg = small;
+  char head[80], small[512], *msg = small;
   va_list ap2;
   int n;
-  if (file && line > 0)
+  if (file && line > 0 && col > 0)
+    snprintf(head, sizeof head, ":%ld:%ld: %s: ", line, col, sev);
+  else if (file && line > 0)
     snprintf(head, sizeof head, ":%ld: %s: ", line, sev);
   else
     snprintf(head, sizeof head, ": %s: ", sev);
@@ -82,9 +85,12 @@ void diag_mark(void) { err_first_set = false; }
 const char *diag_first_error(void) { return err_first_set ? err_first : NULL; }
 const char *diag_last_error(void) { return err_last[0] ? err_last : NULL; }
 
-static void remember(const char *file, long line, const char *fmt, va_list ap) {
-  int n = file && line > 0 ? snprintf(err_last, sizeof err_last, "%s:%ld: error: ", file, line)
-                           : snprintf(err_last, sizeof err_last, "%s: error: ", file ? file : "evsim");
+static void remember(const char *file, long line, long col, const char *fmt, va_list ap) {
+  int n = file && line > 0 && col > 0
+              ? snprintf(err_last, sizeof err_last, "%s:%ld:%ld: error: ", file, line, col)
+          : file && line > 0
+              ? snprintf(err_last, sizeof err_last, "%s:%ld: error: ", file, line)
+              : snprintf(err_last, sizeof err_last, "%s: error: ", file ? file : "evsim");
   if (n > 0 && (size_t)n < sizeof err_last)
     vsnprintf(err_last + n, sizeof err_last - (size_t)n, fmt, ap);
   if (!err_first_set)
@@ -92,45 +98,72 @@ static void remember(const char *file, long line, const char *fmt, va_list ap) {
   err_first_set = true;
 }
 
-void diag_error(const char *file, long line, const char *fmt, ...) {
-  va_list ap;
-  va_start(ap, fmt);
-  remember(file, line, fmt, ap);
-  va_end(ap);
+static void verror(const char *file, long line, long col, const char *fmt, va_list ap) {
+  va_list ap2;
+  va_copy(ap2, ap);
+  remember(file, line, col, fmt, ap2);
+  va_end(ap2);
   nerrors++;
   if (nerrors > DIAG_MAX_ERRORS) {
     if (nerrors == DIAG_MAX_ERRORS + 1 && diag_fp())
       fprintf(diag_fp(), "evsim: error: too many errors, stopping the list\n");
     return;
   }
-  va_start(ap, fmt);
-  vdiag("error", file, line, fmt, ap);
-  va_end(ap);
+  vdiag("error", file, line, col, fmt, ap);
 }
 
 /* Warnings and notes share a cap: past it they are counted, and
  * diag_finish says how many were not shown. */
-static void other(const char *sev, const char *file, long line, const char *fmt, va_list ap) {
+static void other(const char *sev, const char *file, long line, long col, const char *fmt,
+                  va_list ap) {
   if (quiet)
     return;
   if (++nother > DIAG_MAX_OTHER) {
     nsuppressed++;
     return;
   }
-  vdiag(sev, file, line, fmt, ap);
+  vdiag(sev, file, line, col, fmt, ap);
+}
+
+void diag_error(const char *file, long line, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  verror(file, line, 0, fmt, ap);
+  va_end(ap);
+}
+
+void diag_error_at(const char *file, long line, long col, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  verror(file, line, col, fmt, ap);
+  va_end(ap);
 }
 
 void diag_warning(const char *file, long line, const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
-  other("warning", file, line, fmt, ap);
+  other("warning", file, line, 0, fmt, ap);
+  va_end(ap);
+}
+
+void diag_warning_at(const char *file, long line, long col, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  other("warning", file, line, col, fmt, ap);
   va_end(ap);
 }
 
 void diag_note(const char *file, long line, const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
-  other("note", file, line, fmt, ap);
+  other("note", file, line, 0, fmt, ap);
+  va_end(ap);
+}
+
+void diag_note_at(const char *file, long line, long col, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  other("note", file, line, col, fmt, ap);
   va_end(ap);
 }
 
@@ -231,6 +264,24 @@ char *read_file(const char *path, size_t *len) {
   char *s = fclc_read_file(path, len, msg, sizeof msg); /* fileio.c: the one whole-file reader */
   if (!s) diag_error(path, 0, "%s", msg);
   return s;
+}
+
+long csv_field_col(const char *line, size_t len, char delim, int f) {
+  size_t i = 0;
+  bool quoted = false;
+  if (f < 0)
+    return 0;
+  for (int k = 0; k < f; i++) {
+    if (i >= len)
+      return 0;
+    if (line[i] == '"')
+      quoted = !quoted; /* "" inside quotes toggles twice */
+    else if (line[i] == delim && !quoted)
+      k++;
+  }
+  while (i < len && (line[i] == ' ' || line[i] == '\t'))
+    i++;
+  return (long)i + 1;
 }
 
 void line_reader_init(line_reader *r, FILE *fp) {

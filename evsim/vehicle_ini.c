@@ -124,11 +124,18 @@ typedef struct {
   const char *text;           /* the whole file, NUL-terminated */
   size_t len, pos;
   long line;
+  const char *cur; /* the line being parsed, as in the text */
+  size_t cur_len;
   long key_line[NKEYS];       /* 0: not set */
+  long key_col[NKEYS], value_col[NKEYS];
   long section_line[NSECTIONS];
   int list_len[NKEYS];
   char *map_path, *map_regen_path; /* as written */
   char last_bad_section[64];  /* report an unknown section once */
+  long outside_line, outside_col; /* the first key outside any section */
+  char outside_key[64];
+  int outside;                /* how many there were */
+  bool structure_bad;         /* a broken [section], a key outside one */
   int nerr;
 } loader;
 
@@ -154,6 +161,8 @@ static char *reader(char *str, int num, void *stream) {
   if (n + 2 > (size_t)num)
     n = (size_t)num - 2; /* cannot happen: ini_max_line is the longest line */
   memcpy(str, L->text + L->pos, n);
+  L->cur = L->text + L->pos;
+  L->cur_len = n;
   str[n] = '\n';
   str[n + 1] = '\0';
   L->pos += n + eol;
@@ -177,21 +186,90 @@ static double *field(vehicle *veh, const key_desc *k) {
   return (double *)(void *)((char *)&veh->v + k->offset);
 }
 
+/* Columns (1-based, bytes) in the line being parsed: of the key, the
+ * first non-blank, and of the value, past the '=' (or ':') and blanks. */
+static long key_col(const loader *L) {
+  size_t i = 0;
+  while (i < L->cur_len && (L->cur[i] == ' ' || L->cur[i] == '\t'))
+    i++;
+  return (long)i + 1;
+}
+
+static long value_col(const loader *L) {
+  size_t i = 0;
+  while (i < L->cur_len && L->cur[i] != '=' && L->cur[i] != ':')
+    i++;
+  if (i < L->cur_len)
+    i++;
+  while (i < L->cur_len && (L->cur[i] == ' ' || L->cur[i] == '\t'))
+    i++;
+  return (long)i + 1;
+}
+
+/* Levenshtein distance of two short keys (longer ones: a large number). */
+static int key_distance(const char *a, const char *b) {
+  enum { MAXK = 48 };
+  int d[MAXK + 1], la = (int)strlen(a), lb = (int)strlen(b);
+  if (la > MAXK || lb > MAXK)
+    return 1000;
+  for (int j = 0; j <= lb; j++)
+    d[j] = j;
+  for (int i = 1; i <= la; i++) {
+    int diag = d[0];
+    d[0] = i;
+    for (int j = 1; j <= lb; j++) {
+      int up = d[j], best = diag + (a[i - 1] != b[j - 1]);
+      best = up + 1 < best ? up + 1 : best;
+      best = d[j - 1] + 1 < best ? d[j - 1] + 1 : best;
+      diag = up;
+      d[j] = best;
+    }
+  }
+  return d[lb];
+}
+
+/* The key of the section nearest to name, when it is near enough to be
+ * the one meant (a third of its letters wrong at most, or name a prefix
+ * of it, as 'mass' of 'mass_kg'); NULL otherwise. */
+static const char *near_key(const char *section, const char *name) {
+  const char *best = NULL;
+  int best_d = 1000;
+  size_t ln = strlen(name);
+  for (int i = 0; i < NKEYS; i++) {
+    int d;
+    if (strcmp(keys[i].section, section) != 0)
+      continue;
+    d = key_distance(name, keys[i].key);
+    if (ln >= 3 && strncmp(keys[i].key, name, ln) == 0 && keys[i].key[ln] == '_')
+      d = 1;
+    if (d < best_d)
+      best_d = d, best = keys[i].key;
+  }
+  return best && best_d * 3 <= (int)strlen(best) ? best : NULL;
+}
+
 static int on_key(void *user, const char *section, const char *name, const char *value) {
   loader *L = user;
   const char *path = L->veh->path;
+  long kc = key_col(L), vc = value_col(L);
   int i, s;
   for (s = 0; s < NSECTIONS; s++)
     if (strcmp(section, sections[s]) == 0)
       break;
   if (s == NSECTIONS) {
     if (!*section) {
-      diag_error(path, L->line, "key '%s' outside any section", name);
-      L->nerr++;
+      if (L->outside++ == 0) { /* said after the parse, in line order */
+        snprintf(L->outside_key, sizeof L->outside_key, "%s", name);
+        L->outside_line = L->line;
+        L->outside_col = kc;
+        L->nerr++;
+      }
+      L->structure_bad = true;
     } else if (strcmp(section, L->last_bad_section) != 0) {
-      diag_error(path, L->line, "unknown section '[%s]' (expected [vehicle], [motor], "
-                 "[battery], [environment], [accessory], [regen], [drivetrain] or [log])",
-                 section);
+      diag_error_at(path, L->line, kc,
+                    "unknown section '[%s]' (expected [vehicle], [motor], "
+                    "[battery], [environment], [accessory], [regen], [drivetrain] or [log])",
+                    section);
       snprintf(L->last_bad_section, sizeof L->last_bad_section, "%s", section);
       L->nerr++;
     }
@@ -201,23 +279,30 @@ static int on_key(void *user, const char *section, const char *name, const char 
     if (strcmp(section, keys[i].section) == 0 && strcmp(name, keys[i].key) == 0)
       break;
   if (i == NKEYS) {
-    diag_error(path, L->line, "unknown key '%s' in [%s]", name, section);
+    const char *near = near_key(section, name);
+    if (near)
+      diag_error_at(path, L->line, kc, "unknown key '%s' in [%s]; did you mean '%s'?", name,
+                    section, near);
+    else
+      diag_error_at(path, L->line, kc, "unknown key '%s' in [%s]", name, section);
     L->nerr++;
     return 1;
   }
   if (L->key_line[i]) {
-    diag_error(path, L->line, "duplicate key '%s' in [%s]", name, section);
-    diag_note(path, L->key_line[i], "'%s' was first set here", name);
+    diag_error_at(path, L->line, kc, "duplicate key '%s' in [%s]", name, section);
+    diag_note_at(path, L->key_line[i], L->key_col[i], "'%s' was first set here", name);
     L->nerr++;
     return 1;
   }
   L->key_line[i] = L->line;
+  L->key_col[i] = kc;
+  L->value_col[i] = vc;
   switch (keys[i].type) {
   case K_NUM:
   case K_OWN: {
     double v;
     if (!parse_double(value, &v)) {
-      diag_error(path, L->line, "'%s' is not a number: '%s'", name, value);
+      diag_error_at(path, L->line, vc, "'%s' is not a number: '%s'", name, value);
       L->nerr++;
       return 1;
     }
@@ -230,7 +315,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
   case K_BOOL: {
     bool b = strcmp(value, "true") == 0;
     if (!b && strcmp(value, "false") != 0) {
-      diag_error(path, L->line, "'%s' must be 'true' or 'false', not '%s'", name, value);
+      diag_error_at(path, L->line, vc, "'%s' must be 'true' or 'false', not '%s'", name, value);
       L->nerr++;
       return 1;
     }
@@ -244,12 +329,14 @@ static int on_key(void *user, const char *section, const char *name, const char 
     for (tok = strtok_r(copy, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
       double v;
       if (!parse_double(tok, &v)) {
-        diag_error(path, L->line, "'%s': item %d is not a number: '%s'", name, n + 1, tok);
+        diag_error_at(path, L->line, vc + (tok - copy), "'%s': item %d is not a number: '%s'", name,
+                      n + 1, tok);
         L->nerr++;
         break;
       }
       if (n == EV_SOC_MAX) {
-        diag_error(path, L->line, "'%s' has more than %d items", name, EV_SOC_MAX);
+        diag_error_at(path, L->line, vc + (tok - copy), "'%s' has more than %d items", name,
+                      EV_SOC_MAX);
         L->nerr++;
         break;
       }
@@ -257,7 +344,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
     }
     free(copy);
     if (n == 0 && L->nerr == 0) {
-      diag_error(path, L->line, "'%s' is an empty list", name);
+      diag_error_at(path, L->line, vc, "'%s' is an empty list", name);
       L->nerr++;
     }
     L->list_len[i] = n;
@@ -266,7 +353,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
   case K_MAP:
   case K_MAP_REGEN:
     if (!*value) {
-      diag_error(path, L->line, "'%s' needs a file name", name);
+      diag_error_at(path, L->line, vc, "'%s' needs a file name", name);
       L->nerr++;
     }
     *(keys[i].type == K_MAP ? &L->map_path : &L->map_regen_path) = xstrdup(value);
@@ -284,6 +371,8 @@ typedef struct {
   int field, row;       /* row 0 is the rpm header */
   double cells[EV_MAP_MAX + 1];
   int ncells, ncols;
+  const char *buf; /* the line being parsed, its length without the end */
+  size_t len;
   bool failed;
 } map_reader;
 
@@ -294,15 +383,16 @@ static void map_field(void *data, size_t len, void *ctx) {
   if (R->failed)
     return;
   if (f > EV_MAP_MAX) {
-    diag_error(R->path, R->line, "more than %d rpm columns", EV_MAP_MAX);
+    diag_error_at(R->path, R->line, csv_field_col(R->buf, R->len, ',', f),
+                  "more than %d rpm columns", EV_MAP_MAX);
     R->failed = true;
     return;
   }
   if (R->row == 0 && f == 0)
     return; /* the label cell, e.g. torque_nm\rpm */
   if (!data || !parse_double(data, &R->cells[f])) {
-    diag_error(R->path, R->line, "cell %d is not a number: '%s'", f + 1,
-               data ? (const char *)data : "");
+    diag_error_at(R->path, R->line, csv_field_col(R->buf, R->len, ',', f),
+                  "cell %d is not a number: '%s'", f + 1, data ? (const char *)data : "");
     R->failed = true;
   }
   R->ncells = R->field;
@@ -322,10 +412,13 @@ static void map_row(int c, void *ctx) {
     for (int j = 1; j < R->field && j <= EV_MAP_MAX; j++)
       m->rpm[j - 1] = R->cells[j];
   } else if (R->field != R->ncols) {
-    diag_error(R->path, R->line, "row has %d cells, the rpm header has %d", R->field, R->ncols);
+    long col =
+        R->field > R->ncols ? csv_field_col(R->buf, R->len, ',', R->ncols) : (long)R->len + 1;
+    diag_error_at(R->path, R->line, col, "row has %d cells, the rpm header has %d", R->field,
+                  R->ncols);
     R->failed = true;
   } else if (m->n_torque == EV_MAP_MAX) {
-    diag_error(R->path, R->line, "more than %d torque rows", EV_MAP_MAX);
+    diag_error_at(R->path, R->line, 1, "more than %d torque rows", EV_MAP_MAX);
     R->failed = true;
   } else {
     m->torque_nm[m->n_torque] = R->cells[0];
@@ -338,7 +431,7 @@ static void map_row(int c, void *ctx) {
 }
 
 static bool load_map(vehicle *veh, ev_eff_map *map, const char *ini_path, const char *rel,
-                     long line) {
+                     long line, long col) {
   char *dir = path_dir(ini_path), *full;
   size_t n = strlen(dir) + strlen(rel) + 2;
   map_reader R;
@@ -361,12 +454,16 @@ static bool load_map(vehicle *veh, ev_eff_map *map, const char *ini_path, const 
   if (!fp) {
     /* a copied vehicle file most often fails here: say where the path led */
     if (rel[0] == '/') {
-      diag_error(ini_path, line, "cannot open efficiency map '%s': %s", full, strerror(errno));
+      diag_error_at(ini_path, line, col, "cannot open efficiency map '%s': %s", full,
+                    strerror(errno));
     } else {
-      diag_error(ini_path, line, "cannot open efficiency map '%s' (the path '%s' is relative "
-                 "to the vehicle file's directory): %s", full, rel, strerror(errno));
-      diag_note(ini_path, line, "copy the map beside the vehicle file, or name it by a path "
-                "relative to that directory, or by an absolute one");
+      diag_error_at(ini_path, line, col,
+                    "cannot open efficiency map '%s' (the path '%s' is "
+                    "relative to the vehicle file's directory): %s",
+                    full, rel, strerror(errno));
+      diag_note_at(ini_path, line, col,
+                   "copy the map beside the vehicle file, or name it by a path "
+                   "relative to that directory, or by an absolute one");
     }
     free(full);
     return false;
@@ -374,10 +471,15 @@ static bool load_map(vehicle *veh, ev_eff_map *map, const char *ini_path, const 
   csv_init(&p, CSV_APPEND_NULL | CSV_EMPTY_IS_NULL);
   line_reader_init(&lr, fp);
   while (!R.failed && (len = line_reader_next(&lr)) > 0) {
+    const char *nul;
     buf = lr.line;
     R.line++;
-    if (memchr(buf, '\0', (size_t)len)) {
-      diag_error(full, R.line, "NUL byte in the line: not a text file");
+    R.buf = buf;
+    R.len = (size_t)len;
+    while (R.len && (buf[R.len - 1] == '\n' || buf[R.len - 1] == '\r'))
+      R.len--;
+    if ((nul = memchr(buf, '\0', (size_t)len)) != NULL) {
+      diag_error_at(full, R.line, (long)(nul - buf) + 1, "NUL byte: not a text file");
       R.failed = true;
       break;
     }
@@ -391,11 +493,11 @@ static bool load_map(vehicle *veh, ev_eff_map *map, const char *ini_path, const 
   line_reader_free(&lr);
   fclose(fp);
   if (!R.failed && R.row < 3) {
-    diag_error(full, R.line, "needs an rpm header row and at least 2 torque rows");
+    diag_error_at(full, R.line, 1, "needs an rpm header row and at least 2 torque rows");
     R.failed = true;
   }
   if (R.failed)
-    diag_note(ini_path, line, "efficiency map named here");
+    diag_note_at(ini_path, line, col, "efficiency map named here");
   free(full);
   if (map == &veh->v.map)
     veh->v.has_map = 1;
@@ -408,18 +510,23 @@ static bool load_map(vehicle *veh, ev_eff_map *map, const char *ini_path, const 
  * last row the map holds that row's efficiency (ev_map_eff clamps), which
  * is a guess the file should own, so it is said (a warning: a measured map
  * often stops short of the peak torque, and the behaviour is defined). */
-static void map_covers_torque(const vehicle *veh, long max_line, long min_line,
-                              const char *map) {
+static void map_covers_torque(const vehicle *veh, long max_line, long max_col, long min_line,
+                              long min_col, const char *map) {
   const ev_eff_map *mp = &veh->v.map;
   double top = mp->torque_nm[mp->n_torque - 1];
   if (veh->v.max_torque_nm > top)
-    diag_warning(veh->path, max_line, "'max_torque_nm' is %g N m, beyond the largest torque of "
-                 "the efficiency map '%s' (%g N m): above it the motor's efficiency is the map's "
-                 "at %g N m", veh->v.max_torque_nm, map, top, top);
+    diag_warning_at(
+        veh->path, max_line, max_col,
+        "'max_torque_nm' is %g N m, beyond the largest torque of "
+        "the efficiency map '%s' (%g N m): above it the motor's efficiency is the map's "
+        "at %g N m",
+        veh->v.max_torque_nm, map, top, top);
   if (-veh->v.min_torque_nm > top)
-    diag_warning(veh->path, min_line, "'min_torque_nm' is %g N m, beyond the largest torque of "
-                 "the efficiency map '%s' (%g N m): regenerating harder than that, the motor's "
-                 "efficiency is the map's at %g N m", veh->v.min_torque_nm, map, top, top);
+    diag_warning_at(veh->path, min_line, min_col,
+                    "'min_torque_nm' is %g N m, beyond the largest torque of "
+                    "the efficiency map '%s' (%g N m): regenerating harder than that, the motor's "
+                    "efficiency is the map's at %g N m",
+                    veh->v.min_torque_nm, map, top, top);
 }
 
 /* ---- the whole file --------------------------------------------------- */
@@ -443,6 +550,28 @@ bool vehicle_load(vehicle *veh, const char *path) {
   free(text);
   return ok;
 }
+
+/* The column of line `line` of the text where its first non-blank is;
+ * *bracket: whether that is a '[' (a broken section header). */
+static long first_blank_col(const char *text, size_t len, long line, bool *bracket) {
+  size_t p = 0, eol, n = 0;
+  for (long l = 1; p < len; l++) {
+    n = line_span(text + p, text + len, &eol);
+    if (l == line)
+      break;
+    p += n + (eol ? eol : 1);
+  }
+  *bracket = false;
+  for (size_t i = 0; i < n && p + i < len; i++)
+    if (text[p + i] != ' ' && text[p + i] != '\t') {
+      *bracket = text[p + i] == '[';
+      return (long)i + 1;
+    }
+  return 1;
+}
+
+/* Where a key's value is: its line and column (0, 0 when it is not set). */
+#define AT(sec, key) L.key_line[key_index(sec, key)], L.value_col[key_index(sec, key)]
 
 bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t len) {
   loader L;
@@ -471,7 +600,7 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
       size_t n = line_span(text + p, text + L.len, &eol);
       const char *nul = memchr(text + p, '\0', n);
       if (nul) {
-        diag_error(path, line, "NUL byte at column %zu: not a text file", (size_t)(nul - text - p) + 1);
+        diag_error_at(path, line, (long)(nul - text - p) + 1, "NUL byte: not a text file");
         return false;
       }
       longest = n > longest ? n : longest;
@@ -482,14 +611,31 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
     ini_max_line = ini_initial_alloc = (int)longest + 3;
   }
   rc = ini_parse_stream(reader, &L, on_key, &L);
+  if (L.outside && !(rc > 0 && rc < L.outside_line))
+    diag_error_at(path, L.outside_line, L.outside_col, "key '%s' outside any section",
+                  L.outside_key);
   if (rc > 0) {
-    diag_error(path, rc, "syntax error: expected '[section]' or 'key = value'");
+    bool header;
+    long col = first_blank_col(text, len, rc, &header);
+    diag_error_at(path, rc, col, "syntax error: expected '[section]' or 'key = value'");
     L.nerr++;
+    if (header)
+      L.structure_bad = true; /* the keys after it are in the wrong section */
   } else if (rc < 0) {
     diag_error(path, 0, "cannot read vehicle file");
     L.nerr++;
   }
-  {
+  if (L.outside && rc > 0 && rc < L.outside_line)
+    diag_error_at(path, L.outside_line, L.outside_col, "key '%s' outside any section",
+                  L.outside_key);
+  if (L.outside > 1)
+    diag_note(path, L.outside_line, "and %d more key%s outside any section", L.outside - 1,
+              L.outside > 2 ? "s" : "");
+  if (L.structure_bad) {
+    /* the keys after a broken line are lost to their section: what is
+     * missing is not known until it reads */
+    diag_note(path, 0, "required keys not checked until the file's structure is right");
+  } else {
     /* required keys, by section (also after other errors: each is its own) */
     for (int i = 0; i < NKEYS; i++) {
       int s;
@@ -501,22 +647,23 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
       if (L.last_bad_section[0] && !L.section_line[s])
         continue; /* already reported as a misspelt section */
       if (L.section_line[s])
-        diag_error(path, L.section_line[s], "missing key '%s' in [%s]", keys[i].key,
-                   keys[i].section);
+        diag_error_at(path, L.section_line[s], 1, "missing key '%s' in [%s]", keys[i].key,
+                      keys[i].section);
       else
-        diag_error(path, L.line, "missing key '%s': no [%s] section", keys[i].key,
-                   keys[i].section);
+        diag_error_at(path, L.line, 1, "missing key '%s': no [%s] section", keys[i].key,
+                      keys[i].section);
       L.nerr++;
     }
     if (L.nerr == 0) {
       int e = key_index("motor", "efficiency"), m = key_index("motor", "efficiency_map");
       if (L.key_line[e] && L.key_line[m]) {
-        diag_error(path, L.key_line[m], "both 'efficiency' and 'efficiency_map' in [motor]");
-        diag_note(path, L.key_line[e], "'efficiency' is set here");
+        diag_error_at(path, L.key_line[m], L.key_col[m],
+                      "both 'efficiency' and 'efficiency_map' in [motor]");
+        diag_note_at(path, L.key_line[e], L.key_col[e], "'efficiency' is set here");
         L.nerr++;
       } else if (!L.key_line[e] && !L.key_line[m]) {
-        diag_error(path, L.section_line[1] ? L.section_line[1] : L.line,
-                   "missing key 'efficiency' (a number) or 'efficiency_map' (a CSV) in [motor]");
+        diag_error_at(path, L.section_line[1] ? L.section_line[1] : L.line, 1,
+                      "missing key 'efficiency' (a number) or 'efficiency_map' (a CSV) in [motor]");
         L.nerr++;
       }
     }
@@ -527,71 +674,72 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
     veh->v.n_soc = n;
     for (int i = s + 1; i <= s + 2; i++)
       if (L.list_len[i] != n) {
-        diag_error(path, L.key_line[i], "'%s' has %d items but 'soc_points' has %d",
-                   keys[i].key, L.list_len[i], n);
+        diag_error_at(path, L.key_line[i], L.value_col[i],
+                      "'%s' has %d items but 'soc_points' has %d", keys[i].key, L.list_len[i], n);
         L.nerr++;
       }
   }
   if (L.nerr == 0 && L.key_line[key_index("vehicle", "accessory_base_w")] &&
       L.key_line[key_index("accessory", "base_w")]) {
-    diag_error(path, L.key_line[key_index("accessory", "base_w")],
-               "both 'base_w' in [accessory] and 'accessory_base_w' in [vehicle]: one name "
-               "for the base load");
-    diag_note(path, L.key_line[key_index("vehicle", "accessory_base_w")],
-              "'accessory_base_w' is set here");
+    diag_error_at(path, AT("accessory", "base_w"),
+                  "both 'base_w' in [accessory] and 'accessory_base_w' in [vehicle]: one name "
+                  "for the base load");
+    diag_note_at(path, L.key_line[key_index("vehicle", "accessory_base_w")],
+                 L.key_col[key_index("vehicle", "accessory_base_w")],
+                 "'accessory_base_w' is set here");
     L.nerr++;
   }
   if (L.nerr == 0 && L.map_path)
-    if (!load_map(veh, &veh->v.map, path, L.map_path,
-                  L.key_line[key_index("motor", "efficiency_map")]))
+    if (!load_map(veh, &veh->v.map, path, L.map_path, AT("motor", "efficiency_map")))
       L.nerr++;
   if (L.nerr == 0 && L.map_regen_path)
     if (!load_map(veh, &veh->v.map_regen, path, L.map_regen_path,
-                  L.key_line[key_index("motor", "efficiency_map_regen")]))
+                  AT("motor", "efficiency_map_regen")))
       L.nerr++;
   if (L.nerr == 0 && veh->v.has_map)
-    map_covers_torque(veh, L.key_line[key_index("motor", "max_torque_nm")],
-                      L.key_line[key_index("motor", "min_torque_nm")], L.map_path);
+    map_covers_torque(veh, AT("motor", "max_torque_nm"), AT("motor", "min_torque_nm"), L.map_path);
   if (L.nerr == 0) {
     ev_check fails[EV_CHECK_COUNT];
     int nf = ev_vehicle_check_all(&veh->v, fails, EV_CHECK_COUNT);
     for (int i = 0; i < nf && i < EV_CHECK_COUNT; i++) {
       const ev_check_desc *d = ev_check_info(fails[i]);
       int k = key_index(d->section, d->key);
-      long line = k >= 0 ? L.key_line[k] : 0;
+      long line = k >= 0 ? L.key_line[k] : 0, col = k >= 0 ? L.value_col[k] : 0;
       if (d->is_range && k >= 0 && keys[k].type == K_NUM) {
-        diag_error(path, line, "'%s' %s, not %g", d->key, d->message, *field(veh, &keys[k]));
+        diag_error_at(path, line, col, "'%s' %s, not %g", d->key, d->message,
+                      *field(veh, &keys[k]));
       } else if (d->is_range && k >= 0 && keys[k].type == K_LIST) {
         const double *x = field(veh, &keys[k]);
         int j = 0;
         while (j + 1 < veh->v.n_soc && x[j] >= d->lo && x[j] <= d->hi)
           j++;
-        diag_error(path, line, "'%s' %s, not %g (item %d)", d->key, d->message, x[j], j + 1);
+        diag_error_at(path, line, col, "'%s' %s, not %g (item %d)", d->key, d->message, x[j],
+                      j + 1);
       } else {
-        diag_error(path, line, "'%s' %s", d->key, d->message);
+        diag_error_at(path, line, col, "'%s' %s", d->key, d->message);
       }
       L.nerr++;
     }
     if (!(veh->accessory_base_w >= 0 && veh->accessory_base_w <= 100000)) {
-      diag_error(path, L.key_line[key_index("vehicle", "accessory_base_w")],
-                 "'accessory_base_w' must be between 0 and 100000 W, not %g",
-                 veh->accessory_base_w);
+      diag_error_at(path, AT("vehicle", "accessory_base_w"),
+                    "'accessory_base_w' must be between 0 and 100000 W, not %g",
+                    veh->accessory_base_w);
       L.nerr++;
     }
     if (!(veh->current_lag_s >= -30 && veh->current_lag_s <= 30)) {
-      diag_error(path, L.key_line[key_index("log", "current_lag_s")],
-                 "'current_lag_s' must be between -30 and 30 s, not %g", veh->current_lag_s);
+      diag_error_at(path, AT("log", "current_lag_s"),
+                    "'current_lag_s' must be between -30 and 30 s, not %g", veh->current_lag_s);
       L.nerr++;
     }
     if (!(veh->air_pressure_pa >= 1e4 && veh->air_pressure_pa <= 2e5)) {
-      diag_error(path, L.key_line[key_index("environment", "air_pressure_pa")],
-                 "'air_pressure_pa' must be between 10000 and 200000 Pa");
+      diag_error_at(path, AT("environment", "air_pressure_pa"),
+                    "'air_pressure_pa' must be between 10000 and 200000 Pa");
       L.nerr++;
     }
     /* the bound keeps 1 + k (T - 25) positive down to ENV_T_MIN */
     if (!(veh->rolling_temp_coeff >= 0 && veh->rolling_temp_coeff <= 0.015)) {
-      diag_error(path, L.key_line[key_index("vehicle", "rolling_resistance_temp_coeff")],
-                 "'rolling_resistance_temp_coeff' must be between 0 and 0.015 per K");
+      diag_error_at(path, AT("vehicle", "rolling_resistance_temp_coeff"),
+                    "'rolling_resistance_temp_coeff' must be between 0 and 0.015 per K");
       L.nerr++;
     }
   }

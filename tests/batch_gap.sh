@@ -26,7 +26,7 @@ $E gap --vehicle $V --per-trip $(cat $d/m.txt) > $d/per.jsonl 2>$d/per.err
 rc=$?
 [ $rc -eq 1 ] || { echo "FAIL: gap --per-trip with a failing log exited $rc"; fail=1; }
 [ "$(wc -l < $d/per.jsonl)" -eq 5 ] || { echo "FAIL: $(wc -l < $d/per.jsonl) lines for 5 trips"; fail=1; }
-sed -n 3p $d/per.jsonl | grep -q '^{"trip": "tests/evsim/t_nan.csv", "error": "tests/evsim/t_nan.csv:3: error: ' ||
+sed -n 3p $d/per.jsonl | grep -q '^{"trip": "tests/evsim/t_nan.csv", "error": "tests/evsim/t_nan.csv:3:3: error: ' ||
   { echo "FAIL: the failed trip's line"; fail=1; }
 $E batch --command gap -j 2 --vehicle $V $d/m.txt > $d/batch.jsonl 2>/dev/null
 [ $? -eq 1 ] || { echo "FAIL: batch --command gap exit status"; fail=1; }

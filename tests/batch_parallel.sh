@@ -35,7 +35,7 @@ rc=$?
 [ $rc -eq 1 ] || { echo "FAIL: batch with a failing trip exited $rc, not 1"; fail=1; }
 [ "$(wc -l < $d/j1.jsonl)" -eq 14 ] || { echo "FAIL: $(wc -l < $d/j1.jsonl) lines for 14 trips"; fail=1; }
 [ "$(grep -c '"error"' $d/j1.jsonl)" -eq 1 ] || { echo "FAIL: not one error line"; fail=1; }
-grep -q '^{"trip": "tests/evsim/t_nan.csv", "error": "tests/evsim/t_nan.csv:3: error: ' $d/j1.jsonl ||
+grep -q '^{"trip": "tests/evsim/t_nan.csv", "error": "tests/evsim/t_nan.csv:3:3: error: ' $d/j1.jsonl ||
   { echo "FAIL: the failed trip's line"; grep t_nan $d/j1.jsonl; fail=1; }
 $E batch -j 2 --vehicle $V -o $d/j2.jsonl $d/manifest.txt 2>/dev/null
 cmp $d/j1.jsonl $d/j2.jsonl || { echo "FAIL: -j 2 differs from -j 1"; fail=1; }

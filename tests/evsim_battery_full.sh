@@ -48,7 +48,7 @@ awk 'BEGIN { print "time_s,speed_kmh,grade_pct,aux_w"
   for (t = 0; t <= 20; t++) printf "%d,30,0,%s\n", t, t == 7 ? "-1e6" : "300" }' > $O/aux.csv
 $E run --vehicle $V $O/aux.csv > /dev/null 2> $O/aux.err
 rc=$?
-if [ $rc -eq 1 ] && grep -q "^$O/aux.csv:9: error: column 'aux_w' out of range \[0, 200000\] W: -1e+06" $O/aux.err; then
+if [ $rc -eq 1 ] && grep -q "^$O/aux.csv:9:8: error: column 'aux_w' out of range \[0, 200000\] W: -1e+06" $O/aux.err; then
   echo "ok   $(cat $O/aux.err)"
 else
   echo "FAIL: aux_w -1e6: exit $rc"; cat $O/aux.err; fail=1

@@ -44,10 +44,10 @@ for f in lf crlf cr; do
   esac
   $E run --vehicle $V $O/bad.csv > /dev/null 2> $O/bad.err
   rc=$?
-  if [ $rc -eq 1 ] && grep -q "^$O/bad.csv:5: error: column 'grade_pct' is not a number: 'x'" $O/bad.err; then
+  if [ $rc -eq 1 ] && grep -q "^$O/bad.csv:5:8: error: column 'grade_pct' is not a number: 'x'" $O/bad.err; then
     echo "ok   $f: $(cat $O/bad.err)"
   else
-    echo "FAIL $f: exit $rc, expected line 5:"; cat $O/bad.err; fail=1
+    echo "FAIL $f: exit $rc, expected line 5, column 8:"; cat $O/bad.err; fail=1
   fi
 done
 # the reproducer of the issue

@@ -154,7 +154,7 @@ $E lint $O/missing.csv > /dev/null 2> $O/missing.err; rc=$?
 awk -F, -v OFS=, 'NR > 1 && $1 >= 300 { $1 += 60 } { print }' $O/elev-0.csv > $O/gap60.csv
 $E lint $O/gap60.csv $O/elev-0.csv > $O/gap60.out 2> $O/gap60.err; rc=$?
 [ $rc -eq 1 ] && grep -q "^$O/gap60.csv: unreadable: gap of 60.1 s in time_s" $O/gap60.out &&
-  grep -q "^$O/gap60.csv:3002: error: gap of 60.1 s" $O/gap60.err && grep -q "^$O/elev-0.csv: clean" $O/gap60.out &&
+  grep -q "^$O/gap60.csv:3002:1: error: gap of 60.1 s" $O/gap60.err && grep -q "^$O/elev-0.csv: clean" $O/gap60.out &&
   ok "unreadable log: its line on stdout with the error, the others linted" ||
   { bad "unreadable line (exit $rc)"; cat $O/gap60.out $O/gap60.err; }
 

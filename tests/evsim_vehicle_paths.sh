@@ -33,8 +33,8 @@ cp models/leaf2011.ini $O/bare/
 (cd $O/elsewhere && $E run --vehicle ../bare/leaf2011.ini $T -o out.csv > /dev/null 2> $O/bare.err)
 rc=$?
 if [ $rc -eq 1 ] && [ ! -e $O/elsewhere/out.csv ] &&
-   grep -q "^\.\./bare/leaf2011.ini:[0-9]*: error: cannot open efficiency map '\.\./bare/leaf2011_motor.csv' (the path 'leaf2011_motor.csv' is relative to the vehicle file's directory)" $O/bare.err &&
-   grep -q "^\.\./bare/leaf2011.ini:[0-9]*: note: copy the map beside the vehicle file" $O/bare.err; then
+   grep -q "^\.\./bare/leaf2011.ini:22:18: error: cannot open efficiency map '\.\./bare/leaf2011_motor.csv' (the path 'leaf2011_motor.csv' is relative to the vehicle file's directory)" $O/bare.err &&
+   grep -q "^\.\./bare/leaf2011.ini:22:18: note: copy the map beside the vehicle file" $O/bare.err; then
   ok "without its map: exit 1, nothing written: $(head -1 $O/bare.err | cut -c1-90)..."
 else
   bad "without its map: exit $rc"; cat $O/bare.err
@@ -47,8 +47,8 @@ grep -q '^max_torque_nm = 400$' $O/car/strong.ini && grep -q '^min_torque_nm = -
   bad "strong.ini: the LEAF's INI has no max_torque_nm / min_torque_nm lines to edit"
 $E run --vehicle $O/car/strong.ini $T > /dev/null 2> $O/strong.err
 rc=$?
-w1=$(grep -c "strong.ini:[0-9]*: warning: 'max_torque_nm' is 400 N m, beyond the largest torque of the efficiency map 'leaf2011_motor.csv' (280 N m)" $O/strong.err)
-w2=$(grep -c "strong.ini:[0-9]*: warning: 'min_torque_nm' is -400 N m, beyond the largest torque of the efficiency map 'leaf2011_motor.csv' (280 N m)" $O/strong.err)
+w1=$(grep -c "strong.ini:1[78]:17: warning: 'max_torque_nm' is 400 N m, beyond the largest torque of the efficiency map 'leaf2011_motor.csv' (280 N m)" $O/strong.err)
+w2=$(grep -c "strong.ini:1[78]:17: warning: 'min_torque_nm' is -400 N m, beyond the largest torque of the efficiency map 'leaf2011_motor.csv' (280 N m)" $O/strong.err)
 [ $rc -eq 0 ] && [ "$w1" -eq 1 ] && [ "$w2" -eq 1 ] && ok "torque limits beyond the map: a warning each, exit 0" ||
   { bad "torque limits beyond the map: exit $rc, warnings $w1 $w2"; cat $O/strong.err; }
 exit $fail

@@ -62,8 +62,8 @@ for f in truncated_step malformed; do
   $E run $V --format sumo-fcd tests/fcd/$f.xml --json-lines > $d/$f.jsonl 2>$d/$f.err
   rc=$?
   [ $rc -eq 1 ] || { echo "FAIL $f: exit $rc, not 1"; fail=1; }
-  grep -q "^tests/fcd/$f.xml:[0-9]*: error: .*byte [0-9]*" $d/$f.err ||
-    { echo "FAIL $f: no file:line: error: with the byte offset"; cat $d/$f.err; fail=1; }
+  grep -q "^tests/fcd/$f.xml:[0-9]*:[0-9]*: error: .*byte [0-9]*" $d/$f.err ||
+    { echo "FAIL $f: no file:line:col: error: with the byte offset"; cat $d/$f.err; fail=1; }
   nerr=$(grep -c '"error"' $d/$f.jsonl)
   [ "$(tail -n 1 $d/$f.jsonl | grep -c '^{"trip": "tests/fcd/'$f'.xml", "error": ')" -eq 1 ] ||
     { echo "FAIL $f: the file's error line is not last"; fail=1; }

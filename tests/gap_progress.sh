@@ -36,7 +36,7 @@ if command -v script > /dev/null; then
   grep -q "$(printf '\r\033\[Kgap: reading')" $d/tty.txt &&
     echo "ok   on a terminal: progress without --progress, rewritten in place" ||
     { echo "FAIL: no progress on a terminal:"; od -c $d/tty.txt | head; fail=1; }
-  grep -q "$(printf '\r\033\[K')$d/trip1.csv:[0-9]*: error: " $d/tty.txt &&
+  grep -q "$(printf '\r\033\[K')$d/trip1.csv:[0-9]*:[0-9]*: error: " $d/tty.txt &&
     echo "ok   on a terminal: the error clears the progress line first" ||
     { echo "FAIL: the error does not start a line of its own:"; od -c $d/tty.txt | head; fail=1; }
 else
