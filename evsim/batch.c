@@ -418,7 +418,7 @@ static bool read_done(int fd, const char *path, done_lines *d) {
     return false;
   }
   while (ok && (n = getline(&line, &cap, fp)) > 0) {
-    char err[160];
+    jl_error err;
     jl_value *j;
     lineno++;
     if (line[n - 1] != '\n') {
@@ -426,10 +426,10 @@ static bool read_done(int fd, const char *path, done_lines *d) {
                 "writing it) is dropped; its trip is run again", n);
       break;
     }
-    j = jl_parse(line, (size_t)n, err, sizeof err);
+    j = jl_parse(line, (size_t)n, &err);
     if (!jl_is_object(j) || !record_trip(j)) {
-      diag_error(path, lineno, "not a trip's JSON line (%s): --resume continues an output of "
-                 "evsim batch", j ? "no \"trip\"" : err);
+      diag_error_at(path, lineno, j ? 1 : err.col, "not a trip's JSON line (%s): --resume "
+                    "continues an output of evsim batch", j ? "no \"trip\"" : err.text);
       ok = false;
     } else {
       d->trip = xrealloc(d->trip, ((size_t)d->n + 1) * sizeof *d->trip);

@@ -9,14 +9,20 @@
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "jsonl.h"
 
-jl_value *jl_parse(const char *s, size_t n, char *err, size_t errlen) {
+jl_value *jl_parse(const char *s, size_t n, jl_error *e) {
   json_error_t je;
   json_t *j = json_loadb(s, n, 0, &je);
-  if (!j && err)
-    snprintf(err, errlen, "%s (column %d)", je.text, je.column);
+  memset(e, 0, sizeof *e);
+  if (!j) {
+    snprintf(e->text, sizeof e->text, "%s", je.text);
+    e->line = je.line > 0 ? je.line : 1;
+    e->col = je.column > 0 ? je.column : 0;
+    e->incomplete = json_error_code(&je) == json_error_premature_end_of_input;
+  }
   return (jl_value *)j;
 }
 

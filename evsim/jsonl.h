@@ -9,8 +9,15 @@
 #include <stddef.h>
 
 typedef struct jl_value jl_value;
-/* NULL on a syntax error, its text and column in err */
-jl_value *jl_parse(const char *s, size_t n, char *err, size_t errlen);
+/* A syntax error: its text, where (line 1 is s's first; col 0: none), and
+ * whether the text only ends too soon (a value spread over more lines). */
+typedef struct {
+  char text[160];
+  long line, col;
+  bool incomplete;
+} jl_error;
+/* One JSON value from s[0..n), or NULL with *e said */
+jl_value *jl_parse(const char *s, size_t n, jl_error *e);
 void jl_free(jl_value *v);
 jl_value *jl_get(const jl_value *o, const char *key);
 jl_value *jl_at(const jl_value *a, size_t i);

@@ -32,6 +32,9 @@ static const char summary_help[] =
     "for gap records, each trip's diagnosis on a line and, per effect, how often it was\n"
     "selected and the distribution of its parameters; failed trips with their error;\n"
     "the trips evsim lint's checks flag (the run records' \"lint\"), per check.\n"
+    "The pretty JSON of evsim run --json (an object, or an array of trips) is read\n"
+    "too.  A line that is not a record, or a record without a figure the summary adds\n"
+    "up, is a FILE:LINE:COL error (exit 1); the other records still count.\n"
     "  --json             the summary as one JSON object\n"
     "  --quiet            no per-trip lines (gap) and no error list, totals only\n";
 
@@ -89,12 +92,31 @@ static void add_param(effect_stat *e, const char *p, double x) {
   e->v[k][e->nv[k]++] = x;
 }
 
-static void run_record(summary *s, const jl_value *j) {
+/* A run record's figures the summary adds up: a line without one of
+ * them (cut, edited, of another program) is an error, not a NaN. */
+static const char *const run_needs[] = {"samples", "duration_s", "distance_km",
+                                        "battery_supplied_kwh", "battery_recovered_kwh",
+                                        "battery_total_kwh"};
+
+static bool run_record(summary *s, const jl_value *j, const char *where, long lineno) {
   const jl_value *by = jl_get(j, "by_regen");
   const char *regen = jl_str(jl_get(j, "regen"));
   fleet_by b;
   static const char *const rk[3] = {"fuzzy", "full", "none"};
   bool have_by = jl_is_object(by);
+  for (size_t i = 0; i < sizeof run_needs / sizeof run_needs[0]; i++) {
+    double x = num(j, run_needs[i]);
+    bool any_sign = strcmp(run_needs[i], "battery_total_kwh") == 0; /* a downhill trip's < 0 */
+    if (!isfinite(x) || (x < 0 && !any_sign)) {
+      diag_error(where, lineno, "a run record without a number%s for '%s'",
+                 any_sign ? "" : " >= 0", run_needs[i]);
+      return false;
+    }
+  }
+  if (num(j, "samples") > 1e15) {
+    diag_error(where, lineno, "a run record with %g samples", num(j, "samples"));
+    return false;
+  }
   for (int k = 0; have_by && k < 3; k++) {
     const jl_value *o = jl_get(by, rk[k]);
     b.r[k][0] = num(o, "battery_supplied_kwh"), b.r[k][1] = num(o, "battery_recovered_kwh");
@@ -123,6 +145,7 @@ static void run_record(summary *s, const jl_value *j) {
   fleet_sum_add(&s->run, (size_t)num(j, "samples"), num(j, "duration_s"), num(j, "distance_km"),
                 num(j, "battery_supplied_kwh"), num(j, "battery_recovered_kwh"),
                 num(j, "battery_total_kwh"), have_by ? &b : NULL);
+  return true;
 }
 
 static void param_of(void *ctx, const char *key, const jl_value *v) {
@@ -158,52 +181,107 @@ static void gap_record(summary *s, const jl_value *j, const jl_value *effects) {
     putchar('\n');
 }
 
+/* One record: a trip's simulation, its diagnosis or its error line. */
+static bool take_record(summary *s, const jl_value *j, const char *where, long lineno) {
+  const jl_value *effects = jl_get(j, "effects");
+  if (!jl_is_object(j)) {
+    diag_error_at(where, lineno, 1, "not a JSON object: another value");
+    return false;
+  }
+  s->lines++;
+  if (jl_get(j, "error")) {
+    const char *vid = jl_str(jl_get(j, "vehicle_id"));
+    s->errors++;
+    if (!s->quiet && !s->json)
+      printf("failed   %s%s%s: %s\n", jl_str(jl_get(j, "trip")) ? jl_str(jl_get(j, "trip")) : "?",
+             vid ? "#" : "", vid ? vid : "", jl_str(jl_get(j, "error")));
+  } else if (jl_is_array(effects)) {
+    gap_record(s, j, effects);
+  } else if (jl_get(j, "battery_total_kwh")) {
+    return run_record(s, j, where, lineno);
+  } else {
+    diag_error(where, lineno, "neither a trip's simulation (evsim run) nor its diagnosis "
+               "(evsim gap) nor an error line");
+    return false;
+  }
+  return true;
+}
+
+/* The largest JSON value spread over several lines (run --json's pretty
+ * output of many trips is one array): beyond it, an error. */
+enum { VALUE_MAX = 1 << 28 };
+
+/* A line that is only '{' or '[': the start of a pretty-printed value.
+ * (A JSON line cut short starts '{"' and stays one line's error.) */
+static bool opens_value(const char *line) {
+  const char *p = line + strspn(line, " \t");
+  return (*p == '{' || *p == '[') && strspn(p + 1, " \t\r\n") == strlen(p + 1);
+}
+
+/* JSON lines, one record a line; a value spread over several lines (run
+ * --json, pretty-printed) is read whole, and an array's objects are
+ * records each. */
 static bool read_lines(summary *s, const char *path) {
   bool in = strcmp(path, "-") == 0, ok = true;
   FILE *fp = in ? stdin : fopen(path, "r");
-  char *line = NULL;
-  size_t cap = 0;
+  const char *where = in ? "<stdin>" : path;
+  char *line = NULL, *acc = NULL; /* acc: the lines of a value so far */
+  size_t cap = 0, alen = 0, acap = 0;
   ssize_t n;
-  long lineno = 0;
+  long lineno = 0, start = 0;
+  jl_error err;
   if (!fp) {
     diag_error(path, 0, "cannot open: %s", strerror(errno));
     return false;
   }
   while ((n = getline(&line, &cap, fp)) > 0) {
-    char err[160];
     jl_value *j;
-    const jl_value *effects;
-    const char *where = in ? "<stdin>" : path;
     lineno++;
-    if (strspn(line, " \t\r\n") == (size_t)n)
+    if (!alen && strspn(line, " \t\r\n") == (size_t)n)
       continue;
-    j = jl_parse(line, (size_t)n, err, sizeof err);
-    if (!jl_is_object(j)) {
-      diag_error(where, lineno, "not a JSON object: %s", j ? "another value" : err);
-      jl_free(j);
-      ok = false;
-      continue;
-    }
-    s->lines++;
-    effects = jl_get(j, "effects");
-    if (jl_get(j, "error")) {
-      const char *vid = jl_str(jl_get(j, "vehicle_id"));
-      s->errors++;
-      if (!s->quiet && !s->json)
-        printf("failed   %s%s%s: %s\n", jl_str(jl_get(j, "trip")) ? jl_str(jl_get(j, "trip")) : "?",
-               vid ? "#" : "", vid ? vid : "", jl_str(jl_get(j, "error")));
-    } else if (jl_is_array(effects)) {
-      gap_record(s, j, effects);
-    } else if (jl_get(j, "battery_total_kwh")) {
-      run_record(s, j);
+    if (alen) {
+      if (alen + (size_t)n + 1 > acap) {
+        acap = 2 * (alen + (size_t)n + 1);
+        acc = xrealloc(acc, acap);
+      }
+      memcpy(acc + alen, line, (size_t)n);
+      alen += (size_t)n;
+      j = jl_parse(acc, alen, &err);
     } else {
-      diag_error(where, lineno, "neither a trip's simulation (evsim run) nor its diagnosis "
-                 "(evsim gap) nor an error line");
+      start = lineno;
+      j = jl_parse(line, (size_t)n, &err);
+      if (!j && err.incomplete && opens_value(line)) {
+        acap = 2 * (size_t)n + 1;
+        acc = xrealloc(acc, acap);
+        memcpy(acc, line, (size_t)n);
+        alen = (size_t)n;
+        continue;
+      }
+    }
+    if (!j && err.incomplete && alen && alen < VALUE_MAX)
+      continue; /* the value goes on */
+    if (!j) {
+      /* jansson counts the end of the last line's newline as a line of its own */
+      long at = start + err.line - 1 > lineno ? lineno : start + err.line - 1;
+      diag_error_at(where, at, at == start + err.line - 1 ? err.col : 0,
+                    "not a JSON object: %s%s", err.text,
+                    alen >= VALUE_MAX ? " (a value over 256 MB)" : "");
       ok = false;
+    } else if (jl_is_array(j)) {
+      for (size_t i = 0; i < jl_len(j); i++)
+        ok = take_record(s, jl_at(j, i), where, start) && ok;
+    } else {
+      ok = take_record(s, j, where, start) && ok;
     }
     jl_free(j);
+    alen = 0;
+  }
+  if (alen) {
+    diag_error_at(where, start, 1, "the JSON value begun here does not end (%s)", err.text);
+    ok = false;
   }
   free(line);
+  free(acc);
   if (!in)
     fclose(fp);
   return ok;

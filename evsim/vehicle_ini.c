@@ -236,9 +236,12 @@ static const char *near_key(const char *section, const char *name) {
   int best_d = 1000;
   size_t ln = strlen(name);
   for (int i = 0; i < NKEYS; i++) {
+    size_t lk = strlen(keys[i].key);
     int d;
     if (strcmp(keys[i].section, section) != 0)
       continue;
+    if ((ln > lk ? ln - lk : lk - ln) * 3 > lk && !(ln >= 3 && ln < lk))
+      continue; /* the lengths alone put it too far (a prefix aside) */
     d = key_distance(name, keys[i].key);
     if (ln >= 3 && strncmp(keys[i].key, name, ln) == 0 && keys[i].key[ln] == '_')
       d = 1;
@@ -279,7 +282,8 @@ static int on_key(void *user, const char *section, const char *name, const char 
     if (strcmp(section, keys[i].section) == 0 && strcmp(name, keys[i].key) == 0)
       break;
   if (i == NKEYS) {
-    const char *near = near_key(section, name);
+    /* past the error cap nothing is shown: no suggestion to look for */
+    const char *near = diag_count() < DIAG_MAX_ERRORS ? near_key(section, name) : NULL;
     if (near)
       diag_error_at(path, L->line, kc, "unknown key '%s' in [%s]; did you mean '%s'?", name,
                     section, near);

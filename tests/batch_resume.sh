@@ -61,7 +61,7 @@ cmp -s $d/other.jsonl $d/other.before || { echo "FAIL: the refused output was ch
 # not JSON lines
 printf 'time_s,speed_kmh\n0,0\n' > $d/csv.jsonl
 $E batch --resume --vehicle $V -o $d/csv.jsonl $d/m.txt 2>$d/csv.err
-[ $? -eq 1 ] && grep -q "csv.jsonl:1: error: not a trip's JSON line" $d/csv.err ||
+[ $? -eq 1 ] && grep -q "csv.jsonl:1:[0-9]*: error: not a trip's JSON line" $d/csv.err ||
   { echo "FAIL: a CSV as the output to resume"; cat $d/csv.err; fail=1; }
 [ "$(cat $d/csv.jsonl)" = "$(printf 'time_s,speed_kmh\n0,0')" ] || { echo "FAIL: the CSV was changed"; fail=1; }
 # --resume needs -o
