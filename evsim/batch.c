@@ -577,8 +577,16 @@ int cmd_batch(int argc, char **argv) {
     free(o.pass);
     return 1;
   }
+  fclc_input_note(mf.fp);
   /* the model once, before any fork (the workers inherit it) */
   if (!o.gap && !cache_get(&mc, &o.s, o.flags)) {
+    status = 1;
+    goto out;
+  }
+  if (o.out && strcmp(o.out, "-") != 0 && fclc_is_input(o.out)) {
+    diag_error(NULL, 0, "cannot write '%s': it is an input of this command (the manifest, the "
+               "vehicle or the FIS), and writing it would replace it (name another output)",
+               o.out);
     status = 1;
     goto out;
   }

@@ -742,6 +742,7 @@ bool fcd_read(const char *path, const fcd_options *opt, fcd_stats *st) {
     free(r.bucket);
     return false;
   }
+  fclc_input_note(fp);
   if (opt->progress && isatty(2) && fstat(fileno(fp), &sb) == 0 && S_ISREG(sb.st_mode)) {
     total = (unsigned long long)sb.st_size;
     show = total > PROGRESS_BYTES;

@@ -897,6 +897,7 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
     diag_error(path, 0, "cannot open: %s", strerror(errno));
     return false;
   }
+  fclc_input_note(fp); /* an -o naming this log is refused */
   ok = trip_read_fp(t, path, fp, opt);
   fclose(fp);
   return ok;

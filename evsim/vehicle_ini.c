@@ -455,6 +455,8 @@ static bool load_map(vehicle *veh, ev_eff_map *map, const char *ini_path, const 
   R.path = full;
   R.m = map;
   fp = fopen(full, "r");
+  if (fp)
+    fclc_input_note(fp);
   if (!fp) {
     /* a copied vehicle file most often fails here: say where the path led */
     if (rel[0] == '/') {

@@ -136,6 +136,52 @@ static fclc_output *slot(fclc_outputs *o, const char *name)
 
 /* Where name lands, into f->target, with its status in *st (exists false
  * for a new name).  false after saying why. */
+/* The regular files read so far (device, inode); duplicates are kept (a
+ * batch reads thousands of trips and is checked once, at commit). */
+typedef struct {
+  dev_t dev;
+  ino_t ino;
+} file_id;
+static file_id *inputs;
+static size_t ninputs, inputs_cap;
+
+void fclc_input_note(FILE *fp)
+{
+  struct stat st;
+  if (!fp || fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode)) return;
+  if (ninputs == inputs_cap) {
+    size_t cap = inputs_cap ? 2 * inputs_cap : 16;
+    file_id *v = realloc(inputs, cap * sizeof *v);
+    if (!v) return; /* out of memory: the check is lost, not the read */
+    inputs = v;
+    inputs_cap = cap;
+  }
+  inputs[ninputs].dev = st.st_dev;
+  inputs[ninputs++].ino = st.st_ino;
+}
+
+/* Is the existing file st one of the inputs? */
+static bool is_input(const struct stat *st)
+{
+  for (size_t i = 0; i < ninputs; i++)
+    if (inputs[i].dev == st->st_dev && inputs[i].ino == st->st_ino) return true;
+  return false;
+}
+
+int fclc_is_input(const char *path)
+{
+  struct stat st;
+  return path && stat(path, &st) == 0 && S_ISREG(st.st_mode) && is_input(&st);
+}
+
+static bool refuse_input(fclc_outputs *o, const fclc_output *f, const struct stat *st)
+{
+  if (!S_ISREG(st->st_mode) || !is_input(st)) return false;
+  say(o, "cannot write '%s': it is an input of this command, and writing it would replace it "
+      "(name another output)", f->name);
+  return true;
+}
+
 static bool resolve(fclc_outputs *o, fclc_output *f, struct stat *st, bool *exists)
 {
   *exists = false;
@@ -213,6 +259,7 @@ FILE *fclc_output_file(fclc_outputs *o, const char *path)
     return f->fp;
   }
   if (exists && !writable(o, f, &st)) goto fail;
+  if (exists && refuse_input(o, f, &st)) goto fail;
   f->kind = OUT_FILE;
   f->mode = exists ? (st.st_mode & 07777) : (0666 & ~current_umask());
   if (!(f->tmp = concat(f->target, ".tmpXXXXXX"))) {
@@ -345,6 +392,13 @@ int fclc_output_commit(fclc_outputs *o)
       goto fail;
     }
   }
+  for (size_t i = 0; i < o->n; i++) {
+    /* an input read after the output was opened (run opens -o first) */
+    struct stat st;
+    if (o->v[i].kind == OUT_FILE && stat(o->v[i].target, &st) == 0 &&
+        refuse_input(o, &o->v[i], &st))
+      goto fail;
+  }
   size_t landed = 0;
   for (size_t i = 0; i < o->n; i++) {
     fclc_output *f = &o->v[i];
@@ -392,6 +446,7 @@ char *fclc_read_file(const char *path, size_t *len, char *msg, size_t size)
     snprintf(msg, size, "cannot open '%s': %s", shown, strerror(errno));
     return NULL;
   }
+  fclc_input_note(f); /* standard input too, when it is a file */
   size_t cap = 1 << 16, n = 0;
   char *buf = malloc(cap);
   const char *why = buf ? NULL : "out of memory";

@@ -58,6 +58,17 @@ int fclc_output_commit(fclc_outputs *o);
 /* Closes and removes every temporary of the set; lands nothing. */
 void fclc_output_discard(fclc_outputs *o);
 
+/* Inputs: the regular files a process reads are noted (fclc_read_file
+ * notes its own; a reader that opens a file itself calls fclc_input_note),
+ * and an output that is one of them (the same file, by any name or link)
+ * is refused when it is added and again at commit, before anything lands:
+ * `evsim run log.csv -o log.csv` must not replace the log with its
+ * simulation, nor `fclc compile m.fcl -o m.fcl` the model with C. */
+void fclc_input_note(FILE *fp);
+/* Is path (links followed) an input noted so far?  For an output written
+ * outside an output set (evsim batch appends to its -o). */
+int fclc_is_input(const char *path);
+
 /* The whole of path ("-" is standard input), NUL-terminated (the NUL not
  * counted in *len), in memory from malloc for the caller to free; NULL on
  * error with the reason in msg[size] ("cannot open 'x': No such file or
