@@ -14,6 +14,7 @@
  */
 #include "evsim.h"
 #include "fitmotor.h"
+#include "libfclc.h"
 #include "lint.h"
 
 #include <math.h>
@@ -392,6 +393,7 @@ static void keep_heap(void) {
 
 int main(int argc, char **argv) {
   keep_heap();
+  fclc_set_program("evsim"); /* the front end's messages without a file */
   if (argc < 2) {
     usage(stderr);
     return 2;

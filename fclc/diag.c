@@ -291,12 +291,16 @@ void fclc_diag_remark(Loc loc, const char *fmt, ...) {
   va_end(ap);
 }
 
+static const char *program = "fclc";
+void fclc_set_program(const char *name) { program = name ? name : "fclc"; }
+
 void fclc_diag_fatal(const char *fmt, ...) {
   D.errors++;
   if (D.quiet) return;
   va_list ap;
   va_start(ap, fmt);
-  put("fclc: error: ", 13);
+  put(program, strlen(program));
+  put(": error: ", 9);
   vputf(fmt, ap);
   putc_('\n');
   va_end(ap);

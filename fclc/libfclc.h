@@ -90,6 +90,11 @@ void fclc_release(void);
  * float; freed with the models by fclc_release. */
 const fz_model_f *fclc_model_float(const fz_model *m);
 
+/* The program a message without a file starts with ("NAME: error: cannot
+ * open 'x.fcl'"): "fclc" unless a program that links the library says
+ * its own name. */
+void fclc_set_program(const char *name);
+
 /* Errors and warnings since fclc_configure. */
 int fclc_errors(void);
 int fclc_warnings(void);
