@@ -104,6 +104,10 @@ void line_reader_init(line_reader *r, FILE *fp);
 long csv_field_col(const char *line, size_t len, char delim, int f);
 ssize_t line_reader_next(line_reader *r);
 void line_reader_free(line_reader *r);
+/* An input file opened for reading ("rb"), or NULL with the error said
+ * (cannot open; a directory: "is a directory, not a WHAT"); noted as an
+ * input, so that no output of the command replaces it. */
+FILE *open_input(const char *path, const char *what);
 /* Directory part of a path ("." when it has none), freshly allocated. */
 char *path_dir(const char *path);
 

@@ -736,13 +736,13 @@ bool fcd_read(const char *path, const fcd_options *opt, fcd_stats *st) {
   r.nbucket = 256;
   r.bucket = xcalloc(r.nbucket, sizeof *r.bucket);
 
-  fp = stdin_in ? stdin : fopen(path, "rb");
+  fp = stdin_in ? stdin : open_input(path, "SUMO fcd file");
   if (!fp) {
-    diag_error(path, 0, "cannot open: %s", strerror(errno));
     free(r.bucket);
     return false;
   }
-  fclc_input_note(fp);
+  if (stdin_in)
+    fclc_input_note(fp); /* open_input noted a named file */
   if (opt->progress && isatty(2) && fstat(fileno(fp), &sb) == 0 && S_ISREG(sb.st_mode)) {
     total = (unsigned long long)sb.st_size;
     show = total > PROGRESS_BYTES;

@@ -71,7 +71,7 @@ static bool read_trips(const char **paths, int n, const trip_options *to, double
     }
     mv = t.ch[CH_VOLTAGE], mi = t.ch[CH_CURRENT], ms = t.ch[CH_SOC], time = t.ch[CH_TIME];
     if (!mv || !mi || !ms) {
-      diag_error(t.path, 1, "fit-battery needs the columns current_a, voltage_v and soc_pct");
+      diag_error_at(t.path, 1, 1, "fit-battery needs the columns current_a, voltage_v and soc_pct");
       ok = false;
       trip_free(&t);
       continue;

@@ -891,13 +891,11 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
   bool ok;
   if (opt->format == FMT_SUMO_FCD)
     return fcd_read_trip(t, path, opt); /* one vehicle of an fcd file */
-  fp = fopen(path, "rb");
+  fp = open_input(path, "trip log");
   if (!fp) {
     memset(t, 0, sizeof *t);
-    diag_error(path, 0, "cannot open: %s", strerror(errno));
     return false;
   }
-  fclc_input_note(fp); /* an -o naming this log is refused */
   ok = trip_read_fp(t, path, fp, opt);
   fclose(fp);
   return ok;

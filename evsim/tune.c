@@ -1406,7 +1406,7 @@ int cmd_tune(int argc, char **argv) {
   status = 2;
   T.min_samples = (size_t)min_s;
   if (!out || !ts.fis || ntrain == 0) {
-    usage_error("tune", "tune needs --fis START.fcl, trips and -o TUNED.fcl");
+    usage_error("tune", "needs --fis START.fcl, trips and -o TUNED.fcl");
     goto done;
   }
   if (ts.regen_set && ts.regen != EV_REGEN_FUZZY) {

@@ -358,6 +358,22 @@ ssize_t line_reader_next(line_reader *r) {
   return (ssize_t)n;
 }
 
+FILE *open_input(const char *path, const char *what) {
+  struct stat st;
+  FILE *fp = fopen(path, "rb");
+  if (!fp) {
+    diag_error(path, 0, "cannot open: %s", strerror(errno));
+    return NULL;
+  }
+  if (fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode)) {
+    diag_error(path, 0, "is a directory, not a %s", what);
+    fclose(fp);
+    return NULL;
+  }
+  fclc_input_note(fp); /* an output naming it is refused (fileio.h) */
+  return fp;
+}
+
 char *path_dir(const char *path) {
   const char *slash = strrchr(path, '/');
   char *d;

@@ -36,6 +36,9 @@ n=$((n + 1))
 check "--map twice" $D/map_duplicate_channel.err $EVSIM run --vehicle $D/car.ini \
   --map 'aux_w=grade_pct,aux_w=speed_kmh' $D/t_good.csv
 n=$((n + 1))
+# a directory where a log is wanted (it opens; reading it fails)
+check "a directory" $D/dir_as_log.err $EVSIM run --vehicle $D/car.ini $D
+n=$((n + 1))
 # the good pair really is good (so the failures above are the defects)
 $EVSIM run --vehicle $D/car.ini $D/t_good.csv >/dev/null || { echo "FAIL: good files rejected"; fail=1; }
 # an existing -o file is not clobbered by a failing run
