@@ -156,6 +156,10 @@ static const char *next_entry(manifest *m, long *lineno) {
       diag_error(m->path, m->lineno, "NUL byte: not a text file");
       continue; /* still counted: its trip gets an error line below */
     }
+    if (m->lineno == 1 && n >= 3 && memcmp(m->line, "\xef\xbb\xbf", 3) == 0) {
+      memmove(m->line, m->line + 3, (size_t)n - 2); /* a UTF-8 byte-order mark, with the NUL */
+      n -= 3;
+    }
     while (*p == ' ' || *p == '\t')
       p++;
     if (*p == '#' || *p == '\n' || *p == '\r' || *p == '\0')

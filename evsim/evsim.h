@@ -592,6 +592,7 @@ typedef struct {
   ev_regen regen;
   ev_state st;              /* eq 15-20 and the runtime's counters        */
   double soc0;              /* initial SOC, fraction                      */
+  double soc0_pct;          /* the same as given (--soc0, the log), in %  */
   const char *soc0_from;
   size_t n_braking;         /* samples with tau_g < 0                     */
   double beta_mean;         /* mean beta applied over them                */

@@ -77,7 +77,7 @@ void report_text(FILE *fp, const trip *t, const vehicle *veh, const run_totals *
   ROW("accessories", s->e_accessory_j);
   ROW("battery internal loss (R I^2)", s->e_resistive_j);
 #undef ROW
-  fprintf(fp, "\nSOC      initial %.3f %% (%s), final %.3f %%", 100 * r->soc0, r->soc0_from,
+  fprintf(fp, "\nSOC      initial %.3f %% (%s), final %.3f %%", r->soc0_pct, r->soc0_from,
           100 * s->soc);
   if (isfinite(r->m.soc_meas_final_pct))
     fprintf(fp, ", measured final %.3f %%", r->m.soc_meas_final_pct);
@@ -148,7 +148,7 @@ void report_json_members(json_writer *w, const trip *t, const vehicle *veh, cons
   json_number(w, "battery_loss_kwh", KWH(s->e_resistive_j));
   json_number(w, "traction_kwh_per_km", per_km(s->e_traction_j, r));
   json_number(w, "battery_total_kwh_per_km", per_km(s->e_battery_j, r));
-  json_number(w, "soc_initial_pct", 100 * r->soc0);
+  json_number(w, "soc_initial_pct", r->soc0_pct);
   json_number(w, "soc_final_pct", 100 * s->soc);
   json_number(w, "soc_measured_final_pct", r->m.soc_meas_final_pct);
   json_number(w, "soc_end_error_pp", r->m.soc_end_error_pp);

@@ -419,7 +419,8 @@ void sim_run_observed(const sim_model *m, const trip *t, double soc0_pct, sample
   ev_ext_neutral(v, &x);
   memset(tot, 0, sizeof *tot);
   tot->regen = m->regen;
-  tot->soc0 = soc0_of(t, soc0_pct, &tot->soc0_from) / 100;
+  tot->soc0_pct = soc0_of(t, soc0_pct, &tot->soc0_from);
+  tot->soc0 = tot->soc0_pct / 100; /* reports say soc0_pct: 55, not 55.00000000000001 */
   ev_state_init(&tot->st, tot->soc0);
   sim_compare_begin(&tot->m);
   for (size_t i0 = 0; i0 < t->n; i0 += SIM_CHUNK) {

@@ -3,6 +3,7 @@
 # is not a trip option, an unclosed quote, a bad option value) gets a
 # `manifest:line:col: error:` pointing at the word at fault, an error JSON
 # line in its place, and exit status 1; the good lines around it still run.
+# A manifest with a byte-order mark and CR LF line ends reads as any other.
 cd "$(dirname "$0")/.." || exit 2
 . tests/lib.sh
 need_built build/evsim
@@ -34,4 +35,11 @@ grep -q "^$d/m.txt:3:32: error: unclosed quote" $d/err ||
 sed -n 4p $d/out.jsonl | grep -q '"trip": "examples/trips/demo.csv".*"soc_initial_pct": 70,' ||
   { echo "FAIL: the entry after the bad ones"; sed -n 4p $d/out.jsonl; fail=1; }
 [ $fail -eq 0 ] && echo "ok   manifest errors name line and column; the good entries still run"
+# a manifest written on Windows: a byte-order mark and CR LF line ends
+printf '\357\273\277examples/trips/demo.csv --soc0 55\r\nexamples/trips/demo.csv\r\n' > $d/win.txt
+$E batch --vehicle $V $d/win.txt > $d/win.jsonl 2> $d/win.err &&
+  [ "$(grep -c '"trip": "examples/trips/demo.csv", "vehicle"' $d/win.jsonl)" -eq 2 ] &&
+  grep -q '"soc_initial_pct": 55,' $d/win.jsonl &&
+  echo "ok   a manifest with a byte-order mark and CR LF" ||
+  { echo "FAIL: the BOM / CR LF manifest"; cat $d/win.err; cut -c1-120 $d/win.jsonl; fail=1; }
 exit $fail
