@@ -82,6 +82,9 @@ double *xmalloc_d(size_t n);   /* n doubles (at least one) */
 char *xstrdup(const char *s);
 /* Parses a whole string as a finite double; false on anything else. */
 bool parse_double(const char *s, double *out);
+/* Why parse_double refused s, for a message: "is not a number", "is not a
+ * number (NaN)", "is beyond the range of a double (+-1.8e308)", ... */
+const char *not_number_why(const char *s);
 /* The whole of a (small) file, NUL-terminated, its length in *len; NULL
  * after an error message.  Files above READ_FILE_MAX bytes are refused. */
 enum { READ_FILE_MAX = 64 << 20 };

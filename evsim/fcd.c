@@ -351,7 +351,8 @@ static bool number(reader *r, const char *id, const char *name, const char *s, l
                    double *out) {
   if (parse_double(s, out))
     return true;
-  diag_error_at(r->path, line, cur_col(r), "vehicle '%s': '%s' is not a number: '%s'", id, name, s);
+  diag_error_at(r->path, line, cur_col(r), "vehicle '%s': '%s' %s: '%s'", id, name,
+                not_number_why(s), s);
   return false;
 }
 

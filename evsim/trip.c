@@ -612,7 +612,9 @@ static void on_row(int term_char, void *ctx) {
           row_ok = false;
         }
       } else if (r->st[col] == F_BAD) {
-        row_error(r, field_col(r, col), "column '%s' is not a number: '%s'", col_label(r, c, col),
+        char why[160];
+        snprintf(why, sizeof why, "column '%%s' %s: '%%s'", not_number_why(r->bad[col]));
+        row_error(r, field_col(r, col), why, col_label(r, c, col),
                   r->bad[col]);
         row_ok = false;
       } else {

@@ -233,6 +233,25 @@ static bool fast_decimal(const char *s, double *out) {
   return true;
 }
 
+const char *not_number_why(const char *s) {
+  char *end;
+  double v;
+  errno = 0;
+  v = strtod(s, &end);
+  if (end == s)
+    return "is not a number";
+  while (*end == ' ' || *end == '\t' || *end == '\r')
+    end++;
+  if (*end)
+    return "is not a number";
+  if (isnan(v))
+    return "is not a number (NaN)";
+  if (isinf(v) || errno == ERANGE)
+    return fabs(v) > 1 || isinf(v) ? "is beyond the range of a double (+-1.8e308)"
+                                   : "is too small for a double (below 2.2e-308)";
+  return "is not a number";
+}
+
 bool parse_double(const char *s, double *out) {
   char *end;
   double v;

@@ -306,7 +306,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
   case K_OWN: {
     double v;
     if (!parse_double(value, &v)) {
-      diag_error_at(path, L->line, vc, "'%s' is not a number: '%s'", name, value);
+      diag_error_at(path, L->line, vc, "'%s' %s: '%s'", name, not_number_why(value), value);
       L->nerr++;
       return 1;
     }
@@ -333,8 +333,8 @@ static int on_key(void *user, const char *section, const char *name, const char 
     for (tok = strtok_r(copy, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
       double v;
       if (!parse_double(tok, &v)) {
-        diag_error_at(path, L->line, vc + (tok - copy), "'%s': item %d is not a number: '%s'", name,
-                      n + 1, tok);
+        diag_error_at(path, L->line, vc + (tok - copy), "'%s': item %d %s: '%s'", name, n + 1,
+                      not_number_why(tok), tok);
         L->nerr++;
         break;
       }
@@ -396,7 +396,8 @@ static void map_field(void *data, size_t len, void *ctx) {
     return; /* the label cell, e.g. torque_nm\rpm */
   if (!data || !parse_double(data, &R->cells[f])) {
     diag_error_at(R->path, R->line, csv_field_col(R->buf, R->len, ',', f),
-                  "cell %d is not a number: '%s'", f + 1, data ? (const char *)data : "");
+                  "cell %d %s: '%s'", f + 1, data ? not_number_why(data) : "is empty",
+                  data ? (const char *)data : "");
     R->failed = true;
   }
   R->ncells = R->field;
