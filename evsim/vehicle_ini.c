@@ -132,9 +132,9 @@ typedef struct {
   int list_len[NKEYS];
   char *map_path, *map_regen_path; /* as written */
   char last_bad_section[64];  /* report an unknown section once */
-  long outside_line, outside_col; /* the first key outside any section */
-  char outside_key[64];
+  long outside_line;          /* the first key outside any section */
   int outside;                /* how many there were */
+  long syntax_line;           /* the first syntax error said (0: none) */
   bool structure_bad;         /* a broken [section], a key outside one */
   int nerr;
 } loader;
@@ -171,6 +171,21 @@ static char *reader(char *str, int num, void *stream) {
   L->line++;
   {
     const char *p = str + strspn(str, " \t");
+    /* what inih refuses, said on every line (inih returns the first):
+     * '[' without ']', or a line of its own (not indented: an indented
+     * one may continue the value above) with neither '=' nor ':' */
+    bool bad = *p == '[' ? !strchr(p, ']')
+                         : p == str && *p != ';' && *p != '#' && *p != '\n' &&
+                               !strpbrk(p, "=:");
+    if (bad) {
+      diag_error_at(L->veh->path, L->line, (long)(p - str) + 1,
+                    "syntax error: expected '[section]' or 'key = value'");
+      L->nerr++;
+      if (!L->syntax_line)
+        L->syntax_line = L->line;
+      if (*p == '[')
+        L->structure_bad = true; /* the keys after it are in the wrong section */
+    }
     if (*p == '[') {
       const char *e = strchr(p, ']');
       for (int s = 0; e && s < NSECTIONS; s++)
@@ -261,10 +276,9 @@ static int on_key(void *user, const char *section, const char *name, const char 
       break;
   if (s == NSECTIONS) {
     if (!*section) {
-      if (L->outside++ == 0) { /* said after the parse, in line order */
-        snprintf(L->outside_key, sizeof L->outside_key, "%s", name);
+      if (L->outside++ == 0) {
+        diag_error_at(path, L->line, kc, "key '%s' outside any section", name);
         L->outside_line = L->line;
-        L->outside_col = kc;
         L->nerr++;
       }
       L->structure_bad = true;
@@ -618,23 +632,19 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
     ini_max_line = ini_initial_alloc = (int)longest + 3;
   }
   rc = ini_parse_stream(reader, &L, on_key, &L);
-  if (L.outside && !(rc > 0 && rc < L.outside_line))
-    diag_error_at(path, L.outside_line, L.outside_col, "key '%s' outside any section",
-                  L.outside_key);
-  if (rc > 0) {
+  if (rc > 0 && rc != L.syntax_line) {
+    /* a refusal of inih's the reader did not foresee (an inline comment
+     * before the '=', say) */
     bool header;
     long col = first_blank_col(text, len, rc, &header);
     diag_error_at(path, rc, col, "syntax error: expected '[section]' or 'key = value'");
     L.nerr++;
     if (header)
-      L.structure_bad = true; /* the keys after it are in the wrong section */
+      L.structure_bad = true;
   } else if (rc < 0) {
     diag_error(path, 0, "cannot read vehicle file");
     L.nerr++;
   }
-  if (L.outside && rc > 0 && rc < L.outside_line)
-    diag_error_at(path, L.outside_line, L.outside_col, "key '%s' outside any section",
-                  L.outside_key);
   if (L.outside > 1)
     diag_note(path, L.outside_line, "and %d more key%s outside any section", L.outside - 1,
               L.outside > 2 ? "s" : "");
