@@ -523,7 +523,7 @@ static int parse(int argc, char **argv, batch_opts *o) {
       if (r < 0)
         return 2;
       if (r == 0)
-        return usage_error("batch", "unknown option or missing value: '%s'", a);
+        return unknown_option_text("batch", batch_help, TS_ALL, a);
     }
   }
   if (!o->manifest)

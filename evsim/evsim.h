@@ -111,6 +111,9 @@ void line_reader_free(line_reader *r);
  * (cannot open; a directory: "is a directory, not a WHAT"); noted as an
  * input, so that no output of the command replaces it. */
 FILE *open_input(const char *path, const char *what);
+/* Edit distance of two short words (insertions, deletions, changes and
+ * swaps of neighbours; over 48 letters: 1000), for "did you mean" hints. */
+int edit_distance(const char *a, const char *b);
 /* Directory part of a path ("." when it has none), freshly allocated. */
 char *path_dir(const char *path);
 
@@ -495,6 +498,12 @@ bool is_help(const char *arg);
 /* The command line's usage error: the message, then "try evsim CMD --help";
  * returns 2. */
 int usage_error(const char *cmd, const char *fmt, ...) EVSIM_PRINTF(2, 3);
+/* The usage error of option o the command does not take: "o needs a
+ * value" when its help (printed by usage) names o, "did you mean" the
+ * nearest option it names when one is near; returns 2. */
+int unknown_option(const char *cmd, void (*usage)(FILE *), const char *o);
+/* The same where the help is a text and the trip options of mask (0: none). */
+int unknown_option_text(const char *cmd, const char *help, unsigned mask, const char *o);
 
 /* ------------------------------------------------------------ sim.c */
 /* The one simulation path.  A model (vehicle, beta source, kernel tables)

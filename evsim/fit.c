@@ -261,7 +261,7 @@ int cmd_fit_battery(int argc, char **argv) {
       }
       i++;
     } else if (o[0] == '-' && o[1]) {
-      status = usage_error("fit-battery", "unknown option or missing value: '%s'", o);
+      status = unknown_option_text("fit-battery", fit_help, TS_READ, o);
       goto done;
     } else if (in_val) {
       val[nval++] = o;

@@ -403,7 +403,8 @@ int cmd_fit_motor(int argc, char **argv) {
       in_val = true;
       continue;
     } else if (a[0] == '-' && a[1] && !v) {
-      usage_error("fit-motor", "option '%s' needs a value", a);
+      /* a last option: "needs a value" when it is one, else the hint */
+      unknown_option_text("fit-motor", fm_usage, TS_VEHICLE | TS_READ, a);
       goto done;
     } else if (strcmp(a, "-o") == 0) {
       out = v, in_val = false;
@@ -425,7 +426,7 @@ int cmd_fit_motor(int argc, char **argv) {
     } else if (strcmp(a, "--average") == 0) {
       num = &o.avg_s, lo = 0.01;
     } else if (a[0] == '-' && a[1]) {
-      usage_error("fit-motor", "unknown option '%s'", a);
+      unknown_option_text("fit-motor", fm_usage, TS_VEHICLE | TS_READ, a);
       goto done;
     } else {
       if (in_val)

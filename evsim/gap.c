@@ -155,7 +155,7 @@ int gap_command(int argc, char **argv, FILE *lines, bool check_only)
     }
     else if (strcmp(a, "--train") == 0) in_train = true;
     else if (a[0] == '-' && a[1]) {
-      rc = usage_error("gap", "unknown option or missing value: '%s'", a);
+      rc = unknown_option("gap", usage, a);
       goto out;
     } else {
       train[np] = in_train;

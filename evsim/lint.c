@@ -855,7 +855,7 @@ int cmd_lint(int argc, char **argv) {
     } else if (strcmp(o, "--aux-margin") == 0) {
       status = num_opt(o, v, &a.lo.aux_margin_w), i++;
     } else if (o[0] == '-' && o[1]) {
-      status = usage_error("lint", "unknown option or missing value: '%s'", o);
+      status = unknown_option_text("lint", lint_usage, TS_VEHICLE | TS_READ, o);
     } else {
       paths[np++] = o;
     }

@@ -111,7 +111,7 @@ static int parse_run_args(const char *cmd, const char *help, unsigned mask, int 
     } else if (strcmp(o, "--profile") == 0) {
       a->profile = true;
     } else if (o[0] == '-' && o[1]) {
-      return usage_error(cmd, "unknown option or missing value: '%s'", o);
+      return unknown_option_text(cmd, help, TS_ALL, o);
     } else {
       a->trips[a->ntrips++] = o;
     }
@@ -412,6 +412,19 @@ int main(int argc, char **argv) {
       diag_finish();
       return rc;
     }
+  {
+    int best = -1, best_d = 1000;
+    for (int i = 0; i < NCOMMANDS; i++) {
+      int d = edit_distance(argv[1], commands[i].name);
+      if (d < best_d)
+        best_d = d, best = i;
+    }
+    if (best >= 0 && best_d * 3 <= (int)strlen(commands[best].name)) {
+      diag_error(NULL, 0, "unknown command '%s'; did you mean '%s'? (evsim --help lists them)",
+                 argv[1], commands[best].name);
+      return 2;
+    }
+  }
   diag_error(NULL, 0, "unknown command '%s'", argv[1]);
   usage(stderr);
   return 2;

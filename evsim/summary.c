@@ -354,7 +354,7 @@ int cmd_summary(int argc, char **argv) {
     } else if (strcmp(argv[i], "--quiet") == 0) {
       s.quiet = true;
     } else if (argv[i][0] == '-' && argv[i][1]) {
-      return usage_error("summary", "unknown option '%s'", argv[i]);
+      return unknown_option_text("summary", summary_help, 0, argv[i]);
     } else {
       nfiles++;
     }

@@ -79,7 +79,7 @@ int cmd_synth(int argc, char **argv)
     else if (strcmp(a, "--noise-v") == 0 && more) num = &noise_v;
     else if (strcmp(a, "--seed") == 0 && more) num = &seed;
     else if (strcmp(a, "--torque") == 0) torque = true;
-    else if (a[0] == '-' && a[1]) return usage_error("synth", "unknown option or missing value: '%s'", a);
+    else if (a[0] == '-' && a[1]) return unknown_option("synth", usage, a);
     else if (!in_path) in_path = a;
     else return usage_error("synth", "synth takes one trip, not '%s' too", a);
     if (num) {

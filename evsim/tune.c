@@ -1395,7 +1395,7 @@ int cmd_tune(int argc, char **argv) {
           goto done;
         }
     } else if (o[0] == '-' && o[1]) {
-      status = usage_error("tune", "unknown option or missing value: '%s'", o);
+      status = unknown_option_text("tune", tune_help, TS_ALL, o);
       goto done;
     } else if (in_val) {
       hold[nhold++] = o;

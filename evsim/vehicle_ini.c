@@ -221,28 +221,6 @@ static long value_col(const loader *L) {
   return (long)i + 1;
 }
 
-/* Levenshtein distance of two short keys (longer ones: a large number). */
-static int key_distance(const char *a, const char *b) {
-  enum { MAXK = 48 };
-  int d[MAXK + 1], la = (int)strlen(a), lb = (int)strlen(b);
-  if (la > MAXK || lb > MAXK)
-    return 1000;
-  for (int j = 0; j <= lb; j++)
-    d[j] = j;
-  for (int i = 1; i <= la; i++) {
-    int diag = d[0];
-    d[0] = i;
-    for (int j = 1; j <= lb; j++) {
-      int up = d[j], best = diag + (a[i - 1] != b[j - 1]);
-      best = up + 1 < best ? up + 1 : best;
-      best = d[j - 1] + 1 < best ? d[j - 1] + 1 : best;
-      diag = up;
-      d[j] = best;
-    }
-  }
-  return d[lb];
-}
-
 /* The key of the section nearest to name, when it is near enough to be
  * the one meant (a third of its letters wrong at most, or name a prefix
  * of it, as 'mass' of 'mass_kg'); NULL otherwise. */
@@ -257,7 +235,7 @@ static const char *near_key(const char *section, const char *name) {
       continue;
     if ((ln > lk ? ln - lk : lk - ln) * 3 > lk && !(ln >= 3 && ln < lk))
       continue; /* the lengths alone put it too far (a prefix aside) */
-    d = key_distance(name, keys[i].key);
+    d = edit_distance(name, keys[i].key);
     if (ln >= 3 && strncmp(keys[i].key, name, ln) == 0 && keys[i].key[ln] == '_')
       d = 1;
     if (d < best_d)

@@ -5,7 +5,7 @@
 # An option is explained when a line of the help starts with it ("  --x");
 # the options named in the usage lines must all be.  gap's help explains
 # --force, --bic-min, --fit-voltage, --no-torque and --quiet and lists the
-# twelve effects.
+# twelve effects.  A misspelt option gets "did you mean" the one meant.
 cd "$(dirname "$0")/.." || exit 2
 E=build/evsim O=build/tests/evsim_help
 rm -rf $O && mkdir -p $O
@@ -42,4 +42,22 @@ $E run --vehicle x.ini --bogus t.csv > /dev/null 2> $O/bad.err
 rc=$?
 [ $rc -eq 2 ] && grep -q "evsim run --help tells more" $O/bad.err && echo "ok   a bad option: exit 2, $(cat $O/bad.err)" ||
   { echo "FAIL: bad option: exit $rc"; cat $O/bad.err; fail=1; }
+# a misspelt option names the one meant, for every command; a known
+# option without its value says so
+for t in "run --vehicel --vehicle" "compare --sco0 --soc0" "batch --resum --resume" \
+         "summary --jsn --json" "fit-battery --validat --validate" "tune --lamda --lambda" \
+         "gap --efects --effects" "synth --sed --seed" "lint --stric --strict" \
+         "fit-motor --irn --iron"; do
+  set -- $t
+  $E $1 $2 > /dev/null 2> $O/typo.err
+  rc=$?
+  [ $rc -eq 2 ] && grep -q "unknown option '$2'; did you mean '$3'?" $O/typo.err ||
+    { echo "FAIL: $1 $2: exit $rc"; cat $O/typo.err; fail=1; }
+done
+[ $fail -eq 0 ] && echo "ok   a misspelt option names the one meant (10 commands)"
+$E run --zzz > /dev/null 2> $O/far.err
+grep -q "unknown option '--zzz' (evsim run" $O/far.err || { echo "FAIL: --zzz"; cat $O/far.err; fail=1; }
+$E run --vehicle > /dev/null 2> $O/val.err
+grep -q "^evsim: error: --vehicle needs a value" $O/val.err && echo "ok   $(cat $O/val.err)" ||
+  { echo "FAIL: --vehicle without its value"; cat $O/val.err; fail=1; }
 exit $fail

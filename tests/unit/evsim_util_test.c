@@ -154,6 +154,27 @@ static void test_parse_double(void)
   ASSERT(parse_double("-0", &x) && x == 0 && signbit(x));
   ASSERT(!parse_double("nan", &x) && !parse_double("1.2.3", &x) && !parse_double("-", &x));
   ASSERT(!parse_double(".", &x) && !parse_double("", &x) && !parse_double("12a", &x));
+  ASSERT(strcmp(not_number_why("1e999"), "is beyond the range of a double (+-1.8e308)") == 0);
+  ASSERT(strcmp(not_number_why("nan"), "is not a number (NaN)") == 0);
+  ASSERT(strcmp(not_number_why("12a"), "is not a number") == 0);
+}
+
+/* The distance behind the "did you mean" hints, and where fields start. */
+static void test_hints(void)
+{
+  char longer[60];
+  memset(longer, 'a', sizeof longer - 1);
+  longer[sizeof longer - 1] = '\0';
+  ASSERT(edit_distance("kitten", "sitting") == 3);
+  ASSERT(edit_distance("gpa", "gap") == 1); /* a swap is one edit */
+  ASSERT(edit_distance("", "abc") == 3 && edit_distance("abc", "") == 3);
+  ASSERT(edit_distance("--vehicel", "--vehicle") == 1);
+  ASSERT(edit_distance("same", "same") == 0);
+  ASSERT(edit_distance(longer, "a") == 1000);
+  ASSERT(csv_field_col("1,\"a,\"\"b\",zz,0", 14, ',', 2) == 11); /* quotes skipped */
+  ASSERT(csv_field_col("a, b", 4, ',', 1) == 4); /* past the blank */
+  ASSERT(csv_field_col("a,b", 3, ',', 2) == 0);  /* no third field */
+  ASSERT(csv_field_col("a;b", 3, ';', 1) == 3);
 }
 
 int main(void)
@@ -161,6 +182,7 @@ int main(void)
   test_lines();
   test_json_numbers();
   test_parse_double();
+  test_hints();
   printf("evsim_util_test: %d checks, %d failures\n", checks, failures);
   return failures != 0;
 }
