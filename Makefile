@@ -54,7 +54,8 @@ RUNTIME_EV_OBJ = $(RUNTIME_EV_SRC:%.c=$(B)/obj/%.o)
 # coverage.c and cover.c are in it for sema.c's coverage warnings.
 # The fclc program is the commands over it.
 FCLC_LIB = $(B)/libfclc.a
-FCLC_LIB_SRC = fclc/load.c fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/coverage.c fclc/cover.c fclc/fileio.c
+FCLC_LIB_SRC = fclc/load.c fclc/arena.c fclc/diag.c fclc/ast.c fclc/sema.c fclc/coverage.c fclc/cover.c fclc/fileio.c \
+               fclc/hint.c
 FCLC_GEN = $(B)/gen/parser.c $(B)/gen/lexer.c
 FCLC_LIB_OBJ = $(FCLC_LIB_SRC:%.c=$(B)/obj/%.o) $(B)/obj/gen/parser.o $(B)/obj/gen/lexer.o \
                $(RUNTIME_FZ_OBJ)

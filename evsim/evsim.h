@@ -111,9 +111,6 @@ void line_reader_free(line_reader *r);
  * (cannot open; a directory: "is a directory, not a WHAT"); noted as an
  * input, so that no output of the command replaces it. */
 FILE *open_input(const char *path, const char *what);
-/* Edit distance of two short words (insertions, deletions, changes and
- * swaps of neighbours; over 48 letters: 1000), for "did you mean" hints. */
-int edit_distance(const char *a, const char *b);
 /* Directory part of a path ("." when it has none), freshly allocated. */
 char *path_dir(const char *path);
 

@@ -415,11 +415,11 @@ int main(int argc, char **argv) {
   {
     int best = -1, best_d = 1000;
     for (int i = 0; i < NCOMMANDS; i++) {
-      int d = edit_distance(argv[1], commands[i].name);
+      int d = fclc_edit_distance(argv[1], commands[i].name);
       if (d < best_d)
         best_d = d, best = i;
     }
-    if (best >= 0 && best_d * 3 <= (int)strlen(commands[best].name)) {
+    if (best >= 0 && fclc_near_enough(argv[1], commands[best].name, best_d)) {
       diag_error(NULL, 0, "unknown command '%s'; did you mean '%s'? (evsim --help lists them)",
                  argv[1], commands[best].name);
       return 2;

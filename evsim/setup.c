@@ -8,9 +8,9 @@
  * started it at 90 %, so the two disagreed on the same log.
  */
 #include "evsim.h"
+#include "libfclc.h"
 #include "lint.h"
 
-#include <ctype.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,37 +38,13 @@ int usage_error(const char *cmd, const char *fmt, ...) {
   return 2;
 }
 
-/* The options are the words of the help text that start with '-' after
- * a blank or '[' (so "--vehicle V.ini" and "[-o OUT.csv]" count). */
-static int suggest(const char *cmd, const char *text, size_t len, const char *o) {
-  char best[64] = "";
-  size_t lo = strlen(o);
-  int best_d = 1000;
-  bool known = false;
-  for (size_t i = 0; text && i < len; i++) {
-    char w[64];
-    size_t n = 0;
-    int d;
-    if (text[i] != '-' || (i > 0 && !strchr(" \n[(|", text[i - 1])))
-      continue;
-    while (i + n < len && n + 1 < sizeof w &&
-           (isalnum((unsigned char)text[i + n]) || text[i + n] == '-'))
-      w[n] = text[i + n], n++;
-    w[n] = '\0';
-    i += n;
-    if (n < 2 || w[1] == '\0')
-      continue;
-    if (strcmp(w, o) == 0)
-      known = true;
-    d = edit_distance(o, w);
-    if (lo >= 4 && n > lo && strncmp(w, o, lo) == 0)
-      d = 1; /* a prefix: --veh for --vehicle */
-    if (d < best_d)
-      best_d = d, snprintf(best, sizeof best, "%s", w);
-  }
-  if (known)
+/* o against the options the command's help text names (fclc_nearest_option). */
+static int suggest(const char *cmd, const char *text, const char *o) {
+  char best[64];
+  int r = fclc_nearest_option(text, o, best, sizeof best);
+  if (r == 0)
     return usage_error(cmd, "%s needs a value", o);
-  if (best[0] && best_d * 3 <= (int)strlen(best))
+  if (r > 0)
     return usage_error(cmd, "unknown option '%s'; did you mean '%s'?", o, best);
   return usage_error(cmd, "unknown option '%s'", o);
 }
@@ -82,7 +58,7 @@ int unknown_option(const char *cmd, void (*usage)(FILE *), const char *o) {
     usage(fp);
     fclose(fp);
   }
-  rc = suggest(cmd, text, text ? len : 0, o);
+  rc = suggest(cmd, text, o);
   free(text);
   return rc;
 }
@@ -98,7 +74,7 @@ int unknown_option_text(const char *cmd, const char *help, unsigned mask, const 
       trip_setup_help(fp, mask);
     fclose(fp);
   }
-  rc = suggest(cmd, text, text ? len : 0, o);
+  rc = suggest(cmd, text, o);
   free(text);
   return rc;
 }

@@ -377,28 +377,6 @@ ssize_t line_reader_next(line_reader *r) {
   return (ssize_t)n;
 }
 
-int edit_distance(const char *a, const char *b) {
-  enum { MAXK = 48 };
-  int d[MAXK + 1][MAXK + 1], la = (int)strlen(a), lb = (int)strlen(b);
-  if (la > MAXK || lb > MAXK)
-    return 1000;
-  for (int i = 0; i <= la; i++)
-    d[i][0] = i;
-  for (int j = 0; j <= lb; j++)
-    d[0][j] = j;
-  for (int i = 1; i <= la; i++)
-    for (int j = 1; j <= lb; j++) {
-      int best = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
-      best = d[i - 1][j] + 1 < best ? d[i - 1][j] + 1 : best;
-      best = d[i][j - 1] + 1 < best ? d[i][j - 1] + 1 : best;
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] &&
-          d[i - 2][j - 2] + 1 < best)
-        best = d[i - 2][j - 2] + 1; /* two letters swapped: one edit */
-      d[i][j] = best;
-    }
-  return d[la][lb];
-}
-
 FILE *open_input(const char *path, const char *what) {
   struct stat st;
   FILE *fp = fopen(path, "rb");

@@ -27,6 +27,7 @@
  */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include "evsim.h"
+#include "libfclc.h"
 
 #include <csv.h>
 #include <errno.h>
@@ -235,13 +236,13 @@ static const char *near_key(const char *section, const char *name) {
       continue;
     if ((ln > lk ? ln - lk : lk - ln) * 3 > lk && !(ln >= 3 && ln < lk))
       continue; /* the lengths alone put it too far (a prefix aside) */
-    d = edit_distance(name, keys[i].key);
+    d = fclc_edit_distance(name, keys[i].key);
     if (ln >= 3 && strncmp(keys[i].key, name, ln) == 0 && keys[i].key[ln] == '_')
       d = 1;
     if (d < best_d)
       best_d = d, best = keys[i].key;
   }
-  return best && best_d * 3 <= (int)strlen(best) ? best : NULL;
+  return best && fclc_near_enough(name, best, best_d) ? best : NULL;
 }
 
 static int on_key(void *user, const char *section, const char *name, const char *value) {

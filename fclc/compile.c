@@ -319,7 +319,7 @@ static int compile_main(int argc, char **argv)
       }
       prefix = v;
     } else if (argv[i][0] == '-' && argv[i][1] != 0) {
-      fclc_diag_fatal("unknown option '%s'", argv[i]);
+      fclc_diag_fatal("unknown option '%s'%s", argv[i], fclc_did_you_mean(usage, argv[i]));
       fputs(usage, stderr);
       return 1;
     } else if (!model) {

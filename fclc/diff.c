@@ -1023,7 +1023,7 @@ static int diff_main(int argc, char **argv, Diff *d) {
     } else if (missing) {
       return 2;
     } else if (a[0] == '-' && a[1]) {
-      fclc_diag_fatal("unknown option '%s' for diff", a);
+      fclc_diag_fatal("unknown option '%s' for diff%s", a, fclc_did_you_mean(usage_text, a));
       fputs(usage_text, stderr);
       return 2;
     } else if (!paths[0]) {

@@ -65,7 +65,8 @@ int fclc_cmd_check(int argc, char **argv) {
       continue;
     }
     if (argv[i][0] == '-' && argv[i][1]) {
-      fprintf(stderr, "fclc: error: unknown option '%s' for check\n", argv[i]);
+      fprintf(stderr, "fclc: error: unknown option '%s' for check%s\n", argv[i],
+              fclc_did_you_mean("[--block NAME] [--dialect D] [-q]", argv[i]));
       return 2;
     }
     nfiles++;
@@ -108,6 +109,20 @@ int main(int argc, char **argv) {
   }
   for (size_t i = 0; i < sizeof commands / sizeof *commands; i++)
     if (strcmp(argv[1], commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
+  const char *near = NULL;
+  int near_d = 1000;
+  for (size_t i = 0; i < sizeof commands / sizeof *commands; i++) {
+    int d = fclc_edit_distance(argv[1], commands[i].name);
+    if (d < near_d && fclc_near_enough(argv[1], commands[i].name, d)) {
+      near_d = d;
+      near = commands[i].name;
+    }
+  }
+  if (near) {
+    fprintf(stderr, "fclc: error: unknown command '%s'; did you mean '%s'? (fclc --help lists "
+            "them)\n", argv[1], near);
+    return 2;
+  }
   fprintf(stderr, "fclc: error: unknown command '%s'\n", argv[1]);
   usage(stderr);
   return 2;

@@ -545,7 +545,7 @@ static int plot_main(int argc, char **argv, Plot *p) {
     } else if (missing) {
       return 1;
     } else if (a[0] == '-' && a[1]) {
-      fclc_diag_fatal("unknown option '%s' for plot", a);
+      fclc_diag_fatal("unknown option '%s' for plot%s", a, fclc_did_you_mean(usage_text, a));
       fputs(usage_text, stderr);
       return 1;
     } else if (!path) {

@@ -387,7 +387,7 @@ static int simplify_main(int argc, char **argv, Simp *s) {
     } else if (missing) {
       return 1;
     } else if (a[0] == '-' && a[1]) {
-      fclc_diag_fatal("unknown option '%s' for simplify", a);
+      fclc_diag_fatal("unknown option '%s' for simplify%s", a, fclc_did_you_mean(usage_text, a));
       fputs(usage_text, stderr);
       return 1;
     } else if (!path) {

@@ -9,6 +9,7 @@
  *    and what it must refuse it refuses.
  * Run by tests/evsim_util.sh. */
 #include "evsim.h"
+#include "libfclc.h"
 
 #include <stdint.h>
 #include <stdlib.h>
@@ -165,12 +166,12 @@ static void test_hints(void)
   char longer[60];
   memset(longer, 'a', sizeof longer - 1);
   longer[sizeof longer - 1] = '\0';
-  ASSERT(edit_distance("kitten", "sitting") == 3);
-  ASSERT(edit_distance("gpa", "gap") == 1); /* a swap is one edit */
-  ASSERT(edit_distance("", "abc") == 3 && edit_distance("abc", "") == 3);
-  ASSERT(edit_distance("--vehicel", "--vehicle") == 1);
-  ASSERT(edit_distance("same", "same") == 0);
-  ASSERT(edit_distance(longer, "a") == 1000);
+  ASSERT(fclc_edit_distance("kitten", "sitting") == 3);
+  ASSERT(fclc_edit_distance("gpa", "gap") == 1); /* a swap is one edit */
+  ASSERT(fclc_edit_distance("", "abc") == 3 && fclc_edit_distance("abc", "") == 3);
+  ASSERT(fclc_edit_distance("--vehicel", "--vehicle") == 1);
+  ASSERT(fclc_edit_distance("same", "same") == 0);
+  ASSERT(fclc_edit_distance(longer, "a") == 1000);
   ASSERT(csv_field_col("1,\"a,\"\"b\",zz,0", 14, ',', 2) == 11); /* quotes skipped */
   ASSERT(csv_field_col("a, b", 4, ',', 1) == 4); /* past the blank */
   ASSERT(csv_field_col("a,b", 3, ',', 2) == 0);  /* no third field */

@@ -1,0 +1,72 @@
+/* hint.c: "did you mean" for a misspelt command, option or key, shared by
+ * fclc and evsim (libfclc.h): an edit distance, and the option of a usage
+ * text nearest to a word.
+ */
+#include "libfclc.h"
+
+#include <ctype.h>
+#include <stdio.h>
+#include <string.h>
+
+int fclc_edit_distance(const char *a, const char *b)
+{
+  enum { MAXK = 48 };
+  int d[MAXK + 1][MAXK + 1], la = (int)strlen(a), lb = (int)strlen(b);
+  if (la > MAXK || lb > MAXK) return 1000;
+  for (int i = 0; i <= la; i++) d[i][0] = i;
+  for (int j = 0; j <= lb; j++) d[0][j] = j;
+  for (int i = 1; i <= la; i++)
+    for (int j = 1; j <= lb; j++) {
+      int best = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+      if (d[i - 1][j] + 1 < best) best = d[i - 1][j] + 1;
+      if (d[i][j - 1] + 1 < best) best = d[i][j - 1] + 1;
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] &&
+          d[i - 2][j - 2] + 1 < best)
+        best = d[i - 2][j - 2] + 1; /* two letters swapped: one edit */
+      d[i][j] = best;
+    }
+  return d[la][lb];
+}
+
+int fclc_near_enough(const char *word, const char *candidate, int distance)
+{
+  (void)word;
+  return distance * 3 <= (int)strlen(candidate);
+}
+
+int fclc_nearest_option(const char *text, const char *word, char *best, size_t size)
+{
+  size_t len = text ? strlen(text) : 0, lw = strlen(word);
+  int best_d = 1000;
+  if (size) best[0] = '\0';
+  /* the options are the words that start with '-' after a blank or '['
+   * ("--vehicle V.ini", "[-o OUT.csv]") */
+  for (size_t i = 0; i < len; i++) {
+    char w[64];
+    size_t n = 0;
+    if (text[i] != '-' || (i > 0 && !strchr(" \n[(|,", text[i - 1]))) continue;
+    while (i + n < len && n + 1 < sizeof w &&
+           (isalnum((unsigned char)text[i + n]) || text[i + n] == '-'))
+      w[n] = text[i + n], n++;
+    w[n] = '\0';
+    i += n;
+    if (n < 2) continue;
+    if (strcmp(w, word) == 0) return 0;
+    int d = fclc_edit_distance(word, w);
+    if (lw >= 4 && n > lw && strncmp(w, word, lw) == 0) d = 1; /* a prefix: --veh */
+    if (d < best_d && fclc_near_enough(word, w, d)) {
+      best_d = d;
+      if (size) snprintf(best, size, "%s", w);
+    }
+  }
+  return best_d == 1000 ? -1 : 1;
+}
+
+const char *fclc_did_you_mean(const char *text, const char *word)
+{
+  static char hint[96];
+  char best[64];
+  if (fclc_nearest_option(text, word, best, sizeof best) <= 0) return "";
+  snprintf(hint, sizeof hint, "; did you mean '%s'?", best);
+  return hint;
+}
