@@ -160,8 +160,10 @@ static void gap_record(summary *s, const jl_value *j, const jl_value *effects) {
   s->gap_trips++;
   if (isfinite(r0) && isfinite(r1))
     s->rmse0 += r0, s->rmse1 += r1, s->nrmse++;
-  if (!s->quiet && !s->json)
+  if (!s->quiet && !s->json && isfinite(r0) && isfinite(r1))
     printf("%-40s current rmse %7.3f -> %7.3f A  selected:", path ? path : "?", r0, r1);
+  else if (!s->quiet && !s->json)
+    printf("%-40s current rmse       - ->       - A  selected:", path ? path : "?");
   for (size_t i = 0; i < jl_len(effects); i++) {
     const jl_value *e = jl_at(effects, i);
     const char *name = jl_str(jl_get(e, "name"));
@@ -288,9 +290,11 @@ static bool read_lines(summary *s, const char *path) {
 }
 
 static void effects_text(summary *s) {
-  printf("gap      %zu trips; mean current rmse %.3f A before, %.3f A after\n", s->gap_trips,
-         s->nrmse ? s->rmse0 / (double)s->nrmse : NAN_D,
-         s->nrmse ? s->rmse1 / (double)s->nrmse : NAN_D);
+  if (s->nrmse)
+    printf("gap      %zu trips; mean current rmse %.3f A before, %.3f A after\n", s->gap_trips,
+           s->rmse0 / (double)s->nrmse, s->rmse1 / (double)s->nrmse);
+  else
+    printf("gap      %zu trips; no current rmse in their records\n", s->gap_trips);
   printf("  %-22s %9s %8s   %-24s %10s %10s %10s %10s %10s\n", "effect", "selected", "of fit",
          "parameter (selected)", "min", "p25", "median", "p75", "max");
   for (int k = 0; k < s->neff; k++) {
