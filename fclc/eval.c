@@ -25,6 +25,7 @@
  * to check a model's shapes against another tool's tables and to see which
  * terms made an output.
  */
+#define _POSIX_C_SOURCE 200809L /* open_memstream */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -214,7 +215,15 @@ int fclc_cmd_eval(int argc, char **argv) {
       help();
       return 0;
     } else if (a[0] == '-' && a[1] != '\0') {
-      fclc_diag_fatal("unknown option '%s' for eval", a);
+      char *text = NULL;
+      size_t n = 0;
+      FILE *m = open_memstream(&text, &n);
+      if (m) {
+        usage(m); /* the options it names, for the hint */
+        fclose(m);
+      }
+      fclc_diag_fatal("unknown option '%s' for eval%s", a, text ? fclc_did_you_mean(text, a) : "");
+      free(text);
       usage(stderr);
       return 1;
     } else if (!model_path) {

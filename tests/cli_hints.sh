@@ -22,6 +22,7 @@ hint "unknown option '--emti'; did you mean '--emit'?" $F compile $M --emti tabl
 hint "unknown option '--behavour' for diff; did you mean '--behaviour'?" $F diff --behavour $M $M
 hint "unknown option '--blok' for simplify; did you mean '--block'?" $F simplify --blok x $M -o $d/s.fcl
 hint "unknown option '--dialetc' for check; did you mean '--dialect'?" $F check --dialetc iec $M
+hint "unknown option '--digts' for eval; did you mean '--digits'?" $F eval $M --digts 3
 hint "unknown command 'gpa'; did you mean 'gap'?" $E gpa
 hint "unknown command 'fit-batery'; did you mean 'fit-battery'?" $E fit-batery
 sed 's/^drag_coefficient/drag_coeficient/' models/leaf2011.ini > $d/typo.ini
