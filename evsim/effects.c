@@ -12,6 +12,7 @@
  * translates that into the kernel's extensions.
  */
 #include "gap.h" /* first: it sets _POSIX_C_SOURCE (open_memstream) */
+#include "libfclc.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -63,6 +64,19 @@ int gap_effect_lookup(const char *name)
   for (int e = 0; e < GAP_EFFECT_COUNT; e++)
     if (strcmp(name, gap_effects[e].name) == 0) return e;
   return -1;
+}
+
+const char *gap_effect_hint(const char *name)
+{
+  static char hint[96];
+  int best = -1, best_d = 1000;
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
+    int d = fclc_edit_distance(name, gap_effects[e].name);
+    if (d < best_d) best_d = d, best = e;
+  }
+  if (best < 0 || !fclc_near_enough(name, gap_effects[best].name, best_d)) return "";
+  snprintf(hint, sizeof hint, "; did you mean '%s'?", gap_effects[best].name);
+  return hint;
 }
 
 void gap_effect_names(FILE *fp, const char *indent)
@@ -169,7 +183,7 @@ bool gap_aug_parse(const ev_vehicle *v, const char *spec, gap_aug *a, const char
     *eq = 0;
     int e = gap_effect_lookup(tok);
     if (e < 0) {
-      diag_error(NULL, 0, "%s: unknown effect '%s'", what, tok);
+      diag_error(NULL, 0, "%s: unknown effect '%s'%s", what, tok, gap_effect_hint(tok));
       ok = false;
       continue;
     }

@@ -82,7 +82,7 @@ static bool effect_list(const char *list, const char *opt, bool *set)
     if (next) *next++ = 0;
     int e = gap_effect_lookup(tok);
     if (e < 0) {
-      diag_error(NULL, 0, "%s: unknown effect '%s'", opt, tok);
+      diag_error(NULL, 0, "%s: unknown effect '%s'%s", opt, tok, gap_effect_hint(tok));
       ok = false;
     } else if (set[e]) {
       diag_error(NULL, 0, "%s: effect '%s' is named twice", opt, tok);

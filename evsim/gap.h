@@ -109,6 +109,8 @@ typedef struct {
 } gap_effect_info;
 extern const gap_effect_info gap_effects[GAP_EFFECT_COUNT];
 int gap_effect_lookup(const char *name);   /* -1 when unknown */
+/* "; did you mean 'aux_load'?" for an unknown name near one, else "" */
+const char *gap_effect_hint(const char *name);
 /* "aux_load aux_temperature ..." for --help */
 void gap_effect_names(FILE *fp, const char *indent);
 

@@ -29,6 +29,10 @@ sed 's/^drag_coefficient/drag_coeficient/' models/leaf2011.ini > $d/typo.ini
 cp models/leaf2011_motor.csv $d/
 hint "unknown key 'drag_coeficient' in [vehicle]; did you mean 'drag_coefficient'?" \
   $E run --vehicle $d/typo.ini examples/trips/demo.csv
+hint "--effects: unknown effect 'aux_lod'; did you mean 'aux_load'?" \
+  $E gap --vehicle models/leaf2011.ini --effects aux_lod examples/trips/demo.csv
+hint "--effect: unknown effect 'mas'; did you mean 'mass'?" \
+  $E synth --vehicle models/leaf2011.ini --effect mas=3 examples/trips/demo.csv -o $d/s.csv
 # far from everything: no guess
 $F zzzz $M > /dev/null 2> $d/far.err
 grep -q "did you mean" $d/far.err && { echo "FAIL: fclc zzzz got a guess"; cat $d/far.err; fail=1; }
