@@ -69,13 +69,10 @@ int gap_effect_lookup(const char *name)
 const char *gap_effect_hint(const char *name)
 {
   static char hint[96];
-  int best = -1, best_d = 1000;
-  for (int e = 0; e < GAP_EFFECT_COUNT; e++) {
-    int d = fclc_edit_distance(name, gap_effects[e].name);
-    if (d < best_d) best_d = d, best = e;
-  }
-  if (best < 0 || !fclc_near_enough(name, gap_effects[best].name, best_d)) return "";
-  snprintf(hint, sizeof hint, "; did you mean '%s'?", gap_effects[best].name);
+  fclc_hint h = {name, NULL, 0};
+  for (int e = 0; e < GAP_EFFECT_COUNT; e++) fclc_hint_try(&h, gap_effects[e].name);
+  if (!h.best) return "";
+  snprintf(hint, sizeof hint, "; did you mean '%s'?", h.best);
   return hint;
 }
 

@@ -413,15 +413,12 @@ int main(int argc, char **argv) {
       return rc;
     }
   {
-    int best = -1, best_d = 1000;
-    for (int i = 0; i < NCOMMANDS; i++) {
-      int d = fclc_edit_distance(argv[1], commands[i].name);
-      if (d < best_d)
-        best_d = d, best = i;
-    }
-    if (best >= 0 && fclc_near_enough(argv[1], commands[best].name, best_d)) {
+    fclc_hint h = {argv[1], NULL, 0};
+    for (int i = 0; i < NCOMMANDS; i++)
+      fclc_hint_try(&h, commands[i].name);
+    if (h.best) {
       diag_error(NULL, 0, "unknown command '%s'; did you mean '%s'? (evsim --help lists them)",
-                 argv[1], commands[best].name);
+                 argv[1], h.best);
       return 2;
     }
   }

@@ -222,27 +222,14 @@ static long value_col(const loader *L) {
   return (long)i + 1;
 }
 
-/* The key of the section nearest to name, when it is near enough to be
- * the one meant (a third of its letters wrong at most, or name a prefix
- * of it, as 'mass' of 'mass_kg'); NULL otherwise. */
+/* The key of the section nearest to name when it is near enough to be
+ * the one meant (fclc_hint_try), else NULL. */
 static const char *near_key(const char *section, const char *name) {
-  const char *best = NULL;
-  int best_d = 1000;
-  size_t ln = strlen(name);
-  for (int i = 0; i < NKEYS; i++) {
-    size_t lk = strlen(keys[i].key);
-    int d;
-    if (strcmp(keys[i].section, section) != 0)
-      continue;
-    if ((ln > lk ? ln - lk : lk - ln) * 3 > lk && !(ln >= 3 && ln < lk))
-      continue; /* the lengths alone put it too far (a prefix aside) */
-    d = fclc_edit_distance(name, keys[i].key);
-    if (ln >= 3 && strncmp(keys[i].key, name, ln) == 0 && keys[i].key[ln] == '_')
-      d = 1;
-    if (d < best_d)
-      best_d = d, best = keys[i].key;
-  }
-  return best && fclc_near_enough(name, best, best_d) ? best : NULL;
+  fclc_hint h = {name, NULL, 0};
+  for (int i = 0; i < NKEYS; i++)
+    if (strcmp(keys[i].section, section) == 0)
+      fclc_hint_try(&h, keys[i].key);
+  return h.best;
 }
 
 static int on_key(void *user, const char *section, const char *name, const char *value) {

@@ -28,38 +28,48 @@ int fclc_edit_distance(const char *a, const char *b)
   return d[la][lb];
 }
 
-int fclc_near_enough(const char *word, const char *candidate, int distance)
+void fclc_hint_try(fclc_hint *h, const char *candidate)
 {
-  (void)word;
-  return distance * 3 <= (int)strlen(candidate);
+  size_t lw = strlen(h->word), lc = strlen(candidate);
+  int d;
+  if (!h->best_d) h->best_d = 1000;
+  if ((lw > lc ? lw - lc : lc - lw) * 3 > lc && !(lw >= 3 && lw < lc))
+    return; /* the lengths alone put it too far (a prefix aside) */
+  d = fclc_edit_distance(h->word, candidate);
+  if (lw >= 3 && lw < lc && strncmp(candidate, h->word, lw) == 0 &&
+      (candidate[lw] == '_' || candidate[lw] == '-' || lw >= 4))
+    d = 1; /* a prefix: 'mass' of 'mass_kg', '--veh' of '--vehicle' */
+  if (d < h->best_d && d * 3 <= (int)lc) {
+    h->best_d = d;
+    h->best = candidate;
+  }
 }
 
 int fclc_nearest_option(const char *text, const char *word, char *best, size_t size)
 {
-  size_t len = text ? strlen(text) : 0, lw = strlen(word);
-  int best_d = 1000;
+  size_t len = text ? strlen(text) : 0;
+  fclc_hint h = {word, NULL, 0};
+  char w[2][64]; /* the candidate, and the best so far (h.best points into one) */
+  int k = 0;
   if (size) best[0] = '\0';
   /* the options are the words that start with '-' after a blank or '['
    * ("--vehicle V.ini", "[-o OUT.csv]") */
   for (size_t i = 0; i < len; i++) {
-    char w[64];
     size_t n = 0;
     if (text[i] != '-' || (i > 0 && !strchr(" \n[(|,", text[i - 1]))) continue;
-    while (i + n < len && n + 1 < sizeof w &&
+    while (i + n < len && n + 1 < sizeof w[k] &&
            (isalnum((unsigned char)text[i + n]) || text[i + n] == '-'))
-      w[n] = text[i + n], n++;
-    w[n] = '\0';
+      w[k][n] = text[i + n], n++;
+    w[k][n] = '\0';
     i += n;
     if (n < 2) continue;
-    if (strcmp(w, word) == 0) return 0;
-    int d = fclc_edit_distance(word, w);
-    if (lw >= 4 && n > lw && strncmp(w, word, lw) == 0) d = 1; /* a prefix: --veh */
-    if (d < best_d && fclc_near_enough(word, w, d)) {
-      best_d = d;
-      if (size) snprintf(best, size, "%s", w);
-    }
+    if (strcmp(w[k], word) == 0) return 0;
+    fclc_hint_try(&h, w[k]);
+    if (h.best == w[k]) k = 1 - k; /* keep it: the next candidate goes in the other */
   }
-  return best_d == 1000 ? -1 : 1;
+  if (!h.best) return -1;
+  if (size) snprintf(best, size, "%s", h.best);
+  return 1;
 }
 
 const char *fclc_did_you_mean(const char *text, const char *word)

@@ -92,12 +92,20 @@ const fz_model_f *fclc_model_float(const fz_model *m);
 
 /* "Did you mean" (hint.c).  The edit distance of two short words
  * (insertions, deletions, changes and swaps of neighbours; over 48
- * letters: 1000); whether a candidate at that distance is near enough to
- * suggest (a third of its letters); and the option of a usage text (its
- * words that start with '-' after a blank or '[') nearest to word: 0 when
- * word is one of them, 1 with the nearest in best, -1 when none is near. */
+ * letters: 1000).  A search for the candidate nearest to word: start with
+ * fclc_hint h = {word}, offer each candidate to fclc_hint_try, and h.best
+ * is the nearest that is near enough to suggest (a third of its letters
+ * wrong at most, or word a prefix of it), or NULL.  And the option of a
+ * usage text (its words that start with '-' after a blank or '[') nearest
+ * to word: 0 when word is one of them, 1 with the nearest in best, -1 when
+ * none is near. */
 int fclc_edit_distance(const char *a, const char *b);
-int fclc_near_enough(const char *word, const char *candidate, int distance);
+typedef struct {
+  const char *word;
+  const char *best; /* the nearest so far, a candidate offered */
+  int best_d;       /* its distance (0 before any: none) */
+} fclc_hint;
+void fclc_hint_try(fclc_hint *h, const char *candidate);
 int fclc_nearest_option(const char *text, const char *word, char *best, size_t size);
 /* "; did you mean '--x'?" for a message about word, or "" (a static buffer). */
 const char *fclc_did_you_mean(const char *text, const char *word);

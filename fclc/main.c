@@ -109,18 +109,11 @@ int main(int argc, char **argv) {
   }
   for (size_t i = 0; i < sizeof commands / sizeof *commands; i++)
     if (strcmp(argv[1], commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
-  const char *near = NULL;
-  int near_d = 1000;
-  for (size_t i = 0; i < sizeof commands / sizeof *commands; i++) {
-    int d = fclc_edit_distance(argv[1], commands[i].name);
-    if (d < near_d && fclc_near_enough(argv[1], commands[i].name, d)) {
-      near_d = d;
-      near = commands[i].name;
-    }
-  }
-  if (near) {
+  fclc_hint h = {argv[1], NULL, 0};
+  for (size_t i = 0; i < sizeof commands / sizeof *commands; i++) fclc_hint_try(&h, commands[i].name);
+  if (h.best) {
     fprintf(stderr, "fclc: error: unknown command '%s'; did you mean '%s'? (fclc --help lists "
-            "them)\n", argv[1], near);
+            "them)\n", argv[1], h.best);
     return 2;
   }
   fprintf(stderr, "fclc: error: unknown command '%s'\n", argv[1]);
