@@ -1,6 +1,7 @@
-/* hint.c: "did you mean" for a misspelt command, option or key, shared by
- * fclc and evsim (libfclc.h): an edit distance, and the option of a usage
- * text nearest to a word.
+/* hint.c: "did you mean" for a misspelt command, option, key or effect,
+ * shared by fclc and evsim (libfclc.h): an edit distance, the search for
+ * the nearest of a set of names (fclc_hint_try holds the one threshold),
+ * and the option of a usage text nearest to a word.
  */
 #include "libfclc.h"
 
