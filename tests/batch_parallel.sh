@@ -5,7 +5,8 @@
 # vehicles of an fcd file (FILE#ID).  parallel's exit status counts the
 # failed jobs; --results gives the same lines in order; a parallel run
 # killed (SIGKILL) at a random point and continued with --joblog --resume
-# gives the same bytes as one that was not; --pipe chunks through evsim
+# (each job's line in its --results file) gives the same bytes as one that
+# was not; --pipe chunks through evsim
 # batch - give them too; a failed job rerun by --resume-failed (through
 # --sshlogin :) completes the same lines.  Skips where GNU parallel is absent.
 cd "$(dirname "$0")/.." || exit 2
@@ -73,23 +74,30 @@ t0=$(date +%s.%N)
 parallel -k -j2 "$E run --vehicle $V --json-lines {=uq=}" :::: $d/m40.txt > $d/p40.jsonl 2>/dev/null
 secs=$(echo "$t0 $(date +%s.%N)" | awk '{ print $2 - $1 }')
 cmp -s $d/m40.jsonl $d/p40.jsonl || { echo "FAIL: parallel's 40 lines differ from batch's"; fail=1; }
+# Each job's line goes to its own --results file, which a rerun rewrites:
+# a kill that lands after parallel wrote a job's line but before it logged
+# the job makes --resume run that job again, and with the lines appended to
+# one file (-k > out) that would be a duplicate line (seen once in about 30
+# runs of an earlier form of this test); with --results it is the same file
+# rewritten.
 for k in 1 2; do
-  rm -f $d/kill.jsonl $d/kill.log
+  rm -rf $d/kill $d/kill.log && mkdir -p $d/kill
   delay=$(awk -v s="$$$k" -v t="$secs" 'BEGIN { srand(s); printf "%.2f", t * (0.1 + 0.8 * rand()) }')
-  parallel -k -j2 --joblog $d/kill.log "$E run --vehicle $V --json-lines {=uq=}" \
-    :::: $d/m40.txt > $d/kill.jsonl 2>/dev/null &
+  parallel -j2 --joblog $d/kill.log --results "$d/kill/{#}" \
+    "$E run --vehicle $V --json-lines {=uq=}" :::: $d/m40.txt > /dev/null 2>&1 &
   pid=$!
   sleep "$delay"
   kill -KILL $pid 2>/dev/null
   wait $pid 2>/dev/null
   sleep 0.5   # the killed parallel's last jobs end on their own
-  got=$(wc -l < $d/kill.jsonl)
-  parallel -k -j2 --joblog $d/kill.log --resume "$E run --vehicle $V --json-lines {=uq=}" \
-    :::: $d/m40.txt >> $d/kill.jsonl 2>/dev/null
+  got=$(($(tail -n +2 $d/kill.log 2>/dev/null | wc -l)))
+  parallel -j2 --joblog $d/kill.log --resume --results "$d/kill/{#}" \
+    "$E run --vehicle $V --json-lines {=uq=}" :::: $d/m40.txt > /dev/null 2>&1
+  for i in $(seq 1 40); do cat $d/kill/$i; done > $d/kill.jsonl
   if cmp -s $d/m40.jsonl $d/kill.jsonl; then
-    echo "parallel killed after ${delay} s with $got of 40 lines, resumed: identical"
+    echo "parallel killed after ${delay} s with $got of 40 jobs logged, resumed: identical"
   else
-    echo "FAIL: parallel killed after ${delay} s ($got lines) and resumed differs"; fail=1
+    echo "FAIL: parallel killed after ${delay} s ($got jobs logged) and resumed differs"; fail=1
   fi
 done
 # --resume-failed: a trip that failed (its log not there yet) is run again,
