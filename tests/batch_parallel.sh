@@ -5,8 +5,8 @@
 # vehicles of an fcd file (FILE#ID).  parallel's exit status counts the
 # failed jobs; --results gives the same lines in order; a parallel run
 # killed (SIGKILL) at a random point and continued with --joblog --resume
-# (each job's line in its --results file) gives the same bytes as one that
-# was not; --pipe chunks through evsim
+# (each job writing its line to its own file, whole) gives the same bytes
+# as one that was not; --pipe chunks through evsim
 # batch - give them too; a failed job rerun by --resume-failed (through
 # --sshlogin :) completes the same lines.  Skips where GNU parallel is absent.
 cd "$(dirname "$0")/.." || exit 2
@@ -74,25 +74,25 @@ t0=$(date +%s.%N)
 parallel -k -j2 "$E run --vehicle $V --json-lines {=uq=}" :::: $d/m40.txt > $d/p40.jsonl 2>/dev/null
 secs=$(echo "$t0 $(date +%s.%N)" | awk '{ print $2 - $1 }')
 cmp -s $d/m40.jsonl $d/p40.jsonl || { echo "FAIL: parallel's 40 lines differ from batch's"; fail=1; }
-# Each job's line goes to its own --results file, which a rerun rewrites:
-# a kill that lands after parallel wrote a job's line but before it logged
-# the job makes --resume run that job again, and with the lines appended to
-# one file (-k > out) that would be a duplicate line (seen once in about 30
-# runs of an earlier form of this test); with --results it is the same file
-# rewritten.
+# Each job writes its own line to its own file, whole (a temporary renamed
+# into place) before it exits, and GNU parallel logs a job only after it
+# exits: a kill that lands between the two makes --resume run that job
+# again, which rewrites the same file with the same line.  (With the lines
+# appended to one file, -k > out, such a job's line came twice, about once
+# in 30 runs; with parallel's own --results files the test failed too, once
+# in 12 runs under load.)
 for k in 1 2; do
   rm -rf $d/kill $d/kill.log && mkdir -p $d/kill
   delay=$(awk -v s="$$$k" -v t="$secs" 'BEGIN { srand(s); printf "%.2f", t * (0.1 + 0.8 * rand()) }')
-  parallel -j2 --joblog $d/kill.log --results "$d/kill/{#}" \
-    "$E run --vehicle $V --json-lines {=uq=}" :::: $d/m40.txt > /dev/null 2>&1 &
+  job="$E run --vehicle $V --json-lines {=uq=} > $d/kill/{#}.\$\$ && mv $d/kill/{#}.\$\$ $d/kill/{#}"
+  parallel -j2 --joblog $d/kill.log "$job" :::: $d/m40.txt > /dev/null 2>&1 &
   pid=$!
   sleep "$delay"
   kill -KILL $pid 2>/dev/null
   wait $pid 2>/dev/null
   sleep 0.5   # the killed parallel's last jobs end on their own
   got=$(($(tail -n +2 $d/kill.log 2>/dev/null | wc -l)))
-  parallel -j2 --joblog $d/kill.log --resume --results "$d/kill/{#}" \
-    "$E run --vehicle $V --json-lines {=uq=}" :::: $d/m40.txt > /dev/null 2>&1
+  parallel -j2 --joblog $d/kill.log --resume "$job" :::: $d/m40.txt > /dev/null 2>&1
   for i in $(seq 1 40); do cat $d/kill/$i; done > $d/kill.jsonl
   if cmp -s $d/m40.jsonl $d/kill.jsonl; then
     echo "parallel killed after ${delay} s with $got of 40 jobs logged, resumed: identical"
