@@ -78,8 +78,8 @@ cmp -s $d/m40.jsonl $d/p40.jsonl || { echo "FAIL: parallel's 40 lines differ fro
 # into place) before it exits, and GNU parallel logs a job only after it
 # exits: a kill that lands between the two makes --resume run that job
 # again, which rewrites the same file with the same line.  (With the lines
-# appended to one file, -k > out, such a job's line came twice, about once
-# in 30 runs; with parallel's own --results files the test failed too, once
+# appended to one file, -k > out, the resumed output differed about once in
+# 30 runs; with parallel's own --results files the test failed too, once
 # in 12 runs under load.)
 for k in 1 2; do
   rm -rf $d/kill $d/kill.log && mkdir -p $d/kill
