@@ -240,7 +240,7 @@ void gap_worst_segments(gap_ctx *g)
   }
   if (nseg) qsort(all, nseg, sizeof *all, cmp_seg);
   g->nseg = nseg < GAP_MAX_SEGMENTS ? nseg : GAP_MAX_SEGMENTS;
-  memcpy(g->seg, all, g->nseg * sizeof *all);
+  if (g->nseg) memcpy(g->seg, all, g->nseg * sizeof *all); /* all is NULL without one */
   free(all);
 }
 

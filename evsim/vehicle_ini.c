@@ -627,6 +627,8 @@ bool vehicle_load_text(vehicle *veh, const char *path, const char *text, size_t 
       for (s = 0; s < NSECTIONS; s++)
         if (strcmp(keys[i].section, sections[s]) == 0)
           break;
+      if (s == NSECTIONS)
+        continue; /* cannot happen: every key's section is one of sections[] */
       if (L.last_bad_section[0] && !L.section_line[s])
         continue; /* already reported as a misspelt section */
       if (L.section_line[s])
