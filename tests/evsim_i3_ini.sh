@@ -10,6 +10,8 @@
 #     cross-validation, `sh examples/trips/tum_i3_cv.sh`, README: evsim on
 #     real data): a model that fits its own trips worse than the
 #     cross-validation predicted unseen ones has lost its calibration.
+#  3. tum_i3_cv.sh on five trips (fewer than its four folds hold per
+#     season) predicts each once and says which fold it skipped.
 cd "$(dirname "$0")/.." || exit 2
 . tests/lib.sh
 D=../shared/data/tum-bmw-i3
@@ -67,4 +69,20 @@ awk -v sm=$SUMMER_MEDIAN -v sw=$SUMMER_WORST -v wm=$WINTER_MEDIAN -v ww=$WINTER_
         s == "A" ? "summer" : "winter", med, m, lim, med <= lim ? "yes" : "NO"
       if (med > lim) bad = 1 }
     exit bad }' $O/err.txt || fail=1
+
+# 3. the cross-validation on a directory of fewer trips than folds (other
+# i3 logs than the shared ones): every trip predicted once, the empty fold
+# skipped with a message, no silent failure
+rm -rf $O/small; mkdir -p $O/small
+for t in A01 A02 A04 B03 B05; do ln -s "$(cd $D && pwd)/Trip$t.csv" $O/small/; done
+if CV_OUT=$O/small-cv sh examples/trips/tum_i3_cv.sh $O/small > $O/small.out 2> $O/small.err; then
+  got=$(sed -n 's/^   //p' $O/small.out | tr ' ' '\n' | grep -c '^[AB][0-9]')
+  if [ "$got" -eq 5 ] && grep -q 'fold 3: no trip to predict' $O/small.err; then
+    echo "ok   tum_i3_cv.sh on 5 trips: each predicted once, the empty fold skipped"
+  else
+    cat $O/small.out $O/small.err; echo "FAIL: tum_i3_cv.sh on 5 trips predicted $got"; fail=1
+  fi
+else
+  cat $O/small.out $O/small.err; echo "FAIL: tum_i3_cv.sh on 5 trips failed"; fail=1
+fi
 exit $fail

@@ -25,7 +25,7 @@ tum_i3_calibrate $O bmw_i3 models/bmw_i3_spec.ini $clean || exit 1
 {
   echo "; models/bmw_i3.ini: made by \`sh examples/trips/tum_i3_calibrate.sh\` (do not edit by"
   echo "; hand; edit models/bmw_i3_spec.ini or the loop and run it again).  The loop:"
-  echo ";   build/evsim lint $TUM_READ --vehicle models/bmw_i3_spec.ini ../shared/data/tum-bmw-i3/Trip*.csv"
+  echo ";   build/evsim lint $TUM_READ --vehicle models/bmw_i3_spec.ini $D/Trip*.csv"
   echo ";   build/evsim fit-motor --vehicle models/bmw_i3_spec.ini $TUM_READ CLEAN SUMMER TRIPS \\"
   echo ";       -o bmw_i3_motor.csv --regen-map bmw_i3_motor_regen.csv"
   echo ";   (bmw_i3_spec.ini naming the two maps: bmw_i3_start.ini)"

@@ -49,12 +49,16 @@ for k in $(seq 0 $((K - 1))); do
       i=$((i + 1))
     done
   done
+  if [ -z "$test" ]; then
+    echo "fold $k: no trip to predict (fewer clean trips of a season than $K folds): skipped" >&2
+    continue
+  fi
   echo "fold $k: predicting$test" >&2
   # shellcheck disable=SC2086
   tum_i3_calibrate $O fold$k models/bmw_i3_spec.ini $train || exit 1
   # shellcheck disable=SC2046,SC2086
-  $E run --vehicle $O/fold$k.ini $TUM_READ $TUM_SIM --json $(tum_i3_files $test) > $O/fold$k.run.json 2> /dev/null ||
-    exit 1
+  $E run --vehicle $O/fold$k.ini $TUM_READ $TUM_SIM --json $(tum_i3_files $test) > $O/fold$k.run.json \
+    2> $O/fold$k.run.err || { cat $O/fold$k.run.err >&2; exit 1; }
   sed -n 's|.*"trip": ".*/Trip\([AB][0-9]*\)\.csv".*|\1|p; s|.*"energy_error_pct": \([^,]*\),*|\1|p' \
     $O/fold$k.run.json | paste - - >> $O/pred.txt
 done
