@@ -393,7 +393,7 @@ bench-gap-tum: $(B)/evsim
 CHECK_JOBS ?= 2
 QUICK_TESTS = ev_unit fz_eval_unit gap_unit evsim_signal fclc_diag fclc_info flmrb_fclc eval_fld \
               fclc_fuzz_regress evsim_errors evsim_demo evsim_fuzzy_paths gap_errors be_cli \
-              lib_symbols cli_help out_all_or_nothing
+              lib_symbols cli_help out_all_or_nothing evsim_fastsim_format
 # CHECK_SKIP names tests make check leaves out (CHECK_SKIP="be_corpus be_fcl"
 # when the corpus-wide back-end tests are not what you are changing).
 CHECK_SKIP =

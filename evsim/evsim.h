@@ -168,7 +168,8 @@ extern const channel_kind channel_kinds[CH_COUNT];
 #define TRIP_FORMATS(X) \
   X(CANONICAL, "canonical") \
   X(TUM_I3, "tum-i3") \
-  X(SUMO_FCD, "sumo-fcd")   /* SUMO's fcd-output XML, a trip per vehicle (fleet.c) */
+  X(SUMO_FCD, "sumo-fcd")   /* SUMO's fcd-output XML, a trip per vehicle (fleet.c) */ \
+  X(FASTSIM, "fastsim")     /* FASTSim's drive cycles, booked as FASTSim does */
 
 typedef enum {
 #define X(e, name) FMT_##e,
@@ -245,6 +246,7 @@ typedef struct {
 } trip;
 
 bool trip_format_parse(const char *s, trip_format *out);
+const char *trip_format_hint(const char *s); /* "; did you mean 'x'?" or "" */
 /* Reads a log; prints every error and returns false on any. */
 bool trip_read(trip *t, const char *path, const trip_options *opt);
 /* The same from an open stream; path names it in messages. */
@@ -270,6 +272,13 @@ extern const signal_options signal_defaults;
 
 /* Fills t->dist_m, accel, jerk and grade. */
 void sig_derive(trip *t, const signal_options *opt);
+/* The step bookkeeping of SUMO's battery device and FASTSim: row i holds
+ * the step to row i + 1 with the mean of the two speeds, the difference
+ * quotient of the speeds as its acceleration (unless the trip has its own,
+ * which is then the end's) and the end's grade when the grade is given.
+ * Then m a v dt is exactly the change of kinetic energy.  Sets t->accel,
+ * which sig_derive then keeps. */
+void sig_steps(trip *t);
 
 /* ------------------------------------------------------------ vehicle_ini.c */
 typedef struct {

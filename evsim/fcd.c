@@ -562,39 +562,6 @@ char *fcd_file_of(const char *path) {
 
 /* ---- an fcd trip as a trip ------------------------------------------- */
 
-/* A SUMO vehicle moves in steps: between t_i and t_(i+1) its speed goes
- * from v_i to v_(i+1) at the acceleration SUMO writes at t_(i+1) (with
- * Euler integration, SUMO's default, exactly (v_(i+1) - v_i) / dt), on the
- * slope it writes there.  evsim holds sample i over [t_i, t_(i+1)] (the
- * rectangle rule of its books), so sample i gets that step's acceleration
- * and slope and the mean of the two speeds: then m a v dt is the change of
- * kinetic energy, 0.5 m (v_(i+1)^2 - v_i^2), as SUMO's battery device books
- * it.  Pairing v_i with the acceleration written at t_i instead (the step
- * before) adds m a^2 dt / 2 in every step, accelerating or braking: 20 % of
- * the demo fleet's net energy (examples/sumo/README.md).  Without the
- * acceleration attribute it is that difference quotient: SUMO's speeds are
- * exact, there is no noise for a smoothing differentiator to remove. */
-static void steps(trip *t) {
-  double *time = t->ch[CH_TIME], *v = t->ch[CH_SPEED], *a = t->accel, *g = t->ch[CH_GRADE];
-  size_t n = t->n;
-  bool slope = g && !t->ch[CH_ELEV];
-  if (!a) {
-    a = t->accel = xmalloc_d(n);
-    a[n - 1] = 0;
-    for (size_t i = 0; i + 1 < n; i++)
-      a[i] = (v[i + 1] - v[i]) / EV_KMH_PER_MS / (time[i + 1] - time[i]);
-    if (n > 1)
-      a[n - 1] = a[n - 2];
-  } else {
-    for (size_t i = 0; i + 1 < n; i++)
-      a[i] = a[i + 1];
-  }
-  for (size_t i = 0; i + 1 < n; i++) {
-    v[i] = 0.5 * (v[i] + v[i + 1]);
-    if (slope)
-      g[i] = g[i + 1];
-  }
-}
 
 bool fcd_take_trip(trip *t, fcd_trip *f, const char *file, const trip_options *o, bool check) {
   memset(t, 0, sizeof *t);
@@ -607,7 +574,7 @@ bool fcd_take_trip(trip *t, fcd_trip *f, const char *file, const trip_options *o
   t->line = f->line;
   memset(f, 0, sizeof *f);
   fcd_trip_free(f);
-  steps(t);
+  sig_steps(t); /* SUMO books its steps so (see there) */
   for (size_t i = 1; check && i < t->n; i++) {
     double dt = t->ch[CH_TIME][i] - t->ch[CH_TIME][i - 1];
     if (dt > o->max_gap_s) {

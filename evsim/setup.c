@@ -143,7 +143,8 @@ int trip_setup_arg(trip_setup *s, unsigned mask, int argc, char **argv, int *i) 
     s->regen_set = true;
   } else if (strcmp(o, "--format") == 0) {
     if (!trip_format_parse(v, &s->trip.format)) {
-      diag_error(NULL, 0, "unknown --format '%s' (canonical, tum-i3 or sumo-fcd)", v);
+      diag_error(NULL, 0, "unknown --format '%s' (canonical, tum-i3, sumo-fcd or fastsim)%s", v,
+                 trip_format_hint(v));
       return -1;
     }
   } else if (strcmp(o, "--map") == 0) {
@@ -202,9 +203,10 @@ void trip_setup_help(FILE *fp, unsigned mask) {
     fis_signals_help(fp, "      ");
   if (mask & TS_READ)
     fputs("  --format F         the log's layout: canonical (the default: the channel names\n"
-          "                     as columns), tum-i3 (the TUM BMW i3 logs) or sumo-fcd\n"
+          "                     as columns), tum-i3 (the TUM BMW i3 logs), sumo-fcd\n"
           "                     (SUMO's --fcd-output XML: each vehicle's trip; FILE#ID is\n"
-          "                     vehicle ID's, FILE#ID@K its K-th trip)\n"
+          "                     vehicle ID's, FILE#ID@K its K-th trip) or fastsim (FASTSim's\n"
+          "                     drive-cycle CSVs, each step booked as FASTSim does)\n"
           "  --map SPEC         CHANNEL=EXPR,... over the log's columns: a leading - flips a\n"
           "                     sign, *k scales, + sums, an empty EXPR drops the channel\n"
           "  --max-gap S        a longer step between two samples is an error (default 5 s)\n"

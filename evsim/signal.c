@@ -225,6 +225,44 @@ static void grade_from_elevation(trip *t, const signal_options *opt) {
   free(cnt);
 }
 
+/* A SUMO vehicle moves in steps: between t_i and t_(i+1) its speed goes
+ * from v_i to v_(i+1) at the acceleration SUMO writes at t_(i+1) (with
+ * Euler integration, SUMO's default, exactly (v_(i+1) - v_i) / dt), on the
+ * slope it writes there.  evsim holds sample i over [t_i, t_(i+1)] (the
+ * rectangle rule of its books), so sample i gets that step's acceleration
+ * and slope and the mean of the two speeds: then m a v dt is the change of
+ * kinetic energy, 0.5 m (v_(i+1)^2 - v_i^2), as SUMO's battery device books
+ * it.  Pairing v_i with the acceleration written at t_i instead (the step
+ * before) adds m a^2 dt / 2 in every step, accelerating or braking: 20 % of
+ * the demo fleet's net energy (examples/sumo/README.md).  Without the
+ * acceleration attribute it is that difference quotient: SUMO's speeds are
+ * exact, there is no noise for a smoothing differentiator to remove.
+ * FASTSim books its drive cycles the same way (--format fastsim): its step
+ * i - 1 -> i has the mean of the two speeds for drag, rolling resistance
+ * and grade, the kinetic energy's change for the acceleration, and the
+ * grade written at i. */
+void sig_steps(trip *t) {
+  double *time = t->ch[CH_TIME], *v = t->ch[CH_SPEED], *a = t->accel, *g = t->ch[CH_GRADE];
+  size_t n = t->n;
+  bool slope = g && !t->ch[CH_ELEV];
+  if (!a) {
+    a = t->accel = xmalloc_d(n);
+    a[n - 1] = 0;
+    for (size_t i = 0; i + 1 < n; i++)
+      a[i] = (v[i + 1] - v[i]) / EV_KMH_PER_MS / (time[i + 1] - time[i]);
+    if (n > 1)
+      a[n - 1] = a[n - 2];
+  } else {
+    for (size_t i = 0; i + 1 < n; i++)
+      a[i] = a[i + 1];
+  }
+  for (size_t i = 0; i + 1 < n; i++) {
+    v[i] = 0.5 * (v[i] + v[i + 1]);
+    if (slope)
+      g[i] = g[i + 1];
+  }
+}
+
 void sig_derive(trip *t, const signal_options *opt) {
   size_t n = t->n;
   const double *time = t->ch[CH_TIME];

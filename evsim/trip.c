@@ -30,6 +30,7 @@
  * CR (line_reader), and a NUL byte is an error, not the end of a field.
  */
 #include "evsim.h"
+#include "libfclc.h"
 #include "lint.h"
 
 #include <csv.h>
@@ -77,6 +78,14 @@ static const char tum_i3_map[] =
     "battery_c=Battery Temperature [\xc2\xb0" "C],"
     "aux_w=Heating Power CAN [kW]*1000+AirCon Power [kW]*1000";
 
+/* FASTSim's drive cycles (its resources/cycles, a CSV each; Cycle.from_file): time
+ * in s, speed in m/s, grade as rise over run, the columns named cycSecs,
+ * cycMps, cycGrade (cycRoadType unused), or time_s, mps, grade in its newer
+ * files.  A cycle without a grade is flat, as in FASTSim.  The rows are
+ * then booked as FASTSim books its steps (sig_steps). */
+static const char fastsim_map[] = "time_s=cycSecs,speed_kmh=cycMps*3.6,grade_pct=cycGrade*100";
+static const char fastsim_map_new[] = "time_s=time_s,speed_kmh=mps*3.6,grade_pct=grade*100";
+
 /* The i3's other heating channels, where a log has them (the summer logs
  * mostly do not): the candidates of the accessory channel besides the CAN
  * one, which carries ~1 s pulses of 5.5 kW that the battery never
@@ -96,6 +105,17 @@ bool trip_format_parse(const char *s, trip_format *out) {
       return true;
     }
   return false;
+}
+
+const char *trip_format_hint(const char *s) {
+  static char hint[64];
+  fclc_hint h = {s, NULL, 0};
+  for (int f = 0; f < FMT_COUNT; f++)
+    fclc_hint_try(&h, format_name[f]);
+  if (!h.best)
+    return "";
+  snprintf(hint, sizeof hint, "; did you mean '%s'?", h.best);
+  return hint;
 }
 
 enum { MAX_TERMS = 8 };
@@ -454,6 +474,17 @@ static bool resolve_header(reader *r) {
   }
   if (r->opt->format == FMT_TUM_I3)
     ok = apply_map(r, "--format tum-i3", tum_i3_map, true) && ok;
+  if (r->opt->format == FMT_FASTSIM) {
+    bool old = find_column(r, "cycSecs", 7) >= 0 || find_column(r, "time_s", 6) < 0;
+    const char *grade = old ? "cycGrade" : "grade";
+    ok = apply_map(r, "--format fastsim", old ? fastsim_map : fastsim_map_new, true) && ok;
+    if (r->map[CH_GRADE].nt == 0 && find_column(r, grade, strlen(grade)) == -1) {
+      r->fmt_missing[CH_GRADE][0] = '\0'; /* said here instead */
+      ok = parse_expr(r, "--format fastsim", CH_GRADE, "0", 1, false, NULL, 0) && ok;
+      diag_note(r->path, 1, "--format fastsim: the cycle has no '%s' column: flat, as in FASTSim",
+                grade);
+    }
+  }
   if (r->opt->map)
     ok = apply_map(r, "--map", r->opt->map, false) && ok;
   /* the format's columns this log lacks, where --map did not say instead */
@@ -998,6 +1029,8 @@ bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt) 
     choose_aux(t, &r); /* (names its candidates by the header) */
     find_charges(t);
     find_fills(t);
+    if (opt->format == FMT_FASTSIM)
+      sig_steps(t);
   }
   for (int i = 0; i < r.nhdr; i++) {
     free(r.hdr[i]);

@@ -33,6 +33,8 @@ hint "--effects: unknown effect 'aux_lod'; did you mean 'aux_load'?" \
   $E gap --vehicle models/leaf2011.ini --effects aux_lod examples/trips/demo.csv
 hint "--effect: unknown effect 'mas'; did you mean 'mass'?" \
   $E synth --vehicle models/leaf2011.ini --effect mas=3 examples/trips/demo.csv -o $d/s.csv
+hint "unknown --format 'fastsm' (canonical, tum-i3, sumo-fcd or fastsim); did you mean 'fastsim'?" \
+  $E run --vehicle models/leaf2011.ini --format fastsm examples/trips/demo.csv
 # far from everything: no guess
 $F zzzz $M > /dev/null 2> $d/far.err
 grep -q "did you mean" $d/far.err && { echo "FAIL: fclc zzzz got a guess"; cat $d/far.err; fail=1; }
