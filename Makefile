@@ -234,7 +234,8 @@ $(EVSIM_BIN): $(EVSIM_OBJ) $(EVSIM_FIS_OBJ) $(RUNTIME_EV_OBJ) $(FCLC_LIB)
 # (--regen full only: the beta source would pull in fclc's loader; a stub
 # stands in for it.)
 EVSIM_FUZZ_SRC = evsim/util.c evsim/trip.c evsim/lint.c evsim/signal.c evsim/vehicle_ini.c \
-                 evsim/setup.c evsim/sim.c evsim/fis.c evsim/fcd.c fclc/fileio.c $(RUNTIME_EV_SRC) \
+                 evsim/setup.c evsim/sim.c evsim/fis.c evsim/fcd.c fclc/fileio.c fclc/hint.c \
+                 $(RUNTIME_EV_SRC) \
                  $(RUNTIME_FZ_SRC)
 $(B)/fuzz/evsim_%: tests/unit/evsim_fuzz.c $(EVSIM_FUZZ_SRC) evsim/evsim.h runtime/ev.h \
                    runtime/ev_trip.h runtime/ev_eq.h
@@ -367,6 +368,18 @@ $(B)/gap_test: $(B)/obj/tests/unit/gap_test.o $(B)/obj/evsim/gap_stats.o $(B)/ob
                $(B)/obj/evsim/json.o \
                $(B)/obj/evsim/util.o $(B)/obj/evsim/vehicle_ini.o $(RUNTIME_EV_OBJ) $(FCLC_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lm
+# The evsim fuzz targets without libFuzzer, built by the project's compiler
+# so that make check links them (tests/evsim_fuzz_regress.sh replays the
+# kept inputs through each, with the targets' own checks).
+EVSIM_FUZZ_REPLAYS = $(B)/evsim_fuzz_trip $(B)/evsim_fuzz_ini $(B)/evsim_fuzz_map
+TEST_BINS += $(EVSIM_FUZZ_REPLAYS)
+EVSIM_FUZZ_REPLAY_OBJ = $(EVSIM_FUZZ_REPLAYS:$(B)/%=$(B)/obj/tests/unit/%.o)
+$(EVSIM_FUZZ_REPLAY_OBJ): $(B)/obj/tests/unit/evsim_fuzz_%.o: tests/unit/evsim_fuzz.c $(B)/flags
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Ievsim -DFUZZ_REPLAY -DFUZZ_$$(echo $* | tr a-z A-Z) -MMD -MP -c $< -o $@
+$(EVSIM_FUZZ_REPLAYS): $(B)/evsim_fuzz_%: $(B)/obj/tests/unit/evsim_fuzz_%.o $(EVSIM_READ_OBJ) \
+                      $(B)/obj/evsim/sim.o $(RUNTIME_EV_OBJ) $(RUNTIME_FZ_OBJ) $(FCLC_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ -linih -lcsv -lexpat -lm
 # evsim lint: the fill finder and the accessory channel choice
 # (tests/evsim_lint_unit.sh).
 TEST_BINS += $(B)/lint_test

@@ -1,14 +1,20 @@
 /* evsim_fuzz.c: libFuzzer targets for evsim's readers (`make fuzz-evsim`).
  * One file, three targets, chosen at compile time:
  *   -DFUZZ_TRIP  the input is a trip log (read as --format tum-i3 when it
- *                starts with 'T', as the i3 logs' "Time [s]" does, else
- *                canonical): trip_read_fp (CSV, libcsv), then
+ *                starts with 'T', as the i3 logs' "Time [s]" does, as
+ *                --format fastsim when it starts with 'c', as FASTSim's
+ *                "cycSecs" does, else canonical): trip_read_fp (CSV,
+ *                libcsv), then
  *                sig_derive (acceleration, jerk, grade), sim_prepare (gap's
  *                whole-trip preparation) and sim_run (run's, in pieces)
  *                with the test car on the runtime's kernel, so the
  *                whole path to the model sees it;
  *   -DFUZZ_INI   the input is a vehicle file: vehicle_load_text (inih);
  *   -DFUZZ_MAP   the input is a --map SPEC applied to a fixed log.
+ * With -DFUZZ_REPLAY (and no libFuzzer) each is a program that runs the
+ * files it is given through the target: make check builds them with the
+ * project's compiler, and tests/evsim_fuzz_regress.sh replays the kept
+ * inputs through them.
  * Every input must end in a verdict (true or false) with no crash, leak
  * or undefined behaviour, and a trip that is read must simulate to finite
  * numbers with the SOC never above 100 %.  Diagnostics are dropped (diag_set_output(NULL)). */
@@ -73,7 +79,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   memcpy(text, data, size);
   text[size] = 0;
 #ifdef FUZZ_TRIP
-  trip_options opt = { size && data[0] == 'T' ? FMT_TUM_I3 : FMT_CANONICAL, NULL, 5 };
+  trip_options opt = {.format = size && data[0] == 'T'   ? FMT_TUM_I3
+                                : size && data[0] == 'c' ? FMT_FASTSIM
+                                                         : FMT_CANONICAL,
+                      .max_gap_s = 5};
   FILE *fp = fmemopen(text, size ? size : 1, "rb");
   trip t;
   if (fp) {
@@ -86,7 +95,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   vehicle_load_text(&veh, "tests/evsim/fuzz.ini", text, size);
   vehicle_free(&veh);
 #elif defined(FUZZ_MAP)
-  trip_options opt = { FMT_CANONICAL, text, 5 };
+  trip_options opt = {.format = FMT_CANONICAL, .map = text, .max_gap_s = 5};
   char log[sizeof map_log];
   memcpy(log, map_log, sizeof log);
   FILE *fp = fmemopen(log, sizeof log - 1, "rb");
@@ -102,3 +111,26 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   free(text);
   return 0;
 }
+
+#ifdef FUZZ_REPLAY
+int main(int argc, char **argv)
+{
+  for (int i = 1; i < argc; i++) {
+    FILE *f = fopen(argv[i], "rb");
+    if (!f) {
+      fprintf(stderr, "evsim_fuzz: cannot open '%s'\n", argv[i]);
+      return 2;
+    }
+    size_t cap = 1 << 16, n = 0;
+    uint8_t *buf = xmalloc(cap);
+    for (size_t got; (got = fread(buf + n, 1, cap - n, f)) > 0;) {
+      n += got;
+      if (n == cap) buf = xrealloc(buf, cap *= 2);
+    }
+    fclose(f);
+    LLVMFuzzerTestOneInput(buf, n);
+    free(buf);
+  }
+  return 0;
+}
+#endif
