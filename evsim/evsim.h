@@ -596,7 +596,8 @@ void sim_compare_end(sim_metrics *r);
   X(power_w, "%.3f")                         \
   X(current_a, "%.4f")                       \
   X(voltage_v, "%.4f")                       \
-  X(soc_pct, "%.5f")
+  X(soc_pct, "%.5f")                         \
+  X(accessory_w, "%.3f")
 
 typedef struct {
 #define X(name, fmt) double name;

@@ -481,6 +481,7 @@ void sim_run_observed(const sim_model *m, const trip *t, double soc0_pct, sample
         o->current_a = b.i[j];
         o->voltage_v = b.v[j];
         o->soc_pct = 100 * b.soc[j];
+        o->accessory_w = b.p[j] - d.pm[j]; /* P_acc: the log's, the base, the extensions */
       }
       c->d[B_MSOC][j] = ms ? ms[i] / 100 : NAN_D;
     }

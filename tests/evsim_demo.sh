@@ -49,9 +49,16 @@ got=$(sed -n 's/^  Recovered by regen. \[kWh\] *\([0-9.]*\) *\([0-9.]*\)$/\1 \2/
 
 # the per-sample CSV: the documented header and one row per log row
 $E run --vehicle $V --regen fuzzy $T -o $O/samples.csv > /dev/null || fail=1
-hdr="time_s,distance_m,speed_kmh,accel_ms2,jerk_ms3,grade_pct,beta,torque_gearbox_nm,torque_motor_nm,torque_mech_nm,motor_efficiency,power_w,current_a,voltage_v,soc_pct"
+hdr="time_s,distance_m,speed_kmh,accel_ms2,jerk_ms3,grade_pct,beta,torque_gearbox_nm,torque_motor_nm,torque_mech_nm,motor_efficiency,power_w,current_a,voltage_v,soc_pct,accessory_w"
 [ "$(head -1 $O/samples.csv)" = "$hdr" ] || { echo "FAIL: -o header"; fail=1; }
 [ $(($(wc -l < $O/samples.csv) - 1)) -eq $(($(wc -l < $T) - 1)) ] || { echo "FAIL: -o rows"; fail=1; }
 awk -F, 'NR > 1 && $7 != "" && ($7 < 0 || $7 > 1) { bad = 1 } END { exit bad }' $O/samples.csv ||
   { echo "FAIL: beta outside [0, 1]"; fail=1; }
+# the accessory power charged: the vehicle's constant on a log without aux_w
+acc=$(sed -n 's/^accessory_power_w *= *\([0-9.]*\).*/\1/p' $V)
+if awk -F, -v a="$acc" 'NR > 1 && $16 != a ".000" { bad = 1 } END { exit bad || NR < 2 }' $O/samples.csv; then
+  echo "ok   -o accessory_w is the vehicle's $acc W on every row"
+else
+  echo "FAIL: -o accessory_w is not the vehicle's $acc W"; fail=1
+fi
 exit $fail
