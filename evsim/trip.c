@@ -924,6 +924,16 @@ bool trip_read(trip *t, const char *path, const trip_options *opt) {
   bool ok;
   if (opt->format == FMT_SUMO_FCD)
     return fcd_read_trip(t, path, opt); /* one vehicle of an fcd file */
+  if (strcmp(path, "-") == 0) {
+    static bool stdin_read; /* a pipe reads once */
+    if (stdin_read) {
+      memset(t, 0, sizeof *t);
+      diag_error("<stdin>", 0, "standard input ('-') was read already, for an earlier trip");
+      return false;
+    }
+    stdin_read = true;
+    return trip_read_fp(t, "<stdin>", stdin, opt);
+  }
   fp = open_input(path, "trip log");
   if (!fp) {
     memset(t, 0, sizeof *t);

@@ -54,6 +54,21 @@ hdr="time_s,distance_m,speed_kmh,accel_ms2,jerk_ms3,grade_pct,beta,torque_gearbo
 [ $(($(wc -l < $O/samples.csv) - 1)) -eq $(($(wc -l < $T) - 1)) ] || { echo "FAIL: -o rows"; fail=1; }
 awk -F, 'NR > 1 && $7 != "" && ($7 < 0 || $7 > 1) { bad = 1 } END { exit bad }' $O/samples.csv ||
   { echo "FAIL: beta outside [0, 1]"; fail=1; }
+# a trip from standard input: the same figures as from the file; read once
+$E run --vehicle $V --json $T | sed "s|$T|<stdin>|" > $O/file.json
+$E run --vehicle $V --json - < $T > $O/stdin.json || fail=1
+if [ -s $O/stdin.json ] && cmp -s $O/file.json $O/stdin.json; then
+  echo "ok   a trip from standard input (-) gives the file's figures"
+else
+  diff $O/file.json $O/stdin.json | head -5; echo "FAIL: run - differs from run FILE"; fail=1
+fi
+if $E run --vehicle $V - - < $T > /dev/null 2> $O/twice.err; then
+  echo "FAIL: - given twice was accepted"; fail=1
+elif grep -q "standard input ('-') was read already" $O/twice.err; then
+  echo "ok   - twice: $(grep -m1 'read already' $O/twice.err)"
+else
+  cat $O/twice.err; echo "FAIL: the message for - given twice"; fail=1
+fi
 # the accessory power charged: the vehicle's constant on a log without aux_w
 acc=$(sed -n 's/^accessory_power_w *= *\([0-9.]*\).*/\1/p' $V)
 if awk -F, -v a="$acc" 'NR > 1 && $16 != a ".000" { bad = 1 } END { exit bad || NR < 2 }' $O/samples.csv; then
