@@ -562,7 +562,6 @@ char *fcd_file_of(const char *path) {
 
 /* ---- an fcd trip as a trip ------------------------------------------- */
 
-
 bool fcd_take_trip(trip *t, fcd_trip *f, const char *file, const trip_options *o, bool check) {
   memset(t, 0, sizeof *t);
   t->path = xstrdup(file);
