@@ -251,6 +251,9 @@ const char *trip_format_hint(const char *s); /* "; did you mean 'x'?" or "" */
 bool trip_read(trip *t, const char *path, const trip_options *opt);
 /* The same from an open stream; path names it in messages. */
 bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt);
+/* Standard input is read by something else (what, e.g. "the manifest"): a
+ * trip named - is then an error that says so. */
+void trip_stdin_claim(const char *what);
 void trip_free(trip *t);
 /* The extra column called name, or NULL when the trip has none. */
 const double *trip_extra_of(const trip *t, const char *name);

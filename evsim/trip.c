@@ -919,19 +919,23 @@ const double *trip_extra_of(const trip *t, const char *name) {
   return NULL;
 }
 
+/* What read standard input, if anything did: it can be read once. */
+static const char *stdin_user;
+
+void trip_stdin_claim(const char *what) { stdin_user = what; }
+
 bool trip_read(trip *t, const char *path, const trip_options *opt) {
   FILE *fp;
   bool ok;
   if (opt->format == FMT_SUMO_FCD)
     return fcd_read_trip(t, path, opt); /* one vehicle of an fcd file */
   if (strcmp(path, "-") == 0) {
-    static bool stdin_read; /* a pipe reads once */
-    if (stdin_read) {
+    if (stdin_user) {
       memset(t, 0, sizeof *t);
-      diag_error("<stdin>", 0, "standard input ('-') was read already, for an earlier trip");
+      diag_error("<stdin>", 0, "standard input ('-') is read already, as %s", stdin_user);
       return false;
     }
-    stdin_read = true;
+    stdin_user = "an earlier trip"; /* a pipe reads once */
     return trip_read_fp(t, "<stdin>", stdin, opt);
   }
   fp = open_input(path, "trip log");

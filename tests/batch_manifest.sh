@@ -42,4 +42,18 @@ $E batch --vehicle $V $d/win.txt > $d/win.jsonl 2> $d/win.err &&
   grep -q '"soc_initial_pct": 55,' $d/win.jsonl &&
   echo "ok   a manifest with a byte-order mark and CR LF" ||
   { echo "FAIL: the BOM / CR LF manifest"; cat $d/win.err; cut -c1-120 $d/win.jsonl; fail=1; }
+# a trip named - from a file manifest is standard input; with the manifest on
+# standard input it is an error line that says why
+printf -- '-\nexamples/trips/demo.csv\n' > $d/dash.txt
+$E batch --vehicle $V $d/dash.txt < examples/trips/demo.csv > $d/dash.jsonl 2> $d/dash.err &&
+  [ "$(grep -c '"distance_km": 18.6' $d/dash.jsonl)" -eq 2 ] && grep -q '"trip": "<stdin>"' $d/dash.jsonl &&
+  echo "ok   a trip named - is standard input" ||
+  { echo "FAIL: a trip named - in a manifest"; cat $d/dash.err; cut -c1-120 $d/dash.jsonl; fail=1; }
+if printf -- '-\n' | $E batch --vehicle $V - > $d/dash2.jsonl 2> $d/dash2.err; then
+  echo "FAIL: a trip named - in a manifest read from standard input ran"; fail=1
+elif grep -q "is read already, as the manifest" $d/dash2.jsonl; then
+  echo "ok   - in a manifest on standard input: $(sed 's/.*"error": "//; s/"}$//' $d/dash2.jsonl)"
+else
+  cat $d/dash2.err $d/dash2.jsonl; echo "FAIL: the error for - in a manifest on standard input"; fail=1
+fi
 exit $fail

@@ -64,8 +64,8 @@ else
 fi
 if $E run --vehicle $V - - < $T > /dev/null 2> $O/twice.err; then
   echo "FAIL: - given twice was accepted"; fail=1
-elif grep -q "standard input ('-') was read already" $O/twice.err; then
-  echo "ok   - twice: $(grep -m1 'read already' $O/twice.err)"
+elif grep -q "standard input ('-') is read already, as an earlier trip" $O/twice.err; then
+  echo "ok   - twice: $(grep -m1 'is read already' $O/twice.err)"
 else
   cat $O/twice.err; echo "FAIL: the message for - given twice"; fail=1
 fi
