@@ -32,16 +32,19 @@ awk -v ws=$FASTSIM_SUMMER -v ww=$FASTSIM_WINTER '
   function med(a, m,   i, j, t) {
     for (i = 2; i <= m; i++) for (j = i; j > 1 && a[j-1] > a[j]; j--) { t = a[j]; a[j] = a[j-1]; a[j-1] = t }
     return m % 2 ? a[(m + 1) / 2] : (a[m / 2] + a[m / 2 + 1]) / 2 }
-  FNR == NR { fs[$1] = $5; next }
+  function worst(a, m,   i, w) { for (i = 1; i <= m; i++) if (a[i] > w) w = a[i]; return w }
+  FNR == NR { fs[$1] = $5; fc[$1] = $4; next }
   { if (!($1 in fs)) { print "FAIL: FASTSim has no Trip" $1; bad = 1; next }
-    s = substr($1, 1, 1); e = 100 * ($2 - fs[$1]) / $2
-    f[s, ++n[s]] = e < 0 ? -e : e; v[s, n[s]] = $3 < 0 ? -$3 : $3 }
+    s = substr($1, 1, 1); e = 100 * ($2 - fs[$1]) / $2; c = 100 * ($2 - fc[$1]) / $2
+    f[s, ++n[s]] = e < 0 ? -e : e; g[s, n[s]] = c < 0 ? -c : c; v[s, n[s]] = $3 < 0 ? -$3 : $3 }
   END {
     for (k = 0; k < 2; k++) {
       s = k ? "B" : "A"; m = n[s]
-      for (i = 1; i <= m; i++) { a[i] = f[s, i]; b[i] = v[s, i] }
-      mf = med(a, m); me = med(b, m); want = k ? ww : ws
+      for (i = 1; i <= m; i++) { a[i] = f[s, i]; b[i] = v[s, i]; h[i] = g[s, i] }
       name = k ? "winter" : "summer"
+      printf "     %s, %d trips, median / worst |energy error|: FASTSim %.1f / %.1f %%, with its constant aux %.1f / %.1f %%; evsim %.2f / %.2f %%\n",
+        name, m, med(a, m), worst(a, m), med(h, m), worst(h, m), med(b, m), worst(b, m)
+      mf = med(a, m); me = med(b, m); want = k ? ww : ws
       if ((mf - want) ^ 2 <= 0.05 ^ 2) printf "ok   %s: FASTSim median |energy error| %.2f %% of %d trips (README %.1f)\n", name, mf, m, want
       else { printf "FAIL: %s: FASTSim median %.2f %%, the README says %.1f\n", name, mf, want; bad = 1 }
       if (me < mf) printf "ok   %s: evsim with models/bmw_i3.ini %.2f %% < FASTSim %.2f %%\n", name, me, mf
