@@ -252,8 +252,10 @@ bool trip_read(trip *t, const char *path, const trip_options *opt);
 /* The same from an open stream; path names it in messages. */
 bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt);
 /* Standard input is read by something else (what, e.g. "the manifest"): a
- * trip named - is then an error that says so. */
+ * trip named - is then an error that says so.  trip_stdin_take: a reader's
+ * claim, false (and the error said) when something has it already. */
 void trip_stdin_claim(const char *what);
+bool trip_stdin_take(const char *what);
 void trip_free(trip *t);
 /* The extra column called name, or NULL when the trip has none. */
 const double *trip_extra_of(const trip *t, const char *name);

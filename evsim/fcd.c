@@ -703,7 +703,8 @@ bool fcd_read(const char *path, const fcd_options *opt, fcd_stats *st) {
   r.nbucket = 256;
   r.bucket = xcalloc(r.nbucket, sizeof *r.bucket);
 
-  fp = stdin_in ? stdin : open_input(path, "SUMO fcd file");
+  fp = stdin_in ? (trip_stdin_take("an earlier fcd file") ? stdin : NULL)
+                 : open_input(path, "SUMO fcd file");
   if (!fp) {
     free(r.bucket);
     return false;

@@ -924,18 +924,25 @@ static const char *stdin_user;
 
 void trip_stdin_claim(const char *what) { stdin_user = what; }
 
+bool trip_stdin_take(const char *what) {
+  if (stdin_user) {
+    diag_error("<stdin>", 0, "standard input ('-') is read already, as %s", stdin_user);
+    return false;
+  }
+  stdin_user = what;
+  return true;
+}
+
 bool trip_read(trip *t, const char *path, const trip_options *opt) {
   FILE *fp;
   bool ok;
   if (opt->format == FMT_SUMO_FCD)
     return fcd_read_trip(t, path, opt); /* one vehicle of an fcd file */
   if (strcmp(path, "-") == 0) {
-    if (stdin_user) {
+    if (!trip_stdin_take("an earlier trip")) { /* a pipe reads once */
       memset(t, 0, sizeof *t);
-      diag_error("<stdin>", 0, "standard input ('-') is read already, as %s", stdin_user);
       return false;
     }
-    stdin_user = "an earlier trip"; /* a pipe reads once */
     return trip_read_fp(t, "<stdin>", stdin, opt);
   }
   fp = open_input(path, "trip log");
