@@ -9,7 +9,9 @@
 #     nothing is written (-o);
 #  3. max_torque_nm = 400 and min_torque_nm = -400 beyond the map's 280 N m:
 #     a warning each, naming the key, the map and its largest torque; the
-#     run succeeds.
+#     run succeeds;
+#  4. every vehicle the project ships (models/*.ini) loads and runs the demo
+#     trip without a warning.
 cd "$(dirname "$0")/.." || exit 2
 . tests/lib.sh
 E=$PWD/build/evsim T=$PWD/examples/trips/demo.csv O=$PWD/build/tests/evsim_vehicle_paths
@@ -51,4 +53,12 @@ w1=$(grep -c "strong.ini:1[78]:17: warning: 'max_torque_nm' is 400 N m, beyond t
 w2=$(grep -c "strong.ini:1[78]:17: warning: 'min_torque_nm' is -400 N m, beyond the largest torque of the efficiency map 'leaf2011_motor.csv' (280 N m)" $O/strong.err)
 [ $rc -eq 0 ] && [ "$w1" -eq 1 ] && [ "$w2" -eq 1 ] && ok "torque limits beyond the map: a warning each, exit 0" ||
   { bad "torque limits beyond the map: exit $rc, warnings $w1 $w2"; cat $O/strong.err; }
+# 4. every shipped vehicle
+for v in models/*.ini; do
+  if $E run --vehicle "$v" $T > /dev/null 2> $O/model.err && ! grep -q 'warning' $O/model.err; then
+    ok "$v runs the demo trip, no warning"
+  else
+    bad "$v"; cat $O/model.err
+  fi
+done
 exit $fail
