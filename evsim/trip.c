@@ -682,10 +682,21 @@ static void on_row(int term_char, void *ctx) {
       double x = v[c], lo = channel_range[c].lo, hi = channel_range[c].hi;
       if (!r->map[c].nt || isnan(x) || (x >= lo && x <= hi))
         continue;
+      const chan_map *m = &r->map[c];
       snprintf(a, sizeof a, "%g", x);
-      diag_error_at(r->path, r->row_line, field_col(r, r->map[c].t[0].col),
-                    "column '%s' out of range [%g, %g] %s: %s", col_label(r, c, r->map[c].t[0].col),
-                    lo, hi, channel_range[c].unit, a);
+      if (m->nt == 1 && m->t[0].coef == 1)
+        diag_error_at(r->path, r->row_line, field_col(r, m->t[0].col),
+                      "column '%s' out of range [%g, %g] %s: %s", col_label(r, c, m->t[0].col), lo,
+                      hi, channel_range[c].unit, a);
+      else if (m->nt == 1) /* scaled by a map: say from what */
+        diag_error_at(r->path, r->row_line, field_col(r, m->t[0].col),
+                      "%s out of range [%g, %g] %s: %s (column '%s' x %g)", channel_name[c], lo, hi,
+                      channel_range[c].unit, a, col_label(r, c, m->t[0].col), m->t[0].coef);
+      else
+        diag_error_at(r->path, r->row_line, field_col(r, m->t[0].col),
+                      "%s out of range [%g, %g] %s: %s (the sum of %d terms, from column '%s')",
+                      channel_name[c], lo, hi, channel_range[c].unit, a, m->nt,
+                      col_label(r, c, m->t[0].col));
       r->failed = true;
       row_ok = false;
     }

@@ -56,6 +56,15 @@ elif grep -q "nospeed.csv:1:1: error: --format fastsim: no column 'cycMps' for '
 else
   cat $d/nospeed.err; bad "the message for a cycle without cycMps"
 fi
+# a value out of range through the format's scaling names the column and the factor
+printf 'cycSecs,cycMps,cycGrade\n0,0,0\n1,-1,0\n2,1,2\n' > $d/range.csv
+$E run --vehicle $V --format fastsim $d/range.csv > /dev/null 2> $d/range.err
+if grep -q "range.csv:3:3: error: speed_kmh out of range \[0, 500\] km/h: -3.6 (column 'cycMps' x 3.6)" $d/range.err &&
+   grep -q "range.csv:4:5: error: grade_pct out of range \[-100, 100\] %: 200 (column 'cycGrade' x 100)" $d/range.err; then
+  ok "out of range after the scaling: $(head -1 $d/range.err)"
+else
+  cat $d/range.err; bad "the out-of-range messages through the scaling"
+fi
 # the shipped motor map is its generator's output
 if sh models/gen_leaf2016_fastsim_motor.sh | cmp -s - models/leaf2016_fastsim_motor.csv; then
   ok "models/leaf2016_fastsim_motor.csv is models/gen_leaf2016_fastsim_motor.sh's output"
