@@ -10,7 +10,7 @@
 # The files are made in build/calibrate and copied into models/ only when
 # every step has succeeded.  tum_i3_cv.sh measures what this loop predicts
 # on trips it did not see.
-#   sh examples/trips/tum_i3_calibrate.sh [DATA_DIR]      (about 2 minutes)
+#   sh examples/trips/tum_i3_calibrate.sh [DATA_DIR]      (about 10 s)
 cd "$(dirname "$0")/../.." || exit 2
 D=${1:-../shared/data/tum-bmw-i3}
 [ -d "$D" ] || { echo "tum_i3_calibrate: no $D"; exit 77; }

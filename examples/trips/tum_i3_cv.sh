@@ -18,7 +18,7 @@
 # Every clean trip is predicted once, by a model that never saw it.  Prints
 # the battery energy error per trip and, per season, the median and worst
 # |error|.  Files in build/cv (build/cv-withheld).
-#   sh examples/trips/tum_i3_cv.sh [--withheld] [DATA_DIR]   (3-6 minutes)
+#   sh examples/trips/tum_i3_cv.sh [--withheld] [DATA_DIR]   (10-20 s)
 cd "$(dirname "$0")/../.." || exit 2
 withheld=
 [ "$1" = --withheld ] && { withheld=1; shift; }
