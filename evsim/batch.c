@@ -577,7 +577,7 @@ int cmd_batch(int argc, char **argv) {
   mf.path = strcmp(o.manifest, "-") == 0 ? "<stdin>" : o.manifest;
   mf.fp = strcmp(o.manifest, "-") == 0 ? stdin : fopen(o.manifest, "r");
   if (mf.fp == stdin)
-    trip_stdin_claim("the manifest");
+    trip_stdin_take("the manifest"); /* the first to: it cannot fail */
   if (!mf.fp) {
     diag_error(o.manifest, 0, "cannot open: %s", strerror(errno));
     free(o.pass);

@@ -251,10 +251,9 @@ const char *trip_format_hint(const char *s); /* "; did you mean 'x'?" or "" */
 bool trip_read(trip *t, const char *path, const trip_options *opt);
 /* The same from an open stream; path names it in messages. */
 bool trip_read_fp(trip *t, const char *path, FILE *fp, const trip_options *opt);
-/* Standard input is read by something else (what, e.g. "the manifest"): a
- * trip named - is then an error that says so.  trip_stdin_take: a reader's
- * claim, false (and the error said) when something has it already. */
-void trip_stdin_claim(const char *what);
+/* Standard input can be read once: a reader of it (what, e.g. "the
+ * manifest") takes it first; false, with the error said, when something
+ * has it already (a trip named -, a manifest or an fcd file on it). */
 bool trip_stdin_take(const char *what);
 void trip_free(trip *t);
 /* The extra column called name, or NULL when the trip has none. */

@@ -933,8 +933,6 @@ const double *trip_extra_of(const trip *t, const char *name) {
 /* What read standard input, if anything did: it can be read once. */
 static const char *stdin_user;
 
-void trip_stdin_claim(const char *what) { stdin_user = what; }
-
 bool trip_stdin_take(const char *what) {
   if (stdin_user) {
     diag_error("<stdin>", 0, "standard input ('-') is read already, as %s", stdin_user);
